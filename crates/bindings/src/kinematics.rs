@@ -1,0 +1,244 @@
+//! `PlanarFinger` for Python: argument conversion and error mapping around
+//! `regrasp_kinematics::PlanarFinger`.
+
+use nalgebra::Vector2;
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyType;
+use regrasp_kinematics::{self as kin, Elbow, Side, finite};
+
+use crate::convert::{matrix_to_py, vector, vector_to_py};
+use crate::errors::pyresult;
+
+pub fn side_from_str(side: &str) -> PyResult<Side> {
+    match side {
+        "left" => Ok(Side::Left),
+        "right" => Ok(Side::Right),
+        other => Err(PyValueError::new_err(format!(
+            "side must be 'left' or 'right', got {other:?}"
+        ))),
+    }
+}
+
+fn side_to_str(side: Side) -> &'static str {
+    match side {
+        Side::Left => "left",
+        Side::Right => "right",
+    }
+}
+
+fn elbow_from_str(elbow: &str) -> PyResult<Elbow> {
+    match elbow {
+        "positive" => Ok(Elbow::Positive),
+        "negative" => Ok(Elbow::Negative),
+        other => Err(PyValueError::new_err(format!(
+            "elbow must be 'positive' or 'negative', got {other:?}"
+        ))),
+    }
+}
+
+fn joints(theta1: f64, theta2: f64) -> PyResult<Vector2<f64>> {
+    Ok(Vector2::new(pyresult(finite("theta1", theta1))?, pyresult(finite("theta2", theta2))?))
+}
+
+/// A planar 2-DoF finger with a hemispherical tip (seed 000, Fig. 3).
+///
+/// Lengths in metres, angles in radians. Frame R: x away from the palm, y across it;
+/// the left finger's base is at (0, +base_offset), the right one's at (0, -base_offset).
+/// A positive joint rate turns a link clockwise, as in the paper's matrix A.
+#[pyclass(name = "PlanarFinger", module = "regrasp._native", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub struct PyPlanarFinger {
+    pub inner: kin::PlanarFinger,
+}
+
+#[pymethods]
+impl PyPlanarFinger {
+    #[new]
+    #[pyo3(signature = (l1, l2, tip_radius, base_offset, side, singular_tolerance = kin::DEFAULT_SINGULAR_TOLERANCE))]
+    fn new(
+        l1: f64,
+        l2: f64,
+        tip_radius: f64,
+        base_offset: f64,
+        side: &str,
+        singular_tolerance: f64,
+    ) -> PyResult<Self> {
+        let finger = pyresult(kin::PlanarFinger::new(l1, l2, tip_radius, base_offset, side_from_str(side)?))?;
+        Ok(Self {
+            inner: pyresult(finger.with_singular_tolerance(singular_tolerance))?,
+        })
+    }
+
+    /// The finger of seed 000, section 4.1: L1 = 0.0635, L2 = 0.0365, r = 0.0085, d = 0.045 m.
+    #[classmethod]
+    fn paper(_cls: &Bound<'_, PyType>, side: &str) -> PyResult<Self> {
+        Ok(Self {
+            inner: kin::PlanarFinger::paper(side_from_str(side)?),
+        })
+    }
+
+    #[getter]
+    fn l1(&self) -> f64 {
+        self.inner.l1()
+    }
+    #[getter]
+    fn l2(&self) -> f64 {
+        self.inner.l2()
+    }
+    #[getter]
+    fn tip_radius(&self) -> f64 {
+        self.inner.tip_radius()
+    }
+    #[getter]
+    fn base_offset(&self) -> f64 {
+        self.inner.base_offset()
+    }
+    #[getter]
+    fn side(&self) -> &'static str {
+        side_to_str(self.inner.side())
+    }
+    #[getter]
+    fn singular_tolerance(&self) -> f64 {
+        self.inner.singular_tolerance()
+    }
+
+    /// Position (2,) of joint 1, the finger base, in frame R.
+    fn base<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_to_py(py, &self.inner.base())
+    }
+
+    /// Position (2,) of joint 2 in frame R.
+    fn joint2<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(vector_to_py(py, &self.inner.joint2(&joints(theta1, theta2)?)))
+    }
+
+    /// Centre (2,) of the hemispherical tip in frame R.
+    fn tip_center<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(vector_to_py(py, &self.inner.tip_center(&joints(theta1, theta2)?)))
+    }
+
+    /// Jacobian (2, 2) of the tip centre with respect to (theta1, theta2).
+    fn tip_jacobian<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(matrix_to_py(py, &self.inner.tip_jacobian(&joints(theta1, theta2)?)))
+    }
+
+    /// Joint angles (2,) that put the tip centre at `target`; `elbow` is "positive" or
+    /// "negative" (the sign of theta2), by default the branch this side grasps with.
+    #[pyo3(signature = (target, elbow = None))]
+    fn tip_center_ik<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'py, PyAny>,
+        elbow: Option<&str>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let elbow = match elbow {
+            Some(e) => elbow_from_str(e)?,
+            None => self.inner.side().grasping_elbow(),
+        };
+        let q = pyresult(self.inner.tip_center_ik(&vector::<2>("target", target)?, elbow))?;
+        Ok(vector_to_py(py, &q))
+    }
+
+    /// Angle theta_F (rad) of the contact point on the hemisphere from link 2's axis (eq. 3).
+    fn theta_f(&self, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<f64> {
+        let q = joints(theta1, theta2)?;
+        Ok(self.inner.theta_f(&q, pyresult(finite("theta_obj", theta_obj))?))
+    }
+
+    /// Contact point (2,) in frame R for the object angle `theta_obj`.
+    fn contact_point<'py>(
+        &self,
+        py: Python<'py>,
+        theta1: f64,
+        theta2: f64,
+        theta_obj: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = joints(theta1, theta2)?;
+        let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
+        Ok(vector_to_py(py, &self.inner.contact_point(&q, theta_obj)))
+    }
+
+    /// The rolling-contact matrix A (3, 3) of eqs. 4-8.
+    fn rolling_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta1: f64,
+        theta2: f64,
+        theta_obj: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = joints(theta1, theta2)?;
+        let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
+        Ok(matrix_to_py(py, &self.inner.rolling_jacobian(&q, theta_obj)))
+    }
+
+    /// det A in closed form (eq. 11), in metres.
+    fn rolling_det(&self, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<f64> {
+        let q = joints(theta1, theta2)?;
+        Ok(self.inner.rolling_det(&q, pyresult(finite("theta_obj", theta_obj))?))
+    }
+
+    /// (theta1_dot, theta2_dot, sigma) (3,) = A^-1 V (eq. 10) for the object's rotation
+    /// centre `center` = (Ox, Oy) and `velocity` = (Ox_dot, Oy_dot, omega).
+    ///
+    /// Raises SingularConfiguration where |det A| < singular_tolerance.
+    fn rolling_ik<'py>(
+        &self,
+        py: Python<'py>,
+        theta1: f64,
+        theta2: f64,
+        theta_obj: f64,
+        center: &Bound<'py, PyAny>,
+        velocity: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let x = pyresult(self.inner.rolling_ik(
+            &Vector2::new(theta1, theta2),
+            theta_obj,
+            &vector::<2>("center", center)?,
+            &vector::<3>("velocity", velocity)?,
+        ))?;
+        Ok(vector_to_py(py, &x))
+    }
+
+    /// Rotation in place about `center` at `omega` (eq. 13): (theta1_dot, theta2_dot, sigma).
+    fn rotate_in_place<'py>(
+        &self,
+        py: Python<'py>,
+        theta1: f64,
+        theta2: f64,
+        theta_obj: f64,
+        center: &Bound<'py, PyAny>,
+        omega: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let x = pyresult(self.inner.rotate_in_place(
+            &Vector2::new(theta1, theta2),
+            theta_obj,
+            &vector::<2>("center", center)?,
+            omega,
+        ))?;
+        Ok(vector_to_py(py, &x))
+    }
+
+    /// The principal theta2 (rad, in (-pi/2, pi/2)) at which A is singular for `theta_f`.
+    fn singular_theta2(&self, theta_f: f64) -> PyResult<f64> {
+        pyresult(self.inner.singular_theta2(theta_f))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PlanarFinger(l1={}, l2={}, tip_radius={}, base_offset={}, side={:?}, singular_tolerance={})",
+            self.inner.l1(),
+            self.inner.l2(),
+            self.inner.tip_radius(),
+            self.inner.base_offset(),
+            side_to_str(self.inner.side()),
+            self.inner.singular_tolerance()
+        )
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPlanarFinger>()
+}
+

@@ -1,0 +1,21 @@
+//! The native module `regrasp._native`: pyo3 classes and functions over the pure-Rust
+//! crates. Conversion and error mapping only; the logic lives in the crates it wraps.
+
+mod convert;
+mod errors;
+mod kinematics;
+
+use pyo3::prelude::*;
+
+/// Does nothing: the floor a pyo3 call costs, for the benchmarks.
+#[pyfunction]
+fn noop() {}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    kinematics::register(m)?;
+    m.add_function(wrap_pyfunction!(noop, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,71 @@
+//! The one error type of the kinematics crate.
+//!
+//! Every variant carries the name of the offending quantity and its value, so that the
+//! message is useful on its own (and across the Python binding). No variant allocates.
+
+/// Why a kinematic computation could not give a result.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum KinematicsError {
+    /// A parameter is finite but outside its allowed range (a non-positive length, say).
+    #[error("{name} must be {requirement}, got {value}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        requirement: &'static str,
+    },
+    /// An input is NaN or infinite.
+    #[error("{name} must be finite, got {value}")]
+    NonFinite { name: &'static str, value: f64 },
+    /// The rolling-contact matrix A is (nearly) singular: eq. 12 of seed 000 is violated.
+    #[error(
+        "singular configuration: |det A| = {det_abs:.3e} m is below the tolerance {tolerance:.3e} m \
+         (theta2 = {theta2} rad, theta_f = {theta_f} rad)",
+        det_abs = det.abs()
+    )]
+    Singular {
+        det: f64,
+        tolerance: f64,
+        theta2: f64,
+        theta_f: f64,
+    },
+    /// A Cartesian target lies outside the annulus the two links can reach.
+    #[error(
+        "target ({x}, {y}) m is out of reach: its distance {distance} m from the finger base \
+         is outside [{min_reach}, {max_reach}] m"
+    )]
+    Unreachable {
+        x: f64,
+        y: f64,
+        distance: f64,
+        min_reach: f64,
+        max_reach: f64,
+    },
+}
+
+/// Result alias of this crate.
+pub type Result<T> = core::result::Result<T, KinematicsError>;
+
+/// `value` if it is finite, otherwise a [`KinematicsError::NonFinite`] naming it.
+#[inline]
+pub fn finite(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(KinematicsError::NonFinite { name, value })
+    }
+}
+
+/// `value` if it is finite and strictly positive.
+#[inline]
+pub fn positive(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(KinematicsError::InvalidParameter {
+            name,
+            value,
+            requirement: "> 0",
+        })
+    }
+}
