@@ -13,18 +13,31 @@ use pyo3::types::{PySequence, PyString};
 /// A length-`N` float vector from a sequence or a 1-D numpy array named `name`.
 pub fn vector<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<SVector<f64, N>> {
     let mut out = SVector::<f64, N>::zeros();
-    if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
-        let array = array.readonly();
-        if array.shape() != [N] {
+    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
+        if array.len() != N {
             return Err(PyValueError::new_err(format!(
-                "{name} must have shape ({N},), got {:?}",
-                array.shape()
+                "{name} must have shape ({N},), got ({},)",
+                array.len()
             )));
         }
+        // SAFETY: the GIL is held and the data is copied out before any Python code can
+        // run, so nothing can mutate or free the array meanwhile. This skips numpy's
+        // dynamic borrow tracking, which costs more than the kinematics itself.
+        if let Ok(slice) = unsafe { array.as_slice() } {
+            out.copy_from_slice(slice);
+            return Ok(out);
+        }
+        let array = array.readonly();
         for (slot, value) in out.iter_mut().zip(array.as_array().iter()) {
             *slot = *value;
         }
         return Ok(out);
+    }
+    if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
+        return Err(PyValueError::new_err(format!(
+            "{name} must have shape ({N},), got {:?}",
+            array.shape()
+        )));
     }
     if obj.is_instance_of::<PyString>() {
         return Err(PyTypeError::new_err(format!(

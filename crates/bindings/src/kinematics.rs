@@ -56,7 +56,7 @@ pub struct PyPlanarFinger {
 #[pymethods]
 impl PyPlanarFinger {
     #[new]
-    #[pyo3(signature = (l1, l2, tip_radius, base_offset, side, singular_tolerance = kin::DEFAULT_SINGULAR_TOLERANCE))]
+    #[pyo3(signature = (l1, l2, tip_radius, base_offset, side, singular_tolerance = 1e-4))]
     fn new(
         l1: f64,
         l2: f64,
