@@ -1,0 +1,47 @@
+"""What one trial of any experiment returns, and how its randomness is derived.
+
+A trial is a pure function of (config, seed): ``run_trial(config, seed) -> TrialResult``.
+All randomness inside a trial comes from :func:`trial_rngs`, so that the same seed gives
+bit-identical results whatever process or worker runs it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+import numpy.typing as npt
+
+Scalar = bool | int | float | str
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """The outcome of one trial, as judged from ground truth.
+
+    key:     what identifies the trial in its campaign (e.g. object, setting, repetition).
+    success: the judge's verdict.
+    metrics: flat scalar columns for the campaign's one-row-per-trial table
+             (completion time, errors, ...), SI units and radians unless the name says
+             otherwise (``*_deg``).
+    failure: the class of failure when ``success`` is false (e.g. "drift_x"), else None.
+    series:  per-trial time series, each a 1-D array; ``series["t"]`` is the time axis.
+    """
+
+    key: Mapping[str, Scalar]
+    success: bool
+    metrics: Mapping[str, Scalar] = field(default_factory=dict)
+    failure: str | None = None
+    series: Mapping[str, npt.NDArray[np.float64]] = field(default_factory=dict)
+
+
+def trial_rngs(seed: int, n: int) -> list[np.random.Generator]:
+    """`n` independent generators for the random sources of one trial (initial pose,
+    friction, sensor noise, ...), always spawned in the same order."""
+    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
+
+
+def trial_seed(campaign_seed: int, index: int) -> int:
+    """The seed of trial `index` of a campaign: independent of worker count and order."""
+    return int(np.random.SeedSequence([campaign_seed, index]).generate_state(1, np.uint64)[0])
