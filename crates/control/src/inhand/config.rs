@@ -1,0 +1,133 @@
+//! Validated configuration of the in-hand regrasp controller, defaults from seed 000.
+
+use regrasp_kinematics::{PlanarFinger, Side};
+
+use crate::error::{ControlError, Result, in_range, non_negative, positive};
+use crate::joint_servo::ServoGains;
+
+/// When the catch starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CatchTrigger {
+    /// Seed 000, section 3.3: as soon as the object angle exceeds `catch_theta_obj`.
+    Angle,
+    /// Once the object angle exceeds `catch_theta_obj`, as soon as the angle predicted
+    /// for the moment the tips arrive (the camera's angular rate times the catch move's
+    /// travel time plus `catch_lead_time`) reaches `catch_arrival_theta`. Not in the paper:
+    /// it uses vision for the timing of the catch, as the paper's introduction describes.
+    Predicted,
+}
+
+/// Everything the in-hand controller needs to know before it starts. Angles in radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InHandConfig {
+    pub left: PlanarFinger,
+    pub right: PlanarFinger,
+    /// Side length D of the cube (m): the one object parameter known in advance (4.1).
+    pub object_size: f64,
+    /// Commanded angular velocity omega of eq. 13 while rotating (rad/s, > 0: counter-clockwise).
+    pub omega: f64,
+    /// Release when theta_F of either finger exceeds this (seed 000: 65 deg).
+    pub release_theta_f: f64,
+    /// Release target (theta1, theta2) of the left finger (seed 000: -85, -85 deg).
+    pub release_left: [f64; 2],
+    /// Release target theta1 of the right finger in eq. 5's convention; its theta2 keeps
+    /// the value of the previous cycle (seed 000: theta_prev2). See `InHandConfig::paper`.
+    pub release_right_theta1: f64,
+    /// Start catching when the object angle exceeds this (seed 000: 70 deg); with
+    /// [`CatchTrigger::Predicted`], the earliest angle at which a catch may start.
+    pub catch_theta_obj: f64,
+    pub catch_trigger: CatchTrigger,
+    /// The object angle the predicted trigger aims the tips' arrival at (90 deg).
+    pub catch_arrival_theta: f64,
+    /// Lag (s) of the tips behind their references, added to the predicted travel time.
+    pub catch_lead_time: f64,
+    /// Time constant (s) of the first-order lag the joint references follow toward the
+    /// release targets: the tips leave the spinning cube at full speed, then slow down,
+    /// so they are still near when the catch calls them back (the paper's "response
+    /// characteristics of each joint are adjusted"; its Fig. 14 shows the left theta2
+    /// never nearing its -85 deg target).
+    pub release_time_constant: f64,
+    /// Reference speed (rad/s) of the joints while catching.
+    pub catch_speed: f64,
+    /// How far (m) the catch targets lie inside the cube's faces. Seed 000 puts the
+    /// fingertips at (x_init, Oy +- D/2): on the faces, 0. Placed there before the cube
+    /// turns through 90 deg, one tip pushes it on and the other stops it at 90 deg.
+    pub catch_squeeze: f64,
+    /// How far (m) the fingertip references press into the faces while grasping and,
+    /// once the catch targets are reached, while holding: the grip force.
+    pub squeeze: f64,
+    /// Reference speed (rad/s) of the joints pressing into the hold.
+    pub hold_speed: f64,
+    /// Time (ns) from the start of `Grasping` to the start of `Rotating`.
+    pub grasp_duration_ns: i64,
+    /// Joint servo gains and limits (all four joints).
+    pub servo: ServoGains,
+    /// Cut-off (Hz) of the first-order filter on encoder-differenced velocity.
+    pub velocity_filter_hz: f64,
+    /// Nominal control period (ns); the first tick and clamped jitter use it.
+    pub period_ns: i64,
+}
+
+impl InHandConfig {
+    /// Seed 000's strategy on its fingers, for a cube of side `object_size`.
+    ///
+    /// The right finger's release theta1 is +85 deg here. The paper gives -85 deg for both
+    /// fingers, but with the joint convention of its eq. 5 (both fingers turn clockwise
+    /// for a positive rate) -85 deg would swing the right fingertip through the cube; the
+    /// real hand's right finger is mirrored, so its -85 deg is our +85 deg (away from the
+    /// cube, like the left finger's).
+    pub fn paper(object_size: f64) -> Self {
+        Self {
+            left: PlanarFinger::paper(Side::Left),
+            right: PlanarFinger::paper(Side::Right),
+            object_size,
+            omega: 15.0,
+            release_theta_f: 65f64.to_radians(),
+            release_left: [-85f64.to_radians(), -85f64.to_radians()],
+            release_right_theta1: 85f64.to_radians(),
+            catch_theta_obj: 70f64.to_radians(),
+            catch_trigger: CatchTrigger::Angle,
+            catch_arrival_theta: 90f64.to_radians(),
+            catch_lead_time: 0.005,
+            release_time_constant: 0.08,
+            catch_speed: 40.0,
+            catch_squeeze: 0.0,
+            squeeze: 0.0015,
+            hold_speed: 2.0,
+            grasp_duration_ns: 20_000_000,
+            servo: ServoGains { kp: 8.0, kd: 0.08, torque_limit: 2.0, speed_limit: 40.0, accel_limit: 4000.0 },
+            velocity_filter_hz: 300.0,
+            period_ns: 1_000_000,
+        }
+    }
+
+    /// The config if every field is in range, else an error naming the first bad one.
+    pub fn validated(self) -> Result<Self> {
+        if self.left.side() != Side::Left || self.right.side() != Side::Right {
+            return Err(ControlError::InvalidConfig {
+                name: "fingers",
+                value: f64::NAN,
+                requirement: "a left and a right finger",
+            });
+        }
+        positive("object_size", self.object_size)?;
+        in_range("omega", self.omega, -200.0, 200.0, "finite, within [-200, 200] rad/s")?;
+        in_range("release_theta_f", self.release_theta_f, -1.6, 1.6, "within [-pi/2, pi/2] rad")?;
+        in_range("release_left.theta1", self.release_left[0], -3.2, 3.2, "within [-pi, pi] rad")?;
+        in_range("release_left.theta2", self.release_left[1], -3.2, 3.2, "within [-pi, pi] rad")?;
+        in_range("release_right_theta1", self.release_right_theta1, -3.2, 3.2, "within [-pi, pi] rad")?;
+        in_range("catch_theta_obj", self.catch_theta_obj, 0.0, 1.6, "within [0, pi/2] rad")?;
+        in_range("catch_arrival_theta", self.catch_arrival_theta, 0.0, 3.2, "within [0, pi] rad")?;
+        in_range("catch_lead_time", self.catch_lead_time, 0.0, 0.1, "within [0, 0.1] s")?;
+        in_range("release_time_constant", self.release_time_constant, 1e-4, 10.0, "within [1e-4, 10] s")?;
+        positive("catch_speed", self.catch_speed)?;
+        in_range("catch_squeeze", self.catch_squeeze, -0.01, 0.01, "within [-0.01, 0.01] m")?;
+        in_range("squeeze", self.squeeze, 0.0, 0.01, "within [0, 0.01] m")?;
+        positive("hold_speed", self.hold_speed)?;
+        non_negative("grasp_duration_ns", self.grasp_duration_ns as f64)?;
+        self.servo.validated()?;
+        positive("velocity_filter_hz", self.velocity_filter_hz)?;
+        positive("period_ns", self.period_ns as f64)?;
+        Ok(self)
+    }
+}

@@ -1,0 +1,332 @@
+//! The in-hand regrasp controller of seed 000: a phase machine over a joint servo.
+//!
+//! `update(t, measurements)` runs once per control tick. It integrates references with
+//! the *measured* period (`t` minus the previous update's `t`, clamped to half and twice
+//! the nominal period; the nominal period on the first tick), so jitter does not bias the
+//! velocity-controlled rotation.
+
+use core::f64::consts::FRAC_PI_2;
+
+use nalgebra::{Vector2, Vector4};
+
+use crate::error::{ControlError, Result, measured};
+use crate::inhand::config::{CatchTrigger, InHandConfig};
+use crate::inhand::measurements::{HandJoints, InHandMeasurements, ObjectEstimate};
+use crate::inhand::phase::Phase;
+use crate::joint_servo::JointServo;
+use crate::rate_estimator::RateEstimator;
+
+/// The command of one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InHandCommand {
+    /// Joint torques (N m), in the order of [`HandJoints`].
+    pub torque: HandJoints,
+    /// Joint references the servo tracks (rad).
+    pub reference: HandJoints,
+    pub phase: Phase,
+}
+
+/// Counters a user reads after a trial.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InHandDiagnostics {
+    /// Ticks on which eq. 13 was singular for a finger (that finger's reference held).
+    pub singular_ticks: u32,
+    /// Ticks on which a catch target was out of reach (the previous target kept).
+    pub unreachable_ticks: u32,
+    /// Ticks spent in `Rotating` without any camera estimate yet.
+    pub blind_ticks: u32,
+    /// Time (ns) of the start of each phase, -1 where not reached, indexed by `Phase as usize`.
+    pub phase_start_ns: [i64; 6],
+    /// Object angle (rad, unwrapped) at the release decision.
+    pub release_theta_obj: f64,
+}
+
+/// The controller. Construct, `reset`, then `update` each tick.
+#[derive(Debug, Clone)]
+pub struct InHandController {
+    config: InHandConfig,
+    servo: JointServo<4>,
+    phase: Phase,
+    started_ns: i64,
+    previous_ns: Option<i64>,
+    previous_q: HandJoints,
+    velocity: HandJoints,
+    grasp_from: HandJoints,
+    grasp_to: HandJoints,
+    // Object tracking from the camera.
+    last_frame_ns: Option<i64>,
+    theta_obj: f64,
+    object_rate: RateEstimator<8>,
+    object: Vector2<f64>,
+    contact_offset_x: Option<f64>,
+    catch_x: f64,
+    targets: HandJoints,
+    diagnostics: InHandDiagnostics,
+}
+
+impl InHandController {
+    pub fn new(config: InHandConfig) -> Result<Self> {
+        let config = config.validated()?;
+        Ok(Self {
+            servo: JointServo::new(config.servo)?,
+            config,
+            phase: Phase::Grasping,
+            started_ns: 0,
+            previous_ns: None,
+            previous_q: HandJoints::zeros(),
+            velocity: HandJoints::zeros(),
+            grasp_from: HandJoints::zeros(),
+            grasp_to: HandJoints::zeros(),
+            last_frame_ns: None,
+            theta_obj: 0.0,
+            object_rate: RateEstimator::default(),
+            object: Vector2::zeros(),
+            contact_offset_x: None,
+            catch_x: 0.0,
+            targets: HandJoints::zeros(),
+            diagnostics: InHandDiagnostics::default(),
+        })
+    }
+
+    pub fn config(&self) -> &InHandConfig {
+        &self.config
+    }
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+    pub fn diagnostics(&self) -> &InHandDiagnostics {
+        &self.diagnostics
+    }
+    /// The unwrapped object angle the controller believes (rad).
+    pub fn theta_obj(&self) -> f64 {
+        self.theta_obj
+    }
+
+    /// Starts a regrasp at `t_ns` from the measured joints `q` of a hand that holds the
+    /// cube: the grasp references press each tip `squeeze` further toward the centre line.
+    pub fn reset(&mut self, t_ns: i64, q: &HandJoints) -> Result<()> {
+        for (i, name) in JOINT_NAMES.iter().enumerate() {
+            measured(name, q[i])?;
+        }
+        self.servo.reset(q);
+        self.phase = Phase::Grasping;
+        self.started_ns = t_ns;
+        self.previous_ns = None;
+        self.previous_q = *q;
+        self.velocity = HandJoints::zeros();
+        self.last_frame_ns = None;
+        self.theta_obj = 0.0;
+        self.object_rate.clear();
+        self.contact_offset_x = None;
+        self.diagnostics = InHandDiagnostics { phase_start_ns: [-1; 6], ..Default::default() };
+        self.diagnostics.phase_start_ns[Phase::Grasping as usize] = t_ns;
+        self.grasp_from = *q;
+        let squeeze = self.config.squeeze;
+        let mut to = *q;
+        for (finger, offset) in [(&self.config.left, 0), (&self.config.right, 2)] {
+            let qf = Vector2::new(q[offset], q[offset + 1]);
+            let tip = finger.tip_center(&qf) - Vector2::new(0.0, finger.side().sign() * squeeze);
+            let pressed = finger.tip_center_ik(&tip, finger.side().grasping_elbow())?;
+            to[offset] = pressed[0];
+            to[offset + 1] = pressed[1];
+        }
+        self.grasp_to = to;
+        self.targets = to;
+        Ok(())
+    }
+
+    /// One control tick at `t_ns` (the loop's clock) with this tick's measurements.
+    pub fn update(&mut self, t_ns: i64, m: &InHandMeasurements) -> Result<InHandCommand> {
+        if let Some(previous) = self.previous_ns {
+            if t_ns <= previous {
+                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
+            }
+        }
+        if let Err(e) = self.check(m) {
+            self.enter(Phase::Fault, t_ns);
+            self.servo.hold();
+            self.previous_ns = Some(t_ns);
+            return Err(e);
+        }
+        let nominal = self.config.period_ns as f64 * 1e-9;
+        let dt = match self.previous_ns {
+            Some(p) => ((t_ns - p) as f64 * 1e-9).clamp(0.5 * nominal, 2.0 * nominal),
+            None => nominal,
+        };
+        self.estimate_velocity(&m.joints, dt);
+        if let Some(frame) = m.camera {
+            self.track(&frame);
+        }
+        let q = m.joints;
+        match self.phase {
+            Phase::Grasping => self.grasp(t_ns, dt),
+            Phase::Rotating => self.rotate(t_ns, &q, dt),
+            Phase::Releasing => self.release(t_ns, dt),
+            Phase::Catching => self.catch(t_ns, dt),
+            Phase::Holding => self.servo.advance_toward(&self.targets, self.config.hold_speed, dt),
+            Phase::Fault => self.servo.hold(),
+        }
+        self.previous_ns = Some(t_ns);
+        Ok(InHandCommand {
+            torque: self.servo.torque(&q, &self.velocity),
+            reference: *self.servo.reference(),
+            phase: self.phase,
+        })
+    }
+
+    fn check(&self, m: &InHandMeasurements) -> Result<()> {
+        for (i, name) in JOINT_NAMES.iter().enumerate() {
+            measured(name, m.joints[i])?;
+        }
+        if let Some(c) = m.camera {
+            measured("camera.x", c.x)?;
+            measured("camera.y", c.y)?;
+            measured("camera.theta", c.theta)?;
+        }
+        Ok(())
+    }
+
+    fn enter(&mut self, phase: Phase, t_ns: i64) {
+        if self.phase != phase {
+            self.phase = phase;
+            self.diagnostics.phase_start_ns[phase as usize] = t_ns;
+        }
+    }
+
+    fn estimate_velocity(&mut self, q: &HandJoints, dt: f64) {
+        let raw = (q - self.previous_q) / dt;
+        let tau = 1.0 / (2.0 * core::f64::consts::PI * self.config.velocity_filter_hz);
+        let alpha = dt / (dt + tau);
+        if self.previous_ns.is_none() {
+            self.velocity = HandJoints::zeros();
+        } else {
+            self.velocity += (raw - self.velocity) * alpha;
+        }
+        self.previous_q = *q;
+    }
+
+    /// Takes a new camera frame: unwraps the angle (known modulo 90 deg) to the branch
+    /// nearest the previous estimate.
+    fn track(&mut self, frame: &ObjectEstimate) {
+        if self.last_frame_ns == Some(frame.t_ns) {
+            return;
+        }
+        let quarter = FRAC_PI_2;
+        let turns = ((self.theta_obj - frame.theta) / quarter).round();
+        self.theta_obj = frame.theta + turns * quarter;
+        self.object_rate.push(frame.t_ns as f64 * 1e-9, self.theta_obj);
+        self.object = Vector2::new(frame.x, frame.y);
+        self.last_frame_ns = Some(frame.t_ns);
+    }
+
+    fn grasp(&mut self, t_ns: i64, dt: f64) {
+        let duration = self.config.grasp_duration_ns.max(1) as f64;
+        let s = ((t_ns - self.started_ns) as f64 / duration).clamp(0.0, 1.0);
+        let target = self.grasp_from + (self.grasp_to - self.grasp_from) * s;
+        self.servo.advance_toward(&target, self.config.servo.speed_limit, dt);
+        if t_ns - self.started_ns >= self.config.grasp_duration_ns {
+            self.enter(Phase::Rotating, t_ns);
+        }
+    }
+
+    fn rotate(&mut self, t_ns: i64, q: &HandJoints, dt: f64) {
+        if self.last_frame_ns.is_none() {
+            self.diagnostics.blind_ticks += 1;
+            self.servo.hold();
+            return;
+        }
+        if self.contact_offset_x.is_none() {
+            let tip_x = 0.5
+                * (self.config.left.tip_center(&Vector2::new(q[0], q[1]))[0]
+                    + self.config.right.tip_center(&Vector2::new(q[2], q[3]))[0]);
+            self.contact_offset_x = Some(tip_x - self.object[0]);
+        }
+        let mut rate = HandJoints::zeros();
+        let mut theta_f_max = f64::NEG_INFINITY;
+        for (finger, offset) in [(&self.config.left, 0), (&self.config.right, 2)] {
+            let qf = Vector2::new(q[offset], q[offset + 1]);
+            theta_f_max = theta_f_max.max(finger.theta_f(&qf, self.theta_obj));
+            match finger.rotate_in_place(&qf, self.theta_obj, &self.object, self.config.omega) {
+                Ok(x) => {
+                    rate[offset] = x[0];
+                    rate[offset + 1] = x[1];
+                }
+                // Near a singularity eq. 13 asks for unbounded rates: hold this finger.
+                Err(_) => self.diagnostics.singular_ticks += 1,
+            }
+        }
+        self.servo.advance_by_rate(&rate, dt);
+        if theta_f_max > self.config.release_theta_f {
+            self.diagnostics.release_theta_obj = self.theta_obj;
+            let c = &self.config;
+            self.targets = Vector4::new(c.release_left[0], c.release_left[1], c.release_right_theta1, q[3]);
+            self.enter(Phase::Releasing, t_ns);
+        }
+    }
+
+    fn release(&mut self, t_ns: i64, dt: f64) {
+        self.servo.advance_lag(&self.targets, self.config.release_time_constant, dt);
+        if self.catch_now() {
+            self.enter(Phase::Catching, t_ns);
+            // x_init is fixed when the catch starts; only Oy is tracked from then on, so
+            // that a cube pushed along x is not chased toward the palm.
+            self.catch_x = self.object[0] + self.contact_offset_x.unwrap_or(0.0);
+            self.aim_catch(self.config.catch_squeeze);
+        }
+    }
+
+    fn catch_now(&mut self) -> bool {
+        if self.theta_obj <= self.config.catch_theta_obj {
+            return false;
+        }
+        match self.config.catch_trigger {
+            CatchTrigger::Angle => true,
+            CatchTrigger::Predicted => {
+                let release_targets = self.targets;
+                self.catch_x = self.object[0] + self.contact_offset_x.unwrap_or(0.0);
+                self.aim_catch(self.config.catch_squeeze);
+                let travel = self.servo.travel_time(&self.targets, self.config.catch_speed) + self.config.catch_lead_time;
+                self.targets = release_targets;
+                let rate = self.object_rate.rate().unwrap_or(0.0).max(0.0);
+                // A cube that has nearly stopped short of the target is caught as it is:
+                // the tips then push it on to the target (see `catch_squeeze`).
+                let stalled = rate * travel < STALL_ANGLE;
+                stalled || self.theta_obj + rate * travel >= self.config.catch_arrival_theta
+            }
+        }
+    }
+
+    /// Catch targets: tip centres at (x_init, Oy +- (D/2 + r - squeeze)), x_init keeping
+    /// the initial contact point relative to the CoG (section 3.3).
+    fn aim_catch(&mut self, squeeze: f64) {
+        let x = self.catch_x;
+        let half = 0.5 * self.config.object_size - squeeze;
+        for (finger, index) in [(&self.config.left, 0), (&self.config.right, 2)] {
+            let y = self.object[1] + finger.side().sign() * (half + finger.tip_radius());
+            match finger.tip_center_ik(&Vector2::new(x, y), finger.side().grasping_elbow()) {
+                Ok(qf) => {
+                    self.targets[index] = qf[0];
+                    self.targets[index + 1] = qf[1];
+                }
+                Err(_) => self.diagnostics.unreachable_ticks += 1,
+            }
+        }
+    }
+
+    fn catch(&mut self, t_ns: i64, dt: f64) {
+        self.aim_catch(self.config.catch_squeeze);
+        self.servo.advance_toward(&self.targets, self.config.catch_speed, dt);
+        if (self.servo.reference() - self.targets).amax() < 1e-9 {
+            // From here the object estimate is frozen: press into the hold where it is.
+            self.aim_catch(self.config.squeeze);
+            self.enter(Phase::Holding, t_ns);
+        }
+    }
+}
+
+/// Angle (rad) the cube would still turn during the catch move below which it counts as
+/// stalled for the predicted trigger (1 deg).
+const STALL_ANGLE: f64 = 0.017_453_292_519_943_295;
+
+const JOINT_NAMES: [&str; 4] = ["left.theta1", "left.theta2", "right.theta1", "right.theta2"];
+

@@ -1,0 +1,11 @@
+//! In-hand regrasp by rolling, releasing and catching a cube (seed 000).
+
+mod config;
+mod controller;
+mod measurements;
+mod phase;
+
+pub use config::{CatchTrigger, InHandConfig};
+pub use controller::{InHandCommand, InHandController, InHandDiagnostics};
+pub use measurements::{HandJoints, InHandMeasurements, ObjectEstimate};
+pub use phase::Phase;
