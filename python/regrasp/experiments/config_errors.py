@@ -1,0 +1,57 @@
+"""Readable messages for invalid experiment configs (shared by every experiment)."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import TypeVar
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class StrictModel(BaseModel):
+    """Base of config models: unknown fields are errors, values are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ConfigError(ValueError):
+    """An experiment config is invalid; the message names each bad field and its value."""
+
+
+def _where(loc: tuple[int | str, ...]) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "config"
+
+
+def describe(error: ValidationError) -> str:
+    lines = []
+    for e in error.errors():
+        where = _where(tuple(e["loc"]))
+        if e["type"] == "extra_forbidden":
+            lines.append(f"{where}: unknown field")
+        else:
+            lines.append(f"{where} = {e.get('input')!r}: {e['msg']}")
+    return "invalid config:\n  " + "\n  ".join(lines)
+
+
+def validate(model: type[M], data: object) -> M:
+    """``model`` from ``data``, or a :class:`ConfigError` naming every bad field."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as e:
+        raise ConfigError(describe(e)) from None
+
+
+def load_toml(model: type[M], path: Path | str) -> tuple[M, str]:
+    """The validated config of a TOML file, and the file's text."""
+    text = Path(path).read_text()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{path}: not valid TOML: {e}") from None
+    return validate(model, data), text

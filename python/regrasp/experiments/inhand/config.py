@@ -1,0 +1,202 @@
+"""Validated configuration of the in-hand regrasp experiment, defaults from seed 000.
+
+Lengths in metres, times in seconds, angles in degrees where the paper gives degrees
+(names ending in ``_deg``); converted to radians once, when the controller is built.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from regrasp.experiments.config_errors import StrictModel
+
+
+class ObjectSpec(StrictModel):
+    """A cube (seed 000, Table 1: 'diameter' is the side length)."""
+
+    name: str = Field(min_length=1)
+    size: float = Field(gt=0.0, le=0.08, description="side length D (m)")
+    mass: float = Field(gt=0.0, le=2.0, description="kg")
+
+
+class SettingSpec(StrictModel):
+    """An initial position (seed 000, Table 2)."""
+
+    name: str = Field(min_length=1)
+    cog_x: float = Field(ge=0.05, le=0.13, description="initial x of the cube's CoG (m)")
+    grasp_offset: float = Field(ge=-0.04, le=0.04, description="initial grasp x minus cog_x (m)")
+
+
+class CameraSpec(StrictModel):
+    fps: float = Field(default=700.0, gt=0.0, le=10_000.0)
+    latency: float = Field(default=0.001, ge=0.0, le=0.1, description="exposure to visibility (s)")
+    pixel_size: float = Field(default=0.25e-3, gt=0.0, le=0.01, description="m per pixel on the table")
+    centroid_noise_px: float = Field(default=0.3, ge=0.0, le=50.0)
+    edge_noise_px: float = Field(default=0.5, ge=0.0, le=50.0)
+    mode: Literal["model", "image"] = "model"
+
+
+class EncoderSpec(StrictModel):
+    counts_per_rev: int = Field(default=65536, gt=0)
+    noise_counts: float = Field(default=0.0, ge=0.0, le=1000.0)
+
+
+class ControllerSpec(StrictModel):
+    """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``)."""
+
+    omega: float = Field(default=15.0, gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
+    release_theta_f_deg: float = Field(default=65.0, gt=-90.0, lt=90.0)
+    release_left_deg: tuple[float, float] = (-85.0, -85.0)
+    release_right_theta1_deg: float = Field(default=85.0, ge=-180.0, le=180.0)
+    catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
+    catch_trigger: Literal["angle", "predicted"] = "angle"
+    catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
+    catch_lead_time: float = Field(default=0.005, ge=0.0, le=0.1)
+    release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
+    catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
+    catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
+    squeeze: float = Field(default=0.0015, ge=0.0, le=0.01)
+    hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
+    grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
+    kp: float = Field(default=8.0, gt=0.0, le=1000.0)
+    kd: float = Field(default=0.08, ge=0.0, le=100.0)
+    torque_limit: float = Field(default=2.0, gt=0.0, le=100.0, description="N m, also the motors' range")
+    speed_limit: float = Field(default=40.0, gt=0.0, le=500.0)
+    accel_limit: float = Field(default=4000.0, gt=0.0, le=1e6)
+    velocity_filter_hz: float = Field(default=300.0, gt=0.0, le=10_000.0)
+
+    def native_kwargs(self) -> dict[str, object]:
+        """Keyword arguments of ``regrasp._native.InHandController`` (radians, ns)."""
+        rad = math.radians
+        return dict(
+            omega=self.omega,
+            release_theta_f=rad(self.release_theta_f_deg),
+            release_left=(rad(self.release_left_deg[0]), rad(self.release_left_deg[1])),
+            release_right_theta1=rad(self.release_right_theta1_deg),
+            catch_theta_obj=rad(self.catch_theta_obj_deg),
+            catch_trigger=self.catch_trigger,
+            catch_arrival_theta=rad(self.catch_arrival_theta_deg),
+            catch_lead_time=self.catch_lead_time,
+            release_time_constant=self.release_time_constant,
+            catch_speed=self.catch_speed,
+            catch_squeeze=self.catch_squeeze,
+            squeeze=self.squeeze,
+            hold_speed=self.hold_speed,
+            grasp_duration_ns=int(round(self.grasp_duration * 1e9)),
+            kp=self.kp,
+            kd=self.kd,
+            torque_limit=self.torque_limit,
+            speed_limit=self.speed_limit,
+            accel_limit=self.accel_limit,
+            velocity_filter_hz=self.velocity_filter_hz,
+            period_ns=1_000_000,
+        )
+
+
+class PlantSpec(StrictModel):
+    timestep: float = Field(default=1e-4, gt=0.0, le=1e-3)
+    table_friction: float = Field(default=0.07, ge=0.0, le=2.0)
+    tip_friction: float = Field(default=1.0, ge=0.0, le=3.0)
+    tip_solref: float = Field(default=0.01, gt=0.0, le=0.1, description="time constant of tip contacts (s)")
+    armature: float = Field(default=2e-4, gt=0.0, le=0.1)
+
+
+class RandomizationSpec(StrictModel):
+    """Per-repetition randomness, drawn from the trial's seed."""
+
+    position: float = Field(default=0.001, ge=0.0, le=0.01, description="uniform +- on the cube's x and y (m)")
+    angle_deg: float = Field(default=1.0, ge=0.0, le=10.0, description="uniform +- on its initial angle")
+    friction_spread: float = Field(default=0.2, ge=0.0, le=0.9, description="uniform +- fraction on frictions")
+
+
+class JudgeSpec(StrictModel):
+    """What counts as a successful regrasp (read from ground truth)."""
+
+    angle_tolerance_deg: float = Field(default=10.0, gt=0.0, le=45.0)
+    min_force: float = Field(default=0.2, gt=0.0, description="each finger's normal force on the cube (N)")
+    settle_rate_deg_s: float = Field(default=30.0, gt=0.0, description="cube spin below which it is at rest")
+    settle_speed: float = Field(default=0.02, gt=0.0, description="cube speed below which it is at rest (m/s)")
+    settle_time: float = Field(default=0.02, gt=0.0, le=1.0, description="how long it must stay held at rest (s)")
+
+
+PAPER_OBJECTS = (
+    ObjectSpec(name="A", size=0.0502, mass=0.06),
+    ObjectSpec(name="B", size=0.0555, mass=0.08),
+    ObjectSpec(name="C", size=0.0662, mass=0.15),
+)
+PAPER_SETTINGS = (
+    SettingSpec(name="E1", cog_x=0.104, grasp_offset=-0.018),
+    SettingSpec(name="E2", cog_x=0.095, grasp_offset=-0.009),
+    SettingSpec(name="E3", cog_x=0.086, grasp_offset=0.000),
+    SettingSpec(name="E4", cog_x=0.076, grasp_offset=0.010),
+)
+
+
+class InHandTrial(StrictModel):
+    """Everything one trial needs: a pure function of this and a seed."""
+
+    object: ObjectSpec
+    setting: SettingSpec
+    camera: CameraSpec = CameraSpec()
+    encoders: EncoderSpec = EncoderSpec()
+    controller: ControllerSpec = ControllerSpec()
+    plant: PlantSpec = PlantSpec()
+    randomization: RandomizationSpec = RandomizationSpec()
+    judge: JudgeSpec = JudgeSpec()
+    duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
+    record_video: bool = False
+
+    @model_validator(mode="after")
+    def _grasp_on_the_face(self) -> "InHandTrial":
+        half = self.object.size / 2
+        if abs(self.setting.grasp_offset) >= half:
+            raise ValueError(
+                f"setting {self.setting.name}: grasp_offset {self.setting.grasp_offset} m lies off the "
+                f"face of object {self.object.name} (|offset| must be < size/2 = {half} m)"
+            )
+        return self
+
+
+class InHandExperiment(StrictModel):
+    """A campaign: every object x setting x repetition (seed 000: 3 x 4 x 5 = 60)."""
+
+    repetitions: int = Field(default=5, ge=1, le=10_000)
+    seed: int = Field(default=0, ge=0)
+    duration: float = Field(default=0.4, gt=0.0, le=5.0)
+    objects: tuple[ObjectSpec, ...] = Field(default=PAPER_OBJECTS, min_length=1)
+    settings: tuple[SettingSpec, ...] = Field(default=PAPER_SETTINGS, min_length=1)
+    camera: CameraSpec = CameraSpec()
+    encoders: EncoderSpec = EncoderSpec()
+    controller: ControllerSpec = ControllerSpec()
+    plant: PlantSpec = PlantSpec()
+    randomization: RandomizationSpec = RandomizationSpec()
+    judge: JudgeSpec = JudgeSpec()
+
+    @model_validator(mode="after")
+    def _every_trial_is_valid(self) -> "InHandExperiment":
+        names = [o.name for o in self.objects]
+        if len(set(names)) != len(names):
+            raise ValueError(f"object names must be unique, got {names}")
+        names = [s.name for s in self.settings]
+        if len(set(names)) != len(names):
+            raise ValueError(f"setting names must be unique, got {names}")
+        for o in self.objects:
+            for s in self.settings:
+                self.trial(o, s)
+        return self
+
+    def trial(self, obj: ObjectSpec, setting: SettingSpec) -> InHandTrial:
+        return InHandTrial(
+            object=obj,
+            setting=setting,
+            camera=self.camera,
+            encoders=self.encoders,
+            controller=self.controller,
+            plant=self.plant,
+            randomization=self.randomization,
+            judge=self.judge,
+            duration=self.duration,
+        )
