@@ -1,2 +1,40 @@
 //! Deterministic multi-rate scheduler of `regrasp`: integer-nanosecond clocks, tasks at
 //! exact rates, timing budgets, delay lines, watchdogs and statistics.
+//!
+//! * [`Loop`] runs [`Task`]s (Rust controllers; the Python binding wraps callables) at
+//!   exact [`Rate`]s with a fixed order at equal instants, advancing a [`Plant`] in
+//!   between; each task has a compute budget and an [`OverrunPolicy`]. See the
+//!   [`scheduler`] module for one instant step by step.
+//! * Clocks: [`SimClock`] (lockstep with a simulator, virtual compute times for
+//!   deterministic fault injection) and [`WallClock`] (CLOCK_MONOTONIC absolute deadlines,
+//!   optional busy-wait, SCHED_FIFO, affinity and locked memory, see [`realtime`]).
+//! * [`DelayLine`]: measurements visible after a latency, with a stale-data watchdog.
+//! * Statistics per task ([`TaskStats`]) and an FNV-1a hash of the event trace ([`Trace`]).
+//!
+//! Time is `u64` nanoseconds of loop time throughout. Nothing in a tick allocates, locks,
+//! does I/O or panics; every fallible call returns an [`RtloopError`]. Linux only (the
+//! wall clock uses Linux system calls).
+
+mod clock;
+mod delay_line;
+mod error;
+mod rate;
+pub mod realtime;
+mod reference;
+pub mod scheduler;
+mod stats;
+mod task;
+mod trace;
+mod wall_clock;
+
+pub use clock::{Clock, SimClock};
+pub use delay_line::{DelayLine, Sample};
+pub use error::{Result, RtloopError};
+pub use rate::{NS_PER_S, Rate};
+pub use realtime::{Grant, RealtimeGuard, RealtimeRequest, RealtimeStatus};
+pub use reference::reference_loop;
+pub use scheduler::{Fault, FaultCause, Loop, LoopConfig, RunSummary, Stop};
+pub use stats::{Distribution, MAX_TRACKED_NS, TaskStats};
+pub use task::{OverrunPolicy, Period, Plant, Task, TaskOutcome, TaskSpec, Verdict};
+pub use trace::{EventKind, NO_TASK, Trace, TraceEvent, flags};
+pub use wall_clock::{WallClock, WallConfig, monotonic_ns, sleep_until_monotonic};
