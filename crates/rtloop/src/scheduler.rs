@@ -273,15 +273,6 @@ impl Loop {
             let from = self.last_instant.unwrap_or(t);
             self.last_instant = Some(t);
             self.instants += 1;
-            self.trace.record(TraceEvent {
-                kind: EventKind::Plant,
-                flags: 0,
-                task: NO_TASK,
-                missed: 0,
-                release_ns: from,
-                start_ns: t,
-                compute_ns: 0,
-            });
             match plant.advance(from, t) {
                 TaskOutcome::Continue => {}
                 TaskOutcome::Finish => return Stop::Finished { task: None },

@@ -18,10 +18,8 @@ pub enum EventKind {
     Run = 0,
     /// A release was skipped (`SkipNext` after an overrun).
     Skip = 1,
-    /// The plant was advanced from `release_ns` to `start_ns`.
-    Plant = 2,
     /// The loop faulted at `release_ns`.
-    Fault = 3,
+    Fault = 2,
 }
 
 /// Flag bits of an event.
@@ -34,7 +32,7 @@ pub mod flags {
     pub const FAULT: u8 = 32;
 }
 
-/// The task index of events that belong to no task (plant, loop).
+/// The task index of a fault that belongs to no task (plant, clock).
 pub const NO_TASK: u16 = u16::MAX;
 
 /// One event of the trace.

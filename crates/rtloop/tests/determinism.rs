@@ -62,7 +62,7 @@ fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
 #[test]
 fn the_trace_hash_is_identical_over_runs_even_under_load() {
     let (reference, events, vision) = run_schedule(None);
-    assert!(events.len() > 4000);
+    assert!(events.len() > 3000);
     assert!(events.iter().any(|e| e.flags != 0), "the injection must exercise the policies");
     assert!(events.iter().any(|e| e.kind == EventKind::Skip));
     // Same hash from the documented words, with an FNV-1a written here.

@@ -1,0 +1,729 @@
+//! `regrasp_rtloop` for Python: the loop with Python callables as tasks and plant, the
+//! delay line, the reference loop of the jitter benchmark, and the mapping of
+//! `RtloopError` and of the callbacks' exceptions. Conversion and error mapping only:
+//! scheduling, budgets, policies and statistics live in the crate.
+
+use std::cell::RefCell;
+
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+use regrasp_rtloop::{
+    Clock, DelayLine, Distribution, Fault, FaultCause, Loop, LoopConfig, OverrunPolicy, Period, Plant,
+    Rate, RealtimeRequest, RealtimeStatus, RtloopError, SimClock, Stop, Task, TaskOutcome, TaskSpec, Verdict,
+    WallClock, WallConfig,
+};
+
+use crate::errors::{IntoPyErr, RegraspError, pyresult};
+
+create_exception!(
+    regrasp,
+    TaskFault,
+    RegraspError,
+    "Raised by a task or plant callback to make the loop fault (safe stop); also the base of StaleData."
+);
+create_exception!(
+    regrasp,
+    StaleData,
+    TaskFault,
+    "A delay line's stale-data watchdog fired: nothing fresh for longer than its limit."
+);
+create_exception!(
+    regrasp,
+    LoopFaulted,
+    RegraspError,
+    "The loop made a safe stop earlier and does not run again."
+);
+create_exception!(
+    regrasp,
+    StopLoop,
+    PyException,
+    "Raised by a task or plant callback to end the run after this instant (not an error)."
+);
+
+impl IntoPyErr for RtloopError {
+    fn into_pyerr(self) -> PyErr {
+        let message = self.to_string();
+        match self {
+            RtloopError::StaleData { .. } => StaleData::new_err(message),
+            RtloopError::TaskFailed { .. } => TaskFault::new_err(message),
+            RtloopError::Faulted { .. } => LoopFaulted::new_err(message),
+            RtloopError::Clock { .. } | RtloopError::RealtimeRefused { .. } => RegraspError::new_err(message),
+            RtloopError::InvalidValue { .. }
+            | RtloopError::InvalidFloat { .. }
+            | RtloopError::NonFinite { .. }
+            | RtloopError::WidthMismatch { .. }
+            | RtloopError::CapacityExceeded { .. }
+            | RtloopError::TaskCountMismatch { .. }
+            | RtloopError::NotMonotonic { .. }
+            | RtloopError::DelayLineOverflow { .. }
+            | RtloopError::VirtualComputeOnWallClock { .. } => PyValueError::new_err(message),
+        }
+    }
+}
+
+/// Code of `RtloopError::TaskFailed` for a callback that raised `TaskFault`.
+const CODE_TASK_FAULT: u32 = 1;
+/// Code for a callback that raised any other exception (re-raised after the safe stop).
+const CODE_PYTHON_ERROR: u32 = 2;
+
+fn policy_from(policy: &str, max_consecutive: u32) -> PyResult<OverrunPolicy> {
+    match policy {
+        "record" => Ok(OverrunPolicy::Record),
+        "hold" => Ok(OverrunPolicy::HoldLast),
+        "skip" => Ok(OverrunPolicy::SkipNext),
+        "fault" => Ok(OverrunPolicy::Fault { max_consecutive }),
+        other => Err(PyValueError::new_err(format!(
+            "policy must be 'record', 'hold', 'skip' or 'fault', got {other:?}"
+        ))),
+    }
+}
+
+fn policy_name(policy: OverrunPolicy) -> &'static str {
+    match policy {
+        OverrunPolicy::Record => "record",
+        OverrunPolicy::HoldLast => "hold",
+        OverrunPolicy::SkipNext => "skip",
+        OverrunPolicy::Fault { .. } => "fault",
+    }
+}
+
+fn realtime_dict<'py>(py: Python<'py>, status: &RealtimeStatus) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (what, grant) in status.items() {
+        d.set_item(what, grant.to_string())?;
+    }
+    Ok(d)
+}
+
+fn distribution_dict<'py>(py: Python<'py>, d: &Distribution) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("count", d.count())?;
+    out.set_item("min", d.min())?;
+    out.set_item("p50", d.quantile(0.5))?;
+    out.set_item("p99", d.quantile(0.99))?;
+    out.set_item("p999", d.quantile(0.999))?;
+    out.set_item("max", d.max())?;
+    out.set_item("mean", d.mean())?;
+    out.set_item("saturated", d.saturated())?;
+    let (mut lo, mut hi, mut n) = (Vec::new(), Vec::new(), Vec::new());
+    for (l, h, c) in d.buckets() {
+        lo.push(l);
+        hi.push(h);
+        n.push(c);
+    }
+    out.set_item("hist_lo_ns", PyArray1::from_vec(py, lo))?;
+    out.set_item("hist_hi_ns", PyArray1::from_vec(py, hi))?;
+    out.set_item("hist_count", PyArray1::from_vec(py, n))?;
+    Ok(out)
+}
+
+/// What went wrong in Python during a run: the first exception to re-raise, and the
+/// message of a deliberate fault (TaskFault raised by a callback).
+#[derive(Default)]
+struct Raised {
+    error: Option<PyErr>,
+    fault_message: Option<String>,
+}
+
+/// How an exception from a callback maps onto the loop.
+fn outcome_of(py: Python<'_>, err: PyErr, who: &str, raised: &RefCell<Raised>) -> TaskOutcome {
+    if err.is_instance_of::<StopLoop>(py) {
+        return TaskOutcome::Finish;
+    }
+    let mut r = raised.borrow_mut();
+    if err.is_instance_of::<TaskFault>(py) {
+        let kind = err.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "TaskFault".into());
+        r.fault_message.get_or_insert_with(|| format!("{who} raised {kind}: {}", err.value(py)));
+        TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_TASK_FAULT })
+    } else {
+        r.fault_message.get_or_insert_with(|| format!("{who} raised {}", err.value(py)));
+        r.error.get_or_insert(err);
+        TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR })
+    }
+}
+
+/// A Python callable as a task: called as `callback(t_ns, period_ns)`; its return value is
+/// the task's command, published in `commands[index]` unless the loop holds it.
+struct PyTask<'py, 'a> {
+    py: Python<'py>,
+    index: usize,
+    name: &'a str,
+    callback: Bound<'py, PyAny>,
+    virtual_compute: Option<Bound<'py, PyAny>>,
+    commands: &'a Bound<'py, PyList>,
+    pending: Option<Bound<'py, PyAny>>,
+    raised: &'a RefCell<Raised>,
+}
+
+impl Task for PyTask<'_, '_> {
+    fn run(&mut self, t_ns: u64, period: Period) -> TaskOutcome {
+        if self.raised.borrow().error.is_some() {
+            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
+        }
+        match self.callback.call1((t_ns, period.elapsed_ns)) {
+            Ok(command) => {
+                self.pending = Some(command);
+                TaskOutcome::Continue
+            }
+            Err(err) => {
+                self.pending = None;
+                outcome_of(self.py, err, &format!("task {:?}", self.name), self.raised)
+            }
+        }
+    }
+
+    fn complete(&mut self, verdict: Verdict) {
+        let pending = self.pending.take();
+        if let (Verdict::Apply, Some(command)) = (verdict, pending) {
+            if let Err(e) = self.commands.set_item(self.index, command) {
+                self.raised.borrow_mut().error.get_or_insert(e);
+            }
+        }
+    }
+
+    fn virtual_compute_ns(&mut self, run: u64, t_ns: u64) -> Option<u64> {
+        let f = self.virtual_compute.as_ref()?;
+        match f.call1((run, t_ns)).and_then(|v| v.extract::<u64>().map_err(PyErr::from)) {
+            Ok(ns) => Some(ns),
+            Err(e) => {
+                let e = PyValueError::new_err(format!(
+                    "virtual_compute_ns of task {:?} must return an int >= 0 ns: {e}",
+                    self.name
+                ));
+                self.raised.borrow_mut().error.get_or_insert(e);
+                Some(0)
+            }
+        }
+    }
+}
+
+/// The optional Python plant `plant(t_prev_ns, t_ns)` and fault handler `on_fault(fault)`.
+struct PyPlant<'py, 'a> {
+    py: Python<'py>,
+    plant: Option<Bound<'py, PyAny>>,
+    on_fault: Option<Bound<'py, PyAny>>,
+    names: &'a [String],
+    raised: &'a RefCell<Raised>,
+}
+
+impl Plant for PyPlant<'_, '_> {
+    fn advance(&mut self, from_ns: u64, to_ns: u64) -> TaskOutcome {
+        let Some(plant) = &self.plant else {
+            return TaskOutcome::Continue;
+        };
+        if self.raised.borrow().error.is_some() {
+            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
+        }
+        match plant.call1((from_ns, to_ns)) {
+            Ok(_) => TaskOutcome::Continue,
+            Err(err) => outcome_of(self.py, err, "plant", self.raised),
+        }
+    }
+
+    fn safe_stop(&mut self, fault: &Fault) {
+        let Some(on_fault) = &self.on_fault else { return };
+        let message = self.raised.borrow().fault_message.clone();
+        let result = fault_dict(self.py, fault, self.names, message.as_deref()).and_then(|d| on_fault.call1((d,)));
+        if let Err(e) = result {
+            self.raised.borrow_mut().error.get_or_insert(e);
+        }
+    }
+}
+
+fn fault_dict<'py>(
+    py: Python<'py>,
+    fault: &Fault,
+    names: &[String],
+    message: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let kind = match fault.cause {
+        FaultCause::ConsecutiveOverruns { count, limit } => {
+            d.set_item("count", count)?;
+            d.set_item("limit", limit)?;
+            "overruns"
+        }
+        FaultCause::Task(_) => "task",
+        FaultCause::Plant(_) => "plant",
+        FaultCause::Clock(_) => "clock",
+    };
+    d.set_item("kind", kind)?;
+    d.set_item("task", fault.task.map(|i| names[i].as_str()))?;
+    d.set_item("t_ns", fault.t_ns)?;
+    let text = match (fault.cause, message) {
+        (FaultCause::Task(RtloopError::TaskFailed { .. }) | FaultCause::Plant(RtloopError::TaskFailed { .. }), Some(m)) => {
+            format!("fault at t = {} ns: {m}", fault.t_ns)
+        }
+        _ => fault.to_string(),
+    };
+    d.set_item("message", text)?;
+    Ok(d)
+}
+
+/// The wall clock with the GIL released while it sleeps, and Python signals (Ctrl-C)
+/// checked at each wake-up.
+struct DetachedWall<'py, 'a> {
+    py: Python<'py>,
+    clock: &'a mut WallClock,
+    raised: &'a RefCell<Raised>,
+}
+
+impl Clock for DetachedWall<'_, '_> {
+    fn is_virtual(&self) -> bool {
+        false
+    }
+    fn start(&mut self, loop_now_ns: u64) -> regrasp_rtloop::Result<()> {
+        self.clock.start(loop_now_ns)
+    }
+    fn finish(&mut self) {
+        self.clock.finish()
+    }
+    fn now_ns(&mut self) -> u64 {
+        self.clock.now_ns()
+    }
+    fn wait_until(&mut self, t_ns: u64) -> regrasp_rtloop::Result<u64> {
+        let clock = &mut *self.clock;
+        let woke = self.py.detach(|| clock.wait_until(t_ns));
+        if let Err(e) = self.py.check_signals() {
+            self.raised.borrow_mut().error.get_or_insert(e);
+            return Err(RtloopError::Clock {
+                call: "waiting (interrupted by a Python signal)",
+                errno: EINTR,
+            });
+        }
+        woke
+    }
+    fn charge(&mut self, compute_ns: u64) {
+        self.clock.charge(compute_ns)
+    }
+}
+
+/// Linux's EINTR.
+const EINTR: i32 = 4;
+
+enum ClockKind {
+    Sim(SimClock),
+    Wall(WallClock),
+}
+
+struct TaskEntry {
+    name: String,
+    callback: Py<PyAny>,
+    virtual_compute: Option<Py<PyAny>>,
+}
+
+/// The native loop behind `regrasp.rtloop.Loop` (see there for the documentation).
+#[pyclass(name = "RtLoop", module = "regrasp._native")]
+pub struct PyRtLoop {
+    inner: Loop,
+    clock: ClockKind,
+    tasks: Vec<TaskEntry>,
+    names: Vec<String>,
+    commands: Py<PyList>,
+    fault_message: Option<String>,
+}
+
+#[pymethods]
+impl PyRtLoop {
+    #[new]
+    #[pyo3(signature = (
+        mode = "sim", *, max_tasks = 16, trace_capacity = 0, measure_host_compute = true, spin_ns = 0,
+        fifo_priority = None, cpu = None, lock_memory = false, strict_realtime = false
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        mode: &str,
+        max_tasks: usize,
+        trace_capacity: usize,
+        measure_host_compute: bool,
+        spin_ns: u64,
+        fifo_priority: Option<i32>,
+        cpu: Option<usize>,
+        lock_memory: bool,
+        strict_realtime: bool,
+    ) -> PyResult<Self> {
+        let clock = match mode {
+            "sim" => ClockKind::Sim(SimClock::new()),
+            "wall" => ClockKind::Wall(WallClock::new(WallConfig {
+                spin_ns,
+                realtime: RealtimeRequest {
+                    fifo_priority,
+                    cpu,
+                    lock_memory,
+                },
+                strict: strict_realtime,
+            })),
+            other => {
+                return Err(PyValueError::new_err(format!("mode must be 'sim' or 'wall', got {other:?}")));
+            }
+        };
+        let inner = pyresult(Loop::new(LoopConfig {
+            max_tasks,
+            trace_capacity,
+            measure_host_compute,
+        }))?;
+        Ok(Self {
+            inner,
+            clock,
+            tasks: Vec::new(),
+            names: Vec::new(),
+            commands: PyList::empty(py).unbind(),
+            fault_message: None,
+        })
+    }
+
+    #[getter]
+    fn mode(&self) -> &'static str {
+        match self.clock {
+            ClockKind::Sim(_) => "sim",
+            ClockKind::Wall(_) => "wall",
+        }
+    }
+
+    #[pyo3(signature = (
+        name, callback, *, rate_hz = None, period_ns = None, offset_ns = 0, order = 0, budget_ns = None,
+        policy = "record", max_consecutive_overruns = 20, virtual_compute_ns = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_task(
+        &mut self,
+        py: Python<'_>,
+        name: String,
+        callback: Bound<'_, PyAny>,
+        rate_hz: Option<f64>,
+        period_ns: Option<u64>,
+        offset_ns: u64,
+        order: i32,
+        budget_ns: Option<u64>,
+        policy: &str,
+        max_consecutive_overruns: u32,
+        virtual_compute_ns: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<usize> {
+        if self.names.contains(&name) {
+            return Err(PyValueError::new_err(format!("a task named {name:?} exists already")));
+        }
+        if !callback.is_callable() {
+            return Err(PyTypeError::new_err(format!("callback of task {name:?} must be callable")));
+        }
+        let rate = match (rate_hz, period_ns) {
+            (Some(hz), None) => pyresult(Rate::from_hz_f64(hz))?,
+            (None, Some(ns)) => pyresult(Rate::from_period_ns(ns))?,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "task {name:?}: give exactly one of rate_hz and period_ns, got rate_hz={rate_hz:?}, period_ns={period_ns:?}"
+                )));
+            }
+        };
+        let mut spec = TaskSpec::new(name.clone(), rate)
+            .offset_ns(offset_ns)
+            .order(order)
+            .policy(policy_from(policy, max_consecutive_overruns)?);
+        spec.budget_ns = budget_ns;
+        let mut virtual_callable = None;
+        if let Some(v) = virtual_compute_ns {
+            if let Ok(ns) = v.extract::<u64>() {
+                spec.virtual_compute_ns = Some(ns);
+            } else if v.is_callable() {
+                virtual_callable = Some(v.unbind());
+            } else {
+                return Err(PyTypeError::new_err(format!(
+                    "virtual_compute_ns of task {name:?} must be an int >= 0 or a callable (run, t_ns) -> int, got {}",
+                    v.repr()?
+                )));
+            }
+            if matches!(self.clock, ClockKind::Wall(_)) {
+                return Err(RtloopError::VirtualComputeOnWallClock { task: self.tasks.len() }.into_pyerr());
+            }
+        }
+        let index = pyresult(self.inner.add_task(spec))?;
+        self.commands.bind(py).append(py.None())?;
+        self.names.push(name.clone());
+        self.tasks.push(TaskEntry {
+            name,
+            callback: callback.unbind(),
+            virtual_compute: virtual_callable,
+        });
+        Ok(index)
+    }
+
+    #[pyo3(signature = (duration_ns, plant = None, *, on_fault = None))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        duration_ns: u64,
+        plant: Option<Bound<'py, PyAny>>,
+        on_fault: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let raised = RefCell::new(Raised::default());
+        let commands = self.commands.bind(py).clone();
+        let mut py_tasks: Vec<PyTask<'py, '_>> = self
+            .tasks
+            .iter()
+            .enumerate()
+            .map(|(index, t)| PyTask {
+                py,
+                index,
+                name: &t.name,
+                callback: t.callback.bind(py).clone(),
+                virtual_compute: t.virtual_compute.as_ref().map(|v| v.bind(py).clone()),
+                commands: &commands,
+                pending: None,
+                raised: &raised,
+            })
+            .collect();
+        let mut task_refs: Vec<&mut dyn Task> = py_tasks.iter_mut().map(|t| t as &mut dyn Task).collect();
+        let mut py_plant = PyPlant {
+            py,
+            plant,
+            on_fault,
+            names: &self.names,
+            raised: &raised,
+        };
+        let summary = match &mut self.clock {
+            ClockKind::Sim(clock) => self.inner.run(clock, duration_ns, &mut py_plant, &mut task_refs),
+            ClockKind::Wall(clock) => {
+                let mut clock = DetachedWall {
+                    py,
+                    clock,
+                    raised: &raised,
+                };
+                self.inner.run(&mut clock, duration_ns, &mut py_plant, &mut task_refs)
+            }
+        };
+        drop(task_refs);
+        drop(py_tasks);
+        let summary = pyresult(summary)?;
+        let mut raised = raised.into_inner();
+        if let Stop::Fault(_) = summary.stop {
+            self.fault_message = raised.fault_message.take();
+        }
+        if let Some(err) = raised.error {
+            return Err(err);
+        }
+        let d = PyDict::new(py);
+        let (stop, task) = match summary.stop {
+            Stop::Duration => ("duration", None),
+            Stop::Finished { task } => ("finished", task),
+            Stop::Fault(f) => ("fault", f.task),
+        };
+        d.set_item("stop", stop)?;
+        d.set_item("task", task.map(|i| self.names[i].as_str()))?;
+        d.set_item("end_ns", summary.end_ns)?;
+        d.set_item("instants", summary.instants)?;
+        d.set_item("fault", self.fault(py)?)?;
+        Ok(d)
+    }
+
+    /// The safe stop the loop made, as a dict, or None.
+    #[getter]
+    fn fault<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.inner
+            .fault()
+            .map(|f| fault_dict(py, f, &self.names, self.fault_message.as_deref()))
+            .transpose()
+    }
+
+    #[getter]
+    fn now_ns(&self) -> u64 {
+        self.inner.now_ns()
+    }
+
+    #[getter]
+    fn task_names(&self) -> Vec<String> {
+        self.names.clone()
+    }
+
+    /// The published command of each task (index as added), None before its first.
+    #[getter]
+    fn commands<'py>(&self, py: Python<'py>) -> Bound<'py, PyList> {
+        self.commands.bind(py).clone()
+    }
+
+    #[getter]
+    fn trace_hash(&self) -> u64 {
+        self.inner.trace_hash()
+    }
+
+    fn realtime_status<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        match &self.clock {
+            ClockKind::Sim(_) => Ok(None),
+            ClockKind::Wall(c) => realtime_dict(py, c.realtime_status()).map(Some),
+        }
+    }
+
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("mode", self.mode())?;
+        d.set_item("now_ns", self.inner.now_ns())?;
+        d.set_item("instants", self.inner.instants())?;
+        d.set_item("trace_hash", self.inner.trace_hash())?;
+        d.set_item("trace_events", self.inner.trace().total())?;
+        d.set_item("fault", self.fault(py)?)?;
+        d.set_item("realtime", self.realtime_status(py)?)?;
+        d.set_item("wakeup_ns", distribution_dict(py, self.inner.wakeup())?)?;
+        let tasks = PyDict::new(py);
+        for (i, name) in self.names.iter().enumerate() {
+            let (spec, st) = (self.inner.spec(i).expect("index < task count"), self.inner.stats(i).expect("index"));
+            let t = PyDict::new(py);
+            t.set_item("rate_hz", spec.rate.hz())?;
+            t.set_item("period_ns", spec.rate.nominal_period_ns())?;
+            t.set_item("offset_ns", spec.offset_ns)?;
+            t.set_item("order", spec.order)?;
+            t.set_item("budget_ns", spec.budget_ns)?;
+            t.set_item("policy", policy_name(spec.policy))?;
+            t.set_item("runs", st.runs)?;
+            t.set_item("skipped", st.skipped)?;
+            t.set_item("missed_releases", st.missed_releases)?;
+            t.set_item("overruns", st.overruns)?;
+            t.set_item("late_wakeups", st.late_wakeups)?;
+            t.set_item("held", st.held)?;
+            t.set_item("faults", st.faults)?;
+            t.set_item("max_consecutive_overruns", st.max_consecutive_overruns)?;
+            t.set_item("compute_ns", distribution_dict(py, &st.compute)?)?;
+            t.set_item("latency_ns", distribution_dict(py, &st.latency)?)?;
+            t.set_item("host_compute_ns", distribution_dict(py, &st.host_compute)?)?;
+            tasks.set_item(name, t)?;
+        }
+        d.set_item("tasks", tasks)?;
+        Ok(d)
+    }
+
+    /// The kept trace events as numpy arrays, one per field.
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let events = self.inner.trace().events();
+        let d = PyDict::new(py);
+        d.set_item("kind", PyArray1::from_iter(py, events.iter().map(|e| e.kind as u8)))?;
+        d.set_item("flags", PyArray1::from_iter(py, events.iter().map(|e| e.flags)))?;
+        d.set_item("task", PyArray1::from_iter(py, events.iter().map(|e| e.task)))?;
+        d.set_item("missed", PyArray1::from_iter(py, events.iter().map(|e| e.missed)))?;
+        d.set_item("release_ns", PyArray1::from_iter(py, events.iter().map(|e| e.release_ns)))?;
+        d.set_item("start_ns", PyArray1::from_iter(py, events.iter().map(|e| e.start_ns)))?;
+        d.set_item("compute_ns", PyArray1::from_iter(py, events.iter().map(|e| e.compute_ns)))?;
+        Ok(d)
+    }
+}
+
+/// A delay line with an optional stale-data watchdog (see `regrasp.rtloop.DelayLine`).
+#[pyclass(name = "DelayLine", module = "regrasp._native")]
+pub struct PyDelayLine {
+    inner: DelayLine,
+}
+
+fn with_values<T>(obj: &Bound<'_, PyAny>, f: impl FnOnce(&[f64]) -> PyResult<T>) -> PyResult<T> {
+    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
+        let array = array.readonly();
+        return match array.as_slice() {
+            Ok(slice) => f(slice),
+            Err(_) => f(&array.as_array().to_vec()),
+        };
+    }
+    if let Ok(array) = obj.cast::<numpy::PyUntypedArray>() {
+        if array.ndim() != 1 {
+            return Err(PyValueError::new_err(format!("values must be 1-D, got shape {:?}", array.shape())));
+        }
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Err(PyTypeError::new_err("values must be a sequence of floats, got a str"));
+    }
+    let values: Vec<f64> = obj
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("values must be a sequence of floats, got {}", obj.repr().map(|r| r.to_string()).unwrap_or_default())))?;
+    f(&values)
+}
+
+#[pymethods]
+impl PyDelayLine {
+    #[new]
+    #[pyo3(signature = (latency_ns, width, capacity, *, limit_ns = None, start_ns = 0))]
+    fn new(latency_ns: u64, width: usize, capacity: usize, limit_ns: Option<u64>, start_ns: u64) -> PyResult<Self> {
+        let mut inner = pyresult(DelayLine::new(latency_ns, width, capacity))?;
+        if let Some(limit) = limit_ns {
+            inner = pyresult(inner.with_watchdog(limit, start_ns))?;
+        }
+        Ok(Self { inner })
+    }
+
+    #[getter]
+    fn latency_ns(&self) -> u64 {
+        self.inner.latency_ns()
+    }
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    #[getter]
+    fn capacity(&self) -> usize {
+        self.inner.capacity()
+    }
+    #[getter]
+    fn limit_ns(&self) -> Option<u64> {
+        self.inner.limit_ns()
+    }
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+
+    fn push(&mut self, t_sample_ns: u64, values: &Bound<'_, PyAny>) -> PyResult<()> {
+        let inner = &mut self.inner;
+        with_values(values, |v| pyresult(inner.push(t_sample_ns, v)))
+    }
+
+    fn latest<'py>(&self, py: Python<'py>, t_now_ns: u64) -> PyResult<Option<(u64, Bound<'py, PyArray1<f64>>)>> {
+        Ok(pyresult(self.inner.latest(t_now_ns))?.map(|s| (s.t_sample_ns, PyArray1::from_slice(py, s.values))))
+    }
+
+    fn check(&self, t_now_ns: u64) -> PyResult<()> {
+        pyresult(self.inner.check(t_now_ns))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
+            self.inner.latency_ns(),
+            self.inner.width(),
+            self.inner.capacity(),
+            self.inner.limit_ns(),
+            self.inner.len()
+        )
+    }
+}
+
+/// The benchmark's reference: `count` wake-ups every `period_ns` with a plain
+/// clock_nanosleep(TIMER_ABSTIME) loop; returns each wake-up's lateness (ns) and what
+/// became of the real-time settings. The GIL is released meanwhile.
+#[pyfunction]
+#[pyo3(signature = (period_ns, count, *, fifo_priority = None, cpu = None, lock_memory = false))]
+fn rtloop_reference_loop<'py>(
+    py: Python<'py>,
+    period_ns: u64,
+    count: usize,
+    fifo_priority: Option<i32>,
+    cpu: Option<usize>,
+    lock_memory: bool,
+) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyDict>)> {
+    let request = RealtimeRequest {
+        fifo_priority,
+        cpu,
+        lock_memory,
+    };
+    let mut latencies = vec![0u64; count];
+    let status = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
+    let status = pyresult(status)?;
+    Ok((PyArray1::from_vec(py, latencies), realtime_dict(py, &status)?))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("TaskFault", py.get_type::<TaskFault>())?;
+    m.add("StaleData", py.get_type::<StaleData>())?;
+    m.add("LoopFaulted", py.get_type::<LoopFaulted>())?;
+    m.add("StopLoop", py.get_type::<StopLoop>())?;
+    m.add_class::<PyRtLoop>()?;
+    m.add_class::<PyDelayLine>()?;
+    m.add_function(wrap_pyfunction!(rtloop_reference_loop, m)?)?;
+    Ok(())
+}
