@@ -1,5 +1,6 @@
 """Type stub of the compiled module ``regrasp._native`` (checked against it in tests)."""
 
+from collections.abc import Callable
 from typing import ClassVar, Literal, Sequence, final
 
 import numpy as np
@@ -11,6 +12,13 @@ __all__ = [
     "SingularConfiguration",
     "__version__",
     "noop",
+    "DelayLine",
+    "LoopFaulted",
+    "RtLoop",
+    "StaleData",
+    "StopLoop",
+    "TaskFault",
+    "rtloop_reference_loop",
 ]
 
 __version__: str
@@ -87,3 +95,109 @@ class PlanarFinger:
     ) -> npt.NDArray[np.float64]: ...
     def singular_theta2(self, theta_f: float) -> float: ...
     def __eq__(self, other: object, /) -> bool: ...
+
+# --- rtloop ---------------------------------------------------------------------------
+
+class TaskFault(RegraspError):
+    """Raised by a task or plant callback to make the loop fault (safe stop)."""
+
+class StaleData(TaskFault):
+    """A delay line's stale-data watchdog fired."""
+
+class LoopFaulted(RegraspError):
+    """The loop made a safe stop earlier and does not run again."""
+
+class StopLoop(Exception):
+    """Raised by a callback to end the run after this instant (not an error)."""
+
+class RtLoop:
+    """The native loop behind ``regrasp.rtloop.Loop`` (documented there)."""
+
+    def __new__(
+        cls,
+        mode: str = "sim",
+        *,
+        max_tasks: int = 16,
+        trace_capacity: int = 0,
+        measure_host_compute: bool = True,
+        spin_ns: int = 0,
+        fifo_priority: int | None = None,
+        cpu: int | None = None,
+        lock_memory: bool = False,
+        strict_realtime: bool = False,
+    ) -> RtLoop: ...
+    @property
+    def mode(self) -> str: ...
+    @property
+    def now_ns(self) -> int: ...
+    @property
+    def task_names(self) -> list[str]: ...
+    @property
+    def commands(self) -> list[object]: ...
+    @property
+    def trace_hash(self) -> int: ...
+    @property
+    def fault(self) -> dict[str, object] | None: ...
+    def add_task(
+        self,
+        name: str,
+        callback: Callable[[int, int], object],
+        *,
+        rate_hz: float | None = None,
+        period_ns: int | None = None,
+        offset_ns: int = 0,
+        order: int = 0,
+        budget_ns: int | None = None,
+        policy: str = "record",
+        max_consecutive_overruns: int = 20,
+        virtual_compute_ns: int | Callable[[int, int], int] | None = None,
+    ) -> int: ...
+    def run(
+        self,
+        duration_ns: int,
+        plant: Callable[[int, int], object] | None = None,
+        *,
+        on_fault: Callable[[dict[str, object]], object] | None = None,
+    ) -> dict[str, object]: ...
+    def realtime_status(self) -> dict[str, str] | None: ...
+    def stats(self) -> dict[str, object]: ...
+    def trace(self) -> dict[str, npt.NDArray[np.integer]]: ...
+
+class DelayLine:
+    """Samples visible ``latency_ns`` after they were taken, with a stale-data watchdog.
+
+    ``latest(t)`` is the newest sample with ``t_sample + latency_ns <= t``, or None; with
+    ``limit_ns``, ``latest`` and ``check`` raise StaleData when the newest visible sample
+    (before any, ``start_ns``) is older than ``limit_ns`` at ``t``.
+    """
+
+    def __new__(
+        cls,
+        latency_ns: int,
+        width: int,
+        capacity: int,
+        *,
+        limit_ns: int | None = None,
+        start_ns: int = 0,
+    ) -> DelayLine: ...
+    @property
+    def latency_ns(self) -> int: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def capacity(self) -> int: ...
+    @property
+    def limit_ns(self) -> int | None: ...
+    def __len__(self) -> int: ...
+    def push(self, t_sample_ns: int, values: _Vector) -> None: ...
+    def latest(self, t_now_ns: int) -> tuple[int, npt.NDArray[np.float64]] | None: ...
+    def check(self, t_now_ns: int) -> None: ...
+
+def rtloop_reference_loop(
+    period_ns: int,
+    count: int,
+    *,
+    fifo_priority: int | None = None,
+    cpu: int | None = None,
+    lock_memory: bool = False,
+) -> tuple[npt.NDArray[np.uint64], dict[str, str]]: ...

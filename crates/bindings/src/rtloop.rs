@@ -170,7 +170,7 @@ impl Task for PyTask<'_, '_> {
             }
             Err(err) => {
                 self.pending = None;
-                outcome_of(self.py, err, &format!("task {:?}", self.name), self.raised)
+                outcome_of(self.py, err, &format!("task '{}'", self.name), self.raised)
             }
         }
     }
@@ -190,7 +190,7 @@ impl Task for PyTask<'_, '_> {
             Ok(ns) => Some(ns),
             Err(e) => {
                 let e = PyValueError::new_err(format!(
-                    "virtual_compute_ns of task {:?} must return an int >= 0 ns: {e}",
+                    "virtual_compute_ns of task '{}' must return an int >= 0 ns: {e}",
                     self.name
                 ));
                 self.raised.borrow_mut().error.get_or_insert(e);
@@ -404,17 +404,17 @@ impl PyRtLoop {
         virtual_compute_ns: Option<Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
         if self.names.contains(&name) {
-            return Err(PyValueError::new_err(format!("a task named {name:?} exists already")));
+            return Err(PyValueError::new_err(format!("a task named '{name}' exists already")));
         }
         if !callback.is_callable() {
-            return Err(PyTypeError::new_err(format!("callback of task {name:?} must be callable")));
+            return Err(PyTypeError::new_err(format!("callback of task '{name}' must be callable")));
         }
         let rate = match (rate_hz, period_ns) {
             (Some(hz), None) => pyresult(Rate::from_hz_f64(hz))?,
             (None, Some(ns)) => pyresult(Rate::from_period_ns(ns))?,
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "task {name:?}: give exactly one of rate_hz and period_ns, got rate_hz={rate_hz:?}, period_ns={period_ns:?}"
+                    "task '{name}': give exactly one of rate_hz and period_ns, got rate_hz={rate_hz:?}, period_ns={period_ns:?}"
                 )));
             }
         };
@@ -431,7 +431,7 @@ impl PyRtLoop {
                 virtual_callable = Some(v.unbind());
             } else {
                 return Err(PyTypeError::new_err(format!(
-                    "virtual_compute_ns of task {name:?} must be an int >= 0 or a callable (run, t_ns) -> int, got {}",
+                    "virtual_compute_ns of task '{name}' must be an int >= 0 or a callable (run, t_ns) -> int, got {}",
                     v.repr()?
                 )));
             }
