@@ -110,6 +110,7 @@ class LoopFaulted(RegraspError):
 class StopLoop(Exception):
     """Raised by a callback to end the run after this instant (not an error)."""
 
+@final
 class RtLoop:
     """The native loop behind ``regrasp.rtloop.Loop`` (documented there)."""
 
@@ -157,12 +158,13 @@ class RtLoop:
         duration_ns: int,
         plant: Callable[[int, int], object] | None = None,
         *,
-        on_fault: Callable[[dict[str, object]], object] | None = None,
+        on_fault: Callable[..., object] | None = None,
     ) -> dict[str, object]: ...
     def realtime_status(self) -> dict[str, str] | None: ...
     def stats(self) -> dict[str, object]: ...
     def trace(self) -> dict[str, npt.NDArray[np.integer]]: ...
 
+@final
 class DelayLine:
     """Samples visible ``latency_ns`` after they were taken, with a stale-data watchdog.
 

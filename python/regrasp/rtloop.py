@@ -235,6 +235,7 @@ class Loop:
         self._commands: list[object] = self._native.commands
         self._running = False
         self._warned: set[str] = set()
+        self._strict = strict_realtime
 
     @property
     def mode(self) -> Mode:
@@ -356,6 +357,8 @@ class Loop:
 
     def _report_realtime(self) -> None:
         status = self._native.realtime_status()
+        if self._strict:
+            return  # a refusal was raised as an error
         for what, text in (status or {}).items():
             if text.startswith("refused") and what not in self._warned:
                 self._warned.add(what)

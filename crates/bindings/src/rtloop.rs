@@ -414,7 +414,9 @@ impl PyRtLoop {
             (None, Some(ns)) => pyresult(Rate::from_period_ns(ns))?,
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "task '{name}': give exactly one of rate_hz and period_ns, got rate_hz={rate_hz:?}, period_ns={period_ns:?}"
+                    "task '{name}': give exactly one of rate_hz and period_ns, got rate_hz={}, period_ns={}",
+                    rate_hz.map_or("None".to_owned(), |v| v.to_string()),
+                    period_ns.map_or("None".to_owned(), |v| v.to_string())
                 )));
             }
         };
