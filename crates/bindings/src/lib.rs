@@ -5,6 +5,7 @@ mod convert;
 mod errors;
 mod inhand;
 mod kinematics;
+mod rtloop;
 
 use pyo3::prelude::*;
 
@@ -18,6 +19,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     kinematics::register(m)?;
     inhand::register(m)?;
+    rtloop::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }
