@@ -1,9 +1,15 @@
-"""The `regrasp` command line."""
+"""The `regrasp` command line.
+
+    regrasp singularity                 where seed 000's rolling IK is singular (Fig. 13)
+    regrasp run inhand [options]        seed 000's 60 regraspings: Table 3, Figs. 6-8, 14
+    regrasp sweep camera [options]      in-hand success against camera rate and latency
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 from typing import Sequence
 
@@ -28,19 +34,138 @@ def _singularity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_inhand(args: argparse.Namespace):
+    from regrasp.experiments.config_errors import load_toml, validate
+    from regrasp.experiments.inhand.config import InHandExperiment
+
+    text = None
+    if args.config:
+        experiment, text = load_toml(InHandExperiment, args.config)
+    else:
+        experiment = InHandExperiment()
+    overrides = {}
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    if getattr(args, "repetitions", None) is not None:
+        overrides["repetitions"] = args.repetitions
+    if overrides:
+        experiment = validate(InHandExperiment, {**experiment.model_dump(), **overrides})
+    return experiment, text
+
+
+def _print_table(title: str, header: Sequence[str], rows: Sequence[Sequence[str]]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=title)
+    for h in header:
+        table.add_column(h, justify="right")
+    for r in rows:
+        table.add_row(*r)
+    Console().print(table)
+
+
+def _run_inhand(args: argparse.Namespace) -> int:
+    from regrasp.experiments.inhand import campaign, report
+
+    experiment, text = _load_inhand(args)
+    out = Path(args.out)
+    n = len(experiment.objects) * len(experiment.settings) * experiment.repetitions
+    print(f"In-hand regrasping (seed 000): {n} trials, seed {experiment.seed}, results in {out}")
+    start = time.perf_counter()
+    store = campaign.run(experiment, out, workers=args.workers, progress=not args.quiet, config_text=text)
+    wall = time.perf_counter() - start
+    trials = list(store.stored().values())
+    summary = campaign.summarize(experiment, trials)
+    header, rows = campaign.table3_rows(experiment, trials)
+    _print_table("Table 3: success rate [%] per setting and object", header, rows)
+    print(
+        f"{summary['successes']}/{summary['trials']} successful; completion time of the successes: "
+        f"max {summary['max_completion_s']:.3f} s, mean {summary['mean_completion_s']:.3f} s"
+        if summary["max_completion_s"] is not None
+        else f"{summary['successes']}/{summary['trials']} successful"
+    )
+    if summary["failures"]:
+        print("failures by phase: " + ", ".join(f"{k} {v}" for k, v in sorted(summary["failures"].items())))
+    figures = [*report.plot_e1(store, experiment), report.plot_theta2(store, experiment)]
+    if args.video:
+        from regrasp.experiments.inhand.campaign import paper_specs
+
+        spec = paper_specs(experiment)[0]
+        figures.append(report.render_video(spec.params, spec.seed, out / "trial_00000.mp4"))
+    print(f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
+          + ", ".join(p.name for p in figures))  # fmt: skip
+    return 0 if summary["trials"] == summary["expected_trials"] else 1
+
+
+def _sweep_camera(args: argparse.Namespace) -> int:
+    from regrasp.experiments.inhand import campaign, report
+
+    experiment, _ = _load_inhand(args)
+    out = Path(args.out)
+    fps, latency = args.fps, args.latency
+    n = len(fps) * len(latency) * len(experiment.objects) * len(experiment.settings) * experiment.repetitions
+    print(f"Camera sweep of the in-hand regrasp: {len(fps)} rates x {len(latency)} latencies, {n} trials, in {out}")
+    store, summary = campaign.camera_sweep(experiment, out, fps=fps, latency=latency, workers=args.workers,
+                                           progress=not args.quiet)  # fmt: skip
+    header = ["fps", *[f"{lat * 1e3:g} ms" for lat in latency]]
+    rows = []
+    for f in fps:
+        row = [f"{f:g}"]
+        for lat in latency:
+            g = next(g for g in summary["grid"] if g["fps"] == f and g["latency"] == lat)
+            t = f"{g['mean_completion_s']:.3f} s" if g["mean_completion_s"] is not None else "-"
+            row.append(f"{100 * g['success_rate']:.0f}% ({g['successes']}/{g['trials']}), {t}")
+        rows.append(row)
+    _print_table("Success rate and mean completion time, by camera rate and latency", header, rows)
+    path = report.plot_camera_sweep(out, summary["grid"])
+    print(f"Files: {out}/summary.json, {out}/trials.csv, {path.name}")
+    return 0
+
+
+def _common(p: argparse.ArgumentParser, out: str) -> None:
+    p.add_argument("--out", default=out, help="run directory (default: %(default)s); rerun to resume")
+    p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's, 0)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--config", default=None, help="TOML file replacing the paper's objects, settings, ...")
+    p.add_argument("--repetitions", type=int, default=None, help="repetitions per object and setting")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="regrasp", description=__doc__)
+    parser = argparse.ArgumentParser(prog="regrasp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
+
     p = sub.add_parser("singularity", help="singular theta2 of seed 000's finger and a map of det A (Fig. 13)")
     p.add_argument("--side", choices=["left", "right"], default="left")
     p.add_argument("--out", default="runs/singularity", help="output directory (default: %(default)s)")
     p.set_defaults(func=_singularity)
+
+    run = sub.add_parser("run", help="run an experiment's campaign").add_subparsers(dest="experiment", required=True)
+    p = run.add_parser("inhand", help="seed 000: rotate, release and catch a cube (Table 3)")
+    _common(p, "runs/inhand")
+    p.add_argument("--video", action="store_true", help="also render the first trial to MP4 (headless GL)")
+    p.set_defaults(func=_run_inhand)
+
+    sweep = sub.add_parser("sweep", help="parameter sweeps").add_subparsers(dest="sweep", required=True)
+    p = sweep.add_parser("camera", help="in-hand success against camera rate and latency")
+    _common(p, "runs/inhand-camera-sweep")
+    p.add_argument("--fps", type=float, nargs="+", default=[1000, 700, 500, 250, 120, 60, 30])
+    p.add_argument("--latency", type=float, nargs="+", default=[0.001, 0.005, 0.02], help="seconds")
+    p.set_defaults(func=_sweep_camera)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from regrasp.campaign import CampaignMismatch
+    from regrasp.experiments.config_errors import ConfigError
+
     args = build_parser().parse_args(argv)
-    return int(args.func(args))
+    try:
+        return int(args.func(args))
+    except (ConfigError, CampaignMismatch) as e:
+        print(f"regrasp: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -1,0 +1,13 @@
+"""Seed 000: rotate a cube in hand by rolling contact, release it and catch it 90 deg on.
+
+* :mod:`.config`: the validated config with the paper's defaults (Tables 1 and 2);
+* :func:`run_trial`: one trial in MuJoCo through the rtloop scheduler;
+* :mod:`.judge`: success and completion time from ground truth;
+* :mod:`.campaign`: the paper's 60 regraspings, Table 3, and the camera sweep;
+* :mod:`.report`: Figs. 6-8 and 14, and an optional video.
+"""
+
+from regrasp.experiments.inhand.config import InHandExperiment, InHandTrial
+from regrasp.experiments.inhand.trial import run_trial
+
+__all__ = ["InHandExperiment", "InHandTrial", "run_trial"]

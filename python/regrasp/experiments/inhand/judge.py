@@ -1,0 +1,102 @@
+"""The judge of an in-hand regrasp: success from ground truth only, apart from the
+controller (it reads the recorded plant state, never the controller's beliefs).
+
+Success: at the end of the trial
+  * both fingers press on the cube, each with at least ``min_force``;
+  * the cube has turned by 90 deg, within ``angle_tolerance_deg``;
+  * it still stands on the table (not tipped: its centre within 5 mm of half its side
+    above the table) inside the fingers' workspace (its centre within L1 + L2 + r + D/2
+    of both finger bases, so that both can touch its faces).
+Completion time: from the start of rotating to the start of the last stretch, at least
+``settle_time`` long and lasting to the end, during which the cube is held by both
+fingers at 90 deg +- tolerance and at rest (spin under ``settle_rate_deg_s``, speed under
+``settle_speed``).
+
+Failures are classed as in seed 000's Fig. 2: ``rotating`` (the cube left the fingers
+or was never released), ``releasing`` (after the release it did not turn on to the catch
+angle) and ``catching`` (caught at the wrong angle, dropped, or knocked away).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+import numpy.typing as npt
+
+from regrasp.experiments.inhand.config import InHandTrial
+
+Series = Mapping[str, npt.NDArray[np.float64]]
+
+RELEASING, CATCHING = 2, 3  # phase indices of the controller (InHandController.PHASES)
+REACH = 0.0635 + 0.0365 + 0.0085
+BASES = ((0.0, 0.045), (0.0, -0.045))
+
+
+@dataclass(frozen=True)
+class Verdict:
+    success: bool
+    failure: str | None
+    completion_s: float
+    final_angle_deg: float
+    max_angle_deg: float
+    final_force_left: float
+    final_force_right: float
+    drift_m: float
+
+    def metrics(self) -> dict[str, float]:
+        return {
+            "completion_s": self.completion_s,
+            "final_angle_deg": self.final_angle_deg,
+            "max_angle_deg": self.max_angle_deg,
+            "force_left_n": self.final_force_left,
+            "force_right_n": self.final_force_right,
+            "drift_m": self.drift_m,
+        }
+
+
+def judge(s: Series, trial: InHandTrial) -> Verdict:
+    j = trial.judge
+    t = s["t"]
+    turned = np.degrees(s["theta"] - s["theta"][0])
+    held = (s["force_left"] >= j.min_force) & (s["force_right"] >= j.min_force)
+    aligned = np.abs(turned - 90.0) <= j.angle_tolerance_deg
+    at_rest = (np.abs(np.degrees(s["omega"])) < j.settle_rate_deg_s) & (s["speed"] < j.settle_speed)
+    on_table = np.abs(s["z"] - trial.object.size / 2) < 0.005
+    in_reach = np.ones_like(t, dtype=bool)
+    for bx, by in BASES:
+        in_reach &= np.hypot(s["x"] - bx, s["y"] - by) < REACH + trial.object.size / 2
+    good = held & aligned & at_rest & on_table & in_reach
+
+    # Start of the final all-good stretch.
+    completion = float("nan")
+    if good[-1]:
+        bad = np.flatnonzero(~good)
+        start = bad[-1] + 1 if bad.size else 0
+        if t[-1] - t[start] >= j.settle_time:
+            completion = float(t[start])
+    success = bool(good[-1] and np.isfinite(completion))
+
+    failure = None
+    if not success:
+        phase = s["phase"]
+        released = np.flatnonzero(phase >= RELEASING)
+        caught = np.flatnonzero(phase >= CATCHING)
+        if released.size == 0:
+            failure = "rotating"
+        elif caught.size == 0 or turned.max() < trial.controller.catch_theta_obj_deg:
+            failure = "releasing"
+        else:
+            failure = "catching"
+    drift = float(np.hypot(s["x"][-1] - s["x"][0], s["y"][-1] - s["y"][0]))
+    return Verdict(
+        success=success,
+        failure=failure,
+        completion_s=completion,
+        final_angle_deg=float(turned[-1]),
+        max_angle_deg=float(turned.max()),
+        final_force_left=float(s["force_left"][-1]),
+        final_force_right=float(s["force_right"][-1]),
+        drift_m=drift,
+    )
