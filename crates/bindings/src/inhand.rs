@@ -53,8 +53,9 @@ pub struct PyInHandController {
 impl PyInHandController {
     #[new]
     #[pyo3(signature = (
-        object_size, *, omega = None, release_theta_f = None, release_left = None,
+        object_size, *, omega = None, rotate_speed = None, release_theta_f = None, release_left = None,
         release_right_theta1 = None, catch_theta_obj = None, catch_trigger = None,
+        catch_earliest_theta = None,
         catch_arrival_theta = None, catch_lead_time = None, release_time_constant = None,
         catch_speed = None, catch_squeeze = None, squeeze = None, hold_speed = None,
         grasp_duration_ns = None, kp = None, kd = None, torque_limit = None,
@@ -65,11 +66,13 @@ impl PyInHandController {
     fn new(
         object_size: f64,
         omega: Option<f64>,
+        rotate_speed: Option<f64>,
         release_theta_f: Option<f64>,
         release_left: Option<(f64, f64)>,
         release_right_theta1: Option<f64>,
         catch_theta_obj: Option<f64>,
         catch_trigger: Option<&str>,
+        catch_earliest_theta: Option<f64>,
         catch_arrival_theta: Option<f64>,
         catch_lead_time: Option<f64>,
         release_time_constant: Option<f64>,
@@ -92,11 +95,13 @@ impl PyInHandController {
         set!(c.left = left.map(|f| f.inner));
         set!(c.right = right.map(|f| f.inner));
         set!(c.omega = omega);
+        set!(c.rotate_speed = rotate_speed);
         set!(c.release_theta_f = release_theta_f);
         set!(c.release_left = release_left.map(|(a, b)| [a, b]));
         set!(c.release_right_theta1 = release_right_theta1);
         set!(c.catch_theta_obj = catch_theta_obj);
         set!(c.catch_trigger = catch_trigger.map(trigger_from_str).transpose()?);
+        set!(c.catch_earliest_theta = catch_earliest_theta);
         set!(c.catch_arrival_theta = catch_arrival_theta);
         set!(c.catch_lead_time = catch_lead_time);
         set!(c.release_time_constant = release_time_constant);
@@ -121,11 +126,13 @@ impl PyInHandController {
         let c = InHandConfig::paper(object_size);
         let d = PyDict::new(py);
         d.set_item("omega", c.omega)?;
+        d.set_item("rotate_speed", c.rotate_speed)?;
         d.set_item("release_theta_f", c.release_theta_f)?;
         d.set_item("release_left", (c.release_left[0], c.release_left[1]))?;
         d.set_item("release_right_theta1", c.release_right_theta1)?;
         d.set_item("catch_theta_obj", c.catch_theta_obj)?;
         d.set_item("catch_trigger", trigger_name(c.catch_trigger))?;
+        d.set_item("catch_earliest_theta", c.catch_earliest_theta)?;
         d.set_item("catch_arrival_theta", c.catch_arrival_theta)?;
         d.set_item("catch_lead_time", c.catch_lead_time)?;
         d.set_item("release_time_constant", c.release_time_constant)?;

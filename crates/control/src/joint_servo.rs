@@ -64,10 +64,11 @@ impl<const N: usize> JointServo<N> {
     }
 
     /// Moves the reference at `rate`, scaled down as a whole (keeping its direction) so
-    /// that no joint exceeds the speed limit, for `dt` seconds.
-    pub fn advance_by_rate(&mut self, rate: &SVector<f64, N>, dt: f64) {
+    /// that no joint exceeds `speed` (itself capped by the speed limit), for `dt` seconds.
+    pub fn advance_by_rate(&mut self, rate: &SVector<f64, N>, speed: f64, dt: f64) {
+        let speed = speed.min(self.gains.speed_limit);
         let peak = rate.amax();
-        let scale = if peak > self.gains.speed_limit { self.gains.speed_limit / peak } else { 1.0 };
+        let scale = if peak > speed { speed / peak } else { 1.0 };
         self.reference_rate = rate * scale;
         self.reference += self.reference_rate * dt;
     }

@@ -10,10 +10,11 @@ use crate::joint_servo::ServoGains;
 pub enum CatchTrigger {
     /// Seed 000, section 3.3: as soon as the object angle exceeds `catch_theta_obj`.
     Angle,
-    /// Once the object angle exceeds `catch_theta_obj`, as soon as the angle predicted
-    /// for the moment the tips arrive (the camera's angular rate times the catch move's
-    /// travel time plus `catch_lead_time`) reaches `catch_arrival_theta`. Not in the paper:
-    /// it uses vision for the timing of the catch, as the paper's introduction describes.
+    /// Once the object angle exceeds `catch_earliest_theta`, as soon as the angle
+    /// predicted for the moment the tips arrive (the camera's angular rate times the catch
+    /// move's travel time plus `catch_lead_time`) reaches `catch_arrival_theta`. Not in the
+    /// paper's section 3.3: it times the catch from vision, as its introduction describes
+    /// ("catching position and timing are controlled via visual feedback").
     Predicted,
 }
 
@@ -26,6 +27,10 @@ pub struct InHandConfig {
     pub object_size: f64,
     /// Commanded angular velocity omega of eq. 13 while rotating (rad/s, > 0: counter-clockwise).
     pub omega: f64,
+    /// Cap (rad/s) on the joint rates of eq. 13 while rotating: where eq. 13 asks for
+    /// more, all four rates are scaled down together, so the motion keeps its direction
+    /// (the cube turns slower but still in place).
+    pub rotate_speed: f64,
     /// Release when theta_F of either finger exceeds this (seed 000: 65 deg).
     pub release_theta_f: f64,
     /// Release target (theta1, theta2) of the left finger (seed 000: -85, -85 deg).
@@ -33,10 +38,12 @@ pub struct InHandConfig {
     /// Release target theta1 of the right finger in eq. 5's convention; its theta2 keeps
     /// the value of the previous cycle (seed 000: theta_prev2). See `InHandConfig::paper`.
     pub release_right_theta1: f64,
-    /// Start catching when the object angle exceeds this (seed 000: 70 deg); with
-    /// [`CatchTrigger::Predicted`], the earliest angle at which a catch may start.
+    /// [`CatchTrigger::Angle`]: start catching when the object angle exceeds this
+    /// (seed 000: 70 deg).
     pub catch_theta_obj: f64,
     pub catch_trigger: CatchTrigger,
+    /// [`CatchTrigger::Predicted`]: the earliest object angle at which a catch may start.
+    pub catch_earliest_theta: f64,
     /// The object angle the predicted trigger aims the tips' arrival at (90 deg).
     pub catch_arrival_theta: f64,
     /// Lag (s) of the tips behind their references, added to the predicted travel time.
@@ -82,13 +89,15 @@ impl InHandConfig {
             right: PlanarFinger::paper(Side::Right),
             object_size,
             omega: 15.0,
+            rotate_speed: 40.0,
             release_theta_f: 65f64.to_radians(),
             release_left: [-85f64.to_radians(), -85f64.to_radians()],
             release_right_theta1: 85f64.to_radians(),
             catch_theta_obj: 70f64.to_radians(),
             catch_trigger: CatchTrigger::Angle,
+            catch_earliest_theta: 55f64.to_radians(),
             catch_arrival_theta: 90f64.to_radians(),
-            catch_lead_time: 0.005,
+            catch_lead_time: 0.015,
             release_time_constant: 0.08,
             catch_speed: 40.0,
             catch_squeeze: 0.0,
@@ -112,11 +121,13 @@ impl InHandConfig {
         }
         positive("object_size", self.object_size)?;
         in_range("omega", self.omega, -200.0, 200.0, "finite, within [-200, 200] rad/s")?;
+        positive("rotate_speed", self.rotate_speed)?;
         in_range("release_theta_f", self.release_theta_f, -1.6, 1.6, "within [-pi/2, pi/2] rad")?;
         in_range("release_left.theta1", self.release_left[0], -3.2, 3.2, "within [-pi, pi] rad")?;
         in_range("release_left.theta2", self.release_left[1], -3.2, 3.2, "within [-pi, pi] rad")?;
         in_range("release_right_theta1", self.release_right_theta1, -3.2, 3.2, "within [-pi, pi] rad")?;
         in_range("catch_theta_obj", self.catch_theta_obj, 0.0, 1.6, "within [0, pi/2] rad")?;
+        in_range("catch_earliest_theta", self.catch_earliest_theta, 0.0, 1.6, "within [0, pi/2] rad")?;
         in_range("catch_arrival_theta", self.catch_arrival_theta, 0.0, 3.2, "within [0, pi] rad")?;
         in_range("catch_lead_time", self.catch_lead_time, 0.0, 0.1, "within [0, 0.1] s")?;
         in_range("release_time_constant", self.release_time_constant, 1e-4, 10.0, "within [1e-4, 10] s")?;

@@ -255,7 +255,7 @@ impl InHandController {
                 Err(_) => self.diagnostics.singular_ticks += 1,
             }
         }
-        self.servo.advance_by_rate(&rate, dt);
+        self.servo.advance_by_rate(&rate, self.config.rotate_speed, dt);
         if theta_f_max > self.config.release_theta_f {
             self.diagnostics.release_theta_obj = self.theta_obj;
             let c = &self.config;
@@ -276,11 +276,9 @@ impl InHandController {
     }
 
     fn catch_now(&mut self) -> bool {
-        if self.theta_obj <= self.config.catch_theta_obj {
-            return false;
-        }
         match self.config.catch_trigger {
-            CatchTrigger::Angle => true,
+            CatchTrigger::Angle => self.theta_obj > self.config.catch_theta_obj,
+            CatchTrigger::Predicted if self.theta_obj <= self.config.catch_earliest_theta => false,
             CatchTrigger::Predicted => {
                 let release_targets = self.targets;
                 self.catch_x = self.object[0] + self.contact_offset_x.unwrap_or(0.0);

@@ -23,7 +23,7 @@ from regrasp.experiments.trial import trial_seed
 
 KEY_COLUMNS = ("object", "setting", "repetition")
 METRIC_COLUMNS = (
-    "completion_s", "final_angle_deg", "max_angle_deg", "force_left_n", "force_right_n", "drift_m",
+    "completion_s", "settled_s", "final_angle_deg", "max_angle_deg", "force_left_n", "force_right_n", "drift_m",
     "release_s", "catch_s", "hold_s", "release_theta_deg", "singular_ticks",
 )  # fmt: skip
 

@@ -48,13 +48,22 @@ class ControllerSpec(StrictModel):
     """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``)."""
 
     omega: float = Field(default=15.0, gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
+    rotate_speed: float = Field(default=40.0, gt=0.0, le=500.0, description="cap on eq. 13 joint rates (rad/s)")
     release_theta_f_deg: float = Field(default=65.0, gt=-90.0, lt=90.0)
     release_left_deg: tuple[float, float] = (-85.0, -85.0)
     release_right_theta1_deg: float = Field(default=85.0, ge=-180.0, le=180.0)
+    catch_trigger: Literal["angle", "predicted"] = Field(
+        default="predicted",
+        description=(
+            "'angle': catch once the cube passes catch_theta_obj_deg (the paper's section 3.3); "
+            "'predicted': once past catch_earliest_theta_deg, catch when the angle predicted for "
+            "the tips' arrival reaches catch_arrival_theta_deg (vision-timed; see the README)"
+        ),
+    )
     catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
-    catch_trigger: Literal["angle", "predicted"] = "angle"
+    catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
     catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
-    catch_lead_time: float = Field(default=0.005, ge=0.0, le=0.1)
+    catch_lead_time: float = Field(default=0.015, ge=0.0, le=0.1)
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
@@ -73,11 +82,13 @@ class ControllerSpec(StrictModel):
         rad = math.radians
         return dict(
             omega=self.omega,
+            rotate_speed=self.rotate_speed,
             release_theta_f=rad(self.release_theta_f_deg),
             release_left=(rad(self.release_left_deg[0]), rad(self.release_left_deg[1])),
             release_right_theta1=rad(self.release_right_theta1_deg),
             catch_theta_obj=rad(self.catch_theta_obj_deg),
             catch_trigger=self.catch_trigger,
+            catch_earliest_theta=rad(self.catch_earliest_theta_deg),
             catch_arrival_theta=rad(self.catch_arrival_theta_deg),
             catch_lead_time=self.catch_lead_time,
             release_time_constant=self.release_time_constant,

@@ -7,10 +7,13 @@ Success: at the end of the trial
   * it still stands on the table (not tipped: its centre within 5 mm of half its side
     above the table) inside the fingers' workspace (its centre within L1 + L2 + r + D/2
     of both finger bases, so that both can touch its faces).
-Completion time: from the start of rotating to the start of the last stretch, at least
-``settle_time`` long and lasting to the end, during which the cube is held by both
-fingers at 90 deg +- tolerance and at rest (spin under ``settle_rate_deg_s``, speed under
-``settle_speed``).
+  * it is at rest (spin under ``settle_rate_deg_s``, speed under ``settle_speed``).
+Completion time (``completion_s``): from the start of rotating to the start of the last
+stretch, at least ``settle_time`` long and lasting to the end, during which the cube is
+held by both fingers at 90 deg +- tolerance, on the table and in reach: the catch is
+complete, though the cube may still vibrate in the grasp (the paper reports such
+vibration after its catches, which it counts complete at 0.10-0.11 s). ``settled_s`` is
+the same with the cube also at rest throughout.
 
 Failures are classed as in seed 000's Fig. 2: ``rotating`` (the cube left the fingers
 or was never released), ``releasing`` (after the release it did not turn on to the catch
@@ -39,6 +42,7 @@ class Verdict:
     success: bool
     failure: str | None
     completion_s: float
+    settled_s: float
     final_angle_deg: float
     max_angle_deg: float
     final_force_left: float
@@ -48,12 +52,22 @@ class Verdict:
     def metrics(self) -> dict[str, float]:
         return {
             "completion_s": self.completion_s,
+            "settled_s": self.settled_s,
             "final_angle_deg": self.final_angle_deg,
             "max_angle_deg": self.max_angle_deg,
             "force_left_n": self.final_force_left,
             "force_right_n": self.final_force_right,
             "drift_m": self.drift_m,
         }
+
+
+def _final_stretch_start(t: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], min_length: float) -> float:
+    """Start time of the stretch of ``ok`` that lasts to the end, if at least ``min_length``."""
+    if not ok[-1]:
+        return float("nan")
+    bad = np.flatnonzero(~ok)
+    start = bad[-1] + 1 if bad.size else 0
+    return float(t[start]) if t[-1] - t[start] >= min_length else float("nan")
 
 
 def judge(s: Series, trial: InHandTrial) -> Verdict:
@@ -67,25 +81,19 @@ def judge(s: Series, trial: InHandTrial) -> Verdict:
     in_reach = np.ones_like(t, dtype=bool)
     for bx, by in BASES:
         in_reach &= np.hypot(s["x"] - bx, s["y"] - by) < REACH + trial.object.size / 2
-    good = held & aligned & at_rest & on_table & in_reach
-
-    # Start of the final all-good stretch.
-    completion = float("nan")
-    if good[-1]:
-        bad = np.flatnonzero(~good)
-        start = bad[-1] + 1 if bad.size else 0
-        if t[-1] - t[start] >= j.settle_time:
-            completion = float(t[start])
-    success = bool(good[-1] and np.isfinite(completion))
+    caught = held & aligned & on_table & in_reach
+    completion = _final_stretch_start(t, caught, j.settle_time)
+    settled = _final_stretch_start(t, caught & at_rest, j.settle_time)
+    success = bool(np.isfinite(completion) and at_rest[-1])
 
     failure = None
     if not success:
         phase = s["phase"]
         released = np.flatnonzero(phase >= RELEASING)
-        caught = np.flatnonzero(phase >= CATCHING)
+        catching = np.flatnonzero(phase >= CATCHING)
         if released.size == 0:
             failure = "rotating"
-        elif caught.size == 0 or turned.max() < trial.controller.catch_theta_obj_deg:
+        elif catching.size == 0 or turned.max() < trial.controller.catch_theta_obj_deg:
             failure = "releasing"
         else:
             failure = "catching"
@@ -94,6 +102,7 @@ def judge(s: Series, trial: InHandTrial) -> Verdict:
         success=success,
         failure=failure,
         completion_s=completion,
+        settled_s=settled,
         final_angle_deg=float(turned[-1]),
         max_angle_deg=float(turned.max()),
         final_force_left=float(s["force_left"][-1]),
