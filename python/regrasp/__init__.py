@@ -4,6 +4,12 @@ The native core is :mod:`regrasp._native`; the public faces are the submodules
 (:mod:`regrasp.kinematics`, ...) and the exceptions below.
 """
 
-from regrasp._native import RegraspError, SingularConfiguration, __version__
+import os as _os
+
+# Headless rendering by default: MuJoCo reads MUJOCO_GL once, when it is first imported.
+if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
+    _os.environ["MUJOCO_GL"] = "egl"
+
+from regrasp._native import RegraspError, SingularConfiguration, __version__  # noqa: E402
 
 __all__ = ["RegraspError", "SingularConfiguration", "__version__"]

@@ -13,6 +13,7 @@ __all__ = [
     "__version__",
     "noop",
     "DelayLine",
+    "InHandController",
     "LoopFaulted",
     "RtLoop",
     "StaleData",
@@ -203,3 +204,56 @@ def rtloop_reference_loop(
     cpu: int | None = None,
     lock_memory: bool = False,
 ) -> tuple[npt.NDArray[np.uint64], dict[str, str]]: ...
+
+# ----- in-hand regrasp controller (seed 000) -------------------------------------------
+
+@final
+class InHandController:
+    """The in-hand regrasp controller of seed 000 (rotate, release, catch), in Rust."""
+
+    PHASES: ClassVar[list[str]]
+    def __new__(
+        cls,
+        object_size: float,
+        *,
+        omega: float | None = None,
+        rotate_speed: float | None = None,
+        release_theta_f: float | None = None,
+        release_left: tuple[float, float] | None = None,
+        release_right_theta1: float | None = None,
+        catch_theta_obj: float | None = None,
+        catch_trigger: Literal["angle", "predicted"] | None = None,
+        catch_earliest_theta: float | None = None,
+        catch_arrival_theta: float | None = None,
+        catch_lead_time: float | None = None,
+        release_time_constant: float | None = None,
+        catch_speed: float | None = None,
+        catch_squeeze: float | None = None,
+        squeeze: float | None = None,
+        hold_speed: float | None = None,
+        grasp_duration_ns: int | None = None,
+        kp: float | None = None,
+        kd: float | None = None,
+        torque_limit: float | None = None,
+        speed_limit: float | None = None,
+        accel_limit: float | None = None,
+        velocity_filter_hz: float | None = None,
+        period_ns: int | None = None,
+        left: PlanarFinger | None = None,
+        right: PlanarFinger | None = None,
+    ) -> InHandController: ...
+    @classmethod
+    def defaults(cls, object_size: float) -> dict[str, object]: ...
+    def reset(self, t_ns: int, q: _Vector) -> None: ...
+    def update(
+        self, t_ns: int, joints: _Vector, camera: tuple[int, float, float, float] | None = None
+    ) -> npt.NDArray[np.float64]: ...
+    @property
+    def phase(self) -> Literal["grasping", "rotating", "releasing", "catching", "holding", "fault"]: ...
+    @property
+    def phase_index(self) -> int: ...
+    @property
+    def reference(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def theta_obj(self) -> float: ...
+    def diagnostics(self) -> dict[str, object]: ...

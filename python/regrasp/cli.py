@@ -87,7 +87,8 @@ def _run_inhand(args: argparse.Namespace) -> int:
     )
     if summary["failures"]:
         print("failures by phase: " + ", ".join(f"{k} {v}" for k, v in sorted(summary["failures"].items())))
-    figures = [*report.plot_e1(store, experiment), report.plot_theta2(store, experiment)]
+    names = [s.name for s in experiment.settings]
+    figures = [*report.plot_e1(store, experiment, "E1" if "E1" in names else names[0]), report.plot_theta2(store, experiment)]
     if args.video:
         from regrasp.experiments.inhand.campaign import paper_specs
 

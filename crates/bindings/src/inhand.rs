@@ -193,6 +193,12 @@ impl PyInHandController {
         Phase::ALL.map(Phase::name)
     }
 
+    /// The joint references (4,) the servo tracks (rad).
+    #[getter]
+    fn reference<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_to_py(py, &self.inner.reference())
+    }
+
     /// The unwrapped object angle the controller believes (rad).
     #[getter]
     fn theta_obj(&self) -> f64 {

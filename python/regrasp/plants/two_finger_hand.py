@@ -102,7 +102,7 @@ def build_mjcf(hand: HandParameters, contact: ContactParameters, cube_size: floa
     return f"""<mujoco model="two_finger_hand">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{_fmt(contact.timestep)}" integrator="implicitfast" cone="elliptic" impratio="{_fmt(contact.impratio)}" gravity="0 0 -9.81"/>
-  <visual><quality shadowsize="0"/><global offwidth="640" offheight="480"/></visual>
+  <visual><quality shadowsize="0"/><global offwidth="640" offheight="490"/></visual>
   <default>
     <geom solref="{_fmt(*contact.solref)}" solimp="{_fmt(*contact.solimp)}"/>
     <default class="finger">
@@ -210,6 +210,16 @@ class TwoFingerHandPlant:
         """(vx, vy, vz, wx, wy, wz) of the cube in the world frame."""
         v = self.data.qvel[self._cube_dof : self._cube_dof + 6]
         return np.array(v, dtype=float)
+
+    def tip_contact_points(self) -> dict[str, npt.NDArray[np.float64] | None]:
+        """Where each fingertip touches the cube now (world x, y), or None."""
+        out: dict[str, npt.NDArray[np.float64] | None] = {"left": None, "right": None}
+        for i in range(self.data.ncon):
+            con = self.data.contact[i]
+            for side, tip in zip(("left", "right"), self._tip_geoms):
+                if {con.geom1, con.geom2} == {tip, self._cube_geom}:
+                    out[side] = np.array(con.pos[:2])
+        return out
 
     def finger_forces(self) -> dict[str, float]:
         """Total normal force (N) each finger exerts on the cube now."""

@@ -103,7 +103,7 @@ class ImageMoments:
     def measure(self) -> tuple[float, float, float]:
         self._renderer.update_scene(self._data, camera=self._camera)
         rgb = self._renderer.render().astype(np.int16)
-        mask = (rgb[..., 2] > 150) & (rgb[..., 0] < 100)  # the cube is blue
+        mask = rgb[..., 2] - rgb[..., 0] > 60  # binarise: the cube is the only blue thing
         rows, cols = np.nonzero(mask)
         if rows.size < 10:
             return float("nan"), float("nan"), float("nan")

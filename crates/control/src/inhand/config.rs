@@ -101,7 +101,7 @@ impl InHandConfig {
             release_time_constant: 0.08,
             catch_speed: 40.0,
             catch_squeeze: 0.0,
-            squeeze: 0.0015,
+            squeeze: 0.004,
             hold_speed: 2.0,
             grasp_duration_ns: 20_000_000,
             servo: ServoGains { kp: 8.0, kd: 0.08, torque_limit: 2.0, speed_limit: 40.0, accel_limit: 4000.0 },

@@ -97,6 +97,10 @@ impl InHandController {
     pub fn diagnostics(&self) -> &InHandDiagnostics {
         &self.diagnostics
     }
+    /// The joint references the servo tracks (rad).
+    pub fn reference(&self) -> HandJoints {
+        *self.servo.reference()
+    }
     /// The unwrapped object angle the controller believes (rad).
     pub fn theta_obj(&self) -> f64 {
         self.theta_obj

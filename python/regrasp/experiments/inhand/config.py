@@ -67,7 +67,7 @@ class ControllerSpec(StrictModel):
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
-    squeeze: float = Field(default=0.0015, ge=0.0, le=0.01)
+    squeeze: float = Field(default=0.004, ge=0.0, le=0.01, description="grip preload: how far the tip references press into the faces (m)")
     hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
     grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
     kp: float = Field(default=8.0, gt=0.0, le=1000.0)

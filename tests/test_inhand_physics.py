@@ -1,0 +1,66 @@
+"""The MuJoCo plant of seed 000 against the rolling-contact kinematics it should obey."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from regrasp.experiments.inhand import InHandExperiment, run_trial
+from regrasp.experiments.inhand.config import PAPER_OBJECTS, PAPER_SETTINGS
+from regrasp.kinematics import PlanarFinger
+
+ROTATING = 1
+
+
+@pytest.mark.parametrize("obj", PAPER_OBJECTS, ids=lambda o: o.name)
+@pytest.mark.parametrize("setting", PAPER_SETTINGS, ids=lambda s: s.name)
+def test_eq13_turns_the_cube_in_place(obj, setting) -> None:
+    """While rotating, the cube turns at about the commanded omega and its CoG stays put:
+    eq. 13 (no translation) holds in the physics, not only on paper."""
+    e = InHandExperiment()
+    s = run_trial(e.trial(obj, setting), 3).series
+    rot = s["phase"] == ROTATING
+    assert rot.sum() >= 10
+    drift = np.hypot(s["x"][rot] - s["x"][rot][0], s["y"][rot] - s["y"][rot][0])
+    assert drift.max() < 2.5e-3
+    omega_end = s["omega"][rot][-1]
+    assert 0.75 * e.controller.omega < omega_end < 1.15 * e.controller.omega
+
+
+@pytest.mark.parametrize("obj", PAPER_OBJECTS[:2], ids=lambda o: o.name)
+@pytest.mark.parametrize("setting", (PAPER_SETTINGS[0], PAPER_SETTINGS[3]), ids=lambda s: s.name)
+def test_fingertips_roll_on_the_cube(obj, setting) -> None:
+    """Rolling without slip: the contact point moves along the cube's face by -r times the
+    change of theta_F (equal arc lengths on tip and face), measured from MuJoCo's own
+    contact points. (The heavy cube C slips partly under this grip while it spins up: its
+    inertia asks more tangential force than friction gives at a 4 mm preload.)"""
+    e = InHandExperiment()
+    trial = e.trial(obj, setting)
+    fingers = {side: PlanarFinger.paper(side) for side in ("left", "right")}
+    samples: dict[str, list[tuple[int, float, float]]] = {"left": [], "right": []}
+
+    def record(plant, t_ns: int) -> None:
+        x, y, _z, yaw = plant.cube_pose()
+        q = plant.joint_positions()
+        points = plant.tip_contact_points()
+        for side, qf in (("left", q[0:2]), ("right", q[2:4])):
+            p = points[side]
+            if p is None:
+                continue
+            # The touched face's tangent is its outward normal turned +90 deg.
+            sign = 1.0 if side == "left" else -1.0
+            normal = sign * np.array([-np.sin(yaw), np.cos(yaw)])
+            tangent = np.array([-normal[1], normal[0]])
+            along = float(np.dot(p - np.array([x, y]), tangent))
+            samples[side].append((t_ns, fingers[side].theta_f(qf[0], qf[1], yaw), along))
+
+    # Grasping (20 ms), then rotating until about the release.
+    run_trial(trial.model_copy(update={"duration": 0.015}), 5, on_tick=record)
+    r = fingers["left"].tip_radius
+    for side, rows in samples.items():
+        a = np.array([row for row in rows if row[0] >= 20_000_000])
+        assert len(a) >= 12, f"{side} finger lost the cube while rotating"
+        d_theta_f = a[-1, 1] - a[0, 1]
+        d_along = a[-1, 2] - a[0, 2]
+        assert abs(d_theta_f) > np.radians(10), side
+        assert d_along == pytest.approx(-r * d_theta_f, rel=0.2), side
