@@ -26,6 +26,7 @@
 mod error;
 mod planar_finger;
 mod rolling_contact;
+pub mod serial_chain;
 
 pub use error::{KinematicsError, Result, finite, positive};
 pub use planar_finger::{

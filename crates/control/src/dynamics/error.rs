@@ -1,0 +1,29 @@
+//! The error type of the dynamics, identification and computed-torque code.
+
+use regrasp_kinematics::serial_chain::ChainError;
+
+/// Why a dynamics computation or a control law could not give a result. No variant
+/// allocates when it is created inside a tick.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// From the chain: a NaN state, an unusable model value, ...
+    #[error(transparent)]
+    Chain(#[from] ChainError),
+    /// A parameter outside its allowed range.
+    #[error("{name} must be {requirement}, got {value}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        requirement: &'static str,
+    },
+    /// An input of the wrong size.
+    #[error("{name} must have {expected} entries, got {got}")]
+    WrongLength {
+        name: &'static str,
+        expected: usize,
+        got: usize,
+    },
+}
+
+/// Result alias of the dynamics module.
+pub type DynamicsResult<T> = core::result::Result<T, DynamicsError>;
