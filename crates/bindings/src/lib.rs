@@ -1,6 +1,8 @@
 //! The native module `regrasp._native`: pyo3 classes and functions over the pure-Rust
 //! crates. Conversion and error mapping only; the logic lives in the crates it wraps.
 
+mod chain;
+mod computed_torque;
 mod convert;
 mod errors;
 mod kinematics;
@@ -16,6 +18,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     kinematics::register(m)?;
+    chain::register(m)?;
+    computed_torque::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }

@@ -70,7 +70,8 @@ pub struct MjcfJoint {
     /// Anchor and axis in the body frame.
     pub pos: [f64; 3],
     pub axis: [f64; 3],
-    /// Reference value (`qpos0`) at which an off-path joint is held.
+    /// Reference value (`qpos0`, the `ref` attribute): MuJoCo measures the joint from it,
+    /// and an off-path joint is held there.
     pub qpos0: f64,
     /// `Some([lower, upper])` for a limited joint.
     pub range: Option<[f64; 2]>,
@@ -196,13 +197,13 @@ impl MjcfTree {
         self.joints.iter().filter(move |j| j.body == body)
     }
 
-    /// The joint's motion at `q` in its body frame (MuJoCo: a hinge turns about the
-    /// axis through the anchor, a slide moves along the axis).
-    fn joint_motion(joint: &MjcfJoint, q: f64) -> Pose {
+    /// The joint's motion in its body frame when `q - qpos0 = dq` (MuJoCo: a hinge
+    /// turns about the axis through the anchor, a slide moves along the axis).
+    fn joint_motion(joint: &MjcfJoint, dq: f64) -> Pose {
         let axis = Vector3::from(joint.axis).normalize();
         match joint.kind {
             MjcfJointType::Hinge => {
-                let rot = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), q).into_inner();
+                let rot = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), dq).into_inner();
                 let anchor = Vector3::from(joint.pos);
                 Pose {
                     rot,
@@ -211,7 +212,7 @@ impl MjcfTree {
             }
             _ => Pose {
                 rot: Matrix3::identity(),
-                pos: axis * q,
+                pos: axis * dq,
             },
         }
     }
@@ -234,7 +235,7 @@ impl MjcfTree {
                     kind: j.kind.name(),
                 });
             }
-            pose = pose.then(&Self::joint_motion(j, j.qpos0));
+            pose = pose.then(&Self::joint_motion(j, 0.0));
         }
         let mut total = Self::body_inertia(&self.bodies[body]).transformed(&pose.rot, &pose.pos);
         for (child, b) in self.bodies.iter().enumerate().skip(body + 1) {
@@ -349,7 +350,19 @@ impl MjcfTree {
                     rot: z_onto(&axis),
                     pos: anchor,
                 };
-                let fixed = acc.then(&to_joint);
+                // MuJoCo measures a joint from its reference qpos0 (the `ref` attribute):
+                // Z(q - qpos0) = Z(-qpos0) Z(q), so the offset folds into the fixed part.
+                let reference = match j.kind {
+                    MjcfJointType::Hinge => Pose {
+                        rot: Rotation3::from_axis_angle(&Vector3::z_axis(), -j.qpos0).into_inner(),
+                        pos: Vector3::zeros(),
+                    },
+                    _ => Pose {
+                        rot: Matrix3::identity(),
+                        pos: Vector3::new(0.0, 0.0, -j.qpos0),
+                    },
+                };
+                let fixed = acc.then(&to_joint).then(&reference);
                 links.push(Link {
                     kind: match j.kind {
                         MjcfJointType::Hinge => JointKind::Revolute,

@@ -1,0 +1,101 @@
+"""Serial-chain models of arms built from MuJoCo models: kinematics and rigid-body dynamics
+in the Rust core.
+
+:func:`chain_from_mjcf` reads a compiled :class:`mujoco.MjModel` and returns a
+:class:`SerialChain` from a base body to a tip site. The chain holds the joint axes and
+origins, each link's inertial parameters (bodies welded to a link, and subtrees hanging
+off the path such as a gripper's fingers, are lumped into it with their own joints held
+at ``qpos0``) and each joint's armature, damping and frictionloss.
+
+What the dynamics calls include, compared with MuJoCo:
+
+========================  ======================  ============  ========  ==================
+``SerialChain``           MuJoCo                  rigid bodies  armature  damping, friction
+========================  ======================  ============  ========  ==================
+``rnea(q, qd, qdd)``      ``mj_rne``              yes           no        no
+``bias_forces(q, qd)``    ``qfrc_bias``           yes           no        no
+``mass_matrix(q)``        ``mj_fullM``            yes           yes       no
+``inverse_dynamics``      ``mj_inverse`` [1]_     yes           yes       yes
+========================  ======================  ============  ========  ==================
+
+.. [1] Without contacts, limits or frictionloss constraints. MuJoCo's ``frictionloss`` is a
+   soft constraint; the chain models it as Coulomb friction ``f tanh(qd / 0.01 rad/s)``.
+
+Frames: positions, rotations and Jacobians are in the model's world frame (the base is
+fixed in it); the Jacobian's rows are ``[linear velocity of the tip point; angular
+velocity]``, as ``mj_jacSite``'s ``jacp`` over ``jacr``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from regrasp._native import MAX_DOF, ComputedTorque, IkNotConverged, SerialChain
+
+__all__ = ["MAX_DOF", "ComputedTorque", "IkNotConverged", "SerialChain", "chain_dof_indices", "chain_from_mjcf"]
+
+_HINGE_OR_SLIDE = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+
+
+def _names(model: mujoco.MjModel, obj: mujoco.mjtObj, count: int) -> list[str]:
+    return [mujoco.mj_id2name(model, obj, i) or "" for i in range(count)]
+
+
+def chain_from_mjcf(model: mujoco.MjModel, base_body: str, tip_site: str) -> SerialChain:
+    """The serial chain of `model` from `base_body` to `tip_site`.
+
+    Every hinge and slide joint of the bodies below `base_body`, down to the body that
+    carries `tip_site`, becomes a joint of the chain, in order; ``chain.joint_names`` lists
+    them. Joint values are MuJoCo's ``qpos`` for those joints.
+
+    Raises ValueError when a body or site does not exist, when the site's body does not
+    descend from `base_body`, when the base moves with respect to the world, when a joint
+    on the path (or welded onto it) is a ball or free joint, or when the path has no joint
+    or more than :data:`MAX_DOF`.
+    """
+    if not isinstance(model, mujoco.MjModel):
+        raise TypeError(f"model must be a mujoco.MjModel, got {type(model).__name__}")
+    nj = model.njnt
+    types = model.jnt_type.astype(int)
+    hinge_or_slide = np.isin(types, _HINGE_OR_SLIDE)
+    qpos0 = np.where(hinge_or_slide, model.qpos0[model.jnt_qposadr], 0.0)
+    dof = model.jnt_dofadr
+    bodies = {
+        "name": _names(model, mujoco.mjtObj.mjOBJ_BODY, model.nbody),
+        "parent": model.body_parentid.astype(int).tolist(),
+        "pos": model.body_pos,
+        "quat": model.body_quat,
+        "ipos": model.body_ipos,
+        "iquat": model.body_iquat,
+        "mass": model.body_mass,
+        "inertia": model.body_inertia,
+    }
+    joints = {
+        "name": _names(model, mujoco.mjtObj.mjOBJ_JOINT, nj),
+        "type": types.tolist(),
+        "body": model.jnt_bodyid.astype(int).tolist(),
+        "pos": model.jnt_pos,
+        "axis": model.jnt_axis,
+        "qpos0": qpos0,
+        "range": model.jnt_range,
+        "limited": [bool(x) for x in model.jnt_limited],
+        "armature": model.dof_armature[dof],
+        "damping": model.dof_damping[dof],
+        "frictionloss": model.dof_frictionloss[dof],
+    }
+    sites = {
+        "name": _names(model, mujoco.mjtObj.mjOBJ_SITE, model.nsite),
+        "body": model.site_bodyid.astype(int).tolist(),
+        "pos": model.site_pos,
+        "quat": model.site_quat,
+    }
+    gravity_off = model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
+    gravity = np.zeros(3) if gravity_off else np.array(model.opt.gravity, dtype=float)
+    return SerialChain.from_mjcf_arrays(bodies, joints, sites, gravity, base_body, tip_site)
+
+
+def chain_dof_indices(model: mujoco.MjModel, chain: SerialChain) -> tuple[np.ndarray, np.ndarray]:
+    """``(qpos indices, dof indices)`` of the chain's joints in `model`, in chain order."""
+    ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in chain.joint_names]
+    return model.jnt_qposadr[ids].copy(), model.jnt_dofadr[ids].copy()
