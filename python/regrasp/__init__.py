@@ -5,5 +5,7 @@ The native core is :mod:`regrasp._native`; the public faces are the submodules
 """
 
 from regrasp._native import RegraspError, SingularConfiguration, __version__
+from regrasp._native import IkNotConverged
 
 __all__ = ["RegraspError", "SingularConfiguration", "__version__"]
+__all__ += ["IkNotConverged"]

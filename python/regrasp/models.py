@@ -19,7 +19,7 @@ What the dynamics calls include, compared with MuJoCo:
 ========================  ======================  ============  ========  ==================
 
 .. [1] Without contacts, limits or frictionloss constraints. MuJoCo's ``frictionloss`` is a
-   soft constraint; the chain models it as Coulomb friction ``f tanh(qd / 0.01 rad/s)``.
+   soft constraint; the chain models it as Coulomb friction ``f tanh(qd / 0.05 rad/s)``.
 
 Frames: positions, rotations and Jacobians are in the model's world frame (the base is
 fixed in it); the Jacobian's rows are ``[linear velocity of the tip point; angular

@@ -3,7 +3,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayDyn, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{
+    AllowTypeChange, PyArray1, PyArray2, PyArrayDyn, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -61,6 +64,19 @@ pub fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Jo
     }
     if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
         return Err(shape_error(name, n, &format!("{:?}", array.shape())));
+    }
+    if let Ok(array) = obj.cast::<PyUntypedArray>() {
+        // Another dtype (int, float32, ...): let numpy convert it, as np.asarray would.
+        if array.ndim() != 1 || array.len() != n {
+            return Err(shape_error(name, n, &format!("{:?}", array.shape())));
+        }
+        let converted: PyArrayLike1<'_, f64, AllowTypeChange> = obj
+            .extract()
+            .map_err(|_| PyTypeError::new_err(format!("{name} must hold floats, got dtype {}", array.dtype())))?;
+        for (slot, v) in out.iter_mut().zip(converted.as_array().iter()) {
+            *slot = *v;
+        }
+        return Ok(out);
     }
     if obj.is_instance_of::<PyString>() {
         return Err(PyTypeError::new_err(format!("{name} must be a sequence of {n} floats, got a str")));

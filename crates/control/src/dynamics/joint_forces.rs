@@ -12,7 +12,7 @@ use super::rnea::rnea_unchecked;
 
 /// Joint speed (rad/s or m/s) over which the Coulomb friction model ramps from 0 to
 /// ~76 % of its magnitude (tanh(1)).
-pub const COULOMB_VELOCITY: f64 = 0.01;
+pub const COULOMB_VELOCITY: f64 = 0.05;
 
 /// The smoothed sign of the Coulomb friction model.
 #[inline]
