@@ -19,9 +19,9 @@ fn arm() -> SerialChain {
     };
     let links = [
         mk(Matrix3::identity(), [0.0, 0.0, 0.1], 1.0),
-        mk(r(1.5707963267948966), [0.0, 0.0, 0.05], 0.8),
+        mk(r(std::f64::consts::FRAC_PI_2), [0.0, 0.0, 0.05], 0.8),
         mk(Matrix3::identity(), [0.3, 0.0, 0.0], 0.5),
-        mk(r(-1.5707963267948966), [0.2, 0.0, 0.0], 0.3),
+        mk(r(-std::f64::consts::FRAC_PI_2), [0.2, 0.0, 0.0], 0.3),
     ];
     SerialChain::new(&links, Matrix3::identity(), Vector3::new(0.1, 0.0, 0.0), Vector3::new(0.0, 0.0, -9.81)).unwrap()
 }

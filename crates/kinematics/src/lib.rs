@@ -9,6 +9,11 @@
 //!   [`PlanarFinger::rotate_in_place`]) and the singular theta2 for a given theta_f
 //!   ([`PlanarFinger::singular_theta2`]).
 //!
+//! * [`serial_chain`]: serial chains of revolute and prismatic joints (a 6-DoF arm) built
+//!   from an MJCF body tree: forward kinematics, geometric Jacobian, J̇q̇ and
+//!   damped-least-squares IK, plus the links' inertial parameters for the dynamics in
+//!   `regrasp-control`.
+//!
 //! Everything is f64, SI units and radians, on fixed-size nalgebra types: no call
 //! allocates or panics, and every fallible call returns a [`KinematicsError`].
 //!
