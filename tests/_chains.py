@@ -89,11 +89,18 @@ class Oracle:
 
 
 def mujoco_oracle(
-    model: mujoco.MjModel, chain: SerialChain, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, site: str
+    model: mujoco.MjModel,
+    chain: SerialChain,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    site: str,
+    rest: np.ndarray | None = None,
 ) -> Oracle:
+    """`rest` is the qpos of the joints off the chain (default qpos0)."""
     data = mujoco.MjData(model)
     qpos_i, dof_i = chain_dof_indices(model, chain)
-    data.qpos[:] = model.qpos0
+    data.qpos[:] = model.qpos0 if rest is None else rest
     data.qpos[qpos_i] = q
     data.qvel[:] = 0.0
     data.qvel[dof_i] = qd

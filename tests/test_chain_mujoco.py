@@ -15,14 +15,16 @@ from regrasp.plants import vx300s
 TOL = 1e-9
 
 
-def check_against_mujoco(model: mujoco.MjModel, chain, rng: np.random.Generator, site: str, states: int) -> float:
+def check_against_mujoco(
+    model: mujoco.MjModel, chain, rng: np.random.Generator, site: str, states: int, rest: np.ndarray | None = None
+) -> float:
     worst = 0.0
     n = chain.dof
     for _ in range(states):
         q = rng.uniform(-np.pi, np.pi, n)
         qd = rng.uniform(-3.0, 3.0, n)
         qdd = rng.uniform(-10.0, 10.0, n)
-        o = mujoco_oracle(model, chain, q, qd, qdd, site)
+        o = mujoco_oracle(model, chain, q, qd, qdd, site, rest)
         pos, rot = chain.forward_kinematics(q)
         errors = {
             "tip position": relative_error(pos, o.tip_pos),
@@ -44,7 +46,16 @@ def test_arm_agrees_with_mujoco() -> None:
     chain = chain_from_mjcf(model, vx300s.BASE_BODY, vx300s.TIP_SITE)
     assert chain.joint_names == list(vx300s.ARM_JOINTS)
     worst = check_against_mujoco(model, chain, np.random.default_rng(1), vx300s.TIP_SITE, states=50)
-    print(f"ViperX: worst relative error {worst:.1e}")
+    print(f"ViperX (fingers at qpos0): worst relative error {worst:.1e}")
+    # The plant's chain welds the fingers where the jaws are; MuJoCo with the jaws there.
+    plant = vx300s.Vx300s()
+    for opening in (vx300s.GRIPPER_OPEN, vx300s.GRIPPER_CLOSED):
+        rest = model.qpos0.copy()
+        rest[plant.finger_qpos], rest[plant.finger_qpos + 1] = opening, -opening
+        worst = check_against_mujoco(model, plant.chain(opening), np.random.default_rng(2), vx300s.TIP_SITE, 20, rest)
+        print(f"ViperX (jaws at {opening} m): worst relative error {worst:.1e}")
+    with pytest.raises(ValueError, match=r"qpos must have shape \(8,\), got \(3,\)"):
+        chain_from_mjcf(model, vx300s.BASE_BODY, vx300s.TIP_SITE, np.zeros(3))
 
 
 def test_one_hundred_random_chains_agree_with_mujoco() -> None:

@@ -26,6 +26,7 @@ fn joint(name: &str, kind: MjcfJointType, body: usize, axis: [f64; 3], losses: [
         pos: [0.0; 3],
         axis,
         qpos0: 0.0,
+        hold: 0.0,
         range: None,
         armature: losses[0],
         damping: losses[1],

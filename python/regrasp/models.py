@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from regrasp._native import MAX_DOF, ComputedTorque, IkNotConverged, SerialChain
 
@@ -42,12 +43,17 @@ def _names(model: mujoco.MjModel, obj: mujoco.mjtObj, count: int) -> list[str]:
     return [mujoco.mj_id2name(model, obj, i) or "" for i in range(count)]
 
 
-def chain_from_mjcf(model: mujoco.MjModel, base_body: str, tip_site: str) -> SerialChain:
+def chain_from_mjcf(
+    model: mujoco.MjModel, base_body: str, tip_site: str, qpos: npt.ArrayLike | None = None
+) -> SerialChain:
     """The serial chain of `model` from `base_body` to `tip_site`.
 
     Every hinge and slide joint of the bodies below `base_body`, down to the body that
     carries `tip_site`, becomes a joint of the chain, in order; ``chain.joint_names`` lists
-    them. Joint values are MuJoCo's ``qpos`` for those joints.
+    them. Joint values are MuJoCo's ``qpos`` for those joints. Subtrees off the path
+    (fingers) are welded to their link with their joints held at `qpos` (shape
+    ``(model.nq,)``; only off-path hinge and slide entries are read), by default
+    ``model.qpos0``.
 
     Raises ValueError when a body or site does not exist, when the site's body does not
     descend from `base_body`, when the base moves with respect to the world, when a joint
@@ -60,6 +66,13 @@ def chain_from_mjcf(model: mujoco.MjModel, base_body: str, tip_site: str) -> Ser
     types = model.jnt_type.astype(int)
     hinge_or_slide = np.isin(types, _HINGE_OR_SLIDE)
     qpos0 = np.where(hinge_or_slide, model.qpos0[model.jnt_qposadr], 0.0)
+    if qpos is None:
+        hold = qpos0
+    else:
+        held = np.asarray(qpos, dtype=float)
+        if held.shape != (model.nq,):
+            raise ValueError(f"qpos must have shape ({model.nq},), got {held.shape}")
+        hold = np.where(hinge_or_slide, held[model.jnt_qposadr], 0.0)
     dof = model.jnt_dofadr
     bodies = {
         "name": _names(model, mujoco.mjtObj.mjOBJ_BODY, model.nbody),
@@ -78,6 +91,7 @@ def chain_from_mjcf(model: mujoco.MjModel, base_body: str, tip_site: str) -> Ser
         "pos": model.jnt_pos,
         "axis": model.jnt_axis,
         "qpos0": qpos0,
+        "hold": hold,
         "range": model.jnt_range,
         "limited": [bool(x) for x in model.jnt_limited],
         "armature": model.dof_armature[dof],

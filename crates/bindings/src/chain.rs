@@ -198,6 +198,7 @@ fn tree_from_dicts(
     let body = indices(joints, "joints", "body", nj)?;
     let (jpos, axis) = (rows::<3>(joints, "joints", "pos", nj)?, rows::<3>(joints, "joints", "axis", nj)?);
     let qpos0 = column(joints, "joints", "qpos0", nj)?;
+    let hold = column(joints, "joints", "hold", nj)?;
     let range = rows::<2>(joints, "joints", "range", nj)?;
     let limited: Vec<bool> = item(joints, "joints", "limited")?.extract()?;
     if limited.len() != nj {
@@ -216,6 +217,7 @@ fn tree_from_dicts(
             pos: jpos[i],
             axis: axis[i],
             qpos0: qpos0[i],
+            hold: hold[i],
             range: limited[i].then_some(range[i]),
             armature: armature[i],
             damping: damping[i],

@@ -179,6 +179,7 @@ fn joint(name: &str, kind: MjcfJointType, body: usize) -> MjcfJoint {
         pos: [0.0, 0.0, 0.0],
         axis: [0.0, 1.0, 0.0],
         qpos0: 0.0,
+        hold: 0.0,
         range: None,
         armature: 0.1,
         damping: 0.2,

@@ -96,10 +96,14 @@ class Vx300s:
     def time(self) -> float:
         return float(self.data.time)
 
-    def chain(self) -> SerialChain:
-        """The true serial-chain model of the arm, base to the pinch site (the judge's and
-        the identification's reference, not the controller's model)."""
-        return chain_from_mjcf(self.model, BASE_BODY, TIP_SITE)
+    def chain(self, gripper: float = GRIPPER_OPEN) -> SerialChain:
+        """The true serial-chain model of the arm, base to the pinch site, the fingers
+        welded at the jaw position `gripper` (m): the judge's and the identification's
+        reference, not the controller's model."""
+        qpos = self.model.qpos0.copy()
+        qpos[self.finger_qpos] = gripper
+        qpos[self.finger_qpos + 1] = -gripper
+        return chain_from_mjcf(self.model, BASE_BODY, TIP_SITE, qpos)
 
     def reset(self, q: npt.ArrayLike = HOME, gripper: float = GRIPPER_OPEN) -> None:
         """Arm at rest at `q`, jaws at `gripper` (left-finger position, m)."""

@@ -6,8 +6,8 @@
 //! Every hinge or slide joint of the bodies strictly below the base, down to the tip
 //! site's body, becomes a link. Bodies on the path without a joint are welded into the
 //! link above them. Subtrees hanging off the path (a gripper's fingers, say) are welded
-//! too, rigidly, with their own hinge and slide joints held at `qpos0`: the chain's
-//! dynamics then equal MuJoCo's whenever those joints rest at `qpos0`.
+//! too, rigidly, with their own hinge and slide joints held at [`MjcfJoint::hold`]: the
+//! chain's dynamics then equal MuJoCo's whenever those joints rest there.
 
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 
@@ -70,9 +70,11 @@ pub struct MjcfJoint {
     /// Anchor and axis in the body frame.
     pub pos: [f64; 3],
     pub axis: [f64; 3],
-    /// Reference value (`qpos0`, the `ref` attribute): MuJoCo measures the joint from it,
-    /// and an off-path joint is held there.
+    /// Reference value (`qpos0`, the `ref` attribute): MuJoCo measures the joint from it.
     pub qpos0: f64,
+    /// The value (`qpos`) at which the joint is held when it is off the path and its
+    /// subtree is welded onto a link (a gripper's fingers); `qpos0` is MuJoCo's rest.
+    pub hold: f64,
     /// `Some([lower, upper])` for a limited joint.
     pub range: Option<[f64; 2]>,
     pub armature: f64,
@@ -224,7 +226,7 @@ impl MjcfTree {
     }
 
     /// Inertia of the subtree rooted at `body` (off the path), in the frame `pose` places
-    /// that body in; its joints are held at `qpos0`.
+    /// that body in; its joints are held at their `hold` values.
     fn subtree_inertia(&self, body: usize, pose: Pose) -> ChainResult<LinkInertia> {
         let mut pose = pose;
         for j in self.body_joints(body) {
@@ -235,7 +237,7 @@ impl MjcfTree {
                     kind: j.kind.name(),
                 });
             }
-            pose = pose.then(&Self::joint_motion(j, 0.0));
+            pose = pose.then(&Self::joint_motion(j, j.hold - j.qpos0));
         }
         let mut total = Self::body_inertia(&self.bodies[body]).transformed(&pose.rot, &pose.pos);
         for (child, b) in self.bodies.iter().enumerate().skip(body + 1) {
