@@ -60,6 +60,7 @@ def setup():
 def test_identification_error(setup) -> None:
     _, truth, prior, passes, validation = setup
     rows = [("prior (CAD, ±20 %)", prior)] + [(f"identified, pass {i + 1}", r.model) for i, r in enumerate(passes)]
+    rows.insert(-1, ("linear LS only, pass 2", truth.with_parameters(passes[-1].linear_parameters)))
     print("\nmodel                    torque error per joint (relative RMS)       H error  g error")
     errors = {}
     for name, model in rows:
@@ -77,6 +78,14 @@ def test_identification_error(setup) -> None:
     assert final.gravity < 0.06
     # The identified model is not the truth: H̃, C̃, g̃ differ from it.
     assert final.mass_matrix > 1e-3 and np.all(final.torque > 1e-4)
+    # Physically consistent: H̃ positive definite all over the workspace (the linear fit
+    # alone gives no such guarantee).
+    rng = np.random.default_rng(0)
+    linear = truth.with_parameters(passes[-1].linear_parameters)
+    worst = min(np.linalg.eigvalsh(passes[-1].model.mass_matrix(q)).min() for q in rng.uniform(-1.5, 1.5, (300, 6)))
+    worst_linear = min(np.linalg.eigvalsh(linear.mass_matrix(q)).min() for q in rng.uniform(-1.5, 1.5, (300, 6)))
+    print(f"smallest eigenvalue of H̃ over 300 configurations: {worst:.2e} (consistent fit), {worst_linear:.2e} (linear fit)")
+    assert worst > 0
 
 
 def test_computed_torque_tracking_on_a_throw(setup) -> None:
@@ -104,3 +113,19 @@ def test_identification_is_deterministic() -> None:
     a = idn.identify_on_plant(plant, prior, passes=1, duration=3.0, seed=2)[-1].parameters
     b = idn.identify_on_plant(vx300s.Vx300s(), prior, passes=1, duration=3.0, seed=2)[-1].parameters
     np.testing.assert_array_equal(a, b)
+
+
+def test_prior_is_a_consistent_rigid_body_model() -> None:
+    truth = vx300s.Vx300s().chain()
+    prior = idn.perturbed_prior(truth, relative_error=0.2, seed=3)
+    p, t = prior.parameters.reshape(6, 13), truth.parameters.reshape(6, 13)
+    ratio = p[:, 0] / t[:, 0]
+    assert np.all((ratio >= 0.8) & (ratio <= 1.2)) and np.any(np.abs(ratio - 1) > 0.01)
+    assert np.all(p[:, 10:] == 0.0)  # no armature, damping or friction known a priori
+    for row in p:
+        com = row[1:4] / row[0]
+        i_c = idn._symmetric(row[4:10]) - row[0] * idn._parallel_axis(com)
+        assert np.all(np.linalg.eigvalsh(i_c) > 0)
+    rng = np.random.default_rng(0)
+    for q in rng.uniform(-1, 1, (20, 6)):
+        assert np.all(np.linalg.eigvalsh(prior.mass_matrix(q)) > 0)

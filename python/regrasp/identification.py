@@ -247,14 +247,28 @@ def perturbed_prior(chain: SerialChain, *, relative_error: float = 0.2, seed: in
     for row in p:
         m = row[0]
         com = row[1:4] / m if m > 0 else np.zeros(3)
+        # Scale the inertia about the centre of mass, then move it (parallel axis), so
+        # that the prior stays a physically consistent rigid body.
+        i_o = _symmetric(row[4:10])
+        i_c = i_o - m * _parallel_axis(com)
         scale = 1.0 + rng.uniform(-relative_error, relative_error)
-        shift = rng.uniform(-0.01, 0.01, 3)
-        inertia = row[4:10] * scale
-        row[0] = m * scale
-        row[1:4] = row[0] * (com + shift)
-        row[4:10] = inertia
+        m_new, com_new = m * scale, com + rng.uniform(-0.01, 0.01, 3)
+        i_new = i_c * scale + m_new * _parallel_axis(com_new)
+        row[0] = m_new
+        row[1:4] = m_new * com_new
+        row[4:10] = [i_new[0, 0], i_new[1, 1], i_new[2, 2], i_new[0, 1], i_new[0, 2], i_new[1, 2]]
         row[10:13] = 0.0
     return chain.with_parameters(p.ravel())
+
+
+def _symmetric(v: Array) -> Array:
+    """The inertia matrix of ``[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]``."""
+    return np.array([[v[0], v[3], v[4]], [v[3], v[1], v[5]], [v[4], v[5], v[2]]])
+
+
+def _parallel_axis(c: Array) -> Array:
+    """``[c]^T [c]``: the inertia of a unit point mass at `c` about the origin."""
+    return float(c @ c) * np.eye(3) - np.outer(c, c)
 
 
 @dataclass(frozen=True)
@@ -264,7 +278,10 @@ class IdentificationResult:
     model:        the chain with the identified parameters (the controller's H̃, C̃, g̃).
     parameters:   the identified parameter vector (13 dof,), ``model.parameter_names``.
     prior:        the prior's parameters.
+    linear_parameters: the unconstrained linear least-squares solution (equal to
+                  ``parameters`` when the fit was not asked to be physically consistent).
     residual_rms: RMS of the fit's torque residual per joint (N m).
+    linear_residual_rms: the same for ``linear_parameters``.
     rank:         numerical rank of the stacked regressor (how many parameter
                   combinations the data determines; the ridge fixes the rest).
     samples:      number of samples used.
@@ -273,13 +290,15 @@ class IdentificationResult:
     model: SerialChain
     parameters: Array
     prior: Array
+    linear_parameters: Array
     residual_rms: Array
+    linear_residual_rms: Array
     rank: int
     samples: int
 
 
 def identify(
-    prior: SerialChain, data: ExcitationData, *, ridge: float = 1e-4
+    prior: SerialChain, data: ExcitationData, *, ridge: float = 1e-4, physically_consistent: bool = True
 ) -> IdentificationResult:
     """Least-squares fit of the chain's dynamic parameters to `data`.
 
@@ -287,6 +306,14 @@ def identify(
     the joint rows weighted by the torque spread ``s_j`` of each joint, and ``D``
     normalising each parameter by its typical size, so that the data decides what it
     determines and the prior the rest.
+
+    The linear least-squares solution can be physically inconsistent (a link with an
+    inertia no mass distribution has, a negative armature), which can make H̃ indefinite
+    somewhere in the workspace. With `physically_consistent` (the default) the same
+    objective is then minimised over consistent parameters only: each link's 4x4
+    pseudo-inertia in log-Cholesky form and squared joint parameters (Wensing, Kim and
+    Slotine 2017; Rucker and Wensing 2022), by Levenberg-Marquardt from the projected
+    linear solution, so that H̃ is positive definite everywhere.
     """
     n = prior.dof
     samples = data.q.shape[0]
@@ -304,17 +331,111 @@ def identify(
     d = np.sqrt(ridge * samples) / size
     a_aug = np.vstack([a, np.diag(d)])
     b_aug = np.concatenate([b, d * p0])
-    p, *_ = np.linalg.lstsq(a_aug, b_aug, rcond=None)
+    linear, *_ = np.linalg.lstsq(a_aug, b_aug, rcond=None)
     rank = int(np.linalg.matrix_rank(a, tol=1e-8 * np.linalg.norm(a, 2)))
+    p = _consistent_fit(a_aug.T @ a_aug, a_aug.T @ b_aug, linear, n) if physically_consistent else linear
     residual = (rows @ p - tau).reshape(samples, n)
+    linear_residual = (rows @ linear - tau).reshape(samples, n)
     return IdentificationResult(
         model=prior.with_parameters(p),
         parameters=p,
         prior=p0,
+        linear_parameters=linear,
         residual_rms=np.sqrt((residual**2).mean(axis=0)),
+        linear_residual_rms=np.sqrt((linear_residual**2).mean(axis=0)),
         rank=rank,
         samples=samples,
     )
+
+
+def _pseudo_inertia(v: Array) -> Array:
+    """The 4x4 pseudo-inertia [[Σ, h], [hᵀ, m]], Σ = tr(I)/2 1 - I, of one link's ten
+    inertial parameters; the link is physically consistent iff it is positive definite."""
+    i_o = _symmetric(v[4:10])
+    j = np.zeros((4, 4))
+    j[:3, :3] = 0.5 * np.trace(i_o) * np.eye(3) - i_o
+    j[:3, 3] = j[3, :3] = v[1:4]
+    j[3, 3] = v[0]
+    return j
+
+
+def _from_pseudo_inertia(j: Array) -> Array:
+    sigma = j[:3, :3]
+    i_o = np.trace(sigma) * np.eye(3) - sigma
+    return np.array([j[3, 3], *j[:3, 3], i_o[0, 0], i_o[1, 1], i_o[2, 2], i_o[0, 1], i_o[0, 2], i_o[1, 2]])
+
+
+_UPPER = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+_EXCHANGE = np.eye(4)[::-1]
+
+
+def _link_from_theta(theta: Array) -> Array:
+    """Ten inertial parameters of J = U Uᵀ, U upper triangular with diagonal exp(theta[:4])."""
+    u = np.diag(np.exp(theta[:4]))
+    for k, (r, c) in enumerate(_UPPER):
+        u[r, c] = theta[4 + k]
+    return _from_pseudo_inertia(u @ u.T)
+
+
+def _theta_from_link(v: Array, floor: float = 1e-9) -> Array:
+    """The log-Cholesky coordinates of the consistent link nearest to `v` (eigenvalues of
+    its pseudo-inertia clipped to `floor`)."""
+    vals, vecs = np.linalg.eigh(_pseudo_inertia(v))
+    j = (vecs * np.maximum(vals, floor)) @ vecs.T
+    lower = np.linalg.cholesky(_EXCHANGE @ j @ _EXCHANGE)
+    u = _EXCHANGE @ lower @ _EXCHANGE  # upper triangular, J = U Uᵀ
+    return np.concatenate([np.log(np.diag(u)), [u[r, c] for r, c in _UPPER]])
+
+
+def _link_params(t: Array) -> Array:
+    """One link's 13 parameters from its 13 coordinates (10 log-Cholesky, 3 square roots)."""
+    return np.concatenate([_link_from_theta(t[:10]), t[10:] ** 2])
+
+
+def _params_from_theta(theta: Array, n: int) -> Array:
+    return np.concatenate([_link_params(theta[13 * i : 13 * (i + 1)]) for i in range(n)])
+
+
+def _consistent_fit(normal: Array, rhs: Array, start: Array, n: int, iterations: int = 100) -> Array:
+    """Minimise ½ pᵀ normal p - rhsᵀ p over consistent p = π(θ) by Levenberg-Marquardt."""
+    theta = np.concatenate(
+        [
+            np.concatenate([_theta_from_link(start[13 * i : 13 * i + 10]), np.sqrt(np.maximum(start[13 * i + 10 : 13 * (i + 1)], 1e-8))])
+            for i in range(n)
+        ]
+    )
+
+    def cost(p: Array) -> float:
+        c = float(0.5 * p @ normal @ p - rhs @ p)
+        return c if np.isfinite(c) else np.inf
+
+    p = _params_from_theta(theta, n)
+    f = cost(p)
+    mu, h = 1e-3, 1e-7
+    eye = np.eye(13)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for _ in range(iterations):
+            jac = np.zeros((13 * n, 13 * n))  # dπ/dθ is block diagonal: one block per link
+            for i in range(n):
+                t = theta[13 * i : 13 * (i + 1)]
+                for k in range(13):
+                    jac[13 * i : 13 * (i + 1), 13 * i + k] = (_link_params(t + h * eye[k]) - _link_params(t - h * eye[k])) / (2 * h)
+            grad = jac.T @ (normal @ p - rhs)
+            hess = jac.T @ normal @ jac
+            while True:
+                step = np.linalg.solve(hess + mu * np.diag(np.diag(hess) + 1e-12), -grad)
+                trial = _params_from_theta(theta + step, n)
+                f_trial = cost(trial)
+                if f_trial < f:
+                    theta, p, improvement, f = theta + step, trial, f - f_trial, f_trial
+                    mu = max(mu / 3.0, 1e-9)
+                    break
+                mu *= 10.0
+                if mu > 1e12:
+                    return p
+            if improvement <= 1e-10 * abs(f):
+                break
+    return p
 
 
 @dataclass(frozen=True)
