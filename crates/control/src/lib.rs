@@ -5,6 +5,8 @@
 //! * [`dynamics`]: RNEA, CRBA mass matrix, bias forces, joint losses and the
 //!   inertial-parameter regressor of a serial chain.
 //! * [`computed_torque`]: the computed-torque law of seed 001 (eq. 2) with torque limits.
+//! * [`throwcatch`]: seed 001's throw-and-catch regrasp: Algorithm 1, vision feedback
+//!   and its phase machine over the computed-torque law.
 //!
 //! Controllers follow one interface, after ros2_control and robosuite: construct from a
 //! validated config, `reset`, then `update(t, measurements) -> command` each tick.
@@ -16,6 +18,7 @@ mod error;
 pub mod inhand;
 mod joint_servo;
 mod rate_estimator;
+pub mod throwcatch;
 
 pub use error::{ControlError, Result, in_range, measured, non_negative, positive};
 pub use joint_servo::{JointServo, ServoGains};

@@ -1,0 +1,56 @@
+//! The error type of the throw-and-catch strategy: its configuration, its planner and
+//! its controller. Every variant a control tick can return holds numbers and static
+//! names only, so returning one never allocates.
+
+use regrasp_kinematics::serial_chain::ChainError;
+
+use crate::ControlError;
+use crate::dynamics::DynamicsError;
+
+/// Why a throw could not be configured, planned or executed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ThrowCatchError {
+    /// A configuration value outside its allowed range, or a bad measurement / time.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// From the arm's model: a NaN state, an unusable parameter, ...
+    #[error(transparent)]
+    Chain(#[from] ChainError),
+    /// From the dynamics or the computed-torque law.
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    /// Inverse kinematics could not reach a point of the end-effector trajectory.
+    #[error(
+        "the end-effector trajectory is out of reach at t = {t:.4} s after the throw starts: inverse \
+         kinematics stopped at residual {residual:.3e} (outside the workspace or the joint ranges)"
+    )]
+    Unreachable { t: f64, residual: f64 },
+    /// The Jacobian is (nearly) singular on the trajectory: J† would ask for huge rates.
+    #[error(
+        "the arm is singular at t = {t:.4} s after the throw starts: the smallest singular value of \
+         the Jacobian is {sigma_min:.3e}, below singular_threshold = {threshold:.3e}"
+    )]
+    Singular { t: f64, sigma_min: f64, threshold: f64 },
+    /// The controller's model says the plan needs more torque than a motor has.
+    #[error(
+        "the plan needs {torque:.2} N m at joint index {joint} at t = {t:.4} s after the throw starts, more \
+         than torque_margin x torque_limit = {allowed:.2} N m (by the controller's model): throw \
+         slower or closer to the arm"
+    )]
+    TorqueInfeasible { joint: usize, t: f64, torque: f64, allowed: f64 },
+    /// A joint rate of the plan exceeds the configured limit.
+    #[error("the plan moves joint index {joint} at {speed:.2} rad/s at t = {t:.4} s, above max_joint_speed = {limit:.2} rad/s")]
+    SpeedInfeasible { joint: usize, t: f64, speed: f64, limit: f64 },
+    /// A rotation that must be about the gripper's jaw axis is not.
+    #[error("{name} must be a rotation about the jaw axis (the gripper's y axis); its off-axis part is {off_axis:.3e} rad")]
+    NotAboutJawAxis { name: &'static str, off_axis: f64 },
+    /// The plan holds more samples than the controller preallocated.
+    #[error("the plan needs {needed} samples, more than the {capacity} preallocated at construction")]
+    PlanTooLong { needed: usize, capacity: usize },
+    /// A call that needs a finished plan came before planning ended.
+    #[error("no plan yet: the controller is still {phase}")]
+    NoPlan { phase: &'static str },
+}
+
+/// Result alias of the throw-and-catch module.
+pub type ThrowCatchResult<T> = core::result::Result<T, ThrowCatchError>;

@@ -1,0 +1,41 @@
+//! Dynamic regrasping by throwing the object straight up and catching it at the apex,
+//! with asynchronous vision feedback (seed 001).
+//!
+//! * [`trajectory`]: `ee_traj` of Algorithm 1, the object's planned trajectory (throw,
+//!   free flight [`ballistic`]) and the end effector's for the throw and the catch with
+//!   the desired grasp change ([`grasp`]), from quintic segments ([`quintic`]).
+//! * [`planner`]: Algorithm 1, IK per step, `q̇_d = J† v`, `q̈_d = J† (a - J̇ q̇_d)`, checked
+//!   for reach, singularity, joint rates and torques, written incrementally into
+//!   preallocated storage.
+//! * [`refinement`]: `e_throw` of section III-C and the iterative residual update of the
+//!   throw in x and z translation and rotation about y ([`frame`]: the throw frame).
+//! * [`controller`]: the phase machine (observe, plan, throw, catch, hold) over the
+//!   computed-torque law, fed by encoders and camera estimates ([`measurements`]).
+
+pub mod ballistic;
+pub mod config;
+pub mod controller;
+mod error;
+pub mod frame;
+pub mod grasp;
+pub mod measurements;
+pub mod phase;
+pub mod planner;
+pub mod pose_average;
+pub mod quintic;
+pub mod refinement;
+pub mod trajectory;
+
+pub use ballistic::{BallisticFlight, BodyState};
+pub use config::ThrowCatchConfig;
+pub use controller::{ThrowCatchController, ThrowCatchDiagnostics};
+pub use error::{ThrowCatchError, ThrowCatchResult};
+pub use frame::ThrowFrame;
+pub use grasp::GraspChange;
+pub use measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
+pub use phase::Phase;
+pub use planner::{JointPlan, PlanOptions, PlanSample, PlanStats, Planner, plan_all, samples_needed};
+pub use pose_average::PoseAverage;
+pub use quintic::{Kinematic, Quintic};
+pub use refinement::{RefinementOptions, ThrowError, ThrowResidual};
+pub use trajectory::{ThrowCatchTrajectory, TrajectoryInput};

@@ -1,0 +1,58 @@
+//! A whole throw through the controller (observing, planning inside the loop, throwing,
+//! catching, holding) never touches the heap after construction: counted by a
+//! per-thread global allocator wrapper.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+#[path = "common/throw.rs"]
+mod common;
+
+use common::*;
+use regrasp_control::throwcatch::*;
+use regrasp_kinematics::serial_chain::JointVector;
+
+struct Counting;
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn a_whole_throw_does_not_allocate() {
+    let chain = arm();
+    let q0 = start_joints(&chain);
+    let mut controller = ThrowCatchController::new(chain, ThrowCatchConfig::default()).unwrap();
+    let (p, r) = chain.forward_kinematics(&q0).unwrap();
+    let object = iso(p, unit(&r)) * object_in_gripper();
+    let (mut q, mut qd) = (q0, JointVector::zeros());
+    let mut phases = 0u32;
+    let before = ALLOCATIONS.with(Cell::get);
+    controller.reset(0, &q0).unwrap();
+    for k in 0..900i64 {
+        let t = k * 1_000_000;
+        let exposed = t - t % 33_333_333;
+        let camera = (t >= 50_000_000).then_some(PoseEstimate { t_ns: exposed, pose: object });
+        let cmd = controller.update(t, &ThrowCatchMeasurements { q, qd, camera }).unwrap();
+        phases |= 1 << (cmd.phase as u8);
+        q = cmd.reference.q;
+        qd = cmd.reference.qd;
+    }
+    let e = controller.throw_error();
+    let after = ALLOCATIONS.with(Cell::get);
+    assert_eq!(phases, 0b11111, "every phase but fault ran");
+    assert!(e.is_some());
+    assert_eq!(after - before, 0, "{} allocations during the throw", after - before);
+}
