@@ -24,6 +24,10 @@ __all__ = [
     "StopLoop",
     "TaskFault",
     "rtloop_reference_loop",
+    "PlanInfeasible",
+    "ThrowCatchController",
+    "refine_residual",
+    "throw_error",
 ]
 
 __version__: str
@@ -355,3 +359,86 @@ class ComputedTorque:
     def command(
         self, q: _Vector, qd: _Vector, q_des: _Vector, qd_des: _Vector, qdd_des: _Vector
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+
+# ---- throw and catch (seed 001) ------------------------------------------------------
+
+_Pose = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
+"""``(position (3,), quaternion (4,) w x y z)``."""
+_PoseIn = tuple[_Vector, _Vector]
+
+class PlanInfeasible(RegraspError):
+    """Algorithm 1 cannot plan this throw on this arm: out of reach, through a
+    singularity, or beyond its motors' rates or torques."""
+
+@final
+class ThrowCatchController:
+    """The throw-and-catch controller of seed 001 (observe, plan, throw, catch, hold), in Rust."""
+
+    PHASES: ClassVar[list[str]]
+    def __new__(
+        cls,
+        model: SerialChain,
+        *,
+        release_position: _Vector | None = None,
+        vertical_speed: float | None = None,
+        throw_duration: float | None = None,
+        grasp_change: tuple[float, float, float] | None = None,
+        residual: tuple[float, float, float] | None = None,
+        max_residual_translation: float | None = None,
+        max_residual_pitch: float | None = None,
+        kp: _Vector | None = None,
+        kd: _Vector | None = None,
+        torque_limit: _Vector | None = None,
+        torque_margin: float | None = None,
+        max_joint_speed: float | None = None,
+        singular_threshold: float | None = None,
+        open_lead: float | None = None,
+        close_lead: float | None = None,
+        grip_closed: float | None = None,
+        grip_open: float | None = None,
+        observe_time: float | None = None,
+        start_frames: int | None = None,
+        samples_per_tick: int | None = None,
+        period_ns: int | None = None,
+    ) -> ThrowCatchController: ...
+    @classmethod
+    def defaults(cls) -> dict[str, object]: ...
+    def reset(self, t_ns: int, q: _Vector) -> None: ...
+    def update(
+        self, t_ns: int, q: _Vector, qd: _Vector, camera: tuple[int, _Vector, _Vector] | None = None
+    ) -> tuple[npt.NDArray[np.float64], float]: ...
+    @property
+    def phase(self) -> Literal["observing", "planning", "throwing", "catching", "holding", "fault"]: ...
+    @property
+    def phase_index(self) -> int: ...
+    @property
+    def reference(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def diagnostics(self) -> dict[str, object]: ...
+    def plan(self) -> dict[str, object] | None: ...
+    def preview(self, q_start: _Vector, position: _Vector, quaternion: _Vector) -> dict[str, object]: ...
+    @property
+    def start_estimate(self) -> _Pose | None: ...
+    @property
+    def apex_estimate(self) -> tuple[int, npt.NDArray[np.float64], npt.NDArray[np.float64]] | None: ...
+    def throw_error(self) -> dict[str, object] | None: ...
+
+def throw_error(
+    start: _PoseIn,
+    apex: _PoseIn,
+    desired_start: _PoseIn,
+    desired_apex: _PoseIn,
+    *,
+    jaw_axis: _Vector | None = None,
+    gravity: _Vector | None = None,
+) -> dict[str, object]:
+    """e_throw of seed 001, section III-C, read in the throw frame."""
+
+def refine_residual(
+    residual: tuple[float, float, float],
+    error: tuple[float, float, float],
+    *,
+    gain: float = 0.7,
+    max_translation: float = 0.05,
+    max_pitch: float = 0.35,
+) -> tuple[float, float, float]:
+    """The residual update of the throw: residual + gain * error, clipped."""

@@ -8,6 +8,7 @@ mod errors;
 mod inhand;
 mod kinematics;
 mod rtloop;
+mod throwcatch;
 
 use pyo3::prelude::*;
 
@@ -24,6 +25,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rtloop::register(m)?;
     chain::register(m)?;
     computed_torque::register(m)?;
+    throwcatch::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }

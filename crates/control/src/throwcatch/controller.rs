@@ -28,7 +28,7 @@ use crate::throwcatch::config::ThrowCatchConfig;
 use crate::throwcatch::error::{ThrowCatchError, ThrowCatchResult};
 use crate::throwcatch::measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
 use crate::throwcatch::phase::Phase;
-use crate::throwcatch::planner::{JointPlan, PlanSample, Planner};
+use crate::throwcatch::planner::{JointPlan, PlanSample, Planner, plan_all};
 use crate::throwcatch::pose_average::PoseAverage;
 use crate::throwcatch::refinement::ThrowError;
 use crate::throwcatch::trajectory::{ThrowCatchTrajectory, TrajectoryInput};
@@ -347,17 +347,17 @@ impl ThrowCatchController {
         }
     }
 
-    fn start_planning(&mut self, t_ns: i64) -> ThrowCatchResult<()> {
-        let object_start = self.start.mean().ok_or(ThrowCatchError::NoPlan { phase: "observing" })?;
-        let q_start = self.q_sum / self.q_count as f64;
-        let (position, rotation) = self.model.forward_kinematics(&q_start)?;
+    /// The trajectories this controller would plan for an object at `object_start` held
+    /// by the arm at joints `q_start`.
+    pub fn trajectory_for(&self, object_start: &Isometry3<f64>, q_start: &JointVector) -> ThrowCatchResult<ThrowCatchTrajectory> {
+        let (position, rotation) = self.model.forward_kinematics(q_start)?;
         let ee_start = Isometry3::from_parts(
             Translation3::from(position),
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation)),
         );
         let c = &self.config;
-        let trajectory = ThrowCatchTrajectory::new(TrajectoryInput {
-            object_start,
+        Ok(ThrowCatchTrajectory::new(TrajectoryInput {
+            object_start: *object_start,
             ee_start,
             release_position: c.release_position,
             vertical_speed: c.vertical_speed,
@@ -365,7 +365,25 @@ impl ThrowCatchController {
             grasp_change: c.grasp_change,
             residual: c.residual,
             gravity: self.model.gravity(),
-        })?;
+        })?)
+    }
+
+    /// Plans a throw from `q_start` with the object at `object_start` outside the loop
+    /// (allocates its own plan; the controller's state is untouched): a preview of what
+    /// the controller would run.
+    pub fn preview(&self, object_start: &Isometry3<f64>, q_start: &JointVector) -> ThrowCatchResult<(ThrowCatchTrajectory, JointPlan)> {
+        self.model.check_state("q_start", q_start)?;
+        let trajectory = self.trajectory_for(object_start, q_start)?;
+        let mut plan = JointPlan::with_capacity(self.plan.capacity());
+        plan_all(trajectory, self.config.plan_options(), q_start, &self.model, &mut plan)?;
+        Ok((trajectory, plan))
+    }
+
+    fn start_planning(&mut self, t_ns: i64) -> ThrowCatchResult<()> {
+        let object_start = self.start.mean().ok_or(ThrowCatchError::NoPlan { phase: "observing" })?;
+        let q_start = self.q_sum / self.q_count as f64;
+        let trajectory = self.trajectory_for(&object_start, &q_start)?;
+        let c = &self.config;
         self.start_estimate = Some(object_start);
         self.planner = Some(Planner::new(trajectory, c.plan_options(), &q_start, &self.model, &mut self.plan)?);
         self.reference = PlanSample::at_rest(q_start);
