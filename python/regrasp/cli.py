@@ -3,11 +3,13 @@
     regrasp singularity                 where seed 000's rolling IK is singular (Fig. 13)
     regrasp run inhand [options]        seed 000's 60 regraspings: Table 3, Figs. 6-8, 14
     regrasp sweep camera [options]      in-hand success against camera rate and latency
+    regrasp run throwcatch [options]    seed 001: throw, refine from the camera, catch at the apex
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -124,6 +126,72 @@ def _sweep_camera(args: argparse.Namespace) -> int:
     return 0
 
 
+_SHORT = {"drift_x": "dx", "short_z": "sz", "over_z": "oz", "rotation": "rot", "dropped": "drop", "grasp": "gr", "plan": "plan"}
+
+
+def _load_throwcatch(args: argparse.Namespace):
+    from regrasp.experiments.config_errors import load_toml, validate
+    from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+
+    text = None
+    if args.config:
+        experiment, text = load_toml(ThrowCatchExperiment, args.config)
+    else:
+        experiment = ThrowCatchExperiment()
+    data = experiment.model_dump()
+    if args.seed is not None:
+        data["seed"] = args.seed
+    if args.iterations is not None:
+        data["refinement"] = {**data["refinement"], "iterations": args.iterations}
+    if args.trials is not None:
+        data["evaluation_trials"] = args.trials
+    return validate(ThrowCatchExperiment, data), text
+
+
+def _run_throwcatch(args: argparse.Namespace) -> int:
+    from regrasp.experiments.throwcatch import campaign, report
+
+    experiment, text = _load_throwcatch(args)
+    out = Path(args.out)
+    n = campaign.expected_trials(experiment)
+    print(f"Throw and catch (seed 001): {len(experiment.objects)} objects, {experiment.refinement.iterations} "
+          f"refinement iterations, {experiment.evaluation_trials} evaluation throws each; {n} trials, "
+          f"seed {experiment.seed}, results in {out}")  # fmt: skip
+    start = time.perf_counter()
+    store = campaign.run(experiment, out, workers=args.workers, progress=not args.quiet, config_text=text)
+    wall = time.perf_counter() - start
+    summary = json.loads((out / "summary.json").read_text())
+    iterations = experiment.refinement.iterations
+    rows = []
+    for name, o in summary["objects"].items():
+        marks = ["ok" if ok else _SHORT.get(f, f or "?") for ok, f in zip(o["success_per_iteration"], o["failure_per_iteration"])]
+        ev = o["evaluation"]
+        rate = f"{100 * ev['success_rate']:.0f}% ({ev['successes']}/{ev['trials']})" if ev["trials"] else "-"
+        rows.append([name, *marks, str(o["iterations_to_converge"] or "-"), rate])
+    header = ["object", *[str(k + 1) for k in range(iterations)], "conv.", "after"]
+    _print_table("Catch per refinement iteration; success after convergence (randomised grasps)", header, rows)
+    print("failures (Fig. 4): " + ", ".join(f"{v} {k}" for k, v in _SHORT.items()))
+    rate = summary["success_rate_after_convergence"]
+    print(f"success rate after convergence: {100 * rate:.1f}%" if rate is not None else "no evaluation throws")
+    if summary["tracking"]:
+        header = ["object", "model", "max |q - q_d| [rad]", "worst joint", "caught"]
+        rows = []
+        for name, models in summary["tracking"].items():
+            for model, d in models.items():
+                worst = max(d["per_joint"], key=lambda j: d["per_joint"][j])
+                rows.append([name, model, f"{d['max_joint_error']:.4f}", worst, "yes" if d["success"] else "no"])
+        _print_table("Computed-torque tracking of one throw, object in hand (the residual learned with the identified model)", header, rows)
+    e = summary["identification"]["errors"]
+    print("identified model: torque error per joint (relative RMS) "
+          + " ".join(f"{x:.3f}" for x in e["torque_rel_rms"])
+          + f", H error {e['mass_matrix_rel']:.3f}, g error {e['gravity_rel']:.3f}")  # fmt: skip
+    figures = [*report.plot_trajectories(store, experiment), *report.plot_tracking(store, experiment),
+               report.plot_refinement(store, experiment, summary)]  # fmt: skip
+    print(f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
+          + ", ".join(p.name for p in figures))  # fmt: skip
+    return 0 if summary["trials"] == summary["expected_trials"] else 1
+
+
 def _common(p: argparse.ArgumentParser, out: str) -> None:
     p.add_argument("--out", default=out, help="run directory (default: %(default)s); rerun to resume")
     p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's, 0)")
@@ -147,6 +215,16 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p, "runs/inhand")
     p.add_argument("--video", action="store_true", help="also render the first trial to MP4 (headless GL)")
     p.set_defaults(func=_run_inhand)
+
+    p = run.add_parser("throwcatch", help="seed 001: throw up, refine from a slow camera, catch at the apex")
+    p.add_argument("--out", default="runs/throwcatch", help="run directory (default: %(default)s); rerun to resume")
+    p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's, 0)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--config", default=None, help="TOML file replacing the objects, throw, camera, ...")
+    p.add_argument("--iterations", type=int, default=None, help="refinement iterations per object (default 10)")
+    p.add_argument("--trials", type=int, default=None, help="evaluation throws per object after refinement (default 20)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run_throwcatch)
 
     sweep = sub.add_parser("sweep", help="parameter sweeps").add_subparsers(dest="sweep", required=True)
     p = sweep.add_parser("camera", help="in-hand success against camera rate and latency")

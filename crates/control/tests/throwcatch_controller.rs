@@ -84,12 +84,13 @@ fn phases_follow_the_plan_and_the_jaws_its_instants() {
     assert_eq!(d.phase_start_ns[Phase::Catching as usize], d.release_ns);
     let flight = (config.vertical_speed / 9.81 * 1e9).round() as i64;
     assert_eq!(d.apex_ns, d.release_ns + flight);
-    // Jaws: closed, open 4 ms before the release, closed 20 ms before the apex.
+    // Jaws: closed, open 4 ms before the release, closed close_lead before the apex.
     assert_eq!(r.gripper[0].1, config.grip_closed);
     assert_eq!(r.gripper[1], (d.release_ns - 4 * PERIOD, config.grip_open));
     let close_at = r.gripper[2].0;
+    let lead = (config.close_lead * 1e9).round() as i64;
     assert_eq!(r.gripper[2].1, config.grip_closed);
-    assert!(close_at >= d.apex_ns - 20 * PERIOD && close_at < d.apex_ns - 19 * PERIOD, "{close_at}");
+    assert!(close_at >= d.apex_ns - lead && close_at < d.apex_ns - lead + PERIOD, "{close_at}");
     assert_eq!(r.gripper.len(), 3);
     assert_eq!((d.open_command_ns, d.close_command_ns), (r.gripper[1].0, close_at));
     // Perfect tracking one tick late: the controller's view of its error is one tick of motion.

@@ -76,7 +76,7 @@ impl Default for ThrowCatchConfig {
             max_joint_speed: 12.0,
             singular_threshold: 0.02,
             open_lead: 0.0,
-            close_lead: 0.02,
+            close_lead: 0.035,
             grip_closed: 0.021,
             grip_open: 0.057,
             observe_time: 0.1,

@@ -1,0 +1,267 @@
+"""The campaign of seed 001: identify the arm, refine the throw per object from the
+camera, then evaluate the converged throw over randomised initial grasps.
+
+1. :func:`identify`: the controller's model of the arm, fitted to excitation data from
+   a perturbed CAD prior (``regrasp.identification``), once per campaign and kept in the
+   run directory (``identified_model.json``).
+2. Refinement: per object, ``refinement.iterations`` throws in sequence; throw k aims
+   with the residual that the vision errors of throws 0..k-1 built (:mod:`.vision`). The
+   objects' sequences run side by side, one round per iteration.
+3. Evaluation: ``evaluation_trials`` throws per object with the final residual and a
+   randomised initial grasp.
+4. Tracking check: one throw per object with the identified model and the same throw
+   (same seed: same grasp and noise) with the true model.
+
+Rows are keyed by ``object``, ``stage`` (refine, evaluate, tracking), ``iteration`` and
+``model``. Every trial's seed comes from the campaign seed and its index, so results do
+not depend on the number of workers, and an interrupted campaign resumes: the residuals
+of earlier rounds are rebuilt from their stored vision errors.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from regrasp import identification as idn
+from regrasp.campaign import RunStore, TrialSpec, run_campaign
+from regrasp.campaign.store import StoredTrial
+from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.trial import run_trial
+from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
+from regrasp.experiments.trial import trial_seed
+from regrasp.models import ComputedTorque
+from regrasp.plants import vx300s
+
+KEY_COLUMNS = ("object", "stage", "iteration", "model")
+METRIC_COLUMNS = (
+    "held", "grasp_err_x", "grasp_err_z", "grasp_err_pitch_deg",
+    "flight_err_x", "flight_err_y", "flight_err_z", "flight_err_pitch_deg",
+    "force_left_n", "force_right_n", "release_s", "apex_s", "max_joint_error", "max_torque_ratio",
+    *(f"joint_error_{j}" for j in vx300s.ARM_JOINTS),
+    "vision_ex", "vision_ez", "vision_epitch", "residual_x", "residual_z", "residual_pitch",
+    "grasp0_x", "grasp0_z", "grasp0_pitch_deg", "plan_torque_ratio", "saturated_ticks", "fault",
+)  # fmt: skip
+MODEL_FILE = "identified_model.json"
+
+
+# ----- the controller's model ------------------------------------------------------
+def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[str, Any]:
+    """The identified parameters and the identification's errors against the truth (and
+    the prior's, for comparison); read from ``out/identified_model.json`` when present."""
+    path = None if out is None else Path(out) / MODEL_FILE
+    spec = experiment.identification.model_dump(mode="json")
+    if path is not None and path.exists():
+        stored = json.loads(path.read_text())
+        if stored.get("identification") == spec:
+            return stored
+    plant = vx300s.Vx300s()
+    truth = plant.chain()
+    s = experiment.identification
+    prior = idn.perturbed_prior(truth, relative_error=s.prior_relative_error, seed=s.prior_seed)
+    passes = idn.identify_on_plant(plant, prior, passes=s.passes, duration=s.duration, seed=s.seed)
+    model = passes[-1].model
+    # Fresh validation data (another excitation, tracked with the true model).
+    reference = idn.excitation_trajectory(
+        truth, idn.EXCITATION_CENTER, duration=10.0, base_frequency=0.2, max_speed=3.0, amplitude=0.7, seed=5
+    )
+    gains = np.full(6, 1600.0)
+    run = idn.track(plant, ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS), reference,
+                    idn.JointEncoders(seed=5))  # fmt: skip
+    validation = idn.ExcitationData.from_tracking(run, half_window=30)
+
+    def errors(chain: Any) -> dict[str, Any]:
+        e = idn.identification_error(truth, chain, validation)
+        return {"torque_rel_rms": e.torque.tolist(), "mass_matrix_rel": e.mass_matrix, "gravity_rel": e.gravity}
+
+    result = {
+        "identification": spec,
+        "parameters": passes[-1].parameters.tolist(),
+        "prior_parameters": prior.parameters.tolist(),
+        "errors": errors(model),
+        "prior_errors": errors(prior),
+        "rank": passes[-1].rank,
+        "samples": passes[-1].samples,
+    }
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def _parameters(experiment: ThrowCatchExperiment, model: dict[str, Any], which: str) -> tuple[float, ...] | None:
+    if which == "true":
+        return None
+    return tuple(model["parameters"] if which == "identified" else model["prior_parameters"])
+
+
+# ----- the trials ------------------------------------------------------------------
+def _refine_index(experiment: ThrowCatchExperiment, iteration: int, obj: int) -> int:
+    return iteration * len(experiment.objects) + obj
+
+
+def _evaluate_base(experiment: ThrowCatchExperiment) -> int:
+    return experiment.refinement.iterations * len(experiment.objects)
+
+
+def _tracking_base(experiment: ThrowCatchExperiment) -> int:
+    return _evaluate_base(experiment) + experiment.evaluation_trials * len(experiment.objects)
+
+
+def expected_trials(experiment: ThrowCatchExperiment) -> int:
+    return _tracking_base(experiment) + (2 * len(experiment.objects) if experiment.tracking_check else 0)
+
+
+def refinement_specs(experiment: ThrowCatchExperiment, iteration: int, residuals: Sequence[Residual],
+                     model: dict[str, Any]) -> list[TrialSpec]:  # fmt: skip
+    which = experiment.controller.model
+    specs = []
+    for i, obj in enumerate(experiment.objects):
+        index = _refine_index(experiment, iteration, i)
+        trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=experiment.refinement.randomize_grasp,
+                                 model_parameters=_parameters(experiment, model, which))  # fmt: skip
+        key = {"object": obj.name, "stage": "refine", "iteration": iteration, "model": which}
+        specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
+    return specs
+
+
+def final_specs(experiment: ThrowCatchExperiment, residuals: Sequence[Residual], model: dict[str, Any]) -> list[TrialSpec]:
+    which = experiment.controller.model
+    specs = []
+    base = _evaluate_base(experiment)
+    for i, obj in enumerate(experiment.objects):
+        for m in range(experiment.evaluation_trials):
+            index = base + i * experiment.evaluation_trials + m
+            trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=True,
+                                     model_parameters=_parameters(experiment, model, which))  # fmt: skip
+            key = {"object": obj.name, "stage": "evaluate", "iteration": m, "model": which}
+            specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
+    if experiment.tracking_check:
+        base = _tracking_base(experiment)
+        for i, obj in enumerate(experiment.objects):
+            seed = trial_seed(experiment.seed, base + 2 * i)
+            for k, name in enumerate(("identified", "true")):
+                trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=False,
+                                         model_parameters=_parameters(experiment, model, name), model=name)  # fmt: skip
+                key = {"object": obj.name, "stage": "tracking", "iteration": 0, "model": name}
+                specs.append(TrialSpec(base + 2 * i + k, key, trial, seed))
+    return specs
+
+
+def open_store(experiment: ThrowCatchExperiment, out: Path, *, config_text: str | None = None,
+               meta: dict[str, Any] | None = None) -> RunStore:  # fmt: skip
+    return RunStore(out, config=experiment.model_dump(mode="json"), key_columns=KEY_COLUMNS,
+                    metric_columns=METRIC_COLUMNS, config_text=config_text, meta=meta)  # fmt: skip
+
+
+def _rows(store: RunStore, stage: str) -> list[StoredTrial]:
+    return sorted((s for s in store.stored().values() if s.row["stage"] == stage), key=lambda s: s.index)
+
+
+def run(experiment: ThrowCatchExperiment, out: Path, *, workers: int | None = None, progress: bool = True,
+        config_text: str | None = None) -> RunStore:  # fmt: skip
+    """Runs (or resumes) the campaign in ``out`` and writes its summary."""
+    store = open_store(experiment, out, config_text=config_text, meta={"workers": workers})
+    model = identify(experiment, out)
+    n = len(experiment.objects)
+    residuals: list[Residual] = [ZERO] * n
+    for k in range(experiment.refinement.iterations):
+        specs = refinement_specs(experiment, k, residuals, model)
+        run_campaign(specs, run_trial, store, workers=workers, progress=progress,
+                     description=f"refinement {k + 1}/{experiment.refinement.iterations}")  # fmt: skip
+        stored = store.stored()
+        residuals = [
+            next_residual(residuals[i], VisionError.from_metrics(stored[s.index].row), experiment.refinement)
+            for i, s in enumerate(specs)
+        ]
+    run_campaign(final_specs(experiment, residuals, model), run_trial, store, workers=workers, progress=progress,
+                 description="evaluation")  # fmt: skip
+    if len(store.stored()) == expected_trials(experiment):
+        store.finalize()
+    store.write_json("summary.json", summarize(experiment, list(store.stored().values()), model, residuals))
+    return store
+
+
+# ----- the summary -----------------------------------------------------------------
+def _f(row: dict[str, Any], key: str) -> float:
+    v = row.get(key, math.nan)
+    return float(v) if v != "" else math.nan
+
+
+def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], model: dict[str, Any],
+              residuals: Sequence[Residual]) -> dict[str, Any]:  # fmt: skip
+    objects: dict[str, Any] = {}
+    converge: dict[str, int | None] = {}
+    evaluation_total = evaluation_ok = 0
+    failures: dict[str, int] = {}
+    tracking: dict[str, Any] = {}
+    for i, obj in enumerate(experiment.objects):
+        mine = sorted((t for t in trials if t.row["object"] == obj.name), key=lambda t: t.index)
+        refine = [t for t in mine if t.row["stage"] == "refine"]
+        evaluate = [t for t in mine if t.row["stage"] == "evaluate"]
+        first = next((int(t.row["iteration"]) + 1 for t in refine if t.success), None)
+        converge[obj.name] = first
+        ok = sum(t.success for t in evaluate)
+        evaluation_total += len(evaluate)
+        evaluation_ok += ok
+        fails: dict[str, int] = {}
+        for t in evaluate:
+            if not t.success:
+                fails[t.failure or "unknown"] = fails.get(t.failure or "unknown", 0) + 1
+        for t in mine:
+            if not t.success and t.row["stage"] != "tracking":
+                failures[t.failure or "unknown"] = failures.get(t.failure or "unknown", 0) + 1
+        objects[obj.name] = {
+            "size": list(obj.size),
+            "mass": obj.mass,
+            "success_per_iteration": [bool(t.success) for t in refine],
+            "failure_per_iteration": [t.failure for t in refine],
+            "iterations_to_converge": first,
+            "residual_per_iteration": [[_f(t.row, "residual_x"), _f(t.row, "residual_z"), _f(t.row, "residual_pitch")] for t in refine],
+            "vision_error_per_iteration": [[_f(t.row, "vision_ex"), _f(t.row, "vision_ez"), _f(t.row, "vision_epitch")] for t in refine],
+            "flight_error_per_iteration": [[_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")] for t in refine],
+            "grasp_error_per_iteration": [[_f(t.row, "grasp_err_x"), _f(t.row, "grasp_err_z"), _f(t.row, "grasp_err_pitch_deg")] for t in refine],
+            "final_residual": list(residuals[i]) if i < len(residuals) else None,
+            "evaluation": {
+                "trials": len(evaluate),
+                "successes": ok,
+                "success_rate": ok / len(evaluate) if evaluate else None,
+                "failures": fails,
+                "grasp_err_abs_max": [
+                    max((abs(_f(t.row, k)) for t in evaluate), default=math.nan)
+                    for k in ("grasp_err_x", "grasp_err_z", "grasp_err_pitch_deg")
+                ],
+            },
+        }
+        rows = {t.row["model"]: t for t in mine if t.row["stage"] == "tracking"}
+        if rows:
+            tracking[obj.name] = {
+                name: {
+                    "max_joint_error": _f(t.row, "max_joint_error"),
+                    "per_joint": {j: _f(t.row, f"joint_error_{j}") for j in vx300s.ARM_JOINTS},
+                    "success": bool(t.success),
+                    "flight_err": [_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")],
+                    "max_torque_ratio": _f(t.row, "max_torque_ratio"),
+                }
+                for name, t in sorted(rows.items())
+            }
+    return {
+        "experiment": "throwcatch",
+        "paper": "seed 001: dynamic regrasping by throwing and catching at the apex, with asynchronous vision",
+        "trials": len(trials),
+        "expected_trials": expected_trials(experiment),
+        "iterations": experiment.refinement.iterations,
+        "iterations_to_converge": converge,
+        "all_converged_within_10": all(v is not None and v <= 10 for v in converge.values()),
+        "success_rate_after_convergence": evaluation_ok / evaluation_total if evaluation_total else None,
+        "success_rate_after_convergence_by_object": {k: v["evaluation"]["success_rate"] for k, v in objects.items()},
+        "objects": objects,
+        "tracking": tracking,
+        "failures": failures,
+        "identification": {"errors": model["errors"], "prior_errors": model["prior_errors"], "rank": model["rank"]},
+        "tolerances": {"position_m": experiment.judge.position_tolerance, "angle_deg": experiment.judge.angle_tolerance_deg},
+    }
