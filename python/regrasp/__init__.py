@@ -11,5 +11,7 @@ if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
 from regrasp._native import IkNotConverged, RegraspError, SingularConfiguration, __version__  # noqa: E402
+from regrasp._native import PlanInfeasible  # noqa: E402
 
 __all__ = ["IkNotConverged", "RegraspError", "SingularConfiguration", "__version__"]
+__all__ += ["PlanInfeasible"]

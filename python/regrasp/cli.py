@@ -168,11 +168,17 @@ def _run_throwcatch(args: argparse.Namespace) -> int:
         ev = o["evaluation"]
         rate = f"{100 * ev['success_rate']:.0f}% ({ev['successes']}/{ev['trials']})" if ev["trials"] else "-"
         rows.append([name, *marks, str(o["iterations_to_converge"] or "-"), rate])
-    header = ["object", *[str(k + 1) for k in range(iterations)], "conv.", "after"]
+    for row, o in zip(rows, summary["objects"].values()):
+        b = o["baseline"]
+        row.append(f"{100 * b['success_rate']:.0f}% ({b['successes']}/{b['trials']})" if b["trials"] else "-")
+    header = ["object", *[str(k + 1) for k in range(iterations)], "conv.", "after", "no refinement"]
     _print_table("Catch per refinement iteration; success after convergence (randomised grasps)", header, rows)
     print("failures (Fig. 4): " + ", ".join(f"{v} {k}" for k, v in _SHORT.items()))
     rate = summary["success_rate_after_convergence"]
     print(f"success rate after convergence: {100 * rate:.1f}%" if rate is not None else "no evaluation throws")
+    base = summary["success_rate_without_refinement"]
+    if base is not None:
+        print(f"success rate of the same throws without refinement (no residual): {100 * base:.1f}%")
     if summary["tracking"]:
         header = ["object", "model", "max |q - q_d| [rad]", "worst joint", "caught"]
         rows = []

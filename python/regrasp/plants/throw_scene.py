@@ -88,7 +88,6 @@ class ThrowScene(vx300s.Vx300s):
         self._object_geom = self.model.geom("object").id
         self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
         self._pinch = self.model.site("pinch").id
-        self._object_body = self.model.body("object").id
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
         # pad's inner face is at finger - (|pad y offset| + half thickness).
@@ -121,10 +120,13 @@ class ThrowScene(vx300s.Vx300s):
         return qp[:3].copy(), qp[3:].copy()
 
     def object_velocity(self) -> tuple[Array, Array]:
-        """Ground truth: the object's linear and angular velocity, world."""
-        v = np.empty(6)
-        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self._object_body, v, 0)
-        return v[3:].copy(), v[:3].copy()
+        """Ground truth: the object's linear and angular velocity, world, at the current
+        state. Read from the free joint's qvel (linear in the world frame, angular in the
+        body frame), not from mj_objectVelocity, whose cvel lags one step after mj_step."""
+        qv = self.data.qvel[self._object_dof : self._object_dof + 6]
+        rotation = np.empty(9)
+        mujoco.mju_quat2Mat(rotation, self.data.qpos[self._object_qpos + 3 : self._object_qpos + 7])
+        return qv[:3].copy(), rotation.reshape(3, 3) @ qv[3:]
 
     def pinch_pose(self) -> tuple[Array, Array]:
         """Ground truth: the pinch site's position and rotation matrix, world."""

@@ -8,11 +8,13 @@ camera, then evaluate the converged throw over randomised initial grasps.
    with the residual that the vision errors of throws 0..k-1 built (:mod:`.vision`). The
    objects' sequences run side by side, one round per iteration.
 3. Evaluation: ``evaluation_trials`` throws per object with the final residual and a
-   randomised initial grasp.
+   randomised initial grasp; and ``baseline_trials`` with no residual (the same throws
+   without the refinement), for comparison.
 4. Tracking check: one throw per object with the identified model and the same throw
-   (same seed: same grasp and noise) with the true model.
+   (same seed: same grasp and noise) with the true model, and with the true model plus
+   MuJoCo's implicit damping in its armature (``true_discrete``).
 
-Rows are keyed by ``object``, ``stage`` (refine, evaluate, tracking), ``iteration`` and
+Rows are keyed by ``object``, ``stage`` (refine, evaluate, baseline, tracking), ``iteration`` and
 ``model``. Every trial's seed comes from the campaign seed and its index, so results do
 not depend on the number of workers, and an interrupted campaign resumes: the residuals
 of earlier rounds are rebuilt from their stored vision errors.
@@ -23,7 +25,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence, cast
 
 import numpy as np
 
@@ -33,7 +35,7 @@ from regrasp.campaign.store import StoredTrial
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
-from regrasp.experiments.trial import trial_seed
+from regrasp.experiments.trial import Scalar, TrialResult, trial_seed
 from regrasp.models import ComputedTorque
 from regrasp.plants import vx300s
 
@@ -44,9 +46,14 @@ METRIC_COLUMNS = (
     "force_left_n", "force_right_n", "release_s", "apex_s", "max_joint_error", "max_torque_ratio",
     *(f"joint_error_{j}" for j in vx300s.ARM_JOINTS),
     "vision_ex", "vision_ez", "vision_epitch", "residual_x", "residual_z", "residual_pitch",
-    "grasp0_x", "grasp0_z", "grasp0_pitch_deg", "plan_torque_ratio", "saturated_ticks", "fault",
+    "grasp0_x", "grasp0_z", "grasp0_pitch_deg", "plan_torque_ratio", "saturated_ticks", "throw_start_s", "close_s",
+    "fault",
 )  # fmt: skip
 MODEL_FILE = "identified_model.json"
+#: The trial function as the campaign runner takes it (its params are ThrowCatchTrial).
+TRIAL_FN = cast(Callable[[object, int], TrialResult], run_trial)
+#: The tracking check's models, in index order.
+TRACKING_MODELS = ("identified", "true", "true_discrete")
 
 
 # ----- the controller's model ------------------------------------------------------
@@ -94,7 +101,7 @@ def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[
 
 
 def _parameters(experiment: ThrowCatchExperiment, model: dict[str, Any], which: str) -> tuple[float, ...] | None:
-    if which == "true":
+    if which in ("true", "true_discrete"):
         return None
     return tuple(model["parameters"] if which == "identified" else model["prior_parameters"])
 
@@ -108,12 +115,16 @@ def _evaluate_base(experiment: ThrowCatchExperiment) -> int:
     return experiment.refinement.iterations * len(experiment.objects)
 
 
-def _tracking_base(experiment: ThrowCatchExperiment) -> int:
+def _baseline_base(experiment: ThrowCatchExperiment) -> int:
     return _evaluate_base(experiment) + experiment.evaluation_trials * len(experiment.objects)
 
 
+def _tracking_base(experiment: ThrowCatchExperiment) -> int:
+    return _baseline_base(experiment) + experiment.baseline_trials * len(experiment.objects)
+
+
 def expected_trials(experiment: ThrowCatchExperiment) -> int:
-    return _tracking_base(experiment) + (2 * len(experiment.objects) if experiment.tracking_check else 0)
+    return _tracking_base(experiment) + (len(TRACKING_MODELS) * len(experiment.objects) if experiment.tracking_check else 0)
 
 
 def refinement_specs(experiment: ThrowCatchExperiment, iteration: int, residuals: Sequence[Residual],
@@ -124,7 +135,7 @@ def refinement_specs(experiment: ThrowCatchExperiment, iteration: int, residuals
         index = _refine_index(experiment, iteration, i)
         trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=experiment.refinement.randomize_grasp,
                                  model_parameters=_parameters(experiment, model, which))  # fmt: skip
-        key = {"object": obj.name, "stage": "refine", "iteration": iteration, "model": which}
+        key: dict[str, Scalar] = {"object": obj.name, "stage": "refine", "iteration": iteration, "model": which}
         specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     return specs
 
@@ -138,17 +149,26 @@ def final_specs(experiment: ThrowCatchExperiment, residuals: Sequence[Residual],
             index = base + i * experiment.evaluation_trials + m
             trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=True,
                                      model_parameters=_parameters(experiment, model, which))  # fmt: skip
-            key = {"object": obj.name, "stage": "evaluate", "iteration": m, "model": which}
+            key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": m, "model": which}
+            specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
+    base = _baseline_base(experiment)
+    for i, obj in enumerate(experiment.objects):
+        for m in range(experiment.baseline_trials):
+            index = base + i * experiment.baseline_trials + m
+            trial = experiment.trial(obj, residual=ZERO, randomize_grasp=True,
+                                     model_parameters=_parameters(experiment, model, which))  # fmt: skip
+            key = {"object": obj.name, "stage": "baseline", "iteration": m, "model": which}
             specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     if experiment.tracking_check:
         base = _tracking_base(experiment)
+        m = len(TRACKING_MODELS)
         for i, obj in enumerate(experiment.objects):
-            seed = trial_seed(experiment.seed, base + 2 * i)
-            for k, name in enumerate(("identified", "true")):
+            seed = trial_seed(experiment.seed, base + m * i)
+            for k, name in enumerate(TRACKING_MODELS):
                 trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=False,
-                                         model_parameters=_parameters(experiment, model, name), model=name)  # fmt: skip
+                                         model_parameters=_parameters(experiment, model, name), model=name)  # type: ignore[arg-type]
                 key = {"object": obj.name, "stage": "tracking", "iteration": 0, "model": name}
-                specs.append(TrialSpec(base + 2 * i + k, key, trial, seed))
+                specs.append(TrialSpec(base + m * i + k, key, trial, seed))
     return specs
 
 
@@ -171,14 +191,14 @@ def run(experiment: ThrowCatchExperiment, out: Path, *, workers: int | None = No
     residuals: list[Residual] = [ZERO] * n
     for k in range(experiment.refinement.iterations):
         specs = refinement_specs(experiment, k, residuals, model)
-        run_campaign(specs, run_trial, store, workers=workers, progress=progress,
+        run_campaign(specs, TRIAL_FN, store, workers=workers, progress=progress,
                      description=f"refinement {k + 1}/{experiment.refinement.iterations}")  # fmt: skip
         stored = store.stored()
         residuals = [
             next_residual(residuals[i], VisionError.from_metrics(stored[s.index].row), experiment.refinement)
             for i, s in enumerate(specs)
         ]
-    run_campaign(final_specs(experiment, residuals, model), run_trial, store, workers=workers, progress=progress,
+    run_campaign(final_specs(experiment, residuals, model), TRIAL_FN, store, workers=workers, progress=progress,
                  description="evaluation")  # fmt: skip
     if len(store.stored()) == expected_trials(experiment):
         store.finalize()
@@ -187,6 +207,13 @@ def run(experiment: ThrowCatchExperiment, out: Path, *, workers: int | None = No
 
 
 # ----- the summary -----------------------------------------------------------------
+def _count(failures: Any) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for f in failures:
+        out[f or "unknown"] = out.get(f or "unknown", 0) + 1
+    return out
+
+
 def _f(row: dict[str, Any], key: str) -> float:
     v = row.get(key, math.nan)
     return float(v) if v != "" else math.nan
@@ -196,13 +223,16 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
               residuals: Sequence[Residual]) -> dict[str, Any]:  # fmt: skip
     objects: dict[str, Any] = {}
     converge: dict[str, int | None] = {}
-    evaluation_total = evaluation_ok = 0
+    evaluation_total = evaluation_ok = baseline_total = baseline_ok = 0
     failures: dict[str, int] = {}
     tracking: dict[str, Any] = {}
     for i, obj in enumerate(experiment.objects):
         mine = sorted((t for t in trials if t.row["object"] == obj.name), key=lambda t: t.index)
         refine = [t for t in mine if t.row["stage"] == "refine"]
         evaluate = [t for t in mine if t.row["stage"] == "evaluate"]
+        baseline = [t for t in mine if t.row["stage"] == "baseline"]
+        baseline_total += len(baseline)
+        baseline_ok += sum(t.success for t in baseline)
         first = next((int(t.row["iteration"]) + 1 for t in refine if t.success), None)
         converge[obj.name] = first
         ok = sum(t.success for t in evaluate)
@@ -213,7 +243,7 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
             if not t.success:
                 fails[t.failure or "unknown"] = fails.get(t.failure or "unknown", 0) + 1
         for t in mine:
-            if not t.success and t.row["stage"] != "tracking":
+            if not t.success and t.row["stage"] in ("refine", "evaluate"):
                 failures[t.failure or "unknown"] = failures.get(t.failure or "unknown", 0) + 1
         objects[obj.name] = {
             "size": list(obj.size),
@@ -226,6 +256,12 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
             "flight_error_per_iteration": [[_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")] for t in refine],
             "grasp_error_per_iteration": [[_f(t.row, "grasp_err_x"), _f(t.row, "grasp_err_z"), _f(t.row, "grasp_err_pitch_deg")] for t in refine],
             "final_residual": list(residuals[i]) if i < len(residuals) else None,
+            "baseline": {
+                "trials": len(baseline),
+                "successes": sum(t.success for t in baseline),
+                "success_rate": sum(t.success for t in baseline) / len(baseline) if baseline else None,
+                "failures": _count(t.failure for t in baseline if not t.success),
+            },
             "evaluation": {
                 "trials": len(evaluate),
                 "successes": ok,
@@ -259,6 +295,8 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
         "all_converged_within_10": all(v is not None and v <= 10 for v in converge.values()),
         "success_rate_after_convergence": evaluation_ok / evaluation_total if evaluation_total else None,
         "success_rate_after_convergence_by_object": {k: v["evaluation"]["success_rate"] for k, v in objects.items()},
+        "success_rate_without_refinement": baseline_ok / baseline_total if baseline_total else None,
+        "success_rate_without_refinement_by_object": {k: v["baseline"]["success_rate"] for k, v in objects.items()},
         "objects": objects,
         "tracking": tracking,
         "failures": failures,

@@ -67,8 +67,13 @@ class ControllerSpec(StrictModel):
     observe_time: float = Field(default=0.1, ge=0.0, le=2.0, description="settling before start frames count (s)")
     start_frames: int = Field(default=3, ge=1, le=100, description="frames averaged into X^O(0)")
     samples_per_tick: int = Field(default=50, ge=1, le=10_000, description="Algorithm 1 samples computed per 1 ms tick")
-    model: Literal["identified", "true", "prior"] = Field(
-        default="identified", description="the controller's arm model: identified from excitation data (a real robot's), the simulator's truth, or the CAD prior"
+    model: Literal["identified", "true", "true_discrete", "prior"] = Field(
+        default="identified",
+        description=(
+            "the controller's arm model: identified from excitation data (a real robot's); the simulator's "
+            "truth (the MJCF's parameters); the same with MuJoCo's implicit damping folded into the armature "
+            "(h * damping, what the 1 ms integrator's effective inertia is); or the CAD prior"
+        ),
     )
 
 
@@ -165,6 +170,7 @@ class ThrowCatchExperiment(StrictModel):
     refinement: RefinementSpec = RefinementSpec()
     randomization: RandomizationSpec = RandomizationSpec()
     evaluation_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object after the refinement")
+    baseline_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object with no residual (no refinement), for comparison")
     tracking_check: bool = Field(default=True, description="also throw once with the true model, for the tracking comparison")
     judge: JudgeSpec = JudgeSpec()
 
@@ -182,7 +188,7 @@ class ThrowCatchExperiment(StrictModel):
         residual: tuple[float, float, float],
         randomize_grasp: bool,
         model_parameters: tuple[float, ...] | None,
-        model: Literal["identified", "true", "prior"] | None = None,
+        model: Literal["identified", "true", "true_discrete", "prior"] | None = None,
     ) -> ThrowCatchTrial:
         controller = self.controller if model is None else self.controller.model_copy(update={"model": model})
         return ThrowCatchTrial(

@@ -68,6 +68,21 @@ def exp_rotation(w: Array) -> Array:
 
 
 @dataclass(frozen=True)
+class Instants:
+    """When the controller planned to act (ns of the loop's clock, -1 where it did not):
+    the judge looks at the ground truth at these instants."""
+
+    throw_start_ns: int
+    release_ns: int
+    apex_ns: int
+    close_command_ns: int
+
+    @classmethod
+    def from_diagnostics(cls, d: Mapping[str, object]) -> Instants:
+        return cls(*(int(d[k]) for k in ("throw_start_ns", "release_ns", "apex_ns", "close_command_ns")))  # type: ignore[call-overload]
+
+
+@dataclass(frozen=True)
 class Verdict:
     success: bool
     failure: str | None
@@ -114,29 +129,22 @@ def _pose(s: Series, prefix: str, k: int) -> tuple[Array, Array]:
     return p, quat_to_matrix(q)
 
 
-def _tick(t: Array, t_ns: object) -> int | None:
-    if not isinstance(t_ns, (int, np.integer)) or t_ns < 0:
+def _tick(t: Array, t_ns: int) -> int | None:
+    if t_ns < 0:
         return None
     k = int(np.searchsorted(t, t_ns * 1e-9 - 1e-12))
     return k if k < len(t) else None
 
 
-def judge(
-    s: Series,
-    trial: ThrowCatchTrial,
-    diagnostics: Mapping[str, object],
-    plan: Mapping[str, object] | None,
-    placed_grasp: tuple[float, float, float],
-    fault: str | None,
-) -> Verdict:
+def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
     """The verdict on one trial's recorded series (see the module docstring)."""
     j = trial.judge
     t = s["t"]
     nan = math.nan
     joints = vx300s.ARM_JOINTS
-    k0 = _tick(t, diagnostics.get("throw_start_ns"))
-    k_apex = _tick(t, diagnostics.get("apex_ns"))
-    k_close = _tick(t, diagnostics.get("close_command_ns"))
+    k0 = _tick(t, instants.throw_start_ns)
+    k_apex = _tick(t, instants.apex_ns)
+    k_close = _tick(t, instants.close_command_ns)
     torque = np.stack([s[f"torque_{n}"] for n in joints], axis=1)
     max_torque_ratio = float(np.max(np.abs(torque) / vx300s.TORQUE_LIMITS))
     if k0 is None or k_apex is None:
@@ -183,7 +191,7 @@ def judge(
     fp, fr_ = _pose(s, "object", kf)
     fv = np.array([s[f"object_v{a}"][kf] for a in "xyz"])
     fw = np.array([s[f"object_w{a}"][kf] for a in "xyz"])
-    dt = float(t[k_apex] - t[kf]) + (int(diagnostics["apex_ns"]) * 1e-9 - float(t[k_apex]))  # type: ignore[call-overload]
+    dt = instants.apex_ns * 1e-9 - float(t[kf])
     gravity = np.array([0.0, 0.0, -GRAVITY])
     apex_p = fp + fv * dt + 0.5 * gravity * dt * dt
     apex_r = exp_rotation(fw * dt) @ fr_
@@ -210,8 +218,8 @@ def judge(
             failure = worst
         else:
             failure = "dropped" if not held else "grasp"
-    release_s = int(diagnostics["release_ns"]) * 1e-9  # type: ignore[call-overload]
-    apex_s = int(diagnostics["apex_ns"]) * 1e-9  # type: ignore[call-overload]
+    release_s = instants.release_ns * 1e-9
+    apex_s = instants.apex_ns * 1e-9
     return Verdict(
         success=success,
         failure=failure,

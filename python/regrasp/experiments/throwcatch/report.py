@@ -45,8 +45,7 @@ def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list
     paths = []
     last = experiment.refinement.iterations - 1
     for obj in experiment.objects:
-        runs = [(k, _find(store, obj.name, "refine", k)) for k in sorted({0, last})]
-        runs = [(k, r) for k, r in runs if r is not None]
+        runs = [(k, r) for k in sorted({0, last}) if (r := _find(store, obj.name, "refine", k)) is not None]
         if not runs:
             continue
         fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), dpi=120, sharex=True)
@@ -87,8 +86,7 @@ def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Pat
     plt = _pyplot()
     paths = []
     for obj in experiment.objects:
-        runs = [(m, _find(store, obj.name, "tracking", 0, m)) for m in ("identified", "true")]
-        runs = [(m, r) for m, r in runs if r is not None]
+        runs = [(m, r) for m in ("identified", "true", "true_discrete") if (r := _find(store, obj.name, "tracking", 0, m)) is not None]
         if not runs:
             continue
         fig, axes = plt.subplots(len(runs) + 1, 1, figsize=(7.5, 2.6 * (len(runs) + 1)), dpi=120, sharex=True)

@@ -26,7 +26,7 @@ import numpy as np
 from regrasp import RegraspError, rtloop
 from regrasp._native import ThrowCatchController
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
-from regrasp.experiments.throwcatch.judge import judge
+from regrasp.experiments.throwcatch.judge import Instants, judge
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.identification import JointEncoders
 from regrasp.models import SerialChain
@@ -52,13 +52,20 @@ def _quat_about_y(angle: float) -> np.ndarray:
 
 def controller_model(trial: ThrowCatchTrial) -> SerialChain:
     """The controller's arm model: the plant's kinematics with the trial's dynamic
-    parameters (identified or prior), or the plant's own (``true``)."""
-    chain = vx300s.Vx300s().chain()
-    if trial.model_parameters is None:
-        if trial.controller.model != "true":
-            raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
+    parameters (identified or prior), or the plant's own (``true``; ``true_discrete`` adds
+    MuJoCo's implicit damping, timestep x damping, to each joint's armature: the inertia
+    the 1 ms integrator effectively has)."""
+    plant = vx300s.Vx300s()
+    chain = plant.chain()
+    if trial.model_parameters is not None:
+        return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
+    if trial.controller.model == "true":
         return chain
-    return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
+    if trial.controller.model == "true_discrete":
+        p = chain.parameters.reshape(chain.dof, 13).copy()
+        p[:, 10] += plant.timestep * p[:, 11]
+        return chain.with_parameters(p.ravel())
+    raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
 
 
 def initial_grasp(trial: ThrowCatchTrial, rng: np.random.Generator) -> tuple[float, float, float]:
@@ -211,8 +218,8 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
     if plan is not None and trial.record_plan:
         t0 = int(diag["throw_start_ns"]) * 1e-9  # type: ignore[call-overload]
         series["plan_t"] = np.asarray(plan["t"]) + t0
-        for key, name in (("object_desired_position", "plan_object"), ("object_commanded_position", "plan_commanded"), ("ee_position", "plan_ee")):
-            arr = np.asarray(plan[key])
+        for entry, name in (("object_desired_position", "plan_object"), ("object_commanded_position", "plan_commanded"), ("ee_position", "plan_ee")):
+            arr = np.asarray(plan[entry])
             for i, axis in enumerate("xyz"):
                 series[f"{name}_{axis}"] = arr[:, i]
     if frame_log:
@@ -221,7 +228,8 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
         for i, axis in enumerate("xyz"):
             series[f"frame_{axis}"] = fl_arr[:, 1 + i]
 
-    verdict = judge(series, trial, diag, plan, (gx, gz, gpitch), fault[0] if fault else None)
+    instants = Instants.from_diagnostics(diag)
+    verdict = judge(series, trial, instants)
     error = controller.throw_error()
     metrics: dict[str, float | int | bool | str] = {
         **verdict.metrics(),
@@ -236,6 +244,8 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
         "grasp0_pitch_deg": math.degrees(gpitch),
         "plan_torque_ratio": float(plan["stats"]["max_torque_ratio"]) if plan else math.nan,  # type: ignore[index]
         "saturated_ticks": int(diag["saturated_ticks"]),  # type: ignore[call-overload]
+        "throw_start_s": instants.throw_start_ns * 1e-9,
+        "close_s": instants.close_command_ns * 1e-9,
         "fault": fault[0] if fault else "",
     }
     key = {"object": o.name, "model": trial.controller.model}

@@ -1,0 +1,101 @@
+"""The judge of seed 001's throw and catch, on the ground truth of a real caught throw
+and on copies of it doctored after the release: a drift in x, a short throw, a rotation
+about y (Fig. 4's classes), an object dropped after a good flight, a catch with the wrong
+grasp, and a throw that never started."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from _throwcatch import converged_residual, trial
+
+from regrasp.experiments.throwcatch.judge import Instants, judge, quat_to_matrix
+from regrasp.experiments.throwcatch.trial import run_trial
+
+
+@pytest.fixture(scope="module")
+def caught():
+    t = trial(0, converged_residual(0))
+    result = run_trial(t, 5)
+    assert result.success, result.metrics
+    m = result.metrics
+    instants = Instants(*(int(round(float(m[k]) * 1e9)) for k in ("throw_start_s", "release_s", "apex_s", "close_s")))  # type: ignore[arg-type]
+    return t, dict(result.series), instants, result
+
+
+def _after(s: dict[str, np.ndarray], t_s: float) -> np.ndarray:
+    return s["t"] >= t_s - 1e-12
+
+
+def test_the_real_catch_passes_and_its_numbers_are_the_trials(caught) -> None:
+    t, s, instants, result = caught
+    v = judge(s, t, instants)
+    assert v.success and v.failure is None and v.held
+    for k, value in v.metrics().items():
+        assert result.metrics[k] == value or (isinstance(value, float) and math.isnan(value) and math.isnan(result.metrics[k]))  # type: ignore[arg-type]
+    assert abs(v.grasp_err_x) < t.judge.position_tolerance and abs(v.grasp_err_pitch_deg) < t.judge.angle_tolerance_deg
+
+
+def _doctored(caught, change) -> object:
+    t, s, instants, _ = caught
+    s = {k: v.copy() for k, v in s.items()}
+    change(s, instants)
+    return judge(s, t, instants)
+
+
+def test_a_drift_in_x_is_drift_x(caught) -> None:
+    def drift(s, i):
+        s["object_x"][_after(s, i.release_ns * 1e-9)] += 0.006
+
+    v = _doctored(caught, drift)
+    assert not v.success and v.failure == "drift_x"
+    assert v.flight_err_x == pytest.approx(judge(caught[1], caught[0], caught[2]).flight_err_x + 0.006, abs=1e-9)
+
+
+def test_a_short_throw_is_short_z(caught) -> None:
+    def short(s, i):
+        s["object_z"][_after(s, i.release_ns * 1e-9)] -= 0.010
+
+    v = _doctored(caught, short)
+    assert v.failure == "short_z" and v.flight_err_z < -0.004
+
+
+def test_a_turned_object_is_rotation(caught) -> None:
+    half = math.radians(4.0) / 2
+    turn = np.array([[math.cos(2 * half), 0, math.sin(2 * half)], [0, 1, 0], [-math.sin(2 * half), 0, math.cos(2 * half)]])
+
+    def rotate(s, i):
+        for k in np.flatnonzero(_after(s, i.release_ns * 1e-9)):
+            r = turn @ quat_to_matrix(np.array([s[f"object_{a}"][k] for a in ("qw", "qx", "qy", "qz")]))
+            w = math.sqrt(max(1e-300, 1 + np.trace(r))) / 2
+            q = np.array([w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)])
+            for a, value in zip(("qw", "qx", "qy", "qz"), q):
+                s[f"object_{a}"][k] = value
+
+    v = _doctored(caught, rotate)
+    assert v.failure == "rotation" and abs(v.flight_err_pitch_deg) > 3.0
+
+
+def test_a_good_flight_then_a_drop_is_dropped(caught) -> None:
+    def drop(s, i):
+        s["force_left"][-1] = 0.0
+
+    v = _doctored(caught, drop)
+    assert not v.held and v.failure == "dropped"
+
+
+def test_held_with_the_wrong_grasp_is_grasp(caught) -> None:
+    def slip(s, i):
+        late = _after(s, i.apex_ns * 1e-9 + 0.1)
+        s["object_z"][late] += 0.006 * np.sign(judge(caught[1], caught[0], caught[2]).grasp_err_z)
+
+    v = _doctored(caught, slip)
+    assert v.held and v.failure == "grasp" and abs(v.grasp_err_z) > 0.004
+
+
+def test_no_throw_is_plan(caught) -> None:
+    t, s, _, _ = caught
+    v = judge(s, t, Instants(-1, -1, -1, -1))
+    assert not v.success and v.failure == "plan"
