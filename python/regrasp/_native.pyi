@@ -6,8 +6,11 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "FiveBarDigit",
     "PlanarFinger",
     "RegraspError",
+    "ScoopController",
+    "ScoopPlan",
     "SingularConfiguration",
     "__version__",
     "noop",
@@ -87,3 +90,109 @@ class PlanarFinger:
     ) -> npt.NDArray[np.float64]: ...
     def singular_theta2(self, theta_f: float) -> float: ...
     def __eq__(self, other: object, /) -> bool: ...
+
+@final
+class FiveBarDigit:
+    """One digit of the scoop gripper: a coaxial five-bar of four equal links with a
+    rigid fingertip (seed 004). Planar (x, z); a link at angle theta points along
+    (cos theta, -sin theta)."""
+
+    def __new__(
+        cls,
+        base: _Vector,
+        link: float,
+        tip_length: float,
+        spread_min: float = ...,
+        spread_max: float = ...,
+    ) -> FiveBarDigit: ...
+    @property
+    def link(self) -> float: ...
+    @property
+    def tip_length(self) -> float: ...
+    def base(self) -> npt.NDArray[np.float64]: ...
+    def tip(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
+    def knee0(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
+    def knee1(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
+    def distal_joint(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
+    def tip_jacobian(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
+    def tip_ik(
+        self, target: _Vector, elbow: Literal["positive", "negative"]
+    ) -> npt.NDArray[np.float64]: ...
+
+@final
+class ScoopPlan:
+    """A validated scoop (seed 004): approach and goal configurations. Keyword-only
+    arguments in SI units and radians; missing ones take the Rust defaults."""
+
+    def __new__(
+        cls,
+        *,
+        thumb_base_x: float | None = None,
+        thumb_base_z: float | None = None,
+        thumb_link: float | None = None,
+        thumb_tip_length: float | None = None,
+        finger_base_x: float | None = None,
+        finger_base_z: float | None = None,
+        finger_link: float | None = None,
+        finger_tip_length: float | None = None,
+        spread_min: float | None = None,
+        spread_max: float | None = None,
+        card_width: float | None = None,
+        card_thickness: float | None = None,
+        alpha: float | None = None,
+        d: float | None = None,
+        strike_gap: float | None = None,
+        thumb_proximal_angle: float | None = None,
+        finger_clearance: float | None = None,
+        thumb_goal_overshoot: float | None = None,
+        thumb_goal_lift: float | None = None,
+        finger_goal_press: float | None = None,
+        single_digit: bool | None = None,
+        finger_park: _Vector | None = None,
+        velocity_gain: float | None = None,
+        approach_gain_finger: float | None = None,
+        approach_gain_thumb: float | None = None,
+        strike_gain_finger: float | None = None,
+        strike_gain_thumb: float | None = None,
+        torque_limit: float | None = None,
+        max_stiffness_rate: float | None = None,
+        max_damping_rate: float | None = None,
+        velocity_time_constant: float | None = None,
+        deviation_threshold: float | None = None,
+        effort_threshold: float | None = None,
+        debounce: int | None = None,
+        approach_speed: float | None = None,
+        stop_deceleration: float | None = None,
+        close_time: float | None = None,
+        lift_speed: float | None = None,
+        lift_height: float | None = None,
+        hold_time: float | None = None,
+        approach_timeout: float | None = None,
+    ) -> ScoopPlan: ...
+    def approach(self) -> npt.NDArray[np.float64]: ...
+    def goal(self) -> npt.NDArray[np.float64]: ...
+    def thumb_touchdown(self) -> npt.NDArray[np.float64]: ...
+    def finger_touchdown(self) -> npt.NDArray[np.float64]: ...
+    def thumb(self) -> FiveBarDigit: ...
+    def finger(self) -> FiveBarDigit: ...
+    def alpha_range(self) -> tuple[float, float]: ...
+    def d_range(self) -> tuple[float, float]: ...
+    def config(self) -> dict[str, float | bool | int | tuple[float, float]]: ...
+
+@final
+class ScoopController:
+    """The scoop phase machine: update(t, encoders) once per tick."""
+
+    def __new__(cls, plan: ScoopPlan) -> ScoopController: ...
+    def reset(self) -> None: ...
+    def update(
+        self, t: float, encoders: _Vector
+    ) -> tuple[npt.NDArray[np.float64], float, float, str]: ...
+    @property
+    def phase(self) -> str: ...
+    @property
+    def collision(self) -> tuple[float, int, str, float, float] | None: ...
+    def gains(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def velocity_estimate(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def plan(self) -> ScoopPlan: ...

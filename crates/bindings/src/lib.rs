@@ -4,6 +4,7 @@
 mod convert;
 mod errors;
 mod kinematics;
+mod scoop;
 
 use pyo3::prelude::*;
 
@@ -16,6 +17,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     kinematics::register(m)?;
+    scoop::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }

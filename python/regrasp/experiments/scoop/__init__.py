@@ -1,0 +1,24 @@
+"""High-speed scooping of a thin card (seed 004): config, trial, judge, models and the
+paper's settings.
+
+>>> from regrasp.experiments.scoop import ScoopConfig, run_trial
+>>> result = run_trial(ScoopConfig(alpha_deg=40, d=0.005), seed=1)
+>>> result.success, result.failure, result.metrics["vx"]  # doctest: +SKIP
+"""
+
+from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.judge import ScoopJudge, Verdict
+from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
+from regrasp.experiments.scoop.trial import run_trial, trial_key
+
+__all__ = [
+    "TABLE_I",
+    "TABLE_II",
+    "ScoopConfig",
+    "ScoopJudge",
+    "Verdict",
+    "config_for",
+    "paper_figures",
+    "run_trial",
+    "trial_key",
+]

@@ -1,0 +1,190 @@
+"""The validated configuration of one scoop trial.
+
+Defaults come from seed 004 where it gives them (alpha = 55 deg, d = 15 mm, gains
+(20, 20) before and (50, 100) after collision, the arm at 0.38 m/s, a 19 g card 57 mm
+wide and 0.76 mm thick) and from this project's gripper and plant elsewhere. Angles are
+in degrees (as in the paper's tables), everything else in SI units. Unknown fields are
+errors; so are values out of range, each naming the field and the allowed range, and an
+attack angle or finger distance the gripper cannot reach (the range it can reach is in
+the message).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from regrasp import _native
+
+__all__ = ["ScoopConfig", "FrictionRange"]
+
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Coefficient = Annotated[float, Field(ge=0.0, le=2.0, allow_inf_nan=False)]
+FrictionRange = tuple[Coefficient, Coefficient]
+
+
+class ScoopConfig(BaseModel):
+    """One scoop trial: the task, the gripper's controller, the plant and the sensors."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    # --- the task (Table II's parameters) ---------------------------------------
+    alpha_deg: float = Field(55.0, gt=0.0, lt=90.0, description="thumb's attack angle at touchdown (deg)")
+    d: float = Field(0.015, ge=0.0, lt=0.057, description="finger contact's distance from the card's far edge (m)")
+    beta_deg: float = Field(0.0, ge=0.0, lt=45.0, description="table tilt about the strike direction (deg)")
+    tip: Literal["swivel", "fixed"] = "swivel"
+    single_digit: bool = Field(False, description="only the thumb strikes (Table I)")
+    # --- gains: the paper's p-gains (finger, thumb), 1/s, of a position-velocity cascade
+    approach_gains: tuple[NonNegative, NonNegative] = (20.0, 20.0)
+    strike_gains: tuple[NonNegative, NonNegative] = (50.0, 100.0)
+    velocity_gain: Positive = Field(0.3 / (2 * math.pi), description="N m s/rad, all motors")
+    torque_limit: Positive = Field(1.0, description="motor torque limit (N m)")
+    max_stiffness_rate: Positive = Field(2000.0, description="bound on dK/dt (N m/rad per s)")
+    # --- the arm ------------------------------------------------------------------
+    approach_speed: Positive = Field(0.38, description="arm speed at the ground strike (m/s)")
+    approach_height: Positive = Field(0.002, description="thumb tip's height above the table at the start (m)")
+    stop_deceleration: Positive = 100.0
+    close_time: NonNegative = 0.15
+    lift_speed: Positive = 0.3
+    lift_height: NonNegative = 0.05
+    hold_time: NonNegative = 0.05
+    # --- the gripper's pose over the card and its goal ------------------------------
+    strike_gap: NonNegative = Field(0.005, description="thumb tip to card edge at touchdown (m)")
+    thumb_proximal_angle_deg: float = Field(110.0, ge=0.0, le=180.0)
+    finger_clearance: NonNegative = 0.0003
+    thumb_goal_overshoot: float = Field(0.004, ge=-0.02, le=0.03, allow_inf_nan=False)
+    thumb_goal_lift: float = Field(0.006, ge=-0.01, le=0.02, allow_inf_nan=False)
+    finger_goal_press: float = Field(0.003, ge=-0.01, le=0.02, allow_inf_nan=False)
+    finger_park_deg: tuple[float, float] = (10.0, 60.0)
+    # --- collision detection ----------------------------------------------------------
+    deviation_threshold: Positive = Field(0.015, description="encoder deviation meaning contact (rad)")
+    effort_threshold: float = Field(math.inf, gt=0.0, description="effort change meaning contact (N m); inf: off")
+    debounce: int = Field(2, ge=1, le=20)
+    # --- the card and the randomisation (uniform, +- half-widths) ----------------------
+    card_width: Positive = 0.057
+    card_length: Positive = 0.086
+    card_thickness: Positive = 0.00076
+    card_mass: Positive = 0.019
+    card_offset_x: NonNegative = Field(0.0015, description="+- m along the strike")
+    card_offset_y: NonNegative = Field(0.005, description="+- m across")
+    card_yaw_deg: NonNegative = Field(3.0, le=30.0, description="+- deg")
+    friction_card_table: FrictionRange = (0.3, 0.5)
+    friction_card_tip: FrictionRange = (0.4, 0.6)
+    friction_tip_table: FrictionRange = (0.25, 0.35)
+    # --- sensors and simulation ----------------------------------------------------
+    control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")
+    encoder_bits: int = Field(14, ge=8, le=24)
+    encoder_noise_counts: NonNegative = 1.0
+    encoder_latency_samples: int = Field(0, ge=0, le=10)
+    timestep: float = Field(1e-4, gt=0.0, le=5e-4, description="physics step (s)")
+    # --- the judge --------------------------------------------------------------------
+    min_lift: Positive = Field(0.01, description="card's lowest point above the table for success (m)")
+
+    @model_validator(mode="after")
+    def _check(self) -> ScoopConfig:
+        if self.d >= self.card_width:
+            raise ValueError(f"d must be in [0, card_width = {self.card_width}) m, got {self.d}")
+        for name in ("friction_card_table", "friction_card_tip", "friction_tip_table"):
+            lo, hi = getattr(self, name)
+            if lo > hi:
+                raise ValueError(f"{name} must be (low, high) with low <= high, got ({lo}, {hi})")
+        steps = 1.0 / (self.control_rate * self.timestep)
+        if abs(steps - round(steps)) > 1e-9:
+            raise ValueError(
+                f"control_rate = {self.control_rate} Hz must make a whole number of timesteps "
+                f"({self.timestep} s) per tick, got {steps:.4f}"
+            )
+        try:
+            _native.ScoopPlan(**self.native_plan_kwargs())
+        except ValueError as err:
+            raise ValueError(_in_degrees(str(err), self)) from None
+        return self
+
+    def native_plan_kwargs(self) -> dict[str, Any]:
+        """Arguments of :class:`regrasp._native.ScoopPlan` (SI units, radians)."""
+        from regrasp.plants.scoop_gripper import ScoopGripperModel
+
+        g = ScoopGripperModel()
+        return dict(
+            thumb_base_x=-g.base_separation / 2,
+            finger_base_x=g.base_separation / 2,
+            thumb_link=g.link,
+            finger_link=g.link,
+            thumb_tip_length=g.tip_length,
+            finger_tip_length=g.tip_length,
+            card_width=self.card_width,
+            card_thickness=self.card_thickness,
+            alpha=math.radians(self.alpha_deg),
+            d=self.d,
+            strike_gap=self.strike_gap,
+            thumb_proximal_angle=math.radians(self.thumb_proximal_angle_deg),
+            finger_clearance=self.finger_clearance,
+            thumb_goal_overshoot=self.thumb_goal_overshoot,
+            thumb_goal_lift=self.thumb_goal_lift,
+            finger_goal_press=self.finger_goal_press,
+            single_digit=self.single_digit,
+            finger_park=tuple(math.radians(a) for a in self.finger_park_deg),
+            velocity_gain=self.velocity_gain,
+            approach_gain_finger=self.approach_gains[0],
+            approach_gain_thumb=self.approach_gains[1],
+            strike_gain_finger=self.strike_gains[0],
+            strike_gain_thumb=self.strike_gains[1],
+            torque_limit=self.torque_limit,
+            max_stiffness_rate=self.max_stiffness_rate,
+            deviation_threshold=self.deviation_threshold,
+            effort_threshold=self.effort_threshold,
+            debounce=self.debounce,
+            approach_speed=self.approach_speed,
+            stop_deceleration=self.stop_deceleration,
+            close_time=self.close_time,
+            lift_speed=self.lift_speed,
+            lift_height=self.lift_height,
+            hold_time=self.hold_time,
+        )
+
+    @property
+    def plan(self) -> _native.ScoopPlan:
+        """The controller's plan for this configuration (valid: checked at validation)."""
+        return _native.ScoopPlan(**self.native_plan_kwargs())
+
+    def alpha_range_deg(self) -> tuple[float, float]:
+        """The attack angles (deg) the gripper can reach with the other fields fixed."""
+        lo, hi = self.plan.alpha_range()
+        return math.degrees(lo), math.degrees(hi)
+
+    def d_range(self) -> tuple[float, float]:
+        """The finger distances (m) the gripper can reach with the other fields fixed."""
+        return self.plan.d_range()
+
+
+def _in_degrees(message: str, config: ScoopConfig) -> str:
+    """The native error about `alpha` restated with this config's field name and degrees."""
+    if message.startswith("alpha = "):
+        try:
+            kwargs = config.native_plan_kwargs()
+            lo, hi = _range_without_check("alpha", kwargs)
+            why = message[message.rfind("(") :]
+            return (
+                f"alpha_deg = {config.alpha_deg:g} is outside the attack angles the gripper can reach "
+                f"with d = {config.d:g} m: [{math.degrees(lo):.2f}, {math.degrees(hi):.2f}] deg {why}"
+            )
+        except ValueError:
+            return message
+    if message.startswith("d = "):
+        head, _, rest = message.partition(" is outside what the gripper can reach, ")
+        return f"{head} m is outside the finger distances the gripper can reach with alpha_deg = {config.alpha_deg:g}: {rest.replace(']', '] m', 1)}"
+    return message
+
+
+def _range_without_check(name: str, kwargs: dict[str, Any]) -> tuple[float, float]:
+    # A plan at a feasible value of the parameter gives the range; scan for one.
+    for alpha in (math.radians(a) for a in range(5, 90, 5)):
+        try:
+            plan = _native.ScoopPlan(**{**kwargs, "alpha": alpha})
+        except ValueError:
+            continue
+        return plan.alpha_range()
+    return (math.nan, math.nan)

@@ -1,0 +1,128 @@
+"""The judge of a scoop: success and measurements from the plant's ground truth alone.
+
+It never sees the controller. Each control tick it observes the plant; at the end it
+gives the verdict: success means the card is held off the table in a pinch, i.e. its
+lowest corner is at least ``min_lift`` above the table, both fingertips press on it,
+the table does not, and it is at rest with the gripper.
+
+It also measures what the paper's motion capture measured (Table I): the thumb's speed
+``vx`` toward the card at the first thumb-card contact, and, averaged over a short
+window after it, the card's velocity relative to the thumb ``vx_after`` and its angular
+velocity ``omega_y``, both in the paper's frame of Fig. 2 (x from the card toward the
+thumb, y = -world y), so that positive ``vx_after`` and negative ``omega_y`` are what
+section III-A predicts.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from regrasp.plants.scoop_gripper import ScoopGripperPlant
+
+__all__ = ["ScoopJudge", "Verdict", "WINDOW"]
+
+#: Window after the first thumb-card contact over which the post-strike twist is
+#: averaged (s): long enough to smooth the contact's chatter, short enough to precede the
+#: caging by the finger.
+WINDOW = (0.001, 0.006)
+_AT_REST = 0.05  # m/s: the card moves with the gripper slower than this when held
+_TOUCH = frozenset({"card", "thumb_tip"})
+
+
+@dataclass
+class Verdict:
+    success: bool
+    failure: str | None
+    metrics: dict[str, float | bool | str] = field(default_factory=dict)
+
+
+class ScoopJudge:
+    """Observes one trial of a :class:`ScoopGripperPlant` and judges it."""
+
+    def __init__(self, plant: ScoopGripperPlant, min_lift: float) -> None:
+        self.plant = plant
+        self.min_lift = min_lift
+        self._strike_t: float | None = None
+        self._vx = math.nan
+        self._prev_thumb_vx = 0.0
+        self._prev_card_vx = 0.0
+        self._window: list[tuple[float, float, float, float]] = []
+        self.max_lift = 0.0
+        self.max_tilt = 0.0
+        self.max_penetration = 0.0
+        self.max_thumb_reach = -math.inf
+
+    def observe(self) -> None:
+        """Record the plant's state after one control tick."""
+        p = self.plant
+        t = p.time
+        contacts = p.contacts()
+        thumb_v = p.tip_velocity("thumb")
+        card_v, card_w = p.card_velocity()
+        if self._strike_t is None and _TOUCH in contacts:
+            self._strike_t = t
+            # The speed just before contact (the previous tick), the card at rest.
+            self._vx = self._prev_thumb_vx - self._prev_card_vx
+        if self._strike_t is not None and WINDOW[0] <= t - self._strike_t <= WINDOW[1]:
+            self._window.append((thumb_v[0] - card_v[0], -card_w[1], card_v[2], card_w[1]))
+        self._prev_thumb_vx, self._prev_card_vx = float(thumb_v[0]), float(card_v[0])
+        corners = p.height_above_table(p.card_corners())
+        self.max_lift = max(self.max_lift, float(corners.min()))
+        self.max_tilt = max(self.max_tilt, p.card_tilt())
+        self.max_penetration = max(self.max_penetration, p.card_penetration())
+        if self._strike_t is not None:
+            # How far the thumb tip got past the card's near edge, along the card.
+            r = p.card_rotation()
+            near_edge = p.card_position() - r[:, 0] * p.params.card_width / 2
+            self.max_thumb_reach = max(self.max_thumb_reach, float((p.tip_position("thumb") - near_edge) @ r[:, 0]))
+
+    def verdict(self, collided: bool) -> Verdict:
+        p = self.plant
+        contacts = p.contacts()
+        lowest = float(p.height_above_table(p.card_corners()).min())
+        card_v, _ = p.card_velocity()
+        carriage_v = float(p.data.qvel[p.model.jnt_dofadr[p.model.joint("slide").id]])
+        rel_speed = float(np.linalg.norm(card_v - np.array([0.0, 0.0, carriage_v])))
+        pinched = frozenset({"card", "thumb_tip"}) in contacts and frozenset({"card", "finger_tip"}) in contacts
+        on_table = frozenset({"card", "table"}) in contacts
+        if not collided:
+            failure: str | None = "no_collision"
+        elif self.max_lift < 2 * p.params.card_thickness:
+            failure = "pushed"  # never got under the card
+        elif on_table:
+            failure = "dropped" if lowest < self.min_lift else "touching_table"
+        elif lowest < self.min_lift:
+            failure = "not_lifted"
+        elif not pinched:
+            failure = "not_pinched"
+        elif rel_speed > _AT_REST:
+            failure = "slipping"
+        else:
+            failure = None
+        metrics: dict[str, float | bool | str] = {
+            "card_lowest_final": lowest,
+            "card_max_lift": self.max_lift,
+            "card_max_tilt_deg": math.degrees(self.max_tilt),
+            "card_max_penetration": self.max_penetration,
+            "thumb_reach": self.max_thumb_reach if self._strike_t is not None else math.nan,
+            "pinched": pinched,
+            "strike_time": self._strike_t if self._strike_t is not None else math.nan,
+            "vx": self._vx,
+            **self._twist(),
+        }
+        return Verdict(success=failure is None, failure=failure, metrics=metrics)
+
+    def _twist(self) -> dict[str, float]:
+        if not self._window:
+            nan = math.nan
+            return {"vx_after": nan, "omega_y_deg_s": nan, "vz_after": nan, "omega_world_y": nan}
+        w = np.array(self._window)
+        return {
+            "vx_after": float(w[:, 0].mean()),
+            "omega_y_deg_s": math.degrees(float(w[:, 1].mean())),
+            "vz_after": float(w[:, 2].mean()),
+            "omega_world_y": float(w[:, 3].mean()),
+        }

@@ -1,0 +1,69 @@
+"""The settings of seed 004's experiments, as data, with the paper's results beside them.
+
+Each setting is a dict of :class:`ScoopConfig` fields plus the paper's figures under
+keys starting with ``paper_``; :func:`config_for` turns one into a config. Angles in
+degrees, lengths in metres, speeds in m/s, gains as the paper's (finger, thumb) p-gains.
+
+Where the paper leaves a parameter unstated this module chooses, and says so:
+
+* Table I's v-experiments vary v_x "by adjusting the motion controller's gain values"
+  without giving them; the thumb gains here are the ones that give this plant the
+  paper's v_x (found with ``benches/scoop_trial.py --calibrate``), the finger parked.
+* Table I's alpha-experiments keep the gains unchanged: the default (50, 100).
+* Table II's swivel experiments do not state alpha and d; "other conditions remain the
+  same" is read as the best setting of the other sweeps, alpha = 40 deg, d = 5 mm.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from regrasp.experiments.scoop.config import ScoopConfig
+
+__all__ = ["TABLE_I", "TABLE_II", "config_for", "paper_figures"]
+
+Setting = dict[str, Any]
+
+TABLE_I: dict[str, list[Setting]] = {
+    # v_x (m/s) against v'_x (m/s) and omega_y (deg/s); alpha 55 deg by default.
+    "v": [
+        {"single_digit": True, "strike_gains": (50.0, g), "paper_vx": vx, "paper_vx_after": va, "paper_omega_y_deg_s": w}
+        for g, vx, va, w in ((18.0, 0.36, 0.067, -64.0), (40.0, 0.79, 0.302, -314.0), (62.0, 1.18, 0.396, -524.0), (80.0, 1.51, 0.625, -969.0))
+    ],
+    # alpha (deg) against v'_x and omega_y, gains unchanged.
+    "alpha": [
+        {"single_digit": True, "alpha_deg": a, "paper_vx_after": va, "paper_omega_y_deg_s": w}
+        for a, va, w in ((40.0, 0.190, -120.0), (55.0, 0.056, -76.0), (70.0, 0.013, -8.0))
+    ],
+}
+
+TABLE_II: dict[str, list[Setting]] = {
+    "alpha": [
+        {"alpha_deg": a, "d": 0.015, "paper_successes": s, "paper_trials": 30}
+        for a, s in ((40.0, 30), (50.0, 25), (55.0, 11), (60.0, 3), (70.0, 1))
+    ],
+    "d": [
+        {"alpha_deg": 55.0, "d": d, "paper_successes": s, "paper_trials": 30}
+        for d, s in ((0.005, 30), (0.010, 23), (0.015, 11), (0.020, 0), (0.028, 0))
+    ],
+    "v": [
+        {"alpha_deg": 55.0, "d": 0.015, "strike_gains": (50.0, g), "paper_vx": vx, "paper_successes": s, "paper_trials": 30}
+        for vx, g, s in ((1.14, 60.0, 0), (1.40, 80.0, 1), (1.60, 90.0, 8), (1.82, 100.0, 11), (2.03, 110.0, 22))
+    ],
+    "swivel": [
+        {"alpha_deg": 40.0, "d": 0.005, "beta_deg": b, "tip": tip, "strike_gains": (40.0, 60.0), "paper_successes": s, "paper_trials": 30}
+        for b, tip, s in ((15.0, "swivel", 29), (15.0, "fixed", 3), (25.0, "swivel", 28), (25.0, "fixed", 0))
+    ],
+}
+
+
+def config_for(setting: Setting, base: ScoopConfig | None = None) -> ScoopConfig:
+    """The config of `setting` (its ``paper_*`` keys dropped) on top of `base`."""
+    fields = {k: v for k, v in setting.items() if not k.startswith("paper_")}
+    base_fields = base.model_dump() if base is not None else {}
+    return ScoopConfig(**{**base_fields, **fields})
+
+
+def paper_figures(setting: Setting) -> dict[str, Any]:
+    """The paper's results recorded with `setting` (keys without the ``paper_`` prefix)."""
+    return {k.removeprefix("paper_"): v for k, v in setting.items() if k.startswith("paper_")}

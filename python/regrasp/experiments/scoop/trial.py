@@ -1,0 +1,185 @@
+"""One scoop trial: plant, sensors, the Rust controller in lockstep, and the judge.
+
+The controller gets encoder readings only (quantised, noisy, at the control rate) and
+commands four motor torques and the arm's reference; the judge reads the plant's ground
+truth. Randomness (card pose, friction, encoder noise) comes from
+:func:`regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
+(config, seed).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from regrasp import _native
+from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.judge import ScoopJudge
+from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
+from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
+from regrasp.sensors.encoders import EncoderSpec, JointEncoders
+
+__all__ = ["run_trial", "trial_key", "PHASES"]
+
+PHASES = ("approach", "strike", "lift", "hold", "done", "missed")
+_MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
+
+
+def trial_key(config: ScoopConfig, seed: int) -> dict[str, bool | int | float | str]:
+    """What identifies a trial: the swept parameters and the seed."""
+    return {
+        "alpha_deg": config.alpha_deg,
+        "d": config.d,
+        "beta_deg": config.beta_deg,
+        "tip": config.tip,
+        "single_digit": config.single_digit,
+        "strike_gain_finger": config.strike_gains[0],
+        "strike_gain_thumb": config.strike_gains[1],
+        "seed": seed,
+    }
+
+
+def _uniform(rng: np.random.Generator, bounds: tuple[float, float]) -> float:
+    return float(rng.uniform(bounds[0], bounds[1]))
+
+
+def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
+    return ScoopGripperModel(
+        swivel=config.tip == "swivel",
+        card_width=config.card_width,
+        card_length=config.card_length,
+        card_thickness=config.card_thickness,
+        card_mass=config.card_mass,
+        table_tilt=math.radians(config.beta_deg),
+        friction=friction,
+        timestep=config.timestep,
+    )
+
+
+def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
+    """Run one scoop and judge it."""
+    rng_pose, rng_friction, rng_noise = trial_rngs(seed, 3)
+    plan = config.plan
+    friction = Friction(
+        card_table=_uniform(rng_friction, config.friction_card_table),
+        card_tip=_uniform(rng_friction, config.friction_card_tip),
+        tip_table=_uniform(rng_friction, config.friction_tip_table),
+    )
+    plant = ScoopGripperPlant(_plant_model(config, friction))
+    params = plant.params
+
+    # The gripper has settled in its approach pose under the approach gains.
+    approach = plan.approach()
+    k_approach = config.velocity_gain * np.array([config.approach_gains[1]] * 2 + [config.approach_gains[0]] * 2)
+    q0 = plant.equilibrium_motor_angles(approach, k_approach)
+    plant.set_carriage(0.0, 0.0)
+    plant.forward()
+    # Height: the lowest point of the thumb's edge `approach_height` above the (tilted)
+    # table under it; the table rises by tan(beta) per metre of +y.
+    tip = plant.tip_position("thumb")
+    edge_drop = 0.5 * params.tip_width * math.tan(params.table_tilt)
+    z0 = config.approach_height + edge_drop - tip[2]
+    plant.set_carriage(z0, -config.approach_speed)
+    # The card: its near edge `strike_gap` ahead of the thumb's tip, with random error.
+    pose = CardPose(
+        x=float(tip[0]) + config.strike_gap + config.card_width / 2 + float(rng_pose.uniform(-1, 1)) * config.card_offset_x,
+        y=float(rng_pose.uniform(-1, 1)) * config.card_offset_y,
+        yaw=math.radians(float(rng_pose.uniform(-1, 1)) * config.card_yaw_deg),
+    )
+    plant.place_card(pose)
+    plant.forward()
+
+    encoders = JointEncoders(
+        EncoderSpec(
+            resolution_bits=config.encoder_bits,
+            noise_counts=config.encoder_noise_counts,
+            rate=config.control_rate,
+            latency_samples=config.encoder_latency_samples,
+        ),
+        4,
+        rng_noise,
+    )
+    controller = _native.ScoopController(plan)
+    judge = ScoopJudge(plant, config.min_lift)
+
+    period = 1.0 / config.control_rate
+    nstep = round(period / config.timestep)
+    n_max = int(_MAX_DURATION / period)
+    t_axis = np.empty(n_max)
+    phase_log = np.empty(n_max)
+    card_z = np.empty(n_max)
+    card_x = np.empty(n_max)
+    thumb_xz = np.empty((n_max, 2))
+    torque_log = np.empty((n_max, 4))
+    phase = "approach"
+    n = 0
+    for k in range(n_max):
+        t = k * period
+        reading = encoders.read(plant.motor_angles())
+        torque, arm_z, arm_v, phase = controller.update(t, reading)
+        plant.step(torque, z0 + arm_z, arm_v, nstep)
+        judge.observe()
+        t_axis[k] = plant.time
+        phase_log[k] = PHASES.index(phase)
+        card_x[k], _, card_z[k] = plant.card_position()
+        thumb = plant.tip_position("thumb")
+        thumb_xz[k] = thumb[0], thumb[2]
+        torque_log[k] = torque
+        n = k + 1
+        if phase in ("done", "missed"):
+            break
+
+    collision = controller.collision
+    verdict = judge.verdict(collided=collision is not None)
+    vx = float(verdict.metrics["vx"])
+    finger = plan.finger()
+    q_goal = plan.goal()
+    metrics: dict[str, float | bool | str] = {
+        **verdict.metrics,
+        "collision_time": collision[0] if collision else math.nan,
+        "collision_joint": collision[1] if collision else -1,
+        "final_phase": phase,
+        "duration": float(t_axis[n - 1]) if n else 0.0,
+        "friction_card_table": friction.card_table,
+        "friction_card_tip": friction.card_tip,
+        "friction_tip_table": friction.tip_table,
+        "card_x0": pose.x,
+        "card_y0": pose.y,
+        "card_yaw0_deg": math.degrees(pose.yaw),
+        "settle_sag_max": float(np.max(np.abs(q0 - approach))),
+        "strike_energy": strike_energy(config.card_mass, vx) if math.isfinite(vx) else math.nan,
+        "cage_energy": _cage_energy(config, finger, q_goal),
+        "caging_angle_deg": math.degrees(caging_angle(math.radians(config.alpha_deg), config.d / config.card_width)),
+    }
+    series = {
+        "t": t_axis[:n].copy(),
+        "phase": phase_log[:n].copy(),
+        "card_x": card_x[:n].copy(),
+        "card_z": card_z[:n].copy(),
+        "thumb_x": thumb_xz[:n, 0].copy(),
+        "thumb_z": thumb_xz[:n, 1].copy(),
+        **{f"torque_{i}": torque_log[:n, i].copy() for i in range(4)},
+    }
+    return TrialResult(
+        key=trial_key(config, seed),
+        success=verdict.success,
+        metrics=metrics,
+        failure=verdict.failure,
+        series=series,
+    )
+
+
+def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray) -> float:
+    """E_cage (eq. 3) with the finger's vertical tip stiffness under its strike gains at
+    its goal configuration: k_z = 1 / (J K^-1 J^T)_zz."""
+    if config.single_digit:
+        return math.nan
+    jac = finger.tip_jacobian(float(q_goal[2]), float(q_goal[3]))
+    k = config.velocity_gain * config.strike_gains[0]
+    if k <= 0:
+        return math.nan
+    compliance = jac @ jac.T / k
+    stiffness = 1.0 / compliance[1, 1]
+    return cage_energy(math.radians(config.alpha_deg), config.d, config.card_width, config.card_mass, stiffness)
