@@ -102,9 +102,15 @@ class FiveBarDigit:
         base: _Vector,
         link: float,
         tip_length: float,
-        spread_min: float = ...,
-        spread_max: float = ...,
+        spread_min: float | None = None,
+        spread_max: float | None = None,
+        joint_min: float | None = None,
+        joint_max: float | None = None,
     ) -> FiveBarDigit: ...
+    @property
+    def spread_limits(self) -> tuple[float, float]: ...
+    @property
+    def joint_limits(self) -> tuple[float, float]: ...
     @property
     def link(self) -> float: ...
     @property
@@ -137,6 +143,8 @@ class ScoopPlan:
         finger_tip_length: float | None = None,
         spread_min: float | None = None,
         spread_max: float | None = None,
+        joint_min: float | None = None,
+        joint_max: float | None = None,
         card_width: float | None = None,
         card_thickness: float | None = None,
         alpha: float | None = None,

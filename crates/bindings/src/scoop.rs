@@ -47,10 +47,43 @@ pub struct PyFiveBarDigit {
 #[pymethods]
 impl PyFiveBarDigit {
     #[new]
-    #[pyo3(signature = (base, link, tip_length, spread_min = 0.17453292519943295, spread_max = 2.9670597283903604))]
-    fn new(base: &Bound<'_, PyAny>, link: f64, tip_length: f64, spread_min: f64, spread_max: f64) -> PyResult<Self> {
+    /// Limits default to those of `ScoopConfig::default()` (rad).
+    #[pyo3(signature = (base, link, tip_length, spread_min = None, spread_max = None, joint_min = None, joint_max = None))]
+    fn new(
+        base: &Bound<'_, PyAny>,
+        link: f64,
+        tip_length: f64,
+        spread_min: Option<f64>,
+        spread_max: Option<f64>,
+        joint_min: Option<f64>,
+        joint_max: Option<f64>,
+    ) -> PyResult<Self> {
         let base = vector::<2>("base", base)?;
-        Ok(Self { inner: pyresult(scoop::FiveBarDigit::new("digit", base, link, tip_length, spread_min, spread_max))? })
+        let c = ScoopConfig::default();
+        Ok(Self {
+            inner: pyresult(scoop::FiveBarDigit::new(
+                "digit",
+                base,
+                link,
+                tip_length,
+                spread_min.unwrap_or(c.spread_min),
+                spread_max.unwrap_or(c.spread_max),
+                joint_min.unwrap_or(c.joint_min),
+                joint_max.unwrap_or(c.joint_max),
+            ))?,
+        })
+    }
+
+    /// (min, max) angle between the proximal links away from the singularities (rad).
+    #[getter]
+    fn spread_limits(&self) -> (f64, f64) {
+        self.inner.spread_limits()
+    }
+
+    /// (min, max) motor angle, the mechanical stops (rad).
+    #[getter]
+    fn joint_limits(&self) -> (f64, f64) {
+        self.inner.joint_limits()
     }
 
     #[getter]
@@ -114,7 +147,7 @@ impl PyScoopPlan {
     #[pyo3(signature = (
         *, thumb_base_x = None, thumb_base_z = None, thumb_link = None, thumb_tip_length = None,
         finger_base_x = None, finger_base_z = None, finger_link = None, finger_tip_length = None,
-        spread_min = None, spread_max = None, card_width = None, card_thickness = None,
+        spread_min = None, spread_max = None, joint_min = None, joint_max = None, card_width = None, card_thickness = None,
         alpha = None, d = None, strike_gap = None, thumb_proximal_angle = None,
         finger_clearance = None, thumb_goal_overshoot = None, thumb_goal_lift = None,
         finger_goal_press = None, single_digit = None, finger_park = None, velocity_gain = None,
@@ -137,6 +170,8 @@ impl PyScoopPlan {
         finger_tip_length: Option<f64>,
         spread_min: Option<f64>,
         spread_max: Option<f64>,
+        joint_min: Option<f64>,
+        joint_max: Option<f64>,
         card_width: Option<f64>,
         card_thickness: Option<f64>,
         alpha: Option<f64>,
@@ -181,6 +216,8 @@ impl PyScoopPlan {
         c.finger.tip_length = finger_tip_length.unwrap_or(c0.finger.tip_length);
         c.spread_min = spread_min.unwrap_or(c0.spread_min);
         c.spread_max = spread_max.unwrap_or(c0.spread_max);
+        c.joint_min = joint_min.unwrap_or(c0.joint_min);
+        c.joint_max = joint_max.unwrap_or(c0.joint_max);
         c.card_width = card_width.unwrap_or(c0.card_width);
         c.card_thickness = card_thickness.unwrap_or(c0.card_thickness);
         c.alpha = alpha.unwrap_or(c0.alpha);
@@ -260,6 +297,8 @@ impl PyScoopPlan {
             ("finger_tip_length", c.finger.tip_length),
             ("spread_min", c.spread_min),
             ("spread_max", c.spread_max),
+            ("joint_min", c.joint_min),
+            ("joint_max", c.joint_max),
             ("card_width", c.card_width),
             ("card_thickness", c.card_thickness),
             ("alpha", c.alpha),

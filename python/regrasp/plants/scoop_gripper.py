@@ -75,7 +75,7 @@ class ScoopGripperModel:
     """Physical parameters of the plant (SI units, radians). The digit geometry must be
     the one the controller's :class:`FiveBarDigit` is given."""
 
-    link: float = 0.065
+    link: float = 0.075
     tip_length: float = 0.015
     #: Distance between the thumb's and the finger's motor axes along x.
     base_separation: float = 0.03
@@ -135,6 +135,10 @@ def _wedge_vertices(m: ScoopGripperModel) -> str:
 def _digit_xml(m: ScoopGripperModel, name: str, base_x: float) -> str:
     p0, p1, d0, d1, tip = m.link_masses
     l = m.link
+    # Distal link 0 carries the fingertip: a plate of the tip's section that continues the
+    # tip's face (the thumb's chisel has its face at the tip body's z = 0, the finger's
+    # plate is centred), so that an object riding up the tip meets the link, not a void.
+    face_z = -m.tip_thickness / 2 if name == "thumb" else 0.0
     if name == "thumb":
         tip_geom = f'<geom name="thumb_tip" type="mesh" mesh="chisel" class="tip" mass="{tip}"/>'
     else:
@@ -155,7 +159,8 @@ def _digit_xml(m: ScoopGripperModel, name: str, base_x: float) -> str:
         <geom class="link" fromto="0 0 0 {l} 0 0" mass="{p0}"/>
         <body name="{name}_dist0" pos="{l} 0 0">
           <joint name="{name}_k0" axis="0 1 0"/>
-          <geom class="link" fromto="0 0 0 {l} 0 0" mass="{d0}"/>
+          <geom name="{name}_face" type="box" size="{l / 2} {m.tip_width / 2} {m.tip_thickness / 2}"
+                pos="{l / 2} 0 {face_z}" class="tip" mass="{d0}"/>
           <site name="{name}_p0" pos="{l} 0 0"/>
           <body name="{name}_tip" pos="{l} 0 0">
             {swivel}
@@ -213,6 +218,8 @@ def mjcf(m: ScoopGripperModel) -> str:
     <pair name="card_table" geom1="card" geom2="table" friction="{f.card_table} {f.card_table} 0.005 0.0001 0.0001" {pair}/>
     <pair name="card_thumb" geom1="card" geom2="thumb_tip" friction="{f.card_tip} {f.card_tip} 0.005 0.0001 0.0001" {pair}/>
     <pair name="card_finger" geom1="card" geom2="finger_tip" friction="{f.card_tip} {f.card_tip} 0.005 0.0001 0.0001" {pair}/>
+    <pair name="card_thumb_face" geom1="card" geom2="thumb_face" friction="{f.card_tip} {f.card_tip} 0.005 0.0001 0.0001" {pair}/>
+    <pair name="card_finger_face" geom1="card" geom2="finger_face" friction="{f.card_tip} {f.card_tip} 0.005 0.0001 0.0001" {pair}/>
     <pair name="thumb_table" geom1="thumb_tip" geom2="table" friction="{f.tip_table} {f.tip_table} 0.005 0.0001 0.0001" {pair}/>
     <pair name="finger_table" geom1="finger_tip" geom2="table" friction="{f.tip_table} {f.tip_table} 0.005 0.0001 0.0001" {pair}/>
     <pair name="thumb_finger" geom1="thumb_tip" geom2="finger_tip" friction="{f.tip_tip} {f.tip_tip} 0.005 0.0001 0.0001" {pair}/>
@@ -250,7 +257,7 @@ class ScoopGripperPlant:
         self._card_qpos = m.jnt_qposadr[m.joint("card").id]
         self._card_body = m.body("card").id
         self._carriage_body = m.body("carriage").id
-        self._geom = {name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip")}
+        self._geom = {name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")}
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}
         self._slide_ctrl = m.actuator("slide").id
@@ -293,6 +300,8 @@ class ScoopGripperPlant:
             ("card_table", friction.card_table),
             ("card_thumb", friction.card_tip),
             ("card_finger", friction.card_tip),
+            ("card_thumb_face", friction.card_tip),
+            ("card_finger_face", friction.card_tip),
             ("thumb_table", friction.tip_table),
             ("finger_table", friction.tip_table),
             ("thumb_finger", friction.tip_tip),
@@ -400,10 +409,11 @@ class ScoopGripperPlant:
         return float(math.acos(min(1.0, abs(float(n_card @ self._table_rot[:, 2])))))
 
     def contacts(self, min_force: float = 1e-6) -> set[frozenset[str]]:
-        """The pairs of named geoms (card, table, thumb_tip, finger_tip) pressing on each
-        other now with a normal force above `min_force` (N). Judged by force, not by the
-        contact's distance, which speculative contacts report as a synthetic value."""
-        names = {v: k for k, v in self._geom.items()}
+        """The pairs of bodies ("card", "table", "thumb", "finger") pressing on each other
+        now with a normal force above `min_force` (N); a digit's fingertip and the distal
+        link that carries it count as the digit. Judged by force, not by the contact's
+        distance, which speculative contacts report as a synthetic value."""
+        names = {v: k.split("_")[0] for k, v in self._geom.items()}
         out: set[frozenset[str]] = set()
         f = np.zeros(6)
         for i, c in enumerate(self.data.contact[: self.data.ncon]):
@@ -415,7 +425,8 @@ class ScoopGripperPlant:
         return out
 
     def contact_force(self, a: str, b: str) -> float:
-        """Total normal force between geoms `a` and `b` (N)."""
+        """Total normal force between geoms `a` and `b` (N): card, table, thumb_tip,
+        thumb_face, finger_tip, finger_face."""
         ga, gb = self._geom[a], self._geom[b]
         total = 0.0
         f = np.zeros(6)

@@ -36,6 +36,9 @@ pub struct ScoopConfig {
     /// linkage's singular (aligned or folded) configurations (rad).
     pub spread_min: f64,
     pub spread_max: f64,
+    /// Mechanical stops of every motor (rad): the links stay below the palm.
+    pub joint_min: f64,
+    pub joint_max: f64,
     // --- task ------------------------------------------------------------------
     /// Card width along the strike (m) and thickness (m).
     pub card_width: f64,
@@ -95,25 +98,27 @@ pub struct ScoopConfig {
 
 impl Default for ScoopConfig {
     fn default() -> Self {
-        let digit = |x: f64| DigitGeometry { base_x: x, base_z: 0.0, link: 0.065, tip_length: 0.015 };
+        let digit = |x: f64| DigitGeometry { base_x: x, base_z: 0.0, link: 0.075, tip_length: 0.015 };
         Self {
             thumb: digit(-0.015),
             finger: digit(0.015),
-            spread_min: 10f64.to_radians(),
-            spread_max: 170f64.to_radians(),
+            spread_min: 20f64.to_radians(),
+            spread_max: 160f64.to_radians(),
+            joint_min: 25f64.to_radians(),
+            joint_max: 155f64.to_radians(),
             card_width: 0.057,
             card_thickness: 0.00076,
             alpha: 55f64.to_radians(),
             d: 0.015,
             strike_gap: 0.005,
-            thumb_proximal_angle: 110f64.to_radians(),
+            thumb_proximal_angle: 115f64.to_radians(),
             finger_clearance: 0.0003,
             thumb_goal_overshoot: 0.004,
             thumb_goal_lift: 0.006,
             finger_goal_press: 0.003,
             single_digit: false,
-            finger_park: [30f64.to_radians(), 100f64.to_radians()],
-            velocity_gain: 0.3 / (2.0 * core::f64::consts::PI),
+            finger_park: [30f64.to_radians(), 60f64.to_radians()],
+            velocity_gain: 0.15 / (2.0 * core::f64::consts::PI),
             approach_gains: CascadeGains { finger: 20.0, thumb: 20.0 },
             strike_gains: CascadeGains { finger: 50.0, thumb: 100.0 },
             torque_limit: 1.0,
@@ -126,8 +131,8 @@ impl Default for ScoopConfig {
             approach_speed: 0.38,
             stop_deceleration: 100.0,
             close_time: 0.15,
-            lift_speed: 0.3,
-            lift_height: 0.05,
+            lift_speed: 0.4,
+            lift_height: 0.08,
             hold_time: 0.05,
             approach_timeout: 0.2,
         }

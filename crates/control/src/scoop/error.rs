@@ -44,6 +44,15 @@ pub enum ScoopError {
         min: f64,
         max: f64,
     },
+    /// A motor angle is beyond its mechanical stop.
+    #[error("{digit} motor {joint} angle {value} rad is outside its stops [{min}, {max}] rad")]
+    JointLimit {
+        digit: &'static str,
+        joint: usize,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     /// A task parameter asks for a configuration the gripper cannot assume. `min` and
     /// `max` bound the values it can (both NaN when none can, the others fixed).
     #[error("{name} = {value} is outside what the gripper can reach, [{min}, {max}] ({why})")]

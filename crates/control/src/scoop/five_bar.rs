@@ -53,13 +53,16 @@ pub struct FiveBarDigit {
     tip_length: f64,
     spread_min: f64,
     spread_max: f64,
+    joint_min: f64,
+    joint_max: f64,
 }
 
 impl FiveBarDigit {
     /// A digit named `name` (for messages) with its motor axis at `base` (m, gripper
     /// frame), link length `link` and tip extension `tip_length` (m). Configurations
     /// whose proximal links are closer than `spread_min` to aligned or `pi - spread_max`
-    /// to folded are singular (`0 < spread_min < spread_max < pi`).
+    /// to folded are singular (`0 < spread_min < spread_max < pi`); each motor angle must
+    /// lie in `[joint_min, joint_max]` (the mechanical stops, rad).
     pub fn new(
         name: &'static str,
         base: Vector2<f64>,
@@ -67,6 +70,8 @@ impl FiveBarDigit {
         tip_length: f64,
         spread_min: f64,
         spread_max: f64,
+        joint_min: f64,
+        joint_max: f64,
     ) -> Result<Self> {
         finite("digit base x", base.x)?;
         finite("digit base z", base.y)?;
@@ -84,7 +89,16 @@ impl FiveBarDigit {
                 requirement: "in (spread_min, pi) rad",
             });
         }
-        Ok(Self { name, base, link, tip_length, spread_min, spread_max })
+        finite("joint_min", joint_min)?;
+        finite("joint_max", joint_max)?;
+        if !(joint_max > joint_min && joint_min > -PI && joint_max <= PI) {
+            return Err(ScoopError::InvalidParameter {
+                name: "joint_max",
+                value: joint_max,
+                requirement: "in (joint_min, pi] rad with joint_min > -pi",
+            });
+        }
+        Ok(Self { name, base, link, tip_length, spread_min, spread_max, joint_min, joint_max })
     }
 
     #[inline]
@@ -106,6 +120,10 @@ impl FiveBarDigit {
     #[inline]
     pub fn spread_limits(&self) -> (f64, f64) {
         (self.spread_min, self.spread_max)
+    }
+    #[inline]
+    pub fn joint_limits(&self) -> (f64, f64) {
+        (self.joint_min, self.joint_max)
     }
 
     /// Length of the equivalent second link, distal joint plus tip.
@@ -159,10 +177,16 @@ impl FiveBarDigit {
         wrap_angle(q.y - q.x).abs()
     }
 
-    /// `Ok(())` if `q` is away from the linkage's singular configurations.
+    /// `Ok(())` if `q` is within the motors' stops and away from the linkage's singular
+    /// configurations.
     pub fn check_regular(&self, q: &Vector2<f64>) -> Result<()> {
         finite("motor angle theta0", q.x)?;
         finite("motor angle theta1", q.y)?;
+        for (joint, value) in [(0, q.x), (1, q.y)] {
+            if value < self.joint_min || value > self.joint_max {
+                return Err(ScoopError::JointLimit { digit: self.name, joint, value, min: self.joint_min, max: self.joint_max });
+            }
+        }
         let spread = self.spread(q);
         if spread < self.spread_min || spread > self.spread_max {
             return Err(ScoopError::SingularLinkage {
@@ -176,7 +200,8 @@ impl FiveBarDigit {
     }
 
     /// Motor angles that put the tip at `target` on the `elbow` branch (the sign of
-    /// `theta1 - theta0`), checked for regularity. `theta0` is in (-pi, pi].
+    /// `theta1 - theta0`), checked against the stops and for regularity. `theta0` is in
+    /// (-pi, pi].
     pub fn tip_ik(&self, target: &Vector2<f64>, elbow: Elbow) -> Result<Vector2<f64>> {
         finite("tip target x", target.x)?;
         finite("tip target z", target.y)?;

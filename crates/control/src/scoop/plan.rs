@@ -36,7 +36,16 @@ pub struct ScoopPlan {
 }
 
 fn digit(name: &'static str, g: &DigitGeometry, c: &ScoopConfig) -> Result<FiveBarDigit> {
-    FiveBarDigit::new(name, Vector2::new(g.base_x, g.base_z), g.link, g.tip_length, c.spread_min, c.spread_max)
+    FiveBarDigit::new(
+        name,
+        Vector2::new(g.base_x, g.base_z),
+        g.link,
+        g.tip_length,
+        c.spread_min,
+        c.spread_max,
+        c.joint_min,
+        c.joint_max,
+    )
 }
 
 fn check_gains(prefix_finger: &'static str, prefix_thumb: &'static str, g: &CascadeGains) -> Result<()> {

@@ -40,7 +40,7 @@ class ScoopConfig(BaseModel):
     # --- gains: the paper's p-gains (finger, thumb), 1/s, of a position-velocity cascade
     approach_gains: tuple[NonNegative, NonNegative] = (20.0, 20.0)
     strike_gains: tuple[NonNegative, NonNegative] = (50.0, 100.0)
-    velocity_gain: Positive = Field(0.3 / (2 * math.pi), description="N m s/rad, all motors")
+    velocity_gain: Positive = Field(0.15 / (2 * math.pi), description="N m s/rad, all motors")
     torque_limit: Positive = Field(1.0, description="motor torque limit (N m)")
     max_stiffness_rate: Positive = Field(2000.0, description="bound on dK/dt (N m/rad per s)")
     # --- the arm ------------------------------------------------------------------
@@ -48,17 +48,17 @@ class ScoopConfig(BaseModel):
     approach_height: Positive = Field(0.002, description="thumb tip's height above the table at the start (m)")
     stop_deceleration: Positive = 100.0
     close_time: NonNegative = 0.15
-    lift_speed: Positive = 0.3
-    lift_height: NonNegative = 0.05
+    lift_speed: Positive = 0.4
+    lift_height: NonNegative = 0.08
     hold_time: NonNegative = 0.05
     # --- the gripper's pose over the card and its goal ------------------------------
     strike_gap: NonNegative = Field(0.005, description="thumb tip to card edge at touchdown (m)")
-    thumb_proximal_angle_deg: float = Field(110.0, ge=0.0, le=180.0)
+    thumb_proximal_angle_deg: float = Field(115.0, ge=0.0, le=180.0)
     finger_clearance: NonNegative = 0.0003
     thumb_goal_overshoot: float = Field(0.004, ge=-0.02, le=0.03, allow_inf_nan=False)
     thumb_goal_lift: float = Field(0.006, ge=-0.01, le=0.02, allow_inf_nan=False)
     finger_goal_press: float = Field(0.003, ge=-0.01, le=0.02, allow_inf_nan=False)
-    finger_park_deg: tuple[float, float] = (10.0, 60.0)
+    finger_park_deg: tuple[float, float] = (30.0, 60.0)
     # --- collision detection ----------------------------------------------------------
     deviation_threshold: Positive = Field(0.015, description="encoder deviation meaning contact (rad)")
     effort_threshold: float = Field(math.inf, gt=0.0, description="effort change meaning contact (N m); inf: off")
@@ -72,7 +72,7 @@ class ScoopConfig(BaseModel):
     card_offset_y: NonNegative = Field(0.005, description="+- m across")
     card_yaw_deg: NonNegative = Field(3.0, le=30.0, description="+- deg")
     friction_card_table: FrictionRange = (0.3, 0.5)
-    friction_card_tip: FrictionRange = (0.4, 0.6)
+    friction_card_tip: FrictionRange = (0.2, 0.4)
     friction_tip_table: FrictionRange = (0.25, 0.35)
     # --- sensors and simulation ----------------------------------------------------
     control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")

@@ -1,9 +1,11 @@
 """The judge of a scoop: success and measurements from the plant's ground truth alone.
 
 It never sees the controller. Each control tick it observes the plant; at the end it
-gives the verdict: success means the card is held off the table in a pinch, i.e. its
-lowest corner is at least ``min_lift`` above the table, both fingertips press on it,
-the table does not, and it is at rest with the gripper.
+gives the verdict: success means the card is held off the table in a pinch: at the end
+its lowest corner is at least ``min_lift`` above the table, and over the last
+``HOLD_WINDOW`` seconds it never touched the table and both digits (fingertip or the
+distal link carrying it) pressed on it in at least half of the ticks and at the last
+one. A card swinging in the pinch counts as held; one lying loose on a digit does not.
 
 It also measures what the paper's motion capture measured (Table I): the thumb's speed
 ``vx`` toward the card at the first thumb-card contact, and, averaged over a short
@@ -16,20 +18,24 @@ section III-A predicts.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from regrasp.plants.scoop_gripper import ScoopGripperPlant
 
-__all__ = ["ScoopJudge", "Verdict", "WINDOW"]
+__all__ = ["HOLD_WINDOW", "ScoopJudge", "Verdict", "WINDOW"]
 
 #: Window after the first thumb-card contact over which the post-strike twist is
 #: averaged (s): long enough to smooth the contact's chatter, short enough to precede the
 #: caging by the finger.
 WINDOW = (0.001, 0.006)
-_AT_REST = 0.05  # m/s: the card moves with the gripper slower than this when held
-_TOUCH = frozenset({"card", "thumb_tip"})
+#: The final stretch of the trial over which the pinch must hold (s).
+HOLD_WINDOW = 0.04
+_TOUCH = frozenset({"card", "thumb"})
+_PINCH = (frozenset({"card", "thumb"}), frozenset({"card", "finger"}))
+_ON_TABLE = frozenset({"card", "table"})
 
 
 @dataclass
@@ -42,9 +48,10 @@ class Verdict:
 class ScoopJudge:
     """Observes one trial of a :class:`ScoopGripperPlant` and judges it."""
 
-    def __init__(self, plant: ScoopGripperPlant, min_lift: float) -> None:
+    def __init__(self, plant: ScoopGripperPlant, min_lift: float, tick: float) -> None:
         self.plant = plant
         self.min_lift = min_lift
+        self._recent: deque[tuple[bool, bool]] = deque(maxlen=max(1, round(HOLD_WINDOW / tick)))
         self._strike_t: float | None = None
         self._vx = math.nan
         self._prev_thumb_vx = 0.0
@@ -62,6 +69,7 @@ class ScoopJudge:
         contacts = p.contacts()
         thumb_v = p.tip_velocity("thumb")
         card_v, card_w = p.card_velocity()
+        self._recent.append((all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts))
         if self._strike_t is None and _TOUCH in contacts:
             self._strike_t = t
             # The speed just before contact (the previous tick), the card at rest.
@@ -81,25 +89,20 @@ class ScoopJudge:
 
     def verdict(self, collided: bool) -> Verdict:
         p = self.plant
-        contacts = p.contacts()
         lowest = float(p.height_above_table(p.card_corners()).min())
-        card_v, _ = p.card_velocity()
-        carriage_v = float(p.data.qvel[p.model.jnt_dofadr[p.model.joint("slide").id]])
-        rel_speed = float(np.linalg.norm(card_v - np.array([0.0, 0.0, carriage_v])))
-        pinched = frozenset({"card", "thumb_tip"}) in contacts and frozenset({"card", "finger_tip"}) in contacts
-        on_table = frozenset({"card", "table"}) in contacts
+        pinched_ticks = [pinched for pinched, _ in self._recent]
+        pinched = bool(pinched_ticks) and pinched_ticks[-1] and 2 * sum(pinched_ticks) >= len(pinched_ticks)
+        touched_table = any(on_table for _, on_table in self._recent)
         if not collided:
             failure: str | None = "no_collision"
         elif self.max_lift < 2 * p.params.card_thickness:
             failure = "pushed"  # never got under the card
-        elif on_table:
+        elif touched_table:
             failure = "dropped" if lowest < self.min_lift else "touching_table"
         elif lowest < self.min_lift:
             failure = "not_lifted"
         elif not pinched:
             failure = "not_pinched"
-        elif rel_speed > _AT_REST:
-            failure = "slipping"
         else:
             failure = None
         metrics: dict[str, float | bool | str] = {

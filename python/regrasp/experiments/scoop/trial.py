@@ -102,7 +102,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         rng_noise,
     )
     controller = _native.ScoopController(plan)
-    judge = ScoopJudge(plant, config.min_lift)
+    judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)
 
     period = 1.0 / config.control_rate
     nstep = round(period / config.timestep)
