@@ -173,6 +173,7 @@ class ScoopPlan:
         stop_deceleration: float | None = None,
         close_time: float | None = None,
         lift_speed: float | None = None,
+        lift_acceleration: float | None = None,
         lift_height: float | None = None,
         hold_time: float | None = None,
         approach_timeout: float | None = None,

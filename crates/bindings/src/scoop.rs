@@ -155,7 +155,7 @@ impl PyScoopPlan {
         strike_gain_thumb = None, torque_limit = None, max_stiffness_rate = None,
         max_damping_rate = None, velocity_time_constant = None, deviation_threshold = None,
         effort_threshold = None, debounce = None, approach_speed = None, stop_deceleration = None,
-        close_time = None, lift_speed = None, lift_height = None, hold_time = None,
+        close_time = None, lift_speed = None, lift_acceleration = None, lift_height = None, hold_time = None,
         approach_timeout = None
     ))]
     #[allow(clippy::too_many_arguments)]
@@ -200,6 +200,7 @@ impl PyScoopPlan {
         stop_deceleration: Option<f64>,
         close_time: Option<f64>,
         lift_speed: Option<f64>,
+        lift_acceleration: Option<f64>,
         lift_height: Option<f64>,
         hold_time: Option<f64>,
         approach_timeout: Option<f64>,
@@ -246,6 +247,7 @@ impl PyScoopPlan {
         c.stop_deceleration = stop_deceleration.unwrap_or(c0.stop_deceleration);
         c.close_time = close_time.unwrap_or(c0.close_time);
         c.lift_speed = lift_speed.unwrap_or(c0.lift_speed);
+        c.lift_acceleration = lift_acceleration.unwrap_or(c0.lift_acceleration);
         c.lift_height = lift_height.unwrap_or(c0.lift_height);
         c.hold_time = hold_time.unwrap_or(c0.hold_time);
         c.approach_timeout = approach_timeout.unwrap_or(c0.approach_timeout);
@@ -324,6 +326,7 @@ impl PyScoopPlan {
             ("stop_deceleration", c.stop_deceleration),
             ("close_time", c.close_time),
             ("lift_speed", c.lift_speed),
+            ("lift_acceleration", c.lift_acceleration),
             ("lift_height", c.lift_height),
             ("hold_time", c.hold_time),
             ("approach_timeout", c.approach_timeout),

@@ -85,11 +85,13 @@ pub struct ScoopConfig {
     // --- arm -------------------------------------------------------------------
     /// The arm descends at `approach_speed` (m/s); on collision it decelerates at
     /// `stop_deceleration` (m/s^2) to rest, waits `close_time` (s) from the collision,
-    /// lifts `lift_height` (m) at `lift_speed` (m/s) and holds `hold_time` (s).
+    /// lifts `lift_height` (m) at up to `lift_speed` (m/s), accelerating and braking at
+    /// `lift_acceleration` (m/s^2), and holds `hold_time` (s).
     pub approach_speed: f64,
     pub stop_deceleration: f64,
     pub close_time: f64,
     pub lift_speed: f64,
+    pub lift_acceleration: f64,
     pub lift_height: f64,
     pub hold_time: f64,
     /// Give up when no collision is seen this long after the start (s).
@@ -121,7 +123,7 @@ impl Default for ScoopConfig {
             velocity_gain: 0.15 / (2.0 * core::f64::consts::PI),
             approach_gains: CascadeGains { finger: 20.0, thumb: 20.0 },
             strike_gains: CascadeGains { finger: 50.0, thumb: 100.0 },
-            torque_limit: 1.0,
+            torque_limit: 1.5,
             max_stiffness_rate: 2000.0,
             max_damping_rate: 20.0,
             velocity_time_constant: 0.0005,
@@ -132,6 +134,7 @@ impl Default for ScoopConfig {
             stop_deceleration: 100.0,
             close_time: 0.15,
             lift_speed: 0.4,
+            lift_acceleration: 8.0,
             lift_height: 0.08,
             hold_time: 0.05,
             approach_timeout: 0.2,

@@ -43,6 +43,7 @@ pub struct ScoopController {
     arm: ArmSegment,
     t_collision: Option<f64>,
     lift_target: f64,
+    braking: bool,
     t_hold: f64,
 }
 
@@ -57,6 +58,7 @@ impl ScoopController {
             arm: ArmSegment::constant(0.0, 0.0, 0.0),
             t_collision: None,
             lift_target: 0.0,
+            braking: false,
             t_hold: 0.0,
         };
         controller.reset();
@@ -70,6 +72,7 @@ impl ScoopController {
         self.t_start = None;
         self.t_collision = None;
         self.lift_target = 0.0;
+        self.braking = false;
         self.t_hold = 0.0;
     }
 
@@ -102,12 +105,18 @@ impl ScoopController {
             ScoopPhase::Strike if self.t_collision.is_some_and(|tc| t - tc >= c.close_time) => {
                 self.phase = ScoopPhase::Lift;
                 self.lift_target = z + c.lift_height;
-                self.arm = ArmSegment::constant(t, z, c.lift_speed);
+                self.braking = false;
+                self.arm = ArmSegment::ramp(t, z, v, c.lift_speed, c.lift_acceleration);
             }
-            ScoopPhase::Lift if z >= self.lift_target => {
+            ScoopPhase::Lift if !self.braking && self.lift_target - z <= v * v / (2.0 * c.lift_acceleration) => {
+                // Brake so as to come to rest at the target (within one tick's travel).
+                self.braking = true;
+                self.arm = ArmSegment::ramp(t, z, v, 0.0, c.lift_acceleration);
+            }
+            ScoopPhase::Lift if self.braking && v <= 0.0 => {
                 self.phase = ScoopPhase::Hold;
                 self.t_hold = t;
-                self.arm = ArmSegment::constant(t, self.lift_target, 0.0);
+                self.arm = ArmSegment::constant(t, z, 0.0);
             }
             ScoopPhase::Hold if t - self.t_hold >= c.hold_time => {
                 self.phase = ScoopPhase::Done;

@@ -94,6 +94,7 @@ fn check_parameters(c: &ScoopConfig) -> Result<()> {
     positive("stop_deceleration", c.stop_deceleration)?;
     non_negative("close_time", c.close_time)?;
     positive("lift_speed", c.lift_speed)?;
+    positive("lift_acceleration", c.lift_acceleration)?;
     non_negative("lift_height", c.lift_height)?;
     non_negative("hold_time", c.hold_time)?;
     positive("approach_timeout", c.approach_timeout)?;

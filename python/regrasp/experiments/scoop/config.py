@@ -41,7 +41,7 @@ class ScoopConfig(BaseModel):
     approach_gains: tuple[NonNegative, NonNegative] = (20.0, 20.0)
     strike_gains: tuple[NonNegative, NonNegative] = (50.0, 100.0)
     velocity_gain: Positive = Field(0.15 / (2 * math.pi), description="N m s/rad, all motors")
-    torque_limit: Positive = Field(1.0, description="motor torque limit (N m)")
+    torque_limit: Positive = Field(1.5, description="motor torque limit (N m)")
     max_stiffness_rate: Positive = Field(2000.0, description="bound on dK/dt (N m/rad per s)")
     # --- the arm ------------------------------------------------------------------
     approach_speed: Positive = Field(0.38, description="arm speed at the ground strike (m/s)")
@@ -49,6 +49,7 @@ class ScoopConfig(BaseModel):
     stop_deceleration: Positive = 100.0
     close_time: NonNegative = 0.15
     lift_speed: Positive = 0.4
+    lift_acceleration: Positive = 8.0
     lift_height: NonNegative = 0.08
     hold_time: NonNegative = 0.05
     # --- the gripper's pose over the card and its goal ------------------------------
@@ -72,7 +73,7 @@ class ScoopConfig(BaseModel):
     card_offset_y: NonNegative = Field(0.005, description="+- m across")
     card_yaw_deg: NonNegative = Field(3.0, le=30.0, description="+- deg")
     friction_card_table: FrictionRange = (0.3, 0.5)
-    friction_card_tip: FrictionRange = (0.2, 0.4)
+    friction_card_tip: FrictionRange = (0.35, 0.6)
     friction_tip_table: FrictionRange = (0.25, 0.35)
     # --- sensors and simulation ----------------------------------------------------
     control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")
@@ -141,6 +142,7 @@ class ScoopConfig(BaseModel):
             stop_deceleration=self.stop_deceleration,
             close_time=self.close_time,
             lift_speed=self.lift_speed,
+            lift_acceleration=self.lift_acceleration,
             lift_height=self.lift_height,
             hold_time=self.hold_time,
         )

@@ -3,9 +3,11 @@
 It never sees the controller. Each control tick it observes the plant; at the end it
 gives the verdict: success means the card is held off the table in a pinch: at the end
 its lowest corner is at least ``min_lift`` above the table, and over the last
-``HOLD_WINDOW`` seconds it never touched the table and both digits (fingertip or the
-distal link carrying it) pressed on it in at least half of the ticks and at the last
-one. A card swinging in the pinch counts as held; one lying loose on a digit does not.
+``HOLD_WINDOW`` seconds it never touched the table, both digits (fingertip or the distal
+link carrying it) pressed on it in at least half of the ticks (contacts flicker while
+a pinched card swings), and it moved with the gripper (its centre stayed within
+``HOLD_DRIFT`` of where it was relative to the carriage). A card lying loose on a digit,
+or sliding out, does not count.
 
 It also measures what the paper's motion capture measured (Table I): the thumb's speed
 ``vx`` toward the card at the first thumb-card contact, and, averaged over a short
@@ -25,7 +27,7 @@ import numpy as np
 
 from regrasp.plants.scoop_gripper import ScoopGripperPlant
 
-__all__ = ["HOLD_WINDOW", "ScoopJudge", "Verdict", "WINDOW"]
+__all__ = ["HOLD_DRIFT", "HOLD_WINDOW", "ScoopJudge", "Verdict", "WINDOW"]
 
 #: Window after the first thumb-card contact over which the post-strike twist is
 #: averaged (s): long enough to smooth the contact's chatter, short enough to precede the
@@ -33,6 +35,8 @@ __all__ = ["HOLD_WINDOW", "ScoopJudge", "Verdict", "WINDOW"]
 WINDOW = (0.001, 0.006)
 #: The final stretch of the trial over which the pinch must hold (s).
 HOLD_WINDOW = 0.04
+#: How far the card may move relative to the carriage over the hold window (m).
+HOLD_DRIFT = 0.005
 _TOUCH = frozenset({"card", "thumb"})
 _PINCH = (frozenset({"card", "thumb"}), frozenset({"card", "finger"}))
 _ON_TABLE = frozenset({"card", "table"})
@@ -51,7 +55,7 @@ class ScoopJudge:
     def __init__(self, plant: ScoopGripperPlant, min_lift: float, tick: float) -> None:
         self.plant = plant
         self.min_lift = min_lift
-        self._recent: deque[tuple[bool, bool]] = deque(maxlen=max(1, round(HOLD_WINDOW / tick)))
+        self._recent: deque[tuple[bool, bool, np.ndarray]] = deque(maxlen=max(1, round(HOLD_WINDOW / tick)))
         self._strike_t: float | None = None
         self._vx = math.nan
         self._prev_thumb_vx = 0.0
@@ -69,7 +73,8 @@ class ScoopJudge:
         contacts = p.contacts()
         thumb_v = p.tip_velocity("thumb")
         card_v, card_w = p.card_velocity()
-        self._recent.append((all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts))
+        offset = p.card_position() - np.array([0.0, 0.0, p.carriage_height()])
+        self._recent.append((all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts, offset))
         if self._strike_t is None and _TOUCH in contacts:
             self._strike_t = t
             # The speed just before contact (the previous tick), the card at rest.
@@ -90,9 +95,11 @@ class ScoopJudge:
     def verdict(self, collided: bool) -> Verdict:
         p = self.plant
         lowest = float(p.height_above_table(p.card_corners()).min())
-        pinched_ticks = [pinched for pinched, _ in self._recent]
-        pinched = bool(pinched_ticks) and pinched_ticks[-1] and 2 * sum(pinched_ticks) >= len(pinched_ticks)
-        touched_table = any(on_table for _, on_table in self._recent)
+        pinched_ticks = [pinched for pinched, _, _ in self._recent]
+        pinched = 2 * sum(pinched_ticks) >= len(pinched_ticks) > 0
+        touched_table = any(on_table for _, on_table, _ in self._recent)
+        offsets = np.array([offset for _, _, offset in self._recent])
+        drift = float(np.linalg.norm(offsets - offsets[-1], axis=1).max()) if len(offsets) else math.inf
         if not collided:
             failure: str | None = "no_collision"
         elif self.max_lift < 2 * p.params.card_thickness:
@@ -103,6 +110,8 @@ class ScoopJudge:
             failure = "not_lifted"
         elif not pinched:
             failure = "not_pinched"
+        elif drift > HOLD_DRIFT:
+            failure = "slipping"
         else:
             failure = None
         metrics: dict[str, float | bool | str] = {
@@ -112,6 +121,7 @@ class ScoopJudge:
             "card_max_penetration": self.max_penetration,
             "thumb_reach": self.max_thumb_reach if self._strike_t is not None else math.nan,
             "pinched": pinched,
+            "hold_drift": drift,
             "strike_time": self._strike_t if self._strike_t is not None else math.nan,
             "vx": self._vx,
             **self._twist(),
