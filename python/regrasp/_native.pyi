@@ -12,6 +12,7 @@ __all__ = [
     "ScoopController",
     "ScoopPlan",
     "SingularConfiguration",
+    "UnreachableTask",
     "__version__",
     "noop",
 ]
@@ -90,6 +91,9 @@ class PlanarFinger:
     ) -> npt.NDArray[np.float64]: ...
     def singular_theta2(self, theta_f: float) -> float: ...
     def __eq__(self, other: object, /) -> bool: ...
+
+class UnreachableTask(ValueError):
+    """A scoop the gripper cannot assume; args = (message, name, value, min, max)."""
 
 @final
 class FiveBarDigit:

@@ -4,6 +4,7 @@
 
 use nalgebra::{SVector, Vector2};
 use numpy::PyArray1;
+use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -14,11 +15,23 @@ use regrasp_kinematics::Elbow;
 use crate::convert::{matrix_to_py, vector, vector_to_py};
 use crate::errors::{IntoPyErr, pyresult};
 
+create_exception!(
+    regrasp,
+    UnreachableTask,
+    PyValueError,
+    "The scoop asks for a configuration the gripper cannot assume. args: (message, name, value, min, max): the parameter (\"alpha\" or \"d\"), its value and the range of it the gripper can reach with the other parameters fixed (NaN, NaN when none)."
+);
+
 impl IntoPyErr for ScoopError {
     fn into_pyerr(self) -> PyErr {
-        // Every scoop error is bad input: a parameter out of range, a non-finite value,
-        // an unreachable task or a time that does not increase.
-        PyValueError::new_err(self.to_string())
+        // Every scoop error is bad input (ValueError): a parameter out of range, a
+        // non-finite value, an unreachable task or a time that does not increase.
+        match self {
+            ScoopError::Unreachable { name, value, min, max, .. } => {
+                UnreachableTask::new_err((self.to_string(), name, value, min, max))
+            }
+            _ => PyValueError::new_err(self.to_string()),
+        }
     }
 }
 
@@ -408,6 +421,7 @@ impl PyScoopController {
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("UnreachableTask", m.py().get_type::<UnreachableTask>())?;
     m.add_class::<PyFiveBarDigit>()?;
     m.add_class::<PyScoopPlan>()?;
     m.add_class::<PyScoopController>()?;

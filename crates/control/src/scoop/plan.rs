@@ -158,28 +158,26 @@ impl ScoopPlan {
         })
     }
 
-    /// Name the parameter to blame and the range of it that works.
+    /// Name the parameter to blame and the range of it that works: `alpha` when the thumb
+    /// itself cannot take it or when no finger distance works with it, else `d`.
     fn explain(c: &ScoopConfig, thumb: &FiveBarDigit, finger: &FiveBarDigit, blame: Blame) -> ScoopError {
+        let why = match blame {
+            Blame::Thumb => "the thumb's linkage cannot take that attack angle",
+            Blame::ThumbGoal => "the thumb cannot reach under the finger",
+            Blame::Finger => "the finger cannot reach the card there",
+            Blame::FingerGoal => "the finger cannot press the card there",
+        };
+        let feasible_d = |d: f64| Self::solve(&ScoopConfig { d, ..*c }, thumb, finger).is_ok();
+        let (dmin, dmax) = match blame {
+            Blame::Thumb => (f64::NAN, f64::NAN),
+            _ => feasible_interval(feasible_d, 0.0, c.card_width, c.d),
+        };
+        if dmin.is_finite() {
+            return ScoopError::Unreachable { name: "d", value: c.d, min: dmin, max: dmax, why };
+        }
         let feasible_alpha = |alpha: f64| Self::solve(&ScoopConfig { alpha, ..*c }, thumb, finger).is_ok();
         let (amin, amax) = feasible_interval(feasible_alpha, 0.0, FRAC_PI_2, c.alpha);
-        let alpha_ok = amin <= c.alpha && c.alpha <= amax;
-        if !alpha_ok || matches!(blame, Blame::Thumb) {
-            let why = match blame {
-                Blame::Thumb => "the thumb's linkage is singular there",
-                Blame::ThumbGoal => "the thumb cannot reach under the finger from there",
-                Blame::Finger => "the finger cannot reach the card from there",
-                Blame::FingerGoal => "the finger cannot press the card from there",
-            };
-            return ScoopError::Unreachable { name: "alpha", value: c.alpha, min: amin, max: amax, why };
-        }
-        let feasible_d = |d: f64| Self::solve(&ScoopConfig { d, ..*c }, thumb, finger).is_ok();
-        let (dmin, dmax) = feasible_interval(feasible_d, 0.0, c.card_width, c.d);
-        let why = match blame {
-            Blame::Finger => "the finger cannot reach that far along the card",
-            Blame::FingerGoal => "the finger cannot press the card there",
-            _ => "the thumb cannot reach under the finger there",
-        };
-        ScoopError::Unreachable { name: "d", value: c.d, min: dmin, max: dmax, why }
+        ScoopError::Unreachable { name: "alpha", value: c.alpha, min: amin, max: amax, why }
     }
 
     #[inline]

@@ -100,8 +100,8 @@ class ScoopConfig(BaseModel):
             )
         try:
             _native.ScoopPlan(**self.native_plan_kwargs())
-        except ValueError as err:
-            raise ValueError(_in_degrees(str(err), self)) from None
+        except _native.UnreachableTask as err:
+            raise ValueError(_unreachable_message(err, self)) from None
         return self
 
     def native_plan_kwargs(self) -> dict[str, Any]:
@@ -162,31 +162,16 @@ class ScoopConfig(BaseModel):
         return self.plan.d_range()
 
 
-def _in_degrees(message: str, config: ScoopConfig) -> str:
-    """The native error about `alpha` restated with this config's field name and degrees."""
-    if message.startswith("alpha = "):
-        try:
-            kwargs = config.native_plan_kwargs()
-            lo, hi = _range_without_check("alpha", kwargs)
-            why = message[message.rfind("(") :]
-            return (
-                f"alpha_deg = {config.alpha_deg:g} is outside the attack angles the gripper can reach "
-                f"with d = {config.d:g} m: [{math.degrees(lo):.2f}, {math.degrees(hi):.2f}] deg {why}"
-            )
-        except ValueError:
-            return message
-    if message.startswith("d = "):
-        head, _, rest = message.partition(" is outside what the gripper can reach, ")
-        return f"{head} m is outside the finger distances the gripper can reach with alpha_deg = {config.alpha_deg:g}: {rest.replace(']', '] m', 1)}"
-    return message
-
-
-def _range_without_check(name: str, kwargs: dict[str, Any]) -> tuple[float, float]:
-    # A plan at a feasible value of the parameter gives the range; scan for one.
-    for alpha in (math.radians(a) for a in range(5, 90, 5)):
-        try:
-            plan = _native.ScoopPlan(**{**kwargs, "alpha": alpha})
-        except ValueError:
-            continue
-        return plan.alpha_range()
-    return (math.nan, math.nan)
+def _unreachable_message(err: _native.UnreachableTask, config: ScoopConfig) -> str:
+    """The native error restated with this config's field names and units."""
+    message, name, _value, lo, hi = err.args
+    why = message[message.rfind("(") :]
+    if name == "alpha":
+        return (
+            f"alpha_deg = {config.alpha_deg:g} is outside the attack angles the gripper can reach with "
+            f"d = {config.d:g} m: [{math.degrees(lo):.2f}, {math.degrees(hi):.2f}] deg {why}"
+        )
+    return (
+        f"d = {config.d:g} m is outside the finger distances the gripper can reach with "
+        f"alpha_deg = {config.alpha_deg:g}: [{lo:.4f}, {hi:.4f}] m {why}"
+    )

@@ -1,0 +1,57 @@
+//! A control tick of the impedance law, the reflex and the scoop phase machine never
+//! touches the heap: counted by a global allocator wrapper, per thread.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use nalgebra::SVector;
+use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
+use regrasp_control::scoop::{ScoopConfig, ScoopController, ScoopPlan};
+
+struct Counting;
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn ticks_do_not_allocate() {
+    type V4 = SVector<f64, 4>;
+    let cfg = ImpedanceConfig::new(V4::repeat(1.5), GainRateLimit::uniform(2000.0, 20.0).unwrap()).unwrap();
+    let mut law = ImpedanceLaw::new(cfg, JointGains::zero(), Setpoint::hold(V4::repeat(0.3)).unwrap());
+    let mut scoop = ScoopController::new(ScoopPlan::new(&ScoopConfig::default()).unwrap()).unwrap();
+    let rest = *scoop.plan().approach();
+    let before = allocations();
+    let mut sink = 0.0;
+    for n in 0..2000 {
+        let t = n as f64 * 1e-3;
+        let q = rest + V4::repeat(if n > 50 { 0.05 } else { 0.0 });
+        let out = law.update(t, &q, &V4::zeros()).unwrap();
+        let cmd = scoop.update(t, &q).unwrap();
+        let err = scoop.update(t, &q); // a time error is a value, not a heap message
+        sink += out.torque[0] + cmd.torque[1] + cmd.arm.position + err.is_err() as u8 as f64;
+        if n == 1000 {
+            scoop.reset();
+            law.set_target_gains(JointGains::new(V4::repeat(2.0), V4::repeat(0.02)).unwrap());
+        }
+    }
+    let after = allocations();
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "{} allocations in the ticks", after - before);
+}
