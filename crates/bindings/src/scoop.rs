@@ -129,7 +129,12 @@ impl PyFiveBarDigit {
     }
     /// Motor angles (2,) putting the tip at `target` on the `elbow` branch (sign of
     /// theta1 - theta0); ValueError when out of reach or singular.
-    fn tip_ik<'py>(&self, py: Python<'py>, target: &Bound<'py, PyAny>, elbow: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn tip_ik<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'py, PyAny>,
+        elbow: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = pyresult(self.inner.tip_ik(&vector::<2>("target", target)?, elbow_from_str(elbow)?))?;
         Ok(vector_to_py(py, &q))
     }

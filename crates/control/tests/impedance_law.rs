@@ -220,7 +220,8 @@ fn reflex_commands_the_goal_with_ramped_gains_on_collision() {
     let reflex_gains = JointGains::from_cascade(v4([100.0, 100.0, 50.0, 50.0]), kv).unwrap();
     let rate = 200.0; // N m/rad per s: the step of 1.6 N m/rad takes 8 ticks of 1 ms
     let cfg = ReflexConfig {
-        impedance: ImpedanceConfig::new(V4::repeat(10.0), GainRateLimit::uniform(rate, f64::INFINITY).unwrap()).unwrap(),
+        impedance: ImpedanceConfig::new(V4::repeat(10.0), GainRateLimit::uniform(rate, f64::INFINITY).unwrap())
+            .unwrap(),
         collision: CollisionConfig::new(V4::repeat(0.01), V4::repeat(f64::INFINITY), 2).unwrap(),
         velocity_time_constant: 0.0,
         approach: Setpoint::hold(v4([1.0, 0.5, 0.7, 1.5])).unwrap(),

@@ -86,8 +86,14 @@ fn an_unreachable_d_names_d() {
 fn bad_parameters_name_themselves() {
     let base = ScoopConfig::default();
     let cases: Vec<(ScoopConfig, &str)> = vec![
-        (ScoopConfig { strike_gains: regrasp_control::scoop::CascadeGains { finger: 50.0, thumb: -1.0 }, ..base }, "strike_gains.thumb must be >= 0, got -1"),
-        (ScoopConfig { approach_gains: regrasp_control::scoop::CascadeGains { finger: -20.0, thumb: 20.0 }, ..base }, "approach_gains.finger must be >= 0, got -20"),
+        (
+            ScoopConfig { strike_gains: regrasp_control::scoop::CascadeGains { finger: 50.0, thumb: -1.0 }, ..base },
+            "strike_gains.thumb must be >= 0, got -1",
+        ),
+        (
+            ScoopConfig { approach_gains: regrasp_control::scoop::CascadeGains { finger: -20.0, thumb: 20.0 }, ..base },
+            "approach_gains.finger must be >= 0, got -20",
+        ),
         (ScoopConfig { torque_limit: 0.0, ..base }, "torque_limit must be > 0, got 0"),
         (ScoopConfig { d: 0.06, ..base }, "d must be in [0, card_width) m, got 0.06"),
         (ScoopConfig { approach_speed: f64::NAN, ..base }, "approach_speed must be finite, got NaN"),

@@ -25,19 +25,10 @@ impl fmt::Display for Element {
 pub enum ImpedanceError {
     /// An input or parameter is NaN or infinite where a finite value is required.
     #[error("{name}{element} must be finite, got {value}")]
-    NonFinite {
-        name: &'static str,
-        element: Element,
-        value: f64,
-    },
+    NonFinite { name: &'static str, element: Element, value: f64 },
     /// A parameter is outside its allowed range (a negative gain, say).
     #[error("{name}{element} must be {requirement}, got {value}")]
-    OutOfRange {
-        name: &'static str,
-        element: Element,
-        value: f64,
-        requirement: &'static str,
-    },
+    OutOfRange { name: &'static str, element: Element, value: f64, requirement: &'static str },
     /// `update` was called with a time that does not follow the previous one.
     #[error("time t must increase from one update to the next: got t = {t} s after {previous} s")]
     TimeNotIncreasing { t: f64, previous: f64 },
@@ -49,22 +40,14 @@ pub type Result<T> = core::result::Result<T, ImpedanceError>;
 /// `value` if finite.
 #[inline]
 pub(crate) fn finite(name: &'static str, element: Element, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ImpedanceError::NonFinite { name, element, value })
-    }
+    if value.is_finite() { Ok(value) } else { Err(ImpedanceError::NonFinite { name, element, value }) }
 }
 
 /// `value` if finite and `>= 0`.
 #[inline]
 pub(crate) fn non_negative(name: &'static str, element: Element, value: f64) -> Result<f64> {
     finite(name, element, value)?;
-    if value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ImpedanceError::OutOfRange { name, element, value, requirement: ">= 0" })
-    }
+    if value >= 0.0 { Ok(value) } else { Err(ImpedanceError::OutOfRange { name, element, value, requirement: ">= 0" }) }
 }
 
 /// `value` if `> 0`; `+inf` is allowed (it switches a limit off), NaN is not.

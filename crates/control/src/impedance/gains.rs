@@ -27,10 +27,7 @@ impl<const N: usize> JointGains<N> {
     pub fn from_cascade(position_gain: SVector<f64, N>, velocity_gain: SVector<f64, N>) -> Result<Self> {
         each("position_gain", &position_gain, non_negative)?;
         each("velocity_gain", &velocity_gain, non_negative)?;
-        Ok(Self {
-            stiffness: position_gain.component_mul(&velocity_gain),
-            damping: velocity_gain,
-        })
+        Ok(Self { stiffness: position_gain.component_mul(&velocity_gain), damping: velocity_gain })
     }
 
     /// Zero stiffness and damping (a limp joint).

@@ -184,7 +184,13 @@ impl FiveBarDigit {
         finite("motor angle theta1", q.y)?;
         for (joint, value) in [(0, q.x), (1, q.y)] {
             if value < self.joint_min || value > self.joint_max {
-                return Err(ScoopError::JointLimit { digit: self.name, joint, value, min: self.joint_min, max: self.joint_max });
+                return Err(ScoopError::JointLimit {
+                    digit: self.name,
+                    joint,
+                    value,
+                    min: self.joint_min,
+                    max: self.joint_max,
+                });
             }
         }
         let spread = self.spread(q);

@@ -17,9 +17,7 @@ use regrasp_kinematics::Elbow;
 use super::config::{CascadeGains, DigitGeometry, ScoopConfig};
 use super::error::{Result, ScoopError, finite, non_negative, positive};
 use super::five_bar::FiveBarDigit;
-use crate::impedance::{
-    CollisionConfig, GainRateLimit, ImpedanceConfig, JointGains, ReflexConfig, Setpoint,
-};
+use crate::impedance::{CollisionConfig, GainRateLimit, ImpedanceConfig, JointGains, ReflexConfig, Setpoint};
 
 /// Joint order of the gripper's four motors.
 pub const JOINT_NAMES: [&str; 4] = ["thumb_m0", "thumb_m1", "finger_m0", "finger_m1"];
@@ -128,8 +126,8 @@ impl ScoopPlan {
         let q_thumb = Vector2::new(c.thumb_proximal_angle, c.alpha);
         thumb.check_regular(&q_thumb).map_err(|_| Blame::Thumb)?;
         let thumb_touchdown = thumb.tip(&q_thumb);
-        let finger_touchdown = thumb_touchdown
-            + Vector2::new(c.strike_gap + c.card_width - c.d, c.card_thickness + c.finger_clearance);
+        let finger_touchdown =
+            thumb_touchdown + Vector2::new(c.strike_gap + c.card_width - c.d, c.card_thickness + c.finger_clearance);
         let thumb_goal = thumb
             .tip_ik(
                 &Vector2::new(finger_touchdown.x + c.thumb_goal_overshoot, thumb_touchdown.y + c.thumb_goal_lift),
@@ -225,7 +223,11 @@ impl ScoopPlan {
                 SVector::repeat(c.torque_limit),
                 GainRateLimit::uniform(c.max_stiffness_rate, c.max_damping_rate)?,
             )?,
-            collision: CollisionConfig::new(threshold(c.deviation_threshold), threshold(c.effort_threshold), c.debounce)?,
+            collision: CollisionConfig::new(
+                threshold(c.deviation_threshold),
+                threshold(c.effort_threshold),
+                c.debounce,
+            )?,
             velocity_time_constant: c.velocity_time_constant,
             approach: Setpoint::hold(self.approach)?,
             approach_gains: JointGains::from_cascade(per_joint(&c.approach_gains), kv)?,
@@ -272,7 +274,13 @@ fn feasible_interval(ok: impl Fn(f64) -> bool, lo: f64, hi: f64, near: f64) -> (
             i += 1;
         }
         let distance = |(a, b): (usize, usize)| {
-            if near < x(a) { x(a) - near } else if near > x(b) { near - x(b) } else { 0.0 }
+            if near < x(a) {
+                x(a) - near
+            } else if near > x(b) {
+                near - x(b)
+            } else {
+                0.0
+            }
         };
         if best.is_none_or(|b| distance((start, i)) < distance(b)) {
             best = Some((start, i));
