@@ -30,10 +30,13 @@ Contact settings (stated here once, each with its reason):
   a step is stopped at its surface (MuJoCo 4's conservative advancement).
 * Every contact pair is explicit (``<pair>``), ``condim=3`` (sliding friction), margin and
   gap 0 (a margin would float the card on its own contact layer).
-* Card pairs: ``solref=(0.001, 1)`` (critically damped, 1 ms), ``solimp=(0.99, 0.9999,
-  0.0001)``: near-rigid. The test ``tests/test_scoop_plant.py`` presses a digit onto the
-  card and checks the penetration stays below 10 % of the card's thickness.
-* Tip-table pairs: the same settings.
+* All pairs: ``solref=(0.0005, 1)`` (critically damped, 0.5 ms: five steps, MuJoCo's
+  floor is two) and ``solimp=(0.99, 0.9999, 0.0001)``: near-rigid, impedance at its
+  maximum within 0.1 mm. ``tests/test_scoop_plant.py`` slams a stiffly held fingertip onto
+  the card at 0.5 and 2 m/s (the arm's and the thumb's speeds) and presses it with about
+  8 N: the tip never reaches the card's far side, the transient penetration stays below
+  25 % of the card's thickness and the sustained one below 5 %; a dropped card rests
+  with less than 10 %.
 
 The plant exposes ground truth (:meth:`motor_angles`, :meth:`card_pose`, contacts, ...) for
 sensors and the judge; the controller never sees it.
@@ -56,7 +59,7 @@ DIGITS = ("thumb", "finger")
 #: Motor order everywhere: thumb motors 0 and 1, then finger motors 0 and 1.
 MOTORS = ("thumb_m0", "thumb_m1", "finger_m0", "finger_m1")
 
-_CONTACT_SOLREF = "0.001 1"
+_CONTACT_SOLREF = "0.0005 1"
 _CONTACT_SOLIMP = "0.99 0.9999 0.0001"
 
 
@@ -261,6 +264,8 @@ class ScoopGripperPlant:
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}
         self._slide_ctrl = m.actuator("slide").id
+        # The slide's servo carries the carriage and the digits: weight feedforward.
+        self._carried_weight = float(m.body_subtreemass[self._carriage_body] * -m.opt.gravity[2])
         self._table_rot = _rot_x(self.params.table_tilt)
 
     # --- state -----------------------------------------------------------------
@@ -348,9 +353,12 @@ class ScoopGripperPlant:
         """Apply motor `torques` (4,) and the slide reference for `nstep` physics steps."""
         d = self.data
         d.ctrl[:4] = torques
-        # Servo with velocity feedforward: force = kp (z_ref - z) + kv (v_ref - v).
+        # Servo with velocity and weight feedforward:
+        # force = kp (z_ref - z) + kv (v_ref - v) + m g.
         p = self.params
-        d.ctrl[self._slide_ctrl] = arm_position + p.slide_damping / p.slide_stiffness * arm_velocity
+        d.ctrl[self._slide_ctrl] = (
+            arm_position + (p.slide_damping * arm_velocity + self._carried_weight) / p.slide_stiffness
+        )
         mujoco.mj_step(self.model, d, nstep=nstep)
 
     # --- ground truth --------------------------------------------------------------
