@@ -119,7 +119,7 @@ impl Default for ScoopConfig {
             thumb_goal_lift: 0.006,
             finger_goal_press: 0.003,
             single_digit: false,
-            finger_park: [30f64.to_radians(), 60f64.to_radians()],
+            finger_park: [40f64.to_radians(), 150f64.to_radians()],
             velocity_gain: 0.15 / (2.0 * core::f64::consts::PI),
             approach_gains: CascadeGains { finger: 20.0, thumb: 20.0 },
             strike_gains: CascadeGains { finger: 50.0, thumb: 100.0 },

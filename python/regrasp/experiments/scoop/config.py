@@ -59,7 +59,7 @@ class ScoopConfig(BaseModel):
     thumb_goal_overshoot: float = Field(0.004, ge=-0.02, le=0.03, allow_inf_nan=False)
     thumb_goal_lift: float = Field(0.006, ge=-0.01, le=0.02, allow_inf_nan=False)
     finger_goal_press: float = Field(0.003, ge=-0.01, le=0.02, allow_inf_nan=False)
-    finger_park_deg: tuple[float, float] = (30.0, 60.0)
+    finger_park_deg: tuple[float, float] = (40.0, 150.0)
     # --- collision detection ----------------------------------------------------------
     deviation_threshold: Positive = Field(0.015, description="encoder deviation meaning contact (rad)")
     effort_threshold: float = Field(math.inf, gt=0.0, description="effort change meaning contact (N m); inf: off")

@@ -66,6 +66,25 @@ class ScoopJudge:
         self.max_penetration = 0.0
         self.max_thumb_reach = -math.inf
 
+    @property
+    def awaiting_strike(self) -> bool:
+        """Whether the thumb has yet to touch the card: until it does, the trial should
+        call :meth:`watch_step` after every physics step, since the strike's impulse is
+        over within a control tick."""
+        return self._strike_t is None
+
+    def watch_step(self) -> None:
+        """Check, after one physics step, whether the thumb has just touched the card;
+        if so, record the time and the thumb's speed toward the (resting) card at the
+        step before."""
+        p = self.plant
+        thumb_vx = float(p.tip_velocity("thumb")[0])
+        card_vx = float(p.card_velocity()[0][0])
+        if self._strike_t is None and _TOUCH in p.contacts():
+            self._strike_t = p.time
+            self._vx = self._prev_thumb_vx - self._prev_card_vx
+        self._prev_thumb_vx, self._prev_card_vx = thumb_vx, card_vx
+
     def observe(self) -> None:
         """Record the plant's state after one control tick."""
         p = self.plant
@@ -73,11 +92,11 @@ class ScoopJudge:
         contacts = p.contacts()
         thumb_v = p.tip_velocity("thumb")
         card_v, card_w = p.card_velocity()
-        offset = p.card_position() - np.array([0.0, 0.0, p.carriage_height()])
-        self._recent.append((all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts, offset))
+        self._recent.append(
+            (all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts, p.card_position() - np.array([0.0, 0.0, p.carriage_height()]))
+        )
         if self._strike_t is None and _TOUCH in contacts:
             self._strike_t = t
-            # The speed just before contact (the previous tick), the card at rest.
             self._vx = self._prev_thumb_vx - self._prev_card_vx
         if self._strike_t is not None and WINDOW[0] <= t - self._strike_t <= WINDOW[1]:
             self._window.append((thumb_v[0] - card_v[0], -card_w[1], card_v[2], card_w[1]))

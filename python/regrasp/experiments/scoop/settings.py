@@ -8,8 +8,12 @@ Where the paper leaves a parameter unstated this module chooses, and says so:
 
 * Table I's v-experiments vary v_x "by adjusting the motion controller's gain values"
   without giving them; the thumb gains here are the ones that give this plant the
-  paper's v_x (found with ``benches/scoop_trial.py --calibrate``), the finger parked.
-* Table I's alpha-experiments keep the gains unchanged: the default (50, 100).
+  paper's v_x (mean of four seeds, found with ``benches/scoop_trial.py --calibrate``),
+  the finger parked. The slowest, 0.36 m/s, needs a strike gain (8.6) below the
+  approach gain (20).
+* Table I's alpha-experiments keep the gains unchanged without saying at what v_x; their
+  v'_x and omega_y at alpha = 55 deg (0.056 m/s, -76 deg/s) are those of the slowest
+  v-experiment (0.067, -64 at v_x = 0.36 m/s), so they are run at that setting's gain.
 * Table II's swivel experiments do not state alpha and d; "other conditions remain the
   same" is read as the best setting of the other sweeps, alpha = 40 deg, d = 5 mm.
 """
@@ -28,11 +32,11 @@ TABLE_I: dict[str, list[Setting]] = {
     # v_x (m/s) against v'_x (m/s) and omega_y (deg/s); alpha 55 deg by default.
     "v": [
         {"single_digit": True, "strike_gains": (50.0, g), "paper_vx": vx, "paper_vx_after": va, "paper_omega_y_deg_s": w}
-        for g, vx, va, w in ((18.0, 0.36, 0.067, -64.0), (40.0, 0.79, 0.302, -314.0), (62.0, 1.18, 0.396, -524.0), (80.0, 1.51, 0.625, -969.0))
+        for g, vx, va, w in ((8.6, 0.36, 0.067, -64.0), (22.7, 0.79, 0.302, -314.0), (39.2, 1.18, 0.396, -524.0), (55.9, 1.51, 0.625, -969.0))
     ],
     # alpha (deg) against v'_x and omega_y, gains unchanged.
     "alpha": [
-        {"single_digit": True, "alpha_deg": a, "paper_vx_after": va, "paper_omega_y_deg_s": w}
+        {"single_digit": True, "alpha_deg": a, "strike_gains": (50.0, 8.6), "paper_vx_after": va, "paper_omega_y_deg_s": w}
         for a, va, w in ((40.0, 0.190, -120.0), (55.0, 0.056, -76.0), (70.0, 0.013, -8.0))
     ],
 }

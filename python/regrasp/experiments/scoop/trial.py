@@ -119,7 +119,12 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         t = k * period
         reading = encoders.read(plant.motor_angles())
         torque, arm_z, arm_v, phase = controller.update(t, reading)
-        plant.step(torque, z0 + arm_z, arm_v, nstep)
+        if judge.awaiting_strike:
+            for _ in range(nstep):
+                plant.step(torque, z0 + arm_z, arm_v, 1)
+                judge.watch_step()
+        else:
+            plant.step(torque, z0 + arm_z, arm_v, nstep)
         judge.observe()
         t_axis[k] = plant.time
         phase_log[k] = PHASES.index(phase)

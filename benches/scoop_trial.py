@@ -1,0 +1,122 @@
+"""Wall time of one scoop trial, against the bare physics of the same trial.
+
+    python benches/scoop_trial.py              # time trials of the default config
+    python benches/scoop_trial.py --calibrate  # thumb gains giving Table I's v_x
+
+A trial is the plant (MuJoCo), the encoders, the Rust controller called once per tick
+through pyo3, and the judge. The reference, run interleaved with it, steps the same plant
+for the same number of physics steps with the motors off and nothing else: the ratio
+says what the controller loop, sensors and judge add to MuJoCo's own cost. The last line
+printed is one JSON object: trial_ms (median wall time per trial), physics_ms (median of
+the reference), ratio (trial over physics), sim_s (simulated seconds per trial),
+controller_us (median of one ScoopController.update from Python) and trials.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from _timing import median_ns  # noqa: E402
+
+from regrasp import _native  # noqa: E402
+from regrasp.experiments.scoop import TABLE_I, ScoopConfig, config_for, run_trial  # noqa: E402
+from regrasp.plants.scoop_gripper import ScoopGripperPlant  # noqa: E402
+
+
+def physics_only(config: ScoopConfig, sim_s: float) -> float:
+    """Seconds to step the trial's plant for `sim_s` simulated seconds, motors off."""
+    plant = ScoopGripperPlant()
+    plant.set_motor_angles(config.plan.approach())
+    plant.set_carriage(0.3, 0.0)
+    plant.forward()
+    nstep = round(1.0 / (config.control_rate * config.timestep))
+    ticks = round(sim_s * config.control_rate)
+    zero = np.zeros(4)
+    start = time.perf_counter()
+    for _ in range(ticks):
+        plant.step(zero, 0.3, 0.0, nstep)
+    return time.perf_counter() - start
+
+
+def bench(trials: int) -> dict[str, float | int]:
+    config = ScoopConfig()
+    run_trial(config, 0)  # warm up
+    trial_s, physics_s, sim = [], [], []
+    for seed in range(trials):
+        start = time.perf_counter()
+        result = run_trial(config, seed)
+        trial_s.append(time.perf_counter() - start)
+        duration = float(result.metrics["duration"])
+        sim.append(duration)
+        physics_s.append(physics_only(config, duration))
+    plan = config.plan
+    ctl = _native.ScoopController(plan)
+    q = plan.approach()
+    clock = [0.0]
+
+    def tick() -> None:
+        clock[0] += 1e-3
+        if clock[0] > 0.15:
+            ctl.reset()
+            clock[0] = 0.0
+        ctl.update(clock[0], q)
+
+    controller_ns = median_ns(tick, number=2000, repeat=15)
+    trial_ms = statistics.median(trial_s) * 1e3
+    physics_ms = statistics.median(physics_s) * 1e3
+    return {
+        "trial_ms": round(trial_ms, 1),
+        "physics_ms": round(physics_ms, 1),
+        "ratio": round(trial_ms / physics_ms, 2),
+        "sim_s": round(statistics.median(sim), 3),
+        "controller_us": round(controller_ns / 1e3, 2),
+        "trials": trials,
+    }
+
+
+def calibrate(seeds: int) -> None:
+    """Thumb strike gains at which the single-digit strike reaches each v_x of Table I's
+    v-experiments (mean over `seeds` trials), by bisection on the gain."""
+    for setting in TABLE_I["v"]:
+        target = setting["paper_vx"]
+
+        def vx(gain: float) -> float:
+            cfg = config_for({**setting, "strike_gains": (50.0, gain)})
+            return float(np.mean([run_trial(cfg, s).metrics["vx"] for s in range(seeds)]))
+
+        lo, hi = 2.0, 150.0
+        for _ in range(12):
+            mid = 0.5 * (lo + hi)
+            if vx(mid) < target:
+                lo = mid
+            else:
+                hi = mid
+        gain = 0.5 * (lo + hi)
+        print(f"v_x {target:.2f} m/s: thumb gain {gain:.1f} (gives {vx(gain):.3f} m/s)", flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=10)
+    parser.add_argument("--calibrate", action="store_true", help="find Table I's thumb gains instead")
+    args = parser.parse_args()
+    if args.calibrate:
+        calibrate(seeds=4)
+        return
+    result = bench(args.trials)
+    print(f"one trial          {result['trial_ms']:8.1f} ms wall for {result['sim_s']} s simulated (median of {args.trials})")
+    print(f"its physics alone  {result['physics_ms']:8.1f} ms   ratio trial/physics {result['ratio']:.2f}")
+    print(f"controller tick    {result['controller_us']:8.2f} us from Python")
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()

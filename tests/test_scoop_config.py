@@ -1,0 +1,82 @@
+"""The scoop config: defaults from the paper, unknown fields and out-of-range values
+rejected with messages naming the field and the allowed range, an unreachable attack
+angle rejected with the range the gripper can reach."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from pydantic import ValidationError
+
+from regrasp import _native
+from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, config_for
+
+
+def test_defaults_are_the_papers() -> None:
+    c = ScoopConfig()
+    assert (c.alpha_deg, c.d, c.approach_speed) == (55.0, 0.015, 0.38)
+    assert c.approach_gains == (20.0, 20.0) and c.strike_gains == (50.0, 100.0)
+    assert (c.card_width, c.card_thickness, c.card_mass) == (0.057, 0.00076, 0.019)
+    assert c.tip == "swivel" and c.beta_deg == 0.0
+
+
+def test_an_unknown_field_is_an_error_naming_it() -> None:
+    with pytest.raises(ValidationError) as info:
+        ScoopConfig(alpah_deg=40.0)  # type: ignore[call-arg]
+    assert "alpah_deg" in str(info.value) and "Extra inputs are not permitted" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "words"),
+    [
+        ("strike_gains", (50.0, -1.0), ["strike_gains.1", "greater than or equal to 0"]),
+        ("approach_gains", (-20.0, 20.0), ["approach_gains.0", "greater than or equal to 0"]),
+        ("velocity_gain", 0.0, ["velocity_gain", "greater than 0"]),
+        ("alpha_deg", 95.0, ["alpha_deg", "less than 90"]),
+        ("alpha_deg", math.nan, ["alpha_deg"]),
+        ("d", -0.001, ["d", "greater than or equal to 0"]),
+        ("beta_deg", 60.0, ["beta_deg", "less than 45"]),
+        ("friction_card_table", (0.5, 0.3), ["friction_card_table", "low <= high"]),
+        ("control_rate", 700.0, ["control_rate", "whole number of timesteps"]),
+        ("tip", "rubber", ["tip", "'swivel' or 'fixed'"]),
+    ],
+)
+def test_out_of_range_values_name_the_field_and_range(field: str, value: object, words: list[str]) -> None:
+    with pytest.raises(ValidationError) as info:
+        ScoopConfig(**{field: value})
+    message = str(info.value)
+    for w in words:
+        assert w in message, message
+
+
+def test_an_unreachable_attack_angle_names_alpha_and_the_reachable_range() -> None:
+    lo, hi = ScoopConfig().alpha_range_deg()
+    assert 30.0 < lo < 40.0 and hi > 70.0
+    for alpha in (20.0, 30.0):
+        with pytest.raises(ValidationError) as info:
+            ScoopConfig(alpha_deg=alpha)
+        message = str(info.value)
+        assert f"alpha_deg = {alpha:g} is outside the attack angles the gripper can reach" in message
+        assert f"[{lo:.2f}, {hi:.2f}] deg" in message, message
+    # The native error carries the same facts as data.
+    with pytest.raises(_native.UnreachableTask) as native:
+        _native.ScoopPlan(alpha=math.radians(20.0))
+    _, name, value, nlo, nhi = native.value.args
+    assert (name, value) == ("alpha", math.radians(20.0))
+    assert math.degrees(nlo) == pytest.approx(lo) and math.degrees(nhi) == pytest.approx(hi)
+    assert isinstance(native.value, ValueError)
+
+
+def test_every_setting_of_the_paper_is_a_valid_config() -> None:
+    for table in (TABLE_I, TABLE_II):
+        for sweep in table.values():
+            for setting in sweep:
+                config_for(setting)
+
+
+def test_configs_are_frozen_values() -> None:
+    a, b = ScoopConfig(alpha_deg=40), ScoopConfig(alpha_deg=40)
+    assert a == b and a != ScoopConfig()
+    with pytest.raises(ValidationError):
+        a.alpha_deg = 50  # type: ignore[misc]
