@@ -47,7 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-import mujoco
+import mujoco  # type: ignore[import-untyped]
 import numpy as np
 import numpy.typing as npt
 
@@ -367,19 +367,19 @@ class ScoopGripperPlant:
         return float(self.data.time)
 
     def motor_angles(self) -> Array:
-        return self.data.qpos[self._motor_qpos].copy()
+        return np.array(self.data.qpos[self._motor_qpos], dtype=float)
 
     def motor_velocities(self) -> Array:
-        return self.data.qvel[self._motor_dof].copy()
+        return np.array(self.data.qvel[self._motor_dof], dtype=float)
 
     def carriage_height(self) -> float:
         return float(self.data.qpos[self._slide_qpos])
 
     def card_position(self) -> Array:
-        return self.data.xpos[self._card_body].copy()
+        return np.array(self.data.xpos[self._card_body], dtype=float)
 
     def card_rotation(self) -> Array:
-        return self.data.xmat[self._card_body].reshape(3, 3).copy()
+        return np.array(self.data.xmat[self._card_body], dtype=float).reshape(3, 3)
 
     def card_velocity(self) -> tuple[Array, Array]:
         """(linear velocity of the card's centre, angular velocity), world frame."""
@@ -388,7 +388,7 @@ class ScoopGripperPlant:
         return v[3:].copy(), v[:3].copy()
 
     def tip_position(self, digit: str) -> Array:
-        return self.data.site_xpos[self._site[digit]].copy()
+        return np.array(self.data.site_xpos[self._site[digit]], dtype=float)
 
     def tip_velocity(self, digit: str) -> Array:
         v = np.zeros(6)

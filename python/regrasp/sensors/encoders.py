@@ -43,7 +43,7 @@ class EncoderSpec:
     @property
     def count(self) -> float:
         """One count (rad)."""
-        return 2.0 * math.pi / 2**self.resolution_bits
+        return 2.0 * math.pi / float(2**self.resolution_bits)
 
 
 class JointEncoders:

@@ -29,6 +29,7 @@ __all__ = [
     "caging_angle",
     "corner_impact",
     "eq1_omega",
+    "pivot_omega",
     "rod_inertia",
     "strike_energy",
 ]
@@ -65,6 +66,14 @@ def eq1_omega(width: float, tilt: float, velocity: tuple[float, float]) -> float
     rx, rz = 0.5 * width * math.cos(tilt), -0.5 * width * math.sin(tilt)
     inertia_per_mass = width**2 / 12.0
     return -(rz * velocity[0] - rx * velocity[1]) / inertia_per_mass
+
+
+def pivot_omega(width: float, vz: float) -> float:
+    """The omega (rad/s, about +y) of a flat card turning about its far edge G that stays
+    on the table, for a centre rising at `vz`: omega = 2 vz / W. Eq. 1 gives 6 vz / W; a
+    measured omega between the two says the reaction at G took part of the impulse (the
+    deviation the paper discusses in section V-A)."""
+    return 2.0 * vz / width
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,91 @@
+"""Scoop trials end to end: determinism, what a result holds, the judge's verdicts, the
+encoder model, and the paper's headline in a quick mode."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from regrasp.experiments.scoop import TABLE_II, ScoopConfig, config_for, run_trial
+from regrasp.experiments.trial import TrialResult
+from regrasp.sensors.encoders import EncoderSpec, JointEncoders
+
+
+def test_a_trial_is_a_pure_function_of_config_and_seed() -> None:
+    config = ScoopConfig(alpha_deg=50.0)
+    a, b = run_trial(config, 7), run_trial(config, 7)
+    assert a.key == b.key and a.success == b.success and a.failure == b.failure
+    assert a.metrics.keys() == b.metrics.keys()
+    for k in a.metrics:
+        va, vb = a.metrics[k], b.metrics[k]
+        assert va == vb or (isinstance(va, float) and math.isnan(va) and math.isnan(float(vb))), k
+    for k in a.series:
+        assert np.array_equal(a.series[k], b.series[k]), k
+    c = run_trial(config, 8)
+    assert c.metrics["card_x0"] != a.metrics["card_x0"]
+    assert c.metrics["friction_card_tip"] != a.metrics["friction_card_tip"]
+
+
+def test_what_a_result_holds() -> None:
+    r = run_trial(ScoopConfig(alpha_deg=40.0, d=0.005), 3)
+    assert isinstance(r, TrialResult)
+    assert r.key["alpha_deg"] == 40.0 and r.key["d"] == 0.005 and r.key["seed"] == 3
+    assert r.success and r.failure is None
+    m = r.metrics
+    assert m["final_phase"] == "done" and m["collision_time"] < m["strike_time"] < 0.05
+    assert 1.0 < m["vx"] < 3.0 and m["card_lowest_final"] >= 0.01
+    assert m["card_max_penetration"] < 0.1 * 0.00076
+    t = r.series["t"]
+    assert np.all(np.diff(t) > 0) and len(t) == len(r.series["card_z"])
+    assert r.series["card_z"][-1] > 0.01
+
+
+def test_no_collision_is_judged_a_failure() -> None:
+    # Started too high to reach the table before the approach times out.
+    r = run_trial(ScoopConfig(approach_height=0.1), 0)
+    assert not r.success and r.failure == "no_collision" and r.metrics["final_phase"] == "missed"
+
+
+def test_a_steep_thumb_pushes_the_card() -> None:
+    r = run_trial(ScoopConfig(alpha_deg=70.0), 0)
+    assert not r.success and r.failure == "pushed"
+    assert r.metrics["card_max_lift"] < 2 * 0.00076
+
+
+def test_encoders_quantise_add_noise_and_delay() -> None:
+    spec = EncoderSpec(resolution_bits=14, noise_counts=1.0, latency_samples=2)
+    enc = JointEncoders(spec, 3, np.random.default_rng(0))
+    count = 2 * math.pi / 2**14
+    truth = [np.array([0.1, 0.2, 0.3]) + 0.01 * k for k in range(2000)]
+    readings = np.array([enc.read(q) for q in truth])
+    assert np.allclose(readings / count, np.round(readings / count), atol=1e-9)  # whole counts
+    # Delayed by two samples (the first ones repeat the first sample).
+    errors = readings[2:] - np.array(truth[:-2])
+    assert abs(errors.mean()) < 0.1 * count
+    assert 0.9 * count < errors.std() < 1.25 * count  # sqrt(1 + 1/12) counts
+    np.testing.assert_array_equal(readings[0], readings[1])
+    with pytest.raises(ValueError, match="true_angles must have shape"):
+        enc.read(np.zeros(2))
+    with pytest.raises(ValueError, match="noise_counts"):
+        EncoderSpec(noise_counts=-1.0)
+
+
+@pytest.mark.slow
+def test_quick_mode_shows_the_papers_headline() -> None:
+    """A few trials per setting (the campaign runs 30): success falls with alpha and d,
+    and swivel tips beat fixed ones on a tilted table."""
+    n = 4
+
+    def rate(setting: dict[str, object]) -> int:
+        return sum(run_trial(config_for(setting), s).success for s in range(n))
+
+    alpha = {s["alpha_deg"]: rate(s) for s in TABLE_II["alpha"] if s["alpha_deg"] in (40.0, 70.0)}
+    d = {s["d"]: rate(s) for s in TABLE_II["d"] if s["d"] in (0.005, 0.028)}
+    assert alpha[40.0] >= n - 1 and alpha[70.0] <= 1, alpha
+    assert d[0.005] >= n - 1 and d[0.028] <= 1, d
+    for beta in (15.0, 25.0):
+        swivel = rate({**TABLE_II["swivel"][0], "beta_deg": beta, "tip": "swivel"})
+        fixed = rate({**TABLE_II["swivel"][0], "beta_deg": beta, "tip": "fixed"})
+        assert swivel >= n - 1 and fixed <= 1, (beta, swivel, fixed)
