@@ -65,12 +65,11 @@ fn an_unreachable_alpha_names_alpha_and_the_reachable_range() {
 
 #[test]
 fn an_unreachable_d_names_d() {
-    // With a shorter finger tip, the finger cannot press the card close to its far edge.
+    // With a shorter finger, the finger cannot press the card close to its far edge.
     let mut c = ScoopConfig::default();
-    c.finger.tip_length = 0.01;
     c.finger.link = 0.07;
-    let (lo, hi) = ScoopPlan::d_range(&ScoopConfig { d: 0.03, ..c }).unwrap();
-    assert!(lo > 0.015 && lo < 0.03 && hi > 0.05, "d range ({lo}, {hi})");
+    let (lo, hi) = ScoopPlan::d_range(&ScoopConfig { d: 0.04, ..c }).unwrap();
+    assert!(lo > 0.015 && lo < 0.04 && hi > 0.05, "d range ({lo}, {hi})");
     match ScoopPlan::new(&ScoopConfig { d: 0.015, ..c }) {
         Err(ScoopError::Unreachable { name: "d", value, min, max, .. }) => {
             assert_eq!(value, 0.015);

@@ -117,7 +117,7 @@ impl Default for ScoopConfig {
             finger_clearance: 0.0003,
             thumb_goal_overshoot: 0.004,
             thumb_goal_lift: 0.006,
-            finger_goal_press: 0.003,
+            finger_goal_press: 0.010,
             single_digit: false,
             finger_park: [40f64.to_radians(), 150f64.to_radians()],
             velocity_gain: 0.15 / (2.0 * core::f64::consts::PI),

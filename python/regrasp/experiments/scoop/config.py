@@ -58,7 +58,7 @@ class ScoopConfig(BaseModel):
     finger_clearance: NonNegative = 0.0003
     thumb_goal_overshoot: float = Field(0.004, ge=-0.02, le=0.03, allow_inf_nan=False)
     thumb_goal_lift: float = Field(0.006, ge=-0.01, le=0.02, allow_inf_nan=False)
-    finger_goal_press: float = Field(0.003, ge=-0.01, le=0.02, allow_inf_nan=False)
+    finger_goal_press: float = Field(0.010, ge=-0.01, le=0.02, allow_inf_nan=False)
     finger_park_deg: tuple[float, float] = (40.0, 150.0)
     # --- collision detection ----------------------------------------------------------
     deviation_threshold: Positive = Field(0.015, description="encoder deviation meaning contact (rad)")
@@ -73,7 +73,7 @@ class ScoopConfig(BaseModel):
     card_offset_y: NonNegative = Field(0.005, description="+- m across")
     card_yaw_deg: NonNegative = Field(3.0, le=30.0, description="+- deg")
     friction_card_table: FrictionRange = (0.3, 0.5)
-    friction_card_tip: FrictionRange = (0.35, 0.6)
+    friction_card_tip: FrictionRange = (0.25, 0.45)
     friction_tip_table: FrictionRange = (0.25, 0.35)
     # --- sensors and simulation ----------------------------------------------------
     control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")
