@@ -4,12 +4,13 @@
     python benches/scoop_trial.py --calibrate  # thumb gains giving Table I's v_x
 
 A trial is the plant (MuJoCo), the encoders, the Rust controller called once per tick
-through pyo3, and the judge. The reference, run interleaved with it, steps the same plant
-for the same number of physics steps with the motors off and nothing else: the ratio
-says what the controller loop, sensors and judge add to MuJoCo's own cost. The last line
-printed is one JSON object: trial_ms (median wall time per trial), physics_ms (median of
-the reference), ratio (trial over physics), sim_s (simulated seconds per trial),
-controller_us (median of one ScoopController.update from Python) and trials.
+through pyo3, and the judge. The reference, run after each trial, replays the trial's
+own commands (torques and arm reference, tick by tick) on a fresh copy of the same scene:
+the same physics, contacts included, with no sensors, controller or judge. The ratio
+says what they add to MuJoCo's own cost. The last line printed is one JSON object:
+trial_ms (median wall time per trial), physics_ms (median of the replays), ratio (trial
+over physics), sim_s (simulated seconds per trial), controller_us (median of one
+ScoopController.update from Python, including the pyo3 call) and trials.
 """
 
 from __future__ import annotations
@@ -28,22 +29,24 @@ from _timing import median_ns  # noqa: E402
 
 from regrasp import _native  # noqa: E402
 from regrasp.experiments.scoop import TABLE_I, ScoopConfig, config_for, run_trial  # noqa: E402
-from regrasp.plants.scoop_gripper import ScoopGripperPlant  # noqa: E402
+from regrasp.experiments.scoop.trial import build_scene  # noqa: E402
+from regrasp.experiments.trial import TrialResult  # noqa: E402
 
 
-def physics_only(config: ScoopConfig, sim_s: float) -> float:
-    """Seconds to step the trial's plant for `sim_s` simulated seconds, motors off."""
-    plant = ScoopGripperPlant()
-    plant.set_motor_angles(config.plan.approach())
-    plant.set_carriage(0.3, 0.0)
-    plant.forward()
+def replay(config: ScoopConfig, seed: int, result: TrialResult) -> float:
+    """Seconds to replay `result`'s commands on a fresh scene of the same trial."""
+    scene = build_scene(config, seed)
+    plant = scene.plant
     nstep = round(1.0 / (config.control_rate * config.timestep))
-    ticks = round(sim_s * config.control_rate)
-    zero = np.zeros(4)
+    torques = np.stack([result.series[f"torque_{i}"] for i in range(4)], axis=1)
+    arm_z, arm_v = result.series["arm_z"], result.series["arm_v"]
     start = time.perf_counter()
-    for _ in range(ticks):
-        plant.step(zero, 0.3, 0.0, nstep)
-    return time.perf_counter() - start
+    for k in range(len(arm_z)):
+        plant.step(torques[k], scene.z0 + arm_z[k], arm_v[k], nstep)
+    elapsed = time.perf_counter() - start
+    # The same commands on the same scene give the same physics.
+    assert abs(plant.card_position()[2] - result.series["card_z"][-1]) < 1e-9
+    return elapsed
 
 
 def bench(trials: int) -> dict[str, float | int]:
@@ -54,9 +57,8 @@ def bench(trials: int) -> dict[str, float | int]:
         start = time.perf_counter()
         result = run_trial(config, seed)
         trial_s.append(time.perf_counter() - start)
-        duration = float(result.metrics["duration"])
-        sim.append(duration)
-        physics_s.append(physics_only(config, duration))
+        sim.append(float(result.metrics["duration"]))
+        physics_s.append(replay(config, seed, result))
     plan = config.plan
     ctl = _native.ScoopController(plan)
     q = plan.approach()
@@ -113,7 +115,7 @@ def main() -> None:
         return
     result = bench(args.trials)
     print(f"one trial          {result['trial_ms']:8.1f} ms wall for {result['sim_s']} s simulated (median of {args.trials})")
-    print(f"its physics alone  {result['physics_ms']:8.1f} ms   ratio trial/physics {result['ratio']:.2f}")
+    print(f"its physics alone  {result['physics_ms']:8.1f} ms (replayed)   ratio trial/physics {result['ratio']:.2f}")
     print(f"controller tick    {result['controller_us']:8.2f} us from Python")
     print(json.dumps(result))
 

@@ -177,3 +177,33 @@ def test_contact_settings_are_the_stated_ones() -> None:
         assert m.pair_margin[i] == 0 and m.pair_gap[i] == 0
     # Only the explicit pairs collide.
     assert all(m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0 for g in range(m.ngeom))
+
+
+def test_contacts_by_force_agree_with_mj_contact_force() -> None:
+    """The plant's fast contact query (normal forces read from the constraint rows)
+    against MuJoCo's mj_contactForce, step by step through a strike and pinch."""
+    from regrasp.experiments.scoop import ScoopConfig, run_trial
+
+    seen: list[tuple[set[frozenset[str]], set[frozenset[str]]]] = []
+    original = ScoopGripperPlant.step
+
+    def step(self: ScoopGripperPlant, *args: object) -> None:
+        original(self, *args)  # type: ignore[arg-type]
+        names = {self.model.geom(g).id: g.split("_")[0] for g in ("card", "table", "thumb_tip", "thumb_face", "finger_tip", "finger_face")}
+        expected: set[frozenset[str]] = set()
+        f = np.zeros(6)
+        for i, c in enumerate(self.data.contact[: self.data.ncon]):
+            mujoco.mj_contactForce(self.model, self.data, i, f)
+            a, b = int(c.geom[0]), int(c.geom[1])
+            if f[0] > 1e-6 and a in names and b in names:
+                expected.add(frozenset((names[a], names[b])))
+        seen.append((self.contacts(), expected))
+
+    ScoopGripperPlant.step = step  # type: ignore[method-assign]
+    try:
+        run_trial(ScoopConfig(alpha_deg=40.0), 0)
+    finally:
+        ScoopGripperPlant.step = original  # type: ignore[method-assign]
+    assert len(seen) > 300
+    assert all(fast == slow for fast, slow in seen)
+    assert any(frozenset({"card", "thumb"}) in fast and frozenset({"card", "finger"}) in fast for fast, _ in seen)

@@ -261,6 +261,7 @@ class ScoopGripperPlant:
         self._card_body = m.body("card").id
         self._carriage_body = m.body("carriage").id
         self._geom = {name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")}
+        self._body_of_geom = {gid: name.split("_")[0] for name, gid in self._geom.items()}
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}
         self._slide_ctrl = m.actuator("slide").id
@@ -420,16 +421,22 @@ class ScoopGripperPlant:
         """The pairs of bodies ("card", "table", "thumb", "finger") pressing on each other
         now with a normal force above `min_force` (N); a digit's fingertip and the distal
         link that carries it count as the digit. Judged by force, not by the contact's
-        distance, which speculative contacts report as a synthetic value."""
-        names = {v: k.split("_")[0] for k, v in self._geom.items()}
+        distance, which speculative contacts report as a synthetic value. (With elliptic
+        cones a contact's first constraint row is its normal force.)"""
+        n = self.data.ncon
+        if n == 0:
+            return set()
+        con = self.data.contact
+        geoms = np.asarray(con.geom[:n])
+        rows = np.asarray(con.efc_address[:n])
+        active = rows >= 0
+        force = np.where(active, self.data.efc_force[np.where(active, rows, 0)], 0.0)
+        pressing = force > min_force
         out: set[frozenset[str]] = set()
-        f = np.zeros(6)
-        for i, c in enumerate(self.data.contact[: self.data.ncon]):
-            a, b = int(c.geom[0]), int(c.geom[1])
-            if a in names and b in names:
-                mujoco.mj_contactForce(self.model, self.data, i, f)
-                if f[0] > min_force:
-                    out.add(frozenset((names[a], names[b])))
+        for a, b in geoms[pressing]:
+            na, nb = self._body_of_geom.get(int(a)), self._body_of_geom.get(int(b))
+            if na is not None and nb is not None:
+                out.add(frozenset((na, nb)))
         return out
 
     def contact_force(self, a: str, b: str) -> float:

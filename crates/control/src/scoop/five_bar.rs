@@ -63,6 +63,7 @@ impl FiveBarDigit {
     /// whose proximal links are closer than `spread_min` to aligned or `pi - spread_max`
     /// to folded are singular (`0 < spread_min < spread_max < pi`); each motor angle must
     /// lie in `[joint_min, joint_max]` (the mechanical stops, rad).
+    #[allow(clippy::too_many_arguments)] // plain validated parameters, named at every call
     pub fn new(
         name: &'static str,
         base: Vector2<f64>,

@@ -10,6 +10,7 @@ truth. Randomness (card pose, friction, encoder noise) comes from
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
 from regrasp.sensors.encoders import EncoderSpec, JointEncoders
 
-__all__ = ["run_trial", "trial_key", "PHASES"]
+__all__ = ["PHASES", "Scene", "build_scene", "run_trial", "trial_key"]
 
 PHASES = ("approach", "strike", "lift", "hold", "done", "missed")
 _MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
@@ -58,8 +59,22 @@ def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
     )
 
 
-def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
-    """Run one scoop and judge it."""
+@dataclass(frozen=True)
+class Scene:
+    """A trial's world before its first tick: the plant with the settled gripper above
+    the randomly placed card, and what was drawn."""
+
+    plant: ScoopGripperPlant
+    plan: _native.ScoopPlan
+    z0: float  # carriage height at the start (m); the arm's reference is relative to it
+    pose: CardPose
+    friction: Friction
+    settled: np.ndarray  # motor angles after settling (rad)
+    rng_noise: np.random.Generator
+
+
+def build_scene(config: ScoopConfig, seed: int) -> Scene:
+    """The plant of trial `seed`, settled and ready; all randomness from `trial_rngs`."""
     rng_pose, rng_friction, rng_noise = trial_rngs(seed, 3)
     plan = config.plan
     friction = Friction(
@@ -69,7 +84,6 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     )
     plant = ScoopGripperPlant(_plant_model(config, friction))
     params = plant.params
-
     # The gripper has settled in its approach pose under the approach gains.
     approach = plan.approach()
     k_approach = config.velocity_gain * np.array([config.approach_gains[1]] * 2 + [config.approach_gains[0]] * 2)
@@ -90,6 +104,14 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     )
     plant.place_card(pose)
     plant.forward()
+    return Scene(plant=plant, plan=plan, z0=float(z0), pose=pose, friction=friction, settled=q0, rng_noise=rng_noise)
+
+
+def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
+    """Run one scoop and judge it."""
+    scene = build_scene(config, seed)
+    plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
+    approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
     encoders = JointEncoders(
         EncoderSpec(
@@ -113,6 +135,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     card_x = np.empty(n_max)
     thumb_xz = np.empty((n_max, 2))
     torque_log = np.empty((n_max, 4))
+    arm_log = np.empty((n_max, 2))
     phase = "approach"
     n = 0
     for k in range(n_max):
@@ -132,6 +155,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         thumb = plant.tip_position("thumb")
         thumb_xz[k] = thumb[0], thumb[2]
         torque_log[k] = torque
+        arm_log[k] = arm_z, arm_v
         n = k + 1
         if phase in ("done", "missed"):
             break
@@ -166,6 +190,8 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "thumb_x": thumb_xz[:n, 0].copy(),
         "thumb_z": thumb_xz[:n, 1].copy(),
         **{f"torque_{i}": torque_log[:n, i].copy() for i in range(4)},
+        "arm_z": arm_log[:n, 0].copy(),
+        "arm_v": arm_log[:n, 1].copy(),
     }
     return TrialResult(
         key=trial_key(config, seed),
