@@ -189,10 +189,11 @@ class TwoFingerHandPlant:
         self.data.ctrl[:] = torque
 
     def advance(self, t_ns: int) -> None:
-        """Steps the physics while a whole timestep fits before ``t_ns``."""
-        while self.t_ns + self.timestep_ns <= t_ns:
-            mujoco.mj_step(self.model, self.data)
-            self.t_ns += self.timestep_ns
+        """Steps the physics by as many whole timesteps as fit before ``t_ns``."""
+        steps = (t_ns - self.t_ns) // self.timestep_ns
+        if steps > 0:
+            mujoco.mj_step(self.model, self.data, nstep=steps)
+            self.t_ns += steps * self.timestep_ns
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
         return self.data.qpos[self._joint_qpos].copy()
