@@ -186,7 +186,7 @@ impl Task for PyTask<'_, '_> {
 
     fn virtual_compute_ns(&mut self, run: u64, t_ns: u64) -> Option<u64> {
         let f = self.virtual_compute.as_ref()?;
-        match f.call1((run, t_ns)).and_then(|v| v.extract::<u64>().map_err(PyErr::from)) {
+        match f.call1((run, t_ns)).and_then(|v| v.extract::<u64>()) {
             Ok(ns) => Some(ns),
             Err(e) => {
                 let e = PyValueError::new_err(format!(
@@ -306,7 +306,7 @@ const EINTR: i32 = 4;
 
 enum ClockKind {
     Sim(SimClock),
-    Wall(WallClock),
+    Wall(Box<WallClock>),
 }
 
 struct TaskEntry {
@@ -348,7 +348,7 @@ impl PyRtLoop {
     ) -> PyResult<Self> {
         let clock = match mode {
             "sim" => ClockKind::Sim(SimClock::new()),
-            "wall" => ClockKind::Wall(WallClock::new(WallConfig {
+            "wall" => ClockKind::Wall(Box::new(WallClock::new(WallConfig {
                 spin_ns,
                 realtime: RealtimeRequest {
                     fifo_priority,
@@ -356,7 +356,7 @@ impl PyRtLoop {
                     lock_memory,
                 },
                 strict: strict_realtime,
-            })),
+            }))),
             other => {
                 return Err(PyValueError::new_err(format!("mode must be 'sim' or 'wall', got {other:?}")));
             }
