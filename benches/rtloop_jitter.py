@@ -7,7 +7,8 @@ Each side runs `--seconds` in total (default 10 s, 10 000 wake-ups), in 1 s chun
 in turns (the side that goes first alternates). The scheduler side is `regrasp.rtloop.Loop`
 in wall mode with one 1 kHz Python task (a no-op callable); the reference is a plain
 `clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)` loop in Rust with one clock read per
-wake-up (`regrasp.rtloop.reference_loop`). Both sides get the same real-time settings.
+wake-up (`regrasp.rtloop.reference_loop`). Both drop deadlines that passed while they
+were late rather than waking for each. Both sides get the same real-time settings.
 
 Latency is the clock reading after the wait minus the deadline. For the loop this is its
 own wake-up (`stats()["wakeup_ns"]`, before the plant and tasks); `task_p99_us` is the
@@ -112,6 +113,7 @@ def main() -> None:
         "p99_ratio": round(wake["p99"] / 1e3 / ref["p99"], 3),
         "task_p99_us": task["latency_ns"]["p99"] / 1e3,
         "wakeups": wake["count"],
+        "ref_wakeups": int(sum(len(r) for r in reference)),
         "missed_releases": task["missed_releases"],
         "realtime": stats["realtime"],
         "ref_realtime": ref_status,

@@ -119,8 +119,8 @@ def test_granted_settings_are_restored_after_the_run() -> None:
     assert os.sched_getaffinity(0) == affinity
 
 
-def test_the_reference_loop_wakes_count_times() -> None:
+def test_the_reference_loop_wakes_once_per_period_at_most() -> None:
     latencies, realtime = reference_loop(MS, 20)
-    assert latencies.shape == (20,) and latencies.dtype.name == "uint64"
+    assert 0 < latencies.shape[0] <= 20 and latencies.dtype.name == "uint64"
     assert (latencies < 100 * MS).all()
     assert realtime["SCHED_FIFO"] == "not requested"

@@ -403,9 +403,11 @@ def reference_loop(
     cpu: int | None = None,
     lock_memory: bool = False,
 ) -> tuple[npt.NDArray[np.uint64], dict[str, str]]:
-    """The minimal loop the jitter benchmark compares with: ``count`` wake-ups every
-    ``period_ns`` with a plain ``clock_nanosleep(TIMER_ABSTIME)`` loop in Rust. Returns
-    each wake-up's lateness in ns and what became of the real-time settings."""
+    """The minimal loop the jitter benchmark compares with: a plain
+    ``clock_nanosleep(TIMER_ABSTIME)`` loop in Rust for ``count`` periods of ``period_ns``.
+    Returns each wake-up's lateness in ns (deadlines that passed while it was late are
+    dropped, as the scheduler drops missed releases, so there may be fewer than
+    ``count``) and what became of the real-time settings."""
     _check_ns("period_ns", period_ns)
     if count < 0:
         raise ValueError(f"count must be >= 0, got {count}")

@@ -694,9 +694,9 @@ impl PyDelayLine {
     }
 }
 
-/// The benchmark's reference: `count` wake-ups every `period_ns` with a plain
-/// clock_nanosleep(TIMER_ABSTIME) loop; returns each wake-up's lateness (ns) and what
-/// became of the real-time settings. The GIL is released meanwhile.
+/// The benchmark's reference: a plain clock_nanosleep(TIMER_ABSTIME) loop for `count`
+/// periods of `period_ns`; returns each wake-up's lateness (ns) and what became of the
+/// real-time settings. The GIL is released meanwhile.
 #[pyfunction]
 #[pyo3(signature = (period_ns, count, *, fifo_priority = None, cpu = None, lock_memory = false))]
 fn rtloop_reference_loop<'py>(
@@ -713,8 +713,9 @@ fn rtloop_reference_loop<'py>(
         lock_memory,
     };
     let mut latencies = vec![0u64; count];
-    let status = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
-    let status = pyresult(status)?;
+    let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
+    let (wakeups, status) = pyresult(result)?;
+    latencies.truncate(wakeups);
     Ok((PyArray1::from_vec(py, latencies), realtime_dict(py, &status)?))
 }
 

@@ -68,8 +68,10 @@ fn libc_einval() -> i32 {
 fn the_reference_loop_wakes_at_each_deadline() {
     let mut latencies = vec![u64::MAX; 20];
     let t0 = monotonic_ns();
-    reference_loop(MS, &mut latencies, &RealtimeRequest::default()).unwrap();
+    let (wakeups, _) = reference_loop(MS, &mut latencies, &RealtimeRequest::default()).unwrap();
     assert!(monotonic_ns() - t0 >= 19 * MS);
-    assert!(latencies.iter().all(|&l| l < 100 * MS));
+    assert!(wakeups > 0 && wakeups <= 20);
+    assert!(latencies[..wakeups].iter().all(|&l| l < 100 * MS));
+    assert!(latencies[wakeups..].iter().all(|&l| l == u64::MAX));
     assert!(reference_loop(0, &mut latencies, &RealtimeRequest::default()).is_err());
 }
