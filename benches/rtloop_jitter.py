@@ -3,8 +3,9 @@ interleaved in one process and session so that a noisy machine disturbs both ali
 
     python benches/rtloop_jitter.py [--seconds 10] [--fifo PRIORITY] [--cpu N] [--spin-ns NS]
 
-Each side runs `--seconds` in total (default 10 s, 10 000 wake-ups), in 1 s chunks taken
-in turns (the side that goes first alternates). The scheduler side is `regrasp.rtloop.Loop`
+Each side runs `--seconds` in total (default 10 s, 10 000 periods), in 100 ms chunks taken
+in turns (the side that goes first alternates), so that bursts of load on a shared machine
+fall on both sides alike. The scheduler side is `regrasp.rtloop.Loop`
 in wall mode with one 1 kHz Python task (a no-op callable); the reference is a plain
 `clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)` loop in Rust with one clock read per
 wake-up (`regrasp.rtloop.reference_loop`). Both drop deadlines that passed while they
@@ -83,12 +84,12 @@ def main() -> None:
 
     loop = Loop("wall", spin_ns=args.spin_ns, **realtime)
     loop.add_task("control", period_ns=PERIOD_NS, callback=lambda t, p: None)
-    chunk = 1000  # wake-ups per chunk: 1 s
+    chunk = 100  # periods per chunk: 100 ms
     reference: list[np.ndarray] = []
     ref_status: dict[str, str] = {}
     with warnings.catch_warnings(record=True) as refused:
         warnings.simplefilter("always")
-        for i in range(args.seconds):
+        for i in range(args.seconds * 1000 // chunk):
             sides = ["loop", "reference"] if i % 2 == 0 else ["reference", "loop"]
             for side in sides:
                 if side == "loop":

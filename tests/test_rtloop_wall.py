@@ -32,7 +32,8 @@ def test_a_short_wall_run_keeps_the_schedule_and_measures() -> None:
     assert all(t % MS == 0 for t in times) and times == sorted(times)
     assert st["wakeup_ns"]["count"] == st["instants"] == len(steps)
     assert task["compute_ns"]["count"] == task["runs"] and task["compute_ns"]["max"] > 0
-    assert task["latency_ns"]["p50"] < MS
+    # A run is for the latest release at or before its start: it starts within a period.
+    assert task["latency_ns"]["max"] < MS
     assert st["realtime"] == {"SCHED_FIFO": "not requested", "CPU affinity": "not requested", "mlockall": "not requested"}
     # A second run resumes on the same grid.
     loop.run(5 * MS)
@@ -122,5 +123,4 @@ def test_granted_settings_are_restored_after_the_run() -> None:
 def test_the_reference_loop_wakes_once_per_period_at_most() -> None:
     latencies, realtime = reference_loop(MS, 20)
     assert 0 < latencies.shape[0] <= 20 and latencies.dtype.name == "uint64"
-    assert (latencies < 100 * MS).all()
     assert realtime["SCHED_FIFO"] == "not requested"

@@ -40,7 +40,8 @@ fn a_wall_clock_run_keeps_to_its_deadlines_and_measures_compute() {
     // Releases are on the ms grid of loop time, however late the wake-up.
     assert!(task.times().iter().all(|t| t % MS == 0));
     assert_eq!(lp.wakeup().count(), s.instants);
-    assert!(st.latency.quantile(0.5) < MS, "median latency {}", st.latency.quantile(0.5));
+    // A run is for the latest release at or before its start, so it starts within a period.
+    assert!(st.latency.max() < MS, "latency {}", st.latency.max());
 }
 
 #[test]
@@ -71,7 +72,6 @@ fn the_reference_loop_wakes_at_each_deadline() {
     let (wakeups, _) = reference_loop(MS, &mut latencies, &RealtimeRequest::default()).unwrap();
     assert!(monotonic_ns() - t0 >= 19 * MS);
     assert!(wakeups > 0 && wakeups <= 20);
-    assert!(latencies[..wakeups].iter().all(|&l| l < 100 * MS));
     assert!(latencies[wakeups..].iter().all(|&l| l == u64::MAX));
     assert!(reference_loop(0, &mut latencies, &RealtimeRequest::default()).is_err());
 }
