@@ -11,9 +11,9 @@ use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use regrasp_rtloop::{
-    Clock, DelayLine, Distribution, Fault, FaultCause, Loop, LoopConfig, OverrunPolicy, Period, Plant,
-    Rate, RealtimeRequest, RealtimeStatus, RtloopError, SimClock, Stop, Task, TaskOutcome, TaskSpec, Verdict,
-    WallClock, WallConfig,
+    Clock, DelayLine, Distribution, Fault, FaultCause, Loop, LoopConfig, OverrunPolicy, Period, Plant, Rate,
+    RealtimeRequest, RealtimeStatus, RtloopError, SimClock, Stop, Task, TaskOutcome, TaskSpec, Verdict, WallClock,
+    WallConfig,
 };
 
 use crate::errors::{IntoPyErr, RegraspError, pyresult};
@@ -135,13 +135,21 @@ fn outcome_of(py: Python<'_>, err: PyErr, who: &str, raised: &RefCell<Raised>) -
     }
     let mut r = raised.borrow_mut();
     if err.is_instance_of::<TaskFault>(py) {
-        let kind = err.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "TaskFault".into());
-        r.fault_message.get_or_insert_with(|| format!("{who} raised {kind}: {}", err.value(py)));
+        let kind = err
+            .get_type(py)
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "TaskFault".into());
+        r.fault_message
+            .get_or_insert_with(|| format!("{who} raised {kind}: {}", err.value(py)));
         TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_TASK_FAULT })
     } else {
-        r.fault_message.get_or_insert_with(|| format!("{who} raised {}", err.value(py)));
+        r.fault_message
+            .get_or_insert_with(|| format!("{who} raised {}", err.value(py)));
         r.error.get_or_insert(err);
-        TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR })
+        TaskOutcome::Fault(RtloopError::TaskFailed {
+            code: CODE_PYTHON_ERROR,
+        })
     }
 }
 
@@ -161,7 +169,9 @@ struct PyTask<'py, 'a> {
 impl Task for PyTask<'_, '_> {
     fn run(&mut self, t_ns: u64, period: Period) -> TaskOutcome {
         if self.raised.borrow().error.is_some() {
-            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
+            return TaskOutcome::Fault(RtloopError::TaskFailed {
+                code: CODE_PYTHON_ERROR,
+            });
         }
         match self.callback.call1((t_ns, period.elapsed_ns)) {
             Ok(command) => {
@@ -215,7 +225,9 @@ impl Plant for PyPlant<'_, '_> {
             return TaskOutcome::Continue;
         };
         if self.raised.borrow().error.is_some() {
-            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
+            return TaskOutcome::Fault(RtloopError::TaskFailed {
+                code: CODE_PYTHON_ERROR,
+            });
         }
         match plant.call1((from_ns, to_ns)) {
             Ok(_) => TaskOutcome::Continue,
@@ -254,7 +266,10 @@ fn fault_dict<'py>(
     d.set_item("task", fault.task.map(|i| names[i].as_str()))?;
     d.set_item("t_ns", fault.t_ns)?;
     let text = match (fault.cause, message) {
-        (FaultCause::Task(RtloopError::TaskFailed { .. }) | FaultCause::Plant(RtloopError::TaskFailed { .. }), Some(m)) => {
+        (
+            FaultCause::Task(RtloopError::TaskFailed { .. }) | FaultCause::Plant(RtloopError::TaskFailed { .. }),
+            Some(m),
+        ) => {
             format!("fault at t = {} ns: {m}", fault.t_ns)
         }
         _ => fault.to_string(),
@@ -358,7 +373,9 @@ impl PyRtLoop {
                 strict: strict_realtime,
             }))),
             other => {
-                return Err(PyValueError::new_err(format!("mode must be 'sim' or 'wall', got {other:?}")));
+                return Err(PyValueError::new_err(format!(
+                    "mode must be 'sim' or 'wall', got {other:?}"
+                )));
             }
         };
         let inner = pyresult(Loop::new(LoopConfig {
@@ -407,7 +424,9 @@ impl PyRtLoop {
             return Err(PyValueError::new_err(format!("a task named '{name}' exists already")));
         }
         if !callback.is_callable() {
-            return Err(PyTypeError::new_err(format!("callback of task '{name}' must be callable")));
+            return Err(PyTypeError::new_err(format!(
+                "callback of task '{name}' must be callable"
+            )));
         }
         let rate = match (rate_hz, period_ns) {
             (Some(hz), None) => pyresult(Rate::from_hz_f64(hz))?,
@@ -569,7 +588,10 @@ impl PyRtLoop {
         d.set_item("wakeup_ns", distribution_dict(py, self.inner.wakeup())?)?;
         let tasks = PyDict::new(py);
         for (i, name) in self.names.iter().enumerate() {
-            let (spec, st) = (self.inner.spec(i).expect("index < task count"), self.inner.stats(i).expect("index"));
+            let (spec, st) = (
+                self.inner.spec(i).expect("index < task count"),
+                self.inner.stats(i).expect("index"),
+            );
             let t = PyDict::new(py);
             t.set_item("rate_hz", spec.rate.hz())?;
             t.set_item("period_ns", spec.rate.nominal_period_ns())?;
@@ -602,9 +624,15 @@ impl PyRtLoop {
         d.set_item("flags", PyArray1::from_iter(py, events.iter().map(|e| e.flags)))?;
         d.set_item("task", PyArray1::from_iter(py, events.iter().map(|e| e.task)))?;
         d.set_item("missed", PyArray1::from_iter(py, events.iter().map(|e| e.missed)))?;
-        d.set_item("release_ns", PyArray1::from_iter(py, events.iter().map(|e| e.release_ns)))?;
+        d.set_item(
+            "release_ns",
+            PyArray1::from_iter(py, events.iter().map(|e| e.release_ns)),
+        )?;
         d.set_item("start_ns", PyArray1::from_iter(py, events.iter().map(|e| e.start_ns)))?;
-        d.set_item("compute_ns", PyArray1::from_iter(py, events.iter().map(|e| e.compute_ns)))?;
+        d.set_item(
+            "compute_ns",
+            PyArray1::from_iter(py, events.iter().map(|e| e.compute_ns)),
+        )?;
         Ok(d)
     }
 }
@@ -625,15 +653,21 @@ fn with_values<T>(obj: &Bound<'_, PyAny>, f: impl FnOnce(&[f64]) -> PyResult<T>)
     }
     if let Ok(array) = obj.cast::<numpy::PyUntypedArray>() {
         if array.ndim() != 1 {
-            return Err(PyValueError::new_err(format!("values must be 1-D, got shape {:?}", array.shape())));
+            return Err(PyValueError::new_err(format!(
+                "values must be 1-D, got shape {:?}",
+                array.shape()
+            )));
         }
     }
     if obj.is_instance_of::<PyString>() {
         return Err(PyTypeError::new_err("values must be a sequence of floats, got a str"));
     }
-    let values: Vec<f64> = obj
-        .extract()
-        .map_err(|_| PyTypeError::new_err(format!("values must be a sequence of floats, got {}", obj.repr().map(|r| r.to_string()).unwrap_or_default())))?;
+    let values: Vec<f64> = obj.extract().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "values must be a sequence of floats, got {}",
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    })?;
     f(&values)
 }
 

@@ -104,7 +104,11 @@ impl DelayLine {
             });
         }
         if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(RtloopError::NonFinite { name: "values", index, value });
+            return Err(RtloopError::NonFinite {
+                name: "values",
+                index,
+                value,
+            });
         }
         if self.len > 0 {
             let previous = self.times[self.slot(self.len - 1)];
@@ -150,7 +154,11 @@ impl DelayLine {
     /// Like [`latest`](Self::latest), as a fixed-size vector; `N` must equal the width.
     pub fn latest_vector<const N: usize>(&self, t_now_ns: u64) -> Result<Option<(u64, SVector<f64, N>)>> {
         if N != self.width {
-            return Err(RtloopError::WidthMismatch { name: "N", expected: self.width, got: N });
+            return Err(RtloopError::WidthMismatch {
+                name: "N",
+                expected: self.width,
+                got: N,
+            });
         }
         Ok(self
             .latest(t_now_ns)?
@@ -176,7 +184,11 @@ impl DelayLine {
         let since = newest.map_or(self.start_ns, |s| self.times[s]);
         let age_ns = t_now_ns.saturating_sub(since);
         if age_ns > limit_ns {
-            return Err(RtloopError::StaleData { t_now_ns, age_ns, limit_ns });
+            return Err(RtloopError::StaleData {
+                t_now_ns,
+                age_ns,
+                limit_ns,
+            });
         }
         Ok(())
     }
@@ -204,9 +216,23 @@ mod tests {
         let mut line = DelayLine::new(0, 3, 2).unwrap();
         let e = line.push(0, &[0.0, f64::NAN, 0.0]).unwrap_err();
         assert_eq!(e.to_string(), "values[1] must be finite, got NaN");
-        assert!(matches!(line.push(0, &[0.0]), Err(RtloopError::WidthMismatch { expected: 3, got: 1, .. })));
+        assert!(matches!(
+            line.push(0, &[0.0]),
+            Err(RtloopError::WidthMismatch {
+                expected: 3,
+                got: 1,
+                ..
+            })
+        ));
         line.push(5, &[0.0; 3]).unwrap();
-        assert!(matches!(line.push(4, &[0.0; 3]), Err(RtloopError::NotMonotonic { value: 4, previous: 5, .. })));
+        assert!(matches!(
+            line.push(4, &[0.0; 3]),
+            Err(RtloopError::NotMonotonic {
+                value: 4,
+                previous: 5,
+                ..
+            })
+        ));
         assert!(DelayLine::new(0, 0, 2).is_err());
         assert!(DelayLine::new(10, 1, 2).unwrap().with_watchdog(10, 0).is_err());
     }
@@ -230,11 +256,18 @@ mod tests {
         assert_eq!(line.check(10), Ok(()));
         assert_eq!(
             line.check(11),
-            Err(RtloopError::StaleData { t_now_ns: 11, age_ns: 11, limit_ns: 10 })
+            Err(RtloopError::StaleData {
+                t_now_ns: 11,
+                age_ns: 11,
+                limit_ns: 10
+            })
         );
         line.push(8, &[1.0]).unwrap();
         assert!(line.check(11).is_ok()); // the sample of 8 is visible at 10, 3 ns old
         assert!(line.check(18).is_ok());
-        assert!(matches!(line.latest(19), Err(RtloopError::StaleData { age_ns: 11, .. })));
+        assert!(matches!(
+            line.latest(19),
+            Err(RtloopError::StaleData { age_ns: 11, .. })
+        ));
     }
 }

@@ -66,11 +66,7 @@ pub enum RtloopError {
         "stale data at t = {t_now_ns} ns: nothing fresh for {age_ns} ns, more than the limit of \
          {limit_ns} ns"
     )]
-    StaleData {
-        t_now_ns: u64,
-        age_ns: u64,
-        limit_ns: u64,
-    },
+    StaleData { t_now_ns: u64, age_ns: u64, limit_ns: u64 },
     /// A virtual compute time was given to a task of a loop that runs on the wall clock.
     #[error(
         "task {task} has a virtual compute time, which only a simulated clock can honour \

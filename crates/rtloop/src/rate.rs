@@ -88,7 +88,10 @@ impl Rate {
 
     fn reduced(num: u64, den: u64) -> Self {
         let g = gcd(num, den);
-        Self { num: num / g, den: den / g }
+        Self {
+            num: num / g,
+            den: den / g,
+        }
     }
 
     /// The period as the exact fraction (numerator, denominator) of nanoseconds.
@@ -147,9 +150,15 @@ mod tests {
 
     #[test]
     fn fractional_rates_in_micro_hertz() {
-        assert_eq!(Rate::from_hz_f64(12.5).unwrap(), Rate::from_period_ns(80_000_000).unwrap());
+        assert_eq!(
+            Rate::from_hz_f64(12.5).unwrap(),
+            Rate::from_period_ns(80_000_000).unwrap()
+        );
         assert_eq!(Rate::from_hz_f64(30.0).unwrap(), Rate::from_hz(30).unwrap());
-        assert_eq!(Rate::from_hz_f64(0.5).unwrap(), Rate::from_period_ns(2 * NS_PER_S).unwrap());
+        assert_eq!(
+            Rate::from_hz_f64(0.5).unwrap(),
+            Rate::from_period_ns(2 * NS_PER_S).unwrap()
+        );
         assert!(matches!(
             Rate::from_hz_f64(1.0 / 3.0),
             Err(RtloopError::InvalidFloat { name: "rate_hz", .. })
@@ -162,7 +171,11 @@ mod tests {
 
     #[test]
     fn release_search_agrees_with_release_times() {
-        for rate in [Rate::from_hz(700).unwrap(), Rate::from_hz(30).unwrap(), Rate::from_hz(1000).unwrap()] {
+        for rate in [
+            Rate::from_hz(700).unwrap(),
+            Rate::from_hz(30).unwrap(),
+            Rate::from_hz(1000).unwrap(),
+        ] {
             for t in (0..50_000_000u64).step_by(99_991) {
                 let k = rate.first_release_at_or_after(t);
                 assert!(rate.release_ns(k) >= t);

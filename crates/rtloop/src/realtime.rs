@@ -25,7 +25,9 @@ pub enum Grant {
     NotRequested,
     Granted,
     /// The system said no; `errno` says why (EPERM: no privilege, EINVAL: bad value).
-    Refused { errno: i32 },
+    Refused {
+        errno: i32,
+    },
 }
 
 impl Grant {
@@ -74,9 +76,7 @@ impl fmt::Display for Grant {
             Grant::Granted => f.write_str("granted"),
             Grant::Refused { errno } => {
                 let hint = match *errno {
-                    libc::EPERM => {
-                        " (needs root, CAP_SYS_NICE / CAP_IPC_LOCK, or an rtprio / memlock limit)"
-                    }
+                    libc::EPERM => " (needs root, CAP_SYS_NICE / CAP_IPC_LOCK, or an rtprio / memlock limit)",
                     libc::EINVAL => " (value out of range for this system)",
                     libc::ENOMEM => " (memlock limit too small)",
                     _ => "",
@@ -132,7 +132,9 @@ impl RealtimeGuard {
                 let policy = libc::sched_getscheduler(0);
                 let mut param: libc::sched_param = std::mem::zeroed();
                 let have = policy >= 0 && libc::sched_getparam(0, &mut param) == 0;
-                let wanted = libc::sched_param { sched_priority: priority };
+                let wanted = libc::sched_param {
+                    sched_priority: priority,
+                };
                 status.fifo = Grant::from_rc(libc::sched_setscheduler(0, libc::SCHED_FIFO, &wanted));
                 if status.fifo == Grant::Granted && have {
                     guard.previous_policy = Some((policy, param));

@@ -361,7 +361,9 @@ impl Loop {
             clock.now_ns().saturating_sub(start)
         };
         if measure_host {
-            slot.stats.host_compute.record(monotonic_ns().saturating_sub(host_start));
+            slot.stats
+                .host_compute
+                .record(monotonic_ns().saturating_sub(host_start));
         }
 
         let mut verdict = Verdict::Apply;

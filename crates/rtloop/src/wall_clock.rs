@@ -2,9 +2,9 @@
 //! `clock_nanosleep(TIMER_ABSTIME)`, optionally busy-waiting the last microseconds, with the
 //! real-time settings of `realtime` applied for the duration of each run.
 
+use crate::Clock;
 use crate::error::{Result, RtloopError};
 use crate::realtime::{RealtimeGuard, RealtimeRequest, RealtimeStatus};
-use crate::Clock;
 
 /// CLOCK_MONOTONIC in nanoseconds.
 #[inline]
@@ -23,13 +23,17 @@ pub fn sleep_until_monotonic(deadline_ns: u64) -> Result<()> {
     };
     loop {
         // SAFETY: `ts` is a valid timespec; the remainder pointer may be null with TIMER_ABSTIME.
-        let rc = unsafe {
-            libc::clock_nanosleep(libc::CLOCK_MONOTONIC, libc::TIMER_ABSTIME, &ts, std::ptr::null_mut())
-        };
+        let rc =
+            unsafe { libc::clock_nanosleep(libc::CLOCK_MONOTONIC, libc::TIMER_ABSTIME, &ts, std::ptr::null_mut()) };
         match rc {
             0 => return Ok(()),
             libc::EINTR => continue,
-            errno => return Err(RtloopError::Clock { call: "clock_nanosleep", errno }),
+            errno => {
+                return Err(RtloopError::Clock {
+                    call: "clock_nanosleep",
+                    errno,
+                });
+            }
         }
     }
 }
