@@ -11,6 +11,36 @@
 //! * [`DelayLine`]: measurements visible after a latency, with a stale-data watchdog.
 //! * Statistics per task ([`TaskStats`]) and an FNV-1a hash of the event trace ([`Trace`]).
 //!
+//! ```
+//! use regrasp_rtloop::{Loop, LoopConfig, OverrunPolicy, Period, Rate, SimClock, Stop, Task, TaskOutcome, TaskSpec, Verdict};
+//!
+//! /// A controller: computes into `pending` in `run`, makes it the command on `Apply`.
+//! #[derive(Default)]
+//! struct Hold { pending: f64, command: f64 }
+//! impl Task for Hold {
+//!     fn run(&mut self, t_ns: u64, period: Period) -> TaskOutcome {
+//!         self.pending = t_ns as f64 * 1e-9 + period.elapsed_ns as f64 * 1e-9;
+//!         TaskOutcome::Continue
+//!     }
+//!     fn complete(&mut self, verdict: Verdict) {
+//!         if verdict == Verdict::Apply {
+//!             self.command = self.pending;
+//!         }
+//!     }
+//! }
+//!
+//! let mut lp = Loop::new(LoopConfig::default())?;
+//! lp.add_task(
+//!     TaskSpec::new("control", Rate::from_hz(1000)?).budget_ns(1_000_000).policy(OverrunPolicy::LIBFRANKA),
+//! )?;
+//! lp.add_task(TaskSpec::new("vision", Rate::from_hz(700)?).order(1))?;
+//! let (mut control, mut vision) = (Hold::default(), Hold::default());
+//! let summary = lp.run(&mut SimClock::new(), 1_000_000_000, &mut (), &mut [&mut control, &mut vision])?;
+//! assert_eq!(summary.stop, Stop::Duration);
+//! assert_eq!(lp.stats(1).unwrap().runs, 700);
+//! # Ok::<(), regrasp_rtloop::RtloopError>(())
+//! ```
+//!
 //! Time is `u64` nanoseconds of loop time throughout. Nothing in a tick allocates, locks,
 //! does I/O or panics; every fallible call returns an [`RtloopError`]. Linux only (the
 //! wall clock uses Linux system calls).
