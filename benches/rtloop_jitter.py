@@ -4,8 +4,10 @@ interleaved in one process and session so that a noisy machine disturbs both ali
     python benches/rtloop_jitter.py [--seconds 10] [--fifo PRIORITY] [--cpu N] [--spin-ns NS]
 
 Each side runs `--seconds` in total (default 10 s, 10 000 periods), in 100 ms chunks taken
-in turns (the side that goes first alternates), so that bursts of load on a shared machine
-fall on both sides alike. The scheduler side is `regrasp.rtloop.Loop`
+in turns (the order rotates), so that bursts of load on a shared machine fall on all sides
+alike. A second copy of the reference runs as a third side: its p99 over the first's
+(`aa_p99_ratio`, an A/A comparison) shows how far two identical loops differ on this
+machine in this session, the noise floor against which `p99_ratio` is to be read. The scheduler side is `regrasp.rtloop.Loop`
 in wall mode with one 1 kHz Python task (a no-op callable); the reference is a plain
 `clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)` loop in Rust with one clock read per
 wake-up (`regrasp.rtloop.reference_loop`). Both drop deadlines that passed while they
@@ -17,7 +19,7 @@ latency of the task's start (after the GIL is taken back and the loop's bookkeep
 
 The last line printed is one JSON object: p50_us, p99_us, p999_us, max_us (loop),
 ref_p50_us, ref_p99_us, ref_p999_us, ref_max_us (reference), p99_ratio (loop over
-reference), task_p99_us, missed_releases, sim_overhead_ns (criterion's median per tick of
+reference), aa_p99_ratio (second reference copy over the first), task_p99_us, missed_releases, sim_overhead_ns (criterion's median per tick of
 `cargo bench -p regrasp-rtloop --bench rtloop_tick`, one_task; null when it has not run)
 and sim_overhead_py_ns (a sim-mode tick with a no-op Python task, minus calling it directly).
 """
@@ -86,21 +88,24 @@ def main() -> None:
     loop.add_task("control", period_ns=PERIOD_NS, callback=lambda t, p: None)
     chunk = 100  # periods per chunk: 100 ms
     reference: list[np.ndarray] = []
+    reference_b: list[np.ndarray] = []
     ref_status: dict[str, str] = {}
+    orders = (("loop", "reference", "reference_b"), ("reference", "reference_b", "loop"),
+              ("reference_b", "loop", "reference"))
     with warnings.catch_warnings(record=True) as refused:
         warnings.simplefilter("always")
         for i in range(args.seconds * 1000 // chunk):
-            sides = ["loop", "reference"] if i % 2 == 0 else ["reference", "loop"]
-            for side in sides:
+            for side in orders[i % 3]:
                 if side == "loop":
                     loop.run(chunk * PERIOD_NS)
                 else:
                     latencies, ref_status = reference_loop(PERIOD_NS, chunk, **realtime)
-                    reference.append(latencies)
+                    (reference if side == "reference" else reference_b).append(latencies)
     stats = loop.stats()
     wake = stats["wakeup_ns"]
     task = stats["tasks"]["control"]
     ref = quantiles_us(np.concatenate(reference))
+    ref_b = quantiles_us(np.concatenate(reference_b))
     result = {
         "seconds_per_side": args.seconds,
         "p50_us": wake["p50"] / 1e3,
@@ -112,6 +117,8 @@ def main() -> None:
         "ref_p999_us": ref["p999"],
         "ref_max_us": ref["max"],
         "p99_ratio": round(wake["p99"] / 1e3 / ref["p99"], 3),
+        "ref_b_p99_us": ref_b["p99"],
+        "aa_p99_ratio": round(ref_b["p99"] / ref["p99"], 3),
         "task_p99_us": task["latency_ns"]["p99"] / 1e3,
         "wakeups": wake["count"],
         "ref_wakeups": int(sum(len(r) for r in reference)),
@@ -127,7 +134,9 @@ def main() -> None:
     print(f"{'':12}{'p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}")
     print(f"{'rtloop':12}{result['p50_us']:9.1f}{result['p99_us']:9.1f}{result['p999_us']:9.1f}{result['max_us']:10.1f}")
     print(f"{'reference':12}{ref['p50']:9.1f}{ref['p99']:9.1f}{ref['p999']:9.1f}{ref['max']:10.1f}")
-    print(f"p99 ratio rtloop/reference {result['p99_ratio']:.3f}; task start p99 {result['task_p99_us']:.1f} us; "
+    print(f"{'reference B':12}{ref_b['p50']:9.1f}{ref_b['p99']:9.1f}{ref_b['p999']:9.1f}{ref_b['max']:10.1f}")
+    print(f"p99 ratio rtloop/reference {result['p99_ratio']:.3f} (A/A noise floor: reference B/reference "
+          f"{result['aa_p99_ratio']:.3f}); task start p99 {result['task_p99_us']:.1f} us; "
           f"{result['missed_releases']} releases missed")
     if result["sim_overhead_ns"] is not None:
         print(f"sim-mode scheduler overhead per tick (criterion) {result['sim_overhead_ns']:.1f} ns")
