@@ -236,14 +236,16 @@ class Loop:
         self._running = False
         self._warned: set[str] = set()
         self._strict = strict_realtime
+        self._mode: Mode = mode
 
     @property
     def mode(self) -> Mode:
-        return "wall" if self._native.mode == "wall" else "sim"
+        return self._mode
 
     @property
     def now_ns(self) -> int:
         """Loop time the next run resumes from."""
+        self._idle("now_ns")
         return self._native.now_ns
 
     @property
@@ -253,11 +255,14 @@ class Loop:
 
     @property
     def trace_hash(self) -> int:
+        """FNV-1a 64 of every event so far (see :meth:`trace`)."""
+        self._idle("trace_hash")
         return self._native.trace_hash
 
     @property
     def fault(self) -> FaultInfo | None:
         """The safe stop the loop made, or None."""
+        self._idle("fault")
         return self._native.fault  # type: ignore[return-value]
 
     def add_task(
@@ -366,7 +371,7 @@ class Loop:
 
     def _idle(self, what: str) -> None:
         if self._running:
-            raise RuntimeError(f"{what}() cannot be called while run() is in progress")
+            raise RuntimeError(f"{what}() cannot be called while run() is in progress")  # the native loop is busy
 
     def stats(self) -> LoopStats:
         """Statistics per task and of the loop (see :class:`LoopStats`)."""
@@ -392,7 +397,8 @@ class Loop:
             raise KeyError(f"no task named {name!r}; tasks: {self.tasks}") from None
 
     def __repr__(self) -> str:
-        return f"Loop(mode={self.mode!r}, tasks={self.tasks}, now_ns={self.now_ns})"
+        running = ", running" if self._running else f", now_ns={self._native.now_ns}"
+        return f"Loop(mode={self.mode!r}, tasks={self.tasks}{running})"
 
 
 def reference_loop(
