@@ -1,8 +1,11 @@
 //! The native module `regrasp._native`: pyo3 classes and functions over the pure-Rust
 //! crates. Conversion and error mapping only; the logic lives in the crates it wraps.
 
+mod chain;
+mod computed_torque;
 mod convert;
 mod errors;
+mod inhand;
 mod kinematics;
 mod rtloop;
 
@@ -17,7 +20,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     kinematics::register(m)?;
+    inhand::register(m)?;
     rtloop::register(m)?;
+    chain::register(m)?;
+    computed_torque::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }
