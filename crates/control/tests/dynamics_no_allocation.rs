@@ -1,31 +1,15 @@
 //! RNEA, the mass matrix, the regressor, the Jacobians, IK and one computed-torque step
 //! never touch the heap: counted by a per-thread global allocator wrapper.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 use nalgebra::{Matrix3, Vector3};
 use regrasp_control::computed_torque::*;
 use regrasp_control::dynamics::*;
 use regrasp_kinematics::serial_chain::*;
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn control_tick_calls_do_not_allocate() {
@@ -48,7 +32,7 @@ fn control_tick_calls_do_not_allocate() {
         compensate_losses: true,
     };
     let law = ComputedTorque::new(chain, config).unwrap();
-    let before = ALLOCATIONS.with(Cell::get);
+    let before = allocations_on_this_thread();
     let mut sink = 0.0;
     for i in 0..200 {
         let q = JointVector::repeat(0.01 * i as f64);
@@ -67,7 +51,7 @@ fn control_tick_calls_do_not_allocate() {
         sink += tau[0] + h[(1, 1)] + y[(0, 0)] + j[(0, 0)] + jd[0] + cmd.torque[0] + err as u8 as f64
             + ik.map(|s| s.q[0]).unwrap_or(0.0);
     }
-    let after = ALLOCATIONS.with(Cell::get);
+    let after = allocations_on_this_thread();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "{} allocations in the hot path", after - before);
 }

@@ -1,40 +1,18 @@
-//! The kinematics calls a control tick makes never touch the heap: counted by a global
-//! allocator wrapper around the system allocator, per thread (the test harness's own
-//! threads allocate meanwhile).
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! The kinematics calls a control tick makes never touch the heap: counted per thread by
+//! the counting allocator of regrasp-rtloop.
 
 use nalgebra::{Vector2, Vector3};
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 use regrasp_kinematics::{Elbow, PlanarFinger, Side};
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn rolling_ik_and_forward_kinematics_do_not_allocate() {
     let f = PlanarFinger::paper(Side::Right);
     let center = Vector2::new(0.1, 0.0);
-    let before = allocations();
+    let before = allocations_on_this_thread();
     let mut sink = 0.0;
     for i in 0..1000 {
         let q = Vector2::new(0.2 + 1e-4 * i as f64, -1.0);
@@ -45,7 +23,7 @@ fn rolling_ik_and_forward_kinematics_do_not_allocate() {
         let ik = f.tip_center_ik(&f.tip_center(&q), Elbow::Negative).unwrap();
         sink += x[0] + y[1] + p[0] + ik[0] + f.rolling_det(&q, 0.1) + err.is_err() as u8 as f64;
     }
-    let after = allocations();
+    let after = allocations_on_this_thread();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "{} allocations in the hot path", after - before);
 }

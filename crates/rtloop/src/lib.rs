@@ -45,6 +45,7 @@
 //! does I/O or panics; every fallible call returns an [`RtloopError`]. Linux only (the
 //! wall clock uses Linux system calls).
 
+pub mod alloc_counter;
 mod clock;
 mod delay_line;
 mod error;

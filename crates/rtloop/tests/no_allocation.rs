@@ -2,10 +2,10 @@
 //! policies and statistics, delay-line push and read) is counted by a global allocator
 //! wrapper, per thread (the test harness's own threads allocate meanwhile).
 
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 
 use common::Recorder;
 use regrasp_rtloop::{
@@ -13,31 +13,8 @@ use regrasp_rtloop::{
     WallClock, WallConfig,
 };
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 struct Sensor<'a>(&'a RefCell<DelayLine>);
 impl Plant for Sensor<'_> {
@@ -110,7 +87,7 @@ fn ten_thousand_sim_ticks_do_not_allocate() {
     )
     .unwrap();
 
-    let before = allocations();
+    let before = allocations_on_this_thread();
     let summary = lp
         .run(
             &mut clock,
@@ -119,7 +96,7 @@ fn ten_thousand_sim_ticks_do_not_allocate() {
             &mut [&mut control, &mut vision, &mut slow],
         )
         .unwrap();
-    let after = allocations();
+    let after = allocations_on_this_thread();
     assert_eq!(
         after - before,
         0,
@@ -143,10 +120,10 @@ fn a_short_wall_clock_run_does_not_allocate() {
     let mut clock = WallClock::new(WallConfig::default());
     lp.run(&mut clock, 2_000_000, &mut (), &mut [&mut a, &mut b, &mut c])
         .unwrap();
-    let before = allocations();
+    let before = allocations_on_this_thread();
     lp.run(&mut clock, 20_000_000, &mut (), &mut [&mut a, &mut b, &mut c])
         .unwrap();
-    assert_eq!(allocations() - before, 0);
+    assert_eq!(allocations_on_this_thread() - before, 0);
     // Every 1 kHz release of the 22 ms either ran or was dropped as missed (a noisy machine).
     let st = lp.stats(0).unwrap();
     assert_eq!(st.runs + st.missed_releases, 22, "{st:?}");

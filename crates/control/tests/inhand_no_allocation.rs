@@ -1,0 +1,44 @@
+//! The in-hand controller's tick never touches the heap, in any phase: counted by the
+//! per-thread counting allocator of regrasp-rtloop.
+
+use nalgebra::{Vector2, Vector4};
+use regrasp_control::inhand::{CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
+use regrasp_kinematics::{PlanarFinger, Side};
+use regrasp_rtloop::alloc_counter::{CountingAllocator, count_allocations};
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+#[test]
+fn every_phase_of_the_tick_is_allocation_free() {
+    let mut config = InHandConfig::paper(0.0502);
+    config.catch_trigger = CatchTrigger::Predicted;
+    let mut c = InHandController::new(config).unwrap();
+    let (left, right) = (PlanarFinger::paper(Side::Left), PlanarFinger::paper(Side::Right));
+    let ql = left.tip_center_ik(&Vector2::new(0.086, 0.0336), left.side().grasping_elbow()).unwrap();
+    let qr = right.tip_center_ik(&Vector2::new(0.086, -0.0336), right.side().grasping_elbow()).unwrap();
+    let q = Vector4::new(ql[0], ql[1], qr[0], qr[1]);
+    c.reset(0, &q).unwrap();
+    let mut seen = [false; 6];
+    let mut total = 0;
+    for k in 0..400i64 {
+        let t = k * 1_000_000;
+        // A cube that turns at 900 deg/s once rotating starts, seen modulo 90 deg.
+        let angle = if k < 20 { 0.0 } else { ((k - 20) as f64 * 1e-3 * 15.7).min(1.57) };
+        let wrapped = angle - core::f64::consts::FRAC_PI_2 * (angle / core::f64::consts::FRAC_PI_2).round();
+        let m = InHandMeasurements {
+            joints: q,
+            camera: Some(ObjectEstimate { t_ns: t, x: 0.104, y: 0.0, theta: wrapped }),
+        };
+        let (command, n) = count_allocations(|| c.update(t, &m));
+        seen[command.unwrap().phase as usize] = true;
+        total += n;
+    }
+    // A NaN measurement takes the fault path, also without allocating.
+    let bad = InHandMeasurements { joints: Vector4::new(f64::NAN, 0.0, 0.0, 0.0), camera: None };
+    let (result, n) = count_allocations(|| c.update(500_000_000, &bad));
+    assert!(result.is_err() && c.phase() == Phase::Fault);
+    total += n;
+    assert!(seen[Phase::Rotating as usize] && seen[Phase::Releasing as usize] && seen[Phase::Catching as usize]);
+    assert_eq!(total, 0, "{total} allocations in the in-hand tick");
+}
