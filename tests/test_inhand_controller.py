@@ -38,6 +38,10 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
             # The experiment times the catch from vision; the Rust default is the paper's rule.
             assert (d[name], value) == ("angle", "predicted")
             continue
+        if name == "extrapolate_vision":
+            # Likewise: the paper uses its frames as they come.
+            assert (d[name], value) == (False, True)
+            continue
         assert d[name] == pytest.approx(value), name
 
 

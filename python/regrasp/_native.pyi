@@ -221,6 +221,7 @@ class InHandController:
         object_size: float,
         *,
         omega: float | None = None,
+        extrapolate_vision: bool | None = None,
         rotate_speed: float | None = None,
         release_theta_f: float | None = None,
         release_left: tuple[float, float] | None = None,

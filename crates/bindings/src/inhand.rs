@@ -53,7 +53,7 @@ pub struct PyInHandController {
 impl PyInHandController {
     #[new]
     #[pyo3(signature = (
-        object_size, *, omega = None, rotate_speed = None, release_theta_f = None, release_left = None,
+        object_size, *, omega = None, extrapolate_vision = None, rotate_speed = None, release_theta_f = None, release_left = None,
         release_right_theta1 = None, catch_theta_obj = None, catch_trigger = None,
         catch_earliest_theta = None,
         catch_arrival_theta = None, catch_lead_time = None, release_time_constant = None,
@@ -66,6 +66,7 @@ impl PyInHandController {
     fn new(
         object_size: f64,
         omega: Option<f64>,
+        extrapolate_vision: Option<bool>,
         rotate_speed: Option<f64>,
         release_theta_f: Option<f64>,
         release_left: Option<(f64, f64)>,
@@ -95,6 +96,7 @@ impl PyInHandController {
         set!(c.left = left.map(|f| f.inner));
         set!(c.right = right.map(|f| f.inner));
         set!(c.omega = omega);
+        set!(c.extrapolate_vision = extrapolate_vision);
         set!(c.rotate_speed = rotate_speed);
         set!(c.release_theta_f = release_theta_f);
         set!(c.release_left = release_left.map(|(a, b)| [a, b]));
@@ -126,6 +128,7 @@ impl PyInHandController {
         let c = InHandConfig::paper(object_size);
         let d = PyDict::new(py);
         d.set_item("omega", c.omega)?;
+        d.set_item("extrapolate_vision", c.extrapolate_vision)?;
         d.set_item("rotate_speed", c.rotate_speed)?;
         d.set_item("release_theta_f", c.release_theta_f)?;
         d.set_item("release_left", (c.release_left[0], c.release_left[1]))?;

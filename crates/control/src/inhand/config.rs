@@ -27,6 +27,10 @@ pub struct InHandConfig {
     pub object_size: f64,
     /// Commanded angular velocity omega of eq. 13 while rotating (rad/s, > 0: counter-clockwise).
     pub omega: f64,
+    /// Extrapolate the camera's object angle over each frame's age (latency plus the time
+    /// since exposure) at the angular rate of the last frames. Seed 000 uses its frames as
+    /// they come (its latency is about a millisecond).
+    pub extrapolate_vision: bool,
     /// Cap (rad/s) on the joint rates of eq. 13 while rotating: where eq. 13 asks for
     /// more, all four rates are scaled down together, so the motion keeps its direction
     /// (the cube turns slower but still in place).
@@ -89,6 +93,7 @@ impl InHandConfig {
             right: PlanarFinger::paper(Side::Right),
             object_size,
             omega: 15.0,
+            extrapolate_vision: false,
             rotate_speed: 40.0,
             release_theta_f: 65f64.to_radians(),
             release_left: [-85f64.to_radians(), -85f64.to_radians()],
@@ -97,7 +102,7 @@ impl InHandConfig {
             catch_trigger: CatchTrigger::Angle,
             catch_earliest_theta: 55f64.to_radians(),
             catch_arrival_theta: 90f64.to_radians(),
-            catch_lead_time: 0.015,
+            catch_lead_time: 0.01,
             release_time_constant: 0.08,
             catch_speed: 40.0,
             catch_squeeze: 0.0,

@@ -56,6 +56,9 @@ pub struct InHandController {
     // Object tracking from the camera.
     last_frame_ns: Option<i64>,
     theta_obj: f64,
+    /// The object angle now: `theta_obj` of the newest frame, extrapolated over the
+    /// frame's age at the camera's angular rate when `extrapolate_vision` is set.
+    theta_now: f64,
     object_rate: RateEstimator<8>,
     object: Vector2<f64>,
     contact_offset_x: Option<f64>,
@@ -79,6 +82,7 @@ impl InHandController {
             grasp_to: HandJoints::zeros(),
             last_frame_ns: None,
             theta_obj: 0.0,
+            theta_now: 0.0,
             object_rate: RateEstimator::default(),
             object: Vector2::zeros(),
             contact_offset_x: None,
@@ -101,9 +105,9 @@ impl InHandController {
     pub fn reference(&self) -> HandJoints {
         *self.servo.reference()
     }
-    /// The unwrapped object angle the controller believes (rad).
+    /// The unwrapped object angle the controller believes now (rad).
     pub fn theta_obj(&self) -> f64 {
-        self.theta_obj
+        self.theta_now
     }
 
     /// Starts a regrasp at `t_ns` from the measured joints `q` of a hand that holds the
@@ -120,6 +124,7 @@ impl InHandController {
         self.velocity = HandJoints::zeros();
         self.last_frame_ns = None;
         self.theta_obj = 0.0;
+        self.theta_now = 0.0;
         self.object_rate.clear();
         self.contact_offset_x = None;
         self.diagnostics = InHandDiagnostics { phase_start_ns: [-1; 6], ..Default::default() };
@@ -160,6 +165,14 @@ impl InHandController {
         self.estimate_velocity(&m.joints, dt);
         if let Some(frame) = m.camera {
             self.track(&frame);
+        }
+        self.theta_now = self.theta_obj;
+        if let (true, Some(frame_ns), Some(rate)) =
+            (self.config.extrapolate_vision, self.last_frame_ns, self.object_rate.rate())
+        {
+            // At the rate the last frames show (not the commanded omega: a heavy cube that
+            // lags its fingers would then be released before it turned).
+            self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
         }
         let q = m.joints;
         match self.phase {
@@ -249,8 +262,8 @@ impl InHandController {
         let mut theta_f_max = f64::NEG_INFINITY;
         for (finger, offset) in [(&self.config.left, 0), (&self.config.right, 2)] {
             let qf = Vector2::new(q[offset], q[offset + 1]);
-            theta_f_max = theta_f_max.max(finger.theta_f(&qf, self.theta_obj));
-            match finger.rotate_in_place(&qf, self.theta_obj, &self.object, self.config.omega) {
+            theta_f_max = theta_f_max.max(finger.theta_f(&qf, self.theta_now));
+            match finger.rotate_in_place(&qf, self.theta_now, &self.object, self.config.omega) {
                 Ok(x) => {
                     rate[offset] = x[0];
                     rate[offset + 1] = x[1];
@@ -261,7 +274,7 @@ impl InHandController {
         }
         self.servo.advance_by_rate(&rate, self.config.rotate_speed, dt);
         if theta_f_max > self.config.release_theta_f {
-            self.diagnostics.release_theta_obj = self.theta_obj;
+            self.diagnostics.release_theta_obj = self.theta_now;
             let c = &self.config;
             self.targets = Vector4::new(c.release_left[0], c.release_left[1], c.release_right_theta1, q[3]);
             self.enter(Phase::Releasing, t_ns);
@@ -274,26 +287,31 @@ impl InHandController {
             self.enter(Phase::Catching, t_ns);
             // x_init is fixed when the catch starts; only Oy is tracked from then on, so
             // that a cube pushed along x is not chased toward the palm.
-            self.catch_x = self.object[0] + self.contact_offset_x.unwrap_or(0.0);
+            self.catch_x = self.catch_x_now();
             self.aim_catch(self.config.catch_squeeze);
         }
     }
 
-    fn catch_now(&mut self) -> bool {
+    fn catch_x_now(&self) -> f64 {
+        self.object[0] + self.contact_offset_x.unwrap_or(0.0)
+    }
+
+    fn catch_now(&self) -> bool {
         match self.config.catch_trigger {
-            CatchTrigger::Angle => self.theta_obj > self.config.catch_theta_obj,
-            CatchTrigger::Predicted if self.theta_obj <= self.config.catch_earliest_theta => false,
+            CatchTrigger::Angle => self.theta_now > self.config.catch_theta_obj,
             CatchTrigger::Predicted => {
-                let release_targets = self.targets;
-                self.catch_x = self.object[0] + self.contact_offset_x.unwrap_or(0.0);
-                self.aim_catch(self.config.catch_squeeze);
-                let travel = self.servo.travel_time(&self.targets, self.config.catch_speed) + self.config.catch_lead_time;
-                self.targets = release_targets;
                 let rate = self.object_rate.rate().unwrap_or(0.0).max(0.0);
+                let theta_now = self.theta_now;
+                if theta_now <= self.config.catch_earliest_theta {
+                    return false;
+                }
+                let mut targets = self.targets;
+                self.catch_targets(self.catch_x_now(), self.config.catch_squeeze, &mut targets);
+                let travel = self.servo.travel_time(&targets, self.config.catch_speed) + self.config.catch_lead_time;
                 // A cube that has nearly stopped short of the target is caught as it is:
                 // the tips then push it on to the target (see `catch_squeeze`).
                 let stalled = rate * travel < STALL_ANGLE;
-                stalled || self.theta_obj + rate * travel >= self.config.catch_arrival_theta
+                stalled || theta_now + rate * travel >= self.config.catch_arrival_theta
             }
         }
     }
@@ -301,18 +319,29 @@ impl InHandController {
     /// Catch targets: tip centres at (x_init, Oy +- (D/2 + r - squeeze)), x_init keeping
     /// the initial contact point relative to the CoG (section 3.3).
     fn aim_catch(&mut self, squeeze: f64) {
-        let x = self.catch_x;
+        let mut targets = self.targets;
+        if !self.catch_targets(self.catch_x, squeeze, &mut targets) {
+            self.diagnostics.unreachable_ticks += 1;
+        }
+        self.targets = targets;
+    }
+
+    /// Writes the joint targets of the catch into `targets`, keeping a finger's old ones
+    /// where its target is out of reach; false if one was.
+    fn catch_targets(&self, x: f64, squeeze: f64, targets: &mut HandJoints) -> bool {
         let half = 0.5 * self.config.object_size - squeeze;
+        let mut reachable = true;
         for (finger, index) in [(&self.config.left, 0), (&self.config.right, 2)] {
             let y = self.object[1] + finger.side().sign() * (half + finger.tip_radius());
             match finger.tip_center_ik(&Vector2::new(x, y), finger.side().grasping_elbow()) {
                 Ok(qf) => {
-                    self.targets[index] = qf[0];
-                    self.targets[index + 1] = qf[1];
+                    targets[index] = qf[0];
+                    targets[index + 1] = qf[1];
                 }
-                Err(_) => self.diagnostics.unreachable_ticks += 1,
+                Err(_) => reachable = false,
             }
         }
+        reachable
     }
 
     fn catch(&mut self, t_ns: i64, dt: f64) {

@@ -48,6 +48,9 @@ class ControllerSpec(StrictModel):
     """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``)."""
 
     omega: float = Field(default=15.0, gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
+    extrapolate_vision: bool = Field(
+        default=True, description="extrapolate camera angles over their age (latency + time since exposure)"
+    )
     rotate_speed: float = Field(default=40.0, gt=0.0, le=500.0, description="cap on eq. 13 joint rates (rad/s)")
     release_theta_f_deg: float = Field(default=65.0, gt=-90.0, lt=90.0)
     release_left_deg: tuple[float, float] = (-85.0, -85.0)
@@ -63,7 +66,7 @@ class ControllerSpec(StrictModel):
     catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
     catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
     catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
-    catch_lead_time: float = Field(default=0.015, ge=0.0, le=0.1)
+    catch_lead_time: float = Field(default=0.01, ge=0.0, le=0.1)
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
@@ -82,6 +85,7 @@ class ControllerSpec(StrictModel):
         rad = math.radians
         return dict(
             omega=self.omega,
+            extrapolate_vision=self.extrapolate_vision,
             rotate_speed=self.rotate_speed,
             release_theta_f=rad(self.release_theta_f_deg),
             release_left=(rad(self.release_left_deg[0]), rad(self.release_left_deg[1])),
