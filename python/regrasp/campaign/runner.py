@@ -20,7 +20,11 @@ TrialFn = Callable[[object, int], TrialResult]
 
 
 def _run(trial_fn: TrialFn, spec: TrialSpec) -> TrialResult:
-    result = trial_fn(spec.params, spec.seed)
+    try:
+        result = trial_fn(spec.params, spec.seed)
+    except Exception as e:  # noqa: BLE001 - a trial that breaks is a failed trial, not a lost campaign
+        message = f"error: {type(e).__name__}: {e}".replace("\n", " ")[:300]
+        return TrialResult(key=dict(spec.key), success=False, failure=message)
     # The campaign's key names the trial; the experiment's own key fills any gaps.
     return TrialResult(
         key={**dict(result.key), **dict(spec.key)},

@@ -69,11 +69,14 @@ class ObjectCamera:
         self._rng = rng if rng is not None else np.random.default_rng(0)
         self._renderer = renderer
 
-    def capture(self, t_ns: int, true_x: float, true_y: float, true_theta: float) -> CameraEstimate:
-        """An estimate from a frame exposed at ``t_ns`` of a cube at the true pose given."""
+    def capture(self, t_ns: int, true_x: float, true_y: float, true_theta: float) -> CameraEstimate | None:
+        """An estimate from a frame exposed at ``t_ns`` of a cube at the true pose given, or
+        None when the image shows no cube (it left the field of view)."""
         if self.mode == "image":
             assert self._renderer is not None
             x, y, theta = self._renderer.measure()
+            if not np.isfinite(x):
+                return None
         else:
             x, y, theta = true_x, true_y, true_theta
         noise = self._rng.normal(0.0, 1.0, size=3)
@@ -97,7 +100,6 @@ class ImageMoments:
         cam = model.camera(camera)
         self._extent = float(model.cam_fovy[cam.id])  # orthographic: metres across the image height
         self._width, self._height = width, height
-        self._center = np.array(data.cam_xpos[cam.id][:2]) if hasattr(data, "cam_xpos") else np.zeros(2)
         self._cam_id = cam.id
 
     def measure(self) -> tuple[float, float, float]:

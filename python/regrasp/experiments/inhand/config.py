@@ -162,7 +162,6 @@ class InHandTrial(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
-    record_video: bool = False
 
     @model_validator(mode="after")
     def _grasp_on_the_face(self) -> "InHandTrial":

@@ -94,7 +94,8 @@ def run_trial(trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHand
     def capture(t_ns: int, _period_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
         e = camera.capture(t_ns, x, y, yaw)
-        frames.push(t_ns, (float(t_ns), e.x, e.y, e.theta))
+        if e is not None:  # a frame without the cube gives no estimate
+            frames.push(t_ns, (float(t_ns), e.x, e.y, e.theta))
 
     def control(t_ns: int, _period_ns: int) -> None:
         joints = encoders.read(plant.joint_positions())
