@@ -41,7 +41,7 @@ def replay(config: ScoopConfig, seed: int, result: TrialResult) -> float:
     torques = np.stack([result.series[f"torque_{i}"] for i in range(4)], axis=1)
     arm_z, arm_v = result.series["arm_z"], result.series["arm_v"]
     start = time.perf_counter()
-    for k in range(len(arm_z)):
+    for k in range(len(arm_z) - 1):  # the trial stops before applying its last command
         plant.step(torques[k], scene.z0 + arm_z[k], arm_v[k], nstep)
     elapsed = time.perf_counter() - start
     # The same commands on the same scene give the same physics.

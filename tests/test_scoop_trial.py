@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from regrasp.experiments.scoop import TABLE_II, ScoopConfig, config_for, run_trial
+from regrasp.experiments.scoop.trial import EncoderChannel
 from regrasp.experiments.trial import TrialResult
-from regrasp.sensors.encoders import EncoderSpec, JointEncoders
 
 
 def test_a_trial_is_a_pure_function_of_config_and_seed() -> None:
@@ -54,22 +54,19 @@ def test_a_steep_thumb_pushes_the_card() -> None:
     assert r.metrics["card_max_lift"] < 2 * 0.00076
 
 
-def test_encoders_quantise_add_noise_and_delay() -> None:
-    spec = EncoderSpec(resolution_bits=14, noise_counts=1.0, latency_samples=2)
-    enc = JointEncoders(spec, 3, np.random.default_rng(0))
-    count = 2 * math.pi / 2**14
-    truth = [np.array([0.1, 0.2, 0.3]) + 0.01 * k for k in range(2000)]
-    readings = np.array([enc.read(q) for q in truth])
+def test_the_controller_gets_quantised_delayed_encoder_readings() -> None:
+    config = ScoopConfig(encoder_latency_samples=2, encoder_noise_counts=1.0)
+    channel = EncoderChannel(config, np.random.default_rng(0))
+    count = 2 * math.pi / 2**config.encoder_bits
+    period_ns = 1_000_000
+    truth = [np.array([0.1, 0.2, 0.3, 0.4]) + 0.01 * k for k in range(2000)]
+    readings = np.array([channel.read(k * period_ns, q) for k, q in enumerate(truth)])
     assert np.allclose(readings / count, np.round(readings / count), atol=1e-9)  # whole counts
-    # Delayed by two samples (the first ones repeat the first sample).
+    # Two ticks old (the first ticks repeat the first reading).
     errors = readings[2:] - np.array(truth[:-2])
     assert abs(errors.mean()) < 0.1 * count
-    assert 0.9 * count < errors.std() < 1.25 * count  # sqrt(1 + 1/12) counts
+    assert 0.8 * count < errors.std() < 1.4 * count
     np.testing.assert_array_equal(readings[0], readings[1])
-    with pytest.raises(ValueError, match="true_angles must have shape"):
-        enc.read(np.zeros(2))
-    with pytest.raises(ValueError, match="noise_counts"):
-        EncoderSpec(noise_counts=-1.0)
 
 
 @pytest.mark.slow

@@ -1,13 +1,18 @@
 """Type stub of the compiled module ``regrasp._native`` (checked against it in tests)."""
 
+from collections.abc import Callable
 from typing import ClassVar, Literal, Sequence, final
 
 import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "ComputedTorque",
+    "IkNotConverged",
+    "MAX_DOF",
     "FiveBarDigit",
     "PlanarFinger",
+    "SerialChain",
     "RegraspError",
     "ScoopController",
     "ScoopPlan",
@@ -15,6 +20,14 @@ __all__ = [
     "UnreachableTask",
     "__version__",
     "noop",
+    "DelayLine",
+    "InHandController",
+    "LoopFaulted",
+    "RtLoop",
+    "StaleData",
+    "StopLoop",
+    "TaskFault",
+    "rtloop_reference_loop",
 ]
 
 __version__: str
@@ -91,6 +104,264 @@ class PlanarFinger:
     ) -> npt.NDArray[np.float64]: ...
     def singular_theta2(self, theta_f: float) -> float: ...
     def __eq__(self, other: object, /) -> bool: ...
+
+# --- rtloop ---------------------------------------------------------------------------
+
+class TaskFault(RegraspError):
+    """Raised by a task or plant callback to make the loop fault (safe stop)."""
+
+class StaleData(TaskFault):
+    """A delay line's stale-data watchdog fired."""
+
+class LoopFaulted(RegraspError):
+    """The loop made a safe stop earlier and does not run again."""
+
+class StopLoop(Exception):
+    """Raised by a callback to end the run after this instant (not an error)."""
+
+@final
+class RtLoop:
+    """The native loop behind ``regrasp.rtloop.Loop`` (documented there)."""
+
+    def __new__(
+        cls,
+        mode: str = "sim",
+        *,
+        max_tasks: int = 16,
+        trace_capacity: int = 0,
+        measure_host_compute: bool = True,
+        spin_ns: int = 0,
+        fifo_priority: int | None = None,
+        cpu: int | None = None,
+        lock_memory: bool = False,
+        strict_realtime: bool = False,
+    ) -> RtLoop: ...
+    @property
+    def mode(self) -> str: ...
+    @property
+    def now_ns(self) -> int: ...
+    @property
+    def task_names(self) -> list[str]: ...
+    @property
+    def commands(self) -> list[object]: ...
+    @property
+    def trace_hash(self) -> int: ...
+    @property
+    def fault(self) -> dict[str, object] | None: ...
+    def add_task(
+        self,
+        name: str,
+        callback: Callable[[int, int], object],
+        *,
+        rate_hz: float | None = None,
+        period_ns: int | None = None,
+        offset_ns: int = 0,
+        order: int = 0,
+        budget_ns: int | None = None,
+        policy: str = "record",
+        max_consecutive_overruns: int = 20,
+        virtual_compute_ns: int | Callable[[int, int], int] | None = None,
+    ) -> int: ...
+    def run(
+        self,
+        duration_ns: int,
+        plant: Callable[[int, int], object] | None = None,
+        *,
+        on_fault: Callable[..., object] | None = None,
+    ) -> dict[str, object]: ...
+    def realtime_status(self) -> dict[str, str] | None: ...
+    def stats(self) -> dict[str, object]: ...
+    def trace(self) -> dict[str, npt.NDArray[np.integer]]: ...
+
+@final
+class DelayLine:
+    """Samples visible ``latency_ns`` after they were taken, with a stale-data watchdog.
+
+    ``latest(t)`` is the newest sample with ``t_sample + latency_ns <= t``, or None; with
+    ``limit_ns``, ``latest`` and ``check`` raise StaleData when the newest visible sample
+    (before any, ``start_ns``) is older than ``limit_ns`` at ``t``.
+    """
+
+    def __new__(
+        cls,
+        latency_ns: int,
+        width: int,
+        capacity: int,
+        *,
+        limit_ns: int | None = None,
+        start_ns: int = 0,
+    ) -> DelayLine: ...
+    @property
+    def latency_ns(self) -> int: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def capacity(self) -> int: ...
+    @property
+    def limit_ns(self) -> int | None: ...
+    def __len__(self) -> int: ...
+    def push(self, t_sample_ns: int, values: _Vector) -> None: ...
+    def latest(self, t_now_ns: int) -> tuple[int, npt.NDArray[np.float64]] | None: ...
+    def check(self, t_now_ns: int) -> None: ...
+
+def rtloop_reference_loop(
+    period_ns: int,
+    count: int,
+    *,
+    fifo_priority: int | None = None,
+    cpu: int | None = None,
+    lock_memory: bool = False,
+) -> tuple[npt.NDArray[np.uint64], dict[str, str]]: ...
+
+# ----- in-hand regrasp controller (seed 000) -------------------------------------------
+
+@final
+class InHandController:
+    """The in-hand regrasp controller of seed 000 (rotate, release, catch), in Rust."""
+
+    PHASES: ClassVar[list[str]]
+    def __new__(
+        cls,
+        object_size: float,
+        *,
+        omega: float | None = None,
+        extrapolate_vision: bool | None = None,
+        rotate_speed: float | None = None,
+        release_theta_f: float | None = None,
+        release_left: tuple[float, float] | None = None,
+        release_right_theta1: float | None = None,
+        catch_theta_obj: float | None = None,
+        catch_trigger: Literal["angle", "predicted"] | None = None,
+        catch_earliest_theta: float | None = None,
+        catch_arrival_theta: float | None = None,
+        catch_lead_time: float | None = None,
+        release_time_constant: float | None = None,
+        catch_speed: float | None = None,
+        catch_squeeze: float | None = None,
+        squeeze: float | None = None,
+        hold_speed: float | None = None,
+        grasp_duration_ns: int | None = None,
+        kp: float | None = None,
+        kd: float | None = None,
+        torque_limit: float | None = None,
+        speed_limit: float | None = None,
+        accel_limit: float | None = None,
+        velocity_filter_hz: float | None = None,
+        period_ns: int | None = None,
+        left: PlanarFinger | None = None,
+        right: PlanarFinger | None = None,
+    ) -> InHandController: ...
+    @classmethod
+    def defaults(cls, object_size: float) -> dict[str, object]: ...
+    def reset(self, t_ns: int, q: _Vector) -> None: ...
+    def update(
+        self, t_ns: int, joints: _Vector, camera: tuple[int, float, float, float] | None = None
+    ) -> npt.NDArray[np.float64]: ...
+    @property
+    def phase(self) -> Literal["grasping", "rotating", "releasing", "catching", "holding", "fault"]: ...
+    @property
+    def phase_index(self) -> int: ...
+    @property
+    def reference(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def theta_obj(self) -> float: ...
+    def diagnostics(self) -> dict[str, object]: ...
+# ---- serial chains, dynamics and computed torque (seed 001) ----------------------------
+
+MAX_DOF: int
+
+_Matrix = Sequence[Sequence[float]] | npt.NDArray[np.float64]
+
+class IkNotConverged(RegraspError):
+    """Damped-least-squares IK stopped above its tolerance."""
+
+@final
+class SerialChain:
+    """A serial chain of hinge and slide joints from an MJCF body tree, with its inertial
+    parameters; see :mod:`regrasp.models`."""
+
+    @staticmethod
+    def from_mjcf_arrays(
+        bodies: dict[str, object],
+        joints: dict[str, object],
+        sites: dict[str, object],
+        gravity: _Vector,
+        base_body: str,
+        tip_site: str,
+    ) -> SerialChain: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def base_body(self) -> str: ...
+    @property
+    def tip_site(self) -> str: ...
+    @property
+    def gravity(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def joint_ranges(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def parameter_names(self) -> list[str]: ...
+    @property
+    def parameters(self) -> npt.NDArray[np.float64]: ...
+    def with_parameters(self, parameters: _Vector) -> SerialChain: ...
+    def forward_kinematics(
+        self, q: _Vector
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def jacobian(self, q: _Vector) -> npt.NDArray[np.float64]: ...
+    def jacobian_dot_qdot(self, q: _Vector, qd: _Vector) -> npt.NDArray[np.float64]: ...
+    def ik(
+        self,
+        target_pos: _Vector,
+        target_rot: _Matrix | None = None,
+        q0: _Vector | None = None,
+        *,
+        max_iterations: int = 200,
+        tolerance: float = 1e-10,
+        damping: float = 0.001,
+        max_step: float = 0.5,
+    ) -> npt.NDArray[np.float64]: ...
+    def rnea(self, q: _Vector, qd: _Vector, qdd: _Vector) -> npt.NDArray[np.float64]: ...
+    def inverse_dynamics(
+        self, q: _Vector, qd: _Vector, qdd: _Vector
+    ) -> npt.NDArray[np.float64]: ...
+    def mass_matrix(self, q: _Vector) -> npt.NDArray[np.float64]: ...
+    def bias_forces(self, q: _Vector, qd: _Vector) -> npt.NDArray[np.float64]: ...
+    def gravity_forces(self, q: _Vector) -> npt.NDArray[np.float64]: ...
+    def joint_losses(self, qd: _Vector) -> npt.NDArray[np.float64]: ...
+    def regressor(self, q: _Vector, qd: _Vector, qdd: _Vector) -> npt.NDArray[np.float64]: ...
+
+@final
+class ComputedTorque:
+    """The computed-torque law of seed 001, eq. 2, with torque limits."""
+
+    def __new__(
+        cls,
+        model: SerialChain,
+        kp: _Vector,
+        kd: _Vector,
+        torque_limit: _Vector,
+        compensate_losses: bool = True,
+    ) -> ComputedTorque: ...
+    @property
+    def model(self) -> SerialChain: ...
+    @property
+    def kp(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def kd(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def torque_limit(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def compensate_losses(self) -> bool: ...
+    def update(
+        self, q: _Vector, qd: _Vector, q_des: _Vector, qd_des: _Vector, qdd_des: _Vector
+    ) -> npt.NDArray[np.float64]: ...
+    def command(
+        self, q: _Vector, qd: _Vector, q_des: _Vector, qd_des: _Vector, qdd_des: _Vector
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+
+# ----- high-speed scooping (seed 004) ---------------------------------------------------
 
 class UnreachableTask(ValueError):
     """A scoop the gripper cannot assume; args = (message, name, value, min, max)."""

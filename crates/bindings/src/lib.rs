@@ -1,9 +1,13 @@
 //! The native module `regrasp._native`: pyo3 classes and functions over the pure-Rust
 //! crates. Conversion and error mapping only; the logic lives in the crates it wraps.
 
+mod chain;
+mod computed_torque;
 mod convert;
 mod errors;
+mod inhand;
 mod kinematics;
+mod rtloop;
 mod scoop;
 
 use pyo3::prelude::*;
@@ -17,6 +21,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     kinematics::register(m)?;
+    inhand::register(m)?;
+    rtloop::register(m)?;
+    chain::register(m)?;
+    computed_torque::register(m)?;
     scoop::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())

@@ -65,10 +65,11 @@ _CONTACT_SOLIMP = "0.99 0.9999 0.0001"
 
 @dataclass(frozen=True)
 class Friction:
-    """Sliding friction coefficients of the contact pairs."""
+    """Sliding friction coefficients of the contact pairs (the experiment draws them per
+    trial; these are the middles of its ranges)."""
 
     card_table: float = 0.4
-    card_tip: float = 0.5
+    card_tip: float = 0.35
     tip_table: float = 0.3
     tip_tip: float = 0.5
 

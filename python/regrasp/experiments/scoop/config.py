@@ -2,11 +2,25 @@
 
 Defaults come from seed 004 where it gives them (alpha = 55 deg, d = 15 mm, gains
 (20, 20) before and (50, 100) after collision, the arm at 0.38 m/s, a 19 g card 57 mm
-wide and 0.76 mm thick) and from this project's gripper and plant elsewhere. Angles are
-in degrees (as in the paper's tables), everything else in SI units. Unknown fields are
-errors; so are values out of range, each naming the field and the allowed range, and an
-attack angle or finger distance the gripper cannot reach (the range it can reach is in
-the message).
+wide and 0.76 mm thick). The rest is this project's, and some of it was chosen while
+building the plant, by watching what the simulated scoop does:
+
+* the velocity gain, 0.15 N m/(turn/s) (one of the values the authors' published
+  controller uses), because with it the strike speed rises with the thumb's p-gain and
+  is near the paper's (about 2.1 m/s at gain 100 against the paper's 1.82);
+* the friction ranges, drawn per trial: card-table 0.3-0.5, card-tip 0.25-0.45 (the
+  plant's most sensitive parameter: at 0.15 the thumb slides under the card at
+  alpha = 60 deg, at 0.55 it pushes it at 55 deg), tip-table 0.25-0.35;
+* the goal offsets (thumb 4 mm past the finger and 6 mm above the ground, finger
+  10 mm into the card), which set the pinch;
+* the torque limit, 1.5 N m, the joint stops and the digit geometry (which fix the
+  reachable attack angles at about 37-90 deg: the paper's practical minimum was 40).
+
+These put the plant's transitions near the paper's settings; they are not fitted to
+Table II's counts. Angles are in degrees (as in the paper's tables), everything else in
+SI units. Unknown fields are errors; so are values out of range, each naming the field
+and the allowed range, and an attack angle or finger distance the gripper cannot reach
+(the range it can reach is in the message).
 """
 
 from __future__ import annotations
@@ -14,9 +28,10 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from regrasp import _native
+from regrasp.experiments.config_errors import StrictModel
 
 __all__ = ["ScoopConfig", "FrictionRange"]
 
@@ -26,10 +41,9 @@ Coefficient = Annotated[float, Field(ge=0.0, le=2.0, allow_inf_nan=False)]
 FrictionRange = tuple[Coefficient, Coefficient]
 
 
-class ScoopConfig(BaseModel):
-    """One scoop trial: the task, the gripper's controller, the plant and the sensors."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class ScoopConfig(StrictModel):
+    """One scoop trial: the task, the gripper's controller, the plant and the sensors.
+    Unknown fields are errors and values are immutable (``StrictModel``)."""
 
     # --- the task (Table II's parameters) ---------------------------------------
     alpha_deg: float = Field(55.0, gt=0.0, lt=90.0, description="thumb's attack angle at touchdown (deg)")

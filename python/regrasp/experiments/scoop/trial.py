@@ -1,7 +1,12 @@
-"""One scoop trial: plant, sensors, the Rust controller in lockstep, and the judge.
+"""One scoop trial: plant, sensors, the Rust controller on the rtloop scheduler, and the
+judge.
 
-The controller gets encoder readings only (quantised, noisy, at the control rate) and
-commands four motor torques and the arm's reference; the judge reads the plant's ground
+The loop (:class:`regrasp.rtloop.Loop` in sim mode) releases the control task at the
+control rate; before each instant it advances the plant with the last command. The task
+reads the encoders (quantised and noisy, :class:`regrasp.sensors.encoders.Encoders`,
+delivered after their latency by a :class:`regrasp.rtloop.DelayLine`), lets the judge
+observe the plant, and asks the Rust controller for four motor torques and the arm's
+reference. The controller never sees the plant; the judge reads only the plant's ground
 truth. Randomness (card pose, friction, encoder noise) comes from
 :func:`regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
 (config, seed).
@@ -14,15 +19,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from regrasp import _native
+from regrasp import _native, rtloop
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
-from regrasp.sensors.encoders import EncoderSpec, JointEncoders
+from regrasp.sensors.encoders import Encoders
 
-__all__ = ["PHASES", "Scene", "build_scene", "run_trial", "trial_key"]
+__all__ = ["PHASES", "EncoderChannel", "Scene", "build_scene", "run_trial", "trial_key"]
 
 PHASES = ("approach", "strike", "lift", "hold", "done", "missed")
 _MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
@@ -57,6 +62,28 @@ def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
         friction=friction,
         timestep=config.timestep,
     )
+
+
+class EncoderChannel:
+    """The four motor encoders as the controller gets them: read at the control rate
+    (quantised to 2**encoder_bits counts per turn, with noise), visible
+    ``encoder_latency_samples`` ticks later. Before the first reading is visible the
+    controller gets the first reading (a drive reports its last value)."""
+
+    def __init__(self, config: ScoopConfig, rng: np.random.Generator) -> None:
+        self.encoders = Encoders(2**config.encoder_bits, config.encoder_noise_counts, rng=rng)
+        period_ns = round(1e9 / config.control_rate)
+        samples = config.encoder_latency_samples
+        self.line = rtloop.DelayLine(samples * period_ns, 4, samples + 2)
+        self._first: np.ndarray | None = None
+
+    def read(self, t_ns: int, true_angles: np.ndarray) -> np.ndarray:
+        sample = self.encoders.read(true_angles)
+        self.line.push(t_ns, sample)
+        if self._first is None:
+            self._first = sample
+        seen = self.line.latest(t_ns)
+        return self._first if seen is None else seen[1]
 
 
 @dataclass(frozen=True)
@@ -113,22 +140,13 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
     approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
-    encoders = JointEncoders(
-        EncoderSpec(
-            resolution_bits=config.encoder_bits,
-            noise_counts=config.encoder_noise_counts,
-            rate=config.control_rate,
-            latency_samples=config.encoder_latency_samples,
-        ),
-        4,
-        rng_noise,
-    )
+    encoders = EncoderChannel(config, rng_noise)
     controller = _native.ScoopController(plan)
     judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)
 
-    period = 1.0 / config.control_rate
-    nstep = round(period / config.timestep)
-    n_max = int(_MAX_DURATION / period)
+    period_ns = round(1e9 / config.control_rate)
+    step_ns = round(config.timestep * 1e9)
+    n_max = int(_MAX_DURATION * config.control_rate)
     t_axis = np.empty(n_max)
     phase_log = np.empty(n_max)
     card_z = np.empty(n_max)
@@ -136,29 +154,42 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     thumb_xz = np.empty((n_max, 2))
     torque_log = np.empty((n_max, 4))
     arm_log = np.empty((n_max, 2))
-    phase = "approach"
-    n = 0
-    for k in range(n_max):
-        t = k * period
-        reading = encoders.read(plant.motor_angles())
-        torque, arm_z, arm_v, phase = controller.update(t, reading)
+    state: dict[str, object] = {"torque": np.zeros(4), "arm": (0.0, -config.approach_speed), "phase": "approach", "n": 0}
+
+    def advance(t_prev_ns: int, t_ns: int) -> None:
+        # Zero-order hold of the last command over [t_prev, t).
+        steps = (t_ns - t_prev_ns) // step_ns
+        torque = state["torque"]
+        arm_z, arm_v = state["arm"]  # type: ignore[misc]
         if judge.awaiting_strike:
-            for _ in range(nstep):
-                plant.step(torque, z0 + arm_z, arm_v, 1)
+            for _ in range(steps):
+                plant.step(torque, z0 + arm_z, arm_v, 1)  # type: ignore[arg-type]
                 judge.watch_step()
-        else:
-            plant.step(torque, z0 + arm_z, arm_v, nstep)
-        judge.observe()
-        t_axis[k] = plant.time
+        elif steps:
+            plant.step(torque, z0 + arm_z, arm_v, steps)  # type: ignore[arg-type]
+
+    def control(t_ns: int, _period_ns: int) -> None:
+        k = int(state["n"])  # type: ignore[call-overload]
+        if k > 0:
+            judge.observe()
+        reading = encoders.read(t_ns, plant.motor_angles())
+        torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
+        state.update(torque=torque, arm=(arm_z, arm_v), phase=phase, n=k + 1)
+        t_axis[k] = t_ns * 1e-9
         phase_log[k] = PHASES.index(phase)
         card_x[k], _, card_z[k] = plant.card_position()
         thumb = plant.tip_position("thumb")
         thumb_xz[k] = thumb[0], thumb[2]
         torque_log[k] = torque
         arm_log[k] = arm_z, arm_v
-        n = k + 1
-        if phase in ("done", "missed"):
-            break
+        if phase in ("done", "missed") or k + 1 >= n_max:
+            raise rtloop.StopLoop
+
+    loop = rtloop.Loop("sim")
+    loop.add_task("control", callback=control, period_ns=period_ns)
+    loop.run(n_max * period_ns, plant=advance)
+    n = int(state["n"])  # type: ignore[call-overload]
+    phase = str(state["phase"])
 
     collision = controller.collision
     verdict = judge.verdict(collided=collision is not None)
