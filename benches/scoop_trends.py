@@ -6,8 +6,10 @@ Not the campaign (that is the shared campaign runner's job, with 30 trials per s
 and a result store): a plain loop that shows the trends. It prints Table I (single
 digit: v'_x and omega_y against v_x and against alpha) and Table II (success against
 alpha, d, v and tip at beta) with the paper's figures, the Spearman rank correlation of
-each sweep with the paper's row, and, as its last line, one JSON object in the shape of
-the campaign's summary.json.
+each sweep with the paper's row, the cage energy of eq. 3 beside the card's kinetic
+energy at the strike (eq. 2 says success needs the latter to exceed the former plus
+losses), and, as its last line, one JSON object in the shape of the campaign's
+summary.json.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ from regrasp.experiments.scoop import TABLE_I, TABLE_II, config_for, paper_figur
 def _trial(args: tuple[dict[str, Any], int]) -> dict[str, Any]:
     setting, seed = args
     r = run_trial(config_for(setting), seed)
-    return {"success": r.success, "failure": r.failure, **{k: r.metrics[k] for k in ("vx", "vx_after", "omega_y_deg_s")}}
+    keys = ("vx", "vx_after", "omega_y_deg_s", "cage_energy", "strike_energy")
+    return {"success": r.success, "failure": r.failure, **{k: r.metrics[k] for k in keys}}
 
 
 def ranks(x: list[float]) -> np.ndarray:
@@ -110,8 +113,12 @@ def main() -> None:
                     if r["failure"]:
                         failures[r["failure"]] = failures.get(r["failure"], 0) + 1
                 vx = float(np.nanmean([r["vx"] for r in res]))
+                # Eqs. 2-3: the cage energy against the card's kinetic energy at the strike.
+                e_cage = float(np.nanmean([r["cage_energy"] for r in res]))
+                e_kin = float(np.nanmean([r["strike_energy"] for r in res]))
                 label = _label(sweep, setting)
-                print(f"  {sweep:6s} {label:26s} {n_ok:3d}/{args.trials} [{setting['paper_successes']:2d}/30]  v_x {vx:.2f} m/s  {failures}")
+                energy = f"E_cage {e_cage * 1e3:5.1f} mJ / E_kin {e_kin * 1e3:5.1f} mJ" if math.isfinite(e_cage) else ""
+                print(f"  {sweep:6s} {label:26s} {n_ok:3d}/{args.trials} [{setting['paper_successes']:2d}/30]  v_x {vx:.2f} m/s  {energy}  {failures}")
                 entry: dict[str, Any] = {"successes": n_ok, "trials": args.trials}
                 if sweep == "swivel":
                     entry = {"beta": setting["beta_deg"], "tip": setting["tip"], **entry}
