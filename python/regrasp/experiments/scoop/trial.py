@@ -64,6 +64,17 @@ def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
     )
 
 
+@dataclass
+class _Command:
+    """The command the plant holds between control ticks, and the tick count."""
+
+    torque: np.ndarray
+    arm_z: float
+    arm_v: float
+    phase: str = "approach"
+    ticks: int = 0
+
+
 class EncoderChannel:
     """The four motor encoders as the controller gets them: read at the control rate
     (quantised to 2**encoder_bits counts per turn, with noise), visible
@@ -154,27 +165,25 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     thumb_xz = np.empty((n_max, 2))
     torque_log = np.empty((n_max, 4))
     arm_log = np.empty((n_max, 2))
-    state: dict[str, object] = {"torque": np.zeros(4), "arm": (0.0, -config.approach_speed), "phase": "approach", "n": 0}
+    held = _Command(torque=np.zeros(4), arm_z=0.0, arm_v=-config.approach_speed)
 
     def advance(t_prev_ns: int, t_ns: int) -> None:
         # Zero-order hold of the last command over [t_prev, t).
         steps = (t_ns - t_prev_ns) // step_ns
-        torque = state["torque"]
-        arm_z, arm_v = state["arm"]  # type: ignore[misc]
         if judge.awaiting_strike:
             for _ in range(steps):
-                plant.step(torque, z0 + arm_z, arm_v, 1)  # type: ignore[arg-type]
+                plant.step(held.torque, z0 + held.arm_z, held.arm_v, 1)
                 judge.watch_step()
         elif steps:
-            plant.step(torque, z0 + arm_z, arm_v, steps)  # type: ignore[arg-type]
+            plant.step(held.torque, z0 + held.arm_z, held.arm_v, steps)
 
     def control(t_ns: int, _period_ns: int) -> None:
-        k = int(state["n"])  # type: ignore[call-overload]
+        k = held.ticks
         if k > 0:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
         torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
-        state.update(torque=torque, arm=(arm_z, arm_v), phase=phase, n=k + 1)
+        held.torque, held.arm_z, held.arm_v, held.phase, held.ticks = torque, arm_z, arm_v, phase, k + 1
         t_axis[k] = t_ns * 1e-9
         phase_log[k] = PHASES.index(phase)
         card_x[k], _, card_z[k] = plant.card_position()
@@ -188,8 +197,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     loop = rtloop.Loop("sim")
     loop.add_task("control", callback=control, period_ns=period_ns)
     loop.run(n_max * period_ns, plant=advance)
-    n = int(state["n"])  # type: ignore[call-overload]
-    phase = str(state["phase"])
+    n, phase = held.ticks, held.phase
 
     collision = controller.collision
     verdict = judge.verdict(collided=collision is not None)
