@@ -2,6 +2,7 @@
 
     regrasp singularity                 where seed 000's rolling IK is singular (Fig. 13)
     regrasp run inhand [options]        seed 000's 60 regraspings: Table 3, Figs. 6-8, 14
+    regrasp run scoop [options]         seed 004: Tables I and II and a map over (alpha, d)
     regrasp sweep camera [options]      in-hand success against camera rate and latency
 """
 
@@ -124,6 +125,35 @@ def _sweep_camera(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_scoop(args: argparse.Namespace) -> int:
+    from regrasp.experiments.scoop import campaign, report
+
+    out = Path(args.out)
+    seed = 0 if args.seed is None else args.seed
+    n = len(campaign.specs(args.trials, args.map_trials, seed))
+    print(f"Scooping a thin card (seed 004): {n} trials ({args.trials} per setting, {args.map_trials} per map cell), "
+          f"seed {seed}, results in {out}")  # fmt: skip
+    start = time.perf_counter()
+    _, summary = campaign.run(out, trials=args.trials, map_trials=args.map_trials, seed=seed, workers=args.workers,
+                              progress=not args.quiet)  # fmt: skip
+    wall = time.perf_counter() - start
+    _print_table("Table I: single digit, means over trials (paper in brackets)", *campaign.table1_rows(summary))
+    _print_table("Table II: two digits, successes (paper)", *campaign.table2_rows(summary))
+    rho = ", ".join(f"{k} {v:+.2f}" for k, v in summary["spearman_with_paper"].items())
+    print(f"Spearman rank correlation with the paper's rows: {rho}")
+    figures = [report.plot_sweeps(out, summary)]
+    if "map" in summary:
+        m = summary["map"]
+        header = ["alpha \\ d", *[f"{1e3 * d:.0f} mm" for d in m["d"]]]
+        rows = [[f"{a:.0f} deg", *["out of reach" if r is None else f"{100 * r:.0f}%" for r in row]]
+                for a, row in zip(m["alpha_deg"], m["success_rate"])]  # fmt: skip
+        _print_table("Success rate over (alpha, d)", header, rows)
+        figures.append(report.plot_map(out, summary))
+    print(f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial over the pool). Files: {out}/summary.json, "
+          f"{out}/trials.csv, {out}/series/, " + ", ".join(p.name for p in figures))  # fmt: skip
+    return 0
+
+
 def _common(p: argparse.ArgumentParser, out: str) -> None:
     p.add_argument("--out", default=out, help="run directory (default: %(default)s); rerun to resume")
     p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's, 0)")
@@ -147,6 +177,15 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p, "runs/inhand")
     p.add_argument("--video", action="store_true", help="also render the first trial to MP4 (headless GL)")
     p.set_defaults(func=_run_inhand)
+
+    p = run.add_parser("scoop", help="seed 004: scoop a card off a table (Tables I and II, a map over alpha and d)")
+    p.add_argument("--out", default="runs/scoop", help="run directory (default: %(default)s); rerun to resume")
+    p.add_argument("--seed", type=int, default=None, help="campaign seed (default 0)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--trials", type=int, default=30, help="trials per setting of Tables I and II (default: %(default)s)")
+    p.add_argument("--map-trials", type=int, default=10, help="trials per cell of the (alpha, d) map; 0: no map (default: %(default)s)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run_scoop)
 
     sweep = sub.add_parser("sweep", help="parameter sweeps").add_subparsers(dest="sweep", required=True)
     p = sweep.add_parser("camera", help="in-hand success against camera rate and latency")

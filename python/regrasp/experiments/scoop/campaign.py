@@ -1,0 +1,214 @@
+"""The campaigns of seed 004: Table I (single digit), Table II (the alpha, d, v and swivel
+sweeps) and a success-rate map over (alpha, d), which the paper does not have.
+
+Every trial is one :class:`~regrasp.campaign.TrialSpec` of one campaign, so the whole
+reproduction runs on every core, writes its trials as they finish and resumes after an
+interruption. :func:`summarize` gives ``summary.json`` in the shape the issue fixes
+(``sweeps`` and ``single_digit``, plus ``map`` and the rank correlations).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from regrasp.campaign import RunStore, TrialSpec, run_campaign
+from regrasp.campaign.store import StoredTrial
+from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
+from regrasp.experiments.scoop.trial import run_trial
+from regrasp.experiments.trial import trial_seed
+
+MAP_ALPHA_DEG = (40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0)
+MAP_D = (0.005, 0.010, 0.015, 0.020, 0.025)
+KEY_COLUMNS = ("table", "sweep", "setting", "trial", "alpha_deg", "d", "beta_deg", "tip", "strike_gain_thumb")
+METRIC_COLUMNS = (
+    "vx", "vx_after", "omega_y_deg_s", "vz_after", "card_max_lift", "card_lowest_final", "card_max_tilt_deg",
+    "card_max_penetration", "strike_time", "strike_energy", "cage_energy", "caging_angle_deg", "duration",
+)  # fmt: skip
+
+
+def _settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
+    """(table, sweep, setting index, setting) in campaign order."""
+    out = [("I", sweep, i, s) for sweep, rows in TABLE_I.items() for i, s in enumerate(rows)]
+    out += [("II", sweep, i, s) for sweep, rows in TABLE_II.items() for i, s in enumerate(rows)]
+    if map_trials:
+        cells = [{"alpha_deg": a, "d": d} for a in MAP_ALPHA_DEG for d in MAP_D]
+        out += [("map", "alpha_d", i, s) for i, s in enumerate(cells)]
+    return out
+
+
+def unreachable_cells() -> list[tuple[float, float]]:
+    """The (alpha, d) cells of the map the gripper cannot reach (no trials there)."""
+    out = []
+    for a in MAP_ALPHA_DEG:
+        for d in MAP_D:
+            try:
+                config_for({"alpha_deg": a, "d": d})
+            except ValueError:
+                out.append((a, d))
+    return out
+
+
+def specs(trials: int, map_trials: int, seed: int = 0) -> list[TrialSpec]:
+    """Every trial of the reproduction: ``trials`` per setting of Tables I and II and
+    ``map_trials`` per reachable cell of the (alpha, d) map (0: no map)."""
+    out = []
+    unreachable = set(unreachable_cells())
+    for table, sweep, i, setting in _settings(map_trials):
+        if table == "map" and (setting["alpha_deg"], setting["d"]) in unreachable:
+            continue
+        config = config_for(setting)
+        for k in range(map_trials if table == "map" else trials):
+            index = len(out)
+            key = {
+                "table": table, "sweep": sweep, "setting": i, "trial": k, "alpha_deg": config.alpha_deg,
+                "d": config.d, "beta_deg": config.beta_deg, "tip": config.tip, "strike_gain_thumb": config.strike_gains[1],
+            }  # fmt: skip
+            out.append(TrialSpec(index, key, config, trial_seed(seed, index)))
+    return out
+
+
+def run(out: Path, *, trials: int = 30, map_trials: int = 10, seed: int = 0, workers: int | None = None,
+        progress: bool = True) -> tuple[RunStore, dict[str, Any]]:  # fmt: skip
+    """Runs (or resumes) the reproduction in ``out`` and writes ``summary.json``."""
+    if trials < 1:
+        raise ValueError(f"trials must be >= 1, got {trials}")
+    if map_trials < 0:
+        raise ValueError(f"map_trials must be >= 0, got {map_trials}")
+    config = {"experiment": "scoop", "trials": trials, "map_trials": map_trials, "seed": seed,
+              "settings": [[t, s, i, setting] for t, s, i, setting in _settings(map_trials)]}  # fmt: skip
+    store = RunStore(out, config=config, key_columns=KEY_COLUMNS, metric_columns=METRIC_COLUMNS)
+    run_campaign(specs(trials, map_trials, seed), run_trial, store, workers=workers, progress=progress,
+                 description="scoops")  # fmt: skip
+    summary = summarize(list(store.stored().values()), map_trials)
+    store.write_json("summary.json", summary)
+    return store, summary
+
+
+def ranks(x: Sequence[float]) -> np.ndarray:
+    """Ranks 1..n, ties sharing their mean rank."""
+    a = np.asarray(x, dtype=float)
+    order = np.argsort(a, kind="stable")
+    r = np.empty(len(a))
+    i = 0
+    while i < len(a):
+        j = i
+        while j + 1 < len(a) and a[order[j + 1]] == a[order[i]]:
+            j += 1
+        r[order[i : j + 1]] = 0.5 * (i + j) + 1
+        i = j + 1
+    return r
+
+
+def spearman(x: Sequence[float], y: Sequence[float]) -> float:
+    """Spearman's rank correlation (NaN when either side is constant)."""
+    rx, ry = ranks(x), ranks(y)
+    if rx.std() == 0 or ry.std() == 0:
+        return math.nan
+    return float(np.corrcoef(rx, ry)[0, 1])
+
+
+def _group(trials: Sequence[StoredTrial], table: str, sweep: str, setting: int) -> list[StoredTrial]:
+    return [t for t in trials if t.row["table"] == table and t.row["sweep"] == sweep and t.row["setting"] == setting]
+
+
+def _mean(rows: Sequence[StoredTrial], key: str) -> float:
+    values = [float(t.row[key]) for t in rows if t.row[key] != "" and math.isfinite(float(t.row[key]))]
+    return float(np.mean(values)) if values else math.nan
+
+
+def _failures(rows: Sequence[StoredTrial]) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for t in rows:
+        if not t.success:
+            out[t.failure or "unknown"] = out.get(t.failure or "unknown", 0) + 1
+    return out
+
+
+def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
+    single: dict[str, list[dict[str, Any]]] = {}
+    for sweep, settings in TABLE_I.items():
+        single[sweep] = []
+        for i, setting in enumerate(settings):
+            rows = _group(trials, "I", sweep, i)
+            paper = paper_figures(setting)
+            entry = {"vx": _mean(rows, "vx"), "vx_after": _mean(rows, "vx_after"),
+                     "omega_y_deg_s": _mean(rows, "omega_y_deg_s"), "trials": len(rows),
+                     "paper": {k: v for k, v in paper.items()}}  # fmt: skip
+            if sweep == "alpha":
+                entry = {"alpha": setting["alpha_deg"], **entry}
+            single[sweep].append(entry)
+    sweeps: dict[str, list[dict[str, Any]]] = {}
+    correlation: dict[str, float] = {}
+    for sweep, settings in TABLE_II.items():
+        sweeps[sweep] = []
+        for i, setting in enumerate(settings):
+            rows = _group(trials, "II", sweep, i)
+            entry: dict[str, Any] = {
+                "successes": sum(t.success for t in rows), "trials": len(rows),
+                "paper_successes": setting["paper_successes"], "paper_trials": setting["paper_trials"],
+                "vx": _mean(rows, "vx"), "cage_energy": _mean(rows, "cage_energy"),
+                "strike_energy": _mean(rows, "strike_energy"), "failures": _failures(rows),
+            }  # fmt: skip
+            if sweep == "swivel":
+                entry = {"beta": setting["beta_deg"], "tip": setting["tip"], **entry}
+            else:
+                value = {"alpha": setting.get("alpha_deg"), "d": setting.get("d"), "v": setting.get("paper_vx")}[sweep]
+                entry = {"value": value, **entry}
+            sweeps[sweep].append(entry)
+        if sweep != "swivel":
+            correlation[sweep] = spearman([e["successes"] / max(e["trials"], 1) for e in sweeps[sweep]],
+                                          [e["paper_successes"] for e in sweeps[sweep]])  # fmt: skip
+    out: dict[str, Any] = {
+        "experiment": "scoop",
+        "paper": "seed 004: high-speed scooping of a thin card (Tables I and II)",
+        "trials": len(trials),
+        "successes": sum(t.success for t in trials),
+        "sweeps": sweeps,
+        "single_digit": single,
+        "spearman_with_paper": correlation,
+    }
+    if map_trials:
+        rate = np.full((len(MAP_ALPHA_DEG), len(MAP_D)), np.nan)
+        for i in range(len(MAP_ALPHA_DEG) * len(MAP_D)):
+            rows = _group(trials, "map", "alpha_d", i)
+            if rows:
+                rate[i // len(MAP_D), i % len(MAP_D)] = sum(t.success for t in rows) / len(rows)
+        out["map"] = {"alpha_deg": list(MAP_ALPHA_DEG), "d": list(MAP_D), "trials_per_cell": map_trials,
+                      "success_rate": [[None if math.isnan(v) else v for v in row] for row in rate.tolist()],
+                      "unreachable": [list(c) for c in unreachable_cells()]}  # fmt: skip
+    return out
+
+
+def table1_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    header = ["setting", "v_x [m/s]", "v'_x [m/s] (paper)", "omega_y [deg/s] (paper)"]
+    rows = []
+    for sweep in ("v", "alpha"):
+        for e in summary["single_digit"][sweep]:
+            p = e["paper"]
+            label = f"v_x {p['vx']:.2f}" if sweep == "v" else f"alpha {e['alpha']:.0f} deg"
+            rows.append([label, f"{e['vx']:.2f}", f"{e['vx_after']:+.3f} ({p['vx_after']:+.3f})",
+                         f"{e['omega_y_deg_s']:+.0f} ({p['omega_y_deg_s']:+.0f})"])  # fmt: skip
+    return header, rows
+
+
+def table2_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    header = ["sweep", "setting", "successes", "paper", "v_x [m/s]", "main failures"]
+    rows = []
+    for sweep, entries in summary["sweeps"].items():
+        for e in entries:
+            if sweep == "swivel":
+                label = f"beta {e['beta']:.0f} deg, {e['tip']}"
+            elif sweep == "alpha":
+                label = f"alpha {e['value']:.0f} deg (d 15 mm)"
+            elif sweep == "d":
+                label = f"d {e['value'] * 1e3:.0f} mm (alpha 55 deg)"
+            else:
+                label = f"v {e['value']:.2f} m/s (paper)"
+            fails = ", ".join(f"{k} {v}" for k, v in sorted(e["failures"].items(), key=lambda kv: -kv[1])[:2])
+            rows.append([sweep, label, f"{e['successes']}/{e['trials']}", f"{e['paper_successes']}/{e['paper_trials']}",
+                         f"{e['vx']:.2f}", fails])  # fmt: skip
+    return header, rows

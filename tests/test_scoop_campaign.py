@@ -1,0 +1,71 @@
+"""`regrasp run scoop`: the campaign of seed 004's Tables I and II and the (alpha, d) map,
+in a quick mode (one trial per setting) that still checks the summary's shape and the
+paper's clearest contrasts."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from regrasp.cli import main
+from regrasp.experiments.scoop import campaign
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    out = tmp_path_factory.mktemp("scoop") / "run"
+    assert main(["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "1", "--workers", "2", "--quiet"]) == 0
+    assert (out / "table2_sweeps.png").is_file() and (out / "map_alpha_d.png").is_file()
+    return json.loads((out / "summary.json").read_text())
+
+
+def test_summary_has_the_issues_shape(quick: dict) -> None:
+    sweeps = quick["sweeps"]
+    assert [e["value"] for e in sweeps["alpha"]] == [40.0, 50.0, 55.0, 60.0, 70.0]
+    assert [e["value"] for e in sweeps["d"]] == [0.005, 0.010, 0.015, 0.020, 0.028]
+    assert [e["value"] for e in sweeps["v"]] == [1.14, 1.40, 1.60, 1.82, 2.03]
+    assert [(e["beta"], e["tip"]) for e in sweeps["swivel"]] == [(15.0, "swivel"), (15.0, "fixed"), (25.0, "swivel"), (25.0, "fixed")]
+    for entries in sweeps.values():
+        for e in entries:
+            assert e["trials"] == 1 and 0 <= e["successes"] <= 1
+    single = quick["single_digit"]
+    assert [e["alpha"] for e in single["alpha"]] == [40.0, 55.0, 70.0]
+    for e in single["v"] + single["alpha"]:
+        assert {"vx", "vx_after", "omega_y_deg_s"} <= set(e)
+    m = quick["map"]
+    assert len(m["success_rate"]) == len(campaign.MAP_ALPHA_DEG)
+    assert all(len(row) == len(campaign.MAP_D) for row in m["success_rate"])
+    for a, d in m["unreachable"]:
+        assert m["success_rate"][campaign.MAP_ALPHA_DEG.index(a)][campaign.MAP_D.index(d)] is None
+
+
+def test_single_digit_extremes_follow_section_iii_a(quick: dict) -> None:
+    """The card slides forward (v'_x > 0) and pitches back (omega_y < 0) more after the
+    fastest strike than after the slowest, and more at alpha = 40 deg than at 70 deg
+    (Table I). One trial per setting is noisy (omega_y scatters by ~100 deg/s), so only
+    the extremes are compared here; the full campaign's means give the table."""
+    v, alpha = quick["single_digit"]["v"], quick["single_digit"]["alpha"]
+    assert [e["vx"] for e in v] == sorted(e["vx"] for e in v)
+    assert v[-1]["vx_after"] > v[0]["vx_after"] > 0
+    assert v[-1]["omega_y_deg_s"] < v[0]["omega_y_deg_s"] < 0
+    assert alpha[0]["vx_after"] > alpha[-1]["vx_after"] > -0.01  # the paper: 0.190 and 0.013 m/s
+
+
+def test_the_clearest_contrasts_of_table_ii(quick: dict) -> None:
+    s = quick["sweeps"]
+    assert s["alpha"][0]["successes"] == 1 and s["alpha"][-1]["successes"] == 0
+    assert s["d"][0]["successes"] == 1 and s["d"][-1]["successes"] == 0
+    assert [e["successes"] for e in s["swivel"]] == [1, 0, 1, 0]
+
+
+def test_spearman_is_a_rank_correlation() -> None:
+    assert campaign.spearman([1, 2, 3], [10, 20, 30]) == pytest.approx(1.0)
+    assert campaign.spearman([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
+    assert campaign.spearman([1, 2, 2, 3], [1, 2, 3, 4]) == pytest.approx(0.9486832980505138)
+
+
+def test_bad_counts_are_refused(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="trials must be >= 1, got 0"):
+        campaign.run(tmp_path, trials=0)
