@@ -63,7 +63,7 @@ def _print_table(title: str, header: Sequence[str], rows: Sequence[Sequence[str]
         table.add_column(h, justify="right")
     for r in rows:
         table.add_row(*r)
-    Console().print(table)
+    Console(width=max(Console().width, 120)).print(table)
 
 
 def _run_inhand(args: argparse.Namespace) -> int:
