@@ -10,6 +10,12 @@ import os as _os
 if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
-from regrasp._native import IkNotConverged, RegraspError, SingularConfiguration, __version__  # noqa: E402
+from regrasp._native import (  # noqa: E402
+    IkNotConverged,
+    RegraspError,
+    SingularConfiguration,
+    UnreachableTask,
+    __version__,
+)
 
-__all__ = ["IkNotConverged", "RegraspError", "SingularConfiguration", "__version__"]
+__all__ = ["IkNotConverged", "RegraspError", "SingularConfiguration", "UnreachableTask", "__version__"]
