@@ -5,6 +5,9 @@
 //! * [`dynamics`]: RNEA, CRBA mass matrix, bias forces, joint losses and the
 //!   inertial-parameter regressor of a serial chain.
 //! * [`computed_torque`]: the computed-torque law of seed 001 (eq. 2) with torque limits.
+//! * [`impedance`]: joint impedance with a rate-bounded stiffness schedule, torque limits,
+//!   collision detection from proprioception and the reflex of seed 004.
+//! * [`scoop`]: the high-speed scooping phase machine of seed 004 and its five-bar digits.
 //! * [`throwcatch`]: seed 001's throw-and-catch regrasp: Algorithm 1, vision feedback
 //!   and its phase machine over the computed-torque law.
 //!
@@ -23,3 +26,6 @@ pub mod throwcatch;
 pub use error::{ControlError, Result, in_range, measured, non_negative, positive};
 pub use joint_servo::{JointServo, ServoGains};
 pub use rate_estimator::RateEstimator;
+
+pub mod impedance;
+pub mod scoop;
