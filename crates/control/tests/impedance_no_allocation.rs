@@ -1,34 +1,14 @@
 //! A control tick of the impedance law, the reflex and the scoop phase machine never
 //! touches the heap: counted by a global allocator wrapper, per thread.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 
 use nalgebra::SVector;
 use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
 use regrasp_control::scoop::{ScoopConfig, ScoopController, ScoopPlan};
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn ticks_do_not_allocate() {
@@ -37,7 +17,7 @@ fn ticks_do_not_allocate() {
     let mut law = ImpedanceLaw::new(cfg, JointGains::zero(), Setpoint::hold(V4::repeat(0.3)).unwrap());
     let mut scoop = ScoopController::new(ScoopPlan::new(&ScoopConfig::default()).unwrap()).unwrap();
     let rest = *scoop.plan().approach();
-    let before = allocations();
+    let before = allocations_on_this_thread();
     let mut sink = 0.0;
     for n in 0..2000 {
         let t = n as f64 * 1e-3;
@@ -51,7 +31,7 @@ fn ticks_do_not_allocate() {
             law.set_target_gains(JointGains::new(V4::repeat(2.0), V4::repeat(0.02)).unwrap());
         }
     }
-    let after = allocations();
+    let after = allocations_on_this_thread();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "{} allocations in the ticks", after - before);
 }

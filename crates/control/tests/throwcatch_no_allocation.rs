@@ -2,8 +2,7 @@
 //! catching, holding) never touches the heap after construction: counted by a
 //! per-thread global allocator wrapper.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 
 #[path = "common/throw.rs"]
 mod common;
@@ -12,23 +11,8 @@ use common::*;
 use regrasp_control::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn a_whole_throw_does_not_allocate() {
@@ -39,7 +23,7 @@ fn a_whole_throw_does_not_allocate() {
     let object = iso(p, unit(&r)) * object_in_gripper();
     let (mut q, mut qd) = (q0, JointVector::zeros());
     let mut phases = 0u32;
-    let before = ALLOCATIONS.with(Cell::get);
+    let before = allocations_on_this_thread();
     controller.reset(0, &q0).unwrap();
     for k in 0..900i64 {
         let t = k * 1_000_000;
@@ -51,7 +35,7 @@ fn a_whole_throw_does_not_allocate() {
         qd = cmd.reference.qd;
     }
     let e = controller.throw_error();
-    let after = ALLOCATIONS.with(Cell::get);
+    let after = allocations_on_this_thread();
     assert_eq!(phases, 0b11111, "every phase but fault ran");
     assert!(e.is_some());
     assert_eq!(after - before, 0, "{} allocations during the throw", after - before);
