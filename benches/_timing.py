@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import pathlib
 import statistics
 import timeit
 from typing import Callable
@@ -26,3 +28,11 @@ def interleaved_median_ns(
         for name, fn in fns.items():
             samples[name].append(timeit.timeit(fn, number=number) / number * 1e9)
     return {name: statistics.median(values) for name, values in samples.items()}
+
+
+def criterion_median_ns(name: str) -> float | None:
+    """Criterion's median for bench `name` from its last `cargo bench` run, if any."""
+    path = pathlib.Path(__file__).resolve().parents[1] / "target" / "criterion" / name / "new" / "estimates.json"
+    if not path.is_file():
+        return None
+    return float(json.loads(path.read_text())["median"]["point_estimate"])

@@ -28,18 +28,13 @@ import numpy as np
 import pinocchio as pin
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from _timing import interleaved_median_ns  # noqa: E402
+from _timing import criterion_median_ns, interleaved_median_ns  # noqa: E402
 
 import regrasp._native as native  # noqa: E402
 from regrasp.models import chain_dof_indices, chain_from_mjcf  # noqa: E402
 from regrasp.plants import vx300s  # noqa: E402
 
 
-def criterion_median_ns(name: str) -> float | None:
-    path = pathlib.Path(__file__).resolve().parents[1] / "target" / "criterion" / name / "new" / "estimates.json"
-    if not path.is_file():
-        return None
-    return float(json.loads(path.read_text())["median"]["point_estimate"])
 
 
 def _se3(model: mujoco.MjModel, pos: np.ndarray, quat: np.ndarray) -> pin.SE3:

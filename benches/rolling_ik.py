@@ -17,18 +17,13 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from _timing import interleaved_median_ns  # noqa: E402
+from _timing import criterion_median_ns, interleaved_median_ns  # noqa: E402
 
 import regrasp._native as native  # noqa: E402
 from regrasp.kinematics import PlanarFinger  # noqa: E402
 from regrasp.reference.rolling_contact import rolling_ik as numpy_rolling_ik  # noqa: E402
 
 
-def criterion_median_ns(name: str) -> float | None:
-    root = pathlib.Path(__file__).resolve().parents[1] / "target" / "criterion" / name / "new" / "estimates.json"
-    if not root.is_file():
-        return None
-    return float(json.loads(root.read_text())["median"]["point_estimate"])
 
 
 def main() -> None:
