@@ -6,7 +6,7 @@ import json
 import pathlib
 import statistics
 import timeit
-from typing import Callable
+from collections.abc import Callable
 
 
 def median_ns(fn: Callable[[], object], *, number: int = 20_000, repeat: int = 15) -> float:

@@ -20,10 +20,7 @@ fn bench(c: &mut Criterion) {
         compensate_losses: true,
     };
     let law = ComputedTorque::new(vx300s::chain(), config).unwrap();
-    let state = JointState {
-        q: v(&[0.1, -0.5, 0.7, 0.2, -0.3, 0.4]),
-        qd: v(&[0.5, -1.0, 1.5, 0.3, -2.0, 1.0]),
-    };
+    let state = JointState { q: v(&[0.1, -0.5, 0.7, 0.2, -0.3, 0.4]), qd: v(&[0.5, -1.0, 1.5, 0.3, -2.0, 1.0]) };
     let reference = JointReference {
         q: v(&[0.11, -0.49, 0.69, 0.21, -0.31, 0.41]),
         qd: v(&[0.6, -1.1, 1.4, 0.2, -2.1, 1.1]),

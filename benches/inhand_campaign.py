@@ -67,8 +67,10 @@ def main() -> None:
         "pool_wall_s": round(pool_wall, 3),
         "pool_workers": args.workers,
     }
-    print(f"60 trials in-process: {wall:.2f} s = physics (mj_step) {physics:.2f} s + everything else {other:.2f} s "
-          f"(ratio {other / physics:.2f}); {args.workers} workers: {pool_wall:.2f} s wall")  # fmt: skip
+    print(
+        f"60 trials in-process: {wall:.2f} s = physics (mj_step) {physics:.2f} s + everything else {other:.2f} s "
+        f"(ratio {other / physics:.2f}); {args.workers} workers: {pool_wall:.2f} s wall"
+    )
     print(json.dumps(result))
 
 

@@ -28,13 +28,10 @@ import numpy as np
 import pinocchio as pin
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from _timing import criterion_median_ns, interleaved_median_ns  # noqa: E402
-
-import regrasp._native as native  # noqa: E402
-from regrasp.models import chain_dof_indices, chain_from_mjcf  # noqa: E402
-from regrasp.plants import vx300s  # noqa: E402
-
-
+import regrasp._native as native
+from _timing import criterion_median_ns, interleaved_median_ns
+from regrasp.models import chain_dof_indices, chain_from_mjcf
+from regrasp.plants import vx300s
 
 
 def _se3(model: mujoco.MjModel, pos: np.ndarray, quat: np.ndarray) -> pin.SE3:
@@ -47,7 +44,9 @@ def _inertia(model: mujoco.MjModel, body: int) -> pin.Inertia:
     rot = np.zeros(9)
     mujoco.mju_quat2Mat(rot, model.body_iquat[body])
     r = rot.reshape(3, 3)
-    return pin.Inertia(float(model.body_mass[body]), model.body_ipos[body].copy(), r @ np.diag(model.body_inertia[body]) @ r.T)
+    return pin.Inertia(
+        float(model.body_mass[body]), model.body_ipos[body].copy(), r @ np.diag(model.body_inertia[body]) @ r.T
+    )
 
 
 def pinocchio_arm(model: mujoco.MjModel, joints: list[str]) -> pin.Model:
@@ -69,7 +68,9 @@ def pinocchio_arm(model: mujoco.MjModel, joints: list[str]) -> pin.Model:
     last = bodies[-1]
     for child in range(model.nbody):
         if model.body_parentid[child] == last:
-            pm.appendBodyToJoint(parent, _inertia(model, child), _se3(model, model.body_pos[child], model.body_quat[child]))
+            pm.appendBodyToJoint(
+                parent, _inertia(model, child), _se3(model, model.body_pos[child], model.body_quat[child])
+            )
     return pm
 
 
@@ -130,7 +131,9 @@ def main() -> None:
     print("the three agree to 1e-9 relative at the timed state")
     print(f"regrasp chain.rnea          {result['regrasp_py_ns']:9.1f} ns")
     print(f"pinocchio pin.rnea          {result['pin_py_ns']:9.1f} ns   pin / regrasp {result['pin_over_regrasp']:.2f}")
-    print(f"mujoco state + mj_rne       {result['mujoco_py_ns']:9.1f} ns   mujoco / regrasp {result['mujoco_over_regrasp']:.2f}")
+    print(
+        f"mujoco state + mj_rne       {result['mujoco_py_ns']:9.1f} ns   mujoco / regrasp {result['mujoco_over_regrasp']:.2f}"
+    )
     print(f"mujoco mj_rne alone         {result['mujoco_rne_only_ns']:9.1f} ns")
     print(f"no-op pyo3 call             {result['noop_ns']:9.1f} ns")
     if result["rust_ns"] is not None:

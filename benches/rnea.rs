@@ -25,7 +25,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("inverse_dynamics", |b| {
         b.iter(|| inverse_dynamics(black_box(&chain), black_box(&q), black_box(&qd), black_box(&qdd)))
     });
-    c.bench_function("regressor", |b| b.iter(|| regressor(black_box(&chain), black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("regressor", |b| {
+        b.iter(|| regressor(black_box(&chain), black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
     c.bench_function("jacobian", |b| b.iter(|| black_box(&chain).jacobian(black_box(&q))));
 }
 

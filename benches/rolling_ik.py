@@ -17,13 +17,10 @@ import sys
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from _timing import criterion_median_ns, interleaved_median_ns  # noqa: E402
-
-import regrasp._native as native  # noqa: E402
-from regrasp.kinematics import PlanarFinger  # noqa: E402
-from regrasp.reference.rolling_contact import rolling_ik as numpy_rolling_ik  # noqa: E402
-
-
+import regrasp._native as native
+from _timing import criterion_median_ns, interleaved_median_ns
+from regrasp.kinematics import PlanarFinger
+from regrasp.reference.rolling_contact import rolling_ik as numpy_rolling_ik
 
 
 def main() -> None:
@@ -53,9 +50,13 @@ def main() -> None:
         "overhead_ns": round(times["regrasp"] - times["noop"], 1),
         "rust_ns": criterion_median_ns("rolling_ik"),
     }
-    print(f"rolling_ik from Python  {result['regrasp_ns']:9.1f} ns (tuples), {result['regrasp_ndarray_ns']:.1f} ns (ndarrays)")
+    print(
+        f"rolling_ik from Python  {result['regrasp_ns']:9.1f} ns (tuples), {result['regrasp_ndarray_ns']:.1f} ns (ndarrays)"
+    )
     print(f"numpy reference         {result['numpy_ns']:9.1f} ns   ratio numpy/regrasp {result['ratio']:.1f}x")
-    print(f"no-op pyo3 call         {result['noop_ns']:9.1f} ns   call overhead above it {result['overhead_ns']:.1f} ns")
+    print(
+        f"no-op pyo3 call         {result['noop_ns']:9.1f} ns   call overhead above it {result['overhead_ns']:.1f} ns"
+    )
     if result["rust_ns"] is not None:
         print(f"Rust solve (criterion)  {result['rust_ns']:9.1f} ns")
     print(json.dumps(result))

@@ -13,21 +13,10 @@ fn bench(c: &mut Criterion) {
     let center = Vector2::new(0.104, 0.0);
     let velocity = Vector3::new(0.0, 0.0, 20.0);
     c.bench_function("rolling_ik", |b| {
-        b.iter(|| {
-            finger.rolling_ik(
-                black_box(&q),
-                black_box(0.1),
-                black_box(&center),
-                black_box(&velocity),
-            )
-        })
+        b.iter(|| finger.rolling_ik(black_box(&q), black_box(0.1), black_box(&center), black_box(&velocity)))
     });
-    c.bench_function("rolling_jacobian", |b| {
-        b.iter(|| finger.rolling_jacobian(black_box(&q), black_box(0.1)))
-    });
-    c.bench_function("rolling_det_closed_form", |b| {
-        b.iter(|| finger.rolling_det(black_box(&q), black_box(0.1)))
-    });
+    c.bench_function("rolling_jacobian", |b| b.iter(|| finger.rolling_jacobian(black_box(&q), black_box(0.1))));
+    c.bench_function("rolling_det_closed_form", |b| b.iter(|| finger.rolling_det(black_box(&q), black_box(0.1))));
 }
 
 criterion_group!(benches, bench);

@@ -41,8 +41,15 @@ TICKS_PER_CRITERION_ITERATION = 1000
 
 
 def criterion_tick_ns() -> float | None:
-    path = (pathlib.Path(__file__).resolve().parents[1] / "target" / "criterion" / "rtloop_tick" / "one_task"
-            / "new" / "estimates.json")
+    path = (
+        pathlib.Path(__file__).resolve().parents[1]
+        / "target"
+        / "criterion"
+        / "rtloop_tick"
+        / "one_task"
+        / "new"
+        / "estimates.json"
+    )
     if not path.is_file():
         return None
     return float(json.loads(path.read_text())["median"]["point_estimate"]) / TICKS_PER_CRITERION_ITERATION
@@ -90,8 +97,11 @@ def main() -> None:
     reference: list[np.ndarray] = []
     reference_b: list[np.ndarray] = []
     ref_status: dict[str, str] = {}
-    orders = (("loop", "reference", "reference_b"), ("reference", "reference_b", "loop"),
-              ("reference_b", "loop", "reference"))
+    orders = (
+        ("loop", "reference", "reference_b"),
+        ("reference", "reference_b", "loop"),
+        ("reference_b", "loop", "reference"),
+    )
     with warnings.catch_warnings(record=True) as refused:
         warnings.simplefilter("always")
         for i in range(args.seconds * 1000 // chunk):
@@ -132,12 +142,16 @@ def main() -> None:
         print(f"warning: {w.message}")
     print(f"1 kHz wall-clock wake-up latency over {args.seconds} s per side (us)")
     print(f"{'':12}{'p50':>9}{'p99':>9}{'p99.9':>9}{'max':>10}")
-    print(f"{'rtloop':12}{result['p50_us']:9.1f}{result['p99_us']:9.1f}{result['p999_us']:9.1f}{result['max_us']:10.1f}")
+    print(
+        f"{'rtloop':12}{result['p50_us']:9.1f}{result['p99_us']:9.1f}{result['p999_us']:9.1f}{result['max_us']:10.1f}"
+    )
     print(f"{'reference':12}{ref['p50']:9.1f}{ref['p99']:9.1f}{ref['p999']:9.1f}{ref['max']:10.1f}")
     print(f"{'reference B':12}{ref_b['p50']:9.1f}{ref_b['p99']:9.1f}{ref_b['p999']:9.1f}{ref_b['max']:10.1f}")
-    print(f"p99 ratio rtloop/reference {result['p99_ratio']:.3f} (A/A noise floor: reference B/reference "
-          f"{result['aa_p99_ratio']:.3f}); task start p99 {result['task_p99_us']:.1f} us; "
-          f"{result['missed_releases']} releases missed")
+    print(
+        f"p99 ratio rtloop/reference {result['p99_ratio']:.3f} (A/A noise floor: reference B/reference "
+        f"{result['aa_p99_ratio']:.3f}); task start p99 {result['task_p99_us']:.1f} us; "
+        f"{result['missed_releases']} releases missed"
+    )
     if result["sim_overhead_ns"] is not None:
         print(f"sim-mode scheduler overhead per tick (criterion) {result['sim_overhead_ns']:.1f} ns")
     else:

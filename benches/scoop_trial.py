@@ -25,12 +25,11 @@ import time
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from _timing import median_ns  # noqa: E402
-
-from regrasp import _native  # noqa: E402
-from regrasp.experiments.scoop import TABLE_I, ScoopConfig, config_for, run_trial  # noqa: E402
-from regrasp.experiments.scoop.trial import build_scene  # noqa: E402
-from regrasp.experiments.trial import TrialResult  # noqa: E402
+from _timing import median_ns
+from regrasp import _native
+from regrasp.experiments.scoop import TABLE_I, ScoopConfig, config_for, run_trial
+from regrasp.experiments.scoop.trial import build_scene
+from regrasp.experiments.trial import TrialResult
 
 
 def replay(config: ScoopConfig, seed: int, result: TrialResult) -> float:
@@ -90,7 +89,7 @@ def calibrate(seeds: int) -> None:
     for setting in TABLE_I["v"]:
         target = setting["paper_vx"]
 
-        def vx(gain: float) -> float:
+        def vx(gain: float, setting: dict[str, object] = setting) -> float:
             cfg = config_for({**setting, "strike_gains": (50.0, gain)})
             return float(np.mean([run_trial(cfg, s).metrics["vx"] for s in range(seeds)]))
 
@@ -114,7 +113,9 @@ def main() -> None:
         calibrate(seeds=4)
         return
     result = bench(args.trials)
-    print(f"one trial          {result['trial_ms']:8.1f} ms wall for {result['sim_s']} s simulated (median of {args.trials})")
+    print(
+        f"one trial          {result['trial_ms']:8.1f} ms wall for {result['sim_s']} s simulated (median of {args.trials})"
+    )
     print(f"its physics alone  {result['physics_ms']:8.1f} ms (replayed)   ratio trial/physics {result['ratio']:.2f}")
     print(f"controller tick    {result['controller_us']:8.2f} us from Python")
     print(json.dumps(result))

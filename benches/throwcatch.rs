@@ -21,7 +21,10 @@ fn bench(c: &mut Criterion) {
     let start = config.release_position - Vector3::new(0.0, 0.0, 0.10);
     let q0 = chain.ik(&start, Some(&Matrix3::identity()), &guess, &IkOptions::default()).unwrap().q;
     let (p, r) = chain.forward_kinematics(&q0).unwrap();
-    let ee = Isometry3::from_parts(Translation3::from(p), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)));
+    let ee = Isometry3::from_parts(
+        Translation3::from(p),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)),
+    );
     let input = TrajectoryInput {
         object_start: ee,
         ee_start: ee,

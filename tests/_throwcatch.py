@@ -19,7 +19,9 @@ def identified() -> dict[str, Any]:
 
 def trial(obj: int = 0, residual: tuple[float, float, float] = ZERO, **changes: Any) -> ThrowCatchTrial:
     e = ThrowCatchExperiment()
-    t = e.trial(e.objects[obj], residual=residual, randomize_grasp=False, model_parameters=tuple(identified()["parameters"]))
+    t = e.trial(
+        e.objects[obj], residual=residual, randomize_grasp=False, model_parameters=tuple(identified()["parameters"])
+    )
     return t.model_copy(update=changes) if changes else t
 
 

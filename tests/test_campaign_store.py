@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from _campaign_toys import noisy_square
 
+from _campaign_toys import noisy_square
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.experiments.trial import trial_seed
 

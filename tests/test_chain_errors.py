@@ -37,12 +37,16 @@ def arm():
 
 
 def test_unsupported_joint_is_named() -> None:
-    with pytest.raises(ValueError, match=r'joint "ja" of body "a" is a ball joint; a serial chain supports hinge and slide'):
+    with pytest.raises(
+        ValueError, match=r'joint "ja" of body "a" is a ball joint; a serial chain supports hinge and slide'
+    ):
         chain_from_mjcf(model("ball"), "base", "tip")
 
 
 def test_body_not_on_the_path_is_named() -> None:
-    with pytest.raises(ValueError, match=r'tip site "far" is on body "elsewhere", which is not a descendant of base body "base"'):
+    with pytest.raises(
+        ValueError, match=r'tip site "far" is on body "elsewhere", which is not a descendant of base body "base"'
+    ):
         chain_from_mjcf(model(), "base", "far")
     with pytest.raises(ValueError, match=r'base body "b" is not fixed to the world: body "b" above it has joint "jb"'):
         chain_from_mjcf(model(), "b", "tip")

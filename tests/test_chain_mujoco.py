@@ -7,8 +7,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
-from _chains import mujoco_oracle, random_chain_xml, relative_error
 
+from _chains import mujoco_oracle, random_chain_xml, relative_error
 from regrasp.models import chain_dof_indices, chain_from_mjcf
 from regrasp.plants import vx300s
 

@@ -12,10 +12,9 @@ import pytest
 pin = pytest.importorskip("pinocchio")
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benches"))
 
-from rnea import pinocchio_arm  # noqa: E402
-
 from regrasp.models import chain_from_mjcf  # noqa: E402
 from regrasp.plants import vx300s  # noqa: E402
+from rnea import pinocchio_arm  # noqa: E402
 
 
 def test_arm_agrees_with_pinocchio() -> None:

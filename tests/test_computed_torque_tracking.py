@@ -19,7 +19,13 @@ KD = 2.0 * np.sqrt(KP)  # critically damped
 
 
 def throw_like_trajectory(
-    chain: SerialChain, *, q_mid: np.ndarray, duration: float = 0.5, speed: float = 2.0, hold: float = 0.2, dt: float = 0.001
+    chain: SerialChain,
+    *,
+    q_mid: np.ndarray,
+    duration: float = 0.5,
+    speed: float = 2.0,
+    hold: float = 0.2,
+    dt: float = 0.001,
 ) -> idn.JointTrajectory:
     """A stand-in for the planner's throw: from rest, shoulder, elbow and wrist swing on a
     minimum-jerk profile whose mid-point (the release) moves the tip straight up at
@@ -69,8 +75,10 @@ def test_identification_error(setup) -> None:
         print(f"{name:24s} {np.array2string(e.torque, precision=3)}  {e.mass_matrix:6.3f}  {e.gravity:6.3f}")
     final = errors[rows[-1][0]]
     prior_e = errors[rows[0][0]]
-    print(f"regressor rank {passes[-1].rank} of {13 * truth.dof}, {passes[-1].samples} samples; "
-          f"fit residual RMS {np.array2string(passes[-1].residual_rms, precision=3)} N m")
+    print(
+        f"regressor rank {passes[-1].rank} of {13 * truth.dof}, {passes[-1].samples} samples; "
+        f"fit residual RMS {np.array2string(passes[-1].residual_rms, precision=3)} N m"
+    )
     # The fit must explain fresh data far better than the prior, and get H close.
     assert np.all(final.torque < 0.1), final
     assert np.all(final.torque < 0.5 * prior_e.torque)
@@ -84,7 +92,9 @@ def test_identification_error(setup) -> None:
     linear = truth.with_parameters(passes[-1].linear_parameters)
     worst = min(np.linalg.eigvalsh(passes[-1].model.mass_matrix(q)).min() for q in rng.uniform(-1.5, 1.5, (300, 6)))
     worst_linear = min(np.linalg.eigvalsh(linear.mass_matrix(q)).min() for q in rng.uniform(-1.5, 1.5, (300, 6)))
-    print(f"smallest eigenvalue of H̃ over 300 configurations: {worst:.2e} (consistent fit), {worst_linear:.2e} (linear fit)")
+    print(
+        f"smallest eigenvalue of H̃ over 300 configurations: {worst:.2e} (consistent fit), {worst_linear:.2e} (linear fit)"
+    )
     assert worst > 0
 
 
@@ -96,7 +106,9 @@ def test_computed_torque_tracking_on_a_throw(setup) -> None:
     print("model        max |q_des - q| per joint (rad)                          max    clipped ticks")
     worst = {}
     for name, model in [("true", truth), ("identified", passes[-1].model), ("prior", prior)]:
-        run = idn.track(plant, ComputedTorque(model, KP, KD, vx300s.TORQUE_LIMITS), reference, idn.JointEncoders(seed=9))
+        run = idn.track(
+            plant, ComputedTorque(model, KP, KD, vx300s.TORQUE_LIMITS), reference, idn.JointEncoders(seed=9)
+        )
         err = run.max_error(reference)
         worst[name] = float(err.max())
         print(f"{name:12s} {np.array2string(err, precision=4)}  {err.max():.4f}  {run.saturated.sum()}")

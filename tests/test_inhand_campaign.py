@@ -146,7 +146,9 @@ def test_bad_config_is_refused_before_any_trial_naming_the_field(
     assert not (out / "trials.csv").exists()
 
 
-def test_resuming_with_another_config_is_refused(paper_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_resuming_with_another_config_is_refused(
+    paper_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     cfg = tmp_path / "d.toml"
     cfg.write_text(ISSUE_CONFIG)
     assert main(["run", "inhand", "--config", str(cfg), "--out", str(paper_run), "--quiet"]) == 2
@@ -155,7 +157,20 @@ def test_resuming_with_another_config_is_refused(paper_run: Path, tmp_path: Path
 
 def test_camera_sweep_writes_its_table_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "sweep"
-    argv = ["sweep", "camera", "--out", str(out), "--fps", "700", "60", "--latency", "0.001", "--repetitions", "1", "--quiet"]
+    argv = [
+        "sweep",
+        "camera",
+        "--out",
+        str(out),
+        "--fps",
+        "700",
+        "60",
+        "--latency",
+        "0.001",
+        "--repetitions",
+        "1",
+        "--quiet",
+    ]
     assert main(argv) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert [(g["fps"], g["latency"], g["trials"]) for g in summary["grid"]] == [(700.0, 0.001, 12), (60.0, 0.001, 12)]

@@ -62,7 +62,9 @@ def test_grasp_then_rotate_with_eq13_from_vision_and_encoders() -> None:
     # Eq. 13 for each finger, from the numpy transcription of the paper.
     omega = InHandController.defaults(D)["omega"]
     for n, sl in ((0, slice(0, 2)), (1, slice(2, 4))):
-        expected = ref.rolling_ik(0.0635, 0.0365, 0.0085, 0.045, n, *q[sl], 0.0, np.array(CUBE), np.array([0, 0, omega]))
+        expected = ref.rolling_ik(
+            0.0635, 0.0365, 0.0085, 0.045, n, *q[sl], 0.0, np.array(CUBE), np.array([0, 0, omega])
+        )
         np.testing.assert_allclose(rate[sl], expected[:2], rtol=1e-6)
 
 

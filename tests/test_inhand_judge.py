@@ -12,17 +12,25 @@ TRIAL = InHandTrial(object=PAPER_OBJECTS[0], setting=PAPER_SETTINGS[0])
 T = np.arange(-0.02, 0.4, 0.001)
 
 
-def series(final_angle_deg: float = 90.0, caught_at: float = 0.12, force: float = 3.0, phase_max: int = 4) -> dict[str, np.ndarray]:
+def series(
+    final_angle_deg: float = 90.0, caught_at: float = 0.12, force: float = 3.0, phase_max: int = 4
+) -> dict[str, np.ndarray]:
     theta = np.radians(np.clip(T / caught_at, 0, 1) * final_angle_deg)
     omega = np.gradient(theta, T)
-    held = T >= caught_at
-    phase = np.select([T < 0, T < 0.02, T < 0.09, T < caught_at], [0, 1, 2, 3], 4).astype(float)
+    held = caught_at <= T
+    phase = np.select([T < 0, T < 0.02, T < 0.09, caught_at > T], [0, 1, 2, 3], 4).astype(float)
     return {
-        "t": T, "x": np.full_like(T, 0.104), "y": np.zeros_like(T), "z": np.full_like(T, 0.0251),
-        "theta": theta, "omega": omega, "speed": np.zeros_like(T),
-        "force_left": np.where(held, force, 0.0), "force_right": np.where(held, force, 0.0),
+        "t": T,
+        "x": np.full_like(T, 0.104),
+        "y": np.zeros_like(T),
+        "z": np.full_like(T, 0.0251),
+        "theta": theta,
+        "omega": omega,
+        "speed": np.zeros_like(T),
+        "force_left": np.where(held, force, 0.0),
+        "force_right": np.where(held, force, 0.0),
         "phase": np.minimum(phase, phase_max),
-    }  # fmt: skip
+    }
 
 
 def test_a_clean_catch_succeeds_with_its_completion_time() -> None:

@@ -37,7 +37,9 @@ def test_rolling_matrix_and_det_match_the_equations(side: str, t1: float, t2: fl
     n = n_of(side)
     a = f.rolling_jacobian(t1, t2, to)
     assert a.shape == (3, 3) and a.dtype == np.float64 and a.flags.c_contiguous
-    np.testing.assert_allclose(a, ref.rolling_matrix(0.0635, 0.0365, 0.0085, 0.045, n, t1, t2, to), rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(
+        a, ref.rolling_matrix(0.0635, 0.0365, 0.0085, 0.045, n, t1, t2, to), rtol=1e-13, atol=1e-15
+    )
     det = ref.rolling_det(0.0635, 0.0365, 0.0085, n, t1, t2, to)
     assert f.rolling_det(t1, t2, to) == pytest.approx(det, rel=1e-12, abs=1e-15)
     assert np.linalg.det(a) == pytest.approx(det, abs=1e-12)
@@ -60,7 +62,9 @@ def test_rolling_ik_matches_numpy_solve(side, t1, t2, to, center, velocity) -> N
             f.rolling_ik(t1, t2, to, center, velocity)
         return
     x = f.rolling_ik(t1, t2, to, center, velocity)
-    expected = ref.rolling_ik(0.0635, 0.0365, 0.0085, 0.045, n_of(side), t1, t2, to, np.array(center), np.array(velocity))
+    expected = ref.rolling_ik(
+        0.0635, 0.0365, 0.0085, 0.045, n_of(side), t1, t2, to, np.array(center), np.array(velocity)
+    )
     np.testing.assert_allclose(x, expected, rtol=1e-9, atol=1e-9 * (1 + np.abs(expected).max()))
     # Rotation in place is eq. 10 with no translation of the centre (eq. 13).
     np.testing.assert_allclose(
@@ -122,8 +126,12 @@ def test_forward_kinematics_chain() -> None:
     q = f.tip_center_ik(tip)
     np.testing.assert_allclose(q, [t1, t2], atol=1e-12)
     h = 1e-7
-    jac = np.column_stack([(f.tip_center(t1 + h, t2) - f.tip_center(t1 - h, t2)) / (2 * h),
-                           (f.tip_center(t1, t2 + h) - f.tip_center(t1, t2 - h)) / (2 * h)])
+    jac = np.column_stack(
+        [
+            (f.tip_center(t1 + h, t2) - f.tip_center(t1 - h, t2)) / (2 * h),
+            (f.tip_center(t1, t2 + h) - f.tip_center(t1, t2 - h)) / (2 * h),
+        ]
+    )
     np.testing.assert_allclose(f.tip_jacobian(t1, t2), jac, atol=1e-8)
 
 

@@ -13,13 +13,17 @@ from regrasp.sensors.encoders import Encoders
 from regrasp.sensors.object_camera import ObjectCamera, wrap_quarter
 
 
-@pytest.mark.parametrize(("angle", "wrapped"), [(0, 0), (44, 44), (46, -44), (90, 0), (-46, 44), (135, 45), (-135, 45), (200, 20)])
+@pytest.mark.parametrize(
+    ("angle", "wrapped"), [(0, 0), (44, 44), (46, -44), (90, 0), (-46, 44), (135, 45), (-135, 45), (200, 20)]
+)
 def test_orientation_is_known_modulo_90_deg(angle: float, wrapped: float) -> None:
     assert math.degrees(wrap_quarter(math.radians(angle))) == pytest.approx(wrapped)
 
 
 def test_model_noise_has_the_stated_spread() -> None:
-    cam = ObjectCamera(pixel_size=2e-4, centroid_noise_px=0.5, edge_noise_px=1.0, object_size=0.05, rng=np.random.default_rng(3))
+    cam = ObjectCamera(
+        pixel_size=2e-4, centroid_noise_px=0.5, edge_noise_px=1.0, object_size=0.05, rng=np.random.default_rng(3)
+    )
     est = np.array([[e.x, e.y, e.theta] for e in (cam.capture(0, 0.1, 0.0, 0.2) for _ in range(4000))])
     assert est[:, 0].mean() == pytest.approx(0.1, abs=5e-6)
     assert est[:, 0].std() == pytest.approx(0.5 * 2e-4, rel=0.05)
@@ -52,7 +56,7 @@ def _gl_available() -> bool:
         with mujoco.Renderer(m, 8, 8) as r:
             r.render()
         return True
-    except Exception:  # noqa: BLE001 - any GL failure means: skip
+    except Exception:
         return False
 
 
@@ -62,16 +66,21 @@ needs_gl = pytest.mark.skipif(not _gl_available(), reason="no headless GL (EGL/O
 @needs_gl
 @pytest.mark.parametrize("yaw_deg", [0.0, 17.0, -30.0, 40.0])
 def test_image_moments_recover_the_cube_pose(yaw_deg: float) -> None:
+    import mujoco
+
     from regrasp.plants.two_finger_hand import TwoFingerHandPlant
     from regrasp.sensors.object_camera import ImageMoments
-
-    import mujoco
 
     plant = TwoFingerHandPlant(0.0555, 0.08)
     plant.place((0.095, 0.004), 0.0, 0.086)
     # Turn the cube alone (the fingers cannot follow it to 40 deg).
     adr = plant.model.joint("cube").qposadr[0]
-    plant.data.qpos[adr + 3 : adr + 7] = [math.cos(math.radians(yaw_deg) / 2), 0, 0, math.sin(math.radians(yaw_deg) / 2)]
+    plant.data.qpos[adr + 3 : adr + 7] = [
+        math.cos(math.radians(yaw_deg) / 2),
+        0,
+        0,
+        math.sin(math.radians(yaw_deg) / 2),
+    ]
     mujoco.mj_forward(plant.model, plant.data)
     moments = ImageMoments(plant.model, plant.data)
     x, y, theta = moments.measure()

@@ -80,8 +80,15 @@ def test_plant_runs_before_the_tasks_and_order_is_by_order_then_insertion() -> N
         loop.add_task(name, rate_hz=rate, order=order, callback=lambda t, p, n=name: events.append((n, t)))
     loop.run(2 * MS, lambda a, b: events.append(("plant", b)))
     assert events == [
-        ("plant", 0), ("b", 0), ("d", 0), ("a", 0), ("c", 0),
-        ("plant", MS), ("d", MS), ("a", MS), ("c", MS),
+        ("plant", 0),
+        ("b", 0),
+        ("d", 0),
+        ("a", 0),
+        ("c", 0),
+        ("plant", MS),
+        ("d", MS),
+        ("a", MS),
+        ("c", MS),
     ]
 
 
@@ -101,8 +108,7 @@ def overrun_at(runs: range, ns: int = 800_000):
 
 def test_record_counts_overruns_and_applies_commands() -> None:
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=500_000, callback=Log(),
-                  virtual_compute_ns=overrun_at(range(10, 15)))
+    loop.add_task("c", rate_hz=1000, budget_ns=500_000, callback=Log(), virtual_compute_ns=overrun_at(range(10, 15)))
     loop.run(100 * MS)
     st = loop.stats()["tasks"]["c"]
     assert (st["runs"], st["overruns"], st["held"], st["late_wakeups"]) == (100, 5, 0, 0)
@@ -112,8 +118,14 @@ def test_record_counts_overruns_and_applies_commands() -> None:
 
 def test_hold_keeps_the_last_command_through_overruns() -> None:
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=500_000, policy="hold", callback=Log(),
-                  virtual_compute_ns=overrun_at(range(10, 15)))
+    loop.add_task(
+        "c",
+        rate_hz=1000,
+        budget_ns=500_000,
+        policy="hold",
+        callback=Log(),
+        virtual_compute_ns=overrun_at(range(10, 15)),
+    )
     seen: list[object] = []
     loop.run(16 * MS, lambda a, b: seen.append(loop.command("c")))
     # At instants 11..15 ms the plant still sees the command of 9 ms.
@@ -125,8 +137,9 @@ def test_hold_keeps_the_last_command_through_overruns() -> None:
 def test_skip_skips_the_next_release() -> None:
     log = Log()
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=500_000, policy="skip", callback=log,
-                  virtual_compute_ns=overrun_at(range(10, 11)))
+    loop.add_task(
+        "c", rate_hz=1000, budget_ns=500_000, policy="skip", callback=log, virtual_compute_ns=overrun_at(range(10, 11))
+    )
     loop.run(20 * MS)
     assert 11 * MS not in log.times
     assert dict(log.calls)[12 * MS] == 2 * MS  # period_ns spans the skipped release
@@ -137,8 +150,15 @@ def test_skip_skips_the_next_release() -> None:
 @pytest.mark.parametrize("limit", [20, 3])
 def test_fault_after_n_consecutive_overruns(limit: int) -> None:
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=500_000, policy="fault", max_consecutive_overruns=limit,
-                  callback=Log(), virtual_compute_ns=overrun_at(range(100, 10**9)))
+    loop.add_task(
+        "c",
+        rate_hz=1000,
+        budget_ns=500_000,
+        policy="fault",
+        max_consecutive_overruns=limit,
+        callback=Log(),
+        virtual_compute_ns=overrun_at(range(100, 10**9)),
+    )
     faults: list[dict] = []
     result = loop.run(S, on_fault=faults.append)
     t_fault = (100 + limit - 1) * MS
@@ -155,8 +175,15 @@ def test_fault_after_n_consecutive_overruns(limit: int) -> None:
 
 def test_overruns_every_other_run_never_fault() -> None:
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=500_000, policy="fault", max_consecutive_overruns=2,
-                  callback=Log(), virtual_compute_ns=lambda n, t: 800_000 * (n % 2))
+    loop.add_task(
+        "c",
+        rate_hz=1000,
+        budget_ns=500_000,
+        policy="fault",
+        max_consecutive_overruns=2,
+        callback=Log(),
+        virtual_compute_ns=lambda n, t: 800_000 * (n % 2),
+    )
     assert loop.run(100 * MS)["stop"] == "duration"
     assert loop.stats()["tasks"]["c"]["max_consecutive_overruns"] == 1
 
@@ -180,9 +207,9 @@ def test_stale_camera_data_makes_a_safe_stop() -> None:
 
     def plant(t_prev: int, t: int) -> None:
         for ts in frames:
-            if t_prev < ts <= t or ts == t == 0:
-                if ts <= 500 * MS:  # the camera drops out after 0.5 s
-                    camera.push(ts, [ts * 1e-9, 1.0])
+            # The camera drops out after 0.5 s.
+            if (t_prev < ts <= t or ts == t == 0) and ts <= 500 * MS:
+                camera.push(ts, [ts * 1e-9, 1.0])
 
     seen: list[int] = []
 
@@ -258,8 +285,7 @@ def test_statistics_match_numpy_on_the_injected_compute_times() -> None:
     rng = np.random.default_rng(7)
     compute = rng.integers(1_000, 900_000, size=5_000)
     loop = Loop()
-    loop.add_task("c", rate_hz=1000, budget_ns=600_000, callback=Log(),
-                  virtual_compute_ns=lambda n, t: int(compute[n]))
+    loop.add_task("c", rate_hz=1000, budget_ns=600_000, callback=Log(), virtual_compute_ns=lambda n, t: int(compute[n]))
     loop.run(5 * S)
     st = loop.stats()["tasks"]["c"]
     d = st["compute_ns"]
@@ -287,11 +313,22 @@ def injected_schedule(seed: int) -> Loop:
     rng = np.random.default_rng(seed)
     table = rng.integers(0, 900_000, size=(4, 3000))
     loop = Loop(trace_capacity=20_000)
-    specs = [("control", 1000, "fault", 600_000), ("vision", 700, "skip", 400_000),
-             ("camera", 30, "hold", 300_000), ("planner", 12.5, "record", None)]
+    specs = [
+        ("control", 1000, "fault", 600_000),
+        ("vision", 700, "skip", 400_000),
+        ("camera", 30, "hold", 300_000),
+        ("planner", 12.5, "record", None),
+    ]
     for i, (name, rate, policy, budget) in enumerate(specs):
-        loop.add_task(name, rate_hz=rate, budget_ns=budget, policy=policy, max_consecutive_overruns=1000,
-                      callback=Log(), virtual_compute_ns=lambda n, t, i=i: int(table[i, n % 3000]))
+        loop.add_task(
+            name,
+            rate_hz=rate,
+            budget_ns=budget,
+            policy=policy,
+            max_consecutive_overruns=1000,
+            callback=Log(),
+            virtual_compute_ns=lambda n, t, i=i: int(table[i, n % 3000]),
+        )
     loop.run(2 * S, lambda a, b: None)
     return loop
 
@@ -300,11 +337,18 @@ def test_same_schedule_same_trace_hash_over_runs_and_under_load() -> None:
     reference = injected_schedule(42)
     ref_hash = reference.stats()["trace_hash"]
     trace = reference.trace()
-    words = np.stack([
-        trace["kind"].astype(np.uint64) | trace["flags"].astype(np.uint64) << np.uint64(8)
-        | trace["task"].astype(np.uint64) << np.uint64(16) | trace["missed"].astype(np.uint64) << np.uint64(32),
-        trace["release_ns"], trace["start_ns"], trace["compute_ns"],
-    ], axis=1).astype("<u8")
+    words = np.stack(
+        [
+            trace["kind"].astype(np.uint64)
+            | trace["flags"].astype(np.uint64) << np.uint64(8)
+            | trace["task"].astype(np.uint64) << np.uint64(16)
+            | trace["missed"].astype(np.uint64) << np.uint64(32),
+            trace["release_ns"],
+            trace["start_ns"],
+            trace["compute_ns"],
+        ],
+        axis=1,
+    ).astype("<u8")
     assert len(words) == reference.stats()["trace_events"]
     assert fnv1a64(words.tobytes()) == ref_hash
     assert (trace["flags"] != 0).any() and (trace["kind"] == 1).any()

@@ -34,7 +34,11 @@ def test_a_short_wall_run_keeps_the_schedule_and_measures() -> None:
     assert task["compute_ns"]["count"] == task["runs"] and task["compute_ns"]["max"] > 0
     # A run is for the latest release at or before its start: it starts within a period.
     assert task["latency_ns"]["max"] < MS
-    assert st["realtime"] == {"SCHED_FIFO": "not requested", "CPU affinity": "not requested", "mlockall": "not requested"}
+    assert st["realtime"] == {
+        "SCHED_FIFO": "not requested",
+        "CPU affinity": "not requested",
+        "mlockall": "not requested",
+    }
     # A second run resumes on the same grid.
     loop.run(5 * MS)
     assert loop.stats()["tasks"]["control"]["runs"] + loop.stats()["tasks"]["control"]["missed_releases"] == 55

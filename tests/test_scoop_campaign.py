@@ -16,7 +16,10 @@ from regrasp.experiments.scoop import campaign
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory: pytest.TempPathFactory) -> dict:
     out = tmp_path_factory.mktemp("scoop") / "run"
-    assert main(["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "1", "--workers", "2", "--quiet"]) == 0
+    assert (
+        main(["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "1", "--workers", "2", "--quiet"])
+        == 0
+    )
     assert (out / "table2_sweeps.png").is_file() and (out / "map_alpha_d.png").is_file()
     return json.loads((out / "summary.json").read_text())
 
@@ -26,7 +29,12 @@ def test_summary_has_the_issues_shape(quick: dict) -> None:
     assert [e["value"] for e in sweeps["alpha"]] == [40.0, 50.0, 55.0, 60.0, 70.0]
     assert [e["value"] for e in sweeps["d"]] == [0.005, 0.010, 0.015, 0.020, 0.028]
     assert [e["value"] for e in sweeps["v"]] == [1.14, 1.40, 1.60, 1.82, 2.03]
-    assert [(e["beta"], e["tip"]) for e in sweeps["swivel"]] == [(15.0, "swivel"), (15.0, "fixed"), (25.0, "swivel"), (25.0, "fixed")]
+    assert [(e["beta"], e["tip"]) for e in sweeps["swivel"]] == [
+        (15.0, "swivel"),
+        (15.0, "fixed"),
+        (25.0, "swivel"),
+        (25.0, "fixed"),
+    ]
     for entries in sweeps.values():
         for e in entries:
             assert e["trials"] == 1 and 0 <= e["successes"] <= 1

@@ -84,7 +84,9 @@ def test_caging_angle_is_where_the_three_normals_meet(alpha: float, delta: float
     assert 0 < theta < math.pi / 2
     assert abs(_concurrent(alpha, delta, theta)) < 1e-9
     # The gap changes sign across theta: gamma separates the two regions of Fig. 3.
-    assert _concurrent(alpha, delta, theta * 0.9) * _concurrent(alpha, delta, theta * 1.1 + 1e-3) < 0 or theta * 1.1 > 1.5
+    assert (
+        _concurrent(alpha, delta, theta * 0.9) * _concurrent(alpha, delta, theta * 1.1 + 1e-3) < 0 or theta * 1.1 > 1.5
+    )
 
 
 def test_fig3_d_half_and_the_energy_trends() -> None:
@@ -93,10 +95,15 @@ def test_fig3_d_half_and_the_energy_trends() -> None:
     # Eq. 3 with Fig. 3's numbers (unit length, k = 20, m = 1, g = 9.81, d = 0.5).
     a = math.radians(60)
     th = a / 2
-    assert cage_energy(a, 0.5, 1.0, 1.0, 20.0) == pytest.approx(0.5 * 20 * (0.5 * math.sin(th)) ** 2 + 9.81 * 0.5 * math.sin(th))
+    assert cage_energy(a, 0.5, 1.0, 1.0, 20.0) == pytest.approx(
+        0.5 * 20 * (0.5 * math.sin(th)) ** 2 + 9.81 * 0.5 * math.sin(th)
+    )
     # Smaller alpha and smaller d lower the threshold (section V-B1).
     k = 300.0
-    e = [[cage_energy(math.radians(a), d, W, M, k) for d in (0.005, 0.01, 0.015, 0.02, 0.028)] for a in (40, 50, 55, 60, 70)]
+    e = [
+        [cage_energy(math.radians(a), d, W, M, k) for d in (0.005, 0.01, 0.015, 0.02, 0.028)]
+        for a in (40, 50, 55, 60, 70)
+    ]
     assert all(np.diff(row).min() > 0 for row in e)
     assert all(np.diff(col).min() > 0 for col in np.array(e).T)
     assert strike_energy(M, 2.0) == pytest.approx(0.038)

@@ -189,7 +189,10 @@ def test_contacts_by_force_agree_with_mj_contact_force() -> None:
 
     def step(self: ScoopGripperPlant, *args: object) -> None:
         original(self, *args)  # type: ignore[arg-type]
-        names = {self.model.geom(g).id: g.split("_")[0] for g in ("card", "table", "thumb_tip", "thumb_face", "finger_tip", "finger_face")}
+        names = {
+            self.model.geom(g).id: g.split("_")[0]
+            for g in ("card", "table", "thumb_tip", "thumb_face", "finger_tip", "finger_face")
+        }
         expected: set[frozenset[str]] = set()
         f = np.zeros(6)
         for i, c in enumerate(self.data.contact[: self.data.ncon]):

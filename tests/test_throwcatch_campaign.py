@@ -38,8 +38,10 @@ def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def test_the_headline(paper_run: Path) -> None:
     s = json.loads((paper_run / "summary.json").read_text())
     assert s["trials"] == s["expected_trials"] == 2 * (10 + 20 + 20 + 3)
-    print(f"\niterations to converge {s['iterations_to_converge']}, success after convergence "
-          f"{s['success_rate_after_convergence_by_object']}, without refinement {s['success_rate_without_refinement_by_object']}")  # fmt: skip
+    print(
+        f"\niterations to converge {s['iterations_to_converge']}, success after convergence "
+        f"{s['success_rate_after_convergence_by_object']}, without refinement {s['success_rate_without_refinement_by_object']}"
+    )
     assert set(s["iterations_to_converge"]) == {"cube", "box"}
     for name, k in s["iterations_to_converge"].items():
         assert k is not None and k <= 10, (name, s["objects"][name]["failure_per_iteration"])
@@ -58,7 +60,10 @@ def test_the_refinement_is_what_makes_the_catch(paper_run: Path) -> None:
         first, later = errors[0].max(), np.median(errors[3:].max(axis=1))
         assert first > 1.0 and first > 2.0 * later, (name, errors)
         # The residual the camera built leans against what the first throw did wrong.
-        assert np.sign(o["final_residual"][2]) == np.sign(o["flight_error_per_iteration"][0][2]) * -1 or abs(o["flight_error_per_iteration"][0][2]) < 0.5
+        assert (
+            np.sign(o["final_residual"][2]) == np.sign(o["flight_error_per_iteration"][0][2]) * -1
+            or abs(o["flight_error_per_iteration"][0][2]) < 0.5
+        )
     assert s["success_rate_without_refinement"] < s["success_rate_after_convergence"] - 0.3
 
 
@@ -72,8 +77,17 @@ def test_summary_tracking_and_files(paper_run: Path) -> None:
             assert max(model["per_joint"]["shoulder"], model["per_joint"]["elbow"]) < 0.02
     ident = s["identification"]["errors"]
     assert max(ident["torque_rel_rms"]) < 0.1 and ident["gravity_rel"] < 0.06
-    for f in ("trajectory_cube.png", "trajectory_box.png", "tracking_cube.png", "tracking_box.png", "refinement.png",
-              "config.json", "meta.json", "identified_model.json", "trials.csv"):  # fmt: skip
+    for f in (
+        "trajectory_cube.png",
+        "trajectory_box.png",
+        "tracking_cube.png",
+        "tracking_box.png",
+        "refinement.png",
+        "config.json",
+        "meta.json",
+        "identified_model.json",
+        "trials.csv",
+    ):
         assert (paper_run / f).is_file(), f
     assert len(list((paper_run / "series").glob("*.npz"))) == s["trials"]
 
@@ -125,7 +139,9 @@ def test_one_and_two_workers_are_bit_identical_and_resume(paper_run: Path, tmp_p
         (("baseline_trials = 1", "baseline_trials = 1\n[throw]\nvertical_speed = -1.0"), "throw.vertical_speed = -1.0"),
     ],
 )
-def test_bad_config_is_refused_before_any_throw(tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: tuple[str, str], message: str) -> None:
+def test_bad_config_is_refused_before_any_throw(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: tuple[str, str], message: str
+) -> None:
     cfg = tmp_path / "bad.toml"
     cfg.write_text(SMALL.replace(*edit))
     out = tmp_path / "run"

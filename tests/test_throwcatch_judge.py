@@ -9,8 +9,8 @@ import math
 
 import numpy as np
 import pytest
-from _throwcatch import converged_residual, trial
 
+from _throwcatch import converged_residual, trial
 from regrasp.experiments.throwcatch.judge import Instants, judge, quat_to_matrix
 from regrasp.experiments.throwcatch.trial import run_trial
 
@@ -34,7 +34,9 @@ def test_the_real_catch_passes_and_its_numbers_are_the_trials(caught) -> None:
     v = judge(s, t, instants)
     assert v.success and v.failure is None and v.held
     for k, value in v.metrics().items():
-        assert result.metrics[k] == value or (isinstance(value, float) and math.isnan(value) and math.isnan(result.metrics[k]))  # type: ignore[arg-type]
+        assert result.metrics[k] == value or (
+            isinstance(value, float) and math.isnan(value) and math.isnan(result.metrics[k])
+        )  # type: ignore[arg-type]
     assert abs(v.grasp_err_x) < t.judge.position_tolerance and abs(v.grasp_err_pitch_deg) < t.judge.angle_tolerance_deg
 
 
@@ -64,13 +66,17 @@ def test_a_short_throw_is_short_z(caught) -> None:
 
 def test_a_turned_object_is_rotation(caught) -> None:
     half = math.radians(4.0) / 2
-    turn = np.array([[math.cos(2 * half), 0, math.sin(2 * half)], [0, 1, 0], [-math.sin(2 * half), 0, math.cos(2 * half)]])
+    turn = np.array(
+        [[math.cos(2 * half), 0, math.sin(2 * half)], [0, 1, 0], [-math.sin(2 * half), 0, math.cos(2 * half)]]
+    )
 
     def rotate(s, i):
         for k in np.flatnonzero(_after(s, i.release_ns * 1e-9)):
             r = turn @ quat_to_matrix(np.array([s[f"object_{a}"][k] for a in ("qw", "qx", "qy", "qz")]))
             w = math.sqrt(max(1e-300, 1 + np.trace(r))) / 2
-            q = np.array([w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)])
+            q = np.array(
+                [w, (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w)]
+            )
             for a, value in zip(("qw", "qx", "qy", "qz"), q):
                 s[f"object_{a}"][k] = value
 

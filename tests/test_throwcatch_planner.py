@@ -134,7 +134,11 @@ def test_throw_error_and_the_residual_update() -> None:
     assert throw_error(start, turned, start, apex)["pitch"] == pytest.approx(-math.radians(2.0), abs=1e-12)
     r = refine_residual((0.0, 0.0, 0.0), (-0.003, 0.005, -0.03), gain=0.5)
     assert r == pytest.approx((-0.0015, 0.0025, -0.015))
-    assert refine_residual((0.0, 0.0, 0.0), (1.0, -1.0, 1.0), gain=1.0, max_translation=0.01, max_pitch=0.1) == (0.01, -0.01, 0.1)
+    assert refine_residual((0.0, 0.0, 0.0), (1.0, -1.0, 1.0), gain=1.0, max_translation=0.01, max_pitch=0.1) == (
+        0.01,
+        -0.01,
+        0.1,
+    )
     with pytest.raises(ValueError, match=r"gain must be within \(0, 2\)"):
         refine_residual((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), gain=2.0)
     with pytest.raises(ValueError, match="error.z must be finite"):

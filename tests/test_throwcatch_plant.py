@@ -76,8 +76,13 @@ def _angle(q: np.ndarray) -> float:
 
 
 def test_camera_noise_at_rest_matches_its_config() -> None:
-    camera = PoseCamera(position_noise=0.001, rotation_noise=math.radians(0.5), exposure=0.01, max_blur=0.002,
-                        rng=np.random.default_rng(3))  # fmt: skip
+    camera = PoseCamera(
+        position_noise=0.001,
+        rotation_noise=math.radians(0.5),
+        exposure=0.01,
+        max_blur=0.002,
+        rng=np.random.default_rng(3),
+    )
     p, zero = np.array([0.4, 0.0, 0.1]), np.zeros(3)
     frames = [camera.capture(k, p, LEVEL, zero, zero) for k in range(4000)]
     assert all(f is not None for f in frames)
@@ -91,7 +96,9 @@ def test_camera_noise_at_rest_matches_its_config() -> None:
 
 def test_motion_blur_loses_fast_objects_and_widens_the_noise() -> None:
     def spread(speed: float) -> tuple[int, float]:
-        camera = PoseCamera(position_noise=0.001, rotation_noise=0.0, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(4))
+        camera = PoseCamera(
+            position_noise=0.001, rotation_noise=0.0, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(4)
+        )
         v = np.array([0.0, 0.0, speed])
         frames = [camera.capture(k, np.zeros(3), LEVEL, v, np.zeros(3)) for k in range(2000)]
         kept = np.array([f.position for f in frames if f is not None])
@@ -104,7 +111,9 @@ def test_motion_blur_loses_fast_objects_and_widens_the_noise() -> None:
 
 def test_camera_frames_are_repeatable_and_refuse_bad_settings() -> None:
     def frames(seed: int) -> np.ndarray:
-        camera = PoseCamera(position_noise=0.001, rotation_noise=0.01, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(seed))
+        camera = PoseCamera(
+            position_noise=0.001, rotation_noise=0.01, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(seed)
+        )
         fs = [camera.capture(k, np.zeros(3), LEVEL, np.zeros(3), np.zeros(3)) for k in range(10)]
         return np.array([[*f.position, *f.quaternion] for f in fs if f is not None])
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _throwcatch import identified, trial
 
+from _throwcatch import identified, trial
 from regrasp import identification as idn
 from regrasp.experiments.throwcatch.planner import ThrowCatchController, preview
 from regrasp.experiments.throwcatch.trial import run_trial
@@ -35,7 +35,7 @@ def planned():
     plan = preview(ThrowCatchController(model), q0, [0.44, 0.0, 0.10], [1.0, 0.0, 0.0, 0.0])
     hold = 200
     t = np.arange(len(plan.t) + hold) * 0.001
-    pad = lambda a, rest: np.vstack([a, np.repeat(rest[None], hold, axis=0)])  # noqa: E731
+    pad = lambda a, rest: np.vstack([a, np.repeat(rest[None], hold, axis=0)])
     zero = np.zeros(6)
     reference = idn.JointTrajectory(t, pad(plan.q, plan.q[-1]), pad(plan.qd, zero), pad(plan.qdd, zero))
     return plant, {"identified": model, "true": truth, "true_discrete": discrete, "prior": prior}, reference, plan
@@ -44,12 +44,16 @@ def planned():
 def test_tracking_the_planned_throw_with_each_model(planned) -> None:
     plant, models, reference, plan = planned
     peak = np.abs(plan.qd).max(axis=0)
-    print(f"\nplanned throw: {len(plan.t)} samples, peak joint rates {np.array2string(peak, precision=2)} rad/s, "
-          f"planned torque up to {plan.stats['max_torque_ratio']:.2f} of the limits")  # fmt: skip
+    print(
+        f"\nplanned throw: {len(plan.t)} samples, peak joint rates {np.array2string(peak, precision=2)} rad/s, "
+        f"planned torque up to {plan.stats['max_torque_ratio']:.2f} of the limits"
+    )
     print("model        max |q_d - q| per joint (rad)                                 max     clipped ticks")
     worst = {}
     for name, model in models.items():
-        run = idn.track(plant, ComputedTorque(model, KP, KD, vx300s.TORQUE_LIMITS), reference, idn.JointEncoders(seed=9))
+        run = idn.track(
+            plant, ComputedTorque(model, KP, KD, vx300s.TORQUE_LIMITS), reference, idn.JointEncoders(seed=9)
+        )
         err = run.max_error(reference)
         worst[name] = float(err.max())
         print(f"{name:12s} {np.array2string(err, precision=4)}  {err.max():.4f}  {run.saturated.sum()}")
@@ -65,14 +69,24 @@ def test_tracking_the_planned_throw_with_each_model(planned) -> None:
 
 
 def test_tracking_with_the_object_in_hand() -> None:
-    results = {name: run_trial(trial(1, controller=trial(1).controller.model_copy(update={"model": name}),
-                                     model_parameters=None if name.startswith("true") else trial(1).model_parameters), 3)
-               for name in ("identified", "true", "true_discrete")}  # fmt: skip
+    results = {
+        name: run_trial(
+            trial(
+                1,
+                controller=trial(1).controller.model_copy(update={"model": name}),
+                model_parameters=None if name.startswith("true") else trial(1).model_parameters,
+            ),
+            3,
+        )
+        for name in ("identified", "true", "true_discrete")
+    }
     print("\nbox in hand (mass unknown to the controller), same throw and noise:")
     for name, r in results.items():
         errors = {j: r.metrics[f"joint_error_{j}"] for j in vx300s.ARM_JOINTS}
-        print(f"  {name:10s} max |q_d - q| {r.metrics['max_joint_error']:.4f} rad; per joint "
-              + " ".join(f"{j} {e:.4f}" for j, e in errors.items()))  # fmt: skip
+        print(
+            f"  {name:10s} max |q_d - q| {r.metrics['max_joint_error']:.4f} rad; per joint "
+            + " ".join(f"{j} {e:.4f}" for j, e in errors.items())
+        )
     for r in results.values():
         # The unmodelled payload loads the light wrist most; the big joints stay within 0.02 rad.
         e = {j: float(r.metrics[f"joint_error_{j}"]) for j in vx300s.ARM_JOINTS}  # type: ignore[arg-type]

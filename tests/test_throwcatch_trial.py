@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _throwcatch import converged_residual, trial
 
+from _throwcatch import converged_residual, trial
 from regrasp.experiments.throwcatch.config import ThrowSpec
 from regrasp.experiments.throwcatch.trial import run_trial
 
@@ -34,7 +34,9 @@ def test_the_camera_sees_the_object_only_while_it_is_nearly_still(first_throw) -
     speed = np.linalg.norm(np.stack([s["object_vx"], s["object_vy"], s["object_vz"]]), axis=0)
     k = np.searchsorted(s["t"], s["frame_t"] - 1e-9)
     assert speed[k].max() < 0.2, speed[k].max()
-    flying = (s["frame_t"] > first_throw.metrics["release_s"] + 0.03) & (s["frame_t"] < first_throw.metrics["apex_s"] - 0.03)  # type: ignore[operator]
+    flying = (s["frame_t"] > first_throw.metrics["release_s"] + 0.03) & (
+        s["frame_t"] < first_throw.metrics["apex_s"] - 0.03
+    )  # type: ignore[operator]
     assert not flying.any(), s["frame_t"][flying]
     # About 30 frames a second while at rest.
     rest = s["frame_t"] < first_throw.metrics["throw_start_s"]  # type: ignore[operator]
@@ -48,7 +50,9 @@ def test_the_controller_plans_from_the_cameras_noisy_start(first_throw) -> None:
     planned = np.array([s[f"plan_object_{a}"][0] for a in "xyz"])
     # The planned start is the mean of three noisy frames (1 mm each): close, not equal.
     assert 1e-6 < np.abs(planned - truth).max() < 0.004, planned - truth
-    noiseless = run_trial(trial(1, camera=trial(1).camera.model_copy(update={"position_noise": 0.0, "rotation_noise_deg": 0.0})), 3)
+    noiseless = run_trial(
+        trial(1, camera=trial(1).camera.model_copy(update={"position_noise": 0.0, "rotation_noise_deg": 0.0})), 3
+    )
     s2 = noiseless.series
     k0 = np.searchsorted(s2["t"], noiseless.metrics["throw_start_s"])
     truth = np.array([s2[f"object_{a}"][k0] for a in "xyz"])

@@ -12,8 +12,16 @@ from regrasp.plants import vx300s
 
 def test_primitive_collision_shapes_only() -> None:
     model = vx300s.load_model()
-    primitives = {int(t) for t in (mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_CAPSULE,
-                                   mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_SPHERE)}
+    primitives = {
+        int(t)
+        for t in (
+            mujoco.mjtGeom.mjGEOM_PLANE,
+            mujoco.mjtGeom.mjGEOM_BOX,
+            mujoco.mjtGeom.mjGEOM_CAPSULE,
+            mujoco.mjtGeom.mjGEOM_CYLINDER,
+            mujoco.mjtGeom.mjGEOM_SPHERE,
+        )
+    }
     assert set(model.geom_type.tolist()) <= primitives
     assert model.nmesh == 0
 
@@ -40,7 +48,9 @@ def test_gripper_closes_fast_enough_to_catch() -> None:
         assert steps < 200, "jaws still open after 0.2 s"
     close_time = steps * plant.timestep
     # Near the apex an object falls g t^2 / 2: 4.4 mm in 30 ms; the jaws must beat that.
-    print(f"\njaws close from {vx300s.GRIPPER_OPEN * 2000:.0f} mm to within 2 mm of {vx300s.GRIPPER_CLOSED * 2000:.0f} mm in {close_time * 1000:.0f} ms")
+    print(
+        f"\njaws close from {vx300s.GRIPPER_OPEN * 2000:.0f} mm to within 2 mm of {vx300s.GRIPPER_CLOSED * 2000:.0f} mm in {close_time * 1000:.0f} ms"
+    )
     assert close_time < 0.06
     for _ in range(100):
         plant.step(gravity, gripper=vx300s.GRIPPER_CLOSED)
@@ -72,5 +82,7 @@ def test_invdiscrete_makes_mj_inverse_match_the_integrator() -> None:
         return worst
 
     with_flag, without = mismatch(True), mismatch(False)
-    print(f"\nmax |qfrc_inverse - applied torque| over 50 steps: {with_flag:.1e} N m with invdiscrete, {without:.1e} without")
+    print(
+        f"\nmax |qfrc_inverse - applied torque| over 50 steps: {with_flag:.1e} N m with invdiscrete, {without:.1e} without"
+    )
     assert with_flag < 1e-6 < without

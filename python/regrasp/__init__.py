@@ -10,7 +10,7 @@ import os as _os
 if "MUJOCO_GL" not in _os.environ and not _os.environ.get("DISPLAY"):
     _os.environ["MUJOCO_GL"] = "egl"
 
-from regrasp._native import (  # noqa: E402
+from regrasp._native import (
     IkNotConverged,
     RegraspError,
     SingularConfiguration,
@@ -19,6 +19,6 @@ from regrasp._native import (  # noqa: E402
 )
 
 __all__ = ["IkNotConverged", "RegraspError", "SingularConfiguration", "UnreachableTask", "__version__"]
-from regrasp._native import PlanInfeasible  # noqa: E402
+from regrasp._native import PlanInfeasible
 
 __all__ += ["PlanInfeasible"]

@@ -1,10 +1,10 @@
 """The `regrasp` command line.
 
-    regrasp singularity                 where seed 000's rolling IK is singular (Fig. 13)
-    regrasp run inhand [options]        seed 000's 60 regraspings: Table 3, Figs. 6-8, 14
-    regrasp run scoop [options]         seed 004: Tables I and II and a map over (alpha, d)
-    regrasp sweep camera [options]      in-hand success against camera rate and latency
-    regrasp run throwcatch [options]    seed 001: throw, refine from the camera, catch at the apex
+regrasp singularity                 where seed 000's rolling IK is singular (Fig. 13)
+regrasp run inhand [options]        seed 000's 60 regraspings: Table 3, Figs. 6-8, 14
+regrasp run scoop [options]         seed 004: Tables I and II and a map over (alpha, d)
+regrasp sweep camera [options]      in-hand success against camera rate and latency
+regrasp run throwcatch [options]    seed 001: throw, refine from the camera, catch at the apex
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ import argparse
 import json
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 
 def _singularity(args: argparse.Namespace) -> int:
@@ -91,14 +91,19 @@ def _run_inhand(args: argparse.Namespace) -> int:
     if summary["failures"]:
         print("failures by phase: " + ", ".join(f"{k} {v}" for k, v in sorted(summary["failures"].items())))
     names = [s.name for s in experiment.settings]
-    figures = [*report.plot_e1(store, experiment, "E1" if "E1" in names else names[0]), report.plot_theta2(store, experiment)]
+    figures = [
+        *report.plot_e1(store, experiment, "E1" if "E1" in names else names[0]),
+        report.plot_theta2(store, experiment),
+    ]
     if args.video:
         from regrasp.experiments.inhand.campaign import paper_specs
 
         spec = paper_specs(experiment)[0]
         figures.append(report.render_video(spec.params, spec.seed, out / "trial_00000.mp4"))
-    print(f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
-          + ", ".join(p.name for p in figures))  # fmt: skip
+    print(
+        f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
+        + ", ".join(p.name for p in figures)
+    )
     return 0 if summary["trials"] == summary["expected_trials"] else 1
 
 
@@ -110,8 +115,9 @@ def _sweep_camera(args: argparse.Namespace) -> int:
     fps, latency = args.fps, args.latency
     n = len(fps) * len(latency) * len(experiment.objects) * len(experiment.settings) * experiment.repetitions
     print(f"Camera sweep of the in-hand regrasp: {len(fps)} rates x {len(latency)} latencies, {n} trials, in {out}")
-    store, summary = campaign.camera_sweep(experiment, out, fps=fps, latency=latency, workers=args.workers,
-                                           progress=not args.quiet)  # fmt: skip
+    store, summary = campaign.camera_sweep(
+        experiment, out, fps=fps, latency=latency, workers=args.workers, progress=not args.quiet
+    )
     header = ["fps", *[f"{lat * 1e3:g} ms" for lat in latency]]
     rows = []
     for f in fps:
@@ -133,11 +139,14 @@ def _run_scoop(args: argparse.Namespace) -> int:
     out = Path(args.out)
     seed = 0 if args.seed is None else args.seed
     n = len(campaign.specs(args.trials, args.map_trials, seed))
-    print(f"Scooping a thin card (seed 004): {n} trials ({args.trials} per setting, {args.map_trials} per map cell), "
-          f"seed {seed}, results in {out}")  # fmt: skip
+    print(
+        f"Scooping a thin card (seed 004): {n} trials ({args.trials} per setting, {args.map_trials} per map cell), "
+        f"seed {seed}, results in {out}"
+    )
     start = time.perf_counter()
-    _, summary = campaign.run(out, trials=args.trials, map_trials=args.map_trials, seed=seed, workers=args.workers,
-                              progress=not args.quiet)  # fmt: skip
+    _, summary = campaign.run(
+        out, trials=args.trials, map_trials=args.map_trials, seed=seed, workers=args.workers, progress=not args.quiet
+    )
     wall = time.perf_counter() - start
     _print_table("Table I: single digit, means over trials (paper in brackets)", *campaign.table1_rows(summary))
     _print_table("Table II: two digits, successes (paper)", *campaign.table2_rows(summary))
@@ -147,16 +156,28 @@ def _run_scoop(args: argparse.Namespace) -> int:
     if "map" in summary:
         m = summary["map"]
         header = ["alpha \\ d", *[f"{1e3 * d:.0f} mm" for d in m["d"]]]
-        rows = [[f"{a:.0f} deg", *["out of reach" if r is None else f"{100 * r:.0f}%" for r in row]]
-                for a, row in zip(m["alpha_deg"], m["success_rate"])]  # fmt: skip
+        rows = [
+            [f"{a:.0f} deg", *["out of reach" if r is None else f"{100 * r:.0f}%" for r in row]]
+            for a, row in zip(m["alpha_deg"], m["success_rate"])
+        ]
         _print_table("Success rate over (alpha, d)", header, rows)
         figures.append(report.plot_map(out, summary))
-    print(f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial over the pool). Files: {out}/summary.json, "
-          f"{out}/trials.csv, {out}/series/, " + ", ".join(p.name for p in figures))  # fmt: skip
+    print(
+        f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial over the pool). Files: {out}/summary.json, "
+        f"{out}/trials.csv, {out}/series/, " + ", ".join(p.name for p in figures)
+    )
     return 0
 
 
-_SHORT = {"drift_x": "dx", "short_z": "sz", "over_z": "oz", "rotation": "rot", "dropped": "drop", "grasp": "gr", "plan": "plan"}
+_SHORT = {
+    "drift_x": "dx",
+    "short_z": "sz",
+    "over_z": "oz",
+    "rotation": "rot",
+    "dropped": "drop",
+    "grasp": "gr",
+    "plan": "plan",
+}
 
 
 def _load_throwcatch(args: argparse.Namespace):
@@ -184,9 +205,11 @@ def _run_throwcatch(args: argparse.Namespace) -> int:
     experiment, text = _load_throwcatch(args)
     out = Path(args.out)
     n = campaign.expected_trials(experiment)
-    print(f"Throw and catch (seed 001): {len(experiment.objects)} objects, {experiment.refinement.iterations} "
-          f"refinement iterations, {experiment.evaluation_trials} evaluation throws each; {n} trials, "
-          f"seed {experiment.seed}, results in {out}")  # fmt: skip
+    print(
+        f"Throw and catch (seed 001): {len(experiment.objects)} objects, {experiment.refinement.iterations} "
+        f"refinement iterations, {experiment.evaluation_trials} evaluation throws each; {n} trials, "
+        f"seed {experiment.seed}, results in {out}"
+    )
     start = time.perf_counter()
     store = campaign.run(experiment, out, workers=args.workers, progress=not args.quiet, config_text=text)
     wall = time.perf_counter() - start
@@ -194,7 +217,10 @@ def _run_throwcatch(args: argparse.Namespace) -> int:
     iterations = experiment.refinement.iterations
     rows = []
     for name, o in summary["objects"].items():
-        marks = ["ok" if ok else _SHORT.get(f, f or "?") for ok, f in zip(o["success_per_iteration"], o["failure_per_iteration"])]
+        marks = [
+            "ok" if ok else _SHORT.get(f, f or "?")
+            for ok, f in zip(o["success_per_iteration"], o["failure_per_iteration"])
+        ]
         ev = o["evaluation"]
         rate = f"{100 * ev['success_rate']:.0f}% ({ev['successes']}/{ev['trials']})" if ev["trials"] else "-"
         rows.append([name, *marks, str(o["iterations_to_converge"] or "-"), rate])
@@ -216,15 +242,26 @@ def _run_throwcatch(args: argparse.Namespace) -> int:
             for model, d in models.items():
                 worst = max(d["per_joint"], key=lambda j: d["per_joint"][j])
                 rows.append([name, model, f"{d['max_joint_error']:.4f}", worst, "yes" if d["success"] else "no"])
-        _print_table("Computed-torque tracking of one throw, object in hand (the residual learned with the identified model)", header, rows)
+        _print_table(
+            "Computed-torque tracking of one throw, object in hand (the residual learned with the identified model)",
+            header,
+            rows,
+        )
     e = summary["identification"]["errors"]
-    print("identified model: torque error per joint (relative RMS) "
-          + " ".join(f"{x:.3f}" for x in e["torque_rel_rms"])
-          + f", H error {e['mass_matrix_rel']:.3f}, g error {e['gravity_rel']:.3f}")  # fmt: skip
-    figures = [*report.plot_trajectories(store, experiment), *report.plot_tracking(store, experiment),
-               report.plot_refinement(store, experiment, summary)]  # fmt: skip
-    print(f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
-          + ", ".join(p.name for p in figures))  # fmt: skip
+    print(
+        "identified model: torque error per joint (relative RMS) "
+        + " ".join(f"{x:.3f}" for x in e["torque_rel_rms"])
+        + f", H error {e['mass_matrix_rel']:.3f}, g error {e['gravity_rel']:.3f}"
+    )
+    figures = [
+        *report.plot_trajectories(store, experiment),
+        *report.plot_tracking(store, experiment),
+        report.plot_refinement(store, experiment, summary),
+    ]
+    print(
+        f"wall time {wall:.1f} s. Files: {out}/summary.json, {out}/trials.csv, {out}/series/, "
+        + ", ".join(p.name for p in figures)
+    )
     return 0 if summary["trials"] == summary["expected_trials"] else 1
 
 
@@ -238,7 +275,9 @@ def _common(p: argparse.ArgumentParser, out: str) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="regrasp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="regrasp", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("singularity", help="singular theta2 of seed 000's finger and a map of det A (Fig. 13)")
@@ -256,8 +295,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="runs/scoop", help="run directory (default: %(default)s); rerun to resume")
     p.add_argument("--seed", type=int, default=None, help="campaign seed (default 0)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
-    p.add_argument("--trials", type=int, default=30, help="trials per setting of Tables I and II (default: %(default)s)")
-    p.add_argument("--map-trials", type=int, default=10, help="trials per cell of the (alpha, d) map; 0: no map (default: %(default)s)")
+    p.add_argument(
+        "--trials", type=int, default=30, help="trials per setting of Tables I and II (default: %(default)s)"
+    )
+    p.add_argument(
+        "--map-trials",
+        type=int,
+        default=10,
+        help="trials per cell of the (alpha, d) map; 0: no map (default: %(default)s)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run_scoop)
 
@@ -267,7 +313,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
     p.add_argument("--config", default=None, help="TOML file replacing the objects, throw, camera, ...")
     p.add_argument("--iterations", type=int, default=None, help="refinement iterations per object (default 10)")
-    p.add_argument("--trials", type=int, default=None, help="evaluation throws per object after refinement (default 20)")
+    p.add_argument(
+        "--trials", type=int, default=None, help="evaluation throws per object after refinement (default 20)"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run_throwcatch)
 

@@ -400,7 +400,12 @@ def _consistent_fit(normal: Array, rhs: Array, start: Array, n: int, iterations:
     """Minimise ½ pᵀ normal p - rhsᵀ p over consistent p = π(θ) by Levenberg-Marquardt."""
     theta = np.concatenate(
         [
-            np.concatenate([_theta_from_link(start[13 * i : 13 * i + 10]), np.sqrt(np.maximum(start[13 * i + 10 : 13 * (i + 1)], 1e-8))])
+            np.concatenate(
+                [
+                    _theta_from_link(start[13 * i : 13 * i + 10]),
+                    np.sqrt(np.maximum(start[13 * i + 10 : 13 * (i + 1)], 1e-8)),
+                ]
+            )
             for i in range(n)
         ]
     )
@@ -419,7 +424,9 @@ def _consistent_fit(normal: Array, rhs: Array, start: Array, n: int, iterations:
             for i in range(n):
                 t = theta[13 * i : 13 * (i + 1)]
                 for k in range(13):
-                    jac[13 * i : 13 * (i + 1), 13 * i + k] = (_link_params(t + h * eye[k]) - _link_params(t - h * eye[k])) / (2 * h)
+                    jac[13 * i : 13 * (i + 1), 13 * i + k] = (
+                        _link_params(t + h * eye[k]) - _link_params(t - h * eye[k])
+                    ) / (2 * h)
             grad = jac.T @ (normal @ p - rhs)
             hess = jac.T @ normal @ jac
             while True:
@@ -458,7 +465,10 @@ def identification_error(truth: SerialChain, model: SerialChain, data: Excitatio
     tau_true = np.array([truth.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(data.q, data.qd, data.qdd)])
     tau_model = np.array([model.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(data.q, data.qd, data.qdd)])
     torque = np.sqrt(((tau_model - tau_true) ** 2).mean(axis=0)) / np.sqrt((tau_true**2).mean(axis=0))
-    h = [np.linalg.norm(model.mass_matrix(q) - truth.mass_matrix(q)) / np.linalg.norm(truth.mass_matrix(q)) for q in data.q]
+    h = [
+        np.linalg.norm(model.mass_matrix(q) - truth.mass_matrix(q)) / np.linalg.norm(truth.mass_matrix(q))
+        for q in data.q
+    ]
     g = [
         np.linalg.norm(model.gravity_forces(q) - truth.gravity_forces(q)) / np.linalg.norm(truth.gravity_forces(q))
         for q in data.q
@@ -495,8 +505,14 @@ def identify_on_plant(
     for k in range(passes):
         law = ComputedTorque(model, gains, 2.0 * np.sqrt(gains), TORQUE_LIMITS)
         reference = excitation_trajectory(
-            prior, center, duration=duration, dt=plant.timestep, base_frequency=0.2, max_speed=3.0,
-            amplitude=0.7, seed=seed + k,
+            prior,
+            center,
+            duration=duration,
+            dt=plant.timestep,
+            base_frequency=0.2,
+            max_speed=3.0,
+            amplitude=0.7,
+            seed=seed + k,
         )
         run = track(plant, law, reference, JointEncoders(seed=seed + 1000 + k))
         result = identify(prior, ExcitationData.from_tracking(run, half_window=30), ridge=ridge)

@@ -50,7 +50,8 @@ Faults
 from __future__ import annotations
 
 import warnings
-from typing import Callable, Literal, TypedDict
+from collections.abc import Callable
+from typing import Literal, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -212,8 +213,13 @@ class Loop:
         if trace_capacity < 0:
             raise ValueError(f"trace_capacity must be >= 0, got {trace_capacity}")
         if mode == "sim":
-            wall_only = {"spin_ns": spin_ns != 0, "fifo_priority": fifo_priority is not None,
-                         "cpu": cpu is not None, "lock_memory": lock_memory, "strict_realtime": strict_realtime}
+            wall_only = {
+                "spin_ns": spin_ns != 0,
+                "fifo_priority": fifo_priority is not None,
+                "cpu": cpu is not None,
+                "lock_memory": lock_memory,
+                "strict_realtime": strict_realtime,
+            }
             given = [name for name, set_ in wall_only.items() if set_]
             if given:
                 raise ValueError(f"{', '.join(given)} apply to mode='wall' only")

@@ -54,9 +54,7 @@ def det_at(finger: PlanarFinger, theta2: float, theta_f: float, theta1: float = 
     return finger.rolling_det(theta1, theta2, theta_obj)
 
 
-def det_map(
-    finger: PlanarFinger, theta2_deg: npt.ArrayLike, theta_f_deg: npt.ArrayLike
-) -> npt.NDArray[np.float64]:
+def det_map(finger: PlanarFinger, theta2_deg: npt.ArrayLike, theta_f_deg: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """det A (m) on the grid theta_F (rows) x theta2 (columns), both in degrees."""
     t2 = np.radians(np.asarray(theta2_deg, dtype=float))
     tf = np.radians(np.asarray(theta_f_deg, dtype=float))

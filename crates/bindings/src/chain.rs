@@ -81,9 +81,9 @@ pub fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Jo
     if obj.is_instance_of::<PyString>() {
         return Err(PyTypeError::new_err(format!("{name} must be a sequence of {n} floats, got a str")));
     }
-    let seq = obj
-        .cast::<PySequence>()
-        .map_err(|_| PyTypeError::new_err(format!("{name} must be a sequence of {n} floats, got {}", type_name(obj))))?;
+    let seq = obj.cast::<PySequence>().map_err(|_| {
+        PyTypeError::new_err(format!("{name} must be a sequence of {n} floats, got {}", type_name(obj)))
+    })?;
     let len = seq.len()?;
     if len != n {
         return Err(shape_error(name, n, &format!("({len},)")));
@@ -124,15 +124,19 @@ fn out_vector<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
 
-fn out_matrix<'py>(py: Python<'py>, rows: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Bound<'py, PyArray2<f64>> {
+fn out_matrix<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    f: impl Fn(usize, usize) -> f64,
+) -> Bound<'py, PyArray2<f64>> {
     PyArray2::from_owned_array(py, Array2::from_shape_fn((rows, cols), |(i, j)| f(i, j)))
 }
 
 // ---- building from MuJoCo's arrays ---------------------------------------------------
 
 fn item<'py>(d: &Bound<'py, PyDict>, group: &str, key: &str) -> PyResult<Bound<'py, PyAny>> {
-    d.get_item(key)?
-        .ok_or_else(|| PyValueError::new_err(format!("{group} is missing the entry {key:?}")))
+    d.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("{group} is missing the entry {key:?}")))
 }
 
 fn rows<const C: usize>(d: &Bound<'_, PyDict>, group: &str, key: &str, n: usize) -> PyResult<Vec<[f64; C]>> {
@@ -202,7 +206,10 @@ fn tree_from_dicts(
     let range = rows::<2>(joints, "joints", "range", nj)?;
     let limited: Vec<bool> = item(joints, "joints", "limited")?.extract()?;
     if limited.len() != nj {
-        return Err(PyValueError::new_err(format!("joints[\"limited\"] must have {nj} entries, got {}", limited.len())));
+        return Err(PyValueError::new_err(format!(
+            "joints[\"limited\"] must have {nj} entries, got {}",
+            limited.len()
+        )));
     }
     let armature = column(joints, "joints", "armature", nj)?;
     let damping = column(joints, "joints", "damping", nj)?;
@@ -211,8 +218,9 @@ fn tree_from_dicts(
     for i in 0..nj {
         joint_list.push(MjcfJoint {
             name: jnames[i].clone(),
-            kind: MjcfJointType::from_code(kind[i])
-                .ok_or_else(|| PyValueError::new_err(format!("joint {:?} has an unknown type code {}", jnames[i], kind[i])))?,
+            kind: MjcfJointType::from_code(kind[i]).ok_or_else(|| {
+                PyValueError::new_err(format!("joint {:?} has an unknown type code {}", jnames[i], kind[i]))
+            })?,
             body: index("joints", "body", body[i])?,
             pos: jpos[i],
             axis: axis[i],
@@ -239,12 +247,7 @@ fn tree_from_dicts(
         });
     }
     let g = vec3("gravity", gravity)?;
-    Ok(MjcfTree {
-        bodies: body_list,
-        joints: joint_list,
-        sites: site_list,
-        gravity: [g.x, g.y, g.z],
-    })
+    Ok(MjcfTree { bodies: body_list, joints: joint_list, sites: site_list, gravity: [g.x, g.y, g.z] })
 }
 
 // ---- the class -----------------------------------------------------------------------
@@ -324,10 +327,7 @@ impl PySerialChain {
     /// Names of the entries of :attr:`parameters`, ``"<joint>.<parameter>"``.
     #[getter]
     fn parameter_names(&self) -> Vec<String> {
-        self.joint_names
-            .iter()
-            .flat_map(|j| PARAMETER_NAMES.iter().map(move |p| format!("{j}.{p}")))
-            .collect()
+        self.joint_names.iter().flat_map(|j| PARAMETER_NAMES.iter().map(move |p| format!("{j}.{p}"))).collect()
     }
     /// The dynamic parameters (13 dof,): per link, in its joint frame, mass, first
     /// moment (3), inertia about the joint origin (xx, yy, zz, xy, xz, yz), armature,
@@ -341,9 +341,9 @@ impl PySerialChain {
     /// The same chain with other dynamic parameters (an identified model).
     fn with_parameters(&self, parameters: &Bound<'_, PyAny>) -> PyResult<Self> {
         let n = PARAMS_PER_LINK * self.chain.dof();
-        let a: PyArrayLike1<'_, f64, AllowTypeChange> = parameters
-            .extract()
-            .map_err(|_| PyTypeError::new_err(format!("parameters must be a 1-D float array, got {}", type_name(parameters))))?;
+        let a: PyArrayLike1<'_, f64, AllowTypeChange> = parameters.extract().map_err(|_| {
+            PyTypeError::new_err(format!("parameters must be a 1-D float array, got {}", type_name(parameters)))
+        })?;
         let v = a.as_array();
         if v.len() != n {
             return Err(PyValueError::new_err(format!("parameters must have shape ({n},), got ({},)", v.len())));
@@ -401,12 +401,7 @@ impl PySerialChain {
             Some(q) => self.q("q0", q)?,
             None => JointVector::zeros(),
         };
-        let options = IkOptions {
-            max_iterations,
-            tolerance,
-            damping,
-            max_step,
-        };
+        let options = IkOptions { max_iterations, tolerance, damping, max_step };
         let sol = pyresult(self.chain.ik(&pos, rot.as_ref(), &q0, &options))?;
         Ok(self.out(py, &sol.q))
     }
@@ -433,7 +428,8 @@ impl PySerialChain {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let tau = pyresult(dy::inverse_dynamics(&self.chain, &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
+        let tau =
+            pyresult(dy::inverse_dynamics(&self.chain, &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
         Ok(self.out(py, &tau))
     }
 

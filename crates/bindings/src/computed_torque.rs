@@ -34,10 +34,7 @@ impl PyComputedTorque {
             torque_limit: joint_vector("torque_limit", torque_limit, n)?,
             compensate_losses,
         };
-        Ok(Self {
-            inner: pyresult(ComputedTorque::new(chain, config))?,
-            model: model.unbind(),
-        })
+        Ok(Self { inner: pyresult(ComputedTorque::new(chain, config))?, model: model.unbind() })
     }
 
     /// The controller's model of the arm (H̃, C̃, g̃).
@@ -96,7 +93,11 @@ impl PyComputedTorque {
 }
 
 impl PyComputedTorque {
-    fn vector<'py>(&self, py: Python<'py>, v: &regrasp_kinematics::serial_chain::JointVector) -> Bound<'py, PyArray1<f64>> {
+    fn vector<'py>(
+        &self,
+        py: Python<'py>,
+        v: &regrasp_kinematics::serial_chain::JointVector,
+    ) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, &v.as_slice()[..self.inner.model().dof()])
     }
 

@@ -15,10 +15,7 @@ pub fn vector<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<SV
     let mut out = SVector::<f64, N>::zeros();
     if let Ok(array) = obj.cast::<PyArray1<f64>>() {
         if array.len() != N {
-            return Err(PyValueError::new_err(format!(
-                "{name} must have shape ({N},), got ({},)",
-                array.len()
-            )));
+            return Err(PyValueError::new_err(format!("{name} must have shape ({N},), got ({},)", array.len())));
         }
         // SAFETY: the GIL is held and the data is copied out before any Python code can
         // run, so nothing can mutate or free the array meanwhile. This skips numpy's
@@ -34,52 +31,33 @@ pub fn vector<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<SV
         return Ok(out);
     }
     if let Ok(array) = obj.cast::<PyArrayDyn<f64>>() {
-        return Err(PyValueError::new_err(format!(
-            "{name} must have shape ({N},), got {:?}",
-            array.shape()
-        )));
+        return Err(PyValueError::new_err(format!("{name} must have shape ({N},), got {:?}", array.shape())));
     }
     if obj.is_instance_of::<PyString>() {
-        return Err(PyTypeError::new_err(format!(
-            "{name} must be a sequence of {N} floats, got a str"
-        )));
+        return Err(PyTypeError::new_err(format!("{name} must be a sequence of {N} floats, got a str")));
     }
     let seq = obj.cast::<PySequence>().map_err(|_| {
-        PyTypeError::new_err(format!(
-            "{name} must be a sequence of {N} floats, got {}",
-            type_name(obj)
-        ))
+        PyTypeError::new_err(format!("{name} must be a sequence of {N} floats, got {}", type_name(obj)))
     })?;
     let len = seq.len()?;
     if len != N {
-        return Err(PyValueError::new_err(format!(
-            "{name} must have shape ({N},), got ({len},)"
-        )));
+        return Err(PyValueError::new_err(format!("{name} must have shape ({N},), got ({len},)")));
     }
     for (i, slot) in out.iter_mut().enumerate() {
         let item = seq.get_item(i)?;
-        *slot = item.extract::<f64>().map_err(|_| {
-            PyTypeError::new_err(format!(
-                "{name}[{i}] must be a float, got {}",
-                type_name(&item)
-            ))
-        })?;
+        *slot = item
+            .extract::<f64>()
+            .map_err(|_| PyTypeError::new_err(format!("{name}[{i}] must be a float, got {}", type_name(&item))))?;
     }
     Ok(out)
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "an object".to_owned())
+    obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "an object".to_owned())
 }
 
 /// A 1-D numpy array holding `v`.
-pub fn vector_to_py<'py, const N: usize>(
-    py: Python<'py>,
-    v: &SVector<f64, N>,
-) -> Bound<'py, PyArray1<f64>> {
+pub fn vector_to_py<'py, const N: usize>(py: Python<'py>, v: &SVector<f64, N>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())
 }
 

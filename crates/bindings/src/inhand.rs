@@ -24,9 +24,7 @@ fn trigger_from_str(name: &str) -> PyResult<CatchTrigger> {
     match name {
         "angle" => Ok(CatchTrigger::Angle),
         "predicted" => Ok(CatchTrigger::Predicted),
-        other => Err(PyValueError::new_err(format!(
-            "catch_trigger must be 'angle' or 'predicted', got {other:?}"
-        ))),
+        other => Err(PyValueError::new_err(format!("catch_trigger must be 'angle' or 'predicted', got {other:?}"))),
     }
 }
 

@@ -15,9 +15,7 @@ pub fn side_from_str(side: &str) -> PyResult<Side> {
     match side {
         "left" => Ok(Side::Left),
         "right" => Ok(Side::Right),
-        other => Err(PyValueError::new_err(format!(
-            "side must be 'left' or 'right', got {other:?}"
-        ))),
+        other => Err(PyValueError::new_err(format!("side must be 'left' or 'right', got {other:?}"))),
     }
 }
 
@@ -32,9 +30,7 @@ fn elbow_from_str(elbow: &str) -> PyResult<Elbow> {
     match elbow {
         "positive" => Ok(Elbow::Positive),
         "negative" => Ok(Elbow::Negative),
-        other => Err(PyValueError::new_err(format!(
-            "elbow must be 'positive' or 'negative', got {other:?}"
-        ))),
+        other => Err(PyValueError::new_err(format!("elbow must be 'positive' or 'negative', got {other:?}"))),
     }
 }
 
@@ -57,26 +53,15 @@ pub struct PyPlanarFinger {
 impl PyPlanarFinger {
     #[new]
     #[pyo3(signature = (l1, l2, tip_radius, base_offset, side, singular_tolerance = 1e-4))]
-    fn new(
-        l1: f64,
-        l2: f64,
-        tip_radius: f64,
-        base_offset: f64,
-        side: &str,
-        singular_tolerance: f64,
-    ) -> PyResult<Self> {
+    fn new(l1: f64, l2: f64, tip_radius: f64, base_offset: f64, side: &str, singular_tolerance: f64) -> PyResult<Self> {
         let finger = pyresult(kin::PlanarFinger::new(l1, l2, tip_radius, base_offset, side_from_str(side)?))?;
-        Ok(Self {
-            inner: pyresult(finger.with_singular_tolerance(singular_tolerance))?,
-        })
+        Ok(Self { inner: pyresult(finger.with_singular_tolerance(singular_tolerance))? })
     }
 
     /// The finger of seed 000, section 4.1: L1 = 0.0635, L2 = 0.0365, r = 0.0085, d = 0.045 m.
     #[classmethod]
     fn paper(_cls: &Bound<'_, PyType>, side: &str) -> PyResult<Self> {
-        Ok(Self {
-            inner: kin::PlanarFinger::paper(side_from_str(side)?),
-        })
+        Ok(Self { inner: kin::PlanarFinger::paper(side_from_str(side)?) })
     }
 
     #[getter]
@@ -241,4 +226,3 @@ impl PyPlanarFinger {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlanarFinger>()
 }
-

@@ -30,12 +30,7 @@ create_exception!(
     TaskFault,
     "A delay line's stale-data watchdog fired: nothing fresh for longer than its limit."
 );
-create_exception!(
-    regrasp,
-    LoopFaulted,
-    RegraspError,
-    "The loop made a safe stop earlier and does not run again."
-);
+create_exception!(regrasp, LoopFaulted, RegraspError, "The loop made a safe stop earlier and does not run again.");
 create_exception!(
     regrasp,
     StopLoop,
@@ -75,9 +70,9 @@ fn policy_from(policy: &str, max_consecutive: u32) -> PyResult<OverrunPolicy> {
         "hold" => Ok(OverrunPolicy::HoldLast),
         "skip" => Ok(OverrunPolicy::SkipNext),
         "fault" => Ok(OverrunPolicy::Fault { max_consecutive }),
-        other => Err(PyValueError::new_err(format!(
-            "policy must be 'record', 'hold', 'skip' or 'fault', got {other:?}"
-        ))),
+        other => {
+            Err(PyValueError::new_err(format!("policy must be 'record', 'hold', 'skip' or 'fault', got {other:?}")))
+        }
     }
 }
 
@@ -135,21 +130,13 @@ fn outcome_of(py: Python<'_>, err: PyErr, who: &str, raised: &RefCell<Raised>) -
     }
     let mut r = raised.borrow_mut();
     if err.is_instance_of::<TaskFault>(py) {
-        let kind = err
-            .get_type(py)
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "TaskFault".into());
-        r.fault_message
-            .get_or_insert_with(|| format!("{who} raised {kind}: {}", err.value(py)));
+        let kind = err.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "TaskFault".into());
+        r.fault_message.get_or_insert_with(|| format!("{who} raised {kind}: {}", err.value(py)));
         TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_TASK_FAULT })
     } else {
-        r.fault_message
-            .get_or_insert_with(|| format!("{who} raised {}", err.value(py)));
+        r.fault_message.get_or_insert_with(|| format!("{who} raised {}", err.value(py)));
         r.error.get_or_insert(err);
-        TaskOutcome::Fault(RtloopError::TaskFailed {
-            code: CODE_PYTHON_ERROR,
-        })
+        TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR })
     }
 }
 
@@ -169,9 +156,7 @@ struct PyTask<'py, 'a> {
 impl Task for PyTask<'_, '_> {
     fn run(&mut self, t_ns: u64, period: Period) -> TaskOutcome {
         if self.raised.borrow().error.is_some() {
-            return TaskOutcome::Fault(RtloopError::TaskFailed {
-                code: CODE_PYTHON_ERROR,
-            });
+            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
         }
         match self.callback.call1((t_ns, period.elapsed_ns)) {
             Ok(command) => {
@@ -225,9 +210,7 @@ impl Plant for PyPlant<'_, '_> {
             return TaskOutcome::Continue;
         };
         if self.raised.borrow().error.is_some() {
-            return TaskOutcome::Fault(RtloopError::TaskFailed {
-                code: CODE_PYTHON_ERROR,
-            });
+            return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
         }
         match plant.call1((from_ns, to_ns)) {
             Ok(_) => TaskOutcome::Continue,
@@ -304,10 +287,7 @@ impl Clock for DetachedWall<'_, '_> {
         let woke = self.py.detach(|| clock.wait_until(t_ns));
         if let Err(e) = self.py.check_signals() {
             self.raised.borrow_mut().error.get_or_insert(e);
-            return Err(RtloopError::Clock {
-                call: "waiting (interrupted by a Python signal)",
-                errno: EINTR,
-            });
+            return Err(RtloopError::Clock { call: "waiting (interrupted by a Python signal)", errno: EINTR });
         }
         woke
     }
@@ -365,24 +345,14 @@ impl PyRtLoop {
             "sim" => ClockKind::Sim(SimClock::new()),
             "wall" => ClockKind::Wall(Box::new(WallClock::new(WallConfig {
                 spin_ns,
-                realtime: RealtimeRequest {
-                    fifo_priority,
-                    cpu,
-                    lock_memory,
-                },
+                realtime: RealtimeRequest { fifo_priority, cpu, lock_memory },
                 strict: strict_realtime,
             }))),
             other => {
-                return Err(PyValueError::new_err(format!(
-                    "mode must be 'sim' or 'wall', got {other:?}"
-                )));
+                return Err(PyValueError::new_err(format!("mode must be 'sim' or 'wall', got {other:?}")));
             }
         };
-        let inner = pyresult(Loop::new(LoopConfig {
-            max_tasks,
-            trace_capacity,
-            measure_host_compute,
-        }))?;
+        let inner = pyresult(Loop::new(LoopConfig { max_tasks, trace_capacity, measure_host_compute }))?;
         Ok(Self {
             inner,
             clock,
@@ -424,9 +394,7 @@ impl PyRtLoop {
             return Err(PyValueError::new_err(format!("a task named '{name}' exists already")));
         }
         if !callback.is_callable() {
-            return Err(PyTypeError::new_err(format!(
-                "callback of task '{name}' must be callable"
-            )));
+            return Err(PyTypeError::new_err(format!("callback of task '{name}' must be callable")));
         }
         let rate = match (rate_hz, period_ns) {
             (Some(hz), None) => pyresult(Rate::from_hz_f64(hz))?,
@@ -463,11 +431,7 @@ impl PyRtLoop {
         let index = pyresult(self.inner.add_task(spec))?;
         self.commands.bind(py).append(py.None())?;
         self.names.push(name.clone());
-        self.tasks.push(TaskEntry {
-            name,
-            callback: callback.unbind(),
-            virtual_compute: virtual_callable,
-        });
+        self.tasks.push(TaskEntry { name, callback: callback.unbind(), virtual_compute: virtual_callable });
         Ok(index)
     }
 
@@ -497,21 +461,11 @@ impl PyRtLoop {
             })
             .collect();
         let mut task_refs: Vec<&mut dyn Task> = py_tasks.iter_mut().map(|t| t as &mut dyn Task).collect();
-        let mut py_plant = PyPlant {
-            py,
-            plant,
-            on_fault,
-            names: &self.names,
-            raised: &raised,
-        };
+        let mut py_plant = PyPlant { py, plant, on_fault, names: &self.names, raised: &raised };
         let summary = match &mut self.clock {
             ClockKind::Sim(clock) => self.inner.run(clock, duration_ns, &mut py_plant, &mut task_refs),
             ClockKind::Wall(clock) => {
-                let mut clock = DetachedWall {
-                    py,
-                    clock,
-                    raised: &raised,
-                };
+                let mut clock = DetachedWall { py, clock, raised: &raised };
                 self.inner.run(&mut clock, duration_ns, &mut py_plant, &mut task_refs)
             }
         };
@@ -542,10 +496,7 @@ impl PyRtLoop {
     /// The safe stop the loop made, as a dict, or None.
     #[getter]
     fn fault<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.inner
-            .fault()
-            .map(|f| fault_dict(py, f, &self.names, self.fault_message.as_deref()))
-            .transpose()
+        self.inner.fault().map(|f| fault_dict(py, f, &self.names, self.fault_message.as_deref())).transpose()
     }
 
     #[getter]
@@ -588,10 +539,7 @@ impl PyRtLoop {
         d.set_item("wakeup_ns", distribution_dict(py, self.inner.wakeup())?)?;
         let tasks = PyDict::new(py);
         for (i, name) in self.names.iter().enumerate() {
-            let (spec, st) = (
-                self.inner.spec(i).expect("index < task count"),
-                self.inner.stats(i).expect("index"),
-            );
+            let (spec, st) = (self.inner.spec(i).expect("index < task count"), self.inner.stats(i).expect("index"));
             let t = PyDict::new(py);
             t.set_item("rate_hz", spec.rate.hz())?;
             t.set_item("period_ns", spec.rate.nominal_period_ns())?;
@@ -624,15 +572,9 @@ impl PyRtLoop {
         d.set_item("flags", PyArray1::from_iter(py, events.iter().map(|e| e.flags)))?;
         d.set_item("task", PyArray1::from_iter(py, events.iter().map(|e| e.task)))?;
         d.set_item("missed", PyArray1::from_iter(py, events.iter().map(|e| e.missed)))?;
-        d.set_item(
-            "release_ns",
-            PyArray1::from_iter(py, events.iter().map(|e| e.release_ns)),
-        )?;
+        d.set_item("release_ns", PyArray1::from_iter(py, events.iter().map(|e| e.release_ns)))?;
         d.set_item("start_ns", PyArray1::from_iter(py, events.iter().map(|e| e.start_ns)))?;
-        d.set_item(
-            "compute_ns",
-            PyArray1::from_iter(py, events.iter().map(|e| e.compute_ns)),
-        )?;
+        d.set_item("compute_ns", PyArray1::from_iter(py, events.iter().map(|e| e.compute_ns)))?;
         Ok(d)
     }
 }
@@ -653,10 +595,7 @@ fn with_values<T>(obj: &Bound<'_, PyAny>, f: impl FnOnce(&[f64]) -> PyResult<T>)
     }
     if let Ok(array) = obj.cast::<numpy::PyUntypedArray>() {
         if array.ndim() != 1 {
-            return Err(PyValueError::new_err(format!(
-                "values must be 1-D, got shape {:?}",
-                array.shape()
-            )));
+            return Err(PyValueError::new_err(format!("values must be 1-D, got shape {:?}", array.shape())));
         }
     }
     if obj.is_instance_of::<PyString>() {
@@ -741,11 +680,7 @@ fn rtloop_reference_loop<'py>(
     cpu: Option<usize>,
     lock_memory: bool,
 ) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyDict>)> {
-    let request = RealtimeRequest {
-        fifo_priority,
-        cpu,
-        lock_memory,
-    };
+    let request = RealtimeRequest { fifo_priority, cpu, lock_memory };
     let mut latencies = vec![0u64; count];
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
     let (wakeups, status) = pyresult(result)?;

@@ -68,10 +68,7 @@ type PosePy<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
 
 fn pose_to_py<'py>(py: Python<'py>, pose: &Isometry3<f64>) -> PosePy<'py> {
     let q = pose.rotation.quaternion();
-    (
-        PyArray1::from_slice(py, pose.translation.vector.as_slice()),
-        PyArray1::from_slice(py, &[q.w, q.i, q.j, q.k]),
-    )
+    (PyArray1::from_slice(py, pose.translation.vector.as_slice()), PyArray1::from_slice(py, &[q.w, q.i, q.j, q.k]))
 }
 
 fn rows<'py>(py: Python<'py>, n: usize, cols: usize, f: impl Fn(usize, usize) -> f64) -> Bound<'py, PyArray2<f64>> {
@@ -79,7 +76,12 @@ fn rows<'py>(py: Python<'py>, n: usize, cols: usize, f: impl Fn(usize, usize) ->
 }
 
 /// The plan and its trajectories as arrays, every sample of plan time.
-fn plan_to_py<'py>(py: Python<'py>, trajectory: &ThrowCatchTrajectory, plan: &JointPlan, dof: usize) -> PyResult<Bound<'py, PyDict>> {
+fn plan_to_py<'py>(
+    py: Python<'py>,
+    trajectory: &ThrowCatchTrajectory,
+    plan: &JointPlan,
+    dof: usize,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let s = plan.samples();
     let n = s.len();
@@ -375,7 +377,10 @@ impl PyThrowCatchController {
     /// planned apex, once one came.
     #[getter]
     #[allow(clippy::type_complexity)]
-    fn apex_estimate<'py>(&self, py: Python<'py>) -> Option<(i64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn apex_estimate<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Option<(i64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
         self.inner.apex_estimate().map(|e| {
             let (p, q) = pose_to_py(py, &e.pose);
             (e.t_ns, p, q)
@@ -437,7 +442,6 @@ fn refine_residual(
     let out = pyresult(r.updated(&e, &options).map_err(ThrowCatchError::from))?;
     Ok((out.x, out.z, out.pitch))
 }
-
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PlanInfeasible", m.py().get_type::<PlanInfeasible>())?;

@@ -13,7 +13,9 @@
 use nalgebra::{Vector2, Vector4};
 use regrasp_control::inhand::{HandJoints, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate};
 use regrasp_kinematics::{PlanarFinger, Side};
-use regrasp_rtloop::{Loop, LoopConfig, OverrunPolicy, Period, Rate, Task, TaskOutcome, TaskSpec, Verdict, WallClock, WallConfig};
+use regrasp_rtloop::{
+    Loop, LoopConfig, OverrunPolicy, Period, Rate, Task, TaskOutcome, TaskSpec, Verdict, WallClock, WallConfig,
+};
 
 /// What a robot driver gives the controller: encoder readings, the newest camera
 /// estimate, and a place to put torques.
@@ -97,16 +99,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut control = Control { controller, hand: &mut hand, pending: HandJoints::zeros(), started: false, errors: 0 };
 
     let mut lp = Loop::new(LoopConfig::default())?;
-    lp.add_task(
-        TaskSpec::new("control", Rate::from_hz(1000)?)
-            .budget_ns(500_000)
-            .policy(OverrunPolicy::LIBFRANKA),
-    )?;
+    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000)?).budget_ns(500_000).policy(OverrunPolicy::LIBFRANKA))?;
     let mut clock = WallClock::new(WallConfig::default());
     let summary = lp.run(&mut clock, 300_000_000, &mut (), &mut [&mut control])?;
     let stats = lp.stats(0).expect("one task");
     let starts = control.controller.diagnostics().phase_start_ns;
-    println!("stop: {:?} after {} runs; phase {:?}; phase starts (ns) {:?}", summary.stop, stats.runs, control.controller.phase(), starts);
+    println!(
+        "stop: {:?} after {} runs; phase {:?}; phase starts (ns) {:?}",
+        summary.stop,
+        stats.runs,
+        control.controller.phase(),
+        starts
+    );
     println!(
         "wake-up latency p50 {} us, p99 {} us, max {} us; compute p99 {} us; overruns {}, late wake-ups {}",
         stats.latency.quantile(0.5) / 1000,

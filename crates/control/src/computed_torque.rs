@@ -78,11 +78,7 @@ impl ComputedTorque {
                 ("torque_limit", config.torque_limit[i], config.torque_limit[i] > 0.0, "> 0"),
             ] {
                 if !ok {
-                    return Err(DynamicsError::InvalidParameter {
-                        name,
-                        value,
-                        requirement,
-                    });
+                    return Err(DynamicsError::InvalidParameter { name, value, requirement });
                 }
             }
         }
@@ -115,8 +111,8 @@ impl ComputedTorque {
         let mut unclipped = inverse_dynamics_unchecked(m, &state.q, &state.qd, &y);
         if !c.compensate_losses {
             for (i, link) in m.links().iter().enumerate() {
-                unclipped[i] -= link.joint.damping * state.qd[i]
-                    + link.joint.friction * crate::dynamics::coulomb_sign(state.qd[i]);
+                unclipped[i] -=
+                    link.joint.damping * state.qd[i] + link.joint.friction * crate::dynamics::coulomb_sign(state.qd[i]);
             }
         }
         let mut torque = JointVector::zeros();
@@ -128,10 +124,6 @@ impl ComputedTorque {
                 saturated |= 1 << i;
             }
         }
-        Ok(TorqueCommand {
-            torque,
-            unclipped,
-            saturated,
-        })
+        Ok(TorqueCommand { torque, unclipped, saturated })
     }
 }

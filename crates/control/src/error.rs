@@ -8,11 +8,7 @@ use regrasp_kinematics::KinematicsError;
 pub enum ControlError {
     /// A configuration value is outside its allowed range.
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidConfig {
-        name: &'static str,
-        value: f64,
-        requirement: &'static str,
-    },
+    InvalidConfig { name: &'static str, value: f64, requirement: &'static str },
     /// A measurement is NaN or infinite.
     #[error("measurement {name} must be finite, got {value}")]
     NonFiniteMeasurement { name: &'static str, value: f64 },
@@ -60,9 +56,5 @@ pub fn non_negative(name: &'static str, value: f64) -> Result<f64> {
 /// A measurement that must be finite.
 #[inline]
 pub fn measured(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ControlError::NonFiniteMeasurement { name, value })
-    }
+    if value.is_finite() { Ok(value) } else { Err(ControlError::NonFiniteMeasurement { name, value }) }
 }

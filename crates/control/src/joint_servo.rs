@@ -42,11 +42,7 @@ pub struct JointServo<const N: usize> {
 
 impl<const N: usize> JointServo<N> {
     pub fn new(gains: ServoGains) -> Result<Self> {
-        Ok(Self {
-            gains: gains.validated()?,
-            reference: SVector::zeros(),
-            reference_rate: SVector::zeros(),
-        })
+        Ok(Self { gains: gains.validated()?, reference: SVector::zeros(), reference_rate: SVector::zeros() })
     }
 
     pub fn gains(&self) -> &ServoGains {

@@ -46,17 +46,23 @@ fn with_the_true_model_the_loop_is_linear() {
     let chain = arm();
     let law = ComputedTorque::new(chain, config(1e6)).unwrap();
     let state = JointState { q: jv(&[0.1, -0.3, 0.4, 0.2]), qd: jv(&[0.5, -1.0, 0.7, 2.0]) };
-    let reference = JointReference { q: jv(&[0.2, -0.2, 0.3, 0.1]), qd: jv(&[0.4, -0.8, 0.9, 1.5]), qdd: jv(&[1.0, -2.0, 3.0, -4.0]) };
+    let reference = JointReference {
+        q: jv(&[0.2, -0.2, 0.3, 0.1]),
+        qd: jv(&[0.4, -0.8, 0.9, 1.5]),
+        qdd: jv(&[1.0, -2.0, 3.0, -4.0]),
+    };
     let cmd = law.update(&state, &reference).unwrap();
     assert_eq!(cmd.saturated, 0);
     // Forward dynamics of the plant: H qdd = u - bias - losses.
     let h = mass_matrix(&chain, &state.q).unwrap().fixed_view::<4, 4>(0, 0).into_owned();
-    let rhs = (cmd.torque - bias_forces(&chain, &state.q, &state.qd).unwrap() - joint_losses(&chain, &state.qd).unwrap())
-        .fixed_rows::<4>(0)
-        .into_owned();
+    let rhs =
+        (cmd.torque - bias_forces(&chain, &state.q, &state.qd).unwrap() - joint_losses(&chain, &state.qd).unwrap())
+            .fixed_rows::<4>(0)
+            .into_owned();
     let qdd = h.cholesky().unwrap().solve(&rhs);
     let c = config(1e6);
-    let expected = reference.qdd + c.kd.component_mul(&(reference.qd - state.qd)) + c.kp.component_mul(&(reference.q - state.q));
+    let expected =
+        reference.qdd + c.kd.component_mul(&(reference.qd - state.qd)) + c.kp.component_mul(&(reference.q - state.q));
     for i in 0..4 {
         assert!((qdd[i] - expected[i]).abs() < 1e-9, "joint {i}: {} vs {}", qdd[i], expected[i]);
     }

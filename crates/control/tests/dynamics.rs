@@ -20,7 +20,11 @@ fn random_chain(kinds: &[bool], seeds: &[[f64; 12]]) -> SerialChain {
                 kind: if prismatic { JointKind::Prismatic } else { JointKind::Revolute },
                 rotation: Rotation3::from_euler_angles(s[0], s[1], s[2]).into_inner(),
                 translation: Vector3::new(s[3], s[4], s[5]) * 0.3,
-                inertia: LinkInertia::from_com(0.5 + s[6].abs(), &(Vector3::new(s[9], s[10], s[11]) * 0.1), &inertia_com),
+                inertia: LinkInertia::from_com(
+                    0.5 + s[6].abs(),
+                    &(Vector3::new(s[9], s[10], s[11]) * 0.1),
+                    &inertia_com,
+                ),
                 joint: JointParameters {
                     armature: 0.01 + 0.1 * s[7].abs(),
                     damping: 0.5 * s[8].abs(),

@@ -1,12 +1,11 @@
 //! RNEA, the mass matrix, the regressor, the Jacobians, IK and one computed-torque step
 //! never touch the heap: counted by a per-thread global allocator wrapper.
 
-
-use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 use nalgebra::{Matrix3, Vector3};
 use regrasp_control::computed_torque::*;
 use regrasp_control::dynamics::*;
 use regrasp_kinematics::serial_chain::*;
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -24,7 +23,9 @@ fn control_tick_calls_do_not_allocate() {
     let links: Vec<Link> = (0..6)
         .map(|i| link([0.1, 0.0, 0.1 * i as f64], if i == 2 { JointKind::Prismatic } else { JointKind::Revolute }))
         .collect();
-    let chain = SerialChain::new(&links, Matrix3::identity(), Vector3::new(0.1, 0.0, 0.0), Vector3::new(0.0, 0.0, -9.81)).unwrap();
+    let chain =
+        SerialChain::new(&links, Matrix3::identity(), Vector3::new(0.1, 0.0, 0.0), Vector3::new(0.0, 0.0, -9.81))
+            .unwrap();
     let config = ComputedTorqueConfig {
         kp: JointVector::repeat(100.0),
         kd: JointVector::repeat(20.0),
@@ -45,10 +46,14 @@ fn control_tick_calls_do_not_allocate() {
         let (p, r) = chain.forward_kinematics(&q).unwrap();
         let ik = chain.ik(&p, Some(&r), &(q * 0.99), &IkOptions::default());
         let err = rnea(&chain, &JointVector::repeat(f64::NAN), &qd, &qd).is_err();
-        let cmd = law
-            .update(&JointState { q, qd }, &JointReference { q, qd, qdd: qd })
-            .unwrap();
-        sink += tau[0] + h[(1, 1)] + y[(0, 0)] + j[(0, 0)] + jd[0] + cmd.torque[0] + err as u8 as f64
+        let cmd = law.update(&JointState { q, qd }, &JointReference { q, qd, qdd: qd }).unwrap();
+        sink += tau[0]
+            + h[(1, 1)]
+            + y[(0, 0)]
+            + j[(0, 0)]
+            + jd[0]
+            + cmd.torque[0]
+            + err as u8 as f64
             + ik.map(|s| s.q[0]).unwrap_or(0.0);
     }
     let after = allocations_on_this_thread();

@@ -2,7 +2,9 @@
 //! per-thread counting allocator of regrasp-rtloop.
 
 use nalgebra::{Vector2, Vector4};
-use regrasp_control::inhand::{CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
+use regrasp_control::inhand::{
+    CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
+};
 use regrasp_kinematics::{PlanarFinger, Side};
 use regrasp_rtloop::alloc_counter::{CountingAllocator, count_allocations};
 

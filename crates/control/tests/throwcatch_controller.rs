@@ -118,14 +118,18 @@ fn start_and_apex_estimates_and_the_throw_error() {
     // An object that came 6 mm short and 2 mm forward, turned 1 deg about y.
     let f = *c.trajectory().unwrap().frame();
     let miss = iso(f.to_world(0.002, 0.0, -0.006), f.rotation_about_y(0.0175));
-    let r = run(ThrowCatchConfig::default(), Isometry3::from_parts(miss.translation, nalgebra::UnitQuaternion::identity()));
+    let r =
+        run(ThrowCatchConfig::default(), Isometry3::from_parts(miss.translation, nalgebra::UnitQuaternion::identity()));
     let e = r.controller.throw_error().unwrap();
     assert!((e.translation - Vector3::new(-0.002, 0.0, 0.006)).norm() < 1e-9, "{}", e.translation);
     let turned = Isometry3::from_parts(nalgebra::Translation3::identity(), miss.rotation);
     // A rotation about the world y axis through the origin also moves the apex; compose it
     // about the apex instead.
     let apex_pose = r.controller.trajectory().unwrap().desired_apex();
-    let about_apex = Isometry3::from_parts(nalgebra::Translation3::from(apex_pose.translation.vector), nalgebra::UnitQuaternion::identity());
+    let about_apex = Isometry3::from_parts(
+        nalgebra::Translation3::from(apex_pose.translation.vector),
+        nalgebra::UnitQuaternion::identity(),
+    );
     let r = run(ThrowCatchConfig::default(), about_apex * turned * about_apex.inverse());
     let e = r.controller.throw_error().unwrap();
     assert!((e.pitch + 0.0175).abs() < 1e-9 && e.translation.norm() < 1e-9, "{} {}", e.pitch, e.translation);

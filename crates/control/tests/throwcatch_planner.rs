@@ -141,7 +141,12 @@ fn plan_with(config: ThrowCatchConfig, release: Option<Vector3<f64>>) -> Result<
 #[test]
 fn infeasible_throws_are_refused_with_the_reason() {
     let base = ThrowCatchConfig::default();
-    let strong = ThrowCatchConfig { torque_limit: JointVector::repeat(1e6), max_joint_speed: 1e6, singular_threshold: 1e-12, ..base };
+    let strong = ThrowCatchConfig {
+        torque_limit: JointVector::repeat(1e6),
+        max_joint_speed: 1e6,
+        singular_threshold: 1e-12,
+        ..base
+    };
     let far = plan_with(strong, Some(Vector3::new(0.9, 0.0, 0.2))).unwrap_err();
     assert!(matches!(far, ThrowCatchError::Unreachable { .. }), "{far}");
     assert!(far.to_string().contains("out of reach"), "{far}");

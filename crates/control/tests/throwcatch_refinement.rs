@@ -51,10 +51,12 @@ fn short_drifting_and_turning_throws_read_in_the_throw_frame() {
     let drift = iso(apex().translation.vector + Vector3::new(0.003, 0.0, 0.0), apex().rotation);
     let e = ThrowError::new(&start(), &drift, &start(), &apex(), &f);
     assert!((e.translation - Vector3::new(-0.003, 0.0, 0.0)).norm() < 1e-12);
-    let turned = iso(apex().translation.vector, UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.035) * apex().rotation);
+    let turned =
+        iso(apex().translation.vector, UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.035) * apex().rotation);
     let e = ThrowError::new(&start(), &turned, &start(), &apex(), &f);
     assert!((e.pitch + 0.035).abs() < 1e-12 && e.translation.norm() < 1e-12 && e.off_axis_rotation < 1e-12);
-    let rolled = iso(apex().translation.vector, UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.02) * apex().rotation);
+    let rolled =
+        iso(apex().translation.vector, UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.02) * apex().rotation);
     let e = ThrowError::new(&start(), &rolled, &start(), &apex(), &f);
     assert!((e.off_axis_rotation - 0.02).abs() < 1e-12 && e.pitch.abs() < 1e-12);
     let c = e.correctable();
@@ -110,5 +112,7 @@ fn a_vertical_jaw_axis_has_no_throw_frame() {
     let e = ThrowFrame::new(&Vector3::z(), &Vector3::new(0.0, 0.0, -9.81)).unwrap_err();
     assert!(e.to_string().contains("jaw axis"), "{e}");
     let f = ThrowFrame::new(&Vector3::new(0.1, 1.0, 0.05), &Vector3::new(0.0, 0.0, -9.81)).unwrap();
-    assert!((f.x.dot(&f.y)).abs() < 1e-15 && (f.y.dot(&f.z)).abs() < 1e-15 && f.rotation().matrix().determinant() > 0.999);
+    assert!(
+        (f.x.dot(&f.y)).abs() < 1e-15 && (f.y.dot(&f.z)).abs() < 1e-15 && f.rotation().matrix().determinant() > 0.999
+    );
 }

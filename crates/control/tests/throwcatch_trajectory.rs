@@ -151,7 +151,8 @@ fn end_effector_rates_are_the_derivatives_of_its_poses() {
         }
         let (lo, mid, hi) = (tr.end_effector(t - h), tr.end_effector(t), tr.end_effector(t + h));
         let v = (hi.pose.translation.vector - lo.pose.translation.vector) / (2.0 * h);
-        let w = rotation_vector(&(hi.pose.rotation * lo.pose.rotation.inverse()).to_rotation_matrix().into_inner()) / (2.0 * h);
+        let w = rotation_vector(&(hi.pose.rotation * lo.pose.rotation.inverse()).to_rotation_matrix().into_inner())
+            / (2.0 * h);
         let a = (hi.linear_velocity - lo.linear_velocity) / (2.0 * h);
         let al = (hi.angular_velocity - lo.angular_velocity) / (2.0 * h);
         worst_v = worst_v.max((v - mid.linear_velocity).norm()).max((w - mid.angular_velocity).norm());

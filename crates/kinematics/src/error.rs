@@ -8,11 +8,7 @@
 pub enum KinematicsError {
     /// A parameter is finite but outside its allowed range (a non-positive length, say).
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidParameter {
-        name: &'static str,
-        value: f64,
-        requirement: &'static str,
-    },
+    InvalidParameter { name: &'static str, value: f64, requirement: &'static str },
     /// An input is NaN or infinite.
     #[error("{name} must be finite, got {value}")]
     NonFinite { name: &'static str, value: f64 },
@@ -22,24 +18,13 @@ pub enum KinematicsError {
          (theta2 = {theta2} rad, theta_f = {theta_f} rad)",
         det_abs = det.abs()
     )]
-    Singular {
-        det: f64,
-        tolerance: f64,
-        theta2: f64,
-        theta_f: f64,
-    },
+    Singular { det: f64, tolerance: f64, theta2: f64, theta_f: f64 },
     /// A Cartesian target lies outside the annulus the two links can reach.
     #[error(
         "target ({x}, {y}) m is out of reach: its distance {distance} m from the finger base \
          is outside [{min_reach}, {max_reach}] m"
     )]
-    Unreachable {
-        x: f64,
-        y: f64,
-        distance: f64,
-        min_reach: f64,
-        max_reach: f64,
-    },
+    Unreachable { x: f64, y: f64, distance: f64, min_reach: f64, max_reach: f64 },
 }
 
 /// Result alias of this crate.
@@ -48,24 +33,12 @@ pub type Result<T> = core::result::Result<T, KinematicsError>;
 /// `value` if it is finite, otherwise a [`KinematicsError::NonFinite`] naming it.
 #[inline]
 pub fn finite(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(KinematicsError::NonFinite { name, value })
-    }
+    if value.is_finite() { Ok(value) } else { Err(KinematicsError::NonFinite { name, value }) }
 }
 
 /// `value` if it is finite and strictly positive.
 #[inline]
 pub fn positive(name: &'static str, value: f64) -> Result<f64> {
     finite(name, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(KinematicsError::InvalidParameter {
-            name,
-            value,
-            requirement: "> 0",
-        })
-    }
+    if value > 0.0 { Ok(value) } else { Err(KinematicsError::InvalidParameter { name, value, requirement: "> 0" }) }
 }

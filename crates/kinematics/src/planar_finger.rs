@@ -92,14 +92,7 @@ impl PlanarFinger {
                 requirement: ">= 0",
             });
         }
-        Ok(Self {
-            l1,
-            l2,
-            tip_radius,
-            base_offset,
-            side,
-            singular_tolerance: DEFAULT_SINGULAR_TOLERANCE,
-        })
+        Ok(Self { l1, l2, tip_radius, base_offset, side, singular_tolerance: DEFAULT_SINGULAR_TOLERANCE })
     }
 
     /// The finger of seed 000, section 4.1.
@@ -184,12 +177,7 @@ impl PlanarFinger {
     pub fn tip_jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         let (s1, c1) = q[0].sin_cos();
         let (s12, c12) = (q[0] + q[1]).sin_cos();
-        Matrix2::new(
-            -self.l1 * s1 - self.l2 * s12,
-            -self.l2 * s12,
-            -self.l1 * c1 - self.l2 * c12,
-            -self.l2 * c12,
-        )
+        Matrix2::new(-self.l1 * s1 - self.l2 * s12, -self.l2 * s12, -self.l1 * c1 - self.l2 * c12, -self.l2 * c12)
     }
 
     /// Joint angles that put the tip centre at `target` (frame R) on the given elbow branch.
@@ -204,16 +192,9 @@ impl PlanarFinger {
         let distance = dist2.sqrt();
         let (min_reach, max_reach) = ((self.l1 - self.l2).abs(), self.l1 + self.l2);
         if distance > max_reach || distance < min_reach {
-            return Err(KinematicsError::Unreachable {
-                x: target[0],
-                y: target[1],
-                distance,
-                min_reach,
-                max_reach,
-            });
+            return Err(KinematicsError::Unreachable { x: target[0], y: target[1], distance, min_reach, max_reach });
         }
-        let cos2 = ((dist2 - self.l1 * self.l1 - self.l2 * self.l2) / (2.0 * self.l1 * self.l2))
-            .clamp(-1.0, 1.0);
+        let cos2 = ((dist2 - self.l1 * self.l1 - self.l2 * self.l2) / (2.0 * self.l1 * self.l2)).clamp(-1.0, 1.0);
         let theta2 = match elbow {
             Elbow::Positive => cos2.acos(),
             Elbow::Negative => -cos2.acos(),

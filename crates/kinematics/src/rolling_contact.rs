@@ -18,11 +18,7 @@ use crate::planar_finger::PlanarFinger;
 #[inline]
 pub fn object_twist(center: &Vector2<f64>, velocity: &Vector3<f64>) -> Vector3<f64> {
     let omega = velocity[2];
-    Vector3::new(
-        center[1] * omega + velocity[0],
-        -center[0] * omega + velocity[1],
-        omega,
-    )
+    Vector3::new(center[1] * omega + velocity[0], -center[0] * omega + velocity[1], omega)
 }
 
 impl PlanarFinger {
@@ -141,13 +137,8 @@ fn solve_checked(
     let c20 = a[(0, 1)] * a[(1, 2)] - a[(0, 2)] * a[(1, 1)];
     let det = a[(0, 0)] * c00 + a[(1, 0)] * c10 + a[(2, 0)] * c20;
     let tolerance = finger.singular_tolerance();
-    if !(det.abs() >= tolerance) || det == 0.0 {
-        return Err(KinematicsError::Singular {
-            det,
-            tolerance,
-            theta2,
-            theta_f,
-        });
+    if det.is_nan() || det.abs() < tolerance || det == 0.0 {
+        return Err(KinematicsError::Singular { det, tolerance, theta2, theta_f });
     }
     let c01 = a[(1, 2)] * a[(2, 0)] - a[(1, 0)] * a[(2, 2)];
     let c11 = a[(0, 0)] * a[(2, 2)] - a[(0, 2)] * a[(2, 0)];

@@ -2,8 +2,8 @@
 //! the counting allocator of regrasp-rtloop.
 
 use nalgebra::{Vector2, Vector3};
-use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 use regrasp_kinematics::{Elbow, PlanarFinger, Side};
+use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -117,18 +117,15 @@ fn ik_converges_for_a_six_joint_arm_from_a_nearby_guess() {
 #[test]
 fn ik_reports_an_unreachable_target() {
     let chain = chain_from(&[false, false, false], &[[0.0, 0.0, 0.0, 0.0, 0.0, 0.3]; 3]);
-    let err = chain
-        .ik(&Vector3::new(10.0, 0.0, 0.0), None, &JointVector::zeros(), &IkOptions::default())
-        .unwrap_err();
+    let err = chain.ik(&Vector3::new(10.0, 0.0, 0.0), None, &JointVector::zeros(), &IkOptions::default()).unwrap_err();
     assert!(matches!(err, ChainError::IkNotConverged { .. }), "{err}");
     assert!(err.to_string().contains("did not converge"));
 }
 
 #[test]
 fn ik_keeps_joints_within_their_ranges() {
-    let mut chain_links: Vec<Link> = chain_from(&[false, false, false], &[[0.0, 0.0, 0.0, 0.0, 0.0, 0.3]; 3])
-        .links()
-        .to_vec();
+    let mut chain_links: Vec<Link> =
+        chain_from(&[false, false, false], &[[0.0, 0.0, 0.0, 0.0, 0.0, 0.3]; 3]).links().to_vec();
     for l in &mut chain_links {
         l.range = [-0.2, 0.2];
     }
@@ -204,12 +201,7 @@ fn tree() -> MjcfTree {
             joint("jc", MjcfJointType::Hinge, 4),
             joint("jside", MjcfJointType::Hinge, 5),
         ],
-        sites: vec![MjcfSite {
-            name: "tip".into(),
-            body: 4,
-            pos: [0.1, 0.0, 0.0],
-            quat: [1.0, 0.0, 0.0, 0.0],
-        }],
+        sites: vec![MjcfSite { name: "tip".into(), body: 4, pos: [0.1, 0.0, 0.0], quat: [1.0, 0.0, 0.0, 0.0] }],
         gravity: [0.0, 0.0, -9.81],
     }
 }

@@ -97,27 +97,15 @@ impl DelayLine {
     /// not a silent loss.
     pub fn push(&mut self, t_sample_ns: u64, values: &[f64]) -> Result<()> {
         if values.len() != self.width {
-            return Err(RtloopError::WidthMismatch {
-                name: "values",
-                expected: self.width,
-                got: values.len(),
-            });
+            return Err(RtloopError::WidthMismatch { name: "values", expected: self.width, got: values.len() });
         }
         if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(RtloopError::NonFinite {
-                name: "values",
-                index,
-                value,
-            });
+            return Err(RtloopError::NonFinite { name: "values", index, value });
         }
         if self.len > 0 {
             let previous = self.times[self.slot(self.len - 1)];
             if t_sample_ns < previous {
-                return Err(RtloopError::NotMonotonic {
-                    name: "t_sample_ns",
-                    value: t_sample_ns,
-                    previous,
-                });
+                return Err(RtloopError::NotMonotonic { name: "t_sample_ns", value: t_sample_ns, previous });
             }
         }
         if self.len == self.capacity {
@@ -145,24 +133,16 @@ impl DelayLine {
     pub fn latest(&self, t_now_ns: u64) -> Result<Option<Sample<'_>>> {
         let newest = self.newest_visible(t_now_ns);
         self.watch(t_now_ns, newest)?;
-        Ok(newest.map(|s| Sample {
-            t_sample_ns: self.times[s],
-            values: &self.values[s * self.width..(s + 1) * self.width],
-        }))
+        Ok(newest
+            .map(|s| Sample { t_sample_ns: self.times[s], values: &self.values[s * self.width..(s + 1) * self.width] }))
     }
 
     /// Like [`latest`](Self::latest), as a fixed-size vector; `N` must equal the width.
     pub fn latest_vector<const N: usize>(&self, t_now_ns: u64) -> Result<Option<(u64, SVector<f64, N>)>> {
         if N != self.width {
-            return Err(RtloopError::WidthMismatch {
-                name: "N",
-                expected: self.width,
-                got: N,
-            });
+            return Err(RtloopError::WidthMismatch { name: "N", expected: self.width, got: N });
         }
-        Ok(self
-            .latest(t_now_ns)?
-            .map(|s| (s.t_sample_ns, SVector::<f64, N>::from_column_slice(s.values))))
+        Ok(self.latest(t_now_ns)?.map(|s| (s.t_sample_ns, SVector::<f64, N>::from_column_slice(s.values))))
     }
 
     /// The stale-data watchdog alone: `Ok` when fresh enough (or unarmed).
@@ -171,10 +151,7 @@ impl DelayLine {
     }
 
     fn newest_visible(&self, t_now_ns: u64) -> Option<usize> {
-        (0..self.len)
-            .rev()
-            .map(|i| self.slot(i))
-            .find(|&s| self.times[s].saturating_add(self.latency_ns) <= t_now_ns)
+        (0..self.len).rev().map(|i| self.slot(i)).find(|&s| self.times[s].saturating_add(self.latency_ns) <= t_now_ns)
     }
 
     fn watch(&self, t_now_ns: u64, newest: Option<usize>) -> Result<()> {
@@ -184,11 +161,7 @@ impl DelayLine {
         let since = newest.map_or(self.start_ns, |s| self.times[s]);
         let age_ns = t_now_ns.saturating_sub(since);
         if age_ns > limit_ns {
-            return Err(RtloopError::StaleData {
-                t_now_ns,
-                age_ns,
-                limit_ns,
-            });
+            return Err(RtloopError::StaleData { t_now_ns, age_ns, limit_ns });
         }
         Ok(())
     }
@@ -216,23 +189,9 @@ mod tests {
         let mut line = DelayLine::new(0, 3, 2).unwrap();
         let e = line.push(0, &[0.0, f64::NAN, 0.0]).unwrap_err();
         assert_eq!(e.to_string(), "values[1] must be finite, got NaN");
-        assert!(matches!(
-            line.push(0, &[0.0]),
-            Err(RtloopError::WidthMismatch {
-                expected: 3,
-                got: 1,
-                ..
-            })
-        ));
+        assert!(matches!(line.push(0, &[0.0]), Err(RtloopError::WidthMismatch { expected: 3, got: 1, .. })));
         line.push(5, &[0.0; 3]).unwrap();
-        assert!(matches!(
-            line.push(4, &[0.0; 3]),
-            Err(RtloopError::NotMonotonic {
-                value: 4,
-                previous: 5,
-                ..
-            })
-        ));
+        assert!(matches!(line.push(4, &[0.0; 3]), Err(RtloopError::NotMonotonic { value: 4, previous: 5, .. })));
         assert!(DelayLine::new(0, 0, 2).is_err());
         assert!(DelayLine::new(10, 1, 2).unwrap().with_watchdog(10, 0).is_err());
     }
@@ -254,20 +213,10 @@ mod tests {
     fn the_watchdog_fires_when_nothing_fresh_arrives() {
         let mut line = DelayLine::new(2, 1, 4).unwrap().with_watchdog(10, 0).unwrap();
         assert_eq!(line.check(10), Ok(()));
-        assert_eq!(
-            line.check(11),
-            Err(RtloopError::StaleData {
-                t_now_ns: 11,
-                age_ns: 11,
-                limit_ns: 10
-            })
-        );
+        assert_eq!(line.check(11), Err(RtloopError::StaleData { t_now_ns: 11, age_ns: 11, limit_ns: 10 }));
         line.push(8, &[1.0]).unwrap();
         assert!(line.check(11).is_ok()); // the sample of 8 is visible at 10, 3 ns old
         assert!(line.check(18).is_ok());
-        assert!(matches!(
-            line.latest(19),
-            Err(RtloopError::StaleData { age_ns: 11, .. })
-        ));
+        assert!(matches!(line.latest(19), Err(RtloopError::StaleData { age_ns: 11, .. })));
     }
 }

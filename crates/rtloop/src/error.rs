@@ -9,32 +9,16 @@
 pub enum RtloopError {
     /// An integer parameter (nanoseconds, a count) is outside its allowed range.
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidValue {
-        name: &'static str,
-        value: u64,
-        requirement: &'static str,
-    },
+    InvalidValue { name: &'static str, value: u64, requirement: &'static str },
     /// A real-valued parameter (a rate in Hz) is NaN, infinite or outside its range.
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidFloat {
-        name: &'static str,
-        value: f64,
-        requirement: &'static str,
-    },
+    InvalidFloat { name: &'static str, value: f64, requirement: &'static str },
     /// One element of a measurement is NaN or infinite.
     #[error("{name}[{index}] must be finite, got {value}")]
-    NonFinite {
-        name: &'static str,
-        index: usize,
-        value: f64,
-    },
+    NonFinite { name: &'static str, index: usize, value: f64 },
     /// A measurement has the wrong number of elements.
     #[error("{name} must have {expected} elements, got {got}")]
-    WidthMismatch {
-        name: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    WidthMismatch { name: &'static str, expected: usize, got: usize },
     /// More tasks than the loop was built for.
     #[error("{name}: the loop was built for at most {capacity}, all in use")]
     CapacityExceeded { name: &'static str, capacity: usize },
@@ -43,11 +27,7 @@ pub enum RtloopError {
     TaskCountMismatch { expected: usize, got: usize },
     /// A timestamp went backwards.
     #[error("{name} must not decrease: got {value} ns after {previous} ns")]
-    NotMonotonic {
-        name: &'static str,
-        value: u64,
-        previous: u64,
-    },
+    NotMonotonic { name: &'static str, value: u64, previous: u64 },
     /// A delay line would evict a sample before it ever became visible.
     #[error(
         "delay line overflow: capacity {capacity} cannot hold the samples in flight over a latency \
@@ -55,12 +35,7 @@ pub enum RtloopError {
          visible only at {visible_ns} ns)",
         visible_ns = evicted_ns + latency_ns
     )]
-    DelayLineOverflow {
-        capacity: usize,
-        latency_ns: u64,
-        t_sample_ns: u64,
-        evicted_ns: u64,
-    },
+    DelayLineOverflow { capacity: usize, latency_ns: u64, t_sample_ns: u64, evicted_ns: u64 },
     /// The stale-data watchdog of a channel fired.
     #[error(
         "stale data at t = {t_now_ns} ns: nothing fresh for {age_ns} ns, more than the limit of \
@@ -93,13 +68,5 @@ pub type Result<T> = core::result::Result<T, RtloopError>;
 /// `value` if it is strictly positive.
 #[inline]
 pub fn positive_ns(name: &'static str, value: u64) -> Result<u64> {
-    if value > 0 {
-        Ok(value)
-    } else {
-        Err(RtloopError::InvalidValue {
-            name,
-            value,
-            requirement: "> 0",
-        })
-    }
+    if value > 0 { Ok(value) } else { Err(RtloopError::InvalidValue { name, value, requirement: "> 0" }) }
 }

@@ -32,11 +32,7 @@ impl Rate {
     /// A task every `period_ns` nanoseconds (at least 1).
     pub fn from_period_ns(period_ns: u64) -> Result<Self> {
         if period_ns == 0 {
-            return Err(RtloopError::InvalidValue {
-                name: "period_ns",
-                value: period_ns,
-                requirement: ">= 1",
-            });
+            return Err(RtloopError::InvalidValue { name: "period_ns", value: period_ns, requirement: ">= 1" });
         }
         Ok(Self { num: period_ns, den: 1 })
     }
@@ -44,11 +40,7 @@ impl Rate {
     /// A task at `hz` whole hertz (1 ..= 1e9).
     pub fn from_hz(hz: u64) -> Result<Self> {
         if hz == 0 || hz > NS_PER_S {
-            return Err(RtloopError::InvalidValue {
-                name: "rate_hz",
-                value: hz,
-                requirement: "in [1, 1e9] Hz",
-            });
+            return Err(RtloopError::InvalidValue { name: "rate_hz", value: hz, requirement: "in [1, 1e9] Hz" });
         }
         Ok(Self::reduced(NS_PER_S, hz))
     }
@@ -88,10 +80,7 @@ impl Rate {
 
     fn reduced(num: u64, den: u64) -> Self {
         let g = gcd(num, den);
-        Self {
-            num: num / g,
-            den: den / g,
-        }
+        Self { num: num / g, den: den / g }
     }
 
     /// The period as the exact fraction (numerator, denominator) of nanoseconds.
@@ -150,19 +139,10 @@ mod tests {
 
     #[test]
     fn fractional_rates_in_micro_hertz() {
-        assert_eq!(
-            Rate::from_hz_f64(12.5).unwrap(),
-            Rate::from_period_ns(80_000_000).unwrap()
-        );
+        assert_eq!(Rate::from_hz_f64(12.5).unwrap(), Rate::from_period_ns(80_000_000).unwrap());
         assert_eq!(Rate::from_hz_f64(30.0).unwrap(), Rate::from_hz(30).unwrap());
-        assert_eq!(
-            Rate::from_hz_f64(0.5).unwrap(),
-            Rate::from_period_ns(2 * NS_PER_S).unwrap()
-        );
-        assert!(matches!(
-            Rate::from_hz_f64(1.0 / 3.0),
-            Err(RtloopError::InvalidFloat { name: "rate_hz", .. })
-        ));
+        assert_eq!(Rate::from_hz_f64(0.5).unwrap(), Rate::from_period_ns(2 * NS_PER_S).unwrap());
+        assert!(matches!(Rate::from_hz_f64(1.0 / 3.0), Err(RtloopError::InvalidFloat { name: "rate_hz", .. })));
         assert!(Rate::from_hz_f64(f64::NAN).is_err());
         assert!(Rate::from_hz_f64(-1.0).is_err());
         assert!(Rate::from_period_ns(0).is_err());
@@ -171,11 +151,7 @@ mod tests {
 
     #[test]
     fn release_search_agrees_with_release_times() {
-        for rate in [
-            Rate::from_hz(700).unwrap(),
-            Rate::from_hz(30).unwrap(),
-            Rate::from_hz(1000).unwrap(),
-        ] {
+        for rate in [Rate::from_hz(700).unwrap(), Rate::from_hz(30).unwrap(), Rate::from_hz(1000).unwrap()] {
             for t in (0..50_000_000u64).step_by(99_991) {
                 let k = rate.first_release_at_or_after(t);
                 assert!(rate.release_ns(k) >= t);

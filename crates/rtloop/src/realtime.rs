@@ -35,9 +35,7 @@ impl Grant {
         if rc == 0 {
             Grant::Granted
         } else {
-            Grant::Refused {
-                errno: std::io::Error::last_os_error().raw_os_error().unwrap_or(0),
-            }
+            Grant::Refused { errno: std::io::Error::last_os_error().raw_os_error().unwrap_or(0) }
         }
     }
 }
@@ -53,11 +51,7 @@ pub struct RealtimeStatus {
 impl RealtimeStatus {
     /// The settings with their names, in a fixed order.
     pub fn items(&self) -> [(&'static str, Grant); 3] {
-        [
-            ("SCHED_FIFO", self.fifo),
-            ("CPU affinity", self.affinity),
-            ("mlockall", self.memory_lock),
-        ]
+        [("SCHED_FIFO", self.fifo), ("CPU affinity", self.affinity), ("mlockall", self.memory_lock)]
     }
 
     /// The first refused setting as an error, if any was refused.
@@ -98,11 +92,7 @@ pub struct RealtimeGuard {
 impl RealtimeGuard {
     /// Applies `request` to the calling thread and says what was granted.
     pub fn apply(request: &RealtimeRequest) -> (Self, RealtimeStatus) {
-        let mut guard = Self {
-            previous_policy: None,
-            previous_affinity: None,
-            unlock_memory: false,
-        };
+        let mut guard = Self { previous_policy: None, previous_affinity: None, unlock_memory: false };
         let mut status = RealtimeStatus::default();
         if request.lock_memory {
             // SAFETY: plain system call without pointers.
@@ -132,9 +122,7 @@ impl RealtimeGuard {
                 let policy = libc::sched_getscheduler(0);
                 let mut param: libc::sched_param = std::mem::zeroed();
                 let have = policy >= 0 && libc::sched_getparam(0, &mut param) == 0;
-                let wanted = libc::sched_param {
-                    sched_priority: priority,
-                };
+                let wanted = libc::sched_param { sched_priority: priority };
                 status.fifo = Grant::from_rc(libc::sched_setscheduler(0, libc::SCHED_FIFO, &wanted));
                 if status.fifo == Grant::Granted && have {
                     guard.previous_policy = Some((policy, param));
@@ -176,11 +164,7 @@ mod tests {
     #[test]
     fn an_impossible_request_is_refused_with_a_reason() {
         // Priority 1000 and CPU 100000 exist nowhere: refused whatever the privileges.
-        let request = RealtimeRequest {
-            fifo_priority: Some(1000),
-            cpu: Some(100_000),
-            lock_memory: false,
-        };
+        let request = RealtimeRequest { fifo_priority: Some(1000), cpu: Some(100_000), lock_memory: false };
         let (_g, status) = RealtimeGuard::apply(&request);
         assert_eq!(status.fifo, Grant::Refused { errno: libc::EINVAL });
         assert_eq!(status.affinity, Grant::Refused { errno: libc::EINVAL });

@@ -44,11 +44,7 @@ pub struct LoopConfig {
 
 impl Default for LoopConfig {
     fn default() -> Self {
-        Self {
-            max_tasks: 16,
-            trace_capacity: 0,
-            measure_host_compute: false,
-        }
+        Self { max_tasks: 16, trace_capacity: 0, measure_host_compute: false }
     }
 }
 
@@ -76,11 +72,9 @@ pub struct Fault {
 impl fmt::Display for Fault {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.cause {
-            FaultCause::ConsecutiveOverruns { count, limit } => write!(
-                f,
-                "{count} consecutive compute overruns reached the limit of {limit} at t = {} ns",
-                self.t_ns
-            ),
+            FaultCause::ConsecutiveOverruns { count, limit } => {
+                write!(f, "{count} consecutive compute overruns reached the limit of {limit} at t = {} ns", self.t_ns)
+            }
             FaultCause::Task(e) => write!(f, "task fault at t = {} ns: {e}", self.t_ns),
             FaultCause::Plant(e) => write!(f, "plant fault at t = {} ns: {e}", self.t_ns),
             FaultCause::Clock(e) => write!(f, "clock fault at t = {} ns: {e}", self.t_ns),
@@ -175,10 +169,7 @@ impl Loop {
     pub fn add_task(&mut self, spec: TaskSpec) -> Result<usize> {
         spec.validate()?;
         if self.slots.len() == self.config.max_tasks {
-            return Err(RtloopError::CapacityExceeded {
-                name: "tasks",
-                capacity: self.config.max_tasks,
-            });
+            return Err(RtloopError::CapacityExceeded { name: "tasks", capacity: self.config.max_tasks });
         }
         let index = self.slots.len();
         let k = if self.now_ns <= spec.offset_ns {
@@ -219,10 +210,7 @@ impl Loop {
             return Err(RtloopError::Faulted { t_ns: f.t_ns });
         }
         if tasks.len() != self.slots.len() {
-            return Err(RtloopError::TaskCountMismatch {
-                expected: self.slots.len(),
-                got: tasks.len(),
-            });
+            return Err(RtloopError::TaskCountMismatch { expected: self.slots.len(), got: tasks.len() });
         }
         if !clock.is_virtual() {
             if let Some(task) = self.slots.iter().position(|s| s.spec.virtual_compute_ns.is_some()) {
@@ -242,11 +230,7 @@ impl Loop {
             Stop::Duration => end,
             _ => self.last_instant.unwrap_or(self.now_ns),
         };
-        Ok(RunSummary {
-            stop,
-            end_ns: self.now_ns,
-            instants: self.instants - instants_before,
-        })
+        Ok(RunSummary { stop, end_ns: self.now_ns, instants: self.instants - instants_before })
     }
 
     fn run_until<C: Clock + ?Sized>(
@@ -321,34 +305,21 @@ impl Loop {
         let mut event_flags = 0;
         let mut run_k = k;
         if start >= slot.release(k + 1) {
-            run_k = slot
-                .spec
-                .rate
-                .last_release_at_or_before(start - slot.spec.offset_ns)
-                .max(k);
+            run_k = slot.spec.rate.last_release_at_or_before(start - slot.spec.offset_ns).max(k);
             slot.stats.late_wakeups += 1;
             slot.stats.missed_releases += run_k - k;
             event_flags |= flags::LATE;
         }
         let release = slot.release(run_k);
-        let nominal_ns = if run_k == 0 {
-            slot.spec.rate.nominal_period_ns()
-        } else {
-            release - slot.release(run_k - 1)
-        };
+        let nominal_ns =
+            if run_k == 0 { slot.spec.rate.nominal_period_ns() } else { release - slot.release(run_k - 1) };
         let elapsed_ns = slot.last_run_release.map_or(nominal_ns, |r| release - r);
         let measured_ns = slot.last_start.map_or(elapsed_ns, |s| start - s);
-        let period = Period {
-            nominal_ns,
-            elapsed_ns,
-            measured_ns,
-        };
+        let period = Period { nominal_ns, elapsed_ns, measured_ns };
 
         let simulated = clock.is_virtual();
         let virtual_ns = if simulated {
-            task.virtual_compute_ns(slot.stats.runs, release)
-                .or(slot.spec.virtual_compute_ns)
-                .unwrap_or(0)
+            task.virtual_compute_ns(slot.stats.runs, release).or(slot.spec.virtual_compute_ns).unwrap_or(0)
         } else {
             0
         };
@@ -361,9 +332,7 @@ impl Loop {
             clock.now_ns().saturating_sub(start)
         };
         if measure_host {
-            slot.stats
-                .host_compute
-                .record(monotonic_ns().saturating_sub(host_start));
+            slot.stats.host_compute.record(monotonic_ns().saturating_sub(host_start));
         }
 
         let mut verdict = Verdict::Apply;

@@ -63,11 +63,7 @@ impl Distribution {
     }
 
     pub fn mean(&self) -> f64 {
-        if self.count() == 0 {
-            0.0
-        } else {
-            self.sum as f64 / self.count() as f64
-        }
+        if self.count() == 0 { 0.0 } else { self.sum as f64 / self.count() as f64 }
     }
 
     /// How many values exceeded [`MAX_TRACKED_NS`].
@@ -137,10 +133,7 @@ mod tests {
         for q in [0.5, 0.99, 0.999] {
             let exact = values[((q * values.len() as f64).ceil() as usize).max(1) - 1];
             let got = d.quantile(q);
-            assert!(
-                got >= exact && (got - exact) as f64 <= exact as f64 * 1e-3,
-                "q {q}: {got} vs {exact}"
-            );
+            assert!(got >= exact && (got - exact) as f64 <= exact as f64 * 1e-3, "q {q}: {got} vs {exact}");
         }
         assert_eq!(d.max(), *values.last().unwrap());
         assert_eq!(d.min(), values[0]);

@@ -71,11 +71,7 @@ pub struct Trace {
 
 impl Trace {
     pub fn with_capacity(capacity: usize) -> Self {
-        Self {
-            hash: FnvHasher::default().finish(),
-            events: Vec::with_capacity(capacity),
-            total: 0,
-        }
+        Self { hash: FnvHasher::default().finish(), events: Vec::with_capacity(capacity), total: 0 }
     }
 
     #[inline]

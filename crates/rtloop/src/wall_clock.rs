@@ -29,10 +29,7 @@ pub fn sleep_until_monotonic(deadline_ns: u64) -> Result<()> {
             0 => return Ok(()),
             libc::EINTR => continue,
             errno => {
-                return Err(RtloopError::Clock {
-                    call: "clock_nanosleep",
-                    errno,
-                });
+                return Err(RtloopError::Clock { call: "clock_nanosleep", errno });
             }
         }
     }
@@ -63,12 +60,7 @@ pub struct WallClock {
 
 impl WallClock {
     pub fn new(config: WallConfig) -> Self {
-        Self {
-            config,
-            origin_ns: monotonic_ns(),
-            guard: None,
-            status: RealtimeStatus::default(),
-        }
+        Self { config, origin_ns: monotonic_ns(), guard: None, status: RealtimeStatus::default() }
     }
 
     pub fn config(&self) -> &WallConfig {

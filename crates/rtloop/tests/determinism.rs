@@ -24,11 +24,7 @@ fn injected(seed: u64) -> impl FnMut(u64, u64) -> Option<u64> {
 /// Four tasks at 1 kHz, 700 Hz, 30 Hz and 12.5 Hz with budgets and every policy, 2 s of sim
 /// time; returns the trace hash, the kept events and the run times of the 700 Hz task.
 fn run_schedule(tweak: Option<u64>) -> (u64, Vec<TraceEvent>, Vec<u64>) {
-    let mut lp = Loop::new(LoopConfig {
-        trace_capacity: 100_000,
-        ..LoopConfig::default()
-    })
-    .unwrap();
+    let mut lp = Loop::new(LoopConfig { trace_capacity: 100_000, ..LoopConfig::default() }).unwrap();
     lp.add_task(
         TaskSpec::new("control", Rate::from_hz(1000).unwrap())
             .budget_ns(600 * US)
@@ -36,38 +32,23 @@ fn run_schedule(tweak: Option<u64>) -> (u64, Vec<TraceEvent>, Vec<u64>) {
     )
     .unwrap();
     lp.add_task(
-        TaskSpec::new("vision", Rate::from_hz(700).unwrap())
-            .budget_ns(400 * US)
-            .policy(OverrunPolicy::SkipNext),
+        TaskSpec::new("vision", Rate::from_hz(700).unwrap()).budget_ns(400 * US).policy(OverrunPolicy::SkipNext),
     )
     .unwrap();
     lp.add_task(
-        TaskSpec::new("camera", Rate::from_hz(30).unwrap())
-            .budget_ns(300 * US)
-            .policy(OverrunPolicy::HoldLast),
+        TaskSpec::new("camera", Rate::from_hz(30).unwrap()).budget_ns(300 * US).policy(OverrunPolicy::HoldLast),
     )
     .unwrap();
-    lp.add_task(TaskSpec::new("plan", Rate::from_hz_f64(12.5).unwrap()).offset_ns(7_000_000))
-        .unwrap();
+    lp.add_task(TaskSpec::new("plan", Rate::from_hz_f64(12.5).unwrap()).offset_ns(7_000_000)).unwrap();
     let mut a = Recorder::new().computing(injected(1));
     let mut b = Recorder::new().computing(injected(2));
     let mut c = Recorder::new().computing(injected(3));
     let mut d = Recorder::new().computing(move |n, t| {
         let mut f = injected(4);
-        if Some(n) == tweak {
-            Some(f(n, t).unwrap() + 1)
-        } else {
-            f(n, t)
-        }
+        if Some(n) == tweak { Some(f(n, t).unwrap() + 1) } else { f(n, t) }
     });
     let mut plant = PlantLog::default();
-    lp.run(
-        &mut SimClock::new(),
-        2 * NS_PER_S,
-        &mut plant,
-        &mut [&mut a, &mut b, &mut c, &mut d],
-    )
-    .unwrap();
+    lp.run(&mut SimClock::new(), 2 * NS_PER_S, &mut plant, &mut [&mut a, &mut b, &mut c, &mut d]).unwrap();
     (lp.trace_hash(), lp.trace().events().to_vec(), b.times())
 }
 
@@ -84,10 +65,7 @@ fn fnv1a64(bytes: impl IntoIterator<Item = u8>) -> u64 {
 fn the_trace_hash_is_identical_over_runs_even_under_load() {
     let (reference, events, vision) = run_schedule(None);
     assert!(events.len() > 3000);
-    assert!(
-        events.iter().any(|e| e.flags != 0),
-        "the injection must exercise the policies"
-    );
+    assert!(events.iter().any(|e| e.flags != 0), "the injection must exercise the policies");
     assert!(events.iter().any(|e| e.kind == EventKind::Skip));
     // Same hash from the documented words, with an FNV-1a written here.
     let words = events.iter().flat_map(|e| e.words()).flat_map(u64::to_le_bytes);

@@ -9,33 +9,19 @@ use proptest::prelude::*;
 use regrasp_rtloop::{Loop, LoopConfig, NS_PER_S, Rate, SimClock, Stop, Task, TaskSpec};
 
 fn closed_form(offset: u64, num: u128, den: u128, end: u64) -> Vec<u64> {
-    (0u128..)
-        .map(|k| offset + (k * num / den) as u64)
-        .take_while(|&t| t < end)
-        .collect()
+    (0u128..).map(|k| offset + (k * num / den) as u64).take_while(|&t| t < end).collect()
 }
 
 #[test]
 fn seven_hundred_hertz_runs_seven_hundred_times_in_a_second() {
     let mut lp = Loop::new(LoopConfig::default()).unwrap();
-    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap()))
-        .unwrap();
-    lp.add_task(TaskSpec::new("vision", Rate::from_hz(700).unwrap()))
-        .unwrap();
-    lp.add_task(TaskSpec::new("camera", Rate::from_hz(30).unwrap()))
-        .unwrap();
-    lp.add_task(TaskSpec::new("planner", Rate::from_hz_f64(12.5).unwrap()).offset_ns(30_000_000))
-        .unwrap();
+    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap())).unwrap();
+    lp.add_task(TaskSpec::new("vision", Rate::from_hz(700).unwrap())).unwrap();
+    lp.add_task(TaskSpec::new("camera", Rate::from_hz(30).unwrap())).unwrap();
+    lp.add_task(TaskSpec::new("planner", Rate::from_hz_f64(12.5).unwrap()).offset_ns(30_000_000)).unwrap();
     let (mut a, mut b, mut c, mut d) = (Recorder::new(), Recorder::new(), Recorder::new(), Recorder::new());
     let mut plant = PlantLog::default();
-    let summary = lp
-        .run(
-            &mut SimClock::new(),
-            NS_PER_S,
-            &mut plant,
-            &mut [&mut a, &mut b, &mut c, &mut d],
-        )
-        .unwrap();
+    let summary = lp.run(&mut SimClock::new(), NS_PER_S, &mut plant, &mut [&mut a, &mut b, &mut c, &mut d]).unwrap();
     assert_eq!(summary.stop, Stop::Duration);
     assert_eq!(summary.end_ns, NS_PER_S);
 
@@ -47,10 +33,7 @@ fn seven_hundred_hertz_runs_seven_hundred_times_in_a_second() {
     assert_eq!(a.times(), closed_form(0, NS_PER_S as u128, 1000, NS_PER_S));
     assert_eq!(b.times(), closed_form(0, NS_PER_S as u128, 700, NS_PER_S));
     assert_eq!(c.times(), closed_form(0, NS_PER_S as u128, 30, NS_PER_S));
-    assert_eq!(
-        d.times(),
-        (0..13).map(|k| 30_000_000 + k * 80_000_000).collect::<Vec<_>>()
-    );
+    assert_eq!(d.times(), (0..13).map(|k| 30_000_000 + k * 80_000_000).collect::<Vec<_>>());
     assert_eq!(b.runs[1].0, 1_428_571);
     assert_eq!(b.runs[699].0, 998_571_428);
 
@@ -58,11 +41,7 @@ fn seven_hundred_hertz_runs_seven_hundred_times_in_a_second() {
     let periods: Vec<u64> = b.runs.iter().skip(1).map(|(_, p)| p.nominal_ns).collect();
     assert!(periods.iter().all(|&p| p == 1_428_571 || p == 1_428_572));
     assert_eq!(periods.iter().sum::<u64>(), b.runs[699].0);
-    assert!(
-        b.runs
-            .iter()
-            .all(|(_, p)| p.elapsed_ns == p.nominal_ns && p.measured_ns == p.elapsed_ns)
-    );
+    assert!(b.runs.iter().all(|(_, p)| p.elapsed_ns == p.nominal_ns && p.measured_ns == p.elapsed_ns));
     assert_eq!(b.runs[0].1.nominal_ns, 1_428_571); // first run: the rounded period
 
     // The plant is advanced once per instant, from the previous instant to this one.
@@ -92,20 +71,13 @@ fn tasks_due_together_run_by_order_then_insertion() {
     let mut lp = Loop::new(LoopConfig::default()).unwrap();
     let ms = Rate::from_hz(1000).unwrap();
     lp.add_task(TaskSpec::new("a", ms).order(5)).unwrap(); // 0
-    lp.add_task(TaskSpec::new("b", Rate::from_hz(500).unwrap()).order(-1))
-        .unwrap(); // 1
+    lp.add_task(TaskSpec::new("b", Rate::from_hz(500).unwrap()).order(-1)).unwrap(); // 1
     lp.add_task(TaskSpec::new("c", ms).order(5)).unwrap(); // 2
     lp.add_task(TaskSpec::new("d", ms)).unwrap(); // 3
     assert_eq!(lp.run_order(), &[1, 3, 0, 2]);
     let log = std::cell::RefCell::new(Vec::new());
     let (mut a, mut b, mut c, mut d) = (Tag(0, &log), Tag(1, &log), Tag(2, &log), Tag(3, &log));
-    lp.run(
-        &mut SimClock::new(),
-        3_000_000,
-        &mut (),
-        &mut [&mut a, &mut b, &mut c, &mut d],
-    )
-    .unwrap();
+    lp.run(&mut SimClock::new(), 3_000_000, &mut (), &mut [&mut a, &mut b, &mut c, &mut d]).unwrap();
     let ids: Vec<usize> = log.borrow().iter().map(|&(_, i)| i).collect();
     assert_eq!(ids, [1, 3, 0, 2, 3, 0, 2, 1, 3, 0, 2]);
 }
@@ -113,8 +85,7 @@ fn tasks_due_together_run_by_order_then_insertion() {
 #[test]
 fn runs_resume_where_the_last_ended_and_late_tasks_join_on_the_grid() {
     let mut lp = Loop::new(LoopConfig::default()).unwrap();
-    lp.add_task(TaskSpec::new("vision", Rate::from_hz(700).unwrap()))
-        .unwrap();
+    lp.add_task(TaskSpec::new("vision", Rate::from_hz(700).unwrap())).unwrap();
     let mut v = Recorder::new();
     let mut clock = SimClock::new();
     for _ in 0..10 {
@@ -131,11 +102,7 @@ fn runs_resume_where_the_last_ended_and_late_tasks_join_on_the_grid() {
 
 #[test]
 fn a_task_count_that_does_not_match_is_an_error() {
-    let mut lp = Loop::new(LoopConfig {
-        max_tasks: 1,
-        ..LoopConfig::default()
-    })
-    .unwrap();
+    let mut lp = Loop::new(LoopConfig { max_tasks: 1, ..LoopConfig::default() }).unwrap();
     lp.add_task(TaskSpec::new("a", Rate::from_hz(1).unwrap())).unwrap();
     let e = lp.add_task(TaskSpec::new("b", Rate::from_hz(1).unwrap())).unwrap_err();
     assert_eq!(e.to_string(), "tasks: the loop was built for at most 1, all in use");

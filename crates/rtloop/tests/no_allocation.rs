@@ -41,24 +41,15 @@ impl Task for Controller<'_> {
 }
 
 fn schedule() -> Loop {
-    let mut lp = Loop::new(LoopConfig {
-        trace_capacity: 1000,
-        measure_host_compute: true,
-        ..LoopConfig::default()
-    })
-    .unwrap();
-    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap()))
-        .unwrap();
+    let mut lp =
+        Loop::new(LoopConfig { trace_capacity: 1000, measure_host_compute: true, ..LoopConfig::default() }).unwrap();
+    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap())).unwrap();
     lp.add_task(
-        TaskSpec::new("vision", Rate::from_hz(700).unwrap())
-            .budget_ns(100_000)
-            .policy(OverrunPolicy::SkipNext),
+        TaskSpec::new("vision", Rate::from_hz(700).unwrap()).budget_ns(100_000).policy(OverrunPolicy::SkipNext),
     )
     .unwrap();
     lp.add_task(
-        TaskSpec::new("slow", Rate::from_hz_f64(12.5).unwrap())
-            .budget_ns(100_000)
-            .policy(OverrunPolicy::LIBFRANKA),
+        TaskSpec::new("slow", Rate::from_hz_f64(12.5).unwrap()).budget_ns(100_000).policy(OverrunPolicy::LIBFRANKA),
     )
     .unwrap();
     lp
@@ -66,12 +57,7 @@ fn schedule() -> Loop {
 
 #[test]
 fn ten_thousand_sim_ticks_do_not_allocate() {
-    let line = RefCell::new(
-        DelayLine::new(2_000_000, 3, 64)
-            .unwrap()
-            .with_watchdog(50_000_000, 0)
-            .unwrap(),
-    );
+    let line = RefCell::new(DelayLine::new(2_000_000, 3, 64).unwrap().with_watchdog(50_000_000, 0).unwrap());
     let mut plant = Sensor(&line);
     let mut control = Controller(&line, 0.0);
     let mut vision = Recorder::with_capacity(20_000).computing(|n, _| (n % 7 == 0).then_some(200_000));
@@ -79,31 +65,12 @@ fn ten_thousand_sim_ticks_do_not_allocate() {
     let mut lp = schedule();
     let mut clock = SimClock::new();
     // Warm up: the first run of each kind of event.
-    lp.run(
-        &mut clock,
-        10_000_000,
-        &mut plant,
-        &mut [&mut control, &mut vision, &mut slow],
-    )
-    .unwrap();
+    lp.run(&mut clock, 10_000_000, &mut plant, &mut [&mut control, &mut vision, &mut slow]).unwrap();
 
     let before = allocations_on_this_thread();
-    let summary = lp
-        .run(
-            &mut clock,
-            10 * NS_PER_S,
-            &mut plant,
-            &mut [&mut control, &mut vision, &mut slow],
-        )
-        .unwrap();
+    let summary = lp.run(&mut clock, 10 * NS_PER_S, &mut plant, &mut [&mut control, &mut vision, &mut slow]).unwrap();
     let after = allocations_on_this_thread();
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in {} instants",
-        after - before,
-        summary.instants
-    );
+    assert_eq!(after - before, 0, "{} allocations in {} instants", after - before, summary.instants);
     assert!(summary.instants > 10_000);
     assert!(lp.stats(1).unwrap().skipped > 0 && lp.stats(2).unwrap().overruns > 0);
     assert!(control.1 > 0.0);
@@ -112,17 +79,12 @@ fn ten_thousand_sim_ticks_do_not_allocate() {
 #[test]
 fn a_short_wall_clock_run_does_not_allocate() {
     let mut lp = schedule();
-    let (mut a, mut b, mut c) = (
-        Recorder::with_capacity(100),
-        Recorder::with_capacity(100),
-        Recorder::with_capacity(100),
-    );
+    let (mut a, mut b, mut c) =
+        (Recorder::with_capacity(100), Recorder::with_capacity(100), Recorder::with_capacity(100));
     let mut clock = WallClock::new(WallConfig::default());
-    lp.run(&mut clock, 2_000_000, &mut (), &mut [&mut a, &mut b, &mut c])
-        .unwrap();
+    lp.run(&mut clock, 2_000_000, &mut (), &mut [&mut a, &mut b, &mut c]).unwrap();
     let before = allocations_on_this_thread();
-    lp.run(&mut clock, 20_000_000, &mut (), &mut [&mut a, &mut b, &mut c])
-        .unwrap();
+    lp.run(&mut clock, 20_000_000, &mut (), &mut [&mut a, &mut b, &mut c]).unwrap();
     assert_eq!(allocations_on_this_thread() - before, 0);
     // Every 1 kHz release of the 22 ms either ran or was dropped as missed (a noisy machine).
     let st = lp.stats(0).unwrap();

@@ -23,13 +23,9 @@ fn busy(ns: u64) -> impl FnMut(u64, u64) -> regrasp_rtloop::TaskOutcome {
 #[test]
 fn a_wall_clock_run_keeps_to_its_deadlines_and_measures_compute() {
     let mut lp = Loop::new(LoopConfig::default()).unwrap();
-    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap()).budget_ns(100_000))
-        .unwrap();
+    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap()).budget_ns(100_000)).unwrap();
     let mut task = Recorder::new().reporting(busy(200_000));
-    let mut clock = WallClock::new(WallConfig {
-        spin_ns: 20_000,
-        ..WallConfig::default()
-    });
+    let mut clock = WallClock::new(WallConfig { spin_ns: 20_000, ..WallConfig::default() });
     let t0 = monotonic_ns();
     let s = lp.run(&mut clock, 50 * MS, &mut (), &mut [&mut task]).unwrap();
     let took = monotonic_ns() - t0;
@@ -50,40 +46,19 @@ fn a_wall_clock_run_keeps_to_its_deadlines_and_measures_compute() {
 
 #[test]
 fn refused_real_time_settings_are_reported_or_fail_when_strict() {
-    let request = RealtimeRequest {
-        fifo_priority: Some(1000),
-        cpu: None,
-        lock_memory: false,
-    };
+    let request = RealtimeRequest { fifo_priority: Some(1000), cpu: None, lock_memory: false };
     let mut lp = Loop::new(LoopConfig::default()).unwrap();
-    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap()))
-        .unwrap();
+    lp.add_task(TaskSpec::new("control", Rate::from_hz(1000).unwrap())).unwrap();
     let mut task = Recorder::new();
-    let mut clock = WallClock::new(WallConfig {
-        realtime: request.clone(),
-        ..WallConfig::default()
-    });
+    let mut clock = WallClock::new(WallConfig { realtime: request.clone(), ..WallConfig::default() });
     lp.run(&mut clock, 3 * MS, &mut (), &mut [&mut task]).unwrap();
     assert_eq!(clock.realtime_status().fifo, Grant::Refused { errno: libc_einval() });
     assert_eq!(clock.realtime_status().affinity, Grant::NotRequested);
 
-    let mut strict = WallClock::new(WallConfig {
-        realtime: request,
-        strict: true,
-        ..WallConfig::default()
-    });
+    let mut strict = WallClock::new(WallConfig { realtime: request, strict: true, ..WallConfig::default() });
     let e = lp.run(&mut strict, 3 * MS, &mut (), &mut [&mut task]).unwrap_err();
-    assert_eq!(
-        e,
-        RtloopError::RealtimeRefused {
-            what: "SCHED_FIFO",
-            errno: libc_einval()
-        }
-    );
-    assert!(
-        e.to_string().starts_with("SCHED_FIFO was refused: Invalid argument"),
-        "{e}"
-    );
+    assert_eq!(e, RtloopError::RealtimeRefused { what: "SCHED_FIFO", errno: libc_einval() });
+    assert!(e.to_string().starts_with("SCHED_FIFO was refused: Invalid argument"), "{e}");
 }
 
 fn libc_einval() -> i32 {

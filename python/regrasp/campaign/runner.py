@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from typing import Callable, Sequence
 
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore
@@ -22,7 +22,7 @@ TrialFn = Callable[[object, int], TrialResult]
 def _run(trial_fn: TrialFn, spec: TrialSpec) -> TrialResult:
     try:
         result = trial_fn(spec.params, spec.seed)
-    except Exception as e:  # noqa: BLE001 - a trial that breaks is a failed trial, not a lost campaign
+    except Exception as e:
         message = f"error: {type(e).__name__}: {e}".replace("\n", " ")[:300]
         return TrialResult(key=dict(spec.key), success=False, failure=message)
     # The campaign's key names the trial; the experiment's own key fills any gaps.

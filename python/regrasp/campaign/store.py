@@ -25,9 +25,10 @@ import os
 import platform
 import subprocess
 import sys
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -111,9 +112,9 @@ class RunStore:
                 (self.root / "config.toml").write_text(config_text)
         meta_path = self.root / "meta.json"
         if not meta_path.exists():
-            from regrasp import __version__
-
             import mujoco
+
+            from regrasp import __version__
 
             info = {
                 "regrasp_version": __version__,

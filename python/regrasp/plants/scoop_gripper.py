@@ -138,7 +138,7 @@ def _wedge_vertices(m: ScoopGripperModel) -> str:
 
 def _digit_xml(m: ScoopGripperModel, name: str, base_x: float) -> str:
     p0, p1, d0, d1, tip = m.link_masses
-    l = m.link
+    l = m.link  # noqa: E741 - the link length, as the MJCF below spells it
     # Distal link 0 carries the fingertip: a plate of the tip's section that continues the
     # tip's face (the thumb's chisel has its face at the tip body's z = 0, the finger's
     # plate is centred), so that an object riding up the tip meets the link, not a void.
@@ -261,7 +261,9 @@ class ScoopGripperPlant:
         self._card_qpos = m.jnt_qposadr[m.joint("card").id]
         self._card_body = m.body("card").id
         self._carriage_body = m.body("carriage").id
-        self._geom = {name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")}
+        self._geom = {
+            name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")
+        }
         self._body_of_geom = {gid: name.split("_")[0] for name, gid in self._geom.items()}
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}

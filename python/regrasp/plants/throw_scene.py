@@ -99,7 +99,9 @@ class ThrowScene(vx300s.Vx300s):
                 f"{2 * (vx300s.GRIPPER_OPEN - self.contact_opening + body.size[1] / 2):.3f} m"
             )
 
-    def place(self, q: npt.ArrayLike, object_in_gripper: tuple[Array, Array], grip: float = vx300s.GRIPPER_CLOSED) -> None:
+    def place(
+        self, q: npt.ArrayLike, object_in_gripper: tuple[Array, Array], grip: float = vx300s.GRIPPER_CLOSED
+    ) -> None:
         """Arm at rest at `q`, the object held at `object_in_gripper` = (position,
         quaternion w x y z) in the pinch frame, the jaws on its faces and their servo
         squeezing toward `grip`."""

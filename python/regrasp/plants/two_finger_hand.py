@@ -114,7 +114,7 @@ def build_mjcf(hand: HandParameters, contact: ContactParameters, cube_size: floa
     <camera name="top" pos="0.09 0 0.5" xyaxes="0 -1 0 1 0 0" mode="fixed" projection="orthographic" fovy="0.16"/>
     <geom name="table" type="plane" pos="0.09 0 0" size="0.2 0.2 0.01" contype="1" conaffinity="1" condim="3"
           friction="{_fmt(contact.table_friction)} 0.005 0.0001" rgba="0.85 0.85 0.8 1"/>
-{''.join(fingers)}
+{"".join(fingers)}
     <body name="cube" pos="0.1 0 {_fmt(half)}">
       <freejoint name="cube"/>
       <geom name="cube" type="box" size="{_fmt(half, half, half)}" mass="{_fmt(cube_mass)}" contype="1" conaffinity="3"
@@ -157,7 +157,8 @@ class TwoFingerHandPlant:
         self._cube_geom = self.model.geom("cube").id
         self._tip_geoms = [self.model.geom(t).id for t in TIPS]
         self._finger_geoms = {
-            side: {self.model.geom(f"{side}_{part}").id for part in ("link1", "link2", "tip")} for side in ("left", "right")
+            side: {self.model.geom(f"{side}_{part}").id for part in ("link1", "link2", "tip")}
+            for side in ("left", "right")
         }
         self.fingers = {
             side: PlanarFinger(self.hand.l1, self.hand.l2, self.hand.tip_radius, self.hand.base_offset, side)
@@ -166,7 +167,9 @@ class TwoFingerHandPlant:
         self._force = np.zeros(6)
 
     # ----- state -----------------------------------------------------------------
-    def place(self, cube_xy: tuple[float, float], cube_theta: float, grasp_x: float, t_ns: int = 0) -> npt.NDArray[np.float64]:
+    def place(
+        self, cube_xy: tuple[float, float], cube_theta: float, grasp_x: float, t_ns: int = 0
+    ) -> npt.NDArray[np.float64]:
         """Puts the cube at ``cube_xy`` turned by ``cube_theta`` and both fingertips on its
         side faces at the contact abscissa ``grasp_x``; returns the joint angles."""
         mujoco.mj_resetData(self.model, self.data)
@@ -180,7 +183,15 @@ class TwoFingerHandPlant:
             point = np.array([x, y]) + along * np.array([c, s]) + half * normal
             q[2 * i : 2 * i + 2] = self.fingers[side].tip_center_ik(point + self.hand.tip_radius * normal)
         self.data.qpos[self._joint_qpos] = q
-        self.data.qpos[self._cube_qpos : self._cube_qpos + 7] = [x, y, half, np.cos(cube_theta / 2), 0, 0, np.sin(cube_theta / 2)]
+        self.data.qpos[self._cube_qpos : self._cube_qpos + 7] = [
+            x,
+            y,
+            half,
+            np.cos(cube_theta / 2),
+            0,
+            0,
+            np.sin(cube_theta / 2),
+        ]
         mujoco.mj_forward(self.model, self.data)
         self.t_ns = t_ns
         return q

@@ -11,7 +11,9 @@ class Encoders:
     gear); a reading is the true angle rounded to the nearest count, plus Gaussian noise
     of ``noise_counts`` counts (0 by default: quantisation only)."""
 
-    def __init__(self, counts_per_rev: int = 65536, noise_counts: float = 0.0, rng: np.random.Generator | None = None) -> None:
+    def __init__(
+        self, counts_per_rev: int = 65536, noise_counts: float = 0.0, rng: np.random.Generator | None = None
+    ) -> None:
         if counts_per_rev <= 0:
             raise ValueError(f"counts_per_rev must be > 0, got {counts_per_rev}")
         if not np.isfinite(noise_counts) or noise_counts < 0:

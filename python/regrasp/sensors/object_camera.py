@@ -50,7 +50,7 @@ class ObjectCamera:
         object_size: float,
         mode: Literal["model", "image"] = "model",
         rng: np.random.Generator | None = None,
-        renderer: "ImageMoments | None" = None,
+        renderer: ImageMoments | None = None,
     ) -> None:
         for name, value in (("pixel_size", pixel_size), ("object_size", object_size)):
             if not np.isfinite(value) or value <= 0:
@@ -90,7 +90,9 @@ class ObjectCamera:
 class ImageMoments:
     """Renders a plant's top camera and measures the blue cube by image moments."""
 
-    def __init__(self, model: "object", data: "object", *, camera: str = "top", width: int = 528, height: int = 490) -> None:
+    def __init__(
+        self, model: object, data: object, *, camera: str = "top", width: int = 528, height: int = 490
+    ) -> None:
         import mujoco
 
         self._mujoco = mujoco

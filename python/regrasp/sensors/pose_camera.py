@@ -46,7 +46,11 @@ class PoseCamera:
         max_blur: float,
         rng: np.random.Generator | None = None,
     ) -> None:
-        for name, value in (("position_noise", position_noise), ("rotation_noise", rotation_noise), ("exposure", exposure)):
+        for name, value in (
+            ("position_noise", position_noise),
+            ("rotation_noise", rotation_noise),
+            ("exposure", exposure),
+        ):
             if not np.isfinite(value) or value < 0:
                 raise ValueError(f"{name} must be finite and >= 0, got {value}")
         if not np.isfinite(max_blur) or max_blur <= 0:

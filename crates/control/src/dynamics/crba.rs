@@ -2,7 +2,9 @@
 //! section 6.2), armature on the diagonal as in MuJoCo's `mj_fullM`.
 
 use nalgebra::Vector3;
-use regrasp_kinematics::serial_chain::{JointKind, JointMatrix, JointVector, LinkInertia, MAX_DOF, SerialChain, link_transform};
+use regrasp_kinematics::serial_chain::{
+    JointKind, JointMatrix, JointVector, LinkInertia, MAX_DOF, SerialChain, link_transform,
+};
 
 use super::error::DynamicsResult;
 

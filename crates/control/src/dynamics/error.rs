@@ -11,18 +11,10 @@ pub enum DynamicsError {
     Chain(#[from] ChainError),
     /// A parameter outside its allowed range.
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidParameter {
-        name: &'static str,
-        value: f64,
-        requirement: &'static str,
-    },
+    InvalidParameter { name: &'static str, value: f64, requirement: &'static str },
     /// An input of the wrong size.
     #[error("{name} must have {expected} entries, got {got}")]
-    WrongLength {
-        name: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    WrongLength { name: &'static str, expected: usize, got: usize },
 }
 
 /// Result alias of the dynamics module.

@@ -24,7 +24,9 @@ mod rnea;
 pub use crba::mass_matrix;
 pub use error::{DynamicsError, DynamicsResult};
 pub use joint_forces::{COULOMB_VELOCITY, bias_forces, coulomb_sign, gravity_forces, inverse_dynamics, joint_losses};
-pub use parameters::{MAX_PARAMS, PARAMETER_NAMES, PARAMS_PER_LINK, ParameterVector, parameter_vector, with_parameter_vector};
+pub use parameters::{
+    MAX_PARAMS, PARAMETER_NAMES, PARAMS_PER_LINK, ParameterVector, parameter_vector, with_parameter_vector,
+};
 pub use regressor::{Regressor, regressor};
 pub use rnea::rnea;
 

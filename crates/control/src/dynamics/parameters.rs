@@ -15,9 +15,8 @@ pub const PARAMS_PER_LINK: usize = 13;
 /// Length of a [`ParameterVector`]; a chain of `dof` joints uses the first `13 dof`.
 pub const MAX_PARAMS: usize = PARAMS_PER_LINK * MAX_DOF;
 /// The names of one link's parameters, in order.
-pub const PARAMETER_NAMES: [&str; PARAMS_PER_LINK] = [
-    "mass", "mx", "my", "mz", "ixx", "iyy", "izz", "ixy", "ixz", "iyz", "armature", "damping", "friction",
-];
+pub const PARAMETER_NAMES: [&str; PARAMS_PER_LINK] =
+    ["mass", "mx", "my", "mz", "ixx", "iyy", "izz", "ixy", "ixz", "iyz", "armature", "damping", "friction"];
 
 /// All of a chain's dynamic parameters.
 pub type ParameterVector = SVector<f64, MAX_PARAMS>;
@@ -55,19 +54,10 @@ pub fn parameter_vector(chain: &SerialChain) -> ParameterVector {
 pub fn with_parameter_vector(chain: &SerialChain, p: &[f64]) -> DynamicsResult<SerialChain> {
     let expected = PARAMS_PER_LINK * chain.dof();
     if p.len() != expected {
-        return Err(DynamicsError::WrongLength {
-            name: "parameters",
-            expected,
-            got: p.len(),
-        });
+        return Err(DynamicsError::WrongLength { name: "parameters", expected, got: p.len() });
     }
     if let Some((index, &value)) = p.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(regrasp_kinematics::serial_chain::ChainError::NonFinite {
-            name: "parameters",
-            index,
-            value,
-        }
-        .into());
+        return Err(regrasp_kinematics::serial_chain::ChainError::NonFinite { name: "parameters", index, value }.into());
     }
     let mut out = *chain;
     for i in 0..chain.dof() {
@@ -77,11 +67,7 @@ pub fn with_parameter_vector(chain: &SerialChain, p: &[f64]) -> DynamicsResult<S
             first_moment: Vector3::new(v[1], v[2], v[3]),
             rotational: Matrix3::new(v[4], v[7], v[8], v[7], v[5], v[9], v[8], v[9], v[6]),
         };
-        let joint = JointParameters {
-            armature: v[10],
-            damping: v[11],
-            friction: v[12],
-        };
+        let joint = JointParameters { armature: v[10], damping: v[11], friction: v[12] };
         out = out.with_link_parameters(i, inertia, joint)?;
     }
     Ok(out)

@@ -49,9 +49,7 @@ pub fn regressor(
         block.fixed_view_mut::<3, 1>(3, 0).copy_from(&acc);
         block.fixed_view_mut::<3, 3>(0, 1).copy_from(&(-acc.cross_matrix()));
         block.fixed_view_mut::<3, 3>(3, 1).copy_from(&(dw.cross_matrix() + wx * wx));
-        block
-            .fixed_view_mut::<3, 6>(0, 4)
-            .copy_from(&(inertia_map(dw) + wx * inertia_map(w)));
+        block.fixed_view_mut::<3, 6>(0, 4).copy_from(&(inertia_map(dw) + wx * inertia_map(w)));
         let col = PARAMS_PER_LINK * i;
         for j in (0..=i).rev() {
             if j < i {

@@ -95,12 +95,7 @@ pub(crate) fn link_force(
 /// Rigid-body inverse dynamics `M_rb(q) qdd + C(q, qd) qd + g(q)`, as MuJoCo's `mj_rne`
 /// computes it: without armature, damping or friction (see
 /// [`super::inverse_dynamics`] for the torque a motor has to give).
-pub fn rnea(
-    chain: &SerialChain,
-    q: &JointVector,
-    qd: &JointVector,
-    qdd: &JointVector,
-) -> DynamicsResult<JointVector> {
+pub fn rnea(chain: &SerialChain, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> DynamicsResult<JointVector> {
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
     chain.check_state("qdd", qdd)?;

@@ -106,6 +106,7 @@ impl InHandController {
         *self.servo.reference()
     }
     /// The unwrapped object angle the controller believes now (rad).
+    #[allow(clippy::misnamed_getters, reason = "theta_now is the belief about theta_obj, extrapolated")]
     pub fn theta_obj(&self) -> f64 {
         self.theta_now
     }
@@ -360,4 +361,3 @@ impl InHandController {
 const STALL_ANGLE: f64 = 0.017_453_292_519_943_295;
 
 const JOINT_NAMES: [&str; 4] = ["left.theta1", "left.theta2", "right.theta1", "right.theta2"];
-

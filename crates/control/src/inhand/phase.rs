@@ -19,14 +19,8 @@ pub enum Phase {
 }
 
 impl Phase {
-    pub const ALL: [Phase; 6] = [
-        Phase::Grasping,
-        Phase::Rotating,
-        Phase::Releasing,
-        Phase::Catching,
-        Phase::Holding,
-        Phase::Fault,
-    ];
+    pub const ALL: [Phase; 6] =
+        [Phase::Grasping, Phase::Rotating, Phase::Releasing, Phase::Catching, Phase::Holding, Phase::Fault];
 
     pub fn name(self) -> &'static str {
         match self {

@@ -64,7 +64,9 @@ impl BallisticFlight {
         axis: Unit<Vector3<f64>>,
         gravity: Vector3<f64>,
     ) -> Result<Self, ControlError> {
-        for (name, v) in [("release position", release.translation.vector), ("release velocity", velocity), ("gravity", gravity)] {
+        for (name, v) in
+            [("release position", release.translation.vector), ("release velocity", velocity), ("gravity", gravity)]
+        {
             if let Some(value) = v.iter().copied().find(|x| !x.is_finite()) {
                 return Err(ControlError::InvalidConfig { name, value, requirement: "finite" });
             }
@@ -78,7 +80,12 @@ impl BallisticFlight {
 
     /// Seed 001's desired trajectory: released at `release`, straight up (against
     /// gravity) at `vertical_speed` (m/s, > 0), no spin.
-    pub fn desired(release: Isometry3<f64>, vertical_speed: f64, axis: Unit<Vector3<f64>>, gravity: Vector3<f64>) -> Result<Self, ControlError> {
+    pub fn desired(
+        release: Isometry3<f64>,
+        vertical_speed: f64,
+        axis: Unit<Vector3<f64>>,
+        gravity: Vector3<f64>,
+    ) -> Result<Self, ControlError> {
         positive("vertical_speed", vertical_speed)?;
         let up = -gravity / positive("gravity magnitude", gravity.norm())?;
         Self::new(release, up * vertical_speed, 0.0, axis, gravity)

@@ -92,7 +92,13 @@ impl ThrowCatchConfig {
     /// naming the first bad one.
     pub fn validated(self, dof: usize) -> Result<Self, ControlError> {
         for (i, value) in self.release_position.iter().enumerate() {
-            in_range(["release_position.x", "release_position.y", "release_position.z"][i], *value, -5.0, 5.0, "within [-5, 5] m")?;
+            in_range(
+                ["release_position.x", "release_position.y", "release_position.z"][i],
+                *value,
+                -5.0,
+                5.0,
+                "within [-5, 5] m",
+            )?;
         }
         in_range("vertical_speed", self.vertical_speed, 0.05, 10.0, "within [0.05, 10] m/s")?;
         in_range("throw_duration", self.throw_duration, 0.05, 2.0, "within [0.05, 2] s")?;

@@ -118,7 +118,12 @@ impl ThrowCatchController {
         }
         let law = ComputedTorque::new(
             model,
-            ComputedTorqueConfig { kp: config.kp, kd: config.kd, torque_limit: config.torque_limit, compensate_losses: true },
+            ComputedTorqueConfig {
+                kp: config.kp,
+                kd: config.kd,
+                torque_limit: config.torque_limit,
+                compensate_losses: true,
+            },
         )?;
         Ok(Self {
             plan: JointPlan::with_capacity(config.plan_capacity(g)),
@@ -178,7 +183,13 @@ impl ThrowCatchController {
     /// `e_throw` of this throw, once the apex frame came.
     pub fn throw_error(&self) -> Option<ThrowError> {
         let (start, apex, trajectory) = (self.start_estimate?, self.apex_estimate?, self.trajectory()?);
-        Some(ThrowError::new(&start, &apex.pose, &trajectory.desired_start(), &trajectory.desired_apex(), trajectory.frame()))
+        Some(ThrowError::new(
+            &start,
+            &apex.pose,
+            &trajectory.desired_start(),
+            &trajectory.desired_apex(),
+            trajectory.frame(),
+        ))
     }
 
     /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
@@ -222,11 +233,10 @@ impl ThrowCatchController {
             self.reference = PlanSample::at_rest(self.reference.q);
             return Err(e);
         }
-        let command = self.law.update(&JointState { q: m.q, qd: m.qd }, &JointReference {
-            q: self.reference.q,
-            qd: self.reference.qd,
-            qdd: self.reference.qdd,
-        });
+        let command = self.law.update(
+            &JointState { q: m.q, qd: m.qd },
+            &JointReference { q: self.reference.q, qd: self.reference.qd, qdd: self.reference.qdd },
+        );
         let command = match command {
             Ok(c) => c,
             Err(e) => {
@@ -349,7 +359,11 @@ impl ThrowCatchController {
 
     /// The trajectories this controller would plan for an object at `object_start` held
     /// by the arm at joints `q_start`.
-    pub fn trajectory_for(&self, object_start: &Isometry3<f64>, q_start: &JointVector) -> ThrowCatchResult<ThrowCatchTrajectory> {
+    pub fn trajectory_for(
+        &self,
+        object_start: &Isometry3<f64>,
+        q_start: &JointVector,
+    ) -> ThrowCatchResult<ThrowCatchTrajectory> {
         let (position, rotation) = self.model.forward_kinematics(q_start)?;
         let ee_start = Isometry3::from_parts(
             Translation3::from(position),
@@ -371,7 +385,11 @@ impl ThrowCatchController {
     /// Plans a throw from `q_start` with the object at `object_start` outside the loop
     /// (allocates its own plan; the controller's state is untouched): a preview of what
     /// the controller would run.
-    pub fn preview(&self, object_start: &Isometry3<f64>, q_start: &JointVector) -> ThrowCatchResult<(ThrowCatchTrajectory, JointPlan)> {
+    pub fn preview(
+        &self,
+        object_start: &Isometry3<f64>,
+        q_start: &JointVector,
+    ) -> ThrowCatchResult<(ThrowCatchTrajectory, JointPlan)> {
         self.model.check_state("q_start", q_start)?;
         let trajectory = self.trajectory_for(object_start, q_start)?;
         let mut plan = JointPlan::with_capacity(self.plan.capacity());

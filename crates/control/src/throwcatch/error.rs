@@ -39,10 +39,14 @@ pub enum ThrowCatchError {
     )]
     TorqueInfeasible { joint: usize, t: f64, torque: f64, allowed: f64 },
     /// A joint rate of the plan exceeds the configured limit.
-    #[error("the plan moves joint index {joint} at {speed:.2} rad/s at t = {t:.4} s, above max_joint_speed = {limit:.2} rad/s")]
+    #[error(
+        "the plan moves joint index {joint} at {speed:.2} rad/s at t = {t:.4} s, above max_joint_speed = {limit:.2} rad/s"
+    )]
     SpeedInfeasible { joint: usize, t: f64, speed: f64, limit: f64 },
     /// A rotation that must be about the gripper's jaw axis is not.
-    #[error("{name} must be a rotation about the jaw axis (the gripper's y axis); its off-axis part is {off_axis:.3e} rad")]
+    #[error(
+        "{name} must be a rotation about the jaw axis (the gripper's y axis); its off-axis part is {off_axis:.3e} rad"
+    )]
     NotAboutJawAxis { name: &'static str, off_axis: f64 },
     /// The plan holds more samples than the controller preallocated.
     #[error("the plan needs {needed} samples, more than the {capacity} preallocated at construction")]

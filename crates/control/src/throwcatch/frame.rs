@@ -20,7 +20,11 @@ impl ThrowFrame {
     pub fn new(jaw_axis: &Vector3<f64>, gravity: &Vector3<f64>) -> Result<Self, ControlError> {
         let g = gravity.norm();
         if !(g.is_finite() && g > 0.0) {
-            return Err(ControlError::InvalidConfig { name: "gravity magnitude", value: g, requirement: "finite and > 0" });
+            return Err(ControlError::InvalidConfig {
+                name: "gravity magnitude",
+                value: g,
+                requirement: "finite and > 0",
+            });
         }
         let y = Unit::try_new(*jaw_axis, 1e-12).ok_or(ControlError::InvalidConfig {
             name: "jaw axis length",

@@ -19,7 +19,8 @@ pub enum Phase {
 }
 
 impl Phase {
-    pub const ALL: [Phase; 6] = [Phase::Observing, Phase::Planning, Phase::Throwing, Phase::Catching, Phase::Holding, Phase::Fault];
+    pub const ALL: [Phase; 6] =
+        [Phase::Observing, Phase::Planning, Phase::Throwing, Phase::Catching, Phase::Holding, Phase::Fault];
 
     pub fn name(self) -> &'static str {
         match self {

@@ -231,12 +231,12 @@ impl Planner {
     fn sample(&mut self, model: &SerialChain, t: f64) -> ThrowCatchResult<PlanSample> {
         let ee = self.trajectory.end_effector(t);
         let rotation = ee.pose.rotation.to_rotation_matrix().into_inner();
-        let ik = model
-            .ik(&ee.pose.translation.vector, Some(&rotation), &self.q_previous, &self.options.ik)
-            .map_err(|e| match e {
+        let ik = model.ik(&ee.pose.translation.vector, Some(&rotation), &self.q_previous, &self.options.ik).map_err(
+            |e| match e {
                 ChainError::IkNotConverged { residual, .. } => ThrowCatchError::Unreachable { t, residual },
                 other => ThrowCatchError::Chain(other),
-            })?;
+            },
+        )?;
         let q = ik.q;
         let n = model.dof();
         let jac = model.jacobian(&q)?;
@@ -272,7 +272,12 @@ impl Planner {
             let speed = qd[i].abs();
             s.max_joint_speed = s.max_joint_speed.max(speed);
             if speed > self.options.max_joint_speed {
-                return Err(ThrowCatchError::SpeedInfeasible { joint: i, t, speed, limit: self.options.max_joint_speed });
+                return Err(ThrowCatchError::SpeedInfeasible {
+                    joint: i,
+                    t,
+                    speed,
+                    limit: self.options.max_joint_speed,
+                });
             }
             let limit = self.options.torque_limit[i];
             let ratio = torque[i].abs() / limit;

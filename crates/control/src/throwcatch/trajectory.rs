@@ -98,7 +98,8 @@ impl ThrowCatchTrajectory {
         let throw_turn = Quintic::new(Kinematic::default(), Kinematic::new(0.0, commanded.spin(), 0.0), t_throw)?;
 
         // The catch: the end effector from its release state to rest at the catch pose.
-        let ee_release = object_on_throw(&throw_position, &throw_turn, &frame, &input.object_start, t_throw).carried(&grasp);
+        let ee_release =
+            object_on_throw(&throw_position, &throw_turn, &frame, &input.object_start, t_throw).carried(&grasp);
         let catch_pose = desired_apex * grasp * grasp_change.transform();
         let mut catch_position = throw_position;
         for (i, q) in catch_position.iter_mut().enumerate() {
@@ -115,7 +116,11 @@ impl ThrowCatchTrajectory {
         // The catch orientation is the release orientation turned by the grasp change's
         // pitch about the jaw axis (the frame's y axis is the end effector's y axis).
         let catch_turn = Quintic::new(
-            Kinematic::new(0.0, frame.y.dot(&ee_release.angular_velocity), frame.y.dot(&ee_release.angular_acceleration)),
+            Kinematic::new(
+                0.0,
+                frame.y.dot(&ee_release.angular_velocity),
+                frame.y.dot(&ee_release.angular_acceleration),
+            ),
             Kinematic::new(grasp_change.pitch, 0.0, 0.0),
             apex_time,
         )?;
@@ -229,7 +234,13 @@ impl ThrowCatchTrajectory {
 }
 
 /// The object on the throw segment at plan time `t`.
-fn object_on_throw(position: &[Quintic; 3], turn: &Quintic, frame: &ThrowFrame, start: &Isometry3<f64>, t: f64) -> BodyState {
+fn object_on_throw(
+    position: &[Quintic; 3],
+    turn: &Quintic,
+    frame: &ThrowFrame,
+    start: &Isometry3<f64>,
+    t: f64,
+) -> BodyState {
     let (mut p, mut v, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for (i, q) in position.iter().enumerate() {
         let k = q.at(t);

@@ -117,11 +117,7 @@ pub struct JointParameters {
 
 impl JointParameters {
     /// No armature, damping or friction.
-    pub const ZERO: Self = Self {
-        armature: 0.0,
-        damping: 0.0,
-        friction: 0.0,
-    };
+    pub const ZERO: Self = Self { armature: 0.0, damping: 0.0, friction: 0.0 };
 }
 
 /// One link: its joint, where the joint sits on the previous link, and its parameters.
@@ -186,13 +182,7 @@ impl SerialChain {
             validate_link(link)?;
             *slot = *link;
         }
-        Ok(Self {
-            links: stored,
-            dof: links.len(),
-            tip_rotation,
-            tip_translation,
-            gravity,
-        })
+        Ok(Self { links: stored, dof: links.len(), tip_rotation, tip_translation, gravity })
     }
 
     /// Number of joints.
@@ -228,10 +218,7 @@ impl SerialChain {
         joint: JointParameters,
     ) -> ChainResult<Self> {
         if index >= self.dof {
-            return Err(ChainError::MalformedModel {
-                what: "link index beyond the chain's dof",
-                value: index,
-            });
+            return Err(ChainError::MalformedModel { what: "link index beyond the chain's dof", value: index });
         }
         let mut out = *self;
         out.links[index].inertia = inertia;

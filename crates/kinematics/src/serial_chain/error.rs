@@ -19,33 +19,16 @@ pub enum ChainError {
         "tip site {tip_site:?} is on body {tip_body:?}, which is not a descendant of base body \
          {base_body:?}: the two are not on one kinematic path"
     )]
-    NotOnPath {
-        base_body: String,
-        tip_site: String,
-        tip_body: String,
-    },
+    NotOnPath { base_body: String, tip_site: String, tip_body: String },
     /// The base body moves with respect to the world.
     #[error("base body {base_body:?} is not fixed to the world: body {body:?} above it has joint {joint:?}")]
-    BaseNotFixed {
-        base_body: String,
-        body: String,
-        joint: String,
-    },
+    BaseNotFixed { base_body: String, body: String, joint: String },
     /// A joint on the chain (or welded into one of its links) is neither a hinge nor a slide.
     #[error("joint {joint:?} of body {body:?} is a {kind} joint; a serial chain supports hinge and slide joints only")]
-    UnsupportedJoint {
-        joint: String,
-        body: String,
-        kind: &'static str,
-    },
+    UnsupportedJoint { joint: String, body: String, kind: &'static str },
     /// More joints between the base and the tip than the chain can hold.
     #[error("the path from {base_body:?} to {tip_site:?} has {count} joints, more than the maximum of {max}")]
-    TooManyJoints {
-        base_body: String,
-        tip_site: String,
-        count: usize,
-        max: usize,
-    },
+    TooManyJoints { base_body: String, tip_site: String, count: usize, max: usize },
     /// No joint between the base and the tip.
     #[error("the path from {base_body:?} to {tip_site:?} has no joint")]
     NoJoints { base_body: String, tip_site: String },
@@ -54,28 +37,16 @@ pub enum ChainError {
     MalformedModel { what: &'static str, value: usize },
     /// A model or parameter value is not usable (a zero joint axis, a negative mass, ...).
     #[error("{name} must be {requirement}, got {value}")]
-    InvalidParameter {
-        name: &'static str,
-        value: f64,
-        requirement: &'static str,
-    },
+    InvalidParameter { name: &'static str, value: f64, requirement: &'static str },
     /// An input is NaN or infinite.
     #[error("{name}[{index}] must be finite, got {value}")]
-    NonFinite {
-        name: &'static str,
-        index: usize,
-        value: f64,
-    },
+    NonFinite { name: &'static str, index: usize, value: f64 },
     /// Damped least squares stopped before the target was reached.
     #[error(
         "inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations \
          (tolerance {tolerance:.3e}); the target may be out of reach or beyond the joint ranges"
     )]
-    IkNotConverged {
-        residual: f64,
-        iterations: usize,
-        tolerance: f64,
-    },
+    IkNotConverged { residual: f64, iterations: usize, tolerance: f64 },
 }
 
 /// Result alias of the serial-chain module.

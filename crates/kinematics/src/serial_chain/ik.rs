@@ -21,12 +21,7 @@ pub struct IkOptions {
 
 impl Default for IkOptions {
     fn default() -> Self {
-        Self {
-            max_iterations: 200,
-            tolerance: 1e-10,
-            damping: 1e-3,
-            max_step: 0.5,
-        }
+        Self { max_iterations: 200, tolerance: 1e-10, damping: 1e-3, max_step: 0.5 }
     }
 }
 
@@ -43,26 +38,14 @@ pub struct IkSolution {
 
 impl IkOptions {
     fn validate(&self) -> ChainResult<()> {
-        let checks = [
-            ("tolerance", self.tolerance),
-            ("damping", self.damping),
-            ("max_step", self.max_step),
-        ];
+        let checks = [("tolerance", self.tolerance), ("damping", self.damping), ("max_step", self.max_step)];
         for (name, value) in checks {
             if !(value.is_finite() && value > 0.0) {
-                return Err(ChainError::InvalidParameter {
-                    name,
-                    value,
-                    requirement: "finite and > 0",
-                });
+                return Err(ChainError::InvalidParameter { name, value, requirement: "finite and > 0" });
             }
         }
         if self.max_iterations == 0 {
-            return Err(ChainError::InvalidParameter {
-                name: "max_iterations",
-                value: 0.0,
-                requirement: ">= 1",
-            });
+            return Err(ChainError::InvalidParameter { name: "max_iterations", value: 0.0, requirement: ">= 1" });
         }
         Ok(())
     }
@@ -111,11 +94,7 @@ impl SerialChain {
             };
             residual = (ep.norm_squared() + eo.norm_squared()).sqrt();
             if residual <= options.tolerance {
-                return Ok(IkSolution {
-                    q,
-                    iterations: iteration,
-                    residual,
-                });
+                return Ok(IkSolution { q, iterations: iteration, residual });
             }
             if iteration == options.max_iterations {
                 break;
@@ -133,19 +112,11 @@ impl SerialChain {
                 jp.transpose() * y
             };
             let largest = dq.iter().take(n).fold(0.0_f64, |m, x| m.max(x.abs()));
-            let scale = if largest > options.max_step {
-                options.max_step / largest
-            } else {
-                1.0
-            };
+            let scale = if largest > options.max_step { options.max_step / largest } else { 1.0 };
             q += dq * scale;
             self.clamp_to_range(&mut q);
         }
-        Err(ChainError::IkNotConverged {
-            residual,
-            iterations: options.max_iterations,
-            tolerance: options.tolerance,
-        })
+        Err(ChainError::IkNotConverged { residual, iterations: options.max_iterations, tolerance: options.tolerance })
     }
 
     /// Clamps the first `dof` entries of `q` to the joint ranges.

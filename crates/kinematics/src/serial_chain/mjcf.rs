@@ -119,31 +119,20 @@ struct Pose {
 }
 
 impl Pose {
-    const IDENTITY: Self = Self {
-        rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
-        pos: Vector3::new(0.0, 0.0, 0.0),
-    };
+    const IDENTITY: Self =
+        Self { rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), pos: Vector3::new(0.0, 0.0, 0.0) };
 
     fn new(pos: &[f64; 3], quat: &[f64; 4]) -> Self {
-        Self {
-            rot: rotation(quat),
-            pos: Vector3::from(*pos),
-        }
+        Self { rot: rotation(quat), pos: Vector3::from(*pos) }
     }
 
     fn then(&self, other: &Pose) -> Pose {
-        Pose {
-            rot: self.rot * other.rot,
-            pos: self.pos + self.rot * other.pos,
-        }
+        Pose { rot: self.rot * other.rot, pos: self.pos + self.rot * other.pos }
     }
 
     fn inverse(&self) -> Pose {
         let rt = self.rot.transpose();
-        Pose {
-            rot: rt,
-            pos: -(rt * self.pos),
-        }
+        Pose { rot: rt, pos: -(rt * self.pos) }
     }
 }
 
@@ -163,17 +152,11 @@ impl MjcfTree {
     fn check(&self) -> ChainResult<()> {
         let nb = self.bodies.len();
         if nb == 0 {
-            return Err(ChainError::MalformedModel {
-                what: "the model has no bodies (body 0 is the world)",
-                value: 0,
-            });
+            return Err(ChainError::MalformedModel { what: "the model has no bodies (body 0 is the world)", value: 0 });
         }
         for (i, b) in self.bodies.iter().enumerate().skip(1) {
             if b.parent >= i {
-                return Err(ChainError::MalformedModel {
-                    what: "a body's parent must come before it",
-                    value: i,
-                });
+                return Err(ChainError::MalformedModel { what: "a body's parent must come before it", value: i });
             }
         }
         for (i, j) in self.joints.iter().enumerate() {
@@ -186,10 +169,7 @@ impl MjcfTree {
         }
         for (i, s) in self.sites.iter().enumerate() {
             if s.body >= nb {
-                return Err(ChainError::MalformedModel {
-                    what: "site refers to a body that does not exist",
-                    value: i,
-                });
+                return Err(ChainError::MalformedModel { what: "site refers to a body that does not exist", value: i });
             }
         }
         Ok(())
@@ -207,15 +187,9 @@ impl MjcfTree {
             MjcfJointType::Hinge => {
                 let rot = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(axis), dq).into_inner();
                 let anchor = Vector3::from(joint.pos);
-                Pose {
-                    rot,
-                    pos: anchor - rot * anchor,
-                }
+                Pose { rot, pos: anchor - rot * anchor }
             }
-            _ => Pose {
-                rot: Matrix3::identity(),
-                pos: axis * dq,
-            },
+            _ => Pose { rot: Matrix3::identity(), pos: axis * dq },
         }
     }
 
@@ -312,10 +286,7 @@ impl MjcfTree {
             }
         }
         if count == 0 {
-            return Err(ChainError::NoJoints {
-                base_body: base_body.to_owned(),
-                tip_site: tip_site.to_owned(),
-            });
+            return Err(ChainError::NoJoints { base_body: base_body.to_owned(), tip_site: tip_site.to_owned() });
         }
         if count > MAX_DOF {
             return Err(ChainError::TooManyJoints {
@@ -348,10 +319,7 @@ impl MjcfTree {
                     MjcfJointType::Hinge => Vector3::from(j.pos),
                     _ => Vector3::zeros(),
                 };
-                let to_joint = Pose {
-                    rot: z_onto(&axis),
-                    pos: anchor,
-                };
+                let to_joint = Pose { rot: z_onto(&axis), pos: anchor };
                 // MuJoCo measures a joint from its reference qpos0 (the `ref` attribute):
                 // Z(q - qpos0) = Z(-qpos0) Z(q), so the offset folds into the fixed part.
                 let reference = match j.kind {
@@ -359,10 +327,7 @@ impl MjcfTree {
                         rot: Rotation3::from_axis_angle(&Vector3::z_axis(), -j.qpos0).into_inner(),
                         pos: Vector3::zeros(),
                     },
-                    _ => Pose {
-                        rot: Matrix3::identity(),
-                        pos: Vector3::new(0.0, 0.0, -j.qpos0),
-                    },
+                    _ => Pose { rot: Matrix3::identity(), pos: Vector3::new(0.0, 0.0, -j.qpos0) },
                 };
                 let fixed = acc.then(&to_joint).then(&reference);
                 links.push(Link {
@@ -373,11 +338,7 @@ impl MjcfTree {
                     rotation: fixed.rot,
                     translation: fixed.pos,
                     inertia: LinkInertia::ZERO,
-                    joint: JointParameters {
-                        armature: j.armature,
-                        damping: j.damping,
-                        friction: j.frictionloss,
-                    },
+                    joint: JointParameters { armature: j.armature, damping: j.damping, friction: j.frictionloss },
                     range: j.range.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]),
                 });
                 names.push(j.name.clone());
@@ -399,11 +360,6 @@ impl MjcfTree {
         let tip = acc.then(&Pose::new(&site.pos, &site.quat));
         let gravity = Vector3::from(self.gravity);
         let chain = SerialChain::new(&links, tip.rot, tip.pos, gravity)?;
-        Ok(NamedChain {
-            chain,
-            joint_names: names,
-            base_body: base_body.to_owned(),
-            tip_site: tip_site.to_owned(),
-        })
+        Ok(NamedChain { chain, joint_names: names, base_body: base_body.to_owned(), tip_site: tip_site.to_owned() })
     }
 }

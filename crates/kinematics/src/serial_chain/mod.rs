@@ -14,8 +14,7 @@ mod ik;
 mod mjcf;
 
 pub use chain::{
-    Jacobian, JointKind, JointMatrix, JointParameters, JointVector, Link, LinkInertia, MAX_DOF,
-    SerialChain,
+    Jacobian, JointKind, JointMatrix, JointParameters, JointVector, Link, LinkInertia, MAX_DOF, SerialChain,
 };
 pub use error::{ChainError, ChainResult, finite_entries};
 pub use forward::{FramePoses, link_transform};

@@ -9,9 +9,10 @@ how success and completion time change with the camera's rate and latency.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -23,9 +24,19 @@ from regrasp.experiments.trial import trial_seed
 
 KEY_COLUMNS = ("object", "setting", "repetition")
 METRIC_COLUMNS = (
-    "completion_s", "settled_s", "final_angle_deg", "max_angle_deg", "force_left_n", "force_right_n", "drift_m",
-    "release_s", "catch_s", "hold_s", "release_theta_deg", "singular_ticks",
-)  # fmt: skip
+    "completion_s",
+    "settled_s",
+    "final_angle_deg",
+    "max_angle_deg",
+    "force_left_n",
+    "force_right_n",
+    "drift_m",
+    "release_s",
+    "catch_s",
+    "hold_s",
+    "release_theta_deg",
+    "singular_ticks",
+)
 
 
 def paper_specs(experiment: InHandExperiment) -> list[TrialSpec]:
@@ -40,7 +51,9 @@ def paper_specs(experiment: InHandExperiment) -> list[TrialSpec]:
     return specs
 
 
-def open_store(experiment: InHandExperiment, out: Path, *, config_text: str | None = None, meta: dict[str, Any] | None = None) -> RunStore:
+def open_store(
+    experiment: InHandExperiment, out: Path, *, config_text: str | None = None, meta: dict[str, Any] | None = None
+) -> RunStore:
     return RunStore(
         out,
         config=experiment.model_dump(mode="json"),
@@ -51,8 +64,14 @@ def open_store(experiment: InHandExperiment, out: Path, *, config_text: str | No
     )
 
 
-def run(experiment: InHandExperiment, out: Path, *, workers: int | None = None, progress: bool = True,
-        config_text: str | None = None) -> RunStore:
+def run(
+    experiment: InHandExperiment,
+    out: Path,
+    *,
+    workers: int | None = None,
+    progress: bool = True,
+    config_text: str | None = None,
+) -> RunStore:
     """Runs (or resumes) the experiment's campaign in ``out`` and writes its summary."""
     store = open_store(experiment, out, config_text=config_text, meta={"workers": workers})
     run_campaign(paper_specs(experiment), run_trial, store, workers=workers, progress=progress, description="regrasps")
@@ -98,12 +117,17 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
         "all_under_0_2_s": bool(completions) and max(completions) < 0.2 and len(completions) == len(trials),
         "failures": failures,
         "table3": {
-            s: {o: {"successes": c.successes, "trials": c.trials,
-                    "max_completion_s": max(c.completion) if c.completion else None}
-                for o, c in row.items()}
+            s: {
+                o: {
+                    "successes": c.successes,
+                    "trials": c.trials,
+                    "max_completion_s": max(c.completion) if c.completion else None,
+                }
+                for o, c in row.items()
+            }
             for s, row in cells.items()
         },
-    }  # fmt: skip
+    }
 
 
 def table3_rows(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> tuple[list[str], list[list[str]]]:
@@ -143,26 +167,43 @@ def sweep_specs(experiment: InHandExperiment, fps: Sequence[float], latency: Seq
     return specs
 
 
-def camera_sweep(experiment: InHandExperiment, out: Path, *, fps: Sequence[float] = SWEEP_FPS,
-                 latency: Sequence[float] = SWEEP_LATENCY, workers: int | None = None,
-                 progress: bool = True) -> tuple[RunStore, dict[str, Any]]:
+def camera_sweep(
+    experiment: InHandExperiment,
+    out: Path,
+    *,
+    fps: Sequence[float] = SWEEP_FPS,
+    latency: Sequence[float] = SWEEP_LATENCY,
+    workers: int | None = None,
+    progress: bool = True,
+) -> tuple[RunStore, dict[str, Any]]:
     """Success rate and completion time against camera rate and latency."""
     config = {"experiment": experiment.model_dump(mode="json"), "fps": list(fps), "latency": list(latency)}
     store = RunStore(out, config=config, key_columns=SWEEP_KEYS, metric_columns=METRIC_COLUMNS)
-    run_campaign(sweep_specs(experiment, fps, latency), run_trial, store, workers=workers, progress=progress,
-                 description="camera sweep")
+    run_campaign(
+        sweep_specs(experiment, fps, latency),
+        run_trial,
+        store,
+        workers=workers,
+        progress=progress,
+        description="camera sweep",
+    )
     trials = list(store.stored().values())
     grid = []
     for f in fps:
         for lat in latency:
             rows = [t for t in trials if float(t.row["fps"]) == f and float(t.row["latency"]) == lat]
             done = [float(t.row["completion_s"]) for t in rows if t.success]
-            grid.append({
-                "fps": f, "latency": lat, "trials": len(rows), "successes": sum(t.success for t in rows),
-                "success_rate": sum(t.success for t in rows) / len(rows) if rows else math.nan,
-                "mean_completion_s": float(np.mean(done)) if done else None,
-                "max_completion_s": max(done) if done else None,
-            })  # fmt: skip
+            grid.append(
+                {
+                    "fps": f,
+                    "latency": lat,
+                    "trials": len(rows),
+                    "successes": sum(t.success for t in rows),
+                    "success_rate": sum(t.success for t in rows) / len(rows) if rows else math.nan,
+                    "mean_completion_s": float(np.mean(done)) if done else None,
+                    "max_completion_s": max(done) if done else None,
+                }
+            )
     summary = {"experiment": "inhand camera sweep", "trials": len(trials), "grid": grid}
     store.write_json("summary.json", summary)
     return store, summary

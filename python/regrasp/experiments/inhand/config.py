@@ -70,7 +70,9 @@ class ControllerSpec(StrictModel):
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
-    squeeze: float = Field(default=0.004, ge=0.0, le=0.01, description="grip preload: how far the tip references press into the faces (m)")
+    squeeze: float = Field(
+        default=0.004, ge=0.0, le=0.01, description="grip preload: how far the tip references press into the faces (m)"
+    )
     hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
     grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
     kp: float = Field(default=8.0, gt=0.0, le=1000.0)
@@ -164,7 +166,7 @@ class InHandTrial(StrictModel):
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
 
     @model_validator(mode="after")
-    def _grasp_on_the_face(self) -> "InHandTrial":
+    def _grasp_on_the_face(self) -> InHandTrial:
         half = self.object.size / 2
         if abs(self.setting.grasp_offset) >= half:
             raise ValueError(
@@ -190,7 +192,7 @@ class InHandExperiment(StrictModel):
     judge: JudgeSpec = JudgeSpec()
 
     @model_validator(mode="after")
-    def _every_trial_is_valid(self) -> "InHandExperiment":
+    def _every_trial_is_valid(self) -> InHandExperiment:
         names = [o.name for o in self.objects]
         if len(set(names)) != len(names):
             raise ValueError(f"object names must be unique, got {names}")

@@ -22,8 +22,8 @@ angle) and ``catching`` (caught at the wrong angle, dropped, or knocked away).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 import numpy.typing as npt

@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -107,8 +108,12 @@ def plot_camera_sweep(root: Path, grid: Sequence[dict[str, Any]]) -> Path:
         rows = sorted((g for g in grid if g["latency"] == lat), key=lambda g: g["fps"])
         fps = [g["fps"] for g in rows]
         a.plot(fps, [100 * g["success_rate"] for g in rows], "o-", label=f"latency {lat * 1e3:g} ms")
-        b.plot(fps, [g["mean_completion_s"] if g["mean_completion_s"] is not None else np.nan for g in rows], "o-",
-               label=f"latency {lat * 1e3:g} ms")  # fmt: skip
+        b.plot(
+            fps,
+            [g["mean_completion_s"] if g["mean_completion_s"] is not None else np.nan for g in rows],
+            "o-",
+            label=f"latency {lat * 1e3:g} ms",
+        )
     for ax in (a, b):
         ax.set_xscale("log")
         ax.set_xlabel("camera rate [fps]")
@@ -125,7 +130,9 @@ def plot_camera_sweep(root: Path, grid: Sequence[dict[str, Any]]) -> Path:
     return path
 
 
-def render_video(trial: Any, seed: int, path: Path, *, every_ticks: int = 2, fps: int = 30, size: tuple[int, int] = (640, 480)) -> Path:
+def render_video(
+    trial: Any, seed: int, path: Path, *, every_ticks: int = 2, fps: int = 30, size: tuple[int, int] = (640, 480)
+) -> Path:
     """Renders one trial headless (MUJOCO_GL=egl or osmesa) to MP4: a frame every
     ``every_ticks`` ms of simulated time, played at ``fps`` (slow motion)."""
     os.environ.setdefault("MUJOCO_GL", "egl")

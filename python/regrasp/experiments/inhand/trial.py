@@ -16,7 +16,7 @@ figures do. The controller never sees the simulator's state; the judge
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -32,17 +32,35 @@ from regrasp.sensors.object_camera import ImageMoments, ObjectCamera
 CONTROL_PERIOD_NS = 1_000_000
 
 SERIES = (
-    "t", "x", "y", "z", "theta", "omega", "speed",
-    "q_left1", "q_left2", "q_right1", "q_right2",
-    "tau_left1", "tau_left2", "tau_right1", "tau_right2",
-    "phase", "force_left", "force_right", "camera_x", "camera_y", "camera_theta", "belief_theta",
-)  # fmt: skip
+    "t",
+    "x",
+    "y",
+    "z",
+    "theta",
+    "omega",
+    "speed",
+    "q_left1",
+    "q_left2",
+    "q_right1",
+    "q_right2",
+    "tau_left1",
+    "tau_left2",
+    "tau_right1",
+    "tau_right2",
+    "phase",
+    "force_left",
+    "force_right",
+    "camera_x",
+    "camera_y",
+    "camera_theta",
+    "belief_theta",
+)
 
 
 def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFingerHandPlant, tuple[float, float, float]]:
     """The plant with this repetition's frictions, and the cube's randomised initial pose."""
     p, r = trial.plant, trial.randomization
-    spread = lambda: 1.0 + rng.uniform(-r.friction_spread, r.friction_spread)  # noqa: E731
+    spread = lambda: 1.0 + rng.uniform(-r.friction_spread, r.friction_spread)
     contact = ContactParameters(
         timestep=p.timestep,
         table_friction=p.table_friction * spread(),
@@ -59,7 +77,9 @@ def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFinger
     return plant, pose
 
 
-def run_trial(trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHandPlant, int], None] | None = None) -> TrialResult:
+def run_trial(
+    trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHandPlant, int], None] | None = None
+) -> TrialResult:
     """Runs one regrasp and judges it. ``on_tick(plant, t_ns)`` is called after every
     control tick (for videos); it must not change the plant."""
     plant_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
@@ -117,10 +137,21 @@ def run_trial(trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHand
         q = plant.joint_positions()
         f = plant.finger_forces()
         row = (
-            (t_ns - grasp_ns) * 1e-9, x, y, z, theta_unwrapped[0], v[5], float(np.hypot(v[0], v[1])),
-            *q, *torque, controller.phase_index, f["left"], f["right"],
-            *(estimate[1:] if estimate is not None else (np.nan, np.nan, np.nan)), controller.theta_obj,
-        )  # fmt: skip
+            (t_ns - grasp_ns) * 1e-9,
+            x,
+            y,
+            z,
+            theta_unwrapped[0],
+            v[5],
+            float(np.hypot(v[0], v[1])),
+            *q,
+            *torque,
+            controller.phase_index,
+            f["left"],
+            f["right"],
+            *(estimate[1:] if estimate is not None else (np.nan, np.nan, np.nan)),
+            controller.theta_obj,
+        )
         for name, value in zip(SERIES, row):
             rec[name][k] = value
 

@@ -10,8 +10,9 @@ interruption. :func:`summarize` gives ``summary.json`` in the shape the issue fi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -25,9 +26,20 @@ MAP_ALPHA_DEG = (40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0)
 MAP_D = (0.005, 0.010, 0.015, 0.020, 0.025)
 KEY_COLUMNS = ("table", "sweep", "setting", "trial", "alpha_deg", "d", "beta_deg", "tip", "strike_gain_thumb")
 METRIC_COLUMNS = (
-    "vx", "vx_after", "omega_y_deg_s", "vz_after", "card_max_lift", "card_lowest_final", "card_max_tilt_deg",
-    "card_max_penetration", "strike_time", "strike_energy", "cage_energy", "caging_angle_deg", "duration",
-)  # fmt: skip
+    "vx",
+    "vx_after",
+    "omega_y_deg_s",
+    "vz_after",
+    "card_max_lift",
+    "card_lowest_final",
+    "card_max_tilt_deg",
+    "card_max_penetration",
+    "strike_time",
+    "strike_energy",
+    "cage_energy",
+    "caging_angle_deg",
+    "duration",
+)
 
 
 def _settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
@@ -64,25 +76,45 @@ def specs(trials: int, map_trials: int, seed: int = 0) -> list[TrialSpec]:
         for k in range(map_trials if table == "map" else trials):
             index = len(out)
             key = {
-                "table": table, "sweep": sweep, "setting": i, "trial": k, "alpha_deg": config.alpha_deg,
-                "d": config.d, "beta_deg": config.beta_deg, "tip": config.tip, "strike_gain_thumb": config.strike_gains[1],
-            }  # fmt: skip
+                "table": table,
+                "sweep": sweep,
+                "setting": i,
+                "trial": k,
+                "alpha_deg": config.alpha_deg,
+                "d": config.d,
+                "beta_deg": config.beta_deg,
+                "tip": config.tip,
+                "strike_gain_thumb": config.strike_gains[1],
+            }
             out.append(TrialSpec(index, key, config, trial_seed(seed, index)))
     return out
 
 
-def run(out: Path, *, trials: int = 30, map_trials: int = 10, seed: int = 0, workers: int | None = None,
-        progress: bool = True) -> tuple[RunStore, dict[str, Any]]:  # fmt: skip
+def run(
+    out: Path,
+    *,
+    trials: int = 30,
+    map_trials: int = 10,
+    seed: int = 0,
+    workers: int | None = None,
+    progress: bool = True,
+) -> tuple[RunStore, dict[str, Any]]:
     """Runs (or resumes) the reproduction in ``out`` and writes ``summary.json``."""
     if trials < 1:
         raise ValueError(f"trials must be >= 1, got {trials}")
     if map_trials < 0:
         raise ValueError(f"map_trials must be >= 0, got {map_trials}")
-    config = {"experiment": "scoop", "trials": trials, "map_trials": map_trials, "seed": seed,
-              "settings": [[t, s, i, setting] for t, s, i, setting in _settings(map_trials)]}  # fmt: skip
+    config = {
+        "experiment": "scoop",
+        "trials": trials,
+        "map_trials": map_trials,
+        "seed": seed,
+        "settings": [[t, s, i, setting] for t, s, i, setting in _settings(map_trials)],
+    }
     store = RunStore(out, config=config, key_columns=KEY_COLUMNS, metric_columns=METRIC_COLUMNS)
-    run_campaign(specs(trials, map_trials, seed), run_trial, store, workers=workers, progress=progress,
-                 description="scoops")  # fmt: skip
+    run_campaign(
+        specs(trials, map_trials, seed), run_trial, store, workers=workers, progress=progress, description="scoops"
+    )
     summary = summarize(list(store.stored().values()), map_trials)
     store.write_json("summary.json", summary)
     return store, summary
@@ -135,9 +167,13 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
         for i, setting in enumerate(settings):
             rows = _group(trials, "I", sweep, i)
             paper = paper_figures(setting)
-            entry = {"vx": _mean(rows, "vx"), "vx_after": _mean(rows, "vx_after"),
-                     "omega_y_deg_s": _mean(rows, "omega_y_deg_s"), "trials": len(rows),
-                     "paper": {k: v for k, v in paper.items()}}  # fmt: skip
+            entry = {
+                "vx": _mean(rows, "vx"),
+                "vx_after": _mean(rows, "vx_after"),
+                "omega_y_deg_s": _mean(rows, "omega_y_deg_s"),
+                "trials": len(rows),
+                "paper": {k: v for k, v in paper.items()},
+            }
             if sweep == "alpha":
                 entry = {"alpha": setting["alpha_deg"], **entry}
             single[sweep].append(entry)
@@ -148,11 +184,15 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
         for i, setting in enumerate(settings):
             rows = _group(trials, "II", sweep, i)
             entry: dict[str, Any] = {
-                "successes": sum(t.success for t in rows), "trials": len(rows),
-                "paper_successes": setting["paper_successes"], "paper_trials": setting["paper_trials"],
-                "vx": _mean(rows, "vx"), "cage_energy": _mean(rows, "cage_energy"),
-                "strike_energy": _mean(rows, "strike_energy"), "failures": _failures(rows),
-            }  # fmt: skip
+                "successes": sum(t.success for t in rows),
+                "trials": len(rows),
+                "paper_successes": setting["paper_successes"],
+                "paper_trials": setting["paper_trials"],
+                "vx": _mean(rows, "vx"),
+                "cage_energy": _mean(rows, "cage_energy"),
+                "strike_energy": _mean(rows, "strike_energy"),
+                "failures": _failures(rows),
+            }
             if sweep == "swivel":
                 entry = {"beta": setting["beta_deg"], "tip": setting["tip"], **entry}
             else:
@@ -160,8 +200,10 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
                 entry = {"value": value, **entry}
             sweeps[sweep].append(entry)
         if sweep != "swivel":
-            correlation[sweep] = spearman([e["successes"] / max(e["trials"], 1) for e in sweeps[sweep]],
-                                          [e["paper_successes"] for e in sweeps[sweep]])  # fmt: skip
+            correlation[sweep] = spearman(
+                [e["successes"] / max(e["trials"], 1) for e in sweeps[sweep]],
+                [e["paper_successes"] for e in sweeps[sweep]],
+            )
     out: dict[str, Any] = {
         "experiment": "scoop",
         "paper": "seed 004: high-speed scooping of a thin card (Tables I and II)",
@@ -177,9 +219,13 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
             rows = _group(trials, "map", "alpha_d", i)
             if rows:
                 rate[i // len(MAP_D), i % len(MAP_D)] = sum(t.success for t in rows) / len(rows)
-        out["map"] = {"alpha_deg": list(MAP_ALPHA_DEG), "d": list(MAP_D), "trials_per_cell": map_trials,
-                      "success_rate": [[None if math.isnan(v) else v for v in row] for row in rate.tolist()],
-                      "unreachable": [list(c) for c in unreachable_cells()]}  # fmt: skip
+        out["map"] = {
+            "alpha_deg": list(MAP_ALPHA_DEG),
+            "d": list(MAP_D),
+            "trials_per_cell": map_trials,
+            "success_rate": [[None if math.isnan(v) else v for v in row] for row in rate.tolist()],
+            "unreachable": [list(c) for c in unreachable_cells()],
+        }
     return out
 
 
@@ -190,8 +236,14 @@ def table1_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         for e in summary["single_digit"][sweep]:
             p = e["paper"]
             label = f"v_x {p['vx']:.2f}" if sweep == "v" else f"alpha {e['alpha']:.0f} deg"
-            rows.append([label, f"{e['vx']:.2f}", f"{e['vx_after']:+.3f} ({p['vx_after']:+.3f})",
-                         f"{e['omega_y_deg_s']:+.0f} ({p['omega_y_deg_s']:+.0f})"])  # fmt: skip
+            rows.append(
+                [
+                    label,
+                    f"{e['vx']:.2f}",
+                    f"{e['vx_after']:+.3f} ({p['vx_after']:+.3f})",
+                    f"{e['omega_y_deg_s']:+.0f} ({p['omega_y_deg_s']:+.0f})",
+                ]
+            )
     return header, rows
 
 
@@ -209,6 +261,14 @@ def table2_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
             else:
                 label = f"v {e['value']:.2f} m/s (paper)"
             fails = ", ".join(f"{k} {v}" for k, v in sorted(e["failures"].items(), key=lambda kv: -kv[1])[:2])
-            rows.append([sweep, label, f"{e['successes']}/{e['trials']}", f"{e['paper_successes']}/{e['paper_trials']}",
-                         f"{e['vx']:.2f}", fails])  # fmt: skip
+            rows.append(
+                [
+                    sweep,
+                    label,
+                    f"{e['successes']}/{e['trials']}",
+                    f"{e['paper_successes']}/{e['paper_trials']}",
+                    f"{e['vx']:.2f}",
+                    fails,
+                ]
+            )
     return header, rows

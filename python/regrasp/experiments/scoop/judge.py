@@ -93,7 +93,11 @@ class ScoopJudge:
         thumb_v = p.tip_velocity("thumb")
         card_v, card_w = p.card_velocity()
         self._recent.append(
-            (all(pair in contacts for pair in _PINCH), _ON_TABLE in contacts, p.card_position() - np.array([0.0, 0.0, p.carriage_height()]))
+            (
+                all(pair in contacts for pair in _PINCH),
+                _ON_TABLE in contacts,
+                p.card_position() - np.array([0.0, 0.0, p.carriage_height()]),
+            )
         )
         if self._strike_t is None and _TOUCH in contacts:
             self._strike_t = t

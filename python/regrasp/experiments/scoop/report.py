@@ -62,7 +62,15 @@ def plot_map(root: Path, summary: dict[str, Any]) -> Path:
     for i in range(rate.shape[0]):
         for j in range(rate.shape[1]):
             if np.isfinite(rate[i, j]):
-                ax.text(j, i, f"{rate[i, j]:.0f}", ha="center", va="center", color="w" if rate[i, j] < 60 else "k", fontsize=8)
+                ax.text(
+                    j,
+                    i,
+                    f"{rate[i, j]:.0f}",
+                    ha="center",
+                    va="center",
+                    color="w" if rate[i, j] < 60 else "k",
+                    fontsize=8,
+                )
             else:
                 ax.text(j, i, "out of\nreach", ha="center", va="center", color="0.4", fontsize=6)
     fig.colorbar(mesh, ax=ax, label="success rate [%]")

@@ -31,12 +31,29 @@ Setting = dict[str, Any]
 TABLE_I: dict[str, list[Setting]] = {
     # v_x (m/s) against v'_x (m/s) and omega_y (deg/s); alpha 55 deg by default.
     "v": [
-        {"single_digit": True, "strike_gains": (50.0, g), "paper_vx": vx, "paper_vx_after": va, "paper_omega_y_deg_s": w}
-        for g, vx, va, w in ((8.6, 0.36, 0.067, -64.0), (22.7, 0.79, 0.302, -314.0), (39.2, 1.18, 0.396, -524.0), (55.9, 1.51, 0.625, -969.0))
+        {
+            "single_digit": True,
+            "strike_gains": (50.0, g),
+            "paper_vx": vx,
+            "paper_vx_after": va,
+            "paper_omega_y_deg_s": w,
+        }
+        for g, vx, va, w in (
+            (8.6, 0.36, 0.067, -64.0),
+            (22.7, 0.79, 0.302, -314.0),
+            (39.2, 1.18, 0.396, -524.0),
+            (55.9, 1.51, 0.625, -969.0),
+        )
     ],
     # alpha (deg) against v'_x and omega_y, gains unchanged.
     "alpha": [
-        {"single_digit": True, "alpha_deg": a, "strike_gains": (50.0, 8.6), "paper_vx_after": va, "paper_omega_y_deg_s": w}
+        {
+            "single_digit": True,
+            "alpha_deg": a,
+            "strike_gains": (50.0, 8.6),
+            "paper_vx_after": va,
+            "paper_omega_y_deg_s": w,
+        }
         for a, va, w in ((40.0, 0.190, -120.0), (55.0, 0.056, -76.0), (70.0, 0.013, -8.0))
     ],
 }
@@ -51,11 +68,26 @@ TABLE_II: dict[str, list[Setting]] = {
         for d, s in ((0.005, 30), (0.010, 23), (0.015, 11), (0.020, 0), (0.028, 0))
     ],
     "v": [
-        {"alpha_deg": 55.0, "d": 0.015, "strike_gains": (50.0, g), "paper_vx": vx, "paper_successes": s, "paper_trials": 30}
+        {
+            "alpha_deg": 55.0,
+            "d": 0.015,
+            "strike_gains": (50.0, g),
+            "paper_vx": vx,
+            "paper_successes": s,
+            "paper_trials": 30,
+        }
         for vx, g, s in ((1.14, 60.0, 0), (1.40, 80.0, 1), (1.60, 90.0, 8), (1.82, 100.0, 11), (2.03, 110.0, 22))
     ],
     "swivel": [
-        {"alpha_deg": 40.0, "d": 0.005, "beta_deg": b, "tip": tip, "strike_gains": (40.0, 60.0), "paper_successes": s, "paper_trials": 30}
+        {
+            "alpha_deg": 40.0,
+            "d": 0.005,
+            "beta_deg": b,
+            "tip": tip,
+            "strike_gains": (40.0, 60.0),
+            "paper_successes": s,
+            "paper_trials": 30,
+        }
         for b, tip, s in ((15.0, "swivel", 29), (15.0, "fixed", 3), (25.0, "swivel", 28), (25.0, "fixed", 0))
     ],
 }

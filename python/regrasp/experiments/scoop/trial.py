@@ -136,7 +136,10 @@ def build_scene(config: ScoopConfig, seed: int) -> Scene:
     plant.set_carriage(z0, -config.approach_speed)
     # The card: its near edge `strike_gap` ahead of the thumb's tip, with random error.
     pose = CardPose(
-        x=float(tip[0]) + config.strike_gap + config.card_width / 2 + float(rng_pose.uniform(-1, 1)) * config.card_offset_x,
+        x=float(tip[0])
+        + config.strike_gap
+        + config.card_width / 2
+        + float(rng_pose.uniform(-1, 1)) * config.card_offset_x,
         y=float(rng_pose.uniform(-1, 1)) * config.card_offset_y,
         yaw=math.radians(float(rng_pose.uniform(-1, 1)) * config.card_yaw_deg),
     )

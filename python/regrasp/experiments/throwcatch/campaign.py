@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, Callable, Sequence, cast
+from typing import Any, cast
 
 import numpy as np
 
@@ -41,14 +42,36 @@ from regrasp.plants import vx300s
 
 KEY_COLUMNS = ("object", "stage", "iteration", "model")
 METRIC_COLUMNS = (
-    "held", "grasp_err_x", "grasp_err_z", "grasp_err_pitch_deg",
-    "flight_err_x", "flight_err_y", "flight_err_z", "flight_err_pitch_deg",
-    "force_left_n", "force_right_n", "release_s", "apex_s", "max_joint_error", "max_torque_ratio",
+    "held",
+    "grasp_err_x",
+    "grasp_err_z",
+    "grasp_err_pitch_deg",
+    "flight_err_x",
+    "flight_err_y",
+    "flight_err_z",
+    "flight_err_pitch_deg",
+    "force_left_n",
+    "force_right_n",
+    "release_s",
+    "apex_s",
+    "max_joint_error",
+    "max_torque_ratio",
     *(f"joint_error_{j}" for j in vx300s.ARM_JOINTS),
-    "vision_ex", "vision_ez", "vision_epitch", "residual_x", "residual_z", "residual_pitch",
-    "grasp0_x", "grasp0_z", "grasp0_pitch_deg", "plan_torque_ratio", "saturated_ticks", "throw_start_s", "close_s",
+    "vision_ex",
+    "vision_ez",
+    "vision_epitch",
+    "residual_x",
+    "residual_z",
+    "residual_pitch",
+    "grasp0_x",
+    "grasp0_z",
+    "grasp0_pitch_deg",
+    "plan_torque_ratio",
+    "saturated_ticks",
+    "throw_start_s",
+    "close_s",
     "fault",
-)  # fmt: skip
+)
 MODEL_FILE = "identified_model.json"
 #: The trial function as the campaign runner takes it (its params are ThrowCatchTrial).
 TRIAL_FN = cast(Callable[[object, int], TrialResult], run_trial)
@@ -77,8 +100,12 @@ def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[
         truth, idn.EXCITATION_CENTER, duration=10.0, base_frequency=0.2, max_speed=3.0, amplitude=0.7, seed=5
     )
     gains = np.full(6, 1600.0)
-    run = idn.track(plant, ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS), reference,
-                    idn.JointEncoders(seed=5))  # fmt: skip
+    run = idn.track(
+        plant,
+        ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS),
+        reference,
+        idn.JointEncoders(seed=5),
+    )
     validation = idn.ExcitationData.from_tracking(run, half_window=30)
 
     def errors(chain: Any) -> dict[str, Any]:
@@ -124,39 +151,50 @@ def _tracking_base(experiment: ThrowCatchExperiment) -> int:
 
 
 def expected_trials(experiment: ThrowCatchExperiment) -> int:
-    return _tracking_base(experiment) + (len(TRACKING_MODELS) * len(experiment.objects) if experiment.tracking_check else 0)
+    return _tracking_base(experiment) + (
+        len(TRACKING_MODELS) * len(experiment.objects) if experiment.tracking_check else 0
+    )
 
 
-def refinement_specs(experiment: ThrowCatchExperiment, iteration: int, residuals: Sequence[Residual],
-                     model: dict[str, Any]) -> list[TrialSpec]:  # fmt: skip
+def refinement_specs(
+    experiment: ThrowCatchExperiment, iteration: int, residuals: Sequence[Residual], model: dict[str, Any]
+) -> list[TrialSpec]:
     which = experiment.controller.model
     specs = []
     for i, obj in enumerate(experiment.objects):
         index = _refine_index(experiment, iteration, i)
-        trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=experiment.refinement.randomize_grasp,
-                                 model_parameters=_parameters(experiment, model, which))  # fmt: skip
+        trial = experiment.trial(
+            obj,
+            residual=residuals[i],
+            randomize_grasp=experiment.refinement.randomize_grasp,
+            model_parameters=_parameters(experiment, model, which),
+        )
         key: dict[str, Scalar] = {"object": obj.name, "stage": "refine", "iteration": iteration, "model": which}
         specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     return specs
 
 
-def final_specs(experiment: ThrowCatchExperiment, residuals: Sequence[Residual], model: dict[str, Any]) -> list[TrialSpec]:
+def final_specs(
+    experiment: ThrowCatchExperiment, residuals: Sequence[Residual], model: dict[str, Any]
+) -> list[TrialSpec]:
     which = experiment.controller.model
     specs = []
     base = _evaluate_base(experiment)
     for i, obj in enumerate(experiment.objects):
         for m in range(experiment.evaluation_trials):
             index = base + i * experiment.evaluation_trials + m
-            trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=True,
-                                     model_parameters=_parameters(experiment, model, which))  # fmt: skip
+            trial = experiment.trial(
+                obj, residual=residuals[i], randomize_grasp=True, model_parameters=_parameters(experiment, model, which)
+            )
             key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": m, "model": which}
             specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     base = _baseline_base(experiment)
     for i, obj in enumerate(experiment.objects):
         for m in range(experiment.baseline_trials):
             index = base + i * experiment.baseline_trials + m
-            trial = experiment.trial(obj, residual=ZERO, randomize_grasp=True,
-                                     model_parameters=_parameters(experiment, model, which))  # fmt: skip
+            trial = experiment.trial(
+                obj, residual=ZERO, randomize_grasp=True, model_parameters=_parameters(experiment, model, which)
+            )
             key = {"object": obj.name, "stage": "baseline", "iteration": m, "model": which}
             specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     if experiment.tracking_check:
@@ -165,25 +203,43 @@ def final_specs(experiment: ThrowCatchExperiment, residuals: Sequence[Residual],
         for i, obj in enumerate(experiment.objects):
             seed = trial_seed(experiment.seed, base + m * i)
             for k, name in enumerate(TRACKING_MODELS):
-                trial = experiment.trial(obj, residual=residuals[i], randomize_grasp=False,
-                                         model_parameters=_parameters(experiment, model, name), model=name)  # type: ignore[arg-type]
+                trial = experiment.trial(
+                    obj,
+                    residual=residuals[i],
+                    randomize_grasp=False,
+                    model_parameters=_parameters(experiment, model, name),
+                    model=name,
+                )  # type: ignore[arg-type]
                 key = {"object": obj.name, "stage": "tracking", "iteration": 0, "model": name}
                 specs.append(TrialSpec(base + m * i + k, key, trial, seed))
     return specs
 
 
-def open_store(experiment: ThrowCatchExperiment, out: Path, *, config_text: str | None = None,
-               meta: dict[str, Any] | None = None) -> RunStore:  # fmt: skip
-    return RunStore(out, config=experiment.model_dump(mode="json"), key_columns=KEY_COLUMNS,
-                    metric_columns=METRIC_COLUMNS, config_text=config_text, meta=meta)  # fmt: skip
+def open_store(
+    experiment: ThrowCatchExperiment, out: Path, *, config_text: str | None = None, meta: dict[str, Any] | None = None
+) -> RunStore:
+    return RunStore(
+        out,
+        config=experiment.model_dump(mode="json"),
+        key_columns=KEY_COLUMNS,
+        metric_columns=METRIC_COLUMNS,
+        config_text=config_text,
+        meta=meta,
+    )
 
 
 def _rows(store: RunStore, stage: str) -> list[StoredTrial]:
     return sorted((s for s in store.stored().values() if s.row["stage"] == stage), key=lambda s: s.index)
 
 
-def run(experiment: ThrowCatchExperiment, out: Path, *, workers: int | None = None, progress: bool = True,
-        config_text: str | None = None) -> RunStore:  # fmt: skip
+def run(
+    experiment: ThrowCatchExperiment,
+    out: Path,
+    *,
+    workers: int | None = None,
+    progress: bool = True,
+    config_text: str | None = None,
+) -> RunStore:
     """Runs (or resumes) the campaign in ``out`` and writes its summary."""
     store = open_store(experiment, out, config_text=config_text, meta={"workers": workers})
     model = identify(experiment, out)
@@ -191,15 +247,27 @@ def run(experiment: ThrowCatchExperiment, out: Path, *, workers: int | None = No
     residuals: list[Residual] = [ZERO] * n
     for k in range(experiment.refinement.iterations):
         specs = refinement_specs(experiment, k, residuals, model)
-        run_campaign(specs, TRIAL_FN, store, workers=workers, progress=progress,
-                     description=f"refinement {k + 1}/{experiment.refinement.iterations}")  # fmt: skip
+        run_campaign(
+            specs,
+            TRIAL_FN,
+            store,
+            workers=workers,
+            progress=progress,
+            description=f"refinement {k + 1}/{experiment.refinement.iterations}",
+        )
         stored = store.stored()
         residuals = [
             next_residual(residuals[i], VisionError.from_metrics(stored[s.index].row), experiment.refinement)
             for i, s in enumerate(specs)
         ]
-    run_campaign(final_specs(experiment, residuals, model), TRIAL_FN, store, workers=workers, progress=progress,
-                 description="evaluation")  # fmt: skip
+    run_campaign(
+        final_specs(experiment, residuals, model),
+        TRIAL_FN,
+        store,
+        workers=workers,
+        progress=progress,
+        description="evaluation",
+    )
     if len(store.stored()) == expected_trials(experiment):
         store.finalize()
     store.write_json("summary.json", summarize(experiment, list(store.stored().values()), model, residuals))
@@ -219,8 +287,12 @@ def _f(row: dict[str, Any], key: str) -> float:
     return float(v) if v != "" else math.nan
 
 
-def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], model: dict[str, Any],
-              residuals: Sequence[Residual]) -> dict[str, Any]:  # fmt: skip
+def summarize(
+    experiment: ThrowCatchExperiment,
+    trials: Sequence[StoredTrial],
+    model: dict[str, Any],
+    residuals: Sequence[Residual],
+) -> dict[str, Any]:
     objects: dict[str, Any] = {}
     converge: dict[str, int | None] = {}
     evaluation_total = evaluation_ok = baseline_total = baseline_ok = 0
@@ -251,10 +323,19 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
             "success_per_iteration": [bool(t.success) for t in refine],
             "failure_per_iteration": [t.failure for t in refine],
             "iterations_to_converge": first,
-            "residual_per_iteration": [[_f(t.row, "residual_x"), _f(t.row, "residual_z"), _f(t.row, "residual_pitch")] for t in refine],
-            "vision_error_per_iteration": [[_f(t.row, "vision_ex"), _f(t.row, "vision_ez"), _f(t.row, "vision_epitch")] for t in refine],
-            "flight_error_per_iteration": [[_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")] for t in refine],
-            "grasp_error_per_iteration": [[_f(t.row, "grasp_err_x"), _f(t.row, "grasp_err_z"), _f(t.row, "grasp_err_pitch_deg")] for t in refine],
+            "residual_per_iteration": [
+                [_f(t.row, "residual_x"), _f(t.row, "residual_z"), _f(t.row, "residual_pitch")] for t in refine
+            ],
+            "vision_error_per_iteration": [
+                [_f(t.row, "vision_ex"), _f(t.row, "vision_ez"), _f(t.row, "vision_epitch")] for t in refine
+            ],
+            "flight_error_per_iteration": [
+                [_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")]
+                for t in refine
+            ],
+            "grasp_error_per_iteration": [
+                [_f(t.row, "grasp_err_x"), _f(t.row, "grasp_err_z"), _f(t.row, "grasp_err_pitch_deg")] for t in refine
+            ],
             "final_residual": list(residuals[i]) if i < len(residuals) else None,
             "baseline": {
                 "trials": len(baseline),
@@ -280,7 +361,11 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
                     "max_joint_error": _f(t.row, "max_joint_error"),
                     "per_joint": {j: _f(t.row, f"joint_error_{j}") for j in vx300s.ARM_JOINTS},
                     "success": bool(t.success),
-                    "flight_err": [_f(t.row, "flight_err_x"), _f(t.row, "flight_err_z"), _f(t.row, "flight_err_pitch_deg")],
+                    "flight_err": [
+                        _f(t.row, "flight_err_x"),
+                        _f(t.row, "flight_err_z"),
+                        _f(t.row, "flight_err_pitch_deg"),
+                    ],
                     "max_torque_ratio": _f(t.row, "max_torque_ratio"),
                 }
                 for name, t in sorted(rows.items())
@@ -301,5 +386,8 @@ def summarize(experiment: ThrowCatchExperiment, trials: Sequence[StoredTrial], m
         "tracking": tracking,
         "failures": failures,
         "identification": {"errors": model["errors"], "prior_errors": model["prior_errors"], "rank": model["rank"]},
-        "tolerances": {"position_m": experiment.judge.position_tolerance, "angle_deg": experiment.judge.angle_tolerance_deg},
+        "tolerances": {
+            "position_m": experiment.judge.position_tolerance,
+            "angle_deg": experiment.judge.angle_tolerance_deg,
+        },
     }

@@ -24,12 +24,24 @@ class ObjectSpec(StrictModel):
     size: tuple[float, float, float] = Field(description="extents along the fingers (x), the jaw axis (y) and z, m")
     mass: float = Field(gt=0.0, le=1.0, description="kg")
     friction: float = Field(default=1.0, ge=0.1, le=3.0)
-    grasp_x: float = Field(default=0.0, ge=-0.02, le=0.02, description="nominal initial grasp: the object's centre along the fingers from the pinch point (m)")
-    grasp_z: float = Field(default=0.0, ge=-0.03, le=0.03, description="nominal initial grasp: the object's centre above the pinch point (m)")
-    grasp_pitch_deg: float = Field(default=0.0, ge=-20.0, le=20.0, description="nominal initial grasp: the object turned about the jaw axis")
+    grasp_x: float = Field(
+        default=0.0,
+        ge=-0.02,
+        le=0.02,
+        description="nominal initial grasp: the object's centre along the fingers from the pinch point (m)",
+    )
+    grasp_z: float = Field(
+        default=0.0,
+        ge=-0.03,
+        le=0.03,
+        description="nominal initial grasp: the object's centre above the pinch point (m)",
+    )
+    grasp_pitch_deg: float = Field(
+        default=0.0, ge=-20.0, le=20.0, description="nominal initial grasp: the object turned about the jaw axis"
+    )
 
     @model_validator(mode="after")
-    def _fits(self) -> "ObjectSpec":
+    def _fits(self) -> ObjectSpec:
         x, y, z = self.size
         if not (0.01 <= x <= 0.1 and 0.02 <= y <= 0.075 and 0.02 <= z <= 0.15):
             raise ValueError(
@@ -51,19 +63,36 @@ class GraspChangeSpec(StrictModel):
 class ThrowSpec(StrictModel):
     """The desired object trajectory: its two factors (Algorithm 1) and the throw's timing."""
 
-    release_position: tuple[float, float, float] = Field(default=(0.44, 0.0, 0.20), description="x_d^O(0): the object's centre at release, world (m)")
-    vertical_speed: float = Field(default=1.6, gt=0.0, le=5.0, description="v_{O,d}(0), m/s (1.6: a 13 cm toss, 0.163 s to the apex)")
+    release_position: tuple[float, float, float] = Field(
+        default=(0.44, 0.0, 0.20), description="x_d^O(0): the object's centre at release, world (m)"
+    )
+    vertical_speed: float = Field(
+        default=1.6, gt=0.0, le=5.0, description="v_{O,d}(0), m/s (1.6: a 13 cm toss, 0.163 s to the apex)"
+    )
     throw_duration: float = Field(default=0.25, ge=0.05, le=2.0, description="from rest to release (s)")
-    start_drop: float = Field(default=0.10, ge=0.0, le=0.3, description="the object starts at rest this far below the release point (m)")
+    start_drop: float = Field(
+        default=0.10, ge=0.0, le=0.3, description="the object starts at rest this far below the release point (m)"
+    )
     grasp_change: GraspChangeSpec = GraspChangeSpec()
 
 
 class ControllerSpec(StrictModel):
     kp: float = Field(default=1600.0, gt=0.0, le=1e5, description="computed-torque Kp (1/s^2), every joint (40 rad/s)")
-    kd: float = Field(default=80.0, ge=0.0, le=1e4, description="computed-torque Kd (1/s), every joint (critically damped)")
-    torque_margin: float = Field(default=0.9, gt=0.0, le=1.0, description="fraction of each motor's limit the plan may need")
-    open_lead: float = Field(default=0.0, ge=0.0, le=0.1, description="jaws commanded open this long before the release (s)")
-    close_lead: float = Field(default=0.035, ge=0.0, le=0.1, description="jaws commanded closed this long before the apex (s): their travel time from open to a 40-50 mm object is 32-38 ms")
+    kd: float = Field(
+        default=80.0, ge=0.0, le=1e4, description="computed-torque Kd (1/s), every joint (critically damped)"
+    )
+    torque_margin: float = Field(
+        default=0.9, gt=0.0, le=1.0, description="fraction of each motor's limit the plan may need"
+    )
+    open_lead: float = Field(
+        default=0.0, ge=0.0, le=0.1, description="jaws commanded open this long before the release (s)"
+    )
+    close_lead: float = Field(
+        default=0.035,
+        ge=0.0,
+        le=0.1,
+        description="jaws commanded closed this long before the apex (s): their travel time from open to a 40-50 mm object is 32-38 ms",
+    )
     observe_time: float = Field(default=0.1, ge=0.0, le=2.0, description="settling before start frames count (s)")
     start_frames: int = Field(default=3, ge=1, le=100, description="frames averaged into X^O(0)")
     samples_per_tick: int = Field(default=50, ge=1, le=10_000, description="Algorithm 1 samples computed per 1 ms tick")
@@ -85,7 +114,9 @@ class CameraSpec(StrictModel):
     position_noise: float = Field(default=0.001, ge=0.0, le=0.05, description="m per axis, object at rest")
     rotation_noise_deg: float = Field(default=0.5, ge=0.0, le=10.0, description="per axis, object at rest")
     exposure: float = Field(default=0.01, gt=0.0, le=0.1, description="s")
-    max_blur: float = Field(default=0.002, gt=0.0, le=0.1, description="smear (m) beyond which the tracker gives no estimate")
+    max_blur: float = Field(
+        default=0.002, gt=0.0, le=0.1, description="smear (m) beyond which the tracker gives no estimate"
+    )
 
 
 class EncoderSpec(StrictModel):
@@ -98,7 +129,9 @@ class EncoderSpec(StrictModel):
 class IdentificationSpec(StrictModel):
     """How the controller's model of the arm is obtained (``regrasp.identification``)."""
 
-    prior_relative_error: float = Field(default=0.2, ge=0.0, le=0.9, description="the CAD prior's masses and inertias, +- fraction")
+    prior_relative_error: float = Field(
+        default=0.2, ge=0.0, le=0.9, description="the CAD prior's masses and inertias, +- fraction"
+    )
     prior_seed: int = Field(default=1, ge=0)
     passes: int = Field(default=2, ge=1, le=5)
     duration: float = Field(default=20.0, ge=1.0, le=200.0, description="excitation per pass (s)")
@@ -126,10 +159,14 @@ class RefinementSpec(StrictModel):
 class JudgeSpec(StrictModel):
     """What counts as a caught object with the desired grasp change (from ground truth)."""
 
-    position_tolerance: float = Field(default=0.004, gt=0.0, le=0.05, description="grasp error along x and z of the gripper (m)")
+    position_tolerance: float = Field(
+        default=0.004, gt=0.0, le=0.05, description="grasp error along x and z of the gripper (m)"
+    )
     angle_tolerance_deg: float = Field(default=2.5, gt=0.0, le=45.0, description="grasp error about the jaw axis")
     min_force: float = Field(default=1.0, gt=0.0, description="each pad's normal force on the object at the end (N)")
-    max_relative_speed: float = Field(default=0.02, gt=0.0, description="object speed relative to the gripper at the end (m/s)")
+    max_relative_speed: float = Field(
+        default=0.02, gt=0.0, description="object speed relative to the gripper at the end (m/s)"
+    )
     hold_time: float = Field(default=0.3, ge=0.05, le=5.0, description="the trial runs this long after the apex (s)")
 
 
@@ -148,10 +185,14 @@ class ThrowCatchTrial(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     randomize_grasp: bool = True
     judge: JudgeSpec = JudgeSpec()
-    residual: tuple[float, float, float] = Field(default=(0.0, 0.0, 0.0), description="(x m, z m, pitch rad) the throw aims with")
+    residual: tuple[float, float, float] = Field(
+        default=(0.0, 0.0, 0.0), description="(x m, z m, pitch rad) the throw aims with"
+    )
     max_residual_translation: float = 0.05
     max_residual_pitch: float = math.radians(20.0)
-    model_parameters: tuple[float, ...] | None = Field(default=None, description="the controller's dynamic parameters (None: as controller.model says, the truth)")
+    model_parameters: tuple[float, ...] | None = Field(
+        default=None, description="the controller's dynamic parameters (None: as controller.model says, the truth)"
+    )
     record_plan: bool = True
 
 
@@ -170,12 +211,16 @@ class ThrowCatchExperiment(StrictModel):
     refinement: RefinementSpec = RefinementSpec()
     randomization: RandomizationSpec = RandomizationSpec()
     evaluation_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object after the refinement")
-    baseline_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object with no residual (no refinement), for comparison")
-    tracking_check: bool = Field(default=True, description="also throw once with the true model, for the tracking comparison")
+    baseline_trials: int = Field(
+        default=20, ge=0, le=10_000, description="throws per object with no residual (no refinement), for comparison"
+    )
+    tracking_check: bool = Field(
+        default=True, description="also throw once with the true model, for the tracking comparison"
+    )
     judge: JudgeSpec = JudgeSpec()
 
     @model_validator(mode="after")
-    def _names_unique(self) -> "ThrowCatchExperiment":
+    def _names_unique(self) -> ThrowCatchExperiment:
         names = [o.name for o in self.objects]
         if len(set(names)) != len(names):
             raise ValueError(f"object names must be unique, got {names}")

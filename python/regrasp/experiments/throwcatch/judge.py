@@ -27,8 +27,8 @@ started is ``plan`` (the controller refused or faulted).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 import numpy.typing as npt
@@ -43,11 +43,13 @@ GRAVITY = 9.81
 
 def quat_to_matrix(q: Array) -> Array:
     w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])  # fmt: skip
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def rotation_vector(r: Array) -> Array:
@@ -148,9 +150,24 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
     torque = np.stack([s[f"torque_{n}"] for n in joints], axis=1)
     max_torque_ratio = float(np.max(np.abs(torque) / vx300s.TORQUE_LIMITS))
     if k0 is None or k_apex is None:
-        return Verdict(False, "plan", False, nan, nan, nan, nan, nan, nan, nan,
-                       float(s["force_left"][-1]), float(s["force_right"][-1]), nan, nan,
-                       np.full(6, nan), max_torque_ratio)  # fmt: skip
+        return Verdict(
+            False,
+            "plan",
+            False,
+            nan,
+            nan,
+            nan,
+            nan,
+            nan,
+            nan,
+            nan,
+            float(s["force_left"][-1]),
+            float(s["force_right"][-1]),
+            nan,
+            nan,
+            np.full(6, nan),
+            max_torque_ratio,
+        )
 
     # Tracking of the throw and the catch: true joints against the reference.
     q = np.stack([s[f"q_{n}"] for n in joints], axis=1)
@@ -180,10 +197,16 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
     obj_v = np.array([s[f"object_v{a}"][k_end] for a in "xyz"])
     fl, fr = float(s["force_left"][-1]), float(s["force_right"][-1])
     held = bool(
-        fl >= j.min_force and fr >= j.min_force and s["other_contacts"][-1] == 0
+        fl >= j.min_force
+        and fr >= j.min_force
+        and s["other_contacts"][-1] == 0
         and np.linalg.norm(obj_v - pinch_v) < j.max_relative_speed
-    )  # fmt: skip
-    within = abs(err_p[0]) <= j.position_tolerance and abs(err_p[2]) <= j.position_tolerance and abs(err_pitch) <= j.angle_tolerance_deg
+    )
+    within = (
+        abs(err_p[0]) <= j.position_tolerance
+        and abs(err_p[2]) <= j.position_tolerance
+        and abs(err_pitch) <= j.angle_tolerance_deg
+    )
     success = held and within
 
     # The flight: free-flight state at the close command, carried to the apex instant.

@@ -14,8 +14,8 @@ frame has y along the gripper's jaw axis, z up, x = y × z.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 import numpy.typing as npt
@@ -73,9 +73,16 @@ class Plan:
         return cls(**{name: d[name] for name in cls.__dataclass_fields__})  # type: ignore[arg-type]
 
 
-def preview(controller: ThrowCatchController, q_start: npt.ArrayLike, object_position: npt.ArrayLike,
-            object_quaternion: npt.ArrayLike) -> Plan:  # fmt: skip
+def preview(
+    controller: ThrowCatchController,
+    q_start: npt.ArrayLike,
+    object_position: npt.ArrayLike,
+    object_quaternion: npt.ArrayLike,
+) -> Plan:
     """The plan `controller` would run with the arm at `q_start` holding the object at the
     given pose (outside the loop; the controller is not changed). Raises PlanInfeasible."""
-    return Plan.from_dict(controller.preview(np.asarray(q_start, float), np.asarray(object_position, float),
-                                             np.asarray(object_quaternion, float)))  # fmt: skip
+    return Plan.from_dict(
+        controller.preview(
+            np.asarray(q_start, float), np.asarray(object_position, float), np.asarray(object_quaternion, float)
+        )
+    )

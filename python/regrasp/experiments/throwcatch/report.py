@@ -23,10 +23,17 @@ def _pyplot():
     return plt
 
 
-def _find(store: RunStore, obj: str, stage: str, iteration: int | None = None, model: str | None = None) -> tuple[dict[str, Any], dict[str, np.ndarray]] | None:
+def _find(
+    store: RunStore, obj: str, stage: str, iteration: int | None = None, model: str | None = None
+) -> tuple[dict[str, Any], dict[str, np.ndarray]] | None:
     for s in sorted(store.stored().values(), key=lambda s: s.index):
         r = s.row
-        if r["object"] == obj and r["stage"] == stage and (iteration is None or int(r["iteration"]) == iteration) and (model is None or r["model"] == model):
+        if (
+            r["object"] == obj
+            and r["stage"] == stage
+            and (iteration is None or int(r["iteration"]) == iteration)
+            and (model is None or r["model"] == model)
+        ):
             return r, store.series(s.index)
     return None
 
@@ -52,12 +59,31 @@ def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list
         for k, (row, s) in runs:
             t0 = s["plan_t"][0] if "plan_t" in s else 0.0
             for ax, axis in zip(axes, "zx"):
-                actual = ax.plot(s["t"] - t0, s[f"object_{axis}"], lw=1.4, label=f"actual, iteration {k + 1} ({'caught' if str(row['success']) == 'True' else row['failure']})")
+                actual = ax.plot(
+                    s["t"] - t0,
+                    s[f"object_{axis}"],
+                    lw=1.4,
+                    label=f"actual, iteration {k + 1} ({'caught' if str(row['success']) == 'True' else row['failure']})",
+                )
                 color = actual[0].get_color()
                 if "plan_t" in s:
-                    ax.plot(s["plan_t"] - t0, s[f"plan_commanded_{axis}"], color=color, lw=0.8, ls="--", label=f"commanded (residual), iteration {k + 1}")
+                    ax.plot(
+                        s["plan_t"] - t0,
+                        s[f"plan_commanded_{axis}"],
+                        color=color,
+                        lw=0.8,
+                        ls="--",
+                        label=f"commanded (residual), iteration {k + 1}",
+                    )
                 if "frame_t" in s:
-                    ax.plot(s["frame_t"] - t0, s[f"frame_{axis}"], "o", color=color, ms=3, label=f"camera estimates, iteration {k + 1}")
+                    ax.plot(
+                        s["frame_t"] - t0,
+                        s[f"frame_{axis}"],
+                        "o",
+                        color=color,
+                        ms=3,
+                        label=f"camera estimates, iteration {k + 1}",
+                    )
         row0, s0 = runs[0][1]
         if "plan_t" in s0:
             t0 = s0["plan_t"][0]
@@ -67,8 +93,13 @@ def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list
             ax.set_ylabel(f"object {axis} [m]")
             ax.grid(alpha=0.3)
             ax.set_xlim(-0.35, None)
-            _markers(ax, {"release_s": float(row0["release_s"]) - (s0["plan_t"][0] if "plan_t" in s0 else 0.0),
-                          "apex_s": float(row0["apex_s"]) - (s0["plan_t"][0] if "plan_t" in s0 else 0.0)})  # fmt: skip
+            _markers(
+                ax,
+                {
+                    "release_s": float(row0["release_s"]) - (s0["plan_t"][0] if "plan_t" in s0 else 0.0),
+                    "apex_s": float(row0["apex_s"]) - (s0["plan_t"][0] if "plan_t" in s0 else 0.0),
+                },
+            )
         axes[0].legend(fontsize=6.5, loc="upper left")
         axes[1].set_xlabel("time from the start of the throw [s] (dotted: release, dashed: apex)")
         axes[0].set_title(f"{obj.name}: planned against actual object trajectory")
@@ -86,7 +117,11 @@ def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Pat
     plt = _pyplot()
     paths = []
     for obj in experiment.objects:
-        runs = [(m, r) for m in ("identified", "true", "true_discrete") if (r := _find(store, obj.name, "tracking", 0, m)) is not None]
+        runs = [
+            (m, r)
+            for m in ("identified", "true", "true_discrete")
+            if (r := _find(store, obj.name, "tracking", 0, m)) is not None
+        ]
         if not runs:
             continue
         fig, axes = plt.subplots(len(runs) + 1, 1, figsize=(7.5, 2.6 * (len(runs) + 1)), dpi=120, sharex=True)

@@ -18,7 +18,7 @@ sees the simulator's state, and the object's mass, size and friction are unknown
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -37,12 +37,37 @@ from regrasp.sensors.pose_camera import PoseCamera
 CONTROL_PERIOD_NS = 1_000_000
 JOINTS = vx300s.ARM_JOINTS
 SERIES = (
-    "t", "phase", "gripper_command", "finger", "force_left", "force_right", "other_contacts",
-    *(f"q_{j}" for j in JOINTS), *(f"q_ref_{j}" for j in JOINTS), *(f"torque_{j}" for j in JOINTS),
-    "object_x", "object_y", "object_z", "object_qw", "object_qx", "object_qy", "object_qz",
-    "object_vx", "object_vy", "object_vz", "object_wx", "object_wy", "object_wz",
-    "pinch_x", "pinch_y", "pinch_z", "pinch_qw", "pinch_qx", "pinch_qy", "pinch_qz",
-)  # fmt: skip
+    "t",
+    "phase",
+    "gripper_command",
+    "finger",
+    "force_left",
+    "force_right",
+    "other_contacts",
+    *(f"q_{j}" for j in JOINTS),
+    *(f"q_ref_{j}" for j in JOINTS),
+    *(f"torque_{j}" for j in JOINTS),
+    "object_x",
+    "object_y",
+    "object_z",
+    "object_qw",
+    "object_qx",
+    "object_qy",
+    "object_qz",
+    "object_vx",
+    "object_vy",
+    "object_vz",
+    "object_wx",
+    "object_wy",
+    "object_wz",
+    "pinch_x",
+    "pinch_y",
+    "pinch_z",
+    "pinch_qw",
+    "pinch_qx",
+    "pinch_qy",
+    "pinch_qz",
+)
 PHASES = ThrowCatchController.PHASES
 
 
@@ -119,7 +144,9 @@ def build_controller(trial: ThrowCatchTrial, model: SerialChain) -> ThrowCatchCo
     )
 
 
-def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScene, int], None] | None = None) -> TrialResult:
+def run_trial(
+    trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScene, int], None] | None = None
+) -> TrialResult:
     """Runs one throw and catch and judges it. ``on_tick(scene, t_ns)`` is called after
     every control tick (for videos); it must not change the scene."""
     grasp_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
@@ -130,12 +157,20 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
 
     controller = build_controller(trial, controller_model(trial))
-    encoders = JointEncoders(noise_std=trial.encoders.noise_ticks, delay_steps=trial.encoders.delay_steps,
-                             seed=int(encoder_rng.integers(2**62)))  # fmt: skip
+    encoders = JointEncoders(
+        noise_std=trial.encoders.noise_ticks,
+        delay_steps=trial.encoders.delay_steps,
+        seed=int(encoder_rng.integers(2**62)),
+    )
     encoders.reset()
     cam = trial.camera
-    camera = PoseCamera(position_noise=cam.position_noise, rotation_noise=math.radians(cam.rotation_noise_deg),
-                        exposure=cam.exposure, max_blur=cam.max_blur, rng=camera_rng)  # fmt: skip
+    camera = PoseCamera(
+        position_noise=cam.position_noise,
+        rotation_noise=math.radians(cam.rotation_noise_deg),
+        exposure=cam.exposure,
+        max_blur=cam.max_blur,
+        rng=camera_rng,
+    )
     frame_ns = 1e9 / cam.fps
     camera_phase_ns = int(camera_rng.integers(0, max(1, int(frame_ns))))
     frames = rtloop.DelayLine(int(round(cam.latency * 1e9)), 8, 256)
@@ -201,9 +236,23 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
         mujoco.mju_mat2Quat(pq, pr.reshape(9))
         fl, fr = scene.pad_forces()
         row = (
-            t_ns * 1e-9, controller.phase_index, gripper, scene.gripper_opening(), fl, fr,
-            scene.object_contacts_other_than_pads(), *truth.q, *q_ref, *torque, *p, *q, *v, *w, *pp, *pq,
-        )  # fmt: skip
+            t_ns * 1e-9,
+            controller.phase_index,
+            gripper,
+            scene.gripper_opening(),
+            fl,
+            fr,
+            scene.object_contacts_other_than_pads(),
+            *truth.q,
+            *q_ref,
+            *torque,
+            *p,
+            *q,
+            *v,
+            *w,
+            *pp,
+            *pq,
+        )
         for name, value in zip(SERIES, row):
             rec[name][k] = value
 
@@ -218,7 +267,11 @@ def run_trial(trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScen
     if plan is not None and trial.record_plan:
         t0 = int(diag["throw_start_ns"]) * 1e-9  # type: ignore[call-overload]
         series["plan_t"] = np.asarray(plan["t"]) + t0
-        for entry, name in (("object_desired_position", "plan_object"), ("object_commanded_position", "plan_commanded"), ("ee_position", "plan_ee")):
+        for entry, name in (
+            ("object_desired_position", "plan_object"),
+            ("object_commanded_position", "plan_commanded"),
+            ("ee_position", "plan_ee"),
+        ):
             arr = np.asarray(plan[entry])
             for i, axis in enumerate("xyz"):
                 series[f"{name}_{axis}"] = arr[:, i]

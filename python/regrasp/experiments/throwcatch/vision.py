@@ -11,8 +11,8 @@ controller). This module strings the iterations together.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Iterable, Mapping
 
 from regrasp._native import refine_residual
 from regrasp.experiments.throwcatch.config import RefinementSpec
