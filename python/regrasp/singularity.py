@@ -15,6 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.kinematics import PlanarFinger
+from regrasp.plotting import pyplot, save
 
 PAPER_SINGULAR_THETA2_DEG = 7.62
 """Seed 000, section 4.3: 'When theta_F = 90 deg, the value of theta2 that satisfies
@@ -68,11 +69,7 @@ def singular_table(finger: PlanarFinger, theta_f_deg: list[float]) -> list[tuple
 
 def plot_det_map(finger: PlanarFinger, path: Path) -> Path:
     """Draws det A over (theta2, theta_F) with the singular curve and the paper's point."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     theta2 = np.linspace(-90.0, 90.0, 361)
     theta_f = np.linspace(-90.0, 90.0, 181)
     det = det_map(finger, theta2, theta_f)
@@ -90,8 +87,4 @@ def plot_det_map(finger: PlanarFinger, path: Path) -> Path:
     ax.set_ylabel("theta_F [deg]")
     ax.set_title(f"Rolling-contact singularity, {finger.side} finger of seed 000")
     ax.legend(loc="lower right", fontsize=8)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, path)

@@ -11,12 +11,13 @@ import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from typing import Any
 
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore
 from regrasp.experiments.trial import TrialResult
 
-TrialFn = Callable[[object, int], TrialResult]
+TrialFn = Callable[[Any, int], TrialResult]
 
 
 def _run(trial_fn: TrialFn, spec: TrialSpec) -> TrialResult:

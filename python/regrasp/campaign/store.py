@@ -215,5 +215,16 @@ def _json_default(value: object) -> object:
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
+def failure_counts(trials: Iterable[StoredTrial]) -> dict[str, int]:
+    """How many of ``trials`` failed, by failure class (``"unknown"`` where a failed trial
+    names none), in the order the classes first occur in ``trials``."""
+    out: dict[str, int] = {}
+    for t in trials:
+        if not t.success:
+            name = t.failure or "unknown"
+            out[name] = out.get(name, 0) + 1
+    return out
+
+
 def rows_of(stored: Iterable[StoredTrial]) -> list[dict[str, Scalar]]:
     return [s.row for s in sorted(stored, key=lambda s: s.index)]

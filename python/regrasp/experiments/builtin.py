@@ -1,8 +1,10 @@
 """Registers the project's own strategies: one line each."""
 
+from regrasp.experiments.inhand.experiment import InHandPlugin
 from regrasp.experiments.registry import register
+from regrasp.experiments.scoop.experiment import ScoopPlugin
+from regrasp.experiments.throwcatch.experiment import ThrowCatchPlugin
 
-# Each strategy's experiment plug-in is registered here, e.g.
-#   from regrasp.experiments.inhand.experiment import InHand
-#   register(InHand())
-__all__ = ["register"]
+register(InHandPlugin())
+register(ThrowCatchPlugin())
+register(ScoopPlugin())

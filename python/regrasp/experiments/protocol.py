@@ -6,34 +6,48 @@ An experiment is a class derived from :class:`Experiment` with
 * ``name`` (the registry and CLI name, ``regrasp run <name>``), ``paper`` (the title,
   authors and year of the paper it reproduces), ``description`` (one line);
 * ``config_model``: its pydantic config (a :class:`~regrasp.experiments.config_errors.StrictModel`),
-  every field defaulted, so that a TOML file may set any subset;
+  every field defaulted, so that a TOML file may set any subset, with a ``seed`` field
+  (the campaign's random seed, set by ``--seed``);
+* ``options``: its own command-line options beside the shared ones (:class:`Option`),
+  each setting a config field before validation or passed to the run as a run option;
 * ``key_columns`` and ``metric_columns``: the columns of its ``trials.csv``;
 * ``trial_fn``: a module-level function ``(params, seed) -> TrialResult`` (workers import it
   by name, so it must not be a lambda or a bound method);
 * :meth:`specs`: the trials of a campaign of a config, for experiments whose trials do not
   depend on each other; an experiment in stages (one stage's trials computed from the
-  results of the previous one) overrides :meth:`run` instead;
-* :meth:`summarize`, :meth:`tables` and :meth:`figures`: what the campaign reports.
+  results of the previous one) overrides :meth:`run` (and :meth:`expected_trials`) instead;
+* :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports.
 
 Registering it (:func:`regrasp.experiments.registry.register`) is the one line a new
 strategy adds to the shared code; the CLI, ``regrasp list`` and the benchmarks find it
-there.
+there. :meth:`Experiment.execute` runs a whole campaign from a script::
+
+    from regrasp.experiments import registry
+    inhand = registry.get("inhand")
+    config, _ = inhand.load_config(None, {"repetitions": 1})
+    outcome = inhand.execute(config, Path("runs/inhand-quick"))
+    print(outcome.summary["success_rate"])
 """
 
 from __future__ import annotations
 
+import tomllib
 from abc import ABC, abstractmethod
+from argparse import ArgumentParser
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
+from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
-from regrasp.experiments.config_errors import StrictModel
-from regrasp.experiments.trial import TrialResult
+from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
+from regrasp.experiments.trial import Scalar, TrialResult
 
 TrialFn = Callable[[Any, int], TrialResult]
+
+__all__ = ["CampaignOptions", "Experiment", "Option", "Outcome", "Table", "TrialFn"]
 
 
 @dataclass(frozen=True)
@@ -43,16 +57,55 @@ class Table:
     title: str
     header: Sequence[str]
     rows: Sequence[Sequence[str]]
-    notes: Sequence[str] = field(default_factory=tuple)
+
+
+@dataclass(frozen=True)
+class Option:
+    """A command-line option of one experiment, beside the shared ones.
+
+    ``field`` is the dotted config field it sets before the config is validated (e.g.
+    ``"refinement.iterations"``), so that a bad value is refused like one in a TOML file;
+    without a field it is a run option (not part of the result, e.g. ``--video``), handed
+    to :meth:`Experiment.figures` in :attr:`CampaignOptions.extras`. ``kind`` is ``int``,
+    ``float`` or ``str``, or ``bool`` for a switch."""
+
+    flag: str
+    help: str
+    field: str | None = None
+    kind: type[int] | type[float] | type[str] | type[bool] = int
+
+    @property
+    def dest(self) -> str:
+        """The option's name in the parsed arguments (``--map-trials`` -> ``map_trials``)."""
+        return self.flag.lstrip("-").replace("-", "_")
 
 
 @dataclass(frozen=True)
 class CampaignOptions:
     """How a campaign runs: not part of its result (the same config and seed give the
-    same files whatever these are)."""
+    same files whatever these are). ``extras`` holds the experiment's run options."""
 
     workers: int | None = None
     progress: bool = True
+    extras: Mapping[str, Scalar] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A finished (or resumed) campaign: its run directory and ``summary.json``'s content."""
+
+    store: RunStore
+    summary: Mapping[str, Any]
+
+
+def _set_dotted(data: dict[str, Any], dotted: str, value: object) -> None:
+    *parents, leaf = dotted.split(".")
+    node = data
+    for name in parents:
+        child = node.get(name)
+        node[name] = child = dict(child) if isinstance(child, Mapping) else {}
+        node = child
+    node[leaf] = value
 
 
 class Experiment(ABC):
@@ -65,28 +118,93 @@ class Experiment(ABC):
     key_columns: ClassVar[tuple[str, ...]]
     metric_columns: ClassVar[tuple[str, ...]]
     trial_fn: ClassVar[TrialFn]
+    options: ClassVar[tuple[Option, ...]] = ()
 
+    # ----- the config ----------------------------------------------------------------
+    def add_arguments(self, parser: ArgumentParser) -> None:
+        """Adds the experiment's own options (:attr:`options`) to its ``regrasp run`` parser."""
+        for option in self.options:
+            if option.kind is bool:
+                parser.add_argument(option.flag, dest=option.dest, action="store_true", help=option.help)
+            else:
+                default = self._default(option.field) if option.field else None
+                suffix = f" (default: the config's, {default})" if default is not None else ""
+                parser.add_argument(option.flag, dest=option.dest, type=option.kind, help=option.help + suffix)
+
+    def _default(self, dotted: str) -> object:
+        value: object = self.config_model()
+        for name in dotted.split("."):
+            value = getattr(value, name)
+        return value
+
+    def config_overrides(self, values: Mapping[str, Any]) -> dict[str, Any]:
+        """The config fields the given option values set (nested by section): every
+        option with a field whose value is not None."""
+        out: dict[str, Any] = {}
+        for option in self.options:
+            if option.field is not None and values.get(option.dest) is not None:
+                _set_dotted(out, option.field, values[option.dest])
+        return out
+
+    def run_extras(self, values: Mapping[str, Any]) -> dict[str, Scalar]:
+        """The values of the experiment's run options (those without a config field)."""
+        return {o.dest: values[o.dest] for o in self.options if o.field is None and values.get(o.dest) is not None}
+
+    def load_config(
+        self, path: Path | str | None, overrides: Mapping[str, Any] | None = None
+    ) -> tuple[Any, str | None]:
+        """The validated config of a TOML file (None: the defaults) with ``overrides``
+        (nested fields, e.g. from the command line) applied before validation, and the
+        file's text. Raises :class:`ConfigError` naming every bad field."""
+        text = None
+        data: dict[str, Any] = {}
+        if path is not None:
+            try:
+                text = Path(path).read_text()
+            except OSError as e:
+                raise ConfigError(f"config file {path}: {e.strerror}") from None
+            try:
+                data = tomllib.loads(text)
+            except tomllib.TOMLDecodeError as e:
+                raise ConfigError(f"{path}: not valid TOML: {e}") from None
+        for dotted, value in _flatten(overrides or {}):
+            _set_dotted(data, dotted, value)
+        return validate(self.config_model, data), text
+
+    # ----- the campaign --------------------------------------------------------------
     def specs(self, config: Any) -> Sequence[TrialSpec]:
         """The campaign's trials, in index order (flat experiments)."""
         raise NotImplementedError(f"{self.name}: override specs() or run()")
 
     def expected_trials(self, config: Any) -> int:
+        """How many trials a complete campaign of ``config`` holds."""
         return len(self.specs(config))
 
-    def store(self, config: Any, out: Path, *, config_text: str | None = None) -> RunStore:
+    def store_config(self, config: Any) -> Mapping[str, Any]:
+        """What identifies a campaign in its run directory (``config.json``): resuming
+        with another one is refused."""
+        return dict(config.model_dump(mode="json"))
+
+    def store(
+        self,
+        config: Any,
+        out: Path,
+        *,
+        config_text: str | None = None,
+        meta: Mapping[str, Any] | None = None,
+    ) -> RunStore:
         """The run directory of a campaign of ``config``."""
         return RunStore(
             out,
-            config={"experiment": self.name, **config.model_dump(mode="json")},
+            config=self.store_config(config),
             key_columns=self.key_columns,
             metric_columns=self.metric_columns,
             config_text=config_text,
+            meta={"experiment": self.name, **(meta or {})},
         )
 
     def run(self, config: Any, store: RunStore, options: CampaignOptions) -> None:
         """Runs (or resumes) every trial ``store`` does not hold yet."""
-        from regrasp.campaign.runner import run_campaign
-
         run_campaign(
             self.specs(config),
             type(self).trial_fn,
@@ -96,14 +214,57 @@ class Experiment(ABC):
             description=self.name,
         )
 
-    @abstractmethod
-    def summarize(self, config: Any, trials: Sequence[StoredTrial]) -> Mapping[str, Any]:
-        """``summary.json`` of a campaign from its stored trials."""
+    def execute(
+        self,
+        config: Any,
+        out: Path,
+        options: CampaignOptions | None = None,
+        *,
+        config_text: str | None = None,
+    ) -> Outcome:
+        """Runs (or resumes) the campaign of ``config`` in ``out`` and writes ``summary.json``."""
+        options = options or CampaignOptions()
+        store = self.store(config, Path(out), config_text=config_text, meta={"workers": options.workers})
+        self.run(config, store, options)
+        summary = self.summarize(config, store)
+        store.write_json("summary.json", summary)
+        return Outcome(store, summary)
 
-    def tables(self, config: Any, summary: Mapping[str, Any]) -> Sequence[Table]:
-        """The tables the CLI prints (the paper's, where it has one)."""
+    def complete(self, config: Any, store: RunStore) -> bool:
+        """Whether ``store`` holds every trial of the campaign."""
+        return len(store.stored()) == self.expected_trials(config)
+
+    # ----- the report ----------------------------------------------------------------
+    @abstractmethod
+    def summarize(self, config: Any, store: RunStore) -> Mapping[str, Any]:
+        """``summary.json`` of a campaign from the trials (and any files) ``store`` holds."""
+
+    def announce(self, config: Any, out: Path) -> str:
+        """The line printed before the campaign starts."""
+        return f"{self.paper}: {self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
+
+    def report(self, config: Any, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        """What the CLI prints after the campaign, in order: tables (the paper's, where
+        it has one) and lines of text."""
         return ()
 
-    def figures(self, config: Any, store: RunStore, summary: Mapping[str, Any]) -> Sequence[Path]:
+    def figures(
+        self, config: Any, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
         """Plots (and videos) written into the run directory; returns their paths."""
         return ()
+
+
+def _flatten(data: Mapping[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    out: list[tuple[str, Any]] = []
+    for key, value in data.items():
+        if isinstance(value, Mapping):
+            out += _flatten(value, f"{prefix}{key}.")
+        else:
+            out.append((f"{prefix}{key}", value))
+    return out
+
+
+def stored_trials(store: RunStore) -> list[StoredTrial]:
+    """The trials ``store`` holds, in index order."""
+    return sorted(store.stored().values(), key=lambda s: s.index)

@@ -9,18 +9,20 @@ how success and completion time change with the camera's rate and latency.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from regrasp.campaign import RunStore, TrialSpec, run_campaign
-from regrasp.campaign.store import StoredTrial
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
 from regrasp.experiments.inhand.config import CameraSpec, InHandExperiment
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.trial import trial_seed
+from regrasp.experiments.protocol import CampaignOptions
+from regrasp.experiments.trial import Scalar, trial_seed
+
+PAPER = "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision"
 
 KEY_COLUMNS = ("object", "setting", "repetition")
 METRIC_COLUMNS = (
@@ -40,28 +42,16 @@ METRIC_COLUMNS = (
 
 
 def paper_specs(experiment: InHandExperiment) -> list[TrialSpec]:
-    specs = []
+    """Every object x setting x repetition, in that order."""
+    specs: list[TrialSpec] = []
     for obj in experiment.objects:
         for setting in experiment.settings:
             trial = experiment.trial(obj, setting)
             for rep in range(experiment.repetitions):
                 index = len(specs)
-                key = {"object": obj.name, "setting": setting.name, "repetition": rep}
+                key: dict[str, Scalar] = {"object": obj.name, "setting": setting.name, "repetition": rep}
                 specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     return specs
-
-
-def open_store(
-    experiment: InHandExperiment, out: Path, *, config_text: str | None = None, meta: dict[str, Any] | None = None
-) -> RunStore:
-    return RunStore(
-        out,
-        config=experiment.model_dump(mode="json"),
-        key_columns=KEY_COLUMNS,
-        metric_columns=METRIC_COLUMNS,
-        config_text=config_text,
-        meta=meta,
-    )
 
 
 def run(
@@ -72,11 +62,12 @@ def run(
     progress: bool = True,
     config_text: str | None = None,
 ) -> RunStore:
-    """Runs (or resumes) the experiment's campaign in ``out`` and writes its summary."""
-    store = open_store(experiment, out, config_text=config_text, meta={"workers": workers})
-    run_campaign(paper_specs(experiment), run_trial, store, workers=workers, progress=progress, description="regrasps")
-    store.write_json("summary.json", summarize(experiment, list(store.stored().values())))
-    return store
+    """Runs (or resumes) the experiment's campaign in ``out`` and writes its summary (the
+    plug-in's :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts)."""
+    from regrasp.experiments.inhand.experiment import InHandPlugin
+
+    options = CampaignOptions(workers=workers, progress=progress)
+    return InHandPlugin().execute(experiment, out, options, config_text=config_text).store
 
 
 @dataclass(frozen=True)
@@ -99,15 +90,12 @@ def table3(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[
 
 
 def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[str, Any]:
+    """``summary.json``: successes, completion times, failures by phase and Table 3."""
     completions = [float(t.row["completion_s"]) for t in trials if t.success]
-    failures: dict[str, int] = {}
-    for t in trials:
-        if not t.success:
-            failures[t.failure or "unknown"] = failures.get(t.failure or "unknown", 0) + 1
     cells = table3(experiment, trials)
     return {
         "experiment": "inhand",
-        "paper": "seed 000: dynamic in-hand regrasping (Table 3)",
+        "paper": PAPER,
         "trials": len(trials),
         "expected_trials": len(experiment.objects) * len(experiment.settings) * experiment.repetitions,
         "successes": sum(t.success for t in trials),
@@ -115,7 +103,7 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
         "max_completion_s": max(completions) if completions else None,
         "mean_completion_s": float(np.mean(completions)) if completions else None,
         "all_under_0_2_s": bool(completions) and max(completions) < 0.2 and len(completions) == len(trials),
-        "failures": failures,
+        "failures": failure_counts(trials),
         "table3": {
             s: {
                 o: {
@@ -130,17 +118,16 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
     }
 
 
-def table3_rows(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> tuple[list[str], list[list[str]]]:
-    """Header and rows of Table 3 as text: 'rate% (k/n)' per cell."""
-    cells = table3(experiment, trials)
+def table3_rows(experiment: InHandExperiment, summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Header and rows of Table 3 from ``summary.json``'s content: 'rate (k/n)' per cell."""
     header = ["Experiment", *[o.name for o in experiment.objects]]
     rows = []
-    for s, row in cells.items():
-        out = [s]
+    for setting, row in summary["table3"].items():
+        out = [setting]
         for o in experiment.objects:
             c = row[o.name]
-            rate = 100.0 * c.successes / c.trials if c.trials else math.nan
-            out.append(f"{rate:.0f} ({c.successes}/{c.trials})")
+            rate = 100.0 * c["successes"] / c["trials"] if c["trials"] else math.nan
+            out.append(f"{rate:.0f} ({c['successes']}/{c['trials']})")
         rows.append(out)
     return header, rows
 
@@ -152,7 +139,7 @@ SWEEP_KEYS = ("fps", "latency", "object", "setting", "repetition")
 
 
 def sweep_specs(experiment: InHandExperiment, fps: Sequence[float], latency: Sequence[float]) -> list[TrialSpec]:
-    specs = []
+    specs: list[TrialSpec] = []
     for f in fps:
         for lat in latency:
             camera = CameraSpec(**{**experiment.camera.model_dump(), "fps": f, "latency": lat})
@@ -162,7 +149,13 @@ def sweep_specs(experiment: InHandExperiment, fps: Sequence[float], latency: Seq
                     trial = variant.trial(obj, setting)
                     for rep in range(experiment.repetitions):
                         index = len(specs)
-                        key = {"fps": f, "latency": lat, "object": obj.name, "setting": setting.name, "repetition": rep}
+                        key: dict[str, Scalar] = {
+                            "fps": f,
+                            "latency": lat,
+                            "object": obj.name,
+                            "setting": setting.name,
+                            "repetition": rep,
+                        }
                         specs.append(TrialSpec(index, key, trial, trial_seed(experiment.seed, index)))
     return specs
 

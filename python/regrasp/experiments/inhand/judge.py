@@ -23,42 +23,18 @@ angle) and ``catching`` (caught at the wrong angle, dropped, or knocked away).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from regrasp.experiments.inhand.config import InHandTrial
+from regrasp.experiments.verdict import Verdict
 
 Series = Mapping[str, npt.NDArray[np.float64]]
 
 RELEASING, CATCHING = 2, 3  # phase indices of the controller (InHandController.PHASES)
 REACH = 0.0635 + 0.0365 + 0.0085
 BASES = ((0.0, 0.045), (0.0, -0.045))
-
-
-@dataclass(frozen=True)
-class Verdict:
-    success: bool
-    failure: str | None
-    completion_s: float
-    settled_s: float
-    final_angle_deg: float
-    max_angle_deg: float
-    final_force_left: float
-    final_force_right: float
-    drift_m: float
-
-    def metrics(self) -> dict[str, float]:
-        return {
-            "completion_s": self.completion_s,
-            "settled_s": self.settled_s,
-            "final_angle_deg": self.final_angle_deg,
-            "max_angle_deg": self.max_angle_deg,
-            "force_left_n": self.final_force_left,
-            "force_right_n": self.final_force_right,
-            "drift_m": self.drift_m,
-        }
 
 
 def _final_stretch_start(t: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], min_length: float) -> float:
@@ -101,11 +77,13 @@ def judge(s: Series, trial: InHandTrial) -> Verdict:
     return Verdict(
         success=success,
         failure=failure,
-        completion_s=completion,
-        settled_s=settled,
-        final_angle_deg=float(turned[-1]),
-        max_angle_deg=float(turned.max()),
-        final_force_left=float(s["force_left"][-1]),
-        final_force_right=float(s["force_right"][-1]),
-        drift_m=drift,
+        measured={
+            "completion_s": completion,
+            "settled_s": settled,
+            "final_angle_deg": float(turned[-1]),
+            "max_angle_deg": float(turned.max()),
+            "force_left_n": float(s["force_left"][-1]),
+            "force_right_n": float(s["force_right"][-1]),
+            "drift_m": drift,
+        },
     )

@@ -14,17 +14,9 @@ import numpy as np
 
 from regrasp.campaign import RunStore
 from regrasp.experiments.inhand.config import InHandExperiment
+from regrasp.plotting import pyplot, save
 
 PHASE_NAMES = ("grasping", "rotating", "releasing", "catching", "holding", "fault")
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _first_repetition(store: RunStore, obj: str, setting: str) -> dict[str, np.ndarray] | None:
@@ -36,7 +28,7 @@ def _first_repetition(store: RunStore, obj: str, setting: str) -> dict[str, np.n
 
 def plot_e1(store: RunStore, experiment: InHandExperiment, setting: str = "E1") -> list[Path]:
     """Figs. 6, 7 and 8: angle, x and y of each object against time in one setting."""
-    plt = _pyplot()
+    plt = pyplot()
     paths = []
     panels = (
         ("fig6_angle", "theta", "angle [deg]", lambda s: np.degrees(s["theta"] - s["theta"][0])),
@@ -62,11 +54,7 @@ def plot_e1(store: RunStore, experiment: InHandExperiment, setting: str = "E1") 
         ax.set_title(f"{label.split(' ')[0]} of the objects in {setting} (dotted: catch starts)")
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        path = store.root / f"{name}.png"
-        fig.savefig(path)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save(fig, store.root / f"{name}.png"))
     return paths
 
 
@@ -74,7 +62,7 @@ def plot_theta2(store: RunStore, experiment: InHandExperiment) -> Path:
     """Fig. 14: theta2 of the left and right fingers in every setting and object."""
     from regrasp.kinematics import PlanarFinger
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.0), dpi=120)
     for obj in experiment.objects:
         for setting in experiment.settings:
@@ -94,15 +82,11 @@ def plot_theta2(store: RunStore, experiment: InHandExperiment) -> Path:
     ax.set_title("Joint angle theta2 of both fingers, E1-E4 x objects (Fig. 14)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="lower left")
-    fig.tight_layout()
-    path = store.root / "fig14_theta2.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, store.root / "fig14_theta2.png")
 
 
 def plot_camera_sweep(root: Path, grid: Sequence[dict[str, Any]]) -> Path:
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(10.0, 3.8), dpi=120)
     for lat in sorted({g["latency"] for g in grid}):
         rows = sorted((g for g in grid if g["latency"] == lat), key=lambda g: g["fps"])
@@ -123,11 +107,7 @@ def plot_camera_sweep(root: Path, grid: Sequence[dict[str, Any]]) -> Path:
     a.set_ylim(-5, 105)
     b.set_ylabel("mean completion time of successes [s]")
     fig.suptitle("In-hand regrasp (seed 000) against camera rate and latency")
-    fig.tight_layout()
-    path = root / "camera_sweep.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, root / "camera_sweep.png")
 
 
 def render_video(

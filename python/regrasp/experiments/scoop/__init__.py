@@ -7,7 +7,7 @@ paper's settings.
 """
 
 from regrasp.experiments.scoop.config import ScoopConfig
-from regrasp.experiments.scoop.judge import ScoopJudge, Verdict
+from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
 from regrasp.experiments.scoop.trial import run_trial, trial_key
 
@@ -16,7 +16,6 @@ __all__ = [
     "TABLE_II",
     "ScoopConfig",
     "ScoopJudge",
-    "Verdict",
     "config_for",
     "paper_figures",
     "run_trial",

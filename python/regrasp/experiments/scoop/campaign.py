@@ -10,17 +10,19 @@ interruption. :func:`summarize` gives ``summary.json`` in the shape the issue fi
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from regrasp.campaign import RunStore, TrialSpec, run_campaign
-from regrasp.campaign.store import StoredTrial
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts
+from regrasp.experiments.protocol import CampaignOptions
+from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
-from regrasp.experiments.scoop.trial import run_trial
-from regrasp.experiments.trial import trial_seed
+from regrasp.experiments.trial import Scalar, trial_seed
+
+PAPER = "High-Speed Scooping through Dynamic Manipulation: Model and Practice (Cha, Lee and Seo)"
 
 MAP_ALPHA_DEG = (40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0)
 MAP_D = (0.005, 0.010, 0.015, 0.020, 0.025)
@@ -42,7 +44,7 @@ METRIC_COLUMNS = (
 )
 
 
-def _settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
+def campaign_settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
     """(table, sweep, setting index, setting) in campaign order."""
     out = [("I", sweep, i, s) for sweep, rows in TABLE_I.items() for i, s in enumerate(rows)]
     out += [("II", sweep, i, s) for sweep, rows in TABLE_II.items() for i, s in enumerate(rows)]
@@ -52,30 +54,32 @@ def _settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
     return out
 
 
-def unreachable_cells() -> list[tuple[float, float]]:
-    """The (alpha, d) cells of the map the gripper cannot reach (no trials there)."""
+def unreachable_cells(base: ScoopConfig | None = None) -> list[tuple[float, float]]:
+    """The (alpha, d) cells of the map the gripper cannot reach with the other fields of
+    ``base`` (no trials there)."""
     out = []
     for a in MAP_ALPHA_DEG:
         for d in MAP_D:
             try:
-                config_for({"alpha_deg": a, "d": d})
+                config_for({"alpha_deg": a, "d": d}, base)
             except ValueError:
                 out.append((a, d))
     return out
 
 
-def specs(trials: int, map_trials: int, seed: int = 0) -> list[TrialSpec]:
+def specs(trials: int, map_trials: int, seed: int = 0, base: ScoopConfig | None = None) -> list[TrialSpec]:
     """Every trial of the reproduction: ``trials`` per setting of Tables I and II and
-    ``map_trials`` per reachable cell of the (alpha, d) map (0: no map)."""
-    out = []
-    unreachable = set(unreachable_cells())
-    for table, sweep, i, setting in _settings(map_trials):
+    ``map_trials`` per reachable cell of the (alpha, d) map (0: no map), each setting's
+    fields on top of ``base`` (None: the defaults)."""
+    out: list[TrialSpec] = []
+    unreachable = set(unreachable_cells(base))
+    for table, sweep, i, setting in campaign_settings(map_trials):
         if table == "map" and (setting["alpha_deg"], setting["d"]) in unreachable:
             continue
-        config = config_for(setting)
+        config = config_for(setting, base)
         for k in range(map_trials if table == "map" else trials):
             index = len(out)
-            key = {
+            key: dict[str, Scalar] = {
                 "table": table,
                 "sweep": sweep,
                 "setting": i,
@@ -99,25 +103,15 @@ def run(
     workers: int | None = None,
     progress: bool = True,
 ) -> tuple[RunStore, dict[str, Any]]:
-    """Runs (or resumes) the reproduction in ``out`` and writes ``summary.json``."""
-    if trials < 1:
-        raise ValueError(f"trials must be >= 1, got {trials}")
-    if map_trials < 0:
-        raise ValueError(f"map_trials must be >= 0, got {map_trials}")
-    config = {
-        "experiment": "scoop",
-        "trials": trials,
-        "map_trials": map_trials,
-        "seed": seed,
-        "settings": [[t, s, i, setting] for t, s, i, setting in _settings(map_trials)],
-    }
-    store = RunStore(out, config=config, key_columns=KEY_COLUMNS, metric_columns=METRIC_COLUMNS)
-    run_campaign(
-        specs(trials, map_trials, seed), run_trial, store, workers=workers, progress=progress, description="scoops"
-    )
-    summary = summarize(list(store.stored().values()), map_trials)
-    store.write_json("summary.json", summary)
-    return store, summary
+    """Runs (or resumes) the reproduction in ``out`` and writes ``summary.json`` (the
+    plug-in's :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts).
+    Raises :class:`~regrasp.experiments.config_errors.ConfigError` for bad counts."""
+    from regrasp.experiments.scoop.experiment import ScoopPlugin
+
+    plugin = ScoopPlugin()
+    config, _ = plugin.load_config(None, {"trials": trials, "map_trials": map_trials, "seed": seed})
+    outcome = plugin.execute(config, out, CampaignOptions(workers=workers, progress=progress))
+    return outcome.store, dict(outcome.summary)
 
 
 def ranks(x: Sequence[float]) -> np.ndarray:
@@ -152,22 +146,16 @@ def _mean(rows: Sequence[StoredTrial], key: str) -> float:
     return float(np.mean(values)) if values else math.nan
 
 
-def _failures(rows: Sequence[StoredTrial]) -> dict[str, int]:
-    out: dict[str, int] = {}
-    for t in rows:
-        if not t.success:
-            out[t.failure or "unknown"] = out.get(t.failure or "unknown", 0) + 1
-    return out
-
-
-def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
+def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig | None = None) -> dict[str, Any]:
+    """``summary.json``: Table I's means and Table II's counts beside the paper's, their
+    rank correlations, and the (alpha, d) map."""
     single: dict[str, list[dict[str, Any]]] = {}
     for sweep, settings in TABLE_I.items():
         single[sweep] = []
         for i, setting in enumerate(settings):
             rows = _group(trials, "I", sweep, i)
             paper = paper_figures(setting)
-            entry = {
+            entry: dict[str, Any] = {
                 "vx": _mean(rows, "vx"),
                 "vx_after": _mean(rows, "vx_after"),
                 "omega_y_deg_s": _mean(rows, "omega_y_deg_s"),
@@ -183,7 +171,7 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
         sweeps[sweep] = []
         for i, setting in enumerate(settings):
             rows = _group(trials, "II", sweep, i)
-            entry: dict[str, Any] = {
+            entry = {
                 "successes": sum(t.success for t in rows),
                 "trials": len(rows),
                 "paper_successes": setting["paper_successes"],
@@ -191,7 +179,7 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
                 "vx": _mean(rows, "vx"),
                 "cage_energy": _mean(rows, "cage_energy"),
                 "strike_energy": _mean(rows, "strike_energy"),
-                "failures": _failures(rows),
+                "failures": failure_counts(rows),
             }
             if sweep == "swivel":
                 entry = {"beta": setting["beta_deg"], "tip": setting["tip"], **entry}
@@ -206,7 +194,7 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
             )
     out: dict[str, Any] = {
         "experiment": "scoop",
-        "paper": "seed 004: high-speed scooping of a thin card (Tables I and II)",
+        "paper": PAPER,
         "trials": len(trials),
         "successes": sum(t.success for t in trials),
         "sweeps": sweeps,
@@ -224,12 +212,12 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int) -> dict[str, Any]:
             "d": list(MAP_D),
             "trials_per_cell": map_trials,
             "success_rate": [[None if math.isnan(v) else v for v in row] for row in rate.tolist()],
-            "unreachable": [list(c) for c in unreachable_cells()],
+            "unreachable": [list(c) for c in unreachable_cells(base)],
         }
     return out
 
 
-def table1_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+def table1_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
     header = ["setting", "v_x [m/s]", "v'_x [m/s] (paper)", "omega_y [deg/s] (paper)"]
     rows = []
     for sweep in ("v", "alpha"):
@@ -247,7 +235,7 @@ def table1_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
-def table2_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+def table2_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
     header = ["sweep", "setting", "successes", "paper", "v_x [m/s]", "main failures"]
     rows = []
     for sweep, entries in summary["sweeps"].items():

@@ -33,7 +33,7 @@ from pydantic import Field, model_validator
 from regrasp import _native
 from regrasp.experiments.config_errors import StrictModel
 
-__all__ = ["ScoopConfig", "FrictionRange"]
+__all__ = ["FrictionRange", "ScoopConfig", "ScoopExperiment"]
 
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
@@ -189,3 +189,36 @@ def _unreachable_message(err: _native.UnreachableTask, config: ScoopConfig) -> s
         f"d = {config.d:g} m is outside the finger distances the gripper can reach with "
         f"alpha_deg = {config.alpha_deg:g}: [{lo:.4f}, {hi:.4f}] m {why}"
     )
+
+
+class ScoopExperiment(StrictModel):
+    """A campaign: ``trials`` per setting of Tables I and II and ``map_trials`` per
+    reachable cell of the (alpha, d) map (0: no map), every trial's config being
+    ``trial`` with its setting's own fields (attack angle, finger distance, gains, tilt,
+    tip) on top. Every setting must give a valid config; map cells the gripper cannot
+    reach are left out."""
+
+    trials: int = Field(default=30, ge=1, le=10_000, description="trials per setting of Tables I and II")
+    map_trials: int = Field(default=10, ge=0, le=10_000, description="trials per cell of the (alpha, d) map; 0: none")
+    seed: int = Field(default=0, ge=0, description="the campaign's random seed")
+    trial: ScoopConfig = Field(
+        default_factory=ScoopConfig, description="every trial's config before its setting's fields"
+    )
+
+    @model_validator(mode="after")
+    def _every_setting_is_valid(self) -> ScoopExperiment:
+        from pydantic import ValidationError
+
+        from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for
+
+        for table, sweeps in (("I", TABLE_I), ("II", TABLE_II)):
+            for sweep, settings in sweeps.items():
+                for i, setting in enumerate(settings):
+                    try:
+                        config_for(setting, self.trial)
+                    except ValidationError as e:
+                        reasons = "; ".join(
+                            f"{'.'.join(map(str, x['loc'])) or 'trial'}: {x['msg']}" for x in e.errors()
+                        )
+                        raise ValueError(f"Table {table}, {sweep} sweep, setting {i}: {reasons}") from None
+        return self

@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from regrasp.experiments.trial import Scalar
+from regrasp.experiments.verdict import Verdict
 from regrasp.plants.scoop_gripper import ScoopGripperPlant
 
-__all__ = ["HOLD_DRIFT", "HOLD_WINDOW", "ScoopJudge", "Verdict", "WINDOW"]
+__all__ = ["HOLD_DRIFT", "HOLD_WINDOW", "WINDOW", "ScoopJudge"]
 
 #: Window after the first thumb-card contact over which the post-strike twist is
 #: averaged (s): long enough to smooth the contact's chatter, short enough to precede the
@@ -40,13 +41,6 @@ HOLD_DRIFT = 0.005
 _TOUCH = frozenset({"card", "thumb"})
 _PINCH = (frozenset({"card", "thumb"}), frozenset({"card", "finger"}))
 _ON_TABLE = frozenset({"card", "table"})
-
-
-@dataclass
-class Verdict:
-    success: bool
-    failure: str | None
-    metrics: dict[str, float | bool | str] = field(default_factory=dict)
 
 
 class ScoopJudge:
@@ -137,7 +131,7 @@ class ScoopJudge:
             failure = "slipping"
         else:
             failure = None
-        metrics: dict[str, float | bool | str] = {
+        metrics: dict[str, Scalar] = {
             "card_lowest_final": lowest,
             "card_max_lift": self.max_lift,
             "card_max_tilt_deg": math.degrees(self.max_tilt),
@@ -149,7 +143,7 @@ class ScoopJudge:
             "vx": self._vx,
             **self._twist(),
         }
-        return Verdict(success=failure is None, failure=failure, metrics=metrics)
+        return Verdict(success=failure is None, failure=failure, measured=metrics)
 
     def _twist(self) -> dict[str, float]:
         if not self._window:

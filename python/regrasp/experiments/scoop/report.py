@@ -3,23 +3,17 @@ success-rate map over (alpha, d)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from regrasp.plotting import pyplot, save
 
 
-def plot_sweeps(root: Path, summary: dict[str, Any]) -> Path:
-    plt = _pyplot()
+def plot_sweeps(root: Path, summary: Mapping[str, Any]) -> Path:
+    plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(14.0, 3.4), dpi=120)
     for ax, sweep, xlabel in zip(axes, ("alpha", "d", "v", "swivel"), ("alpha [deg]", "d [mm]", "v (paper) [m/s]", "")):
         entries = summary["sweeps"][sweep]
@@ -43,15 +37,11 @@ def plot_sweeps(root: Path, summary: dict[str, Any]) -> Path:
     axes[0].set_ylabel("success rate [%]")
     axes[0].legend(fontsize=8)
     fig.suptitle("Two-digit scooping (seed 004, Table II)")
-    fig.tight_layout()
-    path = root / "table2_sweeps.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, root / "table2_sweeps.png")
 
 
-def plot_map(root: Path, summary: dict[str, Any]) -> Path:
-    plt = _pyplot()
+def plot_map(root: Path, summary: Mapping[str, Any]) -> Path:
+    plt = pyplot()
     m = summary["map"]
     rate = 100 * np.array([[np.nan if v is None else v for v in row] for row in m["success_rate"]], dtype=float)
     fig, ax = plt.subplots(figsize=(5.6, 4.2), dpi=120)
@@ -77,8 +67,4 @@ def plot_map(root: Path, summary: dict[str, Any]) -> Path:
     ax.set_xlabel("d [mm]")
     ax.set_ylabel("attack angle alpha [deg]")
     ax.set_title(f"Scooping success over (alpha, d), {m['trials_per_cell']} trials a cell")
-    fig.tight_layout()
-    path = root / "map_alpha_d.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, root / "map_alpha_d.png")

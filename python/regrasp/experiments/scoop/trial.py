@@ -204,11 +204,11 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
 
     collision = controller.collision
     verdict = judge.verdict(collided=collision is not None)
-    vx = float(verdict.metrics["vx"])
+    vx = float(verdict["vx"])
     finger = plan.finger()
     q_goal = plan.goal()
     metrics: dict[str, float | bool | str] = {
-        **verdict.metrics,
+        **verdict.metrics(),
         "collision_time": collision[0] if collision else math.nan,
         "collision_joint": collision[1] if collision else -1,
         "final_phase": phase,

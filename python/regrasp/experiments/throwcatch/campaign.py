@@ -24,19 +24,19 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
 from regrasp import identification as idn
-from regrasp.campaign import RunStore, TrialSpec, run_campaign
-from regrasp.campaign.store import StoredTrial
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
+from regrasp.experiments.protocol import CampaignOptions
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
-from regrasp.experiments.trial import Scalar, TrialResult, trial_seed
+from regrasp.experiments.trial import Scalar, trial_seed
 from regrasp.models import ComputedTorque
 from regrasp.plants import vx300s
 
@@ -73,8 +73,7 @@ METRIC_COLUMNS = (
     "fault",
 )
 MODEL_FILE = "identified_model.json"
-#: The trial function as the campaign runner takes it (its params are ThrowCatchTrial).
-TRIAL_FN = cast(Callable[[object, int], TrialResult], run_trial)
+PAPER = "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System"
 #: The tracking check's models, in index order.
 TRACKING_MODELS = ("identified", "true", "true_discrete")
 
@@ -215,21 +214,46 @@ def final_specs(
     return specs
 
 
-def open_store(
-    experiment: ThrowCatchExperiment, out: Path, *, config_text: str | None = None, meta: dict[str, Any] | None = None
-) -> RunStore:
-    return RunStore(
-        out,
-        config=experiment.model_dump(mode="json"),
-        key_columns=KEY_COLUMNS,
-        metric_columns=METRIC_COLUMNS,
-        config_text=config_text,
-        meta=meta,
+def refined_residuals(
+    experiment: ThrowCatchExperiment, stored: Mapping[int, StoredTrial], rounds: int
+) -> list[Residual]:
+    """Each object's residual after ``rounds`` refinement throws, rebuilt from their stored
+    vision errors (so that a resumed campaign aims as the uninterrupted one did)."""
+    residuals: list[Residual] = [ZERO] * len(experiment.objects)
+    for k in range(rounds):
+        residuals = [
+            next_residual(
+                residuals[i],
+                VisionError.from_metrics(stored[_refine_index(experiment, k, i)].row),
+                experiment.refinement,
+            )
+            for i in range(len(experiment.objects))
+        ]
+    return residuals
+
+
+def run_stages(experiment: ThrowCatchExperiment, store: RunStore, *, workers: int | None, progress: bool) -> None:
+    """Runs (or resumes) the stages in ``store``: identification, the refinement rounds
+    (each from the residuals the previous rounds built), then evaluation, baseline and
+    tracking check."""
+    model = identify(experiment, store.root)
+    iterations = experiment.refinement.iterations
+    for k in range(iterations):
+        specs = refinement_specs(experiment, k, refined_residuals(experiment, store.stored(), k), model)
+        run_campaign(
+            specs, run_trial, store, workers=workers, progress=progress, description=f"refinement {k + 1}/{iterations}"
+        )
+    residuals = refined_residuals(experiment, store.stored(), iterations)
+    run_campaign(
+        final_specs(experiment, residuals, model),
+        run_trial,
+        store,
+        workers=workers,
+        progress=progress,
+        description="evaluation",
     )
-
-
-def _rows(store: RunStore, stage: str) -> list[StoredTrial]:
-    return sorted((s for s in store.stored().values() if s.row["stage"] == stage), key=lambda s: s.index)
+    if len(store.stored()) == expected_trials(experiment):
+        store.finalize()
 
 
 def run(
@@ -240,48 +264,15 @@ def run(
     progress: bool = True,
     config_text: str | None = None,
 ) -> RunStore:
-    """Runs (or resumes) the campaign in ``out`` and writes its summary."""
-    store = open_store(experiment, out, config_text=config_text, meta={"workers": workers})
-    model = identify(experiment, out)
-    n = len(experiment.objects)
-    residuals: list[Residual] = [ZERO] * n
-    for k in range(experiment.refinement.iterations):
-        specs = refinement_specs(experiment, k, residuals, model)
-        run_campaign(
-            specs,
-            TRIAL_FN,
-            store,
-            workers=workers,
-            progress=progress,
-            description=f"refinement {k + 1}/{experiment.refinement.iterations}",
-        )
-        stored = store.stored()
-        residuals = [
-            next_residual(residuals[i], VisionError.from_metrics(stored[s.index].row), experiment.refinement)
-            for i, s in enumerate(specs)
-        ]
-    run_campaign(
-        final_specs(experiment, residuals, model),
-        TRIAL_FN,
-        store,
-        workers=workers,
-        progress=progress,
-        description="evaluation",
-    )
-    if len(store.stored()) == expected_trials(experiment):
-        store.finalize()
-    store.write_json("summary.json", summarize(experiment, list(store.stored().values()), model, residuals))
-    return store
+    """Runs (or resumes) the campaign in ``out`` and writes its summary (the plug-in's
+    :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts)."""
+    from regrasp.experiments.throwcatch.experiment import ThrowCatchPlugin
+
+    options = CampaignOptions(workers=workers, progress=progress)
+    return ThrowCatchPlugin().execute(experiment, out, options, config_text=config_text).store
 
 
 # ----- the summary -----------------------------------------------------------------
-def _count(failures: Any) -> dict[str, int]:
-    out: dict[str, int] = {}
-    for f in failures:
-        out[f or "unknown"] = out.get(f or "unknown", 0) + 1
-    return out
-
-
 def _f(row: dict[str, Any], key: str) -> float:
     v = row.get(key, math.nan)
     return float(v) if v != "" else math.nan
@@ -296,7 +287,7 @@ def summarize(
     objects: dict[str, Any] = {}
     converge: dict[str, int | None] = {}
     evaluation_total = evaluation_ok = baseline_total = baseline_ok = 0
-    failures: dict[str, int] = {}
+    counted: list[StoredTrial] = []  # the trials whose failures the summary counts
     tracking: dict[str, Any] = {}
     for i, obj in enumerate(experiment.objects):
         mine = sorted((t for t in trials if t.row["object"] == obj.name), key=lambda t: t.index)
@@ -310,13 +301,7 @@ def summarize(
         ok = sum(t.success for t in evaluate)
         evaluation_total += len(evaluate)
         evaluation_ok += ok
-        fails: dict[str, int] = {}
-        for t in evaluate:
-            if not t.success:
-                fails[t.failure or "unknown"] = fails.get(t.failure or "unknown", 0) + 1
-        for t in mine:
-            if not t.success and t.row["stage"] in ("refine", "evaluate"):
-                failures[t.failure or "unknown"] = failures.get(t.failure or "unknown", 0) + 1
+        counted += [t for t in mine if t.row["stage"] in ("refine", "evaluate")]
         objects[obj.name] = {
             "size": list(obj.size),
             "mass": obj.mass,
@@ -341,13 +326,13 @@ def summarize(
                 "trials": len(baseline),
                 "successes": sum(t.success for t in baseline),
                 "success_rate": sum(t.success for t in baseline) / len(baseline) if baseline else None,
-                "failures": _count(t.failure for t in baseline if not t.success),
+                "failures": failure_counts(baseline),
             },
             "evaluation": {
                 "trials": len(evaluate),
                 "successes": ok,
                 "success_rate": ok / len(evaluate) if evaluate else None,
-                "failures": fails,
+                "failures": failure_counts(evaluate),
                 "grasp_err_abs_max": [
                     max((abs(_f(t.row, k)) for t in evaluate), default=math.nan)
                     for k in ("grasp_err_x", "grasp_err_z", "grasp_err_pitch_deg")
@@ -372,7 +357,7 @@ def summarize(
             }
     return {
         "experiment": "throwcatch",
-        "paper": "seed 001: dynamic regrasping by throwing and catching at the apex, with asynchronous vision",
+        "paper": PAPER,
         "trials": len(trials),
         "expected_trials": expected_trials(experiment),
         "iterations": experiment.refinement.iterations,
@@ -384,7 +369,7 @@ def summarize(
         "success_rate_without_refinement_by_object": {k: v["baseline"]["success_rate"] for k, v in objects.items()},
         "objects": objects,
         "tracking": tracking,
-        "failures": failures,
+        "failures": failure_counts(counted),
         "identification": {"errors": model["errors"], "prior_errors": model["prior_errors"], "rank": model["rank"]},
         "tolerances": {
             "position_m": experiment.judge.position_tolerance,

@@ -34,6 +34,8 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
+from regrasp.experiments.trial import Scalar
+from regrasp.experiments.verdict import Verdict
 from regrasp.plants import vx300s
 
 Series = Mapping[str, npt.NDArray[np.float64]]
@@ -84,47 +86,6 @@ class Instants:
         return cls(*(int(d[k]) for k in ("throw_start_ns", "release_ns", "apex_ns", "close_command_ns")))  # type: ignore[call-overload]
 
 
-@dataclass(frozen=True)
-class Verdict:
-    success: bool
-    failure: str | None
-    held: bool
-    grasp_err_x: float
-    grasp_err_z: float
-    grasp_err_pitch_deg: float
-    flight_err_x: float
-    flight_err_y: float
-    flight_err_z: float
-    flight_err_pitch_deg: float
-    force_left: float
-    force_right: float
-    release_s: float
-    apex_s: float
-    joint_errors: Array
-    max_torque_ratio: float
-
-    def metrics(self) -> dict[str, float | bool]:
-        out: dict[str, float | bool] = {
-            "held": self.held,
-            "grasp_err_x": self.grasp_err_x,
-            "grasp_err_z": self.grasp_err_z,
-            "grasp_err_pitch_deg": self.grasp_err_pitch_deg,
-            "flight_err_x": self.flight_err_x,
-            "flight_err_y": self.flight_err_y,
-            "flight_err_z": self.flight_err_z,
-            "flight_err_pitch_deg": self.flight_err_pitch_deg,
-            "force_left_n": self.force_left,
-            "force_right_n": self.force_right,
-            "release_s": self.release_s,
-            "apex_s": self.apex_s,
-            "max_joint_error": float(np.max(self.joint_errors)) if np.all(np.isfinite(self.joint_errors)) else math.nan,
-            "max_torque_ratio": self.max_torque_ratio,
-        }
-        for j, e in zip(vx300s.ARM_JOINTS, self.joint_errors):
-            out[f"joint_error_{j}"] = float(e)
-        return out
-
-
 def _pose(s: Series, prefix: str, k: int) -> tuple[Array, Array]:
     p = np.array([s[f"{prefix}_{a}"][k] for a in "xyz"])
     q = np.array([s[f"{prefix}_{a}"][k] for a in ("qw", "qx", "qy", "qz")])
@@ -153,20 +114,15 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
         return Verdict(
             False,
             "plan",
-            False,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            float(s["force_left"][-1]),
-            float(s["force_right"][-1]),
-            nan,
-            nan,
-            np.full(6, nan),
-            max_torque_ratio,
+            _measured(
+                held=False,
+                grasp_err=(nan, nan, nan),
+                flight_err=(nan, nan, nan, nan),
+                forces=(float(s["force_left"][-1]), float(s["force_right"][-1])),
+                instants=(nan, nan),
+                joint_errors=np.full(6, nan),
+                max_torque_ratio=max_torque_ratio,
+            ),
         )
 
     # Tracking of the throw and the catch: true joints against the reference.
@@ -244,20 +200,49 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
     release_s = instants.release_ns * 1e-9
     apex_s = instants.apex_ns * 1e-9
     return Verdict(
-        success=success,
-        failure=failure,
-        held=held,
-        grasp_err_x=float(err_p[0]),
-        grasp_err_z=float(err_p[2]),
-        grasp_err_pitch_deg=err_pitch,
-        flight_err_x=ex,
-        flight_err_y=ey,
-        flight_err_z=ez,
-        flight_err_pitch_deg=epitch,
-        force_left=fl,
-        force_right=fr,
-        release_s=release_s,
-        apex_s=apex_s,
-        joint_errors=joint_errors,
-        max_torque_ratio=max_torque_ratio,
+        success,
+        failure,
+        _measured(
+            held=held,
+            grasp_err=(float(err_p[0]), float(err_p[2]), err_pitch),
+            flight_err=(ex, ey, ez, epitch),
+            forces=(fl, fr),
+            instants=(release_s, apex_s),
+            joint_errors=joint_errors,
+            max_torque_ratio=max_torque_ratio,
+        ),
     )
+
+
+def _measured(
+    *,
+    held: bool,
+    grasp_err: tuple[float, float, float],
+    flight_err: tuple[float, float, float, float],
+    forces: tuple[float, float],
+    instants: tuple[float, float],
+    joint_errors: Array,
+    max_torque_ratio: float,
+) -> dict[str, Scalar]:
+    """The judge's measurements as the trial's metric columns: grasp error (x, z, pitch),
+    flight error (x, y, z, pitch), pad forces (left, right), release and apex instants."""
+    finite = bool(np.all(np.isfinite(joint_errors)))
+    out: dict[str, Scalar] = {
+        "held": held,
+        "grasp_err_x": grasp_err[0],
+        "grasp_err_z": grasp_err[1],
+        "grasp_err_pitch_deg": grasp_err[2],
+        "flight_err_x": flight_err[0],
+        "flight_err_y": flight_err[1],
+        "flight_err_z": flight_err[2],
+        "flight_err_pitch_deg": flight_err[3],
+        "force_left_n": forces[0],
+        "force_right_n": forces[1],
+        "release_s": instants[0],
+        "apex_s": instants[1],
+        "max_joint_error": float(np.max(joint_errors)) if finite else math.nan,
+        "max_torque_ratio": max_torque_ratio,
+    }
+    for j, e in zip(vx300s.ARM_JOINTS, joint_errors):
+        out[f"joint_error_{j}"] = float(e)
+    return out

@@ -4,6 +4,7 @@ per iteration."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -12,15 +13,7 @@ import numpy as np
 from regrasp.campaign import RunStore
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.plants import vx300s
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from regrasp.plotting import pyplot, save
 
 
 def _find(
@@ -48,7 +41,7 @@ def _markers(ax: Any, row: dict[str, Any]) -> None:
 def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list[Path]:
     """Per object: the planned (desired and commanded) object trajectory against the actual
     one on the first and the last refinement throw, x and z against time."""
-    plt = _pyplot()
+    plt = pyplot()
     paths = []
     last = experiment.refinement.iterations - 1
     for obj in experiment.objects:
@@ -103,18 +96,14 @@ def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list
         axes[0].legend(fontsize=6.5, loc="upper left")
         axes[1].set_xlabel("time from the start of the throw [s] (dotted: release, dashed: apex)")
         axes[0].set_title(f"{obj.name}: planned against actual object trajectory")
-        fig.tight_layout()
-        path = store.root / f"trajectory_{obj.name}.png"
-        fig.savefig(path)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save(fig, store.root / f"trajectory_{obj.name}.png"))
     return paths
 
 
 def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Path]:
     """Per object: joint tracking error (true joints minus reference) on the same throw
     with the identified and with the true model, and the identified run's torques."""
-    plt = _pyplot()
+    plt = pyplot()
     paths = []
     for obj in experiment.objects:
         runs = [
@@ -149,17 +138,13 @@ def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Pat
         ax.set_xlim(-0.35, None)
         _markers(ax, {"release_s": float(row["release_s"]) - t0, "apex_s": float(row["apex_s"]) - t0})
         ax.set_xlabel("time from the start of the throw [s] (dotted: release, dashed: apex)")
-        fig.tight_layout()
-        path = store.root / f"tracking_{obj.name}.png"
-        fig.savefig(path)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save(fig, store.root / f"tracking_{obj.name}.png"))
     return paths
 
 
-def plot_refinement(store: RunStore, experiment: ThrowCatchExperiment, summary: dict[str, Any]) -> Path:
+def plot_refinement(store: RunStore, experiment: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Path:
     """Flight errors (ground truth) per refinement iteration, with the judge's tolerances."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.4), dpi=120)
     tol_p, tol_a = experiment.judge.position_tolerance * 1e3, experiment.judge.angle_tolerance_deg
     for obj in experiment.objects:
@@ -179,8 +164,4 @@ def plot_refinement(store: RunStore, experiment: ThrowCatchExperiment, summary: 
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.suptitle("Refinement from the camera: o caught with the desired grasp, x failed (grey: tolerance)", fontsize=9)
-    fig.tight_layout()
-    path = store.root / "refinement.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, store.root / "refinement.png")

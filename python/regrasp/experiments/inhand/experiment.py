@@ -1,0 +1,67 @@
+"""The in-hand regrasp as an experiment plug-in (``regrasp run inhand``): a thin class
+over :mod:`.campaign` (trials and Table 3) and :mod:`.report` (figures)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, ClassVar
+
+from regrasp.campaign import RunStore
+from regrasp.campaign.spec import TrialSpec
+from regrasp.experiments.inhand import campaign, report
+from regrasp.experiments.inhand.config import InHandExperiment
+from regrasp.experiments.inhand.trial import run_trial
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+
+__all__ = ["InHandPlugin"]
+
+
+class InHandPlugin(Experiment):
+    """Rotate a cube by rolling contact, release it and catch it 90 deg on: the paper's
+    60 regraspings (3 cubes x 4 initial positions x 5 repetitions) and its Table 3."""
+
+    name: ClassVar[str] = "inhand"
+    paper: ClassVar[str] = campaign.PAPER
+    description: ClassVar[str] = "rotate, release and catch a cube 90 deg on in a two-finger hand (Table 3)"
+    config_model: ClassVar[type[InHandExperiment]] = InHandExperiment
+    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
+    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
+    trial_fn: ClassVar[TrialFn] = run_trial
+    options: ClassVar[tuple[Option, ...]] = (
+        Option("--repetitions", "repetitions per object and setting", field="repetitions"),
+        Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
+    )
+
+    def specs(self, config: InHandExperiment) -> Sequence[TrialSpec]:
+        return campaign.paper_specs(config)
+
+    def summarize(self, config: InHandExperiment, store: RunStore) -> dict[str, Any]:
+        return campaign.summarize(config, stored_trials(store))
+
+    def announce(self, config: InHandExperiment, out: Path) -> str:
+        return f"In-hand regrasping ({self.paper}): {self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
+
+    def report(self, config: InHandExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        header, rows = campaign.table3_rows(config, summary)
+        out: list[Table | str] = [Table("Table 3: success rate [%] per setting and object", header, rows)]
+        if summary["max_completion_s"] is not None:
+            out.append(
+                f"{summary['successes']}/{summary['trials']} successful; completion time of the successes: "
+                f"max {summary['max_completion_s']:.3f} s, mean {summary['mean_completion_s']:.3f} s"
+            )
+        else:
+            out.append(f"{summary['successes']}/{summary['trials']} successful")
+        if summary["failures"]:
+            out.append("failures by phase: " + ", ".join(f"{k} {v}" for k, v in sorted(summary["failures"].items())))
+        return out
+
+    def figures(
+        self, config: InHandExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
+        names = [s.name for s in config.settings]
+        paths = [*report.plot_e1(store, config, "E1" if "E1" in names else names[0]), report.plot_theta2(store, config)]
+        if options.extras.get("video"):
+            spec = campaign.paper_specs(config)[0]
+            paths.append(report.render_video(spec.params, spec.seed, store.root / "trial_00000.mp4"))
+        return paths

@@ -1,0 +1,76 @@
+"""High-speed scooping as an experiment plug-in (``regrasp run scoop``): a thin class over
+:mod:`.campaign` (Tables I and II, the (alpha, d) map) and :mod:`.report` (figures)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, ClassVar
+
+from regrasp.campaign import RunStore, TrialSpec
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.experiments.scoop import campaign, report
+from regrasp.experiments.scoop.config import ScoopExperiment
+from regrasp.experiments.scoop.trial import run_trial
+
+__all__ = ["ScoopPlugin"]
+
+
+class ScoopPlugin(Experiment):
+    """Scoop a thin card off a table with a two-digit direct-drive gripper: the paper's
+    Table I (single digit) and Table II (two digits), and a map over (alpha, d)."""
+
+    name: ClassVar[str] = "scoop"
+    paper: ClassVar[str] = campaign.PAPER
+    description: ClassVar[str] = "scoop a thin card off a table (Tables I and II, a success map over alpha and d)"
+    config_model: ClassVar[type[ScoopExperiment]] = ScoopExperiment
+    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
+    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
+    trial_fn: ClassVar[TrialFn] = run_trial
+    options: ClassVar[tuple[Option, ...]] = (
+        Option("--trials", "trials per setting of Tables I and II", field="trials"),
+        Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),
+    )
+
+    def specs(self, config: ScoopExperiment) -> Sequence[TrialSpec]:
+        return campaign.specs(config.trials, config.map_trials, config.seed, config.trial)
+
+    def store_config(self, config: ScoopExperiment) -> Mapping[str, Any]:
+        # The settings tables are code, not config: kept in config.json so that a run
+        # directory made with other tables is not resumed.
+        settings = [[t, s, i, setting] for t, s, i, setting in campaign.campaign_settings(config.map_trials)]
+        return {"experiment": self.name, **config.model_dump(mode="json"), "settings": settings}
+
+    def summarize(self, config: ScoopExperiment, store: RunStore) -> dict[str, Any]:
+        return campaign.summarize(stored_trials(store), config.map_trials, config.trial)
+
+    def announce(self, config: ScoopExperiment, out: Path) -> str:
+        return (
+            f"Scooping a thin card ({self.paper}): {self.expected_trials(config)} trials ({config.trials} per "
+            f"setting, {config.map_trials} per map cell), seed {config.seed}, results in {out}"
+        )
+
+    def report(self, config: ScoopExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        out: list[Table | str] = [
+            Table("Table I: single digit, means over trials (paper in brackets)", *campaign.table1_rows(summary)),
+            Table("Table II: two digits, successes (paper)", *campaign.table2_rows(summary)),
+        ]
+        rho = ", ".join(f"{k} {v:+.2f}" for k, v in summary["spearman_with_paper"].items())
+        out.append(f"Spearman rank correlation with the paper's rows: {rho}")
+        if "map" in summary:
+            m = summary["map"]
+            header = ["alpha \\ d", *[f"{1e3 * d:.0f} mm" for d in m["d"]]]
+            rows = [
+                [f"{a:.0f} deg", *["out of reach" if r is None else f"{100 * r:.0f}%" for r in row]]
+                for a, row in zip(m["alpha_deg"], m["success_rate"])
+            ]
+            out.append(Table("Success rate over (alpha, d)", header, rows))
+        return out
+
+    def figures(
+        self, config: ScoopExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
+        paths = [report.plot_sweeps(store.root, summary)]
+        if "map" in summary:
+            paths.append(report.plot_map(store.root, summary))
+        return paths

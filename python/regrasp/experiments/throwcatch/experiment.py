@@ -1,0 +1,126 @@
+"""The throw and catch as an experiment plug-in (``regrasp run throwcatch``): a thin class
+over :mod:`.campaign` (its stages and summary) and :mod:`.report` (figures).
+
+The campaign is staged (identification, refinement rounds whose throws aim with the
+residual the previous rounds built, evaluation), so the plug-in overrides ``run``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, ClassVar
+
+from regrasp.campaign import RunStore
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.experiments.throwcatch import campaign, report
+from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.trial import run_trial
+
+__all__ = ["ThrowCatchPlugin"]
+
+#: Short names of Fig. 4's failure classes in the refinement table.
+SHORT_FAILURES = {
+    "drift_x": "dx",
+    "short_z": "sz",
+    "over_z": "oz",
+    "rotation": "rot",
+    "dropped": "drop",
+    "grasp": "gr",
+    "plan": "plan",
+}
+
+
+class ThrowCatchPlugin(Experiment):
+    """Throw an object straight up with a 6-DoF arm, refine the throw from a 30 fps
+    camera, and catch it at the apex with a desired change of grasp."""
+
+    name: ClassVar[str] = "throwcatch"
+    paper: ClassVar[str] = campaign.PAPER
+    description: ClassVar[str] = "throw up, refine the throw from a slow camera, catch at the apex with a new grasp"
+    config_model: ClassVar[type[ThrowCatchExperiment]] = ThrowCatchExperiment
+    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
+    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
+    trial_fn: ClassVar[TrialFn] = run_trial
+    options: ClassVar[tuple[Option, ...]] = (
+        Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
+        Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
+    )
+
+    def expected_trials(self, config: ThrowCatchExperiment) -> int:
+        return campaign.expected_trials(config)
+
+    def run(self, config: ThrowCatchExperiment, store: RunStore, options: CampaignOptions) -> None:
+        campaign.run_stages(config, store, workers=options.workers, progress=options.progress)
+
+    def summarize(self, config: ThrowCatchExperiment, store: RunStore) -> dict[str, Any]:
+        stored = store.stored()
+        residuals = campaign.refined_residuals(config, stored, config.refinement.iterations)
+        return campaign.summarize(config, stored_trials(store), campaign.identify(config, store.root), residuals)
+
+    def announce(self, config: ThrowCatchExperiment, out: Path) -> str:
+        return (
+            f"Throw and catch ({self.paper}): {len(config.objects)} objects, {config.refinement.iterations} "
+            f"refinement iterations, {config.evaluation_trials} evaluation throws each; "
+            f"{self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
+        )
+
+    def report(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        out: list[Table | str] = [_refinement_table(config, summary)]
+        out.append("failures (Fig. 4): " + ", ".join(f"{v} {k}" for k, v in SHORT_FAILURES.items()))
+        rate = summary["success_rate_after_convergence"]
+        out.append(f"success rate after convergence: {100 * rate:.1f}%" if rate is not None else "no evaluation throws")
+        base = summary["success_rate_without_refinement"]
+        if base is not None:
+            out.append(f"success rate of the same throws without refinement (no residual): {100 * base:.1f}%")
+        if summary["tracking"]:
+            out.append(_tracking_table(summary))
+        e = summary["identification"]["errors"]
+        out.append(
+            "identified model: torque error per joint (relative RMS) "
+            + " ".join(f"{x:.3f}" for x in e["torque_rel_rms"])
+            + f", H error {e['mass_matrix_rel']:.3f}, g error {e['gravity_rel']:.3f}"
+        )
+        return out
+
+    def figures(
+        self, config: ThrowCatchExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
+        return [
+            *report.plot_trajectories(store, config),
+            *report.plot_tracking(store, config),
+            report.plot_refinement(store, config, summary),
+        ]
+
+
+def _rate(entry: Mapping[str, Any]) -> str:
+    if not entry["trials"]:
+        return "-"
+    return f"{100 * entry['success_rate']:.0f}% ({entry['successes']}/{entry['trials']})"
+
+
+def _refinement_table(config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Table:
+    rows = []
+    for name, o in summary["objects"].items():
+        marks = [
+            "ok" if ok else SHORT_FAILURES.get(f, f or "?")
+            for ok, f in zip(o["success_per_iteration"], o["failure_per_iteration"])
+        ]
+        rows.append(
+            [name, *marks, str(o["iterations_to_converge"] or "-"), _rate(o["evaluation"]), _rate(o["baseline"])]
+        )
+    header = ["object", *[str(k + 1) for k in range(config.refinement.iterations)], "conv.", "after", "no refinement"]
+    return Table("Catch per refinement iteration; success after convergence (randomised grasps)", header, rows)
+
+
+def _tracking_table(summary: Mapping[str, Any]) -> Table:
+    rows = []
+    for name, models in summary["tracking"].items():
+        for model, d in models.items():
+            worst = max(d["per_joint"], key=lambda j: d["per_joint"][j])
+            rows.append([name, model, f"{d['max_joint_error']:.4f}", worst, "yes" if d["success"] else "no"])
+    return Table(
+        "Computed-torque tracking of one throw, object in hand (the residual learned with the identified model)",
+        ["object", "model", "max |q - q_d| [rad]", "worst joint", "caught"],
+        rows,
+    )
