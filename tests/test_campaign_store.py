@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from _campaign_toys import noisy_square
-from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
+from regrasp.campaign import CampaignMismatch, RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
 from regrasp.experiments.trial import trial_seed
 
 SPECS = [TrialSpec(i, {"x": i}, {"x": i}, trial_seed(7, i)) for i in range(8)]
@@ -60,3 +60,20 @@ def test_duplicate_indices_and_bad_worker_counts_are_errors(tmp_path: Path) -> N
         run_campaign([SPECS[0], SPECS[0]], noisy_square, s, progress=False)
     with pytest.raises(ValueError, match="workers must be >= 1, got 0"):
         run_campaign(SPECS, noisy_square, s, workers=0, progress=False)
+
+
+def test_failure_counts_count_each_class_in_order_of_first_occurrence(tmp_path: Path) -> None:
+    s = store(tmp_path / "run")
+    run_campaign(SPECS, noisy_square, s, workers=1, progress=False)
+    trials = sorted(s.stored().values(), key=lambda t: t.index)
+    # Counted by hand from the rows: every failed trial once, under its class.
+    expected: dict[str, int] = {}
+    for t in trials:
+        if t.row["success"] is False:
+            expected[str(t.row["failure"])] = expected.get(str(t.row["failure"]), 0) + 1
+    counts = failure_counts(trials)
+    assert counts == expected and sum(counts.values()) == sum(not t.success for t in trials)
+    assert list(counts) == list(dict.fromkeys(str(t.row["failure"]) for t in trials if not t.success))
+    assert counts["error: RuntimeError: the plant exploded"] == 1
+    stored = StoredTrial(index=0, seed=0, success=False, failure=None, row={})
+    assert failure_counts([stored, stored]) == {"unknown": 2}

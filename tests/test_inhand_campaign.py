@@ -45,6 +45,20 @@ def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+def test_quick_headline_one_repetition_of_each_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """One regrasp per object and setting: all succeed in under 0.2 s (the paper's
+    headline), and the CLI prints Table 3 and where the files went."""
+    out = tmp_path / "quick"
+    assert main(["run", "inhand", "--repetitions", "1", "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["trials"] == summary["successes"] == 12, summary["failures"]
+    assert summary["max_completion_s"] < 0.2 and summary["all_under_0_2_s"] is True
+    assert summary["paper"] == "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision"
+    printed = capsys.readouterr().out
+    assert "Table 3" in printed and "100 (1/1)" in printed and f"{out}/summary.json" in printed
+
+
+@pytest.mark.slow
 def test_reproduces_table_3(paper_run: Path) -> None:
     summary = json.loads((paper_run / "summary.json").read_text())
     assert summary["trials"] == 60
@@ -61,6 +75,7 @@ def test_reproduces_table_3(paper_run: Path) -> None:
     assert len(list((paper_run / "series").glob("*.npz"))) == 60
 
 
+@pytest.mark.slow
 def test_the_cube_turns_about_90_deg_and_is_caught_around_0_1_s(paper_run: Path) -> None:
     """Figs. 6-8: in E1 the cubes turn ~90 deg; the catch starts around 0.1 s."""
     for r in rows(paper_run):
@@ -70,6 +85,7 @@ def test_the_cube_turns_about_90_deg_and_is_caught_around_0_1_s(paper_run: Path)
             assert float(r["completion_s"]) < 0.2
 
 
+@pytest.mark.slow
 def test_one_and_two_workers_and_reruns_are_bit_identical(paper_run: Path, tmp_path: Path) -> None:
     one = tmp_path / "one"
     assert main(["run", "inhand", "--out", str(one), "--workers", "1", "--quiet"]) == 0
@@ -92,6 +108,7 @@ def test_another_seed_gives_other_trials(tmp_path: Path) -> None:
     assert np.array_equal(a.series["x"], run_trial(trial, 1).series["x"])
 
 
+@pytest.mark.slow
 def test_a_killed_campaign_resumes_with_every_trial_once(paper_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "regrasp.cli", "run", "inhand", "--out", str(out), "--workers", "1", "--quiet"]
@@ -133,6 +150,8 @@ def test_config_file_in_the_issues_shape(tmp_path: Path) -> None:
         (("fps = 700", "fps = 0"), "camera.fps = 0: Input should be greater than 0"),
         (("repetitions = 2", "repetitions = 2\nspeed = 3"), "speed: unknown field"),
         (("grasp_offset = -0.005", "grasp_offset = -0.03"), "grasp_offset -0.03 m lies off the face"),
+        (("repetitions = 2", 'repetitions = "two"'), "repetitions = 'two': Input should be a valid integer"),
+        (("latency = 0.001", "latency = [0.001]"), "camera.latency = [0.001]: Input should be a valid number"),
     ],
 )
 def test_bad_config_is_refused_before_any_trial_naming_the_field(
@@ -146,6 +165,16 @@ def test_bad_config_is_refused_before_any_trial_naming_the_field(
     assert not (out / "trials.csv").exists()
 
 
+def test_a_bad_command_line_value_is_refused_like_a_config_field(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "run"
+    assert main(["run", "inhand", "--repetitions", "0", "--out", str(out), "--quiet"]) == 2
+    assert "repetitions = 0: Input should be greater than or equal to 1" in capsys.readouterr().err
+    assert not (out / "trials.csv").exists()
+
+
+@pytest.mark.slow
 def test_resuming_with_another_config_is_refused(
     paper_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -36,8 +36,8 @@ def series(
 def test_a_clean_catch_succeeds_with_its_completion_time() -> None:
     v = judge(series(), TRIAL)
     assert v.success and v.failure is None
-    assert v.completion_s == pytest.approx(0.12, abs=1e-9)
-    assert v.final_angle_deg == pytest.approx(90.0)
+    assert v["completion_s"] == pytest.approx(0.12, abs=1e-9)
+    assert v["final_angle_deg"] == pytest.approx(90.0)
 
 
 @pytest.mark.parametrize("angle", [75.0, 105.0])

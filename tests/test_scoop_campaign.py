@@ -75,5 +75,6 @@ def test_spearman_is_a_rank_correlation() -> None:
 
 
 def test_bad_counts_are_refused(tmp_path: Path) -> None:
-    with pytest.raises(ValueError, match="trials must be >= 1, got 0"):
+    with pytest.raises(ValueError, match="trials = 0: Input should be greater than or equal to 1"):
         campaign.run(tmp_path, trials=0)
+    assert not (tmp_path / "trials.csv").exists()

@@ -1,16 +1,20 @@
 """The scoop config: defaults from the paper, unknown fields and out-of-range values
 rejected with messages naming the field and the allowed range, an unreachable attack
-angle rejected with the range the gripper can reach."""
+angle rejected with the range the gripper can reach; the campaign's config
+(``regrasp run scoop --config``) refused the same way before any trial runs."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 from pydantic import ValidationError
 
 from regrasp import _native
-from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, config_for
+from regrasp.cli import main
+from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, campaign, config_for
+from regrasp.experiments.scoop.config import ScoopExperiment
 
 
 def test_defaults_are_the_papers() -> None:
@@ -80,3 +84,52 @@ def test_configs_are_frozen_values() -> None:
     assert a == b and a != ScoopConfig()
     with pytest.raises(ValidationError):
         a.alpha_deg = 50  # type: ignore[misc]
+
+
+CAMPAIGN = """
+trials = 1
+map_trials = 0
+[trial]
+card_mass = 0.019
+"""
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("map_trials = 0", "map_trials = 0\nspeed = 3"), "speed: unknown field"),
+        (("card_mass = 0.019", "card_mass = 0.019\nalpah_deg = 40.0"), "trial.alpah_deg: unknown field"),
+        (("trials = 1", 'trials = "many"'), "trials = 'many': Input should be a valid integer"),
+        (("map_trials = 0", "map_trials = -1"), "map_trials = -1: Input should be greater than or equal to 0"),
+        (("card_mass = 0.019", "card_mass = -0.019"), "trial.card_mass = -0.019: Input should be greater than 0"),
+        (
+            ("card_mass = 0.019", "alpha_deg = 85.0"),
+            "trial: alpha_deg = 85 is outside the attack angles the gripper can reach",
+        ),
+        (
+            ("card_mass = 0.019", "thumb_proximal_angle_deg = 150.0"),
+            "Table I, alpha sweep, setting 0: d = 0.015 m is outside the finger distances",
+        ),
+    ],
+)
+def test_a_bad_campaign_config_is_refused_before_any_trial_naming_the_field(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], edit: tuple[str, str], message: str
+) -> None:
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text(CAMPAIGN.replace(*edit))
+    out = tmp_path / "run"
+    assert main(["run", "scoop", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
+    assert message in capsys.readouterr().err
+    assert not (out / "trials.csv").exists()
+
+
+def test_the_campaign_config_sets_every_trials_fields() -> None:
+    experiment = ScoopExperiment.model_validate({"trials": 2, "map_trials": 0, "trial": {"card_mass": 0.025}})
+    specs = campaign.specs(experiment.trials, experiment.map_trials, experiment.seed, experiment.trial)
+    assert len(specs) == 2 * (sum(map(len, TABLE_I.values())) + sum(map(len, TABLE_II.values())))
+    assert {s.params.card_mass for s in specs} == {0.025}
+    # Each setting's own fields still win over the campaign's: Table II's d sweep.
+    d_sweep = [s.params.d for s in specs if s.key["table"] == "II" and s.key["sweep"] == "d"]
+    assert d_sweep == [d for d in (0.005, 0.010, 0.015, 0.020, 0.028) for _ in range(2)]
+    # The defaults give the same trials as no campaign config at all.
+    assert campaign.specs(30, 10, 0, ScoopExperiment().trial) == campaign.specs(30, 10, 0)

@@ -35,6 +35,32 @@ def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+QUICK = """
+evaluation_trials = 4
+baseline_trials = 0
+tracking_check = false
+[refinement]
+iterations = 4
+"""
+
+
+def test_quick_headline(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Both objects converge within 4 refinement throws and are then caught with the
+    desired grasp in every one of 4 randomised throws; the CLI prints the table."""
+    cfg = tmp_path / "quick.toml"
+    cfg.write_text(QUICK)
+    out = tmp_path / "quick"
+    assert main(["run", "throwcatch", "--config", str(cfg), "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["trials"] == s["expected_trials"] == 2 * (4 + 4)
+    assert all(k is not None and k <= 4 for k in s["iterations_to_converge"].values()), s["iterations_to_converge"]
+    assert s["success_rate_after_convergence"] >= 0.75, s["success_rate_after_convergence_by_object"]
+    assert s["paper"] == "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System"
+    printed = capsys.readouterr().out
+    assert "Catch per refinement iteration" in printed and "success rate after convergence" in printed
+
+
+@pytest.mark.slow
 def test_the_headline(paper_run: Path) -> None:
     s = json.loads((paper_run / "summary.json").read_text())
     assert s["trials"] == s["expected_trials"] == 2 * (10 + 20 + 20 + 3)
@@ -52,6 +78,7 @@ def test_the_headline(paper_run: Path) -> None:
     assert s["all_converged_within_10"] is True
 
 
+@pytest.mark.slow
 def test_the_refinement_is_what_makes_the_catch(paper_run: Path) -> None:
     s = json.loads((paper_run / "summary.json").read_text())
     tol = np.array([s["tolerances"]["position_m"], s["tolerances"]["position_m"], s["tolerances"]["angle_deg"]])
@@ -67,6 +94,7 @@ def test_the_refinement_is_what_makes_the_catch(paper_run: Path) -> None:
     assert s["success_rate_without_refinement"] < s["success_rate_after_convergence"] - 0.3
 
 
+@pytest.mark.slow
 def test_summary_tracking_and_files(paper_run: Path) -> None:
     s = json.loads((paper_run / "summary.json").read_text())
     for name in ("cube", "box"):
@@ -102,6 +130,7 @@ def _small(tmp: Path, paper_run: Path, name: str) -> tuple[Path, Path]:
     return cfg, out
 
 
+@pytest.mark.slow
 def test_one_and_two_workers_are_bit_identical_and_resume(paper_run: Path, tmp_path: Path) -> None:
     cfg, one = _small(tmp_path, paper_run, "one")
     _, two = _small(tmp_path, paper_run, "two")
@@ -137,6 +166,8 @@ def test_one_and_two_workers_are_bit_identical_and_resume(paper_run: Path, tmp_p
         (("size = [0.035, 0.045, 0.06]", "size = [0.035, 0.095, 0.06]"), "between the jaws"),
         (("iterations = 3", "iterations = 3\ngain = 2.5"), "refinement.gain = 2.5: Input should be less than 2"),
         (("baseline_trials = 1", "baseline_trials = 1\n[throw]\nvertical_speed = -1.0"), "throw.vertical_speed = -1.0"),
+        (("evaluation_trials = 2", 'evaluation_trials = "two"'), "evaluation_trials = 'two': Input should be a valid"),
+        (("tracking_check = false", "tracking_check = 3"), "tracking_check = 3: Input should be a valid boolean"),
     ],
 )
 def test_bad_config_is_refused_before_any_throw(
@@ -147,4 +178,13 @@ def test_bad_config_is_refused_before_any_throw(
     out = tmp_path / "run"
     assert main(["run", "throwcatch", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
     assert message in capsys.readouterr().err
+    assert not (out / "trials.csv").exists()
+
+
+def test_a_bad_command_line_value_is_refused_like_a_config_field(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "run"
+    assert main(["run", "throwcatch", "--iterations", "0", "--out", str(out), "--quiet"]) == 2
+    assert "refinement.iterations = 0: Input should be greater than or equal to 1" in capsys.readouterr().err
     assert not (out / "trials.csv").exists()

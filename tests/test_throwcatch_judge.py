@@ -32,12 +32,12 @@ def _after(s: dict[str, np.ndarray], t_s: float) -> np.ndarray:
 def test_the_real_catch_passes_and_its_numbers_are_the_trials(caught) -> None:
     t, s, instants, result = caught
     v = judge(s, t, instants)
-    assert v.success and v.failure is None and v.held
+    assert v.success and v.failure is None and v["held"]
     for k, value in v.metrics().items():
         assert result.metrics[k] == value or (
             isinstance(value, float) and math.isnan(value) and math.isnan(result.metrics[k])
         )  # type: ignore[arg-type]
-    assert abs(v.grasp_err_x) < t.judge.position_tolerance and abs(v.grasp_err_pitch_deg) < t.judge.angle_tolerance_deg
+    assert abs(v["grasp_err_x"]) < t.judge.position_tolerance and abs(v["grasp_err_pitch_deg"]) < t.judge.angle_tolerance_deg
 
 
 def _doctored(caught, change) -> object:
@@ -53,7 +53,7 @@ def test_a_drift_in_x_is_drift_x(caught) -> None:
 
     v = _doctored(caught, drift)
     assert not v.success and v.failure == "drift_x"
-    assert v.flight_err_x == pytest.approx(judge(caught[1], caught[0], caught[2]).flight_err_x + 0.006, abs=1e-9)
+    assert v["flight_err_x"] == pytest.approx(judge(caught[1], caught[0], caught[2])["flight_err_x"] + 0.006, abs=1e-9)
 
 
 def test_a_short_throw_is_short_z(caught) -> None:
@@ -61,7 +61,7 @@ def test_a_short_throw_is_short_z(caught) -> None:
         s["object_z"][_after(s, i.release_ns * 1e-9)] -= 0.010
 
     v = _doctored(caught, short)
-    assert v.failure == "short_z" and v.flight_err_z < -0.004
+    assert v.failure == "short_z" and v["flight_err_z"] < -0.004
 
 
 def test_a_turned_object_is_rotation(caught) -> None:
@@ -81,7 +81,7 @@ def test_a_turned_object_is_rotation(caught) -> None:
                 s[f"object_{a}"][k] = value
 
     v = _doctored(caught, rotate)
-    assert v.failure == "rotation" and abs(v.flight_err_pitch_deg) > 3.0
+    assert v.failure == "rotation" and abs(v["flight_err_pitch_deg"]) > 3.0
 
 
 def test_a_good_flight_then_a_drop_is_dropped(caught) -> None:
@@ -89,16 +89,16 @@ def test_a_good_flight_then_a_drop_is_dropped(caught) -> None:
         s["force_left"][-1] = 0.0
 
     v = _doctored(caught, drop)
-    assert not v.held and v.failure == "dropped"
+    assert not v["held"] and v.failure == "dropped"
 
 
 def test_held_with_the_wrong_grasp_is_grasp(caught) -> None:
     def slip(s, i):
         late = _after(s, i.apex_ns * 1e-9 + 0.1)
-        s["object_z"][late] += 0.006 * np.sign(judge(caught[1], caught[0], caught[2]).grasp_err_z)
+        s["object_z"][late] += 0.006 * np.sign(judge(caught[1], caught[0], caught[2])["grasp_err_z"])
 
     v = _doctored(caught, slip)
-    assert v.held and v.failure == "grasp" and abs(v.grasp_err_z) > 0.004
+    assert v["held"] and v.failure == "grasp" and abs(v["grasp_err_z"]) > 0.004
 
 
 def test_no_throw_is_plan(caught) -> None:

@@ -29,11 +29,16 @@ def _where(loc: tuple[int | str, ...]) -> str:
 
 
 def describe(error: ValidationError) -> str:
+    """One line per bad field: where it is (``objects[0].size``), its value and why.
+    A validator's own message (a ``ValueError`` raised in the model) names the values
+    itself, so it is given as it is."""
     lines = []
     for e in error.errors():
         where = _where(tuple(e["loc"]))
         if e["type"] == "extra_forbidden":
             lines.append(f"{where}: unknown field")
+        elif e["type"] == "value_error":
+            lines.append(f"{where}: {e['msg'].removeprefix('Value error, ')}")
         else:
             lines.append(f"{where} = {e.get('input')!r}: {e['msg']}")
     return "invalid config:\n  " + "\n  ".join(lines)

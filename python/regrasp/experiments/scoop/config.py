@@ -176,6 +176,14 @@ class ScoopConfig(StrictModel):
         return self.plan.d_range()
 
 
+def _reasons(error: Any) -> str:
+    """A config's validation errors on one line: field and message."""
+    return "; ".join(
+        ".".join(map(str, x["loc"])) + ": " * bool(x["loc"]) + x["msg"].removeprefix("Value error, ")
+        for x in error.errors()
+    )
+
+
 def _unreachable_message(err: _native.UnreachableTask, config: ScoopConfig) -> str:
     """The native error restated with this config's field names and units."""
     message, name, _value, lo, hi = err.args
@@ -217,8 +225,5 @@ class ScoopExperiment(StrictModel):
                     try:
                         config_for(setting, self.trial)
                     except ValidationError as e:
-                        reasons = "; ".join(
-                            f"{'.'.join(map(str, x['loc'])) or 'trial'}: {x['msg']}" for x in e.errors()
-                        )
-                        raise ValueError(f"Table {table}, {sweep} sweep, setting {i}: {reasons}") from None
+                        raise ValueError(f"Table {table}, {sweep} sweep, setting {i}: {_reasons(e)}") from None
         return self
