@@ -56,7 +56,9 @@ class ControllerSpec(StrictModel):
     kp: float = Field(default=400.0, gt=0.0, le=1e5, description="1/s^2")
     kd: float = Field(default=40.0, ge=0.0, le=1e4, description="1/s (critically damped at kp = 400)")
     torque_limit: float = Field(default=5.0, gt=0.0, le=100.0, description="N m")
-    velocity_filter_hz: float = Field(default=40.0, gt=0.0, le=500.0, description="low-pass of the differenced readings")
+    velocity_filter_hz: float = Field(
+        default=40.0, gt=0.0, le=500.0, description="low-pass of the differenced readings"
+    )
 
 
 class EncoderSpec(StrictModel):

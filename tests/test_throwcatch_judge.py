@@ -37,7 +37,10 @@ def test_the_real_catch_passes_and_its_numbers_are_the_trials(caught) -> None:
         assert result.metrics[k] == value or (
             isinstance(value, float) and math.isnan(value) and math.isnan(result.metrics[k])
         )  # type: ignore[arg-type]
-    assert abs(v["grasp_err_x"]) < t.judge.position_tolerance and abs(v["grasp_err_pitch_deg"]) < t.judge.angle_tolerance_deg
+    assert (
+        abs(v["grasp_err_x"]) < t.judge.position_tolerance
+        and abs(v["grasp_err_pitch_deg"]) < t.judge.angle_tolerance_deg
+    )
 
 
 def _doctored(caught, change) -> object:

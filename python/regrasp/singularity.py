@@ -1,4 +1,5 @@
-"""Where the rolling-contact inverse kinematics of seed 000 is singular (its Fig. 13).
+"""Where the rolling-contact inverse kinematics of the in-hand regrasping paper
+("Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision") is singular (its Fig. 13).
 
 det A (eq. 11) depends on theta2 and theta_F only. :func:`det_map` samples it on a grid
 through the Rust finger; :func:`singular_table` lists the singular theta2 for some
@@ -18,7 +19,7 @@ from regrasp.kinematics import PlanarFinger
 from regrasp.plotting import pyplot, save
 
 PAPER_SINGULAR_THETA2_DEG = 7.62
-"""Seed 000, section 4.3: 'When theta_F = 90 deg, the value of theta2 that satisfies
+"""The in-hand regrasping paper, section 4.3: 'When theta_F = 90 deg, the value of theta2 that satisfies
 eq. 12 is theta2 = 7.62'."""
 
 
@@ -85,6 +86,6 @@ def plot_det_map(finger: PlanarFinger, path: Path) -> Path:
     ax.plot([d.paper_deg], [90.0], "rx", ms=9, mew=2, label=f"paper's printed value: {d.paper_deg:.2f} deg")
     ax.set_xlabel("theta2 [deg]")
     ax.set_ylabel("theta_F [deg]")
-    ax.set_title(f"Rolling-contact singularity, {finger.side} finger of seed 000")
+    ax.set_title(f"Rolling-contact singularity, {finger.side} finger of the in-hand regrasping paper")
     ax.legend(loc="lower right", fontsize=8)
     return save(fig, path)

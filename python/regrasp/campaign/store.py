@@ -172,7 +172,8 @@ class RunStore:
         """Records a finished trial: its series first, then its row, flushed to disk."""
         if result.series:
             tmp = self.series_path(index).with_suffix(".tmp.npz")
-            np.savez_compressed(tmp, **{k: np.asarray(v) for k, v in result.series.items()})
+            arrays: dict[str, Any] = {k: np.asarray(v) for k, v in result.series.items()}
+            np.savez_compressed(tmp, **arrays)
             os.replace(tmp, self.series_path(index))
         row = {"index": index, "seed": seed, "success": result.success, "failure": result.failure or ""}
         row.update({k: result.key.get(k, "") for k in self.key_columns})

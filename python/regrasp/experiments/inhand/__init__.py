@@ -1,4 +1,6 @@
-"""Seed 000: rotate a cube in hand by rolling contact, release it and catch it 90 deg on.
+"""The in-hand regrasp of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+High-Speed Vision": rotate a cube in hand by rolling contact, release it and catch it
+90 deg on.
 
 * :mod:`.config`: the validated config with the paper's defaults (Tables 1 and 2);
 * :func:`run_trial`: one trial in MuJoCo through the rtloop scheduler;

@@ -1,4 +1,4 @@
-"""The campaigns of seed 000: its 60 regraspings (Table 3) and a camera sweep.
+"""The campaigns of the in-hand regrasping paper: its 60 regraspings (Table 3) and a camera sweep.
 
 :func:`paper_specs` lists the trials of an experiment (object x setting x repetition),
 :func:`summarize` turns a run directory into Table 3 and ``summary.json``, and

@@ -1,4 +1,5 @@
-"""Validated configuration of the in-hand regrasp experiment, defaults from seed 000.
+"""Validated configuration of the in-hand regrasp experiment, defaults from
+"Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision".
 
 Lengths in metres, times in seconds, angles in degrees where the paper gives degrees
 (names ending in ``_deg``); converted to radians once, when the controller is built.
@@ -15,7 +16,7 @@ from regrasp.experiments.config_errors import StrictModel
 
 
 class ObjectSpec(StrictModel):
-    """A cube (seed 000, Table 1: 'diameter' is the side length)."""
+    """A cube (the paper's Table 1: 'diameter' is the side length)."""
 
     name: str = Field(min_length=1)
     size: float = Field(gt=0.0, le=0.08, description="side length D (m)")
@@ -23,7 +24,7 @@ class ObjectSpec(StrictModel):
 
 
 class SettingSpec(StrictModel):
-    """An initial position (seed 000, Table 2)."""
+    """An initial position (the paper's Table 2)."""
 
     name: str = Field(min_length=1)
     cog_x: float = Field(ge=0.05, le=0.13, description="initial x of the cube's CoG (m)")
@@ -177,7 +178,7 @@ class InHandTrial(StrictModel):
 
 
 class InHandExperiment(StrictModel):
-    """A campaign: every object x setting x repetition (seed 000: 3 x 4 x 5 = 60)."""
+    """A campaign: every object x setting x repetition (the paper's 3 x 4 x 5 = 60)."""
 
     repetitions: int = Field(default=5, ge=1, le=10_000)
     seed: int = Field(default=0, ge=0)

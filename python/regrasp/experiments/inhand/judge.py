@@ -15,7 +15,7 @@ complete, though the cube may still vibrate in the grasp (the paper reports such
 vibration after its catches, which it counts complete at 0.10-0.11 s). ``settled_s`` is
 the same with the cube also at rest throughout.
 
-Failures are classed as in seed 000's Fig. 2: ``rotating`` (the cube left the fingers
+Failures are classed as in the paper's Fig. 2: ``rotating`` (the cube left the fingers
 or was never released), ``releasing`` (after the release it did not turn on to the catch
 angle) and ``catching`` (caught at the wrong angle, dropped, or knocked away).
 """

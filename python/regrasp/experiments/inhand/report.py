@@ -1,4 +1,4 @@
-"""Figures of seed 000 from a run directory: Figs. 6-8 (angle, x and y of the cubes in
+"""Figures of the in-hand regrasping paper from a run directory: Figs. 6-8 (angle, x and y of the cubes in
 E1), Fig. 14 (theta2 of both fingers with the singular value), the camera sweep, and an
 optional video of one trial rendered headless."""
 
@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +30,7 @@ def plot_e1(store: RunStore, experiment: InHandExperiment, setting: str = "E1") 
     """Figs. 6, 7 and 8: angle, x and y of each object against time in one setting."""
     plt = pyplot()
     paths = []
-    panels = (
+    panels: tuple[tuple[str, str, str, Callable[[dict[str, np.ndarray]], np.ndarray]], ...] = (
         ("fig6_angle", "theta", "angle [deg]", lambda s: np.degrees(s["theta"] - s["theta"][0])),
         ("fig7_x", "x", "x [m]", lambda s: s["x"]),
         ("fig8_y", "y", "y [m]", lambda s: s["y"]),
@@ -106,7 +106,7 @@ def plot_camera_sweep(root: Path, grid: Sequence[dict[str, Any]]) -> Path:
     a.set_ylabel("success rate [%]")
     a.set_ylim(-5, 105)
     b.set_ylabel("mean completion time of successes [s]")
-    fig.suptitle("In-hand regrasp (seed 000) against camera rate and latency")
+    fig.suptitle("In-hand regrasp against camera rate and latency")
     return save(fig, root / "camera_sweep.png")
 
 
@@ -121,7 +121,7 @@ def render_video(
 
     from regrasp.experiments.inhand.trial import run_trial
 
-    frames: list[np.ndarray] = []
+    frames: list[Any] = []
     renderer: list[mujoco.Renderer] = []
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE

@@ -1,5 +1,6 @@
-"""High-speed scooping of a thin card (seed 004): config, trial, judge, models and the
-paper's settings.
+"""High-speed scooping of a thin card, after "High-Speed Scooping through Dynamic
+Manipulation: Model and Practice" (Cha, Lee and Seo): config, trial, judge, models, the
+paper's settings and the campaign.
 
 >>> from regrasp.experiments.scoop import ScoopConfig, run_trial
 >>> result = run_trial(ScoopConfig(alpha_deg=40, d=0.005), seed=1)

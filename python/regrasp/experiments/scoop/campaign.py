@@ -1,4 +1,4 @@
-"""The campaigns of seed 004: Table I (single digit), Table II (the alpha, d, v and swivel
+"""The campaigns of the scooping paper: Table I (single digit), Table II (the alpha, d, v and swivel
 sweeps) and a success-rate map over (alpha, d), which the paper does not have.
 
 Every trial is one :class:`~regrasp.campaign.TrialSpec` of one campaign, so the whole

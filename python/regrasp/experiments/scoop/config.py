@@ -1,6 +1,7 @@
 """The validated configuration of one scoop trial.
 
-Defaults come from seed 004 where it gives them (alpha = 55 deg, d = 15 mm, gains
+Defaults come from the scooping paper,
+"High-Speed Scooping through Dynamic Manipulation: Model and Practice" (Cha, Lee and Seo), where it gives them (alpha = 55 deg, d = 15 mm, gains
 (20, 20) before and (50, 100) after collision, the arm at 0.38 m/s, a 19 g card 57 mm
 wide and 0.76 mm thick). The rest is this project's, and some of it was chosen while
 building the plant, by watching what the simulated scoop does:

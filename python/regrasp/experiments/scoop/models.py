@@ -1,4 +1,4 @@
-"""The models of section III of seed 004, computed for the card.
+"""The models of section III of the scooping paper, computed for the card.
 
 * Eq. 1, the dynamic strike: the card's angular momentum about the struck corner C is
   zero before the impact and is preserved by it, ``H_C = I omega + r_C x m v' = 0``.

@@ -1,4 +1,4 @@
-"""Figures of seed 004's reproduction: Table II's sweeps against the paper's, and the
+"""Figures of the reproduction of the scooping paper: Table II's sweeps against the paper's, and the
 success-rate map over (alpha, d)."""
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ def plot_sweeps(root: Path, summary: Mapping[str, Any]) -> Path:
             ax.bar(x + 0.2, paper, 0.4, label="paper")
             ax.set_xticks(x, labels, rotation=20, fontsize=7)
         else:
-            x = [e["value"] * (1e3 if sweep == "d" else 1) for e in entries]
-            ax.plot(x, ours, "o-", label="regrasp")
-            ax.plot(x, paper, "s--", label="paper")
+            values = [e["value"] * (1e3 if sweep == "d" else 1) for e in entries]
+            ax.plot(values, ours, "o-", label="regrasp")
+            ax.plot(values, paper, "s--", label="paper")
             ax.set_xlabel(xlabel)
         rho = summary["spearman_with_paper"].get(sweep)
         ax.set_title(f"{sweep}" + (f" (Spearman {rho:+.2f})" if rho is not None else ""), fontsize=9)
@@ -36,7 +36,7 @@ def plot_sweeps(root: Path, summary: Mapping[str, Any]) -> Path:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("success rate [%]")
     axes[0].legend(fontsize=8)
-    fig.suptitle("Two-digit scooping (seed 004, Table II)")
+    fig.suptitle("Two-digit scooping (the scooping paper's Table II)")
     return save(fig, root / "table2_sweeps.png")
 
 

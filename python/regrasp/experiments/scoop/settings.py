@@ -1,4 +1,4 @@
-"""The settings of seed 004's experiments, as data, with the paper's results beside them.
+"""The settings of the scooping paper's experiments, as data, with the paper's results beside them.
 
 Each setting is a dict of :class:`ScoopConfig` fields plus the paper's figures under
 keys starting with ``paper_``; :func:`config_for` turns one into a config. Angles in

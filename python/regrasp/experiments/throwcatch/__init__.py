@@ -1,5 +1,6 @@
-"""Seed 001: throw the object straight up and catch it at the apex with a desired grasp
-change, the throw refined from a slow camera.
+"""The throw and catch of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+Minimalist Robotic System": throw the object straight up and catch it at the apex with a
+desired grasp change, the throw refined from a slow camera.
 
 * :mod:`.config`: the validated config (objects, throw, controller, camera, encoders,
   identification, refinement, judge);

@@ -1,4 +1,4 @@
-"""The campaign of seed 001: identify the arm, refine the throw per object from the
+"""The campaign of the throw-and-catch paper: identify the arm, refine the throw per object from the
 camera, then evaluate the converged throw over randomised initial grasps.
 
 1. :func:`identify`: the controller's model of the arm, fitted to excitation data from
@@ -26,7 +26,7 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -75,7 +75,7 @@ METRIC_COLUMNS = (
 MODEL_FILE = "identified_model.json"
 PAPER = "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System"
 #: The tracking check's models, in index order.
-TRACKING_MODELS = ("identified", "true", "true_discrete")
+TRACKING_MODELS: tuple[Literal["identified", "true", "true_discrete"], ...] = ("identified", "true", "true_discrete")
 
 
 # ----- the controller's model ------------------------------------------------------
@@ -85,7 +85,7 @@ def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[
     path = None if out is None else Path(out) / MODEL_FILE
     spec = experiment.identification.model_dump(mode="json")
     if path is not None and path.exists():
-        stored = json.loads(path.read_text())
+        stored: dict[str, Any] = json.loads(path.read_text())
         if stored.get("identification") == spec:
             return stored
     plant = vx300s.Vx300s()
@@ -208,7 +208,7 @@ def final_specs(
                     randomize_grasp=False,
                     model_parameters=_parameters(experiment, model, name),
                     model=name,
-                )  # type: ignore[arg-type]
+                )
                 key = {"object": obj.name, "stage": "tracking", "iteration": 0, "model": name}
                 specs.append(TrialSpec(base + m * i + k, key, trial, seed))
     return specs

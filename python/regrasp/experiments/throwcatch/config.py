@@ -1,6 +1,7 @@
-"""Validated configuration of the throw-and-catch experiment (seed 001).
+"""Validated configuration of the throw-and-catch experiment, after
+"Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System".
 
-Seed 001 gives no numbers for its throw, objects or camera beyond "a ViperX 6-DoF arm, an
+The paper gives no numbers for its throw, objects or camera beyond "a ViperX 6-DoF arm, an
 ALOHA 2 gripper, a RealSense D435 (RGB only) and FoundationPose": the defaults here are
 chosen for the project's ViperX plant and written down in each field. Lengths in metres,
 times in seconds, angles in degrees where the name says ``_deg`` (converted to radians

@@ -17,7 +17,7 @@ apex had nothing touched it, against the desired apex (the release point raised 
 up, y the jaw axis): the free-flight state when the jaws were commanded closed (they are
 still open then), carried on ballistically to the apex instant.
 
-Failures are classed as in seed 001's Fig. 4, by the flight error's largest component
+Failures are classed as in the throw-and-catch paper's Fig. 4, by the flight error's largest component
 relative to its tolerance: ``drift_x``, ``short_z`` (or ``over_z``, too high) and
 ``rotation`` (about y). A flight within tolerance that still failed is ``dropped`` (not
 held at the end) or ``grasp`` (held, but not with the desired change); a throw that never
@@ -68,7 +68,8 @@ def exp_rotation(w: Array) -> Array:
         return np.eye(3)
     k = w / angle
     kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(angle) * kx + (1 - math.cos(angle)) * kx @ kx
+    out: Array = np.eye(3) + math.sin(angle) * kx + (1 - math.cos(angle)) * kx @ kx
+    return out
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Figures of seed 001's campaign from a run directory: planned against actual object
+"""Figures of the throw-and-catch campaign from a run directory: planned against actual object
 trajectory, joint tracking error and torques on the throw, and the refinement's errors
 per iteration."""
 
