@@ -11,6 +11,7 @@ import pytest
 from regrasp.cli import build_parser
 from regrasp.experiments import registry
 from regrasp.experiments.config_errors import ConfigError
+from regrasp.experiments.throwcatch.config import RefinementSpec
 from regrasp.experiments.verdict import Verdict
 
 PAPERS = {
@@ -58,7 +59,7 @@ def test_options_set_config_fields_before_validation() -> None:
     assert overrides == {"refinement": {"iterations": 3}, "evaluation_trials": 5}
     config, text = throwcatch.load_config(None, {**overrides, "seed": 7})
     assert (config.refinement.iterations, config.evaluation_trials, config.seed, text) == (3, 5, 7, None)
-    assert config.refinement.gain == throwcatch.config_model().refinement.gain  # the section's other fields kept
+    assert config.refinement.gain == RefinementSpec().gain  # the section's other fields kept
     inhand = registry.get("inhand")
     args = build_parser().parse_args(["run", "inhand", "--video"])
     assert inhand.config_overrides(vars(args)) == {} and inhand.run_extras(vars(args)) == {"video": True}
@@ -87,3 +88,11 @@ def test_a_verdict_has_a_failure_class_exactly_when_it_failed() -> None:
         Verdict(True, "dropped")
     with pytest.raises(ValueError, match="success=False, failure=None"):
         Verdict(False, None)
+
+
+@pytest.mark.parametrize("name", list(PAPERS))
+def test_the_quick_campaign_is_a_valid_smaller_config(name: str) -> None:
+    e = registry.get(name)
+    quick, _ = e.load_config(None, e.quick)
+    default, _ = e.load_config(None)
+    assert 0 < e.expected_trials(quick) < e.expected_trials(default)

@@ -18,6 +18,7 @@ import pytest
 import _toy_strategy as toy
 from regrasp.cli import main
 from regrasp.experiments import registry
+from regrasp.experiments.trial import TrialResult
 
 CONFIG = """
 repetitions = 2
@@ -140,7 +141,7 @@ def test_one_and_two_workers_are_bit_identical_and_a_cut_run_resumes(
     ran: list[int] = []
     plain = toy.ToyPlugin.trial_fn
 
-    def counting(params: toy.ToyTrial, seed: int) -> toy.TrialResult:
+    def counting(params: toy.ToyTrial, seed: int) -> TrialResult:
         ran.append(seed)
         return plain(params, seed)
 

@@ -11,6 +11,8 @@ An experiment is a class derived from :class:`Experiment` with
 * ``options``: its own command-line options beside the shared ones (:class:`Option`),
   each setting a config field before validation or passed to the run as a run option;
 * ``key_columns`` and ``metric_columns``: the columns of its ``trials.csv``;
+* ``quick``: the config fields of a small campaign that still checks the paper's
+  headline (the tests' quick mode, the benchmarks);
 * ``trial_fn``: a module-level function ``(params, seed) -> TrialResult`` (workers import it
   by name, so it must not be a lambda or a bound method);
 * :meth:`specs`: the trials of a campaign of a config, for experiments whose trials do not
@@ -119,6 +121,7 @@ class Experiment(ABC):
     metric_columns: ClassVar[tuple[str, ...]]
     trial_fn: ClassVar[TrialFn]
     options: ClassVar[tuple[Option, ...]] = ()
+    quick: ClassVar[Mapping[str, Any]] = {}
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:
@@ -186,12 +189,7 @@ class Experiment(ABC):
         return dict(config.model_dump(mode="json"))
 
     def store(
-        self,
-        config: Any,
-        out: Path,
-        *,
-        config_text: str | None = None,
-        meta: Mapping[str, Any] | None = None,
+        self, config: Any, out: Path, *, config_text: str | None = None, meta: Mapping[str, Any] | None = None
     ) -> RunStore:
         """The run directory of a campaign of ``config``."""
         return RunStore(
@@ -215,12 +213,7 @@ class Experiment(ABC):
         )
 
     def execute(
-        self,
-        config: Any,
-        out: Path,
-        options: CampaignOptions | None = None,
-        *,
-        config_text: str | None = None,
+        self, config: Any, out: Path, options: CampaignOptions | None = None, *, config_text: str | None = None
     ) -> Outcome:
         """Runs (or resumes) the campaign of ``config`` in ``out`` and writes ``summary.json``."""
         options = options or CampaignOptions()

@@ -153,11 +153,9 @@ PAPER_SETTINGS = (
 )
 
 
-class InHandTrial(StrictModel):
-    """Everything one trial needs: a pure function of this and a seed."""
+class InHandSections(StrictModel):
+    """What a trial and a campaign share: sensors, controller, plant, randomness, judge."""
 
-    object: ObjectSpec
-    setting: SettingSpec
     camera: CameraSpec = CameraSpec()
     encoders: EncoderSpec = EncoderSpec()
     controller: ControllerSpec = ControllerSpec()
@@ -165,6 +163,13 @@ class InHandTrial(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
+
+
+class InHandTrial(InHandSections):
+    """Everything one trial needs: a pure function of this and a seed."""
+
+    object: ObjectSpec
+    setting: SettingSpec
 
     @model_validator(mode="after")
     def _grasp_on_the_face(self) -> InHandTrial:
@@ -177,20 +182,13 @@ class InHandTrial(StrictModel):
         return self
 
 
-class InHandExperiment(StrictModel):
+class InHandExperiment(InHandSections):
     """A campaign: every object x setting x repetition (the paper's 3 x 4 x 5 = 60)."""
 
     repetitions: int = Field(default=5, ge=1, le=10_000)
-    seed: int = Field(default=0, ge=0)
-    duration: float = Field(default=0.4, gt=0.0, le=5.0)
+    seed: int = Field(default=0, ge=0, description="the campaign's random seed")
     objects: tuple[ObjectSpec, ...] = Field(default=PAPER_OBJECTS, min_length=1)
     settings: tuple[SettingSpec, ...] = Field(default=PAPER_SETTINGS, min_length=1)
-    camera: CameraSpec = CameraSpec()
-    encoders: EncoderSpec = EncoderSpec()
-    controller: ControllerSpec = ControllerSpec()
-    plant: PlantSpec = PlantSpec()
-    randomization: RandomizationSpec = RandomizationSpec()
-    judge: JudgeSpec = JudgeSpec()
 
     @model_validator(mode="after")
     def _every_trial_is_valid(self) -> InHandExperiment:
@@ -206,14 +204,6 @@ class InHandExperiment(StrictModel):
         return self
 
     def trial(self, obj: ObjectSpec, setting: SettingSpec) -> InHandTrial:
-        return InHandTrial(
-            object=obj,
-            setting=setting,
-            camera=self.camera,
-            encoders=self.encoders,
-            controller=self.controller,
-            plant=self.plant,
-            randomization=self.randomization,
-            judge=self.judge,
-            duration=self.duration,
-        )
+        """The trial of one object in one setting, with the campaign's sections."""
+        shared = {name: getattr(self, name) for name in InHandSections.model_fields}
+        return InHandTrial(object=obj, setting=setting, **shared)

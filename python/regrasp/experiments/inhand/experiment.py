@@ -5,14 +5,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
 from regrasp.experiments.inhand import campaign, report
 from regrasp.experiments.inhand.config import InHandExperiment
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 
 __all__ = ["InHandPlugin"]
 
@@ -21,14 +21,15 @@ class InHandPlugin(Experiment):
     """Rotate a cube by rolling contact, release it and catch it 90 deg on: the paper's
     60 regraspings (3 cubes x 4 initial positions x 5 repetitions) and its Table 3."""
 
-    name: ClassVar[str] = "inhand"
-    paper: ClassVar[str] = campaign.PAPER
-    description: ClassVar[str] = "rotate, release and catch a cube 90 deg on in a two-finger hand (Table 3)"
-    config_model: ClassVar[type[InHandExperiment]] = InHandExperiment
-    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
-    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
-    trial_fn: ClassVar[TrialFn] = run_trial
-    options: ClassVar[tuple[Option, ...]] = (
+    name = "inhand"
+    paper = campaign.PAPER
+    description = "rotate, release and catch a cube 90 deg on in a two-finger hand (Table 3)"
+    config_model = InHandExperiment
+    key_columns = campaign.KEY_COLUMNS
+    metric_columns = campaign.METRIC_COLUMNS
+    trial_fn = run_trial
+    quick = {"repetitions": 1}
+    options = (
         Option("--repetitions", "repetitions per object and setting", field="repetitions"),
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
     )

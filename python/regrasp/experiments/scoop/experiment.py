@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.config import ScoopExperiment
 from regrasp.experiments.scoop.trial import run_trial
@@ -20,14 +20,15 @@ class ScoopPlugin(Experiment):
     """Scoop a thin card off a table with a two-digit direct-drive gripper: the paper's
     Table I (single digit) and Table II (two digits), and a map over (alpha, d)."""
 
-    name: ClassVar[str] = "scoop"
-    paper: ClassVar[str] = campaign.PAPER
-    description: ClassVar[str] = "scoop a thin card off a table (Tables I and II, a success map over alpha and d)"
-    config_model: ClassVar[type[ScoopExperiment]] = ScoopExperiment
-    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
-    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
-    trial_fn: ClassVar[TrialFn] = run_trial
-    options: ClassVar[tuple[Option, ...]] = (
+    name = "scoop"
+    paper = campaign.PAPER
+    description = "scoop a thin card off a table (Tables I and II, a success map over alpha and d)"
+    config_model = ScoopExperiment
+    key_columns = campaign.KEY_COLUMNS
+    metric_columns = campaign.METRIC_COLUMNS
+    trial_fn = run_trial
+    quick = {"trials": 1, "map_trials": 0}
+    options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
         Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),
     )

@@ -32,7 +32,6 @@ import numpy as np
 
 from regrasp import identification as idn
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
-from regrasp.experiments.protocol import CampaignOptions
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
@@ -243,33 +242,10 @@ def run_stages(experiment: ThrowCatchExperiment, store: RunStore, *, workers: in
         run_campaign(
             specs, run_trial, store, workers=workers, progress=progress, description=f"refinement {k + 1}/{iterations}"
         )
-    residuals = refined_residuals(experiment, store.stored(), iterations)
-    run_campaign(
-        final_specs(experiment, residuals, model),
-        run_trial,
-        store,
-        workers=workers,
-        progress=progress,
-        description="evaluation",
-    )
+    final = final_specs(experiment, refined_residuals(experiment, store.stored(), iterations), model)
+    run_campaign(final, run_trial, store, workers=workers, progress=progress, description="evaluation")
     if len(store.stored()) == expected_trials(experiment):
         store.finalize()
-
-
-def run(
-    experiment: ThrowCatchExperiment,
-    out: Path,
-    *,
-    workers: int | None = None,
-    progress: bool = True,
-    config_text: str | None = None,
-) -> RunStore:
-    """Runs (or resumes) the campaign in ``out`` and writes its summary (the plug-in's
-    :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts)."""
-    from regrasp.experiments.throwcatch.experiment import ThrowCatchPlugin
-
-    options = CampaignOptions(workers=workers, progress=progress)
-    return ThrowCatchPlugin().execute(experiment, out, options, config_text=config_text).store
 
 
 # ----- the summary -----------------------------------------------------------------

@@ -175,17 +175,22 @@ CUBE = ObjectSpec(name="cube", size=(0.04, 0.04, 0.04), mass=0.08)
 BOX = ObjectSpec(name="box", size=(0.03, 0.05, 0.08), mass=0.2, grasp_z=0.01)
 
 
-class ThrowCatchTrial(StrictModel):
-    """Everything one throw needs: a pure function of this and a seed."""
+class ThrowCatchSections(StrictModel):
+    """What a throw and a campaign share: the throw, controller, sensors, randomness, judge."""
 
-    object: ObjectSpec
     throw: ThrowSpec = ThrowSpec()
     controller: ControllerSpec = ControllerSpec()
     camera: CameraSpec = CameraSpec()
     encoders: EncoderSpec = EncoderSpec()
     randomization: RandomizationSpec = RandomizationSpec()
-    randomize_grasp: bool = True
     judge: JudgeSpec = JudgeSpec()
+
+
+class ThrowCatchTrial(ThrowCatchSections):
+    """Everything one throw needs: a pure function of this and a seed."""
+
+    object: ObjectSpec
+    randomize_grasp: bool = True
     residual: tuple[float, float, float] = Field(
         default=(0.0, 0.0, 0.0), description="(x m, z m, pitch rad) the throw aims with"
     )
@@ -197,20 +202,15 @@ class ThrowCatchTrial(StrictModel):
     record_plan: bool = True
 
 
-class ThrowCatchExperiment(StrictModel):
+class ThrowCatchExperiment(ThrowCatchSections):
     """A campaign: identification, then per object the refinement iterations, then the
     evaluation of the converged throw over randomised initial grasps, and a tracking
     check of one throw with the identified and with the true model."""
 
-    seed: int = Field(default=0, ge=0)
+    seed: int = Field(default=0, ge=0, description="the campaign's random seed")
     objects: tuple[ObjectSpec, ...] = Field(default=(CUBE, BOX), min_length=1)
-    throw: ThrowSpec = ThrowSpec()
-    controller: ControllerSpec = ControllerSpec()
-    camera: CameraSpec = CameraSpec()
-    encoders: EncoderSpec = EncoderSpec()
     identification: IdentificationSpec = IdentificationSpec()
     refinement: RefinementSpec = RefinementSpec()
-    randomization: RandomizationSpec = RandomizationSpec()
     evaluation_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object after the refinement")
     baseline_trials: int = Field(
         default=20, ge=0, le=10_000, description="throws per object with no residual (no refinement), for comparison"
@@ -218,7 +218,6 @@ class ThrowCatchExperiment(StrictModel):
     tracking_check: bool = Field(
         default=True, description="also throw once with the true model, for the tracking comparison"
     )
-    judge: JudgeSpec = JudgeSpec()
 
     @model_validator(mode="after")
     def _names_unique(self) -> ThrowCatchExperiment:
@@ -236,18 +235,17 @@ class ThrowCatchExperiment(StrictModel):
         model_parameters: tuple[float, ...] | None,
         model: Literal["identified", "true", "true_discrete", "prior"] | None = None,
     ) -> ThrowCatchTrial:
-        controller = self.controller if model is None else self.controller.model_copy(update={"model": model})
+        """One throw of ``obj`` with the campaign's sections (the controller's model
+        replaced by ``model`` when given)."""
+        shared = {name: getattr(self, name) for name in ThrowCatchSections.model_fields}
+        if model is not None:
+            shared["controller"] = self.controller.model_copy(update={"model": model})
         return ThrowCatchTrial(
             object=obj,
-            throw=self.throw,
-            controller=controller,
-            camera=self.camera,
-            encoders=self.encoders,
-            randomization=self.randomization,
             randomize_grasp=randomize_grasp,
-            judge=self.judge,
             residual=residual,
             max_residual_translation=self.refinement.max_translation,
             max_residual_pitch=math.radians(self.refinement.max_pitch_deg),
             model_parameters=model_parameters,
+            **shared,
         )

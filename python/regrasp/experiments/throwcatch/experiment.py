@@ -9,10 +9,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from regrasp.campaign import RunStore
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
@@ -35,14 +35,15 @@ class ThrowCatchPlugin(Experiment):
     """Throw an object straight up with a 6-DoF arm, refine the throw from a 30 fps
     camera, and catch it at the apex with a desired change of grasp."""
 
-    name: ClassVar[str] = "throwcatch"
-    paper: ClassVar[str] = campaign.PAPER
-    description: ClassVar[str] = "throw up, refine the throw from a slow camera, catch at the apex with a new grasp"
-    config_model: ClassVar[type[ThrowCatchExperiment]] = ThrowCatchExperiment
-    key_columns: ClassVar[tuple[str, ...]] = campaign.KEY_COLUMNS
-    metric_columns: ClassVar[tuple[str, ...]] = campaign.METRIC_COLUMNS
-    trial_fn: ClassVar[TrialFn] = run_trial
-    options: ClassVar[tuple[Option, ...]] = (
+    name = "throwcatch"
+    paper = campaign.PAPER
+    description = "throw up, refine the throw from a slow camera, catch at the apex with a new grasp"
+    config_model = ThrowCatchExperiment
+    key_columns = campaign.KEY_COLUMNS
+    metric_columns = campaign.METRIC_COLUMNS
+    trial_fn = run_trial
+    quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
+    options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
         Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
     )
