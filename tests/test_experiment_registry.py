@@ -96,3 +96,10 @@ def test_the_quick_campaign_is_a_valid_smaller_config(name: str) -> None:
     quick, _ = e.load_config(None, e.quick)
     default, _ = e.load_config(None)
     assert 0 < e.expected_trials(quick) < e.expected_trials(default)
+
+
+def test_an_option_inside_a_section_that_is_not_a_table_is_refused(tmp_path: Path) -> None:
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("refinement = 3\n")
+    with pytest.raises(ConfigError, match=r"refinement = 3: must be a table \(it holds refinement.iterations\)"):
+        registry.get("throwcatch").load_config(cfg, {"refinement": {"iterations": 2}})

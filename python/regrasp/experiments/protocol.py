@@ -101,12 +101,17 @@ class Outcome:
 
 
 def _set_dotted(data: dict[str, Any], dotted: str, value: object) -> None:
+    """Sets ``data[a][b][c] = value`` for ``dotted = "a.b.c"``, copying the sections on
+    the way (the caller's mappings are left as they were)."""
     *parents, leaf = dotted.split(".")
     node = data
-    for name in parents:
-        child = node.get(name)
-        node[name] = child = dict(child) if isinstance(child, Mapping) else {}
-        node = child
+    for depth, name in enumerate(parents):
+        child = node.get(name, {})
+        if not isinstance(child, Mapping):
+            where = ".".join(parents[: depth + 1])
+            raise ConfigError(f"invalid config:\n  {where} = {child!r}: must be a table (it holds {dotted})")
+        node[name] = dict(child)
+        node = node[name]
     node[leaf] = value
 
 
