@@ -172,7 +172,8 @@ class RunStore:
         """Records a finished trial: its series first, then its row, flushed to disk."""
         if result.series:
             tmp = self.series_path(index).with_suffix(".tmp.npz")
-            np.savez_compressed(tmp, **{k: np.asarray(v) for k, v in result.series.items()})
+            arrays: dict[str, Any] = {k: np.asarray(v) for k, v in result.series.items()}
+            np.savez_compressed(tmp, **arrays)
             os.replace(tmp, self.series_path(index))
         row = {"index": index, "seed": seed, "success": result.success, "failure": result.failure or ""}
         row.update({k: result.key.get(k, "") for k in self.key_columns})
@@ -213,6 +214,17 @@ def _json_default(value: object) -> object:
     if isinstance(value, np.ndarray):
         return value.tolist()
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
+
+
+def failure_counts(trials: Iterable[StoredTrial]) -> dict[str, int]:
+    """How many of ``trials`` failed, by failure class (``"unknown"`` where a failed trial
+    names none), in the order the classes first occur in ``trials``."""
+    out: dict[str, int] = {}
+    for t in trials:
+        if not t.success:
+            name = t.failure or "unknown"
+            out[name] = out.get(name, 0) + 1
+    return out
 
 
 def rows_of(stored: Iterable[StoredTrial]) -> list[dict[str, Scalar]]:

@@ -1,5 +1,6 @@
-"""High-speed scooping of a thin card (seed 004): config, trial, judge, models and the
-paper's settings.
+"""High-speed scooping of a thin card, after "High-Speed Scooping through Dynamic
+Manipulation: Model and Practice" (Cha, Lee and Seo): config, trial, judge, models, the
+paper's settings and the campaign.
 
 >>> from regrasp.experiments.scoop import ScoopConfig, run_trial
 >>> result = run_trial(ScoopConfig(alpha_deg=40, d=0.005), seed=1)
@@ -7,7 +8,7 @@ paper's settings.
 """
 
 from regrasp.experiments.scoop.config import ScoopConfig
-from regrasp.experiments.scoop.judge import ScoopJudge, Verdict
+from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
 from regrasp.experiments.scoop.trial import run_trial, trial_key
 
@@ -16,7 +17,6 @@ __all__ = [
     "TABLE_II",
     "ScoopConfig",
     "ScoopJudge",
-    "Verdict",
     "config_for",
     "paper_figures",
     "run_trial",

@@ -1,25 +1,19 @@
-"""Figures of seed 004's reproduction: Table II's sweeps against the paper's, and the
+"""Figures of the reproduction of the scooping paper: Table II's sweeps against the paper's, and the
 success-rate map over (alpha, d)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from regrasp.plotting import pyplot, save
 
 
-def plot_sweeps(root: Path, summary: dict[str, Any]) -> Path:
-    plt = _pyplot()
+def plot_sweeps(root: Path, summary: Mapping[str, Any]) -> Path:
+    plt = pyplot()
     fig, axes = plt.subplots(1, 4, figsize=(14.0, 3.4), dpi=120)
     for ax, sweep, xlabel in zip(axes, ("alpha", "d", "v", "swivel"), ("alpha [deg]", "d [mm]", "v (paper) [m/s]", "")):
         entries = summary["sweeps"][sweep]
@@ -32,9 +26,9 @@ def plot_sweeps(root: Path, summary: dict[str, Any]) -> Path:
             ax.bar(x + 0.2, paper, 0.4, label="paper")
             ax.set_xticks(x, labels, rotation=20, fontsize=7)
         else:
-            x = [e["value"] * (1e3 if sweep == "d" else 1) for e in entries]
-            ax.plot(x, ours, "o-", label="regrasp")
-            ax.plot(x, paper, "s--", label="paper")
+            values = [e["value"] * (1e3 if sweep == "d" else 1) for e in entries]
+            ax.plot(values, ours, "o-", label="regrasp")
+            ax.plot(values, paper, "s--", label="paper")
             ax.set_xlabel(xlabel)
         rho = summary["spearman_with_paper"].get(sweep)
         ax.set_title(f"{sweep}" + (f" (Spearman {rho:+.2f})" if rho is not None else ""), fontsize=9)
@@ -42,16 +36,12 @@ def plot_sweeps(root: Path, summary: dict[str, Any]) -> Path:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("success rate [%]")
     axes[0].legend(fontsize=8)
-    fig.suptitle("Two-digit scooping (seed 004, Table II)")
-    fig.tight_layout()
-    path = root / "table2_sweeps.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    fig.suptitle("Two-digit scooping (the scooping paper's Table II)")
+    return save(fig, root / "table2_sweeps.png")
 
 
-def plot_map(root: Path, summary: dict[str, Any]) -> Path:
-    plt = _pyplot()
+def plot_map(root: Path, summary: Mapping[str, Any]) -> Path:
+    plt = pyplot()
     m = summary["map"]
     rate = 100 * np.array([[np.nan if v is None else v for v in row] for row in m["success_rate"]], dtype=float)
     fig, ax = plt.subplots(figsize=(5.6, 4.2), dpi=120)
@@ -77,8 +67,4 @@ def plot_map(root: Path, summary: dict[str, Any]) -> Path:
     ax.set_xlabel("d [mm]")
     ax.set_ylabel("attack angle alpha [deg]")
     ax.set_title(f"Scooping success over (alpha, d), {m['trials_per_cell']} trials a cell")
-    fig.tight_layout()
-    path = root / "map_alpha_d.png"
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return save(fig, root / "map_alpha_d.png")
