@@ -38,6 +38,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.kinematics import PlanarFinger
+from regrasp.plants import physics
 
 JOINTS = ("left_theta1", "left_theta2", "right_theta1", "right_theta2")
 TIPS = ("left_tip", "right_tip")
@@ -165,6 +166,12 @@ class TwoFingerHandPlant:
             for side in ("left", "right")
         }
         self._force = np.zeros(6)
+        # The geom of each finger part -> 0 (left) or 1 (right), for the contact scans.
+        self._side_of_geom = {g: i for i, side in enumerate(("left", "right")) for g in self._finger_geoms[side]}
+        # The joints' qpos entries are adjacent: one slice reads them without a gather.
+        first = int(self._joint_qpos[0])
+        contiguous = np.array_equal(self._joint_qpos, np.arange(first, first + len(JOINTS)))
+        self._joint_slice = slice(first, first + len(JOINTS)) if contiguous else None
 
     # ----- state -----------------------------------------------------------------
     def place(
@@ -203,10 +210,12 @@ class TwoFingerHandPlant:
         """Steps the physics by as many whole timesteps as fit before ``t_ns``."""
         steps = (t_ns - self.t_ns) // self.timestep_ns
         if steps > 0:
-            mujoco.mj_step(self.model, self.data, nstep=steps)
+            physics.step(self.model, self.data, steps)
             self.t_ns += steps * self.timestep_ns
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
+        if self._joint_slice is not None:
+            return self.data.qpos[self._joint_slice].copy()
         return self.data.qpos[self._joint_qpos].copy()
 
     def joint_velocities(self) -> npt.NDArray[np.float64]:
@@ -214,9 +223,11 @@ class TwoFingerHandPlant:
 
     def cube_pose(self) -> tuple[float, float, float, float]:
         """(x, y, z, yaw) of the cube, yaw in (-pi, pi]."""
-        x, y, z, w, qx, qy, qz = self.data.qpos[self._cube_qpos : self._cube_qpos + 7]
-        yaw = np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-        return float(x), float(y), float(z), float(yaw)
+        x, y, z, w, qx, qy, qz = self.data.qpos[self._cube_qpos : self._cube_qpos + 7].tolist()
+        # Python floats: the same IEEE operations as numpy's scalars, without their cost
+        # (numpy's arctan2 kept: its SIMD kernels may differ from libm's in the last bit).
+        yaw = float(np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz)))
+        return x, y, z, yaw
 
     def cube_velocity(self) -> npt.NDArray[np.float64]:
         """(vx, vy, vz, wx, wy, wz) of the cube in the world frame."""
@@ -235,15 +246,24 @@ class TwoFingerHandPlant:
 
     def finger_forces(self) -> dict[str, float]:
         """Total normal force (N) each finger exerts on the cube now."""
-        total = {"left": 0.0, "right": 0.0}
-        for i in range(self.data.ncon):
-            con = self.data.contact[i]
-            pair = {con.geom1, con.geom2}
-            if self._cube_geom not in pair:
+        left, right = self.finger_forces_pair()
+        return {"left": left, "right": right}
+
+    def finger_forces_pair(self) -> tuple[float, float]:
+        """(left, right): :meth:`finger_forces` as a pair, summed in contact order."""
+        total = [0.0, 0.0]
+        d = self.data
+        if d.ncon == 0:
+            return 0.0, 0.0
+        cube, side_of = self._cube_geom, self._side_of_geom
+        for i, (g1, g2) in enumerate(d.contact.geom.tolist()):
+            if g1 == cube:
+                side = side_of.get(g2)
+            elif g2 == cube:
+                side = side_of.get(g1)
+            else:
                 continue
-            other = (pair - {self._cube_geom}).pop() if len(pair) == 2 else None
-            for side, geoms in self._finger_geoms.items():
-                if other in geoms:
-                    mujoco.mj_contactForce(self.model, self.data, i, self._force)
-                    total[side] += float(self._force[0])
-        return total
+            if side is not None:
+                mujoco.mj_contactForce(self.model, d, i, self._force)
+                total[side] += float(self._force[0])
+        return total[0], total[1]

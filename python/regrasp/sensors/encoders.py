@@ -1,29 +1,113 @@
-"""Joint encoders: quantised angle readings, optionally with electrical noise."""
+"""Encoders: the one model of every joint (or motor) encoder of the project.
+
+An :class:`Encoder` is a bank of ``width`` encoders measuring one quantity (an angle, or a
+velocity as servo drives report it). It is sampled when it is read: ``read(t_ns,
+truth)`` takes a sample of the true values at loop time ``t_ns`` and returns the newest
+sample that is visible at ``t_ns``, so its rate is the rate of the task that reads it
+(the control task, in every trial).
+
+A sample is quantised to ``resolution`` (rad, or rad/s, per count), with Gaussian noise
+of ``noise_std`` counts that enters at one of two places:
+
+* ``noise_at="counts"``: the true value is rounded to a whole count, then a whole number
+  of counts (the rounded noise) is added: count jitter of a digital encoder. The noise is
+  drawn only when ``noise_std > 0``.
+* ``noise_at="signal"``: the noise is added to the true value, in counts, before it is
+  rounded: noise on the signal a drive digitises. It is drawn on every sample, whatever
+  ``noise_std``, so that the random stream does not depend on the noise level.
+
+A sample becomes visible ``latency_ns`` after it was taken (an
+:class:`regrasp.rtloop.DelayLine`); until the first one is, ``read`` returns the first
+sample (a drive reports its last value, and has none older).
+"""
 
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
+from regrasp._native import DelayLine
 
-class Encoders:
-    """Incremental encoders of ``counts_per_rev`` counts per joint revolution (after the
-    gear); a reading is the true angle rounded to the nearest count, plus Gaussian noise
-    of ``noise_counts`` counts (0 by default: quantisation only)."""
+__all__ = ["Encoder", "NoiseAt", "counts_resolution"]
+
+Array = npt.NDArray[np.float64]
+NoiseAt = Literal["counts", "signal"]
+
+
+def counts_resolution(counts_per_rev: int) -> float:
+    """The angle of one count (rad) of an encoder of ``counts_per_rev`` counts per turn."""
+    if isinstance(counts_per_rev, bool) or not isinstance(counts_per_rev, (int, np.integer)) or counts_per_rev <= 0:
+        raise ValueError(f"counts_per_rev must be an int > 0, got {counts_per_rev!r}")
+    return float(2 * np.pi / counts_per_rev)
+
+
+class Encoder:
+    """A bank of ``width`` quantising encoders with noise and latency (module docs).
+
+    Args:
+        resolution: the value of one count (> 0).
+        width: how many encoders (values per sample).
+        noise_std: standard deviation of the noise, in counts (>= 0).
+        noise_at: where the noise enters, ``"counts"`` or ``"signal"``.
+        latency_ns: how long after it is taken a sample becomes visible (>= 0).
+        capacity: samples the delay line keeps (enough for ``latency_ns`` at the rate the
+            encoder is read, plus one); ignored without latency.
+        rng: the generator of the noise.
+    """
 
     def __init__(
-        self, counts_per_rev: int = 65536, noise_counts: float = 0.0, rng: np.random.Generator | None = None
+        self,
+        resolution: float,
+        width: int,
+        *,
+        noise_std: float = 0.0,
+        noise_at: NoiseAt = "counts",
+        latency_ns: int = 0,
+        capacity: int = 4,
+        rng: np.random.Generator | None = None,
     ) -> None:
-        if counts_per_rev <= 0:
-            raise ValueError(f"counts_per_rev must be > 0, got {counts_per_rev}")
-        if not np.isfinite(noise_counts) or noise_counts < 0:
-            raise ValueError(f"noise_counts must be finite and >= 0, got {noise_counts}")
-        self.resolution = 2 * np.pi / counts_per_rev
-        self.noise_counts = noise_counts
+        if not np.isfinite(resolution) or resolution <= 0:
+            raise ValueError(f"resolution must be finite and > 0, got {resolution}")
+        if width < 1:
+            raise ValueError(f"width must be >= 1, got {width}")
+        if not np.isfinite(noise_std) or noise_std < 0:
+            raise ValueError(f"noise_std must be finite and >= 0 (counts), got {noise_std}")
+        if noise_at not in ("counts", "signal"):
+            raise ValueError(f"noise_at must be 'counts' or 'signal', got {noise_at!r}")
+        if isinstance(latency_ns, bool) or not isinstance(latency_ns, (int, np.integer)) or latency_ns < 0:
+            raise ValueError(f"latency_ns must be an int >= 0 (ns), got {latency_ns!r}")
+        if capacity < 1:
+            raise ValueError(f"capacity must be >= 1, got {capacity}")
+        self.resolution = float(resolution)
+        self.width = int(width)
+        self.noise_std = float(noise_std)
+        self.noise_at: NoiseAt = noise_at
+        self.latency_ns = int(latency_ns)
         self._rng = rng if rng is not None else np.random.default_rng(0)
+        self._shape = (self.width,)
+        self._line = DelayLine(self.latency_ns, self.width, capacity) if self.latency_ns > 0 else None
+        self._first: Array | None = None
 
-    def read(self, true_angles: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        counts = np.round(true_angles / self.resolution)
-        if self.noise_counts > 0:
-            counts = counts + np.round(self._rng.normal(0.0, self.noise_counts, size=counts.shape))
-        return counts * self.resolution
+    def sample(self, true_values: Array) -> Array:
+        """One quantised, noisy sample of ``true_values`` (shape ``(width,)``), not delayed."""
+        if self.noise_at == "signal":
+            counts = np.round(true_values / self.resolution + self._rng.normal(0.0, self.noise_std, self._shape))
+        else:
+            counts = np.round(true_values / self.resolution)
+            if self.noise_std > 0:
+                counts = counts + np.round(self._rng.normal(0.0, self.noise_std, size=self._shape))
+        return counts * self.resolution  # type: ignore[no-any-return]
+
+    def read(self, t_ns: int, true_values: Array) -> Array:
+        """Samples ``true_values`` at ``t_ns`` and returns the newest sample visible then."""
+        sample = self.sample(true_values)
+        line = self._line
+        if line is None:
+            return sample
+        line.push(t_ns, sample)
+        if self._first is None:
+            self._first = sample
+        seen = line.latest(t_ns)
+        return self._first if seen is None else seen[1]

@@ -1,6 +1,6 @@
-"""One in-hand regrasp trial (seed 000) in MuJoCo, run by the rtloop scheduler.
-
-The loop runs two tasks on a simulated clock in lockstep with the plant:
+"""One in-hand regrasp trial in MuJoCo ("Dynamic In-Hand Regrasping Using a High-Speed
+Robot Hand and High-Speed Vision"), on the lockstep driver
+(:mod:`regrasp.experiments.lockstep`):
 
 * ``camera`` at ``camera.fps`` (first at equal instants): a frame exposed at ``t`` is an
   estimate of the cube's centroid and orientation, pushed into a delay line that makes
@@ -20,14 +20,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-from regrasp import rtloop
 from regrasp._native import InHandController
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
-from regrasp.sensors.encoders import Encoders
-from regrasp.sensors.object_camera import ImageMoments, ObjectCamera
+from regrasp.sensors.encoders import Encoder, counts_resolution
+from regrasp.sensors.image_moments import ImageMoments
+from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
 CONTROL_PERIOD_NS = 1_000_000
 
@@ -87,56 +88,54 @@ def run_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    encoders = Encoders(trial.encoders.counts_per_rev, trial.encoders.noise_counts, rng=encoder_rng)
-    renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
-    camera = ObjectCamera(
-        pixel_size=trial.camera.pixel_size,
-        centroid_noise_px=trial.camera.centroid_noise_px,
-        edge_noise_px=trial.camera.edge_noise_px,
-        object_size=trial.object.size,
-        mode=trial.camera.mode,
-        rng=camera_rng,
-        renderer=renderer,
+    encoders = Encoder(
+        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
     )
-    latency_ns = int(round(trial.camera.latency * 1e9))
-    frames = rtloop.DelayLine(latency_ns, 4, 64)
+    renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
+    camera = PoseCamera(
+        PlanarPoseEstimator(
+            pixel_size=trial.camera.pixel_size,
+            centroid_noise_px=trial.camera.centroid_noise_px,
+            edge_noise_px=trial.camera.edge_noise_px,
+            object_size=trial.object.size,
+            mode=trial.camera.mode,
+            rng=camera_rng,
+            renderer=renderer,
+        ),
+        fps=trial.camera.fps,
+        latency_ns=int(round(trial.camera.latency * 1e9)),
+    )
     controller = InHandController(trial.object.size, **trial.controller.native_kwargs())
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
-    n = total_ns // CONTROL_PERIOD_NS + 1
-    rec = {name: np.full(n, np.nan) for name in SERIES}
-    tick = [0]
+    recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
+    rows = recorder.rows
     theta_unwrapped = [th0]
+    nan3 = (np.nan, np.nan, np.nan)
 
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        plant.advance(t_ns)
-
-    def capture(t_ns: int, _period_ns: int) -> None:
+    def expose(t_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
-        e = camera.capture(t_ns, x, y, yaw)
-        if e is not None:  # a frame without the cube gives no estimate
-            frames.push(t_ns, (float(t_ns), e.x, e.y, e.theta))
+        camera.expose(t_ns, (x, y, yaw))  # type: ignore[arg-type]
 
-    def control(t_ns: int, _period_ns: int) -> None:
-        joints = encoders.read(plant.joint_positions())
-        if tick[0] == 0:
+    def control(k: int, t_ns: int) -> bool:
+        joints = encoders.read(t_ns, plant.joint_positions())
+        if k == 0:
             controller.reset(t_ns, joints)
-        seen = frames.latest(t_ns)
-        estimate = None if seen is None else (int(seen[1][0]), float(seen[1][1]), float(seen[1][2]), float(seen[1][3]))
+        seen = camera.latest(t_ns)
+        if seen is None:
+            estimate = None
+        else:
+            e = seen[1]
+            estimate = (seen[0], float(e[0]), float(e[1]), float(e[2]))
         torque = controller.update(t_ns, joints, estimate)
         plant.set_torque(torque)
-        _record(tick[0], t_ns, torque, estimate)
-        if on_tick is not None:
-            on_tick(plant, t_ns)
-        tick[0] += 1
-
-    def _record(k: int, t_ns: int, torque: np.ndarray, estimate: tuple[int, float, float, float] | None) -> None:
+        # The record: ground truth, the command, and what the controller saw and believes.
         x, y, z, yaw = plant.cube_pose()
         theta_unwrapped[0] += (yaw - theta_unwrapped[0] + np.pi) % (2 * np.pi) - np.pi
         v = plant.cube_velocity()
         q = plant.joint_positions()
-        f = plant.finger_forces()
-        row = (
+        left, right = plant.finger_forces_pair()
+        rows[k] = (
             (t_ns - grasp_ns) * 1e-9,
             x,
             y,
@@ -147,22 +146,25 @@ def run_trial(
             *q,
             *torque,
             controller.phase_index,
-            f["left"],
-            f["right"],
-            *(estimate[1:] if estimate is not None else (np.nan, np.nan, np.nan)),
+            left,
+            right,
+            *(estimate[1:] if estimate is not None else nan3),
             controller.theta_obj,
         )
-        for name, value in zip(SERIES, row):
-            rec[name][k] = value
+        if on_tick is not None:
+            on_tick(plant, t_ns)
+        return False
 
-    loop = rtloop.Loop("sim")
-    loop.add_task("camera", callback=capture, rate_hz=trial.camera.fps, order=0)
-    loop.add_task("control", callback=control, period_ns=CONTROL_PERIOD_NS, order=1)
-    loop.run(total_ns + 1, plant=advance)
+    def advance(_t_prev_ns: int, t_ns: int) -> None:
+        plant.advance(t_ns)
+
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    run = driver.run(control, total_ns + 1)
     if renderer is not None:
         renderer.close()
 
-    series = {k: v[: tick[0]] for k, v in rec.items()}
+    series = recorder.series(run.ticks)
     verdict = judge(series, trial)
     diag = controller.diagnostics()
     starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in diag["phase_start_ns"].items()}

@@ -1,0 +1,177 @@
+"""The lockstep driver every trial runs on: plant <-> sensors <-> controller on a
+:class:`regrasp.rtloop.Loop` in sim mode, with one :class:`Recorder`.
+
+A trial builds its plant, its sensors and its controller, and hands the driver
+
+* ``advance(t_prev_ns, t_ns)``: steps the plant's physics over ``[t_prev_ns, t_ns)``
+  holding the last command (a zero-order hold);
+* sensor tasks (:meth:`Lockstep.add_sensor`): ``sample(t_ns)`` at the sensor's own rate
+  and phase, e.g. a camera exposing a frame;
+* the control tick (:meth:`Lockstep.run`): ``control(k, t_ns)`` at the control period.
+
+Order at one instant ``t`` (the loop's rule, fixed here):
+
+1. ``advance(t_prev, t)``: the plant reaches ``t`` (``t_prev == t`` at the first instant);
+2. the sensor tasks due at ``t``, in the order they were added: they read the plant's
+   ground truth at ``t`` and queue measurements (visible after their latency);
+3. the control tick, if due at ``t``: the controller reads the measurements visible at
+   ``t`` (encoders read then, the newest camera estimate whose latency has passed) and
+   returns its command, which the trial writes into the plant; the trial records row
+   ``k`` of the recorder.
+
+When commands act: a command computed at tick ``t`` acts on the plant from ``t`` until
+the next tick's command replaces it (the physics of ``[t, t + period)`` runs with it);
+there is no extra delay beyond the sensors' latencies. What the controller may see: only
+what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
+the judge read ground truth, the controller never reads the recorder.
+
+``control`` returns True to end the trial after this instant. The driver counts the
+ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
+during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from regrasp import rtloop
+from regrasp.plants.physics import physics_ns
+
+__all__ = ["Lockstep", "LockstepRun", "Recorder"]
+
+Array = npt.NDArray[np.float64]
+Advance = Callable[[int, int], None]
+"""``advance(t_prev_ns, t_ns)``: steps the plant to ``t_ns``."""
+Control = Callable[[int, int], bool]
+"""``control(k, t_ns) -> stop``: control tick ``k`` (0, 1, ...) at ``t_ns``."""
+Sample = Callable[[int], object]
+"""``sample(t_ns)``: a sensor's sample at its release instant."""
+
+
+class Recorder:
+    """Per-tick series of one trial, preallocated: ``capacity`` rows of one float each
+    per name, NaN until written. A trial writes row ``k`` of tick ``k`` (:attr:`rows`,
+    or a whole row at once with :meth:`write`); :meth:`series` gives the first ``n``
+    rows as one contiguous array per name."""
+
+    def __init__(self, names: Sequence[str], capacity: int) -> None:
+        if len(set(names)) != len(names):
+            raise ValueError(f"series names must be unique, got {list(names)}")
+        if capacity < 1:
+            raise ValueError(f"capacity must be >= 1, got {capacity}")
+        self.names = tuple(names)
+        self.rows: Array = np.full((capacity, len(self.names)), np.nan)
+        self._index = {name: i for i, name in enumerate(self.names)}
+
+    @property
+    def capacity(self) -> int:
+        return int(self.rows.shape[0])
+
+    def column(self, name: str) -> int:
+        """The column of series ``name``."""
+        try:
+            return self._index[name]
+        except KeyError:
+            raise KeyError(f"no series named {name!r}; series: {list(self.names)}") from None
+
+    def columns(self, first: str, count: int) -> slice:
+        """The ``count`` adjacent columns from series ``first`` (a vector's components)."""
+        start = self.column(first)
+        if start + count > len(self.names):
+            raise ValueError(f"{count} columns from {first!r} run past the last series")
+        return slice(start, start + count)
+
+    def write(self, k: int, values: Sequence[float] | Array) -> None:
+        """Row ``k``: one value per series, in the order of :attr:`names`."""
+        self.rows[k] = values
+
+    def series(self, n: int) -> dict[str, Array]:
+        """The first ``n`` rows, one array per series."""
+        if not 0 <= n <= self.capacity:
+            raise ValueError(f"n must be in [0, {self.capacity}], got {n}")
+        block = np.ascontiguousarray(self.rows[:n].T)
+        return {name: block[i] for i, name in enumerate(self.names)}
+
+
+@dataclass(frozen=True)
+class LockstepRun:
+    """What a run of the driver did: ``ticks`` control ticks, ending at loop time
+    ``end_ns``, ``stop`` as the loop reports it; ``physics_ns`` of host time in physics."""
+
+    ticks: int
+    end_ns: int
+    stop: str
+    physics_ns: int
+
+
+@dataclass(frozen=True)
+class _Sensor:
+    name: str
+    sample: Sample
+    rate_hz: float | None
+    period_ns: int | None
+    offset_ns: int
+
+
+class Lockstep:
+    """One trial's loop (module docs): ``advance`` steps the plant, sensors sample at
+    their rates, ``control`` runs every ``control_period_ns``."""
+
+    def __init__(self, advance: Advance, *, control_period_ns: int) -> None:
+        if isinstance(control_period_ns, bool) or not isinstance(control_period_ns, int) or control_period_ns <= 0:
+            raise ValueError(f"control_period_ns must be an int > 0, got {control_period_ns!r}")
+        self._advance = advance
+        self.control_period_ns = control_period_ns
+        self._sensors: list[_Sensor] = []
+
+    def add_sensor(
+        self,
+        name: str,
+        sample: Sample,
+        *,
+        rate_hz: float | None = None,
+        period_ns: int | None = None,
+        offset_ns: int = 0,
+    ) -> None:
+        """A sensor task: ``sample(t_ns)`` at ``rate_hz`` (or every ``period_ns``) from
+        ``offset_ns``, before the control tick at equal instants."""
+        if name == "control" or any(s.name == name for s in self._sensors):
+            raise ValueError(f"a task named {name!r} exists already")
+        if (rate_hz is None) == (period_ns is None):
+            raise ValueError(f"sensor {name!r}: give exactly one of rate_hz and period_ns")
+        self._sensors.append(_Sensor(name, sample, rate_hz, period_ns, offset_ns))
+
+    def run(self, control: Control, duration_ns: int) -> LockstepRun:
+        """Runs the loop over ``[0, duration_ns)`` or until ``control`` returns True."""
+        loop = rtloop.Loop("sim", measure_host_compute=False)
+        for sensor in self._sensors:
+            sample = sensor.sample
+
+            def task(t_ns: int, _period_ns: int, sample: Sample = sample) -> None:
+                sample(t_ns)
+
+            loop.add_task(
+                sensor.name,
+                callback=task,
+                rate_hz=sensor.rate_hz,
+                period_ns=sensor.period_ns,
+                offset_ns=sensor.offset_ns,
+                order=0,
+            )
+        ticks = [0]
+
+        def tick(t_ns: int, _period_ns: int) -> None:
+            k = ticks[0]
+            ticks[0] = k + 1
+            if control(k, t_ns):
+                raise rtloop.StopLoop
+
+        loop.add_task("control", callback=tick, period_ns=self.control_period_ns, order=1)
+        advance = self._advance
+        start = physics_ns()
+        result = loop.run(duration_ns, plant=advance)
+        return LockstepRun(ticks[0], int(result["end_ns"]), str(result["stop"]), physics_ns() - start)
