@@ -88,6 +88,7 @@ class ThrowScene(vx300s.Vx300s):
         self._object_geom = self.model.geom("object").id
         self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
         self._pinch = self.model.site("pinch").id
+        self._force = np.empty(6)
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
         # pad's inner face is at finger - (|pad y offset| + half thickness).
@@ -130,6 +131,16 @@ class ThrowScene(vx300s.Vx300s):
         mujoco.mju_quat2Mat(rotation, self.data.qpos[self._object_qpos + 3 : self._object_qpos + 7])
         return qv[:3].copy(), rotation.reshape(3, 3) @ qv[3:]
 
+    @property
+    def pinch_site(self) -> int:
+        """The pinch site's id (``data.site_xpos[pinch_site]``)."""
+        return self._pinch
+
+    def object_slices(self) -> tuple[slice, slice]:
+        """Where the object's free joint is in ``data.qpos`` (position, quaternion) and
+        ``data.qvel`` (linear velocity, world; angular velocity, body frame)."""
+        return slice(self._object_qpos, self._object_qpos + 7), slice(self._object_dof, self._object_dof + 6)
+
     def pinch_pose(self) -> tuple[Array, Array]:
         """Ground truth: the pinch site's position and rotation matrix, world."""
         return self.data.site_xpos[self._pinch].copy(), self.data.site_xmat[self._pinch].reshape(3, 3).copy()
@@ -137,25 +148,27 @@ class ThrowScene(vx300s.Vx300s):
     def pad_forces(self) -> tuple[float, float]:
         """Ground truth: normal force (N) of the left and the right pad on the object."""
         forces = [0.0, 0.0]
-        f = np.empty(6)
         d = self.data
-        for i in range(d.ncon):
-            c = d.contact[i]
-            pair = {int(c.geom1), int(c.geom2)}
-            if self._object_geom not in pair:
+        if d.ncon == 0:
+            return 0.0, 0.0
+        obj, (left, right), f = self._object_geom, self._pad_geoms, self._force
+        for i, (g1, g2) in enumerate(d.contact.geom.tolist()):
+            if g1 != obj and g2 != obj:
                 continue
-            for k, pad in enumerate(self._pad_geoms):
-                if pad in pair:
+            # A pad in the pair (both pads cannot be: the object is one of the two).
+            for k, pad in ((0, left), (1, right)):
+                if pad == g1 or pad == g2:
                     mujoco.mj_contactForce(self.model, d, i, f)
                     forces[k] += abs(float(f[0]))
         return forces[0], forces[1]
 
     def object_contacts_other_than_pads(self) -> int:
         """How many contacts the object has with anything but the pads (floor, arm)."""
+        if self.data.ncon == 0:
+            return 0
+        obj, pads = self._object_geom, self._pad_geoms
         n = 0
-        for i in range(self.data.ncon):
-            c = self.data.contact[i]
-            pair = {int(c.geom1), int(c.geom2)}
-            if self._object_geom in pair and not pair & set(self._pad_geoms):
+        for g1, g2 in self.data.contact.geom.tolist():
+            if (g1 == obj or g2 == obj) and g1 not in pads and g2 not in pads:
                 n += 1
         return n

@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.models import SerialChain, chain_from_mjcf
+from regrasp.plants import physics
 
 __all__ = [
     "ARM_JOINTS",
@@ -86,6 +87,11 @@ class Vx300s:
         self.gripper_actuator = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, "gripper")
         finger = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, "left_finger")
         self.finger_qpos = int(self.model.jnt_qposadr[finger])
+        # Adjacent entries are read with a slice instead of a gather.
+        self._qpos_read = _as_slice(self.qpos_index)
+        self._qvel_read = _as_slice(self.dof_index)
+        self._motor_write = _as_slice(self.motor_index)
+        self._steps = 0
 
     @property
     def timestep(self) -> float:
@@ -113,10 +119,31 @@ class Vx300s:
         self.data.qpos[self.finger_qpos + 1] = -gripper
         self.data.ctrl[self.gripper_actuator] = gripper
         mujoco.mj_forward(self.model, self.data)
+        self._steps = 0
 
     def arm_state(self) -> ArmState:
         """Ground truth: the arm's joint positions and velocities."""
-        return ArmState(self.data.qpos[self.qpos_index].copy(), self.data.qvel[self.dof_index].copy())
+        return ArmState(self.data.qpos[self._qpos_read].copy(), self.data.qvel[self._qvel_read].copy())
+
+    def arm_slices(self) -> tuple[slice | npt.NDArray[np.int_], slice | npt.NDArray[np.int_]]:
+        """Where the arm's joints are in ``data.qpos`` and ``data.qvel`` (slices when
+        adjacent, else index arrays), for readers that copy them every tick."""
+        return self._qpos_read, self._qvel_read
+
+    def set_controls(self, torque: npt.NDArray[np.float64], gripper: float) -> None:
+        """Holds arm motor torques `torque` (N m) and the jaw target `gripper` (m) until
+        they are set again."""
+        self.data.ctrl[self._motor_write] = torque
+        self.data.ctrl[self.gripper_actuator] = gripper
+
+    def advance(self, t_ns: int) -> None:
+        """Steps the physics, holding the controls, by as many whole timesteps as fit
+        between the last :meth:`reset` (t = 0) and ``t_ns``."""
+        step_ns = int(round(self.timestep * 1e9))
+        steps = t_ns // step_ns - self._steps
+        if steps > 0:
+            physics.step(self.model, self.data, steps)
+            self._steps += steps
 
     def step(self, torque: npt.ArrayLike, gripper: float | None = None) -> None:
         """One physics step with arm motor torques `torque` (N m; MuJoCo clips them to
@@ -124,8 +151,17 @@ class Vx300s:
         self.data.ctrl[self.motor_index] = np.asarray(torque, dtype=float)
         if gripper is not None:
             self.data.ctrl[self.gripper_actuator] = gripper
-        mujoco.mj_step(self.model, self.data)
+        physics.step(self.model, self.data)
+        self._steps += 1
 
     def gripper_opening(self) -> float:
         """Left-finger position (m): half the travel of the jaws."""
         return float(self.data.qpos[self.finger_qpos])
+
+
+def _as_slice(index: npt.NDArray[np.int_]) -> slice | npt.NDArray[np.int_]:
+    """``index`` as a slice when its entries are adjacent and ascending, else itself."""
+    first = int(index[0])
+    if np.array_equal(index, np.arange(first, first + len(index))):
+        return slice(first, first + len(index))
+    return index

@@ -1,6 +1,6 @@
-"""One throw-and-catch regrasp (seed 001) in MuJoCo, run by the rtloop scheduler.
-
-The loop runs two tasks on a simulated clock in lockstep with the plant (1 ms physics):
+"""One throw-and-catch regrasp in MuJoCo ("Dynamic Regrasping with Asynchronous Vision
+Feedback using a Minimalist Robotic System"), on the lockstep driver
+(:mod:`regrasp.experiments.lockstep`; 1 ms physics):
 
 * ``camera`` at ``camera.fps`` from a random phase: a frame exposed at ``t`` gives a pose
   estimate of the object (none when motion blur loses it), pushed into a delay line that
@@ -23,16 +23,18 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from regrasp import RegraspError, rtloop
+from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import Instants, judge
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.identification import JointEncoders
+from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
 from regrasp.plants import vx300s
 from regrasp.plants.throw_scene import ObjectBody, ThrowScene
-from regrasp.sensors.pose_camera import PoseCamera
+from regrasp.sensors.encoders import Encoder
+from regrasp.sensors.pose_camera import PoseCamera, SpatialPoseEstimator
 
 CONTROL_PERIOD_NS = 1_000_000
 JOINTS = vx300s.ARM_JOINTS
@@ -157,54 +159,66 @@ def run_trial(
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
 
     controller = build_controller(trial, controller_model(trial))
-    encoders = JointEncoders(
-        noise_std=trial.encoders.noise_ticks,
-        delay_steps=trial.encoders.delay_steps,
-        seed=int(encoder_rng.integers(2**62)),
+    # Position and velocity encoders, one noise stream (position first, then velocity).
+    noise = np.random.default_rng(int(encoder_rng.integers(2**62)))
+    delay_ns = trial.encoders.delay_steps * CONTROL_PERIOD_NS
+    position_encoders, velocity_encoders = (
+        Encoder(
+            resolution,
+            len(JOINTS),
+            noise_std=trial.encoders.noise_ticks,
+            noise_at="signal",
+            latency_ns=delay_ns,
+            capacity=trial.encoders.delay_steps + 2,
+            rng=noise,
+        )
+        for resolution in (DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION)
     )
-    encoders.reset()
     cam = trial.camera
-    camera = PoseCamera(
-        position_noise=cam.position_noise,
-        rotation_noise=math.radians(cam.rotation_noise_deg),
-        exposure=cam.exposure,
-        max_blur=cam.max_blur,
-        rng=camera_rng,
-    )
     frame_ns = 1e9 / cam.fps
-    camera_phase_ns = int(camera_rng.integers(0, max(1, int(frame_ns))))
-    frames = rtloop.DelayLine(int(round(cam.latency * 1e9)), 8, 256)
-    frame_log: list[tuple[int, float, float, float]] = []
+    camera = PoseCamera(
+        SpatialPoseEstimator(
+            position_noise=cam.position_noise,
+            rotation_noise=math.radians(cam.rotation_noise_deg),
+            exposure=cam.exposure,
+            max_blur=cam.max_blur,
+            rng=camera_rng,
+        ),
+        fps=cam.fps,
+        latency_ns=int(round(cam.latency * 1e9)),
+        offset_ns=int(camera_rng.integers(0, max(1, int(frame_ns)))),
+        capacity=256,
+    )
 
     max_ns = 4_000_000_000
-    n = max_ns // CONTROL_PERIOD_NS + 1
-    rec = {name: np.full(n, np.nan) for name in SERIES}
-    tick = [0]
+    recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
+    rows = recorder.rows
+    # Raw state per tick, turned into series after the run (the same operations).
+    object_twist = np.empty((recorder.capacity, 6))
+    pinch_rotation = np.empty((recorder.capacity, 9))
     fault: list[str] = []
     stop_at = [max_ns]
+    hold_ns = int(round(trial.judge.hold_time * 1e9))
+    phase_seen = [-1]
+    d = scene.data
+    arm_q, arm_qd = scene.arm_slices()
+    object_qpos, object_qvel = scene.object_slices()
+    pinch = scene.pinch_site
+    c_q, c_ref, c_torque = recorder.columns("q_" + JOINTS[0], 6), recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
+    c_object, c_pinch = recorder.columns("object_x", 7), recorder.columns("pinch_x", 3)
 
-    step_ns = int(round(scene.timestep * 1e9))
-    steps = [0]
-
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        while (steps[0] + 1) * step_ns <= t_ns:
-            mujoco.mj_step(scene.model, scene.data)
-            steps[0] += 1
-
-    def capture(t_ns: int, _period_ns: int) -> None:
+    def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
         v, w = scene.object_velocity()
-        f = camera.capture(t_ns, p, q, v, w)
-        if f is not None:
-            frames.push(t_ns, (*f.position, *f.quaternion, 0.0))
-            frame_log.append((t_ns, *f.position))
+        camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
-    def control(t_ns: int, _period_ns: int) -> None:
-        truth = scene.arm_state()
-        q_m, qd_m = encoders.read(truth.q, truth.qd)
-        seen = frames.latest(t_ns)
+    def control(k: int, t_ns: int) -> bool:
+        q_true = d.qpos[arm_q].copy()
+        q_m = position_encoders.read(t_ns, q_true)
+        qd_m = velocity_encoders.read(t_ns, d.qvel[arm_qd].copy())
+        seen = camera.latest(t_ns)
         estimate = None if seen is None else (int(seen[0]), seen[1][:3], seen[1][3:7])
-        if tick[0] == 0:
+        if k == 0:
             controller.reset(t_ns, q_m)
         try:
             torque, gripper = controller.update(t_ns, q_m, qd_m, estimate)
@@ -212,56 +226,45 @@ def run_trial(
             # The controller is now in its fault phase: keep this tick's command as the
             # last one and let the next ticks (which hold) run a little for the record.
             fault.append(str(e))
-            torque, gripper = scene.data.ctrl[scene.motor_index].copy(), float(scene.data.ctrl[scene.gripper_actuator])
+            torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
-        scene.data.ctrl[scene.motor_index] = torque
-        scene.data.ctrl[scene.gripper_actuator] = gripper
-        _record(tick[0], t_ns, q_m, torque, gripper)
+        scene.set_controls(torque, gripper)
+        phase = controller.phase_index
+        # The record: ground truth, the reference and the command.
+        row = rows[k]
+        row[0] = t_ns * 1e-9
+        row[1] = phase
+        row[2] = gripper
+        row[3] = scene.gripper_opening()
+        row[4], row[5] = scene.pad_forces()
+        row[6] = scene.object_contacts_other_than_pads()
+        row[c_q] = q_true
+        row[c_ref] = controller.reference[0]
+        row[c_torque] = torque
+        row[c_object] = d.qpos[object_qpos]
+        object_twist[k] = d.qvel[object_qvel]
+        row[c_pinch] = d.site_xpos[pinch]
+        pinch_rotation[k] = d.site_xmat[pinch]
         if on_tick is not None:
             on_tick(scene, t_ns)
-        tick[0] += 1
-        apex = controller.diagnostics()["apex_ns"]
-        if isinstance(apex, int) and apex >= 0:
-            stop_at[0] = min(stop_at[0], apex + int(round(trial.judge.hold_time * 1e9)))
-        if t_ns >= stop_at[0]:
-            raise rtloop.StopLoop()
+        if phase != phase_seen[0]:
+            # The apex is planned when the throw starts (a change of phase) and fixed after.
+            phase_seen[0] = phase
+            apex = controller.diagnostics()["apex_ns"]
+            if isinstance(apex, int) and apex >= 0:
+                stop_at[0] = min(stop_at[0], apex + hold_ns)
+        return t_ns >= stop_at[0]
 
-    def _record(k: int, t_ns: int, q_m: np.ndarray, torque: np.ndarray, gripper: float) -> None:
-        truth = scene.arm_state()
-        q_ref = controller.reference[0]
-        p, q = scene.object_pose()
-        v, w = scene.object_velocity()
-        pp, pr = scene.pinch_pose()
-        pq = np.empty(4)
-        mujoco.mju_mat2Quat(pq, pr.reshape(9))
-        fl, fr = scene.pad_forces()
-        row = (
-            t_ns * 1e-9,
-            controller.phase_index,
-            gripper,
-            scene.gripper_opening(),
-            fl,
-            fr,
-            scene.object_contacts_other_than_pads(),
-            *truth.q,
-            *q_ref,
-            *torque,
-            *p,
-            *q,
-            *v,
-            *w,
-            *pp,
-            *pq,
-        )
-        for name, value in zip(SERIES, row):
-            rec[name][k] = value
+    def advance(_t_prev_ns: int, t_ns: int) -> None:
+        scene.advance(t_ns)
 
-    loop = rtloop.Loop("sim")
-    loop.add_task("camera", callback=capture, rate_hz=cam.fps, offset_ns=camera_phase_ns, order=0)
-    loop.add_task("control", callback=control, period_ns=CONTROL_PERIOD_NS, order=1)
-    loop.run(max_ns, plant=advance)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
+    run = driver.run(control, max_ns)
+    n = run.ticks
+    _derive_twist_and_pinch(recorder, object_twist[:n], pinch_rotation[:n])
 
-    series: dict[str, np.ndarray] = {k: v[: tick[0]] for k, v in rec.items()}
+    series: dict[str, np.ndarray] = recorder.series(n)
     diag = controller.diagnostics()
     plan = controller.plan()
     if plan is not None and trial.record_plan:
@@ -275,8 +278,8 @@ def run_trial(
             arr = np.asarray(plan[entry])
             for i, axis in enumerate("xyz"):
                 series[f"{name}_{axis}"] = arr[:, i]
-    if frame_log:
-        fl_arr = np.asarray(frame_log, dtype=float)
+    if camera.frames:
+        fl_arr = np.asarray([(t, *e[:3]) for t, e in camera.frames], dtype=float)
         series["frame_t"] = fl_arr[:, 0] * 1e-9
         for i, axis in enumerate("xyz"):
             series[f"frame_{axis}"] = fl_arr[:, 1 + i]
@@ -303,3 +306,21 @@ def run_trial(
     }
     key = {"object": o.name, "model": trial.controller.model}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+
+
+def _derive_twist_and_pinch(recorder: Recorder, twist: np.ndarray, pinch_rotation: np.ndarray) -> None:
+    """Fills the object's velocity (linear, and angular turned from the free joint's body
+    frame into the world) and the pinch site's quaternion from the raw per-tick state, as
+    :meth:`ThrowScene.object_velocity` and :meth:`ThrowScene.pinch_pose` compute them."""
+    rows = recorder.rows
+    c_quat, c_v = recorder.columns("object_qw", 4), recorder.columns("object_vx", 3)
+    c_w, c_pq = recorder.columns("object_wx", 3), recorder.columns("pinch_qw", 4)
+    rotation = np.empty(9)
+    quaternion = np.empty(4)
+    for k in range(len(twist)):
+        row = rows[k]
+        row[c_v] = twist[k, :3]
+        mujoco.mju_quat2Mat(rotation, row[c_quat])
+        row[c_w] = rotation.reshape(3, 3) @ twist[k, 3:]
+        mujoco.mju_mat2Quat(quaternion, pinch_rotation[k])
+        row[c_pq] = quaternion
