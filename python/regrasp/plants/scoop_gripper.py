@@ -51,6 +51,8 @@ import mujoco  # type: ignore[import-untyped]
 import numpy as np
 import numpy.typing as npt
 
+from regrasp.plants import physics
+
 __all__ = ["CardPose", "Friction", "ScoopGripperModel", "ScoopGripperPlant", "DIGITS", "MOTORS"]
 
 Array = npt.NDArray[np.float64]
@@ -271,6 +273,10 @@ class ScoopGripperPlant:
         # The slide's servo carries the carriage and the digits: weight feedforward.
         self._carried_weight = float(m.body_subtreemass[self._carriage_body] * -m.opt.gravity[2])
         self._table_rot = _rot_x(self.params.table_tilt)
+        p = self.params
+        half = np.array([p.card_width, p.card_length, p.card_thickness]) / 2
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+        self._corner_offsets = signs * half  # the card's corners in its own frame
 
     # --- state -----------------------------------------------------------------
     def set_motor_angles(self, q: Array) -> None:
@@ -363,7 +369,7 @@ class ScoopGripperPlant:
         d.ctrl[self._slide_ctrl] = (
             arm_position + (p.slide_damping * arm_velocity + self._carried_weight) / p.slide_stiffness
         )
-        mujoco.mj_step(self.model, d, nstep=nstep)
+        physics.step(self.model, d, nstep)
 
     # --- ground truth --------------------------------------------------------------
     @property
@@ -401,10 +407,7 @@ class ScoopGripperPlant:
 
     def card_corners(self) -> Array:
         """The card's eight corners (8, 3), world frame."""
-        p = self.params
-        half = np.array([p.card_width, p.card_length, p.card_thickness]) / 2
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-        return self.card_position() + (signs * half) @ self.card_rotation().T
+        return self.card_position() + self._corner_offsets @ self.card_rotation().T
 
     def height_above_table(self, points: Array) -> Array:
         """Signed distance of world `points` (n, 3) from the table plane."""
@@ -426,20 +429,18 @@ class ScoopGripperPlant:
         link that carries it count as the digit. Judged by force, not by the contact's
         distance, which speculative contacts report as a synthetic value. (With elliptic
         cones a contact's first constraint row is its normal force.)"""
-        n = self.data.ncon
-        if n == 0:
-            return set()
-        con = self.data.contact
-        geoms = np.asarray(con.geom[:n])
-        rows = np.asarray(con.efc_address[:n])
-        active = rows >= 0
-        force = np.where(active, self.data.efc_force[np.where(active, rows, 0)], 0.0)
-        pressing = force > min_force
         out: set[frozenset[str]] = set()
-        for a, b in geoms[pressing]:
-            na, nb = self._body_of_geom.get(int(a)), self._body_of_geom.get(int(b))
-            if na is not None and nb is not None:
-                out.add(frozenset((na, nb)))
+        d = self.data
+        if d.ncon == 0:
+            return out
+        con = d.contact
+        efc_force, body_of = d.efc_force, self._body_of_geom
+        for (a, b), row in zip(con.geom.tolist(), con.efc_address.tolist()):
+            force = float(efc_force[row]) if row >= 0 else 0.0
+            if force > min_force:
+                na, nb = body_of.get(a), body_of.get(b)
+                if na is not None and nb is not None:
+                    out.add(frozenset((na, nb)))
         return out
 
     def contact_force(self, a: str, b: str) -> float:

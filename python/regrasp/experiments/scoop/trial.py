@@ -1,35 +1,49 @@
-"""One scoop trial: plant, sensors, the Rust controller on the rtloop scheduler, and the
-judge.
+"""One scoop trial ("High-Speed Scooping through Dynamic Manipulation: Model and
+Practice", Cha, Lee, Seo): plant, sensors, the Rust controller on the lockstep driver
+(:mod:`regrasp.experiments.lockstep`), and the judge.
 
-The loop (:class:`regrasp.rtloop.Loop` in sim mode) releases the control task at the
-control rate; before each instant it advances the plant with the last command. The task
-reads the encoders (quantised and noisy, :class:`regrasp.sensors.encoders.Encoders`,
-delivered after their latency by a :class:`regrasp.rtloop.DelayLine`), lets the judge
-observe the plant, and asks the Rust controller for four motor torques and the arm's
-reference. The controller never sees the plant; the judge reads only the plant's ground
-truth. Randomness (card pose, friction, encoder noise) comes from
-:func:`regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
-(config, seed).
+The driver releases the control tick at the control rate; before each instant it
+advances the plant with the last command (while the thumb has yet to touch the card,
+one physics step at a time, so that the judge catches the strike's first contact). The
+tick lets the judge observe the plant, reads the motor encoders (quantised and noisy,
+:class:`regrasp.sensors.encoders.Encoder`, visible after their latency), and asks the
+Rust controller for four motor torques and the arm's reference. The controller never
+sees the plant; the judge reads only the plant's ground truth. Randomness (card pose,
+friction, encoder noise) comes from :func:`regrasp.experiments.trial.trial_rngs`, so a
+trial is a pure function of (config, seed).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from regrasp import _native, rtloop
+from regrasp import _native
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
-from regrasp.sensors.encoders import Encoders
+from regrasp.sensors.encoders import Encoder, counts_resolution
 
-__all__ = ["PHASES", "EncoderChannel", "Scene", "build_scene", "run_trial", "trial_key"]
+__all__ = ["PHASES", "SERIES", "Scene", "build_scene", "motor_encoders", "run_trial", "trial_key"]
 
 PHASES = ("approach", "strike", "lift", "hold", "done", "missed")
+SERIES = (
+    "t",
+    "phase",
+    "card_x",
+    "card_z",
+    "thumb_x",
+    "thumb_z",
+    *(f"torque_{i}" for i in range(4)),
+    "arm_z",
+    "arm_v",
+)
 _MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
 
 
@@ -64,37 +78,20 @@ def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
     )
 
 
-@dataclass
-class _Command:
-    """The command the plant holds between control ticks, and the tick count."""
-
-    torque: np.ndarray
-    arm_z: float
-    arm_v: float
-    phase: str = "approach"
-    ticks: int = 0
-
-
-class EncoderChannel:
-    """The four motor encoders as the controller gets them: read at the control rate
-    (quantised to 2**encoder_bits counts per turn, with noise), visible
-    ``encoder_latency_samples`` ticks later. Before the first reading is visible the
-    controller gets the first reading (a drive reports its last value)."""
-
-    def __init__(self, config: ScoopConfig, rng: np.random.Generator) -> None:
-        self.encoders = Encoders(2**config.encoder_bits, config.encoder_noise_counts, rng=rng)
-        period_ns = round(1e9 / config.control_rate)
-        samples = config.encoder_latency_samples
-        self.line = rtloop.DelayLine(samples * period_ns, 4, samples + 2)
-        self._first: np.ndarray | None = None
-
-    def read(self, t_ns: int, true_angles: np.ndarray) -> np.ndarray:
-        sample = self.encoders.read(true_angles)
-        self.line.push(t_ns, sample)
-        if self._first is None:
-            self._first = sample
-        seen = self.line.latest(t_ns)
-        return self._first if seen is None else seen[1]
+def motor_encoders(config: ScoopConfig, rng: np.random.Generator) -> Encoder:
+    """The four motor encoders as the controller gets them: read at the control rate,
+    quantised to 2**encoder_bits counts per turn with noise, visible
+    ``encoder_latency_samples`` ticks later (before that, the first reading)."""
+    period_ns = round(1e9 / config.control_rate)
+    samples = config.encoder_latency_samples
+    return Encoder(
+        counts_resolution(2**config.encoder_bits),
+        4,
+        noise_std=config.encoder_noise_counts,
+        latency_ns=samples * period_ns,
+        capacity=samples + 2,
+        rng=rng,
+    )
 
 
 @dataclass(frozen=True)
@@ -154,53 +151,43 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
     approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
-    encoders = EncoderChannel(config, rng_noise)
+    encoders = motor_encoders(config, rng_noise)
     controller = _native.ScoopController(plan)
     judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)
 
     period_ns = round(1e9 / config.control_rate)
     step_ns = round(config.timestep * 1e9)
     n_max = int(_MAX_DURATION * config.control_rate)
-    t_axis = np.empty(n_max)
-    phase_log = np.empty(n_max)
-    card_z = np.empty(n_max)
-    card_x = np.empty(n_max)
-    thumb_xz = np.empty((n_max, 2))
-    torque_log = np.empty((n_max, 4))
-    arm_log = np.empty((n_max, 2))
-    held = _Command(torque=np.zeros(4), arm_z=0.0, arm_v=-config.approach_speed)
+    recorder = Recorder(SERIES, n_max)
+    rows = recorder.rows
+    # The command the plant holds between ticks: torques, arm reference, phase.
+    held: list[Any] = [np.zeros(4), 0.0, -config.approach_speed, "approach"]
 
     def advance(t_prev_ns: int, t_ns: int) -> None:
         # Zero-order hold of the last command over [t_prev, t).
         steps = (t_ns - t_prev_ns) // step_ns
+        torque, arm_z, arm_v = held[0], z0 + held[1], held[2]
         if judge.awaiting_strike:
             for _ in range(steps):
-                plant.step(held.torque, z0 + held.arm_z, held.arm_v, 1)
+                plant.step(torque, arm_z, arm_v, 1)
                 judge.watch_step()
         elif steps:
-            plant.step(held.torque, z0 + held.arm_z, held.arm_v, steps)
+            plant.step(torque, arm_z, arm_v, steps)
 
-    def control(t_ns: int, _period_ns: int) -> None:
-        k = held.ticks
+    def control(k: int, t_ns: int) -> bool:
         if k > 0:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
         torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
-        held.torque, held.arm_z, held.arm_v, held.phase, held.ticks = torque, arm_z, arm_v, phase, k + 1
-        t_axis[k] = t_ns * 1e-9
-        phase_log[k] = PHASES.index(phase)
-        card_x[k], _, card_z[k] = plant.card_position()
+        held[:] = torque, arm_z, arm_v, phase
+        card_x, _, card_z = plant.card_position().tolist()
         thumb = plant.tip_position("thumb")
-        thumb_xz[k] = thumb[0], thumb[2]
-        torque_log[k] = torque
-        arm_log[k] = arm_z, arm_v
-        if phase in ("done", "missed") or k + 1 >= n_max:
-            raise rtloop.StopLoop
+        rows[k] = (t_ns * 1e-9, PHASES.index(phase), card_x, card_z, thumb[0], thumb[2], *torque, arm_z, arm_v)
+        return phase in ("done", "missed") or k + 1 >= n_max
 
-    loop = rtloop.Loop("sim")
-    loop.add_task("control", callback=control, period_ns=period_ns)
-    loop.run(n_max * period_ns, plant=advance)
-    n, phase = held.ticks, held.phase
+    run = Lockstep(advance, control_period_ns=period_ns).run(control, n_max * period_ns)
+    n, phase = run.ticks, held[3]
+    series = recorder.series(n)
 
     collision = controller.collision
     verdict = judge.verdict(collided=collision is not None)
@@ -212,7 +199,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "collision_time": collision[0] if collision else math.nan,
         "collision_joint": collision[1] if collision else -1,
         "final_phase": phase,
-        "duration": float(t_axis[n - 1]) if n else 0.0,
+        "duration": float(series["t"][n - 1]) if n else 0.0,
         "friction_card_table": friction.card_table,
         "friction_card_tip": friction.card_tip,
         "friction_tip_table": friction.tip_table,
@@ -223,17 +210,6 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "strike_energy": strike_energy(config.card_mass, vx) if math.isfinite(vx) else math.nan,
         "cage_energy": _cage_energy(config, finger, q_goal),
         "caging_angle_deg": math.degrees(caging_angle(math.radians(config.alpha_deg), config.d / config.card_width)),
-    }
-    series = {
-        "t": t_axis[:n].copy(),
-        "phase": phase_log[:n].copy(),
-        "card_x": card_x[:n].copy(),
-        "card_z": card_z[:n].copy(),
-        "thumb_x": thumb_xz[:n, 0].copy(),
-        "thumb_z": thumb_xz[:n, 1].copy(),
-        **{f"torque_{i}": torque_log[:n, i].copy() for i in range(4)},
-        "arm_z": arm_log[:n, 0].copy(),
-        "arm_v": arm_log[:n, 1].copy(),
     }
     return TrialResult(
         key=trial_key(config, seed),
