@@ -4,12 +4,13 @@ encoder model, and the paper's headline in a quick mode."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
 
 from regrasp.experiments.scoop import TABLE_II, ScoopConfig, config_for, run_trial
-from regrasp.experiments.scoop.trial import EncoderChannel
+from regrasp.experiments.scoop.trial import motor_encoders
 from regrasp.experiments.trial import TrialResult
 
 
@@ -33,7 +34,7 @@ def test_what_a_result_holds() -> None:
     assert isinstance(r, TrialResult)
     assert r.key["alpha_deg"] == 40.0 and r.key["d"] == 0.005 and r.key["seed"] == 3
     assert r.success and r.failure is None
-    m = r.metrics
+    m: dict[str, Any] = dict(r.metrics)
     assert m["final_phase"] == "done" and m["collision_time"] < m["strike_time"] < 0.05
     assert 1.0 < m["vx"] < 3.0 and m["card_lowest_final"] >= 0.01
     assert m["card_max_penetration"] < 0.1 * 0.00076
@@ -51,12 +52,12 @@ def test_no_collision_is_judged_a_failure() -> None:
 def test_a_steep_thumb_pushes_the_card() -> None:
     r = run_trial(ScoopConfig(alpha_deg=70.0), 0)
     assert not r.success and r.failure == "pushed"
-    assert r.metrics["card_max_lift"] < 2 * 0.00076
+    assert float(r.metrics["card_max_lift"]) < 2 * 0.00076
 
 
 def test_the_controller_gets_quantised_delayed_encoder_readings() -> None:
     config = ScoopConfig(encoder_latency_samples=2, encoder_noise_counts=1.0)
-    channel = EncoderChannel(config, np.random.default_rng(0))
+    channel = motor_encoders(config, np.random.default_rng(0))
     count = 2 * math.pi / 2**config.encoder_bits
     period_ns = 1_000_000
     truth = [np.array([0.1, 0.2, 0.3, 0.4]) + 0.01 * k for k in range(2000)]

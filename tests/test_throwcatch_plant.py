@@ -12,7 +12,7 @@ import pytest
 from regrasp.models import ComputedTorque
 from regrasp.plants import vx300s
 from regrasp.plants.throw_scene import ObjectBody, ThrowScene
-from regrasp.sensors.pose_camera import PoseCamera
+from regrasp.sensors.pose_camera import SpatialPoseEstimator
 
 LEVEL = np.array([1.0, 0.0, 0.0, 0.0])
 
@@ -76,18 +76,18 @@ def _angle(q: np.ndarray) -> float:
 
 
 def test_camera_noise_at_rest_matches_its_config() -> None:
-    camera = PoseCamera(
+    camera = SpatialPoseEstimator(
         position_noise=0.001,
         rotation_noise=math.radians(0.5),
         exposure=0.01,
         max_blur=0.002,
         rng=np.random.default_rng(3),
     )
-    p, zero = np.array([0.4, 0.0, 0.1]), np.zeros(3)
-    frames = [camera.capture(k, p, LEVEL, zero, zero) for k in range(4000)]
+    p = np.array([0.4, 0.0, 0.1])
+    frames = [camera.estimate(np.concatenate((p, LEVEL)), np.zeros(6)) for _ in range(4000)]
     assert all(f is not None for f in frames)
-    positions = np.array([f.position for f in frames if f is not None])
-    angles = np.array([_angle(f.quaternion) for f in frames if f is not None])
+    positions = np.array([f[:3] for f in frames if f is not None])
+    angles = np.array([_angle(f[3:]) for f in frames if f is not None])
     np.testing.assert_allclose(positions.std(axis=0), 0.001, rtol=0.06)
     np.testing.assert_allclose(positions.mean(axis=0), p, atol=1e-4)
     # Three Gaussian components of 0.5 deg: the angle is Maxwell distributed, RMS sqrt(3) sigma.
@@ -96,12 +96,14 @@ def test_camera_noise_at_rest_matches_its_config() -> None:
 
 def test_motion_blur_loses_fast_objects_and_widens_the_noise() -> None:
     def spread(speed: float) -> tuple[int, float]:
-        camera = PoseCamera(
+        camera = SpatialPoseEstimator(
             position_noise=0.001, rotation_noise=0.0, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(4)
         )
         v = np.array([0.0, 0.0, speed])
-        frames = [camera.capture(k, np.zeros(3), LEVEL, v, np.zeros(3)) for k in range(2000)]
-        kept = np.array([f.position for f in frames if f is not None])
+        frames = [
+            camera.estimate(np.concatenate((np.zeros(3), LEVEL)), np.concatenate((v, np.zeros(3)))) for _ in range(2000)
+        ]
+        kept = np.array([f[:3] for f in frames if f is not None])
         return len(kept), float(kept.std()) if len(kept) else math.nan
 
     assert spread(0.5)[0] == 0  # 5 mm of smear: no estimate, as during the flight
@@ -111,15 +113,15 @@ def test_motion_blur_loses_fast_objects_and_widens_the_noise() -> None:
 
 def test_camera_frames_are_repeatable_and_refuse_bad_settings() -> None:
     def frames(seed: int) -> np.ndarray:
-        camera = PoseCamera(
+        camera = SpatialPoseEstimator(
             position_noise=0.001, rotation_noise=0.01, exposure=0.01, max_blur=0.002, rng=np.random.default_rng(seed)
         )
-        fs = [camera.capture(k, np.zeros(3), LEVEL, np.zeros(3), np.zeros(3)) for k in range(10)]
-        return np.array([[*f.position, *f.quaternion] for f in fs if f is not None])
+        fs = [camera.estimate(np.concatenate((np.zeros(3), LEVEL)), None) for _ in range(10)]
+        return np.array([f for f in fs if f is not None])
 
     np.testing.assert_array_equal(frames(7), frames(7))
     assert not np.array_equal(frames(7), frames(8))
     with pytest.raises(ValueError, match="position_noise must be finite and >= 0"):
-        PoseCamera(position_noise=-1.0, rotation_noise=0.0, exposure=0.01, max_blur=0.002)
+        SpatialPoseEstimator(position_noise=-1.0, rotation_noise=0.0, exposure=0.01, max_blur=0.002)
     with pytest.raises(ValueError, match="max_blur must be finite and > 0"):
-        PoseCamera(position_noise=0.0, rotation_noise=0.0, exposure=0.01, max_blur=0.0)
+        SpatialPoseEstimator(position_noise=0.0, rotation_noise=0.0, exposure=0.01, max_blur=0.0)

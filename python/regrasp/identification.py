@@ -33,6 +33,7 @@ import numpy.typing as npt
 
 from regrasp.models import ComputedTorque, SerialChain
 from regrasp.plants.vx300s import TORQUE_LIMITS, Vx300s
+from regrasp.sensors.encoders import Encoder
 
 __all__ = [
     "ExcitationData",
@@ -56,6 +57,9 @@ Array = npt.NDArray[np.float64]
 DYNAMIXEL_POSITION_RESOLUTION = 2.0 * np.pi / 4096.0
 #: Dynamixel velocity unit: 0.229 rev/min (rad/s).
 DYNAMIXEL_VELOCITY_RESOLUTION = 0.229 * 2.0 * np.pi / 60.0
+#: The interval of :class:`JointEncoders` reads on the delay line's clock (any period
+#: would do: the delay is a whole number of reads).
+_READ_PERIOD_NS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -72,31 +76,46 @@ class JointTrajectory:
 @dataclass
 class JointEncoders:
     """Joint encoders of the arm: positions and velocities quantised to the servo's
-    resolution, with white noise of `noise_std` ticks, delivered `delay_steps` control
-    periods late. ``read`` takes the ground truth and returns what the controller gets."""
+    resolution, with noise of `noise_std` ticks on the signal, delivered `delay_steps`
+    control periods late: two banks of :class:`regrasp.sensors.encoders.Encoder` on one
+    noise stream (position first, then velocity, every read). ``read`` takes the ground
+    truth once per control period and returns what the controller gets."""
 
     position_resolution: float = DYNAMIXEL_POSITION_RESOLUTION
     velocity_resolution: float = DYNAMIXEL_VELOCITY_RESOLUTION
     noise_std: float = 0.5
     delay_steps: int = 1
     seed: int = 0
-    _queue: list[tuple[Array, Array]] = field(default_factory=list, repr=False)
+    _banks: tuple[Encoder, Encoder] | None = field(default=None, repr=False)
     _rng: np.random.Generator | None = field(default=None, repr=False)
+    _reads: int = field(default=0, repr=False)
 
     def reset(self) -> None:
-        self._queue = []
+        self._banks = None
         self._rng = np.random.default_rng(self.seed)
+        self._reads = 0
 
     def read(self, q: Array, qd: Array) -> tuple[Array, Array]:
         if self._rng is None:
             self.reset()
         assert self._rng is not None
-        ticks = np.round(q / self.position_resolution + self._rng.normal(0.0, self.noise_std, q.shape))
-        vticks = np.round(qd / self.velocity_resolution + self._rng.normal(0.0, self.noise_std, qd.shape))
-        self._queue.append((ticks * self.position_resolution, vticks * self.velocity_resolution))
-        if len(self._queue) > self.delay_steps + 1:
-            self._queue.pop(0)
-        return self._queue[0]
+        if self._banks is None:
+            self._banks = (self._bank(self.position_resolution, len(q)), self._bank(self.velocity_resolution, len(qd)))
+        # Reads are one control period apart; the delay line counts them in periods.
+        t_ns = self._reads * _READ_PERIOD_NS
+        self._reads += 1
+        return self._banks[0].read(t_ns, q), self._banks[1].read(t_ns, qd)
+
+    def _bank(self, resolution: float, width: int) -> Encoder:
+        return Encoder(
+            resolution,
+            width,
+            noise_std=self.noise_std,
+            noise_at="signal",
+            latency_ns=self.delay_steps * _READ_PERIOD_NS,
+            capacity=self.delay_steps + 2,
+            rng=self._rng,
+        )
 
 
 def excitation_trajectory(
@@ -163,7 +182,8 @@ class TrackingResult:
 
     def max_error(self, reference: JointTrajectory) -> Array:
         """Largest |q_des - q_true| per joint (rad)."""
-        return np.abs(reference.q - self.q_true).max(axis=0)
+        error: Array = np.abs(reference.q - self.q_true).max(axis=0)
+        return error
 
 
 def track(plant: Vx300s, law: ComputedTorque, reference: JointTrajectory, encoders: JointEncoders) -> TrackingResult:

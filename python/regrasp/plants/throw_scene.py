@@ -87,7 +87,7 @@ class ThrowScene(vx300s.Vx300s):
         self._object_dof = int(joint.dofadr[0])
         self._object_geom = self.model.geom("object").id
         self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
-        self._pinch = self.model.site("pinch").id
+        self._pinch = int(self.model.site("pinch").id)
         self._force = np.empty(6)
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
@@ -157,7 +157,7 @@ class ThrowScene(vx300s.Vx300s):
                 continue
             # A pad in the pair (both pads cannot be: the object is one of the two).
             for k, pad in ((0, left), (1, right)):
-                if pad == g1 or pad == g2:
+                if pad in (g1, g2):
                     mujoco.mj_contactForce(self.model, d, i, f)
                     forces[k] += abs(float(f[0]))
         return forces[0], forces[1]

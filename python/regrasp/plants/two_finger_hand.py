@@ -214,12 +214,14 @@ class TwoFingerHandPlant:
             self.t_ns += steps * self.timestep_ns
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
-        if self._joint_slice is not None:
-            return self.data.qpos[self._joint_slice].copy()
-        return self.data.qpos[self._joint_qpos].copy()
+        q: npt.NDArray[np.float64] = self.data.qpos[
+            self._joint_qpos if self._joint_slice is None else self._joint_slice
+        ].copy()
+        return q
 
     def joint_velocities(self) -> npt.NDArray[np.float64]:
-        return self.data.qvel[self._joint_dof].copy()
+        qd: npt.NDArray[np.float64] = self.data.qvel[self._joint_dof].copy()
+        return qd
 
     def cube_pose(self) -> tuple[float, float, float, float]:
         """(x, y, z, yaw) of the cube, yaw in (-pi, pi]."""

@@ -98,7 +98,7 @@ class Encoder:
             counts = np.round(true_values / self.resolution)
             if self.noise_std > 0:
                 counts = counts + np.round(self._rng.normal(0.0, self.noise_std, size=self._shape))
-        return counts * self.resolution  # type: ignore[no-any-return]
+        return counts * self.resolution
 
     def read(self, t_ns: int, true_values: Array) -> Array:
         """Samples ``true_values`` at ``t_ns`` and returns the newest sample visible then."""

@@ -7,6 +7,8 @@ are isotropic and say nothing about its orientation), known modulo 90 deg.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 __all__ = ["QUARTER", "ImageMoments", "wrap_quarter"]
@@ -23,7 +25,7 @@ class ImageMoments:
     """Renders a plant's top camera and measures the blue cube by image moments."""
 
     def __init__(
-        self, model: object, data: object, *, camera: str = "top", width: int = 528, height: int = 490
+        self, model: Any, data: Any, *, camera: str = "top", width: int = 528, height: int = 490
     ) -> None:
         import mujoco
 

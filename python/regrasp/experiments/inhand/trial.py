@@ -17,6 +17,7 @@ figures do. The controller never sees the simulator's state; the judge
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import cast
 
 import numpy as np
 
@@ -61,7 +62,10 @@ SERIES = (
 def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFingerHandPlant, tuple[float, float, float]]:
     """The plant with this repetition's frictions, and the cube's randomised initial pose."""
     p, r = trial.plant, trial.randomization
-    spread = lambda: 1.0 + rng.uniform(-r.friction_spread, r.friction_spread)
+
+    def spread() -> float:
+        return 1.0 + float(rng.uniform(-r.friction_spread, r.friction_spread))
+
     contact = ContactParameters(
         timestep=p.timestep,
         table_friction=p.table_friction * spread(),
@@ -105,7 +109,7 @@ def run_trial(
         fps=trial.camera.fps,
         latency_ns=int(round(trial.camera.latency * 1e9)),
     )
-    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())
+    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())  # type: ignore[arg-type]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
@@ -167,14 +171,15 @@ def run_trial(
     series = recorder.series(run.ticks)
     verdict = judge(series, trial)
     diag = controller.diagnostics()
-    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in diag["phase_start_ns"].items()}
+    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
+    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
     metrics = {
         **verdict.metrics(),
         "release_s": starts["releasing"],
         "catch_s": starts["catching"],
         "hold_s": starts["holding"],
-        "release_theta_deg": float(np.degrees(diag["release_theta_obj"])),
-        "singular_ticks": int(diag["singular_ticks"]),
+        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
+        "singular_ticks": int(cast(int, diag["singular_ticks"])),
     }
     key = {"object": trial.object.name, "setting": trial.setting.name}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)

@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 
 from regrasp import _native
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
-from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution

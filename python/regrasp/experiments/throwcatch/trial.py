@@ -25,9 +25,9 @@ import numpy as np
 
 from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import Instants, judge
-from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
@@ -204,7 +204,11 @@ def run_trial(
     arm_q, arm_qd = scene.arm_slices()
     object_qpos, object_qvel = scene.object_slices()
     pinch = scene.pinch_site
-    c_q, c_ref, c_torque = recorder.columns("q_" + JOINTS[0], 6), recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
+    c_q, c_ref, c_torque = (
+        recorder.columns("q_" + JOINTS[0], 6),
+        recorder.columns("q_ref_" + JOINTS[0], 6),
+        recorder.columns("torque_" + JOINTS[0], 6),
+    )
     c_object, c_pinch = recorder.columns("object_x", 7), recorder.columns("pinch_x", 3)
 
     def expose(t_ns: int) -> None:

@@ -1,0 +1,184 @@
+"""A campaign's wall time against the time spent inside physics, in the same run, for
+every registered experiment.
+
+    python benches/campaign_overhead.py [--trials 6] [--repeats 3] [--only inhand,scoop]
+
+For each experiment a small campaign (``--trials`` of its trials, spread over its
+settings) runs in this process through the campaign runner (trials, the run store's
+rows and series; not the summary or the figures). Every physics step of every plant
+goes through :func:`regrasp.plants.physics.step`, which counts its host time, so the
+campaign's wall time splits into physics and everything else: the lockstep loop,
+sensors, the Rust controllers through pyo3, recording, judging, writing results. The
+target is ``other_over_physics <= 0.5``. Each campaign runs ``--repeats`` times, in
+turns, and the medians are reported (the machine is noisy).
+
+The last line is one JSON object mapping each experiment's registered name to
+``{"physics_s", "other_s", "other_over_physics", "trials"}``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from regrasp.campaign import RunStore, TrialSpec, run_campaign
+from regrasp.experiments.trial import Scalar, TrialResult
+from regrasp.plants.physics import physics_ns
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A small campaign of one experiment: its trials, trial function and store."""
+
+    name: str
+    specs: Sequence[TrialSpec]
+    trial_fn: Callable[[Any, int], TrialResult]
+    open_store: Callable[[Path], RunStore]
+
+
+def _spread(specs: Sequence[TrialSpec], n: int) -> list[TrialSpec]:
+    """`n` trials spread evenly over the campaign (so over its settings)."""
+    return list(specs[:: max(1, len(specs) // n)][:n])
+
+
+def _plain_store(key_columns: Sequence[str]) -> Callable[[Path], RunStore]:
+    def open_store(out: Path) -> RunStore:
+        return RunStore(out, config={"benchmark": True}, key_columns=tuple(key_columns), metric_columns=())
+
+    return open_store
+
+
+def _experiment_store(experiment: Any, config: Any) -> Callable[[Path], RunStore]:
+    def open_store(out: Path) -> RunStore:
+        store: RunStore = experiment.store(config, out)
+        return store
+
+    return open_store
+
+
+def registered_campaigns(n: int) -> list[Campaign]:
+    """A small campaign of every experiment in the registry."""
+    from regrasp.experiments import registry
+
+    out = []
+    local = {c.name: c for c in local_campaigns(n)}
+    for experiment in registry.experiments():
+        config = experiment.config_model()
+        try:
+            specs = _spread(experiment.specs(config), n)
+        except NotImplementedError:
+            # An experiment in stages has no flat trial list; use the local one if any.
+            if experiment.name in local:
+                out.append(local[experiment.name])
+                continue
+            raise
+        out.append(Campaign(experiment.name, specs, type(experiment).trial_fn, _experiment_store(experiment, config)))
+    return out
+
+
+def local_campaigns(n: int) -> list[Campaign]:
+    """The three strategies' campaigns without the registry.
+
+    TODO(registry): the built-in experiments register themselves once the plug-in
+    branch is merged; then :func:`registered_campaigns` finds them and this table is
+    needed only for staged experiments without a flat trial list (throw and catch).
+    """
+    from regrasp.experiments.inhand import campaign as inhand
+    from regrasp.experiments.inhand.config import InHandExperiment
+    from regrasp.experiments.inhand.trial import run_trial as inhand_trial
+    from regrasp.experiments.scoop import campaign as scoop
+    from regrasp.experiments.scoop.trial import run_trial as scoop_trial
+    from regrasp.experiments.throwcatch import campaign as throwcatch
+    from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+    from regrasp.experiments.throwcatch.vision import ZERO
+    from regrasp.experiments.trial import trial_seed
+
+    # Throw and catch: evaluation throws with the arm's true model (its campaign first
+    # identifies the model, a separate stage of physics-heavy excitation runs).
+    tc = ThrowCatchExperiment()
+    tc_specs = []
+    for i in range(n):
+        obj = tc.objects[i % len(tc.objects)]
+        trial = tc.trial(obj, residual=ZERO, randomize_grasp=True, model_parameters=None, model="true")
+        key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": i, "model": "true"}
+        tc_specs.append(TrialSpec(i, key, trial, trial_seed(tc.seed, i)))
+    return [
+        Campaign(
+            "inhand",
+            _spread(inhand.paper_specs(InHandExperiment()), n),
+            inhand_trial,
+            _plain_store(inhand.KEY_COLUMNS),
+        ),
+        Campaign("throwcatch", tc_specs, throwcatch.TRIAL_FN, _plain_store(throwcatch.KEY_COLUMNS)),
+        Campaign(
+            "scoop",
+            _spread(scoop.specs(30, 10, 0), n),
+            scoop_trial,
+            _plain_store(scoop.KEY_COLUMNS),
+        ),
+    ]
+
+
+def campaigns(n: int) -> list[Campaign]:
+    from regrasp.experiments import registry
+
+    # TODO(registry): drop the fallback once the built-in plug-ins are registered.
+    return registered_campaigns(n) if registry.names() else local_campaigns(n)
+
+
+def measure(campaign: Campaign) -> tuple[float, float]:
+    """(wall, physics) seconds of one in-process run of the campaign."""
+    with tempfile.TemporaryDirectory() as d:
+        store = campaign.open_store(Path(d) / campaign.name)
+        physics_before = physics_ns()
+        start = time.perf_counter_ns()
+        run_campaign(campaign.specs, campaign.trial_fn, store, workers=1, progress=False)
+        wall = time.perf_counter_ns() - start
+        physics = physics_ns() - physics_before
+    return wall * 1e-9, physics * 1e-9
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=6, help="trials per experiment (default 6)")
+    parser.add_argument("--repeats", type=int, default=3, help="runs of each campaign, in turns (default 3)")
+    parser.add_argument("--only", default="", help="comma-separated experiment names (default: all)")
+    args = parser.parse_args()
+    chosen = [c for c in campaigns(args.trials) if not args.only or c.name in args.only.split(",")]
+    for c in chosen:  # warm up: imports, first model compiles
+        run_trial = c.trial_fn
+        run_trial(c.specs[0].params, c.specs[0].seed)
+    runs: dict[str, list[tuple[float, float]]] = {c.name: [] for c in chosen}
+    for _ in range(args.repeats):
+        for c in chosen:
+            runs[c.name].append(measure(c))
+    result: dict[str, dict[str, float | int]] = {}
+    print(f"{'experiment':12} {'trials':>6} {'wall s':>8} {'physics s':>10} {'other s':>8} {'other/physics':>14}")
+    for c in chosen:
+        walls = [w for w, _ in runs[c.name]]
+        physics = statistics.median(p for _, p in runs[c.name])
+        ratio = statistics.median((w - p) / p for w, p in runs[c.name])
+        other = statistics.median(w - p for w, p in runs[c.name])
+        result[c.name] = {
+            "physics_s": round(physics, 4),
+            "other_s": round(other, 4),
+            "other_over_physics": round(ratio, 3),
+            "trials": len(c.specs),
+        }
+        ratios = ", ".join(f"{(w - p) / p:.3f}" for w, p in runs[c.name])
+        print(
+            f"{c.name:12} {len(c.specs):6d} {statistics.median(walls):8.3f} {physics:10.3f} {other:8.3f} "
+            f"{ratio:14.3f}   (runs: {ratios})"
+        )
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
