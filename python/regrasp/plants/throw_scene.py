@@ -89,6 +89,7 @@ class ThrowScene(vx300s.Vx300s):
         self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
         self._pinch = int(self.model.site("pinch").id)
         self._force = np.empty(6)
+        self._elliptic = int(self.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
         # pad's inner face is at finger - (|pad y offset| + half thickness).
@@ -147,28 +148,38 @@ class ThrowScene(vx300s.Vx300s):
 
     def pad_forces(self) -> tuple[float, float]:
         """Ground truth: normal force (N) of the left and the right pad on the object."""
-        forces = [0.0, 0.0]
-        d = self.data
-        if d.ncon == 0:
-            return 0.0, 0.0
-        obj, (left, right), f = self._object_geom, self._pad_geoms, self._force
-        for i, (g1, g2) in enumerate(d.contact.geom.tolist()):
-            if g1 != obj and g2 != obj:
-                continue
-            # A pad in the pair (both pads cannot be: the object is one of the two).
-            for k, pad in ((0, left), (1, right)):
-                if pad in (g1, g2):
-                    mujoco.mj_contactForce(self.model, d, i, f)
-                    forces[k] += abs(float(f[0]))
-        return forces[0], forces[1]
+        left, right, _ = self.object_contacts()
+        return left, right
 
     def object_contacts_other_than_pads(self) -> int:
         """How many contacts the object has with anything but the pads (floor, arm)."""
-        if self.data.ncon == 0:
-            return 0
-        obj, pads = self._object_geom, self._pad_geoms
-        n = 0
-        for g1, g2 in self.data.contact.geom.tolist():
-            if (g1 == obj or g2 == obj) and g1 not in pads and g2 not in pads:
-                n += 1
-        return n
+        return self.object_contacts()[2]
+
+    def object_contacts(self) -> tuple[float, float, int]:
+        """Ground truth in one scan of the contacts: :meth:`pad_forces` (each pad's sum
+        in contact order) and :meth:`object_contacts_other_than_pads`."""
+        d = self.data
+        if d.ncon == 0:
+            return 0.0, 0.0, 0
+        forces = [0.0, 0.0]
+        others = 0
+        obj, (left, right) = self._object_geom, self._pad_geoms
+        con = d.contact
+        for i, ((g1, g2), row) in enumerate(zip(con.geom.tolist(), con.efc_address.tolist())):
+            if g1 != obj and g2 != obj:
+                continue
+            # The object is one geom of the pair; at most one pad is the other.
+            k = 0 if left in (g1, g2) else 1 if right in (g1, g2) else -1
+            if k < 0:
+                others += 1
+            else:
+                forces[k] += abs(self._normal_force(i, row))
+        return forces[0], forces[1], others
+
+    def _normal_force(self, contact: int, efc_row: int) -> float:
+        # mj_contactForce's normal component: with elliptic cones the contact's first
+        # constraint row (a copy), 0 for a contact with no constraint.
+        if self._elliptic:
+            return float(self.data.efc_force[efc_row]) if efc_row >= 0 else 0.0
+        mujoco.mj_contactForce(self.model, self.data, contact, self._force)
+        return float(self._force[0])

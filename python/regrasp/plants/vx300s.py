@@ -92,6 +92,7 @@ class Vx300s:
         self._qvel_read = _as_slice(self.dof_index)
         self._motor_write = _as_slice(self.motor_index)
         self._steps = 0
+        self._step_ns = int(round(float(self.model.opt.timestep) * 1e9))
 
     @property
     def timestep(self) -> float:
@@ -139,8 +140,7 @@ class Vx300s:
     def advance(self, t_ns: int) -> None:
         """Steps the physics, holding the controls, by as many whole timesteps as fit
         between the last :meth:`reset` (t = 0) and ``t_ns``."""
-        step_ns = int(round(self.timestep * 1e9))
-        steps = t_ns // step_ns - self._steps
+        steps = t_ns // self._step_ns - self._steps
         if steps > 0:
             physics.step(self.model, self.data, steps)
             self._steps += steps

@@ -1,7 +1,7 @@
 """Encoders: the one model of every joint (or motor) encoder of the project.
 
-An :class:`Encoder` is a bank of ``width`` encoders measuring one quantity (an angle, or a
-velocity as servo drives report it). It is sampled when it is read: ``read(t_ns,
+An :class:`Encoder` is a bank of ``width`` encoders, each measuring an angle or a velocity
+(as servo drives report it), with a resolution of its own. It is sampled when it is read: ``read(t_ns,
 truth)`` takes a sample of the true values at loop time ``t_ns`` and returns the newest
 sample that is visible at ``t_ns``, so its rate is the rate of the task that reads it
 (the control task, in every trial).
@@ -47,7 +47,7 @@ class Encoder:
     """A bank of ``width`` quantising encoders with noise and latency (module docs).
 
     Args:
-        resolution: the value of one count (> 0).
+        resolution: the value of one count (> 0): one for all, or one per encoder.
         width: how many encoders (values per sample).
         noise_std: standard deviation of the noise, in counts (>= 0).
         noise_at: where the noise enters, ``"counts"`` or ``"signal"``.
@@ -59,7 +59,7 @@ class Encoder:
 
     def __init__(
         self,
-        resolution: float,
+        resolution: float | Array,
         width: int,
         *,
         noise_std: float = 0.0,
@@ -68,10 +68,11 @@ class Encoder:
         capacity: int = 4,
         rng: np.random.Generator | None = None,
     ) -> None:
-        if not np.isfinite(resolution) or resolution <= 0:
-            raise ValueError(f"resolution must be finite and > 0, got {resolution}")
         if width < 1:
             raise ValueError(f"width must be >= 1, got {width}")
+        steps = np.asarray(resolution, dtype=float)
+        if steps.shape not in ((), (width,)) or not np.all(np.isfinite(steps)) or np.any(steps <= 0):
+            raise ValueError(f"resolution must be finite and > 0, one or {width} of them, got {resolution}")
         if not np.isfinite(noise_std) or noise_std < 0:
             raise ValueError(f"noise_std must be finite and >= 0 (counts), got {noise_std}")
         if noise_at not in ("counts", "signal"):
@@ -80,7 +81,7 @@ class Encoder:
             raise ValueError(f"latency_ns must be an int >= 0 (ns), got {latency_ns!r}")
         if capacity < 1:
             raise ValueError(f"capacity must be >= 1, got {capacity}")
-        self.resolution = float(resolution)
+        self.resolution: float | Array = float(steps) if steps.ndim == 0 else steps.copy()
         self.width = int(width)
         self.noise_std = float(noise_std)
         self.noise_at: NoiseAt = noise_at
@@ -92,13 +93,15 @@ class Encoder:
 
     def sample(self, true_values: Array) -> Array:
         """One quantised, noisy sample of ``true_values`` (shape ``(width,)``), not delayed."""
+        # ndarray.round is np.round without its dispatch.
         if self.noise_at == "signal":
-            counts = np.round(true_values / self.resolution + self._rng.normal(0.0, self.noise_std, self._shape))
+            counts = (true_values / self.resolution + self._rng.normal(0.0, self.noise_std, self._shape)).round()
         else:
-            counts = np.round(true_values / self.resolution)
+            counts = (true_values / self.resolution).round()
             if self.noise_std > 0:
-                counts = counts + np.round(self._rng.normal(0.0, self.noise_std, size=self._shape))
-        return counts * self.resolution
+                counts = counts + self._rng.normal(0.0, self.noise_std, size=self._shape).round()
+        sample: Array = counts * self.resolution
+        return sample
 
     def read(self, t_ns: int, true_values: Array) -> Array:
         """Samples ``true_values`` at ``t_ns`` and returns the newest sample visible then."""

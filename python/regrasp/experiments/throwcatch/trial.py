@@ -159,20 +159,17 @@ def run_trial(
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
 
     controller = build_controller(trial, controller_model(trial))
-    # Position and velocity encoders, one noise stream (position first, then velocity).
-    noise = np.random.default_rng(int(encoder_rng.integers(2**62)))
-    delay_ns = trial.encoders.delay_steps * CONTROL_PERIOD_NS
-    position_encoders, velocity_encoders = (
-        Encoder(
-            resolution,
-            len(JOINTS),
-            noise_std=trial.encoders.noise_ticks,
-            noise_at="signal",
-            latency_ns=delay_ns,
-            capacity=trial.encoders.delay_steps + 2,
-            rng=noise,
-        )
-        for resolution in (DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION)
+    # The servos' position and velocity encoders in one bank: positions, then velocities,
+    # from one noise stream.
+    dof = len(JOINTS)
+    encoders = Encoder(
+        np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
+        2 * dof,
+        noise_std=trial.encoders.noise_ticks,
+        noise_at="signal",
+        latency_ns=trial.encoders.delay_steps * CONTROL_PERIOD_NS,
+        capacity=trial.encoders.delay_steps + 2,
+        rng=np.random.default_rng(int(encoder_rng.integers(2**62))),
     )
     cam = trial.camera
     frame_ns = 1e9 / cam.fps
@@ -217,9 +214,9 @@ def run_trial(
         camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
     def control(k: int, t_ns: int) -> bool:
-        q_true = d.qpos[arm_q].copy()
-        q_m = position_encoders.read(t_ns, q_true)
-        qd_m = velocity_encoders.read(t_ns, d.qvel[arm_qd].copy())
+        q_true = d.qpos[arm_q]
+        reading = encoders.read(t_ns, np.concatenate((q_true, d.qvel[arm_qd])))
+        q_m, qd_m = reading[:dof], reading[dof:]
         seen = camera.latest(t_ns)
         estimate = None if seen is None else (int(seen[0]), seen[1][:3], seen[1][3:7])
         if k == 0:
@@ -240,8 +237,7 @@ def run_trial(
         row[1] = phase
         row[2] = gripper
         row[3] = scene.gripper_opening()
-        row[4], row[5] = scene.pad_forces()
-        row[6] = scene.object_contacts_other_than_pads()
+        row[4], row[5], row[6] = scene.object_contacts()
         row[c_q] = q_true
         row[c_ref] = controller.reference[0]
         row[c_torque] = torque
