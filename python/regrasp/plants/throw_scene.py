@@ -161,25 +161,34 @@ class ThrowScene(vx300s.Vx300s):
         d = self.data
         if d.ncon == 0:
             return 0.0, 0.0, 0
-        forces = [0.0, 0.0]
+        left_force = right_force = 0.0
         others = 0
         obj, (left, right) = self._object_geom, self._pad_geoms
         con = d.contact
-        for i, ((g1, g2), row) in enumerate(zip(con.geom.tolist(), con.efc_address.tolist())):
-            if g1 != obj and g2 != obj:
-                continue
-            # The object is one geom of the pair; at most one pad is the other.
-            k = 0 if left in (g1, g2) else 1 if right in (g1, g2) else -1
-            if k < 0:
-                others += 1
+        rows: list[int] | None = None
+        for i, (g1, g2) in enumerate(con.geom.tolist()):
+            if g1 == obj:
+                other = g2
+            elif g2 == obj:
+                other = g1
             else:
-                forces[k] += abs(self._normal_force(i, row))
-        return forces[0], forces[1], others
-
-    def _normal_force(self, contact: int, efc_row: int) -> float:
-        # mj_contactForce's normal component: with elliptic cones the contact's first
-        # constraint row (a copy), 0 for a contact with no constraint.
-        if self._elliptic:
-            return float(self.data.efc_force[efc_row]) if efc_row >= 0 else 0.0
-        mujoco.mj_contactForce(self.model, self.data, contact, self._force)
-        return float(self._force[0])
+                continue
+            if other != left and other != right:
+                others += 1
+                continue
+            # mj_contactForce's normal component: with elliptic cones a copy of the
+            # contact's first constraint row (0 without one); read directly, it saves a
+            # call per contact.
+            if not self._elliptic:
+                mujoco.mj_contactForce(self.model, d, i, self._force)
+                force = float(self._force[0])
+            else:
+                if rows is None:
+                    rows = con.efc_address.tolist()
+                row = rows[i]
+                force = float(d.efc_force[row]) if row >= 0 else 0.0
+            if other == left:
+                left_force += abs(force)
+            else:
+                right_force += abs(force)
+        return left_force, right_force, others

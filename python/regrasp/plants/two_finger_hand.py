@@ -166,6 +166,7 @@ class TwoFingerHandPlant:
             for side in ("left", "right")
         }
         self._force = np.zeros(6)
+        self._elliptic = int(self.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
         # The geom of each finger part -> 0 (left) or 1 (right), for the contact scans.
         self._side_of_geom = {g: i for i, side in enumerate(("left", "right")) for g in self._finger_geoms[side]}
         # The joints' qpos entries are adjacent: one slice reads them without a gather.
@@ -258,14 +259,25 @@ class TwoFingerHandPlant:
         if d.ncon == 0:
             return 0.0, 0.0
         cube, side_of = self._cube_geom, self._side_of_geom
-        for i, (g1, g2) in enumerate(d.contact.geom.tolist()):
+        con = d.contact
+        rows: list[int] | None = None
+        for i, (g1, g2) in enumerate(con.geom.tolist()):
             if g1 == cube:
                 side = side_of.get(g2)
             elif g2 == cube:
                 side = side_of.get(g1)
             else:
                 continue
-            if side is not None:
+            if side is None:
+                continue
+            # mj_contactForce's normal component: with elliptic cones a copy of the
+            # contact's first constraint row (0 without one), read directly.
+            if self._elliptic:
+                if rows is None:
+                    rows = con.efc_address.tolist()
+                row = rows[i]
+                total[side] += float(d.efc_force[row]) if row >= 0 else 0.0
+            else:
                 mujoco.mj_contactForce(self.model, d, i, self._force)
                 total[side] += float(self._force[0])
         return total[0], total[1]

@@ -134,10 +134,10 @@ def run_trial(
         torque = controller.update(t_ns, joints, estimate)
         plant.set_torque(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
+        # (Python floats: numpy converts them into the row faster than its own scalars.)
         x, y, z, yaw = plant.cube_pose()
         theta_unwrapped[0] += (yaw - theta_unwrapped[0] + np.pi) % (2 * np.pi) - np.pi
-        v = plant.cube_velocity()
-        q = plant.joint_positions()
+        v = plant.cube_velocity().tolist()
         left, right = plant.finger_forces_pair()
         rows[k] = (
             (t_ns - grasp_ns) * 1e-9,
@@ -146,9 +146,9 @@ def run_trial(
             z,
             theta_unwrapped[0],
             v[5],
-            float(np.hypot(v[0], v[1])),
-            *q,
-            *torque,
+            float(np.hypot(v[0], v[1])),  # numpy's hypot: math.hypot rounds differently
+            *plant.joint_positions().tolist(),
+            *torque.tolist(),
             controller.phase_index,
             left,
             right,

@@ -190,23 +190,16 @@ def run_trial(
     max_ns = 4_000_000_000
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
     rows = recorder.rows
-    # Raw state per tick, turned into series after the run (the same operations).
-    object_twist = np.empty((recorder.capacity, 6))
-    pinch_rotation = np.empty((recorder.capacity, 9))
+    # Raw state per tick (one copy each), turned into series after the run.
+    raw = _RawState(recorder.capacity, scene)
     fault: list[str] = []
     stop_at = [max_ns]
     hold_ns = int(round(trial.judge.hold_time * 1e9))
     phase_seen = [-1]
     d = scene.data
     arm_q, arm_qd = scene.arm_slices()
-    object_qpos, object_qvel = scene.object_slices()
-    pinch = scene.pinch_site
-    c_q, c_ref, c_torque = (
-        recorder.columns("q_" + JOINTS[0], 6),
-        recorder.columns("q_ref_" + JOINTS[0], 6),
-        recorder.columns("torque_" + JOINTS[0], 6),
-    )
-    c_object, c_pinch = recorder.columns("object_x", 7), recorder.columns("pinch_x", 3)
+    c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
+    raw_qpos, raw_qvel, raw_site_xpos, raw_site_xmat = raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat
 
     def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
@@ -214,8 +207,7 @@ def run_trial(
         camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
     def control(k: int, t_ns: int) -> bool:
-        q_true = d.qpos[arm_q]
-        reading = encoders.read(t_ns, np.concatenate((q_true, d.qvel[arm_qd])))
+        reading = encoders.read(t_ns, np.concatenate((d.qpos[arm_q], d.qvel[arm_qd])))
         q_m, qd_m = reading[:dof], reading[dof:]
         seen = camera.latest(t_ns)
         estimate = None if seen is None else (int(seen[0]), seen[1][:3], seen[1][3:7])
@@ -236,15 +228,13 @@ def run_trial(
         row[0] = t_ns * 1e-9
         row[1] = phase
         row[2] = gripper
-        row[3] = scene.gripper_opening()
         row[4], row[5], row[6] = scene.object_contacts()
-        row[c_q] = q_true
         row[c_ref] = controller.reference[0]
         row[c_torque] = torque
-        row[c_object] = d.qpos[object_qpos]
-        object_twist[k] = d.qvel[object_qvel]
-        row[c_pinch] = d.site_xpos[pinch]
-        pinch_rotation[k] = d.site_xmat[pinch]
+        raw_qpos[k] = d.qpos
+        raw_qvel[k] = d.qvel
+        raw_site_xpos[k] = d.site_xpos
+        raw_site_xmat[k] = d.site_xmat
         if on_tick is not None:
             on_tick(scene, t_ns)
         if phase != phase_seen[0]:
@@ -262,7 +252,7 @@ def run_trial(
     driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
     run = driver.run(control, max_ns)
     n = run.ticks
-    _derive_twist_and_pinch(recorder, object_twist[:n], pinch_rotation[:n])
+    raw.fill(recorder, n)
 
     series: dict[str, np.ndarray] = recorder.series(n)
     diag = controller.diagnostics()
@@ -308,19 +298,44 @@ def run_trial(
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
 
 
-def _derive_twist_and_pinch(recorder: Recorder, twist: np.ndarray, pinch_rotation: np.ndarray) -> None:
-    """Fills the object's velocity (linear, and angular turned from the free joint's body
-    frame into the world) and the pinch site's quaternion from the raw per-tick state, as
-    :meth:`ThrowScene.object_velocity` and :meth:`ThrowScene.pinch_pose` compute them."""
-    rows = recorder.rows
-    c_quat, c_v = recorder.columns("object_qw", 4), recorder.columns("object_vx", 3)
-    c_w, c_pq = recorder.columns("object_wx", 3), recorder.columns("pinch_qw", 4)
-    rotation = np.empty(9)
-    quaternion = np.empty(4)
-    for k in range(len(twist)):
-        row = rows[k]
-        row[c_v] = twist[k, :3]
-        mujoco.mju_quat2Mat(rotation, row[c_quat])
-        row[c_w] = rotation.reshape(3, 3) @ twist[k, 3:]
-        mujoco.mju_mat2Quat(quaternion, pinch_rotation[k])
-        row[c_pq] = quaternion
+class _RawState:
+    """The scene's state at each control tick, copied whole (``qpos``, ``qvel``, the
+    sites' poses), and what the series take from it."""
+
+    def __init__(self, capacity: int, scene: ThrowScene) -> None:
+        model = scene.model
+        self.qpos = np.empty((capacity, model.nq))
+        self.qvel = np.empty((capacity, model.nv))
+        self.site_xpos = np.empty((capacity, model.nsite, 3))
+        self.site_xmat = np.empty((capacity, model.nsite, 9))
+        self._pinch = scene.pinch_site
+        self._arm_q, _ = scene.arm_slices()
+        self._finger = scene.finger_qpos
+        self._object_qpos, self._object_qvel = scene.object_slices()
+
+    def fill(self, recorder: Recorder, n: int) -> None:
+        """The series of ticks ``0..n-1`` from the raw state, as the scene's accessors
+        compute them (:meth:`ThrowScene.gripper_opening`, ``object_pose``,
+        ``object_velocity``, ``pinch_pose``): copies, and per tick the same MuJoCo
+        conversions."""
+        rows = recorder.rows
+        qpos, qvel = self.qpos[:n], self.qvel[:n]
+        rows[:n, recorder.column("finger")] = qpos[:, self._finger]
+        rows[:n, recorder.columns("q_" + JOINTS[0], len(JOINTS))] = qpos[:, self._arm_q]
+        rows[:n, recorder.columns("object_x", 7)] = qpos[:, self._object_qpos]
+        twist = qvel[:, self._object_qvel]
+        rows[:n, recorder.columns("object_vx", 3)] = twist[:, :3]
+        rows[:n, recorder.columns("pinch_x", 3)] = self.site_xpos[:n, self._pinch]
+        # The angular velocity: the free joint's (body frame) turned into the world.
+        object_quat = np.ascontiguousarray(qpos[:, self._object_qpos][:, 3:7])
+        angular = np.ascontiguousarray(twist[:, 3:])
+        pinch_rotation = np.ascontiguousarray(self.site_xmat[:n, self._pinch])
+        rotations = np.empty((n, 9))
+        pinch_quat = np.empty((n, 4))
+        for k in range(n):
+            mujoco.mju_quat2Mat(rotations[k], object_quat[k])
+            mujoco.mju_mat2Quat(pinch_quat[k], pinch_rotation[k])
+        # One stacked matmul: numpy runs each item as the single R @ w the accessor does.
+        world = np.matmul(rotations.reshape(n, 3, 3), angular[:, :, None])[:, :, 0]
+        rows[:n, recorder.columns("object_wx", 3)] = world
+        rows[:n, recorder.columns("pinch_qw", 4)] = pinch_quat
