@@ -101,12 +101,13 @@ class PlanarPoseEstimator:
                 return None
         else:
             x, y, theta = float(truth[0]), float(truth[1]), float(truth[2])
-        noise = self._rng.normal(0.0, 1.0, size=3)
+        # Python floats: the same IEEE arithmetic as numpy's scalars, at less cost.
+        noise = self._rng.normal(0.0, 1.0, size=3).tolist()
         if self.mode == "model":
             x += self.centroid_sigma * noise[0]
             y += self.centroid_sigma * noise[1]
             theta += self.angle_sigma * noise[2]
-        return np.array((float(x), float(y), wrap_quarter(theta)))
+        return np.array((x, y, wrap_quarter(theta)))
 
 
 class SpatialPoseEstimator:
