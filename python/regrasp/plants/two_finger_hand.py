@@ -32,6 +32,7 @@ Contact settings, and why:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -73,6 +74,13 @@ class ContactParameters:
     # Rubber fingertips: a softer, damped contact (MuJoCo averages the two geoms' solref).
     tip_solref: tuple[float, float] = (0.01, 1.0)
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
+
+
+def _yaw(w: Any, qx: Any, qy: Any, qz: Any) -> Any:
+    """The rotation about z of quaternion (w, qx, qy, qz), in (-pi, pi]: floats or arrays,
+    element by element the same operations (numpy's arctan2 either way: its SIMD kernels
+    may differ from libm's in the last bit)."""
+    return np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
 
 
 def _fmt(*values: float) -> str:
@@ -227,10 +235,26 @@ class TwoFingerHandPlant:
     def cube_pose(self) -> tuple[float, float, float, float]:
         """(x, y, z, yaw) of the cube, yaw in (-pi, pi]."""
         x, y, z, w, qx, qy, qz = self.data.qpos[self._cube_qpos : self._cube_qpos + 7].tolist()
-        # Python floats: the same IEEE operations as numpy's scalars, without their cost
-        # (numpy's arctan2 kept: its SIMD kernels may differ from libm's in the last bit).
-        yaw = float(np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz)))
-        return x, y, z, yaw
+        # Python floats: the same IEEE operations as numpy's scalars, without their cost.
+        return x, y, z, float(_yaw(w, qx, qy, qz))
+
+    def cube_poses(self, qpos: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`cube_pose` of each row of recorded ``qpos`` (n, nq): (n, 4) x, y, z, yaw."""
+        c = qpos[:, self._cube_qpos : self._cube_qpos + 7]
+        out = np.empty((len(qpos), 4))
+        out[:, :3] = c[:, :3]
+        out[:, 3] = _yaw(c[:, 3], c[:, 4], c[:, 5], c[:, 6])
+        return out
+
+    def cube_velocities(self, qvel: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`cube_velocity` of each row of recorded ``qvel`` (n, nv): (n, 6)."""
+        twist: npt.NDArray[np.float64] = qvel[:, self._cube_dof : self._cube_dof + 6]
+        return twist
+
+    def joint_positions_of(self, qpos: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`joint_positions` of each row of recorded ``qpos`` (n, nq): (n, 4)."""
+        q: npt.NDArray[np.float64] = qpos[:, self._joint_qpos if self._joint_slice is None else self._joint_slice]
+        return q
 
     def cube_velocity(self) -> npt.NDArray[np.float64]:
         """(vx, vy, vz, wx, wy, wz) of the cube in the world frame."""

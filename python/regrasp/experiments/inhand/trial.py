@@ -114,7 +114,11 @@ def run_trial(
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
     rows = recorder.rows
-    theta_unwrapped = [th0]
+    # The plant's state at each tick, copied whole, becomes the pose series after the run.
+    data = plant.data
+    raw_qpos = np.empty((recorder.capacity, plant.model.nq))
+    raw_qvel = np.empty((recorder.capacity, plant.model.nv))
+    c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
     nan3 = (np.nan, np.nan, np.nan)
 
     def expose(t_ns: int) -> None:
@@ -134,21 +138,13 @@ def run_trial(
         torque = controller.update(t_ns, joints, estimate)
         plant.set_torque(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
-        # (Python floats: numpy converts them into the row faster than its own scalars.)
-        x, y, z, yaw = plant.cube_pose()
-        theta_unwrapped[0] += (yaw - theta_unwrapped[0] + np.pi) % (2 * np.pi) - np.pi
-        v = plant.cube_velocity().tolist()
+        raw_qpos[k] = data.qpos
+        raw_qvel[k] = data.qvel
+        row = rows[k]
+        row[0] = (t_ns - grasp_ns) * 1e-9
+        row[c_torque] = torque
         left, right = plant.finger_forces_pair()
-        rows[k] = (
-            (t_ns - grasp_ns) * 1e-9,
-            x,
-            y,
-            z,
-            theta_unwrapped[0],
-            v[5],
-            float(np.hypot(v[0], v[1])),  # numpy's hypot: math.hypot rounds differently
-            *plant.joint_positions().tolist(),
-            *torque.tolist(),
+        row[c_rest] = (
             controller.phase_index,
             left,
             right,
@@ -168,6 +164,7 @@ def run_trial(
     if renderer is not None:
         renderer.close()
 
+    _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
     series = recorder.series(run.ticks)
     verdict = judge(series, trial)
     diag = controller.diagnostics()
@@ -183,3 +180,21 @@ def run_trial(
     }
     key = {"object": trial.object.name, "setting": trial.setting.name}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+
+
+def _fill_truth(recorder: Recorder, plant: TwoFingerHandPlant, qpos: np.ndarray, qvel: np.ndarray, th0: float) -> None:
+    """The ground-truth series from the recorded state, as the plant's accessors compute
+    them: the cube's pose, its yaw unwrapped from ``th0`` tick by tick (``theta``), its
+    spin rate and speed on the table, and the joint angles."""
+    rows, n = recorder.rows, len(qpos)
+    pose = plant.cube_poses(qpos)
+    rows[:n, recorder.columns("x", 3)] = pose[:, :3]
+    twist = plant.cube_velocities(qvel)
+    rows[:n, recorder.column("omega")] = twist[:, 5]
+    rows[:n, recorder.column("speed")] = np.hypot(twist[:, 0], twist[:, 1])
+    rows[:n, recorder.columns("q_left1", 4)] = plant.joint_positions_of(qpos)
+    theta = th0
+    column = recorder.column("theta")
+    for k, yaw in enumerate(pose[:, 3].tolist()):
+        theta += (yaw - theta + np.pi) % (2 * np.pi) - np.pi
+        rows[k, column] = theta
