@@ -12,8 +12,10 @@ sensors, the Rust controllers through pyo3, recording, judging, writing results.
 target is ``other_over_physics <= 0.5``. Each campaign runs ``--repeats`` times, in
 turns, and the medians are reported (the machine is noisy).
 
-The last line is one JSON object mapping each experiment's registered name to
-``{"physics_s", "other_s", "other_over_physics", "trials"}``.
+The table also gives the part of ``other`` spent in the run store (its rows and series
+files, flushed to disk per trial). The last line is one JSON object mapping each
+experiment's registered name to ``{"physics_s", "other_s", "other_over_physics",
+"trials", "store_s"}`` (medians).
 """
 
 from __future__ import annotations
@@ -133,16 +135,43 @@ def campaigns(n: int) -> list[Campaign]:
     return registered_campaigns(n) if registry.names() else local_campaigns(n)
 
 
-def measure(campaign: Campaign) -> tuple[float, float]:
-    """(wall, physics) seconds of one in-process run of the campaign."""
+@dataclass(frozen=True)
+class Run:
+    """Seconds of one in-process run of a campaign: its wall time, the part inside
+    physics, and the part inside the run store (writing rows and series; part of
+    ``other``)."""
+
+    wall: float
+    physics: float
+    store: float
+
+    @property
+    def other(self) -> float:
+        return self.wall - self.physics
+
+
+def measure(campaign: Campaign) -> Run:
+    """One in-process run of the campaign."""
     with tempfile.TemporaryDirectory() as d:
         store = campaign.open_store(Path(d) / campaign.name)
+        in_store = [0]
+        for name in ("append", "finalize"):
+            setattr(store, name, _timed(getattr(store, name), in_store))
         physics_before = physics_ns()
         start = time.perf_counter_ns()
         run_campaign(campaign.specs, campaign.trial_fn, store, workers=1, progress=False)
         wall = time.perf_counter_ns() - start
         physics = physics_ns() - physics_before
-    return wall * 1e-9, physics * 1e-9
+    return Run(wall * 1e-9, physics * 1e-9, in_store[0] * 1e-9)
+
+
+def _timed(method: Callable[..., None], total: list[int]) -> Callable[..., None]:
+    def timed(*args: Any) -> None:
+        start = time.perf_counter_ns()
+        method(*args)
+        total[0] += time.perf_counter_ns() - start
+
+    return timed
 
 
 def main() -> None:
@@ -155,27 +184,32 @@ def main() -> None:
     for c in chosen:  # warm up: imports, first model compiles
         run_trial = c.trial_fn
         run_trial(c.specs[0].params, c.specs[0].seed)
-    runs: dict[str, list[tuple[float, float]]] = {c.name: [] for c in chosen}
+    runs: dict[str, list[Run]] = {c.name: [] for c in chosen}
     for _ in range(args.repeats):
         for c in chosen:
             runs[c.name].append(measure(c))
     result: dict[str, dict[str, float | int]] = {}
-    print(f"{'experiment':12} {'trials':>6} {'wall s':>8} {'physics s':>10} {'other s':>8} {'other/physics':>14}")
+    print(
+        f"{'experiment':12} {'trials':>6} {'wall s':>8} {'physics s':>10} {'other s':>8} {'of it store s':>14} "
+        f"{'other/physics':>14}"
+    )
     for c in chosen:
-        walls = [w for w, _ in runs[c.name]]
-        physics = statistics.median(p for _, p in runs[c.name])
-        ratio = statistics.median((w - p) / p for w, p in runs[c.name])
-        other = statistics.median(w - p for w, p in runs[c.name])
+        rs = runs[c.name]
+        physics = statistics.median(r.physics for r in rs)
+        other = statistics.median(r.other for r in rs)
+        ratio = statistics.median(r.other / r.physics for r in rs)
+        store = statistics.median(r.store for r in rs)
         result[c.name] = {
             "physics_s": round(physics, 4),
             "other_s": round(other, 4),
             "other_over_physics": round(ratio, 3),
             "trials": len(c.specs),
+            "store_s": round(store, 4),
         }
-        ratios = ", ".join(f"{(w - p) / p:.3f}" for w, p in runs[c.name])
+        ratios = ", ".join(f"{r.other / r.physics:.3f}" for r in rs)
         print(
-            f"{c.name:12} {len(c.specs):6d} {statistics.median(walls):8.3f} {physics:10.3f} {other:8.3f} "
-            f"{ratio:14.3f}   (runs: {ratios})"
+            f"{c.name:12} {len(c.specs):6d} {statistics.median(r.wall for r in rs):8.3f} {physics:10.3f} "
+            f"{other:8.3f} {store:14.3f} {ratio:14.3f}   (runs: {ratios})"
         )
     print(json.dumps(result))
 
