@@ -1,4 +1,5 @@
-"""The MuJoCo plant of seed 000 against the rolling-contact kinematics it should obey."""
+"""The in-hand regrasping plant ("Dynamic In-Hand Regrasping Using a High-Speed Robot
+Hand and High-Speed Vision") against the rolling-contact kinematics it should obey."""
 
 from __future__ import annotations
 
@@ -6,15 +7,16 @@ import numpy as np
 import pytest
 
 from regrasp.experiments.inhand import InHandExperiment, run_trial
-from regrasp.experiments.inhand.config import PAPER_OBJECTS, PAPER_SETTINGS
+from regrasp.experiments.inhand.config import PAPER_OBJECTS, PAPER_SETTINGS, ObjectSpec, SettingSpec
 from regrasp.kinematics import PlanarFinger
+from regrasp.plants.two_finger_hand import TwoFingerHandPlant
 
 ROTATING = 1
 
 
 @pytest.mark.parametrize("obj", PAPER_OBJECTS, ids=lambda o: o.name)
 @pytest.mark.parametrize("setting", PAPER_SETTINGS, ids=lambda s: s.name)
-def test_eq13_turns_the_cube_in_place(obj, setting) -> None:
+def test_eq13_turns_the_cube_in_place(obj: ObjectSpec, setting: SettingSpec) -> None:
     """While rotating, the cube turns at about the commanded omega and its CoG stays put:
     eq. 13 (no translation) holds in the physics, not only on paper."""
     e = InHandExperiment()
@@ -29,7 +31,7 @@ def test_eq13_turns_the_cube_in_place(obj, setting) -> None:
 
 @pytest.mark.parametrize("obj", PAPER_OBJECTS[:2], ids=lambda o: o.name)
 @pytest.mark.parametrize("setting", (PAPER_SETTINGS[0], PAPER_SETTINGS[3]), ids=lambda s: s.name)
-def test_fingertips_roll_on_the_cube(obj, setting) -> None:
+def test_fingertips_roll_on_the_cube(obj: ObjectSpec, setting: SettingSpec) -> None:
     """Rolling without slip: the contact point moves along the cube's face by -r times the
     change of theta_F (equal arc lengths on tip and face), measured from MuJoCo's own
     contact points. (The heavy cube C slips partly under this grip while it spins up: its
@@ -39,7 +41,7 @@ def test_fingertips_roll_on_the_cube(obj, setting) -> None:
     fingers = {side: PlanarFinger.paper(side) for side in ("left", "right")}
     samples: dict[str, list[tuple[int, float, float]]] = {"left": [], "right": []}
 
-    def record(plant, t_ns: int) -> None:
+    def record(plant: TwoFingerHandPlant, t_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
         q = plant.joint_positions()
         points = plant.tip_contact_points()

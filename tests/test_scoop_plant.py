@@ -25,7 +25,7 @@ def digit(name: str) -> _native.FiveBarDigit:
 
 
 def random_motor_angles(n: int) -> np.ndarray:
-    out = []
+    out: list[np.ndarray] = []
     while len(out) < n:
         q = RNG.uniform(0.5, 2.6, 4)
         if all(0.4 < abs(q[2 * k + 1] - q[2 * k]) < 2.7 for k in (0, 1)):
@@ -202,7 +202,7 @@ def test_contacts_by_force_agree_with_mj_contact_force() -> None:
                 expected.add(frozenset((names[a], names[b])))
         seen.append((self.contacts(), expected))
 
-    ScoopGripperPlant.step = step  # type: ignore[method-assign]
+    ScoopGripperPlant.step = step  # type: ignore[method-assign, assignment]
     try:
         run_trial(ScoopConfig(alpha_deg=40.0), 0)
     finally:

@@ -66,7 +66,8 @@ class ForceSensor:
         )
 
     @property
-    def resolution(self) -> float:
+    def resolution(self) -> float | Array:
+        """One count of the converter (N)."""
         return self._converter.resolution
 
     def read(self, t_ns: int, true_forces: Array) -> Array:

@@ -24,9 +24,7 @@ def wrap_quarter(angle: float) -> float:
 class ImageMoments:
     """Renders a plant's top camera and measures the blue cube by image moments."""
 
-    def __init__(
-        self, model: Any, data: Any, *, camera: str = "top", width: int = 528, height: int = 490
-    ) -> None:
+    def __init__(self, model: Any, data: Any, *, camera: str = "top", width: int = 528, height: int = 490) -> None:
         import mujoco
 
         self._mujoco = mujoco
