@@ -18,7 +18,9 @@ estimates only.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -70,6 +72,12 @@ def build_model(body: ObjectBody) -> mujoco.MjModel:
     return spec.compile()
 
 
+@lru_cache(maxsize=8)
+def _compiled(body: ObjectBody) -> mujoco.MjModel:
+    # Compiled once per object in a process; each scene gets its own copy.
+    return build_model(body)
+
+
 def _quat(rotation: Array) -> Array:
     q = np.empty(4)
     mujoco.mju_mat2Quat(q, np.asarray(rotation, dtype=float).reshape(9))
@@ -80,7 +88,7 @@ class ThrowScene(vx300s.Vx300s):
     """The arm and the object, in one MuJoCo model."""
 
     def __init__(self, body: ObjectBody) -> None:
-        super().__init__(build_model(body))
+        super().__init__(copy.copy(_compiled(body)))
         self.body = body
         joint = self.model.joint("object")
         self._object_qpos = int(joint.qposadr[0])

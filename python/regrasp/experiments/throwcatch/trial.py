@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -82,17 +83,24 @@ def controller_model(trial: ThrowCatchTrial) -> SerialChain:
     parameters (identified or prior), or the plant's own (``true``; ``true_discrete`` adds
     MuJoCo's implicit damping, timestep x damping, to each joint's armature: the inertia
     the 1 ms integrator effectively has)."""
-    plant = vx300s.Vx300s()
-    chain = plant.chain()
+    chain, timestep = _true_arm()
     if trial.model_parameters is not None:
         return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
     if trial.controller.model == "true":
         return chain
     if trial.controller.model == "true_discrete":
         p = chain.parameters.reshape(chain.dof, 13).copy()
-        p[:, 10] += plant.timestep * p[:, 11]
+        p[:, 10] += timestep * p[:, 11]
         return chain.with_parameters(p.ravel())
     raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
+
+
+@lru_cache(maxsize=1)
+def _true_arm() -> tuple[SerialChain, float]:
+    """The plant's own arm chain and physics timestep (read once per process; a chain is
+    immutable)."""
+    plant = vx300s.Vx300s()
+    return plant.chain(), plant.timestep
 
 
 def initial_grasp(trial: ThrowCatchTrial, rng: np.random.Generator) -> tuple[float, float, float]:
