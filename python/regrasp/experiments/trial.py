@@ -2,7 +2,8 @@
 
 A trial is a pure function of (config, seed): ``run_trial(config, seed) -> TrialResult``.
 All randomness inside a trial comes from :func:`trial_rngs`, so that the same seed gives
-bit-identical results whatever process or worker runs it.
+bit-identical results whatever process or worker runs it. Every trial runs its plant,
+sensors and controller on the one lockstep driver, :mod:`regrasp.experiments.lockstep`.
 """
 
 from __future__ import annotations
