@@ -267,6 +267,10 @@ class ScoopGripperPlant:
             name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")
         }
         self._body_of_geom = {gid: name.split("_")[0] for name, gid in self._geom.items()}
+        # The body pair of every pair of named geoms, built once for the contact scans.
+        self._pair_of_geoms = {
+            (a, b): frozenset((na, nb)) for a, na in self._body_of_geom.items() for b, nb in self._body_of_geom.items()
+        }
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}
         self._slide_ctrl = m.actuator("slide").id
@@ -377,7 +381,8 @@ class ScoopGripperPlant:
         return float(self.data.time)
 
     def motor_angles(self) -> Array:
-        return np.array(self.data.qpos[self._motor_qpos], dtype=float)
+        angles: Array = self.data.qpos[self._motor_qpos]  # a gather: already a copy
+        return angles
 
     def motor_velocities(self) -> Array:
         return np.array(self.data.qvel[self._motor_dof], dtype=float)
@@ -386,10 +391,12 @@ class ScoopGripperPlant:
         return float(self.data.qpos[self._slide_qpos])
 
     def card_position(self) -> Array:
-        return np.array(self.data.xpos[self._card_body], dtype=float)
+        position: Array = self.data.xpos[self._card_body].copy()
+        return position
 
     def card_rotation(self) -> Array:
-        return np.array(self.data.xmat[self._card_body], dtype=float).reshape(3, 3)
+        rotation: Array = self.data.xmat[self._card_body].reshape(3, 3).copy()
+        return rotation
 
     def card_velocity(self) -> tuple[Array, Array]:
         """(linear velocity of the card's centre, angular velocity), world frame."""
@@ -398,7 +405,8 @@ class ScoopGripperPlant:
         return v[3:].copy(), v[:3].copy()
 
     def tip_position(self, digit: str) -> Array:
-        return np.array(self.data.site_xpos[self._site[digit]], dtype=float)
+        position: Array = self.data.site_xpos[self._site[digit]].copy()
+        return position
 
     def tip_velocity(self, digit: str) -> Array:
         v = np.zeros(6)
@@ -434,13 +442,11 @@ class ScoopGripperPlant:
         if d.ncon == 0:
             return out
         con = d.contact
-        efc_force, body_of = d.efc_force, self._body_of_geom
+        efc_force, pair_of = d.efc_force, self._pair_of_geoms
         for (a, b), row in zip(con.geom.tolist(), con.efc_address.tolist()):
-            force = float(efc_force[row]) if row >= 0 else 0.0
-            if force > min_force:
-                na, nb = body_of.get(a), body_of.get(b)
-                if na is not None and nb is not None:
-                    out.add(frozenset((na, nb)))
+            pair = pair_of.get((a, b))
+            if pair is not None and (float(efc_force[row]) if row >= 0 else 0.0) > min_force:
+                out.add(pair)
         return out
 
     def contact_force(self, a: str, b: str) -> float:

@@ -180,9 +180,10 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         reading = encoders.read(t_ns, plant.motor_angles())
         torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
         held[:] = torque, arm_z, arm_v, phase
+        # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()
-        thumb = plant.tip_position("thumb")
-        rows[k] = (t_ns * 1e-9, PHASES.index(phase), card_x, card_z, thumb[0], thumb[2], *torque, arm_z, arm_v)
+        thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
+        rows[k] = (t_ns * 1e-9, PHASES.index(phase), card_x, card_z, thumb_x, thumb_z, *torque.tolist(), arm_z, arm_v)
         return phase in ("done", "missed") or k + 1 >= n_max
 
     run = Lockstep(advance, control_period_ns=period_ns).run(control, n_max * period_ns)
