@@ -101,8 +101,9 @@ class PlanarPoseEstimator:
                 return None
         else:
             x, y, theta = float(truth[0]), float(truth[1]), float(truth[2])
-        # Python floats: the same IEEE arithmetic as numpy's scalars, at less cost.
-        noise = self._rng.normal(0.0, 1.0, size=3).tolist()
+        # Python floats: the same IEEE arithmetic as numpy's scalars, at less cost; the
+        # standard normal is normal(0, 1) deviate for deviate, without its loc and scale.
+        noise = self._rng.standard_normal(3).tolist()
         if self.mode == "model":
             x += self.centroid_sigma * noise[0]
             y += self.centroid_sigma * noise[1]
@@ -142,7 +143,7 @@ class SpatialPoseEstimator:
         self._rng = rng if rng is not None else np.random.default_rng(0)
 
     def estimate(self, truth: Array, twist: Array | None = None) -> Array | None:
-        noise = self._rng.normal(0.0, 1.0, size=6)
+        noise = self._rng.standard_normal(6)  # normal(0, 1), deviate for deviate
         velocity = np.zeros(3) if twist is None else twist[:3]
         angular_velocity = np.zeros(3) if twist is None else twist[3:6]
         smear = float(np.linalg.norm(velocity)) * self.exposure
