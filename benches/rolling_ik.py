@@ -1,5 +1,6 @@
 """Times `PlanarFinger.rolling_ik` from Python against a plain numpy implementation of
-seed 000's eqs. 4-13 and against a no-op pyo3 call, interleaved in one run.
+the in-hand regrasping paper's eqs. 4-13 ("Dynamic In-Hand Regrasping Using a High-Speed
+Robot Hand and High-Speed Vision") and against a no-op pyo3 call, interleaved in one run.
 
     python benches/rolling_ik.py
 

@@ -1,7 +1,8 @@
 """Identification of the arm's dynamic parameters from excitation data, as on a real robot.
 
-The controller's model of the arm (H̃, C̃, g̃ of seed 001, eq. 2) is not the simulator's:
-it is fitted, by least squares, to what the robot measures while it tracks an exciting
+The controller's model of the arm (H̃, C̃, g̃ of "Dynamic Regrasping with Asynchronous
+Vision Feedback using a Minimalist Robotic System", eq. 2) is not the simulator's: it is
+fitted, by least squares, to what the robot measures while it tracks an exciting
 trajectory:
 
 1. :func:`excitation_trajectory`: a sum of sines per joint (Swevers et al. 1997), within

@@ -1,5 +1,6 @@
-"""The plant of seed 004: a direct-drive two-digit gripper on a vertical slide, and a thin
-card on a hard table that can be tilted by beta.
+"""The plant of the scooping paper ("High-Speed Scooping through Dynamic Manipulation:
+Model and Practice", Cha, Lee, Seo): a direct-drive two-digit gripper on a vertical
+slide, and a thin card on a hard table that can be tilted by beta.
 
 Gripper. Each digit is a coaxial five-bar linkage: two motors on one axis drive two
 proximal links, two distal links close the loop at the distal joint (an MuJoCo

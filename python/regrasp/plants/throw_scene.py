@@ -1,5 +1,6 @@
-"""The ViperX 300 with a free object between its jaws: the plant of seed 001's throw and
-catch.
+"""The ViperX 300 with a free object between its jaws: the plant of the throw and catch
+("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic
+System").
 
 The scene is the arm of :mod:`regrasp.plants.vx300s` (its MJCF, unchanged) with one more
 body: a box with a free joint, written with MjSpec. Its contact settings, and why:

@@ -1,5 +1,6 @@
-"""MuJoCo plant of seed 000 (section 4.1): two planar 2-DoF fingers with hemispherical
-tips and a cube on a low-friction table.
+"""MuJoCo plant of the in-hand regrasping paper ("Dynamic In-Hand Regrasping Using a
+High-Speed Robot Hand and High-Speed Vision", section 4.1): two planar 2-DoF fingers
+with hemispherical tips and a cube on a low-friction table.
 
 Frame R of the paper is the world frame, z up: x away from the palm, y across it, the
 table at z = 0. Each joint turns about -z, so a positive angle turns a link clockwise as
@@ -47,7 +48,7 @@ TIPS = ("left_tip", "right_tip")
 
 @dataclass(frozen=True)
 class HandParameters:
-    """The hand and its drive: geometry of seed 000, masses and limits chosen here."""
+    """The hand and its drive: geometry of the in-hand regrasping paper, masses and limits chosen here."""
 
     l1: float = 0.0635
     l2: float = 0.0365

@@ -1,5 +1,6 @@
-"""The typed face of seed 001's planner and controller (Algorithm 1 and the phase
-machine live in Rust, ``regrasp_control::throwcatch``).
+"""The typed face of the throw-and-catch planner and controller ("Dynamic Regrasping
+with Asynchronous Vision Feedback using a Minimalist Robotic System"; Algorithm 1 and
+the phase machine live in Rust, ``regrasp_control::throwcatch``).
 
 * :class:`ThrowCatchController`: observe, plan, throw, catch, hold; ``update`` once per
   control tick with encoder readings and the newest camera estimate.

@@ -1,4 +1,5 @@
-"""Asynchronous vision feedback between throws (seed 001, section III-C).
+"""Asynchronous vision feedback between throws ("Dynamic Regrasping with Asynchronous
+Vision Feedback using a Minimalist Robotic System", section III-C).
 
 The controller measures, per throw, the object's start pose (the mean of a few frames
 while it rests in the gripper) and its apex pose (the frame exposed nearest the planned
