@@ -1,5 +1,6 @@
-"""The plant of seed 004: a direct-drive two-digit gripper on a vertical slide, and a thin
-card on a hard table that can be tilted by beta.
+"""The plant of the scooping paper ("High-Speed Scooping through Dynamic Manipulation:
+Model and Practice", Cha, Lee, Seo): a direct-drive two-digit gripper on a vertical
+slide, and a thin card on a hard table that can be tilted by beta.
 
 Gripper. Each digit is a coaxial five-bar linkage: two motors on one axis drive two
 proximal links, two distal links close the loop at the distal joint (an MuJoCo
@@ -47,9 +48,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-import mujoco  # type: ignore[import-untyped]
+import mujoco
 import numpy as np
 import numpy.typing as npt
+
+from regrasp.plants import physics
 
 __all__ = ["CardPose", "Friction", "ScoopGripperModel", "ScoopGripperPlant", "DIGITS", "MOTORS"]
 
@@ -265,12 +268,20 @@ class ScoopGripperPlant:
             name: m.geom(name).id for name in ("card", "table", "thumb_tip", "finger_tip", "thumb_face", "finger_face")
         }
         self._body_of_geom = {gid: name.split("_")[0] for name, gid in self._geom.items()}
+        # The body pair of every pair of named geoms, built once for the contact scans.
+        self._pair_of_geoms = {
+            (a, b): frozenset((na, nb)) for a, na in self._body_of_geom.items() for b, nb in self._body_of_geom.items()
+        }
         self._site = {name: m.site(f"{name}_tip").id for name in DIGITS}
         self._pair = {m.pair(i).name: i for i in range(m.npair)}
         self._slide_ctrl = m.actuator("slide").id
         # The slide's servo carries the carriage and the digits: weight feedforward.
         self._carried_weight = float(m.body_subtreemass[self._carriage_body] * -m.opt.gravity[2])
         self._table_rot = _rot_x(self.params.table_tilt)
+        p = self.params
+        half = np.array([p.card_width, p.card_length, p.card_thickness]) / 2
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+        self._corner_offsets = signs * half  # the card's corners in its own frame
 
     # --- state -----------------------------------------------------------------
     def set_motor_angles(self, q: Array) -> None:
@@ -363,7 +374,7 @@ class ScoopGripperPlant:
         d.ctrl[self._slide_ctrl] = (
             arm_position + (p.slide_damping * arm_velocity + self._carried_weight) / p.slide_stiffness
         )
-        mujoco.mj_step(self.model, d, nstep=nstep)
+        physics.step(self.model, d, nstep)
 
     # --- ground truth --------------------------------------------------------------
     @property
@@ -371,7 +382,8 @@ class ScoopGripperPlant:
         return float(self.data.time)
 
     def motor_angles(self) -> Array:
-        return np.array(self.data.qpos[self._motor_qpos], dtype=float)
+        angles: Array = self.data.qpos[self._motor_qpos]  # a gather: already a copy
+        return angles
 
     def motor_velocities(self) -> Array:
         return np.array(self.data.qvel[self._motor_dof], dtype=float)
@@ -380,10 +392,12 @@ class ScoopGripperPlant:
         return float(self.data.qpos[self._slide_qpos])
 
     def card_position(self) -> Array:
-        return np.array(self.data.xpos[self._card_body], dtype=float)
+        position: Array = self.data.xpos[self._card_body].copy()
+        return position
 
     def card_rotation(self) -> Array:
-        return np.array(self.data.xmat[self._card_body], dtype=float).reshape(3, 3)
+        rotation: Array = self.data.xmat[self._card_body].reshape(3, 3).copy()
+        return rotation
 
     def card_velocity(self) -> tuple[Array, Array]:
         """(linear velocity of the card's centre, angular velocity), world frame."""
@@ -392,7 +406,8 @@ class ScoopGripperPlant:
         return v[3:].copy(), v[:3].copy()
 
     def tip_position(self, digit: str) -> Array:
-        return np.array(self.data.site_xpos[self._site[digit]], dtype=float)
+        position: Array = self.data.site_xpos[self._site[digit]].copy()
+        return position
 
     def tip_velocity(self, digit: str) -> Array:
         v = np.zeros(6)
@@ -401,10 +416,7 @@ class ScoopGripperPlant:
 
     def card_corners(self) -> Array:
         """The card's eight corners (8, 3), world frame."""
-        p = self.params
-        half = np.array([p.card_width, p.card_length, p.card_thickness]) / 2
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-        return self.card_position() + (signs * half) @ self.card_rotation().T
+        return self.card_position() + self._corner_offsets @ self.card_rotation().T
 
     def height_above_table(self, points: Array) -> Array:
         """Signed distance of world `points` (n, 3) from the table plane."""
@@ -426,20 +438,16 @@ class ScoopGripperPlant:
         link that carries it count as the digit. Judged by force, not by the contact's
         distance, which speculative contacts report as a synthetic value. (With elliptic
         cones a contact's first constraint row is its normal force.)"""
-        n = self.data.ncon
-        if n == 0:
-            return set()
-        con = self.data.contact
-        geoms = np.asarray(con.geom[:n])
-        rows = np.asarray(con.efc_address[:n])
-        active = rows >= 0
-        force = np.where(active, self.data.efc_force[np.where(active, rows, 0)], 0.0)
-        pressing = force > min_force
         out: set[frozenset[str]] = set()
-        for a, b in geoms[pressing]:
-            na, nb = self._body_of_geom.get(int(a)), self._body_of_geom.get(int(b))
-            if na is not None and nb is not None:
-                out.add(frozenset((na, nb)))
+        d = self.data
+        if d.ncon == 0:
+            return out
+        con = d.contact
+        efc_force, pair_of = d.efc_force, self._pair_of_geoms
+        for (a, b), row in zip(con.geom.tolist(), con.efc_address.tolist()):
+            pair = pair_of.get((a, b))
+            if pair is not None and (float(efc_force[row]) if row >= 0 else 0.0) > min_force:
+                out.add(pair)
         return out
 
     def contact_force(self, a: str, b: str) -> float:

@@ -1,5 +1,6 @@
-"""The ViperX 300 with a free object between its jaws: the plant of seed 001's throw and
-catch.
+"""The ViperX 300 with a free object between its jaws: the plant of the throw and catch
+("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic
+System").
 
 The scene is the arm of :mod:`regrasp.plants.vx300s` (its MJCF, unchanged) with one more
 body: a box with a free joint, written with MjSpec. Its contact settings, and why:
@@ -18,7 +19,9 @@ estimates only.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -70,6 +73,12 @@ def build_model(body: ObjectBody) -> mujoco.MjModel:
     return spec.compile()
 
 
+@lru_cache(maxsize=8)
+def _compiled(body: ObjectBody) -> mujoco.MjModel:
+    # Compiled once per object in a process; each scene gets its own copy.
+    return build_model(body)
+
+
 def _quat(rotation: Array) -> Array:
     q = np.empty(4)
     mujoco.mju_mat2Quat(q, np.asarray(rotation, dtype=float).reshape(9))
@@ -80,14 +89,16 @@ class ThrowScene(vx300s.Vx300s):
     """The arm and the object, in one MuJoCo model."""
 
     def __init__(self, body: ObjectBody) -> None:
-        super().__init__(build_model(body))
+        super().__init__(copy.copy(_compiled(body)))
         self.body = body
         joint = self.model.joint("object")
         self._object_qpos = int(joint.qposadr[0])
         self._object_dof = int(joint.dofadr[0])
         self._object_geom = self.model.geom("object").id
         self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
-        self._pinch = self.model.site("pinch").id
+        self._pinch = int(self.model.site("pinch").id)
+        self._force = np.empty(6)
+        self._elliptic = int(self.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
         # pad's inner face is at finger - (|pad y offset| + half thickness).
@@ -130,32 +141,63 @@ class ThrowScene(vx300s.Vx300s):
         mujoco.mju_quat2Mat(rotation, self.data.qpos[self._object_qpos + 3 : self._object_qpos + 7])
         return qv[:3].copy(), rotation.reshape(3, 3) @ qv[3:]
 
+    @property
+    def pinch_site(self) -> int:
+        """The pinch site's id (``data.site_xpos[pinch_site]``)."""
+        return self._pinch
+
+    def object_slices(self) -> tuple[slice, slice]:
+        """Where the object's free joint is in ``data.qpos`` (position, quaternion) and
+        ``data.qvel`` (linear velocity, world; angular velocity, body frame)."""
+        return slice(self._object_qpos, self._object_qpos + 7), slice(self._object_dof, self._object_dof + 6)
+
     def pinch_pose(self) -> tuple[Array, Array]:
         """Ground truth: the pinch site's position and rotation matrix, world."""
         return self.data.site_xpos[self._pinch].copy(), self.data.site_xmat[self._pinch].reshape(3, 3).copy()
 
     def pad_forces(self) -> tuple[float, float]:
         """Ground truth: normal force (N) of the left and the right pad on the object."""
-        forces = [0.0, 0.0]
-        f = np.empty(6)
-        d = self.data
-        for i in range(d.ncon):
-            c = d.contact[i]
-            pair = {int(c.geom1), int(c.geom2)}
-            if self._object_geom not in pair:
-                continue
-            for k, pad in enumerate(self._pad_geoms):
-                if pad in pair:
-                    mujoco.mj_contactForce(self.model, d, i, f)
-                    forces[k] += abs(float(f[0]))
-        return forces[0], forces[1]
+        left, right, _ = self.object_contacts()
+        return left, right
 
     def object_contacts_other_than_pads(self) -> int:
         """How many contacts the object has with anything but the pads (floor, arm)."""
-        n = 0
-        for i in range(self.data.ncon):
-            c = self.data.contact[i]
-            pair = {int(c.geom1), int(c.geom2)}
-            if self._object_geom in pair and not pair & set(self._pad_geoms):
-                n += 1
-        return n
+        return self.object_contacts()[2]
+
+    def object_contacts(self) -> tuple[float, float, int]:
+        """Ground truth in one scan of the contacts: :meth:`pad_forces` (each pad's sum
+        in contact order) and :meth:`object_contacts_other_than_pads`."""
+        d = self.data
+        if d.ncon == 0:
+            return 0.0, 0.0, 0
+        left_force = right_force = 0.0
+        others = 0
+        obj, (left, right) = self._object_geom, self._pad_geoms
+        con = d.contact
+        rows: list[int] | None = None
+        for i, (g1, g2) in enumerate(con.geom.tolist()):
+            if g1 == obj:
+                other = g2
+            elif g2 == obj:
+                other = g1
+            else:
+                continue
+            if other != left and other != right:
+                others += 1
+                continue
+            # mj_contactForce's normal component: with elliptic cones a copy of the
+            # contact's first constraint row (0 without one); read directly, it saves a
+            # call per contact.
+            if not self._elliptic:
+                mujoco.mj_contactForce(self.model, d, i, self._force)
+                force = float(self._force[0])
+            else:
+                if rows is None:
+                    rows = con.efc_address.tolist()
+                row = rows[i]
+                force = float(d.efc_force[row]) if row >= 0 else 0.0
+            if other == left:
+                left_force += abs(force)
+            else:
+                right_force += abs(force)
+        return left_force, right_force, others

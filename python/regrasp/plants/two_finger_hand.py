@@ -1,5 +1,6 @@
-"""MuJoCo plant of seed 000 (section 4.1): two planar 2-DoF fingers with hemispherical
-tips and a cube on a low-friction table.
+"""MuJoCo plant of the in-hand regrasping paper ("Dynamic In-Hand Regrasping Using a
+High-Speed Robot Hand and High-Speed Vision", section 4.1): two planar 2-DoF fingers
+with hemispherical tips and a cube on a low-friction table.
 
 Frame R of the paper is the world frame, z up: x away from the palm, y across it, the
 table at z = 0. Each joint turns about -z, so a positive angle turns a link clockwise as
@@ -32,12 +33,14 @@ Contact settings, and why:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from regrasp.kinematics import PlanarFinger
+from regrasp.plants import physics
 
 JOINTS = ("left_theta1", "left_theta2", "right_theta1", "right_theta2")
 TIPS = ("left_tip", "right_tip")
@@ -45,7 +48,7 @@ TIPS = ("left_tip", "right_tip")
 
 @dataclass(frozen=True)
 class HandParameters:
-    """The hand and its drive: geometry of seed 000, masses and limits chosen here."""
+    """The hand and its drive: geometry of the in-hand regrasping paper, masses and limits chosen here."""
 
     l1: float = 0.0635
     l2: float = 0.0365
@@ -72,6 +75,13 @@ class ContactParameters:
     # Rubber fingertips: a softer, damped contact (MuJoCo averages the two geoms' solref).
     tip_solref: tuple[float, float] = (0.01, 1.0)
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
+
+
+def _yaw(w: Any, qx: Any, qy: Any, qz: Any) -> Any:
+    """The rotation about z of quaternion (w, qx, qy, qz), in (-pi, pi]: floats or arrays,
+    element by element the same operations (numpy's arctan2 either way: its SIMD kernels
+    may differ from libm's in the last bit)."""
+    return np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
 
 
 def _fmt(*values: float) -> str:
@@ -165,6 +175,13 @@ class TwoFingerHandPlant:
             for side in ("left", "right")
         }
         self._force = np.zeros(6)
+        self._elliptic = int(self.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
+        # The geom of each finger part -> 0 (left) or 1 (right), for the contact scans.
+        self._side_of_geom = {g: i for i, side in enumerate(("left", "right")) for g in self._finger_geoms[side]}
+        # The joints' qpos entries are adjacent: one slice reads them without a gather.
+        first = int(self._joint_qpos[0])
+        contiguous = np.array_equal(self._joint_qpos, np.arange(first, first + len(JOINTS)))
+        self._joint_slice = slice(first, first + len(JOINTS)) if contiguous else None
 
     # ----- state -----------------------------------------------------------------
     def place(
@@ -203,20 +220,42 @@ class TwoFingerHandPlant:
         """Steps the physics by as many whole timesteps as fit before ``t_ns``."""
         steps = (t_ns - self.t_ns) // self.timestep_ns
         if steps > 0:
-            mujoco.mj_step(self.model, self.data, nstep=steps)
+            physics.step(self.model, self.data, steps)
             self.t_ns += steps * self.timestep_ns
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
-        return self.data.qpos[self._joint_qpos].copy()
+        q: npt.NDArray[np.float64] = self.data.qpos[
+            self._joint_qpos if self._joint_slice is None else self._joint_slice
+        ].copy()
+        return q
 
     def joint_velocities(self) -> npt.NDArray[np.float64]:
-        return self.data.qvel[self._joint_dof].copy()
+        qd: npt.NDArray[np.float64] = self.data.qvel[self._joint_dof].copy()
+        return qd
 
     def cube_pose(self) -> tuple[float, float, float, float]:
         """(x, y, z, yaw) of the cube, yaw in (-pi, pi]."""
-        x, y, z, w, qx, qy, qz = self.data.qpos[self._cube_qpos : self._cube_qpos + 7]
-        yaw = np.arctan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-        return float(x), float(y), float(z), float(yaw)
+        x, y, z, w, qx, qy, qz = self.data.qpos[self._cube_qpos : self._cube_qpos + 7].tolist()
+        # Python floats: the same IEEE operations as numpy's scalars, without their cost.
+        return x, y, z, float(_yaw(w, qx, qy, qz))
+
+    def cube_poses(self, qpos: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`cube_pose` of each row of recorded ``qpos`` (n, nq): (n, 4) x, y, z, yaw."""
+        c = qpos[:, self._cube_qpos : self._cube_qpos + 7]
+        out = np.empty((len(qpos), 4))
+        out[:, :3] = c[:, :3]
+        out[:, 3] = _yaw(c[:, 3], c[:, 4], c[:, 5], c[:, 6])
+        return out
+
+    def cube_velocities(self, qvel: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`cube_velocity` of each row of recorded ``qvel`` (n, nv): (n, 6)."""
+        twist: npt.NDArray[np.float64] = qvel[:, self._cube_dof : self._cube_dof + 6]
+        return twist
+
+    def joint_positions_of(self, qpos: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """:meth:`joint_positions` of each row of recorded ``qpos`` (n, nq): (n, 4)."""
+        q: npt.NDArray[np.float64] = qpos[:, self._joint_qpos if self._joint_slice is None else self._joint_slice]
+        return q
 
     def cube_velocity(self) -> npt.NDArray[np.float64]:
         """(vx, vy, vz, wx, wy, wz) of the cube in the world frame."""
@@ -235,15 +274,35 @@ class TwoFingerHandPlant:
 
     def finger_forces(self) -> dict[str, float]:
         """Total normal force (N) each finger exerts on the cube now."""
-        total = {"left": 0.0, "right": 0.0}
-        for i in range(self.data.ncon):
-            con = self.data.contact[i]
-            pair = {con.geom1, con.geom2}
-            if self._cube_geom not in pair:
+        left, right = self.finger_forces_pair()
+        return {"left": left, "right": right}
+
+    def finger_forces_pair(self) -> tuple[float, float]:
+        """(left, right): :meth:`finger_forces` as a pair, summed in contact order."""
+        total = [0.0, 0.0]
+        d = self.data
+        if d.ncon == 0:
+            return 0.0, 0.0
+        cube, side_of = self._cube_geom, self._side_of_geom
+        con = d.contact
+        rows: list[int] | None = None
+        for i, (g1, g2) in enumerate(con.geom.tolist()):
+            if g1 == cube:
+                side = side_of.get(g2)
+            elif g2 == cube:
+                side = side_of.get(g1)
+            else:
                 continue
-            other = (pair - {self._cube_geom}).pop() if len(pair) == 2 else None
-            for side, geoms in self._finger_geoms.items():
-                if other in geoms:
-                    mujoco.mj_contactForce(self.model, self.data, i, self._force)
-                    total[side] += float(self._force[0])
-        return total
+            if side is None:
+                continue
+            # mj_contactForce's normal component: with elliptic cones a copy of the
+            # contact's first constraint row (0 without one), read directly.
+            if self._elliptic:
+                if rows is None:
+                    rows = con.efc_address.tolist()
+                row = rows[i]
+                total[side] += float(d.efc_force[row]) if row >= 0 else 0.0
+            else:
+                mujoco.mj_contactForce(self.model, d, i, self._force)
+                total[side] += float(self._force[0])
+        return total[0], total[1]

@@ -1,6 +1,6 @@
-"""One in-hand regrasp trial (seed 000) in MuJoCo, run by the rtloop scheduler.
-
-The loop runs two tasks on a simulated clock in lockstep with the plant:
+"""One in-hand regrasp trial in MuJoCo ("Dynamic In-Hand Regrasping Using a High-Speed
+Robot Hand and High-Speed Vision"), on the lockstep driver
+(:mod:`regrasp.experiments.lockstep`):
 
 * ``camera`` at ``camera.fps`` (first at equal instants): a frame exposed at ``t`` is an
   estimate of the cube's centroid and orientation, pushed into a delay line that makes
@@ -17,17 +17,19 @@ figures do. The controller never sees the simulator's state; the judge
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import cast
 
 import numpy as np
 
-from regrasp import rtloop
 from regrasp._native import InHandController
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
-from regrasp.sensors.encoders import Encoders
-from regrasp.sensors.object_camera import ImageMoments, ObjectCamera
+from regrasp.sensors.encoders import Encoder, counts_resolution
+from regrasp.sensors.image_moments import ImageMoments
+from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
 CONTROL_PERIOD_NS = 1_000_000
 
@@ -60,7 +62,10 @@ SERIES = (
 def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFingerHandPlant, tuple[float, float, float]]:
     """The plant with this repetition's frictions, and the cube's randomised initial pose."""
     p, r = trial.plant, trial.randomization
-    spread = lambda: 1.0 + rng.uniform(-r.friction_spread, r.friction_spread)
+
+    def spread() -> float:
+        return 1.0 + float(rng.uniform(-r.friction_spread, r.friction_spread))
+
     contact = ContactParameters(
         timestep=p.timestep,
         table_friction=p.table_friction * spread(),
@@ -87,92 +92,109 @@ def run_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    encoders = Encoders(trial.encoders.counts_per_rev, trial.encoders.noise_counts, rng=encoder_rng)
-    renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
-    camera = ObjectCamera(
-        pixel_size=trial.camera.pixel_size,
-        centroid_noise_px=trial.camera.centroid_noise_px,
-        edge_noise_px=trial.camera.edge_noise_px,
-        object_size=trial.object.size,
-        mode=trial.camera.mode,
-        rng=camera_rng,
-        renderer=renderer,
+    encoders = Encoder(
+        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
     )
-    latency_ns = int(round(trial.camera.latency * 1e9))
-    frames = rtloop.DelayLine(latency_ns, 4, 64)
-    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())
+    renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
+    camera = PoseCamera(
+        PlanarPoseEstimator(
+            pixel_size=trial.camera.pixel_size,
+            centroid_noise_px=trial.camera.centroid_noise_px,
+            edge_noise_px=trial.camera.edge_noise_px,
+            object_size=trial.object.size,
+            mode=trial.camera.mode,
+            rng=camera_rng,
+            renderer=renderer,
+        ),
+        fps=trial.camera.fps,
+        latency_ns=int(round(trial.camera.latency * 1e9)),
+    )
+    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())  # type: ignore[arg-type]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
-    n = total_ns // CONTROL_PERIOD_NS + 1
-    rec = {name: np.full(n, np.nan) for name in SERIES}
-    tick = [0]
-    theta_unwrapped = [th0]
+    recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
+    rows = recorder.rows
+    # The plant's state at each tick, copied whole, becomes the pose series after the run.
+    data = plant.data
+    raw_qpos = np.empty((recorder.capacity, plant.model.nq))
+    raw_qvel = np.empty((recorder.capacity, plant.model.nv))
+    c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
+    nan3 = (np.nan, np.nan, np.nan)
+
+    def expose(t_ns: int) -> None:
+        x, y, _z, yaw = plant.cube_pose()
+        camera.expose(t_ns, (x, y, yaw))  # type: ignore[arg-type]
+
+    def control(k: int, t_ns: int) -> bool:
+        joints = encoders.read(t_ns, plant.joint_positions())
+        if k == 0:
+            controller.reset(t_ns, joints)
+        seen = camera.latest(t_ns)
+        if seen is None:
+            estimate = None
+        else:
+            e = seen[1]
+            estimate = (seen[0], float(e[0]), float(e[1]), float(e[2]))
+        torque = controller.update(t_ns, joints, estimate)
+        plant.set_torque(torque)
+        # The record: ground truth, the command, and what the controller saw and believes.
+        raw_qpos[k] = data.qpos
+        raw_qvel[k] = data.qvel
+        row = rows[k]
+        row[0] = (t_ns - grasp_ns) * 1e-9
+        row[c_torque] = torque
+        left, right = plant.finger_forces_pair()
+        row[c_rest] = (
+            controller.phase_index,
+            left,
+            right,
+            *(estimate[1:] if estimate is not None else nan3),
+            controller.theta_obj,
+        )
+        if on_tick is not None:
+            on_tick(plant, t_ns)
+        return False
 
     def advance(_t_prev_ns: int, t_ns: int) -> None:
         plant.advance(t_ns)
 
-    def capture(t_ns: int, _period_ns: int) -> None:
-        x, y, _z, yaw = plant.cube_pose()
-        e = camera.capture(t_ns, x, y, yaw)
-        if e is not None:  # a frame without the cube gives no estimate
-            frames.push(t_ns, (float(t_ns), e.x, e.y, e.theta))
-
-    def control(t_ns: int, _period_ns: int) -> None:
-        joints = encoders.read(plant.joint_positions())
-        if tick[0] == 0:
-            controller.reset(t_ns, joints)
-        seen = frames.latest(t_ns)
-        estimate = None if seen is None else (int(seen[1][0]), float(seen[1][1]), float(seen[1][2]), float(seen[1][3]))
-        torque = controller.update(t_ns, joints, estimate)
-        plant.set_torque(torque)
-        _record(tick[0], t_ns, torque, estimate)
-        if on_tick is not None:
-            on_tick(plant, t_ns)
-        tick[0] += 1
-
-    def _record(k: int, t_ns: int, torque: np.ndarray, estimate: tuple[int, float, float, float] | None) -> None:
-        x, y, z, yaw = plant.cube_pose()
-        theta_unwrapped[0] += (yaw - theta_unwrapped[0] + np.pi) % (2 * np.pi) - np.pi
-        v = plant.cube_velocity()
-        q = plant.joint_positions()
-        f = plant.finger_forces()
-        row = (
-            (t_ns - grasp_ns) * 1e-9,
-            x,
-            y,
-            z,
-            theta_unwrapped[0],
-            v[5],
-            float(np.hypot(v[0], v[1])),
-            *q,
-            *torque,
-            controller.phase_index,
-            f["left"],
-            f["right"],
-            *(estimate[1:] if estimate is not None else (np.nan, np.nan, np.nan)),
-            controller.theta_obj,
-        )
-        for name, value in zip(SERIES, row):
-            rec[name][k] = value
-
-    loop = rtloop.Loop("sim")
-    loop.add_task("camera", callback=capture, rate_hz=trial.camera.fps, order=0)
-    loop.add_task("control", callback=control, period_ns=CONTROL_PERIOD_NS, order=1)
-    loop.run(total_ns + 1, plant=advance)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    run = driver.run(control, total_ns + 1)
     if renderer is not None:
         renderer.close()
 
-    series = {k: v[: tick[0]] for k, v in rec.items()}
+    _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
+    series = recorder.series(run.ticks)
     verdict = judge(series, trial)
     diag = controller.diagnostics()
-    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in diag["phase_start_ns"].items()}
+    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
+    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
     metrics = {
         **verdict.metrics(),
         "release_s": starts["releasing"],
         "catch_s": starts["catching"],
         "hold_s": starts["holding"],
-        "release_theta_deg": float(np.degrees(diag["release_theta_obj"])),
-        "singular_ticks": int(diag["singular_ticks"]),
+        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
+        "singular_ticks": int(cast(int, diag["singular_ticks"])),
     }
     key = {"object": trial.object.name, "setting": trial.setting.name}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+
+
+def _fill_truth(recorder: Recorder, plant: TwoFingerHandPlant, qpos: np.ndarray, qvel: np.ndarray, th0: float) -> None:
+    """The ground-truth series from the recorded state, as the plant's accessors compute
+    them: the cube's pose, its yaw unwrapped from ``th0`` tick by tick (``theta``), its
+    spin rate and speed on the table, and the joint angles."""
+    rows, n = recorder.rows, len(qpos)
+    pose = plant.cube_poses(qpos)
+    rows[:n, recorder.columns("x", 3)] = pose[:, :3]
+    twist = plant.cube_velocities(qvel)
+    rows[:n, recorder.column("omega")] = twist[:, 5]
+    rows[:n, recorder.column("speed")] = np.hypot(twist[:, 0], twist[:, 1])
+    rows[:n, recorder.columns("q_left1", 4)] = plant.joint_positions_of(qpos)
+    theta = th0
+    column = recorder.column("theta")
+    for k, yaw in enumerate(pose[:, 3].tolist()):
+        theta += (yaw - theta + np.pi) % (2 * np.pi) - np.pi
+        rows[k, column] = theta

@@ -1,6 +1,6 @@
-"""One throw-and-catch regrasp (seed 001) in MuJoCo, run by the rtloop scheduler.
-
-The loop runs two tasks on a simulated clock in lockstep with the plant (1 ms physics):
+"""One throw-and-catch regrasp in MuJoCo ("Dynamic Regrasping with Asynchronous Vision
+Feedback using a Minimalist Robotic System"), on the lockstep driver
+(:mod:`regrasp.experiments.lockstep`; 1 ms physics):
 
 * ``camera`` at ``camera.fps`` from a random phase: a frame exposed at ``t`` gives a pose
   estimate of the object (none when motion blur loses it), pushed into a delay line that
@@ -19,20 +19,23 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import lru_cache
 
 import mujoco
 import numpy as np
 
-from regrasp import RegraspError, rtloop
+from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import Instants, judge
 from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.identification import JointEncoders
+from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
 from regrasp.plants import vx300s
 from regrasp.plants.throw_scene import ObjectBody, ThrowScene
-from regrasp.sensors.pose_camera import PoseCamera
+from regrasp.sensors.encoders import Encoder
+from regrasp.sensors.pose_camera import PoseCamera, SpatialPoseEstimator
 
 CONTROL_PERIOD_NS = 1_000_000
 JOINTS = vx300s.ARM_JOINTS
@@ -80,17 +83,24 @@ def controller_model(trial: ThrowCatchTrial) -> SerialChain:
     parameters (identified or prior), or the plant's own (``true``; ``true_discrete`` adds
     MuJoCo's implicit damping, timestep x damping, to each joint's armature: the inertia
     the 1 ms integrator effectively has)."""
-    plant = vx300s.Vx300s()
-    chain = plant.chain()
+    chain, timestep = _true_arm()
     if trial.model_parameters is not None:
         return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
     if trial.controller.model == "true":
         return chain
     if trial.controller.model == "true_discrete":
         p = chain.parameters.reshape(chain.dof, 13).copy()
-        p[:, 10] += plant.timestep * p[:, 11]
+        p[:, 10] += timestep * p[:, 11]
         return chain.with_parameters(p.ravel())
     raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
+
+
+@lru_cache(maxsize=1)
+def _true_arm() -> tuple[SerialChain, float]:
+    """The plant's own arm chain and physics timestep (read once per process; a chain is
+    immutable)."""
+    plant = vx300s.Vx300s()
+    return plant.chain(), plant.timestep
 
 
 def initial_grasp(trial: ThrowCatchTrial, rng: np.random.Generator) -> tuple[float, float, float]:
@@ -157,54 +167,59 @@ def run_trial(
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
 
     controller = build_controller(trial, controller_model(trial))
-    encoders = JointEncoders(
+    # The servos' position and velocity encoders in one bank: positions, then velocities,
+    # from one noise stream.
+    dof = len(JOINTS)
+    encoders = Encoder(
+        np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
+        2 * dof,
         noise_std=trial.encoders.noise_ticks,
-        delay_steps=trial.encoders.delay_steps,
-        seed=int(encoder_rng.integers(2**62)),
+        noise_at="signal",
+        latency_ns=trial.encoders.delay_steps * CONTROL_PERIOD_NS,
+        capacity=trial.encoders.delay_steps + 2,
+        rng=np.random.default_rng(int(encoder_rng.integers(2**62))),
     )
-    encoders.reset()
     cam = trial.camera
-    camera = PoseCamera(
-        position_noise=cam.position_noise,
-        rotation_noise=math.radians(cam.rotation_noise_deg),
-        exposure=cam.exposure,
-        max_blur=cam.max_blur,
-        rng=camera_rng,
-    )
     frame_ns = 1e9 / cam.fps
-    camera_phase_ns = int(camera_rng.integers(0, max(1, int(frame_ns))))
-    frames = rtloop.DelayLine(int(round(cam.latency * 1e9)), 8, 256)
-    frame_log: list[tuple[int, float, float, float]] = []
+    camera = PoseCamera(
+        SpatialPoseEstimator(
+            position_noise=cam.position_noise,
+            rotation_noise=math.radians(cam.rotation_noise_deg),
+            exposure=cam.exposure,
+            max_blur=cam.max_blur,
+            rng=camera_rng,
+        ),
+        fps=cam.fps,
+        latency_ns=int(round(cam.latency * 1e9)),
+        offset_ns=int(camera_rng.integers(0, max(1, int(frame_ns)))),
+        capacity=256,
+    )
 
     max_ns = 4_000_000_000
-    n = max_ns // CONTROL_PERIOD_NS + 1
-    rec = {name: np.full(n, np.nan) for name in SERIES}
-    tick = [0]
+    recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
+    rows = recorder.rows
+    # Raw state per tick (one copy each), turned into series after the run.
+    raw = _RawState(recorder.capacity, scene)
     fault: list[str] = []
     stop_at = [max_ns]
+    hold_ns = int(round(trial.judge.hold_time * 1e9))
+    phase_seen = [-1]
+    d = scene.data
+    arm_q, arm_qd = scene.arm_slices()
+    c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
+    raw_qpos, raw_qvel, raw_site_xpos, raw_site_xmat = raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat
 
-    step_ns = int(round(scene.timestep * 1e9))
-    steps = [0]
-
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        while (steps[0] + 1) * step_ns <= t_ns:
-            mujoco.mj_step(scene.model, scene.data)
-            steps[0] += 1
-
-    def capture(t_ns: int, _period_ns: int) -> None:
+    def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
         v, w = scene.object_velocity()
-        f = camera.capture(t_ns, p, q, v, w)
-        if f is not None:
-            frames.push(t_ns, (*f.position, *f.quaternion, 0.0))
-            frame_log.append((t_ns, *f.position))
+        camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
-    def control(t_ns: int, _period_ns: int) -> None:
-        truth = scene.arm_state()
-        q_m, qd_m = encoders.read(truth.q, truth.qd)
-        seen = frames.latest(t_ns)
+    def control(k: int, t_ns: int) -> bool:
+        reading = encoders.read(t_ns, np.concatenate((d.qpos[arm_q], d.qvel[arm_qd])))
+        q_m, qd_m = reading[:dof], reading[dof:]
+        seen = camera.latest(t_ns)
         estimate = None if seen is None else (int(seen[0]), seen[1][:3], seen[1][3:7])
-        if tick[0] == 0:
+        if k == 0:
             controller.reset(t_ns, q_m)
         try:
             torque, gripper = controller.update(t_ns, q_m, qd_m, estimate)
@@ -212,56 +227,42 @@ def run_trial(
             # The controller is now in its fault phase: keep this tick's command as the
             # last one and let the next ticks (which hold) run a little for the record.
             fault.append(str(e))
-            torque, gripper = scene.data.ctrl[scene.motor_index].copy(), float(scene.data.ctrl[scene.gripper_actuator])
+            torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
-        scene.data.ctrl[scene.motor_index] = torque
-        scene.data.ctrl[scene.gripper_actuator] = gripper
-        _record(tick[0], t_ns, q_m, torque, gripper)
+        scene.set_controls(torque, gripper)
+        phase = controller.phase_index
+        # The record: ground truth, the reference and the command.
+        row = rows[k]
+        row[0] = t_ns * 1e-9
+        row[1] = phase
+        row[2] = gripper
+        row[4], row[5], row[6] = scene.object_contacts()
+        row[c_ref] = controller.reference[0]
+        row[c_torque] = torque
+        raw_qpos[k] = d.qpos
+        raw_qvel[k] = d.qvel
+        raw_site_xpos[k] = d.site_xpos
+        raw_site_xmat[k] = d.site_xmat
         if on_tick is not None:
             on_tick(scene, t_ns)
-        tick[0] += 1
-        apex = controller.diagnostics()["apex_ns"]
-        if isinstance(apex, int) and apex >= 0:
-            stop_at[0] = min(stop_at[0], apex + int(round(trial.judge.hold_time * 1e9)))
-        if t_ns >= stop_at[0]:
-            raise rtloop.StopLoop()
+        if phase != phase_seen[0]:
+            # The apex is planned when the throw starts (a change of phase) and fixed after.
+            phase_seen[0] = phase
+            apex = controller.diagnostics()["apex_ns"]
+            if isinstance(apex, int) and apex >= 0:
+                stop_at[0] = min(stop_at[0], apex + hold_ns)
+        return t_ns >= stop_at[0]
 
-    def _record(k: int, t_ns: int, q_m: np.ndarray, torque: np.ndarray, gripper: float) -> None:
-        truth = scene.arm_state()
-        q_ref = controller.reference[0]
-        p, q = scene.object_pose()
-        v, w = scene.object_velocity()
-        pp, pr = scene.pinch_pose()
-        pq = np.empty(4)
-        mujoco.mju_mat2Quat(pq, pr.reshape(9))
-        fl, fr = scene.pad_forces()
-        row = (
-            t_ns * 1e-9,
-            controller.phase_index,
-            gripper,
-            scene.gripper_opening(),
-            fl,
-            fr,
-            scene.object_contacts_other_than_pads(),
-            *truth.q,
-            *q_ref,
-            *torque,
-            *p,
-            *q,
-            *v,
-            *w,
-            *pp,
-            *pq,
-        )
-        for name, value in zip(SERIES, row):
-            rec[name][k] = value
+    def advance(_t_prev_ns: int, t_ns: int) -> None:
+        scene.advance(t_ns)
 
-    loop = rtloop.Loop("sim")
-    loop.add_task("camera", callback=capture, rate_hz=cam.fps, offset_ns=camera_phase_ns, order=0)
-    loop.add_task("control", callback=control, period_ns=CONTROL_PERIOD_NS, order=1)
-    loop.run(max_ns, plant=advance)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
+    run = driver.run(control, max_ns)
+    n = run.ticks
+    raw.fill(recorder, n)
 
-    series: dict[str, np.ndarray] = {k: v[: tick[0]] for k, v in rec.items()}
+    series: dict[str, np.ndarray] = recorder.series(n)
     diag = controller.diagnostics()
     plan = controller.plan()
     if plan is not None and trial.record_plan:
@@ -275,8 +276,8 @@ def run_trial(
             arr = np.asarray(plan[entry])
             for i, axis in enumerate("xyz"):
                 series[f"{name}_{axis}"] = arr[:, i]
-    if frame_log:
-        fl_arr = np.asarray(frame_log, dtype=float)
+    if camera.frames:
+        fl_arr = np.asarray([(t, *e[:3]) for t, e in camera.frames], dtype=float)
         series["frame_t"] = fl_arr[:, 0] * 1e-9
         for i, axis in enumerate("xyz"):
             series[f"frame_{axis}"] = fl_arr[:, 1 + i]
@@ -303,3 +304,46 @@ def run_trial(
     }
     key = {"object": o.name, "model": trial.controller.model}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+
+
+class _RawState:
+    """The scene's state at each control tick, copied whole (``qpos``, ``qvel``, the
+    sites' poses), and what the series take from it."""
+
+    def __init__(self, capacity: int, scene: ThrowScene) -> None:
+        model = scene.model
+        self.qpos = np.empty((capacity, model.nq))
+        self.qvel = np.empty((capacity, model.nv))
+        self.site_xpos = np.empty((capacity, model.nsite, 3))
+        self.site_xmat = np.empty((capacity, model.nsite, 9))
+        self._pinch = scene.pinch_site
+        self._arm_q, _ = scene.arm_slices()
+        self._finger = scene.finger_qpos
+        self._object_qpos, self._object_qvel = scene.object_slices()
+
+    def fill(self, recorder: Recorder, n: int) -> None:
+        """The series of ticks ``0..n-1`` from the raw state, as the scene's accessors
+        compute them (:meth:`ThrowScene.gripper_opening`, ``object_pose``,
+        ``object_velocity``, ``pinch_pose``): copies, and per tick the same MuJoCo
+        conversions."""
+        rows = recorder.rows
+        qpos, qvel = self.qpos[:n], self.qvel[:n]
+        rows[:n, recorder.column("finger")] = qpos[:, self._finger]
+        rows[:n, recorder.columns("q_" + JOINTS[0], len(JOINTS))] = qpos[:, self._arm_q]
+        rows[:n, recorder.columns("object_x", 7)] = qpos[:, self._object_qpos]
+        twist = qvel[:, self._object_qvel]
+        rows[:n, recorder.columns("object_vx", 3)] = twist[:, :3]
+        rows[:n, recorder.columns("pinch_x", 3)] = self.site_xpos[:n, self._pinch]
+        # The angular velocity: the free joint's (body frame) turned into the world.
+        object_quat = np.ascontiguousarray(qpos[:, self._object_qpos][:, 3:7])
+        angular = np.ascontiguousarray(twist[:, 3:])
+        pinch_rotation = np.ascontiguousarray(self.site_xmat[:n, self._pinch])
+        rotations = np.empty((n, 9))
+        pinch_quat = np.empty((n, 4))
+        for k in range(n):
+            mujoco.mju_quat2Mat(rotations[k], object_quat[k])
+            mujoco.mju_mat2Quat(pinch_quat[k], pinch_rotation[k])
+        # One stacked matmul: numpy runs each item as the single R @ w the accessor does.
+        world = np.matmul(rotations.reshape(n, 3, 3), angular[:, :, None])[:, :, 0]
+        rows[:n, recorder.columns("object_wx", 3)] = world
+        rows[:n, recorder.columns("pinch_qw", 4)] = pinch_quat
