@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec, run_campaign
-from regrasp.experiments.trial import Scalar, TrialResult
+from regrasp.experiments.trial import TrialResult
 from regrasp.plants.physics import physics_ns
 
 
@@ -45,94 +45,22 @@ class Campaign:
     open_store: Callable[[Path], RunStore]
 
 
-def _spread(specs: Sequence[TrialSpec], n: int) -> list[TrialSpec]:
-    """`n` trials spread evenly over the campaign (so over its settings)."""
-    return list(specs[:: max(1, len(specs) // n)][:n])
-
-
-def _plain_store(key_columns: Sequence[str]) -> Callable[[Path], RunStore]:
-    def open_store(out: Path) -> RunStore:
-        return RunStore(out, config={"benchmark": True}, key_columns=tuple(key_columns), metric_columns=())
-
-    return open_store
-
-
-def _experiment_store(experiment: Any, config: Any) -> Callable[[Path], RunStore]:
-    def open_store(out: Path) -> RunStore:
-        store: RunStore = experiment.store(config, out)
-        return store
-
-    return open_store
-
-
-def registered_campaigns(n: int) -> list[Campaign]:
-    """A small campaign of every experiment in the registry."""
+def campaigns(n: int) -> list[Campaign]:
+    """A small campaign of every experiment in the registry: ``n`` of its trials
+    (:meth:`~regrasp.experiments.protocol.Experiment.sample_specs`), its own store."""
     from regrasp.experiments import registry
 
     out = []
-    local = {c.name: c for c in local_campaigns(n)}
     for experiment in registry.experiments():
         config = experiment.config_model()
-        try:
-            specs = _spread(experiment.specs(config), n)
-        except NotImplementedError:
-            # An experiment in stages has no flat trial list; use the local one if any.
-            if experiment.name in local:
-                out.append(local[experiment.name])
-                continue
-            raise
-        out.append(Campaign(experiment.name, specs, type(experiment).trial_fn, _experiment_store(experiment, config)))
+        specs = experiment.sample_specs(config, n)
+
+        def open_store(path: Path, experiment: Any = experiment, config: Any = config) -> RunStore:
+            store: RunStore = experiment.store(config, path)
+            return store
+
+        out.append(Campaign(experiment.name, specs, type(experiment).trial_fn, open_store))
     return out
-
-
-def local_campaigns(n: int) -> list[Campaign]:
-    """The three strategies' campaigns without the registry.
-
-    TODO(registry): the built-in experiments register themselves once the plug-in
-    branch is merged; then :func:`registered_campaigns` finds them and this table is
-    needed only for staged experiments without a flat trial list (throw and catch).
-    """
-    from regrasp.experiments.inhand import campaign as inhand
-    from regrasp.experiments.inhand.config import InHandExperiment
-    from regrasp.experiments.inhand.trial import run_trial as inhand_trial
-    from regrasp.experiments.scoop import campaign as scoop
-    from regrasp.experiments.scoop.trial import run_trial as scoop_trial
-    from regrasp.experiments.throwcatch import campaign as throwcatch
-    from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
-    from regrasp.experiments.throwcatch.vision import ZERO
-    from regrasp.experiments.trial import trial_seed
-
-    # Throw and catch: evaluation throws with the arm's true model (its campaign first
-    # identifies the model, a separate stage of physics-heavy excitation runs).
-    tc = ThrowCatchExperiment()
-    tc_specs = []
-    for i in range(n):
-        obj = tc.objects[i % len(tc.objects)]
-        trial = tc.trial(obj, residual=ZERO, randomize_grasp=True, model_parameters=None, model="true")
-        key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": i, "model": "true"}
-        tc_specs.append(TrialSpec(i, key, trial, trial_seed(tc.seed, i)))
-    return [
-        Campaign(
-            "inhand",
-            _spread(inhand.paper_specs(InHandExperiment()), n),
-            inhand_trial,
-            _plain_store(inhand.KEY_COLUMNS),
-        ),
-        Campaign("throwcatch", tc_specs, throwcatch.TRIAL_FN, _plain_store(throwcatch.KEY_COLUMNS)),
-        Campaign(
-            "scoop",
-            _spread(scoop.specs(30, 10, 0), n),
-            scoop_trial,
-            _plain_store(scoop.KEY_COLUMNS),
-        ),
-    ]
-
-
-def campaigns(n: int) -> list[Campaign]:
-    from regrasp.experiments import registry
-
-    # TODO(registry): drop the fallback once the built-in plug-ins are registered.
-    return registered_campaigns(n) if registry.names() else local_campaigns(n)
 
 
 @dataclass(frozen=True)

@@ -188,6 +188,13 @@ class Experiment(ABC):
         """How many trials a complete campaign of ``config`` holds."""
         return len(self.specs(config))
 
+    def sample_specs(self, config: Any, n: int) -> Sequence[TrialSpec]:
+        """``n`` trials spread evenly over the campaign (so over its settings), for
+        benchmarks (``benches/campaign_overhead.py``). A staged experiment, which has no
+        flat trial list, overrides it with trials of its main stage."""
+        specs = self.specs(config)
+        return list(specs[:: max(1, len(specs) // max(n, 1))][:n])
+
     def store_config(self, config: Any) -> Mapping[str, Any]:
         """What identifies a campaign in its run directory (``config.json``): resuming
         with another one is refused."""

@@ -11,11 +11,13 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import RunStore
+from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
+from regrasp.experiments.throwcatch.vision import ZERO
+from regrasp.experiments.trial import Scalar, trial_seed
 
 __all__ = ["ThrowCatchPlugin"]
 
@@ -50,6 +52,17 @@ class ThrowCatchPlugin(Experiment):
 
     def expected_trials(self, config: ThrowCatchExperiment) -> int:
         return campaign.expected_trials(config)
+
+    def sample_specs(self, config: ThrowCatchExperiment, n: int) -> Sequence[TrialSpec]:
+        """Evaluation throws with randomised grasps and the arm's true model, no residual:
+        the trials of the campaign's main stage without its identification stage."""
+        specs = []
+        for i in range(n):
+            obj = config.objects[i % len(config.objects)]
+            trial = config.trial(obj, residual=ZERO, randomize_grasp=True, model_parameters=None, model="true")
+            key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": i, "model": "true"}
+            specs.append(TrialSpec(i, key, trial, trial_seed(config.seed, i)))
+        return specs
 
     def run(self, config: ThrowCatchExperiment, store: RunStore, options: CampaignOptions) -> None:
         campaign.run_stages(config, store, workers=options.workers, progress=options.progress)
