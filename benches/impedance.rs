@@ -7,7 +7,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
-use regrasp_control::scoop::{ScoopConfig, ScoopController, ScoopPlan};
+use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPlan};
 
 type V4 = SVector<f64, 4>;
 

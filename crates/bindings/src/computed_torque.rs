@@ -5,10 +5,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use regrasp_control::computed_torque::{ComputedTorque, ComputedTorqueConfig, JointReference, JointState};
 
-use crate::chain::{PySerialChain, joint_vector};
+use crate::chain::PySerialChain;
+use crate::convert::{Obj, Vector, joint_vector, to_py};
 use crate::errors::pyresult;
 
-/// The computed-torque law of seed 001, eq. 2, over a model of the arm, with torque limits.
+/// The computed-torque law (eq. 2 of "Dynamic Regrasping with Asynchronous Vision Feedback
+/// using a Minimalist Robotic System") over a model of the arm, with torque limits.
 #[pyclass(name = "ComputedTorque", module = "regrasp._native", frozen)]
 pub struct PyComputedTorque {
     inner: ComputedTorque,
@@ -21,12 +23,12 @@ impl PyComputedTorque {
     #[pyo3(signature = (model, kp, kd, torque_limit, compensate_losses = true))]
     fn new(
         model: Bound<'_, PySerialChain>,
-        kp: &Bound<'_, PyAny>,
-        kd: &Bound<'_, PyAny>,
-        torque_limit: &Bound<'_, PyAny>,
+        kp: &Obj<'_>,
+        kd: &Obj<'_>,
+        torque_limit: &Obj<'_>,
         compensate_losses: bool,
     ) -> PyResult<Self> {
-        let chain = model.get().chain;
+        let chain = model.get().named.chain;
         let n = chain.dof();
         let config = ComputedTorqueConfig {
             kp: joint_vector("kp", kp, n)?,
@@ -43,15 +45,15 @@ impl PyComputedTorque {
         self.model.clone_ref(py)
     }
     #[getter]
-    fn kp<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+    fn kp<'py>(&self, py: Python<'py>) -> Vector<'py> {
         self.vector(py, &self.inner.config().kp)
     }
     #[getter]
-    fn kd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+    fn kd<'py>(&self, py: Python<'py>) -> Vector<'py> {
         self.vector(py, &self.inner.config().kd)
     }
     #[getter]
-    fn torque_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+    fn torque_limit<'py>(&self, py: Python<'py>) -> Vector<'py> {
         self.vector(py, &self.inner.config().torque_limit)
     }
     #[getter]
@@ -64,12 +66,12 @@ impl PyComputedTorque {
     fn update<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_des: &Bound<'py, PyAny>,
-        qd_des: &Bound<'py, PyAny>,
-        qdd_des: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        q: &Obj<'py>,
+        qd: &Obj<'py>,
+        q_des: &Obj<'py>,
+        qd_des: &Obj<'py>,
+        qdd_des: &Obj<'py>,
+    ) -> PyResult<Vector<'py>> {
         Ok(self.vector(py, &self.command_inner(q, qd, q_des, qd_des, qdd_des)?.torque))
     }
 
@@ -79,12 +81,12 @@ impl PyComputedTorque {
     fn command<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        q_des: &Bound<'py, PyAny>,
-        qd_des: &Bound<'py, PyAny>,
-        qdd_des: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<bool>>)> {
+        q: &Obj<'py>,
+        qd: &Obj<'py>,
+        q_des: &Obj<'py>,
+        qd_des: &Obj<'py>,
+        qdd_des: &Obj<'py>,
+    ) -> PyResult<(Vector<'py>, Vector<'py>, Bound<'py, PyArray1<bool>>)> {
         let c = self.command_inner(q, qd, q_des, qd_des, qdd_des)?;
         let n = self.inner.model().dof();
         let saturated: Vec<bool> = (0..n).map(|i| c.saturated & (1 << i) != 0).collect();
@@ -93,21 +95,17 @@ impl PyComputedTorque {
 }
 
 impl PyComputedTorque {
-    fn vector<'py>(
-        &self,
-        py: Python<'py>,
-        v: &regrasp_kinematics::serial_chain::JointVector,
-    ) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &v.as_slice()[..self.inner.model().dof()])
+    fn vector<'py>(&self, py: Python<'py>, v: &regrasp_kinematics::serial_chain::JointVector) -> Vector<'py> {
+        to_py(py, &v.as_slice()[..self.inner.model().dof()])
     }
 
     fn command_inner(
         &self,
-        q: &Bound<'_, PyAny>,
-        qd: &Bound<'_, PyAny>,
-        q_des: &Bound<'_, PyAny>,
-        qd_des: &Bound<'_, PyAny>,
-        qdd_des: &Bound<'_, PyAny>,
+        q: &Obj<'_>,
+        qd: &Obj<'_>,
+        q_des: &Obj<'_>,
+        qd_des: &Obj<'_>,
+        qdd_des: &Obj<'_>,
     ) -> PyResult<regrasp_control::computed_torque::TorqueCommand> {
         let n = self.inner.model().dof();
         let state = JointState { q: joint_vector("q", q, n)?, qd: joint_vector("qd", qd, n)? };

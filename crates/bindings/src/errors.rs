@@ -1,9 +1,16 @@
-//! Python exceptions of regrasp and the mapping of each crate's error enum onto them.
+//! Every Python exception of regrasp, and the mapping of every crate error onto them:
+//! bad input is a `ValueError`, a reason of regrasp's own a `RegraspError` subclass.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
+use regrasp_control::ControlError;
+use regrasp_control::dynamics::DynamicsError;
+use regrasp_control::strategies::scoop::ScoopError;
+use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_kinematics::KinematicsError;
+use regrasp_kinematics::serial_chain::ChainError;
+use regrasp_rtloop::RtloopError;
 
 create_exception!(
     regrasp,
@@ -15,7 +22,44 @@ create_exception!(
     regrasp,
     SingularConfiguration,
     RegraspError,
-    "The rolling-contact matrix A is singular here: |det A| is below the finger's tolerance (eq. 12 of seed 000)."
+    "The rolling-contact matrix A is singular here: |det A| is below the finger's tolerance (eq. 12 of \"Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision\")."
+);
+create_exception!(
+    regrasp,
+    IkNotConverged,
+    RegraspError,
+    "Damped-least-squares inverse kinematics stopped above its tolerance: the target may be out of reach."
+);
+create_exception!(
+    regrasp,
+    UnreachableTask,
+    PyValueError,
+    "The scoop asks for a configuration the gripper cannot assume. args: (message, name, value, min, max): the parameter (\"alpha\" or \"d\"), its value and the range of it the gripper can reach with the other parameters fixed (NaN, NaN when none)."
+);
+create_exception!(
+    regrasp,
+    PlanInfeasible,
+    RegraspError,
+    "Algorithm 1 cannot plan this throw on this arm: out of reach, through a singularity, or beyond its motors' rates or torques."
+);
+create_exception!(
+    regrasp,
+    TaskFault,
+    RegraspError,
+    "Raised by a task or plant callback to make the loop fault (safe stop); also the base of StaleData."
+);
+create_exception!(
+    regrasp,
+    StaleData,
+    TaskFault,
+    "A delay line's stale-data watchdog fired: nothing fresh for longer than its limit."
+);
+create_exception!(regrasp, LoopFaulted, RegraspError, "The loop made a safe stop earlier and does not run again.");
+create_exception!(
+    regrasp,
+    StopLoop,
+    PyException,
+    "Raised by a task or plant callback to end the run after this instant (not an error)."
 );
 
 /// Converts a crate error into the Python exception users catch.
@@ -23,25 +67,109 @@ pub trait IntoPyErr {
     fn into_pyerr(self) -> PyErr;
 }
 
+/// `result` with its error turned into a Python exception.
+pub fn pyresult<T, E: IntoPyErr>(result: Result<T, E>) -> PyResult<T> {
+    result.map_err(IntoPyErr::into_pyerr)
+}
+
+fn value_error(e: &impl ToString) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
 impl IntoPyErr for KinematicsError {
     fn into_pyerr(self) -> PyErr {
         match self {
             KinematicsError::Singular { .. } => SingularConfiguration::new_err(self.to_string()),
-            KinematicsError::InvalidParameter { .. }
-            | KinematicsError::NonFinite { .. }
-            | KinematicsError::Unreachable { .. } => PyValueError::new_err(self.to_string()),
+            _ => value_error(&self),
         }
     }
 }
 
-/// `result` with its error turned into a Python exception.
-pub fn pyresult<T, E: IntoPyErr>(result: Result<T, E>) -> PyResult<T> {
-    result.map_err(IntoPyErr::into_pyerr)
+impl IntoPyErr for ChainError {
+    fn into_pyerr(self) -> PyErr {
+        match self {
+            ChainError::IkNotConverged { .. } => IkNotConverged::new_err(self.to_string()),
+            _ => value_error(&self),
+        }
+    }
+}
+
+impl IntoPyErr for DynamicsError {
+    fn into_pyerr(self) -> PyErr {
+        match self {
+            DynamicsError::Chain(e) => e.into_pyerr(),
+            _ => value_error(&self),
+        }
+    }
+}
+
+impl IntoPyErr for ScoopError {
+    fn into_pyerr(self) -> PyErr {
+        match self {
+            ScoopError::Unreachable { name, value, min, max, .. } => {
+                UnreachableTask::new_err((self.to_string(), name, value, min, max))
+            }
+            _ => value_error(&self),
+        }
+    }
+}
+
+impl IntoPyErr for ThrowCatchError {
+    fn into_pyerr(self) -> PyErr {
+        match self {
+            ThrowCatchError::Chain(e) => e.into_pyerr(),
+            ThrowCatchError::Dynamics(e) => e.into_pyerr(),
+            ThrowCatchError::NotAboutJawAxis { .. } => value_error(&self),
+            ThrowCatchError::NoPlan { .. } => RegraspError::new_err(self.to_string()),
+            _ => PlanInfeasible::new_err(self.to_string()),
+        }
+    }
+}
+
+impl IntoPyErr for ControlError {
+    fn into_pyerr(self) -> PyErr {
+        match self {
+            ControlError::Kinematics(e) => e.into_pyerr(),
+            ControlError::Chain(e) => e.into_pyerr(),
+            ControlError::Dynamics(e) => e.into_pyerr(),
+            ControlError::Scoop(e) => e.into_pyerr(),
+            ControlError::ThrowCatch(e) => e.into_pyerr(),
+            _ => value_error(&self),
+        }
+    }
+}
+
+impl IntoPyErr for RtloopError {
+    fn into_pyerr(self) -> PyErr {
+        let message = self.to_string();
+        match self {
+            RtloopError::StaleData { .. } => StaleData::new_err(message),
+            RtloopError::TaskFailed { .. } => TaskFault::new_err(message),
+            RtloopError::Faulted { .. } => LoopFaulted::new_err(message),
+            RtloopError::Clock { .. } | RtloopError::RealtimeRefused { .. } => RegraspError::new_err(message),
+            _ => PyValueError::new_err(message),
+        }
+    }
+}
+
+/// A config mapping that does not deserialize: the message names the field's path
+/// (`servo.kp`) and what was wrong (an unknown field, a wrong type, a bad value).
+impl IntoPyErr for serde_path_to_error::Error<pythonize::PythonizeError> {
+    fn into_pyerr(self) -> PyErr {
+        PyValueError::new_err(format!("config field {}: {}", self.path(), self.inner()))
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("RegraspError", py.get_type::<RegraspError>())?;
     m.add("SingularConfiguration", py.get_type::<SingularConfiguration>())?;
+    m.add("IkNotConverged", py.get_type::<IkNotConverged>())?;
+    m.add("UnreachableTask", py.get_type::<UnreachableTask>())?;
+    m.add("PlanInfeasible", py.get_type::<PlanInfeasible>())?;
+    m.add("TaskFault", py.get_type::<TaskFault>())?;
+    m.add("StaleData", py.get_type::<StaleData>())?;
+    m.add("LoopFaulted", py.get_type::<LoopFaulted>())?;
+    m.add("StopLoop", py.get_type::<StopLoop>())?;
     Ok(())
 }

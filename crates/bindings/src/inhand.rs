@@ -1,47 +1,20 @@
-//! `InHandController` for Python: the seed-000 phase machine of `regrasp_control::inhand`.
+//! `InHandController` for Python: `regrasp_control::strategies::inhand`, its config from
+//! one mapping.
 
-use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyType};
-use regrasp_control::ControlError;
-use regrasp_control::inhand::{
-    CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
-};
+use pyo3::types::PyType;
+use regrasp_control::strategies::inhand::{InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
 
-use crate::convert::{vector, vector_to_py};
-use crate::errors::{IntoPyErr, pyresult};
-use crate::kinematics::PyPlanarFinger;
+use crate::convert::{Obj, Vector, from_mapping, to_mapping, to_py, vector};
+use crate::errors::pyresult;
 
-fn trigger_name(trigger: CatchTrigger) -> &'static str {
-    match trigger {
-        CatchTrigger::Angle => "angle",
-        CatchTrigger::Predicted => "predicted",
-    }
-}
-
-fn trigger_from_str(name: &str) -> PyResult<CatchTrigger> {
-    match name {
-        "angle" => Ok(CatchTrigger::Angle),
-        "predicted" => Ok(CatchTrigger::Predicted),
-        other => Err(PyValueError::new_err(format!("catch_trigger must be 'angle' or 'predicted', got {other:?}"))),
-    }
-}
-
-/// Sets `config.field` from an optional keyword argument.
-macro_rules! set {
-    ($config:ident . $($field:ident).+ = $value:expr) => {
-        if let Some(v) = $value {
-            $config.$($field).+ = v;
-        }
-    };
-}
-
-/// The in-hand regrasp controller of seed 000 (rotate, release, catch), in Rust.
+/// The in-hand regrasp controller (rotate, release, catch) of "Dynamic In-Hand Regrasping
+/// Using a High-Speed Robot Hand and High-Speed Vision", in Rust.
 ///
 /// Angles in radians, lengths in metres, times in integer nanoseconds. Joint order:
-/// left theta1, left theta2, right theta1, right theta2. Every keyword left as None
-/// takes the paper's value (see `InHandController.defaults`).
+/// left theta1, left theta2, right theta1, right theta2. `config` maps the fields of
+/// `InHandConfig` (see `InHandController.defaults`); every field but `object_size` may
+/// be left out and takes the paper's value.
 #[pyclass(name = "InHandController", module = "regrasp._native")]
 pub struct PyInHandController {
     inner: InHandController,
@@ -50,110 +23,23 @@ pub struct PyInHandController {
 #[pymethods]
 impl PyInHandController {
     #[new]
-    #[pyo3(signature = (
-        object_size, *, omega = None, extrapolate_vision = None, rotate_speed = None, release_theta_f = None, release_left = None,
-        release_right_theta1 = None, catch_theta_obj = None, catch_trigger = None,
-        catch_earliest_theta = None,
-        catch_arrival_theta = None, catch_lead_time = None, release_time_constant = None,
-        catch_speed = None, catch_squeeze = None, squeeze = None, hold_speed = None,
-        grasp_duration_ns = None, kp = None, kd = None, torque_limit = None,
-        speed_limit = None, accel_limit = None, velocity_filter_hz = None, period_ns = None,
-        left = None, right = None,
-    ))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        object_size: f64,
-        omega: Option<f64>,
-        extrapolate_vision: Option<bool>,
-        rotate_speed: Option<f64>,
-        release_theta_f: Option<f64>,
-        release_left: Option<(f64, f64)>,
-        release_right_theta1: Option<f64>,
-        catch_theta_obj: Option<f64>,
-        catch_trigger: Option<&str>,
-        catch_earliest_theta: Option<f64>,
-        catch_arrival_theta: Option<f64>,
-        catch_lead_time: Option<f64>,
-        release_time_constant: Option<f64>,
-        catch_speed: Option<f64>,
-        catch_squeeze: Option<f64>,
-        squeeze: Option<f64>,
-        hold_speed: Option<f64>,
-        grasp_duration_ns: Option<i64>,
-        kp: Option<f64>,
-        kd: Option<f64>,
-        torque_limit: Option<f64>,
-        speed_limit: Option<f64>,
-        accel_limit: Option<f64>,
-        velocity_filter_hz: Option<f64>,
-        period_ns: Option<i64>,
-        left: Option<PyRef<'_, PyPlanarFinger>>,
-        right: Option<PyRef<'_, PyPlanarFinger>>,
-    ) -> PyResult<Self> {
-        let mut c = InHandConfig::paper(object_size);
-        set!(c.left = left.map(|f| f.inner));
-        set!(c.right = right.map(|f| f.inner));
-        set!(c.omega = omega);
-        set!(c.extrapolate_vision = extrapolate_vision);
-        set!(c.rotate_speed = rotate_speed);
-        set!(c.release_theta_f = release_theta_f);
-        set!(c.release_left = release_left.map(|(a, b)| [a, b]));
-        set!(c.release_right_theta1 = release_right_theta1);
-        set!(c.catch_theta_obj = catch_theta_obj);
-        set!(c.catch_trigger = catch_trigger.map(trigger_from_str).transpose()?);
-        set!(c.catch_earliest_theta = catch_earliest_theta);
-        set!(c.catch_arrival_theta = catch_arrival_theta);
-        set!(c.catch_lead_time = catch_lead_time);
-        set!(c.release_time_constant = release_time_constant);
-        set!(c.catch_speed = catch_speed);
-        set!(c.catch_squeeze = catch_squeeze);
-        set!(c.squeeze = squeeze);
-        set!(c.hold_speed = hold_speed);
-        set!(c.grasp_duration_ns = grasp_duration_ns);
-        set!(c.servo.kp = kp);
-        set!(c.servo.kd = kd);
-        set!(c.servo.torque_limit = torque_limit);
-        set!(c.servo.speed_limit = speed_limit);
-        set!(c.servo.accel_limit = accel_limit);
-        set!(c.velocity_filter_hz = velocity_filter_hz);
-        set!(c.period_ns = period_ns);
-        Ok(Self { inner: pyresult(InHandController::new(c))? })
+    fn new(config: &Obj<'_>) -> PyResult<Self> {
+        Ok(Self { inner: pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))? })
     }
 
-    /// The paper's configuration for a cube of side `object_size`, as keyword arguments.
+    /// The paper's configuration for a cube of side `object_size`, as a config mapping.
     #[classmethod]
-    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>, object_size: f64) -> PyResult<Bound<'py, PyDict>> {
-        let c = InHandConfig::paper(object_size);
-        let d = PyDict::new(py);
-        d.set_item("omega", c.omega)?;
-        d.set_item("extrapolate_vision", c.extrapolate_vision)?;
-        d.set_item("rotate_speed", c.rotate_speed)?;
-        d.set_item("release_theta_f", c.release_theta_f)?;
-        d.set_item("release_left", (c.release_left[0], c.release_left[1]))?;
-        d.set_item("release_right_theta1", c.release_right_theta1)?;
-        d.set_item("catch_theta_obj", c.catch_theta_obj)?;
-        d.set_item("catch_trigger", trigger_name(c.catch_trigger))?;
-        d.set_item("catch_earliest_theta", c.catch_earliest_theta)?;
-        d.set_item("catch_arrival_theta", c.catch_arrival_theta)?;
-        d.set_item("catch_lead_time", c.catch_lead_time)?;
-        d.set_item("release_time_constant", c.release_time_constant)?;
-        d.set_item("catch_speed", c.catch_speed)?;
-        d.set_item("catch_squeeze", c.catch_squeeze)?;
-        d.set_item("squeeze", c.squeeze)?;
-        d.set_item("hold_speed", c.hold_speed)?;
-        d.set_item("grasp_duration_ns", c.grasp_duration_ns)?;
-        d.set_item("kp", c.servo.kp)?;
-        d.set_item("kd", c.servo.kd)?;
-        d.set_item("torque_limit", c.servo.torque_limit)?;
-        d.set_item("speed_limit", c.servo.speed_limit)?;
-        d.set_item("accel_limit", c.servo.accel_limit)?;
-        d.set_item("velocity_filter_hz", c.velocity_filter_hz)?;
-        d.set_item("period_ns", c.period_ns)?;
-        Ok(d)
+    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>, object_size: f64) -> PyResult<Bound<'py, PyAny>> {
+        to_mapping(py, &InHandConfig::paper(object_size))
+    }
+
+    /// The configuration in force, as a config mapping.
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_mapping(py, self.inner.config())
     }
 
     /// Starts a regrasp at `t_ns` from the measured joints `q` (4,).
-    fn reset(&mut self, t_ns: i64, q: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn reset(&mut self, t_ns: i64, q: &Obj<'_>) -> PyResult<()> {
         pyresult(self.inner.reset(t_ns, &vector::<4>("q", q)?))
     }
 
@@ -164,15 +50,14 @@ impl PyInHandController {
         &mut self,
         py: Python<'py>,
         t_ns: i64,
-        joints: &Bound<'py, PyAny>,
+        joints: &Obj<'py>,
         camera: Option<(i64, f64, f64, f64)>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    ) -> PyResult<Vector<'py>> {
         let m = InHandMeasurements {
             joints: vector::<4>("joints", joints)?,
             camera: camera.map(|(t_ns, x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
         };
-        let command = pyresult(self.inner.update(t_ns, &m))?;
-        Ok(vector_to_py(py, &command.torque))
+        Ok(to_py(py, pyresult(self.inner.update(t_ns, &m))?.torque.as_slice()))
     }
 
     /// The current phase: grasping, rotating, releasing, catching, holding or fault.
@@ -196,8 +81,8 @@ impl PyInHandController {
 
     /// The joint references (4,) the servo tracks (rad).
     #[getter]
-    fn reference<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_to_py(py, &self.inner.reference())
+    fn reference<'py>(&self, py: Python<'py>) -> Vector<'py> {
+        to_py(py, self.inner.reference().as_slice())
     }
 
     /// The unwrapped object angle the controller believes (rad).
@@ -207,30 +92,8 @@ impl PyInHandController {
     }
 
     /// Counters and phase start times (ns; -1 where a phase was not reached).
-    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = self.inner.diagnostics();
-        let out = PyDict::new(py);
-        out.set_item("singular_ticks", d.singular_ticks)?;
-        out.set_item("unreachable_ticks", d.unreachable_ticks)?;
-        out.set_item("blind_ticks", d.blind_ticks)?;
-        out.set_item("release_theta_obj", d.release_theta_obj)?;
-        let starts = PyDict::new(py);
-        for phase in Phase::ALL {
-            starts.set_item(phase.name(), d.phase_start_ns[phase as usize])?;
-        }
-        out.set_item("phase_start_ns", starts)?;
-        Ok(out)
-    }
-}
-
-impl IntoPyErr for ControlError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            ControlError::Kinematics(e) => e.into_pyerr(),
-            ControlError::InvalidConfig { .. }
-            | ControlError::NonFiniteMeasurement { .. }
-            | ControlError::NonMonotonicTime { .. } => PyValueError::new_err(self.to_string()),
-        }
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_mapping(py, self.inner.diagnostics())
     }
 }
 

@@ -2,43 +2,30 @@
 //! `regrasp_kinematics::PlanarFinger`.
 
 use nalgebra::Vector2;
-use numpy::{PyArray1, PyArray2};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
-use regrasp_kinematics::{self as kin, Elbow, Side, finite};
+use regrasp_kinematics::{self as kin, Side, finite};
 
-use crate::convert::{matrix_to_py, vector, vector_to_py};
+use crate::convert::{Matrix, Obj, Vector, choice, matrix_to_py, to_py, vector};
 use crate::errors::pyresult;
+use crate::scoop::ELBOWS;
 
-pub fn side_from_str(side: &str) -> PyResult<Side> {
-    match side {
-        "left" => Ok(Side::Left),
-        "right" => Ok(Side::Right),
-        other => Err(PyValueError::new_err(format!("side must be 'left' or 'right', got {other:?}"))),
-    }
-}
+const SIDES: [(&str, Side); 2] = [("left", Side::Left), ("right", Side::Right)];
 
 fn side_to_str(side: Side) -> &'static str {
-    match side {
-        Side::Left => "left",
-        Side::Right => "right",
-    }
+    SIDES.iter().find(|(_, s)| *s == side).map_or("left", |(n, _)| n)
 }
 
-fn elbow_from_str(elbow: &str) -> PyResult<Elbow> {
-    match elbow {
-        "positive" => Ok(Elbow::Positive),
-        "negative" => Ok(Elbow::Negative),
-        other => Err(PyValueError::new_err(format!("elbow must be 'positive' or 'negative', got {other:?}"))),
-    }
+fn mat2<'py, const N: usize>(py: Python<'py>, m: &nalgebra::SMatrix<f64, N, N>) -> Matrix<'py> {
+    matrix_to_py(py, N, N, |i, j| m[(i, j)])
 }
 
 fn joints(theta1: f64, theta2: f64) -> PyResult<Vector2<f64>> {
     Ok(Vector2::new(pyresult(finite("theta1", theta1))?, pyresult(finite("theta2", theta2))?))
 }
 
-/// A planar 2-DoF finger with a hemispherical tip (seed 000, Fig. 3).
+/// A planar 2-DoF finger with a hemispherical tip (Fig. 3 of "Dynamic In-Hand Regrasping
+/// Using a High-Speed Robot Hand and High-Speed Vision").
 ///
 /// Lengths in metres, angles in radians. Frame R: x away from the palm, y across it;
 /// the left finger's base is at (0, +base_offset), the right one's at (0, -base_offset).
@@ -54,14 +41,14 @@ impl PyPlanarFinger {
     #[new]
     #[pyo3(signature = (l1, l2, tip_radius, base_offset, side, singular_tolerance = 1e-4))]
     fn new(l1: f64, l2: f64, tip_radius: f64, base_offset: f64, side: &str, singular_tolerance: f64) -> PyResult<Self> {
-        let finger = pyresult(kin::PlanarFinger::new(l1, l2, tip_radius, base_offset, side_from_str(side)?))?;
+        let finger = pyresult(kin::PlanarFinger::new(l1, l2, tip_radius, base_offset, choice("side", side, &SIDES)?))?;
         Ok(Self { inner: pyresult(finger.with_singular_tolerance(singular_tolerance))? })
     }
 
-    /// The finger of seed 000, section 4.1: L1 = 0.0635, L2 = 0.0365, r = 0.0085, d = 0.045 m.
+    /// The finger of the paper, section 4.1: L1 = 0.0635, L2 = 0.0365, r = 0.0085, d = 0.045 m.
     #[classmethod]
     fn paper(_cls: &Bound<'_, PyType>, side: &str) -> PyResult<Self> {
-        Ok(Self { inner: kin::PlanarFinger::paper(side_from_str(side)?) })
+        Ok(Self { inner: kin::PlanarFinger::paper(choice("side", side, &SIDES)?) })
     }
 
     #[getter]
@@ -90,40 +77,35 @@ impl PyPlanarFinger {
     }
 
     /// Position (2,) of joint 1, the finger base, in frame R.
-    fn base<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_to_py(py, &self.inner.base())
+    fn base<'py>(&self, py: Python<'py>) -> Vector<'py> {
+        to_py(py, self.inner.base().as_slice())
     }
 
     /// Position (2,) of joint 2 in frame R.
-    fn joint2<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(vector_to_py(py, &self.inner.joint2(&joints(theta1, theta2)?)))
+    fn joint2<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.joint2(&joints(theta1, theta2)?).as_slice()))
     }
 
     /// Centre (2,) of the hemispherical tip in frame R.
-    fn tip_center<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(vector_to_py(py, &self.inner.tip_center(&joints(theta1, theta2)?)))
+    fn tip_center<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.tip_center(&joints(theta1, theta2)?).as_slice()))
     }
 
     /// Jacobian (2, 2) of the tip centre with respect to (theta1, theta2).
-    fn tip_jacobian<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        Ok(matrix_to_py(py, &self.inner.tip_jacobian(&joints(theta1, theta2)?)))
+    fn tip_jacobian<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Matrix<'py>> {
+        Ok(mat2(py, &self.inner.tip_jacobian(&joints(theta1, theta2)?)))
     }
 
     /// Joint angles (2,) that put the tip centre at `target`; `elbow` is "positive" or
     /// "negative" (the sign of theta2), by default the branch this side grasps with.
     #[pyo3(signature = (target, elbow = None))]
-    fn tip_center_ik<'py>(
-        &self,
-        py: Python<'py>,
-        target: &Bound<'py, PyAny>,
-        elbow: Option<&str>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn tip_center_ik<'py>(&self, py: Python<'py>, target: &Obj<'py>, elbow: Option<&str>) -> PyResult<Vector<'py>> {
         let elbow = match elbow {
-            Some(e) => elbow_from_str(e)?,
+            Some(e) => choice("elbow", e, &ELBOWS)?,
             None => self.inner.side().grasping_elbow(),
         };
         let q = pyresult(self.inner.tip_center_ik(&vector::<2>("target", target)?, elbow))?;
-        Ok(vector_to_py(py, &q))
+        Ok(to_py(py, q.as_slice()))
     }
 
     /// Angle theta_F (rad) of the contact point on the hemisphere from link 2's axis (eq. 3).
@@ -133,16 +115,10 @@ impl PyPlanarFinger {
     }
 
     /// Contact point (2,) in frame R for the object angle `theta_obj`.
-    fn contact_point<'py>(
-        &self,
-        py: Python<'py>,
-        theta1: f64,
-        theta2: f64,
-        theta_obj: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn contact_point<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<Vector<'py>> {
         let q = joints(theta1, theta2)?;
         let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
-        Ok(vector_to_py(py, &self.inner.contact_point(&q, theta_obj)))
+        Ok(to_py(py, self.inner.contact_point(&q, theta_obj).as_slice()))
     }
 
     /// The rolling-contact matrix A (3, 3) of eqs. 4-8.
@@ -152,10 +128,10 @@ impl PyPlanarFinger {
         theta1: f64,
         theta2: f64,
         theta_obj: f64,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    ) -> PyResult<Matrix<'py>> {
         let q = joints(theta1, theta2)?;
         let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
-        Ok(matrix_to_py(py, &self.inner.rolling_jacobian(&q, theta_obj)))
+        Ok(mat2(py, &self.inner.rolling_jacobian(&q, theta_obj)))
     }
 
     /// det A in closed form (eq. 11), in metres.
@@ -174,16 +150,16 @@ impl PyPlanarFinger {
         theta1: f64,
         theta2: f64,
         theta_obj: f64,
-        center: &Bound<'py, PyAny>,
-        velocity: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        center: &Obj<'py>,
+        velocity: &Obj<'py>,
+    ) -> PyResult<Vector<'py>> {
         let x = pyresult(self.inner.rolling_ik(
             &Vector2::new(theta1, theta2),
             theta_obj,
             &vector::<2>("center", center)?,
             &vector::<3>("velocity", velocity)?,
         ))?;
-        Ok(vector_to_py(py, &x))
+        Ok(to_py(py, x.as_slice()))
     }
 
     /// Rotation in place about `center` at `omega` (eq. 13): (theta1_dot, theta2_dot, sigma).
@@ -193,16 +169,16 @@ impl PyPlanarFinger {
         theta1: f64,
         theta2: f64,
         theta_obj: f64,
-        center: &Bound<'py, PyAny>,
+        center: &Obj<'py>,
         omega: f64,
-    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    ) -> PyResult<Vector<'py>> {
         let x = pyresult(self.inner.rotate_in_place(
             &Vector2::new(theta1, theta2),
             theta_obj,
             &vector::<2>("center", center)?,
             omega,
         ))?;
-        Ok(vector_to_py(py, &x))
+        Ok(to_py(py, x.as_slice()))
     }
 
     /// The principal theta2 (rad, in (-pi/2, pi/2)) at which A is singular for `theta_f`.
@@ -211,15 +187,7 @@ impl PyPlanarFinger {
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "PlanarFinger(l1={}, l2={}, tip_radius={}, base_offset={}, side={:?}, singular_tolerance={})",
-            self.inner.l1(),
-            self.inner.l2(),
-            self.inner.tip_radius(),
-            self.inner.base_offset(),
-            side_to_str(self.inner.side()),
-            self.inner.singular_tolerance()
-        )
+        self.inner.to_string()
     }
 }
 

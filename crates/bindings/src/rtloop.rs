@@ -5,85 +5,22 @@
 
 use std::cell::RefCell;
 
-use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList};
 use regrasp_rtloop::{
-    Clock, DelayLine, Distribution, Fault, FaultCause, Loop, LoopConfig, OverrunPolicy, Period, Plant, Rate,
-    RealtimeRequest, RealtimeStatus, RtloopError, SimClock, Stop, Task, TaskOutcome, TaskSpec, Verdict, WallClock,
-    WallConfig,
+    Clock, DelayLine, Fault, FaultCause, Loop, LoopConfig, Period, Plant, RealtimeRequest, RealtimeStatus, RtloopError,
+    SimClock, Stop, Task, TaskConfig, TaskOutcome, Verdict, WallClock, WallConfig,
 };
 
-use crate::errors::{IntoPyErr, RegraspError, pyresult};
-
-create_exception!(
-    regrasp,
-    TaskFault,
-    RegraspError,
-    "Raised by a task or plant callback to make the loop fault (safe stop); also the base of StaleData."
-);
-create_exception!(
-    regrasp,
-    StaleData,
-    TaskFault,
-    "A delay line's stale-data watchdog fired: nothing fresh for longer than its limit."
-);
-create_exception!(regrasp, LoopFaulted, RegraspError, "The loop made a safe stop earlier and does not run again.");
-create_exception!(
-    regrasp,
-    StopLoop,
-    PyException,
-    "Raised by a task or plant callback to end the run after this instant (not an error)."
-);
-
-impl IntoPyErr for RtloopError {
-    fn into_pyerr(self) -> PyErr {
-        let message = self.to_string();
-        match self {
-            RtloopError::StaleData { .. } => StaleData::new_err(message),
-            RtloopError::TaskFailed { .. } => TaskFault::new_err(message),
-            RtloopError::Faulted { .. } => LoopFaulted::new_err(message),
-            RtloopError::Clock { .. } | RtloopError::RealtimeRefused { .. } => RegraspError::new_err(message),
-            RtloopError::InvalidValue { .. }
-            | RtloopError::InvalidFloat { .. }
-            | RtloopError::NonFinite { .. }
-            | RtloopError::WidthMismatch { .. }
-            | RtloopError::CapacityExceeded { .. }
-            | RtloopError::TaskCountMismatch { .. }
-            | RtloopError::NotMonotonic { .. }
-            | RtloopError::DelayLineOverflow { .. }
-            | RtloopError::VirtualComputeOnWallClock { .. } => PyValueError::new_err(message),
-        }
-    }
-}
+use crate::convert::{Obj, Vector, choice, from_mapping, read_floats, to_mapping};
+use crate::errors::{StopLoop, TaskFault, pyresult};
 
 /// Code of `RtloopError::TaskFailed` for a callback that raised `TaskFault`.
 const CODE_TASK_FAULT: u32 = 1;
 /// Code for a callback that raised any other exception (re-raised after the safe stop).
 const CODE_PYTHON_ERROR: u32 = 2;
-
-fn policy_from(policy: &str, max_consecutive: u32) -> PyResult<OverrunPolicy> {
-    match policy {
-        "record" => Ok(OverrunPolicy::Record),
-        "hold" => Ok(OverrunPolicy::HoldLast),
-        "skip" => Ok(OverrunPolicy::SkipNext),
-        "fault" => Ok(OverrunPolicy::Fault { max_consecutive }),
-        other => {
-            Err(PyValueError::new_err(format!("policy must be 'record', 'hold', 'skip' or 'fault', got {other:?}")))
-        }
-    }
-}
-
-fn policy_name(policy: OverrunPolicy) -> &'static str {
-    match policy {
-        OverrunPolicy::Record => "record",
-        OverrunPolicy::HoldLast => "hold",
-        OverrunPolicy::SkipNext => "skip",
-        OverrunPolicy::Fault { .. } => "fault",
-    }
-}
 
 fn realtime_dict<'py>(py: Python<'py>, status: &RealtimeStatus) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -91,28 +28,6 @@ fn realtime_dict<'py>(py: Python<'py>, status: &RealtimeStatus) -> PyResult<Boun
         d.set_item(what, grant.to_string())?;
     }
     Ok(d)
-}
-
-fn distribution_dict<'py>(py: Python<'py>, d: &Distribution) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    out.set_item("count", d.count())?;
-    out.set_item("min", d.min())?;
-    out.set_item("p50", d.quantile(0.5))?;
-    out.set_item("p99", d.quantile(0.99))?;
-    out.set_item("p999", d.quantile(0.999))?;
-    out.set_item("max", d.max())?;
-    out.set_item("mean", d.mean())?;
-    out.set_item("saturated", d.saturated())?;
-    let (mut lo, mut hi, mut n) = (Vec::new(), Vec::new(), Vec::new());
-    for (l, h, c) in d.buckets() {
-        lo.push(l);
-        hi.push(h);
-        n.push(c);
-    }
-    out.set_item("hist_lo_ns", PyArray1::from_vec(py, lo))?;
-    out.set_item("hist_hi_ns", PyArray1::from_vec(py, hi))?;
-    out.set_item("hist_count", PyArray1::from_vec(py, n))?;
-    Ok(out)
 }
 
 /// What went wrong in Python during a run: the first exception to re-raise, and the
@@ -305,7 +220,6 @@ enum ClockKind {
 }
 
 struct TaskEntry {
-    name: String,
     callback: Py<PyAny>,
     virtual_compute: Option<Py<PyAny>>,
 }
@@ -323,44 +237,18 @@ pub struct PyRtLoop {
 
 #[pymethods]
 impl PyRtLoop {
+    /// A loop on the `mode` clock ("sim" or "wall"), sized by `config` (the fields of
+    /// `LoopConfig`), the wall clock set by `wall` (the fields of `WallConfig`).
     #[new]
-    #[pyo3(signature = (
-        mode = "sim", *, max_tasks = 16, trace_capacity = 0, measure_host_compute = true, spin_ns = 0,
-        fifo_priority = None, cpu = None, lock_memory = false, strict_realtime = false
-    ))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        py: Python<'_>,
-        mode: &str,
-        max_tasks: usize,
-        trace_capacity: usize,
-        measure_host_compute: bool,
-        spin_ns: u64,
-        fifo_priority: Option<i32>,
-        cpu: Option<usize>,
-        lock_memory: bool,
-        strict_realtime: bool,
-    ) -> PyResult<Self> {
-        let clock = match mode {
-            "sim" => ClockKind::Sim(SimClock::new()),
-            "wall" => ClockKind::Wall(Box::new(WallClock::new(WallConfig {
-                spin_ns,
-                realtime: RealtimeRequest { fifo_priority, cpu, lock_memory },
-                strict: strict_realtime,
-            }))),
-            other => {
-                return Err(PyValueError::new_err(format!("mode must be 'sim' or 'wall', got {other:?}")));
-            }
+    fn new(py: Python<'_>, mode: &str, config: &Obj<'_>, wall: &Obj<'_>) -> PyResult<Self> {
+        let wall = from_mapping::<WallConfig>(wall)?;
+        let clock = match choice("mode", mode, &[("sim", false), ("wall", true)])? {
+            false => ClockKind::Sim(SimClock::new()),
+            true => ClockKind::Wall(Box::new(WallClock::new(wall))),
         };
-        let inner = pyresult(Loop::new(LoopConfig { max_tasks, trace_capacity, measure_host_compute }))?;
-        Ok(Self {
-            inner,
-            clock,
-            tasks: Vec::new(),
-            names: Vec::new(),
-            commands: PyList::empty(py).unbind(),
-            fault_message: None,
-        })
+        let inner = pyresult(Loop::new(from_mapping::<LoopConfig>(config)?))?;
+        let commands = PyList::empty(py).unbind();
+        Ok(Self { inner, clock, tasks: Vec::new(), names: Vec::new(), commands, fault_message: None })
     }
 
     #[getter]
@@ -371,67 +259,20 @@ impl PyRtLoop {
         }
     }
 
-    #[pyo3(signature = (
-        name, callback, *, rate_hz = None, period_ns = None, offset_ns = 0, order = 0, budget_ns = None,
-        policy = "record", max_consecutive_overruns = 20, virtual_compute_ns = None
-    ))]
-    #[allow(clippy::too_many_arguments)]
+    /// Adds the task `config` (the fields of `TaskConfig`) calling `callback`, and
+    /// `virtual_compute(run, t_ns)` for its compute time when given.
+    #[pyo3(signature = (config, callback, virtual_compute = None))]
     fn add_task(
         &mut self,
         py: Python<'_>,
-        name: String,
+        config: &Obj<'_>,
         callback: Bound<'_, PyAny>,
-        rate_hz: Option<f64>,
-        period_ns: Option<u64>,
-        offset_ns: u64,
-        order: i32,
-        budget_ns: Option<u64>,
-        policy: &str,
-        max_consecutive_overruns: u32,
-        virtual_compute_ns: Option<Bound<'_, PyAny>>,
+        virtual_compute: Option<Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        if self.names.contains(&name) {
-            return Err(PyValueError::new_err(format!("a task named '{name}' exists already")));
-        }
-        if !callback.is_callable() {
-            return Err(PyTypeError::new_err(format!("callback of task '{name}' must be callable")));
-        }
-        let rate = match (rate_hz, period_ns) {
-            (Some(hz), None) => pyresult(Rate::from_hz_f64(hz))?,
-            (None, Some(ns)) => pyresult(Rate::from_period_ns(ns))?,
-            _ => {
-                return Err(PyValueError::new_err(format!(
-                    "task '{name}': give exactly one of rate_hz and period_ns, got rate_hz={}, period_ns={}",
-                    rate_hz.map_or("None".to_owned(), |v| v.to_string()),
-                    period_ns.map_or("None".to_owned(), |v| v.to_string())
-                )));
-            }
-        };
-        let mut spec = TaskSpec::new(name.clone(), rate)
-            .offset_ns(offset_ns)
-            .order(order)
-            .policy(policy_from(policy, max_consecutive_overruns)?);
-        spec.budget_ns = budget_ns;
-        let mut virtual_callable = None;
-        if let Some(v) = virtual_compute_ns {
-            if let Ok(ns) = v.extract::<u64>() {
-                spec.virtual_compute_ns = Some(ns);
-            } else if v.is_callable() {
-                virtual_callable = Some(v.unbind());
-            } else {
-                return Err(PyTypeError::new_err(format!(
-                    "virtual_compute_ns of task '{name}' must be an int >= 0 or a callable (run, t_ns) -> int, got {}",
-                    v.repr()?
-                )));
-            }
-            if matches!(self.clock, ClockKind::Wall(_)) {
-                return Err(RtloopError::VirtualComputeOnWallClock { task: self.tasks.len() }.into_pyerr());
-            }
-        }
-        let index = pyresult(self.inner.add_task(spec))?;
+        let index = pyresult(self.inner.add_task(pyresult(from_mapping::<TaskConfig>(config)?.spec())?))?;
         self.commands.bind(py).append(py.None())?;
-        self.names.push(name.clone());
-        self.tasks.push(TaskEntry { name, callback: callback.unbind(), virtual_compute: virtual_callable });
+        self.names.push(self.inner.spec(index).map(|s| s.name.clone()).unwrap_or_default());
+        self.tasks.push(TaskEntry { callback: callback.unbind(), virtual_compute: virtual_compute.map(Bound::unbind) });
         Ok(index)
     }
 
@@ -452,7 +293,7 @@ impl PyRtLoop {
             .map(|(index, t)| PyTask {
                 py,
                 index,
-                name: &t.name,
+                name: &self.names[index],
                 callback: t.callback.bind(py).clone(),
                 virtual_compute: t.virtual_compute.as_ref().map(|v| v.bind(py).clone()),
                 commands: &commands,
@@ -536,29 +377,10 @@ impl PyRtLoop {
         d.set_item("trace_events", self.inner.trace().total())?;
         d.set_item("fault", self.fault(py)?)?;
         d.set_item("realtime", self.realtime_status(py)?)?;
-        d.set_item("wakeup_ns", distribution_dict(py, self.inner.wakeup())?)?;
+        d.set_item("wakeup_ns", to_mapping(py, self.inner.wakeup())?)?;
         let tasks = PyDict::new(py);
         for (i, name) in self.names.iter().enumerate() {
-            let (spec, st) = (self.inner.spec(i).expect("index < task count"), self.inner.stats(i).expect("index"));
-            let t = PyDict::new(py);
-            t.set_item("rate_hz", spec.rate.hz())?;
-            t.set_item("period_ns", spec.rate.nominal_period_ns())?;
-            t.set_item("offset_ns", spec.offset_ns)?;
-            t.set_item("order", spec.order)?;
-            t.set_item("budget_ns", spec.budget_ns)?;
-            t.set_item("policy", policy_name(spec.policy))?;
-            t.set_item("runs", st.runs)?;
-            t.set_item("skipped", st.skipped)?;
-            t.set_item("missed_releases", st.missed_releases)?;
-            t.set_item("overruns", st.overruns)?;
-            t.set_item("late_wakeups", st.late_wakeups)?;
-            t.set_item("held", st.held)?;
-            t.set_item("faults", st.faults)?;
-            t.set_item("max_consecutive_overruns", st.max_consecutive_overruns)?;
-            t.set_item("compute_ns", distribution_dict(py, &st.compute)?)?;
-            t.set_item("latency_ns", distribution_dict(py, &st.latency)?)?;
-            t.set_item("host_compute_ns", distribution_dict(py, &st.host_compute)?)?;
-            tasks.set_item(name, t)?;
+            tasks.set_item(name, self.inner.report(i).map(|r| to_mapping(py, &r)).transpose()?)?;
         }
         d.set_item("tasks", tasks)?;
         Ok(d)
@@ -585,40 +407,16 @@ pub struct PyDelayLine {
     inner: DelayLine,
 }
 
-fn with_values<T>(obj: &Bound<'_, PyAny>, f: impl FnOnce(&[f64]) -> PyResult<T>) -> PyResult<T> {
-    if let Ok(array) = obj.cast::<PyArray1<f64>>() {
-        let array = array.readonly();
-        return match array.as_slice() {
-            Ok(slice) => f(slice),
-            Err(_) => f(&array.as_array().to_vec()),
-        };
-    }
-    if let Ok(array) = obj.cast::<numpy::PyUntypedArray>() {
-        if array.ndim() != 1 {
-            return Err(PyValueError::new_err(format!("values must be 1-D, got shape {:?}", array.shape())));
-        }
-    }
-    if obj.is_instance_of::<PyString>() {
-        return Err(PyTypeError::new_err("values must be a sequence of floats, got a str"));
-    }
-    let values: Vec<f64> = obj.extract().map_err(|_| {
-        PyTypeError::new_err(format!(
-            "values must be a sequence of floats, got {}",
-            obj.repr().map(|r| r.to_string()).unwrap_or_default()
-        ))
-    })?;
-    f(&values)
-}
-
 #[pymethods]
 impl PyDelayLine {
     #[new]
     #[pyo3(signature = (latency_ns, width, capacity, *, limit_ns = None, start_ns = 0))]
     fn new(latency_ns: u64, width: usize, capacity: usize, limit_ns: Option<u64>, start_ns: u64) -> PyResult<Self> {
-        let mut inner = pyresult(DelayLine::new(latency_ns, width, capacity))?;
-        if let Some(limit) = limit_ns {
-            inner = pyresult(inner.with_watchdog(limit, start_ns))?;
-        }
+        let inner = pyresult(DelayLine::new(latency_ns, width, capacity))?;
+        let inner = match limit_ns {
+            Some(limit) => pyresult(inner.with_watchdog(limit, start_ns))?,
+            None => inner,
+        };
         Ok(Self { inner })
     }
 
@@ -642,12 +440,13 @@ impl PyDelayLine {
         self.inner.len()
     }
 
-    fn push(&mut self, t_sample_ns: u64, values: &Bound<'_, PyAny>) -> PyResult<()> {
-        let inner = &mut self.inner;
-        with_values(values, |v| pyresult(inner.push(t_sample_ns, v)))
+    fn push(&mut self, t_sample_ns: u64, values: &Obj<'_>) -> PyResult<()> {
+        let mut v = vec![0.0; self.inner.width()];
+        read_floats("values", values, &mut v)?;
+        pyresult(self.inner.push(t_sample_ns, &v))
     }
 
-    fn latest<'py>(&self, py: Python<'py>, t_now_ns: u64) -> PyResult<Option<(u64, Bound<'py, PyArray1<f64>>)>> {
+    fn latest<'py>(&self, py: Python<'py>, t_now_ns: u64) -> PyResult<Option<(u64, Vector<'py>)>> {
         Ok(pyresult(self.inner.latest(t_now_ns))?.map(|s| (s.t_sample_ns, PyArray1::from_slice(py, s.values))))
     }
 
@@ -656,14 +455,7 @@ impl PyDelayLine {
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
-            self.inner.latency_ns(),
-            self.inner.width(),
-            self.inner.capacity(),
-            self.inner.limit_ns(),
-            self.inner.len()
-        )
+        self.inner.to_string()
     }
 }
 
@@ -689,11 +481,6 @@ fn rtloop_reference_loop<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
-    m.add("TaskFault", py.get_type::<TaskFault>())?;
-    m.add("StaleData", py.get_type::<StaleData>())?;
-    m.add("LoopFaulted", py.get_type::<LoopFaulted>())?;
-    m.add("StopLoop", py.get_type::<StopLoop>())?;
     m.add_class::<PyRtLoop>()?;
     m.add_class::<PyDelayLine>()?;
     m.add_function(wrap_pyfunction!(rtloop_reference_loop, m)?)?;

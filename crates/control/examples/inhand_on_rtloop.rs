@@ -11,7 +11,9 @@
 //! safe stop after 20 consecutive overruns.
 
 use nalgebra::{Vector2, Vector4};
-use regrasp_control::inhand::{HandJoints, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate};
+use regrasp_control::strategies::inhand::{
+    HandJoints, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate,
+};
 use regrasp_kinematics::{PlanarFinger, Side};
 use regrasp_rtloop::{
     Loop, LoopConfig, OverrunPolicy, Period, Rate, Task, TaskOutcome, TaskSpec, Verdict, WallClock, WallConfig,

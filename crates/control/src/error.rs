@@ -1,14 +1,30 @@
-//! The one error type of the control crate. Variants name the quantity and its value and
-//! never allocate, so they can be returned from inside a control tick.
+//! The one error type of the control crate: every fallible call of a [`Controller`](crate::Controller)
+//! returns it. Its own variants are the checks every strategy shares
+//! (a config value out of range, a non-finite measurement, time that does not increase);
+//! the errors of the modules (kinematics, chain, dynamics, impedance, scoop, throw-catch)
+//! are wrapped by `From`, so `?` carries them up unchanged. Variants name the quantity
+//! and its value, and none that a tick returns allocates.
 
 use regrasp_kinematics::KinematicsError;
+use regrasp_kinematics::serial_chain::ChainError;
+
+use crate::dynamics::DynamicsError;
+use crate::impedance::ImpedanceError;
+use crate::strategies::scoop::ScoopError;
+use crate::strategies::throwcatch::ThrowCatchError;
 
 /// Why a controller could not be built or could not compute a command.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
     /// A configuration value is outside its allowed range.
     #[error("{name} must be {requirement}, got {value}")]
     InvalidConfig { name: &'static str, value: f64, requirement: &'static str },
+    /// A per-joint list has fewer entries than the chain has joints.
+    #[error("{name} must have one entry per joint ({expected}), got {got}")]
+    WrongLength { name: &'static str, expected: usize, got: usize },
+    /// A quaternion that must be a rotation is not of unit norm.
+    #[error("{name} must have unit norm (w, x, y, z), got norm {norm}")]
+    NotUnitQuaternion { name: &'static str, norm: f64 },
     /// A measurement is NaN or infinite.
     #[error("measurement {name} must be finite, got {value}")]
     NonFiniteMeasurement { name: &'static str, value: f64 },
@@ -18,6 +34,21 @@ pub enum ControlError {
     /// A kinematic computation failed.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// From a serial chain: a NaN state, an unusable model value, IK that did not converge.
+    #[error(transparent)]
+    Chain(#[from] ChainError),
+    /// From the dynamics or the computed-torque law.
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
+    /// From the impedance law, the collision detector or the velocity estimate.
+    #[error(transparent)]
+    Impedance(#[from] ImpedanceError),
+    /// From the scoop strategy: its geometry, its plan, its reach.
+    #[error(transparent)]
+    Scoop(#[from] ScoopError),
+    /// From the throw-and-catch strategy: its planner and its trajectories.
+    #[error(transparent)]
+    ThrowCatch(#[from] ThrowCatchError),
 }
 
 /// Result alias of this crate.

@@ -8,6 +8,7 @@ use crate::error::{Result, non_negative, positive};
 
 /// Gains and limits of a [`JointServo`], the same for every joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct ServoGains {
     /// Position gain (N m / rad).
     pub kp: f64,
@@ -19,6 +20,13 @@ pub struct ServoGains {
     pub speed_limit: f64,
     /// Acceleration limit of the reference when it moves toward a target (rad / s^2).
     pub accel_limit: f64,
+}
+
+impl Default for ServoGains {
+    /// The in-hand strategy's servo (its fingers' motors).
+    fn default() -> Self {
+        Self { kp: 8.0, kd: 0.08, torque_limit: 2.0, speed_limit: 40.0, accel_limit: 4000.0 }
+    }
 }
 
 impl ServoGains {

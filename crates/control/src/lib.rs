@@ -1,31 +1,37 @@
-//! Control laws, rigid-body dynamics, trajectories and the strategy phase machines of
+//! Control laws, rigid-body dynamics, trajectories and the regrasping strategies of
 //! `regrasp`.
 //!
-//! * [`inhand`]: the rotate-release-catch phase machine of seed 000 over a joint servo.
+//! * [`Controller`]: the one interface of every strategy (after ros2_control's
+//!   `update(time, period)`), run as an rtloop task by [`ControllerTask`].
+//! * [`strategies`]: in-hand regrasping, throw and catch, and scooping, one folder each.
 //! * [`dynamics`]: RNEA, CRBA mass matrix, bias forces, joint losses and the
 //!   inertial-parameter regressor of a serial chain.
-//! * [`computed_torque`]: the computed-torque law of seed 001 (eq. 2) with torque limits.
+//! * [`computed_torque`]: the computed-torque law (eq. 2 of "Dynamic Regrasping with
+//!   Asynchronous Vision Feedback using a Minimalist Robotic System") with torque limits.
 //! * [`impedance`]: joint impedance with a rate-bounded stiffness schedule, torque limits,
-//!   collision detection from proprioception and the reflex of seed 004.
-//! * [`scoop`]: the high-speed scooping phase machine of seed 004 and its five-bar digits.
-//! * [`throwcatch`]: seed 001's throw-and-catch regrasp: Algorithm 1, vision feedback
-//!   and its phase machine over the computed-torque law.
+//!   collision detection from proprioception and the reflex of "High-Speed Scooping
+//!   through Dynamic Manipulation: Model and Practice".
+//! * [`JointServo`] and [`RateEstimator`]: the shared position servo and rate estimate.
 //!
-//! Controllers follow one interface, after ros2_control and robosuite: construct from a
-//! validated config, `reset`, then `update(t, measurements) -> command` each tick.
-//! Nothing here allocates, locks, does I/O or panics inside a tick.
+//! Every fallible call returns the crate's one [`ControlError`]. Nothing here allocates,
+//! locks, does I/O or panics inside a tick. With the `serde` feature every config
+//! derives `Serialize` and `Deserialize` (unknown fields refused, defaults where the
+//! config has them); range checks stay in the configs' `validated()`.
 
 pub mod computed_torque;
+mod controller;
+mod controller_task;
 pub mod dynamics;
 mod error;
-pub mod inhand;
+pub mod impedance;
 mod joint_servo;
+#[cfg(feature = "serde")]
+mod joint_values;
 mod rate_estimator;
-pub mod throwcatch;
+pub mod strategies;
 
+pub use controller::Controller;
+pub use controller_task::{CONTROLLER_ERROR_CODE, ControllerTask, HardwareIo};
 pub use error::{ControlError, Result, in_range, measured, non_negative, positive};
 pub use joint_servo::{JointServo, ServoGains};
 pub use rate_estimator::RateEstimator;
-
-pub mod impedance;
-pub mod scoop;

@@ -5,7 +5,7 @@ use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_threa
 
 use nalgebra::SVector;
 use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
-use regrasp_control::scoop::{ScoopConfig, ScoopController, ScoopPlan};
+use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPlan};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

@@ -2,7 +2,7 @@
 //! per-thread counting allocator of regrasp-rtloop.
 
 use nalgebra::{Vector2, Vector4};
-use regrasp_control::inhand::{
+use regrasp_control::strategies::inhand::{
     CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
 };
 use regrasp_kinematics::{PlanarFinger, Side};

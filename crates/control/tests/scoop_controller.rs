@@ -3,7 +3,7 @@
 //! bit-identical reruns.
 
 use nalgebra::SVector;
-use regrasp_control::scoop::{ScoopConfig, ScoopController, ScoopPhase, ScoopPlan};
+use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPhase, ScoopPlan};
 
 type V4 = SVector<f64, 4>;
 const DT: f64 = 1e-3;

@@ -6,7 +6,7 @@ use core::f64::consts::PI;
 
 use nalgebra::Vector2;
 use proptest::prelude::*;
-use regrasp_control::scoop::{FiveBarDigit, ScoopError, link_direction};
+use regrasp_control::strategies::scoop::{FiveBarDigit, ScoopError, link_direction};
 use regrasp_kinematics::Elbow;
 
 fn digit() -> FiveBarDigit {

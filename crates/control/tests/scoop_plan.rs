@@ -5,7 +5,7 @@
 use core::f64::consts::FRAC_PI_2;
 
 use nalgebra::Vector2;
-use regrasp_control::scoop::{ScoopConfig, ScoopError, ScoopPlan, link_direction};
+use regrasp_control::strategies::scoop::{ScoopConfig, ScoopError, ScoopPlan, link_direction};
 
 #[test]
 fn approach_places_the_digits_as_the_paper_describes() {
@@ -86,11 +86,17 @@ fn bad_parameters_name_themselves() {
     let base = ScoopConfig::default();
     let cases: Vec<(ScoopConfig, &str)> = vec![
         (
-            ScoopConfig { strike_gains: regrasp_control::scoop::CascadeGains { finger: 50.0, thumb: -1.0 }, ..base },
+            ScoopConfig {
+                strike_gains: regrasp_control::strategies::scoop::CascadeGains { finger: 50.0, thumb: -1.0 },
+                ..base
+            },
             "strike_gains.thumb must be >= 0, got -1",
         ),
         (
-            ScoopConfig { approach_gains: regrasp_control::scoop::CascadeGains { finger: -20.0, thumb: 20.0 }, ..base },
+            ScoopConfig {
+                approach_gains: regrasp_control::strategies::scoop::CascadeGains { finger: -20.0, thumb: 20.0 },
+                ..base
+            },
             "approach_gains.finger must be >= 0, got -20",
         ),
         (ScoopConfig { torque_limit: 0.0, ..base }, "torque_limit must be > 0, got 0"),

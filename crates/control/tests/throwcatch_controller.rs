@@ -9,7 +9,7 @@ mod common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
 const PERIOD: i64 = 1_000_000;

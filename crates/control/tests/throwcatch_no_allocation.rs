@@ -8,7 +8,7 @@ use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_threa
 mod common;
 
 use common::*;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
 #[global_allocator]

@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use nalgebra::Vector3;
 use regrasp_control::dynamics::inverse_dynamics;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::{JointVector, rotation_vector};
 
 fn planned(residual: ThrowResidual) -> (ThrowCatchTrajectory, JointPlan) {

@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 
 fn frame() -> ThrowFrame {
     ThrowFrame::new(&Vector3::y(), &Vector3::new(0.0, 0.0, -9.81)).unwrap()

@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use nalgebra::{Isometry3, Vector3};
 use proptest::prelude::*;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::rotation_vector;
 
 proptest! {

@@ -35,7 +35,8 @@ pub mod serial_chain;
 
 pub use error::{KinematicsError, Result, finite, positive};
 pub use planar_finger::{
-    DEFAULT_SINGULAR_TOLERANCE, Elbow, PAPER_BASE_OFFSET, PAPER_L1, PAPER_L2, PAPER_TIP_RADIUS, PlanarFinger, Side,
+    DEFAULT_SINGULAR_TOLERANCE, Elbow, FingerGeometry, PAPER_BASE_OFFSET, PAPER_L1, PAPER_L2, PAPER_TIP_RADIUS,
+    PlanarFinger, Side,
 };
 pub use rolling_contact::object_twist;
 

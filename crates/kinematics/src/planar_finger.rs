@@ -11,6 +11,7 @@ use crate::error::{KinematicsError, Result, finite, positive};
 
 /// Which finger of the pair: `n = 0` (left) or `n = 1` (right) in eq. 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
 pub enum Side {
     Left,
     Right,
@@ -65,8 +66,14 @@ pub const PAPER_BASE_OFFSET: f64 = 0.045;
 /// |det A| is at most (L1 / r)(L2 + r), 0.34 m for the paper's finger.
 pub const DEFAULT_SINGULAR_TOLERANCE: f64 = 1e-4;
 
-/// A planar 2-DoF finger with a hemispherical tip, validated at construction.
+/// A planar 2-DoF finger with a hemispherical tip, validated at construction (also when
+/// deserialized: through [`FingerGeometry`] and [`PlanarFinger::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "FingerGeometry", into = "FingerGeometry")
+)]
 pub struct PlanarFinger {
     l1: f64,
     l2: f64,
@@ -74,6 +81,60 @@ pub struct PlanarFinger {
     base_offset: f64,
     side: Side,
     singular_tolerance: f64,
+}
+
+/// The numbers that make a [`PlanarFinger`], as plain data (its serialized form).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
+pub struct FingerGeometry {
+    pub l1: f64,
+    pub l2: f64,
+    pub tip_radius: f64,
+    pub base_offset: f64,
+    pub side: Side,
+    #[cfg_attr(feature = "serde", serde(default = "default_singular_tolerance"))]
+    pub singular_tolerance: f64,
+}
+
+#[cfg(feature = "serde")]
+fn default_singular_tolerance() -> f64 {
+    DEFAULT_SINGULAR_TOLERANCE
+}
+
+impl TryFrom<FingerGeometry> for PlanarFinger {
+    type Error = KinematicsError;
+    fn try_from(g: FingerGeometry) -> Result<Self> {
+        PlanarFinger::new(g.l1, g.l2, g.tip_radius, g.base_offset, g.side)?
+            .with_singular_tolerance(g.singular_tolerance)
+    }
+}
+
+impl From<PlanarFinger> for FingerGeometry {
+    fn from(f: PlanarFinger) -> Self {
+        Self {
+            l1: f.l1,
+            l2: f.l2,
+            tip_radius: f.tip_radius,
+            base_offset: f.base_offset,
+            side: f.side,
+            singular_tolerance: f.singular_tolerance,
+        }
+    }
+}
+
+/// `PlanarFinger(l1=.., l2=.., tip_radius=.., base_offset=.., side="left", singular_tolerance=..)`.
+impl core::fmt::Display for PlanarFinger {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let side = match self.side {
+            Side::Left => "left",
+            Side::Right => "right",
+        };
+        write!(
+            f,
+            "PlanarFinger(l1={}, l2={}, tip_radius={}, base_offset={}, side={side:?}, singular_tolerance={})",
+            self.l1, self.l2, self.tip_radius, self.base_offset, self.singular_tolerance
+        )
+    }
 }
 
 impl PlanarFinger {
@@ -95,7 +156,8 @@ impl PlanarFinger {
         Ok(Self { l1, l2, tip_radius, base_offset, side, singular_tolerance: DEFAULT_SINGULAR_TOLERANCE })
     }
 
-    /// The finger of seed 000, section 4.1.
+    /// The finger of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+    /// High-Speed Vision", section 4.1.
     pub fn paper(side: Side) -> Self {
         Self {
             l1: PAPER_L1,

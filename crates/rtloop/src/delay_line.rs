@@ -220,3 +220,18 @@ mod tests {
         assert!(matches!(line.latest(19), Err(RtloopError::StaleData { age_ns: 11, .. })));
     }
 }
+
+/// `DelayLine(latency_ns=.., width=.., capacity=.., limit_ns=.., len=..)`.
+impl core::fmt::Display for DelayLine {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
+            self.latency_ns(),
+            self.width(),
+            self.capacity(),
+            self.limit_ns(),
+            self.len()
+        )
+    }
+}

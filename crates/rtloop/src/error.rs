@@ -22,6 +22,12 @@ pub enum RtloopError {
     /// More tasks than the loop was built for.
     #[error("{name}: the loop was built for at most {capacity}, all in use")]
     CapacityExceeded { name: &'static str, capacity: usize },
+    /// A task's rate was given both as a frequency and as a period, or neither way.
+    #[error("give exactly one of rate_hz and period_ns, got {}", if *both { "both" } else { "neither" })]
+    RateNotGiven { both: bool },
+    /// A task of that name was added already (names are unique).
+    #[error("a task of that name exists already: task {index}; task names must be unique")]
+    DuplicateTaskName { index: usize },
     /// `Loop::run` was handed a different number of tasks than were added.
     #[error("run was given {got} tasks, but {expected} were added to the loop")]
     TaskCountMismatch { expected: usize, got: usize },

@@ -29,6 +29,16 @@ const fn gcd(mut a: u64, mut b: u64) -> u64 {
 }
 
 impl Rate {
+    /// The rate given as exactly one of a frequency `hz` (see [`from_hz_f64`](Self::from_hz_f64))
+    /// and a period `period_ns` (see [`from_period_ns`](Self::from_period_ns)).
+    pub fn from_hz_or_period(hz: Option<f64>, period_ns: Option<u64>) -> Result<Self> {
+        match (hz, period_ns) {
+            (Some(hz), None) => Self::from_hz_f64(hz),
+            (None, Some(ns)) => Self::from_period_ns(ns),
+            _ => Err(RtloopError::RateNotGiven { both: hz.is_some() }),
+        }
+    }
+
     /// A task every `period_ns` nanoseconds (at least 1).
     pub fn from_period_ns(period_ns: u64) -> Result<Self> {
         if period_ns == 0 {

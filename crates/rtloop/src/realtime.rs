@@ -9,6 +9,7 @@ use crate::error::RtloopError;
 
 /// What to ask the system for. The default asks for nothing.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct RealtimeRequest {
     /// SCHED_FIFO at this priority (1 ..= 99 on Linux) for the calling thread.
     pub fifo_priority: Option<i32>,

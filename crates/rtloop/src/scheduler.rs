@@ -21,10 +21,10 @@
 //! failure) makes a safe stop: the plant and every task get `safe_stop`, the loop stops and
 //! will not run again. Everything preallocated at construction: a tick allocates nothing.
 
-use std::fmt;
-
 use crate::clock::Clock;
 use crate::error::{Result, RtloopError};
+use crate::fault::{Fault, FaultCause};
+use crate::report::TaskReport;
 use crate::stats::{Distribution, TaskStats};
 use crate::task::{OverrunPolicy, Period, Plant, Task, TaskOutcome, TaskSpec, Verdict};
 use crate::trace::{EventKind, NO_TASK, Trace, TraceEvent, flags};
@@ -32,6 +32,7 @@ use crate::wall_clock::monotonic_ns;
 
 /// Sizes fixed at construction.
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct LoopConfig {
     /// At most this many tasks.
     pub max_tasks: usize,
@@ -45,40 +46,6 @@ pub struct LoopConfig {
 impl Default for LoopConfig {
     fn default() -> Self {
         Self { max_tasks: 16, trace_capacity: 0, measure_host_compute: false }
-    }
-}
-
-/// Why the loop made a safe stop.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum FaultCause {
-    /// `count` overruns in a row reached the `Fault` policy's limit.
-    ConsecutiveOverruns { count: u32, limit: u32 },
-    /// The task reported a fault.
-    Task(RtloopError),
-    /// The plant reported a fault.
-    Plant(RtloopError),
-    /// The clock failed.
-    Clock(RtloopError),
-}
-
-/// A safe stop: which task (none for the plant or clock), when, and why.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fault {
-    pub task: Option<usize>,
-    pub t_ns: u64,
-    pub cause: FaultCause,
-}
-
-impl fmt::Display for Fault {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.cause {
-            FaultCause::ConsecutiveOverruns { count, limit } => {
-                write!(f, "{count} consecutive compute overruns reached the limit of {limit} at t = {} ns", self.t_ns)
-            }
-            FaultCause::Task(e) => write!(f, "task fault at t = {} ns: {e}", self.t_ns),
-            FaultCause::Plant(e) => write!(f, "plant fault at t = {} ns: {e}", self.t_ns),
-            FaultCause::Clock(e) => write!(f, "clock fault at t = {} ns: {e}", self.t_ns),
-        }
     }
 }
 
@@ -165,9 +132,13 @@ impl Loop {
     }
 
     /// Adds a task; its first release is the first one at or after the loop's current
-    /// time. Returns its index (the position of its [`Task`] in `run`'s `tasks`).
+    /// time. Returns its index (the position of its [`Task`] in `run`'s `tasks`). Task
+    /// names are unique: a name taken already is [`RtloopError::DuplicateTaskName`].
     pub fn add_task(&mut self, spec: TaskSpec) -> Result<usize> {
         spec.validate()?;
+        if let Some(index) = self.slots.iter().position(|s| s.spec.name == spec.name) {
+            return Err(RtloopError::DuplicateTaskName { index });
+        }
         if self.slots.len() == self.config.max_tasks {
             return Err(RtloopError::CapacityExceeded { name: "tasks", capacity: self.config.max_tasks });
         }
@@ -445,6 +416,11 @@ impl Loop {
 
     pub fn spec(&self, task: usize) -> Option<&TaskSpec> {
         self.slots.get(task).map(|s| &s.spec)
+    }
+
+    /// The schedule and statistics of task `task`, as one report.
+    pub fn report(&self, task: usize) -> Option<TaskReport<'_>> {
+        self.slots.get(task).map(|s| TaskReport::new(&s.spec, &s.stats))
     }
 
     pub fn stats(&self, task: usize) -> Option<&TaskStats> {

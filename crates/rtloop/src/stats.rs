@@ -91,6 +91,7 @@ impl Distribution {
 
 /// Everything counted for one task.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TaskStats {
     /// Runs executed.
     pub runs: u64,
@@ -107,14 +108,18 @@ pub struct TaskStats {
     /// Faults this task caused (0 or 1: a fault stops the loop).
     pub faults: u64,
     /// Overruns in a row now, and the longest such streak.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub consecutive_overruns: u32,
     pub max_consecutive_overruns: u32,
     /// Compute time of each run: virtual on a simulated clock, measured on the wall clock.
+    #[cfg_attr(feature = "serde", serde(rename = "compute_ns"))]
     pub compute: Distribution,
     /// Start of each run minus its release instant.
+    #[cfg_attr(feature = "serde", serde(rename = "latency_ns"))]
     pub latency: Distribution,
     /// Host time each run took (measured even on a simulated clock, when asked for;
     /// informational, not part of the deterministic trace).
+    #[cfg_attr(feature = "serde", serde(rename = "host_compute_ns"))]
     pub host_compute: Distribution,
 }
 

@@ -3,8 +3,8 @@
 //! between event instants.
 
 use crate::error::{Result, RtloopError};
+use crate::fault::Fault;
 use crate::rate::Rate;
-use crate::scheduler::Fault;
 
 /// The time a run is handed, all in integer nanoseconds of loop time.
 ///
@@ -113,7 +113,86 @@ pub enum OverrunPolicy {
 
 impl OverrunPolicy {
     /// libfranka's: a safe stop after 20 consecutive missed cycles.
-    pub const LIBFRANKA: Self = Self::Fault { max_consecutive: 20 };
+    pub const LIBFRANKA: Self = Self::Fault { max_consecutive: Self::LIBFRANKA_LIMIT };
+    /// libfranka's limit of consecutive missed cycles.
+    pub const LIBFRANKA_LIMIT: u32 = 20;
+
+    /// Its name, as [`PolicyName`] spells it in a config.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Record => "record",
+            Self::HoldLast => "hold",
+            Self::SkipNext => "skip",
+            Self::Fault { .. } => "fault",
+        }
+    }
+}
+
+/// A task's schedule as plain data (a config's form of [`TaskSpec`]): the rate as
+/// exactly one of `rate_hz` and `period_ns`, the overrun policy by name.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default, deny_unknown_fields))]
+pub struct TaskConfig {
+    pub name: String,
+    pub rate_hz: Option<f64>,
+    pub period_ns: Option<u64>,
+    pub offset_ns: u64,
+    pub order: i32,
+    pub budget_ns: Option<u64>,
+    pub policy: PolicyName,
+    /// The limit of [`PolicyName::Fault`].
+    pub max_consecutive_overruns: u32,
+    pub virtual_compute_ns: Option<u64>,
+}
+
+/// An [`OverrunPolicy`] by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(rename_all = "lowercase"))]
+pub enum PolicyName {
+    #[default]
+    Record,
+    Hold,
+    Skip,
+    Fault,
+}
+
+impl Default for TaskConfig {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            rate_hz: None,
+            period_ns: None,
+            offset_ns: 0,
+            order: 0,
+            budget_ns: None,
+            policy: PolicyName::Record,
+            max_consecutive_overruns: OverrunPolicy::LIBFRANKA_LIMIT,
+            virtual_compute_ns: None,
+        }
+    }
+}
+
+impl TaskConfig {
+    /// The spec: the rate from [`Rate::from_hz_or_period`], the policy from its name.
+    pub fn spec(&self) -> Result<TaskSpec> {
+        let policy = match self.policy {
+            PolicyName::Record => OverrunPolicy::Record,
+            PolicyName::Hold => OverrunPolicy::HoldLast,
+            PolicyName::Skip => OverrunPolicy::SkipNext,
+            PolicyName::Fault => OverrunPolicy::Fault { max_consecutive: self.max_consecutive_overruns },
+        };
+        let spec = TaskSpec {
+            name: self.name.clone(),
+            rate: Rate::from_hz_or_period(self.rate_hz, self.period_ns)?,
+            offset_ns: self.offset_ns,
+            order: self.order,
+            budget_ns: self.budget_ns,
+            policy,
+            virtual_compute_ns: self.virtual_compute_ns,
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
 }
 
 /// How a task is scheduled and budgeted.

@@ -37,6 +37,7 @@ pub fn sleep_until_monotonic(deadline_ns: u64) -> Result<()> {
 
 /// Settings of the wall clock.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct WallConfig {
     /// Sleep until this long before each deadline, then busy-wait to it (0: sleep only).
     pub spin_ns: u64,

@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::{IkOptions, JointVector, SerialChain};
 
 #[path = "../../../../benches/common/vx300s.rs"]

@@ -16,11 +16,21 @@ use super::error::{ChainError, ChainResult};
 
 /// MuJoCo's joint types (`mjtJoint`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(try_from = "i64"))]
 pub enum MjcfJointType {
     Free,
     Ball,
     Slide,
     Hinge,
+}
+
+impl TryFrom<i64> for MjcfJointType {
+    type Error = String;
+    /// From MuJoCo's `jnt_type` code; an unknown code is an error naming it.
+    fn try_from(code: i64) -> Result<Self, String> {
+        Self::from_code(code)
+            .ok_or_else(|| format!("unknown joint type code {code} (MuJoCo's: 0 free, 1 ball, 2 slide, 3 hinge)"))
+    }
 }
 
 impl MjcfJointType {
@@ -47,6 +57,7 @@ impl MjcfJointType {
 
 /// One body of the tree; index 0 is the world.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(deny_unknown_fields))]
 pub struct MjcfBody {
     pub name: String,
     pub parent: usize,
@@ -63,6 +74,7 @@ pub struct MjcfBody {
 
 /// One joint with the parameters of its (single, for hinge and slide) degree of freedom.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(deny_unknown_fields))]
 pub struct MjcfJoint {
     pub name: String,
     pub kind: MjcfJointType,
@@ -84,6 +96,7 @@ pub struct MjcfJoint {
 
 /// A site: a frame fixed on a body.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(deny_unknown_fields))]
 pub struct MjcfSite {
     pub name: String,
     pub body: usize,
@@ -93,6 +106,7 @@ pub struct MjcfSite {
 
 /// The parts of a compiled MJCF model a serial chain is built from.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(deny_unknown_fields))]
 pub struct MjcfTree {
     pub bodies: Vec<MjcfBody>,
     pub joints: Vec<MjcfJoint>,
@@ -109,6 +123,14 @@ pub struct NamedChain {
     pub joint_names: Vec<String>,
     pub base_body: String,
     pub tip_site: String,
+}
+
+/// `SerialChain(base_body="..", tip_site="..", joints=[..])`.
+impl core::fmt::Display for NamedChain {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let (base, tip, joints) = (&self.base_body, &self.tip_site, &self.joint_names);
+        write!(f, "SerialChain(base_body={base:?}, tip_site={tip:?}, joints={joints:?})")
+    }
 }
 
 /// A rigid transform: orientation and origin of a frame in another one.

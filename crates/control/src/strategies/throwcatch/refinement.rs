@@ -19,8 +19,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 
+use super::frame::ThrowFrame;
 use crate::error::{ControlError, in_range, non_negative};
-use crate::throwcatch::frame::ThrowFrame;
 use regrasp_kinematics::serial_chain::rotation_vector;
 
 /// `e_throw` and its components in the throw frame.
@@ -67,6 +67,7 @@ impl ThrowError {
 /// The residual of the throw policy: how far (throw frame x and z, m) and how much turned
 /// (about y, rad) the throw aims from the desired apex.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct ThrowResidual {
     pub x: f64,
     pub z: f64,
@@ -75,6 +76,7 @@ pub struct ThrowResidual {
 
 /// Gain and bounds of the residual update.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct RefinementOptions {
     /// Fraction of the measured error added to the residual per iteration, in (0, 2).
     pub gain: f64,

@@ -18,7 +18,7 @@ mod phase;
 mod plan;
 
 pub use config::{CascadeGains, DigitGeometry, ScoopConfig};
-pub use controller::{ArmCommand, ScoopCommand, ScoopController};
+pub use controller::{ArmCommand, Encoders, ScoopCommand, ScoopController};
 pub use error::{Result, ScoopError};
 pub use five_bar::{FiveBarDigit, link_direction, wrap_angle};
 pub use phase::ScoopPhase;

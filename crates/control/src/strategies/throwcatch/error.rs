@@ -1,18 +1,15 @@
-//! The error type of the throw-and-catch strategy: its configuration, its planner and
-//! its controller. Every variant a control tick can return holds numbers and static
+//! The error type of the throw-and-catch planner and trajectories. Config values out of
+//! range and bad measurements are the crate's [`ControlError`](crate::ControlError),
+//! which wraps this one. Every variant a control tick can return holds numbers and static
 //! names only, so returning one never allocates.
 
 use regrasp_kinematics::serial_chain::ChainError;
 
-use crate::ControlError;
 use crate::dynamics::DynamicsError;
 
 /// Why a throw could not be configured, planned or executed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ThrowCatchError {
-    /// A configuration value outside its allowed range, or a bad measurement / time.
-    #[error(transparent)]
-    Control(#[from] ControlError),
     /// From the arm's model: a NaN state, an unusable parameter, ...
     #[error(transparent)]
     Chain(#[from] ChainError),

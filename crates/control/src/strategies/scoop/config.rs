@@ -1,4 +1,5 @@
-//! The parameters of one high-speed scoop (seed 004, sections III-V), as plain data.
+//! The parameters of one high-speed scoop ("High-Speed Scooping through Dynamic
+//! Manipulation: Model and Practice", Cha, Lee, Seo, sections III-V), as plain data.
 //!
 //! [`ScoopConfig::default`] holds the paper's values where the paper gives them
 //! (gains (20, 20) before and (50, 100) after collision, 0.38 m/s, alpha = 55 deg,
@@ -9,6 +10,7 @@
 
 /// One digit's geometry in the gripper frame (see [`FiveBarDigit`](super::FiveBarDigit)).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 pub struct DigitGeometry {
     /// Motor axis position in the gripper frame (m).
     pub base_x: f64,
@@ -22,12 +24,16 @@ pub struct DigitGeometry {
 /// Gains as the paper states them: position ("p") gains of a position-velocity
 /// cascade, in 1/s, per digit, with one velocity gain (N m s/rad) for all motors.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 pub struct CascadeGains {
     pub finger: f64,
     pub thumb: f64,
 }
 
+/// Deserialized, every missing field takes [`ScoopConfig::default`]'s value; a digit's
+/// geometry or a pair of gains is given whole.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct ScoopConfig {
     // --- gripper -------------------------------------------------------------
     pub thumb: DigitGeometry,

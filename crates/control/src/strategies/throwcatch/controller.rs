@@ -21,23 +21,27 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion};
 use regrasp_kinematics::serial_chain::{JointVector, SerialChain};
+use regrasp_rtloop::Period;
 
+use super::config::ThrowCatchConfig;
+use super::error::ThrowCatchError;
+use super::measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
+use super::phase::Phase;
+use super::planner::{JointPlan, PlanSample, Planner, plan_all};
+use super::pose_average::PoseAverage;
+use super::refinement::ThrowError;
+use super::trajectory::{ThrowCatchTrajectory, TrajectoryInput};
 use crate::computed_torque::{ComputedTorque, ComputedTorqueConfig, JointReference, JointState};
-use crate::error::{ControlError, measured};
-use crate::throwcatch::config::ThrowCatchConfig;
-use crate::throwcatch::error::{ThrowCatchError, ThrowCatchResult};
-use crate::throwcatch::measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
-use crate::throwcatch::phase::Phase;
-use crate::throwcatch::planner::{JointPlan, PlanSample, Planner, plan_all};
-use crate::throwcatch::pose_average::PoseAverage;
-use crate::throwcatch::refinement::ThrowError;
-use crate::throwcatch::trajectory::{ThrowCatchTrajectory, TrajectoryInput};
+use crate::controller::Controller;
+use crate::error::{ControlError, Result, measured};
 
 /// Counters and instants a user reads after a throw. Times in ns of the loop's clock,
 /// -1 where not reached.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ThrowCatchDiagnostics {
     /// Start of each phase, indexed by `Phase as usize`.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "super::phase::serialize_starts"))]
     pub phase_start_ns: [i64; 6],
     /// The tick at which the throw started (plan time 0).
     pub throw_start_ns: i64,
@@ -54,6 +58,7 @@ pub struct ThrowCatchDiagnostics {
     pub saturated_ticks: u32,
     /// Largest |reference - encoder reading| per joint while throwing and catching (rad):
     /// the controller's own view of its tracking.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub max_tracking_error: JointVector,
 }
 
@@ -104,7 +109,7 @@ fn ns(seconds: f64) -> i64 {
 impl ThrowCatchController {
     /// A controller over `model` (the controller's model of the arm: kinematics for the
     /// planner, H̃, C̃, g̃ for the law). Allocates the plan's storage, once.
-    pub fn new(model: SerialChain, config: ThrowCatchConfig) -> ThrowCatchResult<Self> {
+    pub fn new(model: SerialChain, config: ThrowCatchConfig) -> Result<Self> {
         let config = config.validated(model.dof())?;
         let g = model.gravity().norm();
         let flight = config.vertical_speed / g.max(1e-12);
@@ -113,8 +118,7 @@ impl ThrowCatchController {
                 name: "close_lead",
                 value: config.close_lead,
                 requirement: "shorter than the flight to the apex (vertical_speed / gravity); gravity must be on",
-            }
-            .into());
+            });
         }
         let law = ComputedTorque::new(
             model,
@@ -167,6 +171,13 @@ impl ThrowCatchController {
     pub fn plan(&self) -> &JointPlan {
         &self.plan
     }
+    /// The plan being run and its trajectories: from the start of the throw on (also in a
+    /// fault after it started), `None` before planning ends.
+    pub fn active_plan(&self) -> Option<(&ThrowCatchTrajectory, &JointPlan)> {
+        let past_planning = matches!(self.phase, Phase::Throwing | Phase::Catching | Phase::Holding)
+            || (self.phase == Phase::Fault && self.diagnostics.throw_start_ns >= 0);
+        self.trajectory().filter(|_| past_planning).map(|t| (t, &self.plan))
+    }
     /// The planned trajectories, once planning has started.
     pub fn trajectory(&self) -> Option<&ThrowCatchTrajectory> {
         self.planner.as_ref().map(Planner::trajectory)
@@ -194,7 +205,7 @@ impl ThrowCatchController {
 
     /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
     /// gripper: hold still and observe.
-    pub fn reset(&mut self, t_ns: i64, q: &JointVector) -> ThrowCatchResult<()> {
+    pub fn reset(&mut self, t_ns: i64, q: &JointVector) -> Result<()> {
         self.model.check_state("q", q)?;
         self.started = true;
         self.phase = Phase::Observing;
@@ -217,10 +228,10 @@ impl ThrowCatchController {
     /// One control tick at `t_ns` with this tick's measurements. A bad measurement or a
     /// failed plan is returned as an error once and leaves the controller in `Fault`,
     /// holding its last reference; later ticks keep holding.
-    pub fn update(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> ThrowCatchResult<ThrowCatchCommand> {
+    pub fn update(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<ThrowCatchCommand> {
         if let Some(previous) = self.previous_ns {
             if t_ns <= previous {
-                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous }.into());
+                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
             }
         }
         if !self.started {
@@ -262,7 +273,7 @@ impl ThrowCatchController {
         })
     }
 
-    fn check(&self, m: &ThrowCatchMeasurements) -> ThrowCatchResult<()> {
+    fn check(&self, m: &ThrowCatchMeasurements) -> Result<()> {
         const Q: [&str; 8] = ["q[0]", "q[1]", "q[2]", "q[3]", "q[4]", "q[5]", "q[6]", "q[7]"];
         const QD: [&str; 8] = ["qd[0]", "qd[1]", "qd[2]", "qd[3]", "qd[4]", "qd[5]", "qd[6]", "qd[7]"];
         for i in 0..self.model.dof() {
@@ -292,7 +303,7 @@ impl ThrowCatchController {
         }
     }
 
-    fn step(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> ThrowCatchResult<()> {
+    fn step(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<()> {
         if let Some(frame) = m.camera {
             if self.last_frame_ns != Some(frame.t_ns) {
                 self.last_frame_ns = Some(frame.t_ns);
@@ -359,11 +370,7 @@ impl ThrowCatchController {
 
     /// The trajectories this controller would plan for an object at `object_start` held
     /// by the arm at joints `q_start`.
-    pub fn trajectory_for(
-        &self,
-        object_start: &Isometry3<f64>,
-        q_start: &JointVector,
-    ) -> ThrowCatchResult<ThrowCatchTrajectory> {
+    pub fn trajectory_for(&self, object_start: &Isometry3<f64>, q_start: &JointVector) -> Result<ThrowCatchTrajectory> {
         let (position, rotation) = self.model.forward_kinematics(q_start)?;
         let ee_start = Isometry3::from_parts(
             Translation3::from(position),
@@ -389,7 +396,7 @@ impl ThrowCatchController {
         &self,
         object_start: &Isometry3<f64>,
         q_start: &JointVector,
-    ) -> ThrowCatchResult<(ThrowCatchTrajectory, JointPlan)> {
+    ) -> Result<(ThrowCatchTrajectory, JointPlan)> {
         self.model.check_state("q_start", q_start)?;
         let trajectory = self.trajectory_for(object_start, q_start)?;
         let mut plan = JointPlan::with_capacity(self.plan.capacity());
@@ -397,7 +404,7 @@ impl ThrowCatchController {
         Ok((trajectory, plan))
     }
 
-    fn start_planning(&mut self, t_ns: i64) -> ThrowCatchResult<()> {
+    fn start_planning(&mut self, t_ns: i64) -> Result<()> {
         let object_start = self.start.mean().ok_or(ThrowCatchError::NoPlan { phase: "observing" })?;
         let q_start = self.q_sum / self.q_count as f64;
         let trajectory = self.trajectory_for(&object_start, &q_start)?;
@@ -433,5 +440,27 @@ impl ThrowCatchController {
                 self.enter(Phase::Holding, t_ns);
             }
         }
+    }
+}
+
+impl Controller for ThrowCatchController {
+    type Config = ThrowCatchConfig;
+    type Measurements = ThrowCatchMeasurements;
+    type Command = ThrowCatchCommand;
+    type Phase = Phase;
+
+    fn config(&self) -> &ThrowCatchConfig {
+        &self.config
+    }
+    fn reset(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<()> {
+        ThrowCatchController::reset(self, t_ns, &m.q)
+    }
+    /// The references follow the clock (plan time is `t_ns` minus the throw's start), so
+    /// `period` is not needed.
+    fn update(&mut self, t_ns: i64, _period: Period, m: &ThrowCatchMeasurements) -> Result<ThrowCatchCommand> {
+        ThrowCatchController::update(self, t_ns, m)
+    }
+    fn phase(&self) -> Phase {
+        self.phase
     }
 }

@@ -22,12 +22,13 @@
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 
+use super::ballistic::{BallisticFlight, BodyState};
+use super::frame::ThrowFrame;
+use super::grasp::GraspChange;
+use super::planner::JointPlan;
+use super::quintic::{Kinematic, Quintic};
+use super::refinement::ThrowResidual;
 use crate::error::{ControlError, in_range};
-use crate::throwcatch::ballistic::{BallisticFlight, BodyState};
-use crate::throwcatch::frame::ThrowFrame;
-use crate::throwcatch::grasp::GraspChange;
-use crate::throwcatch::quintic::{Kinematic, Quintic};
-use crate::throwcatch::refinement::ThrowResidual;
 
 /// What the trajectory is made from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -255,5 +256,33 @@ fn object_on_throw(
         angular_velocity: frame.y.into_inner() * th.v,
         linear_acceleration: a,
         angular_acceleration: frame.y.into_inner() * th.a,
+    }
+}
+
+/// The planned trajectories at one instant of plan time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectorySample {
+    /// Plan time (s) from the start of the throw.
+    pub t: f64,
+    pub end_effector: BodyState,
+    pub object_desired: BodyState,
+    pub object_commanded: BodyState,
+}
+
+impl ThrowCatchTrajectory {
+    /// The trajectories at the instants of `plan`'s samples, for plots and checks
+    /// (allocates: not for a control tick).
+    pub fn sampled_along(&self, plan: &JointPlan) -> Vec<TrajectorySample> {
+        (0..plan.samples().len())
+            .map(|k| {
+                let t = k as f64 * plan.period();
+                TrajectorySample {
+                    t,
+                    end_effector: self.end_effector(t),
+                    object_desired: self.object_desired(t),
+                    object_commanded: self.object_commanded(t),
+                }
+            })
+            .collect()
     }
 }

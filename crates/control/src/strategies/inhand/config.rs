@@ -1,4 +1,5 @@
-//! Validated configuration of the in-hand regrasp controller, defaults from seed 000.
+//! Validated configuration of the in-hand regrasp controller, defaults from "Dynamic
+//! In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision".
 
 use regrasp_kinematics::{PlanarFinger, Side};
 
@@ -7,6 +8,7 @@ use crate::joint_servo::ServoGains;
 
 /// When the catch starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
 pub enum CatchTrigger {
     /// Seed 000, section 3.3: as soon as the object angle exceeds `catch_theta_obj`.
     Angle,
@@ -19,7 +21,12 @@ pub enum CatchTrigger {
 }
 
 /// Everything the in-hand controller needs to know before it starts. Angles in radians.
+///
+/// Deserialized, every field but `object_size` defaults to [`InHandConfig::paper`]'s;
+/// `object_size` has no default (it is NaN until set, which [`validated`](Self::validated)
+/// refuses).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct InHandConfig {
     pub left: PlanarFinger,
     pub right: PlanarFinger,
@@ -35,15 +42,15 @@ pub struct InHandConfig {
     /// more, all four rates are scaled down together, so the motion keeps its direction
     /// (the cube turns slower but still in place).
     pub rotate_speed: f64,
-    /// Release when theta_F of either finger exceeds this (seed 000: 65 deg).
+    /// Release when theta_F of either finger exceeds this (the paper: 65 deg).
     pub release_theta_f: f64,
-    /// Release target (theta1, theta2) of the left finger (seed 000: -85, -85 deg).
+    /// Release target (theta1, theta2) of the left finger (the paper: -85, -85 deg).
     pub release_left: [f64; 2],
     /// Release target theta1 of the right finger in eq. 5's convention; its theta2 keeps
-    /// the value of the previous cycle (seed 000: theta_prev2). See `InHandConfig::paper`.
+    /// the value of the previous cycle (the paper: theta_prev2). See `InHandConfig::paper`.
     pub release_right_theta1: f64,
     /// [`CatchTrigger::Angle`]: start catching when the object angle exceeds this
-    /// (seed 000: 70 deg).
+    /// (the paper: 70 deg).
     pub catch_theta_obj: f64,
     pub catch_trigger: CatchTrigger,
     /// [`CatchTrigger::Predicted`]: the earliest object angle at which a catch may start.
@@ -79,8 +86,15 @@ pub struct InHandConfig {
     pub period_ns: i64,
 }
 
+impl Default for InHandConfig {
+    /// The paper's strategy with `object_size` unset (NaN).
+    fn default() -> Self {
+        Self::paper(f64::NAN)
+    }
+}
+
 impl InHandConfig {
-    /// Seed 000's strategy on its fingers, for a cube of side `object_size`.
+    /// The paper's strategy on its fingers, for a cube of side `object_size`.
     ///
     /// The right finger's release theta1 is +85 deg here. The paper gives -85 deg for both
     /// fingers, but with the joint convention of its eq. 5 (both fingers turn clockwise
@@ -109,7 +123,7 @@ impl InHandConfig {
             squeeze: 0.004,
             hold_speed: 2.0,
             grasp_duration_ns: 20_000_000,
-            servo: ServoGains { kp: 8.0, kd: 0.08, torque_limit: 2.0, speed_limit: 40.0, accel_limit: 4000.0 },
+            servo: ServoGains::default(),
             velocity_filter_hz: 300.0,
             period_ns: 1_000_000,
         }

@@ -1,17 +1,25 @@
 //! The high-speed scoop as a phase machine (seed 004, sections III-V).
 //!
 //! Construct from a validated [`ScoopPlan`], [`reset`](ScoopController::reset), then
-//! [`update`](ScoopController::update) once per tick with the encoder readings. Each tick
+//! [`update`](ScoopController::update) once per tick with the encoder readings and the
+//! time in integer nanoseconds. Each tick
 //! returns the four motor torques, the arm's reference (position and velocity relative
 //! to where it started) and the phase. The controller sees the encoders and its own
 //! commands only.
 
 use nalgebra::SVector;
+use regrasp_rtloop::Period;
 
+use super::config::ScoopConfig;
 use super::error::{Result, finite};
 use super::phase::{ArmSegment, ScoopPhase};
 use super::plan::ScoopPlan;
+use crate::controller::Controller;
+use crate::error::ControlError;
 use crate::impedance::{Collision, ReflexController, ReflexPhase};
+
+/// The encoder readings of the four motors (rad): thumb m0, m1, finger m0, m1.
+pub type Encoders = SVector<f64, 4>;
 
 /// Reference for the arm's vertical motion controller: position (m, relative to the
 /// start, z up) and velocity (m/s).
@@ -76,17 +84,25 @@ impl ScoopController {
         self.t_hold = 0.0;
     }
 
+    /// Starts the scoop at `t` (s): the arm starts descending, the detector is armed.
+    fn start(&mut self, t: f64) {
+        self.t_start = Some(t);
+        self.arm = ArmSegment::constant(t, 0.0, -self.plan.config().approach_speed);
+        self.reflex.arm();
+    }
+
     /// The command for the encoder readings `encoders` (rad, thumb m0, m1, finger m0, m1)
-    /// sampled at `t` (s). `t` must increase from tick to tick; the period is measured.
-    pub fn update(&mut self, t: f64, encoders: &SVector<f64, 4>) -> Result<ScoopCommand> {
-        finite("t", t)?;
+    /// sampled at `t_ns` (the loop's clock). `t_ns` must increase from tick to tick; the
+    /// period is measured. The first tick after [`reset`](Self::reset) starts the scoop.
+    pub fn update(&mut self, t_ns: i64, encoders: &Encoders) -> Result<ScoopCommand> {
+        // Seconds once, here: the laws below keep f64 seconds (`t_ns * 1e-9`, as the
+        // experiments computed it before the controller took nanoseconds).
+        let t = t_ns as f64 * 1e-9;
         let c = *self.plan.config();
         let t_start = match self.t_start {
             Some(t0) => t0,
             None => {
-                self.t_start = Some(t);
-                self.arm = ArmSegment::constant(t, 0.0, -c.approach_speed);
-                self.reflex.arm();
+                self.start(t);
                 t
             }
         };
@@ -154,5 +170,37 @@ impl ScoopController {
     #[inline]
     pub fn start_time(&self) -> Option<f64> {
         self.t_start
+    }
+}
+
+impl Controller for ScoopController {
+    type Config = ScoopConfig;
+    type Measurements = Encoders;
+    type Command = ScoopCommand;
+    type Phase = ScoopPhase;
+
+    fn config(&self) -> &ScoopConfig {
+        self.plan.config()
+    }
+    /// Starts the scoop at `t_ns` with the gripper in its approach configuration.
+    fn reset(&mut self, t_ns: i64, encoders: &Encoders) -> core::result::Result<(), ControlError> {
+        for (i, name) in ["encoders[0]", "encoders[1]", "encoders[2]", "encoders[3]"].into_iter().enumerate() {
+            finite(name, encoders[i])?;
+        }
+        ScoopController::reset(self);
+        self.start(t_ns as f64 * 1e-9);
+        Ok(())
+    }
+    /// The reflex filters over the measured `dt` (from `t_ns`), `period.elapsed_ns` in a loop.
+    fn update(
+        &mut self,
+        t_ns: i64,
+        _period: Period,
+        encoders: &Encoders,
+    ) -> core::result::Result<ScoopCommand, ControlError> {
+        Ok(ScoopController::update(self, t_ns, encoders)?)
+    }
+    fn phase(&self) -> ScoopPhase {
+        self.phase
     }
 }

@@ -12,19 +12,19 @@
 //! * [`controller`]: the phase machine (observe, plan, throw, catch, hold) over the
 //!   computed-torque law, fed by encoders and camera estimates ([`measurements`]).
 
-pub mod ballistic;
-pub mod config;
-pub mod controller;
+mod ballistic;
+mod config;
+mod controller;
 mod error;
-pub mod frame;
-pub mod grasp;
-pub mod measurements;
-pub mod phase;
-pub mod planner;
-pub mod pose_average;
-pub mod quintic;
-pub mod refinement;
-pub mod trajectory;
+mod frame;
+mod grasp;
+mod measurements;
+mod phase;
+mod planner;
+mod pose_average;
+mod quintic;
+mod refinement;
+mod trajectory;
 
 pub use ballistic::{BallisticFlight, BodyState};
 pub use config::ThrowCatchConfig;
@@ -32,10 +32,10 @@ pub use controller::{ThrowCatchController, ThrowCatchDiagnostics};
 pub use error::{ThrowCatchError, ThrowCatchResult};
 pub use frame::ThrowFrame;
 pub use grasp::GraspChange;
-pub use measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
+pub use measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements, pose_from_parts};
 pub use phase::Phase;
 pub use planner::{JointPlan, PlanOptions, PlanSample, PlanStats, Planner, plan_all, samples_needed};
 pub use pose_average::PoseAverage;
 pub use quintic::{Kinematic, Quintic};
 pub use refinement::{RefinementOptions, ThrowError, ThrowResidual};
-pub use trajectory::{ThrowCatchTrajectory, TrajectoryInput};
+pub use trajectory::{ThrowCatchTrajectory, TrajectoryInput, TrajectorySample};

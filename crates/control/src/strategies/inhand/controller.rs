@@ -1,4 +1,5 @@
-//! The in-hand regrasp controller of seed 000: a phase machine over a joint servo.
+//! The in-hand regrasp controller ("Dynamic In-Hand Regrasping Using a High-Speed Robot
+//! Hand and High-Speed Vision"): a phase machine over a joint servo.
 //!
 //! `update(t, measurements)` runs once per control tick. It integrates references with
 //! the *measured* period (`t` minus the previous update's `t`, clamped to half and twice
@@ -8,11 +9,13 @@
 use core::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Vector2, Vector4};
+use regrasp_rtloop::Period;
 
+use super::config::{CatchTrigger, InHandConfig};
+use super::measurements::{HandJoints, InHandMeasurements, ObjectEstimate};
+use super::phase::Phase;
+use crate::controller::Controller;
 use crate::error::{ControlError, Result, measured};
-use crate::inhand::config::{CatchTrigger, InHandConfig};
-use crate::inhand::measurements::{HandJoints, InHandMeasurements, ObjectEstimate};
-use crate::inhand::phase::Phase;
 use crate::joint_servo::JointServo;
 use crate::rate_estimator::RateEstimator;
 
@@ -28,6 +31,7 @@ pub struct InHandCommand {
 
 /// Counters a user reads after a trial.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct InHandDiagnostics {
     /// Ticks on which eq. 13 was singular for a finger (that finger's reference held).
     pub singular_ticks: u32,
@@ -36,6 +40,7 @@ pub struct InHandDiagnostics {
     /// Ticks spent in `Rotating` without any camera estimate yet.
     pub blind_ticks: u32,
     /// Time (ns) of the start of each phase, -1 where not reached, indexed by `Phase as usize`.
+    #[cfg_attr(feature = "serde", serde(serialize_with = "super::phase::serialize_starts"))]
     pub phase_start_ns: [i64; 6],
     /// Object angle (rad, unwrapped) at the release decision.
     pub release_theta_obj: f64,
@@ -361,3 +366,25 @@ impl InHandController {
 const STALL_ANGLE: f64 = 0.017_453_292_519_943_295;
 
 const JOINT_NAMES: [&str; 4] = ["left.theta1", "left.theta2", "right.theta1", "right.theta2"];
+
+impl Controller for InHandController {
+    type Config = InHandConfig;
+    type Measurements = InHandMeasurements;
+    type Command = InHandCommand;
+    type Phase = Phase;
+
+    fn config(&self) -> &InHandConfig {
+        &self.config
+    }
+    fn reset(&mut self, t_ns: i64, m: &InHandMeasurements) -> Result<()> {
+        InHandController::reset(self, t_ns, &m.joints)
+    }
+    /// Integrates over the measured `dt` (see [`InHandController::update`]), which is
+    /// `period.elapsed_ns` in a loop.
+    fn update(&mut self, t_ns: i64, _period: Period, m: &InHandMeasurements) -> Result<InHandCommand> {
+        InHandController::update(self, t_ns, m)
+    }
+    fn phase(&self) -> Phase {
+        self.phase
+    }
+}

@@ -16,6 +16,7 @@ use crate::error::{ControlError, in_range};
 /// across them slide the pads along its faces; any other turn or a shift along the jaw
 /// axis would sweep a pad through the object.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct GraspChange {
     /// m, along the gripper's x axis (the fingers).
     pub dx: f64,

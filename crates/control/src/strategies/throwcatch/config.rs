@@ -8,13 +8,18 @@
 use nalgebra::Vector3;
 use regrasp_kinematics::serial_chain::{IkOptions, JointVector};
 
+use super::grasp::GraspChange;
+use super::planner::PlanOptions;
+use super::refinement::{RefinementOptions, ThrowResidual};
 use crate::error::{ControlError, in_range, non_negative, positive};
-use crate::throwcatch::grasp::GraspChange;
-use crate::throwcatch::planner::PlanOptions;
-use crate::throwcatch::refinement::{RefinementOptions, ThrowResidual};
 
 /// Everything the controller needs before it starts. SI units, radians.
+///
+/// Deserialized, every missing field takes [`ThrowCatchConfig::default`]'s value; the
+/// per-joint vectors (`kp`, `kd`, `torque_limit`) are lists of one entry per joint of the
+/// chain (see [`validated`](Self::validated)).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct ThrowCatchConfig {
     /// `x_d^O(0)`: where the object's centre is at release (world, m).
     pub release_position: Vector3<f64>,
@@ -29,8 +34,11 @@ pub struct ThrowCatchConfig {
     /// Bounds the residual must respect (its update's gain is not used here).
     pub refinement: RefinementOptions,
     /// Computed-torque gains (diagonal Kp, 1/s^2, and Kd, 1/s) and motor limits (N m).
+    #[cfg_attr(feature = "serde", serde(with = "crate::joint_values"))]
     pub kp: JointVector,
+    #[cfg_attr(feature = "serde", serde(with = "crate::joint_values"))]
     pub kd: JointVector,
+    #[cfg_attr(feature = "serde", serde(with = "crate::joint_values"))]
     pub torque_limit: JointVector,
     /// Fraction of each motor's limit the plan may need by the model (the rest is for
     /// the feedback).
@@ -89,8 +97,16 @@ impl Default for ThrowCatchConfig {
 
 impl ThrowCatchConfig {
     /// The config if every field is in range for a chain of `dof` joints, else an error
-    /// naming the first bad one.
-    pub fn validated(self, dof: usize) -> Result<Self, ControlError> {
+    /// naming the first bad one. The per-joint vectors need `dof` entries (an unset one,
+    /// NaN, is [`ControlError::WrongLength`]); entries past `dof` are set to zero.
+    pub fn validated(mut self, dof: usize) -> Result<Self, ControlError> {
+        for (name, v) in [("kp", &mut self.kp), ("kd", &mut self.kd), ("torque_limit", &mut self.torque_limit)] {
+            let given = v.iter().take_while(|x| !x.is_nan()).count();
+            if given < dof {
+                return Err(ControlError::WrongLength { name, expected: dof, got: given });
+            }
+            v.as_mut_slice()[dof..].fill(0.0);
+        }
         for (i, value) in self.release_position.iter().enumerate() {
             in_range(
                 ["release_position.x", "release_position.y", "release_position.z"][i],

@@ -1,0 +1,17 @@
+//! The regrasping strategies, one folder each, every one a [`Controller`](crate::Controller)
+//! with a small public face (its config, measurements, command, phase and controller):
+//!
+//! * [`inhand`]: rotate, release and catch a cube in a two-finger hand ("Dynamic In-Hand
+//!   Regrasping Using a High-Speed Robot Hand and High-Speed Vision").
+//! * [`throwcatch`]: throw the object straight up and catch it at the apex with a changed
+//!   grasp ("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist
+//!   Robotic System").
+//! * [`scoop`]: slam a direct-drive gripper onto a thin object and scoop it ("High-Speed
+//!   Scooping through Dynamic Manipulation: Model and Practice", Cha, Lee, Seo).
+//!
+//! A new strategy is one more folder here implementing the trait with the shared laws
+//! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate.
+
+pub mod inhand;
+pub mod scoop;
+pub mod throwcatch;
