@@ -15,6 +15,7 @@ from regrasp.kinematics import PlanarFinger
 from regrasp.reference import rolling_contact as ref
 
 D = 0.0502
+_FINGER = {"l1": 0.0635, "l2": 0.0365, "tip_radius": 0.0085, "base_offset": 0.045, "side": "left"}
 CUBE = (0.104, 0.0)
 MS = 1_000_000
 
@@ -33,6 +34,10 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
     assert math.degrees(d["catch_theta_obj"]) == pytest.approx(70.0)
     assert np.degrees(d["release_left"]) == pytest.approx((-85.0, -85.0))
     native = ControllerSpec().native_kwargs()
+    servo = native.pop("servo")
+    assert isinstance(servo, dict)
+    for name, value in servo.items():
+        assert d["servo"][name] == pytest.approx(value), name
     for name, value in native.items():
         if name == "catch_trigger":
             # The experiment times the catch from vision; the Rust default is the paper's rule.
@@ -46,7 +51,7 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
 
 
 def test_grasp_then_rotate_with_eq13_from_vision_and_encoders() -> None:
-    c = InHandController(D)
+    c = InHandController({"object_size": D})
     q = grasp_joints()
     c.reset(0, q)
     assert c.phase == "grasping"
@@ -69,7 +74,7 @@ def test_grasp_then_rotate_with_eq13_from_vision_and_encoders() -> None:
 
 
 def test_release_when_theta_f_passes_65_deg_and_catch_at_70_deg_with_the_paper_rule() -> None:
-    c = InHandController(D, catch_trigger="angle")
+    c = InHandController({"object_size": D, "catch_trigger": "angle"})
     q = grasp_joints()
     c.reset(0, q)
     t = 0
@@ -97,7 +102,7 @@ def test_release_when_theta_f_passes_65_deg_and_catch_at_70_deg_with_the_paper_r
 
 
 def test_singular_configuration_holds_the_finger_instead_of_a_wild_command() -> None:
-    c = InHandController(D)
+    c = InHandController({"object_size": D})
     left = PlanarFinger.paper("left")
     q = grasp_joints()
     c.reset(0, q)
@@ -128,19 +133,35 @@ def test_singular_configuration_holds_the_finger_instead_of_a_wild_command() -> 
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        (dict(kp=-1.0), "kp must be finite and > 0, got -1"),
+        (dict(servo={"kp": -1.0}), "kp must be finite and > 0, got -1"),
         (dict(omega=float("nan")), "omega must be finite"),
         (dict(squeeze=0.5), "squeeze must be within [0, 0.01] m, got 0.5"),
-        (dict(catch_trigger="later"), "catch_trigger must be 'angle' or 'predicted', got \"later\""),
+        (dict(catch_trigger="later"), "catch_trigger: unknown variant `later`, expected `angle` or `predicted`"),
+        (dict(omegaa=1.0), "unknown field `omegaa`"),
+        (dict(servo={"kp": 1.0, "gain": 2.0}), "config field servo.gain: unknown field `gain`"),
+        (dict(omega="fast"), "config field omega: "),
+        (dict(release_left=[1.0]), "config field release_left: expected sequence of length 2, got 1"),
+        (dict(left={"l1": 0.06}), "config field left: missing field `l2`"),
+        (dict(left={**_FINGER, "l1": -0.06}), "config field left: l1 must be > 0, got -0.06"),
     ],
 )
 def test_bad_config_names_the_field(kwargs, message) -> None:
     with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
-        InHandController(D, **kwargs)
+        InHandController({"object_size": D, **kwargs})
+
+
+def test_object_size_has_no_default_and_the_config_round_trips() -> None:
+    with pytest.raises(ValueError, match="object_size must be finite and > 0, got NaN"):
+        InHandController({})
+    config = InHandController.defaults(D)
+    config["omega"] = 12.0
+    c = InHandController(config)
+    assert c.config() == config
+    assert c.config()["left"] == {**_FINGER, "side": "left", "singular_tolerance": 1e-4}
 
 
 def test_bad_measurements_fault_safely() -> None:
-    c = InHandController(D)
+    c = InHandController({"object_size": D})
     q = grasp_joints()
     c.reset(0, q)
     c.update(0, q, None)

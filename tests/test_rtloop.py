@@ -385,11 +385,11 @@ def test_delay_line_visibility_and_bad_input() -> None:
     assert line.latest(25)[0] == 20  # type: ignore[index]
     with pytest.raises(ValueError, match=r"values\[1\] must be finite, got NaN"):
         line.push(30, [0.0, math.nan, 0.0])
-    with pytest.raises(ValueError, match="values must have 3 elements, got 2"):
+    with pytest.raises(ValueError, match=r"values must have shape \(3,\), got \(2,\)"):
         line.push(30, [0.0, 1.0])
     with pytest.raises(ValueError, match="t_sample_ns must not decrease: got 19 ns after 20 ns"):
         line.push(19, [0.0, 1.0, 2.0])
-    with pytest.raises(ValueError, match="must be 1-D"):
+    with pytest.raises(ValueError, match=r"values must have shape \(3,\), got \[1, 3\]"):
         line.push(30, np.zeros((1, 3)))
     with pytest.raises(TypeError, match="got a str"):
         line.push(30, "abc")
@@ -419,7 +419,7 @@ def test_delay_line_visibility_and_bad_input() -> None:
         ({"period_ns": 0}, ValueError, "period_ns must be >= 1, got 0"),
         ({"period_ns": -1}, ValueError, "period_ns must be >= 0 ns, got -1"),
         ({"period_ns": 1.5}, TypeError, "period_ns must be an int"),
-        ({"rate_hz": 1000, "policy": "drop"}, ValueError, "policy must be 'record', 'hold', 'skip' or 'fault'"),
+        ({"rate_hz": 1000, "policy": "drop"}, ValueError, "config field policy: unknown variant `drop`, expected one of `record`, `hold`, `skip`, `fault`"),
         ({"rate_hz": 1000, "policy": "hold"}, ValueError, "budget_ns must be set for an overrun policy"),
         ({"rate_hz": 1000, "budget_ns": 0}, ValueError, "budget_ns must be > 0, got 0"),
         ({"rate_hz": 1000, "virtual_compute_ns": "x"}, TypeError, "virtual_compute_ns of task 't'"),
@@ -438,7 +438,7 @@ def test_bad_loop_arguments_are_clear_errors() -> None:
         Loop("sim", fifo_priority=10)
     loop = Loop(max_tasks=1)
     loop.add_task("a", rate_hz=1, callback=Log())
-    with pytest.raises(ValueError, match="a task named 'a' exists already"):
+    with pytest.raises(ValueError, match="a task of that name exists already: task 0; task names must be unique"):
         loop.add_task("a", rate_hz=1, callback=Log())
     with pytest.raises(ValueError, match="the loop was built for at most 1"):
         loop.add_task("b", rate_hz=1, callback=Log())

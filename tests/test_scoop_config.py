@@ -61,7 +61,7 @@ def test_an_unreachable_attack_angle_names_alpha_and_the_reachable_range() -> No
         assert f"[{lo:.2f}, {hi:.2f}] deg" in message, message
     # The native error carries the same facts as data.
     with pytest.raises(_native.UnreachableTask) as native:
-        _native.ScoopPlan(alpha=math.radians(20.0))
+        _native.ScoopPlan({"alpha": math.radians(20.0)})
     _, name, value, nlo, nhi = native.value.args
     assert (name, value) == ("alpha", math.radians(20.0))
     assert math.degrees(nlo) == pytest.approx(lo) and math.degrees(nhi) == pytest.approx(hi)

@@ -34,7 +34,7 @@ def _object_at(chain, q0, offset=(0.004, 0.0, 0.003)):
 
 def test_plan_against_mujoco_kinematics(arm) -> None:
     model, chain, q0 = arm
-    controller = ThrowCatchController(chain, residual=(0.003, -0.002, 0.02))
+    controller = ThrowCatchController(chain, {"residual": {"x": 0.003, "z": -0.002, "pitch": 0.02}})
     plan = preview(controller, q0, *_object_at(chain, q0))
     data = mujoco.MjData(model)
     plant = vx300s.Vx300s(model)
@@ -85,22 +85,29 @@ def test_plan_starts_where_the_arm_is_and_desired_flight_is_ballistic(arm) -> No
 def test_infeasible_throws_raise_plan_infeasible(arm) -> None:
     _, chain, q0 = arm
     with pytest.raises(PlanInfeasible, match="N m at joint index|rad/s"):
-        preview(ThrowCatchController(chain, vertical_speed=4.0), q0, *_object_at(chain, q0))
-    strong = dict(torque_limit=[1e6] * 6, max_joint_speed=1e6, singular_threshold=1e-12)
+        preview(ThrowCatchController(chain, {"vertical_speed": 4.0}), q0, *_object_at(chain, q0))
+    strong = {"torque_limit": [1e6] * 6, "max_joint_speed": 1e6, "singular_threshold": 1e-12}
     with pytest.raises(PlanInfeasible, match="out of reach"):
-        preview(ThrowCatchController(chain, release_position=(0.9, 0.0, 0.2), **strong), q0, *_object_at(chain, q0))
+        far = ThrowCatchController(chain, {"release_position": [0.9, 0.0, 0.2], **strong})  # type: ignore[typeddict-item]
+        preview(far, q0, *_object_at(chain, q0))
 
 
 def test_bad_input_is_refused_by_name(arm) -> None:
     _, chain, q0 = arm
     with pytest.raises(ValueError, match="vertical_speed must be within"):
-        ThrowCatchController(chain, vertical_speed=-1.0)
+        ThrowCatchController(chain, {"vertical_speed": -1.0})
     with pytest.raises(ValueError, match="close_lead"):
-        ThrowCatchController(chain, close_lead=0.3)
-    with pytest.raises(ValueError, match=r"kp must have shape \(6,\), got \(2,\)"):
-        ThrowCatchController(chain, kp=[1.0, 2.0])
-    with pytest.raises(ValueError, match=r"release_position must have shape \(3,\)"):
-        ThrowCatchController(chain, release_position=[0.4, 0.0])
+        ThrowCatchController(chain, {"close_lead": 0.3})
+    with pytest.raises(ValueError, match=r"kp must have one entry per joint \(6\), got 2"):
+        ThrowCatchController(chain, {"kp": [1.0, 2.0]})
+    with pytest.raises(ValueError, match="config field kp: invalid length 9"):
+        ThrowCatchController(chain, {"kp": [1.0] * 9})
+    with pytest.raises(ValueError, match="config field release_position: expected sequence of length 3, got 2"):
+        ThrowCatchController(chain, {"release_position": [0.4, 0.0]})
+    with pytest.raises(ValueError, match="config field refinement.gain: "):
+        ThrowCatchController(chain, {"refinement": {"gain": "high"}})  # type: ignore[typeddict-item]
+    with pytest.raises(ValueError, match="config field max_residual_pitch: unknown field `max_residual_pitch`"):
+        ThrowCatchController(chain, {"max_residual_pitch": 0.3})  # type: ignore[typeddict-unknown-key]
     controller = ThrowCatchController(chain)
     assert controller.plan() is None and controller.phase == "observing"
     controller.reset(0, q0)
@@ -145,6 +152,17 @@ def test_throw_error_and_the_residual_update() -> None:
         refine_residual((0.0, 0.0, 0.0), (0.0, math.nan, 0.0))
     with pytest.raises(ValueError, match="jaw axis"):
         throw_error(start, apex, start, apex, jaw_axis=(0.0, 0.0, 1.0))
+
+
+def test_the_config_round_trips_for_the_models_joints(arm) -> None:
+    _, chain, _ = arm
+    defaults = ThrowCatchController.defaults()
+    assert len(defaults["kp"]) == 8  # MAX_DOF entries; a 6-joint model uses the first 6
+    config = ThrowCatchController(chain, defaults).config()
+    assert config["kp"] == [1600.0] * 6 + [0.0, 0.0]
+    assert {k: v for k, v in config.items() if k not in ("kp", "kd")} == {
+        k: v for k, v in defaults.items() if k not in ("kp", "kd")
+    }
 
 
 def test_plan_dataclass_holds_every_field(arm) -> None:

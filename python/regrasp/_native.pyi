@@ -1,7 +1,7 @@
 """Type stub of the compiled module ``regrasp._native`` (checked against it in tests)."""
 
-from collections.abc import Callable, Sequence
-from typing import ClassVar, Literal, final
+from collections.abc import Callable, Mapping, Sequence
+from typing import ClassVar, Literal, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -42,14 +42,14 @@ class RegraspError(Exception):
     """Base class of every error regrasp raises for a reason of its own."""
 
 class SingularConfiguration(RegraspError):
-    """|det A| is below the finger's tolerance (eq. 12 of seed 000)."""
+    """|det A| is below the finger's tolerance (eq. 12 of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision")."""
 
 def noop() -> None:
     """Does nothing: the floor a pyo3 call costs, for the benchmarks."""
 
 @final
 class PlanarFinger:
-    """A planar 2-DoF finger with a hemispherical tip (seed 000, Fig. 3)."""
+    """A planar 2-DoF finger with a hemispherical tip ("Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision", Fig. 3)."""
 
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __new__(
@@ -119,23 +119,45 @@ class LoopFaulted(RegraspError):
 class StopLoop(Exception):
     """Raised by a callback to end the run after this instant (not an error)."""
 
+class _LoopConfig(TypedDict, total=False):
+    """``regrasp_rtloop::LoopConfig``: sizes fixed at construction."""
+
+    max_tasks: int
+    trace_capacity: int
+    measure_host_compute: bool
+
+class _RealtimeRequest(TypedDict, total=False):
+    """``regrasp_rtloop::RealtimeRequest``: what to ask the system for."""
+
+    fifo_priority: int | None
+    cpu: int | None
+    lock_memory: bool
+
+class _WallConfig(TypedDict, total=False):
+    """``regrasp_rtloop::WallConfig``: settings of the wall clock."""
+
+    spin_ns: int
+    realtime: _RealtimeRequest
+    strict: bool
+
+class _TaskConfig(TypedDict, total=False):
+    """``regrasp_rtloop::TaskConfig``: a task's schedule (exactly one of rate_hz and period_ns)."""
+
+    name: str
+    rate_hz: float | None
+    period_ns: int | None
+    offset_ns: int
+    order: int
+    budget_ns: int | None
+    policy: Literal["record", "hold", "skip", "fault"]
+    max_consecutive_overruns: int
+    virtual_compute_ns: int | None
+
 @final
 class RtLoop:
     """The native loop behind ``regrasp.rtloop.Loop`` (documented there)."""
 
-    def __new__(
-        cls,
-        mode: str = "sim",
-        *,
-        max_tasks: int = 16,
-        trace_capacity: int = 0,
-        measure_host_compute: bool = True,
-        spin_ns: int = 0,
-        fifo_priority: int | None = None,
-        cpu: int | None = None,
-        lock_memory: bool = False,
-        strict_realtime: bool = False,
-    ) -> RtLoop: ...
+    def __new__(cls, mode: str, config: _LoopConfig, wall: _WallConfig) -> RtLoop: ...
     @property
     def mode(self) -> str: ...
     @property
@@ -150,17 +172,9 @@ class RtLoop:
     def fault(self) -> dict[str, object] | None: ...
     def add_task(
         self,
-        name: str,
+        config: _TaskConfig,
         callback: Callable[[int, int], object],
-        *,
-        rate_hz: float | None = None,
-        period_ns: int | None = None,
-        offset_ns: int = 0,
-        order: int = 0,
-        budget_ns: int | None = None,
-        policy: str = "record",
-        max_consecutive_overruns: int = 20,
-        virtual_compute_ns: int | Callable[[int, int], int] | None = None,
+        virtual_compute: Callable[[int, int], int] | None = None,
     ) -> int: ...
     def run(
         self,
@@ -205,54 +219,67 @@ class DelayLine:
     def check(self, t_now_ns: int) -> None: ...
 
 def rtloop_reference_loop(
-    period_ns: int,
-    count: int,
-    *,
-    fifo_priority: int | None = None,
-    cpu: int | None = None,
-    lock_memory: bool = False,
+    period_ns: int, count: int, request: _RealtimeRequest
 ) -> tuple[npt.NDArray[np.uint64], dict[str, str]]: ...
 
-# ----- in-hand regrasp controller (seed 000) -------------------------------------------
+# ----- in-hand regrasp controller ("Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision") -----
+
+class _FingerGeometry(TypedDict, total=False):
+    """``regrasp_kinematics::FingerGeometry``: a planar finger (all but singular_tolerance required)."""
+
+    l1: float
+    l2: float
+    tip_radius: float
+    base_offset: float
+    side: Literal["left", "right"]
+    singular_tolerance: float
+
+class _ServoGains(TypedDict, total=False):
+    """``regrasp_control::ServoGains``: the joint servo's gains and limits."""
+
+    kp: float
+    kd: float
+    torque_limit: float
+    speed_limit: float
+    accel_limit: float
+
+class _InHandConfig(TypedDict, total=False):
+    """``regrasp_control::strategies::inhand::InHandConfig`` (radians, metres, ns); every
+    field but ``object_size`` defaults to the paper's."""
+
+    left: _FingerGeometry
+    right: _FingerGeometry
+    object_size: float
+    omega: float
+    extrapolate_vision: bool
+    rotate_speed: float
+    release_theta_f: float
+    release_left: list[float] | tuple[float, float]
+    release_right_theta1: float
+    catch_theta_obj: float
+    catch_trigger: Literal["angle", "predicted"]
+    catch_earliest_theta: float
+    catch_arrival_theta: float
+    catch_lead_time: float
+    release_time_constant: float
+    catch_speed: float
+    catch_squeeze: float
+    squeeze: float
+    hold_speed: float
+    grasp_duration_ns: int
+    servo: _ServoGains
+    velocity_filter_hz: float
+    period_ns: int
 
 @final
 class InHandController:
-    """The in-hand regrasp controller of seed 000 (rotate, release, catch), in Rust."""
+    """The in-hand regrasp controller (rotate, release, catch), in Rust."""
 
     PHASES: ClassVar[list[str]]
-    def __new__(
-        cls,
-        object_size: float,
-        *,
-        omega: float | None = None,
-        extrapolate_vision: bool | None = None,
-        rotate_speed: float | None = None,
-        release_theta_f: float | None = None,
-        release_left: tuple[float, float] | None = None,
-        release_right_theta1: float | None = None,
-        catch_theta_obj: float | None = None,
-        catch_trigger: Literal["angle", "predicted"] | None = None,
-        catch_earliest_theta: float | None = None,
-        catch_arrival_theta: float | None = None,
-        catch_lead_time: float | None = None,
-        release_time_constant: float | None = None,
-        catch_speed: float | None = None,
-        catch_squeeze: float | None = None,
-        squeeze: float | None = None,
-        hold_speed: float | None = None,
-        grasp_duration_ns: int | None = None,
-        kp: float | None = None,
-        kd: float | None = None,
-        torque_limit: float | None = None,
-        speed_limit: float | None = None,
-        accel_limit: float | None = None,
-        velocity_filter_hz: float | None = None,
-        period_ns: int | None = None,
-        left: PlanarFinger | None = None,
-        right: PlanarFinger | None = None,
-    ) -> InHandController: ...
+    def __new__(cls, config: _InHandConfig) -> InHandController: ...
     @classmethod
-    def defaults(cls, object_size: float) -> dict[str, object]: ...
+    def defaults(cls, object_size: float) -> _InHandConfig: ...
+    def config(self) -> _InHandConfig: ...
     def reset(self, t_ns: int, q: _Vector) -> None: ...
     def update(
         self, t_ns: int, joints: _Vector, camera: tuple[int, float, float, float] | None = None
@@ -267,7 +294,7 @@ class InHandController:
     def theta_obj(self) -> float: ...
     def diagnostics(self) -> dict[str, object]: ...
 
-# ---- serial chains, dynamics and computed torque (seed 001) ----------------------------
+# ---- serial chains, dynamics and computed torque ("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System") ----------------------------
 
 MAX_DOF: int
 
@@ -282,14 +309,7 @@ class SerialChain:
     parameters; see :mod:`regrasp.models`."""
 
     @staticmethod
-    def from_mjcf_arrays(
-        bodies: dict[str, object],
-        joints: dict[str, object],
-        sites: dict[str, object],
-        gravity: _Vector,
-        base_body: str,
-        tip_site: str,
-    ) -> SerialChain: ...
+    def from_mjcf(tree: Mapping[str, object], base_body: str, tip_site: str) -> SerialChain: ...
     @property
     def dof(self) -> int: ...
     @property
@@ -331,7 +351,7 @@ class SerialChain:
 
 @final
 class ComputedTorque:
-    """The computed-torque law of seed 001, eq. 2, with torque limits."""
+    """The computed-torque law (eq. 2 of "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System") with torque limits."""
 
     def __new__(
         cls,
@@ -358,7 +378,7 @@ class ComputedTorque:
         self, q: _Vector, qd: _Vector, q_des: _Vector, qd_des: _Vector, qdd_des: _Vector
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
 
-# ----- high-speed scooping (seed 004) ---------------------------------------------------
+# ----- high-speed scooping ("High-Speed Scooping through Dynamic Manipulation: Model and Practice") ---------------------------------------------------
 
 class UnreachableTask(ValueError):
     """A scoop the gripper cannot assume; args = (message, name, value, min, max)."""
@@ -366,7 +386,7 @@ class UnreachableTask(ValueError):
 @final
 class FiveBarDigit:
     """One digit of the scoop gripper: a coaxial five-bar of four equal links with a
-    rigid fingertip (seed 004). Planar (x, z); a link at angle theta points along
+    rigid fingertip ("High-Speed Scooping through Dynamic Manipulation: Model and Practice"). Planar (x, z); a link at angle theta points along
     (cos theta, -sin theta)."""
 
     def __new__(
@@ -395,59 +415,69 @@ class FiveBarDigit:
     def tip_jacobian(self, theta0: float, theta1: float) -> npt.NDArray[np.float64]: ...
     def tip_ik(self, target: _Vector, elbow: Literal["positive", "negative"]) -> npt.NDArray[np.float64]: ...
 
+class _DigitGeometry(TypedDict):
+    """``regrasp_control::strategies::scoop::DigitGeometry`` (m), given whole."""
+
+    base_x: float
+    base_z: float
+    link: float
+    tip_length: float
+
+class _CascadeGains(TypedDict):
+    """Position gains (1/s) of a digit pair, given whole."""
+
+    finger: float
+    thumb: float
+
+class _ScoopConfig(TypedDict, total=False):
+    """``regrasp_control::strategies::scoop::ScoopConfig`` (SI units, radians); every field
+    defaults to ``ScoopPlan.defaults()``."""
+
+    thumb: _DigitGeometry
+    finger: _DigitGeometry
+    spread_min: float
+    spread_max: float
+    joint_min: float
+    joint_max: float
+    card_width: float
+    card_thickness: float
+    alpha: float
+    d: float
+    strike_gap: float
+    thumb_proximal_angle: float
+    finger_clearance: float
+    thumb_goal_overshoot: float
+    thumb_goal_lift: float
+    finger_goal_press: float
+    single_digit: bool
+    finger_park: list[float] | tuple[float, float]
+    velocity_gain: float
+    approach_gains: _CascadeGains
+    strike_gains: _CascadeGains
+    torque_limit: float
+    max_stiffness_rate: float
+    max_damping_rate: float
+    velocity_time_constant: float
+    deviation_threshold: float
+    effort_threshold: float
+    debounce: int
+    approach_speed: float
+    stop_deceleration: float
+    close_time: float
+    lift_speed: float
+    lift_acceleration: float
+    lift_height: float
+    hold_time: float
+    approach_timeout: float
+
 @final
 class ScoopPlan:
-    """A validated scoop (seed 004): approach and goal configurations. Keyword-only
-    arguments in SI units and radians; missing ones take the Rust defaults."""
+    """A validated scoop ("High-Speed Scooping through Dynamic Manipulation: Model and
+    Practice"): approach and goal configurations from a config mapping."""
 
-    def __new__(
-        cls,
-        *,
-        thumb_base_x: float | None = None,
-        thumb_base_z: float | None = None,
-        thumb_link: float | None = None,
-        thumb_tip_length: float | None = None,
-        finger_base_x: float | None = None,
-        finger_base_z: float | None = None,
-        finger_link: float | None = None,
-        finger_tip_length: float | None = None,
-        spread_min: float | None = None,
-        spread_max: float | None = None,
-        joint_min: float | None = None,
-        joint_max: float | None = None,
-        card_width: float | None = None,
-        card_thickness: float | None = None,
-        alpha: float | None = None,
-        d: float | None = None,
-        strike_gap: float | None = None,
-        thumb_proximal_angle: float | None = None,
-        finger_clearance: float | None = None,
-        thumb_goal_overshoot: float | None = None,
-        thumb_goal_lift: float | None = None,
-        finger_goal_press: float | None = None,
-        single_digit: bool | None = None,
-        finger_park: _Vector | None = None,
-        velocity_gain: float | None = None,
-        approach_gain_finger: float | None = None,
-        approach_gain_thumb: float | None = None,
-        strike_gain_finger: float | None = None,
-        strike_gain_thumb: float | None = None,
-        torque_limit: float | None = None,
-        max_stiffness_rate: float | None = None,
-        max_damping_rate: float | None = None,
-        velocity_time_constant: float | None = None,
-        deviation_threshold: float | None = None,
-        effort_threshold: float | None = None,
-        debounce: int | None = None,
-        approach_speed: float | None = None,
-        stop_deceleration: float | None = None,
-        close_time: float | None = None,
-        lift_speed: float | None = None,
-        lift_acceleration: float | None = None,
-        lift_height: float | None = None,
-        hold_time: float | None = None,
-        approach_timeout: float | None = None,
-    ) -> ScoopPlan: ...
+    def __new__(cls, config: _ScoopConfig | None = None) -> ScoopPlan: ...
+    @classmethod
+    def defaults(cls) -> _ScoopConfig: ...
     def approach(self) -> npt.NDArray[np.float64]: ...
     def goal(self) -> npt.NDArray[np.float64]: ...
     def thumb_touchdown(self) -> npt.NDArray[np.float64]: ...
@@ -456,15 +486,15 @@ class ScoopPlan:
     def finger(self) -> FiveBarDigit: ...
     def alpha_range(self) -> tuple[float, float]: ...
     def d_range(self) -> tuple[float, float]: ...
-    def config(self) -> dict[str, float | bool | int | tuple[float, float]]: ...
+    def config(self) -> _ScoopConfig: ...
 
 @final
 class ScoopController:
-    """The scoop phase machine: update(t, encoders) once per tick."""
+    """The scoop phase machine: update(t_ns, encoders) once per tick."""
 
     def __new__(cls, plan: ScoopPlan) -> ScoopController: ...
     def reset(self) -> None: ...
-    def update(self, t: float, encoders: _Vector) -> tuple[npt.NDArray[np.float64], float, float, str]: ...
+    def update(self, t_ns: int, encoders: _Vector) -> tuple[npt.NDArray[np.float64], float, float, str]: ...
     @property
     def phase(self) -> str: ...
     @property
@@ -474,7 +504,7 @@ class ScoopController:
     @property
     def plan(self) -> ScoopPlan: ...
 
-# ---- throw and catch (seed 001) ------------------------------------------------------
+# ---- throw and catch ("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System") ------------------------------------------------------
 
 _Pose = tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
 """``(position (3,), quaternion (4,) w x y z)``."""
@@ -484,39 +514,57 @@ class PlanInfeasible(RegraspError):
     """Algorithm 1 cannot plan this throw on this arm: out of reach, through a
     singularity, or beyond its motors' rates or torques."""
 
+class _GraspChange(TypedDict, total=False):
+    dx: float
+    dz: float
+    pitch: float
+
+class _ThrowResidual(TypedDict, total=False):
+    x: float
+    z: float
+    pitch: float
+
+class _RefinementOptions(TypedDict, total=False):
+    gain: float
+    max_translation: float
+    max_pitch: float
+
+class _ThrowCatchConfig(TypedDict, total=False):
+    """``regrasp_control::strategies::throwcatch::ThrowCatchConfig`` (SI units, radians);
+    every field defaults to ``ThrowCatchController.defaults()``; kp, kd and torque_limit
+    have one entry per joint of the model."""
+
+    release_position: list[float] | tuple[float, float, float]
+    vertical_speed: float
+    throw_duration: float
+    grasp_change: _GraspChange
+    residual: _ThrowResidual
+    refinement: _RefinementOptions
+    kp: list[float]
+    kd: list[float]
+    torque_limit: list[float]
+    torque_margin: float
+    max_joint_speed: float
+    singular_threshold: float
+    open_lead: float
+    close_lead: float
+    grip_closed: float
+    grip_open: float
+    observe_time: float
+    start_frames: int
+    samples_per_tick: int
+    period_ns: int
+
 @final
 class ThrowCatchController:
-    """The throw-and-catch controller of seed 001 (observe, plan, throw, catch, hold), in Rust."""
+    """The throw-and-catch controller ("Dynamic Regrasping with Asynchronous Vision Feedback
+    using a Minimalist Robotic System": observe, plan, throw, catch, hold), in Rust."""
 
     PHASES: ClassVar[list[str]]
-    def __new__(
-        cls,
-        model: SerialChain,
-        *,
-        release_position: _Vector | None = None,
-        vertical_speed: float | None = None,
-        throw_duration: float | None = None,
-        grasp_change: tuple[float, float, float] | None = None,
-        residual: tuple[float, float, float] | None = None,
-        max_residual_translation: float | None = None,
-        max_residual_pitch: float | None = None,
-        kp: _Vector | None = None,
-        kd: _Vector | None = None,
-        torque_limit: _Vector | None = None,
-        torque_margin: float | None = None,
-        max_joint_speed: float | None = None,
-        singular_threshold: float | None = None,
-        open_lead: float | None = None,
-        close_lead: float | None = None,
-        grip_closed: float | None = None,
-        grip_open: float | None = None,
-        observe_time: float | None = None,
-        start_frames: int | None = None,
-        samples_per_tick: int | None = None,
-        period_ns: int | None = None,
-    ) -> ThrowCatchController: ...
+    def __new__(cls, model: SerialChain, config: _ThrowCatchConfig | None = None) -> ThrowCatchController: ...
     @classmethod
-    def defaults(cls) -> dict[str, object]: ...
+    def defaults(cls) -> _ThrowCatchConfig: ...
+    def config(self) -> _ThrowCatchConfig: ...
     def reset(self, t_ns: int, q: _Vector) -> None: ...
     def update(
         self, t_ns: int, q: _Vector, qd: _Vector, camera: tuple[int, _Vector, _Vector] | None = None
@@ -545,7 +593,7 @@ def throw_error(
     jaw_axis: _Vector | None = None,
     gravity: _Vector | None = None,
 ) -> dict[str, object]:
-    """e_throw of seed 001, section III-C, read in the throw frame."""
+    """e_throw of the throw-and-catch paper (section III-C), read in the throw frame."""
 
 def refine_residual(
     residual: tuple[float, float, float],

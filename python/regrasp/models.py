@@ -74,39 +74,51 @@ def chain_from_mjcf(
             raise ValueError(f"qpos must have shape ({model.nq},), got {held.shape}")
         hold = np.where(hinge_or_slide, held[model.jnt_qposadr], 0.0)
     dof = model.jnt_dofadr
-    bodies = {
-        "name": _names(model, mujoco.mjtObj.mjOBJ_BODY, model.nbody),
-        "parent": model.body_parentid.astype(int).tolist(),
-        "pos": model.body_pos,
-        "quat": model.body_quat,
-        "ipos": model.body_ipos,
-        "iquat": model.body_iquat,
-        "mass": model.body_mass,
-        "inertia": model.body_inertia,
-    }
-    joints = {
-        "name": _names(model, mujoco.mjtObj.mjOBJ_JOINT, nj),
-        "type": types.tolist(),
-        "body": model.jnt_bodyid.astype(int).tolist(),
-        "pos": model.jnt_pos,
-        "axis": model.jnt_axis,
-        "qpos0": qpos0,
-        "hold": hold,
-        "range": model.jnt_range,
-        "limited": [bool(x) for x in model.jnt_limited],
-        "armature": model.dof_armature[dof],
-        "damping": model.dof_damping[dof],
-        "frictionloss": model.dof_frictionloss[dof],
-    }
-    sites = {
-        "name": _names(model, mujoco.mjtObj.mjOBJ_SITE, model.nsite),
-        "body": model.site_bodyid.astype(int).tolist(),
-        "pos": model.site_pos,
-        "quat": model.site_quat,
-    }
+    body_names = _names(model, mujoco.mjtObj.mjOBJ_BODY, model.nbody)
+    bodies = [
+        {
+            "name": body_names[i],
+            "parent": int(model.body_parentid[i]),
+            "pos": model.body_pos[i].tolist(),
+            "quat": model.body_quat[i].tolist(),
+            "ipos": model.body_ipos[i].tolist(),
+            "iquat": model.body_iquat[i].tolist(),
+            "mass": float(model.body_mass[i]),
+            "inertia": model.body_inertia[i].tolist(),
+        }
+        for i in range(model.nbody)
+    ]
+    joint_names = _names(model, mujoco.mjtObj.mjOBJ_JOINT, nj)
+    joints = [
+        {
+            "name": joint_names[j],
+            "kind": int(types[j]),
+            "body": int(model.jnt_bodyid[j]),
+            "pos": model.jnt_pos[j].tolist(),
+            "axis": model.jnt_axis[j].tolist(),
+            "qpos0": float(qpos0[j]),
+            "hold": float(hold[j]),
+            "range": model.jnt_range[j].tolist() if model.jnt_limited[j] else None,
+            "armature": float(model.dof_armature[dof[j]]),
+            "damping": float(model.dof_damping[dof[j]]),
+            "frictionloss": float(model.dof_frictionloss[dof[j]]),
+        }
+        for j in range(nj)
+    ]
+    site_names = _names(model, mujoco.mjtObj.mjOBJ_SITE, model.nsite)
+    sites = [
+        {
+            "name": site_names[k],
+            "body": int(model.site_bodyid[k]),
+            "pos": model.site_pos[k].tolist(),
+            "quat": model.site_quat[k].tolist(),
+        }
+        for k in range(model.nsite)
+    ]
     gravity_off = model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
-    gravity = np.zeros(3) if gravity_off else np.array(model.opt.gravity, dtype=float)
-    return SerialChain.from_mjcf_arrays(bodies, joints, sites, gravity, base_body, tip_site)
+    gravity = [0.0, 0.0, 0.0] if gravity_off else [float(g) for g in model.opt.gravity]
+    tree = {"bodies": bodies, "joints": joints, "sites": sites, "gravity": gravity}
+    return SerialChain.from_mjcf(tree, base_body, tip_site)
 
 
 def chain_dof_indices(model: mujoco.MjModel, chain: SerialChain) -> tuple[np.ndarray, np.ndarray]:

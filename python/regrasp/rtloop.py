@@ -51,7 +51,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from typing import Literal, TypedDict
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -227,14 +227,12 @@ class Loop:
             raise ValueError(f"cpu must be >= 0, got {cpu}")
         self._native = _native.RtLoop(
             mode,
-            max_tasks=max_tasks,
-            trace_capacity=trace_capacity,
-            measure_host_compute=measure_host_compute,
-            spin_ns=spin_ns,
-            fifo_priority=fifo_priority,
-            cpu=cpu,
-            lock_memory=lock_memory,
-            strict_realtime=strict_realtime,
+            {"max_tasks": max_tasks, "trace_capacity": trace_capacity, "measure_host_compute": measure_host_compute},
+            {
+                "spin_ns": spin_ns,
+                "realtime": {"fifo_priority": fifo_priority, "cpu": cpu, "lock_memory": lock_memory},
+                "strict": strict_realtime,
+            },
         )
         self._index: dict[str, int] = {}
         # The native loop publishes commands into this list, readable while it runs.
@@ -298,31 +296,44 @@ class Loop:
             raise RuntimeError("add_task() cannot be called while run() is in progress")
         if not isinstance(name, str) or not name:
             raise ValueError(f"name must be a non-empty str, got {name!r}")
-        if name in self._index:
-            raise ValueError(f"a task named {name!r} exists already")
+        if not callable(callback):
+            raise TypeError(f"callback of task {name!r} must be callable")
         if rate_hz is not None and (isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float))):
             raise TypeError(f"rate_hz must be a number (Hz), got {rate_hz!r}")
         _check_ns("period_ns", period_ns, allow_none=True)
         _check_ns("offset_ns", offset_ns)
         _check_ns("budget_ns", budget_ns, allow_none=True)
-        if isinstance(virtual_compute_ns, (int, np.integer)):
+        per_run: VirtualCompute | None = None
+        if isinstance(virtual_compute_ns, (int, np.integer)) and not isinstance(virtual_compute_ns, bool):
             _check_ns("virtual_compute_ns", virtual_compute_ns)
+        elif virtual_compute_ns is not None and not callable(virtual_compute_ns):
+            raise TypeError(
+                f"virtual_compute_ns of task {name!r} must be an int >= 0 or a callable (run, t_ns) -> int, "
+                f"got {virtual_compute_ns!r}"
+            )
+        elif virtual_compute_ns is not None:
+            per_run = virtual_compute_ns
+        if virtual_compute_ns is not None and self._mode == "wall":
+            raise ValueError(
+                f"task {name!r} has a virtual compute time, which only a simulated clock can honour "
+                "(virtual_compute_ns is for sim mode)"
+            )
         if isinstance(max_consecutive_overruns, bool) or not isinstance(max_consecutive_overruns, int):
             raise TypeError(f"max_consecutive_overruns must be an int, got {max_consecutive_overruns!r}")
         if max_consecutive_overruns < 1:
             raise ValueError(f"max_consecutive_overruns must be >= 1, got {max_consecutive_overruns}")
-        index = self._native.add_task(
-            name,
-            callback,
-            rate_hz=None if rate_hz is None else float(rate_hz),
-            period_ns=period_ns,
-            offset_ns=offset_ns,
-            order=order,
-            budget_ns=budget_ns,
-            policy=policy,
-            max_consecutive_overruns=max_consecutive_overruns,
-            virtual_compute_ns=virtual_compute_ns,
-        )
+        config = {
+            "name": name,
+            "rate_hz": None if rate_hz is None else float(rate_hz),
+            "period_ns": period_ns,
+            "offset_ns": offset_ns,
+            "order": order,
+            "budget_ns": budget_ns,
+            "policy": policy,
+            "max_consecutive_overruns": max_consecutive_overruns,
+            "virtual_compute_ns": None if per_run is not None or virtual_compute_ns is None else int(virtual_compute_ns),
+        }
+        index = self._native.add_task(config, callback, per_run)
         self._index[name] = index
 
     def add_watchdog(
@@ -382,7 +393,7 @@ class Loop:
     def stats(self) -> LoopStats:
         """Statistics per task and of the loop (see :class:`LoopStats`)."""
         self._idle("stats")
-        return self._native.stats()  # type: ignore[return-value]
+        return _with_histogram_arrays(self._native.stats())  # type: ignore[return-value]
 
     def trace(self) -> dict[str, npt.NDArray[np.integer]]:
         """The kept trace events as arrays: ``kind`` (0 run, 1 skip, 2 fault), ``flags``
@@ -423,6 +434,21 @@ def reference_loop(
     _check_ns("period_ns", period_ns)
     if count < 0:
         raise ValueError(f"count must be >= 0, got {count}")
-    return _native.rtloop_reference_loop(
-        period_ns, count, fifo_priority=fifo_priority, cpu=cpu, lock_memory=lock_memory
-    )
+    request = {"fifo_priority": fifo_priority, "cpu": cpu, "lock_memory": lock_memory}
+    return _native.rtloop_reference_loop(period_ns, count, request)
+
+
+def _with_histogram_arrays(stats: dict[str, Any]) -> dict[str, Any]:
+    """`stats` with each distribution's histogram as numpy arrays (the native module
+    gives lists)."""
+
+    def arrays(d: dict[str, Any]) -> dict[str, Any]:
+        for key in ("hist_lo_ns", "hist_hi_ns", "hist_count"):
+            d[key] = np.asarray(d[key], dtype=np.uint64)
+        return d
+
+    arrays(stats["wakeup_ns"])
+    for task in stats["tasks"].values():
+        for key in ("compute_ns", "latency_ns", "host_compute_ns"):
+            arrays(task[key])
+    return stats

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
 use regrasp_control::dynamics::{self as dy, PARAMETER_NAMES, PARAMS_PER_LINK};
-use regrasp_kinematics::serial_chain::{IkOptions, JointVector, MAX_DOF, MjcfTree, NamedChain};
+use regrasp_kinematics::serial_chain::{IkOptions, JointVector, MAX_DOF, MjcfTree, NamedChain, SerialChain};
 
 use crate::convert::{
     Matrix, Obj, Vector, from_mapping, joint_vector, matrix, matrix_to_py, read_floats, to_py, vector,
@@ -22,12 +22,16 @@ pub struct PySerialChain {
 }
 
 impl PySerialChain {
+    fn chain(&self) -> &SerialChain {
+        &self.named.chain
+    }
+
     fn q(&self, name: &str, obj: &Obj<'_>) -> PyResult<JointVector> {
-        joint_vector(name, obj, self.named.chain.dof())
+        joint_vector(name, obj, self.chain().dof())
     }
 
     fn out<'py>(&self, py: Python<'py>, v: &JointVector) -> Vector<'py> {
-        to_py(py, &v.as_slice()[..self.named.chain.dof()])
+        to_py(py, &v.as_slice()[..self.chain().dof()])
     }
 }
 
@@ -44,7 +48,7 @@ impl PySerialChain {
     /// Number of joints.
     #[getter]
     fn dof(&self) -> usize {
-        self.named.chain.dof()
+        self.chain().dof()
     }
     #[getter]
     fn joint_names(&self) -> Vec<String> {
@@ -61,12 +65,12 @@ impl PySerialChain {
     /// Gravity (3,) in the world frame, m/s^2.
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Vector<'py> {
-        to_py(py, self.named.chain.gravity().as_slice())
+        to_py(py, self.chain().gravity().as_slice())
     }
     /// Joint ranges (dof, 2), infinite for unlimited joints.
     #[getter]
     fn joint_ranges<'py>(&self, py: Python<'py>) -> Matrix<'py> {
-        let links = self.named.chain.links();
+        let links = self.chain().links();
         matrix_to_py(py, links.len(), 2, |i, j| links[i].range[j])
     }
     /// Names of the entries of :attr:`parameters`, ``"<joint>.<parameter>"``.
@@ -79,33 +83,33 @@ impl PySerialChain {
     /// damping, friction.
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> Vector<'py> {
-        let p = dy::parameter_vector(&self.named.chain);
-        to_py(py, &p.as_slice()[..PARAMS_PER_LINK * self.named.chain.dof()])
+        let p = dy::parameter_vector(self.chain());
+        to_py(py, &p.as_slice()[..PARAMS_PER_LINK * self.chain().dof()])
     }
 
     /// The same chain with other dynamic parameters (an identified model).
     fn with_parameters(&self, parameters: &Obj<'_>) -> PyResult<Self> {
-        let mut p = vec![0.0; PARAMS_PER_LINK * self.named.chain.dof()];
+        let mut p = vec![0.0; PARAMS_PER_LINK * self.chain().dof()];
         read_floats("parameters", parameters, &mut p)?;
-        let chain = pyresult(dy::with_parameter_vector(&self.named.chain, &p))?;
+        let chain = pyresult(dy::with_parameter_vector(self.chain(), &p))?;
         Ok(Self { named: NamedChain { chain, ..self.named.clone() } })
     }
 
     /// Tip position (3,) and rotation matrix (3, 3) in the world frame.
     fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<(Vector<'py>, Matrix<'py>)> {
-        let (p, r) = pyresult(self.named.chain.forward_kinematics(&self.q("q", q)?))?;
+        let (p, r) = pyresult(self.chain().forward_kinematics(&self.q("q", q)?))?;
         Ok((to_py(py, p.as_slice()), matrix_to_py(py, 3, 3, |i, j| r[(i, j)])))
     }
 
     /// Geometric Jacobian (6, dof) of the tip, world frame, rows [linear; angular].
     fn jacobian<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<Matrix<'py>> {
-        let j = pyresult(self.named.chain.jacobian(&self.q("q", q)?))?;
-        Ok(matrix_to_py(py, 6, self.named.chain.dof(), |r, c| j[(r, c)]))
+        let j = pyresult(self.chain().jacobian(&self.q("q", q)?))?;
+        Ok(matrix_to_py(py, 6, self.chain().dof(), |r, c| j[(r, c)]))
     }
 
     /// J̇(q, qd) qd (6,), world frame, rows [linear; angular].
     fn jacobian_dot_qdot<'py>(&self, py: Python<'py>, q: &Obj<'py>, qd: &Obj<'py>) -> PyResult<Vector<'py>> {
-        let v = pyresult(self.named.chain.jacobian_dot_qdot(&self.q("q", q)?, &self.q("qd", qd)?))?;
+        let v = pyresult(self.chain().jacobian_dot_qdot(&self.q("q", q)?, &self.q("qd", qd)?))?;
         Ok(to_py(py, v.as_slice()))
     }
 
@@ -130,14 +134,14 @@ impl PySerialChain {
         let rot = rot.map(|m| Matrix3::from_row_slice(&m));
         let q0 = q0.map(|q| self.q("q0", q)).transpose()?.unwrap_or_else(JointVector::zeros);
         let options = IkOptions { max_iterations, tolerance, damping, max_step };
-        let sol = pyresult(self.named.chain.ik(&pos, rot.as_ref(), &q0, &options))?;
+        let sol = pyresult(self.chain().ik(&pos, rot.as_ref(), &q0, &options))?;
         Ok(self.out(py, &sol.q))
     }
 
     /// Rigid-body inverse dynamics (dof,) M(q) qdd + C(q, qd) qd + g(q), like
     /// mujoco.mj_rne: no armature, damping or friction.
     fn rnea<'py>(&self, py: Python<'py>, q: &Obj<'py>, qd: &Obj<'py>, qdd: &Obj<'py>) -> PyResult<Vector<'py>> {
-        let tau = pyresult(dy::rnea(&self.named.chain, &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
+        let tau = pyresult(dy::rnea(self.chain(), &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
         Ok(self.out(py, &tau))
     }
 
@@ -161,33 +165,33 @@ impl PySerialChain {
 
     /// Joint-space mass matrix (dof, dof) by CRBA, armature on the diagonal (mj_fullM).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<Matrix<'py>> {
-        let h = pyresult(dy::mass_matrix(&self.named.chain, &self.q("q", q)?))?;
-        let n = self.named.chain.dof();
+        let h = pyresult(dy::mass_matrix(self.chain(), &self.q("q", q)?))?;
+        let n = self.chain().dof();
         Ok(matrix_to_py(py, n, n, |i, j| h[(i, j)]))
     }
 
     /// C(q, qd) qd + g(q) (dof,), MuJoCo's qfrc_bias.
     fn bias_forces<'py>(&self, py: Python<'py>, q: &Obj<'py>, qd: &Obj<'py>) -> PyResult<Vector<'py>> {
-        let tau = pyresult(dy::bias_forces(&self.named.chain, &self.q("q", q)?, &self.q("qd", qd)?))?;
+        let tau = pyresult(dy::bias_forces(self.chain(), &self.q("q", q)?, &self.q("qd", qd)?))?;
         Ok(self.out(py, &tau))
     }
 
     /// g(q) (dof,): the torques that hold the chain still.
     fn gravity_forces<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<Vector<'py>> {
-        let tau = pyresult(dy::gravity_forces(&self.named.chain, &self.q("q", q)?))?;
+        let tau = pyresult(dy::gravity_forces(self.chain(), &self.q("q", q)?))?;
         Ok(self.out(py, &tau))
     }
 
     /// Damping and Coulomb friction torques (dof,) the motors overcome at `qd`.
     fn joint_losses<'py>(&self, py: Python<'py>, qd: &Obj<'py>) -> PyResult<Vector<'py>> {
-        let tau = pyresult(dy::joint_losses(&self.named.chain, &self.q("qd", qd)?))?;
+        let tau = pyresult(dy::joint_losses(self.chain(), &self.q("qd", qd)?))?;
         Ok(self.out(py, &tau))
     }
 
     /// The regressor Y (dof, 13 dof) with inverse_dynamics(q, qd, qdd) = Y @ parameters.
     fn regressor<'py>(&self, py: Python<'py>, q: &Obj<'py>, qd: &Obj<'py>, qdd: &Obj<'py>) -> PyResult<Matrix<'py>> {
-        let y = pyresult(dy::regressor(&self.named.chain, &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
-        let n = self.named.chain.dof();
+        let y = pyresult(dy::regressor(self.chain(), &self.q("q", q)?, &self.q("qd", qd)?, &self.q("qdd", qdd)?))?;
+        let n = self.chain().dof();
         Ok(matrix_to_py(py, n, PARAMS_PER_LINK * n, |i, j| y[(i, j)]))
     }
 

@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
-use regrasp_kinematics::{self as kin, Side, finite};
+use regrasp_kinematics::{self as kin, Side, finite_joints, finite_state};
 
 use crate::convert::{Matrix, Obj, Vector, choice, matrix_to_py, to_py, vector};
 use crate::errors::pyresult;
@@ -18,10 +18,6 @@ fn side_to_str(side: Side) -> &'static str {
 
 fn mat2<'py, const N: usize>(py: Python<'py>, m: &nalgebra::SMatrix<f64, N, N>) -> Matrix<'py> {
     matrix_to_py(py, N, N, |i, j| m[(i, j)])
-}
-
-fn joints(theta1: f64, theta2: f64) -> PyResult<Vector2<f64>> {
-    Ok(Vector2::new(pyresult(finite("theta1", theta1))?, pyresult(finite("theta2", theta2))?))
 }
 
 /// A planar 2-DoF finger with a hemispherical tip (Fig. 3 of "Dynamic In-Hand Regrasping
@@ -83,41 +79,38 @@ impl PyPlanarFinger {
 
     /// Position (2,) of joint 2 in frame R.
     fn joint2<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Vector<'py>> {
-        Ok(to_py(py, self.inner.joint2(&joints(theta1, theta2)?).as_slice()))
+        Ok(to_py(py, self.inner.joint2(&pyresult(finite_joints(theta1, theta2))?).as_slice()))
     }
 
     /// Centre (2,) of the hemispherical tip in frame R.
     fn tip_center<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Vector<'py>> {
-        Ok(to_py(py, self.inner.tip_center(&joints(theta1, theta2)?).as_slice()))
+        Ok(to_py(py, self.inner.tip_center(&pyresult(finite_joints(theta1, theta2))?).as_slice()))
     }
 
     /// Jacobian (2, 2) of the tip centre with respect to (theta1, theta2).
     fn tip_jacobian<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64) -> PyResult<Matrix<'py>> {
-        Ok(mat2(py, &self.inner.tip_jacobian(&joints(theta1, theta2)?)))
+        Ok(mat2(py, &self.inner.tip_jacobian(&pyresult(finite_joints(theta1, theta2))?)))
     }
 
     /// Joint angles (2,) that put the tip centre at `target`; `elbow` is "positive" or
     /// "negative" (the sign of theta2), by default the branch this side grasps with.
     #[pyo3(signature = (target, elbow = None))]
     fn tip_center_ik<'py>(&self, py: Python<'py>, target: &Obj<'py>, elbow: Option<&str>) -> PyResult<Vector<'py>> {
-        let elbow = match elbow {
-            Some(e) => choice("elbow", e, &ELBOWS)?,
-            None => self.inner.side().grasping_elbow(),
-        };
+        let elbow = elbow.map(|e| choice("elbow", e, &ELBOWS)).transpose()?;
+        let elbow = elbow.unwrap_or_else(|| self.inner.side().grasping_elbow());
         let q = pyresult(self.inner.tip_center_ik(&vector::<2>("target", target)?, elbow))?;
         Ok(to_py(py, q.as_slice()))
     }
 
     /// Angle theta_F (rad) of the contact point on the hemisphere from link 2's axis (eq. 3).
     fn theta_f(&self, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<f64> {
-        let q = joints(theta1, theta2)?;
-        Ok(self.inner.theta_f(&q, pyresult(finite("theta_obj", theta_obj))?))
+        let (q, theta_obj) = pyresult(finite_state(theta1, theta2, theta_obj))?;
+        Ok(self.inner.theta_f(&q, theta_obj))
     }
 
     /// Contact point (2,) in frame R for the object angle `theta_obj`.
     fn contact_point<'py>(&self, py: Python<'py>, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<Vector<'py>> {
-        let q = joints(theta1, theta2)?;
-        let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
+        let (q, theta_obj) = pyresult(finite_state(theta1, theta2, theta_obj))?;
         Ok(to_py(py, self.inner.contact_point(&q, theta_obj).as_slice()))
     }
 
@@ -129,15 +122,14 @@ impl PyPlanarFinger {
         theta2: f64,
         theta_obj: f64,
     ) -> PyResult<Matrix<'py>> {
-        let q = joints(theta1, theta2)?;
-        let theta_obj = pyresult(finite("theta_obj", theta_obj))?;
+        let (q, theta_obj) = pyresult(finite_state(theta1, theta2, theta_obj))?;
         Ok(mat2(py, &self.inner.rolling_jacobian(&q, theta_obj)))
     }
 
     /// det A in closed form (eq. 11), in metres.
     fn rolling_det(&self, theta1: f64, theta2: f64, theta_obj: f64) -> PyResult<f64> {
-        let q = joints(theta1, theta2)?;
-        Ok(self.inner.rolling_det(&q, pyresult(finite("theta_obj", theta_obj))?))
+        let (q, theta_obj) = pyresult(finite_state(theta1, theta2, theta_obj))?;
+        Ok(self.inner.rolling_det(&q, theta_obj))
     }
 
     /// (theta1_dot, theta2_dot, sigma) (3,) = A^-1 V (eq. 10) for the object's rotation

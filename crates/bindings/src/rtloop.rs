@@ -461,18 +461,16 @@ impl PyDelayLine {
 
 /// The benchmark's reference: a plain clock_nanosleep(TIMER_ABSTIME) loop for `count`
 /// periods of `period_ns`; returns each wake-up's lateness (ns) and what became of the
-/// real-time settings. The GIL is released meanwhile.
+/// real-time settings (`request`: the fields of `RealtimeRequest`). The GIL is released
+/// meanwhile.
 #[pyfunction]
-#[pyo3(signature = (period_ns, count, *, fifo_priority = None, cpu = None, lock_memory = false))]
 fn rtloop_reference_loop<'py>(
     py: Python<'py>,
     period_ns: u64,
     count: usize,
-    fifo_priority: Option<i32>,
-    cpu: Option<usize>,
-    lock_memory: bool,
+    request: &Obj<'py>,
 ) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyDict>)> {
-    let request = RealtimeRequest { fifo_priority, cpu, lock_memory };
+    let request = from_mapping::<RealtimeRequest>(request)?;
     let mut latencies = vec![0u64; count];
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
     let (wakeups, status) = pyresult(result)?;

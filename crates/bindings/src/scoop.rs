@@ -4,7 +4,6 @@
 use nalgebra::Vector2;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
-use regrasp_control::impedance::CollisionSignal;
 use regrasp_control::strategies::scoop::{FiveBarDigit, ScoopConfig, ScoopController, ScoopPlan};
 use regrasp_kinematics::Elbow;
 
@@ -156,13 +155,6 @@ impl PyScoopPlan {
     }
 }
 
-fn signal_name(s: CollisionSignal) -> &'static str {
-    match s {
-        CollisionSignal::EncoderDeviation => "encoder_deviation",
-        CollisionSignal::MotorEffort => "motor_effort",
-    }
-}
-
 /// The scoop phase machine: `update(t_ns, encoders)` once per tick.
 #[pyclass(name = "ScoopController", module = "regrasp._native")]
 pub struct PyScoopController {
@@ -202,7 +194,7 @@ impl PyScoopController {
     /// or None.
     #[getter]
     fn collision(&self) -> Option<(f64, usize, &'static str, f64, f64)> {
-        self.inner.collision().map(|c| (c.t, c.joint, signal_name(c.signal), c.value, c.threshold))
+        self.inner.collision().map(|c| (c.t, c.joint, c.signal.name(), c.value, c.threshold))
     }
 
     /// Stiffness (4,) (N m/rad) and damping (4,) (N m s/rad) in force.

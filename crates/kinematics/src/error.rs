@@ -36,6 +36,18 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() { Ok(value) } else { Err(KinematicsError::NonFinite { name, value }) }
 }
 
+/// A finger's joint angles `(theta1, theta2)` if both are finite.
+#[inline]
+pub fn finite_joints(theta1: f64, theta2: f64) -> Result<nalgebra::Vector2<f64>> {
+    Ok(nalgebra::Vector2::new(finite("theta1", theta1)?, finite("theta2", theta2)?))
+}
+
+/// A finger's joint angles and the object angle `theta_obj` if all are finite.
+#[inline]
+pub fn finite_state(theta1: f64, theta2: f64, theta_obj: f64) -> Result<(nalgebra::Vector2<f64>, f64)> {
+    Ok((finite_joints(theta1, theta2)?, finite("theta_obj", theta_obj)?))
+}
+
 /// `value` if it is finite and strictly positive.
 #[inline]
 pub fn positive(name: &'static str, value: f64) -> Result<f64> {

@@ -58,6 +58,16 @@ pub enum CollisionSignal {
     MotorEffort,
 }
 
+impl CollisionSignal {
+    /// A lowercase name for logs and bindings.
+    pub fn name(self) -> &'static str {
+        match self {
+            CollisionSignal::EncoderDeviation => "encoder_deviation",
+            CollisionSignal::MotorEffort => "motor_effort",
+        }
+    }
+}
+
 /// A detected collision: when, on which joint, by which signal, by how much.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Collision {

@@ -83,14 +83,15 @@ class ControllerSpec(StrictModel):
     velocity_filter_hz: float = Field(default=300.0, gt=0.0, le=10_000.0)
 
     def native_kwargs(self) -> dict[str, object]:
-        """Keyword arguments of ``regrasp._native.InHandController`` (radians, ns)."""
+        """The fields of ``regrasp._native.InHandController``'s config mapping (radians,
+        ns), all but ``object_size``."""
         rad = math.radians
         return dict(
             omega=self.omega,
             extrapolate_vision=self.extrapolate_vision,
             rotate_speed=self.rotate_speed,
             release_theta_f=rad(self.release_theta_f_deg),
-            release_left=(rad(self.release_left_deg[0]), rad(self.release_left_deg[1])),
+            release_left=[rad(self.release_left_deg[0]), rad(self.release_left_deg[1])],
             release_right_theta1=rad(self.release_right_theta1_deg),
             catch_theta_obj=rad(self.catch_theta_obj_deg),
             catch_trigger=self.catch_trigger,
@@ -103,11 +104,13 @@ class ControllerSpec(StrictModel):
             squeeze=self.squeeze,
             hold_speed=self.hold_speed,
             grasp_duration_ns=int(round(self.grasp_duration * 1e9)),
-            kp=self.kp,
-            kd=self.kd,
-            torque_limit=self.torque_limit,
-            speed_limit=self.speed_limit,
-            accel_limit=self.accel_limit,
+            servo=dict(
+                kp=self.kp,
+                kd=self.kd,
+                torque_limit=self.torque_limit,
+                speed_limit=self.speed_limit,
+                accel_limit=self.accel_limit,
+            ),
             velocity_filter_hz=self.velocity_filter_hz,
             period_ns=1_000_000,
         )

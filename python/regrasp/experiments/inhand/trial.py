@@ -100,7 +100,7 @@ def run_trial(
     )
     latency_ns = int(round(trial.camera.latency * 1e9))
     frames = rtloop.DelayLine(latency_ns, 4, 64)
-    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())
+    controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     n = total_ns // CONTROL_PERIOD_NS + 1

@@ -113,23 +113,19 @@ class ScoopConfig(StrictModel):
                 f"({self.timestep} s) per tick, got {steps:.4f}"
             )
         try:
-            _native.ScoopPlan(**self.native_plan_kwargs())
+            _native.ScoopPlan(self.native_plan_kwargs())  # type: ignore[arg-type]
         except _native.UnreachableTask as err:
             raise ValueError(_unreachable_message(err, self)) from None
         return self
 
     def native_plan_kwargs(self) -> dict[str, Any]:
-        """Arguments of :class:`regrasp._native.ScoopPlan` (SI units, radians)."""
+        """The config mapping of :class:`regrasp._native.ScoopPlan` (SI units, radians)."""
         from regrasp.plants.scoop_gripper import ScoopGripperModel
 
         g = ScoopGripperModel()
         return dict(
-            thumb_base_x=-g.base_separation / 2,
-            finger_base_x=g.base_separation / 2,
-            thumb_link=g.link,
-            finger_link=g.link,
-            thumb_tip_length=g.tip_length,
-            finger_tip_length=g.tip_length,
+            thumb=dict(base_x=-g.base_separation / 2, base_z=0.0, link=g.link, tip_length=g.tip_length),
+            finger=dict(base_x=g.base_separation / 2, base_z=0.0, link=g.link, tip_length=g.tip_length),
             card_width=self.card_width,
             card_thickness=self.card_thickness,
             alpha=math.radians(self.alpha_deg),
@@ -141,12 +137,10 @@ class ScoopConfig(StrictModel):
             thumb_goal_lift=self.thumb_goal_lift,
             finger_goal_press=self.finger_goal_press,
             single_digit=self.single_digit,
-            finger_park=tuple(math.radians(a) for a in self.finger_park_deg),
+            finger_park=[math.radians(a) for a in self.finger_park_deg],
             velocity_gain=self.velocity_gain,
-            approach_gain_finger=self.approach_gains[0],
-            approach_gain_thumb=self.approach_gains[1],
-            strike_gain_finger=self.strike_gains[0],
-            strike_gain_thumb=self.strike_gains[1],
+            approach_gains=dict(finger=self.approach_gains[0], thumb=self.approach_gains[1]),
+            strike_gains=dict(finger=self.strike_gains[0], thumb=self.strike_gains[1]),
             torque_limit=self.torque_limit,
             max_stiffness_rate=self.max_stiffness_rate,
             deviation_threshold=self.deviation_threshold,
@@ -164,7 +158,7 @@ class ScoopConfig(StrictModel):
     @property
     def plan(self) -> _native.ScoopPlan:
         """The controller's plan for this configuration (valid: checked at validation)."""
-        return _native.ScoopPlan(**self.native_plan_kwargs())
+        return _native.ScoopPlan(self.native_plan_kwargs())  # type: ignore[arg-type]
 
     def alpha_range_deg(self) -> tuple[float, float]:
         """The attack angles (deg) the gripper can reach with the other fields fixed."""

@@ -185,7 +185,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         if k > 0:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
-        torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
+        torque, arm_z, arm_v, phase = controller.update(t_ns, reading)
         held.torque, held.arm_z, held.arm_v, held.phase, held.ticks = torque, arm_z, arm_v, phase, k + 1
         t_axis[k] = t_ns * 1e-9
         phase_log[k] = PHASES.index(phase)

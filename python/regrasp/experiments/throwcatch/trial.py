@@ -120,28 +120,30 @@ def start_joints(scene: ThrowScene, trial: ThrowCatchTrial) -> np.ndarray:
 def build_controller(trial: ThrowCatchTrial, model: SerialChain) -> ThrowCatchController:
     c, t = trial.controller, trial.throw
     g = t.grasp_change
-    return ThrowCatchController(
-        model,
-        release_position=t.release_position,
-        vertical_speed=t.vertical_speed,
-        throw_duration=t.throw_duration,
-        grasp_change=(g.dx, g.dz, math.radians(g.pitch_deg)),
-        residual=trial.residual,
-        max_residual_translation=trial.max_residual_translation,
-        max_residual_pitch=trial.max_residual_pitch,
-        kp=[c.kp] * 6,
-        kd=[c.kd] * 6,
-        torque_limit=vx300s.TORQUE_LIMITS,
-        torque_margin=c.torque_margin,
-        open_lead=c.open_lead,
-        close_lead=c.close_lead,
-        grip_closed=vx300s.GRIPPER_CLOSED,
-        grip_open=vx300s.GRIPPER_OPEN,
-        observe_time=c.observe_time,
-        start_frames=c.start_frames,
-        samples_per_tick=c.samples_per_tick,
-        period_ns=CONTROL_PERIOD_NS,
-    )
+    config = {
+        "release_position": list(t.release_position),
+        "vertical_speed": t.vertical_speed,
+        "throw_duration": t.throw_duration,
+        "grasp_change": {"dx": g.dx, "dz": g.dz, "pitch": math.radians(g.pitch_deg)},
+        "residual": dict(zip(("x", "z", "pitch"), trial.residual)),
+        "refinement": {
+            "max_translation": trial.max_residual_translation,
+            "max_pitch": trial.max_residual_pitch,
+        },
+        "kp": [c.kp] * 6,
+        "kd": [c.kd] * 6,
+        "torque_limit": [float(x) for x in vx300s.TORQUE_LIMITS],
+        "torque_margin": c.torque_margin,
+        "open_lead": c.open_lead,
+        "close_lead": c.close_lead,
+        "grip_closed": vx300s.GRIPPER_CLOSED,
+        "grip_open": vx300s.GRIPPER_OPEN,
+        "observe_time": c.observe_time,
+        "start_frames": c.start_frames,
+        "samples_per_tick": c.samples_per_tick,
+        "period_ns": CONTROL_PERIOD_NS,
+    }
+    return ThrowCatchController(model, config)  # type: ignore[arg-type]
 
 
 def run_trial(
