@@ -1,13 +1,16 @@
-//! Criterion benches of one control tick: the impedance law alone, the reflex (velocity
-//! estimate, collision detection, law) and the whole scoop phase machine, all on the
-//! gripper's four motors. Run with `cargo bench -p regrasp-control --bench impedance`.
+//! Criterion benches of one control tick: the impedance law alone and the whole scoop
+//! phase machine ("High-Speed Scooping through Dynamic Manipulation: Model and
+//! Practice") through the `Controller` trait, both on the gripper's four motors. Run
+//! with `cargo bench -p regrasp-control --bench impedance`.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
+use regrasp_control::Controller;
 use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
 use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPlan};
+use regrasp_rtloop::Period;
 
 type V4 = SVector<f64, 4>;
 
@@ -28,17 +31,18 @@ fn bench(c: &mut Criterion) {
     let plan = ScoopPlan::new(&ScoopConfig::default()).unwrap();
     let mut scoop = ScoopController::new(plan).unwrap();
     let approach = *plan.approach();
-    let mut t = 0.0;
+    let period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
+    let mut t = 0;
     // The phase machine in its approach (detector armed, arm descending): the tick a
     // real robot runs most.
     c.bench_function("scoop_controller_tick", |b| {
         b.iter(|| {
-            t += 1e-3;
-            if t > 0.15 {
-                scoop.reset();
-                t = 0.0;
+            if t > 150_000_000 {
+                Controller::reset(&mut scoop, 0, &approach).unwrap();
+                t = 0;
             }
-            scoop.update(black_box(t), black_box(&approach)).unwrap()
+            t += 1_000_000;
+            Controller::update(&mut scoop, black_box(t), period, black_box(&approach)).unwrap()
         })
     });
 }

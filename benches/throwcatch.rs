@@ -1,15 +1,18 @@
-//! Criterion benches of seed 001's throw-and-catch controller on the 6-DoF ViperX arm:
-//! one sample of Algorithm 1 (IK from the previous sample, J† by SVD, J̇q̇, the torque
-//! check), the whole default plan (about 415 samples), and one control tick while
-//! throwing (plan lookup and computed torque).
+//! Criterion benches of the throw-and-catch controller ("Dynamic Regrasping with
+//! Asynchronous Vision Feedback using a Minimalist Robotic System") on the 6-DoF ViperX
+//! arm: one sample of Algorithm 1 (IK from the previous sample, J† by SVD, J̇q̇, the
+//! torque check), the whole default plan (about 415 samples), and one control tick while
+//! throwing (plan lookup and computed torque) through the `Controller` trait.
 //! Run with `cargo bench -p regrasp-control --bench throwcatch`.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use regrasp_control::Controller;
 use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::{IkOptions, JointVector};
+use regrasp_rtloop::Period;
 
 #[path = "common/vx300s.rs"]
 mod vx300s;
@@ -75,10 +78,11 @@ fn bench(c: &mut Criterion) {
         m.q = cmd.reference.q;
         m.qd = cmd.reference.qd;
     }
+    let period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
     c.bench_function("throwcatch_tick_throwing", |b| {
         b.iter_batched_ref(
             || controller.clone(),
-            |ctl| ctl.update(black_box(t + 1_000_000), black_box(&m)).unwrap(),
+            |ctl| Controller::update(ctl, black_box(t + 1_000_000), period, black_box(&m)).unwrap(),
             criterion::BatchSize::SmallInput,
         )
     });

@@ -19,12 +19,12 @@ fn ticks_do_not_allocate() {
     let rest = *scoop.plan().approach();
     let before = allocations_on_this_thread();
     let mut sink = 0.0;
-    for n in 0..2000 {
+    for n in 0..2000i64 {
         let t = n as f64 * 1e-3;
         let q = rest + V4::repeat(if n > 50 { 0.05 } else { 0.0 });
         let out = law.update(t, &q, &V4::zeros()).unwrap();
-        let cmd = scoop.update(t, &q).unwrap();
-        let err = scoop.update(t, &q); // a time error is a value, not a heap message
+        let cmd = scoop.update(n * 1_000_000, &q).unwrap();
+        let err = scoop.update(n * 1_000_000, &q); // a time error is a value, not a heap message
         sink += out.torque[0] + cmd.torque[1] + cmd.arm.position + err.is_err() as u8 as f64;
         if n == 1000 {
             scoop.reset();

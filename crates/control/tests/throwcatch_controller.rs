@@ -9,6 +9,7 @@ mod common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};
+use regrasp_control::ControlError;
 use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
@@ -192,7 +193,14 @@ fn a_plan_the_arm_cannot_make_faults_before_moving() {
         }
     }
     let err = err.expect("a 4 m/s throw is beyond the ViperX");
-    assert!(matches!(err, ThrowCatchError::TorqueInfeasible { .. } | ThrowCatchError::SpeedInfeasible { .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            ControlError::ThrowCatch(ThrowCatchError::TorqueInfeasible { .. })
+                | ControlError::ThrowCatch(ThrowCatchError::SpeedInfeasible { .. })
+        ),
+        "{err}"
+    );
     assert_eq!(c1.phase(), Phase::Fault);
 }
 
