@@ -167,6 +167,21 @@ impl DelayLine {
     }
 }
 
+/// `DelayLine(latency_ns=.., width=.., capacity=.., limit_ns=.., len=..)`.
+impl core::fmt::Display for DelayLine {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
+            self.latency_ns(),
+            self.width(),
+            self.capacity(),
+            self.limit_ns(),
+            self.len()
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -218,20 +233,5 @@ mod tests {
         assert!(line.check(11).is_ok()); // the sample of 8 is visible at 10, 3 ns old
         assert!(line.check(18).is_ok());
         assert!(matches!(line.latest(19), Err(RtloopError::StaleData { age_ns: 11, .. })));
-    }
-}
-
-/// `DelayLine(latency_ns=.., width=.., capacity=.., limit_ns=.., len=..)`.
-impl core::fmt::Display for DelayLine {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(
-            f,
-            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
-            self.latency_ns(),
-            self.width(),
-            self.capacity(),
-            self.limit_ns(),
-            self.len()
-        )
     }
 }

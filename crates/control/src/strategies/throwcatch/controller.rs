@@ -377,7 +377,7 @@ impl ThrowCatchController {
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation)),
         );
         let c = &self.config;
-        Ok(ThrowCatchTrajectory::new(TrajectoryInput {
+        ThrowCatchTrajectory::new(TrajectoryInput {
             object_start: *object_start,
             ee_start,
             release_position: c.release_position,
@@ -386,7 +386,7 @@ impl ThrowCatchController {
             grasp_change: c.grasp_change,
             residual: c.residual,
             gravity: self.model.gravity(),
-        })?)
+        })
     }
 
     /// Plans a throw from `q_start` with the object at `object_start` outside the loop
