@@ -1,4 +1,5 @@
-//! Criterion bench of one full computed-torque step (seed 001, eq. 2, with torque limits)
+//! Criterion bench of one full computed-torque step ("Dynamic Regrasping with Asynchronous Vision
+//! Feedback using a Minimalist Robotic System", eq. 2, with torque limits)
 //! on the 6-DoF ViperX arm: input checks, one RNEA pass, joint losses, clipping.
 //! Run with `cargo bench -p regrasp-control --bench computed_torque`.
 

@@ -1,4 +1,5 @@
-//! Criterion bench of the rolling-contact inverse kinematics (seed 000, eqs. 10 and 13).
+//! Criterion bench of the rolling-contact inverse kinematics ("Dynamic In-Hand Regrasping Using a
+//! High-Speed Robot Hand and High-Speed Vision", eqs. 10 and 13).
 //! Run with `cargo bench -p regrasp-kinematics --bench rolling_ik`.
 
 use std::hint::black_box;

@@ -72,72 +72,43 @@ pub fn pyresult<T, E: IntoPyErr>(result: Result<T, E>) -> PyResult<T> {
     result.map_err(IntoPyErr::into_pyerr)
 }
 
-fn value_error(e: &impl ToString) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
-impl IntoPyErr for KinematicsError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            KinematicsError::Singular { .. } => SingularConfiguration::new_err(self.to_string()),
-            _ => value_error(&self),
-        }
-    }
-}
-
-impl IntoPyErr for ChainError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            ChainError::IkNotConverged { .. } => IkNotConverged::new_err(self.to_string()),
-            _ => value_error(&self),
-        }
-    }
-}
-
-impl IntoPyErr for DynamicsError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            DynamicsError::Chain(e) => e.into_pyerr(),
-            _ => value_error(&self),
-        }
-    }
-}
-
-impl IntoPyErr for ScoopError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            ScoopError::Unreachable { name, value, min, max, .. } => {
-                UnreachableTask::new_err((self.to_string(), name, value, min, max))
-            }
-            _ => value_error(&self),
-        }
-    }
-}
-
-impl IntoPyErr for ThrowCatchError {
-    fn into_pyerr(self) -> PyErr {
-        match self {
-            ThrowCatchError::Chain(e) => e.into_pyerr(),
-            ThrowCatchError::Dynamics(e) => e.into_pyerr(),
-            ThrowCatchError::NotAboutJawAxis { .. } => value_error(&self),
-            ThrowCatchError::NoPlan { .. } => RegraspError::new_err(self.to_string()),
-            _ => PlanInfeasible::new_err(self.to_string()),
-        }
-    }
-}
-
+/// Every error of the control crate, the module errors it wraps included: each maps
+/// onto the same exception whichever way it came up.
 impl IntoPyErr for ControlError {
     fn into_pyerr(self) -> PyErr {
+        use ControlError as C;
+        use ThrowCatchError as T;
+        let message = self.to_string();
         match self {
-            ControlError::Kinematics(e) => e.into_pyerr(),
-            ControlError::Chain(e) => e.into_pyerr(),
-            ControlError::Dynamics(e) => e.into_pyerr(),
-            ControlError::Scoop(e) => e.into_pyerr(),
-            ControlError::ThrowCatch(e) => e.into_pyerr(),
-            _ => value_error(&self),
+            C::Kinematics(KinematicsError::Singular { .. }) => SingularConfiguration::new_err(message),
+            C::Chain(ChainError::IkNotConverged { .. })
+            | C::Dynamics(DynamicsError::Chain(ChainError::IkNotConverged { .. }))
+            | C::ThrowCatch(T::Chain(ChainError::IkNotConverged { .. }))
+            | C::ThrowCatch(T::Dynamics(DynamicsError::Chain(ChainError::IkNotConverged { .. }))) => {
+                IkNotConverged::new_err(message)
+            }
+            C::Scoop(ScoopError::Unreachable { name, value, min, max, .. }) => {
+                UnreachableTask::new_err((message, name, value, min, max))
+            }
+            C::ThrowCatch(T::NoPlan { .. }) => RegraspError::new_err(message),
+            C::ThrowCatch(T::Chain(_) | T::Dynamics(_) | T::NotAboutJawAxis { .. }) => PyValueError::new_err(message),
+            C::ThrowCatch(_) => PlanInfeasible::new_err(message),
+            _ => PyValueError::new_err(message),
         }
     }
 }
+
+/// The module errors map as the crate error that wraps them.
+macro_rules! as_control_error {
+    ($($error:ty),*) => {
+        $(impl IntoPyErr for $error {
+            fn into_pyerr(self) -> PyErr {
+                ControlError::from(self).into_pyerr()
+            }
+        })*
+    };
+}
+as_control_error!(KinematicsError, ChainError, DynamicsError, ScoopError, ThrowCatchError);
 
 impl IntoPyErr for RtloopError {
     fn into_pyerr(self) -> PyErr {

@@ -10,8 +10,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use regrasp_rtloop::{
-    Clock, DelayLine, Fault, FaultCause, Loop, LoopConfig, Period, Plant, RealtimeRequest, RealtimeStatus, RtloopError,
-    SimClock, Stop, Task, TaskConfig, TaskOutcome, Verdict, WallClock, WallConfig,
+    Clock, DelayLine, Fault, Loop, LoopConfig, Period, Plant, RealtimeRequest, RtloopError, SimClock, Stop, Task,
+    TaskConfig, TaskOutcome, Verdict, WaitThrough, WallClock, WallConfig,
 };
 
 use crate::convert::{Obj, Vector, choice, from_mapping, read_floats, to_mapping};
@@ -21,14 +21,6 @@ use crate::errors::{StopLoop, TaskFault, pyresult};
 const CODE_TASK_FAULT: u32 = 1;
 /// Code for a callback that raised any other exception (re-raised after the safe stop).
 const CODE_PYTHON_ERROR: u32 = 2;
-
-fn realtime_dict<'py>(py: Python<'py>, status: &RealtimeStatus) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (what, grant) in status.items() {
-        d.set_item(what, grant.to_string())?;
-    }
-    Ok(d)
-}
 
 /// What went wrong in Python during a run: the first exception to re-raise, and the
 /// message of a deliberate fault (TaskFault raised by a callback).
@@ -143,72 +135,11 @@ impl Plant for PyPlant<'_, '_> {
     }
 }
 
-fn fault_dict<'py>(
-    py: Python<'py>,
-    fault: &Fault,
-    names: &[String],
-    message: Option<&str>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    let kind = match fault.cause {
-        FaultCause::ConsecutiveOverruns { count, limit } => {
-            d.set_item("count", count)?;
-            d.set_item("limit", limit)?;
-            "overruns"
-        }
-        FaultCause::Task(_) => "task",
-        FaultCause::Plant(_) => "plant",
-        FaultCause::Clock(_) => "clock",
-    };
-    d.set_item("kind", kind)?;
+fn fault_dict<'py>(py: Python<'py>, fault: &Fault, names: &[String], own: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+    let d = to_mapping(py, fault)?;
     d.set_item("task", fault.task.map(|i| names[i].as_str()))?;
-    d.set_item("t_ns", fault.t_ns)?;
-    let text = match (fault.cause, message) {
-        (
-            FaultCause::Task(RtloopError::TaskFailed { .. }) | FaultCause::Plant(RtloopError::TaskFailed { .. }),
-            Some(m),
-        ) => {
-            format!("fault at t = {} ns: {m}", fault.t_ns)
-        }
-        _ => fault.to_string(),
-    };
-    d.set_item("message", text)?;
+    d.set_item("message", fault.message_with(own))?;
     Ok(d)
-}
-
-/// The wall clock with the GIL released while it sleeps, and Python signals (Ctrl-C)
-/// checked at each wake-up.
-struct DetachedWall<'py, 'a> {
-    py: Python<'py>,
-    clock: &'a mut WallClock,
-    raised: &'a RefCell<Raised>,
-}
-
-impl Clock for DetachedWall<'_, '_> {
-    fn is_virtual(&self) -> bool {
-        false
-    }
-    fn start(&mut self, loop_now_ns: u64) -> regrasp_rtloop::Result<()> {
-        self.clock.start(loop_now_ns)
-    }
-    fn finish(&mut self) {
-        self.clock.finish()
-    }
-    fn now_ns(&mut self) -> u64 {
-        self.clock.now_ns()
-    }
-    fn wait_until(&mut self, t_ns: u64) -> regrasp_rtloop::Result<u64> {
-        let clock = &mut *self.clock;
-        let woke = self.py.detach(|| clock.wait_until(t_ns));
-        if let Err(e) = self.py.check_signals() {
-            self.raised.borrow_mut().error.get_or_insert(e);
-            return Err(RtloopError::Clock { call: "waiting (interrupted by a Python signal)", errno: EINTR });
-        }
-        woke
-    }
-    fn charge(&mut self, compute_ns: u64) {
-        self.clock.charge(compute_ns)
-    }
 }
 
 /// Linux's EINTR.
@@ -306,7 +237,16 @@ impl PyRtLoop {
         let summary = match &mut self.clock {
             ClockKind::Sim(clock) => self.inner.run(clock, duration_ns, &mut py_plant, &mut task_refs),
             ClockKind::Wall(clock) => {
-                let mut clock = DetachedWall { py, clock, raised: &raised };
+                // The GIL is released while the clock sleeps; Python signals (Ctrl-C) are
+                // checked at each wake-up.
+                let mut clock = WaitThrough::new(&mut **clock, |c: &mut WallClock, t_ns| {
+                    let woke = py.detach(|| c.wait_until(t_ns));
+                    py.check_signals().map_err(|e| {
+                        raised.borrow_mut().error.get_or_insert(e);
+                        RtloopError::Clock { call: "waiting (interrupted by a Python signal)", errno: EINTR }
+                    })?;
+                    woke
+                });
                 self.inner.run(&mut clock, duration_ns, &mut py_plant, &mut task_refs)
             }
         };
@@ -336,18 +276,13 @@ impl PyRtLoop {
 
     /// The safe stop the loop made, as a dict, or None.
     #[getter]
-    fn fault<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+    fn fault<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.inner.fault().map(|f| fault_dict(py, f, &self.names, self.fault_message.as_deref())).transpose()
     }
 
     #[getter]
     fn now_ns(&self) -> u64 {
         self.inner.now_ns()
-    }
-
-    #[getter]
-    fn task_names(&self) -> Vec<String> {
-        self.names.clone()
     }
 
     /// The published command of each task (index as added), None before its first.
@@ -361,10 +296,10 @@ impl PyRtLoop {
         self.inner.trace_hash()
     }
 
-    fn realtime_status<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+    fn realtime_status<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         match &self.clock {
             ClockKind::Sim(_) => Ok(None),
-            ClockKind::Wall(c) => realtime_dict(py, c.realtime_status()).map(Some),
+            ClockKind::Wall(c) => to_mapping(py, c.realtime_status()).map(Some),
         }
     }
 
@@ -469,13 +404,13 @@ fn rtloop_reference_loop<'py>(
     period_ns: u64,
     count: usize,
     request: &Obj<'py>,
-) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyDict>)> {
+) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyAny>)> {
     let request = from_mapping::<RealtimeRequest>(request)?;
     let mut latencies = vec![0u64; count];
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
     let (wakeups, status) = pyresult(result)?;
     latencies.truncate(wakeups);
-    Ok((PyArray1::from_vec(py, latencies), realtime_dict(py, &status)?))
+    Ok((PyArray1::from_vec(py, latencies), to_mapping(py, &status)?))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

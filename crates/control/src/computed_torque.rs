@@ -1,4 +1,5 @@
-//! The computed-torque law of seed 001, eq. 2, with torque limits:
+//! The computed-torque law of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System", eq. 2, with torque limits:
 //!
 //! ```text
 //! u = H̃(q) (q̈d + Kd (q̇d - q̇) + Kp (qd - q)) + C̃(q, q̇) q̇ + g̃(q)  [+ b̃ q̇ + f̃c sgn(q̇)]

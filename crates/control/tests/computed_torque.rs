@@ -1,4 +1,5 @@
-//! The computed-torque law (seed 001, eq. 2): with the true model and no clipping, the
+//! The computed-torque law ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System", eq. 2): with the true model and no clipping, the
 //! closed loop's acceleration is exactly qdd_d + Kd ed + Kp e (the forward dynamics
 //! solved with the mass matrix, an independent path); limits clip; bad input is refused.
 

@@ -1,4 +1,5 @@
-//! The throw-and-catch phase machine (seed 001) on a stand-in plant that tracks the
+//! The throw-and-catch phase machine ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System") on a stand-in plant that tracks the
 //! reference perfectly, one tick late, with a 30 fps camera of 50 ms latency: the start
 //! pose is the mean of the start frames, the jaws open at the release and close before
 //! the apex, the apex frame is the one exposed nearest the apex, e_throw reads what the

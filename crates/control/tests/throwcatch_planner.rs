@@ -1,4 +1,5 @@
-//! Algorithm 1 (seed 001) on the ViperX 300: every sample reaches the planned end-effector
+//! Algorithm 1 ("Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic
+//! System") on the ViperX 300: every sample reaches the planned end-effector
 //! pose, `J q̇_d = v_d^EE` and `J q̈_d + J̇ q̇_d = a_d^EE` hold, the references are the
 //! derivatives of one another (finite differences), incremental planning gives the same
 //! plan bit for bit, and infeasible throws are refused with the reason.

@@ -1,4 +1,5 @@
-//! Section III-C of seed 001: `e_throw` is the identity for a throw that went as planned
+//! Section III-C of "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist
+//! Robotic System": `e_throw` is the identity for a throw that went as planned
 //! (also when the whole throw is displaced rigidly: only the displacement counts), reads
 //! a short, drifting or turning throw in the throw frame with the right signs, and the
 //! residual update removes a constant bias at the rate its gain sets.

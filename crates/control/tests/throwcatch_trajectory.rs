@@ -1,4 +1,5 @@
-//! `ee_traj` of Algorithm 1 (seed 001): quintic segments meet their boundary states; the
+//! `ee_traj` of Algorithm 1 ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System"): quintic segments meet their boundary states; the
 //! free flight is ballistic; the end effector carries the object rigidly while throwing,
 //! is continuous at the release, arrives at rest at `X_d^O(t_apex) G0 Δ`, and its
 //! velocities and accelerations are the derivatives of its poses (finite differences).

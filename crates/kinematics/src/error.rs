@@ -12,7 +12,8 @@ pub enum KinematicsError {
     /// An input is NaN or infinite.
     #[error("{name} must be finite, got {value}")]
     NonFinite { name: &'static str, value: f64 },
-    /// The rolling-contact matrix A is (nearly) singular: eq. 12 of seed 000 is violated.
+    /// The rolling-contact matrix A is (nearly) singular: eq. 12 of "Dynamic In-Hand Regrasping
+    /// Using a High-Speed Robot Hand and High-Speed Vision" is violated.
     #[error(
         "singular configuration: |det A| = {det_abs:.3e} m is below the tolerance {tolerance:.3e} m \
          (theta2 = {theta2} rad, theta_f = {theta_f} rad)",

@@ -1,4 +1,5 @@
-//! Geometry of one planar 2-DoF finger with a hemispherical tip (seed 000, Fig. 3).
+//! Geometry of one planar 2-DoF finger with a hemispherical tip ("Dynamic In-Hand Regrasping Using
+//! a High-Speed Robot Hand and High-Speed Vision", Fig. 3).
 //!
 //! Frame `R` of the robot: x points away from the palm, y across it; the left finger's
 //! base sits at `(0, +d)`, the right finger's at `(0, -d)`. As in the paper's matrix A
@@ -54,7 +55,8 @@ pub enum Elbow {
     Negative,
 }
 
-/// Link lengths of the finger of seed 000, section 4.1 (m).
+/// Link lengths of the finger of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+/// High-Speed Vision", section 4.1 (m).
 pub const PAPER_L1: f64 = 0.0635;
 /// Second link length of the paper's finger (m).
 pub const PAPER_L2: f64 = 0.0365;

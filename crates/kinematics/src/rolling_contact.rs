@@ -1,5 +1,6 @@
 //! Velocity kinematics of a hemispherical fingertip rolling on a flat object face
-//! (seed 000, section 2, eqs. 3-13).
+//! ("Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision", section 2,
+//! eqs. 3-13).
 //!
 //! The unknowns are `x = (theta1_dot, theta2_dot, sigma)`, where `sigma` is the rolling
 //! rate: the object turns relative to link 2 at `sigma / r` about the contact point.

@@ -64,3 +64,38 @@ impl Clock for SimClock {
         self.now_ns = self.now_ns.saturating_add(compute_ns);
     }
 }
+
+/// A clock whose waits go through `wait(clock, t_ns)`: to release a lock while it
+/// sleeps, or to check for an interruption at each wake-up (the Python binding does
+/// both). Everything else is the wrapped clock's.
+pub struct WaitThrough<'a, C, W> {
+    clock: &'a mut C,
+    wait: W,
+}
+
+impl<'a, C: Clock, W: FnMut(&mut C, u64) -> Result<u64>> WaitThrough<'a, C, W> {
+    pub fn new(clock: &'a mut C, wait: W) -> Self {
+        Self { clock, wait }
+    }
+}
+
+impl<C: Clock, W: FnMut(&mut C, u64) -> Result<u64>> Clock for WaitThrough<'_, C, W> {
+    fn is_virtual(&self) -> bool {
+        self.clock.is_virtual()
+    }
+    fn start(&mut self, loop_now_ns: u64) -> Result<()> {
+        self.clock.start(loop_now_ns)
+    }
+    fn finish(&mut self) {
+        self.clock.finish()
+    }
+    fn now_ns(&mut self) -> u64 {
+        self.clock.now_ns()
+    }
+    fn wait_until(&mut self, t_ns: u64) -> Result<u64> {
+        (self.wait)(self.clock, t_ns)
+    }
+    fn charge(&mut self, compute_ns: u64) {
+        self.clock.charge(compute_ns)
+    }
+}

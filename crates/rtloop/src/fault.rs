@@ -39,3 +39,48 @@ impl fmt::Display for Fault {
         }
     }
 }
+
+impl Fault {
+    /// What kind of stop: "overruns", "task", "plant" or "clock".
+    pub fn kind(&self) -> &'static str {
+        match self.cause {
+            FaultCause::ConsecutiveOverruns { .. } => "overruns",
+            FaultCause::Task(_) => "task",
+            FaultCause::Plant(_) => "plant",
+            FaultCause::Clock(_) => "clock",
+        }
+    }
+
+    /// The message of this stop; a task or plant that failed with a message of its own
+    /// (`own`, an exception's text in the Python binding, say) is described by it.
+    pub fn message_with(&self, own: Option<&str>) -> String {
+        match (self.cause, own) {
+            (
+                FaultCause::Task(RtloopError::TaskFailed { .. }) | FaultCause::Plant(RtloopError::TaskFailed { .. }),
+                Some(m),
+            ) => {
+                format!("fault at t = {} ns: {m}", self.t_ns)
+            }
+            _ => self.to_string(),
+        }
+    }
+}
+
+/// A fault as `kind`, `task` (its index), `t_ns`, `message` and, for overruns, `count`
+/// and `limit`.
+#[cfg(feature = "serde")]
+impl serde::Serialize for Fault {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = serializer.serialize_map(None)?;
+        if let FaultCause::ConsecutiveOverruns { count, limit } = self.cause {
+            m.serialize_entry("count", &count)?;
+            m.serialize_entry("limit", &limit)?;
+        }
+        m.serialize_entry("kind", self.kind())?;
+        m.serialize_entry("task", &self.task)?;
+        m.serialize_entry("t_ns", &self.t_ns)?;
+        m.serialize_entry("message", &self.to_string())?;
+        m.end()
+    }
+}

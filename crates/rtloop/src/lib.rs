@@ -60,7 +60,7 @@ mod task;
 mod trace;
 mod wall_clock;
 
-pub use clock::{Clock, SimClock};
+pub use clock::{Clock, SimClock, WaitThrough};
 pub use delay_line::{DelayLine, Sample};
 pub use error::{Result, RtloopError};
 pub use fault::{Fault, FaultCause};

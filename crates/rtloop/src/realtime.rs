@@ -49,6 +49,14 @@ pub struct RealtimeStatus {
     pub memory_lock: Grant,
 }
 
+/// The settings by name, each as its grant's text ("granted", "refused: ...").
+#[cfg(feature = "serde")]
+impl serde::Serialize for RealtimeStatus {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> core::result::Result<S::Ok, S::Error> {
+        serializer.collect_map(self.items().iter().map(|(what, grant)| (*what, grant.to_string())))
+    }
+}
+
 impl RealtimeStatus {
     /// The settings with their names, in a fixed order.
     pub fn items(&self) -> [(&'static str, Grant); 3] {

@@ -1,5 +1,6 @@
 //! Collision detection from proprioception alone, as a direct-drive joint allows
-//! (its "transparency", seed 004 section IV-B): a joint whose encoder leaves its
+//! (its "transparency", "High-Speed Scooping through Dynamic Manipulation: Model and Practice"
+//! (Cha, Lee, Seo) section IV-B): a joint whose encoder leaves its
 //! baseline by more than a threshold, or whose motor effort leaves its baseline by
 //! more than a threshold, for `debounce` consecutive samples, has collided.
 //!

@@ -1,5 +1,6 @@
 //! Joint-space impedance control for direct-drive joints (the design's impedance law,
-//! seed 004 section IV-B).
+//! "High-Speed Scooping through Dynamic Manipulation: Model and Practice" (Cha, Lee, Seo) section
+//! IV-B).
 //!
 //! * [`ImpedanceLaw`]: `tau = sat(K (q* - q) + D (qd* - qd) + tau_ff)` with per-joint
 //!   torque limits, driven by a [`StiffnessSchedule`] whose gains move toward their

@@ -1,4 +1,5 @@
-//! The reflex of seed 004, section IV-B: approach with low gains holding a setpoint;
+//! The reflex of "High-Speed Scooping through Dynamic Manipulation: Model and Practice" (Cha, Lee,
+//! Seo), section IV-B: approach with low gains holding a setpoint;
 //! on a detected collision command the goal configuration with step-increased gains
 //! (stepped at the law's rate bound).
 

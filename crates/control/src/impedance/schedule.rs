@@ -2,7 +2,8 @@
 //!
 //! A schedule holds the gains in force and the gains it is heading to. Each tick it
 //! moves every stiffness and damping toward its target by at most `rate * dt`, so that
-//! a "step" of the gains (the reflex of seed 004, section IV-B) is a ramp whose slope
+//! a "step" of the gains (the reflex of "High-Speed Scooping through Dynamic Manipulation: Model
+//! and Practice" (Cha, Lee, Seo), section IV-B) is a ramp whose slope
 //! the user bounds; an infinite rate makes it a true step.
 
 use nalgebra::SVector;

@@ -1,4 +1,5 @@
-//! In-hand regrasp by rolling, releasing and catching a cube (seed 000).
+//! In-hand regrasp by rolling, releasing and catching a cube ("Dynamic In-Hand Regrasping Using a
+//! High-Speed Robot Hand and High-Speed Vision").
 
 mod config;
 mod controller;

@@ -1,4 +1,5 @@
-//! Phases of the in-hand regrasp of seed 000 (Fig. 1).
+//! Phases of the in-hand regrasp of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+//! High-Speed Vision" (Fig. 1).
 
 /// Where the regrasp is. Transitions only move forward, except into `Fault`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

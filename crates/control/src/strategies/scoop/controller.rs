@@ -1,4 +1,5 @@
-//! The high-speed scoop as a phase machine (seed 004, sections III-V).
+//! The high-speed scoop as a phase machine ("High-Speed Scooping through Dynamic Manipulation:
+//! Model and Practice" (Cha, Lee, Seo), sections III-V).
 //!
 //! Construct from a validated [`ScoopPlan`], [`reset`](ScoopController::reset), then
 //! [`update`](ScoopController::update) once per tick with the encoder readings and the

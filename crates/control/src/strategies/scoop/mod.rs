@@ -1,4 +1,5 @@
-//! High-speed scooping of a thin object (seed 004): a direct-drive two-digit gripper
+//! High-speed scooping of a thin object ("High-Speed Scooping through Dynamic Manipulation: Model
+//! and Practice" (Cha, Lee, Seo)): a direct-drive two-digit gripper
 //! is slammed onto the surface; on the collision, detected from its own encoders, the
 //! thumb strikes under the object at the attack angle alpha while the finger presses on
 //! top at distance d, and the gripper closes into a pinch and lifts.

@@ -1,4 +1,5 @@
-//! The throw-and-catch controller of seed 001: a phase machine over Algorithm 1 and the
+//! The throw-and-catch controller of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System": a phase machine over Algorithm 1 and the
 //! computed-torque law (eq. 2), fed by encoders and a slow camera.
 //!
 //! `update(t_ns, measurements)` runs once per control tick (`t_ns` is the loop's clock;

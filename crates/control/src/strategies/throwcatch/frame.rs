@@ -1,4 +1,5 @@
-//! The throw frame of seed 001's Fig. 3: y along the gripper's jaw axis, z up (against
+//! The throw frame of "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist
+//! Robotic System"'s Fig. 3: y along the gripper's jaw axis, z up (against
 //! gravity, made orthogonal to y), x = y × z. The throw's errors are read in it: drift
 //! along x, height along z, rotation about y.
 

@@ -1,4 +1,5 @@
-//! The desired grasp change of seed 001 (`Δx_EE^O`, Algorithm 1's second input).
+//! The desired grasp change of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System" (`Δx_EE^O`, Algorithm 1's second input).
 
 use core::f64::consts::FRAC_PI_2;
 

@@ -9,7 +9,8 @@ use crate::error::{ControlError, Result};
 use super::phase::Phase;
 use super::planner::PlanSample;
 
-/// A pose estimate of the object from one camera frame (seed 001 uses FoundationPose).
+/// A pose estimate of the object from one camera frame ("Dynamic Regrasping with Asynchronous
+/// Vision Feedback using a Minimalist Robotic System" uses FoundationPose).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseEstimate {
     /// When the frame was exposed (ns, the loop's clock); it becomes visible later, after

@@ -1,5 +1,6 @@
 //! Dynamic regrasping by throwing the object straight up and catching it at the apex,
-//! with asynchronous vision feedback (seed 001).
+//! with asynchronous vision feedback ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System").
 //!
 //! * [`trajectory`]: `ee_traj` of Algorithm 1, the object's planned trajectory (throw,
 //!   free flight [`ballistic`]) and the end effector's for the throw and the catch with

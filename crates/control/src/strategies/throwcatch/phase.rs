@@ -1,4 +1,5 @@
-//! Phases of the throw-and-catch regrasp of seed 001 (Fig. 2).
+//! Phases of the throw-and-catch regrasp of "Dynamic Regrasping with Asynchronous Vision Feedback
+//! using a Minimalist Robotic System" (Fig. 2).
 
 /// Where the regrasp is. Transitions only move forward, except into `Fault`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

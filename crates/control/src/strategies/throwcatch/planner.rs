@@ -1,4 +1,5 @@
-//! Algorithm 1 of seed 001: the end-effector trajectory turned into joint references at
+//! Algorithm 1 of "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic
+//! System": the end-effector trajectory turned into joint references at
 //! every control period,
 //!
 //! ```text

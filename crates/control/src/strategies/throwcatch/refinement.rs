@@ -1,4 +1,5 @@
-//! Asynchronous vision feedback of seed 001, section III-C: the throw error from the
+//! Asynchronous vision feedback of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System", section III-C: the throw error from the
 //! object's poses at the start and at the apex, and the iterative residual update of the
 //! throw in x and z translation and rotation about y.
 //!

@@ -16,7 +16,8 @@
 //!   the jaw axis) and arrives at rest at the catch pose `X^O_d(t_a) G0 Δ` at the apex.
 //! * after `T + t_a`: the end effector holds the catch pose.
 //!
-//! The *desired* object trajectory after release is seed 001's `x_d^O(t)` (straight up at
+//! The *desired* object trajectory after release is "Dynamic Regrasping with Asynchronous Vision
+//! Feedback using a Minimalist Robotic System"'s `x_d^O(t)` (straight up at
 //! the vertical speed, no spin); the *commanded* one is the flight the throw aims at,
 //! which differs from it by the refinement's residual (see `refinement`).
 
