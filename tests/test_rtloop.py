@@ -419,7 +419,11 @@ def test_delay_line_visibility_and_bad_input() -> None:
         ({"period_ns": 0}, ValueError, "period_ns must be >= 1, got 0"),
         ({"period_ns": -1}, ValueError, "period_ns must be >= 0 ns, got -1"),
         ({"period_ns": 1.5}, TypeError, "period_ns must be an int"),
-        ({"rate_hz": 1000, "policy": "drop"}, ValueError, "config field policy: unknown variant `drop`, expected one of `record`, `hold`, `skip`, `fault`"),
+        (
+            {"rate_hz": 1000, "policy": "drop"},
+            ValueError,
+            "config field policy: unknown variant `drop`, expected one of `record`, `hold`, `skip`, `fault`",
+        ),
         ({"rate_hz": 1000, "policy": "hold"}, ValueError, "budget_ns must be set for an overrun policy"),
         ({"rate_hz": 1000, "budget_ns": 0}, ValueError, "budget_ns must be > 0, got 0"),
         ({"rate_hz": 1000, "virtual_compute_ns": "x"}, TypeError, "virtual_compute_ns of task 't'"),

@@ -51,13 +51,16 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from typing import Any, Literal, TypedDict
+from typing import TYPE_CHECKING, Any, Literal, TypedDict
 
 import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
 from regrasp._native import DelayLine, LoopFaulted, StaleData, StopLoop, TaskFault
+
+if TYPE_CHECKING:
+    from regrasp._native import _RealtimeRequest, _TaskConfig
 
 __all__ = [
     "DelayLine",
@@ -303,16 +306,19 @@ class Loop:
         _check_ns("period_ns", period_ns, allow_none=True)
         _check_ns("offset_ns", offset_ns)
         _check_ns("budget_ns", budget_ns, allow_none=True)
-        per_run: VirtualCompute | None = None
+        # An int is charged to every run (in the task's config); a callable says per run.
+        every_run: int | None = None
+        per_run: Callable[[int, int], int] | None = None
         if isinstance(virtual_compute_ns, (int, np.integer)) and not isinstance(virtual_compute_ns, bool):
             _check_ns("virtual_compute_ns", virtual_compute_ns)
-        elif virtual_compute_ns is not None and not callable(virtual_compute_ns):
+            every_run = int(virtual_compute_ns)
+        elif callable(virtual_compute_ns):
+            per_run = virtual_compute_ns
+        elif virtual_compute_ns is not None:
             raise TypeError(
                 f"virtual_compute_ns of task {name!r} must be an int >= 0 or a callable (run, t_ns) -> int, "
                 f"got {virtual_compute_ns!r}"
             )
-        elif virtual_compute_ns is not None:
-            per_run = virtual_compute_ns
         if virtual_compute_ns is not None and self._mode == "wall":
             raise ValueError(
                 f"task {name!r} has a virtual compute time, which only a simulated clock can honour "
@@ -322,7 +328,7 @@ class Loop:
             raise TypeError(f"max_consecutive_overruns must be an int, got {max_consecutive_overruns!r}")
         if max_consecutive_overruns < 1:
             raise ValueError(f"max_consecutive_overruns must be >= 1, got {max_consecutive_overruns}")
-        config = {
+        config: _TaskConfig = {
             "name": name,
             "rate_hz": None if rate_hz is None else float(rate_hz),
             "period_ns": period_ns,
@@ -331,7 +337,7 @@ class Loop:
             "budget_ns": budget_ns,
             "policy": policy,
             "max_consecutive_overruns": max_consecutive_overruns,
-            "virtual_compute_ns": None if per_run is not None or virtual_compute_ns is None else int(virtual_compute_ns),
+            "virtual_compute_ns": every_run,
         }
         index = self._native.add_task(config, callback, per_run)
         self._index[name] = index
@@ -434,7 +440,7 @@ def reference_loop(
     _check_ns("period_ns", period_ns)
     if count < 0:
         raise ValueError(f"count must be >= 0, got {count}")
-    request = {"fifo_priority": fifo_priority, "cpu": cpu, "lock_memory": lock_memory}
+    request: _RealtimeRequest = {"fifo_priority": fifo_priority, "cpu": cpu, "lock_memory": lock_memory}
     return _native.rtloop_reference_loop(period_ns, count, request)
 
 
