@@ -61,13 +61,13 @@ def bench(trials: int) -> dict[str, float | int]:
     plan = config.plan
     ctl = _native.ScoopController(plan)
     q = plan.approach()
-    clock = [0.0]
+    clock = [0]  # the loop's clock, integer ns
 
     def tick() -> None:
-        clock[0] += 1e-3
-        if clock[0] > 0.15:
+        clock[0] += 1_000_000
+        if clock[0] > 150_000_000:
             ctl.reset()
-            clock[0] = 0.0
+            clock[0] = 0
         ctl.update(clock[0], q)
 
     controller_ns = median_ns(tick, number=2000, repeat=15)
