@@ -184,7 +184,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "scoop" => {
             let plan = ScoopPlan::new(&ScoopConfig::default())?;
             let gripper = StandInGripper { approach: *plan.approach(), log: PhaseLog::new() };
-            run("scoop", ScoopController::new(plan)?, gripper, 500_000_000, |h| entered(&h.log));
+            run("scoop", ScoopController::new(plan)?, gripper, 600_000_000, |h| entered(&h.log));
         }
         other => return Err(format!("unknown strategy {other:?}: inhand, throwcatch or scoop").into()),
     }

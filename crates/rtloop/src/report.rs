@@ -1,7 +1,7 @@
 //! What a loop reports of a task after a run: its schedule and its statistics, as one
 //! value that serializes (the `serde` feature) for logs and the Python binding.
 
-use crate::stats::{Distribution, TaskStats};
+use crate::stats::TaskStats;
 use crate::task::TaskSpec;
 
 /// A task's schedule and statistics.
@@ -13,7 +13,7 @@ pub struct TaskReport<'a> {
     pub offset_ns: u64,
     pub order: i32,
     pub budget_ns: Option<u64>,
-    /// The overrun policy's name (see [`OverrunPolicy::by_name`](crate::OverrunPolicy::by_name)).
+    /// The overrun policy's name (as [`PolicyName`](crate::PolicyName) spells it).
     pub policy: &'static str,
     #[cfg_attr(feature = "serde", serde(flatten))]
     pub stats: &'a TaskStats,
@@ -36,7 +36,7 @@ impl<'a> TaskReport<'a> {
 /// A distribution as its count, extremes, mean, quantiles (p50, p99, p999), saturated
 /// count and histogram (`hist_lo_ns`, `hist_hi_ns`, `hist_count`: one entry per bucket).
 #[cfg(feature = "serde")]
-impl serde::Serialize for Distribution {
+impl serde::Serialize for crate::stats::Distribution {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         let (mut lo, mut hi, mut n) = (Vec::new(), Vec::new(), Vec::new());

@@ -2,16 +2,16 @@
 //! with asynchronous vision feedback ("Dynamic Regrasping with Asynchronous Vision Feedback using a
 //! Minimalist Robotic System").
 //!
-//! * [`trajectory`]: `ee_traj` of Algorithm 1, the object's planned trajectory (throw,
-//!   free flight [`ballistic`]) and the end effector's for the throw and the catch with
-//!   the desired grasp change ([`grasp`]), from quintic segments ([`quintic`]).
-//! * [`planner`]: Algorithm 1, IK per step, `q̇_d = J† v`, `q̈_d = J† (a - J̇ q̇_d)`, checked
+//! * [`ThrowCatchTrajectory`]: `ee_traj` of Algorithm 1, the object's planned trajectory (throw,
+//!   free flight [`BallisticFlight`]) and the end effector's for the throw and the catch with
+//!   the desired grasp change ([`GraspChange`]), from quintic segments ([`Quintic`]).
+//! * [`Planner`]: Algorithm 1, IK per step, `q̇_d = J† v`, `q̈_d = J† (a - J̇ q̇_d)`, checked
 //!   for reach, singularity, joint rates and torques, written incrementally into
 //!   preallocated storage.
-//! * [`refinement`]: `e_throw` of section III-C and the iterative residual update of the
-//!   throw in x and z translation and rotation about y ([`frame`]: the throw frame).
-//! * [`controller`]: the phase machine (observe, plan, throw, catch, hold) over the
-//!   computed-torque law, fed by encoders and camera estimates ([`measurements`]).
+//! * [`ThrowResidual`]: `e_throw` of section III-C and the iterative residual update of the
+//!   throw in x and z translation and rotation about y ([`ThrowFrame`]: the throw frame).
+//! * [`ThrowCatchController`]: the phase machine (observe, plan, throw, catch, hold) over the
+//!   computed-torque law, fed by encoders and camera estimates ([`ThrowCatchMeasurements`]).
 
 mod ballistic;
 mod config;
