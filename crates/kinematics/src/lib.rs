@@ -1,10 +1,10 @@
 //! Kinematics for dynamic regrasping.
 //!
 //! * [`PlanarFinger`]: the planar 2-DoF finger with a hemispherical tip of "Dynamic In-Hand
-//! Regrasping Using a High-Speed Robot Hand and High-Speed Vision"
+//!   Regrasping Using a High-Speed Robot Hand and High-Speed Vision"
 //!   (Fig. 3): forward kinematics, tip Jacobian, two-link inverse kinematics.
 //! * Rolling contact ("Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed
-//! Vision", section 2): the matrix A of eqs. 4-8
+//!   Vision", section 2): the matrix A of eqs. 4-8
 //!   ([`PlanarFinger::rolling_jacobian`]), det A in closed form (eq. 11,
 //!   [`PlanarFinger::rolling_det`]), the inverse solution of eq. 10
 //!   ([`PlanarFinger::rolling_ik`]), rotation in place (eq. 13,
