@@ -31,7 +31,9 @@ pub trait Controller {
     fn config(&self) -> &Self::Config;
 
     /// Starts a run at `t_ns` from the measurements `m` (the robot at rest, holding the
-    /// object): the phase machine returns to its first phase.
+    /// object): the phase machine returns to its first phase. A controller that was never
+    /// reset starts at its first [`update`](Controller::update), as if reset there with
+    /// that tick's measurements.
     fn reset(&mut self, t_ns: i64, m: &Self::Measurements) -> Result<(), ControlError>;
 
     /// One tick at `t_ns` with this tick's measurements.

@@ -52,6 +52,8 @@ pub struct InHandController {
     config: InHandConfig,
     servo: JointServo<4>,
     phase: Phase,
+    /// Whether `reset` has run (the first update resets when it has not).
+    started: bool,
     started_ns: i64,
     previous_ns: Option<i64>,
     previous_q: HandJoints,
@@ -79,6 +81,7 @@ impl InHandController {
             servo: JointServo::new(config.servo)?,
             config,
             phase: Phase::Grasping,
+            started: false,
             started_ns: 0,
             previous_ns: None,
             previous_q: HandJoints::zeros(),
@@ -124,6 +127,7 @@ impl InHandController {
         }
         self.servo.reset(q);
         self.phase = Phase::Grasping;
+        self.started = true;
         self.started_ns = t_ns;
         self.previous_ns = None;
         self.previous_q = *q;
@@ -150,12 +154,16 @@ impl InHandController {
         Ok(())
     }
 
-    /// One control tick at `t_ns` (the loop's clock) with this tick's measurements.
+    /// One control tick at `t_ns` (the loop's clock) with this tick's measurements. The
+    /// first update after construction resets at its own instant when `reset` has not run.
     pub fn update(&mut self, t_ns: i64, m: &InHandMeasurements) -> Result<InHandCommand> {
         if let Some(previous) = self.previous_ns {
             if t_ns <= previous {
                 return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
             }
+        }
+        if !self.started {
+            self.reset(t_ns, &m.joints)?;
         }
         if let Err(e) = self.check(m) {
             self.enter(Phase::Fault, t_ns);
