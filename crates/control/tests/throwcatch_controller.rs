@@ -1,4 +1,5 @@
-//! The throw-and-catch phase machine (seed 001) on a stand-in plant that tracks the
+//! The throw-and-catch phase machine ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System") on a stand-in plant that tracks the
 //! reference perfectly, one tick late, with a 30 fps camera of 50 ms latency: the start
 //! pose is the mean of the start frames, the jaws open at the release and close before
 //! the apex, the apex frame is the one exposed nearest the apex, e_throw reads what the
@@ -9,7 +10,8 @@ mod common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};
-use regrasp_control::throwcatch::*;
+use regrasp_control::ControlError;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
 const PERIOD: i64 = 1_000_000;
@@ -192,7 +194,14 @@ fn a_plan_the_arm_cannot_make_faults_before_moving() {
         }
     }
     let err = err.expect("a 4 m/s throw is beyond the ViperX");
-    assert!(matches!(err, ThrowCatchError::TorqueInfeasible { .. } | ThrowCatchError::SpeedInfeasible { .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            ControlError::ThrowCatch(ThrowCatchError::TorqueInfeasible { .. })
+                | ControlError::ThrowCatch(ThrowCatchError::SpeedInfeasible { .. })
+        ),
+        "{err}"
+    );
     assert_eq!(c1.phase(), Phase::Fault);
 }
 

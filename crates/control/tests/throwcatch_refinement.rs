@@ -1,4 +1,5 @@
-//! Section III-C of seed 001: `e_throw` is the identity for a throw that went as planned
+//! Section III-C of "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist
+//! Robotic System": `e_throw` is the identity for a throw that went as planned
 //! (also when the whole throw is displaced rigidly: only the displacement counts), reads
 //! a short, drifting or turning throw in the throw frame with the right signs, and the
 //! residual update removes a constant bias at the rate its gain sets.
@@ -9,7 +10,7 @@ mod common;
 use common::*;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 
 fn frame() -> ThrowFrame {
     ThrowFrame::new(&Vector3::y(), &Vector3::new(0.0, 0.0, -9.81)).unwrap()

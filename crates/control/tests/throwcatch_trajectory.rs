@@ -1,4 +1,5 @@
-//! `ee_traj` of Algorithm 1 (seed 001): quintic segments meet their boundary states; the
+//! `ee_traj` of Algorithm 1 ("Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System"): quintic segments meet their boundary states; the
 //! free flight is ballistic; the end effector carries the object rigidly while throwing,
 //! is continuous at the release, arrives at rest at `X_d^O(t_apex) G0 Δ`, and its
 //! velocities and accelerations are the derivatives of its poses (finite differences).
@@ -9,7 +10,7 @@ mod common;
 use common::*;
 use nalgebra::{Isometry3, Vector3};
 use proptest::prelude::*;
-use regrasp_control::throwcatch::*;
+use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::rotation_vector;
 
 proptest! {

@@ -12,7 +12,8 @@ pub enum KinematicsError {
     /// An input is NaN or infinite.
     #[error("{name} must be finite, got {value}")]
     NonFinite { name: &'static str, value: f64 },
-    /// The rolling-contact matrix A is (nearly) singular: eq. 12 of seed 000 is violated.
+    /// The rolling-contact matrix A is (nearly) singular: eq. 12 of "Dynamic In-Hand Regrasping
+    /// Using a High-Speed Robot Hand and High-Speed Vision" is violated.
     #[error(
         "singular configuration: |det A| = {det_abs:.3e} m is below the tolerance {tolerance:.3e} m \
          (theta2 = {theta2} rad, theta_f = {theta_f} rad)",
@@ -34,6 +35,18 @@ pub type Result<T> = core::result::Result<T, KinematicsError>;
 #[inline]
 pub fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() { Ok(value) } else { Err(KinematicsError::NonFinite { name, value }) }
+}
+
+/// A finger's joint angles `(theta1, theta2)` if both are finite.
+#[inline]
+pub fn finite_joints(theta1: f64, theta2: f64) -> Result<nalgebra::Vector2<f64>> {
+    Ok(nalgebra::Vector2::new(finite("theta1", theta1)?, finite("theta2", theta2)?))
+}
+
+/// A finger's joint angles and the object angle `theta_obj` if all are finite.
+#[inline]
+pub fn finite_state(theta1: f64, theta2: f64, theta_obj: f64) -> Result<(nalgebra::Vector2<f64>, f64)> {
+    Ok((finite_joints(theta1, theta2)?, finite("theta_obj", theta_obj)?))
 }
 
 /// `value` if it is finite and strictly positive.

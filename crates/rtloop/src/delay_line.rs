@@ -167,6 +167,21 @@ impl DelayLine {
     }
 }
 
+/// `DelayLine(latency_ns=.., width=.., capacity=.., limit_ns=.., len=..)`.
+impl core::fmt::Display for DelayLine {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "DelayLine(latency_ns={}, width={}, capacity={}, limit_ns={:?}, len={})",
+            self.latency_ns(),
+            self.width(),
+            self.capacity(),
+            self.limit_ns(),
+            self.len()
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,6 +9,7 @@ use crate::error::RtloopError;
 
 /// What to ask the system for. The default asks for nothing.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct RealtimeRequest {
     /// SCHED_FIFO at this priority (1 ..= 99 on Linux) for the calling thread.
     pub fifo_priority: Option<i32>,
@@ -46,6 +47,14 @@ pub struct RealtimeStatus {
     pub fifo: Grant,
     pub affinity: Grant,
     pub memory_lock: Grant,
+}
+
+/// The settings by name, each as its grant's text ("granted", "refused: ...").
+#[cfg(feature = "serde")]
+impl serde::Serialize for RealtimeStatus {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> core::result::Result<S::Ok, S::Error> {
+        serializer.collect_map(self.items().iter().map(|(what, grant)| (*what, grant.to_string())))
+    }
 }
 
 impl RealtimeStatus {

@@ -1,5 +1,6 @@
 //! Collision detection from proprioception alone, as a direct-drive joint allows
-//! (its "transparency", seed 004 section IV-B): a joint whose encoder leaves its
+//! (its "transparency", "High-Speed Scooping through Dynamic Manipulation: Model and Practice"
+//! (Cha, Lee, Seo) section IV-B): a joint whose encoder leaves its
 //! baseline by more than a threshold, or whose motor effort leaves its baseline by
 //! more than a threshold, for `debounce` consecutive samples, has collided.
 //!
@@ -56,6 +57,16 @@ pub enum CollisionSignal {
     EncoderDeviation,
     /// The motor effort (commanded torque, i.e. current) left its baseline.
     MotorEffort,
+}
+
+impl CollisionSignal {
+    /// A lowercase name for logs and bindings.
+    pub fn name(self) -> &'static str {
+        match self {
+            CollisionSignal::EncoderDeviation => "encoder_deviation",
+            CollisionSignal::MotorEffort => "motor_effort",
+        }
+    }
 }
 
 /// A detected collision: when, on which joint, by which signal, by how much.

@@ -109,7 +109,7 @@ def run_trial(
         fps=trial.camera.fps,
         latency_ns=int(round(trial.camera.latency * 1e9)),
     )
-    controller = InHandController(trial.object.size, **trial.controller.native_kwargs())  # type: ignore[arg-type]
+    controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)

@@ -178,7 +178,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         if k > 0:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
-        torque, arm_z, arm_v, phase = controller.update(t_ns * 1e-9, reading)
+        torque, arm_z, arm_v, phase = controller.update(t_ns, reading)
         held[:] = torque, arm_z, arm_v, phase
         # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()

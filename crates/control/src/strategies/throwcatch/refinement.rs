@@ -1,4 +1,5 @@
-//! Asynchronous vision feedback of seed 001, section III-C: the throw error from the
+//! Asynchronous vision feedback of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System", section III-C: the throw error from the
 //! object's poses at the start and at the apex, and the iterative residual update of the
 //! throw in x and z translation and rotation about y.
 //!
@@ -19,8 +20,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 
+use super::frame::ThrowFrame;
 use crate::error::{ControlError, in_range, non_negative};
-use crate::throwcatch::frame::ThrowFrame;
 use regrasp_kinematics::serial_chain::rotation_vector;
 
 /// `e_throw` and its components in the throw frame.
@@ -67,6 +68,7 @@ impl ThrowError {
 /// The residual of the throw policy: how far (throw frame x and z, m) and how much turned
 /// (about y, rad) the throw aims from the desired apex.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct ThrowResidual {
     pub x: f64,
     pub z: f64,
@@ -75,6 +77,7 @@ pub struct ThrowResidual {
 
 /// Gain and bounds of the residual update.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct RefinementOptions {
     /// Fraction of the measured error added to the residual per iteration, in (0, 2).
     pub gain: f64,

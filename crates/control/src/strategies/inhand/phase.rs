@@ -1,4 +1,5 @@
-//! Phases of the in-hand regrasp of seed 000 (Fig. 1).
+//! Phases of the in-hand regrasp of "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+//! High-Speed Vision" (Fig. 1).
 
 /// Where the regrasp is. Transitions only move forward, except into `Fault`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -32,4 +33,11 @@ impl Phase {
             Phase::Fault => "fault",
         }
     }
+}
+
+/// Phase start times (ns) indexed by `Phase as usize`, serialized as a map from each
+/// phase's name.
+#[cfg(feature = "serde")]
+pub(crate) fn serialize_starts<S: serde::Serializer>(starts: &[i64; 6], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_map(Phase::ALL.iter().map(|p| (p.name(), starts[*p as usize])))
 }

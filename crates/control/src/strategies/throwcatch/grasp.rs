@@ -1,4 +1,5 @@
-//! The desired grasp change of seed 001 (`Δx_EE^O`, Algorithm 1's second input).
+//! The desired grasp change of "Dynamic Regrasping with Asynchronous Vision Feedback using a
+//! Minimalist Robotic System" (`Δx_EE^O`, Algorithm 1's second input).
 
 use core::f64::consts::FRAC_PI_2;
 
@@ -16,6 +17,7 @@ use crate::error::{ControlError, in_range};
 /// across them slide the pads along its faces; any other turn or a shift along the jaw
 /// axis would sweep a pad through the object.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(default, deny_unknown_fields))]
 pub struct GraspChange {
     /// m, along the gripper's x axis (the fingers).
     pub dx: f64,

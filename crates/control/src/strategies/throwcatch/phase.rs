@@ -1,4 +1,5 @@
-//! Phases of the throw-and-catch regrasp of seed 001 (Fig. 2).
+//! Phases of the throw-and-catch regrasp of "Dynamic Regrasping with Asynchronous Vision Feedback
+//! using a Minimalist Robotic System" (Fig. 2).
 
 /// Where the regrasp is. Transitions only move forward, except into `Fault`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -32,4 +33,11 @@ impl Phase {
             Phase::Fault => "fault",
         }
     }
+}
+
+/// Phase start times (ns) indexed by `Phase as usize`, serialized as a map from each
+/// phase's name.
+#[cfg(feature = "serde")]
+pub(crate) fn serialize_starts<S: serde::Serializer>(starts: &[i64; 6], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_map(Phase::ALL.iter().map(|p| (p.name(), starts[*p as usize])))
 }
