@@ -1,8 +1,8 @@
 """A complete minimal strategy, written only against the package's public API, as a new
 contributor would add one: a 1-DoF hinge (a rod swinging in gravity, MuJoCo) driven to a
 target angle by the computed-torque law (``regrasp.models.ComputedTorque`` on the chain
-``regrasp.models.chain_from_mjcf`` reads from the plant's own model), on the rtloop
-scheduler's simulated clock.
+``regrasp.models.chain_from_mjcf`` reads from the plant's own model), on the shared
+lockstep driver (:mod:`regrasp.experiments.lockstep`) with the project's encoder model.
 
 * the controller sees encoder readings only (quantised, with noise; velocity by finite
   differences of the readings);
@@ -24,13 +24,15 @@ import mujoco
 import numpy as np
 from pydantic import Field
 
-from regrasp import rtloop
 from regrasp.campaign import RunStore, TrialSpec, failure_counts
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.protocol import Experiment, Option, Table, TrialFn, stored_trials
 from regrasp.experiments.trial import Scalar, TrialResult, trial_rngs, trial_seed
 from regrasp.experiments.verdict import Verdict
 from regrasp.models import ComputedTorque, chain_from_mjcf
+from regrasp.plants.physics import step
+from regrasp.sensors.encoders import Encoder, counts_resolution
 
 MASS, LENGTH, DAMPING, ARMATURE = 0.5, 0.3, 0.01, 1e-3
 TIMESTEP_S, CONTROL_PERIOD_NS = 5e-4, 1_000_000
@@ -133,7 +135,8 @@ def judge(series: Mapping[str, np.ndarray], trial: ToyTrial) -> Verdict:
 
 
 def run_trial(trial: ToyTrial, seed: int) -> TrialResult:
-    """One move to the target: plant, encoder and controller in lockstep on rtloop."""
+    """One move to the target: plant, encoder and controller on the shared lockstep
+    driver, one recorder."""
     start_rng, noise_rng = trial_rngs(seed, 2)
     model = mujoco.MjModel.from_xml_string(HINGE_XML)
     data = mujoco.MjData(model)
@@ -141,38 +144,33 @@ def run_trial(trial: ToyTrial, seed: int) -> TrialResult:
     mujoco.mj_forward(model, data)
     c = trial.controller
     law = ComputedTorque(chain_from_mjcf(model, "base", "tip"), [c.kp], [c.kd], [c.torque_limit])
-    resolution = 2 * math.pi / trial.encoder.counts_per_rev
+    encoder = Encoder(
+        counts_resolution(trial.encoder.counts_per_rev), 1, noise_std=trial.encoder.noise_counts, rng=noise_rng
+    )
     target = math.radians(trial.target_deg)
-    n = int(round(trial.duration * 1e9)) // CONTROL_PERIOD_NS + 1
-    rec = {k: np.full(n, np.nan) for k in ("t", "q", "qd", "reading", "torque")}
-    smoothing = 1.0 - math.exp(-2 * math.pi * c.velocity_filter_hz * CONTROL_PERIOD_NS * 1e-9)
+    duration_ns = int(round(trial.duration * 1e9))
+    recorder = Recorder(("t", "q", "qd", "reading", "torque"), duration_ns // CONTROL_PERIOD_NS + 1)
+    dt = CONTROL_PERIOD_NS * 1e-9
+    smoothing = 1.0 - math.exp(-2 * math.pi * c.velocity_filter_hz * dt)
     last, velocity = [math.nan], [0.0]
-    tick = [0]
+    steps_per_tick = int(round(dt / model.opt.timestep))
 
-    def read_encoder() -> float:
-        counts = round(float(data.qpos[0]) / resolution) + round(noise_rng.normal(0.0, trial.encoder.noise_counts))
-        return counts * resolution
+    def advance(t_prev_ns: int, t_ns: int) -> None:
+        if t_ns > t_prev_ns:
+            step(model, data, steps_per_tick)
 
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        while data.time < t_ns * 1e-9 - 1e-12:
-            mujoco.mj_step(model, data)
-
-    def control(t_ns: int, period_ns: int) -> None:
-        q = read_encoder()
+    def control(k: int, t_ns: int) -> bool:
+        q = float(encoder.read(t_ns, data.qpos[:1])[0])
         if not math.isnan(last[0]):
-            velocity[0] += smoothing * ((q - last[0]) / (period_ns * 1e-9) - velocity[0])
+            velocity[0] += smoothing * ((q - last[0]) / dt - velocity[0])
         last[0] = q
         torque = float(law.update([q], [velocity[0]], [target], [0.0], [0.0])[0])
         data.ctrl[0] = torque
-        k = tick[0]
-        rec["t"][k], rec["q"][k], rec["qd"][k] = t_ns * 1e-9, data.qpos[0], data.qvel[0]
-        rec["reading"][k], rec["torque"][k] = q, torque
-        tick[0] += 1
+        recorder.write(k, (t_ns * 1e-9, data.qpos[0], data.qvel[0], q, torque))
+        return False
 
-    loop = rtloop.Loop("sim")
-    loop.add_task("control", callback=control, period_ns=CONTROL_PERIOD_NS)
-    loop.run(n * CONTROL_PERIOD_NS, plant=advance)
-    series = {k: v[: tick[0]] for k, v in rec.items()}
+    run = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS).run(control, duration_ns + 1)
+    series = recorder.series(run.ticks)
     verdict = judge(series, trial)
     return TrialResult(
         key={"target_deg": trial.target_deg},
