@@ -1,5 +1,5 @@
 """Identification of the ViperX model from excitation data, and computed-torque tracking
-(seed 001, eq. 2) of a throw-like joint trajectory with the identified and with the true
+(the throw-and-catch paper, eq. 2) of a throw-like joint trajectory with the identified and with the true
 model. The law reads quantised, one-sample-late encoder readings only; the errors are
 judged on the plant's ground truth.
 

@@ -1,4 +1,4 @@
-"""Seed 000's campaign end to end: Table 3, determinism across runs and worker counts,
+"""The in-hand paper's campaign end to end: Table 3, determinism across runs and worker counts,
 resumption after a kill, and configs that are refused before any trial runs."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The Python face of the rolling-contact kinematics, against a numpy transcription of
-seed 000's equations and against the paper's numbers."""
+the in-hand paper's equations and against the paper's numbers."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""`regrasp run scoop`: the campaign of seed 004's Tables I and II and the (alpha, d) map,
+"""`regrasp run scoop`: the campaign of the scooping paper's Tables I and II and the (alpha, d) map,
 in a quick mode (one trial per setting) that still checks the summary's shape and the
 paper's clearest contrasts."""
 

@@ -1,4 +1,4 @@
-"""Seed 001's campaign end to end through ``regrasp run throwcatch``: the headline (every
+"""The throw-and-catch paper's campaign end to end through ``regrasp run throwcatch``: the headline (every
 object caught within 10 refinement iterations, at least 90 % success over 20 randomised
 initial grasps after convergence), the summary and figures, the same throws failing
 without the refinement, bit-identical results for one and two workers, resumption in

@@ -1,4 +1,4 @@
-"""The judge of seed 001's throw and catch, on the ground truth of a real caught throw
+"""The judge of the throw-and-catch paper's throw and catch, on the ground truth of a real caught throw
 and on copies of it doctored after the release: a drift in x, a short throw, a rotation
 about y (Fig. 4's classes), an object dropped after a good flight, a catch with the wrong
 grasp, and a throw that never started."""

@@ -1,4 +1,4 @@
-"""Algorithm 1 (seed 001) through the Python API, checked against MuJoCo: the planned
+"""Algorithm 1 (the throw-and-catch paper) through the Python API, checked against MuJoCo: the planned
 joints put the pinch site (mj_kinematics) on the planned end-effector pose, mj_jacSite
 times q̇_d is the planned end-effector velocity, q̈_d is the derivative of q̇_d; and the
 bad input of the native API gives clear errors."""

@@ -1,4 +1,4 @@
-"""Computed-torque tracking (eq. 2) of the real planned throw of seed 001: Algorithm 1's
+"""Computed-torque tracking (eq. 2) of the real planned throw of the throw-and-catch paper: Algorithm 1's
 joint references for the default throw, tracked by the arm alone with the identified,
 the true and the CAD-prior model, from quantised one-sample-late encoders; and with the
 object in hand (its mass unknown to the controller) in a full trial. Run with ``-s`` to

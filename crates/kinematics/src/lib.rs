@@ -21,7 +21,7 @@
 //!
 //! # Where this crate departs from the paper
 //!
-//! Seed 000 states (section 4.3, Fig. 13) that at theta_f = 90 deg the singular
+//! The in-hand paper states (section 4.3, Fig. 13) that at theta_f = 90 deg the singular
 //! configuration of its finger is theta2 = 7.62 deg. Its own eq. 11,
 //! `det A = -(L1 / r) (r sin(theta2 - theta_f) + L2 sin theta2)`, vanishes where
 //! `tan theta2 = r sin theta_f / (L2 + r cos theta_f)`; at theta_f = 90 deg that is

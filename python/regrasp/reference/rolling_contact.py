@@ -1,4 +1,5 @@
-"""Seed 000, eqs. 3-13, in numpy: the rolling-contact matrix A and its inverse solution."""
+"""The in-hand paper's eqs. 3-13 (Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and
+High-Speed Vision), in numpy: the rolling-contact matrix A and its inverse solution."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ Array = npt.NDArray[np.float64]
 
 def theta_f(theta1: float, theta2: float, theta_obj: float, n: int) -> float:
     """Eq. 3, in radians: theta1 + theta2 + theta_obj + (-1)^(n+1) * 90 deg."""
-    return theta1 + theta2 + theta_obj + (-1) ** (n + 1) * np.pi / 2
+    return float(theta1 + theta2 + theta_obj + (-1) ** (n + 1) * np.pi / 2)
 
 
 def rolling_matrix(

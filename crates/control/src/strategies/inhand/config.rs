@@ -10,7 +10,7 @@ use crate::joint_servo::ServoGains;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "lowercase"))]
 pub enum CatchTrigger {
-    /// Seed 000, section 3.3: as soon as the object angle exceeds `catch_theta_obj`.
+    /// The in-hand paper, section 3.3: as soon as the object angle exceeds `catch_theta_obj`.
     Angle,
     /// Once the object angle exceeds `catch_earliest_theta`, as soon as the angle
     /// predicted for the moment the tips arrive (the camera's angular rate times the catch
@@ -35,7 +35,7 @@ pub struct InHandConfig {
     /// Commanded angular velocity omega of eq. 13 while rotating (rad/s, > 0: counter-clockwise).
     pub omega: f64,
     /// Extrapolate the camera's object angle over each frame's age (latency plus the time
-    /// since exposure) at the angular rate of the last frames. Seed 000 uses its frames as
+    /// since exposure) at the angular rate of the last frames. The in-hand paper uses its frames as
     /// they come (its latency is about a millisecond).
     pub extrapolate_vision: bool,
     /// Cap (rad/s) on the joint rates of eq. 13 while rotating: where eq. 13 asks for
@@ -67,7 +67,7 @@ pub struct InHandConfig {
     pub release_time_constant: f64,
     /// Reference speed (rad/s) of the joints while catching.
     pub catch_speed: f64,
-    /// How far (m) the catch targets lie inside the cube's faces. Seed 000 puts the
+    /// How far (m) the catch targets lie inside the cube's faces. The in-hand paper puts the
     /// fingertips at (x_init, Oy +- D/2): on the faces, 0. Placed there before the cube
     /// turns through 90 deg, one tip pushes it on and the other stops it at 90 deg.
     pub catch_squeeze: f64,

@@ -78,7 +78,7 @@ impl BallisticFlight {
         Ok(Self { release, velocity, spin, axis, gravity })
     }
 
-    /// Seed 001's desired trajectory: released at `release`, straight up (against
+    /// The throw-and-catch paper's desired trajectory: released at `release`, straight up (against
     /// gravity) at `vertical_speed` (m/s, > 0), no spin.
     pub fn desired(
         release: Isometry3<f64>,

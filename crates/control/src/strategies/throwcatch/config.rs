@@ -1,6 +1,6 @@
 //! Validated configuration of the throw-and-catch controller.
 //!
-//! Seed 001 gives no numbers for its throw; the defaults are chosen here for the ViperX
+//! The throw-and-catch paper gives no numbers for its throw; the defaults are chosen here for the ViperX
 //! 300 of `regrasp.plants.vx300s` (its torque limits and a throw its motors can make):
 //! release 0.44 m in front of the base at 0.20 m, 1.6 m/s straight up (a 13 cm toss,
 //! 0.163 s to the apex), a 0.25 s throw from rest 10 cm lower.
