@@ -1,43 +1,28 @@
-"""Runs a campaign's trials on a pool of worker processes.
+"""Runs a campaign's trials on an executor (:mod:`regrasp.campaign.executors`): the local
+process pool by default, or a Dask cluster.
 
 Each trial is a pure function of its spec (parameters and seed), so results do not
-depend on the number of workers or the order in which trials finish; the store records
-each as it finishes, and a rerun skips the trials it already holds.
+depend on the executor, the number of workers or the order in which trials finish; the
+store, in this process, records each as it arrives and is the one place that decides
+what is done: a rerun skips the trials it holds, and a trial is never written twice.
 """
 
 from __future__ import annotations
 
-import multiprocessing
-import os
-from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from typing import Any
+from collections.abc import Sequence
 
+from regrasp.campaign.executors import (
+    Executor,
+    PoolExecutor,
+    TrialFn,
+    ambient_executor,
+    default_workers,
+    run_trial_safely,
+)
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore
-from regrasp.experiments.trial import TrialResult
 
-TrialFn = Callable[[Any, int], TrialResult]
-
-
-def _run(trial_fn: TrialFn, spec: TrialSpec) -> TrialResult:
-    try:
-        result = trial_fn(spec.params, spec.seed)
-    except Exception as e:
-        message = f"error: {type(e).__name__}: {e}".replace("\n", " ")[:300]
-        return TrialResult(key=dict(spec.key), success=False, failure=message)
-    # The campaign's key names the trial; the experiment's own key fills any gaps.
-    return TrialResult(
-        key={**dict(result.key), **dict(spec.key)},
-        success=result.success,
-        metrics=result.metrics,
-        failure=result.failure,
-        series=result.series,
-    )
-
-
-def default_workers() -> int:
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+__all__ = ["TrialFn", "default_workers", "run_campaign", "run_trial_safely"]
 
 
 def run_campaign(
@@ -48,42 +33,31 @@ def run_campaign(
     workers: int | None = None,
     progress: bool = True,
     description: str = "trials",
+    executor: Executor | None = None,
 ) -> int:
     """Runs every trial of ``specs`` that ``store`` does not hold yet; returns how many ran.
 
-    ``trial_fn`` must be a module-level function (workers import it by name).
-    ``workers=1`` runs in this process.
+    ``executor`` runs them (default: the ambient one of
+    :func:`~regrasp.campaign.executors.open_executor`, else a local pool of ``workers``
+    processes; ``workers=1`` runs in this process). ``trial_fn`` must be a module-level
+    function (pool workers import it by name).
     """
     indices = [s.index for s in specs]
     if len(set(indices)) != len(indices):
         raise ValueError("trial indices must be unique")
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
     done = set(store.stored())
     todo = [s for s in specs if s.index not in done]
-    workers = default_workers() if workers is None else workers
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+    executor = executor or ambient_executor() or PoolExecutor(workers)
     bar = _Progress(len(specs), len(specs) - len(todo), description, enabled=progress)
     try:
-        if workers == 1 or len(todo) <= 1:
-            for spec in todo:
-                store.append(spec.index, spec.seed, _run(trial_fn, spec))
-                bar.advance()
-        else:
-            ctx = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx) as pool:
-                pending: dict[Future[TrialResult], TrialSpec] = {}
-                queue = list(todo)
-                # Keep a few trials in flight per worker, not the whole campaign at once,
-                # so that an interrupted campaign has little to lose.
-                while queue or pending:
-                    while queue and len(pending) < 2 * workers:
-                        spec = queue.pop(0)
-                        pending[pool.submit(_run, trial_fn, spec)] = spec
-                    finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                    for future in finished:
-                        spec = pending.pop(future)
-                        store.append(spec.index, spec.seed, future.result())
-                        bar.advance()
+        for spec, result in executor.results(trial_fn, todo):
+            if spec.index in done:
+                continue  # an executor that ran a trial twice (a worker lost after finishing it)
+            store.append(spec.index, spec.seed, result)
+            done.add(spec.index)
+            bar.advance()
     finally:
         bar.close()
     if len(store.stored()) == len(specs):

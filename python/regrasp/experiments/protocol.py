@@ -18,7 +18,13 @@ An experiment is a class derived from :class:`Experiment` with
 * :meth:`specs`: the trials of a campaign of a config, for experiments whose trials do not
   depend on each other; an experiment in stages (one stage's trials computed from the
   results of the previous one) overrides :meth:`run` (and :meth:`expected_trials`) instead;
-* :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports.
+* :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
+* ``camera`` (optional): the config fields of its camera's rate, latency and noise
+  (:class:`CameraFields`), for a strategy that sees through a camera: the sensing sweep
+  (``regrasp sweep sensing``) runs every registered experiment that declares them; with
+  :meth:`headline_counts` (which trials its headline success rate counts) and
+  ``sweep_shared_files`` (run-directory files that do not depend on the camera, reused
+  between the sweep's points).
 
 Registering it (:func:`regrasp.experiments.registry.register`) is the one line a new
 strategy adds to the shared code; the CLI, ``regrasp list`` and the benchmarks find it
@@ -41,6 +47,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
+from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
@@ -49,7 +56,7 @@ from regrasp.experiments.trial import Scalar, TrialResult
 
 TrialFn = Callable[[Any, int], TrialResult]
 
-__all__ = ["CampaignOptions", "Experiment", "Option", "Outcome", "Table", "TrialFn"]
+__all__ = ["CameraFields", "CampaignOptions", "Experiment", "Option", "Outcome", "Table", "TrialFn"]
 
 
 @dataclass(frozen=True)
@@ -83,13 +90,34 @@ class Option:
 
 
 @dataclass(frozen=True)
+class CameraFields:
+    """Where an experiment's config keeps its camera's settings, as dotted field names:
+    ``rate`` the frame rate (Hz), ``latency`` the time from exposure to the estimate's
+    arrival (s), and ``noise`` the fields of its measurement noise (in the experiment's
+    own units: pixels, metres, degrees). The sensing sweep sets the rate and latency,
+    and multiplies every noise field by the same factor (its noise axis is a scale of
+    the experiment's nominal noise, since strategies measure noise in different units)."""
+
+    rate: str
+    latency: str
+    noise: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        if not self.noise:
+            raise ValueError("CameraFields.noise must name at least one field")
+
+
+@dataclass(frozen=True)
 class CampaignOptions:
     """How a campaign runs: not part of its result (the same config and seed give the
-    same files whatever these are). ``extras`` holds the experiment's run options."""
+    same files whatever these are). ``executor`` says where the trials run (the local
+    pool by default, or Dask); ``workers`` the pool's (or LocalCluster's) processes;
+    ``extras`` holds the experiment's run options."""
 
     workers: int | None = None
     progress: bool = True
     extras: Mapping[str, Scalar] = field(default_factory=dict)
+    executor: ExecutorChoice = field(default_factory=ExecutorChoice)
 
 
 @dataclass(frozen=True)
@@ -127,6 +155,8 @@ class Experiment(ABC):
     trial_fn: ClassVar[TrialFn]
     options: ClassVar[tuple[Option, ...]] = ()
     quick: ClassVar[Mapping[str, Any]] = {}
+    camera: ClassVar[CameraFields | None] = None
+    sweep_shared_files: ClassVar[tuple[str, ...]] = ()
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:
@@ -207,7 +237,8 @@ class Experiment(ABC):
         )
 
     def run(self, config: Any, store: RunStore, options: CampaignOptions) -> None:
-        """Runs (or resumes) every trial ``store`` does not hold yet."""
+        """Runs (or resumes) every trial ``store`` does not hold yet, on the ambient
+        executor (:meth:`execute` opens the one ``options`` names)."""
         run_campaign(
             self.specs(config),
             type(self).trial_fn,
@@ -217,16 +248,33 @@ class Experiment(ABC):
             description=self.name,
         )
 
+    @classmethod
+    def is_staged(cls) -> bool:
+        """Whether the campaign runs in stages (the plug-in overrides :meth:`run`)."""
+        return cls.run is not Experiment.run
+
     def execute(
         self, config: Any, out: Path, options: CampaignOptions | None = None, *, config_text: str | None = None
     ) -> Outcome:
-        """Runs (or resumes) the campaign of ``config`` in ``out`` and writes ``summary.json``."""
+        """Runs (or resumes) the campaign of ``config`` in ``out`` on the executor
+        ``options`` names and writes ``summary.json``. Raises
+        :class:`~regrasp.campaign.executors.ExecutorError` (an unreachable scheduler, a
+        worker of another version) before any trial runs."""
         options = options or CampaignOptions()
-        store = self.store(config, Path(out), config_text=config_text, meta={"workers": options.workers})
-        self.run(config, store, options)
+        meta = {"workers": options.workers, "executor": options.executor.kind}
+        store = self.store(config, Path(out), config_text=config_text, meta=meta)
+        with open_executor(options.executor, options.workers):
+            self.run(config, store, options)
         summary = self.summarize(config, store)
         store.write_json("summary.json", summary)
         return Outcome(store, summary)
+
+    def headline_counts(self, config: Any, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """``(successes, trials)`` of the headline success rate of a campaign of
+        ``config`` whose stored trials are ``trials`` (the sensing sweep's measure): by
+        default every trial; an experiment whose headline counts only some (an
+        evaluation stage) overrides it."""
+        return sum(t.success for t in trials), len(trials)
 
     def complete(self, config: Any, store: RunStore) -> bool:
         """Whether ``store`` holds every trial of the campaign."""

@@ -12,7 +12,7 @@ from regrasp.campaign.spec import TrialSpec
 from regrasp.experiments.inhand import campaign, report
 from regrasp.experiments.inhand.config import InHandExperiment
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 
 __all__ = ["InHandPlugin"]
 
@@ -29,6 +29,9 @@ class InHandPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"repetitions": 1}
+    camera = CameraFields(
+        rate="camera.fps", latency="camera.latency", noise=("camera.centroid_noise_px", "camera.edge_noise_px")
+    )
     options = (
         Option("--repetitions", "repetitions per object and setting", field="repetitions"),
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),

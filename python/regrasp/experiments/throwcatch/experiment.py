@@ -11,8 +11,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import RunStore
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.campaign import RunStore, StoredTrial
+from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
@@ -47,6 +47,17 @@ class ThrowCatchPlugin(Experiment):
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
         Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
     )
+    camera = CameraFields(
+        rate="camera.fps", latency="camera.latency", noise=("camera.position_noise", "camera.rotation_noise_deg")
+    )
+    # The identified arm model depends on the identification settings only (identify()
+    # checks them), not on the camera: the sensing sweep identifies once.
+    sweep_shared_files = (campaign.MODEL_FILE,)
+
+    def headline_counts(self, config: ThrowCatchExperiment, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """The success rate after convergence: the evaluation throws."""
+        evaluate = [t for t in trials if t.row["stage"] == "evaluate"]
+        return sum(t.success for t in evaluate), len(evaluate)
 
     def expected_trials(self, config: ThrowCatchExperiment) -> int:
         return campaign.expected_trials(config)
