@@ -3,11 +3,17 @@
 regrasp list                        the registered experiments and the papers they reproduce
 regrasp run <experiment> [options]  run (or resume) an experiment's campaign
 regrasp sweep camera [options]      in-hand success against camera rate and latency
+regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
 regrasp singularity                 where the in-hand paper's rolling IK is singular (Fig. 13)
 
 Every `regrasp run` takes --out, --seed (the random seed), --workers, --config FILE.toml
 and --quiet, and the experiment's own options (`regrasp run <experiment> --help`).
 Rerunning the same command resumes an interrupted campaign.
+
+Campaigns and sweeps run on a local process pool, or on Dask with --executor dask:
+--scheduler tcp://host:8786 for a running cluster, or a LocalCluster of --workers
+processes on this machine (pip install "regrasp[cluster]"); --dashboard serves its
+dashboard. The files are the same, byte for byte, on either.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from regrasp.campaign.executors import ExecutorChoice, ExecutorError, ExecutorKind, open_executor
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table
 
 
@@ -37,12 +44,23 @@ def _shared_overrides(args: argparse.Namespace) -> dict[str, object]:
     return {"seed": args.seed} if args.seed is not None else {}
 
 
+def _executor_choice(args: argparse.Namespace) -> ExecutorChoice:
+    """--executor, --scheduler and --dashboard (a scheduler or a dashboard alone means Dask)."""
+    kind: ExecutorKind = args.executor or ("dask" if args.scheduler is not None or args.dashboard else "pool")
+    return ExecutorChoice(kind, args.scheduler, args.dashboard)
+
+
 def _run(experiment: Experiment, args: argparse.Namespace) -> int:
     values = vars(args)
     overrides = {**_shared_overrides(args), **experiment.config_overrides(values)}
     config, text = experiment.load_config(args.config, overrides)
     out = Path(args.out)
-    options = CampaignOptions(workers=args.workers, progress=not args.quiet, extras=experiment.run_extras(values))
+    options = CampaignOptions(
+        workers=args.workers,
+        progress=not args.quiet,
+        extras=experiment.run_extras(values),
+        executor=_executor_choice(args),
+    )
     print(experiment.announce(config, out))
     start = time.perf_counter()
     outcome = experiment.execute(config, out, options, config_text=text)
@@ -55,7 +73,7 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
     figures = experiment.figures(config, outcome.store, outcome.summary, options)
     n = experiment.expected_trials(config)
     print(
-        f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial over the pool). Files: {out}/summary.json, "
+        f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial on the {options.executor.kind}). Files: {out}/summary.json, "
         f"{out}/trials.csv, {out}/series/" + "".join(f", {p.name}" for p in figures)
     )
     return 0 if experiment.complete(config, outcome.store) else 1
@@ -99,9 +117,10 @@ def _sweep_camera(args: argparse.Namespace) -> int:
     fps, latency = args.fps, args.latency
     n = len(fps) * len(latency) * len(config.objects) * len(config.settings) * config.repetitions
     print(f"Camera sweep of the in-hand regrasp: {len(fps)} rates x {len(latency)} latencies, {n} trials, in {out}")
-    store, summary = campaign.camera_sweep(
-        config, out, fps=fps, latency=latency, workers=args.workers, progress=not args.quiet
-    )
+    with open_executor(_executor_choice(args), args.workers):
+        store, summary = campaign.camera_sweep(
+            config, out, fps=fps, latency=latency, workers=args.workers, progress=not args.quiet
+        )
     header = ["fps", *[f"{lat * 1e3:g} ms" for lat in latency]]
     rows = []
     for f in fps:
@@ -117,12 +136,59 @@ def _sweep_camera(args: argparse.Namespace) -> int:
     return 0
 
 
-def _shared_options(p: argparse.ArgumentParser, out: str) -> None:
+def _sweep_sensing(args: argparse.Namespace) -> int:
+    from regrasp.experiments import sensing_sweep as sweep
+
+    grid = sweep.SensingGrid(tuple(args.rates), tuple(args.latencies), tuple(args.noise_scales))
+    experiments = sweep.camera_experiments(args.experiments)
+    out = Path(args.out)
+    names = ", ".join(e.name for e in experiments)
+    print(
+        f"Sensing sweep of {names}: {len(args.rates)} rates x {len(args.latencies)} latencies x "
+        f"{len(args.noise_scales)} noise scales, {'full' if args.full else 'quick'} campaigns, in {out}"
+    )
+    start = time.perf_counter()
+    with open_executor(_executor_choice(args), args.workers) as executor:
+        print(f"trials run on: {executor.describe()}")
+        results, summary = sweep.run_sensing_sweep(
+            out, grid=grid, experiments=experiments, full=args.full, seed=args.seed, progress=not args.quiet
+        )
+    wall = time.perf_counter() - start
+    for table in sweep.tables(results):
+        _print_table(table)
+    files = ", ".join([f"{r.name}/sensing.csv, {r.name}/sensing.png" for r in results])
+    print(
+        f"{summary['trials']} trials counted, wall time {wall:.1f} s. Files: {out}/summary.json, comparison.png, {files}"
+    )
+    return 0
+
+
+def _executor_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--executor",
+        choices=["pool", "dask"],
+        default=None,
+        help='where the trials run: a local process pool (default) or Dask (pip install "regrasp[cluster]")',
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="a running Dask scheduler (e.g. tcp://host:8786); without it, --executor dask starts a LocalCluster",
+    )
+    p.add_argument("--dashboard", action="store_true", help="serve the LocalCluster's Dask dashboard (off by default)")
+
+
+def _shared_options(p: argparse.ArgumentParser, out: str, *, config: bool = True) -> None:
     p.add_argument("--out", default=out, help="run directory (default: %(default)s); rerun the command to resume")
     p.add_argument("--seed", type=int, default=None, help="the campaign's random seed (default: the config's, 0)")
-    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
-    p.add_argument("--config", default=None, help="TOML file of config fields (default: the paper's values)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="worker processes of the pool or LocalCluster (default: every core)"
+    )
+    if config:
+        p.add_argument("--config", default=None, help="TOML file of config fields (default: the paper's values)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _executor_options(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -159,6 +225,44 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--latency", type=float, nargs="+", default=[0.001, 0.005, 0.02], help="seconds")
     p.set_defaults(func=_sweep_camera)
 
+    from regrasp.experiments import sensing_sweep
+
+    p = sweep.add_parser(
+        "sensing",
+        help="every registered camera strategy against camera rate, latency and noise",
+        description=(
+            "Runs every registered experiment that sees through a camera over a grid of camera rate, latency "
+            "and noise (a scale of each experiment's nominal noise), each point its quick campaign (--full: "
+            "its full one), and writes a table and a plot per experiment and a comparison plot: success rate "
+            "against latency and against rate, with 95 % Wilson intervals."
+        ),
+    )
+    _shared_options(p, "runs/sensing-sweep", config=False)
+    p.add_argument(
+        "--rates", type=float, nargs="+", default=list(sensing_sweep.DEFAULT_RATES_HZ), help="Hz (default: %(default)s)"
+    )
+    p.add_argument(
+        "--latencies",
+        type=float,
+        nargs="+",
+        default=list(sensing_sweep.DEFAULT_LATENCIES_S),
+        help="seconds (default: %(default)s)",
+    )
+    p.add_argument(
+        "--noise-scales",
+        type=float,
+        nargs="+",
+        default=list(sensing_sweep.DEFAULT_NOISE_SCALES),
+        help="multiples of each experiment's nominal camera noise (default: %(default)s)",
+    )
+    p.add_argument(
+        "--experiments", nargs="+", default=None, help="only these camera experiments (default: every one registered)"
+    )
+    p.add_argument(
+        "--full", action="store_true", help="each point runs the experiment's full campaign, not its quick one"
+    )
+    p.set_defaults(func=_sweep_sensing)
+
     p = sub.add_parser("singularity", help="singular theta2 of the in-hand paper's finger and a map of det A (Fig. 13)")
     p.add_argument("--side", choices=["left", "right"], default="left")
     p.add_argument("--out", default="runs/singularity", help="output directory (default: %(default)s)")
@@ -168,15 +272,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line ``argv`` (default: ``sys.argv[1:]``); returns the exit code:
-    0 done, 1 a campaign left incomplete, 2 a bad config or a run directory holding
-    another campaign."""
+    0 done, 1 a campaign left incomplete, 2 a bad config, a run directory holding
+    another campaign or an executor that cannot run it (an unreachable scheduler, a
+    worker of another version, Dask not installed), 3 the Dask scheduler lost
+    mid-campaign (the stored trials are kept: rerun to resume)."""
     from regrasp.campaign import CampaignMismatch
+    from regrasp.campaign.executors import SchedulerLost
     from regrasp.experiments.config_errors import ConfigError
 
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except (ConfigError, CampaignMismatch) as e:
+    except SchedulerLost as e:
+        print(f"regrasp: {e}", file=sys.stderr)
+        return 3
+    except (ConfigError, CampaignMismatch, ExecutorError) as e:
         print(f"regrasp: {e}", file=sys.stderr)
         return 2
 
