@@ -389,9 +389,11 @@ def _takes_n_workers(client: Any) -> bool:
 def _is_comm_error(e: BaseException) -> bool:
     from distributed.comm.core import CommClosedError
 
+    # Futures the client cancels when it gives up on the scheduler raise one of these.
     return isinstance(e, CommClosedError | OSError | TimeoutError) or type(e).__name__ in (
         "CancelledError",
         "FutureCancelledError",
+        "FuturesCancelledError",
     )
 
 
@@ -437,6 +439,9 @@ def _dask_client(choice: ExecutorChoice, workers: int | None) -> Iterator[tuple[
         threads_per_worker=1,
         processes=True,
         dashboard_address=":8787" if choice.dashboard else None,
+        # Without the dashboard the scheduler still serves its health routes: on a free
+        # port, not the dashboard's 8787 (which another cluster may hold).
+        scheduler_kwargs={} if choice.dashboard else {"dashboard_address": ":0"},
         silence_logs=40,  # errors only: workers restarted after a crash are expected
     )
     try:

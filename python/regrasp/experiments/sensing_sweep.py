@@ -414,7 +414,18 @@ def tables(results: Iterable[StrategyResult]) -> list[Table]:
     return out
 
 
-def _errorbar(ax: Any, xs: Sequence[float], entries: Sequence[Mapping[str, Any]], label: str) -> None:
+def _grid_ticks(ax: Any, values: Iterable[float]) -> None:
+    ticks = sorted(set(values))
+    ax.set_xscale("log")
+    ax.set_xticks(ticks)
+    ax.set_xticklabels([f"{v:g}" for v in ticks])
+    ax.minorticks_off()
+
+
+def _errorbar(
+    ax: Any, xs: Sequence[float], entries: Sequence[Mapping[str, Any]], label: str, dodge: float = 1.0
+) -> None:
+    xs = [x * dodge for x in xs]  # a small offset on the log axis, so that intervals do not hide each other
     ys = [e["success_rate"] if e["success_rate"] is not None else math.nan for e in entries]
     lo = [max(0.0, y - e["ci95"][0]) if not math.isnan(y) else 0.0 for y, e in zip(ys, entries)]
     hi = [max(0.0, e["ci95"][1] - y) if not math.isnan(y) else 0.0 for y, e in zip(ys, entries)]
@@ -436,7 +447,7 @@ def plot_strategy(result: StrategyResult, path: Path) -> Path:
             )
             entries = [{"success_rate": p.rate, "ci95": list(wilson_interval(p.successes, p.trials))} for p in mine]
             _errorbar(ax, [1e3 * p.point.latency_s for p in mine], entries, f"{rate:g} Hz")
-        ax.set_xscale("log")
+        _grid_ticks(ax, [1e3 * p.point.latency_s for p in result.points])
         ax.set_xlabel("camera latency [ms]")
         ax.set_title(f"noise x{noise:g}")
         ax.set_ylim(-0.05, 1.05)
@@ -454,16 +465,19 @@ def plot_comparison(results: Sequence[StrategyResult], path: Path) -> Path:
 
     plt = pyplot()
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-    for r in results:
+    for k, r in enumerate(results):
+        dodge = 1.0 + 0.04 * (k - (len(results) - 1) / 2)
         by_latency = r.marginal("latency_s")
-        _errorbar(left, [1e3 * e["latency_s"] for e in by_latency], by_latency, r.name)
+        _errorbar(left, [1e3 * e["latency_s"] for e in by_latency], by_latency, r.name, dodge)
         by_rate = r.marginal("rate_hz")
-        _errorbar(right, [e["rate_hz"] for e in by_rate], by_rate, r.name)
+        _errorbar(right, [e["rate_hz"] for e in by_rate], by_rate, r.name, dodge)
+    if results:
+        _grid_ticks(left, [1e3 * p.point.latency_s for p in results[0].points])
+        _grid_ticks(right, [p.point.rate_hz for p in results[0].points])
     left.set_xlabel("camera latency [ms] (all rates and noise levels)")
     right.set_xlabel("camera rate [Hz] (all latencies and noise levels)")
     left.set_ylabel("headline success rate (95 % Wilson interval)")
     for ax in (left, right):
-        ax.set_xscale("log")
         ax.set_ylim(-0.05, 1.05)
         ax.grid(True, alpha=0.3)
         ax.legend()
