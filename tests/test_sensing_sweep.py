@@ -14,13 +14,13 @@ from typing import Any, ClassVar
 import pytest
 from pydantic import Field
 
-from regrasp.campaign import RunStore, StoredTrial, TrialSpec
-from regrasp.campaign.executors import ExecutorChoice, open_executor
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
+from regrasp.campaign.executors import DaskExecutor, ExecutorChoice, open_executor
 from regrasp.cli import main
 from regrasp.experiments import registry
 from regrasp.experiments import sensing_sweep as sweep
 from regrasp.experiments.config_errors import ConfigError, StrictModel
-from regrasp.experiments.protocol import CameraFields, Experiment
+from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment
 from regrasp.experiments.trial import TrialResult, trial_seed
 
 
@@ -174,6 +174,74 @@ def test_the_toy_sweep_on_dask_a_module_outside_the_package_matches_the_pool(
     assert dask == pool
     for name in ("trials.csv", "sensing.csv"):
         assert (tmp_path / "dask" / "toycam" / name).read_bytes() == (tmp_path / "pool" / "toycam" / name).read_bytes()
+
+
+class ToyStagedPlugin(ToyCameraPlugin):
+    """The toy in two stages: a probe, then final trials whose rule depends on how many
+    probe trials succeeded (so they cannot be listed up front), and a shared file the
+    run makes once per run directory (as the throw-and-catch identification)."""
+
+    name = "toystaged"
+    key_columns = ("stage", "repetition")
+    sweep_shared_files = ("shared.json",)
+
+    def expected_trials(self, config: ToyConfig) -> int:
+        return 2 * config.trials
+
+    def run(self, config: ToyConfig, store: RunStore, options: CampaignOptions) -> None:
+        shared = store.root / "shared.json"
+        if not shared.exists():
+            shared.write_text(json.dumps({"made_at_fps": config.camera.fps}))
+        n = config.trials
+        probe = [
+            TrialSpec(i, {"stage": "probe", "repetition": i}, config.camera, trial_seed(config.seed, i))
+            for i in range(n)
+        ]
+        run_campaign(probe, toy_trial, store, progress=False)
+        passed = sum(t.success for t in store.stored().values() if t.index < n)
+        final = config.camera.model_copy(update={"latency": config.camera.latency * (1 + passed) / (1 + n)})
+        specs = [
+            TrialSpec(n + i, {"stage": "final", "repetition": i}, final, trial_seed(config.seed, n + i))
+            for i in range(n)
+        ]
+        run_campaign(specs, toy_trial, store, progress=False)
+
+    def headline_counts(self, config: ToyConfig, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        counted = [t for t in trials if t.row["stage"] == "final"]
+        return sum(t.success for t in counted), len(counted)
+
+
+def expected_staged(point: sweep.GridPoint, n: int, seed: int) -> tuple[int, int]:
+    camera = ToyCamera(fps=point.rate_hz, latency=point.latency_s, noise=0.5 * point.noise_scale)
+    passed = sum(toy_succeeds(camera, trial_seed(seed, i)) for i in range(n))
+    final = camera.model_copy(update={"latency": camera.latency * (1 + passed) / (1 + n)})
+    return sum(toy_succeeds(final, trial_seed(seed, n + i)) for i in range(n)), n
+
+
+def test_a_staged_sweep_runs_points_apart_on_the_pool_and_at_once_on_dask(tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    staged = registry.register(ToyStagedPlugin())
+    grid = sweep.SensingGrid(rates_hz=(10.0, 1000.0), latencies_s=(0.0, 0.1), noise_scales=(0.0, 2.0))
+    try:
+        with open_executor(ExecutorChoice("pool"), workers=1):
+            pool = sweep.run_sensing_sweep(tmp_path / "pool", grid=grid, experiments=[staged], progress=False)
+        with open_executor(ExecutorChoice("dask"), workers=2) as executor:
+            assert sweep.staged_concurrency(executor, 11) == 1  # 2 threads: one point at a time
+            assert isinstance(executor, DaskExecutor)
+            executor._threads = (float("inf"), 8)  # as a cluster of 8 threads would say
+            assert sweep.staged_concurrency(executor, 11) == 4
+            dask = sweep.run_sensing_sweep(tmp_path / "dask", grid=grid, experiments=[staged], progress=False)
+    finally:
+        registry.unregister(staged.name)
+    assert dask[1] == pool[1]
+    for p in pool[0][0].points:
+        assert (p.successes, p.trials) == expected_staged(p.point, 6, 0), p.point
+    points = sorted((tmp_path / "dask" / "toystaged" / "points").iterdir())
+    assert len(points) == len(grid.points())
+    for where in points:
+        other = tmp_path / "pool" / "toystaged" / "points" / where.name
+        assert (where / "trials.csv").read_bytes() == (other / "trials.csv").read_bytes()
+        assert json.loads((where / "shared.json").read_text()) == {"made_at_fps": grid.rates_hz[0]}
 
 
 def _rows(path: Path) -> list[dict[str, str]]:

@@ -72,6 +72,8 @@ IN_FLIGHT_PER_THREAD = 2
 CONNECT_TIMEOUT_S = 10.0
 #: Seconds between looks at the client's connection while waiting for a batch.
 POLL_S = 1.0
+#: Seconds between asking the scheduler how many worker threads it has.
+THREADS_REFRESH_S = 2.0
 
 
 class ExecutorError(RuntimeError):
@@ -242,7 +244,7 @@ def _check_versions(mine: Mapping[str, str], theirs: Mapping[str, str], worker: 
         what = ", ".join(f"{k} {w} (this process: {c})" for k, (w, c) in differ.items())
         raise VersionMismatch(
             f"Dask worker {worker} runs {what}; every worker must run the client's versions, or the "
-            f"results would not be the same bits: install regrasp {mine['regrasp']} on it (no trial was run on it)"
+            f"results would not be the same bits: install regrasp {mine['regrasp']} on it (none of its results is written)"
         )
 
 
@@ -276,17 +278,21 @@ class DaskExecutor(Executor):
         self.client = client
         self.address = address or str(client.scheduler.address)
         self._mine = worker_versions()
+        self._threads: tuple[float, int] | None = None
         self.check_workers()
 
     def threads(self) -> int:
-        """Worker threads the scheduler knows of now (at least 1)."""
-        info = (
-            self.client.scheduler_info(n_workers=-1) if _takes_n_workers(self.client) else self.client.scheduler_info()
-        )
-        return max(1, sum(int(w.get("nthreads", 1)) for w in info.get("workers", {}).values()))
+        """Worker threads the scheduler knows of (at least 1), asked at most every
+        ``THREADS_REFRESH_S`` (workers may join or leave a cluster mid-campaign)."""
+        now = time.monotonic()
+        if self._threads is None or now - self._threads[0] > THREADS_REFRESH_S:
+            workers = self.client.scheduler_info(n_workers=-1).get("workers", {})
+            self._threads = (now, max(1, sum(int(w.get("nthreads", 1)) for w in workers.values())))
+        return self._threads[1]
 
     def describe(self) -> str:
-        return f"Dask scheduler {self.address}, {len(self.client.scheduler_info().get('workers', {}))} workers"
+        workers = self.client.scheduler_info(n_workers=-1).get("workers", {})
+        return f"Dask scheduler {self.address}, {len(workers)} workers ({self.threads()} threads)"
 
     def check_workers(self) -> None:
         """Refuses the cluster if a worker runs other versions, before any trial runs."""
@@ -368,6 +374,14 @@ class DaskExecutor(Executor):
                 f"trials {indices[0]}..{indices[-1]} killed every Dask worker that ran them ({e}); none of them is "
                 "stored: rerun to resume, or run one of them with --workers 1 to see why"
             ) from None
+        except Exception as e:
+            if _scheduler_gone(self.client) or _is_comm_error(e):
+                raise
+            # Not a trial's own error (those are failed trials): the batch could not run,
+            # e.g. a worker that cannot import the trial function's module.
+            raise ExecutorError(
+                f"a Dask worker could not run trials {indices[0]}..{indices[-1]}: {type(e).__name__}: {e}"
+            ) from None
         return result
 
     def _cancel(self, pending: Mapping[Any, list[int]]) -> None:
@@ -375,15 +389,6 @@ class DaskExecutor(Executor):
         if pending:
             with contextlib.suppress(Exception):
                 self.client.cancel(list(pending))
-
-
-def _takes_n_workers(client: Any) -> bool:
-    import inspect
-
-    try:
-        return "n_workers" in inspect.signature(client.scheduler_info).parameters
-    except (TypeError, ValueError):
-        return False
 
 
 def _is_comm_error(e: BaseException) -> bool:

@@ -32,22 +32,25 @@ Layout of the run directory::
     <name>/points/NNN/          a staged experiment's campaign at point NNN (its own store)
 
 A flat experiment's points run as one campaign (so that the executor sees every trial
-at once); a staged one's (it overrides ``run``) one after the other, each a resumable
-campaign of its own. Rerunning the command resumes the sweep.
+at once); a staged one's (it overrides ``run``) each as a resumable campaign of its own,
+several at once on Dask. Rerunning the command resumes the sweep.
 """
 
 from __future__ import annotations
 
+import contextvars
 import csv
 import json
 import math
 import shutil
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
+from regrasp.campaign.executors import DaskExecutor, Executor, ambient_executor
 from regrasp.experiments.config_errors import ConfigError
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Table, stored_trials
 from regrasp.experiments.trial import Scalar
@@ -77,6 +80,8 @@ DEFAULT_NOISE_SCALES = (1.0, 4.0)
 #: The two-sided 95 % normal quantile.
 Z_95 = 1.959963984540054
 POINT_KEYS = ("rate_hz", "latency_s", "noise_scale")
+#: The most points of a staged experiment run at once (see :func:`staged_concurrency`).
+MAX_CONCURRENT_POINTS = 8
 
 
 def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
@@ -285,6 +290,16 @@ def _run_flat(
     return tuple(out)
 
 
+def staged_concurrency(executor: Executor | None, points: int) -> int:
+    """How many of a staged experiment's points run at once: on Dask, one per two worker
+    threads (a stage of a point offers a few trials only, so several points keep a
+    cluster busy), at most 8 (each holds a thread and its stage's results in this
+    process); on the local pool one (concurrent points would each start a pool)."""
+    if not isinstance(executor, DaskExecutor):
+        return 1
+    return max(1, min(MAX_CONCURRENT_POINTS, points, executor.threads() // 2))
+
+
 def _run_staged(
     experiment: Experiment,
     configs: Sequence[tuple[GridPoint, Any]],
@@ -292,23 +307,39 @@ def _run_staged(
     progress: bool,
     say: Callable[[str], None],
 ) -> tuple[PointResult, ...]:
-    """Each point's campaign in its own store, one after the other; the experiment's
-    ``sweep_shared_files`` are copied from the first point's directory to the others."""
-    out = []
+    """Each point's campaign in its own store; the first alone (it makes the
+    experiment's ``sweep_shared_files``, copied to the other points' directories), then
+    the others, several at once on Dask (:func:`staged_concurrency`). Each point's files
+    are its own, so the order in which points run changes nothing in them."""
     first = root / "points" / "000"
-    for k, (point, config) in enumerate(configs):
+    total = len(configs)
+
+    def run_point(k: int) -> PointResult:
+        point, config = configs[k]
         where = root / "points" / f"{k:03d}"
         store = experiment.store(config, where, meta={"sweep": "sensing", **point.key()})
         for name in experiment.sweep_shared_files:
             if k > 0 and (first / name).exists() and not (where / name).exists():
                 shutil.copyfile(first / name, where / name)
         experiment.run(config, store, CampaignOptions(progress=False))
+        if experiment.complete(config, store):
+            store.finalize()  # in index order, whatever order the stages' trials finished in
         store.write_json("summary.json", experiment.summarize(config, store))
         successes, trials = experiment.headline_counts(config, stored_trials(store))
-        out.append(PointResult(point, successes, trials))
         if progress:
-            say(f"  {experiment.name} point {k + 1}/{len(configs)} ({point.label()}): {successes}/{trials} successful")
-    return tuple(out)
+            say(f"  {experiment.name} point {k + 1}/{total} ({point.label()}): {successes}/{trials} successful")
+        return PointResult(point, successes, trials)
+
+    results = [run_point(0)]
+    at_once = staged_concurrency(ambient_executor(), total - 1)
+    if at_once == 1:
+        results += [run_point(k) for k in range(1, total)]
+    else:
+        # Each thread runs in a copy of this context, so that it sees the ambient executor.
+        with ThreadPoolExecutor(max_workers=at_once, thread_name_prefix="sensing-point") as threads:
+            futures = [threads.submit(contextvars.copy_context().run, run_point, k) for k in range(1, total)]
+            results += [f.result() for f in futures]
+    return tuple(results)
 
 
 def run_sensing_sweep(
