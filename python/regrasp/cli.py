@@ -72,8 +72,9 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
             print(item)
     figures = experiment.figures(config, outcome.store, outcome.summary, options)
     n = experiment.expected_trials(config)
+    where = "Dask" if options.executor.kind == "dask" else "the pool"
     print(
-        f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial on the {options.executor.kind}). Files: {out}/summary.json, "
+        f"wall time {wall:.1f} s ({1e3 * wall / max(n, 1):.0f} ms a trial on {where}). Files: {out}/summary.json, "
         f"{out}/trials.csv, {out}/series/" + "".join(f", {p.name}" for p in figures)
     )
     return 0 if experiment.complete(config, outcome.store) else 1
