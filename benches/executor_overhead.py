@@ -13,10 +13,14 @@ medians over ``--repeats``:
   ``dask_start_s`` is the cluster's start-up, paid once per command with ``--executor
   dask`` alone); ``ratio`` = dask_s / pool_s (target <= 1.1);
 * ``compute_s``: the 120 trials one after the other in this process (the work itself);
-* ``overhead_ms_per_trial``: Dask's worker time per trial not spent in the trial,
-  ``(dask_s * workers - compute_s) / trials`` (scheduling, transfer of specs and results,
-  and the tail where a worker waits for the last batch); ``pool_overhead_ms_per_trial``
-  the same for the pool;
+* ``overhead_ms_per_trial``: the per-trial scheduling overhead: the wall time per trial of
+  the same 120 trials (same specs, same run store) with a trial function that returns at
+  once, on the running LocalCluster (submitting, serialising, sending, the worker's
+  version tag, receiving and storing each row; ``pool_overhead_ms_per_trial`` the same on
+  the pool, with its start-up);
+* ``worker_time_not_in_trials_ms_per_trial``: ``(dask_s * workers - compute_s) / trials``,
+  the worker time per trial not spent in the trial as measured in-process; on a loaded
+  machine it mostly measures the load (the pool's figure is beside it);
 * ``worker_peak_rss_mb``: the largest peak resident memory of a Dask worker process over
   the run (target < 400 MB), with every worker's in ``worker_peak_rss_mb_each``.
 
@@ -32,18 +36,25 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from regrasp.campaign import run_campaign
-from regrasp.campaign.executors import DaskExecutor, Executor, PoolExecutor
+from regrasp.campaign.executors import DaskExecutor, Executor, PoolExecutor, TrialFn
 from regrasp.experiments import registry
+from regrasp.experiments.trial import TrialResult
 
 
-def _campaign(executor: Executor, root: Path) -> tuple[float, bytes]:
+def noop_trial(params: Any, seed: int) -> TrialResult:
+    """A trial that does nothing: what remains of a campaign is its scheduling."""
+    return TrialResult(key={}, success=True)
+
+
+def _campaign(executor: Executor, root: Path, trial_fn: TrialFn | None = None) -> tuple[float, bytes]:
     inhand = registry.get("inhand")
     config, _ = inhand.load_config(None, {"repetitions": 10})
     store = inhand.store(config, root)
     start = time.perf_counter()
-    run_campaign(inhand.specs(config), type(inhand).trial_fn, store, progress=False, executor=executor)
+    run_campaign(inhand.specs(config), trial_fn or type(inhand).trial_fn, store, progress=False, executor=executor)
     wall = time.perf_counter() - start
     return wall, (root / "trials.csv").read_bytes()
 
@@ -73,7 +84,7 @@ def main() -> None:
         client.wait_for_workers(w)
         dask = DaskExecutor(client)
         dask_start_s = time.perf_counter() - start
-        pool_runs, dask_runs = [], []
+        pool_runs, dask_runs, pool_noop, dask_noop = [], [], [], []
         try:
             for k in range(args.repeats):
                 wall, csv = _campaign(PoolExecutor(w), tmp / f"pool{k}")
@@ -82,7 +93,12 @@ def main() -> None:
                 wall, csv = _campaign(dask, tmp / f"dask{k}")
                 assert csv == reference, "Dask's trials.csv differs from the in-process run's"
                 dask_runs.append(wall)
-                print(f"repeat {k + 1}: pool {pool_runs[-1]:.2f} s, dask {dask_runs[-1]:.2f} s")
+                pool_noop.append(_campaign(PoolExecutor(w), tmp / f"pool-noop{k}", noop_trial)[0])
+                dask_noop.append(_campaign(dask, tmp / f"dask-noop{k}", noop_trial)[0])
+                print(
+                    f"repeat {k + 1}: pool {pool_runs[-1]:.2f} s, dask {dask_runs[-1]:.2f} s; no-op trials: "
+                    f"pool {pool_noop[-1]:.2f} s, dask {dask_noop[-1]:.2f} s"
+                )
             rss = dask.peak_rss_mb()
         finally:
             client.close()
@@ -97,8 +113,10 @@ def main() -> None:
         "dask_s": round(dask_s, 3),
         "ratio": round(dask_s / pool_s, 3),
         "dask_start_s": round(dask_start_s, 3),
-        "overhead_ms_per_trial": round(1e3 * (dask_s * w - compute_s) / n, 2),
-        "pool_overhead_ms_per_trial": round(1e3 * (pool_s * w - compute_s) / n, 2),
+        "overhead_ms_per_trial": round(1e3 * statistics.median(dask_noop) / n, 2),
+        "pool_overhead_ms_per_trial": round(1e3 * statistics.median(pool_noop) / n, 2),
+        "worker_time_not_in_trials_ms_per_trial": round(1e3 * (dask_s * w - compute_s) / n, 2),
+        "pool_worker_time_not_in_trials_ms_per_trial": round(1e3 * (pool_s * w - compute_s) / n, 2),
         "worker_peak_rss_mb": round(max(rss.values()), 1),
         "worker_peak_rss_mb_each": {k: round(v, 1) for k, v in sorted(rss.items())},
         "pool_runs_s": [round(x, 3) for x in pool_runs],
