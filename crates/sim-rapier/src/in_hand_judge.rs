@@ -1,0 +1,132 @@
+//! The judge of an in-hand regrasp, the rules of the Python experiment's judge
+//! (`regrasp.experiments.inhand.judge`), from ground truth only.
+//!
+//! Success: at the end of the trial both fingers press on the cube with at least
+//! `min_force`, it has turned by 90 deg within `angle_tolerance_deg`, it stands on the
+//! table (centre within 5 mm of half its side above it) within reach of both fingers, and
+//! is at rest (spin under `settle_rate_deg_s`, speed under `settle_speed`), the caught
+//! stretch lasting at least `settle_time`. Failures are classed as the paper's Fig. 2:
+//! `rotating` (never released), `releasing` (not turned on to the catch angle after the
+//! release), `catching` (caught wrong, dropped or knocked away).
+
+/// One control tick's ground truth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruthSample {
+    /// Time from the start of rotating (s).
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    /// Cube yaw unwrapped from its initial angle tick by tick (rad).
+    pub theta: f64,
+    /// Spin about z (rad/s).
+    pub omega: f64,
+    /// Speed on the table (m/s).
+    pub speed: f64,
+    /// The controller's phase index (`Phase as u8`).
+    pub phase: u8,
+    pub force_left: f64,
+    pub force_right: f64,
+}
+
+/// What counts as a successful regrasp (the experiment's `JudgeSpec` defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JudgeRules {
+    pub angle_tolerance_deg: f64,
+    pub min_force: f64,
+    pub settle_rate_deg_s: f64,
+    pub settle_speed: f64,
+    pub settle_time: f64,
+    /// The catch angle of the failure classes (the controller's `catch_theta_obj`, deg).
+    pub catch_theta_obj_deg: f64,
+}
+
+impl Default for JudgeRules {
+    fn default() -> Self {
+        Self {
+            angle_tolerance_deg: 10.0,
+            min_force: 0.2,
+            settle_rate_deg_s: 30.0,
+            settle_speed: 0.02,
+            settle_time: 0.02,
+            catch_theta_obj_deg: 70.0,
+        }
+    }
+}
+
+/// Which phase a failed regrasp failed in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Failure {
+    Rotating,
+    Releasing,
+    Catching,
+}
+
+/// The verdict and its figures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InHandVerdict {
+    pub success: bool,
+    pub failure: Option<Failure>,
+    /// From the start of rotating to the start of the final caught stretch (s), NaN if none.
+    pub completion_s: f64,
+    pub final_angle_deg: f64,
+    pub max_angle_deg: f64,
+    pub drift_m: f64,
+}
+
+const RELEASING: u8 = 2;
+const CATCHING: u8 = 3;
+/// Finger bases (x, y) and reach L1 + L2 + r of the paper's hand.
+const BASES: [(f64, f64); 2] = [(0.0, 0.045), (0.0, -0.045)];
+const REACH: f64 = 0.0635 + 0.0365 + 0.0085;
+
+/// Judges a trial's ground truth of a cube of side `size` (m).
+pub fn judge(s: &[TruthSample], size: f64, rules: &JudgeRules) -> InHandVerdict {
+    let (Some(first), Some(last)) = (s.first(), s.last()) else {
+        return InHandVerdict {
+            success: false,
+            failure: Some(Failure::Rotating),
+            completion_s: f64::NAN,
+            final_angle_deg: f64::NAN,
+            max_angle_deg: f64::NAN,
+            drift_m: f64::NAN,
+        };
+    };
+    let turned = |r: &TruthSample| (r.theta - first.theta).to_degrees();
+    let at_rest =
+        |r: &TruthSample| r.omega.to_degrees().abs() < rules.settle_rate_deg_s && r.speed < rules.settle_speed;
+    let caught = |r: &TruthSample| {
+        let held = r.force_left >= rules.min_force && r.force_right >= rules.min_force;
+        let aligned = (turned(r) - 90.0).abs() <= rules.angle_tolerance_deg;
+        let on_table = (r.z - size / 2.0).abs() < 0.005;
+        let in_reach = BASES.iter().all(|(bx, by)| (r.x - bx).hypot(r.y - by) < REACH + size / 2.0);
+        held && aligned && on_table && in_reach
+    };
+    let stretch_start = |ok: &dyn Fn(&TruthSample) -> bool| -> f64 {
+        if !ok(last) {
+            return f64::NAN;
+        }
+        let start = s.iter().rposition(|r| !ok(r)).map_or(0, |i| i + 1);
+        if last.t - s[start].t >= rules.settle_time { s[start].t } else { f64::NAN }
+    };
+    let completion = stretch_start(&caught);
+    let success = completion.is_finite() && at_rest(last);
+    let max_angle = s.iter().map(turned).fold(f64::NEG_INFINITY, f64::max);
+    let failure = if success {
+        None
+    } else if !s.iter().any(|r| r.phase >= RELEASING) {
+        Some(Failure::Rotating)
+    } else if !s.iter().any(|r| r.phase >= CATCHING) || max_angle < rules.catch_theta_obj_deg {
+        Some(Failure::Releasing)
+    } else {
+        Some(Failure::Catching)
+    };
+    InHandVerdict {
+        success,
+        failure,
+        completion_s: completion,
+        final_angle_deg: turned(last),
+        max_angle_deg: max_angle,
+        drift_m: (last.x - first.x).hypot(last.y - first.y),
+    }
+}
