@@ -4,9 +4,9 @@
 //! centroid and 0.5 px outline noise at 0.25 mm a pixel) and 16-bit encoders, on rtloop's
 //! simulated clock; judged from ground truth by the experiment's rules.
 //!
-//!     cargo run --release -p regrasp-sim-rapier --example inhand_rapier -- [A|B|C] [E1|E2|E3|E4] [seed]
+//!     cargo run --release -p regrasp-sim-rapier --example inhand_rapier -- [A|B|C] [E1|E2|E3|E4] [seed] [substep_us]
 //!
-//! Prints the verdict and the wall time against the simulated time.
+//! `substep_us` is the physics substep (default 100 us, MuJoCo's timestep). Prints the verdict and the wall time against the simulated time.
 
 use std::time::Instant;
 
@@ -31,12 +31,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "E4" => (0.076, 0.010),
         other => return Err(format!("unknown setting {other:?}: E1, E2, E3 or E4").into()),
     };
-    let setup = InHandTrialSetup::experiment(cube, cog_x, grasp_offset, seed);
+    let substep_us: i64 = args.get(3).map_or(Ok(100), |s| s.parse())?;
+    let mut setup = InHandTrialSetup::experiment(cube, cog_x, grasp_offset, seed);
+    setup.contact.substep_ns = substep_us * 1000;
     let start = Instant::now();
     let outcome = run_trial(&setup)?;
     let wall = start.elapsed().as_secs_f64();
     let v = &outcome.verdict;
-    println!("object {object}, setting {setting}, seed {seed} (rapier3d-f64 0.36.1, 0.1 ms substeps)");
+    println!("object {object}, setting {setting}, seed {seed} (rapier3d-f64 0.36.1, {substep_us} us substeps)");
     println!(
         "verdict: {} (failure {:?}); completion {:.3} s; final angle {:.1} deg, max {:.1} deg; drift {:.2} mm",
         if v.success { "success" } else { "failure" },

@@ -27,6 +27,10 @@ pub struct TruthSample {
     pub phase: u8,
     pub force_left: f64,
     pub force_right: f64,
+    /// Joint angles (rad), left theta1, theta2, right theta1, theta2.
+    pub q: [f64; 4],
+    /// Where each tip (left, right) touches the cube (world x, y), if it does.
+    pub tip_contacts: [Option<[f64; 2]>; 2],
 }
 
 /// What counts as a successful regrasp (the experiment's `JudgeSpec` defaults).

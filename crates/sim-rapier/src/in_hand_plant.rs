@@ -331,6 +331,19 @@ impl InHandPlant {
         qd
     }
 
+    /// Kinetic energy (J) of the fingers: their links' rigid-body energy plus the rotors'
+    /// (armature) energy, `armature * qd^2 / 2` per joint.
+    pub fn finger_kinetic_energy(&self) -> f64 {
+        let bodies: f64 = self
+            .fingers
+            .iter()
+            .flat_map(|f| [f.link1, f.link2])
+            .filter_map(|h| self.world.bodies.get(h))
+            .map(|rb| rb.kinetic_energy())
+            .sum();
+        bodies + 0.5 * self.hand.armature * self.joint_velocities().norm_squared()
+    }
+
     /// The cube's centre and yaw (as the MuJoCo plant's `cube_pose`).
     pub fn cube_pose(&self) -> CubePose {
         let Some(rb) = self.world.bodies.get(self.cube) else {

@@ -137,6 +137,8 @@ impl Scene {
             (pose.yaw - self.theta + core::f64::consts::PI).rem_euclid(core::f64::consts::TAU) - core::f64::consts::PI;
         self.theta += step;
         let [force_left, force_right] = self.plant.finger_forces();
+        let q = self.plant.joint_positions();
+        let tip_contacts = self.plant.tip_contact_points().map(|p| p.map(|p| [p[0], p[1]]));
         if self.series.len() < self.series.capacity() {
             self.series.push(TruthSample {
                 t: (t_ns - self.grasp_ns) as f64 * 1e-9,
@@ -149,6 +151,8 @@ impl Scene {
                 phase: phase as u8,
                 force_left,
                 force_right,
+                q: [q[0], q[1], q[2], q[3]],
+                tip_contacts,
             });
         }
     }
