@@ -35,7 +35,7 @@ impl Encoders {
         let mut counts = q.map(|v| (v / self.resolution).round());
         if self.noise_counts > 0.0 {
             for c in counts.iter_mut() {
-                *c += (self.noise_counts * self.noise.next()).round();
+                *c += (self.noise_counts * self.noise.standard_normal()).round();
             }
         }
         counts * self.resolution

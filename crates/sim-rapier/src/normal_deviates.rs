@@ -28,7 +28,7 @@ impl NormalDeviates {
     }
 
     /// The next standard normal deviate.
-    pub fn next(&mut self) -> f64 {
+    pub fn standard_normal(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {
             return z;
         }

@@ -80,9 +80,9 @@ impl PlanarCamera {
     /// A frame exposed at `t_ns` of the cube at (x, y, yaw): three deviates per frame.
     pub fn expose(&mut self, t_ns: u64, x: f64, y: f64, yaw: f64) {
         let estimate = [
-            x + self.centroid_sigma * self.noise.next(),
-            y + self.centroid_sigma * self.noise.next(),
-            wrap_quarter(yaw + self.angle_sigma * self.noise.next()),
+            x + self.centroid_sigma * self.noise.standard_normal(),
+            y + self.centroid_sigma * self.noise.standard_normal(),
+            wrap_quarter(yaw + self.angle_sigma * self.noise.standard_normal()),
         ];
         // Frames come in time order, so the push only fails on a non-increasing time,
         // which the loop's schedule rules out; such a frame would be dropped.

@@ -80,7 +80,10 @@ fn fingertips_roll_on_the_cube() {
                 );
                 assert!(d_theta_f.abs() > 10f64.to_radians(), "{name} {setting} finger {side}: {d_theta_f}");
                 let expected = -r * d_theta_f;
-                assert!((d_along - expected).abs() <= 0.2 * expected.abs(), "{name} {setting} finger {side}: {d_along} vs {expected}");
+                assert!(
+                    (d_along - expected).abs() <= 0.2 * expected.abs(),
+                    "{name} {setting} finger {side}: {d_along} vs {expected}"
+                );
             }
         }
     }

@@ -61,9 +61,14 @@ fn torque_work_becomes_kinetic_energy() {
 
 #[test]
 fn bad_input_names_the_quantity() {
-    let bad = InHandPlant::new(HandParameters { armature: -1.0, ..HandParameters::default() }, ContactParameters::default(), CUBE_A);
+    let bad = InHandPlant::new(
+        HandParameters { armature: -1.0, ..HandParameters::default() },
+        ContactParameters::default(),
+        CUBE_A,
+    );
     assert!(matches!(bad, Err(SimError::InvalidParameter { name: "hand.armature", .. })));
-    let bad = InHandPlant::new(HandParameters::default(), ContactParameters::default(), Cube { size: f64::NAN, mass: 0.1 });
+    let bad =
+        InHandPlant::new(HandParameters::default(), ContactParameters::default(), Cube { size: f64::NAN, mass: 0.1 });
     assert!(matches!(bad, Err(SimError::InvalidParameter { name: "cube.size", .. })));
     let mut plant = InHandPlant::new(HandParameters::default(), ContactParameters::default(), CUBE_A).unwrap();
     let e = plant.set_torque(&Vector4::new(0.0, f64::NAN, 0.0, 0.0)).unwrap_err();
