@@ -7,6 +7,7 @@ mod convert;
 mod errors;
 mod inhand;
 mod kinematics;
+mod rapier;
 mod rtloop;
 mod scoop;
 mod throwcatch;
@@ -28,6 +29,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     computed_torque::register(m)?;
     scoop::register(m)?;
     throwcatch::register(m)?;
+    rapier::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }

@@ -93,9 +93,12 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
     """``summary.json``: successes, completion times, failures by phase and Table 3."""
     completions = [float(t.row["completion_s"]) for t in trials if t.success]
     cells = table3(experiment, trials)
+    # The engine is named only when it is not the default, so MuJoCo summaries keep their form.
+    engine = {"engine": experiment.engine} if experiment.engine != "mujoco" else {}
     return {
         "experiment": "inhand",
         "paper": PAPER,
+        **engine,
         "trials": len(trials),
         "expected_trials": len(experiment.objects) * len(experiment.settings) * experiment.repetitions,
         "successes": sum(t.success for t in trials),

@@ -166,6 +166,18 @@ class InHandSections(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
+    engine: Literal["mujoco", "rapier"] = Field(
+        default="mujoco",
+        description="physics engine of the plant: 'mujoco' (the default) or 'rapier' (crates/sim-rapier)",
+    )
+
+    @model_validator(mode="after")
+    def _engine_has_the_camera(self) -> InHandSections:
+        if self.engine == "rapier" and self.camera.mode == "image":
+            raise ValueError(
+                "camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'"
+            )
+        return self
 
 
 class InHandTrial(InHandSections):

@@ -31,6 +31,7 @@ class InHandPlugin(Experiment):
     quick = {"repetitions": 1}
     options = (
         Option("--repetitions", "repetitions per object and setting", field="repetitions"),
+        Option("--engine", "physics engine: mujoco (default) or rapier", field="engine", kind=str),
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
     )
 

@@ -86,7 +86,13 @@ def run_trial(
     trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHandPlant, int], None] | None = None
 ) -> TrialResult:
     """Runs one regrasp and judges it. ``on_tick(plant, t_ns)`` is called after every
-    control tick (for videos); it must not change the plant."""
+    control tick (for videos); it must not change the plant. With ``trial.engine ==
+    "rapier"`` the trial runs on the rapier plant
+    (:func:`regrasp.experiments.inhand.rapier_trial.run_rapier_trial`)."""
+    if trial.engine == "rapier":
+        from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
+
+        return run_rapier_trial(trial, seed, on_tick=on_tick)  # type: ignore[arg-type]
     plant_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
     plant, (x0, y0, th0) = build_plant(trial, plant_rng)
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset

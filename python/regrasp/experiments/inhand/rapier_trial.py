@@ -1,0 +1,158 @@
+"""One in-hand regrasp trial on the rapier plant (``engine = "rapier"``): the same Rust
+controller, sensors, lockstep driver and judge as the MuJoCo trial
+(:mod:`regrasp.experiments.inhand.trial`), and the same random draws from the seed
+(frictions, initial pose, camera and encoder noise), on
+:class:`regrasp._native.RapierInHandPlant` (``crates/sim-rapier``: rapier3d, f64,
+enhanced determinism) instead of MuJoCo.
+
+The camera is the pose camera's noise model only: the image camera renders MuJoCo's scene
+and has no rapier counterpart (the config refuses ``camera.mode = "image"`` with rapier).
+Ground truth is read from the plant at each control tick, after the command.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import cast
+
+import numpy as np
+
+from regrasp._native import InHandController, RapierInHandPlant
+from regrasp.experiments.inhand.config import InHandTrial
+from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.sensors.encoders import Encoder, counts_resolution
+from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
+
+__all__ = ["build_rapier_plant", "run_rapier_trial"]
+
+CONTROL_PERIOD_NS = 1_000_000
+
+
+def build_rapier_plant(
+    trial: InHandTrial, rng: np.random.Generator
+) -> tuple[RapierInHandPlant, tuple[float, float, float]]:
+    """The rapier plant with this repetition's frictions and the cube's randomised initial
+    pose, drawn in the MuJoCo trial's order (table friction, tip friction, x, y, angle)."""
+    p, r = trial.plant, trial.randomization
+
+    def spread() -> float:
+        return 1.0 + float(rng.uniform(-r.friction_spread, r.friction_spread))
+
+    table_friction = p.table_friction * spread()
+    tip_friction = p.tip_friction * spread()
+    plant = RapierInHandPlant(
+        trial.object.size,
+        trial.object.mass,
+        table_friction=table_friction,
+        tip_friction=tip_friction,
+        armature=p.armature,
+        torque_limit=trial.controller.torque_limit,
+        substep_ns=int(round(p.timestep * 1e9)),
+    )
+    pose = (
+        trial.setting.cog_x + rng.uniform(-r.position, r.position),
+        rng.uniform(-r.position, r.position),
+        np.radians(rng.uniform(-r.angle_deg, r.angle_deg)),
+    )
+    return plant, pose
+
+
+def run_rapier_trial(
+    trial: InHandTrial, seed: int, *, on_tick: Callable[[RapierInHandPlant, int], None] | None = None
+) -> TrialResult:
+    """Runs one regrasp on rapier and judges it. ``on_tick(plant, t_ns)`` is called after
+    every control tick; it must not change the plant."""
+    from regrasp.experiments.inhand.trial import SERIES
+
+    if trial.camera.mode != "model":
+        raise ValueError(f"camera.mode {trial.camera.mode!r} needs MuJoCo's renderer; engine 'rapier' has only 'model'")
+    plant_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
+    plant, (x0, y0, th0) = build_rapier_plant(trial, plant_rng)
+    grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
+    plant.place((x0, y0), th0, grasp_x)
+
+    encoders = Encoder(
+        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
+    )
+    camera = PoseCamera(
+        PlanarPoseEstimator(
+            pixel_size=trial.camera.pixel_size,
+            centroid_noise_px=trial.camera.centroid_noise_px,
+            edge_noise_px=trial.camera.edge_noise_px,
+            object_size=trial.object.size,
+            mode="model",
+            rng=camera_rng,
+        ),
+        fps=trial.camera.fps,
+        latency_ns=int(round(trial.camera.latency * 1e9)),
+    )
+    controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
+    grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
+    total_ns = grasp_ns + int(round(trial.duration * 1e9))
+    recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
+    rows = recorder.rows
+    c_pose, c_twist, c_q = recorder.columns("x", 3), recorder.columns("omega", 2), recorder.columns("q_left1", 4)
+    c_theta, c_torque, c_rest = recorder.column("theta"), recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
+    nan3 = (np.nan, np.nan, np.nan)
+    theta = [th0]
+
+    def expose(t_ns: int) -> None:
+        x, y, _z, yaw = plant.cube_pose()
+        camera.expose(t_ns, (x, y, yaw))  # type: ignore[arg-type]
+
+    def control(k: int, t_ns: int) -> bool:
+        joints = encoders.read(t_ns, plant.joint_positions())
+        if k == 0:
+            controller.reset(t_ns, joints)
+        seen = camera.latest(t_ns)
+        estimate = None if seen is None else (seen[0], float(seen[1][0]), float(seen[1][1]), float(seen[1][2]))
+        torque = controller.update(t_ns, joints, estimate)
+        plant.set_torque(torque)
+        # The record: ground truth (the yaw unwrapped tick by tick), the command, and what
+        # the controller saw and believes.
+        x, y, z, yaw = plant.cube_pose()
+        twist = plant.cube_velocity()
+        theta[0] += (yaw - theta[0] + np.pi) % (2 * np.pi) - np.pi
+        row = rows[k]
+        row[0] = (t_ns - grasp_ns) * 1e-9
+        row[c_pose] = (x, y, z)
+        row[c_theta] = theta[0]
+        row[c_twist] = (twist[5], np.hypot(twist[0], twist[1]))
+        row[c_q] = plant.joint_positions()
+        row[c_torque] = torque
+        left, right = plant.finger_forces_pair()
+        row[c_rest] = (
+            controller.phase_index,
+            left,
+            right,
+            *(estimate[1:] if estimate is not None else nan3),
+            controller.theta_obj,
+        )
+        if on_tick is not None:
+            on_tick(plant, t_ns)
+        return False
+
+    def advance(_t_prev_ns: int, t_ns: int) -> None:
+        plant.advance(t_ns)
+
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    run = driver.run(control, total_ns + 1)
+
+    series = recorder.series(run.ticks)
+    verdict = judge(series, trial)
+    diag = controller.diagnostics()
+    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
+    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
+    metrics = {
+        **verdict.metrics(),
+        "release_s": starts["releasing"],
+        "catch_s": starts["catching"],
+        "hold_s": starts["holding"],
+        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
+        "singular_ticks": int(cast(int, diag["singular_ticks"])),
+    }
+    key = {"object": trial.object.name, "setting": trial.setting.name}
+    return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
