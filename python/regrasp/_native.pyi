@@ -22,6 +22,7 @@ __all__ = [
     "noop",
     "DelayLine",
     "InHandController",
+    "RapierInHandPlant",
     "LoopFaulted",
     "RtLoop",
     "StaleData",
@@ -307,9 +308,7 @@ class RapierInHandPlant:
         torque_limit: float = 2.0,
         substep_ns: int = 100_000,
     ) -> RapierInHandPlant: ...
-    def place(
-        self, cube_xy: _Vector, cube_theta: float, grasp_x: float, t_ns: int = 0
-    ) -> npt.NDArray[np.float64]: ...
+    def place(self, cube_xy: _Vector, cube_theta: float, grasp_x: float, t_ns: int = 0) -> npt.NDArray[np.float64]: ...
     def set_torque(self, torque: _Vector) -> None: ...
     def advance(self, t_ns: int) -> None: ...
     @property

@@ -331,6 +331,20 @@ impl InHandPlant {
         qd
     }
 
+    /// Sets the cube's twist (vx, vy, vz, wx, wy, wz), world frame: for tests of the
+    /// cube's own contact with the table.
+    pub fn set_cube_velocity(&mut self, twist: &SVector<f64, 6>) -> Result<()> {
+        const NAMES: [&str; 6] = ["twist.vx", "twist.vy", "twist.vz", "twist.wx", "twist.wy", "twist.wz"];
+        for (i, name) in NAMES.iter().enumerate() {
+            finite(name, twist[i])?;
+        }
+        if let Some(rb) = self.world.bodies.get_mut(self.cube) {
+            rb.set_linvel(Vector::new(twist[0], twist[1], twist[2]), true);
+            rb.set_angvel(Vector::new(twist[3], twist[4], twist[5]), true);
+        }
+        Ok(())
+    }
+
     /// Kinetic energy (J) of the fingers: their links' rigid-body energy plus the rotors'
     /// (armature) energy, `armature * qd^2 / 2` per joint.
     pub fn finger_kinetic_energy(&self) -> f64 {

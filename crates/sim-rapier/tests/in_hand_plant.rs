@@ -83,3 +83,24 @@ fn bad_input_names_the_quantity() {
     let far = plant.place(Vector2::new(0.5, 0.0), 0.0, 0.5, 0);
     assert!(matches!(far, Err(SimError::Kinematics(_))), "{far:?}");
 }
+
+/// A cube spinning alone on the table slows down at the rate of Coulomb friction at its
+/// four corners, each bearing a quarter of its weight (the contact points of a box on a
+/// plane): alpha = mu m g (D / sqrt 2) / (m D^2 / 6). The cube is where the plant starts
+/// it, at (0.1, 0), clear of the straight fingers.
+#[test]
+fn a_spinning_cube_slows_down_by_corner_friction() {
+    let mut fresh = InHandPlant::new(HandParameters::default(), ContactParameters::default(), CUBE_A).unwrap();
+    fresh.advance(20_000_000).unwrap(); // settle on the table
+    let omega0 = 15.0;
+    fresh.set_cube_velocity(&nalgebra::SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.0, 0.0, omega0)).unwrap();
+    fresh.advance(20_000_000 + 1_000_000).unwrap();
+    let w1 = fresh.cube_velocity()[5];
+    fresh.advance(20_000_000 + 41_000_000).unwrap();
+    let w2 = fresh.cube_velocity()[5];
+    let alpha = (w1 - w2) / 0.040;
+    let d = CUBE_A.size;
+    let expected = 0.07 * 9.81 * (d / 2f64.sqrt()) * 6.0 / (d * d);
+    println!("spin-down {alpha:.1} rad/s^2, four corners {expected:.1} rad/s^2");
+    assert!((alpha / expected - 1.0).abs() < 0.1, "deceleration {alpha} rad/s^2, corners {expected}");
+}

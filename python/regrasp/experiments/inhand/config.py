@@ -174,9 +174,7 @@ class InHandSections(StrictModel):
     @model_validator(mode="after")
     def _engine_has_the_camera(self) -> InHandSections:
         if self.engine == "rapier" and self.camera.mode == "image":
-            raise ValueError(
-                "camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'"
-            )
+            raise ValueError("camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'")
         return self
 
 
