@@ -34,6 +34,7 @@ class InHandPlugin(Experiment):
     )
     options = (
         Option("--repetitions", "repetitions per object and setting", field="repetitions"),
+        Option("--engine", "physics engine: mujoco (default) or rapier", field="engine", kind=str),
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
     )
 
