@@ -7,7 +7,7 @@ use regrasp_control::dynamics::{self as dy, PARAMETER_NAMES, PARAMS_PER_LINK};
 use regrasp_kinematics::serial_chain::{IkOptions, JointVector, MAX_DOF, MjcfTree, NamedChain, SerialChain};
 
 use crate::convert::{
-    Matrix, Obj, Vector, from_mapping, joint_vector, matrix, matrix_to_py, read_floats, to_py, vector,
+    Int, Matrix, Obj, Vector, from_mapping, joint_vector, matrix, matrix_to_py, read_floats, to_py, vector,
 };
 use crate::errors::pyresult;
 
@@ -116,7 +116,10 @@ impl PySerialChain {
     /// Joint values (dof,) putting the tip at `target_pos` (and `target_rot`, when
     /// given) by damped least squares from `q0` (zeros by default), within the joint
     /// ranges. Raises IkNotConverged when the error stays above `tolerance`.
-    #[pyo3(signature = (target_pos, target_rot = None, q0 = None, *, max_iterations = 200, tolerance = 1e-10, damping = 1e-3, max_step = 0.5))]
+    #[pyo3(signature = (target_pos, target_rot = None, q0 = None, *, max_iterations = Int(200), tolerance = 1e-10, damping = 1e-3, max_step = 0.5))]
+    #[pyo3(
+        text_signature = "($self, target_pos, target_rot=None, q0=None, *, max_iterations=200, tolerance=1e-10, damping=1e-3, max_step=0.5)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn ik<'py>(
         &self,
@@ -124,11 +127,12 @@ impl PySerialChain {
         target_pos: &Obj<'py>,
         target_rot: Option<&Obj<'py>>,
         q0: Option<&Obj<'py>>,
-        max_iterations: usize,
+        max_iterations: Int<usize>,
         tolerance: f64,
         damping: f64,
         max_step: f64,
     ) -> PyResult<Vector<'py>> {
+        let max_iterations = max_iterations.0;
         let pos: Vector3<f64> = vector::<3>("target_pos", target_pos)?;
         let rot = target_rot.map(|r| matrix("target_rot", r, 3, 3)).transpose()?;
         let rot = rot.map(|m| Matrix3::from_row_slice(&m));

@@ -10,9 +10,10 @@ use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayDyn, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyUntypedArray,
     PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PySequence, PyString};
+use pyo3::{Borrowed, FromPyObject};
 use regrasp_kinematics::serial_chain::JointVector;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -25,6 +26,34 @@ pub type Obj<'py> = Bound<'py, PyAny>;
 pub type Vector<'py> = Bound<'py, PyArray1<f64>>;
 /// A float matrix handed back: a C-ordered 2-D numpy array.
 pub type Matrix<'py> = Bound<'py, PyArray2<f64>>;
+
+/// An integer argument (ns, a size) of Rust type `T`: a Python int outside the range of
+/// `T` is a `ValueError` giving the range (pyo3 notes which argument it was), not a bare
+/// `OverflowError`.
+pub struct Int<T>(pub T);
+
+macro_rules! int_argument {
+    ($($t:ty),*) => {
+        $(impl<'a, 'py> FromPyObject<'a, 'py> for Int<$t> {
+            type Error = PyErr;
+            fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+                obj.extract::<$t>().map(Int).map_err(|e| {
+                    if e.is_instance_of::<PyOverflowError>(obj.py()) {
+                        PyValueError::new_err(format!(
+                            "must be an integer in [{}, {}], got {}",
+                            <$t>::MIN,
+                            <$t>::MAX,
+                            obj.str().map(|s| s.to_string()).unwrap_or_default()
+                        ))
+                    } else {
+                        e
+                    }
+                })
+            }
+        })*
+    };
+}
+int_argument!(i64, u64, usize);
 
 /// Fills `out` from `obj` (named `name`), which must hold exactly `out.len()` floats.
 pub fn read_floats(name: &str, obj: &Obj<'_>, out: &mut [f64]) -> PyResult<()> {

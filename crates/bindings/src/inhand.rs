@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyType;
 use regrasp_control::strategies::inhand::{InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
 
-use crate::convert::{Obj, Vector, from_mapping, to_mapping, to_py, vector};
+use crate::convert::{Int, Obj, Vector, from_mapping, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
 /// The in-hand regrasp controller (rotate, release, catch) of "Dynamic In-Hand Regrasping
@@ -30,7 +30,7 @@ impl PyInHandController {
     /// The paper's configuration for a cube of side `object_size`, as a config mapping.
     #[classmethod]
     fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>, object_size: f64) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, &InHandConfig::paper(object_size))
+        to_mapping(py, &pyresult(InHandConfig::paper(object_size).validated())?)
     }
 
     /// The configuration in force, as a config mapping.
@@ -39,8 +39,8 @@ impl PyInHandController {
     }
 
     /// Starts a regrasp at `t_ns` from the measured joints `q` (4,).
-    fn reset(&mut self, t_ns: i64, q: &Obj<'_>) -> PyResult<()> {
-        pyresult(self.inner.reset(t_ns, &vector::<4>("q", q)?))
+    fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
+        pyresult(self.inner.reset(t_ns.0, &vector::<4>("q", q)?))
     }
 
     /// One tick: encoder readings `joints` (4,) and the newest visible camera estimate
@@ -49,15 +49,15 @@ impl PyInHandController {
     fn update<'py>(
         &mut self,
         py: Python<'py>,
-        t_ns: i64,
+        t_ns: Int<i64>,
         joints: &Obj<'py>,
-        camera: Option<(i64, f64, f64, f64)>,
+        camera: Option<(Int<i64>, f64, f64, f64)>,
     ) -> PyResult<Vector<'py>> {
         let m = InHandMeasurements {
             joints: vector::<4>("joints", joints)?,
-            camera: camera.map(|(t_ns, x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
+            camera: camera.map(|(Int(t_ns), x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
         };
-        Ok(to_py(py, pyresult(self.inner.update(t_ns, &m))?.torque.as_slice()))
+        Ok(to_py(py, pyresult(self.inner.update(t_ns.0, &m))?.torque.as_slice()))
     }
 
     /// The current phase: grasping, rotating, releasing, catching, holding or fault.

@@ -14,7 +14,7 @@ use regrasp_rtloop::{
     TaskConfig, TaskOutcome, Verdict, WaitThrough, WallClock, WallConfig,
 };
 
-use crate::convert::{Obj, Vector, choice, from_mapping, read_floats, to_mapping};
+use crate::convert::{Int, Obj, Vector, choice, from_mapping, read_floats, to_mapping};
 use crate::errors::{StopLoop, TaskFault, pyresult};
 
 /// Code of `RtloopError::TaskFailed` for a callback that raised `TaskFault`.
@@ -211,10 +211,11 @@ impl PyRtLoop {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        duration_ns: u64,
+        duration_ns: Int<u64>,
         plant: Option<Bound<'py, PyAny>>,
         on_fault: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let duration_ns = duration_ns.0;
         let raised = RefCell::new(Raised::default());
         let commands = self.commands.bind(py).clone();
         let mut py_tasks: Vec<PyTask<'py, '_>> = self
@@ -345,8 +346,20 @@ pub struct PyDelayLine {
 #[pymethods]
 impl PyDelayLine {
     #[new]
-    #[pyo3(signature = (latency_ns, width, capacity, *, limit_ns = None, start_ns = 0))]
-    fn new(latency_ns: u64, width: usize, capacity: usize, limit_ns: Option<u64>, start_ns: u64) -> PyResult<Self> {
+    #[pyo3(signature = (latency_ns, width, capacity, *, limit_ns = None, start_ns = Int(0)))]
+    #[pyo3(text_signature = "(latency_ns, width, capacity, *, limit_ns=None, start_ns=0)")]
+    fn new(
+        latency_ns: Int<u64>,
+        width: Int<usize>,
+        capacity: Int<usize>,
+        limit_ns: Option<Int<u64>>,
+        start_ns: Int<u64>,
+    ) -> PyResult<Self> {
+        let latency_ns = latency_ns.0;
+        let width = width.0;
+        let capacity = capacity.0;
+        let start_ns = start_ns.0;
+        let limit_ns = limit_ns.map(|Int(limit)| limit);
         let inner = pyresult(DelayLine::new(latency_ns, width, capacity))?;
         let inner = match limit_ns {
             Some(limit) => pyresult(inner.with_watchdog(limit, start_ns))?,
@@ -375,17 +388,20 @@ impl PyDelayLine {
         self.inner.len()
     }
 
-    fn push(&mut self, t_sample_ns: u64, values: &Obj<'_>) -> PyResult<()> {
+    fn push(&mut self, t_sample_ns: Int<u64>, values: &Obj<'_>) -> PyResult<()> {
+        let t_sample_ns = t_sample_ns.0;
         let mut v = vec![0.0; self.inner.width()];
         read_floats("values", values, &mut v)?;
         pyresult(self.inner.push(t_sample_ns, &v))
     }
 
-    fn latest<'py>(&self, py: Python<'py>, t_now_ns: u64) -> PyResult<Option<(u64, Vector<'py>)>> {
+    fn latest<'py>(&self, py: Python<'py>, t_now_ns: Int<u64>) -> PyResult<Option<(u64, Vector<'py>)>> {
+        let t_now_ns = t_now_ns.0;
         Ok(pyresult(self.inner.latest(t_now_ns))?.map(|s| (s.t_sample_ns, PyArray1::from_slice(py, s.values))))
     }
 
-    fn check(&self, t_now_ns: u64) -> PyResult<()> {
+    fn check(&self, t_now_ns: Int<u64>) -> PyResult<()> {
+        let t_now_ns = t_now_ns.0;
         pyresult(self.inner.check(t_now_ns))
     }
 
@@ -401,10 +417,12 @@ impl PyDelayLine {
 #[pyfunction]
 fn rtloop_reference_loop<'py>(
     py: Python<'py>,
-    period_ns: u64,
-    count: usize,
+    period_ns: Int<u64>,
+    count: Int<usize>,
     request: &Obj<'py>,
 ) -> PyResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyAny>)> {
+    let period_ns = period_ns.0;
+    let count = count.0;
     let request = from_mapping::<RealtimeRequest>(request)?;
     let mut latencies = vec![0u64; count];
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));

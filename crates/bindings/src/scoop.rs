@@ -1,13 +1,12 @@
 //! The scoop strategy for Python: `FiveBarDigit`, `ScoopPlan` (its config from one
 //! mapping) and `ScoopController` around `regrasp_control::strategies::scoop`.
 
-use nalgebra::Vector2;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
-use regrasp_control::strategies::scoop::{FiveBarDigit, ScoopConfig, ScoopController, ScoopPlan};
+use regrasp_control::strategies::scoop::{FiveBarDigit, ScoopConfig, ScoopController, ScoopPlan, motor_angles};
 use regrasp_kinematics::Elbow;
 
-use crate::convert::{Matrix, Obj, Vector, choice, from_mapping, matrix_to_py, to_mapping, to_py, vector};
+use crate::convert::{Int, Matrix, Obj, Vector, choice, from_mapping, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
 pub const ELBOWS: [(&str, Elbow); 2] = [("positive", Elbow::Positive), ("negative", Elbow::Negative)];
@@ -71,22 +70,22 @@ impl PyFiveBarDigit {
         to_py(py, self.inner.base().as_slice())
     }
     /// The fingertip point (2,) for motor angles (theta0, theta1).
-    fn tip<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> Vector<'py> {
-        to_py(py, self.inner.tip(&Vector2::new(theta0, theta1)).as_slice())
+    fn tip<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.tip(&pyresult(motor_angles(theta0, theta1))?).as_slice()))
     }
-    fn knee0<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> Vector<'py> {
-        to_py(py, self.inner.knee0(&Vector2::new(theta0, theta1)).as_slice())
+    fn knee0<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.knee0(&pyresult(motor_angles(theta0, theta1))?).as_slice()))
     }
-    fn knee1<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> Vector<'py> {
-        to_py(py, self.inner.knee1(&Vector2::new(theta0, theta1)).as_slice())
+    fn knee1<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.knee1(&pyresult(motor_angles(theta0, theta1))?).as_slice()))
     }
-    fn distal_joint<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> Vector<'py> {
-        to_py(py, self.inner.distal_joint(&Vector2::new(theta0, theta1)).as_slice())
+    fn distal_joint<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> PyResult<Vector<'py>> {
+        Ok(to_py(py, self.inner.distal_joint(&pyresult(motor_angles(theta0, theta1))?).as_slice()))
     }
     /// d tip / d (theta0, theta1), shape (2, 2).
-    fn tip_jacobian<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> Matrix<'py> {
-        let j = self.inner.tip_jacobian(&Vector2::new(theta0, theta1));
-        matrix_to_py(py, 2, 2, |r, c| j[(r, c)])
+    fn tip_jacobian<'py>(&self, py: Python<'py>, theta0: f64, theta1: f64) -> PyResult<Matrix<'py>> {
+        let j = self.inner.tip_jacobian(&pyresult(motor_angles(theta0, theta1))?);
+        Ok(matrix_to_py(py, 2, 2, |r, c| j[(r, c)]))
     }
     /// Motor angles (2,) putting the tip at `target` on the `elbow` branch (sign of
     /// theta1 - theta0); ValueError when out of reach or singular.
@@ -178,9 +177,10 @@ impl PyScoopController {
     fn update<'py>(
         &mut self,
         py: Python<'py>,
-        t_ns: i64,
+        t_ns: Int<i64>,
         encoders: &Obj<'py>,
     ) -> PyResult<(Vector<'py>, f64, f64, &'static str)> {
+        let t_ns = t_ns.0;
         let cmd = pyresult(self.inner.update(t_ns, &vector::<4>("encoders", encoders)?))?;
         Ok((to_py(py, cmd.torque.as_slice()), cmd.arm.position, cmd.arm.velocity, cmd.phase.name()))
     }

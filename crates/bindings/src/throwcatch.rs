@@ -11,7 +11,7 @@ use regrasp_control::strategies::throwcatch::{
 use regrasp_kinematics::serial_chain::JointVector;
 
 use crate::chain::PySerialChain;
-use crate::convert::{Obj, Vector, from_mapping, joint_vector, matrix_to_py, to_mapping, to_py, vector};
+use crate::convert::{Int, Obj, Vector, from_mapping, joint_vector, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
 type PosePy<'py> = (Vector<'py>, Vector<'py>);
@@ -120,7 +120,8 @@ impl PyThrowCatchController {
 
     /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
     /// gripper.
-    fn reset(&mut self, t_ns: i64, q: &Obj<'_>) -> PyResult<()> {
+    fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
+        let t_ns = t_ns.0;
         let q = joint_vector("q", q, self.dof())?;
         pyresult(self.inner.reset(t_ns, &q))
     }
@@ -132,13 +133,14 @@ impl PyThrowCatchController {
     fn update<'py>(
         &mut self,
         py: Python<'py>,
-        t_ns: i64,
+        t_ns: Int<i64>,
         q: &Obj<'py>,
         qd: &Obj<'py>,
-        camera: Option<(i64, Bound<'py, PyAny>, Bound<'py, PyAny>)>,
+        camera: Option<(Int<i64>, Bound<'py, PyAny>, Bound<'py, PyAny>)>,
     ) -> PyResult<(Vector<'py>, f64)> {
+        let t_ns = t_ns.0;
         let camera = camera
-            .map(|(t, p, r)| {
+            .map(|(Int(t), p, r)| {
                 let (p, r) = (vector::<3>("camera position", &p)?, vector::<4>("camera quaternion", &r)?);
                 pyresult(PoseEstimate::new(t, &p, &r))
             })

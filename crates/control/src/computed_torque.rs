@@ -116,6 +116,8 @@ impl ComputedTorque {
                     link.joint.damping * state.qd[i] + link.joint.friction * crate::dynamics::coulomb_sign(state.qd[i]);
             }
         }
+        // Finite measurements near 1e300 overflow the law: an error, never a NaN torque.
+        regrasp_kinematics::serial_chain::no_overflow("unclipped torque", unclipped.as_slice(), m.dof())?;
         let mut torque = JointVector::zeros();
         let mut saturated = 0u8;
         for i in 0..m.dof() {

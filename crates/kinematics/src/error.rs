@@ -12,6 +12,10 @@ pub enum KinematicsError {
     /// An input is NaN or infinite.
     #[error("{name} must be finite, got {value}")]
     NonFinite { name: &'static str, value: f64 },
+    /// Finite inputs whose result is not finite: they are too large for an f64 (a rotation
+    /// centre of 1e300 m turning at 1e300 rad/s, say).
+    #[error("{name} overflows to {value}: the inputs are too large for a finite result")]
+    Overflow { name: &'static str, value: f64 },
     /// The rolling-contact matrix A is (nearly) singular: eq. 12 of "Dynamic In-Hand Regrasping
     /// Using a High-Speed Robot Hand and High-Speed Vision" is violated.
     #[error(
@@ -40,13 +44,26 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64> {
 /// A finger's joint angles `(theta1, theta2)` if both are finite.
 #[inline]
 pub fn finite_joints(theta1: f64, theta2: f64) -> Result<nalgebra::Vector2<f64>> {
-    Ok(nalgebra::Vector2::new(finite("theta1", theta1)?, finite("theta2", theta2)?))
+    let q = nalgebra::Vector2::new(finite("theta1", theta1)?, finite("theta2", theta2)?);
+    // Link 2 points at -(theta1 + theta2): finite angles near 1e308 overflow the sum.
+    no_overflow("theta1 + theta2", theta1 + theta2)?;
+    Ok(q)
 }
 
 /// A finger's joint angles and the object angle `theta_obj` if all are finite.
 #[inline]
 pub fn finite_state(theta1: f64, theta2: f64, theta_obj: f64) -> Result<(nalgebra::Vector2<f64>, f64)> {
-    Ok((finite_joints(theta1, theta2)?, finite("theta_obj", theta_obj)?))
+    let state = (finite_joints(theta1, theta2)?, finite("theta_obj", theta_obj)?);
+    // theta_f (eq. 3) sums the three: finite angles near 1e308 overflow it.
+    no_overflow("theta1 + theta2 + theta_obj", theta1 + theta2 + theta_obj)?;
+    Ok(state)
+}
+
+/// `value` if it is finite, otherwise a [`KinematicsError::Overflow`] naming it: for
+/// results computed from inputs already checked to be finite.
+#[inline]
+pub fn no_overflow(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() { Ok(value) } else { Err(KinematicsError::Overflow { name, value }) }
 }
 
 /// `value` if it is finite and strictly positive.

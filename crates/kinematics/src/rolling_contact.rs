@@ -11,7 +11,7 @@ use core::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::error::{KinematicsError, Result, finite};
+use crate::error::{KinematicsError, Result, finite, no_overflow};
 use crate::planar_finger::PlanarFinger;
 
 /// The planar spatial velocity of an object that translates its rotation centre `center`
@@ -73,8 +73,9 @@ impl PlanarFinger {
     /// object velocity `velocity = (Ox_dot, Oy_dot, omega)` about the rotation centre
     /// `center = (Ox, Oy)`.
     ///
-    /// Errors: a non-finite input, or `|det A|` below the finger's singular tolerance
-    /// (eq. 12). A is inverted by its adjugate, whose determinant is the numeric twin of
+    /// Errors: a non-finite input, `|det A|` below the finger's singular tolerance
+    /// (eq. 12), or finite inputs so large that the object twist or the solution
+    /// overflows (never a NaN or infinite rate). A is inverted by its adjugate, whose determinant is the numeric twin of
     /// eq. 11; both agree to rounding (see the tests).
     pub fn rolling_ik(
         &self,
@@ -91,8 +92,16 @@ impl PlanarFinger {
         finite("velocity.x", velocity[0])?;
         finite("velocity.y", velocity[1])?;
         finite("velocity.omega", velocity[2])?;
+        no_overflow("theta1 + theta2 + theta_obj", q[0] + q[1] + theta_obj)?;
+        let twist = object_twist(center, velocity);
+        no_overflow("object twist V.x", twist[0])?;
+        no_overflow("object twist V.y", twist[1])?;
         let a = self.rolling_jacobian(q, theta_obj);
-        solve_checked(self, &a, q[1], self.theta_f(q, theta_obj), &object_twist(center, velocity))
+        let x = solve_checked(self, &a, q[1], self.theta_f(q, theta_obj), &twist)?;
+        no_overflow("theta1_dot", x[0])?;
+        no_overflow("theta2_dot", x[1])?;
+        no_overflow("sigma", x[2])?;
+        Ok(x)
     }
 
     /// The rotate-in-place solution (eq. 13): the object turns at `omega` about `center`

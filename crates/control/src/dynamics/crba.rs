@@ -12,7 +12,9 @@ use super::error::DynamicsResult;
 /// leading `dof x dof` block is used, the rest is zero.
 pub fn mass_matrix(chain: &SerialChain, q: &JointVector) -> DynamicsResult<JointMatrix> {
     chain.check_state("q", q)?;
-    Ok(mass_matrix_unchecked(chain, q))
+    let h = mass_matrix_unchecked(chain, q);
+    regrasp_kinematics::serial_chain::no_overflow("mass matrix", h.as_slice(), h.len())?;
+    Ok(h)
 }
 
 pub(crate) fn mass_matrix_unchecked(chain: &SerialChain, q: &JointVector) -> JointMatrix {

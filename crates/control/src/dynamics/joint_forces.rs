@@ -5,7 +5,7 @@
 //! `friction * tanh(qd / COULOMB_VELOCITY)`, smoothed so that the law does not chatter
 //! at rest and so that it stays linear in the friction parameter (for identification).
 
-use regrasp_kinematics::serial_chain::{JointVector, SerialChain};
+use regrasp_kinematics::serial_chain::{JointVector, SerialChain, no_overflow};
 
 use super::error::DynamicsResult;
 use super::rnea::rnea_unchecked;
@@ -25,20 +25,32 @@ pub fn coulomb_sign(qd: f64) -> f64 {
 pub fn bias_forces(chain: &SerialChain, q: &JointVector, qd: &JointVector) -> DynamicsResult<JointVector> {
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
-    Ok(rnea_unchecked(chain, q, qd, &JointVector::zeros(), true))
+    checked_torque("bias forces", chain, rnea_unchecked(chain, q, qd, &JointVector::zeros(), true))
 }
 
 /// `g(q)`: the torques that hold the chain still against gravity.
 pub fn gravity_forces(chain: &SerialChain, q: &JointVector) -> DynamicsResult<JointVector> {
     chain.check_state("q", q)?;
-    Ok(rnea_unchecked(chain, q, &JointVector::zeros(), &JointVector::zeros(), true))
+    checked_torque(
+        "gravity forces",
+        chain,
+        rnea_unchecked(chain, q, &JointVector::zeros(), &JointVector::zeros(), true),
+    )
 }
 
 /// Damping and friction torques the motors must overcome at `qd`: `b qd + f_c sgn(qd)`
 /// (the negative of what the joints exert).
 pub fn joint_losses(chain: &SerialChain, qd: &JointVector) -> DynamicsResult<JointVector> {
     chain.check_state("qd", qd)?;
-    Ok(joint_losses_unchecked(chain, qd))
+    checked_torque("joint losses", chain, joint_losses_unchecked(chain, qd))
+}
+
+/// `tau` if its `dof` entries are finite: finite inputs large enough (speeds near
+/// 1e300) overflow the products, and a torque is never NaN or infinite.
+#[inline]
+pub(crate) fn checked_torque(name: &'static str, chain: &SerialChain, tau: JointVector) -> DynamicsResult<JointVector> {
+    no_overflow(name, tau.as_slice(), chain.dof())?;
+    Ok(tau)
 }
 
 #[inline]
@@ -62,7 +74,7 @@ pub fn inverse_dynamics(
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
     chain.check_state("qdd", qdd)?;
-    Ok(inverse_dynamics_unchecked(chain, q, qd, qdd))
+    checked_torque("inverse dynamics", chain, inverse_dynamics_unchecked(chain, q, qd, qdd))
 }
 
 #[inline]

@@ -72,5 +72,6 @@ pub fn regressor(
         y[(i, col + 11)] = qd[i];
         y[(i, col + 12)] = coulomb_sign(qd[i]);
     }
+    regrasp_kinematics::serial_chain::no_overflow("regressor", y.as_slice(), y.len())?;
     Ok(y)
 }

@@ -99,7 +99,7 @@ pub fn rnea(chain: &SerialChain, q: &JointVector, qd: &JointVector, qdd: &JointV
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
     chain.check_state("qdd", qdd)?;
-    Ok(rnea_unchecked(chain, q, qd, qdd, true))
+    super::joint_forces::checked_torque("rnea", chain, rnea_unchecked(chain, q, qd, qdd, true))
 }
 
 /// [`rnea`] on inputs already checked, with or without gravity.

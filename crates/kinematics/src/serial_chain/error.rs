@@ -41,6 +41,9 @@ pub enum ChainError {
     /// An input is NaN or infinite.
     #[error("{name}[{index}] must be finite, got {value}")]
     NonFinite { name: &'static str, index: usize, value: f64 },
+    /// Finite inputs whose result is not finite: a joint speed of 1e300 rad/s, say.
+    #[error("{name}[{index}] overflows to {value}: the inputs are too large for a finite result")]
+    Overflow { name: &'static str, index: usize, value: f64 },
     /// Damped least squares stopped before the target was reached.
     #[error(
         "inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations \
@@ -58,6 +61,18 @@ pub fn finite_entries(name: &'static str, v: &[f64], n: usize) -> ChainResult<()
     for (index, &value) in v.iter().take(n).enumerate() {
         if !value.is_finite() {
             return Err(ChainError::NonFinite { name, index, value });
+        }
+    }
+    Ok(())
+}
+
+/// `Ok` if the first `n` entries of the result `v` are finite, else a
+/// [`ChainError::Overflow`] naming the first that is not (the inputs were checked).
+#[inline]
+pub fn no_overflow(name: &'static str, v: &[f64], n: usize) -> ChainResult<()> {
+    for (index, &value) in v.iter().take(n).enumerate() {
+        if !value.is_finite() {
+            return Err(ChainError::Overflow { name, index, value });
         }
     }
     Ok(())

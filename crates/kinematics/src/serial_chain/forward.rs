@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::chain::{Jacobian, JointKind, JointVector, Link, MAX_DOF, SerialChain};
-use super::error::ChainResult;
+use super::error::{ChainResult, no_overflow};
 
 /// The transform of one link's joint frame in the previous frame at joint value `q`:
 /// `(rotation, origin)`.
@@ -50,7 +50,11 @@ impl SerialChain {
         let (rot, pos) = self.frame_poses(q)?;
         let n = self.dof() - 1;
         let (tr, tt) = self.tip_offset();
-        Ok((pos[n] + rot[n] * tt, rot[n] * tr))
+        let (position, rotation) = (pos[n] + rot[n] * tt, rot[n] * tr);
+        // A slide joint at 1e300 m gives finite inputs and an infinite tip.
+        no_overflow("tip position", position.as_slice(), 3)?;
+        no_overflow("tip rotation", rotation.as_slice(), 9)?;
+        Ok((position, rotation))
     }
 
     /// Geometric Jacobian of the tip at `q`, world frame, rows `[linear; angular]`: the
@@ -71,6 +75,7 @@ impl SerialChain {
             };
             jac.set_column(i, &col);
         }
+        no_overflow("jacobian", jac.as_slice(), jac.len())?;
         Ok(jac)
     }
 
@@ -108,6 +113,9 @@ impl SerialChain {
         }
         let d = r_prev * self.tip_offset().1;
         let a_tip = a + al.cross(&d) + w.cross(&w.cross(&d));
-        Ok(Vector6::new(a_tip.x, a_tip.y, a_tip.z, al.x, al.y, al.z))
+        let out = Vector6::new(a_tip.x, a_tip.y, a_tip.z, al.x, al.y, al.z);
+        // Speeds near 1e300 overflow the centripetal terms.
+        no_overflow("jacobian_dot_qdot", out.as_slice(), 6)?;
+        Ok(out)
     }
 }

@@ -16,7 +16,7 @@ mod mjcf;
 pub use chain::{
     Jacobian, JointKind, JointMatrix, JointParameters, JointVector, Link, LinkInertia, MAX_DOF, SerialChain,
 };
-pub use error::{ChainError, ChainResult, finite_entries};
+pub use error::{ChainError, ChainResult, finite_entries, no_overflow};
 pub use forward::{FramePoses, link_transform};
 pub use ik::{IkOptions, IkSolution, rotation_vector};
 pub use mjcf::{MjcfBody, MjcfJoint, MjcfJointType, MjcfSite, MjcfTree, NamedChain};

@@ -240,3 +240,10 @@ impl FiveBarDigit {
         Ok(q)
     }
 }
+
+/// The motor angles `(theta0, theta1)` (rad) of a digit if both are finite: the checked
+/// entry to the infallible maps of [`FiveBarDigit`] (a NaN angle would give a NaN tip).
+#[inline]
+pub fn motor_angles(theta0: f64, theta1: f64) -> Result<Vector2<f64>> {
+    Ok(Vector2::new(finite("theta0", theta0)?, finite("theta1", theta1)?))
+}

@@ -21,6 +21,6 @@ mod plan;
 pub use config::{CascadeGains, DigitGeometry, ScoopConfig};
 pub use controller::{ArmCommand, Encoders, ScoopCommand, ScoopController};
 pub use error::{Result, ScoopError};
-pub use five_bar::{FiveBarDigit, link_direction, wrap_angle};
+pub use five_bar::{FiveBarDigit, link_direction, motor_angles, wrap_angle};
 pub use phase::ScoopPhase;
 pub use plan::{JOINT_NAMES, ScoopPlan};

@@ -1,0 +1,77 @@
+"""The fuzz suite of the binding: every public entry point of ``regrasp._native`` under
+generated arguments (see tests/_fuzz_targets.py for the strategies and the oracle).
+
+The quick profile (``REGRASP_FUZZ_PROFILE=quick``, the default) keeps the whole suite
+well under a minute; benches/fuzz.py runs the long one.
+"""
+
+from __future__ import annotations
+
+import faulthandler
+import os
+
+import numpy as np
+import pytest
+from _fuzz_targets import TARGETS, Call, FuzzFailure, call_sequence, entry_points, judge, run_sequence
+from hypothesis import HealthCheck, given, settings
+
+from regrasp import _native as N
+
+settings.register_profile(
+    "quick", max_examples=15, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True
+)
+settings.register_profile("long", max_examples=2000, deadline=None, suppress_health_check=list(HealthCheck))
+settings.load_profile(os.environ.get("REGRASP_FUZZ_PROFILE", "quick"))
+
+# A hang is a failure too: a call that takes a minute dumps the stacks and ends the run.
+HANG_SECONDS = 60
+
+
+def test_every_entry_point_has_a_fuzz_strategy() -> None:
+    missing = sorted(set(entry_points()) - set(TARGETS))
+    stale = sorted(set(TARGETS) - set(entry_points()))
+    assert not missing, f"entry points of regrasp._native without a fuzz strategy: {missing}"
+    assert not stale, f"fuzz strategies of entry points that no longer exist: {stale}"
+
+
+@pytest.mark.parametrize("entry", sorted(TARGETS))
+def test_entry_point_under_generated_arguments(entry: str) -> None:
+    @given(calls=call_sequence(entry))
+    def fuzz(calls: list[Call]) -> None:
+        faulthandler.dump_traceback_later(HANG_SECONDS, exit=True)
+        try:
+            run_sequence(calls)
+        finally:
+            faulthandler.cancel_dump_traceback_later()
+
+    fuzz()
+
+
+# ---- regressions: what the fuzzing found, kept ------------------------------------------------
+
+
+def test_rotate_in_place_with_a_huge_centre_and_rate_is_refused_not_nan() -> None:
+    finger = N.PlanarFinger.paper("left")
+    with pytest.raises(ValueError, match=r"^object twist V\.x overflows to -inf"):
+        finger.rotate_in_place(0.0, 4.95, -1.11, center=(1e8, 1e300), omega=-1e300)
+
+
+def test_rolling_ik_with_an_overflowing_solution_is_refused() -> None:
+    finger = N.PlanarFinger.paper("left")
+    with pytest.raises(ValueError, match=r"overflows to"):
+        finger.rolling_ik(0.3, 0.9, 0.0, [0.0, 0.0], [1.7e308, -1.7e308, 0.0])
+
+
+# ---- the oracle itself can fail -----------------------------------------------------------------
+
+
+def test_the_oracle_flags_non_finite_output_and_unnamed_or_undocumented_errors() -> None:
+    with pytest.raises(FuzzFailure, match="non-finite"):
+        judge(Call("x", lambda: np.array([1.0, np.nan])))
+    with pytest.raises(FuzzFailure, match="names none"):
+        judge(Call("x", lambda a: float("x" + a), ("y",), names=("theta1",)))
+    with pytest.raises(FuzzFailure, match="RuntimeError"):
+        judge(Call("x", lambda: (_ for _ in ()).throw(RuntimeError("boom"))))
+    with pytest.raises(FuzzFailure, match="wrong shape"):
+        judge(Call("x", lambda: np.zeros(3), shape=lambda out: out.shape == (2,)))
+    assert judge(Call("x", lambda: np.zeros(2), shape=lambda out: out.shape == (2,))) is not None
