@@ -112,7 +112,8 @@ def _arrays(n: int, element: st.SearchStrategy[float]) -> st.SearchStrategy[Any]
             b[::2] = a
             return b[::2]
         if kind == 2:
-            return a.astype(np.float32)
+            with np.errstate(over="ignore"):  # 1e300 becomes inf in float32, as meant
+                return a.astype(np.float32)
         if kind == 3:
             return np.asfortranarray(a)
         if kind == 4:
@@ -163,7 +164,10 @@ def mappings(defaults: Mapping[str, Any]) -> st.SearchStrategy[Any]:
     def mutated(draw: st.DrawFn) -> object:
         config = _deep_copy(defaults)
         for _ in range(draw(st.integers(0, 3))):
-            path = draw(st.sampled_from(_paths(config)))
+            paths = _paths(config)
+            if not paths:
+                break
+            path = draw(st.sampled_from(paths))
             parent = config
             for key in path[:-1]:
                 parent = parent[key]
@@ -466,12 +470,17 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     # Checks of derived quantities, each naming it.
     "PlanarFinger.theta_f": ("theta1 + theta2 + theta_obj",),
     "InHandController.reset": ("target", "measurement"),
-    "InHandController.update": ("target", "camera", "measurement"),
+    "InHandController.update": ("target", "camera", "measurement", "time"),
+    "ThrowCatchController.reset": ("time",),
+    "ScoopController.update": ("encoder", "time"),
+    "RtLoop.add_task": ("rate_hz", "period_ns"),
+    "rtloop_reference_loop": ("config field",),
+    "throw_error": ("jaw axis", "quaternion", "position"),
     "FiveBarDigit.tip_ik": ("motor", "tip target", "linkage"),
     "ScoopPlan.__new__": ("tip length", "config field"),
-    "ScoopController.update": ("encoder",),
+    "FiveBarDigit.__new__": ("tip length", "spread", "joint limits", "joint stops"),
     "SerialChain.from_mjcf": ("body", "site", "joint", "model description", "config field"),
-    "ThrowCatchController.update": ("unclipped torque", "camera"),
+    "ThrowCatchController.update": ("unclipped torque", "camera", "time"),
     "ComputedTorque.update": ("unclipped torque",),
     "ComputedTorque.command": ("unclipped torque",),
     # What the fuzzed callbacks raise comes back as it was raised.
@@ -687,8 +696,8 @@ method("ScoopController.update", _ns, ("encoders", vectors(4, -1, 3)))
 method(
     "DelayLine.__new__",
     ("latency_ns", ints(0, 10**6)),
-    ("width", ints(0, 8)),
-    ("capacity", ints(0, 64)),
+    ("width", st.one_of(ints(0, 8), st.integers(0, 2**64 - 1))),
+    ("capacity", st.one_of(ints(0, 64), st.integers(0, 2**64 - 1))),
     limit_ns=st.one_of(st.none(), ints(0, 10**6)),
     start_ns=ints(0, 10**6),
 )
@@ -784,7 +793,7 @@ def is_constructor_like(entry: str) -> bool:
 
 
 @st.composite
-def call_sequence(draw: st.DrawFn, entry: str, max_before: int = 6) -> list[Call]:
+def call_sequence(draw: st.DrawFn, entry: str, max_before: int = 6, min_before: int = 0) -> list[Call]:
     """A random sequence of calls on one object of `entry`'s class (any of its methods,
     in any order), ending with a call of `entry`; or one call of a function/constructor."""
     if entry.endswith(".__new__"):
@@ -796,7 +805,7 @@ def call_sequence(draw: st.DrawFn, entry: str, max_before: int = 6) -> list[Call
     cls_name = class_of(entry) or ""
     obj = FACTORIES[cls_name]()
     siblings = sorted(e for e in TARGETS if e.startswith(cls_name + ".") and not e.endswith(".__new__"))
-    before = draw(st.lists(st.sampled_from(siblings), max_size=max_before))
+    before = draw(st.lists(st.sampled_from(siblings), min_size=min_before, max_size=max_before))
     return [TARGETS[e](draw, obj) for e in [*before, entry]]
 
 

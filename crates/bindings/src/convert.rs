@@ -7,8 +7,8 @@
 use nalgebra::SVector;
 use numpy::ndarray::Array2;
 use numpy::{
-    AllowTypeChange, PyArray1, PyArray2, PyArrayDyn, PyArrayLike1, PyArrayLike2, PyArrayMethods, PyUntypedArray,
-    PyUntypedArrayMethods,
+    AllowTypeChange, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyArrayLike1, PyArrayLike2, PyArrayMethods,
+    PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -80,6 +80,10 @@ pub fn read_floats(name: &str, obj: &Obj<'_>, out: &mut [f64]) -> PyResult<()> {
         // Another dtype (int, float32, ...): numpy converts it, as np.asarray would.
         if array.ndim() != 1 || array.len() != n {
             return Err(shape_error(format!("{:?}", array.shape())));
+        }
+        // numpy would drop a complex array's imaginary part with only a warning.
+        if array.dtype().kind() == b'c' {
+            return Err(PyTypeError::new_err(format!("{name} must hold real numbers, got dtype {}", array.dtype())));
         }
         let converted: PyArrayLike1<'_, f64, AllowTypeChange> = obj
             .extract()

@@ -28,6 +28,10 @@ pub enum ControlError {
     /// A measurement is NaN or infinite.
     #[error("measurement {name} must be finite, got {value}")]
     NonFiniteMeasurement { name: &'static str, value: f64 },
+    /// Finite measurements so large that the law overflows (a joint angle of 1e305 rad
+    /// makes an infinite velocity estimate): the controller faults instead of commanding.
+    #[error("commanded {name}[{index}] overflows to {value}: the measurements are too large (the controller faulted)")]
+    NonFiniteCommand { name: &'static str, index: usize, value: f64 },
     /// Time went backwards or did not advance between two updates.
     #[error("update time must increase: got t = {t_ns} ns after {previous_ns} ns")]
     NonMonotonicTime { t_ns: i64, previous_ns: i64 },

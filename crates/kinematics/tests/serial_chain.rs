@@ -273,3 +273,13 @@ fn off_path_subtrees_and_welded_bodies_ride_on_their_link() {
     t.joints[4].kind = MjcfJointType::Ball;
     assert!(matches!(t.serial_chain("base", "tip"), Err(ChainError::UnsupportedJoint { .. })));
 }
+
+/// Regression (fuzzing): a target near f64::MAX overflowed the damped-least-squares step
+/// and was reported as a NaN `q[0]`; it is out of reach.
+#[test]
+fn ik_towards_a_target_near_f64_max_does_not_converge_instead_of_going_nan() {
+    let chain = chain_from(&[false, false, false], &[[0.0, 0.0, 0.0, 0.0, 0.0, 0.3]; 3]);
+    let target = Vector3::new(0.0, 0.0, f64::MAX);
+    let e = chain.ik(&target, None, &JointVector::zeros(), &IkOptions::default()).unwrap_err();
+    assert!(matches!(e, ChainError::IkNotConverged { .. }), "{e}");
+}

@@ -33,11 +33,22 @@ pub struct Sample<'a> {
     pub values: &'a [f64],
 }
 
+/// The most values (`width * capacity`) a delay line holds, 2^24 (128 MiB): far above
+/// any sensor's need; more is refused instead of aborting the process on allocation.
+pub const MAX_DELAY_LINE_VALUES: usize = 1 << 24;
+
 impl DelayLine {
     /// A delay line of samples of `width` values, holding up to `capacity` of them.
     pub fn new(latency_ns: u64, width: usize, capacity: usize) -> Result<Self> {
         crate::error::positive_ns("width", width as u64)?;
         crate::error::positive_ns("capacity", capacity as u64)?;
+        if width.checked_mul(capacity).is_none_or(|values| values > MAX_DELAY_LINE_VALUES) {
+            return Err(RtloopError::InvalidValue {
+                name: "width * capacity",
+                value: (width as u64).saturating_mul(capacity as u64),
+                requirement: "at most 2^24 values (MAX_DELAY_LINE_VALUES)",
+            });
+        }
         Ok(Self {
             latency_ns,
             width,
@@ -233,5 +244,16 @@ mod tests {
         assert!(line.check(11).is_ok()); // the sample of 8 is visible at 10, 3 ns old
         assert!(line.check(18).is_ok());
         assert!(matches!(line.latest(19), Err(RtloopError::StaleData { age_ns: 11, .. })));
+    }
+
+    /// Regression (fuzzing): a huge width or capacity aborted the process with
+    /// "capacity overflow" instead of returning an error.
+    #[test]
+    fn a_huge_delay_line_is_an_error_not_an_abort() {
+        for (width, capacity) in [(usize::MAX, 2), (2, usize::MAX), (1 << 13, 1 << 12)] {
+            let e = DelayLine::new(0, width, capacity).unwrap_err();
+            assert!(matches!(e, RtloopError::InvalidValue { name: "width * capacity", .. }), "{e}");
+        }
+        assert!(DelayLine::new(0, 1 << 12, 1 << 12).is_ok());
     }
 }

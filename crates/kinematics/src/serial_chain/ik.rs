@@ -112,6 +112,15 @@ impl SerialChain {
                 jp.transpose() * y
             };
             let largest = dq.iter().take(n).fold(0.0_f64, |m, x| m.max(x.abs()));
+            if !largest.is_finite() || dq.iter().take(n).any(|x| !x.is_finite()) {
+                // A target near 1e308 m overflows the step (to inf, or NaN, which max
+                // skips): it is out of reach, and taking the step would make q NaN.
+                return Err(ChainError::IkNotConverged {
+                    residual,
+                    iterations: iteration,
+                    tolerance: options.tolerance,
+                });
+            }
             let scale = if largest > options.max_step { options.max_step / largest } else { 1.0 };
             q += dq * scale;
             self.clamp_to_range(&mut q);

@@ -198,11 +198,14 @@ impl InHandController {
             Phase::Fault => self.servo.hold(),
         }
         self.previous_ns = Some(t_ns);
-        Ok(InHandCommand {
-            torque: self.servo.torque(&q, &self.velocity),
-            reference: *self.servo.reference(),
-            phase: self.phase,
-        })
+        let torque = self.servo.torque(&q, &self.velocity);
+        if let Some(index) = torque.iter().position(|t| !t.is_finite()) {
+            // NaN survives the servo's clamp: a safe stop, never a NaN command.
+            self.enter(Phase::Fault, t_ns);
+            self.servo.hold();
+            return Err(ControlError::NonFiniteCommand { name: "torque", index, value: torque[index] });
+        }
+        Ok(InHandCommand { torque, reference: *self.servo.reference(), phase: self.phase })
     }
 
     fn check(&self, m: &InHandMeasurements) -> Result<()> {
