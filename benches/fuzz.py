@@ -31,12 +31,14 @@ TESTS = pathlib.Path(__file__).resolve().parent.parent / "tests"
 
 def child(args: argparse.Namespace) -> None:
     sys.path.insert(0, str(TESTS))
-    from _fuzz_targets import TARGETS, FuzzFailure, call_sequence, is_constructor_like, judge
     from hypothesis import HealthCheck, given, settings
 
+    from _fuzz_targets import TARGETS, FuzzFailure, call_sequence, is_constructor_like, judge
+
     entries = args.entries or sorted(TARGETS)
+    counts = {"calls": 0, "examples": 0}
     for entry in entries:
-        counts = {"calls": 0, "examples": 0}
+        counts.update(calls=0, examples=0)
 
         # A function or constructor makes one call an example, a method a sequence.
         single = is_constructor_like(entry)

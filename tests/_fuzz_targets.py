@@ -335,12 +335,11 @@ def judge(call: Call) -> Any:
         text = message_of(e)
         if not text.strip():
             raise FuzzFailure(f"{call!r} raised {type(e).__name__} with an empty message") from e
-        if isinstance(e, (ValueError, TypeError)) and not isinstance(e, regrasp.RegraspError) and call.names:
-            # An overflow names the derived quantity that overflowed ("rnea[2] overflows to").
-            if not any(n in text for n in call.names) and " overflows to " not in text:
-                raise FuzzFailure(
-                    f"{call!r} raised {type(e).__name__}({text!r}), which names none of {call.names}"
-                ) from e
+        # A RegraspError is a reason of regrasp's own; an overflow names the derived
+        # quantity that overflowed ("rnea[2] overflows to"); the rest name an argument.
+        unnamed = not any(n in text for n in call.names) and " overflows to " not in text
+        if not isinstance(e, regrasp.RegraspError) and call.names and unnamed:
+            raise FuzzFailure(f"{call!r} raised {type(e).__name__}({text!r}), which names none of {call.names}") from e
         return None
     except BaseException as e:  # PanicException derives from BaseException
         if isinstance(e, KeyboardInterrupt):
@@ -622,7 +621,13 @@ method(
 )
 for _p in ("model", "kp", "kd", "torque_limit", "compensate_losses"):
     prop(f"ComputedTorque.{_p}")
-_ct_args = (q, qd, ("q_des", vectors(DOF, -3, 3)), ("qd_des", vectors(DOF, -10, 10)), ("qdd_des", vectors(DOF, -50, 50)))
+_ct_args = (
+    q,
+    qd,
+    ("q_des", vectors(DOF, -3, 3)),
+    ("qd_des", vectors(DOF, -10, 10)),
+    ("qdd_des", vectors(DOF, -50, 50)),
+)
 method("ComputedTorque.update", *_ct_args, shape=arrays_of((DOF,)))
 method("ComputedTorque.command", *_ct_args, shape=arrays_of((DOF,), (DOF,), (DOF,)))
 
@@ -672,7 +677,12 @@ _camera_tc = st.one_of(
     st.sampled_from(WRONG_SCALARS),
 )
 method("ThrowCatchController.update", _ns, q, qd, camera=_camera_tc)
-method("ThrowCatchController.preview", ("q_start", vectors(DOF, -1, 1)), ("position", vectors(3, -1, 1)), ("quaternion", _unit_quat))
+method(
+    "ThrowCatchController.preview",
+    ("q_start", vectors(DOF, -1, 1)),
+    ("position", vectors(3, -1, 1)),
+    ("quaternion", _unit_quat),
+)
 
 # Scoop
 method("ScoopPlan.__new__", config=st.deferred(lambda: mappings(N.ScoopPlan.defaults())))
@@ -769,7 +779,14 @@ function(
     gravity=st.one_of(st.none(), vectors(3, -10, 10)),
 )
 _triple = st.one_of(st.tuples(F(-0.1, 0.1), F(-0.1, 0.1), F(-0.5, 0.5)), st.sampled_from(WRONG_VECTORS))
-function("refine_residual", ("residual", _triple), ("error", _triple), gain=F(0, 1), max_translation=F(0, 0.1), max_pitch=F(0, 1))
+function(
+    "refine_residual",
+    ("residual", _triple),
+    ("error", _triple),
+    gain=F(0, 1),
+    max_translation=F(0, 0.1),
+    max_pitch=F(0, 1),
+)
 function("noop")
 
 

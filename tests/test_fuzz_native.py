@@ -12,9 +12,9 @@ import os
 
 import numpy as np
 import pytest
-from _fuzz_targets import TARGETS, Call, FuzzFailure, call_sequence, entry_points, judge, run_sequence
 from hypothesis import HealthCheck, given, settings
 
+from _fuzz_targets import TARGETS, Call, FuzzFailure, call_sequence, entry_points, judge, run_sequence
 from regrasp import _native as N
 
 settings.register_profile(

@@ -38,7 +38,12 @@ fn bounded(torque: &[f64], limit: &[f64]) -> Result<(), String> {
     Ok(())
 }
 
-fn in_hand_tick() -> impl Strategy<Value = (i64, [f64; 4], Option<(i64, f64, f64, f64)>)> {
+/// One in-hand tick: time step, joints, and a camera frame (age, x, y, theta) or none.
+type InHandTick = (i64, [f64; 4], Option<(i64, f64, f64, f64)>);
+/// One throw-catch tick: time step, q, qd, and a camera pose (position, quaternion) or none.
+type ThrowTick = (i64, [f64; 6], [f64; 6], Option<([f64; 3], [f64; 4])>);
+
+fn in_hand_tick() -> impl Strategy<Value = InHandTick> {
     (
         step_ns(),
         [any_value(-2.0, 2.0), any_value(-2.0, 2.0), any_value(-2.0, 2.0), any_value(-2.0, 2.0)],
@@ -46,7 +51,7 @@ fn in_hand_tick() -> impl Strategy<Value = (i64, [f64; 4], Option<(i64, f64, f64
     )
 }
 
-fn throw_tick() -> impl Strategy<Value = (i64, [f64; 6], [f64; 6], Option<([f64; 3], [f64; 4])>)> {
+fn throw_tick() -> impl Strategy<Value = ThrowTick> {
     (
         step_ns(),
         prop::array::uniform6(any_value(-2.0, 2.0)),
