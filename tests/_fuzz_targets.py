@@ -473,6 +473,8 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "ThrowCatchController.reset": ("time",),
     "ScoopController.update": ("encoder", "time"),
     "RtLoop.add_task": ("rate_hz", "period_ns"),
+    # A push the line cannot hold names the capacity it was built with.
+    "DelayLine.push": ("capacity",),
     "rtloop_reference_loop": ("config field",),
     "throw_error": ("jaw axis", "quaternion", "position"),
     "FiveBarDigit.tip_ik": ("motor", "tip target", "linkage"),
