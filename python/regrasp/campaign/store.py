@@ -111,7 +111,17 @@ class RunStore:
             if config_text is not None:
                 (self.root / "config.toml").write_text(config_text)
         meta_path = self.root / "meta.json"
-        if not meta_path.exists():
+        if meta_path.exists():
+            from regrasp import __version__
+
+            written_by = json.loads(meta_path.read_text()).get("regrasp_version")
+            if written_by != __version__:
+                # Resuming would mix the trials of two versions in one table.
+                raise CampaignMismatch(
+                    f"{self.root} was written by regrasp {written_by}, this is {__version__}; "
+                    "choose another output directory or delete it"
+                )
+        else:
             import mujoco
 
             from regrasp import __version__
