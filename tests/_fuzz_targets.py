@@ -277,6 +277,12 @@ def delay_line() -> N.DelayLine:
     return N.DelayLine(1000, 3, 4, limit_ns=5000)
 
 
+def rapier_plant() -> N.RapierInHandPlant:
+    plant = N.RapierInHandPlant(0.045, 0.05)
+    plant.place([0.086, 0.0], 0.0, 0.086)
+    return plant
+
+
 def _callback(result: object) -> Callable[[int, int], object]:
     def callback(t_ns: int, period_ns: int) -> object:
         if isinstance(result, type) and issubclass(result, BaseException):
@@ -402,6 +408,7 @@ FACTORIES: dict[str, Callable[[], Any]] = {
     "ScoopController": scoop,
     "DelayLine": delay_line,
     "RtLoop": rt_loop,
+    "RapierInHandPlant": rapier_plant,
 }
 
 
@@ -486,6 +493,10 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "ComputedTorque.command": ("unclipped torque",),
     # What the fuzzed callbacks raise comes back as it was raised.
     "RtLoop.run": ("fuzzed callback", "not callable", "callback"),
+    # The rapier scene names its parameters by their place in the scene ("cube.size").
+    "RapierInHandPlant.__new__": ("cube.size", "cube.mass", "hand.", "contact.", "substep"),
+    "RapierInHandPlant.place": ("cube", "grasp", "tip", "finger", "theta"),
+    "RapierInHandPlant.set_torque": ("torque.",),
 }
 
 F = floats
@@ -718,6 +729,35 @@ for _p in ("latency_ns", "width", "capacity", "limit_ns", "__len__"):
 method("DelayLine.push", ("t_sample_ns", ints(0, 10**5)), ("values", vectors(3)))
 method("DelayLine.latest", ("t_now_ns", ints(0, 10**5)))
 method("DelayLine.check", ("t_now_ns", ints(0, 10**5)))
+
+# rapier (one substep is 0.1 ms: a plausible advance is a few ms, the rest is wild)
+method(
+    "RapierInHandPlant.__new__",
+    ("cube_size", F(0, 0.08)),
+    ("cube_mass", F(0, 0.5)),
+    table_friction=F(0, 2),
+    tip_friction=F(0, 2),
+    armature=F(0, 1e-3),
+    torque_limit=F(0, 5),
+    substep_ns=st.one_of(ints(50_000, 500_000), st.sampled_from([0, -1, 10**12])),
+)
+method(
+    "RapierInHandPlant.place",
+    ("cube_xy", vectors(2, -0.2, 0.2)),
+    ("cube_theta", F(-1, 1)),
+    ("grasp_x", F(0, 0.2)),
+    t_ns=st.one_of(st.integers(0, 10**6), st.sampled_from([-1, 2**62])),
+)
+method("RapierInHandPlant.set_torque", ("torque", vectors(4, -3, 3)))
+method(
+    "RapierInHandPlant.advance",
+    ("t_ns", st.one_of(st.integers(0, 3_000_000), st.sampled_from([-1, 2**62, 2**63 - 1, -(2**63)]))),
+)
+for _p in ("t_ns", "cube_pose", "finger_forces_pair", "tip_contact_points"):
+    prop(f"RapierInHandPlant.{_p}")
+for _p in ("joint_positions", "joint_velocities"):
+    prop(f"RapierInHandPlant.{_p}", shape=arrays_of((4,)))
+prop("RapierInHandPlant.cube_velocity", shape=arrays_of((6,)))
 
 _policies = choices(["record", "hold", "skip", "fault"])
 

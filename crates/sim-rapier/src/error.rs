@@ -15,6 +15,9 @@ pub enum SimError {
     /// `advance` was asked to go back in time.
     #[error("advance to t_ns = {t_ns} is before the plant's time {now_ns} ns")]
     TimeBackwards { t_ns: i64, now_ns: i64 },
+    /// `advance` was asked to go further in one call than [`MAX_ADVANCE_NS`](crate::MAX_ADVANCE_NS).
+    #[error("advance to t_ns = {t_ns} from the plant's time {now_ns} ns spans more than {max_ns} ns in one call")]
+    SpanTooLong { t_ns: i64, now_ns: i64, max_ns: i64 },
     /// The physics produced a non-finite state (the solver diverged).
     #[error("the physics diverged: {name} = {value} at t_ns = {t_ns}")]
     Diverged { name: &'static str, value: f64, t_ns: i64 },

@@ -25,6 +25,9 @@ use regrasp_kinematics::{PlanarFinger, Side};
 use crate::error::{Result, SimError, finite};
 use crate::parameters::{ContactParameters, Cube, HandParameters};
 
+/// The longest span one [`InHandPlant::advance`] call may step (10 s of simulated time).
+pub const MAX_ADVANCE_NS: i64 = 10_000_000_000;
+
 /// Joint order: left theta1, left theta2, right theta1, right theta2 (the controller's).
 pub type HandJoints = Vector4<f64>;
 
@@ -289,7 +292,12 @@ impl InHandPlant {
         if t_ns < self.t_ns {
             return Err(SimError::TimeBackwards { t_ns, now_ns: self.t_ns });
         }
-        let steps = (t_ns - self.t_ns) / self.contact.substep_ns;
+        // A bounded span per call, so that a wild time is an error, not a hang.
+        let span = t_ns.checked_sub(self.t_ns).filter(|s| *s <= MAX_ADVANCE_NS);
+        let Some(span) = span else {
+            return Err(SimError::SpanTooLong { t_ns, now_ns: self.t_ns, max_ns: MAX_ADVANCE_NS });
+        };
+        let steps = span / self.contact.substep_ns;
         for _ in 0..steps {
             self.world.step();
             self.t_ns += self.contact.substep_ns;

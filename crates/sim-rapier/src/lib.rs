@@ -18,7 +18,7 @@ mod planar_camera;
 pub use encoders::Encoders;
 pub use error::{Result, SimError};
 pub use in_hand_judge::{Failure, InHandVerdict, JudgeRules, TruthSample, judge};
-pub use in_hand_plant::{CubePose, HandJoints, InHandPlant};
+pub use in_hand_plant::{CubePose, HandJoints, InHandPlant, MAX_ADVANCE_NS};
 pub use in_hand_trial::{InHandTrialOutcome, InHandTrialSetup, Randomization, SCENE_FAULT_CODE, run_trial};
 pub use normal_deviates::NormalDeviates;
 pub use parameters::{ContactParameters, Cube, HandParameters};

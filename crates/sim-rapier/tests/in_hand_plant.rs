@@ -76,6 +76,10 @@ fn bad_input_names_the_quantity() {
     plant.advance(500_000).unwrap();
     let e = plant.advance(100_000).unwrap_err();
     assert!(matches!(e, SimError::TimeBackwards { t_ns: 100_000, now_ns: 500_000 }), "{e}");
+    // A wild time is an error at once, not a loop of 10^14 substeps (found by the fuzz suite).
+    let e = plant.advance(i64::MAX).unwrap_err();
+    assert!(matches!(e, SimError::SpanTooLong { t_ns: i64::MAX, now_ns: 500_000, .. }), "{e}");
+    assert_eq!(plant.t_ns(), 500_000);
     // A torque beyond the limit saturates at it.
     plant.set_torque(&Vector4::new(5.0, -5.0, 0.5, 0.0)).unwrap();
     assert_eq!(*plant.torque(), Vector4::new(2.0, -2.0, 0.5, 0.0));
