@@ -6,7 +6,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use regrasp_sim_rapier::{ContactParameters, Cube, HandParameters, InHandPlant, SimError};
 
-use crate::convert::{Obj, Vector, to_py, vector};
+use crate::convert::{Int, Obj, Vector, to_py, vector};
 use crate::errors::{IntoPyErr, RegraspError, pyresult};
 
 /// Bad input is a `ValueError`; a diverged solver a `RegraspError`.
@@ -35,7 +35,7 @@ pub struct PyRapierInHandPlant {
 #[pymethods]
 impl PyRapierInHandPlant {
     #[new]
-    #[pyo3(signature = (cube_size, cube_mass, *, table_friction = 0.07, tip_friction = 1.0, armature = 2e-4, torque_limit = 2.0, substep_ns = 100_000))]
+    #[pyo3(signature = (cube_size, cube_mass, *, table_friction = 0.07, tip_friction = 1.0, armature = 2e-4, torque_limit = 2.0, substep_ns = Int(100_000)))]
     fn new(
         cube_size: f64,
         cube_mass: f64,
@@ -43,8 +43,9 @@ impl PyRapierInHandPlant {
         tip_friction: f64,
         armature: f64,
         torque_limit: f64,
-        substep_ns: i64,
+        substep_ns: Int<i64>,
     ) -> PyResult<Self> {
+        let Int(substep_ns) = substep_ns;
         let hand = HandParameters { armature, torque_limit, ..HandParameters::default() };
         let contact = ContactParameters { table_friction, tip_friction, substep_ns, ..ContactParameters::default() };
         let cube = Cube { size: cube_size, mass: cube_mass };
@@ -53,17 +54,17 @@ impl PyRapierInHandPlant {
 
     /// Puts the cube at `cube_xy` turned by `cube_theta` and both fingertips on its side
     /// faces at the contact abscissa `grasp_x`; returns the joint angles (4,).
-    #[pyo3(signature = (cube_xy, cube_theta, grasp_x, t_ns = 0))]
+    #[pyo3(signature = (cube_xy, cube_theta, grasp_x, t_ns = Int(0)))]
     fn place<'py>(
         &mut self,
         py: Python<'py>,
         cube_xy: &Obj<'py>,
         cube_theta: f64,
         grasp_x: f64,
-        t_ns: i64,
+        t_ns: Int<i64>,
     ) -> PyResult<Vector<'py>> {
         let xy: Vector2<f64> = vector::<2>("cube_xy", cube_xy)?;
-        let q = pyresult(self.inner.place(xy, cube_theta, grasp_x, t_ns))?;
+        let q = pyresult(self.inner.place(xy, cube_theta, grasp_x, t_ns.0))?;
         Ok(to_py(py, q.as_slice()))
     }
 
@@ -73,8 +74,8 @@ impl PyRapierInHandPlant {
     }
 
     /// Steps the physics by as many whole substeps as fit before `t_ns`.
-    fn advance(&mut self, t_ns: i64) -> PyResult<()> {
-        pyresult(self.inner.advance(t_ns))
+    fn advance(&mut self, t_ns: Int<i64>) -> PyResult<()> {
+        pyresult(self.inner.advance(t_ns.0))
     }
 
     /// The plant's time (ns).

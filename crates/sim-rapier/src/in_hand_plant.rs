@@ -28,6 +28,9 @@ use crate::parameters::{ContactParameters, Cube, HandParameters};
 /// The longest span one [`InHandPlant::advance`] call may step (10 s of simulated time).
 pub const MAX_ADVANCE_NS: i64 = 10_000_000_000;
 
+/// How far from the hand's base (m) [`InHandPlant::place`] accepts the cube.
+const PLACE_RANGE_M: f64 = 1.0;
+
 /// Joint order: left theta1, left theta2, right theta1, right theta2 (the controller's).
 pub type HandJoints = Vector4<f64>;
 
@@ -210,10 +213,14 @@ impl InHandPlant {
     /// its side faces at the contact abscissa `grasp_x` (m), all at rest, the clock at
     /// `t_ns`; returns the joint angles (as the MuJoCo plant's `place`).
     pub fn place(&mut self, cube_xy: Vector2<f64>, cube_theta: f64, grasp_x: f64, t_ns: i64) -> Result<HandJoints> {
-        finite("cube_xy.x", cube_xy[0])?;
-        finite("cube_xy.y", cube_xy[1])?;
+        // Within a metre of the hand (its fingers reach 0.1 m): the tip targets derived
+        // from a wilder position would overflow before the reach check could name it.
+        for (name, value) in [("cube_xy.x", cube_xy[0]), ("cube_xy.y", cube_xy[1]), ("grasp_x", grasp_x)] {
+            if finite(name, value)?.abs() > PLACE_RANGE_M {
+                return Err(SimError::InvalidParameter { name, value, requirement: "within 1 m of the hand's base" });
+            }
+        }
         finite("cube_theta", cube_theta)?;
-        finite("grasp_x", grasp_x)?;
         let half = 0.5 * self.cube_spec.size;
         let (s, c) = cube_theta.sin_cos();
         let along = grasp_x - cube_xy[0];

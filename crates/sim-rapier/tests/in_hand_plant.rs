@@ -86,6 +86,10 @@ fn bad_input_names_the_quantity() {
     // A grasp point off the fingers' reach is a kinematics error, not a panic.
     let far = plant.place(Vector2::new(0.5, 0.0), 0.0, 0.5, 0);
     assert!(matches!(far, Err(SimError::Kinematics(_))), "{far:?}");
+    // A wild but finite position is refused by name, not by a derived target that
+    // overflowed (found by the fuzz suite).
+    let wild = plant.place(Vector2::new(f64::MAX, 0.0), 0.0, 0.0, 0);
+    assert!(matches!(wild, Err(SimError::InvalidParameter { name: "cube_xy.x", .. })), "{wild:?}");
 }
 
 /// A cube spinning alone on the table slows down at the rate of Coulomb friction at its
