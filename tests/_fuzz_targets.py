@@ -767,7 +767,7 @@ function(
     "rtloop_reference_loop",
     # Bounded so that the wall-clock loop ends at once (count periods of <= 10 us).
     ("period_ns", st.one_of(st.integers(0, 10**4), st.sampled_from([-1, 2**64, 1.5, None]))),
-    ("count", st.one_of(st.integers(0, 20), st.sampled_from([-1, 2**64, 1.5, None]))),
+    ("count", st.one_of(st.integers(0, 20), st.sampled_from([-1, 2**62, 2**64 - 1, 2**64, 1.5, None]))),
     ("request", mappings({"fifo_priority": None, "cpu": None, "lock_memory": False})),
 )
 _pose_in = st.tuples(vectors(3, -1, 1), _unit_quat)

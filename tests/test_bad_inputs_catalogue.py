@@ -454,6 +454,13 @@ CATALOGUE: list[Bad] = [
         ValueError,
         "config field",
     ),  # type: ignore[arg-type]
+    Bad(
+        "rtloop",
+        "rtloop_reference_loop(1000, 2**62, {})",
+        lambda: N.rtloop_reference_loop(1000, 2**62, {}),
+        ValueError,
+        "count",
+    ),
 ]
 
 

@@ -424,7 +424,7 @@ fn rtloop_reference_loop<'py>(
     let period_ns = period_ns.0;
     let count = count.0;
     let request = from_mapping::<RealtimeRequest>(request)?;
-    let mut latencies = vec![0u64; count];
+    let mut latencies = pyresult(regrasp_rtloop::latency_buffer(count))?;
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
     let (wakeups, status) = pyresult(result)?;
     latencies.truncate(wakeups);

@@ -66,7 +66,7 @@ pub use error::{Result, RtloopError};
 pub use fault::{Fault, FaultCause};
 pub use rate::{NS_PER_S, Rate};
 pub use realtime::{Grant, RealtimeGuard, RealtimeRequest, RealtimeStatus};
-pub use reference::reference_loop;
+pub use reference::{MAX_REFERENCE_WAKEUPS, latency_buffer, reference_loop};
 pub use report::TaskReport;
 pub use scheduler::{Loop, LoopConfig, RunSummary, Stop};
 pub use stats::{Distribution, MAX_TRACKED_NS, TaskStats};

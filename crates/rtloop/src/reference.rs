@@ -4,7 +4,7 @@
 //! passed while it was late instead of waking for each in a burst, so both count the same
 //! wake-ups. Nothing else, so the difference is the scheduler's.
 
-use crate::error::{Result, positive_ns};
+use crate::error::{Result, RtloopError, positive_ns};
 use crate::realtime::{RealtimeGuard, RealtimeRequest, RealtimeStatus};
 use crate::wall_clock::{monotonic_ns, sleep_until_monotonic};
 
@@ -33,4 +33,35 @@ pub fn reference_loop(
     }
     drop(guard);
     Ok((wakeups, status))
+}
+
+/// The most wakeups one reference run records, 2^27 (1 GiB of latencies, days of 1 ms
+/// periods): more is refused instead of aborting the process on allocation.
+pub const MAX_REFERENCE_WAKEUPS: usize = 1 << 27;
+
+/// A zeroed latency buffer for `count` wakeups of [`reference_loop`].
+pub fn latency_buffer(count: usize) -> Result<Vec<u64>> {
+    if count > MAX_REFERENCE_WAKEUPS {
+        return Err(RtloopError::InvalidValue {
+            name: "count",
+            value: count as u64,
+            requirement: "at most 2^27 wakeups (MAX_REFERENCE_WAKEUPS)",
+        });
+    }
+    Ok(vec![0; count])
+}
+
+#[cfg(test)]
+mod buffer_tests {
+    use super::*;
+
+    /// Regression (fuzzing): a count of 2^62 aborted with "capacity overflow".
+    #[test]
+    fn a_huge_count_is_an_error_not_an_abort() {
+        for count in [usize::MAX, 1 << 62, MAX_REFERENCE_WAKEUPS + 1] {
+            let e = latency_buffer(count).unwrap_err();
+            assert!(matches!(e, RtloopError::InvalidValue { name: "count", .. }), "{e}");
+        }
+        assert_eq!(latency_buffer(3).unwrap(), vec![0, 0, 0]);
+    }
 }
