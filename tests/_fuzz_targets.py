@@ -180,8 +180,15 @@ def mappings(defaults: Mapping[str, Any]) -> st.SearchStrategy[Any]:
                 parent[path[-1]] = draw(_replacement(parent[path[-1]]))
         return config
 
+    # Names of three letters or more: "d" or "kp" would match almost any message.
+    KNOWN_FIELDS.update(k for path in _paths(_deep_copy(defaults)) for k in path if len(k) >= 3)
     wrong: list[object] = [None, [], "config", 3.0, [("kp", 1.0)]]
     return st.one_of(mutated(), mutated(), mutated(), st.sampled_from(wrong))
+
+
+# Every field name of the config mappings fuzzed: a refusal may name a field the drawn
+# mapping left out ("object_size must be finite and > 0, got NaN").
+KNOWN_FIELDS: set[str] = set()
 
 
 def _deep_copy(value: Any) -> Any:
@@ -337,7 +344,8 @@ def judge(call: Call) -> Any:
             raise FuzzFailure(f"{call!r} raised {type(e).__name__} with an empty message") from e
         # A RegraspError is a reason of regrasp's own; an overflow names the derived
         # quantity that overflowed ("rnea[2] overflows to"); the rest name an argument.
-        unnamed = not any(n in text for n in call.names) and " overflows to " not in text
+        named = any(n in text for n in (*call.names, *KNOWN_FIELDS))
+        unnamed = not named and " overflows to " not in text
         if not isinstance(e, regrasp.RegraspError) and call.names and unnamed:
             raise FuzzFailure(f"{call!r} raised {type(e).__name__}({text!r}), which names none of {call.names}") from e
         return None

@@ -43,6 +43,11 @@ pub struct LoopConfig {
     pub measure_host_compute: bool,
 }
 
+/// The most tasks a loop holds (the slots are allocated at construction).
+pub const MAX_TASKS: usize = 1 << 16;
+/// The most trace events a loop keeps, 2^24 (the buffer is allocated at construction).
+pub const MAX_TRACE_CAPACITY: usize = 1 << 24;
+
 impl Default for LoopConfig {
     fn default() -> Self {
         Self { max_tasks: 16, trace_capacity: 0, measure_host_compute: false }
@@ -118,6 +123,15 @@ pub struct Loop {
 impl Loop {
     pub fn new(config: LoopConfig) -> Result<Self> {
         crate::error::positive_ns("max_tasks", config.max_tasks as u64)?;
+        // Sizes are allocated here: beyond these, refuse rather than abort the process.
+        for (name, value, max, requirement) in [
+            ("max_tasks", config.max_tasks, MAX_TASKS, "at most 2^16 (MAX_TASKS)"),
+            ("trace_capacity", config.trace_capacity, MAX_TRACE_CAPACITY, "at most 2^24 events (MAX_TRACE_CAPACITY)"),
+        ] {
+            if value > max {
+                return Err(RtloopError::InvalidValue { name, value: value as u64, requirement });
+            }
+        }
         Ok(Self {
             slots: Vec::with_capacity(config.max_tasks),
             order: Vec::with_capacity(config.max_tasks),

@@ -86,3 +86,22 @@ fn waits_go_through_the_hook_and_the_rest_to_the_clock() {
     assert_eq!(waits, 10, "one wait per instant");
     assert_eq!(sim.now_ns(), 9_000_000);
 }
+
+/// Regression (fuzzing): a trace capacity or task count beyond memory aborted the process
+/// ("memory allocation of 40122178848 bytes failed"); it is an error naming the field.
+#[test]
+fn sizes_beyond_the_maxima_are_errors_not_aborts() {
+    use regrasp_rtloop::scheduler::{MAX_TASKS, MAX_TRACE_CAPACITY};
+    use regrasp_rtloop::{Loop, LoopConfig, RtloopError};
+    for (config, field) in [
+        (LoopConfig { trace_capacity: 1 << 40, ..LoopConfig::default() }, "trace_capacity"),
+        (LoopConfig { trace_capacity: MAX_TRACE_CAPACITY + 1, ..LoopConfig::default() }, "trace_capacity"),
+        (LoopConfig { max_tasks: usize::MAX, ..LoopConfig::default() }, "max_tasks"),
+        (LoopConfig { max_tasks: MAX_TASKS + 1, ..LoopConfig::default() }, "max_tasks"),
+    ] {
+        match Loop::new(config) {
+            Err(RtloopError::InvalidValue { name, .. }) => assert_eq!(name, field),
+            other => panic!("expected an error naming {field}, got {:?}", other.map(|_| ())),
+        }
+    }
+}
