@@ -475,7 +475,6 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "PlanarFinger.rotate_in_place": ("object twist", "theta1_dot", "theta2_dot", "sigma"),
     "PlanarFinger.__new__": ("singular_tolerance", "l1", "l2"),
     # Checks of derived quantities, each naming it.
-    "PlanarFinger.theta_f": ("theta1 + theta2 + theta_obj",),
     "InHandController.reset": ("target", "measurement"),
     "InHandController.update": ("target", "camera", "measurement", "time"),
     "ThrowCatchController.reset": ("time",),

@@ -105,14 +105,14 @@ CATALOGUE: list[Bad] = [
         "finger.tip_center(1e308, 1e308)",
         lambda: finger().tip_center(1e308, 1e308),
         ValueError,
-        "theta1 + theta2",
+        "theta1 must be within",
     ),
     Bad(
         "finger",
         "finger.theta_f(0.0, 1e308, 1e308)",
         lambda: finger().theta_f(0.0, 1e308, 1e308),
         ValueError,
-        "theta1 + theta2 + theta_obj",
+        "theta2 must be within",
     ),
     Bad(
         "finger",

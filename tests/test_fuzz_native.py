@@ -8,6 +8,7 @@ well under a minute; benches/fuzz.py runs the long one.
 from __future__ import annotations
 
 import faulthandler
+import math
 import os
 
 import numpy as np
@@ -75,3 +76,11 @@ def test_the_oracle_flags_non_finite_output_and_unnamed_or_undocumented_errors()
     with pytest.raises(FuzzFailure, match="wrong shape"):
         judge(Call("x", lambda: np.zeros(3), shape=lambda out: out.shape == (2,)))
     assert judge(Call("x", lambda: np.zeros(2), shape=lambda out: out.shape == (2,))) is not None
+
+
+def test_angles_beyond_2_53_rad_are_refused_before_their_differences_overflow() -> None:
+    # The long profile's find: theta2 - theta_f overflowed to -inf inside det A -> NaN.
+    finger = N.PlanarFinger.paper("left")
+    with pytest.raises(ValueError, match=r"^theta1 must be within \+-2\^53 rad"):
+        finger.rolling_det(1.7976931348623157e308, -1e300, 1e300)
+    assert math.isfinite(finger.rolling_det(2.0**53, -(2.0**53), 2.0**53))

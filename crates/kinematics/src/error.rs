@@ -44,19 +44,29 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64> {
 /// A finger's joint angles `(theta1, theta2)` if both are finite.
 #[inline]
 pub fn finite_joints(theta1: f64, theta2: f64) -> Result<nalgebra::Vector2<f64>> {
-    let q = nalgebra::Vector2::new(finite("theta1", theta1)?, finite("theta2", theta2)?);
-    // Link 2 points at -(theta1 + theta2): finite angles near 1e308 overflow the sum.
-    no_overflow("theta1 + theta2", theta1 + theta2)?;
-    Ok(q)
+    Ok(nalgebra::Vector2::new(angle("theta1", theta1)?, angle("theta2", theta2)?))
 }
 
 /// A finger's joint angles and the object angle `theta_obj` if all are finite.
 #[inline]
 pub fn finite_state(theta1: f64, theta2: f64, theta_obj: f64) -> Result<(nalgebra::Vector2<f64>, f64)> {
-    let state = (finite_joints(theta1, theta2)?, finite("theta_obj", theta_obj)?);
-    // theta_f (eq. 3) sums the three: finite angles near 1e308 overflow it.
-    no_overflow("theta1 + theta2 + theta_obj", theta1 + theta2 + theta_obj)?;
-    Ok(state)
+    Ok((finite_joints(theta1, theta2)?, angle("theta_obj", theta_obj)?))
+}
+
+/// The largest angle magnitude accepted, 2^53 rad: beyond it an f64 does not resolve
+/// 1 rad (its sine is noise), and sums and differences of such angles, which the maps
+/// form, may overflow to infinity (then NaN).
+pub const MAX_ANGLE: f64 = 9_007_199_254_740_992.0;
+
+/// `value` if it is a finite angle within +-[`MAX_ANGLE`].
+#[inline]
+pub fn angle(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value.abs() <= MAX_ANGLE {
+        Ok(value)
+    } else {
+        Err(KinematicsError::InvalidParameter { name, value, requirement: "within +-2^53 rad (MAX_ANGLE)" })
+    }
 }
 
 /// `value` if it is finite, otherwise a [`KinematicsError::Overflow`] naming it: for

@@ -35,7 +35,7 @@ mod planar_finger;
 mod rolling_contact;
 pub mod serial_chain;
 
-pub use error::{KinematicsError, Result, finite, finite_joints, finite_state, positive};
+pub use error::{KinematicsError, MAX_ANGLE, Result, angle, finite, finite_joints, finite_state, positive};
 pub use planar_finger::{
     DEFAULT_SINGULAR_TOLERANCE, Elbow, FingerGeometry, PAPER_BASE_OFFSET, PAPER_L1, PAPER_L2, PAPER_TIP_RADIUS,
     PlanarFinger, Side,

@@ -11,7 +11,7 @@ use core::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::error::{KinematicsError, Result, finite, no_overflow};
+use crate::error::{KinematicsError, Result, angle, finite, no_overflow};
 use crate::planar_finger::PlanarFinger;
 
 /// The planar spatial velocity of an object that translates its rotation centre `center`
@@ -84,15 +84,14 @@ impl PlanarFinger {
         center: &Vector2<f64>,
         velocity: &Vector3<f64>,
     ) -> Result<Vector3<f64>> {
-        finite("theta1", q[0])?;
-        finite("theta2", q[1])?;
-        finite("theta_obj", theta_obj)?;
+        angle("theta1", q[0])?;
+        angle("theta2", q[1])?;
+        angle("theta_obj", theta_obj)?;
         finite("center.x", center[0])?;
         finite("center.y", center[1])?;
         finite("velocity.x", velocity[0])?;
         finite("velocity.y", velocity[1])?;
         finite("velocity.omega", velocity[2])?;
-        no_overflow("theta1 + theta2 + theta_obj", q[0] + q[1] + theta_obj)?;
         let twist = object_twist(center, velocity);
         no_overflow("object twist V.x", twist[0])?;
         no_overflow("object twist V.y", twist[1])?;

@@ -59,6 +59,9 @@ proptest! {
             Err(KinematicsError::Overflow { name, value }) => {
                 prop_assert!(!value.is_finite(), "{name} = {value} reported as an overflow");
             }
+            Err(KinematicsError::InvalidParameter { value, .. }) => {
+                prop_assert!(value.abs() > regrasp_kinematics::MAX_ANGLE, "angle {value} refused");
+            }
             Err(e) => prop_assert!(false, "unexpected error {e}"),
         }
     }
