@@ -478,7 +478,7 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "InHandController.reset": ("target", "measurement"),
     "InHandController.update": ("target", "camera", "measurement", "time"),
     "ThrowCatchController.reset": ("time",),
-    "ScoopController.update": ("encoder", "time"),
+    "ScoopController.update": ("encoder", "time", "joint velocity"),
     "RtLoop.add_task": ("rate_hz", "period_ns"),
     # A push the line cannot hold names the capacity it was built with.
     "DelayLine.push": ("capacity",),

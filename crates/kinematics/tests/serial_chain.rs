@@ -283,3 +283,12 @@ fn ik_towards_a_target_near_f64_max_does_not_converge_instead_of_going_nan() {
     let e = chain.ik(&target, None, &JointVector::zeros(), &IkOptions::default()).unwrap_err();
     assert!(matches!(e, ChainError::IkNotConverged { .. }), "{e}");
 }
+
+/// Regression (the long fuzz profile's hang): max_iterations = 2^62 never ended.
+#[test]
+fn ik_refuses_an_iteration_count_that_would_not_end() {
+    let chain = chain_from(&[false, false, false], &[[0.0, 0.0, 0.0, 0.0, 0.0, 0.3]; 3]);
+    let options = IkOptions { max_iterations: 1 << 62, ..IkOptions::default() };
+    let e = chain.ik(&Vector3::new(10.0, 0.0, 0.0), None, &JointVector::zeros(), &options).unwrap_err();
+    assert!(matches!(e, ChainError::InvalidParameter { name: "max_iterations", .. }), "{e}");
+}

@@ -44,12 +44,20 @@ impl IkOptions {
                 return Err(ChainError::InvalidParameter { name, value, requirement: "finite and > 0" });
             }
         }
-        if self.max_iterations == 0 {
-            return Err(ChainError::InvalidParameter { name: "max_iterations", value: 0.0, requirement: ">= 1" });
+        // Bounded above so that a call always ends (2^62 iterations would take years).
+        if self.max_iterations == 0 || self.max_iterations > MAX_IK_ITERATIONS {
+            return Err(ChainError::InvalidParameter {
+                name: "max_iterations",
+                value: self.max_iterations as f64,
+                requirement: "in [1, 100000] (MAX_IK_ITERATIONS)",
+            });
         }
         Ok(())
     }
 }
+
+/// The most damped-least-squares iterations one call may ask for.
+pub const MAX_IK_ITERATIONS: usize = 100_000;
 
 impl SerialChain {
     /// Joint values that put the tip at `target_pos` (world, m) and, when given, at
