@@ -180,8 +180,15 @@ def mappings(defaults: Mapping[str, Any]) -> st.SearchStrategy[Any]:
                 parent[path[-1]] = draw(_replacement(parent[path[-1]]))
         return config
 
+    # Names of three letters or more: "d" or "kp" would match almost any message.
+    KNOWN_FIELDS.update(k for path in _paths(_deep_copy(defaults)) for k in path if len(k) >= 3)
     wrong: list[object] = [None, [], "config", 3.0, [("kp", 1.0)]]
     return st.one_of(mutated(), mutated(), mutated(), st.sampled_from(wrong))
+
+
+# Every field name of the config mappings fuzzed: a refusal may name a field the drawn
+# mapping left out ("object_size must be finite and > 0, got NaN").
+KNOWN_FIELDS: set[str] = set()
 
 
 def _deep_copy(value: Any) -> Any:
@@ -343,7 +350,8 @@ def judge(call: Call) -> Any:
             raise FuzzFailure(f"{call!r} raised {type(e).__name__} with an empty message") from e
         # A RegraspError is a reason of regrasp's own; an overflow names the derived
         # quantity that overflowed ("rnea[2] overflows to"); the rest name an argument.
-        unnamed = not any(n in text for n in call.names) and " overflows to " not in text
+        named = any(n in text for n in (*call.names, *KNOWN_FIELDS))
+        unnamed = not named and " overflows to " not in text
         if not isinstance(e, regrasp.RegraspError) and call.names and unnamed:
             raise FuzzFailure(f"{call!r} raised {type(e).__name__}({text!r}), which names none of {call.names}") from e
         return None
@@ -474,11 +482,10 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "PlanarFinger.rotate_in_place": ("object twist", "theta1_dot", "theta2_dot", "sigma"),
     "PlanarFinger.__new__": ("singular_tolerance", "l1", "l2"),
     # Checks of derived quantities, each naming it.
-    "PlanarFinger.theta_f": ("theta1 + theta2 + theta_obj",),
     "InHandController.reset": ("target", "measurement"),
     "InHandController.update": ("target", "camera", "measurement", "time"),
     "ThrowCatchController.reset": ("time",),
-    "ScoopController.update": ("encoder", "time"),
+    "ScoopController.update": ("encoder", "time", "joint velocity"),
     "RtLoop.add_task": ("rate_hz", "period_ns"),
     # A push the line cannot hold names the capacity it was built with.
     "DelayLine.push": ("capacity",),
@@ -807,7 +814,7 @@ function(
     "rtloop_reference_loop",
     # Bounded so that the wall-clock loop ends at once (count periods of <= 10 us).
     ("period_ns", st.one_of(st.integers(0, 10**4), st.sampled_from([-1, 2**64, 1.5, None]))),
-    ("count", st.one_of(st.integers(0, 20), st.sampled_from([-1, 2**64, 1.5, None]))),
+    ("count", st.one_of(st.integers(0, 20), st.sampled_from([-1, 2**62, 2**64 - 1, 2**64, 1.5, None]))),
     ("request", mappings({"fifo_priority": None, "cpu": None, "lock_memory": False})),
 )
 _pose_in = st.tuples(vectors(3, -1, 1), _unit_quat)

@@ -105,14 +105,14 @@ CATALOGUE: list[Bad] = [
         "finger.tip_center(1e308, 1e308)",
         lambda: finger().tip_center(1e308, 1e308),
         ValueError,
-        "theta1 + theta2",
+        "theta1 must be within",
     ),
     Bad(
         "finger",
         "finger.theta_f(0.0, 1e308, 1e308)",
         lambda: finger().theta_f(0.0, 1e308, 1e308),
         ValueError,
-        "theta1 + theta2 + theta_obj",
+        "theta2 must be within",
     ),
     Bad(
         "finger",
@@ -454,6 +454,13 @@ CATALOGUE: list[Bad] = [
         ValueError,
         "config field",
     ),  # type: ignore[arg-type]
+    Bad(
+        "rtloop",
+        "rtloop_reference_loop(1000, 2**62, {})",
+        lambda: N.rtloop_reference_loop(1000, 2**62, {}),
+        ValueError,
+        "count",
+    ),
 ]
 
 
