@@ -36,6 +36,9 @@ pub struct PyRapierInHandPlant {
 impl PyRapierInHandPlant {
     #[new]
     #[pyo3(signature = (cube_size, cube_mass, *, table_friction = 0.07, tip_friction = 1.0, armature = 2e-4, torque_limit = 2.0, substep_ns = Int(100_000)))]
+    #[pyo3(
+        text_signature = "(cube_size, cube_mass, *, table_friction=0.07, tip_friction=1.0, armature=2e-4, torque_limit=2.0, substep_ns=100000)"
+    )]
     fn new(
         cube_size: f64,
         cube_mass: f64,
@@ -55,6 +58,7 @@ impl PyRapierInHandPlant {
     /// Puts the cube at `cube_xy` turned by `cube_theta` and both fingertips on its side
     /// faces at the contact abscissa `grasp_x`; returns the joint angles (4,).
     #[pyo3(signature = (cube_xy, cube_theta, grasp_x, t_ns = Int(0)))]
+    #[pyo3(text_signature = "($self, cube_xy, cube_theta, grasp_x, t_ns=0)")]
     fn place<'py>(
         &mut self,
         py: Python<'py>,
