@@ -82,6 +82,14 @@ proptest! {
         // Start near the answer so that the test checks convergence, not global search.
         let q0 = q + qd * 0.02;
         let options = IkOptions { max_iterations: 500, ..IkOptions::default() };
+        // Local convergence holds where the Jacobian has full rank: a random chain at a
+        // near-singular configuration (smallest singular value below 0.05) can stall short
+        // of the tolerance, and is not what this property is about.
+        let jac = chain.jacobian(&q).unwrap();
+        let n = chain.dof();
+        let sigma_min = |rows: usize| jac.view((0, 0), (rows, n)).into_owned().svd(false, false).singular_values.min();
+        prop_assume!(n < 3 || sigma_min(3) > 0.05);
+        prop_assume!(n < 6 || sigma_min(6) > 0.05);
         if chain.dof() >= 6 {
             let sol = chain.ik(&pos, Some(&rot), &q0, &options).unwrap();
             let (p, r) = chain.forward_kinematics(&sol.q).unwrap();
