@@ -13,13 +13,12 @@ Ground truth is read from the plant at each control tick, after the command.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import cast
 
 import numpy as np
 
 from regrasp._native import InHandController, RapierInHandPlant
 from regrasp.experiments.inhand.config import InHandTrial
-from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.inhand.trial import judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.sensors.encoders import Encoder, counts_resolution
@@ -142,17 +141,4 @@ def run_rapier_trial(
     run = driver.run(control, total_ns + 1)
 
     series = recorder.series(run.ticks)
-    verdict = judge(series, trial)
-    diag = controller.diagnostics()
-    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
-    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
-    metrics = {
-        **verdict.metrics(),
-        "release_s": starts["releasing"],
-        "catch_s": starts["catching"],
-        "hold_s": starts["holding"],
-        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
-        "singular_ticks": int(cast(int, diag["singular_ticks"])),
-    }
-    key = {"object": trial.object.name, "setting": trial.setting.name}
-    return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    return judged(series, trial, controller, grasp_ns)

@@ -172,6 +172,15 @@ def run_trial(
 
     _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
     series = recorder.series(run.ticks)
+    return judged(series, trial, controller, grasp_ns)
+
+
+def judged(
+    series: dict[str, np.ndarray], trial: InHandTrial, controller: InHandController, grasp_ns: int
+) -> TrialResult:
+    """The trial's result from its series (the judge, ground truth only) and the
+    controller's own counters and phase times (from the start of rotating), whatever the
+    engine that made them."""
     verdict = judge(series, trial)
     diag = controller.diagnostics()
     phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
