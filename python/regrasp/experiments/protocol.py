@@ -19,6 +19,8 @@ An experiment is a class derived from :class:`Experiment` with
   depend on each other; an experiment in stages (one stage's trials computed from the
   results of the previous one) overrides :meth:`run` (and :meth:`expected_trials`) instead;
 * :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
+* ``calibration``: the parameters somebody chose (:class:`~regrasp.experiments.calibration.Calibrated`:
+  value, how it was chosen, the seeds it was fitted on), written to ``summary.json``;
 * ``camera`` (optional): the config fields of its camera's rate, latency and noise
   (:class:`CameraFields`), for a strategy that sees through a camera: the sensing sweep
   (``regrasp sweep sensing``) runs every registered experiment that declares them; with
@@ -51,6 +53,7 @@ from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
+from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
 from regrasp.experiments.trial import Scalar, TrialResult
 
@@ -157,6 +160,7 @@ class Experiment(ABC):
     quick: ClassVar[Mapping[str, Any]] = {}
     camera: ClassVar[CameraFields | None] = None
     sweep_shared_files: ClassVar[tuple[str, ...]] = ()
+    calibration: ClassVar[tuple[Calibrated, ...]] = ()
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:

@@ -1,0 +1,69 @@
+"""Calibration kept apart from evaluation: what an experiment declares about the
+parameters it chose.
+
+A parameter is *calibrated* when somebody chose its value: from a physical figure (a
+datasheet, a measurement), as an input the paper imposes, or by fitting it while watching
+a result. Each experiment lists its calibrated parameters in one place
+(:attr:`regrasp.experiments.protocol.Experiment.calibration`); the list goes into
+``summary.json`` under ``calibration``. A parameter fitted on some campaign seeds names
+them in ``seeds``; the evaluation seeds of ``regrasp run`` are disjoint from every one of
+them, so that no reported figure comes from a seed a parameter was tuned on.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Literal
+
+__all__ = ["Calibrated", "How", "calibration_block", "calibration_seeds"]
+
+How = Literal["physical", "paper", "fitted"]
+"""How a value was chosen: ``physical`` a figure of the hardware (datasheet, measured
+size or mass), ``paper`` an input the paper states or imposes, ``fitted`` tuned while
+watching a simulated result (then ``seeds`` names the campaign seeds it was tuned on)."""
+
+
+@dataclass(frozen=True)
+class Calibrated:
+    """One calibrated parameter: its config field (dotted) or model constant, its value
+    (with its unit in ``unit``), how it was chosen and why (``note``), and the campaign
+    seeds it was fitted on (empty unless ``how == "fitted"``)."""
+
+    name: str
+    value: float | int | str | tuple[float, ...]
+    unit: str
+    how: How
+    note: str
+    seeds: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.how not in ("physical", "paper", "fitted"):
+            raise ValueError(f"Calibrated {self.name!r}: how must be physical, paper or fitted, got {self.how!r}")
+        if self.how != "fitted" and self.seeds:
+            raise ValueError(f"Calibrated {self.name!r}: only a fitted parameter names seeds")
+
+    def as_json(self) -> dict[str, object]:
+        value = list(self.value) if isinstance(self.value, tuple) else self.value
+        return {
+            "name": self.name,
+            "value": value,
+            "unit": self.unit,
+            "how": self.how,
+            "note": self.note,
+            "seeds": list(self.seeds),
+        }
+
+
+def calibration_seeds(parameters: Iterable[Calibrated]) -> frozenset[int]:
+    """Every campaign seed any of ``parameters`` was fitted on."""
+    return frozenset(s for p in parameters for s in p.seeds)
+
+
+def calibration_block(parameters: Iterable[Calibrated]) -> Mapping[str, object]:
+    """``summary.json``'s ``calibration``: the parameters and the seeds they used."""
+    params = list(parameters)
+    return {
+        "parameters": [p.as_json() for p in params],
+        "calibration_seeds": sorted(calibration_seeds(params)),
+    }
