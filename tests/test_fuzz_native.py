@@ -84,3 +84,9 @@ def test_angles_beyond_2_53_rad_are_refused_before_their_differences_overflow() 
     with pytest.raises(ValueError, match=r"^theta1 must be within \+-2\^53 rad"):
         finger.rolling_det(1.7976931348623157e308, -1e300, 1e300)
     assert math.isfinite(finger.rolling_det(2.0**53, -(2.0**53), 2.0**53))
+
+
+def test_refine_residual_refuses_a_nan_residual() -> None:
+    # The long profile's find: NaN in the residual survived the clamp.
+    with pytest.raises(ValueError, match=r"residual\.pitch must be finite"):
+        N.refine_residual((0.0, 0.0, math.nan), (0.0, 0.0, 0.0))

@@ -117,7 +117,16 @@ impl ThrowResidual {
     /// `r + gain e`, each component clipped to its bound. The error must be finite.
     pub fn updated(&self, error: &ThrowResidual, options: &RefinementOptions) -> Result<Self, ControlError> {
         let o = options.validated()?;
-        for (name, value) in [("error.x", error.x), ("error.z", error.z), ("error.pitch", error.pitch)] {
+        // The residual too: NaN survives the clamp (found by fuzzing refine_residual).
+        let entries = [
+            ("residual.x", self.x),
+            ("residual.z", self.z),
+            ("residual.pitch", self.pitch),
+            ("error.x", error.x),
+            ("error.z", error.z),
+            ("error.pitch", error.pitch),
+        ];
+        for (name, value) in entries {
             if !value.is_finite() {
                 return Err(ControlError::NonFiniteMeasurement { name, value });
             }
