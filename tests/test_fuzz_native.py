@@ -90,3 +90,34 @@ def test_refine_residual_refuses_a_nan_residual() -> None:
     # The long profile's find: NaN in the residual survived the clamp.
     with pytest.raises(ValueError, match=r"residual\.pitch must be finite"):
         N.refine_residual((0.0, 0.0, math.nan), (0.0, 0.0, 0.0))
+
+
+def test_a_far_throw_start_is_refused_by_the_argument_s_name() -> None:
+    # Open finding: a start 1.7e308 m up overflowed the throw quintics and the error named
+    # the planner's internal "target_pos[2]"; the start must be in the gripper.
+    from _fuzz_targets import arm
+
+    chain = arm()
+    controller = N.ThrowCatchController(chain)
+    q0 = np.zeros(chain.dof)
+    for position in ([0.0, 0.0, 1.7e308], [1e300, 0.0, 0.0]):
+        with pytest.raises(ValueError, match=r"^object start position must be within 1 m of the end effector"):
+            controller.preview(q0, position, [1.0, 0.0, 0.0, 0.0])
+
+
+def test_a_refused_encoder_jump_leaves_the_scoop_velocity_estimate_as_it_was() -> None:
+    # Open finding: a 1e300 rad jump in 1 ns was refused, yet the estimate kept inf.
+    controller = N.ScoopController(N.ScoopPlan())
+    controller.update(0, [0.0, 0.0, 0.0, 0.0])
+    controller.update(1_000_000, [1e-3, 0.0, 0.0, 0.0])
+    before = controller.velocity_estimate()
+    assert before[0] > 0.0
+    with pytest.raises(ValueError, match=r"joint velocity\[0\] must be finite"):
+        controller.update(1_000_001, [1e300, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(controller.velocity_estimate(), before)
+    # After the refusal it runs as a controller that never saw the glitch.
+    clean = N.ScoopController(N.ScoopPlan())
+    clean_torque = [clean.update(t, [q, 0.0, 0.0, 0.0])[0] for t, q in ((0, 0.0), (1_000_000, 1e-3), (2_000_000, 2e-3))]
+    torque = controller.update(2_000_000, [2e-3, 0.0, 0.0, 0.0])[0]
+    np.testing.assert_array_equal(controller.velocity_estimate(), clean.velocity_estimate())
+    np.testing.assert_array_equal(torque, clean_torque[-1])

@@ -91,7 +91,9 @@ impl IntoPyErr for ControlError {
                 UnreachableTask::new_err((message, name, value, min, max))
             }
             C::ThrowCatch(T::NoPlan { .. }) => RegraspError::new_err(message),
-            C::ThrowCatch(T::Chain(_) | T::Dynamics(_) | T::NotAboutJawAxis { .. }) => PyValueError::new_err(message),
+            C::ThrowCatch(T::Chain(_) | T::Dynamics(_) | T::NotAboutJawAxis { .. } | T::ObjectNotInGripper { .. }) => {
+                PyValueError::new_err(message)
+            }
             C::ThrowCatch(_) => PlanInfeasible::new_err(message),
             _ => PyValueError::new_err(message),
         }

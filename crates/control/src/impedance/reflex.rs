@@ -96,7 +96,17 @@ impl<const N: usize> ReflexController<N> {
     /// The command for encoder positions `q` (rad) sampled at `t` (s). Collision
     /// detection sees the encoders and the effort the drive applied since the last tick
     /// (the previous command); a collision switches setpoint and gains on this tick.
+    /// A refused sample (an error) leaves the controller as it was before the call.
     pub fn update(&mut self, t: f64, q: &SVector<f64, N>) -> Result<ReflexOutput<N>> {
+        let before = *self;
+        let out = self.step(t, q);
+        if out.is_err() {
+            *self = before;
+        }
+        out
+    }
+
+    fn step(&mut self, t: f64, q: &SVector<f64, N>) -> Result<ReflexOutput<N>> {
         let qd = self.velocity.update(t, q)?;
         let mut fired = None;
         if self.phase == ReflexPhase::Approach {

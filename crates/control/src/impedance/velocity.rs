@@ -38,7 +38,10 @@ impl<const N: usize> VelocityEstimator<N> {
             let dt = t - t0;
             let raw = (q - q0) / dt;
             let blend = dt / (self.time_constant + dt);
-            self.estimate += (raw - self.estimate) * blend;
+            // Checked before it is kept: a refused sample leaves the estimator as it was.
+            let estimate = self.estimate + (raw - self.estimate) * blend;
+            each("joint velocity", &estimate, finite)?;
+            self.estimate = estimate;
         }
         self.last = Some((t, *q));
         Ok(self.estimate)

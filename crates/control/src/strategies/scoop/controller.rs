@@ -95,7 +95,18 @@ impl ScoopController {
     /// The command for the encoder readings `encoders` (rad, thumb m0, m1, finger m0, m1)
     /// sampled at `t_ns` (the loop's clock). `t_ns` must increase from tick to tick; the
     /// period is measured. The first tick after [`reset`](Self::reset) starts the scoop.
+    /// A refused tick (an error) leaves the controller as it was before the call: the
+    /// velocity estimate keeps the last accepted encoders, not a glitch.
     pub fn update(&mut self, t_ns: i64, encoders: &Encoders) -> Result<ScoopCommand> {
+        let before = *self;
+        let out = self.step(t_ns, encoders);
+        if out.is_err() {
+            *self = before;
+        }
+        out
+    }
+
+    fn step(&mut self, t_ns: i64, encoders: &Encoders) -> Result<ScoopCommand> {
         // Seconds once, here: the laws below keep f64 seconds (`t_ns * 1e-9`, as the
         // experiments computed it before the controller took nanoseconds).
         let t = t_ns as f64 * 1e-9;

@@ -45,6 +45,11 @@ pub enum ThrowCatchError {
         "{name} must be a rotation about the jaw axis (the gripper's y axis); its off-axis part is {off_axis:.3e} rad"
     )]
     NotAboutJawAxis { name: &'static str, off_axis: f64 },
+    /// The object's start pose is not in the gripper: too far from the end effector.
+    #[error(
+        "object start position must be within {limit} m of the end effector (the object rests in the gripper), got {offset:.3e} m away"
+    )]
+    ObjectNotInGripper { offset: f64, limit: f64 },
     /// The plan holds more samples than the controller preallocated.
     #[error("the plan needs {needed} samples, more than the {capacity} preallocated at construction")]
     PlanTooLong { needed: usize, capacity: usize },

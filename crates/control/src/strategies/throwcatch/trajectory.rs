@@ -24,12 +24,17 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 use super::ballistic::{BallisticFlight, BodyState};
+use super::error::ThrowCatchError;
 use super::frame::ThrowFrame;
 use super::grasp::GraspChange;
 use super::planner::JointPlan;
 use super::quintic::{Kinematic, Quintic};
 use super::refinement::ThrowResidual;
 use crate::error::{ControlError, in_range};
+
+/// How far (m) the object's start may be from the end effector holding it: a gripper's
+/// jaws hold it within centimetres; a metre is generous.
+pub const MAX_GRASP_OFFSET: f64 = 1.0;
 
 /// What the trajectory is made from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,6 +80,12 @@ impl ThrowCatchTrajectory {
         let grasp_change = input.grasp_change.validated()?;
         let jaw_axis = input.ee_start.rotation * Vector3::y();
         let frame = ThrowFrame::new(&jaw_axis, &input.gravity)?;
+        // The object rests in the gripper: a start far from the end effector is no grasp
+        // (and, near 1e308 m, would overflow the quintics into NaN targets).
+        let offset = (input.object_start.translation.vector - input.ee_start.translation.vector).norm();
+        if !(offset <= MAX_GRASP_OFFSET) {
+            return Err(ThrowCatchError::ObjectNotInGripper { offset, limit: MAX_GRASP_OFFSET }.into());
+        }
         let grasp = input.object_start.inverse() * input.ee_start;
 
         let release = Isometry3::from_parts(Translation3::from(input.release_position), input.object_start.rotation);
