@@ -25,6 +25,15 @@ there is no extra delay beyond the sensors' latencies. What the controller may s
 what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
 the judge read ground truth, the controller never reads the recorder.
 
+Timing (:class:`~regrasp.faults.timing.TickTiming`, from a trial's ``[faults.timing]``):
+the control task gets a compute budget, an overrun policy and a virtual compute time per
+tick. Its commands then go through the loop: a trial writes them with the writer
+:meth:`Lockstep.actuator` gives, the tick publishes it, and the plant receives the
+command the loop published (the late one dropped under ``hold``/``fault``) before the
+physics of the next instant; 20 overruns in a row under ``fault`` make the loop's safe
+stop, which ends the run (:attr:`LockstepRun.stop` ``== "fault"``). Without timing the
+writer is the trial's own and nothing changes.
+
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
 during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
@@ -34,12 +43,16 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from regrasp import rtloop
 from regrasp.plants.physics import physics_ns
+
+if TYPE_CHECKING:
+    from regrasp.faults.timing import TickTiming
 
 __all__ = ["Lockstep", "LockstepRun", "Recorder"]
 
@@ -100,12 +113,15 @@ class Recorder:
 @dataclass(frozen=True)
 class LockstepRun:
     """What a run of the driver did: ``ticks`` control ticks, ending at loop time
-    ``end_ns``, ``stop`` as the loop reports it; ``physics_ns`` of host time in physics."""
+    ``end_ns``, ``stop`` as the loop reports it; ``physics_ns`` of host time in physics;
+    with a timing fault, the control task's ``overruns`` and ``held`` commands."""
 
     ticks: int
     end_ns: int
     stop: str
     physics_ns: int
+    overruns: int = 0
+    held: int = 0
 
 
 @dataclass(frozen=True)
@@ -121,12 +137,28 @@ class Lockstep:
     """One trial's loop (module docs): ``advance`` steps the plant, sensors sample at
     their rates, ``control`` runs every ``control_period_ns``."""
 
-    def __init__(self, advance: Advance, *, control_period_ns: int) -> None:
+    def __init__(self, advance: Advance, *, control_period_ns: int, timing: TickTiming | None = None) -> None:
         if isinstance(control_period_ns, bool) or not isinstance(control_period_ns, int) or control_period_ns <= 0:
             raise ValueError(f"control_period_ns must be an int > 0, got {control_period_ns!r}")
         self._advance = advance
         self.control_period_ns = control_period_ns
         self._sensors: list[_Sensor] = []
+        self.timing = timing
+        self._write: Callable[..., object] | None = None
+        self._pending: tuple[Any, ...] | None = None
+
+    def actuator(self, write: Callable[..., object]) -> Callable[..., None]:
+        """The writer of the control tick's command: ``write`` itself without timing;
+        with timing, one that hands the command to the loop, which gives ``write`` the
+        command it publishes before the next instant's physics (module docs)."""
+        if self.timing is None:
+            return write  # type: ignore[return-value]
+        self._write = write
+
+        def pend(*command: Any) -> None:
+            self._pending = command
+
+        return pend
 
     def add_sensor(
         self,
@@ -164,14 +196,57 @@ class Lockstep:
             )
         ticks = [0]
 
-        def tick(t_ns: int, _period_ns: int) -> None:
+        def tick(t_ns: int, _period_ns: int) -> object:
             k = ticks[0]
             ticks[0] = k + 1
+            self._pending = None
             if control(k, t_ns):
                 raise rtloop.StopLoop
+            return self._pending  # the command the loop publishes (or drops, when late)
 
-        loop.add_task("control", callback=tick, period_ns=self.control_period_ns, order=1)
-        advance = self._advance
+        timing = self.timing
+        if timing is None:
+            loop.add_task("control", callback=tick, period_ns=self.control_period_ns, order=1)
+            advance = self._advance
+        else:
+            loop.add_task(
+                "control",
+                callback=tick,
+                period_ns=self.control_period_ns,
+                order=1,
+                budget_ns=timing.budget_ns,
+                policy=timing.policy,
+                max_consecutive_overruns=timing.max_consecutive_overruns,
+                virtual_compute_ns=timing.compute_ns,
+            )
+            advance = self._published_then(self._advance, loop)
         start = physics_ns()
         result = loop.run(duration_ns, plant=advance)
-        return LockstepRun(ticks[0], int(result["end_ns"]), str(result["stop"]), physics_ns() - start)
+        spent = physics_ns() - start
+        if timing is None:
+            return LockstepRun(ticks[0], int(result["end_ns"]), str(result["stop"]), spent)
+        control_stats = loop.stats()["tasks"]["control"]
+        return LockstepRun(
+            ticks[0],
+            int(result["end_ns"]),
+            str(result["stop"]),
+            spent,
+            overruns=int(control_stats["overruns"]),
+            held=int(control_stats["held"]),
+        )
+
+    def _published_then(self, advance: Advance, loop: rtloop.Loop) -> Advance:
+        """``advance`` after writing the command the loop published, when it is new."""
+        write = self._write
+        if write is None:
+            raise RuntimeError("a Lockstep with timing needs the trial to write its commands with actuator()")
+        written: list[object] = [None]
+
+        def plant(t_prev_ns: int, t_ns: int) -> None:
+            published = loop.command("control")
+            if published is not None and published is not written[0]:
+                written[0] = published
+                write(*published)  # type: ignore[misc]
+            advance(t_prev_ns, t_ns)
+
+        return plant

@@ -56,6 +56,7 @@ from regrasp.campaign.store import RunStore, StoredTrial
 from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
 from regrasp.experiments.trial import Scalar, TrialResult
+from regrasp.faults.spec import without_default_faults
 
 TrialFn = Callable[[Any, int], TrialResult]
 
@@ -232,7 +233,8 @@ class Experiment(ABC):
     def store_config(self, config: Any) -> Mapping[str, Any]:
         """What identifies a campaign in its run directory (``config.json``): resuming
         with another one is refused."""
-        return dict(config.model_dump(mode="json"))
+        # A config without faults is stored as it was before faults existed (runs resume).
+        return without_default_faults(config.model_dump(mode="json"))
 
     def store(
         self, config: Any, out: Path, *, config_text: str | None = None, meta: Mapping[str, Any] | None = None

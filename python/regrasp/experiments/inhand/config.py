@@ -13,6 +13,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.faults.spec import Faults
 
 
 class ObjectSpec(StrictModel):
@@ -170,11 +171,14 @@ class InHandSections(StrictModel):
         default="mujoco",
         description="physics engine of the plant: 'mujoco' (the default) or 'rapier' (crates/sim-rapier)",
     )
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
     @model_validator(mode="after")
     def _engine_has_the_camera(self) -> InHandSections:
         if self.engine == "rapier" and self.camera.mode == "image":
             raise ValueError("camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'")
+        if self.engine == "rapier" and self.faults.active:
+            raise ValueError("faults are injected into the MuJoCo trial's loop: engine 'rapier' takes no [faults]")
         return self
 
 

@@ -21,11 +21,13 @@ from typing import cast
 
 import numpy as np
 
+from regrasp import RegraspError
 from regrasp._native import InHandController
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.judge import judge
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.session import FaultSession
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.image_moments import ImageMoments
@@ -98,8 +100,11 @@ def run_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    encoders = Encoder(
-        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
+    encoders = faults.encoders(
+        Encoder(
+            counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
+        )
     )
     renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
     camera = PoseCamera(
@@ -115,6 +120,7 @@ def run_trial(
         fps=trial.camera.fps,
         latency_ns=int(round(trial.camera.latency * 1e9)),
     )
+    camera = faults.camera(camera)
     controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
@@ -141,8 +147,14 @@ def run_trial(
         else:
             e = seen[1]
             estimate = (seen[0], float(e[0]), float(e[1]), float(e[2]))
-        torque = controller.update(t_ns, joints, estimate)
-        plant.set_torque(torque)
+        try:
+            torque = controller.update(t_ns, joints, estimate)
+        except (RegraspError, ValueError) as e:
+            # A refused tick: the controller is in its fault phase (a safe stop) and holds
+            # from the next tick; this one keeps the last command.
+            faults.refused(t_ns, e)
+            torque = rows[k - 1, c_torque].copy() if k else np.zeros(4)
+        actuate(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
         raw_qpos[k] = data.qpos
         raw_qvel[k] = data.qvel
@@ -164,7 +176,8 @@ def run_trial(
     def advance(_t_prev_ns: int, t_ns: int) -> None:
         plant.advance(t_ns)
 
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    actuate = driver.actuator(plant.set_torque)
     driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
     run = driver.run(control, total_ns + 1)
     if renderer is not None:
@@ -172,7 +185,10 @@ def run_trial(
 
     _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
     series = recorder.series(run.ticks)
-    return judged(series, trial, controller, grasp_ns)
+    torque = np.column_stack([series[f"tau_{j}"] for j in ("left1", "left2", "right1", "right2")])
+    result = judged(series, trial, controller, grasp_ns)
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=trial.controller.torque_limit, fault_phase=fault_phase)
 
 
 def judged(

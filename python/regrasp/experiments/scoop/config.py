@@ -33,6 +33,7 @@ from pydantic import Field, model_validator
 
 from regrasp import _native
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.faults.spec import Faults
 
 __all__ = ["FrictionRange", "ScoopConfig", "ScoopExperiment"]
 
@@ -98,6 +99,7 @@ class ScoopConfig(StrictModel):
     timestep: float = Field(1e-4, gt=0.0, le=5e-4, description="physics step (s)")
     # --- the judge --------------------------------------------------------------------
     min_lift: Positive = Field(0.01, description="card's lowest point above the table for success (m)")
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
     @model_validator(mode="after")
     def _check(self) -> ScoopConfig:
@@ -207,6 +209,11 @@ class ScoopExperiment(StrictModel):
     trial: ScoopConfig = Field(
         default_factory=ScoopConfig, description="every trial's config before its setting's fields"
     )
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults of every trial (none)")
+
+    def base_trial(self) -> ScoopConfig:
+        """``trial`` with the campaign's ``faults`` (when any: else ``trial`` itself)."""
+        return self.trial.model_copy(update={"faults": self.faults}) if self.faults.active else self.trial
 
     @model_validator(mode="after")
     def _every_setting_is_valid(self) -> ScoopExperiment:

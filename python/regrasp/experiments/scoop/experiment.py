@@ -12,6 +12,7 @@ from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Ta
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.config import ScoopExperiment
 from regrasp.experiments.scoop.trial import run_trial
+from regrasp.faults.spec import without_default_faults
 
 __all__ = ["ScoopPlugin"]
 
@@ -34,13 +35,13 @@ class ScoopPlugin(Experiment):
     )
 
     def specs(self, config: ScoopExperiment) -> Sequence[TrialSpec]:
-        return campaign.specs(config.trials, config.map_trials, config.seed, config.trial)
+        return campaign.specs(config.trials, config.map_trials, config.seed, config.base_trial())
 
     def store_config(self, config: ScoopExperiment) -> Mapping[str, Any]:
         # The settings tables are code, not config: kept in config.json so that a run
         # directory made with other tables is not resumed.
         settings = [[t, s, i, setting] for t, s, i, setting in campaign.campaign_settings(config.map_trials)]
-        return {"experiment": self.name, **config.model_dump(mode="json"), "settings": settings}
+        return {"experiment": self.name, **without_default_faults(config.model_dump(mode="json")), "settings": settings}
 
     def summarize(self, config: ScoopExperiment, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(stored_trials(store), config.map_trials, config.trial)

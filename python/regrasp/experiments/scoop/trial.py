@@ -21,12 +21,13 @@ from typing import Any
 
 import numpy as np
 
-from regrasp import _native
+from regrasp import RegraspError, _native
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.session import FaultSession
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution
 
@@ -151,7 +152,8 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
     approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
-    encoders = motor_encoders(config, rng_noise)
+    faults = FaultSession(config.faults, round(1e9 / config.control_rate))
+    encoders = faults.encoders(motor_encoders(config, rng_noise))
     controller = _native.ScoopController(plan)
     judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)
 
@@ -178,15 +180,23 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         if k > 0:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
-        torque, arm_z, arm_v, phase = controller.update(t_ns, reading)
-        held[:] = torque, arm_z, arm_v, phase
+        try:
+            torque, arm_z, arm_v, phase = controller.update(t_ns, reading)
+        except (RegraspError, ValueError) as e:
+            # A refused tick leaves the controller as it was: this one keeps the last command.
+            faults.refused(t_ns, e)
+            torque, arm_z, arm_v, phase = held
+            torque = torque.copy()
+        actuate(torque, arm_z, arm_v, phase)
         # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()
         thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
         rows[k] = (t_ns * 1e-9, PHASES.index(phase), card_x, card_z, thumb_x, thumb_z, *torque.tolist(), arm_z, arm_v)
         return phase in ("done", "missed") or k + 1 >= n_max
 
-    run = Lockstep(advance, control_period_ns=period_ns).run(control, n_max * period_ns)
+    driver = Lockstep(advance, control_period_ns=period_ns, timing=faults.timing)
+    actuate = driver.actuator(lambda *command: held.__setitem__(slice(None), command))
+    run = driver.run(control, n_max * period_ns)
     n, phase = run.ticks, held[3]
     series = recorder.series(n)
 
@@ -212,13 +222,15 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "cage_energy": _cage_energy(config, finger, q_goal),
         "caging_angle_deg": math.degrees(caging_angle(math.radians(config.alpha_deg), config.d / config.card_width)),
     }
-    return TrialResult(
+    result = TrialResult(
         key=trial_key(config, seed),
         success=verdict.success,
         metrics=metrics,
         failure=verdict.failure,
         series=series,
     )
+    torque = np.column_stack([series[name] for name in SERIES if name.startswith("torque_")])
+    return faults.annotate(result, run, torque=torque, limit=config.torque_limit, fault_phase=False)
 
 
 def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray) -> float:

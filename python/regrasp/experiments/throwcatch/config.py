@@ -16,6 +16,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.faults.spec import Faults
 
 
 class ObjectSpec(StrictModel):
@@ -184,6 +185,7 @@ class ThrowCatchSections(StrictModel):
     encoders: EncoderSpec = EncoderSpec()
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
 
 class ThrowCatchTrial(ThrowCatchSections):

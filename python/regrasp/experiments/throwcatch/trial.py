@@ -30,6 +30,7 @@ from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import Instants, judge
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.session import FaultSession
 from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
 from regrasp.plants import vx300s
@@ -172,6 +173,7 @@ def run_trial(
     # The servos' position and velocity encoders in one bank: positions, then velocities,
     # from one noise stream.
     dof = len(JOINTS)
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
     encoders = Encoder(
         np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
         2 * dof,
@@ -181,6 +183,7 @@ def run_trial(
         capacity=trial.encoders.delay_steps + 2,
         rng=np.random.default_rng(int(encoder_rng.integers(2**62))),
     )
+    encoders = faults.encoders(encoders)
     cam = trial.camera
     frame_ns = 1e9 / cam.fps
     camera = PoseCamera(
@@ -196,6 +199,7 @@ def run_trial(
         offset_ns=int(camera_rng.integers(0, max(1, int(frame_ns)))),
         capacity=256,
     )
+    camera = faults.camera(camera)
 
     max_ns = 4_000_000_000
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
@@ -229,9 +233,10 @@ def run_trial(
             # The controller is now in its fault phase: keep this tick's command as the
             # last one and let the next ticks (which hold) run a little for the record.
             fault.append(str(e))
+            faults.refused(t_ns, e)
             torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
-        scene.set_controls(torque, gripper)
+        actuate(torque, gripper)
         phase = controller.phase_index
         # The record: ground truth, the reference and the command.
         row = rows[k]
@@ -258,7 +263,8 @@ def run_trial(
     def advance(_t_prev_ns: int, t_ns: int) -> None:
         scene.advance(t_ns)
 
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    actuate = driver.actuator(scene.set_controls)
     driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
     run = driver.run(control, max_ns)
     n = run.ticks
@@ -305,7 +311,10 @@ def run_trial(
         "fault": fault[0] if fault else "",
     }
     key = {"object": o.name, "model": trial.controller.model}
-    return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    torque = np.column_stack([series[f"torque_{j}"] for j in JOINTS])
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=vx300s.TORQUE_LIMITS, fault_phase=fault_phase)
 
 
 class _RawState:

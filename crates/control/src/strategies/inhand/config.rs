@@ -84,6 +84,9 @@ pub struct InHandConfig {
     pub velocity_filter_hz: f64,
     /// Nominal control period (ns); the first tick and clamped jitter use it.
     pub period_ns: i64,
+    /// The oldest camera frame (ns since its exposure) eq. 13 may roll the cube by: past
+    /// it (dropped frames, a stalled camera) the rotation holds until a fresh frame.
+    pub max_camera_age_ns: i64,
 }
 
 impl Default for InHandConfig {
@@ -126,6 +129,8 @@ impl InHandConfig {
             servo: ServoGains::default(),
             velocity_filter_hz: 300.0,
             period_ns: 1_000_000,
+            // 25 ms: ten times the nominal age (latency 1 ms + a 700 fps frame + a tick).
+            max_camera_age_ns: 25_000_000,
         }
     }
 
@@ -158,6 +163,7 @@ impl InHandConfig {
         self.servo.validated()?;
         positive("velocity_filter_hz", self.velocity_filter_hz)?;
         positive("period_ns", self.period_ns as f64)?;
+        positive("max_camera_age_ns", self.max_camera_age_ns as f64)?;
         Ok(self)
     }
 }

@@ -39,6 +39,9 @@ pub struct InHandDiagnostics {
     pub unreachable_ticks: u32,
     /// Ticks spent in `Rotating` without any camera estimate yet.
     pub blind_ticks: u32,
+    /// Ticks spent in `Rotating` holding because the newest frame was older than
+    /// `max_camera_age_ns`.
+    pub stale_ticks: u32,
     /// Time (ns) of the start of each phase, -1 where not reached, indexed by `Phase as usize`.
     #[cfg_attr(feature = "serde", serde(serialize_with = "super::phase::serialize_starts"))]
     pub phase_start_ns: [i64; 6],
@@ -177,7 +180,7 @@ impl InHandController {
             None => nominal,
         };
         self.estimate_velocity(&m.joints, dt);
-        if let Some(frame) = m.camera {
+        if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
             self.track(&frame);
         }
         self.theta_now = self.theta_obj;
@@ -211,6 +214,11 @@ impl InHandController {
     fn check(&self, m: &InHandMeasurements) -> Result<()> {
         for (i, name) in JOINT_NAMES.iter().enumerate() {
             measured(name, m.joints[i])?;
+        }
+        // A faulted controller holds on its encoders alone: a camera that keeps sending
+        // NaN must not keep it from commanding the hold.
+        if self.phase == Phase::Fault {
+            return Ok(());
         }
         if let Some(c) = m.camera {
             measured("camera.x", c.x)?;
@@ -266,6 +274,12 @@ impl InHandController {
     fn rotate(&mut self, t_ns: i64, q: &HandJoints, dt: f64) {
         if self.last_frame_ns.is_none() {
             self.diagnostics.blind_ticks += 1;
+            self.servo.hold();
+            return;
+        }
+        if self.last_frame_ns.is_some_and(|f| t_ns - f > self.config.max_camera_age_ns) {
+            // Rolling by a stale angle would turn the cube blind: hold until a fresh frame.
+            self.diagnostics.stale_ticks += 1;
             self.servo.hold();
             return;
         }

@@ -281,6 +281,11 @@ impl ThrowCatchController {
             measured(Q[i], m.q[i])?;
             measured(QD[i], m.qd[i])?;
         }
+        // A faulted controller holds on its encoders alone: a camera that keeps sending
+        // NaN must not keep it from commanding the hold.
+        if self.phase == Phase::Fault {
+            return Ok(());
+        }
         if let Some(c) = &m.camera {
             for (name, value) in [
                 ("camera.x", c.pose.translation.x),
@@ -305,7 +310,7 @@ impl ThrowCatchController {
     }
 
     fn step(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<()> {
-        if let Some(frame) = m.camera {
+        if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
             if self.last_frame_ns != Some(frame.t_ns) {
                 self.last_frame_ns = Some(frame.t_ns);
                 self.diagnostics.frames_seen += 1;

@@ -23,7 +23,15 @@ pub struct PoseEstimate {
 impl PoseEstimate {
     /// The estimate of a frame exposed at `t_ns`: a finite position and a unit
     /// quaternion (w, x, y, z).
+    /// A non-finite one is kept as it came: the controller's update refuses it and
+    /// faults (a safe stop), rather than the frame being refused before the controller
+    /// sees it.
     pub fn new(t_ns: i64, position: &Vector3<f64>, quaternion: &Vector4<f64>) -> Result<Self> {
+        if position.iter().chain(quaternion.iter()).any(|v| !v.is_finite()) {
+            let q = Quaternion::new(quaternion[0], quaternion[1], quaternion[2], quaternion[3]);
+            let pose = Isometry3::from_parts(Translation3::from(*position), UnitQuaternion::new_unchecked(q));
+            return Ok(Self { t_ns, pose });
+        }
         Ok(Self { t_ns, pose: pose_from_parts(("camera position", "camera quaternion"), position, quaternion)? })
     }
 }
