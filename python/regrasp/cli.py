@@ -8,7 +8,8 @@ regrasp singularity                 where the in-hand paper's rolling IK is sing
 
 Every `regrasp run` takes --out, --seed (the random seed), --workers, --config FILE.toml
 and --quiet, and the experiment's own options (`regrasp run <experiment> --help`).
-Rerunning the same command resumes an interrupted campaign.
+Rerunning the same command resumes an interrupted campaign. --faults FILE.toml runs the
+fault campaign instead: a subset of the trials once per named sensor or timing fault.
 
 Campaigns and sweeps run on a local process pool, or on Dask with --executor dask:
 --scheduler tcp://host:8786 for a running cluster, or a LocalCluster of --workers
@@ -61,6 +62,8 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         extras=experiment.run_extras(values),
         executor=_executor_choice(args),
     )
+    if args.faults is not None:
+        return _run_faults(experiment, config, Path(args.faults), out, options)
     print(experiment.announce(config, out))
     start = time.perf_counter()
     outcome = experiment.execute(config, out, options, config_text=text)
@@ -78,6 +81,28 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         f"{out}/trials.csv, {out}/series/" + "".join(f", {p.name}" for p in figures)
     )
     return 0 if experiment.complete(config, outcome.store) else 1
+
+
+def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, options: CampaignOptions) -> int:
+    from regrasp.faults import campaign
+
+    cases = campaign.load_fault_file(path)
+    print(
+        f"Fault campaign of {experiment.name} ({experiment.paper}): {cases.trials} trials x {len(cases.fault) + 1} "
+        f"(no fault, then each fault), seed {getattr(config, 'seed', 0)}, results in {out}"
+    )
+    for line in campaign.describe(cases, config, experiment):
+        print(line)
+    start = time.perf_counter()
+    _, summary = campaign.run_fault_campaign(experiment, config, cases, out, options)
+    _print_table(campaign.fault_table(summary))
+    ratio = summary["max_command_ratio"]
+    print(
+        f"crashes: {summary['crashes']}; largest command against its limit: "
+        f"{'-' if ratio is None else f'{ratio:.3f}'}; wall time {time.perf_counter() - start:.1f} s. "
+        f"Files: {out}/summary.json, {out}/trials.csv"
+    )
+    return 0 if summary["crashes"] == 0 else 1
 
 
 def _list(_: argparse.Namespace) -> int:
@@ -215,6 +240,12 @@ def build_parser() -> argparse.ArgumentParser:
             description=f"{experiment.paper}: {experiment.description}.",
         )
         _shared_options(p, f"runs/{experiment.name}")
+        p.add_argument(
+            "--faults",
+            metavar="FILE",
+            default=None,
+            help="TOML list of named sensor and timing faults: run the fault campaign instead (docs/faults.md)",
+        )
         experiment.add_arguments(p)
         p.set_defaults(func=lambda args, e=experiment: _run(e, args))
 

@@ -19,6 +19,7 @@ An experiment is a class derived from :class:`Experiment` with
   depend on each other; an experiment in stages (one stage's trials computed from the
   results of the previous one) overrides :meth:`run` (and :meth:`expected_trials`) instead;
 * :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
+* :meth:`fault_specs`: the trials a fault campaign runs once per fault (``--faults``);
 * ``calibration``: the parameters somebody chose (:class:`~regrasp.experiments.calibration.Calibrated`:
   value, how it was chosen, the seeds it was fitted on), written to ``summary.json``;
 * ``camera`` (optional): the config fields of its camera's rate, latency and noise
@@ -229,6 +230,14 @@ class Experiment(ABC):
         flat trial list, overrides it with trials of its main stage."""
         specs = self.specs(config)
         return list(specs[:: max(1, len(specs) // max(n, 1))][:n])
+
+    def fault_specs(self, config: Any, n: int, workdir: Path) -> Sequence[TrialSpec]:
+        """The ``n`` trials a fault campaign (``regrasp run NAME --faults FILE``,
+        :mod:`regrasp.faults.campaign`) runs once per fault: by default
+        :meth:`sample_specs`. Their ``params`` must have a ``faults`` field. ``workdir``
+        is a directory of the fault campaign's for what the subset is computed from (a
+        staged experiment runs its nominal stages there), on the ambient executor."""
+        return self.sample_specs(config, n)
 
     def store_config(self, config: Any) -> Mapping[str, Any]:
         """What identifies a campaign in its run directory (``config.json``): resuming

@@ -2,8 +2,8 @@
 controller refused, and the metrics they add to the trial's result.
 
 A trial builds one :class:`FaultSession` from its config's ``faults``; with no fault it
-wraps nothing, its timing is None and :meth:`FaultSession.annotate` returns the result
-unchanged, so the trial runs exactly as it did before faults existed.
+wraps nothing and its timing is None, so the trial runs exactly as it did before faults
+existed (:meth:`FaultSession.annotate` only adds metrics its campaign's table ignores).
 
 What a trial does on a refused tick (the controller raised one of its documented
 errors, e.g. on a NaN camera frame): the plant keeps the last command for that one
@@ -88,12 +88,10 @@ class FaultSession:
         limit: float | Sequence[float] | npt.NDArray[np.float64],
         fault_phase: bool,
     ) -> TrialResult:
-        """``result`` with the fault metrics (:data:`FAULT_METRICS`) when a fault is
-        configured, else unchanged. ``torque`` (ticks x motors) is what the controller
-        commanded, ``limit`` each motor's limit, ``fault_phase`` whether the controller
-        ended in its fault phase."""
-        if not self.active:
-            return result
+        """``result`` with the fault metrics (:data:`FAULT_METRICS`), with or without a
+        fault (a campaign's table does not store them, the fault campaign's does).
+        ``torque`` (ticks x motors) is what the controller commanded, ``limit`` each
+        motor's limit, ``fault_phase`` whether the controller ended in its fault phase."""
         ratio = np.abs(np.asarray(torque, dtype=float)) / np.asarray(limit, dtype=float)
         cause = (
             "overruns" if run.stop == "fault" else "refused" if self.refusals else "fault phase" if fault_phase else ""

@@ -37,6 +37,12 @@ class ScoopPlugin(Experiment):
     def specs(self, config: ScoopExperiment) -> Sequence[TrialSpec]:
         return campaign.specs(config.trials, config.map_trials, config.seed, config.base_trial())
 
+    def fault_specs(self, config: ScoopExperiment, n: int, workdir: Path) -> Sequence[TrialSpec]:
+        """``n`` trials spread over Table II (two digits, the paper's gripper), whose
+        settings mostly scoop: a fault's effect shows against successes."""
+        specs = [s for s in self.specs(config) if s.key["table"] == "II"]
+        return specs[:: max(1, len(specs) // max(n, 1))][:n]
+
     def store_config(self, config: ScoopExperiment) -> Mapping[str, Any]:
         # The settings tables are code, not config: kept in config.json so that a run
         # directory made with other tables is not resumed.

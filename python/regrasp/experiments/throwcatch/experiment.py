@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import RunStore, StoredTrial, TrialSpec
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
@@ -74,6 +74,25 @@ class ThrowCatchPlugin(Experiment):
             key: dict[str, Scalar] = {"object": obj.name, "stage": "evaluate", "iteration": i, "model": "true"}
             specs.append(TrialSpec(i, key, trial, trial_seed(config.seed, i)))
         return specs
+
+    def fault_specs(self, config: ThrowCatchExperiment, n: int, workdir: Path) -> Sequence[TrialSpec]:
+        """``n`` evaluation throws (randomised grasps) with the residual the nominal
+        refinement converged to: the refinement rounds run first, without faults, in
+        ``workdir`` (resumed there when the campaign is)."""
+        per_object = -(-n // len(config.objects))
+        staged = config.model_copy(update={"evaluation_trials": per_object, "baseline_trials": 0})
+        store = self.store(staged, workdir)
+        model = campaign.identify(staged, store.root)
+        iterations = staged.refinement.iterations
+        for k in range(iterations):
+            residuals = campaign.refined_residuals(staged, store.stored(), k)
+            specs = campaign.refinement_specs(staged, k, residuals, model)
+            run_campaign(specs, run_trial, store, progress=False, description=f"nominal refinement {k + 1}")
+        residuals = campaign.refined_residuals(staged, store.stored(), iterations)
+        evaluate = [s for s in campaign.final_specs(staged, residuals, model) if s.key["stage"] == "evaluate"]
+        # Alternate the objects, so that any n covers both.
+        order = sorted(evaluate, key=lambda s: (int(s.key["iteration"]), s.index))
+        return order[:n]
 
     def run(self, config: ThrowCatchExperiment, store: RunStore, options: CampaignOptions) -> None:
         campaign.run_stages(config, store, workers=options.workers, progress=options.progress)
