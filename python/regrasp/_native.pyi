@@ -269,6 +269,7 @@ class _InHandConfig(TypedDict, total=False):
     servo: _ServoGains
     velocity_filter_hz: float
     period_ns: int
+    max_camera_age_ns: int
 
 @final
 class InHandController:

@@ -148,7 +148,8 @@ def fault_specs(experiment: Experiment, config: Any, cases: FaultFile, workdir: 
         for sample, spec in enumerate(base):
             params = spec.params.model_copy(update={"faults": faults})
             trial = FaultTrial(experiment.name, name, sample, dict(spec.key), params)
-            specs.append(TrialSpec(len(specs), trial.key | {"fault": name, "sample": sample}, trial, spec.seed))
+            key: dict[str, Scalar] = {**trial.key, "fault": name, "sample": sample}
+            specs.append(TrialSpec(len(specs), key, trial, spec.seed))
     return specs
 
 
@@ -162,7 +163,7 @@ def summarize_faults(experiment: Experiment, cases: FaultFile, store: RunStore) 
         rows = [t.row for t in trials if t.row["fault"] == name]
         ratios = [float(r["max_command_ratio"]) for r in rows if r["max_command_ratio"] not in ("", None)]
 
-        def total(column: str, rows: list[Mapping[str, Any]] = rows) -> int:
+        def total(column: str, rows: Sequence[Mapping[str, Any]] = rows) -> int:
             return sum(int(float(r[column])) for r in rows if r[column] not in ("", None))
 
         out[name] = {

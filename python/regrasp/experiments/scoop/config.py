@@ -216,6 +216,12 @@ class ScoopExperiment(StrictModel):
         return self.trial.model_copy(update={"faults": self.faults}) if self.faults.active else self.trial
 
     @model_validator(mode="after")
+    def _no_camera_faults(self) -> ScoopExperiment:
+        if self.faults.camera or self.trial.faults.camera:
+            raise ValueError("faults.camera: the scoop has no camera (its controller sees the encoders only)")
+        return self
+
+    @model_validator(mode="after")
     def _every_setting_is_valid(self) -> ScoopExperiment:
         from pydantic import ValidationError
 
