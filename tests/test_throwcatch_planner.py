@@ -119,8 +119,10 @@ def test_bad_input_is_refused_by_name(arm) -> None:
     controller.reset(0, q0)
     with pytest.raises(ValueError, match="camera quaternion must have unit norm"):
         controller.update(1_000_000, q0, np.zeros(6), (0, START, [1.0, 1.0, 0.0, 0.0]))
-    with pytest.raises(ValueError, match="camera position must be finite"):
+    # A NaN frame reaches the controller, which refuses it and makes its safe stop.
+    with pytest.raises(ValueError, match=r"measurement camera\.x must be finite, got NaN"):
         controller.update(2_000_000, q0, np.zeros(6), (0, [math.nan, 0.0, 0.0], LEVEL))
+    assert controller.phase == "fault"
     controller.update(3_000_000, q0, np.zeros(6))
     with pytest.raises(ValueError, match="update time must increase"):
         controller.update(3_000_000, q0, np.zeros(6))

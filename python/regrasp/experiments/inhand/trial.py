@@ -100,12 +100,11 @@ def run_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
-    encoders = faults.encoders(
-        Encoder(
-            counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
-        )
+    encoders = Encoder(
+        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
     )
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
+    encoders = faults.encoders(encoders)
     renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
     camera = PoseCamera(
         PlanarPoseEstimator(
