@@ -364,6 +364,13 @@ CATALOGUE: list[Bad] = [
     ),
     Bad(
         "throw-catch",
+        "controller.preview(q, [0, 0, 1.7e308], [1, 0, 0, 0])",
+        lambda: throwcatch().preview(Q6, [0.0, 0.0, 1.7e308], [1.0, 0.0, 0.0, 0.0]),
+        ValueError,
+        "object start position",
+    ),
+    Bad(
+        "throw-catch",
         "throw_error(pose, pose, pose, pose, jaw_axis=[0, 0, 0])",
         lambda: N.throw_error(POSE, POSE, POSE, POSE, jaw_axis=[0.0, 0.0, 0.0]),
         ValueError,
@@ -391,6 +398,13 @@ CATALOGUE: list[Bad] = [
         lambda: scoop_running().update(2_000_000, [0.0, 0.0, 0.0, math.nan]),
         ValueError,
         "encoder position[3]",
+    ),
+    Bad(
+        "scoop",
+        "scoop.update(t + 1, [1e300, 0, 0, 0])",
+        lambda: scoop_running().update(1_000_001, [1e300, 0.0, 0.0, 0.0]),
+        ValueError,
+        "joint velocity",
     ),
     Bad(
         "scoop",
