@@ -174,5 +174,11 @@ def test_bad_measurements_fault_safely() -> None:
         c.update(MS, q, None)
     with pytest.raises(ValueError, match=r"joints must have shape \(4,\), got \(3,\)"):
         c.update(3 * MS, q[:3], None)
+    # Faulted, it holds on the encoders alone: a bad camera frame no longer stops the hold.
+    torque = c.update(4 * MS, q, (0, 0.1, 0.0, float("inf")))
+    assert c.phase == "fault" and np.isfinite(torque).all()
+    fresh = InHandController({"object_size": D})
+    fresh.reset(0, q)
     with pytest.raises(ValueError, match="camera.theta must be finite"):
-        c.update(4 * MS, q, (0, 0.1, 0.0, float("inf")))
+        fresh.update(MS, q, (0, 0.1, 0.0, float("inf")))
+    assert fresh.phase == "fault"
