@@ -263,11 +263,11 @@ fn reflex_commands_the_goal_with_ramped_gains_on_collision() {
 
 #[test]
 fn a_refused_sample_leaves_the_velocity_estimate_as_it_was() {
-    // A 1e300 rad jump in 1 ms overflows the difference: refused, and not kept.
+    // A 1e307 rad jump in 1 ms overflows the difference: refused, and not kept.
     let mut v = VelocityEstimator::<2>::new(2e-3).unwrap();
     v.update(0.0, &Vector2::zeros()).unwrap();
     let before = v.update(1e-3, &Vector2::new(1e-3, 0.0)).unwrap();
-    let err = v.update(2e-3, &Vector2::new(1e300, 0.0)).unwrap_err();
+    let err = v.update(2e-3, &Vector2::new(1e307, 0.0)).unwrap_err();
     assert!(matches!(err, ImpedanceError::NonFinite { name: "joint velocity", .. }), "{err}");
     assert_eq!(*v.estimate(), before);
     // The next sample is differenced against the last accepted one, as if the glitch never came.

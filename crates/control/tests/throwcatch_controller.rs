@@ -169,8 +169,15 @@ fn bad_measurements_fault_the_controller() {
     let mut pose = Isometry3::identity();
     pose.translation.vector.y = f64::INFINITY;
     cam.camera = Some(PoseEstimate { t_ns: 0, pose });
-    let e = c.update(3 * PERIOD, &cam).unwrap_err();
+    // Faulted, it holds on the encoders alone: a bad frame no longer stops the hold.
+    let held = c.update(3 * PERIOD, &cam).unwrap();
+    assert_eq!((held.phase, held.reference.q), (Phase::Fault, q0));
+    // A controller that is not faulted refuses the frame and faults.
+    let mut fresh = ThrowCatchController::new(arm(), ThrowCatchConfig::default()).unwrap();
+    fresh.reset(0, &q0).unwrap();
+    let e = fresh.update(PERIOD, &cam).unwrap_err();
     assert!(e.to_string().contains("camera.y"), "{e}");
+    assert_eq!(fresh.phase(), Phase::Fault);
 }
 
 #[test]

@@ -83,7 +83,7 @@ impl ThrowCatchTrajectory {
         // The object rests in the gripper: a start far from the end effector is no grasp
         // (and, near 1e308 m, would overflow the quintics into NaN targets).
         let offset = (input.object_start.translation.vector - input.ee_start.translation.vector).norm();
-        if !(offset <= MAX_GRASP_OFFSET) {
+        if offset.is_nan() || offset > MAX_GRASP_OFFSET {
             return Err(ThrowCatchError::ObjectNotInGripper { offset, limit: MAX_GRASP_OFFSET }.into());
         }
         let grasp = input.object_start.inverse() * input.ee_start;
