@@ -16,6 +16,9 @@
 //!   damped-least-squares IK, plus the links' inertial parameters for the dynamics in
 //!   `regrasp-control`.
 //!
+//! * [`grasp`]: three point contacts with friction ("Regrasping Control by Multi-fingered
+//!   Robot Hand"): grasp map, grasping and manipulating forces, friction cone, eq. 22.
+//!
 //! Everything is f64, SI units and radians, on fixed-size nalgebra types: no call
 //! allocates or panics, and every fallible call returns a [`KinematicsError`].
 //!
@@ -31,6 +34,7 @@
 //! numeric determinant of A) and gives 13.11 deg.
 
 mod error;
+pub mod grasp;
 mod planar_finger;
 mod rolling_contact;
 pub mod serial_chain;

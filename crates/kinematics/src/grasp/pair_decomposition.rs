@@ -1,0 +1,35 @@
+//! Eq. 22: a measured fingertip force written along the unit vectors from its contact
+//! to three others, `f = a e_14 + b e_13 + c e_12`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::error::{GraspError, GraspResult, finite_all};
+
+/// Smallest |det [e_a e_b e_c]| accepted: below it the three directions are (nearly)
+/// coplanar and the components are not determined.
+pub const MIN_DIRECTION_DET: f64 = 1e-6;
+
+/// The components `(a, b, c)` of `f` along the directions `e` (each normalised here):
+/// `f = a e[0] + b e[1] + c e[2]`. Errors when an input is not finite, a direction is
+/// zero, or the directions are coplanar.
+pub fn decompose_along(f: &Vector3<f64>, e: &[Vector3<f64>; 3]) -> GraspResult<Vector3<f64>> {
+    finite_all("fingertip force", f.as_slice())?;
+    let mut m = Matrix3::zeros();
+    for (k, d) in e.iter().enumerate() {
+        finite_all("inter-contact direction", d.as_slice())?;
+        let n = d.norm();
+        if n <= 0.0 {
+            return Err(GraspError::InvalidParameter {
+                name: "|inter-contact direction|",
+                value: n,
+                requirement: "> 0",
+            });
+        }
+        m.set_column(k, &(d / n));
+    }
+    let det = m.determinant();
+    if det.abs() < MIN_DIRECTION_DET {
+        return Err(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET });
+    }
+    m.lu().solve(f).ok_or(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET })
+}
