@@ -10,6 +10,7 @@ use regrasp_kinematics::serial_chain::ChainError;
 
 use crate::dynamics::DynamicsError;
 use crate::impedance::ImpedanceError;
+use crate::strategies::fourfinger::FourFingerError;
 use crate::strategies::scoop::ScoopError;
 use crate::strategies::throwcatch::ThrowCatchError;
 
@@ -50,6 +51,9 @@ pub enum ControlError {
     /// From the scoop strategy: its geometry, its plan, its reach.
     #[error(transparent)]
     Scoop(#[from] ScoopError),
+    /// From the four-finger regrasp strategy: its config, hand and grasps.
+    #[error(transparent)]
+    FourFinger(#[from] FourFingerError),
     /// From the throw-and-catch strategy: its planner and its trajectories.
     #[error(transparent)]
     ThrowCatch(#[from] ThrowCatchError),

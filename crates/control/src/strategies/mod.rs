@@ -8,10 +8,13 @@
 //!   Robotic System").
 //! * [`scoop`]: slam a direct-drive gripper onto a thin object and scoop it ("High-Speed
 //!   Scooping through Dynamic Manipulation: Model and Practice", Cha, Lee, Seo).
+//! * [`fourfinger`]: a four-finger hand hands its grasp from one finger to another by
+//!   shifting the grasping force ("Regrasping Control by Multi-fingered Robot Hand").
 //!
 //! A new strategy is one more folder here implementing the trait with the shared laws
 //! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate.
 
+pub mod fourfinger;
 pub mod inhand;
 pub mod scoop;
 pub mod throwcatch;

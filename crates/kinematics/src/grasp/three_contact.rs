@@ -44,7 +44,7 @@ impl ThreeContactGrasp {
             finite_all("contact position", p.as_slice())?;
         }
         let area = 0.5 * (points[1] - points[0]).cross(&(points[2] - points[0])).norm();
-        if !(area >= MIN_TRIANGLE_AREA) {
+        if area.is_nan() || area < MIN_TRIANGLE_AREA {
             return Err(GraspError::Degenerate { area, tolerance: MIN_TRIANGLE_AREA });
         }
         Ok(Self { points })
@@ -136,7 +136,7 @@ impl ThreeContactGrasp {
         m.fixed_columns_mut::<6>(3).copy_from(&self.manipulating_basis(weights)?);
         let lu = m.lu();
         let det = lu.determinant();
-        if !(det.abs() >= MIN_SPLIT_DET) {
+        if det.is_nan() || det.abs() < MIN_SPLIT_DET {
             return Err(GraspError::Singular { name: "[B_g B_m]", det, tolerance: MIN_SPLIT_DET });
         }
         let h = lu.solve(forces).ok_or(GraspError::Singular { name: "[B_g B_m]", det, tolerance: MIN_SPLIT_DET })?;

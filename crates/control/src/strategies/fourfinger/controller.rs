@@ -1,0 +1,453 @@
+//! The four-finger grasp and regrasp controller ("Regrasping Control by Multi-fingered
+//! Robot Hand", Fig. 5 and section 5) at the paper's 2 ms.
+//!
+//! Each tick:
+//! 1. the fingers' kinematics from the encoders; the object's pose from the fingertips
+//!    in the grasp ([`rigid_fit`](super::pose_estimate::rigid_fit));
+//! 2. the pose PID (eqs. 17-18) gives the object acceleration u1; the object's model
+//!    turns it into the resultant T it needs (the linearising compensator, eq. 16:
+//!    `T = M_o u1 + h_o`, gravity included);
+//! 3. each acting grasp (three fingers) takes its share of T as manipulating forces
+//!    (eq. 15) and its grasping parameters u2 (eq. 19) as grasping forces (eq. 12);
+//!    during the shift the two grasps' forces add on the shared fingers (Fig. 6);
+//! 4. the joints get `J_fᵀ f + g(q)` per finger; the thumb's opposition joint and
+//!    fingers out of the grasp hold their angles by a joint servo.
+//!
+//! The measured grasping parameters of a grasp come from the exact split
+//! `F = B_g h_g + B_m h_m` of its fingers' measured forces, from which the other grasp's
+//! commanded forces on the shared fingers are first removed: the composite force of a
+//! shared finger is decomposed (section 5.2) with what the controller knows it asked of
+//! the other grasp. (Eq. 22 along e_14, e_13, e_12 is singular when the four contacts
+//! are coplanar, as they are around a pipe; see `regrasp_kinematics::grasp`.)
+//!
+//! Where the paper is silent: the finger-side inertia of the compensator is left out (the
+//! motions are slow and the rotor inertia dominates); joint friction is left to the
+//! grasp-force integral; velocities come from finite differences through a first-order
+//! low-pass.
+
+use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
+use regrasp_kinematics::grasp::{ContactForces, PAIRS, ThreeContactGrasp, friction_angle};
+use regrasp_kinematics::serial_chain::rotation_vector;
+use regrasp_rtloop::Period;
+
+use super::config::FourFingerConfig;
+use super::error::FourFingerError;
+use super::hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand, JOINTS, THUMB_OPPOSITION_JOINT};
+use super::measurements::FourFingerMeasurements;
+use super::phase::FourFingerPhase;
+use super::pose_estimate::rigid_fit;
+use super::schedule::{minimum_jerk, shares};
+use crate::controller::Controller;
+use crate::dynamics::gravity_forces;
+use crate::error::{ControlError, Result, measured};
+
+/// Weights of `B_m` (thumb first): each contact carries load in proportion to its
+/// grasping force, the thumb opposing both fingers carries twice a finger's.
+pub const MANIPULATING_WEIGHTS: [f64; 3] = [2.0, 1.0, 1.0];
+
+/// The joint torques of one tick.
+pub type JointTorques = SVector<f64, JOINTS>;
+
+/// What one tick commands, and what it computed on the way (for plots and tests).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FourFingerCommand {
+    pub torque: JointTorques,
+    pub phase: FourFingerPhase,
+    /// The estimated object position (m, world) and rotation vector from the reset pose.
+    pub object_position: Vector3<f64>,
+    pub object_rotation: Vector3<f64>,
+    /// Reference grasping parameters of the initial and final grasps (N, pairs in
+    /// [`PAIRS`] order of each grasp's fingers).
+    pub reference: [Vector3<f64>; 2],
+    /// Measured grasping parameters of both grasps (N; zero while a grasp does not act).
+    pub measured: [Vector3<f64>; 2],
+    /// The force each fingertip is asked to apply to the object (N, world).
+    pub tip_force: [Vector3<f64>; FINGERS],
+}
+
+/// The controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FourFingerController {
+    config: FourFingerConfig,
+    hand: FourFingerHand,
+    phase: FourFingerPhase,
+    started: bool,
+    t_start_ns: i64,
+    t_prev_ns: i64,
+    /// Fingertip centres in the object frame, registered when a finger joins a grasp.
+    anchors: [Vector3<f64>; FINGERS],
+    anchored: [bool; FINGERS],
+    initial_position: Vector3<f64>,
+    initial_rotation: Matrix3<f64>,
+    position: Vector3<f64>,
+    rotation: Matrix3<f64>,
+    velocity: Vector6<f64>,
+    q_prev: [f64; JOINTS],
+    qd: [f64; JOINTS],
+    integral: Vector6<f64>,
+    h_integral: [Vector3<f64>; 2],
+    hold: [f64; JOINTS],
+    last: Option<FourFingerCommand>,
+}
+
+fn quat_matrix(q: &[f64; 4]) -> Matrix3<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])).to_rotation_matrix().into_inner()
+}
+
+impl FourFingerController {
+    /// A controller for the validated `config` on `hand`.
+    pub fn new(config: FourFingerConfig, hand: FourFingerHand) -> Result<Self> {
+        let config = config.validated()?;
+        let r0 = quat_matrix(&config.object_quat);
+        Ok(Self {
+            config,
+            hand,
+            phase: FourFingerPhase::Initial,
+            started: false,
+            t_start_ns: 0,
+            t_prev_ns: 0,
+            anchors: [Vector3::zeros(); FINGERS],
+            anchored: [false; FINGERS],
+            initial_position: Vector3::from(config.object_position),
+            initial_rotation: r0,
+            position: Vector3::from(config.object_position),
+            rotation: r0,
+            velocity: Vector6::zeros(),
+            q_prev: [0.0; JOINTS],
+            qd: [0.0; JOINTS],
+            integral: Vector6::zeros(),
+            h_integral: [Vector3::zeros(); 2],
+            hold: [0.0; JOINTS],
+            last: None,
+        })
+    }
+
+    #[inline]
+    pub fn hand(&self) -> &FourFingerHand {
+        &self.hand
+    }
+
+    /// The last tick's command, if one ran since the reset.
+    #[inline]
+    pub fn last(&self) -> Option<&FourFingerCommand> {
+        self.last.as_ref()
+    }
+
+    /// The reference pattern of a grasp of `fingers` at share `s`: `s h_g` on each
+    /// thumb-finger pair, none on the finger-finger pair.
+    fn reference(&self, fingers: &[usize; 3], s: f64) -> Vector3<f64> {
+        let mut h = Vector3::zeros();
+        for (k, &(i, j)) in PAIRS.iter().enumerate() {
+            if fingers[i] == 0 || fingers[j] == 0 {
+                h[k] = s * self.config.grasp_force;
+            }
+        }
+        h
+    }
+
+    /// The contact point (from the object origin, world) of a fingertip centred at `tip`:
+    /// its centre moved by the tip radius toward the cylinder's axis.
+    fn contact(&self, tip: &Vector3<f64>) -> Vector3<f64> {
+        let rel = tip - self.position;
+        let axis = self.rotation * Vector3::from(self.config.object_axis);
+        let radial = rel - axis * rel.dot(&axis);
+        let n = radial.norm();
+        if n > 0.0 { rel - radial * (self.config.tip_radius / n) } else { rel }
+    }
+
+    /// Inward normal at the contact of a fingertip centred at `tip`.
+    fn inward_normal(&self, tip: &Vector3<f64>) -> Vector3<f64> {
+        let rel = tip - self.position;
+        let axis = self.rotation * Vector3::from(self.config.object_axis);
+        -(rel - axis * rel.dot(&axis)).normalize()
+    }
+
+    fn grasp_of(&self, fingers: &[usize; 3], states: &[FingerState; FINGERS]) -> Result<ThreeContactGrasp> {
+        let p = fingers.map(|f| self.contact(&states[f].tip));
+        Ok(ThreeContactGrasp::new(p).map_err(FourFingerError::from)?)
+    }
+
+    fn register(&mut self, finger: usize, state: &FingerState) {
+        self.anchors[finger] = self.rotation.transpose() * (state.tip - self.position);
+        self.anchored[finger] = true;
+    }
+
+    fn states(&self, q: &[f64; JOINTS]) -> Result<[FingerState; FINGERS]> {
+        Ok([
+            self.hand.finger_state(0, q)?,
+            self.hand.finger_state(1, q)?,
+            self.hand.finger_state(2, q)?,
+            self.hand.finger_state(3, q)?,
+        ])
+    }
+
+    /// The object's weight-support resultant at rest with the commanded grasp of
+    /// `fingers`: every contact's force must lie in its friction cone (eq. 10).
+    fn check_friction_cone(&self, fingers: &[usize; 3], states: &[FingerState; FINGERS]) -> Result<()> {
+        let g = self.grasp_of(fingers, states)?;
+        let t = Vector6::new(
+            -self.config.object_mass * self.config.gravity[0],
+            -self.config.object_mass * self.config.gravity[1],
+            -self.config.object_mass * self.config.gravity[2],
+            0.0,
+            0.0,
+            0.0,
+        );
+        let f = g.grasping_forces(&self.reference(fingers, 1.0))
+            + g.manipulating_forces(&MANIPULATING_WEIGHTS, &t).map_err(FourFingerError::from)?;
+        let limit = self.config.friction.atan();
+        for (k, &finger) in fingers.iter().enumerate() {
+            let fk = f.fixed_rows::<3>(3 * k).into_owned();
+            let angle = friction_angle(&fk, &self.inward_normal(&states[finger].tip)).map_err(FourFingerError::from)?;
+            if angle.is_nan() || angle > limit {
+                return Err(FourFingerError::OutsideFrictionCone { finger: finger + 1, angle, limit }.into());
+            }
+        }
+        Ok(())
+    }
+
+    fn check_measurements(m: &FourFingerMeasurements) -> Result<()> {
+        for &q in &m.joints {
+            measured("joints", q)?;
+        }
+        for f in &m.tip_forces {
+            for &v in f {
+                measured("tip_forces", v)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn start(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
+        Self::check_measurements(m)?;
+        let states = self.states(&m.joints)?;
+        self.position = self.initial_position;
+        self.rotation = self.initial_rotation;
+        self.anchored = [false; FINGERS];
+        for f in self.config.initial_fingers {
+            self.register(f, &states[f]);
+        }
+        self.check_friction_cone(&self.config.initial_fingers, &states)?;
+        if self.config.mode != super::config::RegraspMode::Hold {
+            self.check_friction_cone(&self.config.final_fingers, &states)?;
+        }
+        self.phase = FourFingerPhase::Initial;
+        self.started = true;
+        self.t_start_ns = t_ns;
+        self.t_prev_ns = t_ns;
+        self.velocity = Vector6::zeros();
+        self.q_prev = m.joints;
+        self.qd = [0.0; JOINTS];
+        self.integral = Vector6::zeros();
+        self.h_integral = [Vector3::zeros(); 2];
+        self.hold = m.joints;
+        self.last = None;
+        Ok(())
+    }
+
+    /// One tick at `t_ns`; the first after construction resets there.
+    pub fn tick(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
+        if !self.started {
+            self.start(t_ns, m)?;
+        } else if t_ns <= self.t_prev_ns {
+            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns });
+        }
+        Self::check_measurements(m)?;
+        let c = self.config;
+        let dt = if t_ns > self.t_prev_ns { (t_ns - self.t_prev_ns) as f64 * 1e-9 } else { 0.0 };
+        let t = (t_ns - self.t_start_ns) as f64 * 1e-9;
+        let states = self.states(&m.joints)?;
+        let alpha = if dt > 0.0 { dt / (c.velocity_time_constant + dt) } else { 0.0 };
+        for j in 0..JOINTS {
+            if dt > 0.0 {
+                let raw = (m.joints[j] - self.q_prev[j]) / dt;
+                self.qd[j] += alpha * (raw - self.qd[j]);
+            }
+        }
+        self.q_prev = m.joints;
+
+        // --- which grasps act --------------------------------------------------------
+        let (sa, sb) = shares(&c, t);
+        let sets = [c.initial_fingers, c.final_fingers];
+        let acting = [sa > 0.0, sb > 0.0];
+        let phase = match (acting[0], acting[1]) {
+            (true, true) => FourFingerPhase::Shifting,
+            (false, true) => FourFingerPhase::Final,
+            _ => FourFingerPhase::Initial,
+        };
+        if phase != self.phase {
+            // A finger joining registers where it touches; one leaving is held where it is.
+            for &f in &c.final_fingers {
+                if !self.anchored[f] {
+                    self.register(f, &states[f]);
+                }
+            }
+            if phase == FourFingerPhase::Final {
+                for &f in &c.initial_fingers {
+                    if !c.final_fingers.contains(&f) {
+                        self.anchored[f] = false;
+                        for k in 0..FINGER_DOF[f] {
+                            self.hold[FIRST_JOINT[f] + k] = m.joints[FIRST_JOINT[f] + k];
+                        }
+                    }
+                }
+            }
+            self.phase = phase;
+        }
+        let mut in_grasp = [false; FINGERS];
+        for (s, set) in sets.iter().enumerate() {
+            if acting[s] {
+                for &f in set {
+                    in_grasp[f] = true;
+                }
+            }
+        }
+
+        // --- the object's pose from the fingertips in the grasp -------------------------
+        let (mut anchors, mut points, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
+        for f in 0..FINGERS {
+            if in_grasp[f] && self.anchored[f] {
+                anchors[n] = self.anchors[f];
+                points[n] = states[f].tip;
+                n += 1;
+            }
+        }
+        if let Some((r, p)) = rigid_fit(&anchors, &points, n) {
+            if dt > 0.0 {
+                let v = (p - self.position) / dt;
+                let w = rotation_vector(&(r * self.rotation.transpose())) / dt;
+                let raw = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+                self.velocity += (raw - self.velocity) * alpha;
+            }
+            self.position = p;
+            self.rotation = r;
+        }
+
+        // --- pose PID (eqs. 17-18) and the object's model (eq. 16) ----------------------
+        let dir = Vector3::from(c.lift_direction);
+        let (s, ds, dds) = minimum_jerk(t, c.lift_start, c.lift_duration);
+        let pos_d = self.initial_position + dir * (c.lift_height * s);
+        let vel_d = dir * (c.lift_height * ds);
+        let acc_d = dir * (c.lift_height * dds);
+        let ep = pos_d - self.position;
+        let er = rotation_vector(&(self.initial_rotation * self.rotation.transpose()));
+        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+        let ed = Vector6::new(vel_d.x, vel_d.y, vel_d.z, 0.0, 0.0, 0.0) - self.velocity;
+        self.integral += e * dt;
+        let u1 = Vector6::new(acc_d.x, acc_d.y, acc_d.z, 0.0, 0.0, 0.0) + e * c.kp + self.integral * c.ki + ed * c.kd;
+        let g = Vector3::from(c.gravity);
+        let force = (u1.fixed_rows::<3>(0) - g) * c.object_mass;
+        let inertia_body = Matrix3::from_diagonal(&Vector3::from(c.object_inertia));
+        let inertia = self.rotation * inertia_body * self.rotation.transpose();
+        let w = self.velocity.fixed_rows::<3>(3).into_owned();
+        let moment = inertia * u1.fixed_rows::<3>(3) + w.cross(&(inertia * w));
+        let t_total = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+
+        // --- each acting grasp's forces (eqs. 12, 15, 19) --------------------------------
+        let share = [sa, sb];
+        let mut commanded = [ContactForces::zeros(); 2];
+        let mut grasps = [None, None];
+        let mut reference = [Vector3::zeros(); 2];
+        for k in 0..2 {
+            reference[k] = self.reference(&sets[k], share[k]);
+            if !acting[k] {
+                continue;
+            }
+            let grasp = self.grasp_of(&sets[k], &states)?;
+            let u2 = (reference[k] + self.h_integral[k] * c.kf).map(|v| v.max(0.0));
+            let fm = grasp
+                .manipulating_forces(&MANIPULATING_WEIGHTS, &(t_total * share[k]))
+                .map_err(FourFingerError::from)?;
+            commanded[k] = grasp.grasping_forces(&u2) + fm;
+            grasps[k] = Some(grasp);
+        }
+        let mut measured_h = [Vector3::zeros(); 2];
+        for k in 0..2 {
+            let Some(grasp) = grasps[k] else {
+                self.h_integral[k] = Vector3::zeros();
+                continue;
+            };
+            let other = 1 - k;
+            let mut fk = ContactForces::zeros();
+            for (slot, &f) in sets[k].iter().enumerate() {
+                let on_object = states[f].rotation * Vector3::from(m.tip_forces[f]);
+                let mut mine = on_object;
+                if acting[other] {
+                    if let Some(o) = sets[other].iter().position(|&x| x == f) {
+                        mine -= commanded[other].fixed_rows::<3>(3 * o);
+                    }
+                }
+                fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
+            }
+            let (h, _) = grasp.decompose(&MANIPULATING_WEIGHTS, &fk).map_err(FourFingerError::from)?;
+            measured_h[k] = h;
+            for p in 0..3 {
+                if reference[k][p] > 0.0 && c.kf > 0.0 {
+                    // Anti-windup: the integral's correction stays within one h_g.
+                    let bound = c.grasp_force / c.kf;
+                    self.h_integral[k][p] = (self.h_integral[k][p] + (reference[k][p] - h[p]) * dt).clamp(-bound, bound);
+                }
+            }
+        }
+
+        // --- joint torques ----------------------------------------------------------------
+        let mut tip_force = [Vector3::zeros(); FINGERS];
+        for k in 0..2 {
+            if acting[k] {
+                for (slot, &f) in sets[k].iter().enumerate() {
+                    tip_force[f] += commanded[k].fixed_rows::<3>(3 * slot);
+                }
+            }
+        }
+        let mut torque = JointTorques::zeros();
+        for f in 0..FINGERS {
+            let chain = self.hand.chain(f);
+            let gravity = gravity_forces(chain, &states[f].q)?;
+            let jt = states[f].jacobian.fixed_rows::<3>(0).transpose() * tip_force[f];
+            for k in 0..FINGER_DOF[f] {
+                let j = FIRST_JOINT[f] + k;
+                let servo = c.joint_kp * (self.hold[j] - m.joints[j]) - c.joint_kd * self.qd[j];
+                let held = !in_grasp[f] || (f == 0 && k == THUMB_OPPOSITION_JOINT);
+                let tau = gravity[k] + if held { servo } else { jt[k] };
+                if !tau.is_finite() {
+                    return Err(ControlError::NonFiniteCommand { name: "torque", index: j, value: tau });
+                }
+                torque[j] = tau.clamp(-c.torque_limit, c.torque_limit);
+            }
+        }
+        self.t_prev_ns = t_ns;
+        let command = FourFingerCommand {
+            torque,
+            phase: self.phase,
+            object_position: self.position,
+            object_rotation: rotation_vector(&(self.rotation * self.initial_rotation.transpose())),
+            reference,
+            measured: measured_h,
+            tip_force,
+        };
+        self.last = Some(command);
+        Ok(command)
+    }
+}
+
+impl Controller for FourFingerController {
+    type Config = FourFingerConfig;
+    type Measurements = FourFingerMeasurements;
+    type Command = FourFingerCommand;
+    type Phase = FourFingerPhase;
+
+    fn config(&self) -> &FourFingerConfig {
+        &self.config
+    }
+    /// Starts at `t_ns` with the object at the config's pose, held by the initial
+    /// fingers; errors when a grasp would start outside its friction cone.
+    fn reset(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
+        self.start(t_ns, m)
+    }
+    fn update(&mut self, t_ns: i64, _period: Period, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
+        self.tick(t_ns, m)
+    }
+    fn phase(&self) -> FourFingerPhase {
+        self.phase
+    }
+}

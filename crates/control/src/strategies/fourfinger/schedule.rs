@@ -1,0 +1,50 @@
+//! Which grasp acts when, and with what share: the linear shift of the grasping
+//! parameters (eqs. 20-21) and the instantaneous switch.
+//!
+//! The paper writes `h_a(t) = (t_f - t) / t_f h_a(t_0)` and `h_b(t) = t / t_f h_b(t_f)`,
+//! which start at t = 0, not at t_0 (at t_0 = 6 s, t_f = 8 s it would start the shift
+//! at 25 %); this module shifts over `[t_0, t_f]`:
+//! `h_a(t) = (t_f - t) / (t_f - t_0) h_a(t_0)`, `h_b(t) = (t - t_0) / (t_f - t_0) h_b(t_f)`.
+//! The resultant the fingers must give the object is shared in the same proportions.
+
+use super::config::{FourFingerConfig, RegraspMode};
+
+/// The shares `(s_a, s_b)` of the initial and final grasps at `t` (s from the reset).
+#[inline]
+pub fn shares(c: &FourFingerConfig, t: f64) -> (f64, f64) {
+    match c.mode {
+        RegraspMode::Hold => (1.0, 0.0),
+        RegraspMode::Instantaneous => {
+            if t < c.switch_time {
+                (1.0, 0.0)
+            } else {
+                (0.0, 1.0)
+            }
+        }
+        RegraspMode::Smooth => {
+            if t < c.t0 {
+                (1.0, 0.0)
+            } else if t >= c.tf {
+                (0.0, 1.0)
+            } else {
+                let s = (t - c.t0) / (c.tf - c.t0);
+                (1.0 - s, s)
+            }
+        }
+    }
+}
+
+/// Minimum-jerk profile of the lift: `(s, ds/dt, d²s/dt²)` with s from 0 to 1 over
+/// `[start, start + duration]`.
+#[inline]
+pub fn minimum_jerk(t: f64, start: f64, duration: f64) -> (f64, f64, f64) {
+    let x = ((t - start) / duration).clamp(0.0, 1.0);
+    if x <= 0.0 || x >= 1.0 {
+        return (x, 0.0, 0.0);
+    }
+    let (x2, x3) = (x * x, x * x * x);
+    let s = 10.0 * x3 - 15.0 * x3 * x + 6.0 * x3 * x2;
+    let ds = (30.0 * x2 - 60.0 * x3 + 30.0 * x2 * x2) / duration;
+    let dds = (60.0 * x - 180.0 * x2 + 120.0 * x3) / (duration * duration);
+    (s, ds, dds)
+}
