@@ -5,6 +5,7 @@ mod chain;
 mod computed_torque;
 mod convert;
 mod errors;
+mod fourfinger;
 mod inhand;
 mod kinematics;
 mod rapier;
@@ -30,6 +31,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     scoop::register(m)?;
     throwcatch::register(m)?;
     rapier::register(m)?;
+    fourfinger::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }
