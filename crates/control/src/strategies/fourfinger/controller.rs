@@ -2,8 +2,8 @@
 //! Robot Hand", Fig. 5 and section 5) at the paper's 2 ms.
 //!
 //! Each tick:
-//! 1. the fingers' kinematics from the encoders; the object's pose from the fingertips
-//!    in the grasp ([`rigid_fit`](super::pose_estimate::rigid_fit));
+//! 1. the fingers' kinematics from the encoders; the object's motion from the contacts
+//!    in the grasp (eq. 9, [`object_displacement`](super::pose_estimate::object_displacement));
 //! 2. the pose PID (eqs. 17-18) gives the object acceleration u1; the object's model
 //!    turns it into the resultant T it needs (the linearising compensator, eq. 16:
 //!    `T = M_o u1 + h_o`, gravity included);
@@ -35,10 +35,10 @@ use super::error::FourFingerError;
 use super::hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand, JOINTS, THUMB_OPPOSITION_JOINT};
 use super::measurements::FourFingerMeasurements;
 use super::phase::FourFingerPhase;
-use super::pose_estimate::rigid_fit;
+use super::pose_estimate::object_displacement;
 use super::schedule::{minimum_jerk, shares};
 use crate::controller::Controller;
-use crate::dynamics::gravity_forces;
+use crate::dynamics::{gravity_forces, mass_matrix};
 use crate::error::{ControlError, Result, measured};
 
 /// Weights of `B_m` (thumb first): each contact carries load in proportion to its
@@ -74,9 +74,9 @@ pub struct FourFingerController {
     started: bool,
     t_start_ns: i64,
     t_prev_ns: i64,
-    /// Fingertip centres in the object frame, registered when a finger joins a grasp.
-    anchors: [Vector3<f64>; FINGERS],
-    anchored: [bool; FINGERS],
+    /// The previous tick's finger kinematics (the object's motion is integrated from
+    /// the change).
+    previous: Option<[FingerState; FINGERS]>,
     initial_position: Vector3<f64>,
     initial_rotation: Matrix3<f64>,
     position: Vector3<f64>,
@@ -106,8 +106,7 @@ impl FourFingerController {
             started: false,
             t_start_ns: 0,
             t_prev_ns: 0,
-            anchors: [Vector3::zeros(); FINGERS],
-            anchored: [false; FINGERS],
+            previous: None,
             initial_position: Vector3::from(config.object_position),
             initial_rotation: r0,
             position: Vector3::from(config.object_position),
@@ -167,11 +166,6 @@ impl FourFingerController {
         Ok(ThreeContactGrasp::new(p).map_err(FourFingerError::from)?)
     }
 
-    fn register(&mut self, finger: usize, state: &FingerState) {
-        self.anchors[finger] = self.rotation.transpose() * (state.tip - self.position);
-        self.anchored[finger] = true;
-    }
-
     fn states(&self, q: &[f64; JOINTS]) -> Result<[FingerState; FINGERS]> {
         Ok([
             self.hand.finger_state(0, q)?,
@@ -223,10 +217,7 @@ impl FourFingerController {
         let states = self.states(&m.joints)?;
         self.position = self.initial_position;
         self.rotation = self.initial_rotation;
-        self.anchored = [false; FINGERS];
-        for f in self.config.initial_fingers {
-            self.register(f, &states[f]);
-        }
+        self.previous = Some(states);
         self.check_friction_cone(&self.config.initial_fingers, &states)?;
         if self.config.mode != super::config::RegraspMode::Hold {
             self.check_friction_cone(&self.config.final_fingers, &states)?;
@@ -249,7 +240,8 @@ impl FourFingerController {
     pub fn tick(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
         if !self.started {
             self.start(t_ns, m)?;
-        } else if t_ns <= self.t_prev_ns {
+        } else if t_ns < self.t_prev_ns || (t_ns == self.t_prev_ns && self.last.is_some()) {
+            // The first tick after a reset may come at the reset's instant.
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns });
         }
         Self::check_measurements(m)?;
@@ -276,16 +268,10 @@ impl FourFingerController {
             _ => FourFingerPhase::Initial,
         };
         if phase != self.phase {
-            // A finger joining registers where it touches; one leaving is held where it is.
-            for &f in &c.final_fingers {
-                if !self.anchored[f] {
-                    self.register(f, &states[f]);
-                }
-            }
+            // A finger leaving the grasp is held where it is.
             if phase == FourFingerPhase::Final {
                 for &f in &c.initial_fingers {
                     if !c.final_fingers.contains(&f) {
-                        self.anchored[f] = false;
                         for k in 0..FINGER_DOF[f] {
                             self.hold[FIRST_JOINT[f] + k] = m.joints[FIRST_JOINT[f] + k];
                         }
@@ -303,25 +289,33 @@ impl FourFingerController {
             }
         }
 
-        // --- the object's pose from the fingertips in the grasp -------------------------
-        let (mut anchors, mut points, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
-        for f in 0..FINGERS {
-            if in_grasp[f] && self.anchored[f] {
-                anchors[n] = self.anchors[f];
-                points[n] = states[f].tip;
-                n += 1;
+        // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
+        if let Some(prev) = self.previous {
+            let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
+            for f in 0..FINGERS {
+                if in_grasp[f] {
+                    let contact = self.contact(&prev[f].tip);
+                    let offset = contact - (prev[f].tip - self.position);
+                    let dq = states[f].q - prev[f].q;
+                    let j = &prev[f].jacobian;
+                    let dp = j.fixed_rows::<3>(0) * dq;
+                    let dw = j.fixed_rows::<3>(3) * dq;
+                    contacts[n] = contact;
+                    moves[n] = dp + dw.cross(&offset);
+                    n += 1;
+                }
+            }
+            if let Some(d) = object_displacement(&contacts, &moves, n) {
+                let dp = d.fixed_rows::<3>(0).into_owned();
+                let dth = d.fixed_rows::<3>(3).into_owned();
+                self.position += dp;
+                self.rotation = nalgebra::Rotation3::new(dth).into_inner() * self.rotation;
+                if dt > 0.0 {
+                    self.velocity += (d / dt - self.velocity) * alpha;
+                }
             }
         }
-        if let Some((r, p)) = rigid_fit(&anchors, &points, n) {
-            if dt > 0.0 {
-                let v = (p - self.position) / dt;
-                let w = rotation_vector(&(r * self.rotation.transpose())) / dt;
-                let raw = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
-                self.velocity += (raw - self.velocity) * alpha;
-            }
-            self.position = p;
-            self.rotation = r;
-        }
+        self.previous = Some(states);
 
         // --- pose PID (eqs. 17-18) and the object's model (eq. 16) ----------------------
         let dir = Vector3::from(c.lift_direction);
@@ -400,10 +394,29 @@ impl FourFingerController {
             }
         }
         let mut torque = JointTorques::zeros();
+        let u1_lin = u1.fixed_rows::<3>(0).into_owned();
+        let u1_ang = u1.fixed_rows::<3>(3).into_owned();
         for f in 0..FINGERS {
             let chain = self.hand.chain(f);
             let gravity = gravity_forces(chain, &states[f].q)?;
-            let jt = states[f].jacobian.fixed_rows::<3>(0).transpose() * tip_force[f];
+            let mut jt = states[f].jacobian.fixed_rows::<3>(0).transpose() * tip_force[f];
+            if in_grasp[f] {
+                // The finger side of the compensator (eq. 1 in eq. 16): the joint
+                // accelerations that move the tip with the object at u1, times M_f.
+                let a_tip = u1_lin + u1_ang.cross(&(states[f].tip - self.position));
+                let first = if f == 0 { 1 } else { 0 };
+                let jf = states[f].jacobian.fixed_view::<3, 3>(0, first).into_owned();
+                if let Some(qdd3) = jf.lu().solve(&a_tip) {
+                    let mut qdd = regrasp_kinematics::serial_chain::JointVector::zeros();
+                    for k in 0..3 {
+                        qdd[first + k] = qdd3[k];
+                    }
+                    jt += mass_matrix(chain, &states[f].q)? * qdd;
+                }
+                for (k, link) in chain.links().iter().enumerate() {
+                    jt[k] += link.joint.damping * self.qd[FIRST_JOINT[f] + k];
+                }
+            }
             for k in 0..FINGER_DOF[f] {
                 let j = FIRST_JOINT[f] + k;
                 let servo = c.joint_kp * (self.hold[j] - m.joints[j]) - c.joint_kd * self.qd[j];

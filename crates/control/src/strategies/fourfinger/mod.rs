@@ -24,5 +24,5 @@ pub use error::{FourFingerError, Result};
 pub use hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand, JOINTS, THUMB_OPPOSITION_JOINT};
 pub use measurements::FourFingerMeasurements;
 pub use phase::FourFingerPhase;
-pub use pose_estimate::rigid_fit;
+pub use pose_estimate::object_displacement;
 pub use schedule::{minimum_jerk, shares};

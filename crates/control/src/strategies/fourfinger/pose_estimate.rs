@@ -1,35 +1,34 @@
-//! The object's pose from the fingers' kinematics alone: with point contacts and no slip
-//! (the paper's assumption, section 3.2) the fingertip centres in contact move with the
-//! object, so the rigid motion that best carries their positions at registration onto
-//! their positions now (Kabsch, an SVD of a 3 x 3 matrix) is the object's motion.
+//! The object's motion from the fingers' kinematics alone (eq. 9, `J_o v = J_f qd`): with
+//! point contacts that do not slip, the object's material point at each contact moves
+//! with the fingertip's material point there. A hemispherical tip rolls, so the tip's
+//! point at the contact moves by `J_lin dq + (J_ang dq) x (c - centre)`, not as the tip's
+//! centre. The object's twist over a tick is the least-squares solution over the
+//! contacts in the grasp (three or four: nine or twelve equations for six unknowns).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-/// The rotation `R` and translation `t` minimising `sum |R a_i + t - p_i|²` over the
-/// first `n` (>= 3, non-collinear) pairs; `None` when the points are degenerate.
-pub fn rigid_fit(anchors: &[Vector3<f64>; 4], points: &[Vector3<f64>; 4], n: usize) -> Option<(Matrix3<f64>, Vector3<f64>)> {
+fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -p.z, p.y, p.z, 0.0, -p.x, -p.y, p.x, 0.0)
+}
+
+/// The object's displacement `[dp; dtheta]` (m, rad) from the displacements `moves[k]`
+/// of its material points at `contacts[k]` (from the object's origin), over the first `n`
+/// (>= 3, non-collinear) contacts; `None` when they do not determine it.
+pub fn object_displacement(contacts: &[Vector3<f64>; 4], moves: &[Vector3<f64>; 4], n: usize) -> Option<Vector6<f64>> {
     if n < 3 {
         return None;
     }
-    let inv = 1.0 / n as f64;
-    let (mut ca, mut cp) = (Vector3::zeros(), Vector3::zeros());
+    let mut a = Matrix6::zeros();
+    let mut b = Vector6::zeros();
     for k in 0..n {
-        ca += anchors[k] * inv;
-        cp += points[k] * inv;
+        // J_o,k = [I, -[c_k]x]: the point's displacement for the twist (dp, dtheta).
+        let s = -skew(&contacts[k]);
+        let mut j = nalgebra::SMatrix::<f64, 3, 6>::zeros();
+        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
+        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&s);
+        a += j.transpose() * j;
+        b += j.transpose() * moves[k];
     }
-    let mut h = Matrix3::zeros();
-    for k in 0..n {
-        h += (anchors[k] - ca) * (points[k] - cp).transpose();
-    }
-    let svd = h.svd(true, true);
-    let (u, vt) = (svd.u?, svd.v_t?);
-    let mut d = Matrix3::identity();
-    if (vt.transpose() * u.transpose()).determinant() < 0.0 {
-        d[(2, 2)] = -1.0;
-    }
-    let r = vt.transpose() * d * u.transpose();
-    if !r.iter().all(|v| v.is_finite()) {
-        return None;
-    }
-    Some((r, cp - r * ca))
+    let x = a.cholesky()?.solve(&b);
+    if x.iter().all(|v| v.is_finite()) { Some(x) } else { None }
 }

@@ -1,0 +1,106 @@
+"""The validated configuration of the four-finger regrasp experiment ("Regrasping
+Control by Multi-fingered Robot Hand").
+
+The TOML file may set any subset::
+
+    repetitions = 10
+    [object]
+    mass = 0.2182      # kg
+    diameter = 0.070   # m
+    length = 0.135     # m
+    friction = 0.686
+    [regrasp]
+    t0 = 6.0           # s, start of the shift
+    tf = 8.0           # s, end of the shift
+    grasp_force = 1.5  # N, h_g
+
+Defaults are the paper's where it gives them (the pipe, h_g, the 6-8 s shift, the switch
+at 7 s, the 20 mm lift, 2 ms control). The sensors' figures and the randomisation of the
+campaign are this project's (stated per field). Unknown fields and values out of range
+are errors naming the field; ``regrasp.tf <= regrasp.t0`` and a negative grasp force are
+refused here, before any trial runs.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from regrasp.experiments.config_errors import StrictModel
+
+__all__ = ["FourFingerExperiment", "LiftSettings", "ObjectSettings", "RandomSettings", "RegraspSettings", "SensorSettings"]
+
+
+class ObjectSettings(StrictModel):
+    """The object: the paper's PVC pipe."""
+
+    mass: float = Field(0.2182, gt=0.0, allow_inf_nan=False, description="kg")
+    diameter: float = Field(0.070, gt=0.02, lt=0.10, allow_inf_nan=False, description="m")
+    length: float = Field(0.135, gt=0.07, le=0.2, allow_inf_nan=False, description="m")
+    friction: float = Field(0.686, gt=0.0, le=2.0, allow_inf_nan=False, description="static, finger-object")
+
+
+class RegraspSettings(StrictModel):
+    """The regrasp's timing and grasping force."""
+
+    t0: float = Field(6.0, ge=1.0, allow_inf_nan=False, description="s, start of the shift")
+    tf: float = Field(8.0, allow_inf_nan=False, description="s, end of the shift")
+    grasp_force: float = Field(1.5, ge=0.0, le=10.0, allow_inf_nan=False, description="N, h_g")
+    switch_time: float | None = Field(
+        None, description="s, the instantaneous switch (default: the middle of [t0, tf], 7 s for the paper's 6-8 s)"
+    )
+
+    @model_validator(mode="after")
+    def _shift_increases(self) -> RegraspSettings:
+        if not self.tf > self.t0:
+            raise ValueError(f"regrasp.tf must be > regrasp.t0: got tf = {self.tf} s, t0 = {self.t0} s")
+        return self
+
+    @property
+    def switch(self) -> float:
+        return 0.5 * (self.t0 + self.tf) if self.switch_time is None else self.switch_time
+
+
+class LiftSettings(StrictModel):
+    """The lift of section 5.3."""
+
+    height: float = Field(0.020, ge=-0.03, le=0.03, allow_inf_nan=False, description="m, upward")
+    start: float = Field(1.0, ge=0.5, allow_inf_nan=False, description="s")
+    duration: float = Field(2.0, gt=0.0, allow_inf_nan=False, description="s")
+    hold: float = Field(1.0, ge=0.0, allow_inf_nan=False, description="s after the lift ends")
+
+
+class SensorSettings(StrictModel):
+    """The sensors as the controller gets them (the paper gives none of these figures)."""
+
+    encoder_counts: int = Field(
+        8192 * 80, ge=64, description="counts per joint turn: a 2048-line encoder (x4) behind the 1/80 gear"
+    )
+    force_resolution: float = Field(0.005, gt=0.0, description="N per count of the F/T converter")
+    force_noise: float = Field(0.02, ge=0.0, description="N, standard deviation of each force channel")
+    force_range: float = Field(20.0, gt=0.0, description="N, saturation")
+    force_latency_ms: float = Field(2.0, ge=0.0, le=20.0, description="ms, sample to visibility")
+
+
+class RandomSettings(StrictModel):
+    """The randomisation of the campaign's repetitions (part (c)): each drawn uniformly
+    within +- the figure per trial; the lift and the two headline trials use none."""
+
+    mass: float = Field(0.10, ge=0.0, lt=0.5, description="relative error of the pipe's mass")
+    friction: float = Field(0.05, ge=0.0, lt=0.5, description="relative error of the friction coefficient")
+    contact_height: float = Field(0.003, ge=0.0, le=0.01, description="m, each contact's height")
+    contact_azimuth_deg: float = Field(2.0, ge=0.0, le=5.0, description="deg, each contact's azimuth")
+    force_noise_scale: tuple[float, float] = Field((0.5, 2.0), description="range of the F/T noise's scale")
+
+
+class FourFingerExperiment(StrictModel):
+    """``regrasp run fourfinger``: the lift, the two headline regrasps and the campaign."""
+
+    seed: int = Field(0, ge=0, description="campaign seed")
+    repetitions: int = Field(10, ge=0, le=1000, description="randomised trials per transition and mode")
+    object: ObjectSettings = ObjectSettings()
+    regrasp: RegraspSettings = RegraspSettings()
+    lift: LiftSettings = LiftSettings()
+    sensors: SensorSettings = SensorSettings()
+    random: RandomSettings = RandomSettings()
+    vibration_window: float = Field(1.0, gt=0.0, le=2.0, description="s after the switch ends for the vibration RMS")
+    release_time: float = Field(0.5, gt=0.0, lt=1.0, description="s: the fixture lets go of the pipe")

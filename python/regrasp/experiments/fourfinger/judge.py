@@ -1,0 +1,109 @@
+"""The judge of a four-finger trial, from ground truth only (the plant's pipe pose,
+``mj_contactForce`` contact forces, contact points and slip speeds); it never reads the
+controller's phase or estimates.
+
+* held: from the fixture's release to the end, the pipe stays within ``DROP_DISTANCE`` of
+  its reference pose and at least two fingertips touch it at every tick.
+* displacement and rotation: the largest distance (mm) and angle (deg) of the pipe from
+  its reference pose (the start pose, lifted by the lift's reference) after the release.
+* slip: the tangential distance each contact slid, integrated from the slip speeds.
+* friction angle: each contact force's angle from the pipe's inward normal.
+* vibration: the RMS (N) of the final grasp's grasping parameters, from the true contact
+  forces split exactly into grasping and manipulating parts (eqs. 11-15, the same split
+  the controller uses, on the true contacts), about their reference, over the
+  ``window`` seconds after the switch ends (the instantaneous switch, or t_f).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from regrasp import _native
+
+__all__ = ["DROP_DISTANCE", "displacement", "friction_angles", "grasping_parameters", "held", "vibration_rms"]
+
+Array = npt.NDArray[np.float64]
+DROP_DISTANCE = 0.005  # m: farther from its reference pose, the pipe counts as dropped
+
+
+def displacement(series: Mapping[str, Array], after: float) -> tuple[float, float]:
+    """Largest displacement (mm) and rotation (deg) of the pipe from its reference after
+    `after` (s)."""
+    t = series["t"]
+    sel = t >= after
+    err = np.stack([series[f"pipe_{a}"] - series[f"ref_{a}"] for a in "xyz"], axis=1)[sel]
+    rot = series["pipe_angle"][sel]
+    if not len(err):
+        return math.nan, math.nan
+    return float(1e3 * np.max(np.linalg.norm(err, axis=1))), float(math.degrees(np.max(rot)))
+
+
+def held(series: Mapping[str, Array], after: float) -> bool:
+    """The pipe held throughout (module docs)."""
+    t = series["t"]
+    sel = t >= after
+    err = np.stack([series[f"pipe_{a}"] - series[f"ref_{a}"] for a in "xyz"], axis=1)[sel]
+    touching = np.stack([np.isfinite(series[f"cp{k}_x"]) for k in range(4)], axis=1)[sel].sum(axis=1)
+    return bool(np.all(np.linalg.norm(err, axis=1) < DROP_DISTANCE) and np.all(touching >= 2))
+
+
+def _forces(series: Mapping[str, Array], k: int) -> Array:
+    return np.stack([series[f"f{k}_{a}"] for a in "xyz"], axis=1)
+
+
+def _points(series: Mapping[str, Array], k: int) -> Array:
+    return np.stack([series[f"cp{k}_{a}"] for a in "xyz"], axis=1)
+
+
+def friction_angles(series: Mapping[str, Array]) -> Array:
+    """(n, 4): each contact force's friction angle (rad; NaN where a tip does not touch
+    or pushes less than 0.05 N)."""
+    n = len(series["t"])
+    out = np.full((n, 4), np.nan)
+    centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)
+    for k in range(4):
+        f, p = _forces(series, k), _points(series, k)
+        for i in range(n):
+            if not np.isfinite(p[i, 0]) or np.linalg.norm(f[i]) < 0.05:
+                continue
+            rel = p[i] - centre[i]
+            normal = -np.array([rel[0], rel[1], 0.0])
+            out[i, k] = _native.grasp_friction_angle(f[i], normal)
+    return out
+
+
+def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel: Array) -> Array:
+    """(m, 3): the grasping parameters of the grasp of `fingers` at the selected ticks,
+    from the true contact forces on the true contacts (NaN where a finger does not touch)."""
+    centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)[sel]
+    pts = np.stack([_points(series, k)[sel] for k in fingers], axis=1) - centre[:, None, :]
+    forces = np.concatenate([_forces(series, k)[sel] for k in fingers], axis=1)
+    weights = _native.FourFingerController.MANIPULATING_WEIGHTS
+    out = np.full((len(centre), 3), np.nan)
+    for i in range(len(centre)):
+        if not np.all(np.isfinite(pts[i])):
+            continue
+        try:
+            out[i] = _native.ThreeContactGrasp(pts[i]).decompose(weights, forces[i])[0]
+        except ValueError:
+            continue
+    return out
+
+
+def vibration_rms(
+    series: Mapping[str, Array], fingers: Sequence[int], reference: Array, start: float, window: float
+) -> float:
+    """RMS (N) of the grasping parameters of `fingers` about `reference` (3,) over the
+    pairs whose reference is positive, over [start, start + window]."""
+    t = series["t"]
+    sel = (t >= start) & (t <= start + window)
+    h = grasping_parameters(series, fingers, sel)
+    active = reference > 0
+    dev = (h - reference)[:, active]
+    if not np.all(np.isfinite(dev)):
+        return math.inf  # a finger let go: no grasp to measure
+    return float(np.sqrt(np.mean(dev**2)))

@@ -1,0 +1,275 @@
+"""One four-finger trial ("Regrasping Control by Multi-fingered Robot Hand"): the plant,
+the sensors, the Rust controller on the lockstep driver, and the judge.
+
+The hand's fingertips are placed on the pipe by inverse kinematics (contacts at the
+hand's nominal azimuths and height, randomised in the campaign); the pipe sits in a
+fixture until ``release_time`` while the grasp force builds up. At 500 Hz the tick reads
+the joint encoders (quantised, :class:`~regrasp.sensors.encoders.Encoder`) and the
+fingertip F/T sensors (noisy, quantised, delayed, :class:`~regrasp.sensors.force.ForceSensor`)
+and asks the controller for 13 joint torques, which the plant holds over two 1 ms
+physics steps. The controller sees nothing else; the recorder keeps the ground truth
+for the judge (:mod:`.judge`). Randomness (mass, friction, contacts, sensor noise) comes
+from :func:`~regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
+(params, seed).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from regrasp import _native
+from regrasp.experiments.fourfinger import judge
+from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.models import chain_from_mjcf
+from regrasp.plants.four_finger_hand import (
+    AZIMUTH_DEG,
+    FINGER_NAMES,
+    FourFingerPlant,
+    HandParameters,
+    PipeParameters,
+    build_model,
+    finger_ik,
+    pipe_inertia,
+)
+from regrasp.sensors.encoders import Encoder, counts_resolution
+from regrasp.sensors.force import ForceSensor
+
+__all__ = ["CONTROL_PERIOD_NS", "SERIES", "TrialParams", "build", "run_trial"]
+
+Array = npt.NDArray[np.float64]
+Mode = Literal["hold", "instantaneous", "smooth"]
+CONTROL_PERIOD_NS = 2_000_000  # the paper's 2 ms
+PHYSICS_STEP_NS = 1_000_000
+# Contacts start this far inside the pipe (m): touching, without an initial kick.
+PRELOAD_DEPTH = 1e-5
+
+SERIES = (
+    "t",
+    "pipe_x",
+    "pipe_y",
+    "pipe_z",
+    "pipe_angle",
+    "ref_x",
+    "ref_y",
+    "ref_z",
+    *(f"f{k}_{a}" for k in range(4) for a in "xyz"),
+    *(f"cp{k}_{a}" for k in range(4) for a in "xyz"),
+    *(f"slip{k}" for k in range(4)),
+    *(f"q{j}" for j in range(13)),
+    *(f"href{s}_{p}" for s in range(2) for p in range(3)),
+    *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
+)
+
+
+@dataclass(frozen=True)
+class TrialParams:
+    """One trial: the lift (``mode="hold"``) or a regrasp from ``initial`` to ``final``
+    fingers (0-based, thumb first), with or without the campaign's randomisation."""
+
+    config: FourFingerExperiment
+    mode: Mode
+    initial: tuple[int, int, int] = (0, 1, 3)
+    final: tuple[int, int, int] = (0, 1, 2)
+    randomise: bool = False
+
+    @property
+    def lift(self) -> bool:
+        return self.mode == "hold"
+
+    @property
+    def switch_end(self) -> float:
+        """When the final grasp alone holds (s)."""
+        r = self.config.regrasp
+        return r.switch if self.mode == "instantaneous" else r.tf
+
+    @property
+    def duration(self) -> float:
+        c = self.config
+        if self.lift:
+            return c.lift.start + c.lift.duration + c.lift.hold
+        return max(c.regrasp.tf, c.regrasp.switch) + c.vibration_window + 0.2
+
+
+@dataclass
+class Built:
+    """A trial's plant, controller and sensors before the first tick, and what was drawn."""
+
+    plant: FourFingerPlant
+    controller: _native.FourFingerController
+    encoders: Encoder
+    forces: ForceSensor
+    mass: float
+    friction: float
+    joints0: Array
+    tips0: Array
+
+
+def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Generator | None, p: TrialParams) -> Array:
+    r = p.config.random
+    out = np.zeros((4, 3))
+    for f in range(4):
+        az, z = math.radians(AZIMUTH_DEG[f]), h.contact_z
+        if rng is not None:
+            az += math.radians(float(rng.uniform(-1, 1)) * r.contact_azimuth_deg)
+            z += float(rng.uniform(-1, 1)) * r.contact_height
+        radius = pipe.diameter / 2 + h.tip_radius - PRELOAD_DEPTH
+        out[f] = (radius * math.cos(az), radius * math.sin(az), z)
+    return out
+
+
+def build(p: TrialParams, seed: int) -> Built:
+    """The plant of trial `seed` with the fingertips on the pipe, its controller (built
+    and reset: a grasp outside its friction cone or an unreachable contact raises
+    ValueError here, before the trial runs) and its sensors."""
+    rng_object, rng_contacts, rng_noise, rng_scale = trial_rngs(seed, 4)
+    c = p.config
+    mass, friction = c.object.mass, c.object.friction
+    noise = c.sensors.force_noise
+    if p.randomise:
+        mass *= 1 + float(rng_object.uniform(-1, 1)) * c.random.mass
+        friction *= 1 + float(rng_object.uniform(-1, 1)) * c.random.friction
+        lo, hi = c.random.force_noise_scale
+        noise *= float(rng_scale.uniform(lo, hi))
+    hand = HandParameters()
+    pipe = PipeParameters(mass=mass, diameter=c.object.diameter, length=c.object.length, friction=friction)
+    model = build_model(hand, pipe)
+    plant = FourFingerPlant(model, hand, pipe)
+    targets = _contact_targets(hand, pipe, rng_contacts if p.randomise else None, p)
+    joints = np.concatenate([finger_ik(hand, f, targets[f]) for f in range(4)])
+    plant.place(joints)
+    chains = [chain_from_mjcf(model, "world", f"{name}_ft") for name in FINGER_NAMES]
+    nominal = PipeParameters(mass=c.object.mass, diameter=c.object.diameter, length=c.object.length)
+    r = c.regrasp
+    controller_config = {
+        "object_mass": c.object.mass,
+        "object_inertia": list(pipe_inertia(nominal)),
+        "object_radius": c.object.diameter / 2,
+        "friction": c.object.friction,
+        "tip_radius": hand.tip_radius,
+        "torque_limit": hand.torque_limit,
+        "gravity": [float(g) for g in model.opt.gravity],
+        "grasp_force": r.grasp_force,
+        "initial_fingers": list(p.initial),
+        "final_fingers": list(p.final),
+        "mode": p.mode,
+        "t0": r.t0,
+        "tf": r.tf,
+        "switch_time": r.switch,
+        "lift_height": c.lift.height if p.lift else 0.0,
+        "lift_start": c.lift.start,
+        "lift_duration": c.lift.duration,
+    }
+    controller = _native.FourFingerController(controller_config, chains)
+    encoders = Encoder(counts_resolution(c.sensors.encoder_counts), 13)
+    latency_ns = round(c.sensors.force_latency_ms * 1e6)
+    forces = ForceSensor(
+        12,
+        resolution=c.sensors.force_resolution,
+        range_n=c.sensors.force_range,
+        noise_std=noise,
+        latency_ns=latency_ns,
+        capacity=latency_ns // CONTROL_PERIOD_NS + 3,
+        rng=rng_noise,
+    )
+    controller.reset(0, encoders.read(0, plant.joints()), forces.read(0, plant.tip_forces().ravel()).reshape(4, 3))
+    return Built(plant, controller, encoders, forces, mass, friction, joints, plant.tip_centres())
+
+
+def reference_position(p: TrialParams, t: float) -> Array:
+    """The pipe's reference position at `t` (the minimum-jerk lift, as the controller's)."""
+    if not p.lift:
+        return np.zeros(3)
+    lift = p.config.lift
+    x = min(max((t - lift.start) / lift.duration, 0.0), 1.0)
+    return np.array([0.0, 0.0, lift.height * (10 * x**3 - 15 * x**4 + 6 * x**5)])
+
+
+def run_trial(p: TrialParams, seed: int) -> TrialResult:
+    """Run one trial and judge it."""
+    b = build(p, seed)
+    plant, controller = b.plant, b.controller
+    release_ns = round(p.config.release_time * 1e9)
+    n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
+    recorder = Recorder(SERIES, n_ticks)
+    rows = recorder.rows
+    held = [np.zeros(13)]
+    angle = np.zeros(3)
+
+    def advance(t_prev_ns: int, t_ns: int) -> None:
+        if t_prev_ns < release_ns <= t_ns:
+            plant.release()
+        steps = (t_ns - t_prev_ns) // PHYSICS_STEP_NS
+        if steps:
+            plant.step(held[0], steps)
+
+    def control(k: int, t_ns: int) -> bool:
+        joints = b.encoders.read(t_ns, plant.joints())
+        tip = b.forces.read(t_ns, plant.tip_forces().ravel()).reshape(4, 3)
+        held[0] = controller.update(t_ns, joints, tip)
+        last = controller.last()
+        assert last is not None
+        pos, quat = plant.pipe_pose()
+        mujoco.mju_quat2Vel(angle, quat, 1.0)
+        pts, _ = plant.contact_points()
+        t = t_ns * 1e-9
+        rows[k] = (
+            t,
+            *pos.tolist(),
+            float(np.linalg.norm(angle)),
+            *reference_position(p, t).tolist(),
+            *plant.contact_forces().ravel().tolist(),
+            *pts.ravel().tolist(),
+            *plant.slip_speeds().tolist(),
+            *joints.tolist(),
+            *last["reference"].ravel().tolist(),
+            *last["measured"].ravel().tolist(),
+        )
+        return k + 1 >= n_ticks
+
+    run = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS).run(control, n_ticks * CONTROL_PERIOD_NS)
+    series = recorder.series(run.ticks)
+    after = p.config.release_time
+    ok = judge.held(series, after)
+    disp_mm, rot_deg = judge.displacement(series, after)
+    dt = CONTROL_PERIOD_NS * 1e-9
+    slip_mm = [float(1e3 * np.nansum(series[f"slip{k}"][series["t"] >= after]) * dt) for k in range(4)]
+    metrics: dict[str, float | int | str | bool] = {
+        "mass": b.mass,
+        "friction": b.friction,
+        "object_displacement_mm": disp_mm,
+        "object_rotation_deg": rot_deg,
+        **{f"slip_{FINGER_NAMES[k]}_mm": slip_mm[k] for k in range(4)},
+    }
+    angles = judge.friction_angles(series)
+    fingers = p.initial if p.lift else tuple(sorted(set(p.initial) | set(p.final)))
+    sel = series["t"] >= after
+    metrics["max_friction_angle_rad"] = float(np.nanmax(angles[sel][:, list(fingers)]))
+    if p.lift:
+        final = np.array([series[f"pipe_{a}"][-1] for a in "xyz"])
+        metrics["lift_error_mm"] = float(1e3 * np.linalg.norm(final - reference_position(p, p.duration)))
+        metrics["grasp_force_vibration_rms_n"] = math.nan
+    else:
+        reference = np.array(
+            [p.config.regrasp.grasp_force if 0 in (p.final[i], p.final[j]) else 0.0 for i, j in ((0, 1), (0, 2), (1, 2))]
+        )
+        metrics["grasp_force_vibration_rms_n"] = judge.vibration_rms(
+            series, p.final, reference, p.switch_end, p.config.vibration_window
+        )
+        metrics["lift_error_mm"] = math.nan
+    key = {
+        "kind": "lift" if p.lift else "regrasp",
+        "from": "".join(str(f + 1) for f in p.initial),
+        "to": "".join(str(f + 1) for f in p.final),
+        "mode": p.mode,
+        "randomised": p.randomise,
+        "seed": seed,
+    }
+    return TrialResult(key=key, success=ok, metrics=metrics, failure=None if ok else "dropped", series=series)

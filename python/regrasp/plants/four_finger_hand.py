@@ -1,0 +1,450 @@
+"""MuJoCo plant of "Regrasping Control by Multi-fingered Robot Hand": a four-finger,
+13-joint hand over a vertical PVC pipe, with 6-axis force/torque sensors in the
+fingertips.
+
+Frame: the world, z up, the pipe's axis on the z axis with its centre at the origin at
+the start. The palm is horizontal above the pipe, facing down; the thumb (finger 1)
+hangs at azimuth 190 deg, the index (2), middle (3) and ring (4) fingers at +40, 0 and
+-40 deg, all at ``base_radius`` from the axis, and they curl in to touch the pipe's side
+at the contact height ``contact_z``. The paper's "lift 20 mm along X, upward" is a lift
+along the world z axis here.
+
+The hand (figures and why):
+
+* Joints: the thumb 4 (``th_j0`` opposition about the vertical, held at its grasp
+  angle by the controller: the redundant thumb's rule; ``th_j1`` ab/adduction, ``th_j2``,
+  ``th_j3`` flexion), each finger 3 (``j1`` ab/adduction about the finger's radial axis,
+  ``j2``, ``j3`` flexion). The reference four-finger hand (Allegro) has three parallel
+  flexion joints per finger once its ab/adduction is removed; a finger of three parallel
+  joints cannot push out of its plane (``J_f`` 3 x 3 is singular), while the paper's
+  ``J_fi`` is invertible, so this hand keeps the ab/adduction and two flexion joints and
+  makes the distal link rigid.
+* Links (Allegro figures): base 16.4 mm, proximal 54 mm, distal (medial + distal,
+  rigid) 67.4 mm to the tip centre, hemispherical tip radius 12 mm; link boxes
+  19.6 x 27.5 mm. The hand spans about 0.19 m across the fingers' bases and 0.23 m from
+  the palm to the fingertips straight; the paper gives 203.9 x 222.2 mm for its
+  human-like hand with its palm, whose layout it does not give.
+* Drives: each joint is driven by a 70 g, 1.4 W AC servo through a 1/80 harmonic gear
+  ("directly drives each joint"): the motor of joint k sits at joint k on the link
+  before it (70 g point-like masses); the reflected rotor inertia is ``armature`` =
+  3e-7 kg m^2 (a 17 g rotor of 6 mm radius) x 80^2 = 2e-3 kg m^2; the torque limit is
+  three times the rated 4.5 mN m (1.4 W at 3000 rpm) x 80 x 70 % efficiency = 0.75 N m;
+  joint friction 0.005 N m and damping 0.01 N m s/rad (a harmonic drive's losses,
+  guessed: the paper gives none).
+* F/T sensors: a ``force`` and a ``torque`` sensor at each fingertip's centre, on the tip
+  body (10 g: the sensor's outer shell and the hemisphere). MuJoCo gives the force
+  between the tip body and the finger; :meth:`FourFingerPlant.tip_forces` turns it into
+  what the controller reads: the force the tip applies to the object, in the sensor
+  frame (the reading tared for the tip's own weight, as a real sensor is tared).
+
+Why 190 deg for the thumb: with the four contacts in one horizontal plane, the vertical
+load each contact carries is fixed by statics (the weight's line must pass inside the
+contact triangle); a thumb opposite the middle finger (180 deg) puts that line on the
+edge of the grasps {1, 2, 3} and {1, 3, 4}, whose middle finger must then carry half the
+weight and leaves its friction cone at h_g = 1.5 N (0.62 rad > 0.60). At 190 deg the
+grasps {1, 2, 3} and {1, 2, 4} stay inside their cones (largest friction angles 0.50
+and 0.53 rad at rest with the controller's forces) and {1, 3, 4} does not (0.73 rad).
+
+The pipe: 218.2 g, diameter 70 mm, 135 mm long; a PVC tube (1400 kg/m^3) of this mass
+has a 5.7 mm wall, so its inertia is that of a thick tube: ``I_axis = m (r_o^2 +
+r_i^2) / 2``, ``I_across = m (3 (r_o^2 + r_i^2) + L^2) / 12``. It collides as a solid
+cylinder (only the fingertips touch it, on its outer face).
+
+Contact settings, and why:
+
+* timestep 1 ms (two steps per 2 ms control tick), ``implicitfast``.
+* tip-pipe only (links and palm do not collide: the grasp is at the fingertips);
+  ``condim = 3``: point contacts with sliding friction, the paper's assumption;
+  friction ``mu`` (0.686 measured in the paper) on both geoms (MuJoCo takes the max).
+* elliptic cone, ``impratio = 10``: the friction constraint is stiff, so a tip inside
+  its cone does not creep (the test holds the pipe at 1.5 N and measures slip).
+* ``solref = (0.004, 1)``, ``solimp = (0.95, 0.99, 0.001)``: stiff, critically damped
+  contacts; penetration stays under 0.1 mm at the grasp forces.
+* Fixture: a weld of the pipe to the world holds it while the grasp force builds up
+  (``release_time``); the controller runs from t = 0 and never sees it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from regrasp.plants import physics
+
+__all__ = [
+    "FINGER_NAMES",
+    "JOINT_NAMES",
+    "FourFingerPlant",
+    "HandParameters",
+    "PipeParameters",
+    "build_model",
+    "pipe_inertia",
+]
+
+Array = npt.NDArray[np.float64]
+
+FINGER_NAMES = ("thumb", "index", "middle", "ring")
+JOINT_NAMES = (
+    "th_j0",
+    "th_j1",
+    "th_j2",
+    "th_j3",
+    *(f"{f}_j{k}" for f in FINGER_NAMES[1:] for k in (1, 2, 3)),
+)
+AZIMUTH_DEG = (190.0, 40.0, 0.0, -40.0)
+
+
+@dataclass(frozen=True)
+class HandParameters:
+    """The hand and its drives (module docs state every figure)."""
+
+    base_radius: float = 0.08
+    base_link: float = 0.0164
+    proximal: float = 0.054
+    distal: float = 0.0674
+    thumb_opposition_offset: float = 0.01
+    tip_radius: float = 0.012
+    link_half_width: tuple[float, float] = (0.0098, 0.01375)
+    motor_mass: float = 0.070
+    link_mass: float = 0.020
+    tip_mass: float = 0.010
+    armature: float = 2e-3
+    damping: float = 0.01
+    frictionloss: float = 0.005
+    torque_limit: float = 0.75
+    contact_z: float = 0.03
+    # Height of the flexion joint j2 above the contact: the finger meets the pipe with
+    # its elbow at about 90 deg.
+    elbow_drop: float = 0.0798
+
+
+@dataclass(frozen=True)
+class PipeParameters:
+    """The PVC pipe of the paper's section 5.3 and the contact settings."""
+
+    mass: float = 0.2182
+    diameter: float = 0.070
+    length: float = 0.135
+    friction: float = 0.686
+    density: float = 1400.0
+    timestep: float = 1e-3
+    impratio: float = 10.0
+    solref: tuple[float, float] = (0.004, 1.0)
+    solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
+
+    @property
+    def inner_radius(self) -> float:
+        """The bore a PVC tube of this mass, diameter and length has (m)."""
+        r = self.diameter / 2
+        bore2 = r * r - self.mass / (self.density * math.pi * self.length)
+        return math.sqrt(max(bore2, 0.0))
+
+
+def pipe_inertia(p: PipeParameters) -> tuple[float, float, float]:
+    """Principal moments (kg m^2) about the centre: across, across, along the axis."""
+    ro2, ri2 = (p.diameter / 2) ** 2, p.inner_radius**2
+    axis = p.mass * (ro2 + ri2) / 2
+    across = p.mass * (3 * (ro2 + ri2) + p.length**2) / 12
+    return (across, across, axis)
+
+
+def _box_inertia(mass: float, half: tuple[float, float, float]) -> str:
+    a, b, c = (2 * h for h in half)
+    return f"{mass * (b * b + c * c) / 12:.6g} {mass * (a * a + c * c) / 12:.6g} {mass * (a * a + b * b) / 12:.6g}"
+
+
+def _finger_xml(index: int, h: HandParameters) -> str:
+    name = FINGER_NAMES[index]
+    phi = math.radians(AZIMUTH_DEG[index])
+    hw = h.link_half_width
+    # Frame of the finger: x radial outward, y tangential, z up; it hangs down (-z).
+    base_xyz = (h.base_radius * math.cos(phi), h.base_radius * math.sin(phi))
+    z_j2 = h.contact_z + h.elbow_drop
+    quat = (math.cos(phi / 2), 0.0, 0.0, math.sin(phi / 2))
+    mj = h.motor_mass
+    motor = h.motor_mass
+    prox_half = (hw[0], hw[1], h.proximal / 2)
+    dist_half = (hw[0], hw[1], (h.distal - h.tip_radius) / 2)
+    base_half = (hw[0], hw[1], h.base_link / 2)
+    joints = (
+        f'<joint name="{name}_j1" axis="1 0 0" range="-0.6 0.6"/>'
+        if index
+        else '<joint name="th_j1" axis="1 0 0" range="-0.6 0.6"/>'
+    )
+    j2 = "th_j2" if index == 0 else f"{name}_j2"
+    j3 = "th_j3" if index == 0 else f"{name}_j3"
+    inner = f"""
+      <body name="{name}_base" pos="0 0 0">
+        {joints}
+        <inertial pos="0 0 {-h.base_link:.6g}" mass="{motor:.6g}" diaginertia="{_box_inertia(motor, base_half)}"/>
+        <geom type="box" size="{base_half[0]} {base_half[1]} {base_half[2]:.6g}" pos="0 0 {-h.base_link / 2:.6g}"
+              contype="0" conaffinity="0" rgba="0.3 0.3 0.35 1"/>
+        <body name="{name}_proximal" pos="0 0 {-h.base_link:.6g}">
+          <joint name="{j2}" axis="0 1 0" range="-1.6 2.4"/>
+          <inertial pos="0 0 {-0.8 * h.proximal:.6g}" mass="{mj + h.link_mass:.6g}"
+                    diaginertia="{_box_inertia(mj + h.link_mass, prox_half)}"/>
+          <geom type="box" size="{prox_half[0]} {prox_half[1]} {prox_half[2]:.6g}" pos="0 0 {-h.proximal / 2:.6g}"
+                contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+          <body name="{name}_distal" pos="0 0 {-h.proximal:.6g}">
+            <joint name="{j3}" axis="0 1 0" range="-1.6 2.4"/>
+            <inertial pos="0 0 {-(h.distal - h.tip_radius) / 2:.6g}" mass="{h.link_mass:.6g}"
+                      diaginertia="{_box_inertia(h.link_mass, dist_half)}"/>
+            <geom type="box" size="{dist_half[0]} {dist_half[1]} {dist_half[2]:.6g}"
+                  pos="0 0 {-(h.distal - h.tip_radius) / 2:.6g}" contype="0" conaffinity="0" rgba="0.5 0.5 0.55 1"/>
+            <body name="{name}_tip" pos="0 0 {-h.distal:.6g}">
+              <inertial pos="0 0 0" mass="{h.tip_mass:.6g}" diaginertia="5e-7 5e-7 5e-7"/>
+              <geom name="{name}_tip" type="sphere" size="{h.tip_radius:.6g}" contype="1" conaffinity="0"
+                    rgba="0.9 0.6 0.2 1"/>
+              <site name="{name}_ft" pos="0 0 0"/>
+            </body>
+          </body>
+        </body>
+      </body>"""
+    if index == 0:
+        # The thumb's opposition joint above its ab/adduction, about the vertical.
+        return f"""
+    <body name="thumb_mount" pos="{base_xyz[0]:.6g} {base_xyz[1]:.6g} {z_j2 + h.base_link + h.thumb_opposition_offset:.6g}"
+          quat="{quat[0]:.9g} 0 0 {quat[3]:.9g}">
+      <joint name="th_j0" axis="0 0 1" range="-0.5 0.5"/>
+      <inertial pos="0 0 0" mass="{motor:.6g}" diaginertia="1e-5 1e-5 1e-5"/>
+      <body name="thumb_root" pos="0 0 {-h.thumb_opposition_offset:.6g}">{inner}
+      </body>
+    </body>"""
+    return f"""
+    <body name="{name}_mount" pos="{base_xyz[0]:.6g} {base_xyz[1]:.6g} {z_j2 + h.base_link:.6g}"
+          quat="{quat[0]:.9g} 0 0 {quat[3]:.9g}">{inner}
+    </body>"""
+
+
+def build_model(hand: HandParameters | None = None, pipe: PipeParameters | None = None) -> mujoco.MjModel:
+    """The hand over the pipe (module docs), the pipe welded to the world until released."""
+    h = hand or HandParameters()
+    p = pipe or PipeParameters()
+    inertia = " ".join(f"{v:.9g}" for v in pipe_inertia(p))
+    palm_z = h.contact_z + h.elbow_drop + h.base_link + h.thumb_opposition_offset + 0.01
+    fingers = "".join(_finger_xml(i, h) for i in range(4))
+    actuators = "\n    ".join(
+        f'<motor name="{j}" joint="{j}" ctrllimited="true" ctrlrange="{-h.torque_limit} {h.torque_limit}"/>'
+        for j in JOINT_NAMES
+    )
+    sensors = "\n    ".join(
+        f'<force name="{f}_force" site="{f}_ft"/><torque name="{f}_torque" site="{f}_ft"/>' for f in FINGER_NAMES
+    )
+    sr, si = p.solref, p.solimp
+    xml = f"""
+<mujoco model="four_finger_hand">
+  <compiler angle="radian"/>
+  <option timestep="{p.timestep}" integrator="implicitfast" cone="elliptic" impratio="{p.impratio}" gravity="0 0 -9.81"/>
+  <default>
+    <joint armature="{h.armature}" damping="{h.damping}" frictionloss="{h.frictionloss}" limited="true"/>
+    <geom solref="{sr[0]} {sr[1]}" solimp="{si[0]} {si[1]} {si[2]}" condim="3" friction="{p.friction} 0.005 0.0001"/>
+  </default>
+  <worldbody>
+    <body name="palm" pos="0 0 {palm_z:.6g}">
+      <geom type="box" size="0.1 0.07 0.01" contype="0" conaffinity="0" rgba="0.2 0.2 0.25 1"/>
+    </body>
+    {fingers}
+    <body name="pipe" pos="0 0 0">
+      <freejoint name="pipe"/>
+      <inertial pos="0 0 0" mass="{p.mass}" diaginertia="{inertia}"/>
+      <geom name="pipe" type="cylinder" size="{p.diameter / 2} {p.length / 2}" contype="0" conaffinity="1"
+            rgba="0.85 0.85 0.9 1"/>
+    </body>
+  </worldbody>
+  <equality>
+    <weld name="fixture" body1="pipe" active="true"/>
+  </equality>
+  <actuator>
+    {actuators}
+  </actuator>
+  <sensor>
+    {sensors}
+  </sensor>
+</mujoco>"""
+    return mujoco.MjModel.from_xml_string(xml)
+
+
+def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
+    """The joint angles (thumb 4, others 3) that put finger `finger`'s tip centre at
+    `tip_target` (world, m) with its ab/adduction in the radial plane through the target
+    (the thumb's opposition at 0): two-link inverse kinematics in that plane. Raises
+    ValueError naming the finger and the target when it is out of reach."""
+    phi = math.radians(AZIMUTH_DEG[finger])
+    target = np.asarray(tip_target, dtype=float)
+    base = np.array([h.base_radius * math.cos(phi), h.base_radius * math.sin(phi)])
+    # In the finger frame: x radial outward, y tangential (rotation by -phi).
+    c, s = math.cos(phi), math.sin(phi)
+    rel = target[:2] - base
+    x_loc, y_loc = c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]
+    z_j2 = h.contact_z + h.elbow_drop
+    # j1 about the radial x axis tilts the finger's plane: the tip's y and z below j1.
+    z_rel = target[2] - (z_j2 + h.base_link)
+    r_yz = math.hypot(y_loc, z_rel)
+    j1 = math.atan2(y_loc, -z_rel)
+    # In the tilted plane: down by r_yz - base_link from j2, across by x_loc.
+    down = r_yz - h.base_link
+    d = math.hypot(x_loc, down)
+    l1, l2 = h.proximal, h.distal
+    cos3 = (d * d - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    name = FINGER_NAMES[finger]
+    if not -1.0 < cos3 < 1.0:
+        raise ValueError(
+            f"contact of finger {finger + 1} ({name}) is unreachable: tip target {target.round(4).tolist()} m is "
+            f"{d:.4f} m from its flexion joint, outside ({abs(l1 - l2):.4f}, {l1 + l2:.4f}) m"
+        )
+    # Elbow bent toward the pipe (-x): flexion about +y turns -z toward -x.
+    j3 = math.acos(cos3)
+    # Angle of the target from straight down (-z), positive toward -x (about +y).
+    gamma = math.atan2(-x_loc, down)
+    j2 = gamma - math.atan2(l2 * math.sin(j3), l1 + l2 * math.cos(j3))
+    # Rotation about +y by a positive angle turns -z toward -x: qpos = angle.
+    q = [j1, j2, j3]
+    return np.array([0.0, *q] if finger == 0 else q)
+
+
+@dataclass
+class FourFingerPlant:
+    """The MuJoCo hand and pipe of one trial: torques in, ground truth and sensor
+    signals out."""
+
+    model: mujoco.MjModel
+    hand: HandParameters = field(default_factory=HandParameters)
+    pipe: PipeParameters = field(default_factory=PipeParameters)
+
+    def __post_init__(self) -> None:
+        m = self.model
+        self.data = mujoco.MjData(m)
+        jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in JOINT_NAMES]
+        self.qpos_index = m.jnt_qposadr[jid].copy()
+        self.dof_index = m.jnt_dofadr[jid].copy()
+        self.pipe_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "pipe")
+        self.pipe_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "pipe")
+        self.tip_geoms = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{f}_tip") for f in FINGER_NAMES]
+        self.tip_bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{f}_tip") for f in FINGER_NAMES]
+        self.sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{f}_ft") for f in FINGER_NAMES]
+        self.force_adr = [
+            m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{f}_force")] for f in FINGER_NAMES
+        ]
+        self.torque_adr = [
+            m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{f}_torque")] for f in FINGER_NAMES
+        ]
+        self.fixture = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "fixture")
+        pipe_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "pipe")
+        self.pipe_qpos = int(m.jnt_qposadr[pipe_jnt])
+
+    def place(self, joints: Array) -> None:
+        """The hand at `joints` (13,), the pipe upright at the origin in its fixture, at rest."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[self.qpos_index] = joints
+        self.data.eq_active[self.fixture] = 1
+        mujoco.mj_forward(self.model, self.data)
+
+    def release(self) -> None:
+        """Removes the fixture: from now on only the fingers hold the pipe."""
+        self.data.eq_active[self.fixture] = 0
+
+    def step(self, torques: Array, nstep: int = 1) -> None:
+        self.data.ctrl[:] = torques
+        physics.step(self.model, self.data, nstep)
+
+    # --- ground truth -------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def joints(self) -> Array:
+        return self.data.qpos[self.qpos_index].copy()
+
+    def pipe_pose(self) -> tuple[Array, Array]:
+        """Pipe position (m) and orientation (w, x, y, z)."""
+        q = self.data.qpos[self.pipe_qpos : self.pipe_qpos + 7]
+        return q[:3].copy(), q[3:].copy()
+
+    def tip_centres(self) -> Array:
+        return np.array([self.data.site_xpos[s] for s in self.sites])
+
+    def contact_forces(self) -> Array:
+        """(4, 3): the force each fingertip applies to the pipe (N, world), from
+        ``mj_contactForce``; zero where a tip does not touch."""
+        m, d = self.model, self.data
+        out = np.zeros((4, 3))
+        wrench = np.zeros(6)
+        for i in range(d.ncon):
+            con = d.contact[i]
+            geoms = (int(con.geom1), int(con.geom2))
+            if self.pipe_geom not in geoms:
+                continue
+            other = geoms[1] if geoms[0] == self.pipe_geom else geoms[0]
+            if other not in self.tip_geoms:
+                continue
+            mujoco.mj_contactForce(m, d, i, wrench)
+            # The contact frame's rows; the force is that of geom1 on geom2... in MuJoCo
+            # the wrench acts on geom2 from geom1 along the frame's first axis (normal
+            # from geom1 to geom2).
+            frame = con.frame.reshape(3, 3)
+            f_world = frame.T @ wrench[:3]
+            on_pipe = f_world if geoms[1] == self.pipe_geom else -f_world
+            out[self.tip_geoms.index(other)] += on_pipe
+        return out
+
+    def contact_points(self) -> tuple[Array, Array]:
+        """(4, 3) contact positions (world; NaN where a tip does not touch) and (4, 3)
+        inward normals of the pipe there (horizontal, toward the axis)."""
+        d = self.data
+        pts = np.full((4, 3), np.nan)
+        for i in range(d.ncon):
+            con = d.contact[i]
+            geoms = (int(con.geom1), int(con.geom2))
+            if self.pipe_geom not in geoms:
+                continue
+            other = geoms[1] if geoms[0] == self.pipe_geom else geoms[0]
+            if other in self.tip_geoms:
+                pts[self.tip_geoms.index(other)] = con.pos
+        centre, quat = self.pipe_pose()
+        axis = np.zeros(3)
+        mujoco.mju_rotVecQuat(axis, np.array([0.0, 0.0, 1.0]), quat)
+        rel = pts - centre
+        radial = rel - np.outer(rel @ axis, axis)
+        normals = -radial / np.linalg.norm(radial, axis=1, keepdims=True)
+        return pts, normals
+
+    def slip_speeds(self) -> Array:
+        """(4,): the speed (m/s) at which each fingertip's material point at its contact
+        slides over the pipe's, tangentially (0 where a tip does not touch)."""
+        m, d = self.model, self.data
+        out = np.zeros(4)
+        pts, normals = self.contact_points()
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.pipe_body, vel, 0)
+        w_pipe, v_pipe = vel[:3].copy(), vel[3:].copy()
+        x_pipe = d.xpos[self.pipe_body]
+        for k in range(4):
+            if not np.isfinite(pts[k, 0]):
+                continue
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.tip_bodies[k], vel, 0)
+            v_tip = vel[3:] + np.cross(vel[:3], pts[k] - d.xpos[self.tip_bodies[k]])
+            v_obj = v_pipe + np.cross(w_pipe, pts[k] - x_pipe)
+            rel = v_tip - v_obj
+            n = normals[k]
+            out[k] = float(np.linalg.norm(rel - n * (rel @ n)))
+        return out
+
+    def tip_forces(self) -> Array:
+        """(4, 3): what each fingertip sensor reads, the force the tip applies to the
+        object in the sensor frame (N), tared for the tip body's weight."""
+        m, d = self.model, self.data
+        out = np.zeros((4, 3))
+        for k in range(4):
+            raw = d.sensordata[self.force_adr[k] : self.force_adr[k] + 3]
+            rot = d.site_xmat[self.sites[k]].reshape(3, 3)
+            weight_site = rot.T @ (m.body_mass[self.tip_bodies[k]] * m.opt.gravity)
+            # MuJoCo's force sensor gives the force the finger exerts on the tip body
+            # (parent on child) in the site frame. With the tip at rest it balances the
+            # object's push and the tip's weight, so the tip's push on the object is
+            # the reading plus the weight (the tare).
+            out[k] = raw + weight_site
+        return out
