@@ -1,5 +1,6 @@
 """Registers the project's own strategies: one line each."""
 
+from regrasp.experiments.fourfinger.experiment import FourFingerPlugin
 from regrasp.experiments.inhand.experiment import InHandPlugin
 from regrasp.experiments.registry import register
 from regrasp.experiments.scoop.experiment import ScoopPlugin
@@ -8,3 +9,4 @@ from regrasp.experiments.throwcatch.experiment import ThrowCatchPlugin
 register(InHandPlugin())
 register(ThrowCatchPlugin())
 register(ScoopPlugin())
+register(FourFingerPlugin())

@@ -4,8 +4,8 @@ fingertips.
 
 Frame: the world, z up, the pipe's axis on the z axis with its centre at the origin at
 the start. The palm is horizontal above the pipe, facing down; the thumb (finger 1)
-hangs at azimuth 190 deg, the index (2), middle (3) and ring (4) fingers at +40, 0 and
--40 deg, all at ``base_radius`` from the axis, and they curl in to touch the pipe's side
+hangs at azimuth 190 deg, the index (2), middle (3) and ring (4) fingers at +32, 0 and
+-32 deg (tip centres 26 mm apart: the 24 mm tips do not overlap), all at ``base_radius`` from the axis, and they curl in to touch the pipe's side
 at the contact height ``contact_z``. The paper's "lift 20 mm along X, upward" is a lift
 along the world z axis here.
 
@@ -41,9 +41,11 @@ Why 190 deg for the thumb: with the four contacts in one horizontal plane, the v
 load each contact carries is fixed by statics (the weight's line must pass inside the
 contact triangle); a thumb opposite the middle finger (180 deg) puts that line on the
 edge of the grasps {1, 2, 3} and {1, 3, 4}, whose middle finger must then carry half the
-weight and leaves its friction cone at h_g = 1.5 N (0.62 rad > 0.60). At 190 deg the
-grasps {1, 2, 3} and {1, 2, 4} stay inside their cones (largest friction angles 0.50
-and 0.53 rad at rest with the controller's forces) and {1, 3, 4} does not (0.73 rad).
+weight and leaves its friction cone at h_g = 1.5 N (0.62 rad > 0.60). At 190 deg (fingers at
++-32 deg) the grasps {1, 2, 3} and {1, 2, 4} stay inside their cones (largest friction
+angles 0.47 and 0.49 rad at rest with the controller's forces) and {1, 3, 4} does not
+(0.75 rad). These figures were chosen from that static computation, before any
+simulation.
 
 The pipe: 218.2 g, diameter 70 mm, 135 mm long; a PVC tube (1400 kg/m^3) of this mass
 has a 5.7 mm wall, so its inertia is that of a thick tube: ``I_axis = m (r_o^2 +
@@ -95,7 +97,7 @@ JOINT_NAMES = (
     "th_j3",
     *(f"{f}_j{k}" for f in FINGER_NAMES[1:] for k in (1, 2, 3)),
 )
-AZIMUTH_DEG = (190.0, 40.0, 0.0, -40.0)
+AZIMUTH_DEG = (190.0, 32.0, 0.0, -32.0)
 
 
 @dataclass(frozen=True)
@@ -133,6 +135,7 @@ class PipeParameters:
     density: float = 1400.0
     timestep: float = 1e-3
     impratio: float = 10.0
+    noslip_iterations: int = 10
     solref: tuple[float, float] = (0.004, 1.0)
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
 
@@ -238,7 +241,7 @@ def build_model(hand: HandParameters | None = None, pipe: PipeParameters | None 
     xml = f"""
 <mujoco model="four_finger_hand">
   <compiler angle="radian"/>
-  <option timestep="{p.timestep}" integrator="implicitfast" cone="elliptic" impratio="{p.impratio}" gravity="0 0 -9.81"/>
+  <option timestep="{p.timestep}" integrator="implicitfast" cone="elliptic" impratio="{p.impratio}" noslip_iterations="{p.noslip_iterations}" gravity="0 0 -9.81"/>
   <default>
     <joint armature="{h.armature}" damping="{h.damping}" frictionloss="{h.frictionloss}" limited="true"/>
     <geom solref="{sr[0]} {sr[1]}" solimp="{si[0]} {si[1]} {si[2]}" condim="3" friction="{p.friction} 0.005 0.0001"/>

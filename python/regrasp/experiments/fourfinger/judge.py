@@ -76,11 +76,20 @@ def friction_angles(series: Mapping[str, Array]) -> Array:
     return out
 
 
+def _forward_filled(points: Array) -> Array:
+    out = points.copy()
+    for i in range(1, len(out)):
+        if not np.isfinite(out[i, 0]):
+            out[i] = out[i - 1]
+    return out
+
+
 def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel: Array) -> Array:
     """(m, 3): the grasping parameters of the grasp of `fingers` at the selected ticks,
     from the true contact forces on the true contacts (NaN where a finger does not touch)."""
     centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)[sel]
-    pts = np.stack([_points(series, k)[sel] for k in fingers], axis=1) - centre[:, None, :]
+    # A tip that bounces off has no contact point: it keeps its last one, with no force.
+    pts = np.stack([_forward_filled(_points(series, k))[sel] for k in fingers], axis=1) - centre[:, None, :]
     forces = np.concatenate([_forces(series, k)[sel] for k in fingers], axis=1)
     weights = _native.FourFingerController.MANIPULATING_WEIGHTS
     out = np.full((len(centre), 3), np.nan)
@@ -104,6 +113,6 @@ def vibration_rms(
     h = grasping_parameters(series, fingers, sel)
     active = reference > 0
     dev = (h - reference)[:, active]
-    if not np.all(np.isfinite(dev)):
-        return math.inf  # a finger let go: no grasp to measure
+    if not len(dev) or not np.all(np.isfinite(dev)):
+        return math.nan
     return float(np.sqrt(np.mean(dev**2)))

@@ -192,6 +192,28 @@ def reference_position(p: TrialParams, t: float) -> Array:
     return np.array([0.0, 0.0, lift.height * (10 * x**3 - 15 * x**4 + 6 * x**5)])
 
 
+def reference_joints(p: TrialParams, series: dict[str, Array] | object) -> Array:
+    """(n, 4): finger 1's joint references of the lift (Fig. 8): the inverse kinematics of
+    its start tip position carried by the pipe's reference, at the recorded ticks."""
+    s = series if isinstance(series, dict) else dict(series)  # type: ignore[call-overload]
+    hand = HandParameters()
+    q0 = np.array([s[f"q{j}"][0] for j in range(4)])
+    start = _native_thumb_tip(hand, q0)
+    out = np.zeros((len(s["t"]), 4))
+    for i, t in enumerate(s["t"]):
+        out[i] = finger_ik(hand, 0, start + reference_position(p, float(t)))
+    return out
+
+
+def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
+    model = build_model(hand)
+    data = mujoco.MjData(model)
+    plant = FourFingerPlant(model, hand)
+    data.qpos[plant.qpos_index[:4]] = q
+    mujoco.mj_kinematics(model, data)
+    return data.site_xpos[plant.sites[0]].copy()
+
+
 def run_trial(p: TrialParams, seed: int) -> TrialResult:
     """Run one trial and judge it."""
     b = build(p, seed)

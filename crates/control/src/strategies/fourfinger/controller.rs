@@ -20,9 +20,10 @@
 //! the other grasp. (Eq. 22 along e_14, e_13, e_12 is singular when the four contacts
 //! are coplanar, as they are around a pipe; see `regrasp_kinematics::grasp`.)
 //!
-//! Where the paper is silent: the finger-side inertia of the compensator is left out (the
-//! motions are slow and the rotor inertia dominates); joint friction is left to the
-//! grasp-force integral; velocities come from finite differences through a first-order
+//! Where the paper is silent: the compensator's finger side is `M_f(q) J_f⁻¹ a_tip` (the
+//! tip moving with the object at u1; `J̇ q̇` left out at these speeds), the joints'
+//! damping on the measured velocities and their dry friction fed forward along the
+//! reference velocities; velocities come from finite differences through a first-order
 //! low-pass.
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
@@ -38,7 +39,7 @@ use super::phase::FourFingerPhase;
 use super::pose_estimate::object_displacement;
 use super::schedule::{minimum_jerk, shares};
 use crate::controller::Controller;
-use crate::dynamics::{gravity_forces, mass_matrix};
+use crate::dynamics::{coulomb_sign, gravity_forces, mass_matrix};
 use crate::error::{ControlError, Result, measured};
 
 /// Weights of `B_m` (thumb first): each contact carries load in proportion to its
@@ -406,12 +407,20 @@ impl FourFingerController {
                 let a_tip = u1_lin + u1_ang.cross(&(states[f].tip - self.position));
                 let first = if f == 0 { 1 } else { 0 };
                 let jf = states[f].jacobian.fixed_view::<3, 3>(0, first).into_owned();
-                if let Some(qdd3) = jf.lu().solve(&a_tip) {
+                let lu = jf.lu();
+                if let Some(qdd3) = lu.solve(&a_tip) {
                     let mut qdd = regrasp_kinematics::serial_chain::JointVector::zeros();
                     for k in 0..3 {
                         qdd[first + k] = qdd3[k];
                     }
                     jt += mass_matrix(chain, &states[f].q)? * qdd;
+                }
+                // Dry friction fed forward along the reference motion's joint velocities
+                // (feedback on the measured velocities would chatter at rest).
+                if let Some(qd3) = lu.solve(&vel_d) {
+                    for k in 0..3 {
+                        jt[first + k] += chain.links()[first + k].joint.friction * coulomb_sign(qd3[k]);
+                    }
                 }
                 for (k, link) in chain.links().iter().enumerate() {
                     jt[k] += link.joint.damping * self.qd[FIRST_JOINT[f] + k];

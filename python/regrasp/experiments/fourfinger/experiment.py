@@ -1,0 +1,105 @@
+"""The four-finger regrasp as an experiment plug-in (``regrasp run fourfinger``): a thin
+class over :mod:`.campaign` (the lift, the headline regrasps, the randomised
+transitions) and :mod:`.report` (Figs. 8-15 analogues)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from regrasp.campaign import RunStore, TrialSpec
+from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.fourfinger import campaign, report
+from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.fourfinger.trial import run_trial
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+
+__all__ = ["FourFingerPlugin"]
+
+
+class FourFingerPlugin(Experiment):
+    """A four-finger, 13-joint hand lifts a PVC pipe and hands its grasp from one finger
+    to another, instantaneously or by shifting the grasping force linearly."""
+
+    name = "fourfinger"
+    paper = campaign.PAPER
+    description = "four-finger hand: lift a pipe, regrasp it instantaneously or by shifting the grasping force"
+    config_model = FourFingerExperiment
+    key_columns = campaign.KEY_COLUMNS
+    metric_columns = campaign.METRIC_COLUMNS
+    trial_fn = run_trial
+    quick = {"repetitions": 1}
+    options = (Option("--repetitions", "randomised trials per transition and mode", field="repetitions"),)
+    calibration = (
+        Calibrated("kp, kd, ki", (1500.0, 30.0, 20.0), "1/s^2, 1/s, 1/s^3", "paper", "the paper's PID gains at 2 ms"),
+        Calibrated("regrasp.grasp_force", 1.5, "N", "paper", "h_g of section 5.3"),
+        Calibrated("object", (0.2182, 0.070, 0.135, 0.686), "kg, m, m, -", "paper", "the PVC pipe of section 5.3"),
+        Calibrated(
+            "hand azimuths", (190.0, 32.0, 0.0, -32.0), "deg", "physical",
+            "thumb and finger contact azimuths, chosen from the static friction angles of the grasps (no simulation)",
+        ),
+        Calibrated("armature", 2e-3, "kg m^2", "physical", "a 17 g, 6 mm rotor behind the 1/80 gear"),
+        Calibrated("torque_limit", 0.75, "N m", "physical", "3 x rated torque of a 1.4 W servo x 80 x 70 %"),
+        Calibrated(
+            "joint friction, damping", (0.005, 0.01), "N m, N m s/rad", "physical",
+            "guessed harmonic-drive losses; the paper gives none",
+        ),
+        Calibrated(
+            "kf", 5.0, "1/s", "fitted",
+            "grasp-force integral gain: set once, kept after the first closed-loop trials of the headline regrasps "
+            "(unrandomised, trial seeds 0 and 100: noise only)",
+            seeds=(0,),
+        ),
+        Calibrated(
+            "noslip_iterations", 10, "-", "fitted",
+            "MuJoCo's no-slip solver, added after seeing 0.1 mm/s creep of tips inside their cones (seed 0)",
+            seeds=(0,),
+        ),
+    )
+
+    def specs(self, config: FourFingerExperiment) -> Sequence[TrialSpec]:
+        return campaign.specs(config)
+
+    def summarize(self, config: FourFingerExperiment, store: RunStore) -> dict[str, Any]:
+        return campaign.summarize(config, stored_trials(store))
+
+    def announce(self, config: FourFingerExperiment, out: Path) -> str:
+        return (
+            f"Four-finger regrasp ({self.paper}): {self.expected_trials(config)} trials (the lift, two headline "
+            f"regrasps, {config.repetitions} randomised per transition and mode), seed {config.seed}, results in {out}"
+        )
+
+    def report(self, config: FourFingerExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        out: list[Table | str] = []
+        lift = summary.get("lift")
+        if lift:
+            out.append(
+                f"Lift 20 mm: lift error {lift['lift_error_mm']:.2f} mm, largest friction angle "
+                f"{lift['max_friction_angle_rad']:.3f} rad (limit atan(mu) = {lift['friction_limit_rad']:.3f} rad)"
+            )
+        h = summary.get("headline", {})
+        if "vibration_ratio" in h:
+            out.append(
+                f"Headline {{1,2,4}} -> {{1,2,3}}: vibration RMS instantaneous "
+                f"{h['instantaneous']['grasp_force_vibration_rms_n']:.4f} N, smooth "
+                f"{h['smooth']['grasp_force_vibration_rms_n']:.4f} N, ratio {h['vibration_ratio']:.1f}"
+            )
+        out.append(Table("Randomised regrasps (medians of the vibration RMS; largest displacement and rotation)", *campaign.table_rows(summary)))
+        for r in summary.get("refused", []):
+            out.append(f"Transition {r['from']} -> {r['to']} refused: {r['reason']}")
+        return out
+
+    def figures(
+        self, config: FourFingerExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
+        plan = campaign.plan(config)
+        paths = []
+        done = {t.index for t in stored_trials(store)}
+        for index in (0, 1, 2):
+            if index not in done:
+                continue
+            series = store.series(index)
+            p = plan[index]
+            paths.append(report.plot_lift(store.root, series, p) if p.lift else report.plot_regrasp(store.root, series, p))
+        return paths
