@@ -76,11 +76,15 @@ def friction_angles(series: Mapping[str, Array]) -> Array:
     return out
 
 
-def _forward_filled(points: Array) -> Array:
+def _filled(points: Array) -> Array:
+    """Contact points with the gaps of a tip off the pipe filled by its nearest known
+    point (the last one, or the first for a tip not yet arrived)."""
     out = points.copy()
-    for i in range(1, len(out)):
-        if not np.isfinite(out[i, 0]):
-            out[i] = out[i - 1]
+    for order in (range(1, len(out)), range(len(out) - 2, -1, -1)):
+        for i in order:
+            j = i - 1 if order.step == 1 else i + 1
+            if not np.isfinite(out[i, 0]):
+                out[i] = out[j]
     return out
 
 
@@ -88,8 +92,8 @@ def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel
     """(m, 3): the grasping parameters of the grasp of `fingers` at the selected ticks,
     from the true contact forces on the true contacts (NaN where a finger does not touch)."""
     centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)[sel]
-    # A tip that bounces off has no contact point: it keeps its last one, with no force.
-    pts = np.stack([_forward_filled(_points(series, k))[sel] for k in fingers], axis=1) - centre[:, None, :]
+    # A tip off the pipe has no contact point: it keeps its nearest one, with no force.
+    pts = np.stack([_filled(_points(series, k))[sel] for k in fingers], axis=1) - centre[:, None, :]
     forces = np.concatenate([_forces(series, k)[sel] for k in fingers], axis=1)
     weights = _native.FourFingerController.MANIPULATING_WEIGHTS
     out = np.full((len(centre), 3), np.nan)

@@ -50,6 +50,9 @@ CONTROL_PERIOD_NS = 2_000_000  # the paper's 2 ms
 PHYSICS_STEP_NS = 1_000_000
 # Contacts start this far inside the pipe (m): touching, without an initial kick.
 PRELOAD_DEPTH = 1e-5
+# A finger out of the initial grasp waits this far from the pipe (m): a finger resting
+# on it at no force touches and lets go at random, which kicks the others' forces.
+IDLE_GAP = 5e-4
 
 SERIES = (
     "t",
@@ -120,7 +123,7 @@ def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Gen
         if rng is not None:
             az += math.radians(float(rng.uniform(-1, 1)) * r.contact_azimuth_deg)
             z += float(rng.uniform(-1, 1)) * r.contact_height
-        radius = pipe.diameter / 2 + h.tip_radius - PRELOAD_DEPTH
+        radius = pipe.diameter / 2 + h.tip_radius + (-PRELOAD_DEPTH if f in p.initial else IDLE_GAP)
         out[f] = (radius * math.cos(az), radius * math.sin(az), z)
     return out
 
