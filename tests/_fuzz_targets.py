@@ -280,6 +280,23 @@ def scoop() -> N.ScoopController:
     return N.ScoopController(N.ScoopPlan())
 
 
+@lru_cache(maxsize=1)
+def four_finger_chains() -> tuple[N.SerialChain, ...]:
+    from regrasp.models import chain_from_mjcf
+    from regrasp.plants.four_finger_hand import FINGER_NAMES, build_model
+
+    model = build_model()
+    return tuple(chain_from_mjcf(model, "world", f"{name}_ft") for name in FINGER_NAMES)
+
+
+def four_finger() -> N.FourFingerController:
+    return N.FourFingerController(N.FourFingerController.defaults(), list(four_finger_chains()))
+
+
+def three_contact_grasp() -> N.ThreeContactGrasp:
+    return N.ThreeContactGrasp([[0.035, 0.0, 0.0], [-0.03, 0.02, 0.0], [-0.03, -0.02, 0.01]])
+
+
 def delay_line() -> N.DelayLine:
     return N.DelayLine(1000, 3, 4, limit_ns=5000)
 
@@ -415,6 +432,8 @@ FACTORIES: dict[str, Callable[[], Any]] = {
     "ScoopPlan": N.ScoopPlan,
     "ScoopController": scoop,
     "DelayLine": delay_line,
+    "FourFingerController": four_finger,
+    "ThreeContactGrasp": three_contact_grasp,
     "RtLoop": rt_loop,
     "RapierInHandPlant": rapier_plant,
 }
@@ -504,6 +523,18 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "RapierInHandPlant.__new__": ("cube.size", "cube.mass", "hand.", "contact.", "substep"),
     "RapierInHandPlant.place": ("cube", "grasp", "tip", "finger", "theta"),
     "RapierInHandPlant.set_torque": ("torque.",),
+    # The grasp mechanics name the quantity they refuse.
+    "ThreeContactGrasp.__new__": ("contact position", "degenerate grasp"),
+    "ThreeContactGrasp.manipulating_forces": ("manipulating weight", "resultant T", "J_oᵀ B_m", "manipulating forces"),
+    "ThreeContactGrasp.decompose": ("manipulating weight", "contact forces", "[B_g B_m]", "parameters"),
+    "grasp_friction_angle": ("contact force", "contact normal"),
+    "grasp_decompose_along": ("fingertip force", "inter-contact direction", "[e_14 e_13 e_12]", "eq. 22 components"),
+    "FourFingerController.__new__": ("finger", "regrasp.", "object", "chain", "lift_", "switch_time"),
+    "FourFingerController.reset": ("friction cone", "degenerate grasp", "measurement", "finger", "[B_g B_m]", "q["),
+    "FourFingerController.update": (
+        "friction cone", "degenerate grasp", "measurement", "finger", "[B_g B_m]", "J_oᵀ B_m", "time", "torque",
+        "q[", "qd[", "manipulating forces", "parameters", "contact",
+    ),
 }
 
 F = floats
@@ -721,6 +752,48 @@ for _p in ("reset", "phase", "collision", "plan"):
 prop("ScoopController.gains", shape=arrays_of((4,), (4,)))
 prop("ScoopController.velocity_estimate", shape=arrays_of((4,)))
 method("ScoopController.update", _ns, ("encoders", vectors(4, -1, 3)))
+
+# Four-finger regrasp: grasp mechanics and the controller (13 joints, 4 fingertip forces)
+_points3 = st.one_of(
+    st.lists(st.lists(F(-0.1, 0.1), min_size=3, max_size=3), min_size=3, max_size=3),
+    st.sampled_from(WRONG_VECTORS),
+)
+method("ThreeContactGrasp.__new__", ("points", _points3))
+prop("ThreeContactGrasp.grasp_map", shape=arrays_of((9, 6)))
+prop("ThreeContactGrasp.grasping_basis", shape=arrays_of((9, 3)))
+method(
+    "ThreeContactGrasp.manipulating_forces",
+    ("weights", vectors(3, 0, 3)),
+    ("wrench", vectors(6, -10, 10)),
+    shape=arrays_of((9,)),
+)
+method(
+    "ThreeContactGrasp.decompose",
+    ("weights", vectors(3, 0, 3)),
+    ("forces", vectors(9, -10, 10)),
+    shape=arrays_of((3,), (6,)),
+)
+function("grasp_friction_angle", ("force", vectors(3, -5, 5)), ("normal", vectors(3, -1, 1)))
+function("grasp_decompose_along", ("force", vectors(3, -5, 5)), ("directions", _points3))
+method(
+    "FourFingerController.__new__",
+    ("config", st.deferred(lambda: mappings(N.FourFingerController.defaults()))),
+    ("chains", st.one_of(st.deferred(lambda: st.just(list(four_finger_chains()))), st.sampled_from(WRONG_SCALARS))),
+)
+for _p in ("defaults", "config", "last", "phase", "PHASES", "MANIPULATING_WEIGHTS"):
+    prop(f"FourFingerController.{_p}")
+_tip_forces = st.one_of(
+    st.lists(st.lists(F(-5, 5), min_size=3, max_size=3), min_size=4, max_size=4),
+    st.sampled_from(WRONG_VECTORS),
+)
+method("FourFingerController.reset", _ns, ("joints", vectors(13, -1, 2)), ("tip_forces", _tip_forces))
+method(
+    "FourFingerController.update",
+    _ns,
+    ("joints", vectors(13, -1, 2)),
+    ("tip_forces", _tip_forces),
+    shape=arrays_of((13,)),
+)
 
 # rtloop
 method(

@@ -33,6 +33,10 @@ __all__ = [
     "ThrowCatchController",
     "refine_residual",
     "throw_error",
+    "ThreeContactGrasp",
+    "FourFingerController",
+    "grasp_friction_angle",
+    "grasp_decompose_along",
 ]
 
 __version__: str
@@ -630,3 +634,76 @@ def refine_residual(
     max_pitch: float = 0.35,
 ) -> tuple[float, float, float]:
     """The residual update of the throw: residual + gain * error, clipped."""
+
+# ---- four-finger regrasp ("Regrasping Control by Multi-fingered Robot Hand") -------------
+
+@final
+class ThreeContactGrasp:
+    """Three point contacts (positions (3, 3), m, from the object's origin): the grasp
+    map J_o, the grasping basis B_g and the manipulating forces of eqs. 4-15."""
+
+    def __new__(cls, points: _Matrix) -> ThreeContactGrasp: ...
+    def grasp_map(self) -> npt.NDArray[np.float64]: ...
+    def grasping_basis(self) -> npt.NDArray[np.float64]: ...
+    def manipulating_forces(self, weights: _Vector, wrench: _Vector) -> npt.NDArray[np.float64]: ...
+    def decompose(
+        self, weights: _Vector, forces: _Vector
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+
+def grasp_friction_angle(force: _Vector, normal: _Vector) -> float: ...
+def grasp_decompose_along(force: _Vector, directions: _Matrix) -> npt.NDArray[np.float64]: ...
+
+class _FourFingerConfig(TypedDict, total=False):
+    object_mass: float
+    object_inertia: Sequence[float]
+    object_radius: float
+    object_axis: Sequence[float]
+    object_position: Sequence[float]
+    object_quat: Sequence[float]
+    friction: float
+    tip_radius: float
+    gravity: Sequence[float]
+    kp: float
+    ki: float
+    kd: float
+    kf: float
+    grasp_force: float
+    joint_kp: float
+    joint_kd: float
+    torque_limit: float
+    velocity_time_constant: float
+    initial_fingers: Sequence[int]
+    final_fingers: Sequence[int]
+    mode: Literal["hold", "instantaneous", "smooth"]
+    t0: float
+    tf: float
+    switch_time: float
+    lift_height: float
+    lift_direction: Sequence[float]
+    lift_start: float
+    lift_duration: float
+
+class _FourFingerLast(TypedDict):
+    phase: str
+    object_position: npt.NDArray[np.float64]
+    object_rotation: npt.NDArray[np.float64]
+    reference: npt.NDArray[np.float64]
+    measured: npt.NDArray[np.float64]
+    tip_force: npt.NDArray[np.float64]
+
+@final
+class FourFingerController:
+    """The four-finger grasp and regrasp controller: a config mapping and the hand's four
+    SerialChains (thumb 4 joints, index, middle, ring 3)."""
+
+    PHASES: ClassVar[list[str]]
+    MANIPULATING_WEIGHTS: ClassVar[list[float]]
+    def __new__(cls, config: _FourFingerConfig | Mapping[str, object], chains: Sequence[SerialChain]) -> FourFingerController: ...
+    @classmethod
+    def defaults(cls) -> _FourFingerConfig: ...
+    def config(self) -> _FourFingerConfig: ...
+    def reset(self, t_ns: int, joints: _Vector, tip_forces: _Matrix) -> None: ...
+    def update(self, t_ns: int, joints: _Vector, tip_forces: _Matrix) -> npt.NDArray[np.float64]: ...
+    def last(self) -> _FourFingerLast | None: ...
+    @property
+    def phase(self) -> str: ...

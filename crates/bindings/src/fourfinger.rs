@@ -28,8 +28,8 @@ impl IntoPyErr for GraspError {
     }
 }
 
-fn points(obj: &Obj<'_>) -> PyResult<[Vector3<f64>; 3]> {
-    let m = matrix("points", obj, 3, 3)?;
+fn rows3(name: &str, obj: &Obj<'_>) -> PyResult<[Vector3<f64>; 3]> {
+    let m = matrix(name, obj, 3, 3)?;
     Ok([0, 1, 2].map(|i| Vector3::new(m[3 * i], m[3 * i + 1], m[3 * i + 2])))
 }
 
@@ -55,8 +55,8 @@ pub struct PyThreeContactGrasp {
 #[pymethods]
 impl PyThreeContactGrasp {
     #[new]
-    fn new(points_: &Obj<'_>) -> PyResult<Self> {
-        Ok(Self { inner: pyresult(ThreeContactGrasp::new(points(points_)?))? })
+    fn new(points: &Obj<'_>) -> PyResult<Self> {
+        Ok(Self { inner: pyresult(ThreeContactGrasp::new(rows3("points", points)?))? })
     }
 
     /// `J_o` (9, 6): `J_oᵀ F` is the resultant `[f; N]` of the contact forces `F`.
@@ -106,7 +106,7 @@ fn grasp_friction_angle(force: &Obj<'_>, normal: &Obj<'_>) -> PyResult<f64> {
 #[pyfunction]
 fn grasp_decompose_along<'py>(py: Python<'py>, force: &Obj<'_>, directions: &Obj<'_>) -> PyResult<Vector<'py>> {
     let f = vector::<3>("force", force)?;
-    let e = points(directions).map_err(|_| pyo3::exceptions::PyValueError::new_err("directions must be a (3, 3) float array"))?;
+    let e = rows3("directions", directions)?;
     Ok(to_py(py, pyresult(decompose_along(&f, &e))?.as_slice()))
 }
 

@@ -143,7 +143,7 @@ fn bad_inputs_name_the_quantity() {
     );
     let g = ThreeContactGrasp::new([Vector3::x(), Vector3::y(), Vector3::z()]).unwrap();
     let err = g.manipulating_forces(&[1.0, -1.0, 1.0], &Vector6::zeros()).unwrap_err();
-    assert_eq!(err.to_string(), "manipulating weight must be > 0, got -1");
+    assert_eq!(err.to_string(), "manipulating weight must be in (0, 1e6], got -1");
     assert!(friction_angle(&Vector3::zeros(), &Vector3::z()).unwrap_err().to_string().contains("|contact force|"));
     assert!(
         in_friction_cone(&Vector3::z(), &Vector3::z(), -0.1).unwrap_err().to_string().contains("friction coefficient")

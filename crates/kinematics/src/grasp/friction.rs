@@ -10,16 +10,18 @@ use super::error::{GraspError, GraspResult, finite_all};
 pub fn friction_angle(f: &Vector3<f64>, a: &Vector3<f64>) -> GraspResult<f64> {
     finite_all("contact force", f.as_slice())?;
     finite_all("contact normal", a.as_slice())?;
-    let (nf, na) = (f.norm(), a.norm());
-    if nf <= 0.0 {
-        return Err(GraspError::InvalidParameter { name: "|contact force|", value: nf, requirement: "> 0" });
+    let (sf, sa) = (f.amax(), a.amax());
+    if sf <= 0.0 {
+        return Err(GraspError::InvalidParameter { name: "|contact force|", value: 0.0, requirement: "> 0" });
     }
-    if na <= 0.0 {
-        return Err(GraspError::InvalidParameter { name: "|contact normal|", value: na, requirement: "> 0" });
+    if sa <= 0.0 {
+        return Err(GraspError::InvalidParameter { name: "|contact normal|", value: 0.0, requirement: "> 0" });
     }
+    // Scaled to unit size first (1e300-sized entries overflow the products), then the
     // atan2 of the tangential and normal parts: accurate near 0 where acos is not.
-    let normal = f.dot(a) / na;
-    let tangential = (f - a * (f.dot(a) / (na * na))).norm();
+    let (f, a) = (f / sf, (a / sa).normalize());
+    let normal = f.dot(&a);
+    let tangential = (f - a * normal).norm();
     Ok(tangential.atan2(normal))
 }
 

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::error::{GraspError, GraspResult, finite_all};
+use super::error::{GraspError, GraspResult, finite_all, no_overflow};
 
 /// Smallest |det [e_a e_b e_c]| accepted: below it the three directions are (nearly)
 /// coplanar and the components are not determined.
@@ -17,19 +17,24 @@ pub fn decompose_along(f: &Vector3<f64>, e: &[Vector3<f64>; 3]) -> GraspResult<V
     let mut m = Matrix3::zeros();
     for (k, d) in e.iter().enumerate() {
         finite_all("inter-contact direction", d.as_slice())?;
-        let n = d.norm();
-        if n <= 0.0 {
+        // Scaled by its largest entry first: the norm of 1e300-sized entries overflows.
+        let scale = d.amax();
+        let n = if scale > 0.0 { (d / scale).norm() * scale } else { 0.0 };
+        if !(n > 0.0 && n.is_finite()) {
             return Err(GraspError::InvalidParameter {
                 name: "|inter-contact direction|",
                 value: n,
                 requirement: "> 0",
             });
         }
-        m.set_column(k, &(d / n));
+        m.set_column(k, &((d / scale) / (n / scale)));
     }
     let det = m.determinant();
     if det.abs() < MIN_DIRECTION_DET {
         return Err(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET });
     }
-    m.lu().solve(f).ok_or(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET })
+    let out =
+        m.lu().solve(f).ok_or(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET })?;
+    no_overflow("eq. 22 components", out.as_slice())?;
+    Ok(out)
 }

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector6};
 
-use super::error::{GraspError, GraspResult, finite, finite_all};
+use super::error::{GraspError, GraspResult, MAX_COORDINATE, finite, finite_all, no_overflow};
 
 /// `J_o` (9 x 6): the contacts' velocities from the object's twist `[v; w]` (eq. 9),
 /// and `T = J_oᵀ F` (eq. 4).
@@ -42,6 +42,15 @@ impl ThreeContactGrasp {
     pub fn new(points: [Vector3<f64>; 3]) -> GraspResult<Self> {
         for p in &points {
             finite_all("contact position", p.as_slice())?;
+            for &v in p.iter() {
+                if v.abs() > MAX_COORDINATE {
+                    return Err(GraspError::InvalidParameter {
+                        name: "contact position",
+                        value: v,
+                        requirement: "within +-1e6 m",
+                    });
+                }
+            }
         }
         let area = 0.5 * (points[1] - points[0]).cross(&(points[2] - points[0])).norm();
         if area.is_nan() || area < MIN_TRIANGLE_AREA {
@@ -96,8 +105,8 @@ impl ThreeContactGrasp {
     pub fn manipulating_basis(&self, weights: &[f64; 3]) -> GraspResult<ManipulatingBasis> {
         for &w in weights {
             finite("manipulating weight", w)?;
-            if w <= 0.0 {
-                return Err(GraspError::InvalidParameter { name: "manipulating weight", value: w, requirement: "> 0" });
+            if w <= 0.0 || w > 1e6 {
+                return Err(GraspError::InvalidParameter { name: "manipulating weight", value: w, requirement: "in (0, 1e6]" });
             }
         }
         let mut b = self.grasp_map();
@@ -114,7 +123,9 @@ impl ThreeContactGrasp {
         let a = self.grasp_map().transpose() * bm;
         let det = a.determinant();
         let h = a.lu().solve(t).ok_or(GraspError::Singular { name: "J_oᵀ B_m", det, tolerance: 0.0 })?;
-        Ok(bm * h)
+        let f = bm * h;
+        no_overflow("manipulating forces", f.as_slice())?;
+        Ok(f)
     }
 
     /// `F_g = B_g h_g`.
@@ -140,6 +151,7 @@ impl ThreeContactGrasp {
             return Err(GraspError::Singular { name: "[B_g B_m]", det, tolerance: MIN_SPLIT_DET });
         }
         let h = lu.solve(forces).ok_or(GraspError::Singular { name: "[B_g B_m]", det, tolerance: MIN_SPLIT_DET })?;
+        no_overflow("grasping and manipulating parameters", h.as_slice())?;
         Ok((h.fixed_rows::<3>(0).into_owned(), h.fixed_rows::<6>(3).into_owned()))
     }
 }

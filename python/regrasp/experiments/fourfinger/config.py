@@ -96,7 +96,9 @@ class FourFingerExperiment(StrictModel):
     """``regrasp run fourfinger``: the lift, the two headline regrasps and the campaign."""
 
     seed: int = Field(0, ge=0, description="campaign seed")
-    repetitions: int = Field(10, ge=0, le=1000, description="randomised trials per transition and mode")
+    repetitions: int = Field(
+        5, ge=0, le=1000, description="randomised trials per transition and mode (5: a few minutes on 2 cores)"
+    )
     object: ObjectSettings = ObjectSettings()
     regrasp: RegraspSettings = RegraspSettings()
     lift: LiftSettings = LiftSettings()

@@ -1,0 +1,81 @@
+"""``regrasp run fourfinger``: bad inputs refused before a trial runs, the lift of the
+paper's section 5.3 judged from ground truth, and (slow) the headline regrasp, smooth
+against instantaneous, and a whole quick campaign."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from regrasp.experiments import registry
+from regrasp.experiments.config_errors import ConfigError
+from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.fourfinger.trial import TrialParams, build, run_trial
+
+
+def _load(overrides: dict[str, object]) -> FourFingerExperiment:
+    config, _ = registry.get("fourfinger").load_config(None, overrides)
+    assert isinstance(config, FourFingerExperiment)
+    return config
+
+
+def test_a_shift_that_does_not_end_after_it_starts_is_refused() -> None:
+    with pytest.raises(ConfigError, match=r"regrasp\.tf must be > regrasp\.t0: got tf = 6.0 s, t0 = 6.0 s"):
+        _load({"regrasp.tf": 6.0})
+
+
+def test_a_negative_grasp_force_is_refused() -> None:
+    with pytest.raises(ConfigError, match="grasp_force"):
+        _load({"regrasp.grasp_force": -1.0})
+
+
+def test_a_grasp_outside_the_friction_cone_is_refused_before_the_trial_runs() -> None:
+    config = FourFingerExperiment()
+    with pytest.raises(ValueError, match="outside the friction cone at the start: finger 3's commanded force"):
+        build(TrialParams(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
+
+
+def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre() -> None:
+    result = run_trial(TrialParams(FourFingerExperiment(), "hold"), 0)
+    assert result.success
+    m = result.metrics
+    assert float(m["lift_error_mm"]) < 1.0
+    assert float(m["max_friction_angle_rad"]) < math.atan(0.686)
+    # Fig. 8: finger 1's joints follow the lift (the thumb's opposition joint stays).
+    q = result.series
+    assert abs(q["q0"][-1] - q["q0"][0]) < 0.01
+    assert abs(q["q2"][-1] - q["q2"][0]) > 0.05
+
+
+@pytest.mark.slow
+def test_the_smooth_shift_vibrates_less_and_moves_the_pipe_less_than_the_switch() -> None:
+    config = FourFingerExperiment()
+    inst = run_trial(TrialParams(config, "instantaneous"), 0)
+    smooth = run_trial(TrialParams(config, "smooth"), 0)
+    assert inst.success and smooth.success
+    ratio = float(inst.metrics["grasp_force_vibration_rms_n"]) / float(smooth.metrics["grasp_force_vibration_rms_n"])
+    assert ratio >= 5.0
+    assert float(smooth.metrics["object_displacement_mm"]) < 1.0
+    assert float(smooth.metrics["object_rotation_deg"]) < 1.0
+    again = run_trial(TrialParams(config, "smooth"), 0)
+    for name, series in smooth.series.items():
+        np.testing.assert_array_equal(again.series[name], series, err_msg=name)
+
+
+@pytest.mark.slow
+def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path) -> None:
+    plugin = registry.get("fourfinger")
+    config, _ = plugin.load_config(None, {"repetitions": 1, "seed": 100})
+    outcome = plugin.execute(config, tmp_path)
+    s = outcome.summary
+    assert set(s["lift"]) >= {"max_friction_angle_rad", "friction_limit_rad", "lift_error_mm"}
+    assert len(s["transitions"]) == 4
+    for e in s["transitions"]:
+        assert {"from", "to", "mode", "trials", "successes", "grasp_force_vibration_rms_n"} <= set(e)
+        assert {"object_displacement_mm", "object_rotation_deg", "vibration_ratio"} <= set(e)
+        assert e["trials"] == 1
+    assert [r["to"] for r in s["refused"]] == ["134", "134"]
+    assert (tmp_path / "fig08_09_lift.png").exists() and (tmp_path / "fig13_15_smooth.png").exists()

@@ -1,0 +1,146 @@
+"""The four-finger hand's grasp mechanics and plant against independent oracles:
+numpy's resultant for J_oᵀ B_g = 0 and J_oᵀ F_m = T on random grasps, exact recovery for
+eq. 22 and the grasping/manipulating split, MuJoCo's own contact forces
+(``mj_contactForce``, in MuJoCo's contact frame) for the friction cone and for the
+fingertip F/T readings, and the plant's stated figures."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from regrasp import _native
+from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.fourfinger.trial import CONTROL_PERIOD_NS, TrialParams, build
+from regrasp.plants.four_finger_hand import HandParameters, PipeParameters, finger_ik, pipe_inertia
+
+
+def _random_grasp(rng: np.random.Generator) -> np.ndarray:
+    while True:
+        p = rng.uniform(-0.1, 0.1, (3, 3))
+        if 0.5 * np.linalg.norm(np.cross(p[1] - p[0], p[2] - p[0])) > 1e-4:
+            return p
+
+
+def _resultant(points: np.ndarray, forces: np.ndarray) -> np.ndarray:
+    f = forces.reshape(3, 3)
+    return np.concatenate([f.sum(axis=0), np.cross(points, f).sum(axis=0)])
+
+
+def test_grasping_forces_have_no_resultant_and_manipulating_forces_give_t_on_random_grasps() -> None:
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        p = _random_grasp(rng)
+        g = _native.ThreeContactGrasp(p)
+        jo, bg = g.grasp_map(), g.grasping_basis()
+        assert np.abs(jo.T @ bg).max() < 1e-12
+        for k in range(3):  # numpy's own resultant of each grasping force
+            assert np.abs(_resultant(p, bg[:, k])).max() < 1e-12
+        t = rng.uniform(-5, 5, 6)
+        w = rng.uniform(0.2, 3.0, 3)
+        fm = g.manipulating_forces(w, t)
+        np.testing.assert_allclose(_resultant(p, fm), t, atol=1e-8 * (1 + np.abs(t).max()))
+        np.testing.assert_allclose(jo.T @ fm, t, atol=1e-8 * (1 + np.abs(t).max()))
+
+
+def test_the_split_and_eq22_recover_known_components_exactly() -> None:
+    rng = np.random.default_rng(8)
+    for _ in range(100):
+        p = _random_grasp(rng)
+        g = _native.ThreeContactGrasp(p)
+        w = rng.uniform(0.2, 3.0, 3)
+        hg, hm = rng.uniform(0, 3, 3), rng.uniform(-3, 3, 6)
+        jo = g.grasp_map()
+        forces = g.grasping_basis() @ hg + (np.repeat(w, 3)[:, None] * jo) @ hm
+        hg2, hm2 = g.decompose(w, forces)
+        np.testing.assert_allclose(hg2, hg, atol=1e-8)
+        np.testing.assert_allclose(hm2, hm, atol=1e-8)
+        e = rng.normal(size=(3, 3))
+        e /= np.linalg.norm(e, axis=1, keepdims=True)
+        if abs(np.linalg.det(e)) < 0.1:
+            continue
+        abc = rng.uniform(-5, 5, 3)
+        np.testing.assert_allclose(_native.grasp_decompose_along(abc @ e, e), abc, atol=1e-10)
+
+
+def test_bad_grasp_inputs_name_the_quantity() -> None:
+    with pytest.raises(ValueError, match="degenerate grasp: the contacts' triangle has area"):
+        _native.ThreeContactGrasp([[0, 0, 0], [0.01, 0, 0], [0.02, 0, 0]])
+    with pytest.raises(ValueError, match=r"\[e_14 e_13 e_12\] is singular"):
+        _native.grasp_decompose_along([1, 2, 3], [[1, 0, 0], [0, 1, 0], [1, 1, 0]])
+    with pytest.raises(ValueError, match="contact force"):
+        _native.grasp_friction_angle([0, 0, 0], [0, 0, 1])
+
+
+def test_the_pipe_and_the_drives_have_the_stated_figures() -> None:
+    p = PipeParameters()
+    # 218.2 g of PVC (1400 kg/m^3), 70 mm across, 135 mm long: a 5.7 mm wall.
+    assert 1e3 * (p.diameter / 2 - p.inner_radius) == pytest.approx(5.7, abs=0.05)
+    ro, ri = p.diameter / 2, p.inner_radius
+    assert p.density * math.pi * (ro**2 - ri**2) * p.length == pytest.approx(p.mass, rel=1e-12)
+    across, _, axis = pipe_inertia(p)
+    assert axis == pytest.approx(p.mass * (ro**2 + ri**2) / 2)
+    assert across == pytest.approx(p.mass * (3 * (ro**2 + ri**2) + p.length**2) / 12)
+    h = HandParameters()
+    assert h.armature == pytest.approx(3e-7 * 80**2, rel=0.05)
+    assert h.torque_limit == pytest.approx(3 * 1.4 / (3000 * 2 * math.pi / 60) * 80 * 0.7, rel=0.01)
+
+
+def test_an_unreachable_contact_is_refused_naming_the_finger() -> None:
+    with pytest.raises(ValueError, match=r"contact of finger 3 \(middle\) is unreachable"):
+        finger_ik(HandParameters(), 2, np.array([0.3, 0.0, 0.03]))
+
+
+def _held_grasp(ticks: int):  # type: ignore[no-untyped-def]
+    """The lift trial's plant and controller run for `ticks` control ticks past the
+    fixture's release, yielding after each tick."""
+    config = FourFingerExperiment()
+    b = build(TrialParams(config, "hold"), 0)
+    release = int(config.release_time * 1e9 / CONTROL_PERIOD_NS)
+    for k in range(release + ticks):
+        if k == release:
+            b.plant.release()
+        t = k * CONTROL_PERIOD_NS
+        joints = b.encoders.read(t, b.plant.joints())
+        tips = b.forces.read(t, b.plant.tip_forces().ravel()).reshape(4, 3)
+        b.plant.step(b.controller.update(t, joints, tips), 2)
+        if k >= release:
+            yield b
+
+
+def test_held_grasp_is_inside_the_friction_cone_by_mujocos_contact_forces() -> None:
+    limit = math.atan(0.686)
+    seen = 0
+    for b in _held_grasp(150):
+        m, d = b.plant.model, b.plant.data
+        wrench = np.zeros(6)
+        for i in range(d.ncon):
+            con = d.contact[i]
+            mujoco.mj_contactForce(m, d, i, wrench)
+            # MuJoCo's contact frame: normal first, then the two tangents.
+            mujoco_angle = math.atan2(math.hypot(wrench[1], wrench[2]), wrench[0])
+            f_world = con.frame.reshape(3, 3).T @ wrench[:3]
+            pipe_is_geom2 = int(con.geom2) == b.plant.pipe_geom
+            on_pipe = f_world if pipe_is_geom2 else -f_world
+            normal_into_pipe = con.frame[:3] if pipe_is_geom2 else -con.frame[:3]
+            ours = _native.grasp_friction_angle(on_pipe, normal_into_pipe)
+            assert ours == pytest.approx(mujoco_angle, abs=1e-9)
+            assert ours < limit
+            seen += 1
+    assert seen >= 3 * 150
+
+
+def test_fingertip_sensors_read_the_contact_forces() -> None:
+    for b in _held_grasp(100):
+        pass
+    plant = b.plant
+    truth = plant.contact_forces()  # from mj_contactForce
+    reading = plant.tip_forces()
+    world = np.array([plant.data.site_xmat[s].reshape(3, 3) @ reading[k] for k, s in enumerate(plant.sites)])
+    assert np.linalg.norm(truth, axis=1)[[0, 1, 3]].min() > 1.0  # the grasp pushes
+    # Tared for the tip's weight, at rest the sensor reads the contact force (the tips'
+    # accelerations are tiny while holding).
+    np.testing.assert_allclose(world, truth, atol=2e-3)
