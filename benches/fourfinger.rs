@@ -31,7 +31,9 @@ fn bench(c: &mut Criterion) {
         Controller::update(&mut controller, t, PERIOD, &m).unwrap();
     }
     let shifting = controller;
-    for (name, state, t0) in [("fourfinger_tick_initial", initial, t_initial), ("fourfinger_tick_shifting", shifting, t)] {
+    for (name, state, t0) in
+        [("fourfinger_tick_initial", initial, t_initial), ("fourfinger_tick_shifting", shifting, t)]
+    {
         c.bench_function(name, |b| {
             b.iter_batched_ref(
                 || state,

@@ -532,8 +532,19 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "FourFingerController.__new__": ("finger", "regrasp.", "object", "chain", "lift_", "switch_time"),
     "FourFingerController.reset": ("friction cone", "degenerate grasp", "measurement", "finger", "[B_g B_m]", "q["),
     "FourFingerController.update": (
-        "friction cone", "degenerate grasp", "measurement", "finger", "[B_g B_m]", "J_oᵀ B_m", "time", "torque",
-        "q[", "qd[", "manipulating forces", "parameters", "contact",
+        "friction cone",
+        "degenerate grasp",
+        "measurement",
+        "finger",
+        "[B_g B_m]",
+        "J_oᵀ B_m",
+        "time",
+        "torque",
+        "q[",
+        "qd[",
+        "manipulating forces",
+        "parameters",
+        "contact",
     ),
 }
 

@@ -134,9 +134,8 @@ def test_held_grasp_is_inside_the_friction_cone_by_mujocos_contact_forces() -> N
 
 
 def test_fingertip_sensors_read_the_contact_forces() -> None:
-    for b in _held_grasp(100):
-        pass
-    plant = b.plant
+    *_, held = _held_grasp(100)
+    plant = held.plant
     truth = plant.contact_forces()  # from mj_contactForce
     reading = plant.tip_forces()
     world = np.array([plant.data.site_xmat[s].reshape(3, 3) @ reading[k] for k, s in enumerate(plant.sites)])

@@ -162,7 +162,13 @@ impl PyFourFingerController {
     /// One tick: encoders `joints` (13, rad) and the fingertip sensors' forces
     /// `tip_forces` (4, 3; the force each tip applies to the object, N, in its sensor
     /// frame). Returns the joint torques (13,).
-    fn update<'py>(&mut self, py: Python<'py>, t_ns: Int<i64>, joints: &Obj<'_>, tip_forces: &Obj<'_>) -> PyResult<Vector<'py>> {
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        t_ns: Int<i64>,
+        joints: &Obj<'_>,
+        tip_forces: &Obj<'_>,
+    ) -> PyResult<Vector<'py>> {
         let m = measurements(joints, tip_forces)?;
         Ok(to_py(py, pyresult(self.inner.tick(t_ns.0, &m))?.torque.as_slice()))
     }

@@ -360,7 +360,7 @@ class FourFingerPlant:
         return float(self.data.time)
 
     def joints(self) -> Array:
-        return self.data.qpos[self.qpos_index].copy()
+        return np.array(self.data.qpos[self.qpos_index], dtype=float)
 
     def pipe_pose(self) -> tuple[Array, Array]:
         """Pipe position (m) and orientation (w, x, y, z)."""

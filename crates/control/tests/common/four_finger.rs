@@ -8,7 +8,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 use regrasp_control::strategies::fourfinger::{FourFingerConfig, FourFingerHand, JOINTS};
-use regrasp_kinematics::serial_chain::{IkOptions, JointKind, JointParameters, JointVector, Link, LinkInertia, SerialChain};
+use regrasp_kinematics::serial_chain::{
+    IkOptions, JointKind, JointParameters, JointVector, Link, LinkInertia, SerialChain,
+};
 
 pub const AZIMUTH_DEG: [f64; 4] = [190.0, 32.0, 0.0, -32.0];
 pub const PIPE_RADIUS: f64 = 0.035;
@@ -45,7 +47,8 @@ pub fn chain(f: usize) -> SerialChain {
     links.push(link(r0, first_translation, 0.07, Vector3::new(0.0164, 0.0, 0.0)));
     links.push(link(r1, Vector3::new(0.0164, 0.0, 0.0), 0.09, Vector3::new(0.8 * 0.054, 0.0, 0.0)));
     links.push(link(Matrix3::identity(), Vector3::new(0.054, 0.0, 0.0), 0.03, Vector3::new(0.03, 0.0, 0.0)));
-    SerialChain::new(&links, Matrix3::identity(), Vector3::new(0.0674, 0.0, 0.0), Vector3::new(0.0, 0.0, -9.81)).unwrap()
+    SerialChain::new(&links, Matrix3::identity(), Vector3::new(0.0674, 0.0, 0.0), Vector3::new(0.0, 0.0, -9.81))
+        .unwrap()
 }
 
 pub fn hand() -> FourFingerHand {

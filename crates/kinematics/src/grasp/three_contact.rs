@@ -106,7 +106,11 @@ impl ThreeContactGrasp {
         for &w in weights {
             finite("manipulating weight", w)?;
             if w <= 0.0 || w > 1e6 {
-                return Err(GraspError::InvalidParameter { name: "manipulating weight", value: w, requirement: "in (0, 1e6]" });
+                return Err(GraspError::InvalidParameter {
+                    name: "manipulating weight",
+                    value: w,
+                    requirement: "in (0, 1e6]",
+                });
             }
         }
         let mut b = self.grasp_map();

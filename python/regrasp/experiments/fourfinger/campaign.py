@@ -109,7 +109,7 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
             "lift_error_mm": r["lift_error_mm"],
             "held": bool(trials[[t.row for t in trials].index(r)].success),
         }
-    headline = {}
+    headline: dict[str, Any] = {}
     for r, t in zip(rows, trials):
         if r["kind"] == "regrasp" and not r["randomised"]:
             headline[str(r["mode"])] = {
@@ -133,8 +133,11 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
             sel = [
                 (r, t)
                 for r, t in zip(rows, trials)
-                if r["kind"] == "regrasp" and r["randomised"] and r["mode"] == mode
-                and str(r["from"]) == name(initial) and str(r["to"]) == name(final)
+                if r["kind"] == "regrasp"
+                and r["randomised"]
+                and r["mode"] == mode
+                and str(r["from"]) == name(initial)
+                and str(r["to"]) == name(final)
             ]
             n, k = len(sel), sum(t.success for _, t in sel)
             vib = [float(r["grasp_force_vibration_rms_n"]) for r, _ in sel]
@@ -151,7 +154,9 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
                 "object_displacement_mm": _max([float(r["object_displacement_mm"]) for r, _ in sel]),
                 "object_rotation_deg": _max([float(r["object_rotation_deg"]) for r, _ in sel]),
                 "max_friction_angle_rad": _max([float(r["max_friction_angle_rad"]) for r, _ in sel]),
-                "max_slip_mm": _max([float(r[f"slip_{f}_mm"]) for r, _ in sel for f in ("thumb", "index", "middle", "ring")]),
+                "max_slip_mm": _max(
+                    [float(r[f"slip_{f}_mm"]) for r, _ in sel for f in ("thumb", "index", "middle", "ring")]
+                ),
                 "_vibration": vib,
             }
         inst, smooth = per_mode["instantaneous"]["_vibration"], per_mode["smooth"]["_vibration"]
@@ -168,7 +173,17 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
 
 
 def table_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
-    header = ["from", "to", "mode", "held", "vibration RMS [N]", "ratio (min)", "max disp. [mm]", "max rot. [deg]", "max friction angle [rad]"]
+    header = [
+        "from",
+        "to",
+        "mode",
+        "held",
+        "vibration RMS [N]",
+        "ratio (min)",
+        "max disp. [mm]",
+        "max rot. [deg]",
+        "max friction angle [rad]",
+    ]
     rows = []
     for e in summary["transitions"]:
         lo, hi = e["success_interval_95"]

@@ -27,7 +27,14 @@ from pydantic import Field, model_validator
 
 from regrasp.experiments.config_errors import StrictModel
 
-__all__ = ["FourFingerExperiment", "LiftSettings", "ObjectSettings", "RandomSettings", "RegraspSettings", "SensorSettings"]
+__all__ = [
+    "FourFingerExperiment",
+    "LiftSettings",
+    "ObjectSettings",
+    "RandomSettings",
+    "RegraspSettings",
+    "SensorSettings",
+]
 
 
 class ObjectSettings(StrictModel):

@@ -36,23 +36,35 @@ class FourFingerPlugin(Experiment):
         Calibrated("regrasp.grasp_force", 1.5, "N", "paper", "h_g of section 5.3"),
         Calibrated("object", (0.2182, 0.070, 0.135, 0.686), "kg, m, m, -", "paper", "the PVC pipe of section 5.3"),
         Calibrated(
-            "hand azimuths", (190.0, 32.0, 0.0, -32.0), "deg", "physical",
+            "hand azimuths",
+            (190.0, 32.0, 0.0, -32.0),
+            "deg",
+            "physical",
             "thumb and finger contact azimuths, chosen from the static friction angles of the grasps (no simulation)",
         ),
         Calibrated("armature", 2e-3, "kg m^2", "physical", "a 17 g, 6 mm rotor behind the 1/80 gear"),
         Calibrated("torque_limit", 0.75, "N m", "physical", "3 x rated torque of a 1.4 W servo x 80 x 70 %"),
         Calibrated(
-            "joint friction, damping", (0.005, 0.01), "N m, N m s/rad", "physical",
+            "joint friction, damping",
+            (0.005, 0.01),
+            "N m, N m s/rad",
+            "physical",
             "guessed harmonic-drive losses; the paper gives none",
         ),
         Calibrated(
-            "kf", 5.0, "1/s", "fitted",
+            "kf",
+            5.0,
+            "1/s",
+            "fitted",
             "grasp-force integral gain: set once, kept after the first closed-loop trials of the headline regrasps "
             "(unrandomised, trial seeds 0 and 100: noise only)",
             seeds=(0,),
         ),
         Calibrated(
-            "noslip_iterations", 10, "-", "fitted",
+            "noslip_iterations",
+            10,
+            "-",
+            "fitted",
             "MuJoCo's no-slip solver, added after seeing 0.1 mm/s creep of tips inside their cones (seed 0)",
             seeds=(0,),
         ),
@@ -85,7 +97,12 @@ class FourFingerPlugin(Experiment):
                 f"{h['instantaneous']['grasp_force_vibration_rms_n']:.4f} N, smooth "
                 f"{h['smooth']['grasp_force_vibration_rms_n']:.4f} N, ratio {h['vibration_ratio']:.1f}"
             )
-        out.append(Table("Randomised regrasps (medians of the vibration RMS; largest displacement and rotation)", *campaign.table_rows(summary)))
+        out.append(
+            Table(
+                "Randomised regrasps (medians of the vibration RMS; largest displacement and rotation)",
+                *campaign.table_rows(summary),
+            )
+        )
         for r in summary.get("refused", []):
             out.append(f"Transition {r['from']} -> {r['to']} refused: {r['reason']}")
         return out
@@ -101,5 +118,7 @@ class FourFingerPlugin(Experiment):
                 continue
             series = store.series(index)
             p = plan[index]
-            paths.append(report.plot_lift(store.root, series, p) if p.lift else report.plot_regrasp(store.root, series, p))
+            paths.append(
+                report.plot_lift(store.root, series, p) if p.lift else report.plot_regrasp(store.root, series, p)
+            )
         return paths

@@ -88,7 +88,7 @@ def _filled(points: Array) -> Array:
     return out
 
 
-def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel: Array) -> Array:
+def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel: npt.NDArray[np.bool_]) -> Array:
     """(m, 3): the grasping parameters of the grasp of `fingers` at the selected ticks,
     from the true contact forces on the true contacts (NaN where a finger does not touch)."""
     centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)[sel]

@@ -214,7 +214,7 @@ def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
     plant = FourFingerPlant(model, hand)
     data.qpos[plant.qpos_index[:4]] = q
     mujoco.mj_kinematics(model, data)
-    return data.site_xpos[plant.sites[0]].copy()
+    return np.array(data.site_xpos[plant.sites[0]], dtype=float)
 
 
 def run_trial(p: TrialParams, seed: int) -> TrialResult:
@@ -283,7 +283,10 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
         metrics["grasp_force_vibration_rms_n"] = math.nan
     else:
         reference = np.array(
-            [p.config.regrasp.grasp_force if 0 in (p.final[i], p.final[j]) else 0.0 for i, j in ((0, 1), (0, 2), (1, 2))]
+            [
+                p.config.regrasp.grasp_force if 0 in (p.final[i], p.final[j]) else 0.0
+                for i, j in ((0, 1), (0, 2), (1, 2))
+            ]
         )
         metrics["grasp_force_vibration_rms_n"] = judge.vibration_rms(
             series, p.final, reference, p.switch_end, p.config.vibration_window

@@ -380,7 +380,8 @@ impl FourFingerController {
                 if reference[k][p] > 0.0 && c.kf > 0.0 {
                     // Anti-windup: the integral's correction stays within one h_g.
                     let bound = c.grasp_force / c.kf;
-                    self.h_integral[k][p] = (self.h_integral[k][p] + (reference[k][p] - h[p]) * dt).clamp(-bound, bound);
+                    self.h_integral[k][p] =
+                        (self.h_integral[k][p] + (reference[k][p] - h[p]) * dt).clamp(-bound, bound);
                 }
             }
         }

@@ -36,5 +36,9 @@ pub type Result<T> = core::result::Result<T, FourFingerError>;
 
 #[inline]
 pub(crate) fn check(name: &'static str, value: f64, ok: bool, requirement: &'static str) -> Result<f64> {
-    if value.is_finite() && ok { Ok(value) } else { Err(FourFingerError::InvalidParameter { name, value, requirement }) }
+    if value.is_finite() && ok {
+        Ok(value)
+    } else {
+        Err(FourFingerError::InvalidParameter { name, value, requirement })
+    }
 }

@@ -69,4 +69,3 @@ impl FourFingerHand {
         Ok(FingerState { q: qf, tip, rotation, jacobian })
     }
 }
-
