@@ -132,8 +132,9 @@ proptest! {
         let mut m = at_rest();
         c.reset(0, &m).unwrap();
         for k in 1..=steps {
-            for j in 0..JOINTS {
-                m.joints[j] = grasp_joints()[j] + dq[j] * (k as f64 / steps as f64);
+            let q0 = grasp_joints();
+            for (j, d) in dq.iter().enumerate() {
+                m.joints[j] = q0[j] + d * (k as f64 / steps as f64);
             }
             for (i, f) in forces.iter().enumerate() {
                 m.tip_forces[i / 3][i % 3] = *f;

@@ -106,7 +106,7 @@ proptest! {
     }
 
     #[test]
-    fn friction_angle_matches_closed_form(normal in 0.01..10.0f64, tangential in 0.0..10.0f64, phi in 0.0..6.28f64, mu in 0.0..2.0f64) {
+    fn friction_angle_matches_closed_form(normal in 0.01..10.0f64, tangential in 0.0..10.0f64, phi in 0.0..std::f64::consts::TAU, mu in 0.0..2.0f64) {
         // Normal along z, tangential part in the x-y plane at angle phi.
         let f = Vector3::new(tangential * phi.cos(), tangential * phi.sin(), normal);
         let a = Vector3::new(0.0, 0.0, 2.0);

@@ -309,6 +309,11 @@ def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
     return np.array([0.0, *q] if finger == 0 else q)
 
 
+def _cross(a: Array, b: Array) -> Array:
+    # numpy's cross costs ~20 us a call on 3-vectors; a trial makes thousands.
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 @dataclass
 class FourFingerPlant:
     """The MuJoCo hand and pipe of one trial: torques in, ground truth and sensor
@@ -370,43 +375,53 @@ class FourFingerPlant:
     def tip_centres(self) -> Array:
         return np.array([self.data.site_xpos[s] for s in self.sites])
 
-    def contact_forces(self) -> Array:
-        """(4, 3): the force each fingertip applies to the pipe (N, world), from
-        ``mj_contactForce``; zero where a tip does not touch."""
+    def contact_state(self) -> tuple[Array, Array, Array]:
+        """The fingertips' contacts with the pipe, in one pass over MuJoCo's contacts:
+        (4, 3) the force each tip applies to the pipe (N, world, from
+        ``mj_contactForce``; zero where a tip does not touch), (4, 3) the contact
+        positions (world; NaN where a tip does not touch) and (4,) the speed (m/s) at which
+        each tip's material point at its contact slides over the pipe's, tangentially."""
         m, d = self.model, self.data
-        out = np.zeros((4, 3))
+        forces = np.zeros((4, 3))
+        points = np.full((4, 3), np.nan)
+        slip = np.zeros(4)
         wrench = np.zeros(6)
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.pipe_body, vel, 0)
+        w_pipe, v_pipe = vel[:3].copy(), vel[3:].copy()
+        x_pipe = d.xpos[self.pipe_body]
         for i in range(d.ncon):
             con = d.contact[i]
-            geoms = (int(con.geom1), int(con.geom2))
-            if self.pipe_geom not in geoms:
+            g1, g2 = int(con.geom1), int(con.geom2)
+            if self.pipe_geom not in (g1, g2):
                 continue
-            other = geoms[1] if geoms[0] == self.pipe_geom else geoms[0]
+            other = g1 if g2 == self.pipe_geom else g2
             if other not in self.tip_geoms:
                 continue
+            k = self.tip_geoms.index(other)
             mujoco.mj_contactForce(m, d, i, wrench)
-            # The contact frame's rows; the force is that of geom1 on geom2... in MuJoCo
-            # the wrench acts on geom2 from geom1 along the frame's first axis (normal
-            # from geom1 to geom2).
+            # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two tangents;
+            # the force acts on geom2.
             frame = con.frame.reshape(3, 3)
             f_world = frame.T @ wrench[:3]
-            on_pipe = f_world if geoms[1] == self.pipe_geom else -f_world
-            out[self.tip_geoms.index(other)] += on_pipe
-        return out
+            forces[k] += f_world if g2 == self.pipe_geom else -f_world
+            p = con.pos.copy()
+            points[k] = p
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.tip_bodies[k], vel, 0)
+            rel = (vel[3:] + _cross(vel[:3], p - d.xpos[self.tip_bodies[k]])) - (v_pipe + _cross(w_pipe, p - x_pipe))
+            n = frame[0]
+            tangential = rel - n * float(rel @ n)
+            slip[k] = math.sqrt(float(tangential @ tangential))
+        return forces, points, slip
+
+    def contact_forces(self) -> Array:
+        """(4, 3): the force each fingertip applies to the pipe (see :meth:`contact_state`)."""
+        return self.contact_state()[0]
 
     def contact_points(self) -> tuple[Array, Array]:
         """(4, 3) contact positions (world; NaN where a tip does not touch) and (4, 3)
         inward normals of the pipe there (horizontal, toward the axis)."""
-        d = self.data
-        pts = np.full((4, 3), np.nan)
-        for i in range(d.ncon):
-            con = d.contact[i]
-            geoms = (int(con.geom1), int(con.geom2))
-            if self.pipe_geom not in geoms:
-                continue
-            other = geoms[1] if geoms[0] == self.pipe_geom else geoms[0]
-            if other in self.tip_geoms:
-                pts[self.tip_geoms.index(other)] = con.pos
+        pts = self.contact_state()[1]
         centre, quat = self.pipe_pose()
         axis = np.zeros(3)
         mujoco.mju_rotVecQuat(axis, np.array([0.0, 0.0, 1.0]), quat)
@@ -416,25 +431,8 @@ class FourFingerPlant:
         return pts, normals
 
     def slip_speeds(self) -> Array:
-        """(4,): the speed (m/s) at which each fingertip's material point at its contact
-        slides over the pipe's, tangentially (0 where a tip does not touch)."""
-        m, d = self.model, self.data
-        out = np.zeros(4)
-        pts, normals = self.contact_points()
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.pipe_body, vel, 0)
-        w_pipe, v_pipe = vel[:3].copy(), vel[3:].copy()
-        x_pipe = d.xpos[self.pipe_body]
-        for k in range(4):
-            if not np.isfinite(pts[k, 0]):
-                continue
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.tip_bodies[k], vel, 0)
-            v_tip = vel[3:] + np.cross(vel[:3], pts[k] - d.xpos[self.tip_bodies[k]])
-            v_obj = v_pipe + np.cross(w_pipe, pts[k] - x_pipe)
-            rel = v_tip - v_obj
-            n = normals[k]
-            out[k] = float(np.linalg.norm(rel - n * (rel @ n)))
-        return out
+        """(4,): each contact's tangential sliding speed (m/s; see :meth:`contact_state`)."""
+        return self.contact_state()[2]
 
     def tip_forces(self) -> Array:
         """(4, 3): what each fingertip sensor reads, the force the tip applies to the

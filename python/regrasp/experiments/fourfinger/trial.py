@@ -243,16 +243,16 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
         assert last is not None
         pos, quat = plant.pipe_pose()
         mujoco.mju_quat2Vel(angle, quat, 1.0)
-        pts, _ = plant.contact_points()
+        forces, pts, slip = plant.contact_state()
         t = t_ns * 1e-9
         rows[k] = (
             t,
             *pos.tolist(),
             float(np.linalg.norm(angle)),
             *reference_position(p, t).tolist(),
-            *plant.contact_forces().ravel().tolist(),
+            *forces.ravel().tolist(),
             *pts.ravel().tolist(),
-            *plant.slip_speeds().tolist(),
+            *slip.tolist(),
             *joints.tolist(),
             *last["reference"].ravel().tolist(),
             *last["measured"].ravel().tolist(),
