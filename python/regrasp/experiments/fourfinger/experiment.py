@@ -61,6 +61,15 @@ class FourFingerPlugin(Experiment):
             seeds=(0,),
         ),
         Calibrated(
+            "idle finger gap",
+            5e-4,
+            "m",
+            "fitted",
+            "fingers out of the grasp wait this far off the pipe: chosen after a resting idle finger's touches "
+            "kicked the friction angles of the lift above atan(mu) (seed 0)",
+            seeds=(0,),
+        ),
+        Calibrated(
             "noslip_iterations",
             10,
             "-",
