@@ -59,6 +59,28 @@ def throwcatch() -> N.ThrowCatchController:
     return N.ThrowCatchController(arm())
 
 
+def four_finger(**change: Any) -> N.FourFingerController:
+    from _fuzz_targets import four_finger_chains
+
+    config = dict(N.FourFingerController.defaults())
+    config.update(change)
+    return N.FourFingerController(config, list(four_finger_chains()))
+
+
+def four_finger_started(**change: Any) -> None:
+    """Builds the controller of the four-finger trial and resets it at the grasp."""
+    from regrasp.experiments.fourfinger.config import FourFingerExperiment
+    from regrasp.experiments.fourfinger.trial import TrialParams, build
+
+    build(TrialParams(FourFingerExperiment(), "smooth", change["initial"], change["final"]), 0)
+
+
+def unreachable_contact() -> None:
+    from regrasp.plants.four_finger_hand import HandParameters, finger_ik
+
+    finger_ik(HandParameters(), 2, np.array([0.3, 0.0, 0.03]))
+
+
 def loop() -> N.RtLoop:
     return N.RtLoop("sim", {}, {})
 
@@ -460,6 +482,41 @@ CATALOGUE: list[Bad] = [
         lambda: N.rtloop_reference_loop(1000, 2**62, {}),
         ValueError,
         "count",
+    ),
+    Bad(
+        "fourfinger",
+        'FourFingerController({"t0": 8.0, "tf": 6.0}, chains)',
+        lambda: four_finger(t0=8.0, tf=6.0),
+        ValueError,
+        "regrasp.tf must be > regrasp.t0",
+    ),
+    Bad(
+        "fourfinger",
+        'FourFingerController({"grasp_force": -1.0}, chains)',
+        lambda: four_finger(grasp_force=-1.0),
+        ValueError,
+        "regrasp.grasp_force",
+    ),
+    Bad(
+        "fourfinger",
+        "a trial regrasping {1,2,4} -> {1,3,4} (outside the friction cone at the start)",
+        lambda: four_finger_started(initial=(0, 1, 3), final=(0, 2, 3)),
+        ValueError,
+        "friction cone",
+    ),
+    Bad(
+        "fourfinger",
+        "finger_ik(HandParameters(), 2, [0.3, 0.0, 0.03])",
+        lambda: unreachable_contact(),
+        ValueError,
+        "unreachable",
+    ),
+    Bad(
+        "fourfinger",
+        "ThreeContactGrasp([[0, 0, 0], [0.01, 0, 0], [0.02, 0, 0]])",
+        lambda: N.ThreeContactGrasp([[0, 0, 0], [0.01, 0, 0], [0.02, 0, 0]]),
+        ValueError,
+        "degenerate grasp",
     ),
 ]
 
