@@ -151,3 +151,24 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #[test]
+    fn the_object_displacement_is_recovered_from_its_contacts_motion(
+        p in proptest::collection::vec(-0.05..0.05f64, 12),
+        twist in proptest::collection::vec(-1e-3..1e-3f64, 6),
+        n in 3usize..=4,
+    ) {
+        use regrasp_control::strategies::fourfinger::object_displacement;
+        let contacts: [Vector3<f64>; 4] = core::array::from_fn(|k| Vector3::new(p[3 * k], p[3 * k + 1], p[3 * k + 2]));
+        let area = 0.5 * (contacts[1] - contacts[0]).cross(&(contacts[2] - contacts[0])).norm();
+        prop_assume!(area > 2e-4);
+        let (dp, dw) = (Vector3::new(twist[0], twist[1], twist[2]), Vector3::new(twist[3], twist[4], twist[5]));
+        // Each contact's material point moves with the rigid twist: dp + dw x c (eq. 9).
+        let moves: [Vector3<f64>; 4] = core::array::from_fn(|k| dp + dw.cross(&contacts[k]));
+        let d = object_displacement(&contacts, &moves, n).unwrap();
+        for k in 0..6 {
+            prop_assert!((d[k] - twist[k]).abs() < 1e-9, "component {k}: {} vs {}", d[k], twist[k]);
+        }
+    }
+}
