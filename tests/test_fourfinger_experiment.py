@@ -14,6 +14,7 @@ from regrasp.experiments import registry
 from regrasp.experiments.config_errors import ConfigError
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import TrialParams, build, run_trial
+from regrasp.experiments.protocol import CampaignOptions
 
 
 def _load(overrides: dict[str, object]) -> FourFingerExperiment:
@@ -78,4 +79,6 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
         assert {"object_displacement_mm", "object_rotation_deg", "vibration_ratio"} <= set(e)
         assert e["trials"] == 1
     assert [r["to"] for r in s["refused"]] == ["134", "134"]
-    assert (tmp_path / "fig08_09_lift.png").exists() and (tmp_path / "fig13_15_smooth.png").exists()
+    paths = plugin.figures(config, outcome.store, s, CampaignOptions())
+    assert [p.name for p in paths] == ["fig08_09_lift.png", "fig10_12_instantaneous.png", "fig13_15_smooth.png"]
+    assert all(p.stat().st_size > 10_000 for p in paths)
