@@ -104,7 +104,7 @@ class FourFingerExperiment(StrictModel):
 
     seed: int = Field(0, ge=0, description="campaign seed")
     repetitions: int = Field(
-        5, ge=0, le=1000, description="randomised trials per transition and mode (5: a few minutes on 2 cores)"
+        10, ge=0, le=1000, description="randomised trials per transition and mode (10: about 3 minutes on 2 cores)"
     )
     object: ObjectSettings = ObjectSettings()
     regrasp: RegraspSettings = RegraspSettings()
