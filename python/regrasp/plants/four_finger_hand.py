@@ -21,9 +21,9 @@ The hand (figures and why):
   makes the distal link rigid.
 * Links (Allegro figures): base 16.4 mm, proximal 54 mm, distal (medial + distal,
   rigid) 67.4 mm to the tip centre, hemispherical tip radius 12 mm; link boxes
-  19.6 x 27.5 mm. The hand spans about 0.19 m across the fingers' bases and 0.23 m from
-  the palm to the fingertips straight; the paper gives 203.9 x 222.2 mm for its
-  human-like hand with its palm, whose layout it does not give.
+  19.6 x 27.5 mm. The hand spans about 0.18 m across the fingers' bases (thumb to
+  middle) and 0.15 m from the palm to a straight fingertip; the paper gives 203.9 x
+  222.2 mm for its human-like hand with its palm, whose layout it does not give.
 * Drives: each joint is driven by a 70 g, 1.4 W AC servo through a 1/80 harmonic gear
   ("directly drives each joint"): the motor of joint k sits at joint k on the link
   before it (70 g point-like masses); the reflected rotor inertia is ``armature`` =

@@ -82,8 +82,9 @@ pub struct FourFingerConfig {
 impl Default for FourFingerConfig {
     fn default() -> Self {
         let (m, r, l) = (0.2182, 0.035, 0.135);
-        // A thin-walled tube (3 mm PVC wall): I_axis ~ m (r_o² + r_i²) / 2.
-        let ri: f64 = r - 0.003;
+        // A PVC tube (1400 kg/m³) of this mass and size has a 5.7 mm wall:
+        // I_axis = m (r_o² + r_i²) / 2, I_across = m (3 (r_o² + r_i²) + L²) / 12.
+        let ri: f64 = r - 0.0057;
         let ia = 0.5 * m * (r * r + ri * ri);
         let it = m * (3.0 * (r * r + ri * ri) + l * l) / 12.0;
         Self {
