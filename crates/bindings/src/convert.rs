@@ -136,6 +136,20 @@ pub fn matrix(name: &str, obj: &Obj<'_>, rows: usize, cols: usize) -> PyResult<V
     Ok(v.iter().copied().collect())
 }
 
+/// A series of samples: a 1-D array (n,) (width 1) or a 2-D array (n, width), numpy
+/// converting other dtypes; its values row-major, n and width.
+pub fn series(name: &str, obj: &Obj<'_>) -> PyResult<(Vec<f64>, usize, usize)> {
+    if let Ok(a) = obj.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() {
+        let v = a.as_array();
+        return Ok((v.iter().copied().collect(), v.len(), 1));
+    }
+    let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
+        PyTypeError::new_err(format!("{name} must be a float array of shape (n,) or (n, width), got {}", type_name(obj)))
+    })?;
+    let v = a.as_array();
+    Ok((v.iter().copied().collect(), v.shape()[0], v.shape()[1]))
+}
+
 pub fn type_name(obj: &Obj<'_>) -> String {
     obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "an object".to_owned())
 }

@@ -6,7 +6,9 @@ use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use regrasp_control::ControlError;
 use regrasp_control::dynamics::DynamicsError;
+use regrasp_control::dtw::DtwError;
 use regrasp_control::strategies::scoop::ScoopError;
+use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_kinematics::KinematicsError;
 use regrasp_kinematics::serial_chain::ChainError;
@@ -108,7 +110,7 @@ macro_rules! as_control_error {
         })*
     };
 }
-as_control_error!(KinematicsError, ChainError, DynamicsError, ScoopError, ThrowCatchError);
+as_control_error!(KinematicsError, ChainError, DynamicsError, ScoopError, ThrowCatchError, SpinError, DtwError);
 
 impl IntoPyErr for RtloopError {
     fn into_pyerr(self) -> PyErr {

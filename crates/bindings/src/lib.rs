@@ -10,6 +10,7 @@ mod kinematics;
 mod rapier;
 mod rtloop;
 mod scoop;
+mod spin;
 mod throwcatch;
 
 use pyo3::prelude::*;
@@ -29,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     computed_torque::register(m)?;
     scoop::register(m)?;
     throwcatch::register(m)?;
+    spin::register(m)?;
     rapier::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())

@@ -10,7 +10,9 @@ use regrasp_kinematics::serial_chain::ChainError;
 
 use crate::dynamics::DynamicsError;
 use crate::impedance::ImpedanceError;
+use crate::dtw::DtwError;
 use crate::strategies::scoop::ScoopError;
+use crate::strategies::spin::SpinError;
 use crate::strategies::throwcatch::ThrowCatchError;
 
 /// Why a controller could not be built or could not compute a command.
@@ -53,6 +55,12 @@ pub enum ControlError {
     /// From the throw-and-catch strategy: its planner and its trajectories.
     #[error(transparent)]
     ThrowCatch(#[from] ThrowCatchError),
+    /// From the spin strategy: its learned profile.
+    #[error(transparent)]
+    Spin(#[from] SpinError),
+    /// From the alignment of demonstrations.
+    #[error(transparent)]
+    Dtw(#[from] DtwError),
 }
 
 /// Result alias of this crate.

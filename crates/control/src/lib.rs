@@ -21,6 +21,7 @@
 pub mod computed_torque;
 mod controller;
 mod controller_task;
+pub mod dtw;
 pub mod dynamics;
 mod error;
 pub mod impedance;

@@ -8,10 +8,14 @@
 //!   Robotic System").
 //! * [`scoop`]: slam a direct-drive gripper onto a thin object and scoop it ("High-Speed
 //!   Scooping through Dynamic Manipulation: Model and Practice", Cha, Lee, Seo).
+//! * [`spin`]: spin a disk by a move learned from demonstration and catch it at a target
+//!   angle timed by vision ("Nonprehensile Manipulation for Rapid Object Spinning via
+//!   Multisensory Learning from Demonstration"), and its finger-gaiting baseline.
 //!
 //! A new strategy is one more folder here implementing the trait with the shared laws
 //! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate.
 
 pub mod inhand;
 pub mod scoop;
+pub mod spin;
 pub mod throwcatch;
