@@ -103,8 +103,12 @@ pub struct GaitingConfig {
     pub gains: PdGains,
     /// The rotation to reach (rad), in (0, 2 pi).
     pub target: f64,
-    /// Largest single force-closure turn (rad): about 25 deg on the paper's hand.
+    /// Largest single force-closure turn of the disk (rad): about 25 deg on the paper's hand.
     pub max_step: f64,
+    /// Disk rotation per radian of the tips' arc about its centre: rolling tips turn the
+    /// disk further than their arc ((R + r) / R from the centres' motion, plus the tips'
+    /// own rotation).
+    pub turn_ratio: f64,
     /// Stop once the measured remainder is below this (rad).
     pub tolerance: f64,
     pub grip_force: f64,
@@ -129,6 +133,7 @@ impl Default for GaitingConfig {
             gains: PdGains::default(),
             target: core::f64::consts::FRAC_PI_2,
             max_step: 25f64.to_radians(),
+            turn_ratio: 1.5,
             tolerance: 0.3f64.to_radians(),
             grip_force: 3.0,
             open_clearance: 0.012,

@@ -65,6 +65,7 @@ pub struct GaitingController {
     steps: u32,
     measured_sum: f64,
     measured_count: u32,
+    holding: bool,
     started: bool,
     t_last: Option<i64>,
     previous_reference: Option<(f64, Vector4<f64>)>,
@@ -77,6 +78,7 @@ impl GaitingController {
         let pd = JointPd::new(config.gains)?;
         target_in_turn("target", config.target)?;
         in_range("max_step", config.max_step, 1e-3, 1.0, "in [0.001, 1] rad")?;
+        in_range("turn_ratio", config.turn_ratio, 0.1, 10.0, "in [0.1, 10]")?;
         in_range("tolerance", config.tolerance, 1e-5, 0.5, "in [1e-5, 0.5] rad")?;
         in_range("grip_force", config.grip_force, 0.0, 100.0, "in [0, 100] N")?;
         in_range("open_clearance", config.open_clearance, 0.0, 0.1, "in [0, 0.1] m")?;
@@ -93,7 +95,7 @@ impl GaitingController {
         // Every pose of a turn must be reachable: check both ends of the largest one.
         let open = hand.contact_radius() + config.open_clearance;
         let grip = hand.contact_radius() - config.squeeze;
-        for beta in [config.max_step / 2.0, -config.max_step / 2.0] {
+        for beta in [config.max_step / config.turn_ratio / 2.0, -config.max_step / config.turn_ratio / 2.0] {
             hand.pose(open, beta)?;
             hand.pose(grip, beta)?;
         }
@@ -110,6 +112,7 @@ impl GaitingController {
             steps: 0,
             measured_sum: 0.0,
             measured_count: 0,
+            holding: false,
             started: false,
             t_last: None,
             previous_reference: None,
@@ -140,6 +143,7 @@ impl GaitingController {
         self.steps = 0;
         self.measured_sum = 0.0;
         self.measured_count = 0;
+        self.holding = false;
         self.started = true;
         self.previous_reference = None;
     }
@@ -148,15 +152,19 @@ impl GaitingController {
         let (open, grip) = self.radii();
         let c = self.config;
         let here = self.segment.to;
+        let holding = self.holding;
         let next = |duration: f64, to: (f64, f64)| Segment { t0: t, duration, from: here, to };
+        // The tips' arc that turns the disk by `step` (rolling tips turn it further than their arc).
+        let arc = self.step / c.turn_ratio;
         match self.phase {
             GaitingPhase::Measure => {
                 // Frames from the second half of the wait, when the disk has settled.
-                if new_frame && t - self.segment.t0 >= 0.5 * self.segment.duration {
-                    if let Some((_, phi)) = self.tracker.newest() {
-                        self.measured_sum += phi;
-                        self.measured_count += 1;
-                    }
+                if new_frame
+                    && t - self.segment.t0 >= 0.5 * self.segment.duration
+                    && let Some((_, phi)) = self.tracker.newest()
+                {
+                    self.measured_sum += phi;
+                    self.measured_count += 1;
                 }
                 if self.segment.done(t) && self.measured_count > 0 {
                     let phi = self.measured_sum / self.measured_count as f64;
@@ -165,28 +173,38 @@ impl GaitingController {
                     let remaining = c.target - phi;
                     if remaining.abs() < c.tolerance || self.steps >= c.max_steps {
                         self.phase = GaitingPhase::Hold;
+                        self.holding = true;
                         self.segment = next(c.close_time, (grip, here.1));
                     } else {
                         self.step = remaining.clamp(-c.max_step, c.max_step);
-                        self.phase = GaitingPhase::Reposition;
-                        self.segment = next(c.reposition_time, (open, self.step / 2.0));
+                        let arc = self.step / c.turn_ratio;
+                        if holding {
+                            self.phase = GaitingPhase::Open;
+                            self.holding = false;
+                            self.segment = next(c.open_time, (open, here.1));
+                        } else {
+                            self.phase = GaitingPhase::Reposition;
+                            self.segment = next(c.reposition_time, (open, arc / 2.0));
+                        }
                     }
                 }
             }
+            GaitingPhase::Open if self.segment.done(t) => {
+                self.phase = GaitingPhase::Reposition;
+                self.segment = next(c.reposition_time, (open, arc / 2.0));
+            }
             GaitingPhase::Reposition if self.segment.done(t) => {
                 self.phase = GaitingPhase::Close;
+                self.holding = true;
                 self.segment = next(c.close_time, (grip, here.1));
             }
             GaitingPhase::Close if self.segment.done(t) => {
                 self.phase = GaitingPhase::Turn;
                 self.steps += 1;
-                self.segment = next(c.turn_time, (grip, here.1 - self.step));
+                self.segment = next(c.turn_time, (grip, here.1 - arc));
             }
             GaitingPhase::Turn if self.segment.done(t) => {
-                self.phase = GaitingPhase::Open;
-                self.segment = next(c.open_time, (open, here.1));
-            }
-            GaitingPhase::Open if self.segment.done(t) => {
+                // Measure while the force-closure grasp holds the disk still.
                 self.phase = GaitingPhase::Measure;
                 self.segment = next(c.measure_time, here);
             }
@@ -220,8 +238,7 @@ impl GaitingController {
             (self.reference, 0.0)
         } else {
             let (radius, beta) = self.segment.at(t);
-            let holding = matches!(self.phase, GaitingPhase::Close | GaitingPhase::Turn | GaitingPhase::Hold);
-            let grip = if holding { self.config.grip_force } else { 0.0 };
+            let grip = if self.holding { self.config.grip_force } else { 0.0 };
             (self.hand.pose(radius, beta)?, grip)
         };
         let rate_d = match self.previous_reference {

@@ -54,7 +54,8 @@ impl SpinPhase {
 /// most the step limit, with regrasps between them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum GaitingPhase {
-    /// Fingers open, at rest: the camera measures the disk's angle.
+    /// At rest (open at the start, then closed on the disk after each turn): the camera
+    /// measures the disk's angle.
     Measure,
     /// Open fingers move to where the next turn starts.
     Reposition,

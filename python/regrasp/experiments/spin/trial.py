@@ -1,0 +1,151 @@
+"""One trial of the disk spin ("Nonprehensile Manipulation for Rapid Object Spinning via
+Multisensory Learning from Demonstration"): the learned spin or the finger-gaiting
+baseline, in the MuJoCo plant, on the lockstep driver.
+
+Per trial, from :func:`regrasp.experiments.trial.trial_rngs`: the tip-disk friction and
+the bearing's damping (drawn from the config's ranges), the disk's initial angle, and
+the sensors' noise. The controller (Rust) sees the encoders (1 kHz, 512 ppr through the
+84:1 gear, quadrature) and the camera's frames of the disk's tag (``fps``, ``latency``,
+Gaussian angle noise); the judge (:mod:`.judge`) reads the plant's ground truth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from regrasp import _native
+from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
+from regrasp.experiments.spin.judge import judge
+from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.plants.spin_disk import DiskParameters, SpinDiskPlant
+from regrasp.sensors.encoders import Encoder, counts_resolution
+from regrasp.sensors.pose_camera import PoseCamera
+
+__all__ = ["DiskTagEstimator", "SERIES", "SpinTrialParams", "run_trial"]
+
+Array = npt.NDArray[np.float64]
+SERIES = ("t", "phase", "disk_deg", "disk_rate", *(f"q{i}" for i in range(4)), *(f"tau{i}" for i in range(4)))
+CONTROL_PERIOD_NS = 1_000_000
+
+
+class DiskTagEstimator:
+    """The camera's estimate of the disk's orientation from its tag: the angle wrapped to
+    (-pi, pi] with Gaussian noise of ``noise`` (rad). Width 1."""
+
+    width = 1
+
+    def __init__(self, noise: float, rng: np.random.Generator) -> None:
+        self.noise = noise
+        self._rng = rng
+
+    def estimate(self, truth: Array, twist: Array | None = None) -> Array | None:
+        a = float(truth[0]) + self.noise * float(self._rng.standard_normal())
+        return np.array([math.remainder(a, 2 * math.pi)])
+
+
+@dataclass(frozen=True)
+class SpinTrialParams:
+    """Everything one trial needs (picklable): the method (``"spin"`` or ``"gaiting"``),
+    the target (deg), the controller's config mapping (the learned profile in it for the
+    spin), the camera, the randomised ranges, the limits of the run."""
+
+    method: str
+    target_deg: float
+    controller: dict[str, Any]
+    fps: float
+    latency: float
+    camera_noise_deg: float
+    encoder_noise_counts: float
+    friction: tuple[float, float]
+    bearing_damping: tuple[float, float]
+    initial_angle_deg: tuple[float, float]
+    max_duration: float
+    hold_time: float
+    tolerance_deg: float
+    record: bool = False
+
+
+def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
+    """Runs one trial and judges it from ground truth."""
+    r_plant, r_angle, r_encoder, r_camera = trial_rngs(seed, 4)
+    friction = float(r_plant.uniform(*params.friction))
+    damping = float(r_plant.uniform(*params.bearing_damping))
+    phi0 = math.radians(float(r_angle.uniform(*params.initial_angle_deg)))
+    plant = SpinDiskPlant(disk=DiskParameters(tip_friction=friction, bearing_damping=damping))
+    hand = _native.SpinHand()
+    if params.method == "spin":
+        controller: Any = _native.SpinController(params.controller)
+    elif params.method == "gaiting":
+        controller = _native.GaitingController(params.controller)
+    else:
+        raise ValueError(f"method must be 'spin' or 'gaiting', got {params.method!r}")
+    clearance = float(params.controller.get("open_clearance", 0.012))
+    start = hand.pose(hand.contact_radius + clearance, 0.0)
+    plant.place(start, phi0)
+    encoders = Encoder(counts_resolution(ENCODER_COUNTS), 4, noise_std=params.encoder_noise_counts, rng=r_encoder)
+    camera = PoseCamera(
+        DiskTagEstimator(math.radians(params.camera_noise_deg), r_camera),
+        fps=params.fps,
+        latency_ns=int(round(params.latency * 1e9)),
+    )
+    capacity = int(params.max_duration * 1e9 / CONTROL_PERIOD_NS) + 2
+    recorder = Recorder(SERIES, capacity)
+    phases = type(controller).PHASES
+    hold_index = phases.index("hold")
+    end: dict[str, float] = {}
+    truth = np.zeros(1)
+
+    def expose(t_ns: int) -> None:
+        truth[0] = plant.disk_angle
+        camera.expose(t_ns, truth)
+
+    def control(k: int, t_ns: int) -> bool:
+        q = encoders.read(t_ns, plant.joint_positions)
+        seen = camera.latest(t_ns)
+        frame = (int(seen[0]), float(seen[1][0])) if seen is not None else None
+        tau, _ = controller.update(t_ns, q, frame)
+        plant.set_torques(tau)
+        t = t_ns * 1e-9
+        recorder.write(
+            k,
+            [t, controller.phase_index, math.degrees(plant.disk_angle - phi0), plant.disk_rate, *plant.joint_positions, *tau],
+        )
+        if controller.phase_index == hold_index:
+            end.setdefault("hold", t)
+            if t - end["hold"] >= params.hold_time:
+                return True
+        return False
+
+    loop = Lockstep(plant.advance, control_period_ns=CONTROL_PERIOD_NS)
+    loop.add_sensor("camera", expose, rate_hz=params.fps)
+    run = loop.run(control, int(params.max_duration * 1e9))
+    series = recorder.series(run.ticks)
+    verdict = judge(
+        series["t"],
+        np.radians(series["disk_deg"]),
+        series["disk_rate"],
+        plant.touching(),
+        math.radians(params.target_deg),
+        math.radians(params.tolerance_deg),
+    )
+    metrics: dict[str, bool | int | float | str] = {
+        **verdict.metrics(),
+        "friction": friction,
+        "bearing_damping": damping,
+        "initial_angle_deg": math.degrees(phi0),
+        "steps": int(getattr(controller, "steps", 0)),
+        "catch_time": float(getattr(controller, "catch_time", None) or math.nan),
+    }
+    return TrialResult(
+        key={"method": params.method, "target_deg": params.target_deg},
+        success=verdict.success,
+        metrics=metrics,
+        failure=verdict.failure,
+        series=series if params.record else {},
+    )
