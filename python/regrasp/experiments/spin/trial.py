@@ -30,7 +30,16 @@ from regrasp.sensors.pose_camera import PoseCamera
 __all__ = ["DiskTagEstimator", "SERIES", "SpinTrialParams", "run_trial"]
 
 Array = npt.NDArray[np.float64]
-SERIES = ("t", "phase", "disk_deg", "disk_rate", *(f"q{i}" for i in range(4)), *(f"tau{i}" for i in range(4)))
+SERIES = (
+    "t",
+    "phase",
+    "disk_deg",
+    "disk_rate",
+    *(f"q{i}" for i in range(4)),
+    *(f"tau{i}" for i in range(4)),
+    "f_left",
+    "f_right",
+)
 CONTROL_PERIOD_NS = 1_000_000
 
 
@@ -112,9 +121,21 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         tau, _ = controller.update(t_ns, q, frame)
         plant.set_torques(tau)
         t = t_ns * 1e-9
+        tangential = [math.nan, math.nan]
+        if params.record:
+            forces, tips = plant.tip_forces(), plant.tip_centers()
+            tangential = [float(hand.clockwise_tangent(i, tips[i]) @ forces[i]) for i in range(2)]
         recorder.write(
             k,
-            [t, controller.phase_index, math.degrees(plant.disk_angle - phi0), plant.disk_rate, *plant.joint_positions, *tau],
+            [
+                t,
+                controller.phase_index,
+                math.degrees(plant.disk_angle - phi0),
+                plant.disk_rate,
+                *plant.joint_positions,
+                *tau,
+                *tangential,
+            ],
         )
         if controller.phase_index == hold_index:
             end.setdefault("hold", t)

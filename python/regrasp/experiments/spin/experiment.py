@@ -1,0 +1,105 @@
+"""The disk spin as an experiment plug-in (``regrasp run spin``): learning from
+demonstrations, then the learned spin and the finger-gaiting baseline at every target
+(the paper's Tables 2 and 3), a thin class over :mod:`.campaign` and :mod:`.report`."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from regrasp.campaign import RunStore
+from regrasp.campaign.runner import run_campaign
+from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.spin import campaign, report
+from regrasp.experiments.spin.config import SpinExperiment
+from regrasp.experiments.spin.trial import run_trial
+
+__all__ = ["SpinPlugin"]
+
+CALIBRATION = (
+    Calibrated("plant.disk.inertia", 0.057, "kg m^2", "paper", "the paper's disk"),
+    Calibrated("plant.disk.radius", 0.1455, "m", "physical", "an aluminium cylinder 30 mm thick of that inertia"),
+    Calibrated("plant.hand.torque_limit", 0.97, "N m", "physical", "84:1 x 11.6 mN m rated"),
+    Calibrated("plant.hand.geometry", "in-hand finger x 3", "-", "physical", "the paper gives no link lengths"),
+    Calibrated("plant.disk.bearing_friction", 0.015, "N m", "fitted", "so the opened fingers leave the disk still", (0,)),
+    Calibrated("controller.kp", 6.0, "N m/rad", "fitted", "tracks the learned fling within the torque limit", (0,)),
+    Calibrated("controller.kd", 0.3, "N m s/rad", "fitted", "damps the catch's rebound (0.12 rang)", (0,)),
+    Calibrated("controller.grip_force", 3.0, "N", "fitted", "normal squeeze while the profile holds the disk", (0,)),
+    Calibrated(
+        "controller.closing_time", 0.045, "s", "fitted", "T_a of eq. 10: mean error near 0 on seed 0's trials", (0,)
+    ),
+    Calibrated("teacher", "29 deg wind-up, 0.45 s fling", "-", "fitted", "a fling of about 3 rad/s", (0,)),
+    Calibrated("gaiting.turn_ratio", 1.5, "-", "fitted", "disk turn per tip arc of the rolling tips", (0,)),
+    Calibrated("camera.fps", 12.5, "Hz", "paper", "T_v = 80 ms"),
+    Calibrated("camera.latency", 0.02, "s", "physical", "exposure, transfer and tag detection"),
+    Calibrated("camera.noise_deg", 0.2, "deg", "physical", "a tag's orientation at 2048 px"),
+)
+
+
+class SpinPlugin(Experiment):
+    """Spin a disk by a move learned from demonstration and stop it at 90, 120 and 180 deg
+    by a vision-timed catch; finger gaiting as the baseline."""
+
+    name = "spin"
+    paper = campaign.PAPER
+    description = "spin a disk by a learned fling and catch it at a target angle (Tables 2 and 3)"
+    config_model = SpinExperiment
+    key_columns = campaign.KEY_COLUMNS
+    metric_columns = campaign.METRIC_COLUMNS
+    trial_fn = run_trial
+    quick = {"trials": 2, "targets_deg": [90.0, 180.0]}
+    camera = CameraFields(rate="camera.fps", latency="camera.latency", noise=("camera.noise_deg",))
+    calibration = CALIBRATION
+    options = (
+        Option("--trials", "trials per target and method", field="trials"),
+        Option("--demonstrations", "M, the teacher's demonstrations", field="demonstrations"),
+    )
+
+    def expected_trials(self, config: SpinExperiment) -> int:
+        return campaign.expected_trials(config)
+
+    def run(self, config: SpinExperiment, store: RunStore, options: CampaignOptions) -> None:
+        profile = campaign.learn_profile(config, store.root)
+        run_campaign(
+            campaign.specs(config, profile.controller_profile()),
+            type(self).trial_fn,
+            store,
+            workers=options.workers,
+            progress=options.progress,
+            description=self.name,
+        )
+
+    def sample_specs(self, config: SpinExperiment, n: int) -> Sequence[Any]:
+        specs = campaign.specs(config, campaign.learn_profile(config).controller_profile())
+        return list(specs[:: max(1, len(specs) // max(n, 1))][:n])
+
+    def summarize(self, config: SpinExperiment, store: RunStore) -> dict[str, Any]:
+        return campaign.summarize(config, stored_trials(store), store.root)
+
+    def announce(self, config: SpinExperiment, out: Path) -> str:
+        return (
+            f"Disk spin ({self.paper}): {len(config.targets_deg)} targets, {config.trials} trials each per method; "
+            f"{self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
+        )
+
+    def report(self, config: SpinExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+        out: list[Table | str] = [Table("Table 2: learned spin (paper in brackets)", *campaign.table_rows(summary, "spin"))]
+        if "gaiting" in summary:
+            out.append(Table("Table 3: finger gaiting (paper in brackets)", *campaign.table_rows(summary, "gaiting")))
+        learning = summary.get("learning")
+        if learning:
+            before = sum(learning["dtw_cost_before"])
+            after = sum(learning["dtw_cost_after"])
+            out.append(
+                f"DTW cost against the reference: {before:.1f} before, {after:.1f} after alignment; "
+                f"GMM (K = {learning['gmm']['components']}) log-likelihood per sample "
+                f"{learning['gmm']['log_likelihood_per_sample']:.2f}"
+            )
+        return out
+
+    def figures(
+        self, config: SpinExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+    ) -> Sequence[Path]:
+        return report.figures(store, config)
