@@ -280,6 +280,10 @@ def scoop() -> N.ScoopController:
     return N.ScoopController(N.ScoopPlan())
 
 
+def spin_controller() -> N.SpinController:
+    return N.SpinController(N.SpinController.defaults())
+
+
 def delay_line() -> N.DelayLine:
     return N.DelayLine(1000, 3, 4, limit_ns=5000)
 
@@ -417,6 +421,9 @@ FACTORIES: dict[str, Callable[[], Any]] = {
     "DelayLine": delay_line,
     "RtLoop": rt_loop,
     "RapierInHandPlant": rapier_plant,
+    "SpinHand": N.SpinHand,
+    "SpinController": spin_controller,
+    "GaitingController": N.GaitingController,
 }
 
 
@@ -504,6 +511,13 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "RapierInHandPlant.__new__": ("cube.size", "cube.mass", "hand.", "contact.", "substep"),
     "RapierInHandPlant.place": ("cube", "grasp", "tip", "finger", "theta"),
     "RapierInHandPlant.set_torque": ("torque.",),
+    # The spin's configs name the derived poses' reach and the profile's columns.
+    "SpinHand.__new__": ("hand.", "l1", "l2", "tip_radius", "config field"),
+    "SpinHand.pose": ("target", "reach"),
+    "SpinController.__new__": ("profile", "target", "gains.", "config field", "reach"),
+    "GaitingController.__new__": ("target", "gains.", "config field", "reach"),
+    "SpinController.update": ("joints", "camera", "time", "torque"),
+    "GaitingController.update": ("joints", "camera", "time", "torque", "target", "reach"),
 }
 
 F = floats
@@ -837,6 +851,41 @@ function(
     max_pitch=F(0, 1),
 )
 function("noop")
+
+# Disk spin
+_series = st.one_of(
+    st.integers(1, 12).flatmap(lambda n: st.integers(1, 3).flatmap(lambda w: vectors(n * w, -5, 5).map(
+        lambda v, n=n, w=w: np.asarray(v, dtype=float).reshape(n, w) if isinstance(v, np.ndarray) or isinstance(v, list) else v
+    ))),
+    vectors(5, -5, 5),
+    st.sampled_from(WRONG_VECTORS),
+)
+function("dtw_symmetric1", ("a", _series), ("b", _series))
+method("SpinHand.__new__", geometry=st.deferred(lambda: st.one_of(st.none(), mappings(N.SpinHand.defaults()))))
+prop("SpinHand.defaults")
+prop("SpinHand.geometry")
+prop("SpinHand.contact_radius")
+_q4 = ("q", vectors(4, -3, 3))
+method("SpinHand.tip_centers", _q4, shape=arrays_of((2, 2)))
+method("SpinHand.jacobian", _q4, shape=arrays_of((4, 4)))
+method("SpinHand.feedforward", _q4, ("tangential", vectors(2, -10, 10)), ("normal", F(-10, 10)), shape=arrays_of((4,)))
+method("SpinHand.clockwise_tangent", ("index", ints(0, 3)), ("tip", vectors(2, -0.5, 0.5)), shape=arrays_of((2,)))
+method("SpinHand.pose", ("radius", F(0, 0.4)), ("beta", F(-4, 4)), shape=arrays_of((4,)))
+_spin_camera = st.one_of(st.none(), st.tuples(ints(0, 10**9), F(-4, 4)), st.sampled_from(WRONG_SCALARS))
+for _cls in ("SpinController", "GaitingController"):
+    prop(f"{_cls}.defaults")
+    for _p in ("phase", "phase_index", "PHASES"):
+        prop(f"{_cls}.{_p}")
+    method(f"{_cls}.update", _ns, ("joints", vectors(4, -3, 3)), camera=_spin_camera, shape=arrays_of((4,), (4,)))
+method("SpinController.__new__", ("config", st.deferred(lambda: mappings(N.SpinController.defaults()))))
+method(
+    "GaitingController.__new__",
+    config=st.deferred(lambda: st.one_of(st.none(), mappings(N.GaitingController.defaults()))),
+)
+for _p in ("config", "catch_time", "rotation", "rate", "profile_duration"):
+    prop(f"SpinController.{_p}")
+prop("SpinController.poses", shape=arrays_of((4,), (4,)))
+prop("GaitingController.steps")
 
 
 # ---- drawing calls ----------------------------------------------------------------------------

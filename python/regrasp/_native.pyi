@@ -33,6 +33,10 @@ __all__ = [
     "ThrowCatchController",
     "refine_residual",
     "throw_error",
+    "dtw_symmetric1",
+    "SpinHand",
+    "SpinController",
+    "GaitingController",
 ]
 
 __version__: str
@@ -630,3 +634,79 @@ def refine_residual(
     max_pitch: float = 0.35,
 ) -> tuple[float, float, float]:
     """The residual update of the throw: residual + gain * error, clipped."""
+
+# ---- disk spin ("Nonprehensile Manipulation for Rapid Object Spinning via Multisensory Learning from Demonstration") ----
+
+def dtw_symmetric1(a: _Vector | npt.ArrayLike, b: _Vector | npt.ArrayLike) -> tuple[float, npt.NDArray[np.int64]]:
+    """DTW of series (n,) or (n, width) with the symmetric1 step pattern: (distance, path (L, 2))."""
+
+class _HandGeometry(TypedDict):
+    l1: float
+    l2: float
+    tip_radius: float
+    base_offset: float
+    disk_x: float
+    disk_radius: float
+
+@final
+class SpinHand:
+    """The two fingers over the disk: tip centres, J(theta), eq. 9's J^T F."""
+
+    def __new__(cls, geometry: _HandGeometry | None = None) -> SpinHand: ...
+    @classmethod
+    def defaults(cls) -> _HandGeometry: ...
+    def geometry(self) -> _HandGeometry: ...
+    def tip_centers(self, q: _Vector) -> npt.NDArray[np.float64]: ...
+    def jacobian(self, q: _Vector) -> npt.NDArray[np.float64]: ...
+    def feedforward(self, q: _Vector, tangential: _Vector, normal: float) -> npt.NDArray[np.float64]: ...
+    def clockwise_tangent(self, index: int, tip: _Vector) -> npt.NDArray[np.float64]: ...
+    def pose(self, radius: float, beta: float) -> npt.NDArray[np.float64]: ...
+    @property
+    def contact_radius(self) -> float: ...
+
+_SpinFrame = tuple[int, float]
+"""``(exposure t_ns, disk angle rad)``."""
+
+@final
+class SpinController:
+    """The learned spin: eq. 9 over the learned profile, the catch of eq. 10."""
+
+    PHASES: ClassVar[list[str]]
+    def __new__(cls, config: Mapping[str, object]) -> SpinController: ...
+    @classmethod
+    def defaults(cls) -> dict[str, object]: ...
+    def config(self) -> dict[str, object]: ...
+    def update(
+        self, t_ns: int, joints: _Vector, camera: _SpinFrame | None = None
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    @property
+    def phase(self) -> str: ...
+    @property
+    def phase_index(self) -> int: ...
+    def poses(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    @property
+    def catch_time(self) -> float | None: ...
+    @property
+    def rotation(self) -> float | None: ...
+    @property
+    def rate(self) -> float | None: ...
+    @property
+    def profile_duration(self) -> float: ...
+
+@final
+class GaitingController:
+    """Finger gaiting: turns of at most max_step with regrasps between them."""
+
+    PHASES: ClassVar[list[str]]
+    def __new__(cls, config: Mapping[str, object] | None = None) -> GaitingController: ...
+    @classmethod
+    def defaults(cls) -> dict[str, object]: ...
+    def update(
+        self, t_ns: int, joints: _Vector, camera: _SpinFrame | None = None
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    @property
+    def phase(self) -> str: ...
+    @property
+    def phase_index(self) -> int: ...
+    @property
+    def steps(self) -> int: ...

@@ -69,19 +69,19 @@ impl PySpinHand {
     }
     /// Tip centres (2, 2): left then right (x, y) in frame R (m).
     fn tip_centers<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<Matrix<'py>> {
-        let t = self.inner.tip_centers(&vector::<4>("q", q)?);
+        let t = pyresult(self.inner.tip_centers(&vector::<4>("q", q)?))?;
         Ok(matrix_to_py(py, 2, 2, |i, j| t[i][j]))
     }
     /// The block-diagonal Jacobian (4, 4) of both tip centres.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Obj<'py>) -> PyResult<Matrix<'py>> {
-        let j = self.inner.jacobian(&vector::<4>("q", q)?);
+        let j = pyresult(self.inner.jacobian(&vector::<4>("q", q)?))?;
         Ok(matrix_to_py(py, 4, 4, |r, c| j[(r, c)]))
     }
     /// Eq. 9's `J(q)^T F` (4,): tangential forces (2,) along the disk's clockwise
     /// tangent at each tip and `normal` (N) into the disk.
     fn feedforward<'py>(&self, py: Python<'py>, q: &Obj<'py>, tangential: &Obj<'py>, normal: f64) -> PyResult<Vector<'py>> {
         let f = vector::<2>("tangential", tangential)?;
-        let tau = self.inner.feedforward(&vector::<4>("q", q)?, &[f[0], f[1]], normal);
+        let tau = pyresult(self.inner.feedforward(&vector::<4>("q", q)?, &[f[0], f[1]], normal))?;
         Ok(to_py(py, tau.as_slice()))
     }
     /// The disk's clockwise tangent (2,) at the contact of finger `index`'s tip at `tip` (2,).
@@ -89,7 +89,7 @@ impl PySpinHand {
         if index.0 > 1 {
             return Err(PyValueError::new_err(format!("index must be 0 (left) or 1 (right), got {}", index.0)));
         }
-        Ok(to_py(py, self.inner.clockwise_tangent(index.0, &vector::<2>("tip", tip)?).as_slice()))
+        Ok(to_py(py, pyresult(self.inner.clockwise_tangent(index.0, &vector::<2>("tip", tip)?))?.as_slice()))
     }
     /// Joint angles (4,) putting both tip centres at `radius` from the disk's centre,
     /// at polar angles pi/2 + beta (left) and -pi/2 + beta (right).

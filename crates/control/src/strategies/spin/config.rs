@@ -140,7 +140,7 @@ impl Default for GaitingConfig {
             squeeze: 0.004,
             reposition_time: 1.0,
             close_time: 0.4,
-            turn_time: 2.0,
+            turn_time: 1.5,
             open_time: 0.4,
             measure_time: 0.5,
             max_steps: 16,

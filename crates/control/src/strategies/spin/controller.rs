@@ -183,11 +183,11 @@ impl SpinController {
             SpinPhase::Grasp | SpinPhase::WindUp | SpinPhase::Spin | SpinPhase::Release => {
                 let p = self.table.at(s);
                 let grip = if matches!(self.phase, SpinPhase::WindUp | SpinPhase::Spin) { c.grip_force } else { 0.0 };
-                (p.theta, p.theta_rate, self.hand.feedforward(&q, &p.force, grip))
+                (p.theta, p.theta_rate, self.hand.feedforward(&q, &p.force, grip)?)
             }
             SpinPhase::FreeRotation => (self.open_pose, zero, zero),
             SpinPhase::Catch | SpinPhase::Hold => {
-                (self.catch_pose, zero, self.hand.feedforward(&q, &[0.0, 0.0], c.catch_grip_force))
+                (self.catch_pose, zero, self.hand.feedforward(&q, &[0.0, 0.0], c.catch_grip_force)?)
             }
             SpinPhase::Fault => (self.reference, zero, zero),
         };

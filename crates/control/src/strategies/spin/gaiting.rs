@@ -247,7 +247,7 @@ impl GaitingController {
         };
         self.previous_reference = Some((t, theta_d));
         self.reference = theta_d;
-        let feedforward = self.hand.feedforward(&q, &[0.0, 0.0], grip);
+        let feedforward = self.hand.feedforward(&q, &[0.0, 0.0], grip)?;
         let (torque, saturated) = self.pd.torque(&q, &theta_d, &rate_d, &feedforward)?;
         Ok(GaitingCommand { torque, saturated, reference: theta_d, phase: self.phase, steps: self.steps })
     }

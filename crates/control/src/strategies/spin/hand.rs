@@ -51,6 +51,15 @@ pub struct SpinHand {
     center: Vector2<f64>,
 }
 
+fn finite_joints(q: &Vector4<f64>) -> Result<()> {
+    for (i, name) in ["q[0]", "q[1]", "q[2]", "q[3]"].into_iter().enumerate() {
+        if !q[i].is_finite() {
+            return Err(ControlError::NonFiniteMeasurement { name, value: q[i] });
+        }
+    }
+    Ok(())
+}
+
 impl SpinHand {
     pub fn new(g: HandGeometry) -> Result<Self> {
         positive("hand.disk_radius", g.disk_radius)?;
@@ -81,20 +90,22 @@ impl SpinHand {
     }
 
     /// The two tip centres (frame R) for joint angles `q` (left theta1, theta2, right theta1, theta2).
-    pub fn tip_centers(&self, q: &Vector4<f64>) -> [Vector2<f64>; 2] {
+    pub fn tip_centers(&self, q: &Vector4<f64>) -> Result<[Vector2<f64>; 2]> {
+        finite_joints(q)?;
         let qs = Self::split(q);
-        [self.fingers[0].tip_center(&qs[0]), self.fingers[1].tip_center(&qs[1])]
+        Ok([self.fingers[0].tip_center(&qs[0]), self.fingers[1].tip_center(&qs[1])])
     }
 
     /// `J(theta)`: the 4 x 4 block-diagonal Jacobian of both tip centres.
-    pub fn jacobian(&self, q: &Vector4<f64>) -> Matrix4<f64> {
+    pub fn jacobian(&self, q: &Vector4<f64>) -> Result<Matrix4<f64>> {
+        finite_joints(q)?;
         let qs = Self::split(q);
         let mut j = Matrix4::zeros();
         for (i, finger) in self.fingers.iter().enumerate() {
             let block: Matrix2<f64> = finger.tip_jacobian(&qs[i]);
             j.fixed_view_mut::<2, 2>(2 * i, 2 * i).copy_from(&block);
         }
-        j
+        Ok(j)
     }
 
     /// Unit vector from the disk's centre towards `tip` (the contact normal, outwards);
@@ -106,22 +117,36 @@ impl SpinHand {
     }
 
     /// The clockwise tangent of the disk at the contact of a tip at `tip`.
-    pub fn clockwise_tangent(&self, index: usize, tip: &Vector2<f64>) -> Vector2<f64> {
+    pub fn clockwise_tangent(&self, index: usize, tip: &Vector2<f64>) -> Result<Vector2<f64>> {
+        for (name, v) in [("tip.x", tip[0]), ("tip.y", tip[1])] {
+            if !v.is_finite() {
+                return Err(ControlError::NonFiniteMeasurement { name, value: v });
+            }
+        }
         let u = self.outward(index, tip);
-        Vector2::new(u[1], -u[0])
+        Ok(Vector2::new(u[1], -u[0]))
     }
 
     /// Eq. 9's feedforward `J(theta)^T F_d`: each tip pushes with `tangential[i]` (N)
     /// along the disk's clockwise tangent and `normal` (N) into the disk.
-    pub fn feedforward(&self, q: &Vector4<f64>, tangential: &[f64; 2], normal: f64) -> Vector4<f64> {
-        let tips = self.tip_centers(q);
+    pub fn feedforward(&self, q: &Vector4<f64>, tangential: &[f64; 2], normal: f64) -> Result<Vector4<f64>> {
+        for (name, v) in [("tangential[0]", tangential[0]), ("tangential[1]", tangential[1]), ("normal", normal)] {
+            if !v.is_finite() {
+                return Err(ControlError::NonFiniteMeasurement { name, value: v });
+            }
+        }
+        let tips = self.tip_centers(q)?;
         let mut f = Vector4::zeros();
         for i in 0..2 {
-            let fi = tangential[i] * self.clockwise_tangent(i, &tips[i]) - normal * self.outward(i, &tips[i]);
+            let fi = tangential[i] * self.clockwise_tangent(i, &tips[i])? - normal * self.outward(i, &tips[i]);
             f[2 * i] = fi[0];
             f[2 * i + 1] = fi[1];
         }
-        self.jacobian(q).transpose() * f
+        let tau = self.jacobian(q)?.transpose() * f;
+        match tau.iter().position(|v| !v.is_finite()) {
+            Some(index) => Err(ControlError::NonFiniteCommand { name: "feedforward", index, value: tau[index] }),
+            None => Ok(tau),
+        }
     }
 
     /// Joint angles that put both tip centres at `radius` from the disk's centre, at
@@ -129,6 +154,11 @@ impl SpinHand {
     /// `beta` (a clockwise turn of both tips is a decreasing `beta`), elbows bent away
     /// from the disk (the in-hand paper's grasping branch).
     pub fn pose(&self, radius: f64, beta: f64) -> Result<Vector4<f64>> {
+        for (name, v) in [("radius", radius), ("beta", beta)] {
+            if !v.is_finite() {
+                return Err(ControlError::InvalidConfig { name, value: v, requirement: "finite" });
+            }
+        }
         let mut q = Vector4::zeros();
         for (i, finger) in self.fingers.iter().enumerate() {
             let angle = finger.side().sign() * core::f64::consts::FRAC_PI_2 + beta;
