@@ -56,12 +56,26 @@ def resample(demo: Demonstration, dt: float) -> Array:
     return np.column_stack([t, *cols])
 
 
+def _straight_path(n: int, m: int) -> npt.NDArray[np.int64]:
+    """The warping path of time merely stretched: the steps closest to the straight line
+    from (0, 0) to (n - 1, m - 1). A valid symmetric1 path, so its cost bounds DTW's."""
+    path = [(0, 0)]
+    i, j = 0, 0
+    while (i, j) != (n - 1, m - 1):
+        # The step whose end lies nearest the line i (m - 1) = j (n - 1).
+        steps = [(i + 1, j + 1), (i + 1, j), (i, j + 1)]
+        steps = [(a, b) for a, b in steps if a < n and b < m]
+        i, j = min(steps, key=lambda s: abs(s[0] * (m - 1) - s[1] * (n - 1)))
+        path.append((i, j))
+    return np.array(path, dtype=np.int64)
+
+
 @dataclass(frozen=True)
 class Alignment:
     """The demonstrations on the reference's time base: ``aligned`` (M, n_ref, 7) with
-    the reference's time in column 0; DTW ``cost_before`` (each demonstration against
-    the reference with time merely stretched to the same length, the sum of sample
-    distances) and ``cost_after`` (the DTW distance), in the scaled units, per demonstration."""
+    the reference's time in column 0; ``cost_before`` (the symmetric1 cost of the path of
+    time merely stretched to the reference's length) and ``cost_after`` (the DTW
+    distance, the least cost of any path), in the scaled units, per demonstration."""
 
     aligned: Array
     resampled: list[Array]
@@ -93,9 +107,8 @@ def align(resampled: Sequence[Array], reference: int | None = None) -> Alignment
     for m, demo in enumerate(resampled):
         features = demo[:, 1:] / scale
         distance, path = _native.dtw_symmetric1(ref_features, features)
-        # Time merely stretched: sample i of the reference against the same fraction of the demonstration.
-        j = np.rint(np.linspace(0, len(demo) - 1, len(ref))).astype(int)
-        before[m] = float(np.linalg.norm(ref_features - features[j], axis=1).sum())
+        straight = _straight_path(len(ref), len(demo))
+        before[m] = float(np.linalg.norm(ref_features[straight[:, 0]] - features[straight[:, 1]], axis=1).sum())
         after[m] = distance
         sums = np.zeros((len(ref), features.shape[1]))
         counts = np.zeros(len(ref))

@@ -65,8 +65,11 @@ pub struct SpinConfig {
     /// T_v of eq. 10: the camera's frame period (s).
     pub camera_period: f64,
     pub timing: CatchTiming,
-    /// Below this rate (rad/s), seen in free rotation, the disk has stalled: catch now.
+    /// A disk seen turning in free rotation that slows below this rate (rad/s) has
+    /// stalled short of the target: catch it now.
     pub stall_rate: f64,
+    /// Catch anyway after this long in free rotation (s).
+    pub max_free_rotation: f64,
 }
 
 impl Default for SpinConfig {
@@ -91,6 +94,7 @@ impl Default for SpinConfig {
             camera_period: 0.08,
             timing: CatchTiming::Extrapolated,
             stall_rate: 0.05,
+            max_free_rotation: 5.0,
         }
     }
 }

@@ -52,6 +52,7 @@ pub struct SpinController {
     t0: Option<f64>,
     t_last: Option<i64>,
     t_catch: f64,
+    seen_turning: bool,
     open_pose: Vector4<f64>,
     catch_pose: Vector4<f64>,
     reference: Vector4<f64>,
@@ -70,6 +71,7 @@ impl SpinController {
         non_negative("closing_time", config.closing_time)?;
         positive("camera_period", config.camera_period)?;
         non_negative("stall_rate", config.stall_rate)?;
+        positive("max_free_rotation", config.max_free_rotation)?;
         let open_pose = hand.pose(hand.contact_radius() + config.open_clearance, 0.0)?;
         let catch_pose = hand.pose(hand.contact_radius() - config.catch_squeeze, 0.0)?;
         Ok(Self {
@@ -82,6 +84,7 @@ impl SpinController {
             t0: None,
             t_last: None,
             t_catch: 0.0,
+            seen_turning: false,
             open_pose,
             catch_pose,
             reference: open_pose,
@@ -116,6 +119,7 @@ impl SpinController {
         self.phase = SpinPhase::Grasp;
         self.t0 = Some(t);
         self.t_last = None;
+        self.seen_turning = false;
         self.reference = *q;
     }
 
@@ -167,8 +171,12 @@ impl SpinController {
             }
             SpinPhase::FreeRotation => {
                 let fire = self.tracker.should_catch(t, c.target, c.closing_time, c.camera_period, c.timing, new_frame);
-                let stalled = s > end + 2.0 * c.camera_period && self.tracker.rate().is_some_and(|w| w < c.stall_rate);
-                if fire || stalled {
+                // A disk seen turning that slows below the stall rate will not reach the
+                // target: catch it where it is; so too once free rotation lasted too long.
+                let rate = self.tracker.rate();
+                self.seen_turning |= rate.is_some_and(|w| w >= c.stall_rate);
+                let stalled = self.seen_turning && rate.is_some_and(|w| w < c.stall_rate);
+                if fire || stalled || s - end > c.max_free_rotation {
                     self.t_catch = t;
                     SpinPhase::Catch
                 } else {
