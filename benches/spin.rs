@@ -1,0 +1,57 @@
+//! Criterion bench of one tick of the learned spin ("Nonprehensile Manipulation for Rapid
+//! Object Spinning via Multisensory Learning from Demonstration") through the `Controller`
+//! trait, mid-fling: the profile's interpolation, eq. 9's J^T F_d and the PD; and one tick
+//! of finger gaiting (closed-form IK of both fingers). Run with
+//! `cargo bench -p regrasp-control --bench spin`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use regrasp_control::Controller;
+use regrasp_control::strategies::spin::{
+    DiskFrame, GaitingConfig, GaitingController, GaitingPhase, SpinController, SpinMeasurements, SpinPhase,
+};
+use regrasp_rtloop::Period;
+
+#[path = "../crates/control/tests/common/spin.rs"]
+mod common;
+
+const MS: i64 = 1_000_000;
+const PERIOD: Period = Period { nominal_ns: MS as u64, elapsed_ns: MS as u64, measured_ns: MS as u64 };
+
+fn bench(c: &mut Criterion) {
+    let mut spin = SpinController::new(common::config(3.0)).unwrap();
+    let m = SpinMeasurements { joints: spin.poses().0, camera: Some(DiskFrame { t_ns: 0, angle: 0.0 }) };
+    let mut t = 0;
+    Controller::reset(&mut spin, 0, &m).unwrap();
+    while Controller::phase(&spin) != SpinPhase::Spin {
+        t += MS;
+        Controller::update(&mut spin, t, PERIOD, &m).unwrap();
+    }
+    c.bench_function("spin_tick_fling", |b| {
+        b.iter_batched_ref(
+            || spin.clone(),
+            |ctl| Controller::update(ctl, black_box(t + MS), PERIOD, black_box(&m)).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    let mut gait = GaitingController::new(GaitingConfig::default()).unwrap();
+    let q = gait.hand().pose(gait.hand().contact_radius(), 0.0).unwrap();
+    let m = SpinMeasurements { joints: q, camera: Some(DiskFrame { t_ns: 0, angle: 0.0 }) };
+    let mut t = 0;
+    while Controller::phase(&gait) != GaitingPhase::Turn {
+        t += MS;
+        let frame = SpinMeasurements { camera: Some(DiskFrame { t_ns: t - t % (80 * MS), angle: 0.0 }), ..m };
+        Controller::update(&mut gait, t, PERIOD, &frame).unwrap();
+    }
+    c.bench_function("gaiting_tick_turn", |b| {
+        b.iter_batched_ref(
+            || gait.clone(),
+            |ctl| Controller::update(ctl, black_box(t + MS), PERIOD, black_box(&m)).unwrap(),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
