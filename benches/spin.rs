@@ -5,6 +5,7 @@
 //! `cargo bench -p regrasp-control --bench spin`.
 
 use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use regrasp_control::Controller;
@@ -28,12 +29,24 @@ fn bench(c: &mut Criterion) {
         t += MS;
         Controller::update(&mut spin, t, PERIOD, &m).unwrap();
     }
+    // Consecutive ticks of the fling (it lasts 450 ticks), from a fresh copy every 400:
+    // copying the controller (its table) is not timed.
     c.bench_function("spin_tick_fling", |b| {
-        b.iter_batched_ref(
-            || spin.clone(),
-            |ctl| Controller::update(ctl, black_box(t + MS), PERIOD, black_box(&m)).unwrap(),
-            criterion::BatchSize::SmallInput,
-        )
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            let mut done = 0;
+            while done < iters {
+                let mut ctl = spin.clone();
+                let n = (iters - done).min(400);
+                let start = Instant::now();
+                for k in 1..=n as i64 {
+                    black_box(Controller::update(&mut ctl, black_box(t + k * MS), PERIOD, black_box(&m)).unwrap());
+                }
+                total += start.elapsed();
+                done += n;
+            }
+            total
+        })
     });
     let mut gait = GaitingController::new(GaitingConfig::default()).unwrap();
     let q = gait.hand().pose(gait.hand().contact_radius(), 0.0).unwrap();

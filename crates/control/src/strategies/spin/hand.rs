@@ -135,14 +135,21 @@ impl SpinHand {
                 return Err(ControlError::NonFiniteMeasurement { name, value: v });
             }
         }
-        let tips = self.tip_centers(q)?;
-        let mut f = Vector4::zeros();
-        for i in 0..2 {
-            let fi = tangential[i] * self.clockwise_tangent(i, &tips[i])? - normal * self.outward(i, &tips[i]);
-            f[2 * i] = fi[0];
-            f[2 * i + 1] = fi[1];
+        finite_joints(q)?;
+        // Tip and Jacobian of each finger from one sin_cos per angle (a 1 kHz tick's cost).
+        let mut tau = Vector4::zeros();
+        for (i, finger) in self.fingers.iter().enumerate() {
+            let (s1, c1) = q[2 * i].sin_cos();
+            let (s12, c12) = (q[2 * i] + q[2 * i + 1]).sin_cos();
+            let (l1, l2) = (finger.l1(), finger.l2());
+            let tip = finger.base() + Vector2::new(l1 * c1 + l2 * c12, -l1 * s1 - l2 * s12);
+            let u = self.outward(i, &tip);
+            let fi = tangential[i] * Vector2::new(u[1], -u[0]) - normal * u;
+            let j = Matrix2::new(-l1 * s1 - l2 * s12, -l2 * s12, -l1 * c1 - l2 * c12, -l2 * c12);
+            let ti = j.transpose() * fi;
+            tau[2 * i] = ti[0];
+            tau[2 * i + 1] = ti[1];
         }
-        let tau = self.jacobian(q)?.transpose() * f;
         match tau.iter().position(|v| !v.is_finite()) {
             Some(index) => Err(ControlError::NonFiniteCommand { name: "feedforward", index, value: tau[index] }),
             None => Ok(tau),
