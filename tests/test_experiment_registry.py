@@ -18,6 +18,8 @@ PAPERS = {
     "inhand": "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision",
     "throwcatch": "Dynamic Regrasping with Asynchronous Vision Feedback using a Minimalist Robotic System",
     "scoop": "High-Speed Scooping through Dynamic Manipulation: Model and Practice (Cha, Lee and Seo)",
+    "spin": "Nonprehensile Manipulation for Rapid Object Spinning via Multisensory Learning from Demonstration "
+    "(Shin, Jeon, 2024)",
 }
 
 

@@ -139,9 +139,7 @@ pub fn matrix(name: &str, obj: &Obj<'_>, rows: usize, cols: usize) -> PyResult<V
 /// A series of samples: a 1-D array (n,) (width 1) or a 2-D array (n, width), numpy
 /// converting other dtypes; its values row-major, n and width.
 pub fn series(name: &str, obj: &Obj<'_>) -> PyResult<(Vec<f64>, usize, usize)> {
-    if let Ok(array) = obj.cast::<PyUntypedArray>()
-        && array.dtype().kind() == b'c'
-    {
+    if let Some(array) = obj.cast::<PyUntypedArray>().ok().filter(|a| a.dtype().kind() == b'c') {
         return Err(PyTypeError::new_err(format!("{name} must hold real numbers, got dtype {}", array.dtype())));
     }
     if let Ok(a) = obj.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() {
@@ -149,7 +147,10 @@ pub fn series(name: &str, obj: &Obj<'_>) -> PyResult<(Vec<f64>, usize, usize)> {
         return Ok((v.iter().copied().collect(), v.len(), 1));
     }
     let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
-        PyTypeError::new_err(format!("{name} must be a float array of shape (n,) or (n, width), got {}", type_name(obj)))
+        PyTypeError::new_err(format!(
+            "{name} must be a float array of shape (n,) or (n, width), got {}",
+            type_name(obj)
+        ))
     })?;
     let v = a.as_array();
     Ok((v.iter().copied().collect(), v.shape()[0], v.shape()[1]))

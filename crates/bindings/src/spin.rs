@@ -79,7 +79,13 @@ impl PySpinHand {
     }
     /// Eq. 9's `J(q)^T F` (4,): tangential forces (2,) along the disk's clockwise
     /// tangent at each tip and `normal` (N) into the disk.
-    fn feedforward<'py>(&self, py: Python<'py>, q: &Obj<'py>, tangential: &Obj<'py>, normal: f64) -> PyResult<Vector<'py>> {
+    fn feedforward<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Obj<'py>,
+        tangential: &Obj<'py>,
+        normal: f64,
+    ) -> PyResult<Vector<'py>> {
         let f = vector::<2>("tangential", tangential)?;
         let tau = pyresult(self.inner.feedforward(&vector::<4>("q", q)?, &[f[0], f[1]], normal))?;
         Ok(to_py(py, tau.as_slice()))

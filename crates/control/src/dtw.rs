@@ -40,7 +40,7 @@ pub struct Alignment {
 }
 
 fn check(name: &'static str, values: &[f64], width: usize) -> Result<usize, DtwError> {
-    if width == 0 || !values.len().is_multiple_of(width) {
+    if width == 0 || values.len() % width != 0 {
         return Err(DtwError::Shape { name, len: values.len(), width });
     }
     if values.is_empty() {

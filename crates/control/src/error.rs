@@ -8,9 +8,9 @@
 use regrasp_kinematics::KinematicsError;
 use regrasp_kinematics::serial_chain::ChainError;
 
+use crate::dtw::DtwError;
 use crate::dynamics::DynamicsError;
 use crate::impedance::ImpedanceError;
-use crate::dtw::DtwError;
 use crate::strategies::scoop::ScoopError;
 use crate::strategies::spin::SpinError;
 use crate::strategies::throwcatch::ThrowCatchError;

@@ -52,7 +52,13 @@ fn every_phase_of_the_gaiting_tick_is_allocation_free() {
     for k in 0..12_000i64 {
         let t = k * 1_000_000;
         // The disk follows the commanded turns roughly: 0.25 rad after 3 s, 0.3 after 7 s.
-        let phi = if t < 3_000_000_000 { 0.0 } else if t < 7_000_000_000 { 0.25 } else { 0.3 };
+        let phi = if t < 3_000_000_000 {
+            0.0
+        } else if t < 7_000_000_000 {
+            0.25
+        } else {
+            0.3
+        };
         let m = SpinMeasurements { joints: q, camera: Some(DiskFrame { t_ns: t - t % 80_000_000, angle: phi }) };
         let (command, n) = count_allocations(|| c.tick(t, &m));
         seen[command.unwrap().phase as usize] = true;

@@ -42,7 +42,7 @@ class ControllerConfig(StrictModel):
     kd: Positive = 0.3
     grip_force: NonNegative = 3.0
     catch_grip_force: NonNegative = 3.0
-    closing_time: float = Field(0.045, ge=0.0, le=1.0, allow_inf_nan=False, description="T_a of eq. 10 (s)")
+    closing_time: float = Field(0.062, ge=0.0, le=1.0, allow_inf_nan=False, description="T_a of eq. 10 (s)")
     timing: Literal["extrapolated", "frame"] = "extrapolated"
 
 

@@ -28,7 +28,7 @@ CALIBRATION = (
     Calibrated("controller.kd", 0.3, "N m s/rad", "fitted", "damps the catch's rebound (0.12 rang)", (0,)),
     Calibrated("controller.grip_force", 3.0, "N", "fitted", "normal squeeze while the profile holds the disk", (0,)),
     Calibrated(
-        "controller.closing_time", 0.045, "s", "fitted", "T_a of eq. 10: mean error near 0 on seed 0's trials", (0,)
+        "controller.closing_time", 0.062, "s", "fitted", "T_a of eq. 10: mean error near 0 on seed 0's spins", (0,)
     ),
     Calibrated("teacher", "29 deg wind-up, 0.45 s fling", "-", "fitted", "a fling of about 3 rad/s", (0,)),
     Calibrated("gaiting.turn_ratio", 1.5, "-", "fitted", "disk turn per tip arc of the rolling tips", (0,)),

@@ -37,6 +37,7 @@ __all__ = [
     "GaussianMixtureModel",
     "LearnedProfile",
     "align",
+    "clear_of_disk",
     "fit_mixture",
     "gmr",
     "learn",
@@ -187,8 +188,8 @@ def gmr(model: GaussianMixtureModel, t: Array) -> tuple[Array, Array]:
 def phase_times(hand: _native.SpinHand, t: Array, theta: Array, margin: float = 0.001) -> tuple[float, float, float]:
     """Where the learned profile's phases begin: ``t_contact`` when both tips first come
     within ``margin`` of the disk's surface, ``t_spin`` the end of the wind-up (the tips'
-    polar angle at its counter-clockwise extreme while in contact), ``t_release`` when a
-    tip leaves the surface after that. Found from the profile's positions (forward
+    polar angle at its counter-clockwise extreme while in contact), ``t_release`` when the
+    tips turn fastest clockwise after that, before either leaves the surface. Found from the profile's positions (forward
     kinematics), so recorded demonstrations need no labels. ``theta`` is the mean of the
     aligned demonstrations' joint angles."""
     centre = np.array([hand.geometry()["disk_x"], 0.0])
@@ -202,7 +203,21 @@ def phase_times(hand: _native.SpinHand, t: Array, theta: Array, margin: float = 
     after = np.nonzero(~touching[first:])[0]
     last = first + (int(after[0]) if after.size else len(t) - first) - 1
     spin = first + int(np.argmax(beta[first : last + 1]))
-    return float(t[first]), float(t[spin]), float(t[min(last + 1, len(t) - 1)])
+    # The fling lets go where the tips turn fastest clockwise: later, they slow down and
+    # would brake the disk they still touch.
+    rate = -np.gradient(beta, t)
+    release = spin + int(np.argmax(rate[spin : last + 1]))
+    return float(t[first]), float(t[spin]), float(t[release])
+
+
+def clear_of_disk(hand: _native.SpinHand, t: Array, theta: Array, after: float, margin: float = 0.008) -> float:
+    """The first time after ``after`` at which both tips are ``margin`` (m) off the disk
+    (the profile's last time if never)."""
+    centre = np.array([hand.geometry()["disk_x"], 0.0])
+    tips = np.array([hand.tip_centers(q) for q in theta])
+    gap = np.linalg.norm(tips - centre, axis=2).min(axis=1) - hand.contact_radius
+    clear = np.nonzero((t > after) & (gap >= margin))[0]
+    return float(t[clear[0]]) if clear.size else float(t[-1])
 
 
 @dataclass(frozen=True)
@@ -278,7 +293,13 @@ def learn(
     hand = hand or _native.SpinHand()
     # The phases from the aligned demonstrations' mean positions: the mixture's few
     # components smooth the contact's start and end, the aligned data keep them.
-    t_contact, t_spin, t_release = phase_times(hand, t, alignment.aligned[:, :, 1:5].mean(axis=0))
+    mean_theta = alignment.aligned[:, :, 1:5].mean(axis=0)
+    t_contact, t_spin, t_release = phase_times(hand, t, mean_theta)
+    # The table ends once both tips are clear of the disk: the fingers wait there (the
+    # rest of the teacher's move only opens them further).
+    end = clear_of_disk(hand, t, mean_theta, t_release)
+    keep = t <= end + 1e-12
+    t, mean, variances = t[keep], mean[keep], variances[keep]
     return LearnedProfile(
         t=t,
         theta=mean[:, :4].copy(),

@@ -94,6 +94,7 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         controller = _native.GaitingController(params.controller)
     else:
         raise ValueError(f"method must be 'spin' or 'gaiting', got {params.method!r}")
+    # The fingers start open, 12 mm off the disk (where the teacher started).
     clearance = float(params.controller.get("open_clearance", 0.012))
     start = hand.pose(hand.contact_radius + clearance, 0.0)
     plant.place(start, phi0)

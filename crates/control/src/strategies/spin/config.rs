@@ -52,10 +52,8 @@ pub struct SpinConfig {
     /// Normal squeeze of each tip (N) while the profile holds the disk (the paper learns
     /// only the tangential force; the grip that transmits it is this constant).
     pub grip_force: f64,
-    /// Gap between tip and disk while the disk turns free (m).
-    pub open_clearance: f64,
     /// How far inside the disk's surface the catch aims the tip centres (m), and the
-    /// squeeze added then (N).
+    /// squeeze added then (N). The fingers wait where the profile ends and close radially.
     pub catch_squeeze: f64,
     pub catch_grip_force: f64,
     /// The rotation to reach, clockwise from the angle seen at the start (rad), in (0, 2 pi).
@@ -86,7 +84,6 @@ impl Default for SpinConfig {
                 t_release: 0.0,
             },
             grip_force: 3.0,
-            open_clearance: 0.012,
             catch_squeeze: 0.006,
             catch_grip_force: 3.0,
             target: core::f64::consts::PI,

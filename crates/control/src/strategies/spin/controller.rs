@@ -66,14 +66,19 @@ impl SpinController {
         target_in_turn("target", config.target)?;
         in_range("grip_force", config.grip_force, 0.0, 100.0, "in [0, 100] N")?;
         in_range("catch_grip_force", config.catch_grip_force, 0.0, 100.0, "in [0, 100] N")?;
-        in_range("open_clearance", config.open_clearance, 0.0, 0.1, "in [0, 0.1] m")?;
         in_range("catch_squeeze", config.catch_squeeze, 0.0, config.hand.tip_radius, "in [0, tip_radius] m")?;
         non_negative("closing_time", config.closing_time)?;
         positive("camera_period", config.camera_period)?;
         non_negative("stall_rate", config.stall_rate)?;
         positive("max_free_rotation", config.max_free_rotation)?;
-        let open_pose = hand.pose(hand.contact_radius() + config.open_clearance, 0.0)?;
-        let catch_pose = hand.pose(hand.contact_radius() - config.catch_squeeze, 0.0)?;
+        // The fingers wait where the profile leaves them, and the catch closes them
+        // radially from there: the same stroke, so the same closing time, on every spin.
+        let open_pose = table.at(table.duration()).theta;
+        let tips = hand.tip_centers(&open_pose)?;
+        let c = hand.center();
+        let beta_left = (tips[0][1] - c[1]).atan2(tips[0][0] - c[0]) - core::f64::consts::FRAC_PI_2;
+        let beta_right = (tips[1][1] - c[1]).atan2(tips[1][0] - c[0]) + core::f64::consts::FRAC_PI_2;
+        let catch_pose = hand.pose(hand.contact_radius() - config.catch_squeeze, 0.5 * (beta_left + beta_right))?;
         Ok(Self {
             config,
             hand,
@@ -129,9 +134,7 @@ impl SpinController {
     }
 
     fn step(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<SpinCommand> {
-        if let Some(previous_ns) = self.t_last
-            && t_ns <= previous_ns
-        {
+        if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
         }
         for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {

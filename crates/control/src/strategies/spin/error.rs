@@ -14,7 +14,9 @@ pub enum SpinError {
     #[error("profile.{column}[{index}] must be finite, got {value}")]
     ProfileNonFinite { column: &'static str, index: usize, value: f64 },
     /// The phase times of the profile are not in order inside it.
-    #[error("profile times must satisfy 0 <= t_contact <= t_spin <= t_release <= the profile's end ({end} s), got {name} = {value} s")]
+    #[error(
+        "profile times must satisfy 0 <= t_contact <= t_spin <= t_release <= the profile's end ({end} s), got {name} = {value} s"
+    )]
     PhaseTimes { name: &'static str, value: f64, end: f64 },
 }
 

@@ -159,10 +159,8 @@ impl GaitingController {
         match self.phase {
             GaitingPhase::Measure => {
                 // Frames from the second half of the wait, when the disk has settled.
-                if new_frame
-                    && t - self.segment.t0 >= 0.5 * self.segment.duration
-                    && let Some((_, phi)) = self.tracker.newest()
-                {
+                let settled = new_frame && t - self.segment.t0 >= 0.5 * self.segment.duration;
+                if let Some((_, phi)) = self.tracker.newest().filter(|_| settled) {
                     self.measured_sum += phi;
                     self.measured_count += 1;
                 }
@@ -213,9 +211,7 @@ impl GaitingController {
     }
 
     fn step_tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        if let Some(previous_ns) = self.t_last
-            && t_ns <= previous_ns
-        {
+        if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
         }
         for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
@@ -255,10 +251,7 @@ impl GaitingController {
     /// One tick at `t_ns` (strictly increasing); the first starts the gait. An unusable
     /// measurement is an error and leaves the controller in [`GaitingPhase::Fault`].
     pub fn tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        self.step_tick(t_ns, m).map_err(|e| {
-            self.phase = GaitingPhase::Fault;
-            e
-        })
+        self.step_tick(t_ns, m).inspect_err(|_| self.phase = GaitingPhase::Fault)
     }
 }
 

@@ -37,9 +37,7 @@ impl JointPd {
 
     /// Updates the joint-rate estimate from the encoders `q` at `t` (s).
     pub fn observe(&mut self, t: f64, q: &Vector4<f64>) {
-        if let Some((t0, q0)) = self.q_prev
-            && t > t0
-        {
+        if let Some((t0, q0)) = self.q_prev.filter(|(t0, _)| t > *t0) {
             let dt = t - t0;
             let alpha = 1.0 - (-core::f64::consts::TAU * self.gains.velocity_cutoff_hz * dt).exp();
             self.rate += alpha * ((q - q0) / dt - self.rate);
@@ -66,9 +64,8 @@ impl JointPd {
         let mut saturated = [false; 4];
         let limit = self.gains.torque_limit;
         for i in 0..4 {
-            let raw = feedforward[i]
-                + self.gains.kp[i] * (theta_d[i] - q[i])
-                + self.gains.kd[i] * (rate_d[i] - self.rate[i]);
+            let raw =
+                feedforward[i] + self.gains.kp[i] * (theta_d[i] - q[i]) + self.gains.kd[i] * (rate_d[i] - self.rate[i]);
             if !raw.is_finite() {
                 return Err(ControlError::NonFiniteCommand { name: "torque", index: i, value: raw });
             }

@@ -13,7 +13,8 @@ pub enum SpinPhase {
     Spin,
     /// The fingers leave the disk (the profile's tail).
     Release,
-    /// The fingers wait open while the disk turns; the camera times the catch (eq. 10).
+    /// The fingers wait where the profile left them while the disk turns; the camera
+    /// times the catch (eq. 10).
     FreeRotation,
     /// The fingers close on the disk.
     Catch,
