@@ -852,11 +852,17 @@ function(
 )
 function("noop")
 
+
 # Disk spin
+def _series_of(n: int, width: int) -> st.SearchStrategy[Any]:
+    """An (n, width) float array of any values (NaN and infinities included)."""
+    return st.lists(floats(-5, 5), min_size=n * width, max_size=n * width).map(
+        lambda v: np.asarray(v, dtype=float).reshape(n, width)
+    )
+
+
 _series = st.one_of(
-    st.integers(1, 12).flatmap(lambda n: st.integers(1, 3).flatmap(lambda w: vectors(n * w, -5, 5).map(
-        lambda v, n=n, w=w: np.asarray(v, dtype=float).reshape(n, w) if isinstance(v, np.ndarray) or isinstance(v, list) else v
-    ))),
+    st.integers(1, 12).flatmap(lambda n: st.integers(1, 3).flatmap(lambda w: _series_of(n, w))),
     vectors(5, -5, 5),
     st.sampled_from(WRONG_VECTORS),
 )

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from regrasp.campaign import RunStore, TrialSpec
+from regrasp.campaign import TrialSpec
 from regrasp.campaign.store import StoredTrial
 from regrasp.experiments.spin.config import SpinExperiment
 from regrasp.experiments.spin.demonstrations import (
@@ -29,7 +29,7 @@ from regrasp.experiments.spin.demonstrations import (
 )
 from regrasp.experiments.spin.learning import LearnedProfile, learn
 from regrasp.experiments.spin.trial import SpinTrialParams
-from regrasp.experiments.trial import trial_seed
+from regrasp.experiments.trial import Scalar, trial_seed
 
 __all__ = [
     "KEY_COLUMNS",
@@ -87,7 +87,9 @@ def learn_profile(config: SpinExperiment, root: Path | None = None) -> LearnedPr
         previous = root / "profile.npz"
         if previous.exists():
             with np.load(previous) as saved:
-                if not np.array_equal(saved["theta"], profile.theta) or not np.array_equal(saved["force"], profile.force):
+                if not np.array_equal(saved["theta"], profile.theta) or not np.array_equal(
+                    saved["force"], profile.force
+                ):
                     raise RuntimeError(f"{previous} holds another learned profile than this config and seed give")
         (root / "demonstrations").mkdir(parents=True, exist_ok=True)
         for m, demo in enumerate(demos):
@@ -125,7 +127,7 @@ def specs(config: SpinExperiment, profile: Mapping[str, Any]) -> list[TrialSpec]
                     tolerance_deg=config.tolerance_deg,
                     record=trial == 0,
                 )
-                key = {"method": method, "target_deg": float(target), "trial": trial}
+                key: dict[str, Scalar] = {"method": method, "target_deg": float(target), "trial": trial}
                 out.append(TrialSpec(index, key, params, trial_seed(config.seed, index)))
     return out
 

@@ -13,7 +13,7 @@ Angles in degrees where the paper uses them, everything else SI. A target outsid
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 from pydantic import Field, field_validator
 
@@ -87,8 +87,9 @@ class SpinExperiment(StrictModel):
         """The Rust ``SpinConfig`` mapping of one target."""
         c = self.controller
         base = dict(_native.SpinController.defaults())
+        gains = dict(cast(dict[str, Any], base["gains"]))
         base.update(
-            gains={**base["gains"], "kp": [c.kp] * 4, "kd": [c.kd] * 4},
+            gains={**gains, "kp": [c.kp] * 4, "kd": [c.kd] * 4},
             profile=profile,
             grip_force=c.grip_force,
             catch_grip_force=c.catch_grip_force,
@@ -102,8 +103,9 @@ class SpinExperiment(StrictModel):
     def gaiting_controller(self, target_deg: float) -> dict[str, Any]:
         """The Rust ``GaitingConfig`` mapping of one target."""
         base = dict(_native.GaitingController.defaults())
+        gains = dict(cast(dict[str, Any], base["gains"]))
         base.update(
-            gains={**base["gains"], "kp": [self.controller.kp] * 4, "kd": [self.controller.kd] * 4},
+            gains={**gains, "kp": [self.controller.kp] * 4, "kd": [self.controller.kd] * 4},
             target=math.radians(target_deg),
         )
         return base

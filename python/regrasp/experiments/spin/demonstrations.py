@@ -205,7 +205,6 @@ def _teacher_path(s: TeacherScript, hand: _native.SpinHand, t: float) -> tuple[f
     t1 = s.approach_time
     t2 = t1 + s.windup_time
     t3 = t2 + s.fling_time
-    t4 = t3 + s.release_time
     beta_end = s.windup_angle - s.fling_angle
     if t < t1:
         return r_open + (r_grip - r_open) * _smooth(t / t1), 0.0, 0.0, 0.0
@@ -236,7 +235,10 @@ def teach(
     perturbations from ``rng``: every phase's duration scaled by ``1 + N(0, timing_spread)``,
     the wind-up and fling angles and the fling's force by ``1 + N(0, amplitude_spread)``,
     and the sensors' noise; the force sensors' noise is ``force_noise`` (N)."""
-    scale = lambda spread: float(1.0 + spread * rng.standard_normal())  # noqa: E731
+
+    def scale(spread: float) -> float:
+        return float(1.0 + spread * rng.standard_normal())
+
     s = TeacherScript(
         approach_time=script.approach_time * scale(timing_spread),
         windup_time=script.windup_time * scale(timing_spread),

@@ -23,7 +23,9 @@ CALIBRATION = (
     Calibrated("plant.disk.radius", 0.1455, "m", "physical", "an aluminium cylinder 30 mm thick of that inertia"),
     Calibrated("plant.hand.torque_limit", 0.97, "N m", "physical", "84:1 x 11.6 mN m rated"),
     Calibrated("plant.hand.geometry", "in-hand finger x 3", "-", "physical", "the paper gives no link lengths"),
-    Calibrated("plant.disk.bearing_friction", 0.015, "N m", "fitted", "so the opened fingers leave the disk still", (0,)),
+    Calibrated(
+        "plant.disk.bearing_friction", 0.015, "N m", "fitted", "so the opened fingers leave the disk still", (0,)
+    ),
     Calibrated("controller.kp", 6.0, "N m/rad", "fitted", "tracks the learned fling within the torque limit", (0,)),
     Calibrated("controller.kd", 0.3, "N m s/rad", "fitted", "damps the catch's rebound (0.12 rang)", (0,)),
     Calibrated("controller.grip_force", 3.0, "N", "fitted", "normal squeeze while the profile holds the disk", (0,)),
@@ -85,7 +87,9 @@ class SpinPlugin(Experiment):
         )
 
     def report(self, config: SpinExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
-        out: list[Table | str] = [Table("Table 2: learned spin (paper in brackets)", *campaign.table_rows(summary, "spin"))]
+        out: list[Table | str] = [
+            Table("Table 2: learned spin (paper in brackets)", *campaign.table_rows(summary, "spin"))
+        ]
         if "gaiting" in summary:
             out.append(Table("Table 3: finger gaiting (paper in brackets)", *campaign.table_rows(summary, "gaiting")))
         learning = summary.get("learning")
