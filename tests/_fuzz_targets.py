@@ -856,7 +856,8 @@ function("noop")
 # Disk spin
 def _series_of(n: int, width: int) -> st.SearchStrategy[Any]:
     """An (n, width) float array of any values (NaN and infinities included)."""
-    return st.lists(floats(-5, 5), min_size=n * width, max_size=n * width).map(
+    values = st.one_of(st.floats(-5, 5), st.sampled_from(EXTREME_FLOATS))
+    return st.lists(values, min_size=n * width, max_size=n * width).map(
         lambda v: np.asarray(v, dtype=float).reshape(n, width)
     )
 

@@ -22,6 +22,9 @@ pub enum DtwError {
     /// A sample is NaN or infinite.
     #[error("{name}[{index}] must be finite, got {value}")]
     NonFinite { name: &'static str, index: usize, value: f64 },
+    /// Finite samples so far apart that their distance (or the cumulative cost) overflows.
+    #[error("the cost of aligning a[{i}] with b[{j}] overflows to {value}: the samples are too large")]
+    Overflow { i: usize, j: usize, value: f64 },
     /// The cost matrix would be too large.
     #[error("{name}: {n} x {m} samples exceed the {max} cells an alignment may use")]
     TooLarge { name: &'static str, n: usize, m: usize, max: usize },
@@ -75,22 +78,32 @@ pub fn dtw_symmetric1(a: &[f64], b: &[f64], width: usize) -> Result<Alignment, D
                 let left = if j > 0 { gamma[i * m + j - 1] } else { f64::INFINITY };
                 diag.min(up).min(left)
             };
-            gamma[i * m + j] = h(i, j) + best;
+            let cost = h(i, j) + best;
+            if !cost.is_finite() {
+                return Err(DtwError::Overflow { i, j, value: cost });
+            }
+            gamma[i * m + j] = cost;
         }
     }
     let mut path = vec![(n - 1, m - 1)];
     let (mut i, mut j) = (n - 1, m - 1);
+    // Every cost is finite here, so a step off the matrix (an infinite sentinel) is
+    // never taken; the edges are still handled apart.
     while i > 0 || j > 0 {
-        let diag = if i > 0 && j > 0 { gamma[(i - 1) * m + j - 1] } else { f64::INFINITY };
-        let up = if i > 0 { gamma[(i - 1) * m + j] } else { f64::INFINITY };
-        let left = if j > 0 { gamma[i * m + j - 1] } else { f64::INFINITY };
-        if diag <= up && diag <= left {
-            (i, j) = (i - 1, j - 1);
-        } else if up <= left {
-            i -= 1;
+        (i, j) = if i == 0 {
+            (0, j - 1)
+        } else if j == 0 {
+            (i - 1, 0)
         } else {
-            j -= 1;
-        }
+            let (diag, up, left) = (gamma[(i - 1) * m + j - 1], gamma[(i - 1) * m + j], gamma[i * m + j - 1]);
+            if diag <= up && diag <= left {
+                (i - 1, j - 1)
+            } else if up <= left {
+                (i - 1, j)
+            } else {
+                (i, j - 1)
+            }
+        };
         path.push((i, j));
     }
     path.reverse();
@@ -115,6 +128,14 @@ mod tests {
         let out = dtw_symmetric1(&[0.0, 1.0, 2.0], &[0.0, 1.0, 1.0, 2.0], 1).unwrap();
         assert_eq!(out.distance, 0.0);
         assert_eq!(out.path, vec![(0, 0), (1, 1), (1, 2), (2, 3)]);
+    }
+
+    #[test]
+    fn overflowing_distances_are_refused_not_infinite() {
+        // Found by the fuzz suite: 1e300 apart made an infinite distance, and the
+        // backtrack through infinite costs stepped off the matrix.
+        assert!(matches!(dtw_symmetric1(&[0.0], &[1e300], 1), Err(DtwError::Overflow { i: 0, j: 0, .. })));
+        assert!(matches!(dtw_symmetric1(&[0.0], &[1e300, 0.0], 1), Err(DtwError::Overflow { .. })));
     }
 
     #[test]
