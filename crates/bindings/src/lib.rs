@@ -11,6 +11,7 @@ mod kinematics;
 mod rapier;
 mod rtloop;
 mod scoop;
+mod spin;
 mod throwcatch;
 
 use pyo3::prelude::*;
@@ -30,6 +31,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     computed_torque::register(m)?;
     scoop::register(m)?;
     throwcatch::register(m)?;
+    spin::register(m)?;
     rapier::register(m)?;
     fourfinger::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;

@@ -8,10 +8,12 @@
 use regrasp_kinematics::KinematicsError;
 use regrasp_kinematics::serial_chain::ChainError;
 
+use crate::dtw::DtwError;
 use crate::dynamics::DynamicsError;
 use crate::impedance::ImpedanceError;
 use crate::strategies::fourfinger::FourFingerError;
 use crate::strategies::scoop::ScoopError;
+use crate::strategies::spin::SpinError;
 use crate::strategies::throwcatch::ThrowCatchError;
 
 /// Why a controller could not be built or could not compute a command.
@@ -57,6 +59,12 @@ pub enum ControlError {
     /// From the throw-and-catch strategy: its planner and its trajectories.
     #[error(transparent)]
     ThrowCatch(#[from] ThrowCatchError),
+    /// From the spin strategy: its learned profile.
+    #[error(transparent)]
+    Spin(#[from] SpinError),
+    /// From the alignment of demonstrations.
+    #[error(transparent)]
+    Dtw(#[from] DtwError),
 }
 
 /// Result alias of this crate.

@@ -10,6 +10,9 @@
 //!   Scooping through Dynamic Manipulation: Model and Practice", Cha, Lee, Seo).
 //! * [`fourfinger`]: a four-finger hand hands its grasp from one finger to another by
 //!   shifting the grasping force ("Regrasping Control by Multi-fingered Robot Hand").
+//! * [`spin`]: spin a disk by a move learned from demonstration and catch it at a target
+//!   angle timed by vision ("Nonprehensile Manipulation for Rapid Object Spinning via
+//!   Multisensory Learning from Demonstration"), and its finger-gaiting baseline.
 //!
 //! A new strategy is one more folder here implementing the trait with the shared laws
 //! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate.
@@ -17,4 +20,5 @@
 pub mod fourfinger;
 pub mod inhand;
 pub mod scoop;
+pub mod spin;
 pub mod throwcatch;
