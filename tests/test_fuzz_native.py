@@ -121,3 +121,13 @@ def test_a_refused_encoder_jump_leaves_the_scoop_velocity_estimate_as_it_was() -
     torque = controller.update(2_000_000, [2e-3, 0.0, 0.0, 0.0])[0]
     np.testing.assert_array_equal(controller.velocity_estimate(), clean.velocity_estimate())
     np.testing.assert_array_equal(torque, clean_torque[-1])
+
+
+def test_complex_matrices_are_refused_not_cast() -> None:
+    # numpy's cast to float drops the imaginary part with only a ComplexWarning; the
+    # fuzz suite found the (3, 3) matrix arguments of the grasp mechanics doing so.
+    directions = np.eye(3) * (1 + 1j)
+    with pytest.raises(TypeError, match="directions must hold real numbers"):
+        N.grasp_decompose_along(np.ones(3), directions)
+    with pytest.raises(TypeError, match="points must hold real numbers"):
+        N.ThreeContactGrasp(np.eye(3).astype(complex))

@@ -126,6 +126,7 @@ pub fn joint_vector(name: &str, obj: &Obj<'_>, dof: usize) -> PyResult<JointVect
 
 /// A (rows, cols) float matrix, numpy converting other dtypes; its value at (i, j).
 pub fn matrix(name: &str, obj: &Obj<'_>, rows: usize, cols: usize) -> PyResult<Vec<f64>> {
+    refuse_complex(name, obj)?;
     let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
         PyTypeError::new_err(format!("{name} must be a ({rows}, {cols}) float array, got {}", type_name(obj)))
     })?;
@@ -139,9 +140,7 @@ pub fn matrix(name: &str, obj: &Obj<'_>, rows: usize, cols: usize) -> PyResult<V
 /// A series of samples: a 1-D array (n,) (width 1) or a 2-D array (n, width), numpy
 /// converting other dtypes; its values row-major, n and width.
 pub fn series(name: &str, obj: &Obj<'_>) -> PyResult<(Vec<f64>, usize, usize)> {
-    if let Some(array) = obj.cast::<PyUntypedArray>().ok().filter(|a| a.dtype().kind() == b'c') {
-        return Err(PyTypeError::new_err(format!("{name} must hold real numbers, got dtype {}", array.dtype())));
-    }
+    refuse_complex(name, obj)?;
     if let Ok(a) = obj.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() {
         let v = a.as_array();
         return Ok((v.iter().copied().collect(), v.len(), 1));
@@ -154,6 +153,16 @@ pub fn series(name: &str, obj: &Obj<'_>) -> PyResult<(Vec<f64>, usize, usize)> {
     })?;
     let v = a.as_array();
     Ok((v.iter().copied().collect(), v.shape()[0], v.shape()[1]))
+}
+
+/// numpy would drop a complex array's imaginary part with only a warning.
+fn refuse_complex(name: &str, obj: &Obj<'_>) -> PyResult<()> {
+    match obj.cast::<PyUntypedArray>() {
+        Ok(array) if array.dtype().kind() == b'c' => {
+            Err(PyTypeError::new_err(format!("{name} must hold real numbers, got dtype {}", array.dtype())))
+        }
+        _ => Ok(()),
+    }
 }
 
 pub fn type_name(obj: &Obj<'_>) -> String {
