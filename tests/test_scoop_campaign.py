@@ -68,12 +68,6 @@ def test_the_clearest_contrasts_of_table_ii(quick: dict) -> None:
     assert [e["successes"] for e in s["swivel"]] == [1, 0, 1, 0]
 
 
-def test_spearman_is_a_rank_correlation() -> None:
-    assert campaign.spearman([1, 2, 3], [10, 20, 30]) == pytest.approx(1.0)
-    assert campaign.spearman([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
-    assert campaign.spearman([1, 2, 2, 3], [1, 2, 3, 4]) == pytest.approx(0.9486832980505138)
-
-
 def test_bad_counts_are_refused(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="trials = 0: Input should be greater than or equal to 1"):
         campaign.run(tmp_path, trials=0)

@@ -24,30 +24,6 @@ from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experime
 from regrasp.experiments.trial import TrialResult, trial_seed
 
 
-# ----- Wilson intervals --------------------------------------------------------------
-@pytest.mark.parametrize(("k", "n"), [(0, 20), (1, 29), (8, 10), (81, 263), (12, 12), (5, 7)])
-def test_wilson_bounds_solve_the_score_equation(k: int, n: int) -> None:
-    """Each bound p of the Wilson interval solves (k/n - p)^2 = z^2 p (1 - p) / n (the
-    score test at its 5 % edge), except a bound clipped at 0 or 1 (k = 0 or k = n)."""
-    lo, hi = sweep.wilson_interval(k, n)
-    assert 0.0 <= lo <= k / n <= hi <= 1.0
-    z = sweep.Z_95
-    for p in (lo, hi):
-        if (p == 0.0 and k == 0) or (p == 1.0 and k == n):
-            continue
-        assert (k / n - p) ** 2 == pytest.approx(z * z * p * (1 - p) / n, rel=1e-9)
-
-
-def test_wilson_against_published_values() -> None:
-    """Newcombe (1998), Table I, method 3 (score interval without continuity correction)."""
-    for (k, n), (lo, hi) in {(81, 263): (0.2553, 0.3662), (15, 148): (0.0624, 0.1605), (0, 20): (0.0, 0.1611)}.items():
-        got = sweep.wilson_interval(k, n)
-        assert got == pytest.approx((lo, hi), abs=6e-5), (k, n)
-    assert sweep.wilson_interval(0, 0) == (0.0, 1.0)
-    with pytest.raises(ValueError, match="successes=3, trials=2"):
-        sweep.wilson_interval(3, 2)
-
-
 # ----- a later camera strategy: registered by a test -----------------------------------
 class ToyCamera(StrictModel):
     fps: float = Field(default=100.0, gt=0.0, le=10_000.0)

@@ -54,6 +54,7 @@ from regrasp.campaign.executors import DaskExecutor, Executor, ambient_executor
 from regrasp.experiments.config_errors import ConfigError
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Table, stored_trials
 from regrasp.experiments.trial import Scalar
+from regrasp.statistics import wilson_interval
 
 __all__ = [
     "DEFAULT_LATENCIES_S",
@@ -77,25 +78,9 @@ DEFAULT_RATES_HZ = (30.0, 120.0, 500.0, 1000.0)
 DEFAULT_LATENCIES_S = (0.001, 0.01, 0.03, 0.1)
 #: Noise as a multiple of each experiment's nominal camera noise.
 DEFAULT_NOISE_SCALES = (1.0, 4.0)
-#: The two-sided 95 % normal quantile.
-Z_95 = 1.959963984540054
 POINT_KEYS = ("rate_hz", "latency_s", "noise_scale")
 #: The most points of a staged experiment run at once (see :func:`staged_concurrency`).
 MAX_CONCURRENT_POINTS = 8
-
-
-def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
-    """The Wilson score interval of a binomial proportion (95 % by default); ``(0, 1)``
-    for no trials."""
-    if trials < 0 or not 0 <= successes <= trials:
-        raise ValueError(f"need 0 <= successes <= trials, got successes={successes}, trials={trials}")
-    if trials == 0:
-        return 0.0, 1.0
-    p = successes / trials
-    z2 = z * z
-    centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
-    half = z * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials)) / (1 + z2 / trials)
-    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from regrasp.experiments.protocol import CampaignOptions
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
 from regrasp.experiments.trial import Scalar, trial_seed
+from regrasp.statistics import spearman
 
 PAPER = "High-Speed Scooping through Dynamic Manipulation: Model and Practice (Cha, Lee and Seo)"
 
@@ -112,29 +113,6 @@ def run(
     config, _ = plugin.load_config(None, {"trials": trials, "map_trials": map_trials, "seed": seed})
     outcome = plugin.execute(config, out, CampaignOptions(workers=workers, progress=progress))
     return outcome.store, dict(outcome.summary)
-
-
-def ranks(x: Sequence[float]) -> np.ndarray:
-    """Ranks 1..n, ties sharing their mean rank."""
-    a = np.asarray(x, dtype=float)
-    order = np.argsort(a, kind="stable")
-    r = np.empty(len(a))
-    i = 0
-    while i < len(a):
-        j = i
-        while j + 1 < len(a) and a[order[j + 1]] == a[order[i]]:
-            j += 1
-        r[order[i : j + 1]] = 0.5 * (i + j) + 1
-        i = j + 1
-    return r
-
-
-def spearman(x: Sequence[float], y: Sequence[float]) -> float:
-    """Spearman's rank correlation (NaN when either side is constant)."""
-    rx, ry = ranks(x), ranks(y)
-    if rx.std() == 0 or ry.std() == 0:
-        return math.nan
-    return float(np.corrcoef(rx, ry)[0, 1])
 
 
 def _group(trials: Sequence[StoredTrial], table: str, sweep: str, setting: int) -> list[StoredTrial]:
