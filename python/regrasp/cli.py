@@ -1,14 +1,18 @@
 """The `regrasp` command line, built from the experiment registry.
 
 regrasp list                        the registered experiments and the papers they reproduce
-regrasp run <experiment> [options]  run (or resume) an experiment's campaign
+regrasp run <experiment> [options]  run (or resume) an experiment's campaign on evaluation seeds
+regrasp report RUN_DIR [--markdown] a stored run's tables, from its files
+regrasp reproduce [--readme FILE]   the runs behind every figure the README quotes
 regrasp sweep camera [options]      in-hand success against camera rate and latency
 regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
 regrasp singularity                 where the in-hand paper's rolling IK is singular (Fig. 13)
 
-Every `regrasp run` takes --out, --seed (the random seed), --workers, --config FILE.toml
-and --quiet, and the experiment's own options (`regrasp run <experiment> --help`).
-Rerunning the same command resumes an interrupted campaign.
+Every `regrasp run` takes --out, --seeds N (the campaign on N evaluation seeds 100,
+101, ..., one sub-directory each; default 5) or --seed N (one seed; a seed a parameter
+was fitted on needs --calibration-seed), --workers, --config FILE.toml and --quiet, and
+the experiment's own options (`regrasp run <experiment> --help`). Rerunning the same
+command resumes an interrupted campaign.
 
 Campaigns and sweeps run on a local process pool, or on Dask with --executor dask:
 --scheduler tcp://host:8786 for a running cluster, or a LocalCluster of --workers
@@ -23,6 +27,7 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from regrasp.campaign.executors import ExecutorChoice, ExecutorError, ExecutorKind, open_executor
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table
@@ -50,6 +55,46 @@ def _executor_choice(args: argparse.Namespace) -> ExecutorChoice:
     return ExecutorChoice(kind, args.scheduler, args.dashboard)
 
 
+def _print_items(items: Sequence[Table | str], *, markdown: bool = False) -> None:
+    if markdown:
+        from regrasp.experiments.stored_report import markdown as to_markdown
+
+        print(to_markdown(items), end="")
+        return
+    for item in items:
+        if isinstance(item, Table):
+            _print_table(item)
+        else:
+            print(item)
+
+
+def _single_seed(experiment: Experiment, args: argparse.Namespace, text: str | None) -> int | None:
+    """The one seed a run is asked for (--seed, else a config file's ``seed``), checked
+    against the calibration seeds; None for a run on evaluation seeds."""
+    import tomllib
+
+    from regrasp.experiments.calibration import calibration_seeds
+    from regrasp.experiments.config_errors import ConfigError
+
+    seed = args.seed
+    if seed is None and text is not None:
+        seed = tomllib.loads(text).get("seed")
+    if seed is not None and args.seeds is not None:
+        raise ConfigError("--seeds N runs evaluation seeds: it excludes --seed (or a config file's seed)")
+    if seed is None:
+        if args.calibration_seed:
+            raise ConfigError("--calibration-seed marks a run of one seed: give it with --seed N")
+        return None
+    fitted = sorted(calibration_seeds(experiment.calibration))
+    if seed in fitted and not args.calibration_seed:
+        raise ConfigError(
+            f"seed {seed} is a calibration seed of {experiment.name} (parameters were fitted on seeds "
+            f"{fitted}): evaluate on seeds from 100 on (--seeds N), or pass --calibration-seed to run it "
+            "as a calibration run"
+        )
+    return int(seed)
+
+
 def _run(experiment: Experiment, args: argparse.Namespace) -> int:
     values = vars(args)
     overrides = {**_shared_overrides(args), **experiment.config_overrides(values)}
@@ -61,15 +106,13 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         extras=experiment.run_extras(values),
         executor=_executor_choice(args),
     )
+    if _single_seed(experiment, args, text) is None:
+        return _run_seeds(experiment, args, config, text, options)
     print(experiment.announce(config, out))
     start = time.perf_counter()
     outcome = experiment.execute(config, out, options, config_text=text)
     wall = time.perf_counter() - start
-    for item in experiment.report(config, outcome.summary):
-        if isinstance(item, Table):
-            _print_table(item)
-        else:
-            print(item)
+    _print_items(experiment.report(config, outcome.summary))
     figures = experiment.figures(config, outcome.store, outcome.summary, options)
     n = experiment.expected_trials(config)
     where = "Dask" if options.executor.kind == "dask" else "the pool"
@@ -78,6 +121,60 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         f"{out}/trials.csv, {out}/series/" + "".join(f", {p.name}" for p in figures)
     )
     return 0 if experiment.complete(config, outcome.store) else 1
+
+
+def _run_seeds(
+    experiment: Experiment, args: argparse.Namespace, config: Any, text: str | None, options: CampaignOptions
+) -> int:
+    from regrasp.experiments.calibration import evaluation_seeds
+    from regrasp.experiments.multiseed import run_seeds, seed_dir
+    from regrasp.experiments.stored_report import seeds_tables
+
+    seeds = evaluation_seeds(args.seeds or experiment.evaluation_seed_count, experiment.calibration)
+    out = Path(args.out)
+    print(
+        f"{experiment.paper}: the campaign on evaluation seeds {', '.join(map(str, seeds))} "
+        f"({experiment.expected_trials(config)} trials each), results in {out}/seed-N/"
+    )
+    start = time.perf_counter()
+    outcome = run_seeds(experiment, config, out, seeds, options, config_text=text)
+    wall = time.perf_counter() - start
+    for seed, one in outcome.outcomes.items():
+        experiment.figures(config.model_copy(update={"seed": seed}), one.store, one.summary, options)
+    _print_items(seeds_tables(outcome.summary))
+    print(
+        f"wall time {wall:.1f} s. Files: {out}/summary.json (combined), "
+        + ", ".join(f"{seed_dir(out, s)}/" for s in seeds)
+        + f"; tables again: regrasp report {out}"
+    )
+    return 0 if outcome.summary["complete"] else 1
+
+
+def _report(args: argparse.Namespace) -> int:
+    from regrasp.experiments.config_errors import ConfigError
+    from regrasp.experiments.stored_report import run_report
+
+    root = Path(args.run_dir)
+    try:
+        items = run_report(root)
+    except FileNotFoundError as e:
+        raise ConfigError(f"{root} is no finished run directory: {e.filename} is missing") from None
+    except KeyError as e:
+        raise ConfigError(f"{root}: {e.args[0]}") from None
+    _print_items(items, markdown=args.markdown)
+    return 0
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from regrasp import reproduce
+
+    return reproduce.main(
+        Path(args.out),
+        readme=Path(args.readme) if args.readme else None,
+        workers=args.workers,
+        only=args.only,
+        quiet=args.quiet,
+    )
 
 
 def _list(_: argparse.Namespace) -> int:
@@ -182,7 +279,12 @@ def _executor_options(p: argparse.ArgumentParser) -> None:
 
 def _shared_options(p: argparse.ArgumentParser, out: str, *, config: bool = True) -> None:
     p.add_argument("--out", default=out, help="run directory (default: %(default)s); rerun the command to resume")
-    p.add_argument("--seed", type=int, default=None, help="the campaign's random seed (default: the config's, 0)")
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="one campaign seed (regrasp run: instead of the evaluation seeds of --seeds; sweeps: default the config's, 0)",
+    )
     p.add_argument(
         "--workers", type=int, default=None, help="worker processes of the pool or LocalCluster (default: every core)"
     )
@@ -215,8 +317,35 @@ def build_parser() -> argparse.ArgumentParser:
             description=f"{experiment.paper}: {experiment.description}.",
         )
         _shared_options(p, f"runs/{experiment.name}")
+        p.add_argument(
+            "--seeds",
+            type=int,
+            default=None,
+            help=f"run the campaign on this many evaluation seeds, 100, 101, ... (default: {experiment.evaluation_seed_count})",
+        )
+        p.add_argument(
+            "--calibration-seed",
+            action="store_true",
+            help="allow --seed to be a seed a parameter was fitted on (the run's summary says it is a calibration run)",
+        )
         experiment.add_arguments(p)
         p.set_defaults(func=lambda args, e=experiment: _run(e, args))
+
+    p = sub.add_parser("report", help="a stored run's tables, from its files (single- or multi-seed)")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a run directory of regrasp run")
+    p.add_argument("--markdown", action="store_true", help="print Markdown tables")
+    p.set_defaults(func=_report)
+
+    p = sub.add_parser(
+        "reproduce",
+        help="run every campaign the README quotes (on evaluation seeds) and, with --readme, rewrite its results block",
+    )
+    p.add_argument("--out", default="runs/reproduce", help="where the runs go (default: %(default)s); rerun to resume")
+    p.add_argument("--readme", default=None, help="a README whose block between the reproduce markers is rewritten")
+    p.add_argument("--only", nargs="+", default=None, help="only these runs (by name: see regrasp.reproduce.RUNS)")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(func=_reproduce)
 
     sweep = sub.add_parser("sweep", help="parameter sweeps").add_subparsers(dest="sweep", required=True)
     p = sweep.add_parser("camera", help="in-hand success against camera rate and latency")

@@ -16,7 +16,19 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Literal
 
-__all__ = ["Calibrated", "How", "calibration_block", "calibration_seeds"]
+__all__ = [
+    "EVALUATION_SEED_BASE",
+    "Calibrated",
+    "How",
+    "calibration_block",
+    "calibration_seeds",
+    "evaluation_seeds",
+    "seed_role",
+]
+
+#: The first evaluation seed: ``--seeds N`` runs seeds 100 .. 100 + N - 1 (every parameter
+#: was fitted on seeds below it).
+EVALUATION_SEED_BASE = 100
 
 How = Literal["physical", "paper", "fitted"]
 """How a value was chosen: ``physical`` a figure of the hardware (datasheet, measured
@@ -67,3 +79,20 @@ def calibration_block(parameters: Iterable[Calibrated]) -> Mapping[str, object]:
         "parameters": [p.as_json() for p in params],
         "calibration_seeds": sorted(calibration_seeds(params)),
     }
+
+
+def evaluation_seeds(count: int, parameters: Iterable[Calibrated] = ()) -> tuple[int, ...]:
+    """The first ``count`` evaluation seeds (100, 101, ...): refused if one of them is a
+    calibration seed of ``parameters``."""
+    if count < 1:
+        raise ValueError(f"the number of evaluation seeds must be >= 1, got {count}")
+    seeds = tuple(range(EVALUATION_SEED_BASE, EVALUATION_SEED_BASE + count))
+    overlap = sorted(calibration_seeds(parameters).intersection(seeds))
+    if overlap:
+        raise ValueError(f"evaluation seeds {overlap} are calibration seeds of a parameter")
+    return seeds
+
+
+def seed_role(seed: int, parameters: Iterable[Calibrated]) -> str:
+    """``"calibration"`` when a parameter was fitted on ``seed``, else ``"evaluation"``."""
+    return "calibration" if seed in calibration_seeds(parameters) else "evaluation"

@@ -21,6 +21,11 @@ An experiment is a class derived from :class:`Experiment` with
 * :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
 * ``calibration``: the parameters somebody chose (:class:`~regrasp.experiments.calibration.Calibrated`:
   value, how it was chosen, the seeds it was fitted on), written to ``summary.json``;
+  ``regrasp run`` evaluates on seeds disjoint from them (``evaluation_seed_count`` of
+  them by default, from 100 on);
+* :meth:`headline`: the figures the campaign is judged by (success counts, Spearman
+  correlations with the paper, times), which ``summary.json`` gives with Wilson
+  intervals and a run over several seeds combines;
 * ``camera`` (optional): the config fields of its camera's rate, latency and noise
   (:class:`CameraFields`), for a strategy that sees through a camera: the sensing sweep
   (``regrasp sweep sensing``) runs every registered experiment that declares them; with
@@ -53,8 +58,9 @@ from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
-from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.calibration import Calibrated, calibration_block, seed_role
 from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
+from regrasp.experiments.headline import Headline, headline_block
 from regrasp.experiments.trial import Scalar, TrialResult
 
 TrialFn = Callable[[Any, int], TrialResult]
@@ -161,6 +167,7 @@ class Experiment(ABC):
     camera: ClassVar[CameraFields | None] = None
     sweep_shared_files: ClassVar[tuple[str, ...]] = ()
     calibration: ClassVar[tuple[Calibrated, ...]] = ()
+    evaluation_seed_count: ClassVar[int] = 5
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:
@@ -276,9 +283,35 @@ class Experiment(ABC):
         store = self.store(config, Path(out), config_text=config_text, meta=meta)
         with open_executor(options.executor, options.workers):
             self.run(config, store, options)
-        summary = self.summarize(config, store)
+        summary = self.full_summary(config, store)
         store.write_json("summary.json", summary)
         return Outcome(store, summary)
+
+    def full_summary(self, config: Any, store: RunStore) -> dict[str, Any]:
+        """``summary.json``: :meth:`summarize`'s content, whether the seed is one a
+        parameter was fitted on (``seed_role``: calibration or evaluation), the
+        calibration block and the headline figures with their Wilson intervals."""
+        summary = dict(self.summarize(config, store))
+        return {
+            **summary,
+            "seed": config.seed,
+            "seed_role": seed_role(config.seed, self.calibration),
+            "calibration": calibration_block(self.calibration),
+            "headline": headline_block(self.headline(config, summary)),
+        }
+
+    def headline(self, config: Any, summary: Mapping[str, Any]) -> Headline:
+        """The figures the campaign is judged by, from :meth:`summarize`'s content (see
+        :mod:`regrasp.experiments.headline`): by default the summary's ``successes``
+        of ``trials``, when it has them."""
+        if "successes" in summary and "trials" in summary:
+            return Headline(successes={"all": (int(summary["successes"]), int(summary["trials"]))})
+        return Headline()
+
+    def config_from_store(self, stored: Mapping[str, Any]) -> Any:
+        """The config of a run directory from its ``config.json`` (what
+        :meth:`store_config` wrote), for reports of stored runs."""
+        return validate(self.config_model, dict(stored))
 
     def headline_counts(self, config: Any, trials: Sequence[StoredTrial]) -> tuple[int, int]:
         """``(successes, trials)`` of the headline success rate of a campaign of

@@ -90,8 +90,11 @@ def table3(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[
 
 
 def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[str, Any]:
-    """``summary.json``: successes, completion times, failures by phase and Table 3."""
+    """``summary.json``: successes, completion and settled times, failures by phase and Table 3."""
     completions = [float(t.row["completion_s"]) for t in trials if t.success]
+    # A success is held at rest at the end, but its at-rest stretch may be shorter than
+    # the judge's settle_time (NaN): max_settled_s counts the successes that settled.
+    settled = [float(t.row["settled_s"]) for t in trials if t.success and math.isfinite(float(t.row["settled_s"]))]
     cells = table3(experiment, trials)
     # The engine is named only when it is not the default, so MuJoCo summaries keep their form.
     engine = {"engine": experiment.engine} if experiment.engine != "mujoco" else {}
@@ -105,6 +108,8 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
         "success_rate": (sum(t.success for t in trials) / len(trials)) if trials else math.nan,
         "max_completion_s": max(completions) if completions else None,
         "mean_completion_s": float(np.mean(completions)) if completions else None,
+        "max_settled_s": max(settled) if settled else None,
+        "settled_successes": len(settled),
         "all_under_0_2_s": bool(completions) and max(completions) < 0.2 and len(completions) == len(trials),
         "failures": failure_counts(trials),
         "table3": {

@@ -9,7 +9,9 @@ from typing import Any
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.inhand import campaign, report
+from regrasp.experiments.inhand.calibration import CALIBRATION
 from regrasp.experiments.inhand.config import InHandExperiment
 from regrasp.experiments.inhand.trial import run_trial
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
@@ -28,6 +30,7 @@ class InHandPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    calibration = CALIBRATION
     quick = {"repetitions": 1}
     camera = CameraFields(
         rate="camera.fps", latency="camera.latency", noise=("camera.centroid_noise_px", "camera.edge_noise_px")
@@ -44,6 +47,16 @@ class InHandPlugin(Experiment):
     def summarize(self, config: InHandExperiment, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store))
 
+    def headline(self, config: InHandExperiment, summary: Mapping[str, Any]) -> Headline:
+        """Table 3: every regrasp and each cell (setting/object); the longest completion
+        and settled times of the successes, and the mean completion time."""
+        successes = {"all": (int(summary["successes"]), int(summary["trials"]))}
+        for setting, row in summary["table3"].items():
+            for obj, cell in row.items():
+                successes[f"{setting}/{obj}"] = (int(cell["successes"]), int(cell["trials"]))
+        values = {k: summary.get(k) for k in ("max_completion_s", "max_settled_s", "mean_completion_s")}
+        return Headline(successes=successes, values=values)
+
     def announce(self, config: InHandExperiment, out: Path) -> str:
         return f"In-hand regrasping ({self.paper}): {self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
 
@@ -54,6 +67,11 @@ class InHandPlugin(Experiment):
             out.append(
                 f"{summary['successes']}/{summary['trials']} successful; completion time of the successes: "
                 f"max {summary['max_completion_s']:.3f} s, mean {summary['mean_completion_s']:.3f} s"
+                + (
+                    f"; at rest (settled): max {summary['max_settled_s']:.3f} s"
+                    if summary.get("max_settled_s") is not None
+                    else ""
+                )
             )
         else:
             out.append(f"{summary['successes']}/{summary['trials']} successful")

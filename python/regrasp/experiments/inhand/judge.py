@@ -15,9 +15,14 @@ complete, though the cube may still vibrate in the grasp (the paper reports such
 vibration after its catches, which it counts complete at 0.10-0.11 s). ``settled_s`` is
 the same with the cube also at rest throughout.
 
-Failures are classed as in the paper's Fig. 2: ``rotating`` (the cube left the fingers
-or was never released), ``releasing`` (after the release it did not turn on to the catch
-angle) and ``catching`` (caught at the wrong angle, dropped, or knocked away).
+Failures are classed as in the paper's Fig. 2, from ground truth too (not from the
+controller's phase): the cube is *let go* where both fingers' forces first stay under
+``min_force`` for ``LET_GO_S`` (contacts flicker for a few ms while it spins up).
+``rotating``: never let go, or let go off the table or out of reach; ``releasing``:
+after it was let go it did not turn on to the catch angle (``catch_theta_obj_deg``, the
+paper's 70 deg); ``catching``: it did, and was caught at the wrong angle, dropped or
+knocked away. The controller's own phase is recorded beside the verdict (``phase``
+series, ``release_s``), never read here.
 """
 
 from __future__ import annotations
@@ -32,7 +37,8 @@ from regrasp.experiments.verdict import Verdict
 
 Series = Mapping[str, npt.NDArray[np.float64]]
 
-RELEASING, CATCHING = 2, 3  # phase indices of the controller (InHandController.PHASES)
+#: How long both fingers must stay off the cube for it to count as let go (s).
+LET_GO_S = 0.01
 REACH = 0.0635 + 0.0365 + 0.0085
 BASES = ((0.0, 0.045), (0.0, -0.045))
 
@@ -44,6 +50,19 @@ def _final_stretch_start(t: npt.NDArray[np.float64], ok: npt.NDArray[np.bool_], 
     bad = np.flatnonzero(~ok)
     start = bad[-1] + 1 if bad.size else 0
     return float(t[start]) if t[-1] - t[start] >= min_length else float("nan")
+
+
+def _let_go(t: npt.NDArray[np.float64], off: npt.NDArray[np.bool_], min_length: float) -> int | None:
+    """The first tick from which ``off`` holds for at least ``min_length``, if any."""
+    start = None
+    for k in range(len(t)):
+        if not off[k]:
+            start = None
+            continue
+        start = k if start is None else start
+        if t[k] - t[start] >= min_length:
+            return start
+    return None
 
 
 def judge(s: Series, trial: InHandTrial) -> Verdict:
@@ -64,12 +83,11 @@ def judge(s: Series, trial: InHandTrial) -> Verdict:
 
     failure = None
     if not success:
-        phase = s["phase"]
-        released = np.flatnonzero(phase >= RELEASING)
-        catching = np.flatnonzero(phase >= CATCHING)
-        if released.size == 0:
+        off = (t >= 0.0) & (s["force_left"] < j.min_force) & (s["force_right"] < j.min_force)
+        k = _let_go(t, off, LET_GO_S)
+        if k is None or not (on_table[k] and in_reach[k]):
             failure = "rotating"
-        elif catching.size == 0 or turned.max() < trial.controller.catch_theta_obj_deg:
+        elif turned[k:].max() < trial.controller.catch_theta_obj_deg:
             failure = "releasing"
         else:
             failure = "catching"

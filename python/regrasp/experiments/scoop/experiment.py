@@ -8,8 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
+from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopExperiment
 from regrasp.experiments.scoop.trial import run_trial
 
@@ -27,6 +29,7 @@ class ScoopPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    calibration = CALIBRATION
     quick = {"trials": 1, "map_trials": 0}
     options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
@@ -44,6 +47,24 @@ class ScoopPlugin(Experiment):
 
     def summarize(self, config: ScoopExperiment, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(stored_trials(store), config.map_trials, config.trial)
+
+    def headline(self, config: ScoopExperiment, summary: Mapping[str, Any]) -> Headline:
+        """Table II: every row's successes and each sweep's Spearman correlation with the
+        paper's counts; Table I's v_x is an imposed input (its gains were fitted to give
+        it), so it is no headline."""
+        successes: dict[str, tuple[int, int]] = {}
+        for sweep, entries in summary["sweeps"].items():
+            for e in entries:
+                setting = f"beta={e['beta']:g}/{e['tip']}" if sweep == "swivel" else f"{sweep}={e['value']:g}"
+                successes[f"{sweep}/{setting}"] = (int(e["successes"]), int(e["trials"]))
+        correlations = {k: float(v) for k, v in summary["spearman_with_paper"].items()}
+        return Headline(successes=successes, correlations=correlations)
+
+    def config_from_store(self, stored: Mapping[str, Any]) -> ScoopExperiment:
+        # store_config adds the settings tables and the name beside the config's fields.
+        fields = {k: v for k, v in stored.items() if k not in ("experiment", "settings")}
+        config: ScoopExperiment = super().config_from_store(fields)
+        return config
 
     def announce(self, config: ScoopExperiment, out: Path) -> str:
         return (

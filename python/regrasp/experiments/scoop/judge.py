@@ -1,6 +1,6 @@
 """The judge of a scoop: success and measurements from the plant's ground truth alone.
 
-It never sees the controller. Each control tick it observes the plant; at the end it
+It never sees the controller (nor its collision flag or phase). Each control tick it observes the plant; at the end it
 gives the verdict: success means the card is held off the table in a pinch: at the end
 its lowest corner is at least ``min_lift`` above the table, and over the last
 ``HOLD_WINDOW`` seconds it never touched the table, both digits (fingertip or the distal
@@ -41,6 +41,8 @@ HOLD_DRIFT = 0.005
 _TOUCH = frozenset({"card", "thumb"})
 _PINCH = (frozenset({"card", "thumb"}), frozenset({"card", "finger"}))
 _ON_TABLE = frozenset({"card", "table"})
+#: A digit on the table: the ground strike the gripper is slammed into.
+_GROUND_STRIKE = (frozenset({"thumb", "table"}), frozenset({"finger", "table"}))
 
 
 class ScoopJudge:
@@ -59,6 +61,7 @@ class ScoopJudge:
         self.max_tilt = 0.0
         self.max_penetration = 0.0
         self.max_thumb_reach = -math.inf
+        self.ground_strike = False
 
     @property
     def awaiting_strike(self) -> bool:
@@ -74,7 +77,9 @@ class ScoopJudge:
         p = self.plant
         thumb_vx = float(p.tip_velocity("thumb")[0])
         card_vx = float(p.card_velocity()[0][0])
-        if self._strike_t is None and _TOUCH in p.contacts():
+        contacts = p.contacts()
+        self.ground_strike = self.ground_strike or any(pair in contacts for pair in _GROUND_STRIKE)
+        if self._strike_t is None and _TOUCH in contacts:
             self._strike_t = p.time
             self._vx = self._prev_thumb_vx - self._prev_card_vx
         self._prev_thumb_vx, self._prev_card_vx = thumb_vx, card_vx
@@ -86,6 +91,7 @@ class ScoopJudge:
         contacts = p.contacts()
         thumb_v = p.tip_velocity("thumb")
         card_v, card_w = p.card_velocity()
+        self.ground_strike = self.ground_strike or any(pair in contacts for pair in _GROUND_STRIKE)
         self._recent.append(
             (
                 all(pair in contacts for pair in _PINCH),
@@ -109,7 +115,11 @@ class ScoopJudge:
             near_edge = p.card_position() - r[:, 0] * p.params.card_width / 2
             self.max_thumb_reach = max(self.max_thumb_reach, float((p.tip_position("thumb") - near_edge) @ r[:, 0]))
 
-    def verdict(self, collided: bool) -> Verdict:
+    def verdict(self) -> Verdict:
+        """Success and failure class from what the judge observed. ``no_collision``: no
+        digit ever touched the table (the ground strike did not happen) and the thumb
+        never touched the card: ground truth from the plant's contacts, not the
+        controller's collision detection (which the trial records beside the verdict)."""
         p = self.plant
         lowest = float(p.height_above_table(p.card_corners()).min())
         pinched_ticks = [pinched for pinched, _, _ in self._recent]
@@ -117,7 +127,7 @@ class ScoopJudge:
         touched_table = any(on_table for _, on_table, _ in self._recent)
         offsets = np.array([offset for _, _, offset in self._recent])
         drift = float(np.linalg.norm(offsets - offsets[-1], axis=1).max()) if len(offsets) else math.inf
-        if not collided:
+        if not self.ground_strike and self._strike_t is None:
             failure: str | None = "no_collision"
         elif self.max_lift < 2 * p.params.card_thickness:
             failure = "pushed"  # never got under the card

@@ -191,7 +191,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     series = recorder.series(n)
 
     collision = controller.collision
-    verdict = judge.verdict(collided=collision is not None)
+    verdict = judge.verdict()
     vx = float(verdict["vx"])
     finger = plan.finger()
     q_goal = plan.goal()

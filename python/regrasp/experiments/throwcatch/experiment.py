@@ -12,8 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
+from regrasp.experiments.throwcatch.calibration import CALIBRATION
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO
@@ -44,6 +46,7 @@ class ThrowCatchPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    calibration = CALIBRATION
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
@@ -82,6 +85,24 @@ class ThrowCatchPlugin(Experiment):
         stored = store.stored()
         residuals = campaign.refined_residuals(config, stored, config.refinement.iterations)
         return campaign.summarize(config, stored_trials(store), campaign.identify(config, store.root), residuals)
+
+    def headline(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Headline:
+        """Success after convergence and without refinement, per object and pooled; the
+        iterations to converge per object (None: not within the iterations)."""
+        successes: dict[str, tuple[int, int]] = {}
+        for stage, label in (("evaluation", "after_convergence"), ("baseline", "without_refinement")):
+            per_object = {name: o[stage] for name, o in summary["objects"].items()}
+            successes[label] = (
+                sum(int(e["successes"]) for e in per_object.values()),
+                sum(int(e["trials"]) for e in per_object.values()),
+            )
+            for name, e in per_object.items():
+                successes[f"{label}/{name}"] = (int(e["successes"]), int(e["trials"]))
+        values: dict[str, float | None] = {
+            f"iterations_to_converge/{name}": (None if v is None else float(v))
+            for name, v in summary["iterations_to_converge"].items()
+        }
+        return Headline(successes=successes, values=values)
 
     def announce(self, config: ThrowCatchExperiment, out: Path) -> str:
         return (

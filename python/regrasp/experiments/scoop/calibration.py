@@ -1,0 +1,87 @@
+"""The scoop experiment's calibrated parameters: every default somebody chose, how, and
+on which campaign seeds (:mod:`regrasp.experiments.calibration`). Values are read from
+the config's defaults and the settings tables, so that this list cannot drift from them."""
+
+from __future__ import annotations
+
+from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.settings import TABLE_I
+
+__all__ = ["CALIBRATION"]
+
+_D = ScoopConfig()
+#: The plant was tuned while watching the campaign (and its Spearman bench) on seed 0;
+#: Table I's gains were bisected on the trial seeds 0-3 (run_trial(config, s), s < 4).
+_WATCHED = (0,)
+_TABLE_I_SEEDS = (0, 1, 2, 3)
+
+CALIBRATION: tuple[Calibrated, ...] = (
+    # --- the paper's inputs ----------------------------------------------------------
+    Calibrated("trial.alpha_deg", _D.alpha_deg, "deg", "paper", "the paper's default attack angle"),
+    Calibrated("trial.d", _D.d, "m", "paper", "the paper's default finger distance"),
+    Calibrated("trial.approach_gains", _D.approach_gains, "1/s", "paper", "p-gains (finger, thumb) before the collision"),
+    Calibrated("trial.strike_gains", _D.strike_gains, "1/s", "paper", "p-gains (finger, thumb) after the collision"),
+    Calibrated("trial.approach_speed", _D.approach_speed, "m/s", "paper", "the arm's speed at the ground strike"),
+    Calibrated("trial.card_mass", _D.card_mass, "kg", "paper", "the paper's card"),
+    Calibrated("trial.card_width", _D.card_width, "m", "paper", "the paper's card"),
+    Calibrated("trial.card_thickness", _D.card_thickness, "m", "paper", "the paper's card"),
+    Calibrated(
+        "settings.TABLE_I.v.strike_gains[1]",
+        tuple(float(s["strike_gains"][1]) for s in TABLE_I["v"]),
+        "1/s",
+        "fitted",
+        "bisected until the simulated v_x equals the paper's (benches/scoop_trial.py --calibrate): "
+        "Table I's v_x is an imposed input, not a result",
+        _TABLE_I_SEEDS,
+    ),
+    Calibrated(
+        "settings.TABLE_I.alpha.strike_gains[1]",
+        float(TABLE_I["alpha"][0]["strike_gains"][1]),
+        "1/s",
+        "fitted",
+        "the slowest v-experiment's gain, chosen because its v'_x and omega_y matched the paper's alpha = 55 deg row",
+        _TABLE_I_SEEDS,
+    ),
+    # --- chosen while watching the simulated scoop ---------------------------------------
+    Calibrated(
+        "trial.friction_card_tip",
+        _D.friction_card_tip,
+        "",
+        "fitted",
+        "changed four times (0.4-0.6, 0.2-0.4, 0.35-0.6, 0.25-0.45), the last so that the v sweep rises",
+        _WATCHED,
+    ),
+    Calibrated("trial.friction_card_table", _D.friction_card_table, "", "fitted", "drawn per trial", _WATCHED),
+    Calibrated("trial.friction_tip_table", _D.friction_tip_table, "", "fitted", "drawn per trial", _WATCHED),
+    Calibrated(
+        "trial.finger_goal_press",
+        _D.finger_goal_press,
+        "m",
+        "fitted",
+        "the finger's goal 10 mm into the card (sets the pinch)",
+        _WATCHED,
+    ),
+    Calibrated(
+        "trial.thumb_goal_overshoot", _D.thumb_goal_overshoot, "m", "fitted", "the thumb's goal past the finger", _WATCHED
+    ),
+    Calibrated("trial.thumb_goal_lift", _D.thumb_goal_lift, "m", "fitted", "the thumb's goal above the ground", _WATCHED),
+    Calibrated(
+        "trial.velocity_gain",
+        _D.velocity_gain,
+        "N m s/rad",
+        "fitted",
+        "one of the authors' controller values, kept because v_x rises with the thumb gain",
+        _WATCHED,
+    ),
+    Calibrated("trial.torque_limit", _D.torque_limit, "N m", "fitted", "motor torque limit", _WATCHED),
+    Calibrated(
+        "trial.deviation_threshold",
+        _D.deviation_threshold,
+        "rad",
+        "fitted",
+        "encoder deviation meaning a collision",
+        _WATCHED,
+    ),
+    Calibrated("trial.min_lift", _D.min_lift, "m", "fitted", "the judge's least lift of the card", _WATCHED),
+)
