@@ -34,7 +34,7 @@ from regrasp.cli import main  # noqa: E402
 from regrasp.experiments import registry  # noqa: E402
 from regrasp.experiments.protocol import CampaignOptions  # noqa: E402
 
-QUICK = ["--repetitions", "1", "--quiet"]
+QUICK = ["--repetitions", "1", "--quiet", "--seed", "0", "--calibration-seed"]  # a regression run of seed 0
 TRIALS = 12
 REPO = Path(__file__).resolve().parents[1]
 

@@ -41,7 +41,10 @@ def rows(path: Path) -> list[dict[str, str]]:
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("inhand") / "run"
-    assert main(["run", "inhand", "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    assert (
+        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--out", str(out), "--workers", "2", "--quiet"])
+        == 0
+    )
     return out
 
 
@@ -49,7 +52,25 @@ def test_quick_headline_one_repetition_of_each_cell(tmp_path: Path, capsys: pyte
     """One regrasp per object and setting: all succeed in under 0.2 s (the paper's
     headline), and the CLI prints Table 3 and where the files went."""
     out = tmp_path / "quick"
-    assert main(["run", "inhand", "--repetitions", "1", "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "inhand",
+                "--seed",
+                "0",
+                "--calibration-seed",
+                "--repetitions",
+                "1",
+                "--out",
+                str(out),
+                "--workers",
+                "2",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == summary["successes"] == 12, summary["failures"]
     assert summary["max_completion_s"] < 0.2 and summary["all_under_0_2_s"] is True
@@ -88,7 +109,10 @@ def test_the_cube_turns_about_90_deg_and_is_caught_around_0_1_s(paper_run: Path)
 @pytest.mark.slow
 def test_one_and_two_workers_and_reruns_are_bit_identical(paper_run: Path, tmp_path: Path) -> None:
     one = tmp_path / "one"
-    assert main(["run", "inhand", "--out", str(one), "--workers", "1", "--quiet"]) == 0
+    assert (
+        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--out", str(one), "--workers", "1", "--quiet"])
+        == 0
+    )
     assert (one / "trials.csv").read_bytes() == (paper_run / "trials.csv").read_bytes()
     for index in (0, 17, 59):
         a = np.load(one / "series" / f"{index:05d}.npz")
@@ -134,7 +158,25 @@ def test_config_file_in_the_issues_shape(tmp_path: Path) -> None:
     cfg = tmp_path / "d.toml"
     cfg.write_text(ISSUE_CONFIG)
     out = tmp_path / "run"
-    assert main(["run", "inhand", "--config", str(cfg), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                "inhand",
+                "--seed",
+                "0",
+                "--calibration-seed",
+                "--config",
+                str(cfg),
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == 2 and set(summary["table3"]) == {"E5"}
     assert (out / "config.toml").read_text() == ISSUE_CONFIG
@@ -160,7 +202,10 @@ def test_bad_config_is_refused_before_any_trial_naming_the_field(
     cfg = tmp_path / "bad.toml"
     cfg.write_text(ISSUE_CONFIG.replace(*edit))
     out = tmp_path / "run"
-    assert main(["run", "inhand", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
+    assert (
+        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--config", str(cfg), "--out", str(out), "--quiet"])
+        == 2
+    )
     assert message in capsys.readouterr().err
     assert not (out / "trials.csv").exists()
 
@@ -169,7 +214,10 @@ def test_a_bad_command_line_value_is_refused_like_a_config_field(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "run"
-    assert main(["run", "inhand", "--repetitions", "0", "--out", str(out), "--quiet"]) == 2
+    assert (
+        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--repetitions", "0", "--out", str(out), "--quiet"])
+        == 2
+    )
     assert "repetitions = 0: Input should be greater than or equal to 1" in capsys.readouterr().err
     assert not (out / "trials.csv").exists()
 
@@ -180,7 +228,23 @@ def test_resuming_with_another_config_is_refused(
 ) -> None:
     cfg = tmp_path / "d.toml"
     cfg.write_text(ISSUE_CONFIG)
-    assert main(["run", "inhand", "--config", str(cfg), "--out", str(paper_run), "--quiet"]) == 2
+    assert (
+        main(
+            [
+                "run",
+                "inhand",
+                "--seed",
+                "0",
+                "--calibration-seed",
+                "--config",
+                str(cfg),
+                "--out",
+                str(paper_run),
+                "--quiet",
+            ]
+        )
+        == 2
+    )
     assert "holds another campaign" in capsys.readouterr().err
 
 

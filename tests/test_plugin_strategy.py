@@ -43,7 +43,7 @@ def run(tmp_path: Path, name: str, *args: str, config: str = CONFIG) -> tuple[in
     cfg = tmp_path / f"{name}.toml"
     cfg.write_text(config)
     out = tmp_path / name
-    return main(["run", "toy", "--config", str(cfg), "--out", str(out), "--quiet", *args]), out
+    return main(["run", "toy", "--config", str(cfg), "--out", str(out), "--quiet", "--seed", "0", *args]), out
 
 
 def rows(out: Path) -> list[dict[str, str]]:

@@ -17,7 +17,24 @@ from regrasp.experiments.scoop import campaign
 def quick(tmp_path_factory: pytest.TempPathFactory) -> dict:
     out = tmp_path_factory.mktemp("scoop") / "run"
     assert (
-        main(["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "1", "--workers", "2", "--quiet"])
+        main(
+            [
+                "run",
+                "scoop",
+                "--seed",
+                "0",
+                "--calibration-seed",
+                "--out",
+                str(out),
+                "--trials",
+                "1",
+                "--map-trials",
+                "1",
+                "--workers",
+                "2",
+                "--quiet",
+            ]
+        )
         == 0
     )
     assert (out / "table2_sweeps.png").is_file() and (out / "map_alpha_d.png").is_file()

@@ -118,7 +118,10 @@ def test_a_bad_campaign_config_is_refused_before_any_trial_naming_the_field(
     cfg = tmp_path / "bad.toml"
     cfg.write_text(CAMPAIGN.replace(*edit))
     out = tmp_path / "run"
-    assert main(["run", "scoop", "--config", str(cfg), "--out", str(out), "--quiet"]) == 2
+    assert (
+        main(["run", "scoop", "--seed", "0", "--calibration-seed", "--config", str(cfg), "--out", str(out), "--quiet"])
+        == 2
+    )
     assert message in capsys.readouterr().err
     assert not (out / "trials.csv").exists()
 

@@ -333,8 +333,8 @@ def identify(
     somewhere in the workspace. With `physically_consistent` (the default) the same
     objective is then minimised over consistent parameters only: each link's 4x4
     pseudo-inertia in log-Cholesky form and squared joint parameters (Wensing, Kim and
-    Slotine 2017; Rucker and Wensing 2022), by Levenberg-Marquardt from the projected
-    linear solution, so that H̃ is positive definite everywhere.
+    Slotine 2017; Rucker and Wensing 2022), by Levenberg-Marquardt
+    (scipy.optimize.least_squares) from the projected linear solution, so that H̃ is positive definite everywhere.
     """
     n = prior.dof
     samples = data.q.shape[0]
@@ -417,9 +417,10 @@ def _params_from_theta(theta: Array, n: int) -> Array:
     return np.concatenate([_link_params(theta[13 * i : 13 * (i + 1)]) for i in range(n)])
 
 
-def _consistent_fit(normal: Array, rhs: Array, start: Array, n: int, iterations: int = 100) -> Array:
-    """Minimise ½ pᵀ normal p - rhsᵀ p over consistent p = π(θ) by Levenberg-Marquardt."""
-    theta = np.concatenate(
+def _theta_start(start: Array, n: int) -> Array:
+    """Coordinates θ of the consistent parameters nearest to ``start`` (each link's
+    pseudo-inertia projected, its joint parameters' square roots)."""
+    return np.concatenate(
         [
             np.concatenate(
                 [
@@ -431,39 +432,61 @@ def _consistent_fit(normal: Array, rhs: Array, start: Array, n: int, iterations:
         ]
     )
 
-    def cost(p: Array) -> float:
-        c = float(0.5 * p @ normal @ p - rhs @ p)
-        return c if np.isfinite(c) else np.inf
 
-    p = _params_from_theta(theta, n)
-    f = cost(p)
-    mu, h = 1e-3, 1e-7
+def _params_jacobian(theta: Array, n: int, h: float = 1e-7) -> Array:
+    """dπ/dθ by central differences; block diagonal, one 13 x 13 block per link."""
     eye = np.eye(13)
+    jac = np.zeros((13 * n, 13 * n))
+    for i in range(n):
+        t = theta[13 * i : 13 * (i + 1)]
+        for k in range(13):
+            jac[13 * i : 13 * (i + 1), 13 * i + k] = (_link_params(t + h * eye[k]) - _link_params(t - h * eye[k])) / (
+                2 * h
+            )
+    return jac
+
+
+#: Residual evaluations of the consistent fit: beyond ~200 the cost gains under 1e-5 of
+#: itself on the throw-and-catch identification (benches/identification_lm.py).
+CONSISTENT_FIT_EVALUATIONS = 200
+
+
+def _consistent_fit(
+    normal: Array, rhs: Array, start: Array, n: int, max_evaluations: int = CONSISTENT_FIT_EVALUATIONS
+) -> Array:
+    """Minimise ½ pᵀ normal p - rhsᵀ p over consistent p = π(θ). With normal = L Lᵀ
+    (positive definite: the ridge) this is ½ ||Lᵀ π(θ) - L⁻¹ rhs||² up to a constant, a
+    nonlinear least-squares problem in θ, solved by scipy.optimize.least_squares with
+    MINPACK's Levenberg-Marquardt from the projected linear solution ``start``. The
+    tolerances are tight because θ holds logarithms of tiny eigenvalues (a relative step
+    test would stop at once); the evaluation budget bounds the time."""
+    from scipy.optimize import least_squares
+
+    chol = np.linalg.cholesky(normal)
+    target = np.linalg.solve(chol, rhs)
+    big = np.full(len(rhs), 1e100)  # a non-finite π(θ) (an overflowing exp) is a rejected step
+
+    def residual(theta: Array) -> Array:
+        r: Array = chol.T @ _params_from_theta(theta, n) - target
+        return r if np.all(np.isfinite(r)) else big
+
+    def jacobian(theta: Array) -> Array:
+        out: Array = chol.T @ _params_jacobian(theta, n)
+        return out if np.all(np.isfinite(out)) else np.zeros_like(out)
+
     with np.errstate(over="ignore", invalid="ignore"):
-        for _ in range(iterations):
-            jac = np.zeros((13 * n, 13 * n))  # dπ/dθ is block diagonal: one block per link
-            for i in range(n):
-                t = theta[13 * i : 13 * (i + 1)]
-                for k in range(13):
-                    jac[13 * i : 13 * (i + 1), 13 * i + k] = (
-                        _link_params(t + h * eye[k]) - _link_params(t - h * eye[k])
-                    ) / (2 * h)
-            grad = jac.T @ (normal @ p - rhs)
-            hess = jac.T @ normal @ jac
-            while True:
-                step = np.linalg.solve(hess + mu * np.diag(np.diag(hess) + 1e-12), -grad)
-                trial = _params_from_theta(theta + step, n)
-                f_trial = cost(trial)
-                if f_trial < f:
-                    theta, p, improvement, f = theta + step, trial, f - f_trial, f_trial
-                    mu = max(mu / 3.0, 1e-9)
-                    break
-                mu *= 10.0
-                if mu > 1e12:
-                    return p
-            if improvement <= 1e-10 * abs(f):
-                break
-    return p
+        fit = least_squares(
+            residual,
+            _theta_start(start, n),
+            jac=jacobian,
+            method="lm",
+            xtol=1e-12,
+            ftol=1e-12,
+            gtol=1e-12,
+            max_nfev=max_evaluations,
+        )
+    out: Array = _params_from_theta(fit.x, n)
+    return out
 
 
 @dataclass(frozen=True)

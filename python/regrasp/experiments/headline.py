@@ -69,7 +69,9 @@ def combine(seeds: Sequence[int], headlines: Sequence[Headline]) -> dict[str, An
         name: _per_seed(seeds, [h.correlations.get(name) for h in headlines])
         for name in _names(h.correlations for h in headlines)
     }
-    values = {name: _per_seed(seeds, [h.values.get(name) for h in headlines]) for name in _names(h.values for h in headlines)}
+    values = {
+        name: _per_seed(seeds, [h.values.get(name) for h in headlines]) for name in _names(h.values for h in headlines)
+    }
     return {"success": success, "spearman_with_paper": correlations, "values": values}
 
 

@@ -8,6 +8,7 @@ that seed makes (the same ``trials.csv``, series and ``summary.json``), and a co
 from __future__ import annotations
 
 import json
+import shutil
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -61,11 +62,26 @@ def run_seeds(
     out.mkdir(parents=True, exist_ok=True)
     outcomes: dict[int, Outcome] = {}
     for seed in seeds:
+        _reuse_shared_files(experiment, out, seed, seeds)
         run = config.model_copy(update={"seed": seed})
         outcomes[seed] = experiment.execute(run, seed_dir(out, seed), options, config_text=config_text)
     summary = combined_summary(experiment, config, out, seeds, outcomes)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return SeedsOutcome(out, outcomes, summary)
+
+
+def _reuse_shared_files(experiment: Experiment, out: Path, seed: int, seeds: Sequence[int]) -> None:
+    """Copies into seed ``seed``'s directory each of the experiment's seed-independent
+    files another seed's run already made (the experiment checks a reused file before
+    using it, as it does on resume)."""
+    target = seed_dir(out, seed)
+    for name in experiment.seed_shared_files:
+        if (target / name).exists():
+            continue
+        source = next((seed_dir(out, s) / name for s in seeds if (seed_dir(out, s) / name).exists()), None)
+        if source is not None:
+            target.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source, target / name)
 
 
 def combined_summary(

@@ -31,7 +31,9 @@ An experiment is a class derived from :class:`Experiment` with
   (``regrasp sweep sensing``) runs every registered experiment that declares them; with
   :meth:`headline_counts` (which trials its headline success rate counts) and
   ``sweep_shared_files`` (run-directory files that do not depend on the camera, reused
-  between the sweep's points).
+  between the sweep's points);
+* ``seed_shared_files`` (optional): run-directory files that do not depend on the
+  campaign seed (an identified model), reused between the seeds of ``--seeds N``.
 
 Registering it (:func:`regrasp.experiments.registry.register`) is the one line a new
 strategy adds to the shared code; the CLI, ``regrasp list`` and the benchmarks find it
@@ -166,6 +168,7 @@ class Experiment(ABC):
     quick: ClassVar[Mapping[str, Any]] = {}
     camera: ClassVar[CameraFields | None] = None
     sweep_shared_files: ClassVar[tuple[str, ...]] = ()
+    seed_shared_files: ClassVar[tuple[str, ...]] = ()
     calibration: ClassVar[tuple[Calibrated, ...]] = ()
     evaluation_seed_count: ClassVar[int] = 5
 

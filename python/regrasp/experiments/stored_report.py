@@ -88,9 +88,7 @@ def seeds_tables(summary: Mapping[str, Any]) -> list[Table | str]:
         for name, e in h["success"].items():
             lo, hi = e["ci95"]
             rate = "-" if e["rate"] is None else f"{100 * e['rate']:.1f}%"
-            per_seed = [
-                "-" if p.get("successes") is None else f"{p['successes']}/{p['trials']}" for p in e["per_seed"]
-            ]
+            per_seed = ["-" if p.get("successes") is None else f"{p['successes']}/{p['trials']}" for p in e["per_seed"]]
             rows.append([name, f"{e['successes']}/{e['trials']}", rate, f"{100 * lo:.1f}-{100 * hi:.1f}%", *per_seed])
         out.append(
             Table(

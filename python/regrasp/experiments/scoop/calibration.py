@@ -20,7 +20,9 @@ CALIBRATION: tuple[Calibrated, ...] = (
     # --- the paper's inputs ----------------------------------------------------------
     Calibrated("trial.alpha_deg", _D.alpha_deg, "deg", "paper", "the paper's default attack angle"),
     Calibrated("trial.d", _D.d, "m", "paper", "the paper's default finger distance"),
-    Calibrated("trial.approach_gains", _D.approach_gains, "1/s", "paper", "p-gains (finger, thumb) before the collision"),
+    Calibrated(
+        "trial.approach_gains", _D.approach_gains, "1/s", "paper", "p-gains (finger, thumb) before the collision"
+    ),
     Calibrated("trial.strike_gains", _D.strike_gains, "1/s", "paper", "p-gains (finger, thumb) after the collision"),
     Calibrated("trial.approach_speed", _D.approach_speed, "m/s", "paper", "the arm's speed at the ground strike"),
     Calibrated("trial.card_mass", _D.card_mass, "kg", "paper", "the paper's card"),
@@ -63,9 +65,16 @@ CALIBRATION: tuple[Calibrated, ...] = (
         _WATCHED,
     ),
     Calibrated(
-        "trial.thumb_goal_overshoot", _D.thumb_goal_overshoot, "m", "fitted", "the thumb's goal past the finger", _WATCHED
+        "trial.thumb_goal_overshoot",
+        _D.thumb_goal_overshoot,
+        "m",
+        "fitted",
+        "the thumb's goal past the finger",
+        _WATCHED,
     ),
-    Calibrated("trial.thumb_goal_lift", _D.thumb_goal_lift, "m", "fitted", "the thumb's goal above the ground", _WATCHED),
+    Calibrated(
+        "trial.thumb_goal_lift", _D.thumb_goal_lift, "m", "fitted", "the thumb's goal above the ground", _WATCHED
+    ),
     Calibrated(
         "trial.velocity_gain",
         _D.velocity_gain,

@@ -58,6 +58,8 @@ class ThrowCatchPlugin(Experiment):
     # The identified arm model depends on the identification settings only (identify()
     # checks them), not on the camera: the sensing sweep identifies once.
     sweep_shared_files = (campaign.MODEL_FILE,)
+    # Nor on the campaign seed (the identification has its own): --seeds N identifies once.
+    seed_shared_files = (campaign.MODEL_FILE,)
 
     def headline_counts(self, config: ThrowCatchExperiment, trials: Sequence[StoredTrial]) -> tuple[int, int]:
         """The success rate after convergence: the evaluation throws."""
