@@ -90,7 +90,8 @@ class ThrowCatchPlugin(Experiment):
 
     def headline(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Headline:
         """Success after convergence and without refinement, per object and pooled; the
-        iterations to converge per object (None: not within the iterations)."""
+        iterations to converge per object (None: not within the iterations) and the
+        tracking check's largest joint error per object and model."""
         successes: dict[str, tuple[int, int]] = {}
         for stage, label in (("evaluation", "after_convergence"), ("baseline", "without_refinement")):
             per_object = {name: o[stage] for name, o in summary["objects"].items()}
@@ -104,6 +105,9 @@ class ThrowCatchPlugin(Experiment):
             f"iterations_to_converge/{name}": (None if v is None else float(v))
             for name, v in summary["iterations_to_converge"].items()
         }
+        for name, models in summary["tracking"].items():
+            for model, d in models.items():
+                values[f"tracking_max_joint_error_rad/{name}/{model}"] = d["max_joint_error"]
         return Headline(successes=successes, values=values)
 
     def announce(self, config: ThrowCatchExperiment, out: Path) -> str:
