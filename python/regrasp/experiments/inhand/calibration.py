@@ -52,14 +52,14 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "the regrasp's goal: the cube 90 deg on",
     ),
     Calibrated("camera.fps", _CAM.fps, "Hz", "paper", "the paper's image processing at about 700 fps"),
+    # --- figures of the hardware ------------------------------------------------------
     Calibrated(
         "camera.latency",
         _CAM.latency,
         "s",
-        "paper",
-        "one control period: the paper's vision runs inside the 1 ms cycle",
+        "physical",
+        "assumed: the high-speed vision delivers within one 1 ms control cycle (the paper gives no latency)",
     ),
-    # --- figures of the hardware ------------------------------------------------------
     Calibrated("plant.armature", _P.armature, "kg m^2", "physical", "a geared joint's reflected inertia"),
     Calibrated("plant.tip_friction", _P.tip_friction, "", "physical", "rubber fingertips"),
     Calibrated(
