@@ -52,7 +52,8 @@ RUNS: tuple[Run, ...] = (
     Run(
         "scoop",
         "Scooping, Table II: successes and each sweep's Spearman correlation with the paper",
-        ("run", "scoop", "--seeds", "5"),
+        # The (alpha, d) map, which the README does not quote, is left out: a quarter of the time.
+        ("run", "scoop", "--seeds", "5", "--map-trials", "0"),
     ),
 )
 
