@@ -13,12 +13,14 @@ T = np.arange(-0.02, 0.4, 0.001)
 
 
 def series(
-    final_angle_deg: float = 90.0, caught_at: float = 0.12, force: float = 3.0, phase_max: int = 4
+    final_angle_deg: float = 90.0, caught_at: float = 0.12, force: float = 3.0, released_at: float = 0.02
 ) -> dict[str, np.ndarray]:
+    """The cube turning linearly to ``final_angle_deg`` at ``caught_at``; the fingers
+    press it (``force`` each) until ``released_at`` and from ``caught_at`` on. The
+    controller's phase is recorded as a lie (always 0): the judge must not read it."""
     theta = np.radians(np.clip(T / caught_at, 0, 1) * final_angle_deg)
     omega = np.gradient(theta, T)
-    held = caught_at <= T
-    phase = np.select([T < 0, T < 0.02, T < 0.09, caught_at > T], [0, 1, 2, 3], 4).astype(float)
+    held = (released_at > T) | (caught_at <= T)
     return {
         "t": T,
         "x": np.full_like(T, 0.104),
@@ -29,7 +31,7 @@ def series(
         "speed": np.zeros_like(T),
         "force_left": np.where(held, force, 0.0),
         "force_right": np.where(held, force, 0.0),
-        "phase": np.minimum(phase, phase_max),
+        "phase": np.zeros_like(T),
     }
 
 
@@ -59,10 +61,24 @@ def test_one_finger_off_the_cube_is_not_held() -> None:
 
 
 def test_never_released_is_a_rotating_failure_and_short_spin_a_releasing_one() -> None:
-    s = series(final_angle_deg=30.0, force=0.0, phase_max=1)
+    """From the fingers' forces: held throughout but not turned (never let go) is
+    ``rotating``; let go, turned to 60 deg only and never caught, ``releasing``."""
+    s = series(final_angle_deg=30.0, caught_at=1.0, released_at=1.0)
     assert judge(s, TRIAL).failure == "rotating"
-    s = series(final_angle_deg=60.0, force=0.0, phase_max=2)
+    s = series(final_angle_deg=60.0, caught_at=0.3, released_at=0.02)
+    s["force_left"][T >= 0.02] = 0.0
+    s["force_right"][T >= 0.02] = 0.0
     assert judge(s, TRIAL).failure == "releasing"
+    # A flicker of both contacts shorter than LET_GO_S during the rotation is no let-go.
+    s = series(final_angle_deg=30.0, caught_at=1.0, released_at=1.0)
+    flicker = (T >= 0.005) & (T < 0.009)
+    s["force_left"][flicker] = s["force_right"][flicker] = 0.0
+    assert judge(s, TRIAL).failure == "rotating"
+    # Let go off the table (the cube tipped as the fingers left): rotating.
+    s = series(final_angle_deg=90.0, caught_at=0.12, released_at=0.02)
+    s["z"][(T >= 0.02) & (T < 0.05)] = 0.05
+    s["omega"][-1] = 2.0
+    assert judge(s, TRIAL).failure == "rotating"
 
 
 def test_a_cube_still_spinning_at_the_end_fails() -> None:
