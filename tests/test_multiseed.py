@@ -147,3 +147,16 @@ def test_the_readme_block_is_replaced_between_its_markers() -> None:
         reproduce.replace_block("no markers", block)
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     assert reproduce.BEGIN in readme and reproduce.END in readme
+
+
+def test_the_readme_block_names_each_command_and_a_missing_run(tmp_path: Path) -> None:
+    code, _ = run(tmp_path, "toyrun", "--seeds", "1", "--workers", "1")
+    assert code == 0
+    runs = (
+        reproduce.Run("toyrun", "The toy", ("run", "toycal", "--seeds", "1")),
+        reproduce.Run("gone", "Gone", ("run", "x")),
+    )
+    block = reproduce.readme_block(tmp_path, runs)
+    assert block.startswith(reproduce.BEGIN) and block.endswith(reproduce.END)
+    assert "#### The toy\n\n`regrasp run toycal --seeds 1`" in block and "| seed 100 |" in block
+    assert "No stored run yet: `regrasp reproduce --only gone` makes it." in block

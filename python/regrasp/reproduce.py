@@ -60,13 +60,17 @@ RUNS: tuple[Run, ...] = (
 
 def readme_block(out: Path, runs: Sequence[Run] = RUNS) -> str:
     """The README's results block from the stored runs in ``out``: per run its title,
-    the command and the tables of ``regrasp report --markdown``."""
+    the command and the tables of ``regrasp report --markdown`` (or a line saying the
+    run is not there yet)."""
     from regrasp.experiments.stored_report import markdown, run_report
 
     parts = [BEGIN, ""]
     for run in runs:
         parts += [f"#### {run.title}", "", f"`{run.command()}`", ""]
-        parts.append(markdown(run_report(out / run.name)))
+        if (out / run.name / "summary.json").exists():
+            parts.append(markdown(run_report(out / run.name)))
+        else:  # an interrupted or missing run: say so rather than keep stale figures
+            parts.append(f"No stored run yet: `regrasp reproduce --only {run.name}` makes it.\n")
     parts.append(END)
     return "\n".join(parts)
 
