@@ -135,7 +135,21 @@ def test_another_seed_gives_other_trials(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_a_killed_campaign_resumes_with_every_trial_once(paper_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "regrasp.cli", "run", "inhand", "--out", str(out), "--workers", "1", "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "regrasp.cli",
+        "run",
+        "inhand",
+        "--seed",
+        "0",
+        "--calibration-seed",
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--quiet",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
     csv_path = out / "trials.csv"
