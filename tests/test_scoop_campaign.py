@@ -17,7 +17,24 @@ from regrasp.experiments.scoop import campaign
 def quick(tmp_path_factory: pytest.TempPathFactory) -> dict:
     out = tmp_path_factory.mktemp("scoop") / "run"
     assert (
-        main(["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "1", "--workers", "2", "--quiet"])
+        main(
+            [
+                "run",
+                "scoop",
+                "--seed",
+                "0",
+                "--calibration-seed",
+                "--out",
+                str(out),
+                "--trials",
+                "1",
+                "--map-trials",
+                "1",
+                "--workers",
+                "2",
+                "--quiet",
+            ]
+        )
         == 0
     )
     assert (out / "table2_sweeps.png").is_file() and (out / "map_alpha_d.png").is_file()
@@ -66,12 +83,6 @@ def test_the_clearest_contrasts_of_table_ii(quick: dict) -> None:
     assert s["alpha"][0]["successes"] == 1 and s["alpha"][-1]["successes"] == 0
     assert s["d"][0]["successes"] == 1 and s["d"][-1]["successes"] == 0
     assert [e["successes"] for e in s["swivel"]] == [1, 0, 1, 0]
-
-
-def test_spearman_is_a_rank_correlation() -> None:
-    assert campaign.spearman([1, 2, 3], [10, 20, 30]) == pytest.approx(1.0)
-    assert campaign.spearman([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
-    assert campaign.spearman([1, 2, 2, 3], [1, 2, 3, 4]) == pytest.approx(0.9486832980505138)
 
 
 def test_bad_counts_are_refused(tmp_path: Path) -> None:

@@ -12,8 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
+from regrasp.experiments.throwcatch.calibration import CALIBRATION
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO
@@ -44,6 +46,7 @@ class ThrowCatchPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    calibration = CALIBRATION
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
@@ -55,6 +58,8 @@ class ThrowCatchPlugin(Experiment):
     # The identified arm model depends on the identification settings only (identify()
     # checks them), not on the camera: the sensing sweep identifies once.
     sweep_shared_files = (campaign.MODEL_FILE,)
+    # Nor on the campaign seed (the identification has its own): --seeds N identifies once.
+    seed_shared_files = (campaign.MODEL_FILE,)
 
     def headline_counts(self, config: ThrowCatchExperiment, trials: Sequence[StoredTrial]) -> tuple[int, int]:
         """The success rate after convergence: the evaluation throws."""
@@ -101,6 +106,28 @@ class ThrowCatchPlugin(Experiment):
         stored = store.stored()
         residuals = campaign.refined_residuals(config, stored, config.refinement.iterations)
         return campaign.summarize(config, stored_trials(store), campaign.identify(config, store.root), residuals)
+
+    def headline(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Headline:
+        """Success after convergence and without refinement, per object and pooled; the
+        iterations to converge per object (None: not within the iterations) and the
+        tracking check's largest joint error per object and model."""
+        successes: dict[str, tuple[int, int]] = {}
+        for stage, label in (("evaluation", "after_convergence"), ("baseline", "without_refinement")):
+            per_object = {name: o[stage] for name, o in summary["objects"].items()}
+            successes[label] = (
+                sum(int(e["successes"]) for e in per_object.values()),
+                sum(int(e["trials"]) for e in per_object.values()),
+            )
+            for name, e in per_object.items():
+                successes[f"{label}/{name}"] = (int(e["successes"]), int(e["trials"]))
+        values: dict[str, float | None] = {
+            f"iterations_to_converge/{name}": (None if v is None else float(v))
+            for name, v in summary["iterations_to_converge"].items()
+        }
+        for name, models in summary["tracking"].items():
+            for model, d in models.items():
+                values[f"tracking_max_joint_error_rad/{name}/{model}"] = d["max_joint_error"]
+        return Headline(successes=successes, values=values)
 
     def announce(self, config: ThrowCatchExperiment, out: Path) -> str:
         return (
