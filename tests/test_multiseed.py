@@ -125,12 +125,14 @@ def test_combine_pools_counts_and_spreads_figures() -> None:
 
 def test_every_declared_parameter_is_the_configs_default() -> None:
     """Each calibrated config field (a dotted name into the experiment's config) holds
-    the value the config defaults to: the declaration cannot drift from the code."""
+    the value the config defaults to: the declaration cannot drift from the code. A
+    name whose first part is no config field names a model constant (``settings.``, a
+    plant's figure) and is not looked up."""
     for e in registry.experiments():
         default: Any = e.config_model()
         assert e.calibration, e.name
         for p in e.calibration:
-            if p.name.startswith("settings."):
+            if p.name.split(".")[0] not in type(default).model_fields:
                 continue
             value: Any = default
             for part in p.name.split("."):

@@ -34,7 +34,10 @@ class FourFingerPlugin(Experiment):
     calibration = (
         Calibrated("kp, kd, ki", (1500.0, 30.0, 20.0), "1/s^2, 1/s, 1/s^3", "paper", "the paper's PID gains at 2 ms"),
         Calibrated("regrasp.grasp_force", 1.5, "N", "paper", "h_g of section 5.3"),
-        Calibrated("object", (0.2182, 0.070, 0.135, 0.686), "kg, m, m, -", "paper", "the PVC pipe of section 5.3"),
+        Calibrated("object.mass", 0.2182, "kg", "paper", "the PVC pipe of section 5.3"),
+        Calibrated("object.diameter", 0.070, "m", "paper", "the PVC pipe of section 5.3"),
+        Calibrated("object.length", 0.135, "m", "paper", "the PVC pipe of section 5.3"),
+        Calibrated("object.friction", 0.686, "-", "paper", "the PVC pipe against the fingertips, section 5.3"),
         Calibrated(
             "hand azimuths",
             (190.0, 32.0, 0.0, -32.0),

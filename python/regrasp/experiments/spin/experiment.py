@@ -33,7 +33,7 @@ CALIBRATION = (
         "controller.closing_time", 0.062, "s", "fitted", "T_a of eq. 10: mean error near 0 on seed 0's spins", (0,)
     ),
     Calibrated("teacher", "29 deg wind-up, 0.45 s fling", "-", "fitted", "a fling of about 3 rad/s", (0,)),
-    Calibrated("gaiting.turn_ratio", 1.5, "-", "fitted", "disk turn per tip arc of the rolling tips", (0,)),
+    Calibrated("GaitingConfig.turn_ratio", 1.5, "-", "fitted", "disk turn per tip arc of the rolling tips", (0,)),
     Calibrated("camera.fps", 12.5, "Hz", "paper", "T_v = 80 ms"),
     Calibrated("camera.latency", 0.02, "s", "physical", "exposure, transfer and tag detection"),
     Calibrated("camera.noise_deg", 0.2, "deg", "physical", "a tag's orientation at 2048 px"),
