@@ -18,6 +18,10 @@ The estimators are the two vision pipelines of the strategies:
   ``centroid_noise_px`` pixels, orientation noise ``edge_noise_px * pixel_size /
   (size / 2)``, what the same pixel noise on the square's outline implies), or from a
   rendered image (``"image"``, :class:`regrasp.sensors.image_moments.ImageMoments`).
+  With an ``occlusion`` model (:class:`regrasp.sensors.occlusion.FingertipOcclusion`)
+  and the fingertips' image positions given to :meth:`PoseCamera.expose`, the
+  ``"model"`` estimate is that of the visible part of the cube, and a frame in which the
+  tips cover too much of it gives none (a rendered image shows its occlusion itself).
 * :class:`SpatialPoseEstimator`: a slow RGB camera with a model-based 6-D pose tracker,
   as the throw-and-catch paper's RealSense D435 with FoundationPose. At rest, Gaussian
   noise of ``position_noise`` (m, per axis) and a rotation by a Gaussian rotation vector
@@ -42,6 +46,7 @@ import numpy.typing as npt
 
 from regrasp._native import DelayLine
 from regrasp.sensors.image_moments import ImageMoments, wrap_quarter
+from regrasp.sensors.occlusion import FingertipOcclusion
 
 __all__ = ["PlanarPoseEstimator", "PoseCamera", "PoseEstimator", "SpatialPoseEstimator", "wrap_quarter"]
 
@@ -54,15 +59,17 @@ class PoseEstimator(Protocol):
     width: int
     """Length of an estimate vector."""
 
-    def estimate(self, truth: Array, twist: Array | None) -> Array | None:
+    def estimate(self, truth: Array, twist: Array | None, occluders: Array | None = None) -> Array | None:
         """The estimate of a frame showing the object at the true pose ``truth`` moving
-        with ``twist`` (linear and angular velocity, world; None: at rest)."""
+        with ``twist`` (linear and angular velocity, world; None: at rest), with
+        ``occluders`` (image positions of what may hide it; None: nothing) in front."""
         ...
 
 
 class PlanarPoseEstimator:
     """Centroid and orientation of a square on a table (module docs). ``truth`` is
-    ``(x, y, yaw)``; three normal deviates are drawn per frame that shows the object."""
+    ``(x, y, yaw)``; three normal deviates are drawn per frame that shows the object
+    (in ``"model"`` mode, per frame)."""
 
     width = 3
 
@@ -76,6 +83,7 @@ class PlanarPoseEstimator:
         mode: Literal["model", "image"] = "model",
         rng: np.random.Generator | None = None,
         renderer: ImageMoments | None = None,
+        occlusion: FingertipOcclusion | None = None,
     ) -> None:
         for name, value in (("pixel_size", pixel_size), ("object_size", object_size)):
             if not np.isfinite(value) or value <= 0:
@@ -93,8 +101,13 @@ class PlanarPoseEstimator:
         self.mode = mode
         self._rng = rng if rng is not None else np.random.default_rng(0)
         self._renderer = renderer
+        self.occlusion = occlusion
+        self.occluded_frames = 0
+        """Frames lost because the occluders covered too much of the object."""
+        self.covered_frames = 0
+        """Frames in which the occluders covered part of the object (lost or not)."""
 
-    def estimate(self, truth: Array, twist: Array | None = None) -> Array | None:
+    def estimate(self, truth: Array, twist: Array | None = None, occluders: Array | None = None) -> Array | None:
         if self._renderer is not None and self.mode == "image":
             x, y, theta = self._renderer.measure()
             if not math.isfinite(x):
@@ -105,6 +118,13 @@ class PlanarPoseEstimator:
         # standard normal is normal(0, 1) deviate for deviate, without its loc and scale.
         noise = self._rng.standard_normal(3).tolist()
         if self.mode == "model":
+            if self.occlusion is not None and occluders is not None:
+                hidden = self.occlusion.of((x, y, theta), occluders)
+                self.covered_frames += hidden.covered > 0
+                if hidden.lost:
+                    self.occluded_frames += 1
+                    return None
+                x, y, theta = x + hidden.dx, y + hidden.dy, theta + hidden.dtheta
             x += self.centroid_sigma * noise[0]
             y += self.centroid_sigma * noise[1]
             theta += self.angle_sigma * noise[2]
@@ -142,7 +162,9 @@ class SpatialPoseEstimator:
         self.max_blur = max_blur
         self._rng = rng if rng is not None else np.random.default_rng(0)
 
-    def estimate(self, truth: Array, twist: Array | None = None) -> Array | None:
+    def estimate(self, truth: Array, twist: Array | None = None, occluders: Array | None = None) -> Array | None:
+        """(``occluders`` are not modelled for this camera: a gripper's jaws seen from the
+        side are the tracker's business, in its blur and noise.)"""
         noise = self._rng.standard_normal(6)  # normal(0, 1), deviate for deviate
         velocity = np.zeros(3) if twist is None else twist[:3]
         angular_velocity = np.zeros(3) if twist is None else twist[3:6]
@@ -194,10 +216,16 @@ class PoseCamera:
         self.frames: list[tuple[int, Array]] = []
         """Every estimate made, with its exposure instant (ns), in order."""
 
-    def expose(self, t_ns: int, truth: Array, twist: Array | None = None) -> Array | None:
-        """A frame exposed at ``t_ns`` of the object at ``truth`` (see the estimator):
-        its estimate, queued until it is visible, or None when the object was lost."""
-        estimate = self.estimator.estimate(truth, twist)
+    def expose(
+        self, t_ns: int, truth: Array, twist: Array | None = None, occluders: Array | None = None
+    ) -> Array | None:
+        """A frame exposed at ``t_ns`` of the object at ``truth`` behind ``occluders``
+        (see the estimator): its estimate, queued until it is visible, or None when the
+        object was lost."""
+        if occluders is None:
+            estimate = self.estimator.estimate(truth, twist)
+        else:
+            estimate = self.estimator.estimate(truth, twist, occluders)
         if estimate is not None:
             self._line.push(t_ns, estimate)
             self.frames.append((t_ns, estimate))

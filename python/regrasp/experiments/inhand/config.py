@@ -38,11 +38,46 @@ class CameraSpec(StrictModel):
     centroid_noise_px: float = Field(default=0.3, ge=0.0, le=50.0)
     edge_noise_px: float = Field(default=0.5, ge=0.0, le=50.0)
     mode: Literal["model", "image"] = "model"
+    occlusion: bool = Field(
+        default=True,
+        description=(
+            "fingertips hide the cube's pixels where their discs, seen from above, cover its square "
+            "(regrasp.sensors.occlusion); False: an ideal camera that sees through the fingers. In this "
+            "hand a tip reaches over the square only by pressing into the cube (see the module), so it "
+            "triggers rarely; it is on so that a geometry where it matters is not judged with an ideal camera"
+        ),
+    )
+    occlusion_max_covered: float = Field(
+        default=0.25,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "covered fraction of the cube's silhouette beyond which the binarised blob no longer passes "
+            "for the cube and the frame gives no estimate (below it the moments of the visible part are used)"
+        ),
+    )
 
 
 class EncoderSpec(StrictModel):
-    counts_per_rev: int = Field(default=65536, gt=0)
-    noise_counts: float = Field(default=0.0, ge=0.0, le=1000.0)
+    """The hand's joint encoders, read by the 1 kHz controller. The paper gives no encoder
+    figures; the defaults are those of a 16-bit joint encoder (65536 counts per turn,
+    0.096 mrad a count), with the jitter and the one-cycle transfer of a real drive."""
+
+    counts_per_rev: int = Field(
+        default=65536, gt=0, description="counts per joint turn (16 bit: 0.096 mrad; the paper gives none)"
+    )
+    noise_counts: float = Field(
+        default=1.0,
+        ge=0.0,
+        le=1000.0,
+        description="standard deviation of the noise on the signal before it is digitised (counts; 0: ideal)",
+    )
+    delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description="control periods between sampling and reading (1: the reading of the previous bus cycle; 0: ideal)",
+    )
 
 
 class ControllerSpec(StrictModel):
@@ -166,6 +201,23 @@ class InHandSections(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
+    command_delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description=(
+            "control periods between computing a torque and its acting on the joints (1: written at the "
+            "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of its measurement)"
+        ),
+    )
+    catch_rule: Literal["vision_timed", "paper"] = Field(
+        default="vision_timed",
+        description=(
+            "'vision_timed': the controller's fields as given (the project's predicted catch with "
+            "extrapolated camera angles, by default); 'paper': the paper's section 3.3 rule, catch once the "
+            "camera's angle passes controller.catch_theta_obj_deg (70), camera angles not extrapolated"
+        ),
+    )
     engine: Literal["mujoco", "rapier"] = Field(
         default="mujoco",
         description="physics engine of the plant: 'mujoco' (the default) or 'rapier' (crates/sim-rapier)",
@@ -176,6 +228,14 @@ class InHandSections(StrictModel):
         if self.engine == "rapier" and self.camera.mode == "image":
             raise ValueError("camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'")
         return self
+
+    def native_controller_config(self, object_size: float) -> dict[str, object]:
+        """The config mapping of ``regrasp._native.InHandController`` for a cube of side
+        ``object_size``, with ``catch_rule`` applied."""
+        kwargs: dict[str, object] = {"object_size": object_size, **self.controller.native_kwargs()}
+        if self.catch_rule == "paper":
+            kwargs.update(catch_trigger="angle", extrapolate_vision=False)
+        return kwargs
 
 
 class InHandTrial(InHandSections):

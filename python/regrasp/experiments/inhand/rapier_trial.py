@@ -17,16 +17,17 @@ from collections.abc import Callable
 import numpy as np
 
 from regrasp._native import InHandController, RapierInHandPlant
+from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.trial import judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.sensors.encoders import Encoder, counts_resolution
-from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
+from regrasp.kinematics import PlanarFinger
+from regrasp.plants.two_finger_hand import HandParameters
 
 __all__ = ["build_rapier_plant", "run_rapier_trial"]
 
-CONTROL_PERIOD_NS = 1_000_000
+CONTROL_PERIOD_NS = sensing.CONTROL_PERIOD_NS
 
 
 def build_rapier_plant(
@@ -72,22 +73,15 @@ def run_rapier_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    encoders = Encoder(
-        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
-    )
-    camera = PoseCamera(
-        PlanarPoseEstimator(
-            pixel_size=trial.camera.pixel_size,
-            centroid_noise_px=trial.camera.centroid_noise_px,
-            edge_noise_px=trial.camera.edge_noise_px,
-            object_size=trial.object.size,
-            mode="model",
-            rng=camera_rng,
-        ),
-        fps=trial.camera.fps,
-        latency_ns=int(round(trial.camera.latency * 1e9)),
-    )
-    controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
+    encoders = sensing.joint_encoders(trial, encoder_rng)
+    # The rapier hand has the MuJoCo hand's geometry (crates/sim-rapier).
+    hand = HandParameters()
+    camera = sensing.camera(trial, camera_rng, hand.tip_radius)
+    actuation = sensing.command_delay(trial)
+    fingers = {
+        side: PlanarFinger(hand.l1, hand.l2, hand.tip_radius, hand.base_offset, side) for side in ("left", "right")
+    }
+    controller = InHandController(trial.native_controller_config(trial.object.size))  # type: ignore[arg-type]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
@@ -99,7 +93,7 @@ def run_rapier_trial(
 
     def expose(t_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
-        camera.expose(t_ns, (x, y, yaw))  # type: ignore[arg-type]
+        camera.expose(t_ns, (x, y, yaw), occluders=sensing.tip_centres(fingers, plant.joint_positions()))  # type: ignore[arg-type]
 
     def control(k: int, t_ns: int) -> bool:
         joints = encoders.read(t_ns, plant.joint_positions())
@@ -108,7 +102,7 @@ def run_rapier_trial(
         seen = camera.latest(t_ns)
         estimate = None if seen is None else (seen[0], float(seen[1][0]), float(seen[1][1]), float(seen[1][2]))
         torque = controller.update(t_ns, joints, estimate)
-        plant.set_torque(torque)
+        plant.set_torque(actuation.push(torque))
         # The record: ground truth (the yaw unwrapped tick by tick), the command, and what
         # the controller saw and believes.
         x, y, z, yaw = plant.cube_pose()
@@ -141,4 +135,4 @@ def run_rapier_trial(
     run = driver.run(control, total_ns + 1)
 
     series = recorder.series(run.ticks)
-    return judged(series, trial, controller, grasp_ns)
+    return judged(series, trial, controller, grasp_ns, camera)

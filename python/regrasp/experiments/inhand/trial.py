@@ -5,8 +5,12 @@ Robot Hand and High-Speed Vision"), on the lockstep driver
 * ``camera`` at ``camera.fps`` (first at equal instants): a frame exposed at ``t`` is an
   estimate of the cube's centroid and orientation, pushed into a delay line that makes
   it visible at ``t + camera.latency``;
-* ``control`` at 1 kHz: encoder readings and the newest visible camera estimate go to
-  the Rust controller, whose joint torques the plant holds until the next tick.
+* ``control`` at 1 kHz: encoder readings (quantised, noisy, ``encoders.delay_steps``
+  periods late) and the newest visible camera estimate go to the Rust controller, whose
+  joint torques act ``command_delay_steps`` periods later
+  (:class:`regrasp.experiments.actuation.CommandDelay`) and are held until the next ones.
+  The camera does not see through the fingertips (``camera.occlusion``,
+  :mod:`regrasp.sensors.occlusion`).
 
 Loop time 0 is the start of grasping; rotating starts ``controller.grasp_duration``
 later, and every time reported (series, completion) counts from there, as the paper's
@@ -22,16 +26,16 @@ from typing import cast
 import numpy as np
 
 from regrasp._native import InHandController
+from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.judge import judge
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
-from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.image_moments import ImageMoments
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
-CONTROL_PERIOD_NS = 1_000_000
+CONTROL_PERIOD_NS = sensing.CONTROL_PERIOD_NS
 
 SERIES = (
     "t",
@@ -98,24 +102,12 @@ def run_trial(
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
 
-    encoders = Encoder(
-        counts_resolution(trial.encoders.counts_per_rev), 4, noise_std=trial.encoders.noise_counts, rng=encoder_rng
-    )
+    encoders = sensing.joint_encoders(trial, encoder_rng)
     renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
-    camera = PoseCamera(
-        PlanarPoseEstimator(
-            pixel_size=trial.camera.pixel_size,
-            centroid_noise_px=trial.camera.centroid_noise_px,
-            edge_noise_px=trial.camera.edge_noise_px,
-            object_size=trial.object.size,
-            mode=trial.camera.mode,
-            rng=camera_rng,
-            renderer=renderer,
-        ),
-        fps=trial.camera.fps,
-        latency_ns=int(round(trial.camera.latency * 1e9)),
-    )
-    controller = InHandController({"object_size": trial.object.size, **trial.controller.native_kwargs()})  # type: ignore[typeddict-item]
+    camera = sensing.camera(trial, camera_rng, plant.hand.tip_radius, renderer)
+    actuation = sensing.command_delay(trial)
+    fingers = plant.fingers
+    controller = InHandController(trial.native_controller_config(trial.object.size))  # type: ignore[arg-type]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
@@ -129,7 +121,7 @@ def run_trial(
 
     def expose(t_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
-        camera.expose(t_ns, (x, y, yaw))  # type: ignore[arg-type]
+        camera.expose(t_ns, (x, y, yaw), occluders=sensing.tip_centres(fingers, plant.joint_positions()))  # type: ignore[arg-type]
 
     def control(k: int, t_ns: int) -> bool:
         joints = encoders.read(t_ns, plant.joint_positions())
@@ -142,7 +134,7 @@ def run_trial(
             e = seen[1]
             estimate = (seen[0], float(e[0]), float(e[1]), float(e[2]))
         torque = controller.update(t_ns, joints, estimate)
-        plant.set_torque(torque)
+        plant.set_torque(actuation.push(torque))
         # The record: ground truth, the command, and what the controller saw and believes.
         raw_qpos[k] = data.qpos
         raw_qvel[k] = data.qvel
@@ -172,11 +164,15 @@ def run_trial(
 
     _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
     series = recorder.series(run.ticks)
-    return judged(series, trial, controller, grasp_ns)
+    return judged(series, trial, controller, grasp_ns, camera)
 
 
 def judged(
-    series: dict[str, np.ndarray], trial: InHandTrial, controller: InHandController, grasp_ns: int
+    series: dict[str, np.ndarray],
+    trial: InHandTrial,
+    controller: InHandController,
+    grasp_ns: int,
+    camera: PoseCamera | None = None,
 ) -> TrialResult:
     """The trial's result from its series (the judge, ground truth only) and the
     controller's own counters and phase times (from the start of rotating), whatever the
@@ -192,9 +188,19 @@ def judged(
         "hold_s": starts["holding"],
         "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
         "singular_ticks": int(cast(int, diag["singular_ticks"])),
+        **_camera_counts(camera),
     }
     key = {"object": trial.object.name, "setting": trial.setting.name}
     return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+
+
+def _camera_counts(camera: PoseCamera | None) -> dict[str, int]:
+    """The camera's record: frames in which the fingertips covered part of the cube, and
+    frames lost to it (-1: no occlusion model)."""
+    estimator = camera.estimator if camera is not None else None
+    if not isinstance(estimator, PlanarPoseEstimator) or estimator.occlusion is None:
+        return {"covered_frames": -1, "occluded_frames": -1}
+    return {"covered_frames": estimator.covered_frames, "occluded_frames": estimator.occluded_frames}
 
 
 def _fill_truth(recorder: Recorder, plant: TwoFingerHandPlant, qpos: np.ndarray, qvel: np.ndarray, th0: float) -> None:

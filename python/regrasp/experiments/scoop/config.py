@@ -92,9 +92,25 @@ class ScoopConfig(StrictModel):
     friction_tip_table: FrictionRange = (0.25, 0.35)
     # --- sensors and simulation ----------------------------------------------------
     control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")
-    encoder_bits: int = Field(14, ge=8, le=24)
-    encoder_noise_counts: NonNegative = 1.0
-    encoder_latency_samples: int = Field(0, ge=0, le=10)
+    encoder_bits: int = Field(
+        14, ge=8, le=24, description="counts per motor turn, as a power of 2 (14: 0.38 mrad, a magnetic encoder's)"
+    )
+    encoder_noise_counts: NonNegative = Field(1.0, description="count jitter (counts; 0: ideal)")
+    encoder_latency_samples: int = Field(
+        1,
+        ge=0,
+        le=10,
+        description="control periods between sampling and reading (1: the previous bus cycle's reading; 0: ideal)",
+    )
+    command_delay_samples: int = Field(
+        1,
+        ge=0,
+        le=10,
+        description=(
+            "control periods between computing the torques and arm reference and their acting (1: written at "
+            "the next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of the measurement)"
+        ),
+    )
     timestep: float = Field(1e-4, gt=0.0, le=5e-4, description="physics step (s)")
     # --- the judge --------------------------------------------------------------------
     min_lift: Positive = Field(0.01, description="card's lowest point above the table for success (m)")

@@ -3,7 +3,9 @@ Practice", Cha, Lee, Seo): plant, sensors, the Rust controller on the lockstep d
 (:mod:`regrasp.experiments.lockstep`), and the judge.
 
 The driver releases the control tick at the control rate; before each instant it
-advances the plant with the last command (while the thumb has yet to touch the card,
+advances the plant with the last command that has come through (commands act
+``command_delay_samples`` ticks after they were computed,
+:class:`regrasp.experiments.actuation.CommandDelay`) (while the thumb has yet to touch the card,
 one physics step at a time, so that the judge catches the strike's first contact). The
 tick lets the judge observe the plant, reads the motor encoders (quantised and noisy,
 :class:`regrasp.sensors.encoders.Encoder`, visible after their latency), and asks the
@@ -22,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from regrasp import _native
+from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.judge import ScoopJudge
@@ -162,6 +165,8 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     rows = recorder.rows
     # The command the plant holds between ticks: torques, arm reference, phase.
     held: list[Any] = [np.zeros(4), 0.0, -config.approach_speed, "approach"]
+    # Torques and arm reference act command_delay_samples ticks after they were computed.
+    actuation = CommandDelay(config.command_delay_samples, (held[0], held[1], held[2]))
 
     def advance(t_prev_ns: int, t_ns: int) -> None:
         # Zero-order hold of the last command over [t_prev, t).
@@ -179,7 +184,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
             judge.observe()
         reading = encoders.read(t_ns, plant.motor_angles())
         torque, arm_z, arm_v, phase = controller.update(t_ns, reading)
-        held[:] = torque, arm_z, arm_v, phase
+        held[:] = (*actuation.push((torque, arm_z, arm_v)), phase)
         # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()
         thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()

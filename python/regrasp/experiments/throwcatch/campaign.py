@@ -32,6 +32,7 @@ import numpy as np
 
 from regrasp import identification as idn
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
+from regrasp.experiments.throwcatch import tolerance_sweep
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
@@ -350,5 +351,9 @@ def summarize(
         "tolerances": {
             "position_m": experiment.judge.position_tolerance,
             "angle_deg": experiment.judge.angle_tolerance_deg,
+        },
+        "tolerance_sweep": {
+            "k": tolerance_sweep.CONSECUTIVE,
+            "rows": tolerance_sweep.sweep(trials, [o.name for o in experiment.objects]),
         },
     }

@@ -121,10 +121,27 @@ class CameraSpec(StrictModel):
 
 
 class EncoderSpec(StrictModel):
-    """The arm's Dynamixel encoders (4096 ticks per turn)."""
+    """The arm's Dynamixel encoders: 4096 ticks per turn (1.53 mrad) for position,
+    0.229 rpm per unit for velocity (``regrasp.identification``)."""
 
-    noise_ticks: float = Field(default=0.5, ge=0.0, le=100.0)
-    delay_steps: int = Field(default=1, ge=0, le=20, description="control periods between sampling and reading")
+    noise_ticks: float = Field(
+        default=0.5, ge=0.0, le=100.0, description="noise on the signal before it is digitised (ticks; 0: ideal)"
+    )
+    delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description="control periods between sampling and reading (1: the previous bus cycle's reading; 0: ideal)",
+    )
+    command_delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description=(
+            "control periods between computing the torques and jaw target and their acting (1: written at the "
+            "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of the measurement)"
+        ),
+    )
 
 
 class IdentificationSpec(StrictModel):

@@ -98,6 +98,8 @@ class ThrowCatchPlugin(Experiment):
         base = summary["success_rate_without_refinement"]
         if base is not None:
             out.append(f"success rate of the same throws without refinement (no residual): {100 * base:.1f}%")
+        if "tolerance_sweep" in summary:
+            out.append(_tolerance_table(summary["tolerance_sweep"]))
         if summary["tracking"]:
             out.append(_tracking_table(summary))
         e = summary["identification"]["errors"]
@@ -136,6 +138,26 @@ def _refinement_table(config: ThrowCatchExperiment, summary: Mapping[str, Any]) 
         )
     header = ["object", *[str(k + 1) for k in range(config.refinement.iterations)], "conv.", "after", "no refinement"]
     return Table("Catch per refinement iteration; success after convergence (randomised grasps)", header, rows)
+
+
+def _tolerance_table(block: Mapping[str, Any]) -> Table:
+    rows = []
+    for r in block["rows"]:
+        rows.append(
+            [
+                r["object"],
+                f"{1e3 * r['position_tolerance_m']:g} mm, {r['angle_tolerance_deg']:g} deg",
+                str(r["converged_at"] or "-"),
+                f"{r['successes_after']}/{r['trials_after']}",
+                str(r["converged_at_without_refinement"] or "-"),
+                f"{r['successes_without_refinement']}/{r['trials_without_refinement']}",
+            ]
+        )
+    return Table(
+        f"Judge tolerance swept: convergence = throw (flight) error within tolerance on {block['k']} consecutive throws",
+        ["object", "tolerance", "conv. (refined)", "success after", "conv. (no refinement)", "success, no refinement"],
+        rows,
+    )
 
 
 def _tracking_table(summary: Mapping[str, Any]) -> Table:

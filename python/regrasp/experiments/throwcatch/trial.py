@@ -7,7 +7,8 @@ Feedback using a Minimalist Robotic System"), on the lockstep driver
   makes it visible at ``t + camera.latency``;
 * ``control`` at 1 kHz: the arm's encoder readings (quantised, noisy, one period late) and
   the newest visible estimate go to the Rust controller, whose motor torques and jaw
-  target the plant holds until the next tick.
+  target act ``encoders.command_delay_steps`` periods later
+  (:class:`regrasp.experiments.actuation.CommandDelay`) and are held until the next ones.
 
 The controller's model of the arm is the identified one (``controller.model``), it never
 sees the simulator's state, and the object's mass, size and friction are unknown to it
@@ -26,6 +27,7 @@ import numpy as np
 
 from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
+from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import Instants, judge
@@ -197,6 +199,11 @@ def run_trial(
         capacity=256,
     )
 
+    # Before the first command comes through, the drives hold what they were given at placing.
+    actuation = CommandDelay(
+        trial.encoders.command_delay_steps,
+        (scene.data.ctrl[scene.motor_index].copy(), float(scene.data.ctrl[scene.gripper_actuator])),
+    )
     max_ns = 4_000_000_000
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
     rows = recorder.rows
@@ -231,7 +238,7 @@ def run_trial(
             fault.append(str(e))
             torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
-        scene.set_controls(torque, gripper)
+        scene.set_controls(*actuation.push((torque, gripper)))
         phase = controller.phase_index
         # The record: ground truth, the reference and the command.
         row = rows[k]

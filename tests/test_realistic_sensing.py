@@ -1,0 +1,200 @@
+"""The realistic sensing and timing defaults, and the papers' own rules as variants: the
+command delay, the encoders' delay, the in-hand camera's occlusion by the fingertips, the
+in-hand catch rule switch and the throw-and-catch tolerance sweep's convergence rule."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from regrasp.campaign import StoredTrial
+from regrasp.experiments.actuation import CommandDelay
+from regrasp.experiments.inhand import sensing
+from regrasp.experiments.inhand.config import InHandExperiment, InHandTrial
+from regrasp.experiments.inhand.trial import run_trial
+from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.throwcatch import tolerance_sweep as ts
+from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.plants.two_finger_hand import TIPS, TwoFingerHandPlant
+from regrasp.sensors.occlusion import FingertipOcclusion
+from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
+
+
+def _trial(**fields: object) -> InHandTrial:
+    experiment = InHandExperiment(**fields)  # type: ignore[arg-type]
+    return experiment.trial(experiment.objects[0], experiment.settings[0])
+
+
+# ----- the defaults are stated, and realistic -----------------------------------------
+def test_defaults_are_realistic_and_each_can_be_turned_back_to_ideal() -> None:
+    t = _trial()
+    assert (t.encoders.delay_steps, t.command_delay_steps, t.camera.occlusion) == (1, 1, True)
+    assert t.encoders.noise_counts > 0 and t.encoders.counts_per_rev == 65536
+    tc = ThrowCatchExperiment()
+    assert (tc.encoders.delay_steps, tc.encoders.command_delay_steps) == (1, 1)
+    sc = ScoopConfig()
+    assert (sc.encoder_latency_samples, sc.command_delay_samples) == (1, 1)
+    ideal = _trial(encoders={"noise_counts": 0.0, "delay_steps": 0}, command_delay_steps=0, camera={"occlusion": False})
+    assert (ideal.encoders.delay_steps, ideal.command_delay_steps, ideal.camera.occlusion) == (0, 0, False)
+    for model in (type(t), type(t.encoders), type(t.camera), type(sc)):
+        for name in ("delay_steps", "command_delay_steps", "occlusion", "encoder_latency_samples"):
+            field = model.model_fields.get(name)
+            if field is not None:
+                assert field.description and "ideal" in field.description, (model, name)
+
+
+# ----- the command delay ----------------------------------------------------------------
+def test_command_delay_returns_each_command_ticks_later() -> None:
+    line = CommandDelay(2, -1)
+    assert [line.push(k) for k in range(6)] == [-1, -1, 0, 1, 2, 3]
+    assert [CommandDelay(0, -1).push(k) for k in range(3)] == [0, 1, 2]
+    with pytest.raises(ValueError, match="ticks must be an int >= 0, got -1"):
+        CommandDelay(-1, 0)
+
+
+def test_inhand_torque_acts_one_control_period_after_it_was_computed() -> None:
+    trial = _trial(duration=0.03)
+    applied: list[np.ndarray] = []
+    result = run_trial(trial, 3, on_tick=lambda plant, _t: applied.append(plant.data.ctrl.copy()))
+    computed = np.stack([result.series[f"tau_{j}"] for j in ("left1", "left2", "right1", "right2")], axis=1)
+    acted = np.asarray(applied)
+    assert np.all(acted[0] == 0.0)  # nothing has come through at the first tick
+    np.testing.assert_array_equal(acted[1:], computed[:-1])
+    assert not np.array_equal(acted[1:], computed[1:])
+
+
+def test_inhand_encoders_are_read_one_period_late_and_quantised() -> None:
+    """The default encoders on a recorded joint series: each reading is the previous
+    tick's true angle, within the quantisation and the noise (1 count, so 5 sigma)."""
+    trial = _trial(duration=0.05)
+    q = np.stack([run_trial(trial, 1).series[f"q_{j}"] for j in ("left1", "left2", "right1", "right2")], axis=1)
+    encoders = sensing.joint_encoders(trial, np.random.default_rng(0))
+    t_ns = np.arange(len(q)) * sensing.CONTROL_PERIOD_NS
+    read = np.array([encoders.read(int(t), qk) for t, qk in zip(t_ns, q)])
+    count = 2 * math.pi / trial.encoders.counts_per_rev
+    np.testing.assert_allclose(read[1:], q[:-1], atol=5.5 * count)
+    assert np.max(np.abs(read[1:] - q[1:])) > 10 * count  # the hand moves: a same-tick reading would differ
+    np.testing.assert_allclose(read / count, np.round(read / count), atol=1e-6)
+
+
+# ----- the in-hand camera's occlusion ------------------------------------------------------
+def test_a_tip_over_the_middle_of_the_square_covers_its_disc() -> None:
+    """Closed form: a disc of radius r inside a square of side D covers pi r^2 / D^2, and
+    one centred at (a, 0) moves the visible centroid by -a pi r^2 / (D^2 - pi r^2)."""
+    size, r = 0.06, 0.0085
+    occlusion = FingertipOcclusion(size, r, max_covered=0.5, grid=200)
+    share = math.pi * r * r / size**2
+    hidden = occlusion.of((0.1, 0.02, 0.0), np.array([[0.1, 0.02]]))
+    assert hidden.covered == pytest.approx(share, rel=0.01)
+    assert (hidden.dx, hidden.dy) == (pytest.approx(0.0, abs=1e-5), pytest.approx(0.0, abs=1e-5))
+    a, theta = 0.012, 0.3
+    centre = np.array([0.1 + a * math.cos(theta), 0.02 + a * math.sin(theta)])
+    hidden = occlusion.of((0.1, 0.02, theta), centre[None, :])
+    shift = -a * share / (1 - share)
+    assert hidden.dx == pytest.approx(shift * math.cos(theta), rel=0.02)
+    assert hidden.dy == pytest.approx(shift * math.sin(theta), rel=0.02)
+    assert not hidden.lost
+
+
+def test_a_tip_touching_a_face_covers_nothing_and_one_over_the_cube_loses_it() -> None:
+    size, r = 0.05, 0.0085
+    occlusion = FingertipOcclusion(size, r, max_covered=0.02)
+    assert occlusion.of((0.0, 0.0, 0.0), np.array([[size / 2 + r + 1e-6, 0.0]])).covered == 0.0
+    assert occlusion.of((0.0, 0.0, 0.0), np.array([[size / 2 + r - 0.002, 0.0]])).covered > 0.0
+    assert occlusion.of((0.0, 0.0, 0.0), np.array([[0.0, 0.0]])).lost
+    camera = PoseCamera(
+        PlanarPoseEstimator(
+            pixel_size=2.5e-4,
+            centroid_noise_px=0.0,
+            edge_noise_px=0.0,
+            object_size=size,
+            occlusion=occlusion,
+        ),
+        fps=700.0,
+        latency_ns=0,
+    )
+    assert camera.expose(0, np.array([0.1, 0.0, 0.0]), occluders=np.array([[0.1, 0.0]])) is None
+    seen = camera.expose(1, np.array([0.1, 0.0, 0.0]), occluders=np.array([[0.3, 0.0]]))
+    assert seen is not None and seen[0] == pytest.approx(0.1)
+    estimator = camera.estimator
+    assert isinstance(estimator, PlanarPoseEstimator)
+    assert (estimator.occluded_frames, estimator.covered_frames) == (1, 1)
+
+
+def test_the_cameras_tip_positions_are_mujocos_tips() -> None:
+    """The occluders' image positions: the tips' centres from the finger kinematics, as
+    MuJoCo places the tip geoms (the top camera is orthographic, looking down)."""
+    plant = TwoFingerHandPlant(0.05, 0.06)
+    plant.place((0.086, 0.002), 0.1, 0.086)
+    plant.data.qpos[:4] += [0.1, -0.2, 0.15, 0.05]
+    mujoco.mj_forward(plant.model, plant.data)
+    tips = sensing.tip_centres(plant.fingers, plant.joint_positions())
+    truth = np.array([plant.data.geom_xpos[plant.model.geom(t).id][:2] for t in TIPS])
+    np.testing.assert_allclose(tips, truth, atol=1e-12)
+    cam = plant.model.camera("top")
+    assert int(plant.model.cam_projection[cam.id]) == int(mujoco.mjtProjection.mjPROJ_ORTHOGRAPHIC)
+
+
+def test_tips_on_the_faces_of_a_placed_cube_do_not_cover_it() -> None:
+    """The geometric argument of regrasp.sensors.occlusion: tips touching the faces (the
+    grasp the plant places) cover none of the square."""
+    plant = TwoFingerHandPlant(0.0555, 0.08)
+    q = plant.place((0.095, 0.0), 0.1, 0.086)
+    occlusion = FingertipOcclusion(0.0555, plant.hand.tip_radius, max_covered=0.25)
+    x, y, _z, yaw = plant.cube_pose()
+    assert occlusion.of((x, y, yaw), sensing.tip_centres(plant.fingers, q)).covered == 0.0
+
+
+# ----- the in-hand catch rule ------------------------------------------------------------------
+def test_paper_catch_rule_switches_to_the_70_degree_trigger_without_extrapolation() -> None:
+    ours = _trial().native_controller_config(0.05)
+    paper = _trial(catch_rule="paper").native_controller_config(0.05)
+    assert (ours["catch_trigger"], ours["extrapolate_vision"]) == ("predicted", True)
+    assert (paper["catch_trigger"], paper["extrapolate_vision"]) == ("angle", False)
+    assert paper["catch_theta_obj"] == pytest.approx(math.radians(70.0))
+    assert {k: v for k, v in paper.items() if k not in ("catch_trigger", "extrapolate_vision")} == {
+        k: v for k, v in ours.items() if k not in ("catch_trigger", "extrapolate_vision")
+    }
+
+
+# ----- the throw-and-catch tolerance sweep -----------------------------------------------------
+def test_convergence_needs_k_consecutive_throws_within_tolerance() -> None:
+    ok = [False, True, True, False, True, True, True, False]
+    assert ts.converged_at(ok, 3) == 5
+    assert ts.converged_at(ok, 2) == 2
+    assert ts.converged_at(ok, 4) is None
+    assert ts.converged_at([], 1) is None
+    with pytest.raises(ValueError):
+        ts.converged_at(ok, 0)
+
+
+def _stored(index: int, stage: str, err: tuple[float, float, float], held: bool = True) -> StoredTrial:
+    row = {"object": "cube", "stage": stage, "iteration": index, "held": held}
+    for prefix in ("flight_err", "grasp_err"):
+        row.update({f"{prefix}_x": err[0], f"{prefix}_z": err[1], f"{prefix}_pitch_deg": err[2]})
+    return StoredTrial(index, 0, False, None, row)  # type: ignore[arg-type]
+
+
+def test_sweep_rejudges_a_synthetic_residual_series_at_each_tolerance() -> None:
+    """A residual that shrinks 5, 3.5, 2.5, 1.8, 1.2, 1, 1 mm (pitch 0.5 deg): with k = 3
+    it converges at iteration 1 for 6 mm, 2 for 4 mm, 3 for 3 mm and 4 for 2 mm."""
+    errors = [0.005, 0.0035, 0.0025, 0.0018, 0.0012, 0.001, 0.001]
+    trials = [_stored(i, "refine", (e, -e / 2, 0.5)) for i, e in enumerate(errors)]
+    trials += [_stored(10 + i, "evaluate", (e, 0.0, 0.5), held=i != 0) for i, e in enumerate((0.001, 0.0025, 0.005))]
+    trials += [_stored(20 + i, "baseline", (0.0045, 0.0, 0.5)) for i in range(4)]
+    rows = ts.sweep(trials, ["cube"], angles_deg=(1.5,))
+    by_tol = {r["position_tolerance_m"]: r for r in rows}
+    assert {p: by_tol[p]["converged_at"] for p in ts.POSITION_TOLERANCES_M} == {
+        0.002: 4,
+        0.003: 3,
+        0.004: 2,
+        0.006: 1,
+    }
+    # The first evaluation throw was dropped: success needs the object held.
+    assert [by_tol[p]["successes_after"] for p in ts.POSITION_TOLERANCES_M] == [0, 1, 1, 2]
+    assert [by_tol[p]["successes_without_refinement"] for p in ts.POSITION_TOLERANCES_M] == [0, 0, 0, 4]
+    assert by_tol[0.006]["converged_at_without_refinement"] == 1 and by_tol[0.004]["converged_at_without_refinement"] is None
+    assert ts.sweep(trials, ["cube"], angles_deg=(0.4,))[0]["converged_at"] is None
