@@ -198,3 +198,34 @@ def test_sweep_rejudges_a_synthetic_residual_series_at_each_tolerance() -> None:
     assert [by_tol[p]["successes_without_refinement"] for p in ts.POSITION_TOLERANCES_M] == [0, 0, 0, 4]
     assert by_tol[0.006]["converged_at_without_refinement"] == 1 and by_tol[0.004]["converged_at_without_refinement"] is None
     assert ts.sweep(trials, ["cube"], angles_deg=(0.4,))[0]["converged_at"] is None
+
+
+# ----- the scoop plant, frozen ---------------------------------------------------------------
+def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
+    """Every declared plant value is the config's default: moving one fails here."""
+    from regrasp.experiments.scoop.experiment import ScoopPlugin
+    from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT, frozen_values
+    from regrasp.experiments.scoop.settings import TABLE_I
+
+    config = ScoopConfig()
+    for name, value in frozen_values().items():
+        got = getattr(config, name)
+        assert (tuple(got) if isinstance(got, tuple) else got) == pytest.approx(value), name
+    gains = next(p for p in FROZEN_PLANT if p.name == "TABLE_I.v.strike_gains").value
+    assert tuple(s["strike_gains"][1] for s in TABLE_I["v"]) == gains
+    assert ScoopPlugin.calibration == FROZEN_PLANT
+
+
+def test_scoop_sensitivity_spearman_is_scipys_on_the_papers_counts() -> None:
+    from regrasp.experiments.scoop import sensitivity
+
+    rows = [
+        {"table": "II", "sweep": "alpha", "setting": str(i), "success": str(k < 5 - i)}
+        for i in range(5)
+        for k in range(5)
+    ]
+    rates = sensitivity.sweep_rates(rows)
+    assert rates["alpha"] == [1.0, 0.8, 0.6, 0.4, 0.2]
+    assert sensitivity.spearman_with_paper("alpha", rates["alpha"]) == pytest.approx(1.0)
+    assert sensitivity.spearman_with_paper("alpha", rates["alpha"][::-1]) == pytest.approx(-1.0)
+    assert math.isnan(sensitivity.spearman_with_paper("alpha", [0.5] * 5))

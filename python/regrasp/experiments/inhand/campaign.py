@@ -38,6 +38,8 @@ METRIC_COLUMNS = (
     "hold_s",
     "release_theta_deg",
     "singular_ticks",
+    "covered_frames",
+    "occluded_frames",
 )
 
 

@@ -102,7 +102,12 @@ class ControllerSpec(StrictModel):
     catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
     catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
     catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
-    catch_lead_time: float = Field(default=0.01, ge=0.0, le=0.1)
+    catch_lead_time: float = Field(
+        default=0.03,
+        ge=0.0,
+        le=0.1,
+        description="added to the predicted travel time of the catch (s); 0.01 with ideal timing, 0.03 refitted on seed 0 for the 2 ms sensing-to-actuation delay",
+    )
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
@@ -111,12 +116,24 @@ class ControllerSpec(StrictModel):
     )
     hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
     grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
-    kp: float = Field(default=8.0, gt=0.0, le=1000.0)
-    kd: float = Field(default=0.08, ge=0.0, le=100.0)
+    kp: float = Field(
+        default=3.0,
+        gt=0.0,
+        le=1000.0,
+        description="joint servo P gain (N m/rad); 8 with ideal timing, 3 refitted on seed 0: 8 oscillates with the 2 ms loop delay",
+    )
+    kd: float = Field(
+        default=0.05, ge=0.0, le=100.0, description="joint servo D gain (N m s/rad); 0.08 with ideal timing, 0.05 refitted on seed 0"
+    )
     torque_limit: float = Field(default=2.0, gt=0.0, le=100.0, description="N m, also the motors' range")
     speed_limit: float = Field(default=40.0, gt=0.0, le=500.0)
     accel_limit: float = Field(default=4000.0, gt=0.0, le=1e6)
-    velocity_filter_hz: float = Field(default=300.0, gt=0.0, le=10_000.0)
+    velocity_filter_hz: float = Field(
+        default=1000.0,
+        gt=0.0,
+        le=10_000.0,
+        description="cut-off of the joint velocity filter; 300 with ideal timing, 1000 refitted on seed 0 (less phase lag)",
+    )
 
     def native_kwargs(self) -> dict[str, object]:
         """The fields of ``regrasp._native.InHandController``'s config mapping (radians,

@@ -9,7 +9,7 @@ from typing import Any
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
-from regrasp.experiments.inhand import campaign, report
+from regrasp.experiments.inhand import campaign, report, sensing
 from regrasp.experiments.inhand.config import InHandExperiment
 from regrasp.experiments.inhand.trial import run_trial
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
@@ -29,12 +29,19 @@ class InHandPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"repetitions": 1}
+    calibration = sensing.SENSING_CALIBRATION
     camera = CameraFields(
         rate="camera.fps", latency="camera.latency", noise=("camera.centroid_noise_px", "camera.edge_noise_px")
     )
     options = (
         Option("--repetitions", "repetitions per object and setting", field="repetitions"),
         Option("--engine", "physics engine: mujoco (default) or rapier", field="engine", kind=str),
+        Option(
+            "--catch-rule",
+            "vision_timed (default) or paper (the paper's 70 deg catch, no extrapolation)",
+            field="catch_rule",
+            kind=str,
+        ),
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
     )
 

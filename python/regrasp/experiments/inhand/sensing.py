@@ -9,6 +9,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.experiments.actuation import CommandDelay
+from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.kinematics import PlanarFinger
 from regrasp.sensors.encoders import Encoder, counts_resolution
@@ -16,7 +17,7 @@ from regrasp.sensors.image_moments import ImageMoments
 from regrasp.sensors.occlusion import FingertipOcclusion
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
-__all__ = ["CONTROL_PERIOD_NS", "camera", "command_delay", "joint_encoders", "tip_centres"]
+__all__ = ["CONTROL_PERIOD_NS", "SENSING_CALIBRATION", "camera", "command_delay", "joint_encoders", "tip_centres"]
 
 CONTROL_PERIOD_NS = 1_000_000
 Array = npt.NDArray[np.float64]
@@ -72,3 +73,30 @@ def tip_centres(fingers: dict[str, PlanarFinger], q: Array) -> Array:
     """The fingertips' centres (rows: left, right; world x and y) at true joint angles
     ``q`` (left theta1, theta2, right theta1, theta2): where the top camera images them."""
     return np.array([fingers["left"].tip_center(q[0], q[1]), fingers["right"].tip_center(q[2], q[3])])
+
+
+SENSING_CALIBRATION: tuple[Calibrated, ...] = (
+    Calibrated(
+        "encoders.counts_per_rev", 65536, "counts/turn", "physical", "a 16-bit joint encoder (the paper gives none)"
+    ),
+    Calibrated("encoders.noise_counts", 1.0, "counts", "physical", "noise on the signal before it is digitised"),
+    Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the reading of the previous bus cycle"),
+    Calibrated("command_delay_steps", 1, "control periods", "physical", "torques written at the next bus cycle"),
+    Calibrated(
+        "camera.occlusion_max_covered",
+        0.25,
+        "",
+        "physical",
+        "covered share of the blob beyond which a binarised tracker loses the cube (seldom reached: see "
+        "regrasp.sensors.occlusion)",
+    ),
+    # Refitted for the realistic timing (2 ms from sampling to acting): with the ideal loop's
+    # servo (kp 8, kd 0.08, 300 Hz velocity filter, 10 ms catch lead) seed 0 gives 0/60.
+    # 17 settings tried on seed 0 only; the best, 52/60 (max completion 0.210 s), is kept.
+    Calibrated("controller.kp", 3.0, "N m/rad", "fitted", "joint servo P gain under the loop delay", (0,)),
+    Calibrated("controller.kd", 0.05, "N m s/rad", "fitted", "joint servo D gain under the loop delay", (0,)),
+    Calibrated("controller.velocity_filter_hz", 1000.0, "Hz", "fitted", "joint velocity filter cut-off", (0,)),
+    Calibrated(
+        "controller.catch_lead_time", 0.03, "s", "fitted", "lead of the predicted catch over the servo's travel", (0,)
+    ),
+)

@@ -11,6 +11,7 @@ from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.config import ScoopExperiment
+from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT
 from regrasp.experiments.scoop.trial import run_trial
 
 __all__ = ["ScoopPlugin"]
@@ -28,6 +29,7 @@ class ScoopPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"trials": 1, "map_trials": 0}
+    calibration = FROZEN_PLANT
     options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
         Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),

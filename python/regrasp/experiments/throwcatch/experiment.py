@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec
+from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
@@ -45,6 +46,13 @@ class ThrowCatchPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
+    calibration = (
+        Calibrated("encoders.noise_ticks", 0.5, "ticks", "physical", "Dynamixel signal noise before digitising"),
+        Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the previous bus cycle's reading"),
+        Calibrated(
+            "encoders.command_delay_steps", 1, "control periods", "physical", "torques written at the next bus cycle"
+        ),
+    )
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
         Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
