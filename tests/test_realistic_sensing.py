@@ -196,7 +196,10 @@ def test_sweep_rejudges_a_synthetic_residual_series_at_each_tolerance() -> None:
     # The first evaluation throw was dropped: success needs the object held.
     assert [by_tol[p]["successes_after"] for p in ts.POSITION_TOLERANCES_M] == [0, 1, 1, 2]
     assert [by_tol[p]["successes_without_refinement"] for p in ts.POSITION_TOLERANCES_M] == [0, 0, 0, 4]
-    assert by_tol[0.006]["converged_at_without_refinement"] == 1 and by_tol[0.004]["converged_at_without_refinement"] is None
+    assert (
+        by_tol[0.006]["converged_at_without_refinement"] == 1
+        and by_tol[0.004]["converged_at_without_refinement"] is None
+    )
     assert ts.sweep(trials, ["cube"], angles_deg=(0.4,))[0]["converged_at"] is None
 
 
@@ -229,3 +232,11 @@ def test_scoop_sensitivity_spearman_is_scipys_on_the_papers_counts() -> None:
     assert sensitivity.spearman_with_paper("alpha", rates["alpha"]) == pytest.approx(1.0)
     assert sensitivity.spearman_with_paper("alpha", rates["alpha"][::-1]) == pytest.approx(-1.0)
     assert math.isnan(sensitivity.spearman_with_paper("alpha", [0.5] * 5))
+
+
+def test_inhand_servo_compensates_the_stated_loop_delay() -> None:
+    config = _trial().native_controller_config(0.05)
+    assert config["delay_compensation_ns"] == 2_000_000  # 1 encoder period + 1 command period
+    assert "delay_compensation_ns" not in _trial(controller={"compensate_delay": False}).native_controller_config(0.05)
+    ideal = _trial(encoders={"delay_steps": 0}, command_delay_steps=0).native_controller_config(0.05)
+    assert ideal["delay_compensation_ns"] == 0

@@ -268,6 +268,7 @@ class _InHandConfig(TypedDict, total=False):
     grasp_duration_ns: int
     servo: _ServoGains
     velocity_filter_hz: float
+    delay_compensation_ns: int
     period_ns: int
 
 @final

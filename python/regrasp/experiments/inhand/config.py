@@ -123,11 +123,21 @@ class ControllerSpec(StrictModel):
         description="joint servo P gain (N m/rad); 8 with ideal timing, 3 refitted on seed 0: 8 oscillates with the 2 ms loop delay",
     )
     kd: float = Field(
-        default=0.05, ge=0.0, le=100.0, description="joint servo D gain (N m s/rad); 0.08 with ideal timing, 0.05 refitted on seed 0"
+        default=0.05,
+        ge=0.0,
+        le=100.0,
+        description="joint servo D gain (N m s/rad); 0.08 with ideal timing, 0.05 refitted on seed 0",
     )
     torque_limit: float = Field(default=2.0, gt=0.0, le=100.0, description="N m, also the motors' range")
     speed_limit: float = Field(default=40.0, gt=0.0, le=500.0)
     accel_limit: float = Field(default=4000.0, gt=0.0, le=1e6)
+    compensate_delay: bool = Field(
+        default=True,
+        description=(
+            "servo on the joint angles predicted over the known loop delay (encoders.delay_steps + "
+            "command_delay_steps control periods; the native delay_compensation_ns); False: on the readings"
+        ),
+    )
     velocity_filter_hz: float = Field(
         default=1000.0,
         gt=0.0,
@@ -250,6 +260,8 @@ class InHandSections(StrictModel):
         """The config mapping of ``regrasp._native.InHandController`` for a cube of side
         ``object_size``, with ``catch_rule`` applied."""
         kwargs: dict[str, object] = {"object_size": object_size, **self.controller.native_kwargs()}
+        if self.controller.compensate_delay:
+            kwargs["delay_compensation_ns"] = (self.encoders.delay_steps + self.command_delay_steps) * 1_000_000
         if self.catch_rule == "paper":
             kwargs.update(catch_trigger="angle", extrapolate_vision=False)
         return kwargs

@@ -93,10 +93,20 @@ SENSING_CALIBRATION: tuple[Calibrated, ...] = (
     # Refitted for the realistic timing (2 ms from sampling to acting): with the ideal loop's
     # servo (kp 8, kd 0.08, 300 Hz velocity filter, 10 ms catch lead) seed 0 gives 0/60.
     # 17 settings tried on seed 0 only; the best, 52/60 (max completion 0.210 s), is kept.
+    # Then the prediction over the known delay (compensate_delay) on seeds 0-3: 214/240 with
+    # it, 210/240 without, lower max completion with it; kept on.
     Calibrated("controller.kp", 3.0, "N m/rad", "fitted", "joint servo P gain under the loop delay", (0,)),
     Calibrated("controller.kd", 0.05, "N m s/rad", "fitted", "joint servo D gain under the loop delay", (0,)),
     Calibrated("controller.velocity_filter_hz", 1000.0, "Hz", "fitted", "joint velocity filter cut-off", (0,)),
     Calibrated(
         "controller.catch_lead_time", 0.03, "s", "fitted", "lead of the predicted catch over the servo's travel", (0,)
+    ),
+    Calibrated(
+        "controller.compensate_delay",
+        "true",
+        "",
+        "fitted",
+        "servo on the joints predicted over the known 2 ms loop delay (its length is physical, its use was chosen)",
+        (0, 1, 2, 3),
     ),
 )

@@ -220,7 +220,12 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig 
 def table1_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
     # v_x is an input, not a result: Table I's strike gains are calibrated until the simulated
     # v_x is the paper's (settings.TABLE_I), so only v'_x and omega_y are compared.
-    header = ["setting", "v_x [m/s] (imposed input: gains calibrated to it)", "v'_x [m/s] (paper)", "omega_y [deg/s] (paper)"]
+    header = [
+        "setting",
+        "v_x [m/s] (imposed input: gains calibrated to it)",
+        "v'_x [m/s] (paper)",
+        "omega_y [deg/s] (paper)",
+    ]
     rows = []
     for sweep in ("v", "alpha"):
         for e in summary["single_digit"][sweep]:

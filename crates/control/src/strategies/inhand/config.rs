@@ -82,6 +82,11 @@ pub struct InHandConfig {
     pub servo: ServoGains,
     /// Cut-off (Hz) of the first-order filter on encoder-differenced velocity.
     pub velocity_filter_hz: f64,
+    /// Known delay (ns) from sampling the joints to the command acting (encoder transfer
+    /// plus command transfer): the servo and the finger kinematics use the joint angles
+    /// predicted that far ahead (measured angle + filtered velocity x delay), so that the
+    /// loop delay costs no phase at the servo's crossover. 0: the measured angles.
+    pub delay_compensation_ns: i64,
     /// Nominal control period (ns); the first tick and clamped jitter use it.
     pub period_ns: i64,
 }
@@ -125,6 +130,7 @@ impl InHandConfig {
             grasp_duration_ns: 20_000_000,
             servo: ServoGains::default(),
             velocity_filter_hz: 300.0,
+            delay_compensation_ns: 0,
             period_ns: 1_000_000,
         }
     }
@@ -157,6 +163,7 @@ impl InHandConfig {
         non_negative("grasp_duration_ns", self.grasp_duration_ns as f64)?;
         self.servo.validated()?;
         positive("velocity_filter_hz", self.velocity_filter_hz)?;
+        in_range("delay_compensation_ns", self.delay_compensation_ns as f64, 0.0, 1e8, "within [0, 1e8] ns (0.1 s)")?;
         positive("period_ns", self.period_ns as f64)?;
         Ok(self)
     }

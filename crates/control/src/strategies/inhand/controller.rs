@@ -188,7 +188,8 @@ impl InHandController {
             // lags its fingers would then be released before it turned).
             self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
         }
-        let q = m.joints;
+        // The joints as they will be when this command acts (the known loop delay ahead).
+        let q = m.joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
         match self.phase {
             Phase::Grasping => self.grasp(t_ns, dt),
             Phase::Rotating => self.rotate(t_ns, &q, dt),
