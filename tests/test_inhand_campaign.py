@@ -33,6 +33,32 @@ latency = 0.001   # s
 """
 
 
+# The loop of the paper's hardware as the earlier reproduction modelled it: ideal encoders,
+# commands acting at the instant of their measurement, a camera that sees through the
+# fingertips, and the servo tuned for that loop. The paper's headline (60/60, all under
+# 0.2 s) is checked there; the realistic defaults' figures are reported on evaluation seeds.
+IDEAL_LOOP = """
+command_delay_steps = 0
+[encoders]
+noise_counts = 0.0
+delay_steps = 0
+[camera]
+occlusion = false
+[controller]
+kp = 8.0
+kd = 0.08
+velocity_filter_hz = 300.0
+catch_lead_time = 0.01
+compensate_delay = false
+"""
+
+
+def ideal_loop(tmp: Path) -> str:
+    path = tmp / "ideal_loop.toml"
+    path.write_text(IDEAL_LOOP)
+    return str(path)
+
+
 def rows(path: Path) -> list[dict[str, str]]:
     with (path / "trials.csv").open(newline="") as f:
         return list(csv.DictReader(f))
@@ -40,16 +66,18 @@ def rows(path: Path) -> list[dict[str, str]]:
 
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("inhand") / "run"
-    assert main(["run", "inhand", "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    root = tmp_path_factory.mktemp("inhand")
+    out = root / "run"
+    assert main(["run", "inhand", "--out", str(out), "--workers", "2", "--quiet", "--config", ideal_loop(root)]) == 0
     return out
 
 
 def test_quick_headline_one_repetition_of_each_cell(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    """One regrasp per object and setting: all succeed in under 0.2 s (the paper's
-    headline), and the CLI prints Table 3 and where the files went."""
+    """One regrasp per object and setting with the ideal loop: all succeed in under 0.2 s
+    (the paper's headline), and the CLI prints Table 3 and where the files went."""
     out = tmp_path / "quick"
-    assert main(["run", "inhand", "--repetitions", "1", "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    args = ["run", "inhand", "--repetitions", "1", "--out", str(out), "--workers", "2", "--quiet"]
+    assert main([*args, "--config", ideal_loop(tmp_path)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == summary["successes"] == 12, summary["failures"]
     assert summary["max_completion_s"] < 0.2 and summary["all_under_0_2_s"] is True
@@ -88,7 +116,9 @@ def test_the_cube_turns_about_90_deg_and_is_caught_around_0_1_s(paper_run: Path)
 @pytest.mark.slow
 def test_one_and_two_workers_and_reruns_are_bit_identical(paper_run: Path, tmp_path: Path) -> None:
     one = tmp_path / "one"
-    assert main(["run", "inhand", "--out", str(one), "--workers", "1", "--quiet"]) == 0
+    assert (
+        main(["run", "inhand", "--out", str(one), "--workers", "1", "--quiet", "--config", ideal_loop(tmp_path)]) == 0
+    )
     assert (one / "trials.csv").read_bytes() == (paper_run / "trials.csv").read_bytes()
     for index in (0, 17, 59):
         a = np.load(one / "series" / f"{index:05d}.npz")
@@ -112,6 +142,7 @@ def test_another_seed_gives_other_trials(tmp_path: Path) -> None:
 def test_a_killed_campaign_resumes_with_every_trial_once(paper_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "regrasp.cli", "run", "inhand", "--out", str(out), "--workers", "1", "--quiet"]
+    cmd += ["--config", ideal_loop(tmp_path)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
     csv_path = out / "trials.csv"

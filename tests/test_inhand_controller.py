@@ -36,9 +36,23 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
     native = ControllerSpec().native_kwargs()
     servo = native.pop("servo")
     assert isinstance(servo, dict)
+    # Refitted for the realistic loop's 2 ms delay (declared in the in-hand experiment's
+    # calibration); the Rust defaults keep the ideal loop's values.
+    refitted = {
+        "kp": (8.0, 3.0),
+        "kd": (0.08, 0.05),
+        "velocity_filter_hz": (300.0, 1000.0),
+        "catch_lead_time": (0.01, 0.03),
+    }
     for name, value in servo.items():
+        if name in refitted:
+            assert (d["servo"][name], value) == pytest.approx(refitted[name]), name
+            continue
         assert d["servo"][name] == pytest.approx(value), name
     for name, value in native.items():
+        if name in refitted:
+            assert (d[name], value) == pytest.approx(refitted[name]), name
+            continue
         if name == "catch_trigger":
             # The experiment times the catch from vision; the Rust default is the paper's rule.
             assert (d[name], value) == ("angle", "predicted")
