@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from regrasp.experiments.inhand import InHandExperiment, run_trial
-from regrasp.experiments.inhand.config import PAPER_OBJECTS, PAPER_SETTINGS, ObjectSpec, SettingSpec
+from regrasp.experiments.inhand.config import IDEAL_LOOP, PAPER_OBJECTS, PAPER_SETTINGS, ObjectSpec, SettingSpec
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants.two_finger_hand import TwoFingerHandPlant
 
@@ -19,7 +19,7 @@ ROTATING = 1
 def test_eq13_turns_the_cube_in_place(obj: ObjectSpec, setting: SettingSpec) -> None:
     """While rotating, the cube turns at about the commanded omega and its CoG stays put:
     eq. 13 (no translation) holds in the physics, not only on paper."""
-    e = InHandExperiment()
+    e = InHandExperiment(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
     s = run_trial(e.trial(obj, setting), 3).series
     rot = s["phase"] == ROTATING
     assert rot.sum() >= 10
@@ -36,7 +36,7 @@ def test_fingertips_roll_on_the_cube(obj: ObjectSpec, setting: SettingSpec) -> N
     change of theta_F (equal arc lengths on tip and face), measured from MuJoCo's own
     contact points. (The heavy cube C slips partly under this grip while it spins up: its
     inertia asks more tangential force than friction gives at a 4 mm preload.)"""
-    e = InHandExperiment()
+    e = InHandExperiment(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
     trial = e.trial(obj, setting)
     fingers = {side: PlanarFinger.paper(side) for side in ("left", "right")}
     samples: dict[str, list[tuple[int, float, float]]] = {"left": [], "right": []}

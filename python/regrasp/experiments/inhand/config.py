@@ -309,3 +309,21 @@ class InHandExperiment(InHandSections):
         """The trial of one object in one setting, with the campaign's sections."""
         shared = {name: getattr(self, name) for name in InHandSections.model_fields}
         return InHandTrial(object=obj, setting=setting, **shared)
+
+
+IDEAL_LOOP: dict[str, object] = {
+    "command_delay_steps": 0,
+    "encoders": {"noise_counts": 0.0, "delay_steps": 0},
+    "camera": {"occlusion": False},
+    "controller": {
+        "kp": 8.0,
+        "kd": 0.08,
+        "velocity_filter_hz": 300.0,
+        "catch_lead_time": 0.01,
+        "compensate_delay": False,
+    },
+}
+"""The fields that turn the realistic defaults back into the ideal loop (noise-free encoders
+read at once, commands acting at the instant of their measurement, a camera that sees
+through the fingertips) with the servo tuned for it: ``InHandExperiment(**IDEAL_LOOP)``
+gives the earlier reproduction's trials bit for bit."""
