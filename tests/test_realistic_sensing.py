@@ -240,3 +240,25 @@ def test_inhand_servo_compensates_the_stated_loop_delay() -> None:
     assert "delay_compensation_ns" not in _trial(controller={"compensate_delay": False}).native_controller_config(0.05)
     ideal = _trial(encoders={"delay_steps": 0}, command_delay_steps=0).native_controller_config(0.05)
     assert ideal["delay_compensation_ns"] == 0
+
+
+def test_delay_compensation_servos_on_the_joints_predicted_over_the_delay() -> None:
+    """While grasping (the reference does not depend on the joints) the compensated servo's
+    torque differs from the plain one's, on the same readings, by -kp v delay: its P term
+    acts on q + v delay (v the filtered velocity, here that of a steady ramp)."""
+    from regrasp._native import InHandController
+
+    base = _trial(controller={"compensate_delay": False}).native_controller_config(0.0555)
+    delay_ns = 2_000_000
+    plain, compensated = InHandController(base), InHandController({**base, "delay_compensation_ns": delay_ns})  # type: ignore[arg-type]
+    plant = TwoFingerHandPlant(0.0555, 0.08)
+    q0 = plant.place((0.095, 0.0), 0.0, 0.086)
+    rate = np.array([0.05, -0.04, 0.03, 0.02])  # rad/s, slow enough to stay off the torque limit
+    for c in (plain, compensated):
+        c.reset(0, q0)
+    kp = float(base["servo"]["kp"])  # type: ignore[index]
+    for k in range(1, 15):
+        q = q0 + rate * k * 1e-3
+        a, b = plain.update(k * 1_000_000, q), compensated.update(k * 1_000_000, q)
+    assert plain.phase == compensated.phase == "grasping"
+    np.testing.assert_allclose(b - a, -kp * rate * delay_ns * 1e-9, rtol=1e-3)
