@@ -21,7 +21,8 @@ Order at one instant ``t`` (the loop's rule, fixed here):
 
 When commands act: a command computed at tick ``t`` acts on the plant from ``t`` until
 the next tick's command replaces it (the physics of ``[t, t + period)`` runs with it);
-there is no extra delay beyond the sensors' latencies. What the controller may see: only
+a trial that models the bus's transfer delays its commands by whole control periods with
+:class:`regrasp.experiments.actuation.CommandDelay` (every experiment does, by default). What the controller may see: only
 what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
 the judge read ground truth, the controller never reads the recorder.
 
