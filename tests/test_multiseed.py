@@ -162,3 +162,9 @@ def test_the_readme_block_names_each_command_and_a_missing_run(tmp_path: Path) -
     assert block.startswith(reproduce.BEGIN) and block.endswith(reproduce.END)
     assert "#### The toy\n\n`regrasp run toycal --seeds 1`" in block and "| seed 100 |" in block
     assert "No stored run yet: `regrasp reproduce --only gone` makes it." in block
+
+
+def test_every_experiment_declares_each_parameter_once() -> None:
+    for e in registry.experiments():
+        names = [p.name for p in e.calibration]
+        assert len(names) == len(set(names)), (e.name, sorted(n for n in names if names.count(n) > 1))

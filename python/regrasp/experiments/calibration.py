@@ -22,6 +22,7 @@ __all__ = [
     "How",
     "calibration_block",
     "calibration_seeds",
+    "superseded",
     "evaluation_seeds",
     "seed_role",
 ]
@@ -96,3 +97,11 @@ def evaluation_seeds(count: int, parameters: Iterable[Calibrated] = ()) -> tuple
 def seed_role(seed: int, parameters: Iterable[Calibrated]) -> str:
     """``"calibration"`` when a parameter was fitted on ``seed``, else ``"evaluation"``."""
     return "calibration" if seed in calibration_seeds(parameters) else "evaluation"
+
+
+def superseded(base: Iterable[Calibrated], newer: Iterable[Calibrated]) -> tuple[Calibrated, ...]:
+    """``base`` with every parameter ``newer`` declares again replaced by ``newer``'s
+    (a refit keeps one declaration per name), then ``newer``'s own."""
+    later = tuple(newer)
+    names = {p.name for p in later}
+    return tuple(p for p in base if p.name not in names) + later

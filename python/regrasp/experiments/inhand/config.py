@@ -39,11 +39,46 @@ class CameraSpec(StrictModel):
     centroid_noise_px: float = Field(default=0.3, ge=0.0, le=50.0)
     edge_noise_px: float = Field(default=0.5, ge=0.0, le=50.0)
     mode: Literal["model", "image"] = "model"
+    occlusion: bool = Field(
+        default=True,
+        description=(
+            "fingertips hide the cube's pixels where their discs, seen from above, cover its square "
+            "(regrasp.sensors.occlusion); False: an ideal camera that sees through the fingers. In this "
+            "hand a tip reaches over the square only by pressing into the cube (see the module), so it "
+            "triggers rarely; it is on so that a geometry where it matters is not judged with an ideal camera"
+        ),
+    )
+    occlusion_max_covered: float = Field(
+        default=0.25,
+        gt=0.0,
+        le=1.0,
+        description=(
+            "covered fraction of the cube's silhouette beyond which the binarised blob no longer passes "
+            "for the cube and the frame gives no estimate (below it the moments of the visible part are used)"
+        ),
+    )
 
 
 class EncoderSpec(StrictModel):
-    counts_per_rev: int = Field(default=65536, gt=0)
-    noise_counts: float = Field(default=0.0, ge=0.0, le=1000.0)
+    """The hand's joint encoders, read by the 1 kHz controller. The paper gives no encoder
+    figures; the defaults are those of a 16-bit joint encoder (65536 counts per turn,
+    0.096 mrad a count), with the jitter and the one-cycle transfer of a real drive."""
+
+    counts_per_rev: int = Field(
+        default=65536, gt=0, description="counts per joint turn (16 bit: 0.096 mrad; the paper gives none)"
+    )
+    noise_counts: float = Field(
+        default=1.0,
+        ge=0.0,
+        le=1000.0,
+        description="standard deviation of the noise on the signal before it is digitised (counts; 0: ideal)",
+    )
+    delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description="control periods between sampling and reading (1: the reading of the previous bus cycle; 0: ideal)",
+    )
 
 
 class ControllerSpec(StrictModel):
@@ -68,7 +103,12 @@ class ControllerSpec(StrictModel):
     catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
     catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
     catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
-    catch_lead_time: float = Field(default=0.01, ge=0.0, le=0.1)
+    catch_lead_time: float = Field(
+        default=0.03,
+        ge=0.0,
+        le=0.1,
+        description="added to the predicted travel time of the catch (s); 0.01 with ideal timing, 0.03 refitted on seed 0 for the 2 ms sensing-to-actuation delay",
+    )
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
@@ -77,12 +117,34 @@ class ControllerSpec(StrictModel):
     )
     hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
     grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
-    kp: float = Field(default=8.0, gt=0.0, le=1000.0)
-    kd: float = Field(default=0.08, ge=0.0, le=100.0)
+    kp: float = Field(
+        default=3.0,
+        gt=0.0,
+        le=1000.0,
+        description="joint servo P gain (N m/rad); 8 with ideal timing, 3 refitted on seed 0: 8 oscillates with the 2 ms loop delay",
+    )
+    kd: float = Field(
+        default=0.05,
+        ge=0.0,
+        le=100.0,
+        description="joint servo D gain (N m s/rad); 0.08 with ideal timing, 0.05 refitted on seed 0",
+    )
     torque_limit: float = Field(default=2.0, gt=0.0, le=100.0, description="N m, also the motors' range")
     speed_limit: float = Field(default=40.0, gt=0.0, le=500.0)
     accel_limit: float = Field(default=4000.0, gt=0.0, le=1e6)
-    velocity_filter_hz: float = Field(default=300.0, gt=0.0, le=10_000.0)
+    compensate_delay: bool = Field(
+        default=True,
+        description=(
+            "servo on the joint angles predicted over the known loop delay (encoders.delay_steps + "
+            "command_delay_steps control periods; the native delay_compensation_ns); False: on the readings"
+        ),
+    )
+    velocity_filter_hz: float = Field(
+        default=1000.0,
+        gt=0.0,
+        le=10_000.0,
+        description="cut-off of the joint velocity filter; 300 with ideal timing, 1000 refitted on seed 0 (less phase lag)",
+    )
 
     def native_kwargs(self) -> dict[str, object]:
         """The fields of ``regrasp._native.InHandController``'s config mapping (radians,
@@ -167,6 +229,23 @@ class InHandSections(StrictModel):
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
+    command_delay_steps: int = Field(
+        default=1,
+        ge=0,
+        le=20,
+        description=(
+            "control periods between computing a torque and its acting on the joints (1: written at the "
+            "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of its measurement)"
+        ),
+    )
+    catch_rule: Literal["vision_timed", "paper"] = Field(
+        default="vision_timed",
+        description=(
+            "'vision_timed': the controller's fields as given (the project's predicted catch with "
+            "extrapolated camera angles, by default); 'paper': the paper's section 3.3 rule, catch once the "
+            "camera's angle passes controller.catch_theta_obj_deg (70), camera angles not extrapolated"
+        ),
+    )
     engine: Literal["mujoco", "rapier"] = Field(
         default="mujoco",
         description="physics engine of the plant: 'mujoco' (the default) or 'rapier' (crates/sim-rapier)",
@@ -180,6 +259,16 @@ class InHandSections(StrictModel):
         if self.engine == "rapier" and self.faults.active:
             raise ValueError("faults are injected into the MuJoCo trial's loop: engine 'rapier' takes no [faults]")
         return self
+
+    def native_controller_config(self, object_size: float) -> dict[str, object]:
+        """The config mapping of ``regrasp._native.InHandController`` for a cube of side
+        ``object_size``, with ``catch_rule`` applied."""
+        kwargs: dict[str, object] = {"object_size": object_size, **self.controller.native_kwargs()}
+        if self.controller.compensate_delay:
+            kwargs["delay_compensation_ns"] = (self.encoders.delay_steps + self.command_delay_steps) * 1_000_000
+        if self.catch_rule == "paper":
+            kwargs.update(catch_trigger="angle", extrapolate_vision=False)
+        return kwargs
 
 
 class InHandTrial(InHandSections):
@@ -224,3 +313,21 @@ class InHandExperiment(InHandSections):
         """The trial of one object in one setting, with the campaign's sections."""
         shared = {name: getattr(self, name) for name in InHandSections.model_fields}
         return InHandTrial(object=obj, setting=setting, **shared)
+
+
+IDEAL_LOOP: dict[str, object] = {
+    "command_delay_steps": 0,
+    "encoders": {"noise_counts": 0.0, "delay_steps": 0},
+    "camera": {"occlusion": False},
+    "controller": {
+        "kp": 8.0,
+        "kd": 0.08,
+        "velocity_filter_hz": 300.0,
+        "catch_lead_time": 0.01,
+        "compensate_delay": False,
+    },
+}
+"""The fields that turn the realistic defaults back into the ideal loop (noise-free encoders
+read at once, commands acting at the instant of their measurement, a camera that sees
+through the fingertips) with the servo tuned for it: ``InHandExperiment(**IDEAL_LOOP)``
+gives the earlier reproduction's trials bit for bit."""

@@ -13,6 +13,7 @@ from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Ta
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopExperiment
+from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
 
@@ -30,8 +31,8 @@ class ScoopPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
-    calibration = CALIBRATION
     quick = {"trials": 1, "map_trials": 0}
+    calibration = CALIBRATION + FROZEN_PLANT  # the campaign's, then the frozen plant's
     options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
         Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),

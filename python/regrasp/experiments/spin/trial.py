@@ -53,7 +53,8 @@ class DiskTagEstimator:
         self.noise = noise
         self._rng = rng
 
-    def estimate(self, truth: Array, twist: Array | None = None) -> Array | None:
+    def estimate(self, truth: Array, twist: Array | None = None, occluders: Array | None = None) -> Array | None:
+        # (The tag on the disk's top face is seen past the fingers: no occluders.)
         a = float(truth[0]) + self.noise * float(self._rng.standard_normal())
         return np.array([math.remainder(a, 2 * math.pi)])
 

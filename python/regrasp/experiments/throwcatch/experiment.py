@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
+from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report
@@ -46,8 +47,14 @@ class ThrowCatchPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
-    calibration = CALIBRATION
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
+    calibration = CALIBRATION + (
+        Calibrated("encoders.noise_ticks", 0.5, "ticks", "physical", "Dynamixel signal noise before digitising"),
+        Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the previous bus cycle's reading"),
+        Calibrated(
+            "encoders.command_delay_steps", 1, "control periods", "physical", "torques written at the next bus cycle"
+        ),
+    )
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
         Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
@@ -144,6 +151,8 @@ class ThrowCatchPlugin(Experiment):
         base = summary["success_rate_without_refinement"]
         if base is not None:
             out.append(f"success rate of the same throws without refinement (no residual): {100 * base:.1f}%")
+        if "tolerance_sweep" in summary:
+            out.append(_tolerance_table(summary["tolerance_sweep"]))
         if summary["tracking"]:
             out.append(_tracking_table(summary))
         e = summary["identification"]["errors"]
@@ -182,6 +191,26 @@ def _refinement_table(config: ThrowCatchExperiment, summary: Mapping[str, Any]) 
         )
     header = ["object", *[str(k + 1) for k in range(config.refinement.iterations)], "conv.", "after", "no refinement"]
     return Table("Catch per refinement iteration; success after convergence (randomised grasps)", header, rows)
+
+
+def _tolerance_table(block: Mapping[str, Any]) -> Table:
+    rows = []
+    for r in block["rows"]:
+        rows.append(
+            [
+                r["object"],
+                f"{1e3 * r['position_tolerance_m']:g} mm, {r['angle_tolerance_deg']:g} deg",
+                str(r["converged_at"] or "-"),
+                f"{r['successes_after']}/{r['trials_after']}",
+                str(r["converged_at_without_refinement"] or "-"),
+                f"{r['successes_without_refinement']}/{r['trials_without_refinement']}",
+            ]
+        )
+    return Table(
+        f"Judge tolerance swept: convergence = throw (flight) error within tolerance on {block['k']} consecutive throws",
+        ["object", "tolerance", "conv. (refined)", "success after", "conv. (no refinement)", "success, no refinement"],
+        rows,
+    )
 
 
 def _tracking_table(summary: Mapping[str, Any]) -> Table:
