@@ -14,6 +14,7 @@ import pytest
 from regrasp import _native
 from regrasp.experiments import registry
 from regrasp.experiments.inhand import campaign as inhand_campaign
+from regrasp.experiments.inhand.config import IDEAL_LOOP
 from regrasp.experiments.inhand.judge import judge as inhand_judge
 from regrasp.experiments.inhand.trial import run_trial as inhand_trial
 from regrasp.experiments.throwcatch.judge import Instants
@@ -68,7 +69,11 @@ INHAND_CONTROLLER_COLUMNS = [
     ],
 )
 def test_inhand_verdict_ignores_what_the_controller_recorded(controller: dict[str, Any], expected: str | None) -> None:
-    config, _ = registry.get("inhand").load_config(None, {"repetitions": 1, "controller": controller})
+    # The ideal loop, whose trials fail in these known ways (the realistic loop's catch
+    # tolerates the late angle trigger).
+    ideal: dict[str, Any] = dict(IDEAL_LOOP)
+    overrides = {**ideal, "repetitions": 1, "controller": {**ideal["controller"], **controller}}
+    config, _ = registry.get("inhand").load_config(None, overrides)
     spec = inhand_campaign.paper_specs(config)[0]
     result = inhand_trial(spec.params, spec.seed)
     assert result.failure == expected

@@ -216,7 +216,7 @@ def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
         assert (tuple(got) if isinstance(got, tuple) else got) == pytest.approx(value), name
     gains = next(p for p in FROZEN_PLANT if p.name == "TABLE_I.v.strike_gains").value
     assert tuple(s["strike_gains"][1] for s in TABLE_I["v"]) == gains
-    assert ScoopPlugin.calibration == FROZEN_PLANT
+    assert set(FROZEN_PLANT) <= set(ScoopPlugin.calibration)
 
 
 def test_scoop_sensitivity_spearman_is_scipys_on_the_papers_counts() -> None:

@@ -49,8 +49,20 @@ def quick_ideal_loop(tmp_path_factory: pytest.TempPathFactory) -> dict:
     config = root / "ideal.toml"
     config.write_text("[trial]\nencoder_latency_samples = 0\ncommand_delay_samples = 0\n")
     out = root / "run"
-    args = ["run", "scoop", "--out", str(out), "--trials", "1", "--map-trials", "0", "--workers", "2", "--quiet"]
-    assert main([*args, "--config", str(config)]) == 0
+    args = [
+        "run",
+        "scoop",
+        "--seed",
+        "0",
+        "--calibration-seed",
+        "--out",
+        str(out),
+        "--trials",
+        "1",
+        "--map-trials",
+        "0",
+    ]
+    assert main([*args, "--workers", "2", "--quiet", "--config", str(config)]) == 0
     return json.loads((out / "summary.json").read_text())
 
 

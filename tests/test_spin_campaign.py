@@ -11,7 +11,7 @@ import pytest
 
 from regrasp.cli import main
 
-SMALL = ["--trials", "2", "--quiet"]
+SMALL = ["--trials", "2", "--quiet", "--seed", "100"]
 
 
 def _run(out: Path, workers: int, tmp_path: Path) -> None:

@@ -40,6 +40,11 @@ RUNS: tuple[Run, ...] = (
         ("run", "inhand", "--seeds", "5"),
     ),
     Run(
+        "inhand-paper-rule",
+        "In-hand regrasping, Table 3 with the paper's own catch rule (the 70 deg trigger, no extrapolation)",
+        ("run", "inhand", "--catch-rule", "paper", "--seeds", "5"),
+    ),
+    Run(
         "inhand-rapier",
         "In-hand regrasping, Table 3 on the rapier engine",
         ("run", "inhand", "--engine", "rapier", "--seeds", "5"),
@@ -54,6 +59,16 @@ RUNS: tuple[Run, ...] = (
         "Scooping, Table II: successes and each sweep's Spearman correlation with the paper",
         # The (alpha, d) map, which the README does not quote, is left out: a quarter of the time.
         ("run", "scoop", "--seeds", "5", "--map-trials", "0"),
+    ),
+    Run(
+        "fourfinger",
+        "Four-finger regrasp: the lift, and each transition instantaneous against smooth",
+        ("run", "fourfinger", "--seeds", "3"),
+    ),
+    Run(
+        "spin",
+        "Disk spin learned from demonstration (Table 2) and finger gaiting (Table 3)",
+        ("run", "spin", "--seeds", "3"),
     ),
 )
 
