@@ -168,3 +168,28 @@ def test_every_experiment_declares_each_parameter_once() -> None:
     for e in registry.experiments():
         names = [p.name for p in e.calibration]
         assert len(names) == len(set(names)), (e.name, sorted(n for n in names if names.count(n) > 1))
+
+
+def test_the_spin_and_four_finger_headlines_carry_their_tables() -> None:
+    spin = registry.get("spin").headline(
+        None,
+        {
+            "spin": [{"target_deg": 90.0, "trials": 10, "successes": 9, "mean_final_deg": 90.5, "std_deg": 1.0}],
+            "gaiting": [],
+        },
+    )
+    assert spin.successes == {"spin/90deg": (9, 10)}
+    assert spin.values["spin/90deg/mean_final_deg"] == 90.5 and spin.values["spin/90deg/mean_time_s"] is None
+    row = {"from": "124", "to": "123", "trials": 10, "grasp_force_vibration_rms_n": 0.2}
+    four = registry.get("fourfinger").headline(
+        None,
+        {
+            "lift": {"max_friction_angle_rad": 0.5, "lift_error_mm": 0.2},
+            "transitions": [
+                {**row, "mode": "instantaneous", "successes": 10, "vibration_ratio": 8.0},
+                {**row, "mode": "smooth", "successes": 7},
+            ],
+        },
+    )
+    assert four.successes == {"124->123/instantaneous": (10, 10), "124->123/smooth": (7, 10)}
+    assert four.values["124->123/vibration_ratio"] == 8.0 and four.values["lift/lift_error_mm"] == 0.2

@@ -13,6 +13,7 @@ from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.fourfinger import campaign, report
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import run_trial
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 
 __all__ = ["FourFingerPlugin"]
@@ -87,6 +88,24 @@ class FourFingerPlugin(Experiment):
 
     def summarize(self, config: FourFingerExperiment, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store))
+
+    def headline(self, config: FourFingerExperiment, summary: Mapping[str, Any]) -> Headline:
+        """The lift's largest friction angle and error; per transition and mode the pipe
+        held, the vibration, how far the pipe moved, and the vibration ratio."""
+        lift = summary.get("lift") or {}
+        values: dict[str, float | None] = {
+            "lift/max_friction_angle_rad": lift.get("max_friction_angle_rad"),
+            "lift/lift_error_mm": lift.get("lift_error_mm"),
+        }
+        successes: dict[str, tuple[int, int]] = {}
+        for row in summary.get("transitions") or ():
+            name = f"{row['from']}->{row['to']}/{row['mode']}"
+            successes[name] = (int(row["successes"]), int(row["trials"]))
+            for figure in ("grasp_force_vibration_rms_n", "object_displacement_mm", "object_rotation_deg"):
+                values[f"{name}/{figure}"] = row.get(figure)
+            if row.get("vibration_ratio") is not None:
+                values[f"{row['from']}->{row['to']}/vibration_ratio"] = row["vibration_ratio"]
+        return Headline(successes=successes, values=values)
 
     def announce(self, config: FourFingerExperiment, out: Path) -> str:
         return (

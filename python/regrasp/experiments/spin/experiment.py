@@ -11,6 +11,7 @@ from typing import Any
 from regrasp.campaign import RunStore
 from regrasp.campaign.runner import run_campaign
 from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.spin import campaign, report
 from regrasp.experiments.spin.config import SpinExperiment
@@ -79,6 +80,19 @@ class SpinPlugin(Experiment):
 
     def summarize(self, config: SpinExperiment, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store), store.root)
+
+    def headline(self, config: SpinExperiment, summary: Mapping[str, Any]) -> Headline:
+        """Per method (spin, gaiting) and target: the successes, the mean final angle,
+        its standard deviation and the mean time of completion (Tables 2 and 3)."""
+        successes: dict[str, tuple[int, int]] = {}
+        values: dict[str, float | None] = {}
+        for method in ("spin", "gaiting"):
+            for row in summary.get(method) or ():
+                name = f"{method}/{row['target_deg']:g}deg"
+                successes[name] = (int(row["successes"]), int(row["trials"]))
+                for figure in ("mean_final_deg", "std_deg", "mean_time_s"):
+                    values[f"{name}/{figure}"] = row.get(figure)
+        return Headline(successes=successes, values=values)
 
     def announce(self, config: SpinExperiment, out: Path) -> str:
         return (
