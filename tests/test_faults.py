@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from regrasp.experiments.config_errors import ConfigError
+from regrasp.experiments.control_timing import ControlTiming
 from regrasp.experiments.lockstep import Lockstep
 from regrasp.experiments.registry import get
 from regrasp.faults.sensors import FaultyCamera, FaultyEncoder
@@ -107,8 +108,9 @@ def _run_with_timing(policy: str, *, start: float, duration: float, ticks: int =
     """A plant that records, at each physics step, the command it holds: the command of
     tick k is k. Ticks in the span compute for 0.9 ms against a 0.8 ms budget."""
     timing = TickTiming.of(
-        TimingFault(compute=0.0009, budget=0.0008, policy=policy, start=start, duration=duration),  # type: ignore[arg-type]
+        ControlTiming(compute=0.0),
         MS,
+        TimingFault(compute=0.0009, budget=0.0008, policy=policy, start=start, duration=duration),  # type: ignore[arg-type]
     )
     held: list[int] = [-1]
     applied: list[int] = []
@@ -150,6 +152,36 @@ def test_without_timing_the_writer_is_the_trials_own() -> None:
         return None
 
     assert Lockstep(lambda a, b: None, control_period_ns=MS).actuator(write) is write
-    session = FaultSession(Faults(), MS)
+
+
+def test_without_a_fault_the_session_wraps_nothing_and_keeps_the_default_timing() -> None:
+    session = FaultSession(Faults(), MS, ControlTiming(compute=2e-6))
     sensor = object()
-    assert session.timing is None and session.camera(sensor) is sensor and session.encoders(sensor) is sensor
+    assert session.camera(sensor) is sensor and session.encoders(sensor) is sensor
+    timing = session.timing
+    assert (timing.budget_ns, timing.policy, timing.max_consecutive_overruns) == (MS, "fault", 20)
+    assert timing.virtual_compute == 2000 and timing.compute_ns(0, 0) == 2000
+
+
+def test_a_timing_fault_overrides_the_default_in_its_span_only() -> None:
+    fault = TimingFault(compute=0.003, budget=0.0005, policy="hold", start=0.010, duration=0.005)
+    timing = FaultSession(Faults(timing=fault), MS, ControlTiming(compute=2e-6)).timing
+    assert (timing.budget_ns, timing.policy) == (500_000, "hold")
+    assert [timing.compute_ns(0, t * MS) for t in (9, 10, 14, 15)] == [2000, 3_000_000, 3_000_000, 2000]
+
+
+def test_the_command_of_the_tick_that_ends_the_run_is_written_unless_it_was_late() -> None:
+    """A run the control ends (control returns True) still sends that tick's command, as
+    the trial's own writer would have; a late one is held."""
+    for compute, expected in ((0.0, 4), (0.002, -1)):
+        held = [-1]
+        timing = TickTiming.of(ControlTiming(compute=compute), MS)
+        driver = Lockstep(lambda a, b: None, control_period_ns=MS, timing=timing)
+        actuate = driver.actuator(lambda k: held.__setitem__(0, k))
+
+        def control(k: int, _t_ns: int) -> bool:
+            actuate(k)
+            return k == 4
+
+        run = driver.run(control, 10 * MS)
+        assert run.ticks == 5 and held[0] == expected

@@ -26,14 +26,35 @@ a trial that models the bus's transfer delays its commands by whole control peri
 what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
 the judge read ground truth, the controller never reads the recorder.
 
-Timing (:class:`~regrasp.faults.timing.TickTiming`, from a trial's ``[faults.timing]``):
-the control task gets a compute budget, an overrun policy and a virtual compute time per
-tick. Its commands then go through the loop: a trial writes them with the writer
-:meth:`Lockstep.actuator` gives, the tick publishes it, and the plant receives the
+Timing (:class:`~regrasp.faults.timing.TickTiming`): every trial's control task runs with
+a compute budget (its control period by default), the overrun policy ``fault`` with
+libfranka's rule (20 overruns in a row make a safe stop) and a virtual compute time per
+tick (the criterion median of its controller's tick), from the experiment's
+``control_timing`` (:mod:`regrasp.experiments.control_timing`), overridden in its span by
+``[faults.timing]``. Its commands then go through the loop: a trial writes them with the
+writer :meth:`Lockstep.actuator` gives, the tick publishes it, and the plant receives the
 command the loop published (the late one dropped under ``hold``/``fault``) before the
 physics of the next instant; 20 overruns in a row under ``fault`` make the loop's safe
-stop, which ends the run (:attr:`LockstepRun.stop` ``== "fault"``). Without timing the
-writer is the trial's own and nothing changes.
+stop, which ends the run (:attr:`LockstepRun.stop` ``== "fault"``). The command of the
+tick that ends the run (``control`` returned True) is written too, unless it overran.
+Without timing (``timing=None``: tests only) the writer is the trial's own.
+
+When a command acts, with timing (the rule): the virtual compute time decides only
+whether a tick overran, never when its command acts. A tick that computes within its
+budget publishes its command at its own instant ``t`` (rtloop charges the compute time
+to the simulated processor, but the plant is advanced to each release instant, and the
+loop's published command is written before the physics of ``[t, t + period)``), exactly
+as without timing. The one period a real loop's command takes to reach the drives is
+:class:`~regrasp.experiments.actuation.CommandDelay`'s alone: a compute time within the
+budget is part of that period (the command is ready for the next bus cycle), so it is
+not counted twice. A tick that overruns misses that bus cycle: its command is dropped
+and the previous one held. Trials push their command into their ``CommandDelay`` inside
+the tick, before the loop publishes it: what the loop publishes or drops at tick ``k``
+is the command that tick releases from the delay line (computed ``ticks`` ticks earlier);
+with the one-period delay an overrun at tick ``k`` thus holds the command of ``k - 2``
+for one period and lets tick ``k``'s through at ``k + 1``. The count of overruns, the
+held ticks and the safe stop after 20 are exact; which command a held period carries is
+off by the delay's length (a fault campaign's table counts the former).
 
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
@@ -196,12 +217,14 @@ class Lockstep:
                 order=0,
             )
         ticks = [0]
+        last: list[tuple[int, tuple[Any, ...] | None]] = []
 
         def tick(t_ns: int, _period_ns: int) -> object:
             k = ticks[0]
             ticks[0] = k + 1
             self._pending = None
             if control(k, t_ns):
+                last.append((t_ns, self._pending))
                 raise rtloop.StopLoop
             return self._pending  # the command the loop publishes (or drops, when late)
 
@@ -218,12 +241,19 @@ class Lockstep:
                 budget_ns=timing.budget_ns,
                 policy=timing.policy,
                 max_consecutive_overruns=timing.max_consecutive_overruns,
-                virtual_compute_ns=timing.compute_ns,
+                virtual_compute_ns=timing.virtual_compute,
             )
             advance = self._published_then(self._advance, loop)
         start = physics_ns()
         result = loop.run(duration_ns, plant=advance)
         spent = physics_ns() - start
+        if timing is not None and last:
+            # The tick that ended the run raised StopLoop, so the loop never published
+            # its command: a real loop would still send it, unless it came too late.
+            t_last, command = last[0]
+            late = timing.compute_ns(ticks[0] - 1, t_last) > timing.budget_ns
+            if command is not None and self._write is not None and not (late and timing.policy in ("hold", "fault")):
+                self._write(*command)
         if timing is None:
             return LockstepRun(ticks[0], int(result["end_ns"]), str(result["stop"]), spent)
         control_stats = loop.stats()["tasks"]["control"]

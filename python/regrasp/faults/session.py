@@ -1,9 +1,11 @@
 """One trial's faults: the wrapped sensors, the control task's timing, the ticks the
 controller refused, and the metrics they add to the trial's result.
 
-A trial builds one :class:`FaultSession` from its config's ``faults``; with no fault it
-wraps nothing and its timing is None, so the trial runs exactly as it did before faults
-existed (:meth:`FaultSession.annotate` only adds metrics its campaign's table ignores).
+A trial builds one :class:`FaultSession` from its config's ``faults`` and its default
+control timing (:class:`~regrasp.experiments.control_timing.ControlTiming`); with no fault
+it wraps no sensor and its timing is the default one (a compute time under the budget:
+the trial runs as it did before faults existed; :meth:`FaultSession.annotate` only adds
+metrics its campaign's table ignores).
 
 What a trial does on a refused tick (the controller raised one of its documented
 errors, e.g. on a NaN camera frame): the plant keeps the last command for that one
@@ -21,6 +23,7 @@ from typing import TypeVar
 import numpy as np
 import numpy.typing as npt
 
+from regrasp.experiments.control_timing import ControlTiming
 from regrasp.experiments.lockstep import LockstepRun
 from regrasp.experiments.trial import Scalar, TrialResult
 from regrasp.faults.sensors import FaultyCamera, FaultyEncoder
@@ -49,9 +52,9 @@ S = TypeVar("S")
 class FaultSession:
     """The faults of one trial (module docs)."""
 
-    def __init__(self, faults: Faults, control_period_ns: int) -> None:
+    def __init__(self, faults: Faults, control_period_ns: int, timing: ControlTiming) -> None:
         self.faults = faults
-        self.timing = None if faults.timing is None else TickTiming.of(faults.timing, control_period_ns)
+        self.timing = TickTiming.of(timing, control_period_ns, faults.timing)
         self._camera: FaultyCamera | None = None
         self._encoder: FaultyEncoder | None = None
         self.refusals: list[tuple[int, str]] = []

@@ -26,6 +26,7 @@ from __future__ import annotations
 from pydantic import Field, model_validator
 
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.experiments.control_timing import ControlTiming
 
 __all__ = [
     "FourFingerExperiment",
@@ -35,6 +36,13 @@ __all__ = [
     "RegraspSettings",
     "SensorSettings",
 ]
+
+
+#: Virtual compute time of one control tick (s): the criterion median 24.9 us of
+#: `fourfinger_tick_shifting`, the slower of its two ticks (benches/fourfinger.rs;
+#: `fourfinger_tick_initial` 18.2 us), run once (warm-up 1 s, 3 s of samples) on
+#: 2026-12-16 on the project's shared 2-core x86-64 VM.
+TICK_COMPUTE_S = 2.4888e-5
 
 
 class ObjectSettings(StrictModel):
@@ -113,3 +121,7 @@ class FourFingerExperiment(StrictModel):
     random: RandomSettings = RandomSettings()
     vibration_window: float = Field(1.0, gt=0.0, le=2.0, description="s after the switch ends for the vibration RMS")
     release_time: float = Field(0.5, gt=0.0, lt=1.0, description="s: the fixture lets go of the pipe")
+    control_timing: ControlTiming = Field(
+        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
+        description="the control task's budget, overrun rule and compute time per tick (on by default)",
+    )

@@ -10,8 +10,9 @@ from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.control_timing import declared_compute
 from regrasp.experiments.fourfinger import campaign, report
-from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import run_trial
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
@@ -80,6 +81,9 @@ class FourFingerPlugin(Experiment):
             "fitted",
             "MuJoCo's no-slip solver, added after seeing 0.1 mm/s creep of tips inside their cones (seed 0)",
             seeds=(0,),
+        ),
+        declared_compute(
+            TICK_COMPUTE_S, "benches/fourfinger.rs: fourfinger_tick_shifting (the slower tick; initial 18.2 us)"
         ),
     )
 

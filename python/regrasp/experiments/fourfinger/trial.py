@@ -28,6 +28,7 @@ from regrasp.experiments.fourfinger import judge
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.timing import TickTiming
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
     AZIMUTH_DEG,
@@ -238,7 +239,7 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
     def control(k: int, t_ns: int) -> bool:
         joints = b.encoders.read(t_ns, plant.joints())
         tip = b.forces.read(t_ns, plant.tip_forces().ravel()).reshape(4, 3)
-        held[0] = controller.update(t_ns, joints, tip)
+        actuate(controller.update(t_ns, joints, tip))
         last = controller.last()
         assert last is not None
         pos, quat = plant.pipe_pose()
@@ -259,7 +260,10 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
         )
         return k + 1 >= n_ticks
 
-    run = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS).run(control, n_ticks * CONTROL_PERIOD_NS)
+    timing = TickTiming.of(p.config.control_timing, CONTROL_PERIOD_NS)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=timing)
+    actuate = driver.actuator(lambda command: held.__setitem__(0, command))
+    run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
     series = recorder.series(run.ticks)
     after = p.config.release_time
     ok = judge.held(series, after)
@@ -276,7 +280,8 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
     angles = judge.friction_angles(series)
     fingers = p.initial if p.lift else tuple(sorted(set(p.initial) | set(p.final)))
     sel = series["t"] >= after
-    metrics["max_friction_angle_rad"] = float(np.nanmax(angles[sel][:, list(fingers)]))
+    # A run the loop's safe stop ended before the release has no tick to judge.
+    metrics["max_friction_angle_rad"] = float(np.nanmax(angles[sel][:, list(fingers)])) if sel.any() else math.nan
     if p.lift:
         final = np.array([series[f"pipe_{a}"][-1] for a in "xyz"])
         metrics["lift_error_mm"] = float(1e3 * np.linalg.norm(final - reference_position(p, p.duration)))

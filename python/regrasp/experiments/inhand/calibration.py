@@ -5,7 +5,9 @@ from the config's defaults, so that this list cannot drift from them."""
 from __future__ import annotations
 
 from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.control_timing import declared_compute
 from regrasp.experiments.inhand.config import (
+    TICK_COMPUTE_S,
     CameraSpec,
     ControllerSpec,
     JudgeSpec,
@@ -141,4 +143,5 @@ CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated(
         "judge.min_force", _J.min_force, "N", "fitted", "each finger's least normal force on the held cube", _WATCHED
     ),
+    declared_compute(TICK_COMPUTE_S, "benches/inhand.rs: inhand_tick_rotating"),
 )

@@ -105,7 +105,7 @@ def run_trial(
     plant.place((x0, y0), th0, grasp_x)
 
     encoders = sensing.joint_encoders(trial, encoder_rng)
-    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
     encoders = faults.encoders(encoders)
     renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
     camera = faults.camera(sensing.camera(trial, camera_rng, plant.hand.tip_radius, renderer))

@@ -5,7 +5,8 @@ the config's defaults and the settings tables, so that this list cannot drift fr
 from __future__ import annotations
 
 from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.control_timing import declared_compute
+from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopConfig
 from regrasp.experiments.scoop.settings import TABLE_I
 
 __all__ = ["CALIBRATION"]
@@ -93,4 +94,5 @@ CALIBRATION: tuple[Calibrated, ...] = (
         _WATCHED,
     ),
     Calibrated("trial.min_lift", _D.min_lift, "m", "fitted", "the judge's least lift of the card", _WATCHED),
+    declared_compute(TICK_COMPUTE_S, "benches/impedance.rs: scoop_controller_tick"),
 )

@@ -33,6 +33,7 @@ from pydantic import Field, model_validator
 
 from regrasp import _native
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.experiments.control_timing import ControlTiming
 from regrasp.faults.spec import Faults
 
 __all__ = ["FrictionRange", "ScoopConfig", "ScoopExperiment"]
@@ -41,6 +42,12 @@ NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 Coefficient = Annotated[float, Field(ge=0.0, le=2.0, allow_inf_nan=False)]
 FrictionRange = tuple[Coefficient, Coefficient]
+
+
+#: Virtual compute time of one control tick (s): the criterion median 408 ns of
+#: `scoop_controller_tick` (benches/impedance.rs), run once (warm-up 1 s, 3 s of
+#: samples) on 2026-12-16 on the project's shared 2-core x86-64 VM.
+TICK_COMPUTE_S = 4.08e-7
 
 
 class ScoopConfig(StrictModel):
@@ -115,6 +122,10 @@ class ScoopConfig(StrictModel):
     timestep: float = Field(1e-4, gt=0.0, le=5e-4, description="physics step (s)")
     # --- the judge --------------------------------------------------------------------
     min_lift: Positive = Field(0.01, description="card's lowest point above the table for success (m)")
+    control_timing: ControlTiming = Field(
+        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
+        description="the control task's budget, overrun rule and compute time per tick (on by default)",
+    )
     faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
     @model_validator(mode="after")

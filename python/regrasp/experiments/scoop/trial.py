@@ -155,7 +155,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
     approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
-    faults = FaultSession(config.faults, round(1e9 / config.control_rate))
+    faults = FaultSession(config.faults, round(1e9 / config.control_rate), config.control_timing)
     encoders = faults.encoders(motor_encoders(config, rng_noise))
     controller = _native.ScoopController(plan)
     judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)

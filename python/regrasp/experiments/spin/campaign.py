@@ -126,6 +126,7 @@ def specs(config: SpinExperiment, profile: Mapping[str, Any]) -> list[TrialSpec]
                     hold_time=HOLD_TIME,
                     tolerance_deg=config.tolerance_deg,
                     record=trial == 0,
+                    timing=config.control_timing,
                 )
                 key: dict[str, Scalar] = {"method": method, "target_deg": float(target), "trial": trial}
                 out.append(TrialSpec(index, key, params, trial_seed(config.seed, index)))

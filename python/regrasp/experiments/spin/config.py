@@ -19,11 +19,19 @@ from pydantic import Field, field_validator
 
 from regrasp import _native
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.experiments.control_timing import ControlTiming
 
 __all__ = ["CameraConfig", "ControllerConfig", "SpinExperiment"]
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+
+
+#: Virtual compute time of one control tick (s): the criterion median 2.24 us of
+#: `gaiting_tick_turn`, the slower of the two methods' ticks (benches/spin.rs;
+#: `spin_tick_fling` 524 ns), run once (warm-up 1 s, 3 s of samples) on 2026-12-16 on
+#: the project's shared 2-core x86-64 VM.
+TICK_COMPUTE_S = 2.238e-6
 
 
 class CameraConfig(StrictModel):
@@ -67,6 +75,10 @@ class SpinExperiment(StrictModel):
     encoder_noise_counts: NonNegative = 0.5
     tolerance_deg: Positive = Field(5.0, description="a trial succeeds held within this of its target")
     gaiting_max_duration: Positive = 80.0
+    control_timing: ControlTiming = Field(
+        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
+        description="the control task's budget, overrun rule and compute time per tick (on by default)",
+    )
 
     @field_validator("targets_deg")
     @classmethod

@@ -11,10 +11,11 @@ from typing import Any
 from regrasp.campaign import RunStore
 from regrasp.campaign.runner import run_campaign
 from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.control_timing import declared_compute
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.spin import campaign, report
-from regrasp.experiments.spin.config import SpinExperiment
+from regrasp.experiments.spin.config import TICK_COMPUTE_S, SpinExperiment
 from regrasp.experiments.spin.trial import run_trial
 
 __all__ = ["SpinPlugin"]
@@ -38,6 +39,7 @@ CALIBRATION = (
     Calibrated("camera.fps", 12.5, "Hz", "paper", "T_v = 80 ms"),
     Calibrated("camera.latency", 0.02, "s", "physical", "exposure, transfer and tag detection"),
     Calibrated("camera.noise_deg", 0.2, "deg", "physical", "a tag's orientation at 2048 px"),
+    declared_compute(TICK_COMPUTE_S, "benches/spin.rs: gaiting_tick_turn (the slower method; spin_tick_fling 524 ns)"),
 )
 
 

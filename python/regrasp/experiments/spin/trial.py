@@ -12,17 +12,20 @@ Gaussian angle noise); the judge (:mod:`.judge`) reads the plant's ground truth.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
+from regrasp.experiments.control_timing import ControlTiming
 from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.spin.config import TICK_COMPUTE_S
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.timing import TickTiming
 from regrasp.plants.spin_disk import DiskParameters, SpinDiskPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.pose_camera import PoseCamera
@@ -79,6 +82,7 @@ class SpinTrialParams:
     hold_time: float
     tolerance_deg: float
     record: bool = False
+    timing: ControlTiming = field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
 
 
 def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
@@ -121,7 +125,7 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         seen = camera.latest(t_ns)
         frame = (int(seen[0]), float(seen[1][0])) if seen is not None else None
         tau, _ = controller.update(t_ns, q, frame)
-        plant.set_torques(tau)
+        actuate(tau)
         t = t_ns * 1e-9
         tangential = [math.nan, math.nan]
         if params.record:
@@ -145,7 +149,10 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
                 return True
         return False
 
-    loop = Lockstep(plant.advance, control_period_ns=CONTROL_PERIOD_NS)
+    loop = Lockstep(
+        plant.advance, control_period_ns=CONTROL_PERIOD_NS, timing=TickTiming.of(params.timing, CONTROL_PERIOD_NS)
+    )
+    actuate = loop.actuator(plant.set_torques)
     loop.add_sensor("camera", expose, rate_hz=params.fps)
     run = loop.run(control, int(params.max_duration * 1e9))
     series = recorder.series(run.ticks)

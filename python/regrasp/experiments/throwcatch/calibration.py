@@ -6,7 +6,9 @@ defaults, so that this list cannot drift from them."""
 from __future__ import annotations
 
 from regrasp.experiments.calibration import Calibrated
+from regrasp.experiments.control_timing import declared_compute
 from regrasp.experiments.throwcatch.config import (
+    TICK_COMPUTE_S,
     CameraSpec,
     ControllerSpec,
     GraspChangeSpec,
@@ -65,4 +67,5 @@ CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated(
         "judge.angle_tolerance_deg", _J.angle_tolerance_deg, "deg", "fitted", "grasp error about the jaw axis", _WATCHED
     ),
+    declared_compute(TICK_COMPUTE_S, "benches/throwcatch.rs: throwcatch_tick_throwing"),
 )

@@ -16,7 +16,13 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.experiments.config_errors import StrictModel
+from regrasp.experiments.control_timing import ControlTiming
 from regrasp.faults.spec import Faults
+
+#: Virtual compute time of one control tick (s): the criterion median 659 ns of
+#: `throwcatch_tick_throwing` (benches/throwcatch.rs), run once (warm-up 1 s, 3 s of
+#: samples) on 2026-12-16 on the project's shared 2-core x86-64 VM.
+TICK_COMPUTE_S = 6.59e-7
 
 
 class ObjectSpec(StrictModel):
@@ -202,6 +208,10 @@ class ThrowCatchSections(StrictModel):
     encoders: EncoderSpec = EncoderSpec()
     randomization: RandomizationSpec = RandomizationSpec()
     judge: JudgeSpec = JudgeSpec()
+    control_timing: ControlTiming = Field(
+        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
+        description="the control task's budget, overrun rule and compute time per tick (on by default)",
+    )
     faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
 
