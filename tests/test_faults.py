@@ -6,6 +6,7 @@ lets through; 20 overruns in a row make the safe stop, libfranka's rule), and no
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -177,9 +178,9 @@ def test_the_command_of_the_tick_that_ends_the_run_is_written_unless_it_was_late
         held = [-1]
         timing = TickTiming.of(ControlTiming(compute=compute), MS)
         driver = Lockstep(lambda a, b: None, control_period_ns=MS, timing=timing)
-        actuate = driver.actuator(lambda k: held.__setitem__(0, k))
+        actuate = driver.actuator(lambda k, held=held: held.__setitem__(0, k))
 
-        def control(k: int, _t_ns: int) -> bool:
+        def control(k: int, _t_ns: int, actuate: Callable[[int], None] = actuate) -> bool:
             actuate(k)
             return k == 4
 

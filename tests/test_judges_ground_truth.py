@@ -17,7 +17,6 @@ from regrasp.experiments.inhand import campaign as inhand_campaign
 from regrasp.experiments.inhand.config import IDEAL_LOOP
 from regrasp.experiments.inhand.judge import judge as inhand_judge
 from regrasp.experiments.inhand.trial import run_trial as inhand_trial
-from regrasp.experiments.throwcatch.judge import Instants
 from regrasp.experiments.throwcatch.judge import judge as throwcatch_judge
 from regrasp.experiments.throwcatch.trial import run_trial as throwcatch_trial
 from regrasp.experiments.throwcatch.vision import ZERO
@@ -99,21 +98,27 @@ def test_inhand_failure_classes_follow_the_ground_truth() -> None:
 
 # ----- throw and catch ----------------------------------------------------------------------
 def test_throwcatch_verdict_ignores_what_the_controller_recorded() -> None:
-    """The judge takes from the controller only the instants it planned (when to look);
-    its phase, jaw command, plan and camera frames do not enter the verdict."""
+    """The judge finds the release, the flight and the apex in the ground truth (the
+    config's throw duration says when the throw began): the controller's phase, jaw
+    command, reference, torques, plan and camera frames do not enter the verdict."""
     config, _ = registry.get("throwcatch").load_config(None, {})
     trial = config.trial(config.objects[0], residual=ZERO, randomize_grasp=False, model_parameters=None, model="true")
     result = throwcatch_trial(trial, 3)
-    instants = Instants(
-        *(round(float(result.metrics[k]) * 1e9) for k in ("throw_start_s", "release_s", "apex_s", "close_s"))
-    )
-    truth = throwcatch_judge(result.series, trial, instants)
+    truth = throwcatch_judge(result.series, trial)
     assert (truth.success, truth.failure) == (result.success, result.failure)
-    recorded = ["phase", "gripper_command", *(k for k in result.series if k.startswith(("plan_", "frame_")))]
-    assert "plan_t" in recorded and "frame_t" in recorded
+    recorded = [
+        "phase",
+        "gripper_command",
+        *(k for k in result.series if k.startswith(("plan_", "frame_", "q_ref_", "torque_"))),
+    ]
+    assert {"plan_t", "frame_t", "q_ref_waist", "torque_waist"} <= set(recorded)
     for seed in range(3):
         doctored = _garbage(result.series, recorded, seed)
-        _assert_verdicts_equal(throwcatch_judge(doctored, trial, instants), truth)
+        _assert_verdicts_equal(throwcatch_judge(doctored, trial), truth)
+    # The controller's phase stuck at observing (0) or holding (4) changes nothing either.
+    for phase in (0.0, 4.0):
+        doctored = {**result.series, "phase": np.full_like(result.series["phase"], phase)}
+        _assert_verdicts_equal(throwcatch_judge(doctored, trial), truth)
 
 
 # ----- scoop ------------------------------------------------------------------------------

@@ -1,27 +1,37 @@
 """The judge of a throw and catch: success and the failure's class from ground truth
-only, apart from the controller (it reads the recorded plant state; from the
-controller it takes only the instants it planned, to know when to look).
+only, apart from the controller: it reads the recorded plant state (the object's and the
+pinch's poses and velocities, the pads' contact forces, the other contacts), never the
+controller's phase, plan, commands or planned instants.
 
-Success: at the end of the trial (``hold_time`` after the planned apex)
+When it looks, from the ground truth:
+  * the release is the first tick after the object was held at which it touches nothing
+    (no pad force, no other contact): its free flight runs from there to the first tick
+    that touches it again (the catch), or to the end;
+  * the throw started the schedule's ``throw.throw_duration`` (fixed by the config before
+    the run) before the release: the grasp *before the throw* is the object's pose in the
+    pinch frame at the last tick at or before that instant (the arm is not at rest before
+    a throw, but the grasp changes by tens of micrometres over the ticks around it);
+  * the apex is where the free flight's true vertical velocity crosses zero: the
+    free-flight state at its last tick, carried on ballistically to ``v_z = 0``.
+
+Success: at the end of the trial
   * the object is held: each pad presses on it with at least ``min_force``, nothing
     else touches it, and it moves with the gripper (relative speed under
     ``max_relative_speed``);
   * with the desired grasp change: the object's pose in the gripper frame is the one
-    before the throw (measured when the throw starts) changed by ``Δ``, within
-    ``position_tolerance`` along the gripper's x and z and ``angle_tolerance_deg`` about
-    its jaw axis.
+    before the throw changed by ``Δ``, within ``position_tolerance`` along the gripper's
+    x and z and ``angle_tolerance_deg`` about its jaw axis.
 
-The flight error (``flight_err_*``) is where the object would have been at the planned
-apex had nothing touched it, against the desired apex (the release point raised by
-``v^2 / 2g``, the orientation it started with), read in the throw frame (x forward, z
-up, y the jaw axis): the free-flight state when the jaws were commanded closed (they are
-still open then), carried on ballistically to the apex instant.
+The flight error (``flight_err_*``) is where the object was at the apex of its free
+flight, against the desired apex (the release point raised by ``v^2 / 2g``, the
+orientation it started with), read in the throw frame (x forward, z up, y the jaw axis).
 
 Failures are classed as in the throw-and-catch paper's Fig. 4, by the flight error's largest component
 relative to its tolerance: ``drift_x``, ``short_z`` (or ``over_z``, too high) and
 ``rotation`` (about y). A flight within tolerance that still failed is ``dropped`` (not
 held at the end) or ``grasp`` (held, but not with the desired change); a throw that never
-started is ``plan`` (the controller refused or faulted).
+launched the object (it never flew free of the gripper) is
+``plan``.
 """
 
 from __future__ import annotations
@@ -36,7 +46,6 @@ import numpy.typing as npt
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.trial import Scalar
 from regrasp.experiments.verdict import Verdict
-from regrasp.plants import vx300s
 
 Series = Mapping[str, npt.NDArray[np.float64]]
 Array = npt.NDArray[np.float64]
@@ -73,18 +82,31 @@ def exp_rotation(w: Array) -> Array:
 
 
 @dataclass(frozen=True)
-class Instants:
-    """When the controller planned to act (ns of the loop's clock, -1 where it did not):
-    the judge looks at the ground truth at these instants."""
+class Flight:
+    """The ticks the judge looks at, found in the ground truth (module docs): the throw's
+    start, the release (the first free tick), the last free tick, and the apex instant
+    (s), each None (NaN) where the trial has none."""
 
-    throw_start_ns: int
-    release_ns: int
-    apex_ns: int
-    close_command_ns: int
+    start: int | None
+    release: int | None
+    last_free: int | None
+    apex_s: float
 
     @classmethod
-    def from_diagnostics(cls, d: Mapping[str, object]) -> Instants:
-        return cls(*(int(d[k]) for k in ("throw_start_ns", "release_ns", "apex_ns", "close_command_ns")))  # type: ignore[call-overload]
+    def of(cls, s: Series, throw_duration: float) -> Flight:
+        t = s["t"]
+        touching = (s["force_left"] > 0.0) | (s["force_right"] > 0.0) | (s["other_contacts"] > 0)
+        held = np.flatnonzero(touching)
+        free = np.flatnonzero(~touching)
+        free = free[free > held[0]] if held.size else free[:0]
+        if not free.size:
+            return cls(None, None, None, math.nan)
+        release = int(free[0])
+        touched_again = np.flatnonzero(touching[release:])
+        last_free = release + int(touched_again[0]) - 1 if touched_again.size else len(t) - 1
+        start = int(np.searchsorted(t, t[release] - throw_duration + 1e-12)) - 1
+        apex_s = float(t[last_free] + s["object_vz"][last_free] / GRAVITY)
+        return cls(start if start >= 0 else None, release, last_free, apex_s)
 
 
 def _pose(s: Series, prefix: str, k: int) -> tuple[Array, Array]:
@@ -93,25 +115,14 @@ def _pose(s: Series, prefix: str, k: int) -> tuple[Array, Array]:
     return p, quat_to_matrix(q)
 
 
-def _tick(t: Array, t_ns: int) -> int | None:
-    if t_ns < 0:
-        return None
-    k = int(np.searchsorted(t, t_ns * 1e-9 - 1e-12))
-    return k if k < len(t) else None
-
-
-def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
+def judge(s: Series, trial: ThrowCatchTrial) -> Verdict:
     """The verdict on one trial's recorded series (see the module docstring)."""
     j = trial.judge
     t = s["t"]
     nan = math.nan
-    joints = vx300s.ARM_JOINTS
-    k0 = _tick(t, instants.throw_start_ns)
-    k_apex = _tick(t, instants.apex_ns)
-    k_close = _tick(t, instants.close_command_ns)
-    torque = np.stack([s[f"torque_{n}"] for n in joints], axis=1)
-    max_torque_ratio = float(np.max(np.abs(torque) / vx300s.TORQUE_LIMITS))
-    if k0 is None or k_apex is None:
+    flight = Flight.of(s, trial.throw.throw_duration)
+    k0, k_release, kf = flight.start, flight.release, flight.last_free
+    if k0 is None or k_release is None or kf is None:
         return Verdict(
             False,
             "plan",
@@ -121,17 +132,10 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
                 flight_err=(nan, nan, nan, nan),
                 forces=(float(s["force_left"][-1]), float(s["force_right"][-1])),
                 instants=(nan, nan),
-                joint_errors=np.full(6, nan),
-                max_torque_ratio=max_torque_ratio,
             ),
         )
 
-    # Tracking of the throw and the catch: true joints against the reference.
-    q = np.stack([s[f"q_{n}"] for n in joints], axis=1)
-    q_ref = np.stack([s[f"q_ref_{n}"] for n in joints], axis=1)
-    joint_errors = np.abs(q - q_ref)[k0 : k_apex + 1].max(axis=0)
-
-    # The true grasp when the throw starts: the object's pose in the pinch frame.
+    # The true grasp before the throw: the object's pose in the pinch frame.
     pinch_p, pinch_r = _pose(s, "pinch", k0)
     obj_p, obj_r = _pose(s, "object", k0)
     h0_p, h0_r = pinch_r.T @ (obj_p - pinch_p), pinch_r.T @ obj_r
@@ -166,12 +170,11 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
     )
     success = held and within
 
-    # The flight: free-flight state at the close command, carried to the apex instant.
-    kf = k_close if k_close is not None and k_close <= k_apex else k_apex
+    # The flight: the free-flight state at its last tick, carried to its apex.
     fp, fr_ = _pose(s, "object", kf)
     fv = np.array([s[f"object_v{a}"][kf] for a in "xyz"])
     fw = np.array([s[f"object_w{a}"][kf] for a in "xyz"])
-    dt = instants.apex_ns * 1e-9 - float(t[kf])
+    dt = flight.apex_s - float(t[kf])
     gravity = np.array([0.0, 0.0, -GRAVITY])
     apex_p = fp + fv * dt + 0.5 * gravity * dt * dt
     apex_r = exp_rotation(fw * dt) @ fr_
@@ -198,8 +201,8 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
             failure = worst
         else:
             failure = "dropped" if not held else "grasp"
-    release_s = instants.release_ns * 1e-9
-    apex_s = instants.apex_ns * 1e-9
+    release_s = float(t[k_release])
+    apex_s = flight.apex_s
     return Verdict(
         success,
         failure,
@@ -209,8 +212,6 @@ def judge(s: Series, trial: ThrowCatchTrial, instants: Instants) -> Verdict:
             flight_err=(ex, ey, ez, epitch),
             forces=(fl, fr),
             instants=(release_s, apex_s),
-            joint_errors=joint_errors,
-            max_torque_ratio=max_torque_ratio,
         ),
     )
 
@@ -222,12 +223,9 @@ def _measured(
     flight_err: tuple[float, float, float, float],
     forces: tuple[float, float],
     instants: tuple[float, float],
-    joint_errors: Array,
-    max_torque_ratio: float,
 ) -> dict[str, Scalar]:
     """The judge's measurements as the trial's metric columns: grasp error (x, z, pitch),
     flight error (x, y, z, pitch), pad forces (left, right), release and apex instants."""
-    finite = bool(np.all(np.isfinite(joint_errors)))
     out: dict[str, Scalar] = {
         "held": held,
         "grasp_err_x": grasp_err[0],
@@ -241,9 +239,5 @@ def _measured(
         "force_right_n": forces[1],
         "release_s": instants[0],
         "apex_s": instants[1],
-        "max_joint_error": float(np.max(joint_errors)) if finite else math.nan,
-        "max_torque_ratio": max_torque_ratio,
     }
-    for j, e in zip(vx300s.ARM_JOINTS, joint_errors):
-        out[f"joint_error_{j}"] = float(e)
     return out

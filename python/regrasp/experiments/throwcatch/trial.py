@@ -30,7 +30,8 @@ from regrasp._native import ThrowCatchController
 from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
-from regrasp.experiments.throwcatch.judge import Instants, judge
+from regrasp.experiments.throwcatch.judge import judge
+from regrasp.experiments.throwcatch.tracking import tracking
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.faults.session import FaultSession
 from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
@@ -175,7 +176,7 @@ def run_trial(
     # The servos' position and velocity encoders in one bank: positions, then velocities,
     # from one noise stream.
     dof = len(JOINTS)
-    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS)
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
     encoders = Encoder(
         np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
         2 * dof,
@@ -297,11 +298,13 @@ def run_trial(
         for i, axis in enumerate("xyz"):
             series[f"frame_{axis}"] = fl_arr[:, 1 + i]
 
-    instants = Instants.from_diagnostics(diag)
-    verdict = judge(series, trial, instants)
+    verdict = judge(series, trial)
+    # The controller's own instants and tracking, beside the verdict (never in it).
+    throw_start_ns, apex_ns = int(diag["throw_start_ns"]), int(diag["apex_ns"])  # type: ignore[call-overload]
     error = controller.throw_error()
     metrics: dict[str, float | int | bool | str] = {
         **verdict.metrics(),
+        **tracking(series, throw_start_ns, apex_ns),
         "vision_ex": float(error["x"]) if error else math.nan,  # type: ignore[arg-type]
         "vision_ez": float(error["z"]) if error else math.nan,  # type: ignore[arg-type]
         "vision_epitch": float(error["pitch"]) if error else math.nan,  # type: ignore[arg-type]
@@ -313,8 +316,8 @@ def run_trial(
         "grasp0_pitch_deg": math.degrees(gpitch),
         "plan_torque_ratio": float(plan["stats"]["max_torque_ratio"]) if plan else math.nan,  # type: ignore[index]
         "saturated_ticks": int(diag["saturated_ticks"]),  # type: ignore[call-overload]
-        "throw_start_s": instants.throw_start_ns * 1e-9,
-        "close_s": instants.close_command_ns * 1e-9,
+        "throw_start_s": throw_start_ns * 1e-9,
+        "close_s": int(diag["close_command_ns"]) * 1e-9,  # type: ignore[call-overload]
         "fault": fault[0] if fault else "",
     }
     key = {"object": o.name, "model": trial.controller.model}
