@@ -186,3 +186,37 @@ def test_the_command_of_the_tick_that_ends_the_run_is_written_unless_it_was_late
 
         run = driver.run(control, 10 * MS)
         assert run.ticks == 5 and held[0] == expected
+
+
+def test_with_a_command_delay_an_overrun_holds_the_previous_command_not_the_late_one() -> None:
+    """The bus delay comes after the loop's publication: with a delay of one period the
+    command of tick k acts over tick k + 1's period; the late commands of ticks 10..14
+    never act, tick 9's acts instead (one period later than each of them would have)."""
+    timing = TickTiming.of(
+        ControlTiming(compute=0.0),
+        MS,
+        TimingFault(compute=0.0009, budget=0.0008, policy="hold", start=0.010, duration=0.005),
+    )
+    held: list[int] = [-1]
+    applied: list[int] = []
+
+    def advance(t_prev: int, t_ns: int) -> None:
+        if t_ns > t_prev:
+            applied.append(held[0])
+
+    driver = Lockstep(advance, control_period_ns=MS, timing=timing)
+    actuate = driver.actuator(lambda k: held.__setitem__(0, k), delay_ticks=1)
+
+    def control(k: int, t_ns: int) -> bool:
+        actuate(k)
+        return False
+
+    driver.run(control, 30 * MS)
+    # applied[i] is what the plant held over [i, i + 1) ms: nothing before the first command.
+    assert applied == [-1, *range(10), 9, 9, 9, 9, 9, *range(15, 28)]
+    # Without timing the same delay line: every command one period late.
+    held[0], applied[:] = -1, []
+    plain = Lockstep(advance, control_period_ns=MS)
+    actuate = plain.actuator(lambda k: held.__setitem__(0, k), delay_ticks=1)
+    plain.run(control, 30 * MS)
+    assert applied == [-1, *range(28)]

@@ -19,10 +19,10 @@ Order at one instant ``t`` (the loop's rule, fixed here):
    returns its command, which the trial writes into the plant; the trial records row
    ``k`` of the recorder.
 
-When commands act: a command computed at tick ``t`` acts on the plant from ``t`` until
+When commands act: a command written at tick ``t`` acts on the plant from ``t`` until
 the next tick's command replaces it (the physics of ``[t, t + period)`` runs with it);
-a trial that models the bus's transfer delays its commands by whole control periods with
-:class:`regrasp.experiments.actuation.CommandDelay` (every experiment does, by default). What the controller may see: only
+a trial that models the bus's transfer delays its commands by whole control periods
+(the actuator's ``delay_ticks``, a :class:`regrasp.experiments.actuation.CommandDelay`). What the controller may see: only
 what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
 the judge read ground truth, the controller never reads the recorder.
 
@@ -42,19 +42,17 @@ Without timing (``timing=None``: tests only) the writer is the trial's own.
 When a command acts, with timing (the rule): the virtual compute time decides only
 whether a tick overran, never when its command acts. A tick that computes within its
 budget publishes its command at its own instant ``t`` (rtloop charges the compute time
-to the simulated processor, but the plant is advanced to each release instant, and the
-loop's published command is written before the physics of ``[t, t + period)``), exactly
-as without timing. The one period a real loop's command takes to reach the drives is
-:class:`~regrasp.experiments.actuation.CommandDelay`'s alone: a compute time within the
-budget is part of that period (the command is ready for the next bus cycle), so it is
-not counted twice. A tick that overruns misses that bus cycle: its command is dropped
-and the previous one held. Trials push their command into their ``CommandDelay`` inside
-the tick, before the loop publishes it: what the loop publishes or drops at tick ``k``
-is the command that tick releases from the delay line (computed ``ticks`` ticks earlier);
-with the one-period delay an overrun at tick ``k`` thus holds the command of ``k - 2``
-for one period and lets tick ``k``'s through at ``k + 1``. The count of overruns, the
-held ticks and the safe stop after 20 are exact; which command a held period carries is
-off by the delay's length (a fault campaign's table counts the former).
+to the simulated processor, but the plant is advanced to each release instant), and the
+one period a real loop's command takes to reach the drives is the actuator's
+``delay_ticks`` (:class:`~regrasp.experiments.actuation.CommandDelay`) alone: a compute
+time within the budget is part of that period (the command is ready for the next bus
+cycle), so it is not counted twice. The delay line comes *after* the loop's publication:
+at every tick the command the loop published (the tick's own, or under ``hold``/``fault``
+after an overrun the previous one, held) enters the line, and the one that comes out
+acts over ``[t, t + period)``. So the command computed at tick ``k`` acts from tick
+``k + delay_ticks`` when it was in time; when tick ``k`` overran, it never acts and the
+command of tick ``k - 1`` acts one period longer, as a drive that misses a cycle holds
+its last command.
 
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
@@ -71,6 +69,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp import rtloop
+from regrasp.experiments.actuation import CommandDelay
 from regrasp.plants.physics import physics_ns
 
 if TYPE_CHECKING:
@@ -168,19 +167,41 @@ class Lockstep:
         self.timing = timing
         self._write: Callable[..., object] | None = None
         self._pending: tuple[Any, ...] | None = None
+        self._line: CommandDelay[tuple[Any, ...] | None] = CommandDelay(0, None)
 
-    def actuator(self, write: Callable[..., object]) -> Callable[..., None]:
-        """The writer of the control tick's command: ``write`` itself without timing;
-        with timing, one that hands the command to the loop, which gives ``write`` the
-        command it publishes before the next instant's physics (module docs)."""
+    def actuator(self, write: Callable[..., object], *, delay_ticks: int = 0) -> Callable[..., None]:
+        """The writer of the control tick's command (its arguments are ``write``'s). With
+        timing, it hands the command to the loop, and ``write`` gets the command the loop
+        publishes (or holds), ``delay_ticks`` control periods later
+        (:class:`~regrasp.experiments.actuation.CommandDelay`: the bus's transfer), before
+        the physics of that instant (module docs); until the first command comes through
+        the plant keeps what it held. Without timing: ``write`` itself, through the same
+        delay."""
+        self._line = CommandDelay(delay_ticks, None)
         if self.timing is None:
-            return write  # type: ignore[return-value]
+            if delay_ticks == 0:
+                return write  # type: ignore[return-value]
+            line = self._line
+
+            def delayed(*command: Any) -> None:
+                out = line.push(command)
+                if out is not None:
+                    write(*out)
+
+            return delayed
         self._write = write
 
         def pend(*command: Any) -> None:
             self._pending = command
 
         return pend
+
+    def _send(self, command: tuple[Any, ...] | None) -> None:
+        """``command`` (the loop's published one, None before the first) into the delay
+        line; the plant gets the one that comes out."""
+        out = self._line.push(command)
+        if out is not None and self._write is not None:
+            self._write(*out)
 
     def add_sensor(
         self,
@@ -243,7 +264,7 @@ class Lockstep:
                 max_consecutive_overruns=timing.max_consecutive_overruns,
                 virtual_compute_ns=timing.virtual_compute,
             )
-            advance = self._published_then(self._advance, loop)
+            advance = self._published_then(self._advance, loop, ticks)
         start = physics_ns()
         result = loop.run(duration_ns, plant=advance)
         spent = physics_ns() - start
@@ -252,8 +273,8 @@ class Lockstep:
             # its command: a real loop would still send it, unless it came too late.
             t_last, command = last[0]
             late = timing.compute_ns(ticks[0] - 1, t_last) > timing.budget_ns
-            if command is not None and self._write is not None and not (late and timing.policy in ("hold", "fault")):
-                self._write(*command)
+            held = late and timing.policy in ("hold", "fault")
+            self._send(loop.command("control") if held or command is None else command)  # type: ignore[arg-type]
         if timing is None:
             return LockstepRun(ticks[0], int(result["end_ns"]), str(result["stop"]), spent)
         control_stats = loop.stats()["tasks"]["control"]
@@ -266,18 +287,17 @@ class Lockstep:
             held=int(control_stats["held"]),
         )
 
-    def _published_then(self, advance: Advance, loop: rtloop.Loop) -> Advance:
-        """``advance`` after writing the command the loop published, when it is new."""
-        write = self._write
-        if write is None:
+    def _published_then(self, advance: Advance, loop: rtloop.Loop, ticks: list[int]) -> Advance:
+        """``advance`` after sending the command the loop published (or held) at the
+        last tick, once per tick (the delay line moves on by one period each tick)."""
+        if self._write is None:
             raise RuntimeError("a Lockstep with timing needs the trial to write its commands with actuator()")
-        written: list[object] = [None]
+        sent = [0]
 
         def plant(t_prev_ns: int, t_ns: int) -> None:
-            published = loop.command("control")
-            if published is not None and published is not written[0]:
-                written[0] = published
-                write(*published)  # type: ignore[misc]
+            if ticks[0] != sent[0]:
+                sent[0] = ticks[0]
+                self._send(loop.command("control"))  # type: ignore[arg-type]
             advance(t_prev_ns, t_ns)
 
         return plant

@@ -144,7 +144,7 @@ def run_trial(
             # from the next tick; this one keeps the last command.
             faults.refused(t_ns, e)
             torque = rows[k - 1, c_torque].copy() if k else np.zeros(4)
-        actuate(actuation.push(torque))
+        actuate(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
         raw_qpos[k] = data.qpos
         raw_qvel[k] = data.qvel
@@ -167,7 +167,7 @@ def run_trial(
         plant.advance(t_ns)
 
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
-    actuate = driver.actuator(plant.set_torque)
+    actuate = driver.actuator(plant.set_torque, delay_ticks=actuation.ticks)
     driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
     run = driver.run(control, total_ns + 1)
     if renderer is not None:

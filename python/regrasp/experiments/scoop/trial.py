@@ -195,7 +195,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
             computed = last[0]
         last[0] = computed
         torque, arm_z, arm_v, phase = computed
-        actuate(*actuation.push((torque, arm_z, arm_v)), phase)
+        actuate(torque, arm_z, arm_v, phase)
         # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()
         thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
@@ -203,9 +203,9 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         return phase in ("done", "missed") or k + 1 >= n_max
 
     driver = Lockstep(advance, control_period_ns=period_ns, timing=faults.timing)
-    actuate = driver.actuator(lambda *command: held.__setitem__(slice(None), command))
+    actuate = driver.actuator(lambda *command: held.__setitem__(slice(None), command), delay_ticks=actuation.ticks)
     run = driver.run(control, n_max * period_ns)
-    n, phase = run.ticks, held[3]
+    n, phase = run.ticks, last[0][3]  # the last tick's (its command acts a period later)
     series = recorder.series(n)
 
     collision = controller.collision

@@ -27,7 +27,6 @@ import numpy as np
 
 from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
-from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
@@ -204,11 +203,6 @@ def run_trial(
     )
     camera = faults.camera(camera)
 
-    # Before the first command comes through, the drives hold what they were given at placing.
-    actuation = CommandDelay(
-        trial.encoders.command_delay_steps,
-        (scene.data.ctrl[scene.motor_index].copy(), float(scene.data.ctrl[scene.gripper_actuator])),
-    )
     max_ns = 4_000_000_000
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
     rows = recorder.rows
@@ -244,7 +238,7 @@ def run_trial(
             faults.refused(t_ns, e)
             torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
-        actuate(*actuation.push((torque, gripper)))
+        actuate(torque, gripper)
         phase = controller.phase_index
         # The record: ground truth, the reference and the command.
         row = rows[k]
@@ -272,7 +266,8 @@ def run_trial(
         scene.advance(t_ns)
 
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
-    actuate = driver.actuator(scene.set_controls)
+    # Before the first command comes through, the drives hold what they were given at placing.
+    actuate = driver.actuator(scene.set_controls, delay_ticks=trial.encoders.command_delay_steps)
     driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
     run = driver.run(control, max_ns)
     n = run.ticks
