@@ -22,6 +22,7 @@ from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.trial import judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.faults.timing import TickTiming
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants.two_finger_hand import HandParameters
 
@@ -102,7 +103,7 @@ def run_rapier_trial(
         seen = camera.latest(t_ns)
         estimate = None if seen is None else (seen[0], float(seen[1][0]), float(seen[1][1]), float(seen[1][2]))
         torque = controller.update(t_ns, joints, estimate)
-        plant.set_torque(actuation.push(torque))
+        actuate(torque)
         # The record: ground truth (the yaw unwrapped tick by tick), the command, and what
         # the controller saw and believes.
         x, y, z, yaw = plant.cube_pose()
@@ -130,7 +131,10 @@ def run_rapier_trial(
     def advance(_t_prev_ns: int, t_ns: int) -> None:
         plant.advance(t_ns)
 
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS)
+    driver = Lockstep(
+        advance, control_period_ns=CONTROL_PERIOD_NS, timing=TickTiming.of(trial.control_timing, CONTROL_PERIOD_NS)
+    )
+    actuate = driver.actuator(plant.set_torque, delay_ticks=actuation.ticks)
     driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
     run = driver.run(control, total_ns + 1)
 
