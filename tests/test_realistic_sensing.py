@@ -60,10 +60,12 @@ def test_inhand_torque_acts_one_control_period_after_it_was_computed() -> None:
     applied: list[np.ndarray] = []
     result = run_trial(trial, 3, on_tick=lambda plant, _t: applied.append(plant.data.ctrl.copy()))
     computed = np.stack([result.series[f"tau_{j}"] for j in ("left1", "left2", "right1", "right2")], axis=1)
+    # on_tick(k) sees the plant as the physics of [t_(k-1), t_k) left it: the torque the
+    # loop wrote for that period (its command goes through the loop, then the delay line).
     acted = np.asarray(applied)
-    assert np.all(acted[0] == 0.0)  # nothing has come through at the first tick
-    np.testing.assert_array_equal(acted[1:], computed[:-1])
-    assert not np.array_equal(acted[1:], computed[1:])
+    assert np.all(acted[:2] == 0.0)  # nothing had come through over the first period
+    np.testing.assert_array_equal(acted[2:], computed[:-2])  # tick k's torque acted over [t_(k+1), t_(k+2))
+    assert not np.array_equal(acted[2:], computed[1:-1])
 
 
 def test_inhand_encoders_are_read_one_period_late_and_quantised() -> None:
