@@ -16,15 +16,16 @@ Order at one instant ``t`` (the loop's rule, fixed here):
    ground truth at ``t`` and queue measurements (visible after their latency);
 3. the control tick, if due at ``t``: the controller reads the measurements visible at
    ``t`` (encoders read then, the newest camera estimate whose latency has passed) and
-   returns its command, which the trial writes into the plant; the trial records row
-   ``k`` of the recorder.
+   computes its command, which the trial hands to its actuator (:meth:`Lockstep.actuator`);
+   the trial records row ``k`` of the recorder.
 
 When commands act: a command written at tick ``t`` acts on the plant from ``t`` until
 the next tick's command replaces it (the physics of ``[t, t + period)`` runs with it);
 a trial that models the bus's transfer delays its commands by whole control periods
-(the actuator's ``delay_ticks``, a :class:`regrasp.experiments.actuation.CommandDelay`). What the controller may see: only
-what its sensors deliver (``regrasp.sensors``), never the plant's state; the recorder and
-the judge read ground truth, the controller never reads the recorder.
+(the actuator's ``delay_ticks``, a :class:`regrasp.experiments.actuation.CommandDelay`).
+What the controller may see: only what its sensors deliver (``regrasp.sensors``), never
+the plant's state; the recorder and the judge read ground truth, the controller never
+reads the recorder.
 
 Timing (:class:`~regrasp.faults.timing.TickTiming`): every trial's control task runs with
 a compute budget (its control period by default), the overrun policy ``fault`` with
@@ -34,7 +35,7 @@ tick (the criterion median of its controller's tick), from the experiment's
 ``[faults.timing]``. Its commands then go through the loop: a trial writes them with the
 writer :meth:`Lockstep.actuator` gives, the tick publishes it, and the plant receives the
 command the loop published (the late one dropped under ``hold``/``fault``) before the
-physics of the next instant; 20 overruns in a row under ``fault`` make the loop's safe
+physics that follows the tick; 20 overruns in a row under ``fault`` make the loop's safe
 stop, which ends the run (:attr:`LockstepRun.stop` ``== "fault"``). The command of the
 tick that ends the run (``control`` returned True) is written too, unless it overran.
 Without timing (``timing=None``: tests only) the writer is the trial's own.
