@@ -10,7 +10,7 @@ Convergence is that of the residual, not one lucky catch: the refinement has con
 iteration ``i`` (1-based) when the *throw error* of throws ``i, i+1, ..., i+k-1`` is
 within the tolerance (``k = CONSECUTIVE``, 3). The throw error is the flight error the
 judge records (``flight_err_*``: where the object is, relative to the gripper, at the
-planned apex, against where the desired grasp change puts it): the error the refinement
+apex of its free flight, against where the desired grasp change puts it): the error the refinement
 drives to zero, whether or not the catch then held. A sequence with fewer than ``k``
 throws left cannot converge there; one that never does gives None.
 
