@@ -16,6 +16,7 @@
 
 mod crba;
 mod error;
+mod from_rest;
 mod joint_forces;
 mod parameters;
 mod regressor;
@@ -23,6 +24,7 @@ mod rnea;
 
 pub use crba::mass_matrix;
 pub use error::{DynamicsError, DynamicsResult};
+pub use from_rest::torques_from_rest;
 pub use joint_forces::{COULOMB_VELOCITY, bias_forces, coulomb_sign, gravity_forces, inverse_dynamics, joint_losses};
 pub use parameters::{
     MAX_PARAMS, PARAMETER_NAMES, PARAMS_PER_LINK, ParameterVector, parameter_vector, with_parameter_vector,

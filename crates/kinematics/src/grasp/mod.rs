@@ -6,6 +6,8 @@
 //!   `B_m` and `F_m = B_m (J_oᵀ B_m)⁻¹ T` (eqs. 13-15), and the exact split of a
 //!   measured force into grasping and manipulating parameters.
 //! * [`friction_angle`] and [`in_friction_cone`]: the static-friction test of eq. 10.
+//! * [`WeightedGrasp`]: the same forces and split for one set of weights, factorised
+//!   once (closed forms; what a control tick uses).
 //! * [`decompose_along`]: eq. 22, a fingertip force along three inter-contact
 //!   directions.
 //!
@@ -26,8 +28,10 @@ mod error;
 mod friction;
 mod pair_decomposition;
 mod three_contact;
+mod weighted_grasp;
 
 pub use error::{GraspError, GraspResult};
 pub use friction::{friction_angle, in_friction_cone};
 pub use pair_decomposition::decompose_along;
 pub use three_contact::{ContactForces, GraspMap, GraspingBasis, ManipulatingBasis, PAIRS, ThreeContactGrasp, Wrench};
+pub use weighted_grasp::{MIN_PAIR_GRAM_DET, WeightedGrasp};

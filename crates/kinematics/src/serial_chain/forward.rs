@@ -48,6 +48,15 @@ impl SerialChain {
     /// Tip position (m) and orientation in the world frame at `q`.
     pub fn forward_kinematics(&self, q: &JointVector) -> ChainResult<(Vector3<f64>, Matrix3<f64>)> {
         let (rot, pos) = self.frame_poses(q)?;
+        self.tip_pose(&rot, &pos)
+    }
+
+    /// The tip's position and orientation from the joint frames' world poses.
+    pub(crate) fn tip_pose(
+        &self,
+        rot: &[Matrix3<f64>; MAX_DOF],
+        pos: &[Vector3<f64>; MAX_DOF],
+    ) -> ChainResult<(Vector3<f64>, Matrix3<f64>)> {
         let n = self.dof() - 1;
         let (tr, tt) = self.tip_offset();
         let (position, rotation) = (pos[n] + rot[n] * tt, rot[n] * tr);
@@ -63,6 +72,16 @@ impl SerialChain {
         let (rot, pos) = self.frame_poses(q)?;
         let n = self.dof() - 1;
         let tip = pos[n] + rot[n] * self.tip_offset().1;
+        self.jacobian_at(&rot, &pos, &tip)
+    }
+
+    /// The Jacobian from the joint frames' world poses and the tip position.
+    pub(crate) fn jacobian_at(
+        &self,
+        rot: &[Matrix3<f64>; MAX_DOF],
+        pos: &[Vector3<f64>; MAX_DOF],
+        tip: &Vector3<f64>,
+    ) -> ChainResult<Jacobian> {
         let mut jac = Jacobian::zeros();
         for (i, link) in self.links().iter().enumerate() {
             let z = rot[i].column(2).into_owned();

@@ -12,6 +12,7 @@ mod error;
 mod forward;
 mod ik;
 mod mjcf;
+mod one_pass;
 
 pub use chain::{
     Jacobian, JointKind, JointMatrix, JointParameters, JointVector, Link, LinkInertia, MAX_DOF, SerialChain,
@@ -19,4 +20,5 @@ pub use chain::{
 pub use error::{ChainError, ChainResult, finite_entries, no_overflow};
 pub use forward::{FramePoses, link_transform};
 pub use ik::{IkOptions, IkSolution, MAX_IK_ITERATIONS, rotation_vector};
+pub use one_pass::{ChainPass, LinkTransforms};
 pub use mjcf::{MjcfBody, MjcfJoint, MjcfJointType, MjcfSite, MjcfTree, NamedChain};

@@ -27,8 +27,8 @@
 //! low-pass.
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
-use regrasp_kinematics::grasp::{ContactForces, PAIRS, ThreeContactGrasp, friction_angle};
-use regrasp_kinematics::serial_chain::rotation_vector;
+use regrasp_kinematics::grasp::{ContactForces, PAIRS, ThreeContactGrasp, WeightedGrasp, friction_angle};
+use regrasp_kinematics::serial_chain::{JointVector, LinkTransforms, rotation_vector};
 use regrasp_rtloop::Period;
 
 use super::config::FourFingerConfig;
@@ -39,7 +39,7 @@ use super::phase::FourFingerPhase;
 use super::pose_estimate::object_displacement;
 use super::schedule::{minimum_jerk, shares};
 use crate::controller::Controller;
-use crate::dynamics::{coulomb_sign, gravity_forces, mass_matrix};
+use crate::dynamics::{coulomb_sign, torques_from_rest};
 use crate::error::{ControlError, Result, measured};
 
 /// Weights of `B_m` (thumb first): each contact carries load in proportion to its
@@ -148,8 +148,19 @@ impl FourFingerController {
     /// The contact point (from the object origin, world) of a fingertip centred at `tip`:
     /// its centre moved by the tip radius toward the cylinder's axis.
     fn contact(&self, tip: &Vector3<f64>) -> Vector3<f64> {
+        self.contact_about(&self.axis(), tip)
+    }
+
+    /// The object's axis (world) at the estimated rotation.
+    #[inline]
+    fn axis(&self) -> Vector3<f64> {
+        self.rotation * Vector3::from(self.config.object_axis)
+    }
+
+    /// [`contact`](Self::contact) with the object's axis given (computed once a tick).
+    #[inline]
+    fn contact_about(&self, axis: &Vector3<f64>, tip: &Vector3<f64>) -> Vector3<f64> {
         let rel = tip - self.position;
-        let axis = self.rotation * Vector3::from(self.config.object_axis);
         let radial = rel - axis * rel.dot(&axis);
         let n = radial.norm();
         if n > 0.0 { rel - radial * (self.config.tip_radius / n) } else { rel }
@@ -167,13 +178,13 @@ impl FourFingerController {
         Ok(ThreeContactGrasp::new(p).map_err(FourFingerError::from)?)
     }
 
-    fn states(&self, q: &[f64; JOINTS]) -> Result<[FingerState; FINGERS]> {
-        Ok([
-            self.hand.finger_state(0, q)?,
-            self.hand.finger_state(1, q)?,
-            self.hand.finger_state(2, q)?,
-            self.hand.finger_state(3, q)?,
-        ])
+    /// Every finger's kinematics, and its link transforms for the dynamics.
+    fn states(&self, q: &[f64; JOINTS]) -> Result<([FingerState; FINGERS], [LinkTransforms; FINGERS])> {
+        let (s0, t0) = self.hand.finger_pass(0, q)?;
+        let (s1, t1) = self.hand.finger_pass(1, q)?;
+        let (s2, t2) = self.hand.finger_pass(2, q)?;
+        let (s3, t3) = self.hand.finger_pass(3, q)?;
+        Ok(([s0, s1, s2, s3], [t0, t1, t2, t3]))
     }
 
     /// The object's weight-support resultant at rest with the commanded grasp of
@@ -215,7 +226,7 @@ impl FourFingerController {
 
     fn start(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
         Self::check_measurements(m)?;
-        let states = self.states(&m.joints)?;
+        let (states, _) = self.states(&m.joints)?;
         self.position = self.initial_position;
         self.rotation = self.initial_rotation;
         self.previous = Some(states);
@@ -249,7 +260,7 @@ impl FourFingerController {
         let c = self.config;
         let dt = if t_ns > self.t_prev_ns { (t_ns - self.t_prev_ns) as f64 * 1e-9 } else { 0.0 };
         let t = (t_ns - self.t_start_ns) as f64 * 1e-9;
-        let states = self.states(&m.joints)?;
+        let (states, transforms) = self.states(&m.joints)?;
         let alpha = if dt > 0.0 { dt / (c.velocity_time_constant + dt) } else { 0.0 };
         for j in 0..JOINTS {
             if dt > 0.0 {
@@ -293,9 +304,10 @@ impl FourFingerController {
         // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
         if let Some(prev) = self.previous {
             let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
+            let axis = self.axis();
             for f in 0..FINGERS {
                 if in_grasp[f] {
-                    let contact = self.contact(&prev[f].tip);
+                    let contact = self.contact_about(&axis, &prev[f].tip);
                     let offset = contact - (prev[f].tip - self.position);
                     let dq = states[f].q - prev[f].q;
                     let j = &prev[f].jacobian;
@@ -343,16 +355,23 @@ impl FourFingerController {
         let mut commanded = [ContactForces::zeros(); 2];
         let mut grasps = [None, None];
         let mut reference = [Vector3::zeros(); 2];
+        // Each finger's contact once, shared by both grasps during the shift.
+        let axis = self.axis();
+        let mut contacts = [Vector3::zeros(); FINGERS];
+        for f in 0..FINGERS {
+            if in_grasp[f] {
+                contacts[f] = self.contact_about(&axis, &states[f].tip);
+            }
+        }
         for k in 0..2 {
             reference[k] = self.reference(&sets[k], share[k]);
             if !acting[k] {
                 continue;
             }
-            let grasp = self.grasp_of(&sets[k], &states)?;
+            let grasp = ThreeContactGrasp::new(sets[k].map(|f| contacts[f])).map_err(FourFingerError::from)?;
+            let grasp = WeightedGrasp::new(&grasp, &MANIPULATING_WEIGHTS).map_err(FourFingerError::from)?;
             let u2 = (reference[k] + self.h_integral[k] * c.kf).map(|v| v.max(0.0));
-            let fm = grasp
-                .manipulating_forces(&MANIPULATING_WEIGHTS, &(t_total * share[k]))
-                .map_err(FourFingerError::from)?;
+            let fm = grasp.manipulating_forces(&(t_total * share[k])).map_err(FourFingerError::from)?;
             commanded[k] = grasp.grasping_forces(&u2) + fm;
             grasps[k] = Some(grasp);
         }
@@ -374,7 +393,7 @@ impl FourFingerController {
                 }
                 fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
             }
-            let (h, _) = grasp.decompose(&MANIPULATING_WEIGHTS, &fk).map_err(FourFingerError::from)?;
+            let (h, _) = grasp.decompose(&fk).map_err(FourFingerError::from)?;
             measured_h[k] = h;
             for p in 0..3 {
                 if reference[k][p] > 0.0 && c.kf > 0.0 {
@@ -400,25 +419,31 @@ impl FourFingerController {
         let u1_ang = u1.fixed_rows::<3>(3).into_owned();
         for f in 0..FINGERS {
             let chain = self.hand.chain(f);
-            let gravity = gravity_forces(chain, &states[f].q)?;
             let mut jt = states[f].jacobian.fixed_rows::<3>(0).transpose() * tip_force[f];
-            if in_grasp[f] {
-                // The finger side of the compensator (eq. 1 in eq. 16): the joint
-                // accelerations that move the tip with the object at u1, times M_f.
+            // The finger side of the compensator (eq. 1 in eq. 16): the joint
+            // accelerations that move the tip with the object at u1 (zero out of the grasp).
+            let mut qdd = JointVector::zeros();
+            let first = if f == 0 { 1 } else { 0 };
+            let jf_inverse = if in_grasp[f] {
+                states[f].jacobian.fixed_view::<3, 3>(0, first).into_owned().try_inverse()
+            } else {
+                None
+            };
+            if let Some(inverse) = &jf_inverse {
                 let a_tip = u1_lin + u1_ang.cross(&(states[f].tip - self.position));
-                let first = if f == 0 { 1 } else { 0 };
-                let jf = states[f].jacobian.fixed_view::<3, 3>(0, first).into_owned();
-                let lu = jf.lu();
-                if let Some(qdd3) = lu.solve(&a_tip) {
-                    let mut qdd = regrasp_kinematics::serial_chain::JointVector::zeros();
-                    for k in 0..3 {
-                        qdd[first + k] = qdd3[k];
-                    }
-                    jt += mass_matrix(chain, &states[f].q)? * qdd;
+                let qdd3 = inverse * a_tip;
+                for k in 0..3 {
+                    qdd[first + k] = qdd3[k];
                 }
+            }
+            // g(q) and M_f qdd from one pass over the finger's links.
+            let (gravity, inertial) = torques_from_rest(chain, &transforms[f], &qdd)?;
+            if in_grasp[f] {
+                jt += inertial;
                 // Dry friction fed forward along the reference motion's joint velocities
                 // (feedback on the measured velocities would chatter at rest).
-                if let Some(qd3) = lu.solve(&vel_d) {
+                if let Some(inverse) = &jf_inverse {
+                    let qd3 = inverse * vel_d;
                     for k in 0..3 {
                         jt[first + k] += chain.links()[first + k].joint.friction * coulomb_sign(qd3[k]);
                     }

@@ -3,7 +3,7 @@
 //! centre), with the links' inertial parameters for gravity compensation.
 
 use nalgebra::{Matrix3, Vector3};
-use regrasp_kinematics::serial_chain::{Jacobian, JointVector, SerialChain};
+use regrasp_kinematics::serial_chain::{Jacobian, JointVector, LinkTransforms, SerialChain};
 
 use super::error::{FourFingerError, Result};
 
@@ -62,10 +62,18 @@ impl FourFingerHand {
 
     /// Kinematics of finger `finger` at the hand's joints `q`.
     pub fn finger_state(&self, finger: usize, q: &[f64; JOINTS]) -> crate::error::Result<FingerState> {
+        Ok(self.finger_pass(finger, q)?.0)
+    }
+
+    /// [`finger_state`](Self::finger_state) and the finger's link transforms (for its
+    /// dynamics), from one pass over its joints.
+    pub fn finger_pass(
+        &self,
+        finger: usize,
+        q: &[f64; JOINTS],
+    ) -> crate::error::Result<(FingerState, LinkTransforms)> {
         let qf = Self::finger_joints(finger, q);
-        let chain = &self.chains[finger];
-        let (tip, rotation) = chain.forward_kinematics(&qf)?;
-        let jacobian = chain.jacobian(&qf)?;
-        Ok(FingerState { q: qf, tip, rotation, jacobian })
+        let pass = self.chains[finger].one_pass(&qf)?;
+        Ok((FingerState { q: qf, tip: pass.tip, rotation: pass.tip_rotation, jacobian: pass.jacobian }, pass.transforms))
     }
 }
