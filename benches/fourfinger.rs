@@ -4,6 +4,7 @@
 //! contacts, the PID and object model, eq. 15 and the exact split, gravity and inertia
 //! of the fingers) and during the smooth shift (two grasps over four contacts). Run with
 //! `cargo bench -p regrasp-control --bench fourfinger`.
+//! The `consecutive_ticks` benches tick one controller as a loop does (in cache).
 
 use std::hint::black_box;
 
@@ -40,6 +41,29 @@ fn bench(c: &mut Criterion) {
                 |ctl| Controller::update(ctl, black_box(t0 + TICK), PERIOD, black_box(&m)).unwrap(),
                 criterion::BatchSize::SmallInput,
             )
+        });
+    }
+    // As a control loop runs it: consecutive ticks of one controller (hot in cache),
+    // restarted from the saved state every `RUN` ticks so that every tick stays in its
+    // phase (the shift lasts 1000 ticks). The benches above tick a fresh copy each time.
+    const RUN: u64 = 400;
+    for (name, state, t0) in [
+        ("fourfinger_consecutive_ticks_initial", initial, t_initial),
+        ("fourfinger_consecutive_ticks_shifting", shifting, t),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut ctl = state;
+                let start = std::time::Instant::now();
+                for i in 0..iters {
+                    let k = i % RUN;
+                    if k == 0 {
+                        ctl = state;
+                    }
+                    black_box(Controller::update(&mut ctl, t0 + (k as i64 + 1) * TICK, PERIOD, black_box(&m)).unwrap());
+                }
+                start.elapsed()
+            })
         });
     }
 }

@@ -302,7 +302,7 @@ impl FourFingerController {
         }
 
         // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
-        if let Some(prev) = self.previous {
+        if let Some(prev) = &self.previous {
             let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
             let axis = self.axis();
             for f in 0..FINGERS {

@@ -18,17 +18,25 @@ pub fn object_displacement(contacts: &[Vector3<f64>; 4], moves: &[Vector3<f64>; 
     if n < 3 {
         return None;
     }
-    let mut a = Matrix6::zeros();
-    let mut b = Vector6::zeros();
+    // J_o,k = [I, -[c_k]x]: the point's displacement for the twist (dp, dtheta). The
+    // normal equations sum J_o,kᵀ J_o,k = [[I, -[c]x], [[c]x, |c|² I - c cᵀ]] and
+    // J_o,kᵀ m_k = [m_k; c_k x m_k], written out.
+    let (mut sum_c, mut sum_m, mut sum_cm, mut rotational) =
+        (Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), Matrix3::zeros());
     for k in 0..n {
-        // J_o,k = [I, -[c_k]x]: the point's displacement for the twist (dp, dtheta).
-        let s = -skew(&contacts[k]);
-        let mut j = nalgebra::SMatrix::<f64, 3, 6>::zeros();
-        j.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
-        j.fixed_view_mut::<3, 3>(0, 3).copy_from(&s);
-        a += j.transpose() * j;
-        b += j.transpose() * moves[k];
+        let (c, m) = (&contacts[k], &moves[k]);
+        sum_c += c;
+        sum_m += m;
+        sum_cm += c.cross(m);
+        rotational += Matrix3::identity() * c.norm_squared() - c * c.transpose();
     }
+    let s = skew(&sum_c);
+    let mut a = Matrix6::zeros();
+    a.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * n as f64));
+    a.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&rotational);
+    let b = Vector6::new(sum_m.x, sum_m.y, sum_m.z, sum_cm.x, sum_cm.y, sum_cm.z);
     let x = a.cholesky()?.solve(&b);
     if x.iter().all(|v| v.is_finite()) { Some(x) } else { None }
 }
