@@ -114,6 +114,19 @@ proptest! {
         }
     }
 
+    /// The tick's one pass from the links' transforms: g(q) bit for bit as the RNEA gives
+    /// it, and H(q) qdd as the CRBA mass matrix (armature included) times qdd.
+    #[test]
+    fn torques_from_rest_are_gravity_and_mass_matrix_times_qdd((chain, q, _qd, qdd) in case()) {
+        let (g, h_qdd) = torques_from_rest(&chain, &chain.one_pass(&q).unwrap().transforms, &qdd).unwrap();
+        prop_assert_eq!(g, gravity_forces(&chain, &q).unwrap());
+        let expected = mass_matrix(&chain, &q).unwrap() * qdd;
+        for i in 0..chain.dof() {
+            prop_assert!((h_qdd[i] - expected[i]).abs() <= 1e-10 * (1.0 + expected[i].abs()),
+                "joint {i}: {} vs {}", h_qdd[i], expected[i]);
+        }
+    }
+
     /// RNEA = H qdd + C qd + g, with C qd = Hdot qd - 1/2 d(qd' H qd)/dq (Lagrange).
     #[test]
     fn rnea_satisfies_lagranges_equations((chain, q, qd, qdd) in case()) {

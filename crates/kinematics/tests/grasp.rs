@@ -7,7 +7,8 @@
 use nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use proptest::prelude::*;
 use regrasp_kinematics::grasp::{
-    ContactForces, GraspError, ThreeContactGrasp, decompose_along, friction_angle, in_friction_cone,
+    ContactForces, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle,
+    in_friction_cone,
 };
 
 fn vec3() -> impl Strategy<Value = Vector3<f64>> {
@@ -90,6 +91,23 @@ proptest! {
         let (hg2, hm2) = g.decompose(&w, &forces).unwrap();
         prop_assert!((hg2 - hg).norm() < 1e-7, "h_g {hg2} vs {hg}");
         prop_assert!((hm2 - hm).norm() < 1e-7, "h_m {hm2} vs {hm}");
+    }
+
+    /// The factorised grasp a tick uses gives the general LU solutions' figures.
+    #[test]
+    fn weighted_grasp_matches_the_general_solutions(g in grasp(), w in weights(), t in wrench(),
+                                                   f in proptest::array::uniform9(-3.0..3.0f64),
+                                                   hg in proptest::array::uniform3(0.0..3.0f64)) {
+        let fast = WeightedGrasp::new(&g, &w).unwrap();
+        let scale = |v: f64| 1e-9 * (1.0 + v);
+        let (fm, fm_lu) = (fast.manipulating_forces(&t).unwrap(), g.manipulating_forces(&w, &t).unwrap());
+        prop_assert!((fm - fm_lu).norm() < scale(fm_lu.norm()), "F_m {fm} vs {fm_lu}");
+        let hg = Vector3::from(hg);
+        prop_assert!((fast.grasping_forces(&hg) - g.grasping_forces(&hg)).norm() < 1e-12);
+        let f = ContactForces::from(f);
+        let ((hg1, hm1), (hg2, hm2)) = (fast.decompose(&f).unwrap(), g.decompose(&w, &f).unwrap());
+        prop_assert!((hg1 - hg2).norm() < scale(hg2.norm()), "h_g {hg1} vs {hg2}");
+        prop_assert!((hm1 - hm2).norm() < scale(hm2.norm()), "h_m {hm1} vs {hm2}");
     }
 
     #[test]

@@ -58,6 +58,21 @@ fn fd_twist(chain: &SerialChain, q: &JointVector, dq: &JointVector, h: f64) -> V
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
+    /// One pass gives the separate calls' tip pose and Jacobian bit for bit, and each
+    /// link's transform as `link_transform` gives it.
+    #[test]
+    fn one_pass_is_forward_kinematics_and_jacobian((chain, q, _qd) in chain_strategy()) {
+        let pass = chain.one_pass(&q).unwrap();
+        let (tip, rotation) = chain.forward_kinematics(&q).unwrap();
+        prop_assert_eq!(pass.tip, tip);
+        prop_assert_eq!(pass.tip_rotation, rotation);
+        prop_assert_eq!(pass.jacobian, chain.jacobian(&q).unwrap());
+        for (i, link) in chain.links().iter().enumerate() {
+            let (r, t) = link_transform(link, q[i]);
+            prop_assert_eq!((pass.transforms.0[i], pass.transforms.1[i]), (r, t));
+        }
+    }
+
     #[test]
     fn jacobian_matches_finite_differences((chain, q, qd) in chain_strategy()) {
         let jac = chain.jacobian(&q).unwrap();
