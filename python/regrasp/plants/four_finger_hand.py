@@ -309,9 +309,9 @@ def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
     return np.array([0.0, *q] if finger == 0 else q)
 
 
-def _cross(a: Array, b: Array) -> Array:
-    # numpy's cross costs ~20 us a call on 3-vectors; a trial makes thousands.
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _plus_cross(v: list[float], w: list[float], r: list[float]) -> list[float]:
+    """``v + w x r`` on plain floats (numpy's cross costs ~20 us a call on 3-vectors)."""
+    return [v[0] + (w[1] * r[2] - w[2] * r[1]), v[1] + (w[2] * r[0] - w[0] * r[2]), v[2] + (w[0] * r[1] - w[1] * r[0])]
 
 
 @dataclass
@@ -343,6 +343,20 @@ class FourFingerPlant:
         self.fixture = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "fixture")
         pipe_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "pipe")
         self.pipe_qpos = int(m.jnt_qposadr[pipe_jnt])
+        # Per-tick reads as whole-array indexing (a Python loop per finger costs more
+        # than the physics): the 12 force readings, the 4 sensor sites, each tip's
+        # weight; which fingertip (0-3, or -1) each geom is, the bodies whose velocities
+        # the slip needs.
+        self._force_index = np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
+        self._site_index = np.array(self.sites)
+        self._tip_weight = m.body_mass[self.tip_bodies][:, None] * m.opt.gravity
+        tip_of_geom = [-1] * m.ngeom
+        for k, g in enumerate(self.tip_geoms):
+            tip_of_geom[g] = k
+        self._tip_of_geom_list = tip_of_geom
+        self._velocity_bodies = np.array([*self.tip_bodies, self.pipe_body])
+        self._velocity_roots = m.body_rootid[self._velocity_bodies]
+        self._wrench = np.zeros(6)
 
     def place(self, joints: Array) -> None:
         """The hand at `joints` (13,), the pipe upright at the origin in its fixture, at rest."""
@@ -365,7 +379,9 @@ class FourFingerPlant:
         return float(self.data.time)
 
     def joints(self) -> Array:
-        return np.array(self.data.qpos[self.qpos_index], dtype=float)
+        # Fancy indexing copies already.
+        joints: Array = self.data.qpos[self.qpos_index]
+        return joints
 
     def pipe_pose(self) -> tuple[Array, Array]:
         """Pipe position (m) and orientation (w, x, y, z)."""
@@ -382,36 +398,70 @@ class FourFingerPlant:
         positions (world; NaN where a tip does not touch) and (4,) the speed (m/s) at which
         each tip's material point at its contact slides over the pipe's, tangentially."""
         m, d = self.model, self.data
-        forces = np.zeros((4, 3))
-        points = np.full((4, 3), np.nan)
-        slip = np.zeros(4)
+        nan = math.nan
+        forces = [[0.0, 0.0, 0.0] for _ in range(4)]
+        points = [[nan, nan, nan] for _ in range(4)]
+        slip = [0.0] * 4
+        # Plain floats over the few contacts: a numpy call on 3-vectors costs more than
+        # the arithmetic, and this runs every tick.
+        con, pipe, tip_of = d.contact, self.pipe_geom, self._tip_of_geom_list
+        found = []
+        for i, (g1, g2) in enumerate(zip(con.geom1.tolist(), con.geom2.tolist())):
+            k = tip_of[g1] if g2 == pipe else tip_of[g2] if g1 == pipe else -1
+            if k >= 0:
+                found.append((i, k, g2 == pipe))
+        if found:
+            frames, positions = con.frame.tolist(), con.pos.tolist()
+            # Each body's (angular, linear) velocity (world) from cvel, given at its
+            # tree's centre of mass: the tips', then the pipe's.
+            velocity = d.cvel[self._velocity_bodies].tolist()
+            com = d.subtree_com[self._velocity_roots].tolist()
+            wp, vp, cp = velocity[4][:3], velocity[4][3:], com[4]
+            wrench = self._wrench
+            for i, k, on_pipe in found:
+                mujoco.mj_contactForce(m, d, i, wrench)
+                f0, f1, f2 = wrench[:3].tolist()
+                # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two
+                # tangents; the force acts on geom2. World force: frameᵀ f.
+                r = frames[i]
+                world = (r[0] * f0 + r[3] * f1 + r[6] * f2, r[1] * f0 + r[4] * f1 + r[7] * f2,
+                         r[2] * f0 + r[5] * f1 + r[8] * f2)
+                sign = 1.0 if on_pipe else -1.0
+                for a in range(3):
+                    forces[k][a] += sign * world[a]
+                p = positions[i]
+                points[k] = list(p)
+                wt, vt, ct = velocity[k][:3], velocity[k][3:], com[k]
+                tip_v = _plus_cross(vt, wt, [p[0] - ct[0], p[1] - ct[1], p[2] - ct[2]])
+                pipe_v = _plus_cross(vp, wp, [p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]])
+                rel = [tip_v[a] - pipe_v[a] for a in range(3)]
+                along = rel[0] * r[0] + rel[1] * r[1] + rel[2] * r[2]
+                tangential = [rel[a] - r[a] * along for a in range(3)]
+                slip[k] = math.sqrt(tangential[0] ** 2 + tangential[1] ** 2 + tangential[2] ** 2)
+        return np.array(forces), np.array(points), np.array(slip)
+        tips = tip[rows]
         wrench = np.zeros(6)
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.pipe_body, vel, 0)
-        w_pipe, v_pipe = vel[:3].copy(), vel[3:].copy()
-        x_pipe = d.xpos[self.pipe_body]
-        for i in range(d.ncon):
-            con = d.contact[i]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if self.pipe_geom not in (g1, g2):
-                continue
-            other = g1 if g2 == self.pipe_geom else g2
-            if other not in self.tip_geoms:
-                continue
-            k = self.tip_geoms.index(other)
+        local = np.empty((len(rows), 3))
+        for n, i in enumerate(rows.tolist()):
             mujoco.mj_contactForce(m, d, i, wrench)
-            # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two tangents;
-            # the force acts on geom2.
-            frame = con.frame.reshape(3, 3)
-            f_world = frame.T @ wrench[:3]
-            forces[k] += f_world if g2 == self.pipe_geom else -f_world
-            p = con.pos.copy()
-            points[k] = p
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.tip_bodies[k], vel, 0)
-            rel = (vel[3:] + _cross(vel[:3], p - d.xpos[self.tip_bodies[k]])) - (v_pipe + _cross(w_pipe, p - x_pipe))
-            n = frame[0]
-            tangential = rel - n * float(rel @ n)
-            slip[k] = math.sqrt(float(tangential @ tangential))
+            local[n] = wrench[:3]
+        # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two tangents;
+        # the force acts on geom2.
+        frames = con.frame[rows].reshape(-1, 3, 3)
+        f_world = np.einsum("nji,nj->ni", frames, local)
+        np.add.at(forces, tips, np.where(on_pipe[rows, None], f_world, -f_world))
+        p = con.pos[rows]
+        points[tips] = p
+        # Velocities of the material points at the contacts (world): each body's
+        # (angular, linear) velocity from cvel, given at its tree's centre of mass.
+        bodies = np.append(np.asarray(self.tip_bodies)[tips], self.pipe_body)
+        cvel = d.cvel[bodies]
+        w, v = cvel[:, :3], cvel[:, 3:]
+        com = d.subtree_com[m.body_rootid[bodies]]
+        rel = (v[:-1] + _cross(w[:-1], p - com[:-1])) - (v[-1] + _cross(w[-1], p - com[-1]))
+        normal = frames[:, 0]
+        tangential = rel - normal * np.einsum("ni,ni->n", rel, normal)[:, None]
+        slip[tips] = np.sqrt(np.einsum("ni,ni->n", tangential, tangential))
         return forces, points, slip
 
     def contact_forces(self) -> Array:
@@ -437,15 +487,12 @@ class FourFingerPlant:
     def tip_forces(self) -> Array:
         """(4, 3): what each fingertip sensor reads, the force the tip applies to the
         object in the sensor frame (N), tared for the tip body's weight."""
-        m, d = self.model, self.data
-        out = np.zeros((4, 3))
-        for k in range(4):
-            raw = d.sensordata[self.force_adr[k] : self.force_adr[k] + 3]
-            rot = d.site_xmat[self.sites[k]].reshape(3, 3)
-            weight_site = rot.T @ (m.body_mass[self.tip_bodies[k]] * m.opt.gravity)
-            # MuJoCo's force sensor gives the force the finger exerts on the tip body
-            # (parent on child) in the site frame. With the tip at rest it balances the
-            # object's push and the tip's weight, so the tip's push on the object is
-            # the reading plus the weight (the tare).
-            out[k] = raw + weight_site
+        d = self.data
+        raw = d.sensordata[self._force_index].reshape(4, 3)
+        rot = d.site_xmat[self._site_index].reshape(4, 3, 3)
+        # MuJoCo's force sensor gives the force the finger exerts on the tip body
+        # (parent on child) in the site frame. With the tip at rest it balances the
+        # object's push and the tip's weight, so the tip's push on the object is the
+        # reading plus the weight (the tare), rotated into the site frame (rotᵀ w).
+        out: Array = raw + np.einsum("kji,kj->ki", rot, self._tip_weight)
         return out

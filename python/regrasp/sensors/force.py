@@ -73,5 +73,6 @@ class ForceSensor:
     def read(self, t_ns: int, true_forces: Array) -> Array:
         """Samples ``true_forces`` (N, shape ``(width,)``) at ``t_ns``; returns the newest
         reading visible then."""
-        clipped = np.clip(np.asarray(true_forces, dtype=float), -self.range_n, self.range_n)
+        # np.minimum/np.maximum are np.clip without its dispatch (a tenth of the cost).
+        clipped = np.minimum(np.maximum(np.asarray(true_forces, dtype=float), -self.range_n), self.range_n)
         return self._converter.read(t_ns, clipped)

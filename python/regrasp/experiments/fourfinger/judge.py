@@ -61,31 +61,35 @@ def _points(series: Mapping[str, Array], k: int) -> Array:
 
 def friction_angles(series: Mapping[str, Array]) -> Array:
     """(n, 4): each contact force's friction angle (rad; NaN where a tip does not touch
-    or pushes less than 0.05 N)."""
+    or pushes less than 0.05 N), the angle of :func:`regrasp._native.grasp_friction_angle`
+    (eq. 10) over every tick at once."""
     n = len(series["t"])
     out = np.full((n, 4), np.nan)
     centre = np.stack([series[f"pipe_{a}"] for a in "xyz"], axis=1)
     for k in range(4):
         f, p = _forces(series, k), _points(series, k)
-        for i in range(n):
-            if not np.isfinite(p[i, 0]) or np.linalg.norm(f[i]) < 0.05:
-                continue
-            rel = p[i] - centre[i]
-            normal = -np.array([rel[0], rel[1], 0.0])
-            out[i, k] = _native.grasp_friction_angle(f[i], normal)
+        rows = np.isfinite(p[:, 0]) & (np.linalg.norm(f, axis=1) >= 0.05)
+        f, rel = f[rows], p[rows] - centre[rows]
+        normal = np.stack([-rel[:, 0], -rel[:, 1], np.zeros(len(rel))], axis=1)
+        # As the native angle: both scaled to unit size first, then atan2 of the
+        # tangential and normal parts (accurate near 0 where acos is not).
+        f = f / np.max(np.abs(f), axis=1, keepdims=True)
+        normal = normal / np.max(np.abs(normal), axis=1, keepdims=True)
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        along = np.einsum("ni,ni->n", f, normal)
+        out[rows, k] = np.arctan2(np.linalg.norm(f - normal * along[:, None], axis=1), along)
     return out
 
 
 def _filled(points: Array) -> Array:
     """Contact points with the gaps of a tip off the pipe filled by its nearest known
     point (the last one, or the first for a tip not yet arrived)."""
-    out = points.copy()
-    for order in (range(1, len(out)), range(len(out) - 2, -1, -1)):
-        for i in order:
-            j = i - 1 if order.step == 1 else i + 1
-            if not np.isfinite(out[i, 0]):
-                out[i] = out[j]
-    return out
+    known = np.isfinite(points[:, 0])
+    if not known.any():
+        return points.copy()
+    # The index of the last known row at or before each row, else the first known one.
+    last = np.maximum.accumulate(np.where(known, np.arange(len(points)), -1))
+    return points[np.where(last >= 0, last, np.argmax(known))]
 
 
 def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel: npt.NDArray[np.bool_]) -> Array:

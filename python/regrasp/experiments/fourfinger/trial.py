@@ -248,7 +248,7 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
         rows[k] = (
             t,
             *pos.tolist(),
-            float(np.linalg.norm(angle)),
+            math.sqrt(float(angle @ angle)),  # np.linalg.norm's figure, without its overhead
             *reference_position(p, t).tolist(),
             *forces.ravel().tolist(),
             *pts.ravel().tolist(),
