@@ -309,11 +309,6 @@ def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
     return np.array([0.0, *q] if finger == 0 else q)
 
 
-def _plus_cross(v: list[float], w: list[float], r: list[float]) -> list[float]:
-    """``v + w x r`` on plain floats (numpy's cross costs ~20 us a call on 3-vectors)."""
-    return [v[0] + (w[1] * r[2] - w[2] * r[1]), v[1] + (w[2] * r[0] - w[0] * r[2]), v[2] + (w[0] * r[1] - w[1] * r[0])]
-
-
 @dataclass
 class FourFingerPlant:
     """The MuJoCo hand and pipe of one trial: torques in, ground truth and sensor
@@ -345,8 +340,7 @@ class FourFingerPlant:
         self.pipe_qpos = int(m.jnt_qposadr[pipe_jnt])
         # Per-tick reads as whole-array indexing (a Python loop per finger costs more
         # than the physics): the 12 force readings, the 4 sensor sites, each tip's
-        # weight; which fingertip (0-3, or -1) each geom is, the bodies whose velocities
-        # the slip needs.
+        # weight; which fingertip (0-3, or -1) each geom is.
         self._force_index = np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
         self._site_index = np.array(self.sites)
         self._tip_weight = m.body_mass[self.tip_bodies][:, None] * m.opt.gravity
@@ -354,9 +348,8 @@ class FourFingerPlant:
         for k, g in enumerate(self.tip_geoms):
             tip_of_geom[g] = k
         self._tip_of_geom_list = tip_of_geom
-        self._velocity_bodies = np.array([*self.tip_bodies, self.pipe_body])
-        self._velocity_roots = m.body_rootid[self._velocity_bodies]
-        self._wrench = np.zeros(6)
+        if m.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC or np.any(m.geom_condim[[self.pipe_geom, *self.tip_geoms]] != 3):
+            raise ValueError("the contact state reads MuJoCo's constraint rows as an elliptic cone of condim 3")
 
     def place(self, joints: Array) -> None:
         """The hand at `joints` (13,), the pipe upright at the origin in its fixture, at rest."""
@@ -411,33 +404,30 @@ class FourFingerPlant:
             if k >= 0:
                 found.append((i, k, g2 == pipe))
         if found:
-            frames, positions = con.frame.tolist(), con.pos.tolist()
-            # Each body's (angular, linear) velocity (world) from cvel, given at its
-            # tree's centre of mass: the tips', then the pipe's.
-            velocity = d.cvel[self._velocity_bodies].tolist()
-            com = d.subtree_com[self._velocity_roots].tolist()
-            wp, vp, cp = velocity[4][:3], velocity[4][3:], com[4]
-            wrench = self._wrench
+            frames, positions, address = con.frame.tolist(), con.pos.tolist(), con.efc_address.tolist()
+            efc_force, efc_vel = d.efc_force, d.efc_vel
             for i, k, on_pipe in found:
-                mujoco.mj_contactForce(m, d, i, wrench)
-                f0, f1, f2 = wrench[:3].tolist()
-                # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two
-                # tangents; the force acts on geom2. World force: frameᵀ f.
+                points[k] = list(positions[i])
+                a = address[i]
+                if a < 0:  # a contact outside the constraints: no force, no sliding
+                    continue
+                # With the elliptic cone (checked at construction) a contact's rows of
+                # the constraint arrays are its normal and two tangents, in its frame
+                # (rows: normal from geom1 to geom2, two tangents): the force on geom2
+                # (what mj_contactForce copies) and the relative velocity of the two
+                # bodies' material points at the contact (J qvel).
+                f0, f1, f2 = efc_force[a : a + 3].tolist()
                 r = frames[i]
-                world = (r[0] * f0 + r[3] * f1 + r[6] * f2, r[1] * f0 + r[4] * f1 + r[7] * f2,
-                         r[2] * f0 + r[5] * f1 + r[8] * f2)
+                world = (
+                    r[0] * f0 + r[3] * f1 + r[6] * f2,
+                    r[1] * f0 + r[4] * f1 + r[7] * f2,
+                    r[2] * f0 + r[5] * f1 + r[8] * f2,
+                )
                 sign = 1.0 if on_pipe else -1.0
-                for a in range(3):
-                    forces[k][a] += sign * world[a]
-                p = positions[i]
-                points[k] = list(p)
-                wt, vt, ct = velocity[k][:3], velocity[k][3:], com[k]
-                tip_v = _plus_cross(vt, wt, [p[0] - ct[0], p[1] - ct[1], p[2] - ct[2]])
-                pipe_v = _plus_cross(vp, wp, [p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]])
-                rel = [tip_v[a] - pipe_v[a] for a in range(3)]
-                along = rel[0] * r[0] + rel[1] * r[1] + rel[2] * r[2]
-                tangential = [rel[a] - r[a] * along for a in range(3)]
-                slip[k] = math.sqrt(tangential[0] ** 2 + tangential[1] ** 2 + tangential[2] ** 2)
+                for axis in range(3):
+                    forces[k][axis] += sign * world[axis]
+                v1, v2 = efc_vel[a + 1 : a + 3].tolist()
+                slip[k] = math.sqrt(v1 * v1 + v2 * v2)
         return np.array(forces), np.array(points), np.array(slip)
         tips = tip[rows]
         wrench = np.zeros(6)
