@@ -143,3 +143,64 @@ def test_fingertip_sensors_read_the_contact_forces() -> None:
     # Tared for the tip's weight, at rest the sensor reads the contact force (the tips'
     # accelerations are tiny while holding).
     np.testing.assert_allclose(world, truth, atol=2e-3)
+
+
+def test_the_contact_state_is_mujocos_contact_forces_and_point_velocities() -> None:
+    """The per-tick contact state (read from MuJoCo's constraint rows) against MuJoCo's
+    per-contact functions: ``mj_contactForce`` for the force and ``mj_objectVelocity`` of
+    the two bodies for the tangential sliding speed of their material points."""
+    seen = 0
+    for b in _held_grasp(60):
+        plant = b.plant
+        m, d = plant.model, plant.data
+        forces, points, slip = plant.contact_state()
+        expected_forces, expected_slip = np.zeros((4, 3)), np.zeros(4)
+        wrench, tip_vel, pipe_vel = np.zeros(6), np.zeros(6), np.zeros(6)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, plant.pipe_body, pipe_vel, 0)
+        for i in range(d.ncon):
+            con = d.contact[i]
+            other = int(con.geom1) if int(con.geom2) == plant.pipe_geom else int(con.geom2)
+            k = plant.tip_geoms.index(other)
+            mujoco.mj_contactForce(m, d, i, wrench)
+            f_world = con.frame.reshape(3, 3).T @ wrench[:3]
+            expected_forces[k] += f_world if int(con.geom2) == plant.pipe_geom else -f_world
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, plant.tip_bodies[k], tip_vel, 0)
+            p = con.pos
+
+            def at(vel: np.ndarray, body: int, p: np.ndarray = p) -> np.ndarray:
+                return vel[3:] + np.cross(vel[:3], p - d.xpos[body])
+
+            rel = at(tip_vel, plant.tip_bodies[k]) - at(pipe_vel, plant.pipe_body)
+            n = con.frame[:3]
+            expected_slip[k] = np.linalg.norm(rel - n * (rel @ n))
+            np.testing.assert_array_equal(points[k], con.pos)
+            seen += 1
+        np.testing.assert_allclose(forces, expected_forces, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(slip, expected_slip, rtol=1e-9, atol=1e-12)
+    assert seen >= 3 * 60
+
+
+def test_the_judges_friction_angles_are_the_native_angle() -> None:
+    from regrasp.experiments.fourfinger import judge
+
+    rng = np.random.default_rng(3)
+    n = 200
+    series = {"t": np.arange(n) * 2e-3}
+    for a in "xyz":
+        series[f"pipe_{a}"] = rng.normal(0, 1e-3, n)
+    for k in range(4):
+        for a in "xyz":
+            series[f"f{k}_{a}"] = rng.normal(0, 2, n)
+            series[f"cp{k}_{a}"] = rng.normal(0, 0.04, n)
+        series[f"cp{k}_x"][rng.random(n) < 0.2] = np.nan  # tips off the pipe
+    series["f0_x"][:5], series["f0_y"][:5], series["f0_z"][:5] = 0.01, 0.0, 0.0  # below 0.05 N
+    angles = judge.friction_angles(series)
+    for k in range(4):
+        for i in range(n):
+            f = np.array([series[f"f{k}_{a}"][i] for a in "xyz"])
+            p = np.array([series[f"cp{k}_{a}"][i] - series[f"pipe_{a}"][i] for a in "xyz"])
+            if not np.isfinite(p[0]) or np.linalg.norm(f) < 0.05:
+                assert math.isnan(angles[i, k])
+            else:
+                native = _native.grasp_friction_angle(f, -np.array([p[0], p[1], 0.0]))
+                assert angles[i, k] == pytest.approx(native, abs=1e-14)

@@ -7,8 +7,7 @@
 use nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use proptest::prelude::*;
 use regrasp_kinematics::grasp::{
-    ContactForces, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle,
-    in_friction_cone,
+    ContactForces, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle, in_friction_cone,
 };
 
 fn vec3() -> impl Strategy<Value = Vector3<f64>> {

@@ -55,8 +55,11 @@ impl WeightedGrasp {
         a.fixed_view_mut::<3, 3>(3, 0).copy_from(&c);
         a.fixed_view_mut::<3, 3>(3, 3).copy_from(&rotational);
         // The determinant (an LU) only on the error's path.
-        let normal =
-            a.cholesky().ok_or_else(|| GraspError::Singular { name: "J_oᵀ W J_o", det: a.determinant(), tolerance: 0.0 })?;
+        let normal = a.cholesky().ok_or_else(|| GraspError::Singular {
+            name: "J_oᵀ W J_o",
+            det: a.determinant(),
+            tolerance: 0.0,
+        })?;
         let directions = PAIRS.map(|(i, j)| grasp.direction(i, j));
         // G_kl = (column k of B_g) · (column l): 2 on the diagonal; pairs sharing a
         // contact meet there with a sign by which end of each pair it is.

@@ -20,5 +20,5 @@ pub use chain::{
 pub use error::{ChainError, ChainResult, finite_entries, no_overflow};
 pub use forward::{FramePoses, link_transform};
 pub use ik::{IkOptions, IkSolution, MAX_IK_ITERATIONS, rotation_vector};
-pub use one_pass::{ChainPass, LinkTransforms};
 pub use mjcf::{MjcfBody, MjcfJoint, MjcfJointType, MjcfSite, MjcfTree, NamedChain};
+pub use one_pass::{ChainPass, LinkTransforms};

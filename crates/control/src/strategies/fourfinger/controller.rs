@@ -161,7 +161,7 @@ impl FourFingerController {
     #[inline]
     fn contact_about(&self, axis: &Vector3<f64>, tip: &Vector3<f64>) -> Vector3<f64> {
         let rel = tip - self.position;
-        let radial = rel - axis * rel.dot(&axis);
+        let radial = rel - axis * rel.dot(axis);
         let n = radial.norm();
         if n > 0.0 { rel - radial * (self.config.tip_radius / n) } else { rel }
     }

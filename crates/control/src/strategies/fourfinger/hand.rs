@@ -67,13 +67,12 @@ impl FourFingerHand {
 
     /// [`finger_state`](Self::finger_state) and the finger's link transforms (for its
     /// dynamics), from one pass over its joints.
-    pub fn finger_pass(
-        &self,
-        finger: usize,
-        q: &[f64; JOINTS],
-    ) -> crate::error::Result<(FingerState, LinkTransforms)> {
+    pub fn finger_pass(&self, finger: usize, q: &[f64; JOINTS]) -> crate::error::Result<(FingerState, LinkTransforms)> {
         let qf = Self::finger_joints(finger, q);
         let pass = self.chains[finger].one_pass(&qf)?;
-        Ok((FingerState { q: qf, tip: pass.tip, rotation: pass.tip_rotation, jacobian: pass.jacobian }, pass.transforms))
+        Ok((
+            FingerState { q: qf, tip: pass.tip, rotation: pass.tip_rotation, jacobian: pass.jacobian },
+            pass.transforms,
+        ))
     }
 }
