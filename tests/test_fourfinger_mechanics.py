@@ -167,7 +167,7 @@ def test_the_contact_state_is_mujocos_contact_forces_and_point_velocities() -> N
             mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, plant.tip_bodies[k], tip_vel, 0)
             p = con.pos
 
-            def at(vel: np.ndarray, body: int, p: np.ndarray = p) -> np.ndarray:
+            def at(vel: np.ndarray, body: int, p: np.ndarray = p, d: mujoco.MjData = d) -> np.ndarray:
                 return vel[3:] + np.cross(vel[:3], p - d.xpos[body])
 
             rel = at(tip_vel, plant.tip_bodies[k]) - at(pipe_vel, plant.pipe_body)

@@ -348,7 +348,9 @@ class FourFingerPlant:
         for k, g in enumerate(self.tip_geoms):
             tip_of_geom[g] = k
         self._tip_of_geom_list = tip_of_geom
-        if m.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC or np.any(m.geom_condim[[self.pipe_geom, *self.tip_geoms]] != 3):
+        if m.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC or np.any(
+            m.geom_condim[[self.pipe_geom, *self.tip_geoms]] != 3
+        ):
             raise ValueError("the contact state reads MuJoCo's constraint rows as an elliptic cone of condim 3")
 
     def place(self, joints: Array) -> None:
@@ -386,11 +388,11 @@ class FourFingerPlant:
 
     def contact_state(self) -> tuple[Array, Array, Array]:
         """The fingertips' contacts with the pipe, in one pass over MuJoCo's contacts:
-        (4, 3) the force each tip applies to the pipe (N, world, from
-        ``mj_contactForce``; zero where a tip does not touch), (4, 3) the contact
+        (4, 3) the force each tip applies to the pipe (N, world, ``mj_contactForce``'s
+        figure; zero where a tip does not touch), (4, 3) the contact
         positions (world; NaN where a tip does not touch) and (4,) the speed (m/s) at which
         each tip's material point at its contact slides over the pipe's, tangentially."""
-        m, d = self.model, self.data
+        d = self.data
         nan = math.nan
         forces = [[0.0, 0.0, 0.0] for _ in range(4)]
         points = [[nan, nan, nan] for _ in range(4)]
@@ -429,30 +431,6 @@ class FourFingerPlant:
                 v1, v2 = efc_vel[a + 1 : a + 3].tolist()
                 slip[k] = math.sqrt(v1 * v1 + v2 * v2)
         return np.array(forces), np.array(points), np.array(slip)
-        tips = tip[rows]
-        wrench = np.zeros(6)
-        local = np.empty((len(rows), 3))
-        for n, i in enumerate(rows.tolist()):
-            mujoco.mj_contactForce(m, d, i, wrench)
-            local[n] = wrench[:3]
-        # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two tangents;
-        # the force acts on geom2.
-        frames = con.frame[rows].reshape(-1, 3, 3)
-        f_world = np.einsum("nji,nj->ni", frames, local)
-        np.add.at(forces, tips, np.where(on_pipe[rows, None], f_world, -f_world))
-        p = con.pos[rows]
-        points[tips] = p
-        # Velocities of the material points at the contacts (world): each body's
-        # (angular, linear) velocity from cvel, given at its tree's centre of mass.
-        bodies = np.append(np.asarray(self.tip_bodies)[tips], self.pipe_body)
-        cvel = d.cvel[bodies]
-        w, v = cvel[:, :3], cvel[:, 3:]
-        com = d.subtree_com[m.body_rootid[bodies]]
-        rel = (v[:-1] + _cross(w[:-1], p - com[:-1])) - (v[-1] + _cross(w[-1], p - com[-1]))
-        normal = frames[:, 0]
-        tangential = rel - normal * np.einsum("ni,ni->n", rel, normal)[:, None]
-        slip[tips] = np.sqrt(np.einsum("ni,ni->n", tangential, tangential))
-        return forces, points, slip
 
     def contact_forces(self) -> Array:
         """(4, 3): the force each fingertip applies to the pipe (see :meth:`contact_state`)."""
