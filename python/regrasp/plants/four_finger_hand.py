@@ -309,11 +309,6 @@ def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
     return np.array([0.0, *q] if finger == 0 else q)
 
 
-def _cross(a: Array, b: Array) -> Array:
-    # numpy's cross costs ~20 us a call on 3-vectors; a trial makes thousands.
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
 @dataclass
 class FourFingerPlant:
     """The MuJoCo hand and pipe of one trial: torques in, ground truth and sensor
@@ -343,6 +338,20 @@ class FourFingerPlant:
         self.fixture = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "fixture")
         pipe_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "pipe")
         self.pipe_qpos = int(m.jnt_qposadr[pipe_jnt])
+        # Per-tick reads as whole-array indexing (a Python loop per finger costs more
+        # than the physics): the 12 force readings, the 4 sensor sites, each tip's
+        # weight; which fingertip (0-3, or -1) each geom is.
+        self._force_index = np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
+        self._site_index = np.array(self.sites)
+        self._tip_weight = m.body_mass[self.tip_bodies][:, None] * m.opt.gravity
+        tip_of_geom = [-1] * m.ngeom
+        for k, g in enumerate(self.tip_geoms):
+            tip_of_geom[g] = k
+        self._tip_of_geom_list = tip_of_geom
+        if m.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC or np.any(
+            m.geom_condim[[self.pipe_geom, *self.tip_geoms]] != 3
+        ):
+            raise ValueError("the contact state reads MuJoCo's constraint rows as an elliptic cone of condim 3")
 
     def place(self, joints: Array) -> None:
         """The hand at `joints` (13,), the pipe upright at the origin in its fixture, at rest."""
@@ -365,7 +374,9 @@ class FourFingerPlant:
         return float(self.data.time)
 
     def joints(self) -> Array:
-        return np.array(self.data.qpos[self.qpos_index], dtype=float)
+        # Fancy indexing copies already.
+        joints: Array = self.data.qpos[self.qpos_index]
+        return joints
 
     def pipe_pose(self) -> tuple[Array, Array]:
         """Pipe position (m) and orientation (w, x, y, z)."""
@@ -377,42 +388,49 @@ class FourFingerPlant:
 
     def contact_state(self) -> tuple[Array, Array, Array]:
         """The fingertips' contacts with the pipe, in one pass over MuJoCo's contacts:
-        (4, 3) the force each tip applies to the pipe (N, world, from
-        ``mj_contactForce``; zero where a tip does not touch), (4, 3) the contact
+        (4, 3) the force each tip applies to the pipe (N, world, ``mj_contactForce``'s
+        figure; zero where a tip does not touch), (4, 3) the contact
         positions (world; NaN where a tip does not touch) and (4,) the speed (m/s) at which
         each tip's material point at its contact slides over the pipe's, tangentially."""
-        m, d = self.model, self.data
-        forces = np.zeros((4, 3))
-        points = np.full((4, 3), np.nan)
-        slip = np.zeros(4)
-        wrench = np.zeros(6)
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.pipe_body, vel, 0)
-        w_pipe, v_pipe = vel[:3].copy(), vel[3:].copy()
-        x_pipe = d.xpos[self.pipe_body]
-        for i in range(d.ncon):
-            con = d.contact[i]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if self.pipe_geom not in (g1, g2):
-                continue
-            other = g1 if g2 == self.pipe_geom else g2
-            if other not in self.tip_geoms:
-                continue
-            k = self.tip_geoms.index(other)
-            mujoco.mj_contactForce(m, d, i, wrench)
-            # MuJoCo's contact frame: rows normal (from geom1 to geom2) and two tangents;
-            # the force acts on geom2.
-            frame = con.frame.reshape(3, 3)
-            f_world = frame.T @ wrench[:3]
-            forces[k] += f_world if g2 == self.pipe_geom else -f_world
-            p = con.pos.copy()
-            points[k] = p
-            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, self.tip_bodies[k], vel, 0)
-            rel = (vel[3:] + _cross(vel[:3], p - d.xpos[self.tip_bodies[k]])) - (v_pipe + _cross(w_pipe, p - x_pipe))
-            n = frame[0]
-            tangential = rel - n * float(rel @ n)
-            slip[k] = math.sqrt(float(tangential @ tangential))
-        return forces, points, slip
+        d = self.data
+        nan = math.nan
+        forces = [[0.0, 0.0, 0.0] for _ in range(4)]
+        points = [[nan, nan, nan] for _ in range(4)]
+        slip = [0.0] * 4
+        # Plain floats over the few contacts: a numpy call on 3-vectors costs more than
+        # the arithmetic, and this runs every tick.
+        con, pipe, tip_of = d.contact, self.pipe_geom, self._tip_of_geom_list
+        found = []
+        for i, (g1, g2) in enumerate(zip(con.geom1.tolist(), con.geom2.tolist())):
+            k = tip_of[g1] if g2 == pipe else tip_of[g2] if g1 == pipe else -1
+            if k >= 0:
+                found.append((i, k, g2 == pipe))
+        if found:
+            frames, positions, address = con.frame.tolist(), con.pos.tolist(), con.efc_address.tolist()
+            efc_force, efc_vel = d.efc_force, d.efc_vel
+            for i, k, on_pipe in found:
+                points[k] = list(positions[i])
+                a = address[i]
+                if a < 0:  # a contact outside the constraints: no force, no sliding
+                    continue
+                # With the elliptic cone (checked at construction) a contact's rows of
+                # the constraint arrays are its normal and two tangents, in its frame
+                # (rows: normal from geom1 to geom2, two tangents): the force on geom2
+                # (what mj_contactForce copies) and the relative velocity of the two
+                # bodies' material points at the contact (J qvel).
+                f0, f1, f2 = efc_force[a : a + 3].tolist()
+                r = frames[i]
+                world = (
+                    r[0] * f0 + r[3] * f1 + r[6] * f2,
+                    r[1] * f0 + r[4] * f1 + r[7] * f2,
+                    r[2] * f0 + r[5] * f1 + r[8] * f2,
+                )
+                sign = 1.0 if on_pipe else -1.0
+                for axis in range(3):
+                    forces[k][axis] += sign * world[axis]
+                v1, v2 = efc_vel[a + 1 : a + 3].tolist()
+                slip[k] = math.sqrt(v1 * v1 + v2 * v2)
+        return np.array(forces), np.array(points), np.array(slip)
 
     def contact_forces(self) -> Array:
         """(4, 3): the force each fingertip applies to the pipe (see :meth:`contact_state`)."""
@@ -437,15 +455,12 @@ class FourFingerPlant:
     def tip_forces(self) -> Array:
         """(4, 3): what each fingertip sensor reads, the force the tip applies to the
         object in the sensor frame (N), tared for the tip body's weight."""
-        m, d = self.model, self.data
-        out = np.zeros((4, 3))
-        for k in range(4):
-            raw = d.sensordata[self.force_adr[k] : self.force_adr[k] + 3]
-            rot = d.site_xmat[self.sites[k]].reshape(3, 3)
-            weight_site = rot.T @ (m.body_mass[self.tip_bodies[k]] * m.opt.gravity)
-            # MuJoCo's force sensor gives the force the finger exerts on the tip body
-            # (parent on child) in the site frame. With the tip at rest it balances the
-            # object's push and the tip's weight, so the tip's push on the object is
-            # the reading plus the weight (the tare).
-            out[k] = raw + weight_site
+        d = self.data
+        raw = d.sensordata[self._force_index].reshape(4, 3)
+        rot = d.site_xmat[self._site_index].reshape(4, 3, 3)
+        # MuJoCo's force sensor gives the force the finger exerts on the tip body
+        # (parent on child) in the site frame. With the tip at rest it balances the
+        # object's push and the tip's weight, so the tip's push on the object is the
+        # reading plus the weight (the tare), rotated into the site frame (rotᵀ w).
+        out: Array = raw + np.einsum("kji,kj->ki", rot, self._tip_weight)
         return out

@@ -12,6 +12,7 @@ mod error;
 mod forward;
 mod ik;
 mod mjcf;
+mod one_pass;
 
 pub use chain::{
     Jacobian, JointKind, JointMatrix, JointParameters, JointVector, Link, LinkInertia, MAX_DOF, SerialChain,
@@ -20,3 +21,4 @@ pub use error::{ChainError, ChainResult, finite_entries, no_overflow};
 pub use forward::{FramePoses, link_transform};
 pub use ik::{IkOptions, IkSolution, MAX_IK_ITERATIONS, rotation_vector};
 pub use mjcf::{MjcfBody, MjcfJoint, MjcfJointType, MjcfSite, MjcfTree, NamedChain};
+pub use one_pass::{ChainPass, LinkTransforms};
