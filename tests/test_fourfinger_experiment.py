@@ -34,8 +34,9 @@ def test_a_negative_grasp_force_is_refused() -> None:
 
 
 def test_a_grasp_outside_the_friction_cone_is_refused_before_the_trial_runs() -> None:
-    config = FourFingerExperiment()
-    with pytest.raises(ValueError, match="outside the friction cone at the start: finger 3's commanded force"):
+    # A slippery pipe: atan(0.3) = 0.29 rad, below every grasp's friction angle at rest.
+    config = _load({"object.friction": 0.3})
+    with pytest.raises(ValueError, match="outside the friction cone at the start: finger [1-4]'s commanded force"):
         build(TrialParams(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
@@ -73,12 +74,17 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
     outcome = plugin.execute(config, tmp_path)
     s = outcome.summary
     assert set(s["lift"]) >= {"max_friction_angle_rad", "friction_limit_rad", "lift_error_mm"}
-    assert len(s["transitions"]) == 4
+    assert len(s["transitions"]) == 8
     for e in s["transitions"]:
         assert {"from", "to", "mode", "trials", "successes", "grasp_force_vibration_rms_n"} <= set(e)
         assert {"object_displacement_mm", "object_rotation_deg", "vibration_ratio"} <= set(e)
         assert e["trials"] == 1
-    assert [r["to"] for r in s["refused"]] == ["134", "134"]
+    assert [(e["from"], e["to"]) for e in s["transitions"][::2]] == [
+        ("124", "123"),
+        ("123", "124"),
+        ("124", "134"),
+        ("123", "134"),
+    ]
     paths = plugin.figures(config, outcome.store, s, CampaignOptions())
     assert [p.name for p in paths] == ["fig08_09_lift.png", "fig10_12_instantaneous.png", "fig13_15_smooth.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)

@@ -40,9 +40,15 @@ fn bad_inputs_are_errors_naming_the_quantity() {
     assert_eq!(e, "regrasp.tf must be > regrasp.t0: got tf = 8 s, t0 = 8 s");
     let e = error(FourFingerConfig { grasp_force: -1.0, ..config() });
     assert_eq!(e, "regrasp.grasp_force must be finite and >= 0 (N), got -1");
-    // The middle finger with the thumb and the ring: outside the cone at the start.
-    let e = error(FourFingerConfig { final_fingers: [0, 2, 3], ..config() });
-    assert!(e.starts_with("the grasp is outside the friction cone at the start: finger 3's"), "{e}");
+    // A slippery pipe (atan 0.3 = 0.29 rad): outside the cone at the start.
+    let e = error(FourFingerConfig { friction: 0.3, ..config() });
+    assert!(e.starts_with("the grasp is outside the friction cone at the start: finger "), "{e}");
+    // Every grasp with the thumb is inside its cone on this hand (the contacts are not
+    // coplanar): the four transitions of the campaign are accepted.
+    for (initial, last) in [([0, 1, 3], [0, 1, 2]), ([0, 1, 2], [0, 1, 3]), ([0, 1, 3], [0, 2, 3]), ([0, 1, 2], [0, 2, 3])] {
+        let mut c = FourFingerController::new(FourFingerConfig { initial_fingers: initial, final_fingers: last, ..config() }, hand()).unwrap();
+        c.reset(0, &at_rest()).unwrap();
+    }
     let e = error(FourFingerConfig { final_fingers: [0, 1, 1], ..config() });
     assert!(e.contains("must be three distinct fingers"), "{e}");
 }

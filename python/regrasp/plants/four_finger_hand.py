@@ -3,11 +3,17 @@
 fingertips.
 
 Frame: the world, z up, the pipe's axis on the z axis with its centre at the origin at
-the start. The palm is horizontal above the pipe, facing down; the thumb (finger 1)
-hangs at azimuth 190 deg, the index (2), middle (3) and ring (4) fingers at +32, 0 and
--32 deg (tip centres 26 mm apart: the 24 mm tips do not overlap), all at ``base_radius`` from the axis, and they curl in to touch the pipe's side
-at the contact height ``contact_z``. The paper's "lift 20 mm along X, upward" is a lift
-along the world z axis here.
+the start. The palm is above the pipe, facing down; the thumb (finger 1) hangs at
+azimuth 180 deg, opposite the middle finger, the index (2), middle (3) and ring (4)
+fingers at +35, 0 and -35 deg, all at ``base_radius`` from the axis, and they curl in
+to touch the pipe's side at their contact heights ``contact_heights``: the thumb, index
+and ring at 20 mm above the pipe's centre, the middle finger 20 mm higher (tip centres
+at least 31 mm apart: the 24 mm tips do not overlap). Each finger's mount sits its
+``elbow_drop`` above its contact, so the middle finger's is 20 mm higher (a real hand's
+fingers are not in one plane either: the Allegro's first and ring bases sit 1.5 mm
+behind the middle's and tilt by 5 deg, and a hand closing on a pipe touches it at
+different heights). The paper's "lift 20 mm along X, upward" is a lift along the world
+z axis here.
 
 The hand (figures and why):
 
@@ -37,15 +43,24 @@ The hand (figures and why):
   what the controller reads: the force the tip applies to the object, in the sensor
   frame (the reading tared for the tip's own weight, as a real sensor is tared).
 
-Why 190 deg for the thumb: with the four contacts in one horizontal plane, the vertical
-load each contact carries is fixed by statics (the weight's line must pass inside the
-contact triangle); a thumb opposite the middle finger (180 deg) puts that line on the
-edge of the grasps {1, 2, 3} and {1, 3, 4}, whose middle finger must then carry half the
-weight and leaves its friction cone at h_g = 1.5 N (0.62 rad > 0.60). At 190 deg (fingers at
-+-32 deg) the grasps {1, 2, 3} and {1, 2, 4} stay inside their cones (largest friction
-angles 0.47 and 0.49 rad at rest with the controller's forces) and {1, 3, 4} does not
-(0.75 rad). These figures were chosen from that static computation, before any
-simulation.
+Why the contacts are not in one plane: with the four contacts in one horizontal plane
+the vertical load each contact carries is fixed by statics (the grasping forces are
+horizontal, and the weight's line must pass inside the contact triangle with fixed
+barycentric shares). The weight's line cannot lie inside both triangles {1, 2, 3} and
+{1, 3, 4} (the arcs from the middle finger to the thumb on either side add up to 360
+deg, so one of them is at least 180 deg): one of the two grasps needs a downward
+friction force or half the weight on the middle finger, and leaves its friction cone at
+h_g = 1.5 N (0.62 to 0.80 rad > atan(0.686) = 0.60 for any azimuths). With the middle
+finger's contact above the others, the grasping forces along the lines from the thumb
+to the middle finger lean: they push the middle finger's contact down and the thumb's
+up, and the weight's split is no longer fixed by the triangle. The figures (thumb 180
+deg, fingers +-35 deg, middle 20 mm higher) come from a static search of the
+controller's own forces (``B_g h_g + B_m (J_oᵀ B_m)⁻¹ T`` with its weights, h_g = 1.5 N
+on the thumb's pairs) over azimuths and heights, with the pipe 10 % heavier: the
+largest friction angle at rest is 0.52 rad in {1, 2, 3} and {1, 3, 4} and 0.50 rad in
+{1, 2, 4} (0.58 with the campaign's contact randomisation), and the four contacts span
+space, so eq. 22's directions from the thumb's contact are independent (|det| 0.16).
+Computed before any simulation.
 
 The pipe: 218.2 g, diameter 70 mm, 135 mm long; a PVC tube (1400 kg/m^3) of this mass
 has a 5.7 mm wall, so its inertia is that of a thick tube: ``I_axis = m (r_o^2 +
@@ -97,7 +112,7 @@ JOINT_NAMES = (
     "th_j3",
     *(f"{f}_j{k}" for f in FINGER_NAMES[1:] for k in (1, 2, 3)),
 )
-AZIMUTH_DEG = (190.0, 32.0, 0.0, -32.0)
+AZIMUTH_DEG = (180.0, 35.0, 0.0, -35.0)
 
 
 @dataclass(frozen=True)
@@ -118,7 +133,8 @@ class HandParameters:
     damping: float = 0.01
     frictionloss: float = 0.005
     torque_limit: float = 0.75
-    contact_z: float = 0.03
+    # Contact heights above the pipe's centre (m), thumb, index, middle, ring (module docs).
+    contact_heights: tuple[float, float, float, float] = (0.02, 0.02, 0.04, 0.02)
     # Height of the flexion joint j2 above the contact: the finger meets the pipe with
     # its elbow at about 90 deg.
     elbow_drop: float = 0.0798
@@ -166,7 +182,7 @@ def _finger_xml(index: int, h: HandParameters) -> str:
     hw = h.link_half_width
     # Frame of the finger: x radial outward, y tangential, z up; it hangs down (-z).
     base_xyz = (h.base_radius * math.cos(phi), h.base_radius * math.sin(phi))
-    z_j2 = h.contact_z + h.elbow_drop
+    z_j2 = h.contact_heights[index] + h.elbow_drop
     quat = (math.cos(phi / 2), 0.0, 0.0, math.sin(phi / 2))
     mj = h.motor_mass
     motor = h.motor_mass
@@ -228,7 +244,7 @@ def build_model(hand: HandParameters | None = None, pipe: PipeParameters | None 
     h = hand or HandParameters()
     p = pipe or PipeParameters()
     inertia = " ".join(f"{v:.9g}" for v in pipe_inertia(p))
-    palm_z = h.contact_z + h.elbow_drop + h.base_link + h.thumb_opposition_offset + 0.01
+    palm_z = max(h.contact_heights) + h.elbow_drop + h.base_link + h.thumb_opposition_offset + 0.01
     fingers = "".join(_finger_xml(i, h) for i in range(4))
     actuators = "\n    ".join(
         f'<motor name="{j}" joint="{j}" ctrllimited="true" ctrlrange="{-h.torque_limit} {h.torque_limit}"/>'
@@ -283,7 +299,7 @@ def finger_ik(h: HandParameters, finger: int, tip_target: Array) -> Array:
     c, s = math.cos(phi), math.sin(phi)
     rel = target[:2] - base
     x_loc, y_loc = c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]
-    z_j2 = h.contact_z + h.elbow_drop
+    z_j2 = h.contact_heights[finger] + h.elbow_drop
     # j1 about the radial x axis tilts the finger's plane: the tip's y and z below j1.
     z_rel = target[2] - (z_j2 + h.base_link)
     r_yz = math.hypot(y_loc, z_rel)

@@ -1,8 +1,9 @@
 //! A 13-joint hand over a vertical pipe for the four-finger tests, built directly as
-//! serial chains (the same layout as the Python plant: thumb at 190 deg, fingers at
-//! +32, 0, -32 deg, each with ab/adduction about its radial axis and two flexion
-//! joints; the thumb with an opposition joint about the vertical first), and the joint
-//! angles that put every tip centre on the pipe.
+//! serial chains (the same layout as the Python plant: thumb at 180 deg, fingers at
+//! +35, 0, -35 deg, the middle finger's contact and mount 20 mm above the others', each
+//! with ab/adduction about its radial axis and two flexion joints; the thumb with an
+//! opposition joint about the vertical first), and the joint angles that put every tip
+//! centre on the pipe.
 
 #![allow(dead_code)]
 
@@ -12,10 +13,10 @@ use regrasp_kinematics::serial_chain::{
     IkOptions, JointKind, JointParameters, JointVector, Link, LinkInertia, SerialChain,
 };
 
-pub const AZIMUTH_DEG: [f64; 4] = [190.0, 32.0, 0.0, -32.0];
+pub const AZIMUTH_DEG: [f64; 4] = [180.0, 35.0, 0.0, -35.0];
 pub const PIPE_RADIUS: f64 = 0.035;
 pub const TIP_RADIUS: f64 = 0.012;
-pub const CONTACT_Z: f64 = 0.03;
+pub const CONTACT_Z: [f64; 4] = [0.02, 0.02, 0.04, 0.02];
 
 fn link(rotation: Matrix3<f64>, translation: Vector3<f64>, mass: f64, com: Vector3<f64>) -> Link {
     Link {
@@ -32,7 +33,7 @@ fn link(rotation: Matrix3<f64>, translation: Vector3<f64>, mass: f64, com: Vecto
 pub fn chain(f: usize) -> SerialChain {
     let phi = AZIMUTH_DEG[f].to_radians();
     let (c, s) = (phi.cos(), phi.sin());
-    let z_j2 = CONTACT_Z + 0.0798;
+    let z_j2 = CONTACT_Z[f] + 0.0798;
     let base = Vector3::new(0.08 * c, 0.08 * s, z_j2 + 0.0164);
     // Frame of j1: z along the radial direction, x down, y tangential.
     let r0 = Matrix3::from_columns(&[Vector3::new(0.0, 0.0, -1.0), Vector3::new(-s, c, 0.0), Vector3::new(c, s, 0.0)]);
@@ -59,7 +60,7 @@ pub fn hand() -> FourFingerHand {
 pub fn tip_target(f: usize) -> Vector3<f64> {
     let phi = AZIMUTH_DEG[f].to_radians();
     let r = PIPE_RADIUS + TIP_RADIUS;
-    Vector3::new(r * phi.cos(), r * phi.sin(), CONTACT_Z)
+    Vector3::new(r * phi.cos(), r * phi.sin(), CONTACT_Z[f])
 }
 
 /// The hand's joints with every tip on the pipe (the thumb's opposition at 0).

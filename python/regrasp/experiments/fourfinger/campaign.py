@@ -2,12 +2,17 @@
 regrasps from fingers {1, 2, 4} to {1, 2, 3} (instantaneous at the switch, smooth over
 [t0, tf]), and ``repetitions`` randomised trials of each transition and mode.
 
-The transitions: the paper counts four pairs of three-finger grasps that pass through
-the four-finger grasp; in this hand (thumb opposite, three fingers side by side, the
-contacts in one plane) only the grasps with the thumb and the index finger keep every
-force in its friction cone at h_g = 1.5 N, so the campaign runs {1,2,4} -> {1,2,3} and
-back, and reports the two transitions through {1,3,4} as refused, with the controller's
-own friction-cone error (the check every trial makes before it runs).
+The transitions: "there are four pairs of combination in order to transit from the
+stable three-fingered grasping state to the stable three-fingered grasping state via
+four-fingered grasping state" (section 5.2). Every grasp holds the thumb (the only
+finger that opposes the others), so the three-finger grasps are {1,2,3}, {1,2,4} and
+{1,3,4}; the four run here are the paper's pair (A) {1,2,4} -> (B) {1,2,3} of sections
+5.2-5.3, its reverse {1,2,3} -> {1,2,4}, and the two that hand over to {1,3,4}:
+{1,2,4} -> {1,3,4} (the index hands to the middle finger) and {1,2,3} -> {1,3,4}
+(the index hands to the ring finger). Together they hand the grasp to and from every
+finger. The plant's contacts are not in one plane (see the plant's docs), so all four
+keep every force inside its friction cone at h_g = 1.5 N; the controller still refuses
+a grasp outside its cone before the trial runs.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ import numpy as np
 
 from regrasp.campaign import StoredTrial, TrialSpec
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
-from regrasp.experiments.fourfinger.trial import TrialParams, build
+from regrasp.experiments.fourfinger.trial import TrialParams
 from regrasp.experiments.sensing_sweep import wilson_interval
 from regrasp.experiments.trial import trial_seed
 
@@ -40,8 +45,12 @@ METRIC_COLUMNS = (
     "grasp_force_vibration_rms_n",
 )
 Fingers = tuple[int, int, int]
-TRANSITIONS: tuple[tuple[Fingers, Fingers], ...] = (((0, 1, 3), (0, 1, 2)), ((0, 1, 2), (0, 1, 3)))
-REFUSED: tuple[tuple[Fingers, Fingers], ...] = (((0, 1, 3), (0, 2, 3)), ((0, 1, 2), (0, 2, 3)))
+TRANSITIONS: tuple[tuple[Fingers, Fingers], ...] = (
+    ((0, 1, 3), (0, 1, 2)),
+    ((0, 1, 2), (0, 1, 3)),
+    ((0, 1, 3), (0, 2, 3)),
+    ((0, 1, 2), (0, 2, 3)),
+)
 MODES = ("instantaneous", "smooth")
 
 
@@ -76,19 +85,6 @@ def specs(config: FourFingerExperiment) -> list[TrialSpec]:
     return out
 
 
-def refused(config: FourFingerExperiment) -> list[dict[str, str]]:
-    """The transitions the controller refuses before running, with its reason."""
-    out = []
-    for initial, final in REFUSED:
-        try:
-            build(TrialParams(config, "smooth", initial, final), 0)
-            reason = "accepted"
-        except ValueError as e:
-            reason = str(e)
-        out.append({"from": name(initial), "to": name(final), "reason": reason})
-    return out
-
-
 def _max(values: Sequence[float]) -> float:
     finite = [v for v in values if math.isfinite(v)]
     return max(finite) if finite else math.nan
@@ -96,8 +92,7 @@ def _max(values: Sequence[float]) -> float:
 
 def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> dict[str, Any]:
     """``summary.json``: ``lift``, ``transitions`` (one entry per transition and mode, over
-    the randomised repetitions), ``headline`` (the two unrandomised regrasps) and
-    ``refused``."""
+    the randomised repetitions) and ``headline`` (the two unrandomised regrasps)."""
     rows = [t.row for t in trials]
     lift = [r for r in rows if r["kind"] == "lift"]
     out: dict[str, Any] = {"paper": PAPER}
@@ -168,7 +163,6 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
             entry["vibration_ratio_min"] = min(ratios) if ratios else math.nan
             transitions.append(entry)
     out["transitions"] = transitions
-    out["refused"] = refused(config)
     return out
 
 

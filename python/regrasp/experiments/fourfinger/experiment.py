@@ -41,10 +41,19 @@ class FourFingerPlugin(Experiment):
         Calibrated("object.friction", 0.686, "-", "paper", "the PVC pipe against the fingertips, section 5.3"),
         Calibrated(
             "hand azimuths",
-            (190.0, 32.0, 0.0, -32.0),
+            (180.0, 35.0, 0.0, -35.0),
             "deg",
             "physical",
-            "thumb and finger contact azimuths, chosen from the static friction angles of the grasps (no simulation)",
+            "thumb and finger contact azimuths, chosen from a static search of the grasps' friction angles "
+            "(no simulation)",
+        ),
+        Calibrated(
+            "contact heights",
+            (0.02, 0.02, 0.04, 0.02),
+            "m",
+            "physical",
+            "thumb, index, middle, ring contacts above the pipe's centre: the middle finger 20 mm higher, so that "
+            "the grasps {1,2,3} and {1,3,4} are both inside their friction cones (the same static search)",
         ),
         Calibrated("armature", 2e-3, "kg m^2", "physical", "a 17 g, 6 mm rotor behind the 1/80 gear"),
         Calibrated("torque_limit", 0.75, "N m", "physical", "3 x rated torque of a 1.4 W servo x 80 x 70 %"),
@@ -134,8 +143,6 @@ class FourFingerPlugin(Experiment):
                 *campaign.table_rows(summary),
             )
         )
-        for r in summary.get("refused", []):
-            out.append(f"Transition {r['from']} -> {r['to']} refused: {r['reason']}")
         return out
 
     def figures(

@@ -119,7 +119,7 @@ def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Gen
     r = p.config.random
     out = np.zeros((4, 3))
     for f in range(4):
-        az, z = math.radians(AZIMUTH_DEG[f]), h.contact_z
+        az, z = math.radians(AZIMUTH_DEG[f]), h.contact_heights[f]
         if rng is not None:
             az += math.radians(float(rng.uniform(-1, 1)) * r.contact_azimuth_deg)
             z += float(rng.uniform(-1, 1)) * r.contact_height
