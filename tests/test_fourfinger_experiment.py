@@ -12,6 +12,7 @@ import pytest
 
 from regrasp.experiments import registry
 from regrasp.experiments.config_errors import ConfigError
+from regrasp.experiments.fourfinger import campaign
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import TrialParams, build, run_trial
 from regrasp.experiments.protocol import CampaignOptions
@@ -50,6 +51,22 @@ def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre()
     q = result.series
     assert abs(q["q0"][-1] - q["q0"][0]) < 0.01
     assert abs(q["q2"][-1] - q["q2"][0]) > 0.05
+
+
+@pytest.mark.parametrize("transition", campaign.TRANSITIONS, ids=lambda t: f"{campaign.name(t[0])}-{campaign.name(t[1])}")
+def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the_pipe_still(
+    transition: tuple[tuple[int, int, int], tuple[int, int, int]],
+) -> None:
+    """A short shift (1-2 s) of each transition: the controller accepts both grasps at
+    the start, the pipe is held, moves less than 1 mm and 1 deg, and every contact force
+    stays inside its friction cone, the joining finger's included."""
+    config = _load({"regrasp.t0": 1.0, "regrasp.tf": 2.0, "vibration_window": 0.5})
+    result = run_trial(TrialParams(config, "smooth", *transition), 0)
+    assert result.success
+    m = result.metrics
+    assert float(m["object_displacement_mm"]) < 1.0
+    assert float(m["object_rotation_deg"]) < 1.0
+    assert float(m["max_friction_angle_rad"]) < math.atan(0.686)
 
 
 @pytest.mark.slow

@@ -678,6 +678,10 @@ class _FourFingerConfig(TypedDict, total=False):
     joint_kd: float
     torque_limit: float
     velocity_time_constant: float
+    approach_time: float
+    approach_force: float
+    approach_damping: float
+    contact_force_threshold: float
     initial_fingers: Sequence[int]
     final_fingers: Sequence[int]
     mode: Literal["hold", "instantaneous", "smooth"]

@@ -178,3 +178,34 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_forces() {
+    // The sensors read exactly what the last tick asked for: eq. 22 on the shared
+    // fingers (thumb and index), then the exact split per grasp, must give back each
+    // grasp's reference (the shared pair's force split in the shares of eqs. 20-21),
+    // to the one tick the reference moved since (1.5 N over 2 s: 1.5 mN a tick).
+    let cfg = FourFingerConfig { t0: 0.1, tf: 2.1, switch_time: 1.1, kf: 0.0, ..config() };
+    let mut c = FourFingerController::new(cfg, hand()).unwrap();
+    let mut m = at_rest();
+    c.reset(0, &m).unwrap();
+    let rotations: Vec<_> = (0..4).map(|f| c.hand().finger_state(f, &m.joints).unwrap().rotation).collect();
+    let mut checked = 0;
+    for k in 0..1100i64 {
+        let cmd = c.update(k * 2_000_000, period(), &m).unwrap();
+        if cmd.phase == FourFingerPhase::Shifting && k % 50 == 0 {
+            for g in 0..2 {
+                for p in 0..3 {
+                    let (meas, reference) = (cmd.measured[g][p], cmd.reference[g][p]);
+                    assert!((meas - reference).abs() < 3e-3, "tick {k}, grasp {g}, pair {p}: {meas} vs {reference}");
+                }
+            }
+            checked += 1;
+        }
+        for f in 0..4 {
+            let local = rotations[f].transpose() * cmd.tip_force[f];
+            m.tip_forces[f] = [local.x, local.y, local.z];
+        }
+    }
+    assert!(checked >= 15, "{checked}");
+}

@@ -83,6 +83,23 @@ class FourFingerPlugin(Experiment):
             seeds=(0,),
         ),
         Calibrated(
+            "approach_force, approach_time, approach_damping",
+            (0.5, 0.5, 0.3),
+            "N, s, N m s/rad",
+            "fitted",
+            "the smooth shift's joining finger is pushed to the pipe over the 0.5 s before t0 by a force ramping "
+            "to 0.5 N, its joints damped: 0.2 N first (seed 0), raised to 0.5 N after the joining finger touched at "
+            "0.2 N and reached its friction cone (joint dry friction leaves ~0.1 N tangential at rest)",
+            seeds=(0,),
+        ),
+        Calibrated(
+            "contact_force_threshold",
+            0.1,
+            "N",
+            "physical",
+            "a finger counts in the pose estimate while its F/T sensor reads this push: 5 x the sensor noise",
+        ),
+        Calibrated(
             "noslip_iterations",
             10,
             "-",

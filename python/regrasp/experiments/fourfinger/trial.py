@@ -51,7 +51,9 @@ PHYSICS_STEP_NS = 1_000_000
 # Contacts start this far inside the pipe (m): touching, without an initial kick.
 PRELOAD_DEPTH = 1e-5
 # A finger out of the initial grasp waits this far from the pipe (m): a finger resting
-# on it at no force touches and lets go at random, which kicks the others' forces.
+# on it at no force touches and lets go at random, which kicks the others' forces. The
+# smooth shift's joining finger closes the gap under the controller's approach force
+# before t0; the instantaneous switch's strikes the pipe at the switch.
 IDLE_GAP = 5e-4
 
 SERIES = (

@@ -62,6 +62,22 @@ pub struct FourFingerConfig {
     pub torque_limit: f64,
     /// Low-pass time constant of the velocity estimates (s).
     pub velocity_time_constant: f64,
+    /// The joining finger's approach in the smooth shift: over `approach_time` (s)
+    /// before t0 it is pushed toward the pipe along
+    /// the contact normal by a force ramping up to `approach_force` (N) at t0, its
+    /// joints damped by `approach_damping` (N m s/rad), so that it touches slowly
+    /// (a few mm/s) before it takes any load; the push then fades out as the final
+    /// grasp's share grows. It keeps the joining finger's normal force above the
+    /// tangential force its joints' dry friction leaves at a finger at rest (about
+    /// 0.1 N), so that it stays inside its friction cone while its share is small.
+    pub approach_time: f64,
+    pub approach_force: f64,
+    pub approach_damping: f64,
+    /// A finger counts in the object's motion estimate (eq. 9) only while its F/T
+    /// sensor reads at least this push along the contact normal (N): a finger that does
+    /// not touch does not move with the object.
+    pub contact_force_threshold: f64,
+
     // --- task --------------------------------------------------------------------
     /// The fingers (0 thumb, 1 index, 2 middle, 3 ring) of the grasp before and after.
     pub initial_fingers: [usize; 3],
@@ -106,6 +122,10 @@ impl Default for FourFingerConfig {
             joint_kd: 0.05,
             torque_limit: 0.75,
             velocity_time_constant: 0.004,
+            approach_time: 0.5,
+            approach_force: 0.5,
+            approach_damping: 0.3,
+            contact_force_threshold: 0.1,
             initial_fingers: [0, 1, 3],
             final_fingers: [0, 1, 2],
             mode: RegraspMode::Smooth,
@@ -161,6 +181,15 @@ impl FourFingerConfig {
         check("joint_kd", c.joint_kd, c.joint_kd >= 0.0, "finite and >= 0")?;
         check("torque_limit", c.torque_limit, c.torque_limit > 0.0, "finite and > 0 (N m)")?;
         check("velocity_time_constant", c.velocity_time_constant, c.velocity_time_constant >= 0.0, ">= 0 (s)")?;
+        check("approach_time", c.approach_time, c.approach_time >= 0.0, "finite and >= 0 (s)")?;
+        check("approach_force", c.approach_force, c.approach_force >= 0.0, "finite and >= 0 (N)")?;
+        check("approach_damping", c.approach_damping, c.approach_damping >= 0.0, "finite and >= 0 (N m s/rad)")?;
+        check(
+            "contact_force_threshold",
+            c.contact_force_threshold,
+            c.contact_force_threshold >= 0.0,
+            "finite and >= 0 (N)",
+        )?;
         finger_set("initial_fingers", c.initial_fingers)?;
         finger_set("final_fingers", c.final_fingers)?;
         check("regrasp.t0", c.t0, c.t0 >= 0.0, "finite and >= 0 (s)")?;

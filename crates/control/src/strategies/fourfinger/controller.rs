@@ -14,11 +14,20 @@
 //!    fingers out of the grasp hold their angles by a joint servo.
 //!
 //! The measured grasping parameters of a grasp come from the exact split
-//! `F = B_g h_g + B_m h_m` of its fingers' measured forces, from which the other grasp's
-//! commanded forces on the shared fingers are first removed: the composite force of a
-//! shared finger is decomposed (section 5.2) with what the controller knows it asked of
-//! the other grasp. (Eq. 22 along e_14, e_13, e_12 is singular when the four contacts
-//! are coplanar, as they are around a pipe; see `regrasp_kinematics::grasp`.)
+//! `F = B_g h_g + B_m h_m` of its fingers' measured forces. During the shift a shared
+//! finger's composite force is first decomposed by eq. 22 (section 5.2): less the
+//! manipulating forces the controller asked of both grasps, it is written along the unit
+//! vectors from its contact to the finger only the initial grasp has (e_14 in the
+//! paper's {1,2,4} -> {1,2,3}), to the finger only the final grasp has (e_13) and to the
+//! other shared finger (e_12); the first component belongs to the initial grasp, the
+//! second to the final one, and the shared pair's is split in the grasps' shares
+//! (eqs. 20-21). The directions are independent because the contacts are not coplanar
+//! (the reset refuses a hand whose contacts make them singular).
+//!
+//! In the smooth shift the joining finger approaches the pipe under a gentle force
+//! before t0 (see [`FourFingerConfig::approach_time`]), and a finger counts in the
+//! object's motion estimate only while its sensor reads a push: a finger moving toward
+//! the pipe is not the pipe moving.
 //!
 //! Where the paper is silent: the compensator's finger side is `M_f(q) J_f⁻¹ a_tip` (the
 //! tip moving with the object at u1; `J̇ q̇` left out at these speeds), the joints'
@@ -27,7 +36,7 @@
 //! low-pass.
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
-use regrasp_kinematics::grasp::{ContactForces, PAIRS, ThreeContactGrasp, friction_angle};
+use regrasp_kinematics::grasp::{ContactForces, PAIRS, ThreeContactGrasp, decompose_along, friction_angle};
 use regrasp_kinematics::serial_chain::rotation_vector;
 use regrasp_rtloop::Period;
 
@@ -37,7 +46,7 @@ use super::hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand,
 use super::measurements::FourFingerMeasurements;
 use super::phase::FourFingerPhase;
 use super::pose_estimate::object_displacement;
-use super::schedule::{minimum_jerk, shares};
+use super::schedule::{approach_force, load_shares, minimum_jerk, approach_end, shares};
 use crate::controller::Controller;
 use crate::dynamics::{coulomb_sign, gravity_forces, mass_matrix};
 use crate::error::{ControlError, Result, measured};
@@ -213,6 +222,31 @@ impl FourFingerController {
         Ok(())
     }
 
+    /// The fingers the initial grasp alone has, the final grasp alone has, and the two
+    /// both have (a regrasp hands over one finger).
+    fn roles(c: &FourFingerConfig) -> (usize, usize, [usize; 2]) {
+        let (a, b) = (c.initial_fingers, c.final_fingers);
+        let only_a = a.iter().copied().find(|f| !b.contains(f)).unwrap_or(a[2]);
+        let only_b = b.iter().copied().find(|f| !a.contains(f)).unwrap_or(b[2]);
+        let mut shared = [0; 2];
+        let mut n = 0;
+        for &f in &a {
+            if b.contains(&f) && n < 2 {
+                shared[n] = f;
+                n += 1;
+            }
+        }
+        (only_a, only_b, shared)
+    }
+
+    /// Eq. 22 for the shared finger `f`: the unit vectors from its contact to the
+    /// initial-only finger's, the final-only finger's and the other shared finger's.
+    fn eq22_directions(contacts: &[Vector3<f64>; FINGERS], c: &FourFingerConfig, f: usize) -> [Vector3<f64>; 3] {
+        let (only_a, only_b, shared) = Self::roles(c);
+        let partner = if shared[0] == f { shared[1] } else { shared[0] };
+        [only_a, only_b, partner].map(|g| contacts[g] - contacts[f])
+    }
+
     fn start(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
         Self::check_measurements(m)?;
         let states = self.states(&m.joints)?;
@@ -222,6 +256,12 @@ impl FourFingerController {
         self.check_friction_cone(&self.config.initial_fingers, &states)?;
         if self.config.mode != super::config::RegraspMode::Hold {
             self.check_friction_cone(&self.config.final_fingers, &states)?;
+            // Eq. 22 must be solvable for both shared fingers at the planned contacts.
+            let contacts = [0, 1, 2, 3].map(|f| self.contact(&states[f].tip));
+            for f in Self::roles(&self.config).2 {
+                let e = Self::eq22_directions(&contacts, &self.config, f);
+                decompose_along(&Vector3::zeros(), &e).map_err(FourFingerError::from)?;
+            }
         }
         self.phase = FourFingerPhase::Initial;
         self.started = true;
@@ -289,12 +329,25 @@ impl FourFingerController {
                 }
             }
         }
+        // The joining finger's approach push, fading as the final grasp's share grows.
+        let (_, joining, _) = Self::roles(&c);
+        let push = match approach_end(&c) {
+            Some(start) => approach_force(&c, start, t) * (1.0 - sb),
+            None => 0.0,
+        };
+        let push_force = if push > 0.0 { self.inward_normal(&states[joining].tip) * push } else { Vector3::zeros() };
+        // Which fingers press on the pipe, by their sensors (the estimate's contacts).
+        let mut pressing = [false; FINGERS];
+        for f in 0..FINGERS {
+            let on_object = states[f].rotation * Vector3::from(m.tip_forces[f]);
+            pressing[f] = on_object.dot(&self.inward_normal(&states[f].tip)) >= c.contact_force_threshold;
+        }
 
         // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
         if let Some(prev) = self.previous {
             let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
             for f in 0..FINGERS {
-                if in_grasp[f] {
+                if in_grasp[f] && pressing[f] {
                     let contact = self.contact(&prev[f].tip);
                     let offset = contact - (prev[f].tip - self.position);
                     let dq = states[f].q - prev[f].q;
@@ -336,11 +389,17 @@ impl FourFingerController {
         let inertia = self.rotation * inertia_body * self.rotation.transpose();
         let w = self.velocity.fixed_rows::<3>(3).into_owned();
         let moment = inertia * u1.fixed_rows::<3>(3) + w.cross(&(inertia * w));
-        let t_total = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+        let mut t_total = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+        // The grasps balance the approaching finger's push as well.
+        let push_moment = self.contact(&states[joining].tip).cross(&push_force);
+        t_total -= Vector6::new(push_force.x, push_force.y, push_force.z, push_moment.x, push_moment.y, push_moment.z);
 
         // --- each acting grasp's forces (eqs. 12, 15, 19) --------------------------------
         let share = [sa, sb];
+        let (la, lb) = load_shares(sa, sb);
+        let load = [la, lb];
         let mut commanded = [ContactForces::zeros(); 2];
+        let mut manipulating = [ContactForces::zeros(); 2];
         let mut grasps = [None, None];
         let mut reference = [Vector3::zeros(); 2];
         for k in 0..2 {
@@ -349,14 +408,18 @@ impl FourFingerController {
                 continue;
             }
             let grasp = self.grasp_of(&sets[k], &states)?;
-            let u2 = (reference[k] + self.h_integral[k] * c.kf).map(|v| v.max(0.0));
+            // The integral's correction scales with the grasp's share, so that it comes
+            // and goes with the grasp instead of stepping at t0 and t_f.
+            let u2 = (reference[k] + self.h_integral[k] * (c.kf * share[k])).map(|v| v.max(0.0));
             let fm = grasp
-                .manipulating_forces(&MANIPULATING_WEIGHTS, &(t_total * share[k]))
+                .manipulating_forces(&MANIPULATING_WEIGHTS, &(t_total * load[k]))
                 .map_err(FourFingerError::from)?;
             commanded[k] = grasp.grasping_forces(&u2) + fm;
+            manipulating[k] = fm;
             grasps[k] = Some(grasp);
         }
         let mut measured_h = [Vector3::zeros(); 2];
+        let contacts = [0, 1, 2, 3].map(|f| self.contact(&states[f].tip));
         for k in 0..2 {
             let Some(grasp) = grasps[k] else {
                 self.h_integral[k] = Vector3::zeros();
@@ -365,11 +428,20 @@ impl FourFingerController {
             let other = 1 - k;
             let mut fk = ContactForces::zeros();
             for (slot, &f) in sets[k].iter().enumerate() {
-                let on_object = states[f].rotation * Vector3::from(m.tip_forces[f]);
-                let mut mine = on_object;
+                let mut mine = states[f].rotation * Vector3::from(m.tip_forces[f]);
+                if f == joining {
+                    mine -= push_force;
+                }
                 if acting[other] {
                     if let Some(o) = sets[other].iter().position(|&x| x == f) {
-                        mine -= commanded[other].fixed_rows::<3>(3 * o);
+                        // Eq. 22: the shared finger's grasping part along e_14, e_13, e_12.
+                        let own = manipulating[k].fixed_rows::<3>(3 * slot).into_owned();
+                        let grasping = mine - own - manipulating[other].fixed_rows::<3>(3 * o);
+                        let e = Self::eq22_directions(&contacts, &c, f);
+                        let abc = decompose_along(&grasping, &e).map_err(FourFingerError::from)?;
+                        let unit = e.map(|d| d.normalize());
+                        let alone = if k == 0 { unit[0] * abc[0] } else { unit[1] * abc[1] };
+                        mine = alone + unit[2] * (abc[2] * share[k]) + own;
                     }
                 }
                 fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
@@ -388,6 +460,7 @@ impl FourFingerController {
 
         // --- joint torques ----------------------------------------------------------------
         let mut tip_force = [Vector3::zeros(); FINGERS];
+        tip_force[joining] += push_force;
         for k in 0..2 {
             if acting[k] {
                 for (slot, &f) in sets[k].iter().enumerate() {
@@ -427,9 +500,15 @@ impl FourFingerController {
                     jt[k] += link.joint.damping * self.qd[FIRST_JOINT[f] + k];
                 }
             }
+            // The approaching finger is pushed toward the pipe, damped, not held.
+            let approaching = f == joining && !in_grasp[f] && push > 0.0;
             for k in 0..FINGER_DOF[f] {
                 let j = FIRST_JOINT[f] + k;
-                let servo = c.joint_kp * (self.hold[j] - m.joints[j]) - c.joint_kd * self.qd[j];
+                let servo = if approaching {
+                    jt[k] - c.approach_damping * self.qd[j]
+                } else {
+                    c.joint_kp * (self.hold[j] - m.joints[j]) - c.joint_kd * self.qd[j]
+                };
                 let held = !in_grasp[f] || (f == 0 && k == THUMB_OPPOSITION_JOINT);
                 let tau = gravity[k] + if held { servo } else { jt[k] };
                 if !tau.is_finite() {

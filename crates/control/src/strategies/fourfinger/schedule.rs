@@ -5,7 +5,10 @@
 //! which start at t = 0, not at t_0 (at t_0 = 6 s, t_f = 8 s it would start the shift
 //! at 25 %); this module shifts over `[t_0, t_f]`:
 //! `h_a(t) = (t_f - t) / (t_f - t_0) h_a(t_0)`, `h_b(t) = (t - t_0) / (t_f - t_0) h_b(t_f)`.
-//! The resultant the fingers must give the object is shared in the same proportions.
+//! The resultant the fingers must give the object is shared by [`load_shares`]: the
+//! squares of those shares, normalised, so that a finger joining or leaving the grasp
+//! carries mostly grasping force (along the lines between contacts, well inside its
+//! friction cone) while its share is small, and the load moves to it once it presses.
 
 use super::config::{FourFingerConfig, RegraspMode};
 
@@ -32,6 +35,38 @@ pub fn shares(c: &FourFingerConfig, t: f64) -> (f64, f64) {
             }
         }
     }
+}
+
+/// The shares of the resultant `T` the initial and final grasps carry for the grasp
+/// shares `(s_a, s_b)`: `s_a² / (s_a² + s_b²)` and `s_b² / (s_a² + s_b²)`.
+#[inline]
+pub fn load_shares(s_a: f64, s_b: f64) -> (f64, f64) {
+    let (a, b) = (s_a * s_a, s_b * s_b);
+    let sum = a + b;
+    if sum > 0.0 { (a / sum, b / sum) } else { (1.0, 0.0) }
+}
+
+/// When the joining finger's approach ends (s): at t0, when the smooth shift starts;
+/// `None` for the lift and for the instantaneous switch, whose joining finger waits
+/// where it is until the switch (the paper's baseline: the final grasp acts at once).
+#[inline]
+pub fn approach_end(c: &FourFingerConfig) -> Option<f64> {
+    match c.mode {
+        RegraspMode::Smooth => Some(c.t0),
+        RegraspMode::Hold | RegraspMode::Instantaneous => None,
+    }
+}
+
+/// The joining finger's approach force (N) at `t` (s) for an approach that ends at
+/// `end`: 0 before `end - approach_time`, then ramping linearly to `approach_force` at
+/// `end` (the caller fades it with the final grasp's share).
+#[inline]
+pub fn approach_force(c: &FourFingerConfig, end: f64, t: f64) -> f64 {
+    let begin = end - c.approach_time;
+    if t < begin || c.approach_time <= 0.0 {
+        return 0.0;
+    }
+    c.approach_force * ((t - begin) / c.approach_time).min(1.0)
 }
 
 /// Minimum-jerk profile of the lift: `(s, ds/dt, d²s/dt²)` with s from 0 to 1 over
