@@ -53,7 +53,9 @@ def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre()
     assert abs(q["q2"][-1] - q["q2"][0]) > 0.05
 
 
-@pytest.mark.parametrize("transition", campaign.TRANSITIONS, ids=lambda t: f"{campaign.name(t[0])}-{campaign.name(t[1])}")
+@pytest.mark.parametrize(
+    "transition", campaign.TRANSITIONS, ids=lambda t: f"{campaign.name(t[0])}-{campaign.name(t[1])}"
+)
 def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the_pipe_still(
     transition: tuple[tuple[int, int, int], tuple[int, int, int]],
 ) -> None:

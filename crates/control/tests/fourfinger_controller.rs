@@ -45,8 +45,14 @@ fn bad_inputs_are_errors_naming_the_quantity() {
     assert!(e.starts_with("the grasp is outside the friction cone at the start: finger "), "{e}");
     // Every grasp with the thumb is inside its cone on this hand (the contacts are not
     // coplanar): the four transitions of the campaign are accepted.
-    for (initial, last) in [([0, 1, 3], [0, 1, 2]), ([0, 1, 2], [0, 1, 3]), ([0, 1, 3], [0, 2, 3]), ([0, 1, 2], [0, 2, 3])] {
-        let mut c = FourFingerController::new(FourFingerConfig { initial_fingers: initial, final_fingers: last, ..config() }, hand()).unwrap();
+    for (initial, last) in
+        [([0, 1, 3], [0, 1, 2]), ([0, 1, 2], [0, 1, 3]), ([0, 1, 3], [0, 2, 3]), ([0, 1, 2], [0, 2, 3])]
+    {
+        let mut c = FourFingerController::new(
+            FourFingerConfig { initial_fingers: initial, final_fingers: last, ..config() },
+            hand(),
+        )
+        .unwrap();
         c.reset(0, &at_rest()).unwrap();
     }
     let e = error(FourFingerConfig { final_fingers: [0, 1, 1], ..config() });
@@ -202,9 +208,9 @@ fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_for
             }
             checked += 1;
         }
-        for f in 0..4 {
-            let local = rotations[f].transpose() * cmd.tip_force[f];
-            m.tip_forces[f] = [local.x, local.y, local.z];
+        for ((reading, rotation), force) in m.tip_forces.iter_mut().zip(&rotations).zip(&cmd.tip_force) {
+            let local = rotation.transpose() * force;
+            *reading = [local.x, local.y, local.z];
         }
     }
     assert!(checked >= 15, "{checked}");

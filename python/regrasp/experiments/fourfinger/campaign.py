@@ -149,6 +149,10 @@ def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> di
                 "object_displacement_mm": _max([float(r["object_displacement_mm"]) for r, _ in sel]),
                 "object_rotation_deg": _max([float(r["object_rotation_deg"]) for r, _ in sel]),
                 "max_friction_angle_rad": _max([float(r["max_friction_angle_rad"]) for r, _ in sel]),
+                # Each trial against its own (randomised) friction coefficient's cone.
+                "min_friction_margin_rad": -_max(
+                    [float(r["max_friction_angle_rad"]) - math.atan(float(r["friction"])) for r, _ in sel]
+                ),
                 "max_slip_mm": _max(
                     [float(r[f"slip_{f}_mm"]) for r, _ in sel for f in ("thumb", "index", "middle", "ring")]
                 ),
@@ -177,6 +181,7 @@ def table_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
         "max disp. [mm]",
         "max rot. [deg]",
         "max friction angle [rad]",
+        "min margin to atan(mu) [rad]",
     ]
     rows = []
     for e in summary["transitions"]:
@@ -192,6 +197,7 @@ def table_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
                 f"{e['object_displacement_mm']:.2f}",
                 f"{e['object_rotation_deg']:.2f}",
                 f"{e['max_friction_angle_rad']:.3f}",
+                f"{e['min_friction_margin_rad']:.3f}",
             ]
         )
     return header, rows

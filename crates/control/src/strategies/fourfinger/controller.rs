@@ -46,7 +46,7 @@ use super::hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand,
 use super::measurements::FourFingerMeasurements;
 use super::phase::FourFingerPhase;
 use super::pose_estimate::object_displacement;
-use super::schedule::{approach_force, load_shares, minimum_jerk, approach_end, shares};
+use super::schedule::{approach_end, approach_force, load_shares, minimum_jerk, shares};
 use crate::controller::Controller;
 use crate::dynamics::{coulomb_sign, gravity_forces, mass_matrix};
 use crate::error::{ControlError, Result, measured};

@@ -25,4 +25,4 @@ pub use hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand, JO
 pub use measurements::FourFingerMeasurements;
 pub use phase::FourFingerPhase;
 pub use pose_estimate::object_displacement;
-pub use schedule::{approach_force, load_shares, minimum_jerk, approach_end, shares};
+pub use schedule::{approach_end, approach_force, load_shares, minimum_jerk, shares};
