@@ -68,11 +68,13 @@ def four_finger(**change: Any) -> N.FourFingerController:
 
 
 def four_finger_started(**change: Any) -> None:
-    """Builds the controller of the four-finger trial and resets it at the grasp."""
-    from regrasp.experiments.fourfinger.config import FourFingerExperiment
+    """Builds the controller of the four-finger trial (the pipe's friction replaced) and
+    resets it at the grasp."""
+    from regrasp.experiments.fourfinger.config import FourFingerExperiment, ObjectSettings
     from regrasp.experiments.fourfinger.trial import TrialParams, build
 
-    build(TrialParams(FourFingerExperiment(), "smooth", change["initial"], change["final"]), 0)
+    config = FourFingerExperiment(object=ObjectSettings(friction=change["friction"]))
+    build(TrialParams(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
 def unreachable_contact() -> None:
@@ -513,8 +515,8 @@ CATALOGUE: list[Bad] = [
     ),
     Bad(
         "fourfinger",
-        "a trial regrasping {1,2,4} -> {1,3,4} (outside the friction cone at the start)",
-        lambda: four_finger_started(initial=(0, 1, 3), final=(0, 2, 3)),
+        "a trial regrasping {1,2,4} -> {1,3,4} on a pipe of friction 0.3 (outside the friction cone at the start)",
+        lambda: four_finger_started(friction=0.3),
         ValueError,
         "friction cone",
     ),
