@@ -197,7 +197,7 @@ def table_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
                 f"{e['object_displacement_mm']:.2f}",
                 f"{e['object_rotation_deg']:.2f}",
                 f"{e['max_friction_angle_rad']:.3f}",
-                f"{e['min_friction_margin_rad']:.3f}",
+                f"{e.get('min_friction_margin_rad', math.nan):.3f}",
             ]
         )
     return header, rows
