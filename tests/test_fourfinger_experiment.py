@@ -12,6 +12,7 @@ import pytest
 
 from regrasp.experiments import registry
 from regrasp.experiments.config_errors import ConfigError
+from regrasp.experiments.fourfinger import campaign
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import TrialParams, build, run_trial
 from regrasp.experiments.protocol import CampaignOptions
@@ -34,8 +35,9 @@ def test_a_negative_grasp_force_is_refused() -> None:
 
 
 def test_a_grasp_outside_the_friction_cone_is_refused_before_the_trial_runs() -> None:
-    config = FourFingerExperiment()
-    with pytest.raises(ValueError, match="outside the friction cone at the start: finger 3's commanded force"):
+    # A slippery pipe: atan(0.3) = 0.29 rad, below every grasp's friction angle at rest.
+    config = _load({"object.friction": 0.3})
+    with pytest.raises(ValueError, match="outside the friction cone at the start: finger [1-4]'s commanded force"):
         build(TrialParams(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
@@ -49,6 +51,24 @@ def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre()
     q = result.series
     assert abs(q["q0"][-1] - q["q0"][0]) < 0.01
     assert abs(q["q2"][-1] - q["q2"][0]) > 0.05
+
+
+@pytest.mark.parametrize(
+    "transition", campaign.TRANSITIONS, ids=lambda t: f"{campaign.name(t[0])}-{campaign.name(t[1])}"
+)
+def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the_pipe_still(
+    transition: tuple[tuple[int, int, int], tuple[int, int, int]],
+) -> None:
+    """A short shift (1-2 s) of each transition: the controller accepts both grasps at
+    the start, the pipe is held, moves less than 1 mm and 1 deg, and every contact force
+    stays inside its friction cone, the joining finger's included."""
+    config = _load({"regrasp.t0": 1.0, "regrasp.tf": 2.0, "vibration_window": 0.5})
+    result = run_trial(TrialParams(config, "smooth", *transition), 0)
+    assert result.success
+    m = result.metrics
+    assert float(m["object_displacement_mm"]) < 1.0
+    assert float(m["object_rotation_deg"]) < 1.0
+    assert float(m["max_friction_angle_rad"]) < math.atan(0.686)
 
 
 @pytest.mark.slow
@@ -73,12 +93,17 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
     outcome = plugin.execute(config, tmp_path)
     s = outcome.summary
     assert set(s["lift"]) >= {"max_friction_angle_rad", "friction_limit_rad", "lift_error_mm"}
-    assert len(s["transitions"]) == 4
+    assert len(s["transitions"]) == 8
     for e in s["transitions"]:
         assert {"from", "to", "mode", "trials", "successes", "grasp_force_vibration_rms_n"} <= set(e)
         assert {"object_displacement_mm", "object_rotation_deg", "vibration_ratio"} <= set(e)
         assert e["trials"] == 1
-    assert [r["to"] for r in s["refused"]] == ["134", "134"]
+    assert [(e["from"], e["to"]) for e in s["transitions"][::2]] == [
+        ("124", "123"),
+        ("123", "124"),
+        ("124", "134"),
+        ("123", "134"),
+    ]
     paths = plugin.figures(config, outcome.store, s, CampaignOptions())
     assert [p.name for p in paths] == ["fig08_09_lift.png", "fig10_12_instantaneous.png", "fig13_15_smooth.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)

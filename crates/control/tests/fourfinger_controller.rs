@@ -40,9 +40,21 @@ fn bad_inputs_are_errors_naming_the_quantity() {
     assert_eq!(e, "regrasp.tf must be > regrasp.t0: got tf = 8 s, t0 = 8 s");
     let e = error(FourFingerConfig { grasp_force: -1.0, ..config() });
     assert_eq!(e, "regrasp.grasp_force must be finite and >= 0 (N), got -1");
-    // The middle finger with the thumb and the ring: outside the cone at the start.
-    let e = error(FourFingerConfig { final_fingers: [0, 2, 3], ..config() });
-    assert!(e.starts_with("the grasp is outside the friction cone at the start: finger 3's"), "{e}");
+    // A slippery pipe (atan 0.3 = 0.29 rad): outside the cone at the start.
+    let e = error(FourFingerConfig { friction: 0.3, ..config() });
+    assert!(e.starts_with("the grasp is outside the friction cone at the start: finger "), "{e}");
+    // Every grasp with the thumb is inside its cone on this hand (the contacts are not
+    // coplanar): the four transitions of the campaign are accepted.
+    for (initial, last) in
+        [([0, 1, 3], [0, 1, 2]), ([0, 1, 2], [0, 1, 3]), ([0, 1, 3], [0, 2, 3]), ([0, 1, 2], [0, 2, 3])]
+    {
+        let mut c = FourFingerController::new(
+            FourFingerConfig { initial_fingers: initial, final_fingers: last, ..config() },
+            hand(),
+        )
+        .unwrap();
+        c.reset(0, &at_rest()).unwrap();
+    }
     let e = error(FourFingerConfig { final_fingers: [0, 1, 1], ..config() });
     assert!(e.contains("must be three distinct fingers"), "{e}");
 }
@@ -171,4 +183,35 @@ proptest! {
             prop_assert!((d[k] - twist[k]).abs() < 1e-9, "component {k}: {} vs {}", d[k], twist[k]);
         }
     }
+}
+
+#[test]
+fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_forces() {
+    // The sensors read exactly what the last tick asked for: eq. 22 on the shared
+    // fingers (thumb and index), then the exact split per grasp, must give back each
+    // grasp's reference (the shared pair's force split in the shares of eqs. 20-21),
+    // to the one tick the reference moved since (1.5 N over 2 s: 1.5 mN a tick).
+    let cfg = FourFingerConfig { t0: 0.1, tf: 2.1, switch_time: 1.1, kf: 0.0, ..config() };
+    let mut c = FourFingerController::new(cfg, hand()).unwrap();
+    let mut m = at_rest();
+    c.reset(0, &m).unwrap();
+    let rotations: Vec<_> = (0..4).map(|f| c.hand().finger_state(f, &m.joints).unwrap().rotation).collect();
+    let mut checked = 0;
+    for k in 0..1100i64 {
+        let cmd = c.update(k * 2_000_000, period(), &m).unwrap();
+        if cmd.phase == FourFingerPhase::Shifting && k % 50 == 0 {
+            for g in 0..2 {
+                for p in 0..3 {
+                    let (meas, reference) = (cmd.measured[g][p], cmd.reference[g][p]);
+                    assert!((meas - reference).abs() < 3e-3, "tick {k}, grasp {g}, pair {p}: {meas} vs {reference}");
+                }
+            }
+            checked += 1;
+        }
+        for ((reading, rotation), force) in m.tip_forces.iter_mut().zip(&rotations).zip(&cmd.tip_force) {
+            let local = rotation.transpose() * force;
+            *reading = [local.x, local.y, local.z];
+        }
+    }
+    assert!(checked >= 15, "{checked}");
 }

@@ -1,9 +1,11 @@
 //! The four-finger tick against the figures of the implementation before its speed-up
-//! (commit f6a6d31, general 9 x 9 LU split, CRBA mass matrix, RNEA gravity, kinematics
-//! recomputed per use): the same measurements through the lift, the instantaneous switch
-//! and the smooth shift must give the same torques, pose estimates and grasping
-//! parameters to floating-point accuracy. `tests/data/fourfinger_previous.csv` was
-//! written by that implementation with `REGRASP_WRITE_FOURFINGER_FIGURES=1`.
+//! (general 9 x 9 LU split, CRBA mass matrix, RNEA gravity, kinematics recomputed per
+//! use): the same measurements through the lift, the instantaneous switch and the smooth
+//! shift must give the same torques, pose estimates and grasping parameters to
+//! floating-point accuracy. `tests/data/fourfinger_previous.csv` was written with
+//! `REGRASP_WRITE_FOURFINGER_FIGURES=1` by that implementation as the behaviour work
+//! left it (the non-coplanar hand, the joining finger's approach, eq. 22 in the shift),
+//! before the speed-up was merged with it.
 
 #[path = "common/four_finger.rs"]
 mod four_finger;

@@ -42,10 +42,19 @@ class FourFingerPlugin(Experiment):
         Calibrated("object.friction", 0.686, "-", "paper", "the PVC pipe against the fingertips, section 5.3"),
         Calibrated(
             "hand azimuths",
-            (190.0, 32.0, 0.0, -32.0),
+            (180.0, 35.0, 0.0, -35.0),
             "deg",
             "physical",
-            "thumb and finger contact azimuths, chosen from the static friction angles of the grasps (no simulation)",
+            "thumb and finger contact azimuths, chosen from a static search of the grasps' friction angles "
+            "(no simulation)",
+        ),
+        Calibrated(
+            "contact heights",
+            (0.02, 0.02, 0.04, 0.02),
+            "m",
+            "physical",
+            "thumb, index, middle, ring contacts above the pipe's centre: the middle finger 20 mm higher, so that "
+            "the grasps {1,2,3} and {1,3,4} are both inside their friction cones (the same static search)",
         ),
         Calibrated("armature", 2e-3, "kg m^2", "physical", "a 17 g, 6 mm rotor behind the 1/80 gear"),
         Calibrated("torque_limit", 0.75, "N m", "physical", "3 x rated torque of a 1.4 W servo x 80 x 70 %"),
@@ -73,6 +82,23 @@ class FourFingerPlugin(Experiment):
             "fingers out of the grasp wait this far off the pipe: chosen after a resting idle finger's touches "
             "kicked the friction angles of the lift above atan(mu) (seed 0)",
             seeds=(0,),
+        ),
+        Calibrated(
+            "approach_force, approach_time, approach_damping",
+            (0.5, 0.5, 0.3),
+            "N, s, N m s/rad",
+            "fitted",
+            "the smooth shift's joining finger is pushed to the pipe over the 0.5 s before t0 by a force ramping "
+            "to 0.5 N, its joints damped: 0.2 N first (seed 0), raised to 0.5 N after the joining finger touched at "
+            "0.2 N and reached its friction cone (joint dry friction leaves ~0.1 N tangential at rest)",
+            seeds=(0,),
+        ),
+        Calibrated(
+            "contact_force_threshold",
+            0.1,
+            "N",
+            "physical",
+            "a finger counts in the pose estimate while its F/T sensor reads this push: 5 x the sensor noise",
         ),
         Calibrated(
             "noslip_iterations",
@@ -138,8 +164,6 @@ class FourFingerPlugin(Experiment):
                 *campaign.table_rows(summary),
             )
         )
-        for r in summary.get("refused", []):
-            out.append(f"Transition {r['from']} -> {r['to']} refused: {r['reason']}")
         return out
 
     def figures(

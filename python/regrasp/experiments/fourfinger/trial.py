@@ -52,7 +52,9 @@ PHYSICS_STEP_NS = 1_000_000
 # Contacts start this far inside the pipe (m): touching, without an initial kick.
 PRELOAD_DEPTH = 1e-5
 # A finger out of the initial grasp waits this far from the pipe (m): a finger resting
-# on it at no force touches and lets go at random, which kicks the others' forces.
+# on it at no force touches and lets go at random, which kicks the others' forces. The
+# smooth shift's joining finger closes the gap under the controller's approach force
+# before t0; the instantaneous switch's strikes the pipe at the switch.
 IDLE_GAP = 5e-4
 
 SERIES = (
@@ -120,7 +122,7 @@ def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Gen
     r = p.config.random
     out = np.zeros((4, 3))
     for f in range(4):
-        az, z = math.radians(AZIMUTH_DEG[f]), h.contact_z
+        az, z = math.radians(AZIMUTH_DEG[f]), h.contact_heights[f]
         if rng is not None:
             az += math.radians(float(rng.uniform(-1, 1)) * r.contact_azimuth_deg)
             z += float(rng.uniform(-1, 1)) * r.contact_height
