@@ -148,19 +148,20 @@ fn a_throw_catch_speed_of_1e300_is_an_error_not_a_nan_torque() {
 }
 
 /// Regression (the property above): a joint angle of 2.3e305 rad is finite, but its
-/// velocity estimate overflows and the servo's torque came out NaN; now the controller
-/// faults with an error naming the torque.
+/// velocity estimate overflowed and the servo's torque came out NaN; the controller then
+/// faulted with an error naming the torque. Now the jump back to 0 implies a joint rate
+/// far beyond `max_joint_rate`: it is refused (held on the prediction), then taken up as a
+/// step without entering the velocity estimate, so every torque is finite and within the
+/// limit.
 #[test]
-fn an_in_hand_joint_angle_of_1e305_faults_instead_of_a_nan_torque() {
-    let mut c = InHandController::new(InHandConfig::paper(0.0502)).unwrap();
+fn an_in_hand_joint_angle_of_1e305_is_refused_as_implausible_not_a_nan_torque() {
+    let config = InHandConfig::paper(0.0502);
+    let mut c = InHandController::new(config).unwrap();
     let tick = |q: [f64; 4]| InHandMeasurements { joints: Vector4::from(q), camera: None };
-    let mut errors = Vec::new();
     for (k, q) in [[0.0, 2.2840059969263646e305, 0.0, 1.43], [0.0; 4], [0.0; 4]].into_iter().enumerate() {
-        match c.update((k as i64 + 1) * 1_000_000, &tick(q)) {
-            Ok(cmd) => assert!(cmd.torque.iter().all(|t| t.is_finite()), "{cmd:?}"),
-            Err(e) => errors.push(e.to_string()),
-        }
+        let cmd = c.update((k as i64 + 1) * 1_000_000, &tick(q)).unwrap();
+        assert!(cmd.torque.iter().all(|t| t.is_finite() && t.abs() <= config.servo.torque_limit), "{cmd:?}");
     }
-    assert!(errors.iter().any(|e| e.contains("commanded torque")), "{errors:?}");
-    assert_eq!(c.phase(), regrasp_control::strategies::inhand::Phase::Fault);
+    // Both jumps (2.3e305 rad and 1.43 rad in a millisecond) refused once each.
+    assert_eq!(c.diagnostics().implausible_readings, 2);
 }

@@ -91,6 +91,61 @@ fn a_stale_camera_holds_the_in_hand_rotation_until_a_fresh_frame() {
     assert_eq!(c.diagnostics().stale_ticks, stale);
 }
 
+/// Runs `c` and a twin fed the clean joints `q` for `ticks` ticks from `t`; `c` sees
+/// `reading(k)` at tick `k` instead. Returns both commands' torques per tick.
+fn beside_a_clean_twin(
+    c: &mut InHandController,
+    q: HandJoints,
+    t: i64,
+    ticks: i64,
+    reading: impl Fn(i64) -> HandJoints,
+) -> Vec<(HandJoints, HandJoints)> {
+    let mut twin = c.clone();
+    (1..=ticks)
+        .map(|k| {
+            let t = t + k * MS;
+            let faulty = c.update(t, &InHandMeasurements { joints: reading(k), camera: frame(t - MS, 0.0) }).unwrap();
+            let clean = twin.update(t, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
+            (faulty.torque, clean.torque)
+        })
+        .collect()
+}
+
+#[test]
+fn a_one_tick_encoder_spike_is_refused_and_the_rotation_goes_on_as_without_it() {
+    let (mut c, q, t) = rotating_in_hand();
+    let bound = c.config().max_joint_rate * 1e-3;
+    // 0.2 rad in one 1 ms tick: 200 rad/s, twice the bound. The joints stand still, so the
+    // prediction is the clean reading and the commands are the clean twin's bit for bit.
+    let spiked = |k: i64| if k == 3 { q + Vector4::new(0.2, 0.0, 0.0, 0.0) } else { q };
+    for (faulty, clean) in beside_a_clean_twin(&mut c, q, t, 10, spiked) {
+        assert_eq!(faulty, clean);
+    }
+    assert_eq!(c.diagnostics().implausible_readings, 1);
+    assert_eq!(c.phase(), Phase::Rotating);
+    // Under the bound (half of it) a spike is a reading like any other: it moves the command.
+    let (mut c, q, t) = rotating_in_hand();
+    let small = |k: i64| if k == 3 { q + Vector4::new(0.5 * bound, 0.0, 0.0, 0.0) } else { q };
+    let torques = beside_a_clean_twin(&mut c, q, t, 4, small);
+    assert_ne!(torques[2].0, torques[2].1);
+    assert_eq!(c.diagnostics().implausible_readings, 0);
+}
+
+#[test]
+fn a_stuck_count_that_jumps_back_is_refused_once_then_taken_up_as_a_step() {
+    let (mut c, q, t) = rotating_in_hand();
+    // From tick 3 the reading sits 0.2 rad on (a count catching up after it was stuck).
+    let step = Vector4::new(0.0, 0.2, 0.0, 0.0);
+    let stepped = |k: i64| if k >= 3 { q + step } else { q };
+    let torques = beside_a_clean_twin(&mut c, q, t, 8, stepped);
+    assert_eq!(torques[2].0, torques[2].1, "the first jumped reading is held on the prediction");
+    assert_ne!(torques[3].0, torques[3].1, "the next one is taken up");
+    assert_eq!(c.diagnostics().implausible_readings, 1);
+    let limit = c.config().servo.torque_limit;
+    assert!(torques.iter().all(|(f, _)| f.iter().all(|x| x.is_finite() && x.abs() <= limit)));
+    assert_eq!(c.phase(), Phase::Rotating);
+}
+
 #[test]
 fn a_nan_frame_makes_a_throw_catch_safe_stop_that_holds_on_the_encoders() {
     let chain = common::arm();

@@ -146,6 +146,17 @@ class ControllerSpec(StrictModel):
         description="cut-off of the joint velocity filter; 300 with ideal timing, 1000 refitted on seed 0 (less phase lag)",
     )
 
+    max_joint_rate: float = Field(
+        default=100.0,
+        gt=0.0,
+        le=1e6,
+        description=(
+            "fastest plausible joint rate (rad/s): an encoder reading implying more (a spike, a stuck count "
+            "jumping back) is replaced by its prediction for a tick; twice the fastest rate the simulated "
+            "hand reaches in a regrasp (about 54 rad/s, at the torque-limited release)"
+        ),
+    )
+
     def native_kwargs(self) -> dict[str, object]:
         """The fields of ``regrasp._native.InHandController``'s config mapping (radians,
         ns), all but ``object_size``."""
@@ -176,6 +187,7 @@ class ControllerSpec(StrictModel):
                 accel_limit=self.accel_limit,
             ),
             velocity_filter_hz=self.velocity_filter_hz,
+            max_joint_rate=self.max_joint_rate,
             period_ns=1_000_000,
         )
 

@@ -92,6 +92,12 @@ pub struct InHandConfig {
     /// The oldest camera frame (ns since its exposure) eq. 13 may roll the cube by: past
     /// it (dropped frames, a stalled camera) the rotation holds until a fresh frame.
     pub max_camera_age_ns: i64,
+    /// The fastest a joint can turn (rad/s): an encoder reading that differs from the
+    /// previous one by more than this times the period is taken for a glitch (a spike, a
+    /// count that was stuck and jumps) and replaced by the joint's prediction (previous
+    /// angle + filtered velocity x period). A reading that stays on the jumped value the
+    /// next tick is a real step and is taken up, the velocity estimate not seeing the jump.
+    pub max_joint_rate: f64,
 }
 
 impl Default for InHandConfig {
@@ -137,6 +143,9 @@ impl InHandConfig {
             period_ns: 1_000_000,
             // 25 ms: ten times the nominal age (latency 1 ms + a 700 fps frame + a tick).
             max_camera_age_ns: 25_000_000,
+            // Twice the fastest joint rate the simulated hand reaches in a regrasp (about
+            // 54 rad/s, torque-limited at the release); a one-tick spike of 0.1 rad is 100.
+            max_joint_rate: 100.0,
         }
     }
 
@@ -171,6 +180,7 @@ impl InHandConfig {
         in_range("delay_compensation_ns", self.delay_compensation_ns as f64, 0.0, 1e8, "within [0, 1e8] ns (0.1 s)")?;
         positive("period_ns", self.period_ns as f64)?;
         positive("max_camera_age_ns", self.max_camera_age_ns as f64)?;
+        positive("max_joint_rate", self.max_joint_rate)?;
         Ok(self)
     }
 }

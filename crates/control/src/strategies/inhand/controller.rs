@@ -47,6 +47,9 @@ pub struct InHandDiagnostics {
     pub phase_start_ns: [i64; 6],
     /// Object angle (rad, unwrapped) at the release decision.
     pub release_theta_obj: f64,
+    /// Encoder readings replaced by their prediction: each implied a joint rate beyond
+    /// `max_joint_rate` (one per joint and tick).
+    pub implausible_readings: u32,
 }
 
 /// The controller. Construct, `reset`, then `update` each tick.
@@ -60,6 +63,8 @@ pub struct InHandController {
     started_ns: i64,
     previous_ns: Option<i64>,
     previous_q: HandJoints,
+    /// Per joint: the last reading refused as implausible, if the previous tick refused one.
+    refused_q: [Option<f64>; 4],
     velocity: HandJoints,
     grasp_from: HandJoints,
     grasp_to: HandJoints,
@@ -88,6 +93,7 @@ impl InHandController {
             started_ns: 0,
             previous_ns: None,
             previous_q: HandJoints::zeros(),
+            refused_q: [None; 4],
             velocity: HandJoints::zeros(),
             grasp_from: HandJoints::zeros(),
             grasp_to: HandJoints::zeros(),
@@ -134,6 +140,7 @@ impl InHandController {
         self.started_ns = t_ns;
         self.previous_ns = None;
         self.previous_q = *q;
+        self.refused_q = [None; 4];
         self.velocity = HandJoints::zeros();
         self.last_frame_ns = None;
         self.theta_obj = 0.0;
@@ -179,7 +186,8 @@ impl InHandController {
             Some(p) => ((t_ns - p) as f64 * 1e-9).clamp(0.5 * nominal, 2.0 * nominal),
             None => nominal,
         };
-        self.estimate_velocity(&m.joints, dt);
+        let joints = self.plausible_joints(&m.joints, dt);
+        self.estimate_velocity(&joints, dt);
         if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
             self.track(&frame);
         }
@@ -192,7 +200,7 @@ impl InHandController {
             self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
         }
         // The joints as they will be when this command acts (the known loop delay ahead).
-        let q = m.joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
+        let q = joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
         match self.phase {
             Phase::Grasping => self.grasp(t_ns, dt),
             Phase::Rotating => self.rotate(t_ns, &q, dt),
@@ -234,6 +242,32 @@ impl InHandController {
             self.phase = phase;
             self.diagnostics.phase_start_ns[phase as usize] = t_ns;
         }
+    }
+
+    /// The readings with each implausible one (a joint rate beyond `max_joint_rate` from
+    /// the previous tick's angle) replaced by its prediction. A reading within the bound of
+    /// the one refused the tick before is a real step (a stuck count caught up): taken, with
+    /// `previous_q` moved so that the velocity estimate does not see the jump.
+    fn plausible_joints(&mut self, q: &HandJoints, dt: f64) -> HandJoints {
+        let mut joints = *q;
+        if self.previous_ns.is_none() {
+            return joints;
+        }
+        let max_step = self.config.max_joint_rate * dt;
+        for i in 0..4 {
+            let refused = self.refused_q[i].take();
+            if (q[i] - self.previous_q[i]).abs() <= max_step {
+                continue;
+            }
+            if refused.is_some_and(|r| (q[i] - r).abs() <= max_step) {
+                self.previous_q[i] = q[i] - self.velocity[i] * dt;
+                continue;
+            }
+            self.refused_q[i] = Some(q[i]);
+            joints[i] = self.previous_q[i] + self.velocity[i] * dt;
+            self.diagnostics.implausible_readings = self.diagnostics.implausible_readings.saturating_add(1);
+        }
+        joints
     }
 
     fn estimate_velocity(&mut self, q: &HandJoints, dt: f64) {
