@@ -354,12 +354,15 @@ CATALOGUE: list[Bad] = [
         ValueError,
         "update time must increase",
     ),
+    # A jump such as [0, 2.3e305, 0, 1.4] then zeros is no longer refused: it implies a joint
+    # rate beyond max_joint_rate and is held on the prediction (crates/control/tests/
+    # controller_properties.rs), so its velocity estimate cannot overflow.
     Bad(
         "in-hand",
-        "controller.update(t, [0, 2.3e305, 0, 1.4]) then update(t + 1 ms, zeros)",
-        lambda: _inhand_overflow(),
+        "InHandController({..., 'max_joint_rate': 0.0})",
+        lambda: N.InHandController(inhand_defaults(max_joint_rate=0.0)),
         ValueError,
-        "commanded torque",
+        "max_joint_rate",
     ),
     # --- throw and catch ---
     Bad(
@@ -539,13 +542,6 @@ def _tree() -> dict[str, Any]:
     from _fuzz_targets import arm_tree
 
     return arm_tree()[0]
-
-
-def _inhand_overflow() -> None:
-    c = inhand()
-    c.update(1_000_000, [0.0, 2.2840059969263646e305, 0.0, 1.4])
-    c.update(2_000_000, [0.0, 0.0, 0.0, 0.0])
-    c.update(3_000_000, [0.0, 0.0, 0.0, 0.0])
 
 
 def refusal(bad: Bad) -> tuple[str, str]:

@@ -49,6 +49,7 @@ kp = 8.0
 kd = 0.08
 velocity_filter_hz = 300.0
 catch_lead_time = 0.01
+squeeze = 0.004
 compensate_delay = false
 """
 

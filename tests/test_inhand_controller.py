@@ -42,7 +42,8 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
         "kp": (8.0, 3.0),
         "kd": (0.08, 0.05),
         "velocity_filter_hz": (300.0, 1000.0),
-        "catch_lead_time": (0.01, 0.03),
+        "catch_lead_time": (0.01, 0.005),
+        "squeeze": (0.004, 0.008),
     }
     for name, value in servo.items():
         if name in refitted:
@@ -116,7 +117,9 @@ def test_release_when_theta_f_passes_65_deg_and_catch_at_70_deg_with_the_paper_r
 
 
 def test_singular_configuration_holds_the_finger_instead_of_a_wild_command() -> None:
-    c = InHandController({"object_size": D})
+    # The joints jump to the singular configuration in one tick: above max_joint_rate the
+    # controller would hold them on their prediction, so the bound is lifted here.
+    c = InHandController({"object_size": D, "max_joint_rate": 1e6})
     left = PlanarFinger.paper("left")
     q = grasp_joints()
     c.reset(0, q)

@@ -104,16 +104,27 @@ class ControllerSpec(StrictModel):
     catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
     catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
     catch_lead_time: float = Field(
-        default=0.03,
+        default=0.005,
         ge=0.0,
         le=0.1,
-        description="added to the predicted travel time of the catch (s); 0.01 with ideal timing, 0.03 refitted on seed 0 for the 2 ms sensing-to-actuation delay",
+        description=(
+            "added to the predicted travel time of the catch (s); 0.01 with ideal timing, 0.005 refitted on "
+            "calibration seeds 0-3 for the realistic loop (0.03 made the catch fire at its earliest angle for "
+            "every cube spinning faster than about 500 deg/s)"
+        ),
     )
     release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
     catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
     catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
     squeeze: float = Field(
-        default=0.004, ge=0.0, le=0.01, description="grip preload: how far the tip references press into the faces (m)"
+        default=0.008,
+        ge=0.0,
+        le=0.01,
+        description=(
+            "grip preload: how far the tip references press into the faces (m); 0.004 with the ideal loop's "
+            "servo (kp 8), 0.008 refitted on calibration seeds 0-3 for kp 3, whose grip at 0.004 is under half "
+            "as strong and lets the heavy cube slip out of the rolling"
+        ),
     )
     hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
     grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
@@ -336,6 +347,7 @@ IDEAL_LOOP: dict[str, object] = {
         "kd": 0.08,
         "velocity_filter_hz": 300.0,
         "catch_lead_time": 0.01,
+        "squeeze": 0.004,
         "compensate_delay": False,
     },
 }

@@ -98,8 +98,33 @@ SENSING_CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated("controller.kp", 3.0, "N m/rad", "fitted", "joint servo P gain under the loop delay", (0,)),
     Calibrated("controller.kd", 0.05, "N m s/rad", "fitted", "joint servo D gain under the loop delay", (0,)),
     Calibrated("controller.velocity_filter_hz", 1000.0, "Hz", "fitted", "joint velocity filter cut-off", (0,)),
+    # Then, with kp 3 the grip preload and the catch lead on seeds 0-3 (240 trials a setting;
+    # the rule fixed before: most successes with every completion under 0.2 s): squeeze
+    # 0.004 / 0.006 / 0.008 / 0.010 m gave 214 / 224 / 223 / 225 (max completion 0.268 /
+    # 0.186 / 0.173 / 0.249 s); at 0.008 the lead 0.03 / 0.02 / 0.01 / 0.005 / 0 s gave
+    # 223 / 224 / 231 / 232 / 235 (max completion 0.173 / 0.179 / 0.192 / 0.195 / 0.213 s).
     Calibrated(
-        "controller.catch_lead_time", 0.03, "s", "fitted", "lead of the predicted catch over the servo's travel", (0,)
+        "controller.squeeze",
+        0.008,
+        "m",
+        "fitted",
+        "grip preload: with kp 3 the ideal loop's 0.004 grips under half as hard and the heavy cube slips",
+        (0, 1, 2, 3),
+    ),
+    Calibrated(
+        "controller.catch_lead_time",
+        0.005,
+        "s",
+        "fitted",
+        "lead of the predicted catch over the servo's travel",
+        (0, 1, 2, 3),
+    ),
+    Calibrated(
+        "controller.max_joint_rate",
+        100.0,
+        "rad/s",
+        "physical",
+        "twice the fastest joint rate of the simulated hand in a regrasp (54 rad/s at the release): encoder glitches beyond",
     ),
     Calibrated(
         "controller.compensate_delay",
