@@ -66,3 +66,20 @@ def test_fingertips_roll_on_the_cube(obj: ObjectSpec, setting: SettingSpec) -> N
         d_along = a[-1, 2] - a[0, 2]
         assert abs(d_theta_f) > np.radians(10), side
         assert d_along == pytest.approx(-r * d_theta_f, rel=0.2), side
+
+
+def test_the_realistic_loops_preload_grips_about_as_hard_as_the_ideal_loops() -> None:
+    """The grip is the servo's stiffness times the preload: with the realistic loop's soft
+    servo (kp 3) the ideal loop's 4 mm preload presses the tips under half as hard as the
+    ideal loop's (kp 8), which lets the heavy cube slip as it spins up; the refitted 8 mm
+    brings the grip back near the ideal loop's. Forces from MuJoCo's contacts, over the
+    last 5 ms of grasping, cube C in E4."""
+
+    def grip(e: InHandExperiment) -> float:
+        s = run_trial(e.trial(PAPER_OBJECTS[2], PAPER_SETTINGS[3]), 3).series
+        window = (s["t"] >= -0.005) & (s["t"] < 0.0)
+        return float(np.minimum(s["force_left"][window], s["force_right"][window]).mean())
+
+    ideal = grip(InHandExperiment(**IDEAL_LOOP))  # type: ignore[arg-type]
+    assert grip(InHandExperiment()) > 0.85 * ideal
+    assert grip(InHandExperiment(controller={"squeeze": 0.004})) < 0.5 * ideal  # type: ignore[arg-type]
