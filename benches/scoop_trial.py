@@ -1,7 +1,8 @@
 """Wall time of one scoop trial, against the bare physics of the same trial.
 
     python benches/scoop_trial.py              # time trials of the default config
-    python benches/scoop_trial.py --calibrate  # thumb gains giving Table I's v_x
+    python benches/scoop_trial.py --calibrate I   # thumb gains giving Table I's v_x (seed 0)
+    python benches/scoop_trial.py --calibrate II  # ... and Table II's v-experiments' v_x
 
 A trial is the plant (MuJoCo), the encoders, the Rust controller called once per tick
 through pyo3, and the judge. The reference, run after each trial, replays the trial's
@@ -25,9 +26,12 @@ import time
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from scipy.optimize import brentq
+
 from _timing import median_ns
 from regrasp import _native
-from regrasp.experiments.scoop import TABLE_I, ScoopConfig, config_for, run_trial
+from regrasp.campaign import TrialSpec
+from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, campaign, run_trial
 from regrasp.experiments.scoop.trial import build_scene
 from regrasp.experiments.trial import TrialResult
 
@@ -83,34 +87,54 @@ def bench(trials: int) -> dict[str, float | int]:
     }
 
 
-def calibrate(seeds: int) -> None:
-    """Thumb strike gains at which the single-digit strike reaches each v_x of Table I's
-    v-experiments (mean over `seeds` trials), by bisection on the gain."""
-    for setting in TABLE_I["v"]:
+def calibrate(table: str, campaign_seed: int, trials: int) -> None:
+    """Thumb strike gains at which the strike reaches each v_x of the v-experiments of
+    Table `table` ("I": the single digit; "II": both digits, alpha 55 deg, d 15 mm): the
+    mean v_x over the first `trials` trials of that setting in the campaign of
+    `campaign_seed` (a calibration seed: the same trial seeds as ``regrasp run scoop
+    --seed 0 --calibration-seed``), the root found by :func:`scipy.optimize.brentq` on the
+    gain, under the campaign's default (realistic) loop."""
+    settings = (TABLE_I if table == "I" else TABLE_II)["v"]
+    specs = [
+        s for s in campaign.specs(30, 0, seed=campaign_seed) if s.key["table"] == table and s.key["trial"] < trials
+    ]
+    for i, setting in enumerate(settings):
         target = setting["paper_vx"]
+        mine = [s for s in specs if s.key["sweep"] == "v" and s.key["setting"] == i]
+        seen: dict[float, float] = {}
 
-        def vx(gain: float, setting: dict[str, object] = setting) -> float:
-            cfg = config_for({**setting, "strike_gains": (50.0, gain)})
-            return float(np.mean([run_trial(cfg, s).metrics["vx"] for s in range(seeds)]))
+        def vx(gain: float, mine: list[TrialSpec] = mine, seen: dict[float, float] = seen) -> float:
+            if gain not in seen:
+                runs = [run_trial(s.params.model_copy(update={"strike_gains": (50.0, gain)}), s.seed) for s in mine]
+                seen[gain] = float(np.mean([r.metrics["vx"] for r in runs]))
+            return seen[gain]
 
-        lo, hi = 2.0, 150.0
-        for _ in range(12):
-            mid = 0.5 * (lo + hi)
-            if vx(mid) < target:
-                lo = mid
-            else:
-                hi = mid
-        gain = 0.5 * (lo + hi)
-        print(f"v_x {target:.2f} m/s: thumb gain {gain:.1f} (gives {vx(gain):.3f} m/s)", flush=True)
+        # The bracket: Table I: half the table's gain to it (the realistic loop strikes
+        # faster than the ideal one it was found under); Table II: +-7 % about the gain in
+        # the table; widened if the root is outside it.
+        old = float(setting["strike_gains"][1])
+        lo, hi = (max(2.0, 0.5 * old), old) if table == "I" else (0.93 * old, 1.07 * old)
+        if (vx(lo) - target) * (vx(hi) - target) > 0:
+            lo, hi = 2.0, 150.0
+        gain = brentq(lambda g, target=target: vx(g) - target, lo, hi, xtol=0.05)
+        print(
+            f"Table {table} v_x {target:.2f} m/s: thumb gain {gain:.2f}, rounded {round(gain, 1)} "
+            f"(gives {vx(round(gain, 1)):.4f} m/s over {len(mine)} trials)",
+            flush=True,
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=10)
-    parser.add_argument("--calibrate", action="store_true", help="find Table I's thumb gains instead")
+    parser.add_argument(
+        "--calibrate", choices=("I", "II"), help="find the thumb gains of Table I's (or II's) v_x instead"
+    )
+    parser.add_argument("--campaign-seed", type=int, default=0, help="calibration campaign seed of --calibrate")
+    parser.add_argument("--calibration-trials", type=int, default=30, help="trials per setting of --calibrate")
     args = parser.parse_args()
     if args.calibrate:
-        calibrate(seeds=4)
+        calibrate(args.calibrate, args.campaign_seed, trials=args.calibration_trials)
         return
     result = bench(args.trials)
     print(

@@ -208,7 +208,7 @@ def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
     """Every declared plant value is the config's default: moving one fails here."""
     from regrasp.experiments.scoop.experiment import ScoopPlugin
     from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT, frozen_values
-    from regrasp.experiments.scoop.settings import TABLE_I
+    from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, TABLE_II_THUMB_GAINS
 
     config = ScoopConfig()
     for name, value in frozen_values().items():
@@ -216,7 +216,42 @@ def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
         assert (tuple(got) if isinstance(got, tuple) else got) == pytest.approx(value), name
     gains = next(p for p in FROZEN_PLANT if p.name == "TABLE_I.v.strike_gains").value
     assert tuple(s["strike_gains"][1] for s in TABLE_I["v"]) == gains
+    table_ii = next(p for p in FROZEN_PLANT if p.name == "TABLE_II.thumb_gains").value
+    assert tuple(TABLE_II_THUMB_GAINS.values()) == table_ii
+    # Every Table II setting runs the mapped gain of the paper's.
+    for sweep in TABLE_II.values():
+        for s in sweep:
+            assert s["strike_gains"] == (s["paper_strike_gains"][0], TABLE_II_THUMB_GAINS[s["paper_strike_gains"][1]])
     assert set(FROZEN_PLANT) <= set(ScoopPlugin.calibration)
+
+
+def test_scoop_margin_table_bins_success_by_the_energy_margin() -> None:
+    from regrasp.experiments.scoop import sensitivity
+
+    def row(sweep: str, strike: float, cage: float, success: bool, table: str = "II") -> dict[str, str]:
+        return {
+            "table": table,
+            "sweep": sweep,
+            "strike_energy": str(strike),
+            "cage_energy": "0.0",
+            "cage_energy_preloaded": str(cage),
+            "success": str(success),
+        }
+
+    rows = [
+        row("d", 0.030, 0.038, False),  # -8 mJ: in [-10, 0)
+        row("v", 0.030, 0.035, True),  # -5 mJ
+        row("alpha", 0.030, 0.027, True),  # +3 mJ: in [0, 5)
+        row("d", 0.050, 0.001, True),  # +49 mJ: in [40, inf)
+        row("swivel", 0.030, 0.040, False),  # not a trend sweep: left out
+        row("v", 0.030, 0.0, False, table="I"),  # not Table II: left out
+        row("d", math.nan, 0.010, False),  # no strike: left out
+    ]
+    got = {(lo, hi): (n, k) for lo, hi, n, k in sensitivity.margin_table(rows)}
+    assert got == {(-10.0, 0.0): (2, 1), (0.0, 5.0): (1, 1), (40.0, math.inf): (1, 1)}
+    # Against eq. 3's E_cage (0 here) every margin is the strike energy itself.
+    plain = {(lo, hi): (n, k) for lo, hi, n, k in sensitivity.margin_table(rows, "cage_energy")}
+    assert plain == {(30.0, 40.0): (3, 2), (40.0, math.inf): (1, 1)}
 
 
 def test_scoop_sensitivity_spearman_is_scipys_on_the_papers_counts() -> None:

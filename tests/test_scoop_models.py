@@ -109,6 +109,22 @@ def test_fig3_d_half_and_the_energy_trends() -> None:
     assert strike_energy(M, 2.0) == pytest.approx(0.038)
 
 
+def test_the_preloaded_cage_energy_is_the_work_of_the_spring_force() -> None:
+    """With the finger pressing `preload` into the card, E_cage is eq. 3 plus the work of
+    the preload force over xi: the integral of k (preload + s) ds from 0 to xi, here by
+    scipy's quadrature, and the gravity term unchanged."""
+    from scipy.integrate import quad
+
+    a, d, k, pre = math.radians(55), 0.015, 600.0, 0.0097
+    xi = d * math.sin(caging_angle(a, d / W))
+    work, _ = quad(lambda s: k * (pre + s), 0.0, xi)
+    gravity = cage_energy(a, d, W, M, 0.0)
+    assert cage_energy(a, d, W, M, k, preload=pre) == pytest.approx(work + gravity, rel=1e-12)
+    assert cage_energy(a, d, W, M, k, preload=0.0) == cage_energy(a, d, W, M, k)
+    # The preload term grows linearly with xi, so it dominates at small d.
+    assert cage_energy(a, 0.005, W, M, k, preload=pre) / cage_energy(a, 0.005, W, M, k) > 3
+
+
 def test_the_simulated_strike_against_eq1() -> None:
     """Single-digit strikes in the plant: the signs of section III-A hold, but omega is
     well below eq. 1's value for the measured v' and close to that of a card pivoting on

@@ -6,15 +6,16 @@ from __future__ import annotations
 
 from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.scoop.config import ScoopConfig
-from regrasp.experiments.scoop.settings import TABLE_I
+from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II_THUMB_GAINS
 
 __all__ = ["CALIBRATION"]
 
 _D = ScoopConfig()
 #: The plant was tuned while watching the campaign (and its Spearman bench) on seed 0;
-#: Table I's gains were bisected on the trial seeds 0-3 (run_trial(config, s), s < 4).
+#: Tables I and II's thumb gains were found on the trials of calibration campaign seed 0
+#: (the 30 of each v-experiment), under the realistic loop.
 _WATCHED = (0,)
-_TABLE_I_SEEDS = (0, 1, 2, 3)
+_TABLE_I_SEEDS = (0,)
 
 CALIBRATION: tuple[Calibrated, ...] = (
     # --- the paper's inputs ----------------------------------------------------------
@@ -23,7 +24,13 @@ CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated(
         "trial.approach_gains", _D.approach_gains, "1/s", "paper", "p-gains (finger, thumb) before the collision"
     ),
-    Calibrated("trial.strike_gains", _D.strike_gains, "1/s", "paper", "p-gains (finger, thumb) after the collision"),
+    Calibrated(
+        "trial.strike_gains",
+        _D.strike_gains,
+        "1/s",
+        "paper",
+        "p-gains (finger, thumb) after the collision; Table II runs the thumb's mapped (TABLE_II_THUMB_GAINS)",
+    ),
     Calibrated("trial.approach_speed", _D.approach_speed, "m/s", "paper", "the arm's speed at the ground strike"),
     Calibrated("trial.card_mass", _D.card_mass, "kg", "paper", "the paper's card"),
     Calibrated("trial.card_width", _D.card_width, "m", "paper", "the paper's card"),
@@ -33,8 +40,22 @@ CALIBRATION: tuple[Calibrated, ...] = (
         tuple(float(s["strike_gains"][1]) for s in TABLE_I["v"]),
         "1/s",
         "fitted",
-        "bisected until the simulated v_x equals the paper's (benches/scoop_trial.py --calibrate): "
-        "Table I's v_x is an imposed input, not a result",
+        "root-found (brentq) until the mean simulated v_x over the 30 trials of each setting of campaign "
+        "seed 0, under the realistic loop, equals the paper's (benches/scoop_trial.py --calibrate I; "
+        "re-bisected from (8.6, 22.7, 39.2, 55.9), found under the ideal loop): Table I's v_x is an imposed "
+        "input, not a result",
+        _TABLE_I_SEEDS,
+    ),
+    Calibrated(
+        "settings.TABLE_II_THUMB_GAINS",
+        tuple(TABLE_II_THUMB_GAINS.values()),
+        "1/s",
+        "fitted",
+        "the thumb gains run for the paper's Table II gains (60, 80, 90, 100, 110): root-found until the mean "
+        "simulated v_x at alpha 55 deg, d 15 mm over the 30 trials of each v-experiment of campaign seed 0 "
+        "equals the paper's (1.14, 1.40, 1.60, 1.82, 2.03 m/s; benches/scoop_trial.py --calibrate II): "
+        "Table II's v_x is an imposed input, as the strike speed is what section III-C's energy threshold "
+        "is about; at the paper's own gains this plant strikes at 1.69-2.40 m/s",
         _TABLE_I_SEEDS,
     ),
     Calibrated(
@@ -42,7 +63,8 @@ CALIBRATION: tuple[Calibrated, ...] = (
         float(TABLE_I["alpha"][0]["strike_gains"][1]),
         "1/s",
         "fitted",
-        "the slowest v-experiment's gain, chosen because its v'_x and omega_y matched the paper's alpha = 55 deg row",
+        "the slowest v-experiment's gain (first chosen because its v'_x and omega_y matched the paper's "
+        "alpha = 55 deg row; follows that gain's re-bisection)",
         _TABLE_I_SEEDS,
     ),
     # --- chosen while watching the simulated scoop ---------------------------------------

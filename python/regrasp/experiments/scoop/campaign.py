@@ -19,7 +19,7 @@ import numpy as np
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts
 from regrasp.experiments.protocol import CampaignOptions
 from regrasp.experiments.scoop.config import ScoopConfig
-from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, config_for, paper_figures
+from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, TABLE_II_THUMB_GAINS, config_for, paper_figures
 from regrasp.experiments.trial import Scalar, trial_seed
 from regrasp.statistics import spearman
 
@@ -40,6 +40,7 @@ METRIC_COLUMNS = (
     "strike_time",
     "strike_energy",
     "cage_energy",
+    "cage_energy_preloaded",
     "caging_angle_deg",
     "duration",
 )
@@ -50,7 +51,9 @@ def campaign_settings(map_trials: int) -> list[tuple[str, str, int, dict[str, An
     out = [("I", sweep, i, s) for sweep, rows in TABLE_I.items() for i, s in enumerate(rows)]
     out += [("II", sweep, i, s) for sweep, rows in TABLE_II.items() for i, s in enumerate(rows)]
     if map_trials:
-        cells = [{"alpha_deg": a, "d": d} for a in MAP_ALPHA_DEG for d in MAP_D]
+        # At the gains of Table II's alpha and d sweeps (the paper's (50, 100), the thumb's mapped).
+        gains = (50.0, TABLE_II_THUMB_GAINS[100.0])
+        cells = [{"alpha_deg": a, "d": d, "strike_gains": gains} for a in MAP_ALPHA_DEG for d in MAP_D]
         out += [("map", "alpha_d", i, s) for i, s in enumerate(cells)]
     return out
 
@@ -154,8 +157,11 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig 
                 "trials": len(rows),
                 "paper_successes": setting["paper_successes"],
                 "paper_trials": setting["paper_trials"],
+                "strike_gains": list(setting["strike_gains"]),
+                "paper_strike_gains": list(setting["paper_strike_gains"]),
                 "vx": _mean(rows, "vx"),
                 "cage_energy": _mean(rows, "cage_energy"),
+                "cage_energy_preloaded": _mean(rows, "cage_energy_preloaded"),
                 "strike_energy": _mean(rows, "strike_energy"),
                 "failures": failure_counts(rows),
             }
@@ -221,7 +227,8 @@ def table1_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]
 
 
 def table2_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
-    header = ["sweep", "setting", "successes", "paper", "v_x [m/s]", "main failures"]
+    # The thumb gains are mapped so that the v sweep's v_x is the paper's (settings.TABLE_II_THUMB_GAINS).
+    header = ["sweep", "setting", "successes", "paper", "v_x [m/s] (v sweep: imposed input)", "main failures"]
     rows = []
     for sweep, entries in summary["sweeps"].items():
         for e in entries:

@@ -1,6 +1,10 @@
 """The scoop plant, frozen before evaluation: every plant parameter that was chosen while
 building or tuning the plant, declared with its value and how it was chosen.
 
+Re-frozen once, deliberately: the strike gains of Table I (re-found under the realistic
+loop) and of Table II (the paper's v_x imposed instead of its gains), both on
+calibration campaign seed 0, before Table II was evaluated again on seeds 100-104.
+
 Table II's trends are evaluated on seeds 100 and on with exactly these values; a test
 (``tests/test_realistic_sensing.py``) fails when a default of :class:`ScoopConfig` moves
 away from them, so that a change of the plant is a visible change of this declaration,
@@ -16,6 +20,7 @@ from regrasp.experiments.calibration import Calibrated
 __all__ = ["FROZEN_PLANT", "frozen_values"]
 
 _FIT = (0, 1, 2, 3)  # the campaign seeds the plant was built and its ranges chosen on
+_CALIBRATION_SEED = (0,)  # the campaign seed the strike gains were found on (the 30 trials of each setting)
 
 FROZEN_PLANT: tuple[Calibrated, ...] = (
     Calibrated(
@@ -54,16 +59,27 @@ FROZEN_PLANT: tuple[Calibrated, ...] = (
     ),
     Calibrated(
         "TABLE_I.v.strike_gains",
-        (8.6, 22.7, 39.2, 55.9),
+        (8.3, 20.9, 34.4, 49.3),
         "1/s",
         "fitted",
-        "Table I's thumb strike gains, bisected until the simulated v_x equals the paper's: v_x is an imposed "
-        "input, not a result (only v'_x and omega_y are compared)",
-        _FIT,
+        "Table I's thumb strike gains, root-found until the simulated v_x equals the paper's under the "
+        "realistic loop: v_x is an imposed input, not a result (only v'_x and omega_y are compared). "
+        "Re-frozen (was (8.6, 22.7, 39.2, 55.9), bisected under the ideal loop on trial seeds 0-3)",
+        _CALIBRATION_SEED,
+    ),
+    Calibrated(
+        "TABLE_II.thumb_gains",
+        (31.2, 45.6, 55.6, 66.1, 85.7),
+        "1/s",
+        "fitted",
+        "Table II's thumb gains run for the paper's 60, 80, 90, 100, 110, root-found until the simulated v_x at "
+        "alpha 55 deg, d 15 mm equals the paper's 1.14, 1.40, 1.60, 1.82, 2.03 m/s under the realistic loop. "
+        "Re-frozen (was the paper's gains themselves, at which this plant strikes at 1.69-2.40 m/s)",
+        _CALIBRATION_SEED,
     ),
 )
 
 
 def frozen_values() -> dict[str, object]:
-    """The frozen values by config field (the plant's, not Table I's gains)."""
+    """The frozen values by config field (the plant's, not Tables I and II's gains)."""
     return {p.name: p.value for p in FROZEN_PLANT if "." not in p.name}

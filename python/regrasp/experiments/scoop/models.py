@@ -137,14 +137,22 @@ def caging_angle(alpha: float, d_fraction: float) -> float:
     return 0.5 * (alpha + math.asin((2 * d_fraction - 1) * math.sin(alpha)))
 
 
-def cage_energy(alpha: float, d: float, width: float, mass: float, stiffness: float, gravity: float = G) -> float:
+def cage_energy(
+    alpha: float, d: float, width: float, mass: float, stiffness: float, gravity: float = G, preload: float = 0.0
+) -> float:
     """E_cage of eq. 3 on gamma (J): the finger, a vertical spring of `stiffness` (N/m) at
     distance `d` (m) from G, is pushed up by xi = d sin(theta); the centre rises by
-    z = (W / 2) sin(theta); theta = :func:`caging_angle`."""
+    z = (W / 2) sin(theta); theta = :func:`caging_angle`.
+
+    Eq. 3 takes the spring at rest while the card lies flat. A finger whose goal lies
+    `preload` (m) below the card's top presses on it already, and lifting it by xi costs
+    the work of that force too, k (preload xi + xi^2 / 2): the energy the strike must
+    supply in this project's plant (its finger's goal is ``finger_goal_press`` into the
+    card)."""
     theta = caging_angle(alpha, d / width)
     xi = d * math.sin(theta)
     z = 0.5 * width * math.sin(theta)
-    return 0.5 * stiffness * xi * xi + mass * gravity * z
+    return stiffness * (preload * xi + 0.5 * xi * xi) + mass * gravity * z
 
 
 def strike_energy(mass: float, speed: float) -> float:

@@ -6,6 +6,11 @@ each sweep's success rates and their Spearman rank correlation with the paper's 
 Run each variant with ``regrasp run scoop --config VARIANT.toml`` (``[trial]`` fields) and
 give the run directories to :func:`table` (or ``python -m
 regrasp.experiments.scoop.sensitivity LABEL=DIR ...``).
+
+:func:`margin_table` says what decides the trends: success against the strike's energy
+margin over the cage's, E_strike - E_cage (eq. 2 with E_loss left out), E_cage either
+the paper's eq. 3 or with the finger's press on the flat card counted
+(``cage_energy_preloaded``); ``docs/scoop-trends.md`` reads it.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from scipy.stats import spearmanr
 
 from regrasp.experiments.scoop.settings import TABLE_II
 
-__all__ = ["SWEEPS", "sweep_rates", "spearman_with_paper", "table"]
+__all__ = ["MARGIN_EDGES_MJ", "SWEEPS", "margin_table", "sweep_rates", "spearman_with_paper", "table"]
 
 SWEEPS = ("alpha", "d", "v")
 """The sweeps with a trend (the swivel rows compare two tips, not a trend)."""
@@ -59,12 +64,51 @@ def table(runs: Mapping[str, Path]) -> list[list[str]]:
     return out
 
 
+MARGIN_EDGES_MJ = (-math.inf, -20.0, -10.0, 0.0, 5.0, 10.0, 20.0, 30.0, 40.0, math.inf)
+"""Bins of the energy margin E_strike - E_cage (mJ) of :func:`margin_table`."""
+
+
+def margin_table(
+    rows: Sequence[Mapping[str, str]], cage: str = "cage_energy_preloaded", edges: Sequence[float] = MARGIN_EDGES_MJ
+) -> list[tuple[float, float, int, int]]:
+    """Table II's trend trials (alpha, d, v sweeps) binned by the margin
+    ``strike_energy - cage`` (mJ): ``(low, high, trials, successes)`` per non-empty bin
+    [low, high). Trials without a strike (NaN energy) are left out."""
+    margins, ok = [], []
+    for r in rows:
+        if r["table"] != "II" or r["sweep"] not in SWEEPS:
+            continue
+        margin = 1e3 * (float(r["strike_energy"]) - float(r[cage]))
+        if math.isfinite(margin):
+            margins.append(margin)
+            ok.append(r["success"] == "True")
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = [k for m, k in zip(margins, ok) if lo <= m < hi]
+        if inside:
+            out.append((lo, hi, len(inside), sum(inside)))
+    return out
+
+
 def main(argv: Sequence[str]) -> None:
     runs = {a.split("=", 1)[0]: Path(a.split("=", 1)[1]) for a in argv}
     print("| variant | sweep | success per setting [%] | Spearman vs paper |")
     print("|---|---|---|---|")
     for row in table(runs):
         print("| " + " | ".join(row) + " |")
+    for label, root in runs.items():
+        with open(Path(root) / "trials.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        print(f"\n{label}: success against E_strike - E_cage [mJ], eq. 3 / with the finger's press counted")
+        print("| margin [mJ] | trials (eq. 3) | success (eq. 3) | trials (press) | success (press) |")
+        print("|---|---|---|---|---|")
+        plain = {(lo, hi): (n, k) for lo, hi, n, k in margin_table(rows, "cage_energy")}
+        pressed = {(lo, hi): (n, k) for lo, hi, n, k in margin_table(rows)}
+        for lo, hi in zip(MARGIN_EDGES_MJ[:-1], MARGIN_EDGES_MJ[1:]):
+            cells = []
+            for got in (plain.get((lo, hi)), pressed.get((lo, hi))):
+                cells += [str(got[0]), f"{100 * got[1] / got[0]:.0f} %"] if got else ["0", "-"]
+            print(f"| {lo:g} .. {hi:g} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

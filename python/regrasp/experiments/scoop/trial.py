@@ -228,6 +228,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "settle_sag_max": float(np.max(np.abs(q0 - approach))),
         "strike_energy": strike_energy(config.card_mass, vx) if math.isfinite(vx) else math.nan,
         "cage_energy": _cage_energy(config, finger, q_goal),
+        "cage_energy_preloaded": _cage_energy(config, finger, q_goal, config.finger_goal_press - config.finger_clearance),
         "caging_angle_deg": math.degrees(caging_angle(math.radians(config.alpha_deg), config.d / config.card_width)),
     }
     result = TrialResult(
@@ -241,9 +242,12 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     return faults.annotate(result, run, torque=torque, limit=config.torque_limit, fault_phase=False)
 
 
-def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray) -> float:
+def _cage_energy(
+    config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0
+) -> float:
     """E_cage (eq. 3) with the finger's vertical tip stiffness under its strike gains at
-    its goal configuration: k_z = 1 / (J K^-1 J^T)_zz."""
+    its goal configuration: k_z = 1 / (J K^-1 J^T)_zz; with the finger's press on the
+    flat card `preload` (m) counted when given (:func:`models.cage_energy`)."""
     if config.single_digit:
         return math.nan
     jac = finger.tip_jacobian(float(q_goal[2]), float(q_goal[3]))
@@ -252,4 +256,6 @@ def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.n
         return math.nan
     compliance = jac @ jac.T / k
     stiffness = 1.0 / compliance[1, 1]
-    return cage_energy(math.radians(config.alpha_deg), config.d, config.card_width, config.card_mass, stiffness)
+    return cage_energy(
+        math.radians(config.alpha_deg), config.d, config.card_width, config.card_mass, stiffness, preload=preload
+    )
