@@ -228,7 +228,9 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
         "settle_sag_max": float(np.max(np.abs(q0 - approach))),
         "strike_energy": strike_energy(config.card_mass, vx) if math.isfinite(vx) else math.nan,
         "cage_energy": _cage_energy(config, finger, q_goal),
-        "cage_energy_preloaded": _cage_energy(config, finger, q_goal, config.finger_goal_press - config.finger_clearance),
+        "cage_energy_preloaded": _cage_energy(
+            config, finger, q_goal, config.finger_goal_press - config.finger_clearance
+        ),
         "caging_angle_deg": math.degrees(caging_angle(math.radians(config.alpha_deg), config.d / config.card_width)),
     }
     result = TrialResult(
@@ -242,9 +244,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     return faults.annotate(result, run, torque=torque, limit=config.torque_limit, fault_phase=False)
 
 
-def _cage_energy(
-    config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0
-) -> float:
+def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0) -> float:
     """E_cage (eq. 3) with the finger's vertical tip stiffness under its strike gains at
     its goal configuration: k_z = 1 / (J K^-1 J^T)_zz; with the finger's press on the
     flat card `preload` (m) counted when given (:func:`models.cage_energy`)."""
