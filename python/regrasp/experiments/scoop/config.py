@@ -7,8 +7,10 @@ wide and 0.76 mm thick). The rest is this project's, and some of it was chosen w
 building the plant, by watching what the simulated scoop does:
 
 * the velocity gain, 0.15 N m/(turn/s) (one of the values the authors' published
-  controller uses), because with it the strike speed rises with the thumb's p-gain and
-  is near the paper's (about 2.1 m/s at gain 100 against the paper's 1.82);
+  controller uses), because with it the strike speed rises with the thumb's p-gain
+  (under the realistic loop about 2.3 m/s at gain 100 against the paper's 1.82, so the
+  campaign runs Table II at thumb gains mapped to the paper's v_x:
+  :data:`regrasp.experiments.scoop.settings.TABLE_II_THUMB_GAINS`);
 * the friction ranges, drawn per trial: card-table 0.3-0.5, card-tip 0.25-0.45 (the
   plant's most sensitive parameter: at 0.15 the thumb slides under the card at
   alpha = 60 deg, at 0.55 it pushes it at 55 deg), tip-table 0.25-0.35;
