@@ -5,6 +5,7 @@ in-hand catch rule switch and the throw-and-catch tolerance sweep's convergence 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -252,6 +253,22 @@ def test_scoop_margin_table_bins_success_by_the_energy_margin() -> None:
     # Against eq. 3's E_cage (0 here) every margin is the strike energy itself.
     plain = {(lo, hi): (n, k) for lo, hi, n, k in sensitivity.margin_table(rows, "cage_energy")}
     assert plain == {(30.0, 40.0): (3, 2), (40.0, math.inf): (1, 1)}
+
+
+def test_scoop_sensitivity_pools_the_seeds_of_a_seeds_run(tmp_path: Path) -> None:
+    from regrasp.experiments.scoop import sensitivity
+
+    for seed, success in ((100, "True"), (101, "False")):
+        (tmp_path / f"seed-{seed}").mkdir()
+        (tmp_path / f"seed-{seed}" / "trials.csv").write_text(f"table,sweep,setting,success\nII,d,0,{success}\n")
+    rows = sensitivity.run_rows(tmp_path)
+    assert [r["success"] for r in rows] == ["True", "False"]
+    assert sensitivity.sweep_rates(rows)["d"][0] == 0.5
+    # A single run's own trials.csv wins over any seed directories.
+    (tmp_path / "trials.csv").write_text("table,sweep,setting,success\nII,d,0,True\n")
+    assert len(sensitivity.run_rows(tmp_path)) == 1
+    with pytest.raises(FileNotFoundError, match="no trials.csv"):
+        sensitivity.run_rows(tmp_path / "seed-100" / "nothing")
 
 
 def test_scoop_sensitivity_spearman_is_scipys_on_the_papers_counts() -> None:

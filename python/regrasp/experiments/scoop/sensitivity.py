@@ -25,7 +25,7 @@ from scipy.stats import spearmanr
 
 from regrasp.experiments.scoop.settings import TABLE_II
 
-__all__ = ["MARGIN_EDGES_MJ", "SWEEPS", "margin_table", "sweep_rates", "spearman_with_paper", "table"]
+__all__ = ["MARGIN_EDGES_MJ", "SWEEPS", "margin_table", "run_rows", "sweep_rates", "spearman_with_paper", "table"]
 
 SWEEPS = ("alpha", "d", "v")
 """The sweeps with a trend (the swivel rows compare two tips, not a trend)."""
@@ -52,12 +52,24 @@ def spearman_with_paper(sweep: str, rates: Sequence[float]) -> float:
     return float(spearmanr(rates, paper).statistic)
 
 
+def run_rows(root: Path) -> list[dict[str, str]]:
+    """The ``trials.csv`` rows of a run directory, or of all its ``seed-N`` runs pooled
+    (a ``--seeds`` run)."""
+    files = [root / "trials.csv"] if (root / "trials.csv").is_file() else sorted(root.glob("seed-*/trials.csv"))
+    if not files:
+        raise FileNotFoundError(f"no trials.csv in {root} nor in its seed-N directories")
+    rows: list[dict[str, str]] = []
+    for path in files:
+        with open(path, newline="") as f:
+            rows += list(csv.DictReader(f))
+    return rows
+
+
 def table(runs: Mapping[str, Path]) -> list[list[str]]:
-    """Rows ``[variant, sweep, rates (%), rho]`` for each run directory."""
+    """Rows ``[variant, sweep, rates (%), rho]`` for each run directory (seeds pooled)."""
     out = []
     for label, root in runs.items():
-        with open(Path(root) / "trials.csv", newline="") as f:
-            rates = sweep_rates(list(csv.DictReader(f)))
+        rates = sweep_rates(run_rows(Path(root)))
         for sweep in SWEEPS:
             rho = spearman_with_paper(sweep, rates[sweep])
             out.append([label, sweep, " ".join(f"{100 * r:.0f}" for r in rates[sweep]), f"{rho:+.2f}"])
@@ -97,8 +109,7 @@ def main(argv: Sequence[str]) -> None:
     for row in table(runs):
         print("| " + " | ".join(row) + " |")
     for label, root in runs.items():
-        with open(Path(root) / "trials.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
+        rows = run_rows(Path(root))
         print(f"\n{label}: success against E_strike - E_cage [mJ], eq. 3 / with the finger's press counted")
         print("| margin [mJ] | trials (eq. 3) | success (eq. 3) | trials (press) | success (press) |")
         print("|---|---|---|---|---|")
