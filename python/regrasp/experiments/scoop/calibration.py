@@ -15,7 +15,7 @@ _D = ScoopConfig()
 #: Tables I and II's thumb gains were found on the trials of calibration campaign seed 0
 #: (the 30 of each v-experiment), under the realistic loop.
 _WATCHED = (0,)
-_TABLE_I_SEEDS = (0,)
+_GAIN_SEEDS = (0,)
 
 CALIBRATION: tuple[Calibrated, ...] = (
     # --- the paper's inputs ----------------------------------------------------------
@@ -44,7 +44,7 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "seed 0, under the realistic loop, equals the paper's (benches/scoop_trial.py --calibrate I; "
         "re-bisected from (8.6, 22.7, 39.2, 55.9), found under the ideal loop): Table I's v_x is an imposed "
         "input, not a result",
-        _TABLE_I_SEEDS,
+        _GAIN_SEEDS,
     ),
     Calibrated(
         "settings.TABLE_II_THUMB_GAINS",
@@ -56,7 +56,7 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "equals the paper's (1.14, 1.40, 1.60, 1.82, 2.03 m/s; benches/scoop_trial.py --calibrate II): "
         "Table II's v_x is an imposed input, as the strike speed is what section III-C's energy threshold "
         "is about; at the paper's own gains this plant strikes at 1.69-2.40 m/s",
-        _TABLE_I_SEEDS,
+        _GAIN_SEEDS,
     ),
     Calibrated(
         "settings.TABLE_I.alpha.strike_gains[1]",
@@ -65,7 +65,7 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "fitted",
         "the slowest v-experiment's gain (first chosen because its v'_x and omega_y matched the paper's "
         "alpha = 55 deg row; follows that gain's re-bisection)",
-        _TABLE_I_SEEDS,
+        _GAIN_SEEDS,
     ),
     # --- chosen while watching the simulated scoop ---------------------------------------
     Calibrated(
