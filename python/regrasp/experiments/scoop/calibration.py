@@ -13,7 +13,8 @@ __all__ = ["CALIBRATION"]
 _D = ScoopConfig()
 #: The plant was tuned while watching the campaign (and its Spearman bench) on seed 0;
 #: Tables I and II's thumb gains were found on the trials of calibration campaign seed 0
-#: (the 30 of each v-experiment), under the realistic loop.
+#: (all 30 of each Table I v-experiment, the first 10 of each Table II one), under the
+#: realistic loop.
 _WATCHED = (0,)
 _GAIN_SEEDS = (0,)
 
@@ -52,8 +53,10 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "1/s",
         "fitted",
         "the thumb gains run for the paper's Table II gains (60, 80, 90, 100, 110): root-found until the mean "
-        "simulated v_x at alpha 55 deg, d 15 mm over the 30 trials of each v-experiment of campaign seed 0 "
-        "equals the paper's (1.14, 1.40, 1.60, 1.82, 2.03 m/s; benches/scoop_trial.py --calibrate II): "
+        "simulated v_x at alpha 55 deg, d 15 mm over the first 10 trials of each v-experiment of campaign "
+        "seed 0 equals the paper's (1.14, 1.40, 1.60, 1.82, 2.03 m/s; benches/scoop_trial.py --calibrate II "
+        "--calibration-trials 10); the alpha, d and swivel sweeps and the map run the mapped gain of their "
+        "paper's: "
         "Table II's v_x is an imposed input, as the strike speed is what section III-C's energy threshold "
         "is about; at the paper's own gains this plant strikes at 1.69-2.40 m/s",
         _GAIN_SEEDS,

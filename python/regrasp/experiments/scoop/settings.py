@@ -24,9 +24,10 @@ Where the paper leaves a parameter unstated this module chooses, and says so:
   speed is what the paper's model is about (eq. 2: the strike's kinetic energy against
   E_cage + E_loss), the gain is only how the authors got it, so every Table II thumb
   gain g is replaced by the gain that gives this plant, at alpha 55 deg and d 15 mm, the
-  v_x the paper measured at g (:data:`TABLE_II_THUMB_GAINS`, the mean over the 30
-  trials of each v-experiment of calibration seed 0, ``benches/scoop_trial.py
-  --calibrate II``); the paper's gains are kept beside them (``paper_strike_gains``).
+  v_x the paper measured at g (:data:`TABLE_II_THUMB_GAINS`, the mean over the first 10
+  of the 30 trials of each v-experiment of calibration seed 0, ``benches/scoop_trial.py
+  --calibrate II --calibration-trials 10``); the paper's gains are kept beside them
+  (``paper_strike_gains``). The swivel rows run the mapped gain of their 60.
   The finger's gains (its stiffness, which sets E_cage) stay the paper's.
 * Table II's swivel experiments do not state alpha and d; "other conditions remain the
   same" is read as the best setting of the other sweeps, alpha = 40 deg, d = 5 mm.
