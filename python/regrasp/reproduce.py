@@ -61,6 +61,11 @@ RUNS: tuple[Run, ...] = (
         ("run", "scoop", "--seeds", "5", "--map-trials", "0"),
     ),
     Run(
+        "scoop-paper-gains",
+        "Scooping, Table II at the paper's own thumb gains (60-110) instead of the mapped strike speeds",
+        ("run", "scoop", "--table-ii-gains", "paper", "--seeds", "5", "--map-trials", "0"),
+    ),
+    Run(
         "fourfinger",
         "Four-finger regrasp: the lift, and each transition instantaneous against smooth",
         ("run", "fourfinger", "--seeds", "3"),

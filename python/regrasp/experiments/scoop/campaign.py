@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -46,13 +46,29 @@ METRIC_COLUMNS = (
 )
 
 
-def campaign_settings(map_trials: int) -> list[tuple[str, str, int, dict[str, Any]]]:
-    """(table, sweep, setting index, setting) in campaign order."""
+TableIIGains = Literal["mapped", "paper"]
+
+
+def table_ii_setting(setting: dict[str, Any], gains: TableIIGains) -> dict[str, Any]:
+    """A Table II setting run at its mapped thumb gain (``"mapped"``, the default: the
+    gain giving this plant the paper's strike speed) or at the paper's own gain."""
+    return {**setting, "strike_gains": setting["paper_strike_gains"]} if gains == "paper" else setting
+
+
+def campaign_settings(
+    map_trials: int, table_ii_gains: TableIIGains = "mapped"
+) -> list[tuple[str, str, int, dict[str, Any]]]:
+    """(table, sweep, setting index, setting) in campaign order, Table II at
+    ``table_ii_gains``."""
     out = [("I", sweep, i, s) for sweep, rows in TABLE_I.items() for i, s in enumerate(rows)]
-    out += [("II", sweep, i, s) for sweep, rows in TABLE_II.items() for i, s in enumerate(rows)]
+    out += [
+        ("II", sweep, i, table_ii_setting(s, table_ii_gains))
+        for sweep, rows in TABLE_II.items()
+        for i, s in enumerate(rows)
+    ]
     if map_trials:
         # At the gains of Table II's alpha and d sweeps (the paper's (50, 100), the thumb's mapped).
-        gains = (50.0, TABLE_II_THUMB_GAINS[100.0])
+        gains = (50.0, TABLE_II_THUMB_GAINS[100.0] if table_ii_gains == "mapped" else 100.0)
         cells = [{"alpha_deg": a, "d": d, "strike_gains": gains} for a in MAP_ALPHA_DEG for d in MAP_D]
         out += [("map", "alpha_d", i, s) for i, s in enumerate(cells)]
     return out
@@ -71,13 +87,19 @@ def unreachable_cells(base: ScoopConfig | None = None) -> list[tuple[float, floa
     return out
 
 
-def specs(trials: int, map_trials: int, seed: int = 0, base: ScoopConfig | None = None) -> list[TrialSpec]:
+def specs(
+    trials: int,
+    map_trials: int,
+    seed: int = 0,
+    base: ScoopConfig | None = None,
+    table_ii_gains: TableIIGains = "mapped",
+) -> list[TrialSpec]:
     """Every trial of the reproduction: ``trials`` per setting of Tables I and II and
     ``map_trials`` per reachable cell of the (alpha, d) map (0: no map), each setting's
-    fields on top of ``base`` (None: the defaults)."""
+    fields on top of ``base`` (None: the defaults), Table II at ``table_ii_gains``."""
     out: list[TrialSpec] = []
     unreachable = set(unreachable_cells(base))
-    for table, sweep, i, setting in campaign_settings(map_trials):
+    for table, sweep, i, setting in campaign_settings(map_trials, table_ii_gains):
         if table == "map" and (setting["alpha_deg"], setting["d"]) in unreachable:
             continue
         config = config_for(setting, base)
@@ -127,9 +149,14 @@ def _mean(rows: Sequence[StoredTrial], key: str) -> float:
     return float(np.mean(values)) if values else math.nan
 
 
-def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig | None = None) -> dict[str, Any]:
-    """``summary.json``: Table I's means and Table II's counts beside the paper's, their
-    rank correlations, and the (alpha, d) map."""
+def summarize(
+    trials: Sequence[StoredTrial],
+    map_trials: int,
+    base: ScoopConfig | None = None,
+    table_ii_gains: TableIIGains = "mapped",
+) -> dict[str, Any]:
+    """``summary.json``: Table I's means and Table II's counts (run at ``table_ii_gains``)
+    beside the paper's, their rank correlations, and the (alpha, d) map."""
     single: dict[str, list[dict[str, Any]]] = {}
     for sweep, settings in TABLE_I.items():
         single[sweep] = []
@@ -150,7 +177,8 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig 
     correlation: dict[str, float] = {}
     for sweep, settings in TABLE_II.items():
         sweeps[sweep] = []
-        for i, setting in enumerate(settings):
+        for i, paper_setting in enumerate(settings):
+            setting = table_ii_setting(paper_setting, table_ii_gains)
             rows = _group(trials, "II", sweep, i)
             entry = {
                 "successes": sum(t.success for t in rows),
@@ -181,6 +209,7 @@ def summarize(trials: Sequence[StoredTrial], map_trials: int, base: ScoopConfig 
         "paper": PAPER,
         "trials": len(trials),
         "successes": sum(t.success for t in trials),
+        "table_ii_gains": table_ii_gains,
         "sweeps": sweeps,
         "single_digit": single,
         "spearman_with_paper": correlation,

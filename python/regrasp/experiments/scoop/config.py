@@ -235,6 +235,13 @@ class ScoopExperiment(StrictModel):
     trials: int = Field(default=30, ge=1, le=10_000, description="trials per setting of Tables I and II")
     map_trials: int = Field(default=10, ge=0, le=10_000, description="trials per cell of the (alpha, d) map; 0: none")
     seed: int = Field(default=0, ge=0, description="the campaign's random seed")
+    table_ii_gains: Literal["mapped", "paper"] = Field(
+        default="mapped",
+        description=(
+            "Table II's thumb gains: 'mapped' (the gains giving this plant the paper's strike speeds, "
+            "settings.TABLE_II_THUMB_GAINS) or 'paper' (the paper's own 60-110)"
+        ),
+    )
     trial: ScoopConfig = Field(
         default_factory=ScoopConfig, description="every trial's config before its setting's fields"
     )

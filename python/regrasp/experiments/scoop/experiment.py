@@ -36,10 +36,16 @@ class ScoopPlugin(Experiment):
     options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
         Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),
+        Option(
+            "--table-ii-gains",
+            "mapped (default: the thumb gains giving the paper's strike speeds) or paper (the paper's own gains)",
+            field="table_ii_gains",
+            kind=str,
+        ),
     )
 
     def specs(self, config: ScoopExperiment) -> Sequence[TrialSpec]:
-        return campaign.specs(config.trials, config.map_trials, config.seed, config.base_trial())
+        return campaign.specs(config.trials, config.map_trials, config.seed, config.base_trial(), config.table_ii_gains)
 
     def fault_specs(self, config: ScoopExperiment, n: int, workdir: Path) -> Sequence[TrialSpec]:
         """``n`` trials spread over Table II (two digits, the paper's gripper), whose
@@ -50,11 +56,14 @@ class ScoopPlugin(Experiment):
     def store_config(self, config: ScoopExperiment) -> Mapping[str, Any]:
         # The settings tables are code, not config: kept in config.json so that a run
         # directory made with other tables is not resumed.
-        settings = [[t, s, i, setting] for t, s, i, setting in campaign.campaign_settings(config.map_trials)]
+        settings = [
+            [t, s, i, setting]
+            for t, s, i, setting in campaign.campaign_settings(config.map_trials, config.table_ii_gains)
+        ]
         return {"experiment": self.name, **without_default_faults(config.model_dump(mode="json")), "settings": settings}
 
     def summarize(self, config: ScoopExperiment, store: RunStore) -> dict[str, Any]:
-        return campaign.summarize(stored_trials(store), config.map_trials, config.trial)
+        return campaign.summarize(stored_trials(store), config.map_trials, config.trial, config.table_ii_gains)
 
     def headline(self, config: ScoopExperiment, summary: Mapping[str, Any]) -> Headline:
         """Table II: every row's successes and each sweep's Spearman correlation with the
