@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyType;
 use regrasp_control::strategies::inhand::{InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
 
+use crate::controller_methods::controller_pymethods;
 use crate::convert::{Int, Obj, Vector, from_mapping, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -20,80 +21,64 @@ pub struct PyInHandController {
     inner: InHandController,
 }
 
-#[pymethods]
-impl PyInHandController {
-    #[new]
-    fn new(config: &Obj<'_>) -> PyResult<Self> {
-        Ok(Self { inner: pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))? })
-    }
+controller_pymethods! {
+    PyInHandController,
+    phases: Phase,
+    config: "The configuration in force, as a config mapping.",
+    {
+        #[new]
+        fn new(config: &Obj<'_>) -> PyResult<Self> {
+            Ok(Self { inner: pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))? })
+        }
 
-    /// The paper's configuration for a cube of side `object_size`, as a config mapping.
-    #[classmethod]
-    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>, object_size: f64) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, &pyresult(InHandConfig::paper(object_size).validated())?)
-    }
+        /// The paper's configuration for a cube of side `object_size`, as a config mapping.
+        #[classmethod]
+        fn defaults<'py>(
+            _cls: &Bound<'py, PyType>,
+            py: Python<'py>,
+            object_size: f64,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            to_mapping(py, &pyresult(InHandConfig::paper(object_size).validated())?)
+        }
 
-    /// The configuration in force, as a config mapping.
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, self.inner.config())
-    }
+        /// Starts a regrasp at `t_ns` from the measured joints `q` (4,).
+        fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
+            pyresult(self.inner.reset(t_ns.0, &vector::<4>("q", q)?))
+        }
 
-    /// Starts a regrasp at `t_ns` from the measured joints `q` (4,).
-    fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
-        pyresult(self.inner.reset(t_ns.0, &vector::<4>("q", q)?))
-    }
+        /// One tick: encoder readings `joints` (4,) and the newest visible camera estimate
+        /// `camera` = (t_ns, x, y, theta) or None. Returns the joint torques (4,).
+        #[pyo3(signature = (t_ns, joints, camera = None))]
+        fn update<'py>(
+            &mut self,
+            py: Python<'py>,
+            t_ns: Int<i64>,
+            joints: &Obj<'py>,
+            camera: Option<(Int<i64>, f64, f64, f64)>,
+        ) -> PyResult<Vector<'py>> {
+            let m = InHandMeasurements {
+                joints: vector::<4>("joints", joints)?,
+                camera: camera.map(|(Int(t_ns), x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
+            };
+            Ok(to_py(py, pyresult(self.inner.update(t_ns.0, &m))?.torque.as_slice()))
+        }
 
-    /// One tick: encoder readings `joints` (4,) and the newest visible camera estimate
-    /// `camera` = (t_ns, x, y, theta) or None. Returns the joint torques (4,).
-    #[pyo3(signature = (t_ns, joints, camera = None))]
-    fn update<'py>(
-        &mut self,
-        py: Python<'py>,
-        t_ns: Int<i64>,
-        joints: &Obj<'py>,
-        camera: Option<(Int<i64>, f64, f64, f64)>,
-    ) -> PyResult<Vector<'py>> {
-        let m = InHandMeasurements {
-            joints: vector::<4>("joints", joints)?,
-            camera: camera.map(|(Int(t_ns), x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
-        };
-        Ok(to_py(py, pyresult(self.inner.update(t_ns.0, &m))?.torque.as_slice()))
-    }
+        /// The joint references (4,) the servo tracks (rad).
+        #[getter]
+        fn reference<'py>(&self, py: Python<'py>) -> Vector<'py> {
+            to_py(py, self.inner.reference().as_slice())
+        }
 
-    /// The current phase: grasping, rotating, releasing, catching, holding or fault.
-    #[getter]
-    fn phase(&self) -> &'static str {
-        self.inner.phase().name()
-    }
+        /// The unwrapped object angle the controller believes (rad).
+        #[getter]
+        fn theta_obj(&self) -> f64 {
+            self.inner.theta_obj()
+        }
 
-    /// The phase as its index in `PHASES`.
-    #[getter]
-    fn phase_index(&self) -> u8 {
-        self.inner.phase() as u8
-    }
-
-    /// Names of the phases, indexed by `phase_index`.
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn PHASES() -> [&'static str; 6] {
-        Phase::ALL.map(Phase::name)
-    }
-
-    /// The joint references (4,) the servo tracks (rad).
-    #[getter]
-    fn reference<'py>(&self, py: Python<'py>) -> Vector<'py> {
-        to_py(py, self.inner.reference().as_slice())
-    }
-
-    /// The unwrapped object angle the controller believes (rad).
-    #[getter]
-    fn theta_obj(&self) -> f64 {
-        self.inner.theta_obj()
-    }
-
-    /// Counters and phase start times (ns; -1 where a phase was not reached).
-    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, self.inner.diagnostics())
+        /// Counters and phase start times (ns; -1 where a phase was not reached).
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            to_mapping(py, self.inner.diagnostics())
+        }
     }
 }
 

@@ -3,6 +3,7 @@
 
 mod chain;
 mod computed_torque;
+mod controller_methods;
 mod convert;
 mod errors;
 mod fourfinger;

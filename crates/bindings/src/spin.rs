@@ -13,6 +13,7 @@ use regrasp_control::strategies::spin::{
     SpinMeasurements, SpinPhase,
 };
 
+use crate::controller_methods::controller_pymethods;
 use crate::convert::{Int, Matrix, Obj, Vector, from_mapping, matrix_to_py, series, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -118,73 +119,54 @@ pub struct PySpinController {
     inner: SpinController,
 }
 
-#[pymethods]
-impl PySpinController {
-    #[new]
-    fn new(config: &Obj<'_>) -> PyResult<Self> {
-        Ok(Self { inner: pyresult(SpinController::new(from_mapping::<SpinConfig>(config)?))? })
-    }
-    /// The default configuration (a two-sample placeholder profile), as a mapping.
-    #[classmethod]
-    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, &SpinConfig::default())
-    }
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        use regrasp_control::Controller;
-        to_mapping(py, self.inner.config())
-    }
-    /// One tick: encoder readings `joints` (4,) and the newest visible camera frame
-    /// `camera` = (exposure t_ns, angle rad) or None. Returns (torques (4,), reference (4,)).
-    #[pyo3(signature = (t_ns, joints, camera = None))]
-    fn update<'py>(
-        &mut self,
-        py: Python<'py>,
-        t_ns: Int<i64>,
-        joints: &Obj<'py>,
-        camera: Option<(Int<i64>, f64)>,
-    ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-        let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
-        Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
-    }
-    #[getter]
-    fn phase(&self) -> &'static str {
-        use regrasp_control::Controller;
-        self.inner.phase().name()
-    }
-    #[getter]
-    fn phase_index(&self) -> u8 {
-        use regrasp_control::Controller;
-        self.inner.phase() as u8
-    }
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn PHASES() -> [&'static str; 8] {
-        SpinPhase::ALL.map(SpinPhase::name)
-    }
-    /// Joint angles (4,) of the open fingers and (4,) of the catch.
-    fn poses<'py>(&self, py: Python<'py>) -> (Vector<'py>, Vector<'py>) {
-        let (open, catch) = self.inner.poses();
-        (to_py(py, open.as_slice()), to_py(py, catch.as_slice()))
-    }
-    /// When the catch was commanded (s of the loop's clock), or None.
-    #[getter]
-    fn catch_time(&self) -> Option<f64> {
-        self.inner.catch_time()
-    }
-    /// The disk's rotation from the first frame (rad) at the newest frame, or None.
-    #[getter]
-    fn rotation(&self) -> Option<f64> {
-        self.inner.tracker().newest().map(|(_, phi)| phi)
-    }
-    /// The disk's rate from the last two frames (rad/s), or None.
-    #[getter]
-    fn rate(&self) -> Option<f64> {
-        self.inner.tracker().rate()
-    }
-    /// The learned profile's duration (s).
-    #[getter]
-    fn profile_duration(&self) -> f64 {
-        self.inner.table().duration()
+controller_pymethods! {
+    PySpinController,
+    phases: SpinPhase,
+    defaults: ("The default configuration (a two-sample placeholder profile), as a mapping.", SpinConfig::default()),
+    config: "The configuration in force, as a mapping.",
+    {
+        #[new]
+        fn new(config: &Obj<'_>) -> PyResult<Self> {
+            Ok(Self { inner: pyresult(SpinController::new(from_mapping::<SpinConfig>(config)?))? })
+        }
+        /// One tick: encoder readings `joints` (4,) and the newest visible camera frame
+        /// `camera` = (exposure t_ns, angle rad) or None. Returns (torques (4,), reference (4,)).
+        #[pyo3(signature = (t_ns, joints, camera = None))]
+        fn update<'py>(
+            &mut self,
+            py: Python<'py>,
+            t_ns: Int<i64>,
+            joints: &Obj<'py>,
+            camera: Option<(Int<i64>, f64)>,
+        ) -> PyResult<(Vector<'py>, Vector<'py>)> {
+            let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
+            Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
+        }
+        /// Joint angles (4,) of the open fingers and (4,) of the catch.
+        fn poses<'py>(&self, py: Python<'py>) -> (Vector<'py>, Vector<'py>) {
+            let (open, catch) = self.inner.poses();
+            (to_py(py, open.as_slice()), to_py(py, catch.as_slice()))
+        }
+        /// When the catch was commanded (s of the loop's clock), or None.
+        #[getter]
+        fn catch_time(&self) -> Option<f64> {
+            self.inner.catch_time()
+        }
+        /// The disk's rotation from the first frame (rad) at the newest frame, or None.
+        #[getter]
+        fn rotation(&self) -> Option<f64> {
+            self.inner.tracker().newest().map(|(_, phi)| phi)
+        }
+        /// The disk's rate from the last two frames (rad/s), or None.
+        #[getter]
+        fn rate(&self) -> Option<f64> {
+            self.inner.tracker().rate()
+        }
+        /// The learned profile's duration (s).
+        #[getter]
+        fn profile_duration(&self) -> f64 {
+            self.inner.table().duration()
+        }
     }
 }
 
@@ -195,49 +177,34 @@ pub struct PyGaitingController {
     inner: GaitingController,
 }
 
-#[pymethods]
-impl PyGaitingController {
-    #[new]
-    #[pyo3(signature = (config = None))]
-    fn new(config: Option<&Obj<'_>>) -> PyResult<Self> {
-        let config = config.map(from_mapping::<GaitingConfig>).transpose()?.unwrap_or_default();
-        Ok(Self { inner: pyresult(GaitingController::new(config))? })
-    }
-    #[classmethod]
-    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, &GaitingConfig::default())
-    }
-    /// One tick, as `SpinController.update`. Returns (torques (4,), reference (4,)).
-    #[pyo3(signature = (t_ns, joints, camera = None))]
-    fn update<'py>(
-        &mut self,
-        py: Python<'py>,
-        t_ns: Int<i64>,
-        joints: &Obj<'py>,
-        camera: Option<(Int<i64>, f64)>,
-    ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-        let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
-        Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
-    }
-    #[getter]
-    fn phase(&self) -> &'static str {
-        use regrasp_control::Controller;
-        self.inner.phase().name()
-    }
-    #[getter]
-    fn phase_index(&self) -> u8 {
-        use regrasp_control::Controller;
-        self.inner.phase() as u8
-    }
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn PHASES() -> [&'static str; 7] {
-        GaitingPhase::ALL.map(GaitingPhase::name)
-    }
-    /// Turns commanded so far.
-    #[getter]
-    fn steps(&self) -> u32 {
-        self.inner.steps()
+controller_pymethods! {
+    PyGaitingController,
+    phases: GaitingPhase,
+    defaults: ("The default configuration, as a mapping.", GaitingConfig::default()),
+    {
+        #[new]
+        #[pyo3(signature = (config = None))]
+        fn new(config: Option<&Obj<'_>>) -> PyResult<Self> {
+            let config = config.map(from_mapping::<GaitingConfig>).transpose()?.unwrap_or_default();
+            Ok(Self { inner: pyresult(GaitingController::new(config))? })
+        }
+        /// One tick, as `SpinController.update`. Returns (torques (4,), reference (4,)).
+        #[pyo3(signature = (t_ns, joints, camera = None))]
+        fn update<'py>(
+            &mut self,
+            py: Python<'py>,
+            t_ns: Int<i64>,
+            joints: &Obj<'py>,
+            camera: Option<(Int<i64>, f64)>,
+        ) -> PyResult<(Vector<'py>, Vector<'py>)> {
+            let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
+            Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
+        }
+        /// Turns commanded so far.
+        #[getter]
+        fn steps(&self) -> u32 {
+            self.inner.steps()
+        }
     }
 }
 

@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyType};
+use pyo3::types::PyDict;
 use regrasp_control::strategies::throwcatch::{
     JointPlan, Phase, PoseEstimate, RefinementOptions, ThrowCatchConfig, ThrowCatchController, ThrowCatchMeasurements,
     ThrowCatchTrajectory, ThrowError, ThrowFrame, ThrowResidual, pose_from_parts,
@@ -11,6 +11,7 @@ use regrasp_control::strategies::throwcatch::{
 use regrasp_kinematics::serial_chain::JointVector;
 
 use crate::chain::PySerialChain;
+use crate::controller_methods::controller_pymethods;
 use crate::convert::{Int, Obj, Vector, from_mapping, joint_vector, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -97,138 +98,115 @@ impl PyThrowCatchController {
     }
 }
 
-#[pymethods]
-impl PyThrowCatchController {
-    #[new]
-    #[pyo3(signature = (model, config = None))]
-    fn new(model: PyRef<'_, PySerialChain>, config: Option<&Obj<'_>>) -> PyResult<Self> {
-        let config = config.map(from_mapping::<ThrowCatchConfig>).transpose()?.unwrap_or_default();
-        Ok(Self { inner: pyresult(ThrowCatchController::new(model.named.chain, config))? })
-    }
+controller_pymethods! {
+    PyThrowCatchController,
+    phases: Phase,
+    defaults: (
+        "The default configuration (for the ViperX 300 of `regrasp.plants.vx300s`), as a config mapping.",
+        ThrowCatchConfig::default()
+    ),
+    config: "The configuration in force (validated for the model's joints), as a config mapping.",
+    {
+        #[new]
+        #[pyo3(signature = (model, config = None))]
+        fn new(model: PyRef<'_, PySerialChain>, config: Option<&Obj<'_>>) -> PyResult<Self> {
+            let config = config.map(from_mapping::<ThrowCatchConfig>).transpose()?.unwrap_or_default();
+            Ok(Self { inner: pyresult(ThrowCatchController::new(model.named.chain, config))? })
+        }
 
-    /// The default configuration (for the ViperX 300 of `regrasp.plants.vx300s`), as a
-    /// config mapping.
-    #[classmethod]
-    fn defaults<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, &ThrowCatchConfig::default())
-    }
+        /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
+        /// gripper.
+        fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
+            let t_ns = t_ns.0;
+            let q = joint_vector("q", q, self.dof())?;
+            pyresult(self.inner.reset(t_ns, &q))
+        }
 
-    /// The configuration in force (validated for the model's joints), as a config mapping.
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, self.inner.config())
-    }
+        /// One tick: encoder positions `q` and velocities `qd` (dof,), and the newest visible
+        /// camera estimate `camera = (t_ns, position (3,), quaternion (4,) w x y z)` or None.
+        /// Returns ``(torque (dof,), gripper)``: motor torques (N m) and the jaw target (m).
+        #[pyo3(signature = (t_ns, q, qd, camera = None))]
+        fn update<'py>(
+            &mut self,
+            py: Python<'py>,
+            t_ns: Int<i64>,
+            q: &Obj<'py>,
+            qd: &Obj<'py>,
+            camera: Option<(Int<i64>, Bound<'py, PyAny>, Bound<'py, PyAny>)>,
+        ) -> PyResult<(Vector<'py>, f64)> {
+            let t_ns = t_ns.0;
+            let camera = camera
+                .map(|(Int(t), p, r)| {
+                    let (p, r) = (vector::<3>("camera position", &p)?, vector::<4>("camera quaternion", &r)?);
+                    pyresult(PoseEstimate::new(t, &p, &r))
+                })
+                .transpose()?;
+            let n = self.dof();
+            let m = ThrowCatchMeasurements { q: joint_vector("q", q, n)?, qd: joint_vector("qd", qd, n)?, camera };
+            let cmd = pyresult(self.inner.update(t_ns, &m))?;
+            Ok((self.joints(py, &cmd.torque), cmd.gripper))
+        }
 
-    /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
-    /// gripper.
-    fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
-        let t_ns = t_ns.0;
-        let q = joint_vector("q", q, self.dof())?;
-        pyresult(self.inner.reset(t_ns, &q))
-    }
+        /// The joint reference of the last tick: ``(q, qd, qdd)``, each (dof,).
+        #[getter]
+        fn reference<'py>(&self, py: Python<'py>) -> (Vector<'py>, Vector<'py>, Vector<'py>) {
+            let r = self.inner.reference();
+            (self.joints(py, &r.q), self.joints(py, &r.qd), self.joints(py, &r.qdd))
+        }
 
-    /// One tick: encoder positions `q` and velocities `qd` (dof,), and the newest visible
-    /// camera estimate `camera = (t_ns, position (3,), quaternion (4,) w x y z)` or None.
-    /// Returns ``(torque (dof,), gripper)``: motor torques (N m) and the jaw target (m).
-    #[pyo3(signature = (t_ns, q, qd, camera = None))]
-    fn update<'py>(
-        &mut self,
-        py: Python<'py>,
-        t_ns: Int<i64>,
-        q: &Obj<'py>,
-        qd: &Obj<'py>,
-        camera: Option<(Int<i64>, Bound<'py, PyAny>, Bound<'py, PyAny>)>,
-    ) -> PyResult<(Vector<'py>, f64)> {
-        let t_ns = t_ns.0;
-        let camera = camera
-            .map(|(Int(t), p, r)| {
-                let (p, r) = (vector::<3>("camera position", &p)?, vector::<4>("camera quaternion", &r)?);
-                pyresult(PoseEstimate::new(t, &p, &r))
+        /// Phase start times and planned instants (ns; -1 where not reached), frame counts,
+        /// saturated ticks and the largest reference-minus-encoder error per joint.
+        fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            let d = to_mapping(py, self.inner.diagnostics())?;
+            d.set_item("max_tracking_error", self.joints(py, &self.inner.diagnostics().max_tracking_error))?;
+            Ok(d)
+        }
+
+        /// The plan being run (see `preview` for its keys), or None before planning ends.
+        fn plan<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+            self.inner.active_plan().map(|(t, plan)| plan_to_py(py, t, plan, self.dof())).transpose()
+        }
+
+        /// Plans, outside the loop, the throw this controller would make from joints
+        /// `q_start` with the object at pose (`position`, `quaternion` w x y z). Returns the
+        /// joint plan (`t`, `q`, `qd`, `qdd`), the end-effector and object trajectories at
+        /// the same instants, the release and apex times, the desired start and apex poses,
+        /// the grasp before and after, the catch pose, the throw frame's axes (rows x, y, z)
+        /// and the plan's figures (`stats`). Raises PlanInfeasible when the arm cannot.
+        fn preview<'py>(
+            &self,
+            py: Python<'py>,
+            q_start: &Obj<'py>,
+            position: &Obj<'py>,
+            quaternion: &Obj<'py>,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let q = joint_vector("q_start", q_start, self.dof())?;
+            let start = pose(("object start position", "object start quaternion"), position, quaternion)?;
+            let (trajectory, plan) = pyresult(self.inner.preview(&start, &q))?;
+            plan_to_py(py, &trajectory, &plan, self.dof())
+        }
+
+        /// `X^O(0)`: the camera's start pose ``(position, quaternion)``, once observed.
+        #[getter]
+        fn start_estimate<'py>(&self, py: Python<'py>) -> Option<PosePy<'py>> {
+            self.inner.start_estimate().map(|p| pose_to_py(py, p))
+        }
+
+        /// `X^O(t_apex)`: ``(t_ns, position, quaternion)`` of the frame exposed nearest the
+        /// planned apex, once one came.
+        #[getter]
+        fn apex_estimate<'py>(&self, py: Python<'py>) -> Option<(i64, Vector<'py>, Vector<'py>)> {
+            self.inner.apex_estimate().map(|e| {
+                let (p, q) = pose_to_py(py, &e.pose);
+                (e.t_ns, p, q)
             })
-            .transpose()?;
-        let n = self.dof();
-        let m = ThrowCatchMeasurements { q: joint_vector("q", q, n)?, qd: joint_vector("qd", qd, n)?, camera };
-        let cmd = pyresult(self.inner.update(t_ns, &m))?;
-        Ok((self.joints(py, &cmd.torque), cmd.gripper))
-    }
+        }
 
-    /// The current phase: observing, planning, throwing, catching, holding or fault.
-    #[getter]
-    fn phase(&self) -> &'static str {
-        self.inner.phase().name()
-    }
-
-    /// The phase as its index in `PHASES`.
-    #[getter]
-    fn phase_index(&self) -> u8 {
-        self.inner.phase() as u8
-    }
-
-    /// Names of the phases, indexed by `phase_index`.
-    #[classattr]
-    #[allow(non_snake_case)]
-    fn PHASES() -> [&'static str; 6] {
-        Phase::ALL.map(Phase::name)
-    }
-
-    /// The joint reference of the last tick: ``(q, qd, qdd)``, each (dof,).
-    #[getter]
-    fn reference<'py>(&self, py: Python<'py>) -> (Vector<'py>, Vector<'py>, Vector<'py>) {
-        let r = self.inner.reference();
-        (self.joints(py, &r.q), self.joints(py, &r.qd), self.joints(py, &r.qdd))
-    }
-
-    /// Phase start times and planned instants (ns; -1 where not reached), frame counts,
-    /// saturated ticks and the largest reference-minus-encoder error per joint.
-    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let d = to_mapping(py, self.inner.diagnostics())?;
-        d.set_item("max_tracking_error", self.joints(py, &self.inner.diagnostics().max_tracking_error))?;
-        Ok(d)
-    }
-
-    /// The plan being run (see `preview` for its keys), or None before planning ends.
-    fn plan<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.inner.active_plan().map(|(t, plan)| plan_to_py(py, t, plan, self.dof())).transpose()
-    }
-
-    /// Plans, outside the loop, the throw this controller would make from joints
-    /// `q_start` with the object at pose (`position`, `quaternion` w x y z). Returns the
-    /// joint plan (`t`, `q`, `qd`, `qdd`), the end-effector and object trajectories at
-    /// the same instants, the release and apex times, the desired start and apex poses,
-    /// the grasp before and after, the catch pose, the throw frame's axes (rows x, y, z)
-    /// and the plan's figures (`stats`). Raises PlanInfeasible when the arm cannot.
-    fn preview<'py>(
-        &self,
-        py: Python<'py>,
-        q_start: &Obj<'py>,
-        position: &Obj<'py>,
-        quaternion: &Obj<'py>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let q = joint_vector("q_start", q_start, self.dof())?;
-        let start = pose(("object start position", "object start quaternion"), position, quaternion)?;
-        let (trajectory, plan) = pyresult(self.inner.preview(&start, &q))?;
-        plan_to_py(py, &trajectory, &plan, self.dof())
-    }
-
-    /// `X^O(0)`: the camera's start pose ``(position, quaternion)``, once observed.
-    #[getter]
-    fn start_estimate<'py>(&self, py: Python<'py>) -> Option<PosePy<'py>> {
-        self.inner.start_estimate().map(|p| pose_to_py(py, p))
-    }
-
-    /// `X^O(t_apex)`: ``(t_ns, position, quaternion)`` of the frame exposed nearest the
-    /// planned apex, once one came.
-    #[getter]
-    fn apex_estimate<'py>(&self, py: Python<'py>) -> Option<(i64, Vector<'py>, Vector<'py>)> {
-        self.inner.apex_estimate().map(|e| {
-            let (p, q) = pose_to_py(py, &e.pose);
-            (e.t_ns, p, q)
-        })
-    }
-
-    /// `e_throw` of this throw (keys x, y, z, pitch, off_axis_rotation, transform), once
-    /// the apex frame came.
-    fn throw_error<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.inner.throw_error().map(|e| error_to_py(py, &e)).transpose()
+        /// `e_throw` of this throw (keys x, y, z, pitch, off_axis_rotation, transform), once
+        /// the apex frame came.
+        fn throw_error<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+            self.inner.throw_error().map(|e| error_to_py(py, &e)).transpose()
+        }
     }
 }
 
