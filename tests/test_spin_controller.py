@@ -11,6 +11,8 @@ import pytest
 
 from regrasp import _native
 from regrasp.experiments.spin.trial import SpinTrialParams, run_trial
+from regrasp.plants.spin_disk import SPIN_HAND, SpinDiskPlant
+from regrasp.plants.two_finger_hand import HandParameters
 
 
 def _numerical_jacobian(hand: _native.SpinHand, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
@@ -20,6 +22,19 @@ def _numerical_jacobian(hand: _native.SpinHand, q: np.ndarray, h: float = 1e-6) 
         dq[k] = h
         j[:, k] = ((hand.tip_centers(q + dq) - hand.tip_centers(q - dq)) / (2 * h)).reshape(4)
     return j
+
+
+def test_the_plants_fingers_are_the_in_hand_finger_scaled_by_3_and_the_controllers_kinematics() -> None:
+    in_hand = HandParameters()
+    for field in ("l1", "l2", "tip_radius"):
+        assert getattr(SPIN_HAND, field) == pytest.approx(3 * getattr(in_hand, field), rel=1e-12)
+    # MuJoCo's tip geoms against the Rust kinematics the controller plans with.
+    hand, plant = _native.SpinHand(), SpinDiskPlant()
+    rng = np.random.default_rng(1)
+    for _ in range(10):
+        q = rng.uniform(-1.0, 1.0, 4)
+        plant.place(q, 0.0)
+        np.testing.assert_allclose(plant.tip_centers(), hand.tip_centers(q), atol=1e-9)
 
 
 def test_eq9_feedforward_is_the_numerical_jacobian_transpose_times_the_force() -> None:

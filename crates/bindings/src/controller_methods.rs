@@ -4,20 +4,8 @@
 //! feature), so [`controller_pymethods!`] writes the whole block: the phase getters
 //! (`phase`, `phase_index`, `PHASES`), optionally the no-argument `defaults` and the
 //! `config` in force, then the class's own methods as given. The class wraps its
-//! controller in a field `inner` implementing `regrasp_control::Controller`.
-//!
-//! ```ignore
-//! controller_pymethods! {
-//!     PyGaitingController,
-//!     phases: GaitingPhase,
-//!     defaults: ("The default configuration, as a mapping.", GaitingConfig::default()),
-//!     config: "The configuration in force, as a mapping.",
-//!     {
-//!         #[new]
-//!         fn new(/* ... */) -> PyResult<Self> { /* ... */ }
-//!     }
-//! }
-//! ```
+//! controller in a field `inner` implementing `regrasp_control::Controller`; see its use in
+//! `spin.rs` (two classes), `inhand.rs` and `throwcatch.rs`.
 
 /// One `#[pymethods]` block for a controller class: the shared methods, then `{ ... }`.
 ///

@@ -34,35 +34,35 @@ steps a control tick).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from regrasp.plants import physics
+from regrasp.plants.two_finger_hand import HandParameters
 
-__all__ = ["DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf"]
+__all__ = ["SPIN_HAND", "DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf"]
 
 Array = npt.NDArray[np.float64]
 JOINTS = ("left_theta1", "left_theta2", "right_theta1", "right_theta2")
 TIPS = ("left_tip", "right_tip")
 
 
-@dataclass(frozen=True)
-class HandParameters:
-    """The two fingers (lengths as ``SpinHand.defaults()``) and their drive."""
-
-    l1: float = 0.1905
-    l2: float = 0.1095
-    tip_radius: float = 0.0255
-    base_offset: float = 0.23
-    link_radius: float = 0.008
-    link1_mass: float = 0.12
-    link2_mass: float = 0.10
-    armature: float = 3.5e-4
-    damping: float = 0.01
-    torque_limit: float = 0.97
+# The in-hand paper's finger scaled by 3 (lengths as ``SpinHand.defaults()``), on this
+# plant's spacing, links and drive. Its ``finger_height`` is not used: the fingers move
+# in the disk's mid-plane.
+SPIN_HAND = replace(
+    HandParameters().scaled(3.0),
+    base_offset=0.23,
+    link_radius=0.008,
+    link1_mass=0.12,
+    link2_mass=0.10,
+    armature=3.5e-4,
+    damping=0.01,
+    torque_limit=0.97,
+)
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,7 @@ class SpinDiskPlant:
     ``tip_forces``) is for the sensors and the judge; a controller gets measurements."""
 
     def __init__(self, hand: HandParameters | None = None, disk: DiskParameters | None = None) -> None:
-        self.hand = hand or HandParameters()
+        self.hand = hand or SPIN_HAND
         self.disk = disk or DiskParameters()
         self.model = mujoco.MjModel.from_xml_string(build_mjcf(self.hand, self.disk))
         self.data = mujoco.MjData(self.model)

@@ -32,7 +32,7 @@ Contact settings, and why:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import mujoco
@@ -48,7 +48,9 @@ TIPS = ("left_tip", "right_tip")
 
 @dataclass(frozen=True)
 class HandParameters:
-    """The hand and its drive: geometry of the in-hand regrasping paper, masses and limits chosen here."""
+    """A planar two-finger hand and its drive; the defaults are the in-hand regrasping
+    paper's geometry, masses and limits chosen here. Other hands are this finger
+    :meth:`scaled` with a drive of their own (the disk-spinning plant's)."""
 
     l1: float = 0.0635
     l2: float = 0.0365
@@ -63,6 +65,12 @@ class HandParameters:
     damping: float = 0.002
     torque_limit: float = 2.0
     finger_height: float = 0.025
+
+    def scaled(self, k: float) -> HandParameters:
+        """This finger ``k`` times larger: links and tip radius times ``k``. Spacing,
+        masses and drive stay as they are (they do not follow from the shape); give
+        the new hand's with :func:`dataclasses.replace`."""
+        return replace(self, l1=k * self.l1, l2=k * self.l2, tip_radius=k * self.tip_radius)
 
 
 @dataclass(frozen=True)
