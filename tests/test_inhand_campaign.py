@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from _cli import assert_refused, run_args, run_cli
 from regrasp.cli import main
 
 ISSUE_CONFIG = """
@@ -68,8 +69,7 @@ def rows(path: Path) -> list[dict[str, str]]:
 def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("inhand")
     out = root / "run"
-    args = ["run", "inhand", "--seed", "0", "--calibration-seed", "--out", str(out), "--workers", "2", "--quiet"]
-    assert main([*args, "--config", ideal_loop(root)]) == 0
+    assert run_cli("inhand", out, config=ideal_loop(root), workers=2) == 0
     return out
 
 
@@ -77,8 +77,7 @@ def test_quick_headline_one_repetition_of_each_cell(tmp_path: Path, capsys: pyte
     """One regrasp per object and setting with the ideal loop: all succeed in under 0.2 s
     (the paper's headline), and the CLI prints Table 3 and where the files went."""
     out = tmp_path / "quick"
-    args = ["run", "inhand", "--seed", "0", "--calibration-seed", "--repetitions", "1", "--out", str(out)]
-    assert main([*args, "--workers", "2", "--quiet", "--config", ideal_loop(tmp_path)]) == 0
+    assert run_cli("inhand", out, "--repetitions", "1", config=ideal_loop(tmp_path), workers=2) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == summary["successes"] == 12, summary["failures"]
     assert summary["max_completion_s"] < 0.2 and summary["all_under_0_2_s"] is True
@@ -117,15 +116,7 @@ def test_the_cube_turns_about_90_deg_and_is_caught_around_0_1_s(paper_run: Path)
 @pytest.mark.slow
 def test_one_and_two_workers_and_reruns_are_bit_identical(paper_run: Path, tmp_path: Path) -> None:
     one = tmp_path / "one"
-    assert (
-        main(
-            [
-                *["run", "inhand", "--seed", "0", "--calibration-seed", "--out", str(one), "--workers", "1", "--quiet"],
-                *["--config", ideal_loop(tmp_path)],
-            ]
-        )
-        == 0
-    )
+    assert run_cli("inhand", one, config=ideal_loop(tmp_path), workers=1) == 0
     assert (one / "trials.csv").read_bytes() == (paper_run / "trials.csv").read_bytes()
     for index in (0, 17, 59):
         a = np.load(one / "series" / f"{index:05d}.npz")
@@ -148,8 +139,7 @@ def test_another_seed_gives_other_trials(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_a_killed_campaign_resumes_with_every_trial_once(paper_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "regrasp.cli", "run", "inhand", "--seed", "0", "--calibration-seed", "--out", str(out)]
-    cmd += ["--workers", "1", "--quiet", "--config", ideal_loop(tmp_path)]
+    cmd = [sys.executable, "-m", "regrasp.cli", *run_args("inhand", out, config=ideal_loop(tmp_path), workers=1)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 120
     csv_path = out / "trials.csv"
@@ -172,25 +162,7 @@ def test_config_file_in_the_issues_shape(tmp_path: Path) -> None:
     cfg = tmp_path / "d.toml"
     cfg.write_text(ISSUE_CONFIG)
     out = tmp_path / "run"
-    assert (
-        main(
-            [
-                "run",
-                "inhand",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(out),
-                "--workers",
-                "1",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("inhand", out, config=cfg, workers=1) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == 2 and set(summary["table3"]) == {"E5"}
     assert (out / "config.toml").read_text() == ISSUE_CONFIG
@@ -216,24 +188,16 @@ def test_bad_config_is_refused_before_any_trial_naming_the_field(
     cfg = tmp_path / "bad.toml"
     cfg.write_text(ISSUE_CONFIG.replace(*edit))
     out = tmp_path / "run"
-    assert (
-        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--config", str(cfg), "--out", str(out), "--quiet"])
-        == 2
-    )
-    assert message in capsys.readouterr().err
-    assert not (out / "trials.csv").exists()
+    assert_refused(capsys, "inhand", out, message, config=cfg)
 
 
 def test_a_bad_command_line_value_is_refused_like_a_config_field(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "run"
-    assert (
-        main(["run", "inhand", "--seed", "0", "--calibration-seed", "--repetitions", "0", "--out", str(out), "--quiet"])
-        == 2
+    assert_refused(
+        capsys, "inhand", out, "repetitions = 0: Input should be greater than or equal to 1", "--repetitions", "0"
     )
-    assert "repetitions = 0: Input should be greater than or equal to 1" in capsys.readouterr().err
-    assert not (out / "trials.csv").exists()
 
 
 @pytest.mark.slow
@@ -242,23 +206,7 @@ def test_resuming_with_another_config_is_refused(
 ) -> None:
     cfg = tmp_path / "d.toml"
     cfg.write_text(ISSUE_CONFIG)
-    assert (
-        main(
-            [
-                "run",
-                "inhand",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(paper_run),
-                "--quiet",
-            ]
-        )
-        == 2
-    )
+    assert run_cli("inhand", paper_run, config=cfg) == 2
     assert "holds another campaign" in capsys.readouterr().err
 
 

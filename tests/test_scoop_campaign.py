@@ -9,34 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from regrasp.cli import main
+from _cli import run_cli
 from regrasp.experiments.scoop import campaign
 
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory: pytest.TempPathFactory) -> dict:
     out = tmp_path_factory.mktemp("scoop") / "run"
-    assert (
-        main(
-            [
-                "run",
-                "scoop",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--out",
-                str(out),
-                "--trials",
-                "1",
-                "--map-trials",
-                "1",
-                "--workers",
-                "2",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("scoop", out, "--trials", "1", "--map-trials", "1", workers=2) == 0
     assert (out / "table2_sweeps.png").is_file() and (out / "map_alpha_d.png").is_file()
     return json.loads((out / "summary.json").read_text())
 
@@ -49,20 +29,7 @@ def quick_ideal_loop(tmp_path_factory: pytest.TempPathFactory) -> dict:
     config = root / "ideal.toml"
     config.write_text("[trial]\nencoder_latency_samples = 0\ncommand_delay_samples = 0\n")
     out = root / "run"
-    args = [
-        "run",
-        "scoop",
-        "--seed",
-        "0",
-        "--calibration-seed",
-        "--out",
-        str(out),
-        "--trials",
-        "1",
-        "--map-trials",
-        "0",
-    ]
-    assert main([*args, "--workers", "2", "--quiet", "--config", str(config)]) == 0
+    assert run_cli("scoop", out, "--trials", "1", "--map-trials", "0", config=config, workers=2) == 0
     return json.loads((out / "summary.json").read_text())
 
 

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 from pydantic import ValidationError
 
+from _cli import assert_refused
 from regrasp import _native
-from regrasp.cli import main
 from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, campaign, config_for
 from regrasp.experiments.scoop.config import ScoopExperiment
 
@@ -118,12 +118,7 @@ def test_a_bad_campaign_config_is_refused_before_any_trial_naming_the_field(
     cfg = tmp_path / "bad.toml"
     cfg.write_text(CAMPAIGN.replace(*edit))
     out = tmp_path / "run"
-    assert (
-        main(["run", "scoop", "--seed", "0", "--calibration-seed", "--config", str(cfg), "--out", str(out), "--quiet"])
-        == 2
-    )
-    assert message in capsys.readouterr().err
-    assert not (out / "trials.csv").exists()
+    assert_refused(capsys, "scoop", out, message, config=cfg)
 
 
 def test_the_campaign_config_sets_every_trials_fields() -> None:

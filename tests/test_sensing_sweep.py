@@ -14,6 +14,7 @@ from typing import Any, ClassVar
 import pytest
 from pydantic import Field
 
+from _cli import run_cli
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.campaign.executors import DaskExecutor, ExecutorChoice, open_executor
 from regrasp.cli import main
@@ -229,25 +230,7 @@ def test_the_in_hand_point_at_its_own_camera_is_its_quick_campaign(tmp_path: Pat
     """Common seeds: the sweep's point at the in-hand paper's camera (700 fps, 1 ms,
     nominal noise) reproduces `regrasp run inhand --repetitions 1` row for row."""
     plain = tmp_path / "plain"
-    assert (
-        main(
-            [
-                "run",
-                "inhand",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--repetitions",
-                "1",
-                "--out",
-                str(plain),
-                "--quiet",
-                "--workers",
-                "2",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("inhand", plain, "--repetitions", "1", workers=2) == 0
     out = tmp_path / "sweep"
     args = ["--rates", "700", "60", "--latencies", "0.001", "--noise-scales", "1", "--experiments", "inhand"]
     assert main(["sweep", "sensing", "--out", str(out), "--quiet", "--workers", "2", *args]) == 0

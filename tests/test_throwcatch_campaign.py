@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from regrasp.cli import main
+from _cli import assert_refused, run_cli
 
 SMALL = """
 evaluation_trials = 2
@@ -31,10 +31,7 @@ mass = 0.12                   # kg
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("throwcatch") / "run"
-    assert (
-        main(["run", "throwcatch", "--seed", "0", "--calibration-seed", "--out", str(out), "--workers", "2", "--quiet"])
-        == 0
-    )
+    assert run_cli("throwcatch", out, workers=2) == 0
     return out
 
 
@@ -53,25 +50,7 @@ def test_quick_headline(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     cfg = tmp_path / "quick.toml"
     cfg.write_text(QUICK)
     out = tmp_path / "quick"
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(out),
-                "--workers",
-                "2",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("throwcatch", out, config=cfg, workers=2) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["trials"] == s["expected_trials"] == 2 * (4 + 4)
     assert all(k is not None and k <= 4 for k in s["iterations_to_converge"].values()), s["iterations_to_converge"]
@@ -164,44 +143,8 @@ def _small(tmp: Path, paper_run: Path, name: str) -> tuple[Path, Path]:
 def test_one_and_two_workers_are_bit_identical_and_resume(paper_run: Path, tmp_path: Path) -> None:
     cfg, one = _small(tmp_path, paper_run, "one")
     _, two = _small(tmp_path, paper_run, "two")
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(one),
-                "--workers",
-                "1",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(two),
-                "--workers",
-                "2",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("throwcatch", one, config=cfg, workers=1) == 0
+    assert run_cli("throwcatch", two, config=cfg, workers=2) == 0
     assert (one / "trials.csv").read_bytes() == (two / "trials.csv").read_bytes()
     for index in (0, 2, 5):
         a, b = np.load(one / "series" / f"{index:05d}.npz"), np.load(two / "series" / f"{index:05d}.npz")
@@ -218,25 +161,7 @@ def test_one_and_two_workers_are_bit_identical_and_resume(paper_run: Path, tmp_p
     (cut / "series").mkdir()
     for index in (0, 1):
         shutil.copy(one / "series" / f"{index:05d}.npz", cut / "series" / f"{index:05d}.npz")
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(cut),
-                "--workers",
-                "1",
-                "--quiet",
-            ]
-        )
-        == 0
-    )
+    assert run_cli("throwcatch", cut, config=cfg, workers=1) == 0
     assert (cut / "trials.csv").read_bytes() == (one / "trials.csv").read_bytes()
     summary = json.loads((one / "summary.json").read_text())
     assert summary["trials"] == 3 + 2 + 1 and set(summary["objects"]) == {"brick"}
@@ -260,47 +185,18 @@ def test_bad_config_is_refused_before_any_throw(
     cfg = tmp_path / "bad.toml"
     cfg.write_text(SMALL.replace(*edit))
     out = tmp_path / "run"
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--config",
-                str(cfg),
-                "--out",
-                str(out),
-                "--quiet",
-            ]
-        )
-        == 2
-    )
-    assert message in capsys.readouterr().err
-    assert not (out / "trials.csv").exists()
+    assert_refused(capsys, "throwcatch", out, message, config=cfg)
 
 
 def test_a_bad_command_line_value_is_refused_like_a_config_field(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "run"
-    assert (
-        main(
-            [
-                "run",
-                "throwcatch",
-                "--seed",
-                "0",
-                "--calibration-seed",
-                "--iterations",
-                "0",
-                "--out",
-                str(out),
-                "--quiet",
-            ]
-        )
-        == 2
+    assert_refused(
+        capsys,
+        "throwcatch",
+        out,
+        "refinement.iterations = 0: Input should be greater than or equal to 1",
+        "--iterations",
+        "0",
     )
-    assert "refinement.iterations = 0: Input should be greater than or equal to 1" in capsys.readouterr().err
-    assert not (out / "trials.csv").exists()
