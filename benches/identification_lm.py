@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from regrasp import identification as idn
-from regrasp.models import ComputedTorque
+from regrasp.experiments.throwcatch.campaign import validation_data
 from regrasp.plants import vx300s
 
 Array = np.ndarray
@@ -84,25 +84,9 @@ def capture_problems() -> tuple[list[tuple[Array, Array, Array, int]], Any, Any]
     return problems, prior, truth
 
 
-def validation_data(truth: Any) -> idn.ExcitationData:
-    """The campaign's validation excitation (regrasp.experiments.throwcatch.campaign.identify)."""
-    plant = vx300s.Vx300s()
-    reference = idn.excitation_trajectory(
-        truth, idn.EXCITATION_CENTER, duration=10.0, base_frequency=0.2, max_speed=3.0, amplitude=0.7, seed=5
-    )
-    gains = np.full(6, 1600.0)
-    run = idn.track(
-        plant,
-        ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS),
-        reference,
-        idn.JointEncoders(seed=5),
-    )
-    return idn.ExcitationData.from_tracking(run, half_window=30)
-
-
 def main() -> None:
     problems, prior, truth = capture_problems()
-    validation = validation_data(truth)
+    validation = validation_data(vx300s.Vx300s(), truth)
     solvers = {"scipy_least_squares": idn._consistent_fit, "handwritten_lm": handwritten_fit}
     out: dict[str, Any] = {}
     for name, fit in solvers.items():

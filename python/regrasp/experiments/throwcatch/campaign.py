@@ -37,7 +37,7 @@ from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
 from regrasp.experiments.trial import Scalar, trial_seed
-from regrasp.models import ComputedTorque
+from regrasp.models import ComputedTorque, SerialChain
 from regrasp.plants import vx300s
 
 KEY_COLUMNS = ("object", "stage", "iteration", "model")
@@ -79,6 +79,22 @@ TRACKING_MODELS: tuple[Literal["identified", "true", "true_discrete"], ...] = ("
 
 
 # ----- the controller's model ------------------------------------------------------
+def validation_data(plant: vx300s.Vx300s, truth: SerialChain) -> idn.ExcitationData:
+    """Fresh data to judge an identified model by: another excitation than the fit's,
+    tracked on ``plant`` with the true model ``truth``."""
+    reference = idn.excitation_trajectory(
+        truth, idn.EXCITATION_CENTER, duration=10.0, base_frequency=0.2, max_speed=3.0, amplitude=0.7, seed=5
+    )
+    gains = np.full(6, 1600.0)
+    run = idn.track(
+        plant,
+        ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS),
+        reference,
+        idn.JointEncoders(seed=5),
+    )
+    return idn.ExcitationData.from_tracking(run, half_window=30)
+
+
 def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[str, Any]:
     """The identified parameters and the identification's errors against the truth (and
     the prior's, for comparison); read from ``out/identified_model.json`` when present."""
@@ -94,18 +110,7 @@ def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[
     prior = idn.perturbed_prior(truth, relative_error=s.prior_relative_error, seed=s.prior_seed)
     passes = idn.identify_on_plant(plant, prior, passes=s.passes, duration=s.duration, seed=s.seed)
     model = passes[-1].model
-    # Fresh validation data (another excitation, tracked with the true model).
-    reference = idn.excitation_trajectory(
-        truth, idn.EXCITATION_CENTER, duration=10.0, base_frequency=0.2, max_speed=3.0, amplitude=0.7, seed=5
-    )
-    gains = np.full(6, 1600.0)
-    run = idn.track(
-        plant,
-        ComputedTorque(truth, gains, 2 * np.sqrt(gains), vx300s.TORQUE_LIMITS),
-        reference,
-        idn.JointEncoders(seed=5),
-    )
-    validation = idn.ExcitationData.from_tracking(run, half_window=30)
+    validation = validation_data(plant, truth)
 
     def errors(chain: Any) -> dict[str, Any]:
         e = idn.identification_error(truth, chain, validation)
