@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
@@ -52,11 +52,14 @@ def validate(model: type[M], data: object) -> M:
         raise ConfigError(describe(e)) from None
 
 
-def load_toml(model: type[M], path: Path | str) -> tuple[M, str]:
-    """The validated config of a TOML file, and the file's text."""
-    text = Path(path).read_text()
+def read_toml(path: Path | str, kind: str = "config file") -> tuple[str, dict[str, Any]]:
+    """The text of the TOML file at ``path`` and its tables, or a :class:`ConfigError`
+    saying why the ``kind`` of file could not be read or parsed."""
     try:
-        data = tomllib.loads(text)
+        text = Path(path).read_text()
+    except OSError as e:
+        raise ConfigError(f"{kind} {path}: {e.strerror}") from None
+    try:
+        return text, tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{path}: not valid TOML: {e}") from None
-    return validate(model, data), text

@@ -49,7 +49,6 @@ there. :meth:`Experiment.execute` runs a whole campaign from a script::
 
 from __future__ import annotations
 
-import tomllib
 from abc import ABC, abstractmethod
 from argparse import ArgumentParser
 from collections.abc import Callable, Mapping, Sequence
@@ -62,7 +61,7 @@ from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
 from regrasp.experiments.calibration import Calibrated, calibration_block, seed_role
-from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
+from regrasp.experiments.config_errors import ConfigError, StrictModel, read_toml, validate
 from regrasp.experiments.headline import Headline, headline_block
 from regrasp.experiments.trial import Scalar, TrialResult
 from regrasp.faults.spec import without_default_faults
@@ -213,14 +212,7 @@ class Experiment(ABC):
         text = None
         data: dict[str, Any] = {}
         if path is not None:
-            try:
-                text = Path(path).read_text()
-            except OSError as e:
-                raise ConfigError(f"config file {path}: {e.strerror}") from None
-            try:
-                data = tomllib.loads(text)
-            except tomllib.TOMLDecodeError as e:
-                raise ConfigError(f"{path}: not valid TOML: {e}") from None
+            text, data = read_toml(path)
         for dotted, value in _flatten(overrides or {}):
             _set_dotted(data, dotted, value)
         return validate(self.config_model, data), text

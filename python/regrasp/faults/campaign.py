@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import json
 import math
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,7 +39,7 @@ from pydantic import Field, model_validator
 
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.campaign.executors import open_executor
-from regrasp.experiments.config_errors import ConfigError, StrictModel, validate
+from regrasp.experiments.config_errors import StrictModel, read_toml, validate
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table, stored_trials
 from regrasp.experiments.trial import Scalar, TrialResult
 from regrasp.faults.session import FAULT_METRICS
@@ -101,15 +100,7 @@ class FaultFile(StrictModel):
 
 def load_fault_file(path: Path | str) -> FaultFile:
     """The validated fault file at ``path``; :class:`ConfigError` naming what is wrong."""
-    try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise ConfigError(f"fault file {path}: {e.strerror}") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: not valid TOML: {e}") from None
-    return validate(FaultFile, data)
+    return validate(FaultFile, read_toml(path, "fault file")[1])
 
 
 @dataclass(frozen=True)
