@@ -28,6 +28,7 @@ pub mod impedance;
 mod joint_servo;
 #[cfg(feature = "serde")]
 mod joint_values;
+mod phase_enum;
 mod rate_estimator;
 pub mod strategies;
 

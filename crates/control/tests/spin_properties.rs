@@ -37,9 +37,21 @@ fn measurements(t: i64, (_, q, camera): &Tick) -> SpinMeasurements {
     }
 }
 
-fn bounded(torque: &Vector4<f64>, limit: f64) -> Result<(), TestCaseError> {
-    for (i, t) in torque.iter().enumerate() {
-        prop_assert!(t.is_finite() && t.abs() <= limit, "torque[{}] = {} with limit {}", i, t, limit);
+/// Runs `tick` (a controller's, giving its torques or an error) over `ticks` at their
+/// times: every torque it gives is finite and within `limit`.
+fn torques_stay_bounded<E>(
+    ticks: &[Tick],
+    limit: f64,
+    mut tick: impl FnMut(i64, &SpinMeasurements) -> Result<Vector4<f64>, E>,
+) -> Result<(), TestCaseError> {
+    let mut t = 0i64;
+    for tk in ticks {
+        t = t.saturating_add(tk.0);
+        if let Ok(torque) = tick(t, &measurements(t, tk)) {
+            for (i, v) in torque.iter().enumerate() {
+                prop_assert!(v.is_finite() && v.abs() <= limit, "torque[{}] = {} with limit {}", i, v, limit);
+            }
+        }
     }
     Ok(())
 }
@@ -52,13 +64,7 @@ proptest! {
         let config = common::config(2.0);
         let limit = config.gains.torque_limit;
         let mut c = SpinController::new(config).unwrap();
-        let mut t = 0i64;
-        for tk in &ticks {
-            t = t.saturating_add(tk.0);
-            if let Ok(cmd) = c.tick(t, &measurements(t, tk)) {
-                bounded(&cmd.torque, limit)?;
-            }
-        }
+        torques_stay_bounded(&ticks, limit, |t, m| c.tick(t, m).map(|cmd| cmd.torque))?;
     }
 
     #[test]
@@ -66,13 +72,7 @@ proptest! {
         let config = GaitingConfig::default();
         let limit = config.gains.torque_limit;
         let mut c = GaitingController::new(config).unwrap();
-        let mut t = 0i64;
-        for tk in &ticks {
-            t = t.saturating_add(tk.0);
-            if let Ok(cmd) = c.tick(t, &measurements(t, tk)) {
-                bounded(&cmd.torque, limit)?;
-            }
-        }
+        torques_stay_bounded(&ticks, limit, |t, m| c.tick(t, m).map(|cmd| cmd.torque))?;
     }
 
     #[test]

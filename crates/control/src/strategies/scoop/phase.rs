@@ -1,38 +1,29 @@
 //! The phases of one scoop and the arm's motion in each.
 
-/// Where a scoop is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ScoopPhase {
-    /// The arm descends at constant speed; the digits hold the approach configuration
-    /// with low gains; the collision detector is armed.
-    Approach,
-    /// Collision detected: the digits are commanded to the goal with the strike gains
-    /// (the thumb strikes, the finger presses, they close); the arm comes to rest.
-    Strike,
-    /// The arm lifts the closed gripper.
-    Lift,
-    /// The arm holds still at the top.
-    Hold,
-    /// The scoop is over; the controller keeps holding.
-    Done,
-    /// No collision within the approach timeout: the arm stops, the digits keep the
-    /// approach configuration.
-    Missed,
+use crate::phase_enum::phase_enum;
+
+phase_enum! {
+    /// Where a scoop is.
+    pub enum ScoopPhase {
+        /// The arm descends at constant speed; the digits hold the approach configuration
+        /// with low gains; the collision detector is armed.
+        Approach => "approach",
+        /// Collision detected: the digits are commanded to the goal with the strike gains
+        /// (the thumb strikes, the finger presses, they close); the arm comes to rest.
+        Strike => "strike",
+        /// The arm lifts the closed gripper.
+        Lift => "lift",
+        /// The arm holds still at the top.
+        Hold => "hold",
+        /// The scoop is over; the controller keeps holding.
+        Done => "done",
+        /// No collision within the approach timeout: the arm stops, the digits keep the
+        /// approach configuration.
+        Missed => "missed",
+    }
 }
 
 impl ScoopPhase {
-    /// A lowercase name for logs and bindings.
-    pub fn name(self) -> &'static str {
-        match self {
-            ScoopPhase::Approach => "approach",
-            ScoopPhase::Strike => "strike",
-            ScoopPhase::Lift => "lift",
-            ScoopPhase::Hold => "hold",
-            ScoopPhase::Done => "done",
-            ScoopPhase::Missed => "missed",
-        }
-    }
-
     /// Whether the scoop has ended (successfully or not, as a judge will tell).
     pub fn is_final(self) -> bool {
         matches!(self, ScoopPhase::Done | ScoopPhase::Missed)
