@@ -7,7 +7,8 @@
 
 /// `phase_enum! { /// docs  pub enum Name { /// docs  Variant => "name", ... } }`: the
 /// enum (`Debug, Clone, Copy, PartialEq, Eq, Hash`, `#[repr(u8)]`, variants numbered
-/// from 0 in order), `Name::ALL` and `Name::name`.
+/// from 0 in order), `Name::ALL`, `Name::name` and, with the `serde` feature,
+/// `Name::serialize_by_name`.
 macro_rules! phase_enum {
     (
         $(#[$meta:meta])*
@@ -31,6 +32,18 @@ macro_rules! phase_enum {
                 match self {
                     $($name::$variant => $text,)+
                 }
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl $name {
+            /// Per-phase values indexed by `phase as usize`, serialized as a map from each
+            /// phase's name (for `#[serde(serialize_with = ...)]`).
+            pub fn serialize_by_name<S: serde::Serializer>(
+                values: &[i64; [$($text),+].len()],
+                s: S,
+            ) -> Result<S::Ok, S::Error> {
+                s.collect_map($name::ALL.iter().map(|p| (p.name(), values[*p as usize])))
             }
         }
     };

@@ -43,7 +43,7 @@ pub struct InHandDiagnostics {
     /// `max_camera_age_ns`.
     pub stale_ticks: u32,
     /// Time (ns) of the start of each phase, -1 where not reached, indexed by `Phase as usize`.
-    #[cfg_attr(feature = "serde", serde(serialize_with = "super::phase::serialize_starts"))]
+    #[cfg_attr(feature = "serde", serde(serialize_with = "Phase::serialize_by_name"))]
     pub phase_start_ns: [i64; 6],
     /// Object angle (rad, unwrapped) at the release decision.
     pub release_theta_obj: f64,

@@ -20,10 +20,3 @@ phase_enum! {
         Fault => "fault",
     }
 }
-
-/// Phase start times (ns) indexed by `Phase as usize`, serialized as a map from each
-/// phase's name.
-#[cfg(feature = "serde")]
-pub(crate) fn serialize_starts<S: serde::Serializer>(starts: &[i64; 6], s: S) -> Result<S::Ok, S::Error> {
-    s.collect_map(Phase::ALL.iter().map(|p| (p.name(), starts[*p as usize])))
-}

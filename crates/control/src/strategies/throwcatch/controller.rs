@@ -42,7 +42,7 @@ use crate::error::{ControlError, Result, measured};
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ThrowCatchDiagnostics {
     /// Start of each phase, indexed by `Phase as usize`.
-    #[cfg_attr(feature = "serde", serde(serialize_with = "super::phase::serialize_starts"))]
+    #[cfg_attr(feature = "serde", serde(serialize_with = "Phase::serialize_by_name"))]
     pub phase_start_ns: [i64; 6],
     /// The tick at which the throw started (plan time 0).
     pub throw_start_ns: i64,
