@@ -38,11 +38,11 @@ __all__ = [
 ]
 
 
-#: Virtual compute time of one control tick (s): the criterion median 24.9 us of
+#: Virtual compute time of one control tick (s): the criterion median 4.67 us of
 #: `fourfinger_tick_shifting`, the slower of its two ticks (benches/fourfinger.rs;
-#: `fourfinger_tick_initial` 18.2 us), run once (warm-up 1 s, 3 s of samples) on
-#: 2026-12-16 on the project's shared 2-core x86-64 VM.
-TICK_COMPUTE_S = 2.4888e-5
+#: `fourfinger_tick_initial` 3.65 us), run once (warm-up 1 s, 3 s of samples) on
+#: 2026-12-16 on the project's 2-core x86-64 VM, idle, after the tick's speed-up.
+TICK_COMPUTE_S = 4.665e-6
 
 
 class ObjectSettings(StrictModel):

@@ -109,7 +109,7 @@ class FourFingerPlugin(Experiment):
             seeds=(0,),
         ),
         declared_compute(
-            TICK_COMPUTE_S, "benches/fourfinger.rs: fourfinger_tick_shifting (the slower tick; initial 18.2 us)"
+            TICK_COMPUTE_S, "benches/fourfinger.rs: fourfinger_tick_shifting (the slower tick; initial 3.65 us)"
         ),
     )
 
