@@ -131,3 +131,21 @@ def test_the_campaign_config_sets_every_trials_fields() -> None:
     assert d_sweep == [d for d in (0.005, 0.010, 0.015, 0.020, 0.028) for _ in range(2)]
     # The defaults give the same trials as no campaign config at all.
     assert campaign.specs(30, 10, 0, ScoopExperiment().trial) == campaign.specs(30, 10, 0)
+
+
+def test_table_ii_runs_the_mapped_thumb_gains_or_the_papers_own() -> None:
+    from regrasp.experiments.scoop.settings import TABLE_II_THUMB_GAINS
+
+    def thumb_gains(gains: campaign.TableIIGains) -> dict[tuple[str, int], float]:
+        specs = campaign.specs(1, 0, 0, None, gains)
+        return {(s.key["sweep"], s.key["setting"]): s.params.strike_gains[1] for s in specs if s.key["table"] == "II"}
+
+    paper = {(sweep, i): s["paper_strike_gains"][1] for sweep, rows in TABLE_II.items() for i, s in enumerate(rows)}
+    assert thumb_gains("paper") == paper
+    assert set(paper.values()) == {60.0, 80.0, 90.0, 100.0, 110.0}
+    assert thumb_gains("mapped") == {k: TABLE_II_THUMB_GAINS[g] for k, g in paper.items()}
+    # Table I is the same under both.
+    table_i = [s for s in campaign.specs(1, 0, 0, None, "paper") if s.key["table"] == "I"]
+    assert table_i == [s for s in campaign.specs(1, 0, 0) if s.key["table"] == "I"]
+    with pytest.raises(ValidationError, match="table_ii_gains"):
+        ScoopExperiment.model_validate({"table_ii_gains": "fitted"})
