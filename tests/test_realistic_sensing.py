@@ -206,6 +206,35 @@ def test_sweep_rejudges_a_synthetic_residual_series_at_each_tolerance() -> None:
     assert ts.sweep(trials, ["cube"], angles_deg=(0.4,))[0]["converged_at"] is None
 
 
+def test_sweep_over_seeds_keeps_each_seeds_convergence_and_pools_the_successes() -> None:
+    """Two seeds of the synthetic series above, the second with a larger residual: their
+    convergence iterations stay per seed, the successes add up, with scipy's Wilson
+    interval of the pooled count."""
+    from regrasp.experiments.throwcatch.experiment import ThrowCatchPlugin
+    from regrasp.statistics import wilson_interval
+
+    def seed_summary(scale: float) -> dict[str, object]:
+        errors = [scale * e for e in (0.005, 0.0035, 0.0025, 0.0018, 0.0012, 0.001, 0.001)]
+        trials = [_stored(i, "refine", (e, 0.0, 0.5)) for i, e in enumerate(errors)]
+        trials += [_stored(10 + i, "evaluate", (scale * 0.001, 0.0, 0.5)) for i in range(3)]
+        trials += [_stored(20 + i, "baseline", (0.0045, 0.0, 0.5)) for i in range(4)]
+        return {"tolerance_sweep": {"k": 3, "rows": ts.sweep(trials, ["cube"], angles_deg=(1.5,))}}
+
+    summaries = {100: seed_summary(1.0), 101: seed_summary(2.5)}
+    pooled = {r["position_tolerance_m"]: r for r in ts.over_seeds(summaries)}
+    # 2.5 x the residual (12.5, 8.75, 6.25, 4.5, 3, 2.5, 2.5 mm): within 3 mm from iteration 5 on.
+    assert pooled[0.003]["converged_at"] == [3, 5]
+    assert pooled[0.002]["converged_at"] == [4, None]
+    # Evaluation throws of 1 mm and 2.5 mm: within 3 mm on both seeds, within 2 mm on one.
+    assert pooled[0.002]["after"]["successes"] == 3 and pooled[0.003]["after"]["successes"] == 6
+    assert pooled[0.003]["after"]["ci95"] == wilson_interval(6, 6)
+    assert pooled[0.006]["without_refinement"] == {"successes": 8, "trials": 8, "ci95": wilson_interval(8, 8)}
+    table = ThrowCatchPlugin().seeds_report(ThrowCatchPlugin.config_model(), summaries)[0]
+    assert [row[2] for row in table.rows] == ["4 -", "3 5", "2 5", "1 4"]  # type: ignore[union-attr]
+    with pytest.raises(ValueError, match="missing on some seeds"):
+        ts.over_seeds({100: summaries[100], 101: {"tolerance_sweep": {"k": 3, "rows": []}}})
+
+
 # ----- the scoop plant, frozen ---------------------------------------------------------------
 def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
     """Every declared plant value is the config's default: moving one fails here."""

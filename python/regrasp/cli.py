@@ -163,7 +163,7 @@ def _run_seeds(
 ) -> int:
     from regrasp.experiments.calibration import evaluation_seeds
     from regrasp.experiments.multiseed import run_seeds, seed_dir
-    from regrasp.experiments.stored_report import seeds_tables
+    from regrasp.experiments.stored_report import seeds_report, seeds_tables
 
     seeds = evaluation_seeds(args.seeds or experiment.evaluation_seed_count, experiment.calibration)
     out = Path(args.out)
@@ -176,7 +176,7 @@ def _run_seeds(
     wall = time.perf_counter() - start
     for seed, one in outcome.outcomes.items():
         experiment.figures(config.model_copy(update={"seed": seed}), one.store, one.summary, options)
-    _print_items(seeds_tables(outcome.summary))
+    _print_items([*seeds_tables(outcome.summary), *seeds_report(experiment, out, outcome.summary)])
     print(
         f"wall time {wall:.1f} s. Files: {out}/summary.json (combined), "
         + ", ".join(f"{seed_dir(out, s)}/" for s in seeds)

@@ -344,6 +344,12 @@ class Experiment(ABC):
         it has one) and lines of text."""
         return ()
 
+    def seeds_report(self, config: Any, summaries: Mapping[int, Mapping[str, Any]]) -> Sequence[Table | str]:
+        """Tables of a multi-seed run beyond its pooled headline, from each seed's
+        ``summary.json`` (``summaries``: seed -> summary), printed after the headline's
+        tables (e.g. a sweep over a judge's tolerance, pooled over the seeds)."""
+        return ()
+
     def figures(
         self, config: Any, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:

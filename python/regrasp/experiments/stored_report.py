@@ -11,9 +11,9 @@ from typing import Any
 
 from regrasp.experiments.headline import headline_block
 from regrasp.experiments.multiseed import is_multiseed
-from regrasp.experiments.protocol import Table
+from regrasp.experiments.protocol import Experiment, Table
 
-__all__ = ["headline_tables", "markdown", "run_report", "seeds_tables"]
+__all__ = ["headline_tables", "markdown", "run_report", "seeds_report", "seeds_tables"]
 
 
 def run_report(root: Path) -> list[Table | str]:
@@ -26,7 +26,7 @@ def run_report(root: Path) -> list[Table | str]:
     summary = json.loads((root / "summary.json").read_text())
     experiment = registry.get(str(summary.get("experiment")))
     if is_multiseed(summary):
-        return seeds_tables(summary)
+        return [*seeds_tables(summary), *seeds_report(experiment, root, summary)]
     config = experiment.config_from_store(json.loads((root / "config.json").read_text()))
     block = summary.get("headline") or headline_block(experiment.headline(config, summary))
     seed = summary.get("seed", config.seed)
@@ -36,6 +36,17 @@ def run_report(root: Path) -> list[Table | str]:
         *experiment.report(config, summary),
         *headline_tables(block),
     ]
+
+
+def seeds_report(experiment: Experiment, root: Path, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    """The experiment's own multi-seed tables (:meth:`~regrasp.experiments.protocol.Experiment.seeds_report`)
+    from the seeds' stored summaries under ``root``."""
+    runs = summary["runs"]
+    config = experiment.config_from_store(
+        json.loads((root / runs[str(summary["seeds"][0])] / "config.json").read_text())
+    )
+    summaries = {int(s): json.loads((root / runs[str(s)] / "summary.json").read_text()) for s in summary["seeds"]}
+    return experiment.seeds_report(config, summaries)
 
 
 def headline_tables(h: Mapping[str, Any]) -> list[Table | str]:

@@ -15,7 +15,7 @@ from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
-from regrasp.experiments.throwcatch import campaign, report
+from regrasp.experiments.throwcatch import campaign, report, tolerance_sweep
 from regrasp.experiments.throwcatch.calibration import CALIBRATION
 from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
 from regrasp.experiments.throwcatch.trial import run_trial
@@ -163,6 +163,14 @@ class ThrowCatchPlugin(Experiment):
         )
         return out
 
+    def seeds_report(
+        self, config: ThrowCatchExperiment, summaries: Mapping[int, Mapping[str, Any]]
+    ) -> Sequence[Table | str]:
+        if not all("tolerance_sweep" in s for s in summaries.values()):
+            return ()
+        k = next(iter(summaries.values()))["tolerance_sweep"]["k"]
+        return [_tolerance_seeds_table(tolerance_sweep.over_seeds(summaries), sorted(summaries), k)]
+
     def figures(
         self, config: ThrowCatchExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
@@ -210,6 +218,33 @@ def _tolerance_table(block: Mapping[str, Any]) -> Table:
         f"Judge tolerance swept: convergence = throw (flight) error within tolerance on {block['k']} consecutive throws",
         ["object", "tolerance", "conv. (refined)", "success after", "conv. (no refinement)", "success, no refinement"],
         rows,
+    )
+
+
+def _tolerance_seeds_table(rows: Sequence[Mapping[str, Any]], seeds: Sequence[int], k: int) -> Table:
+    def conv(values: Sequence[int | None]) -> str:
+        return " ".join("-" if v is None else str(v) for v in values)
+
+    def pooled(e: Mapping[str, Any]) -> str:
+        lo, hi = e["ci95"]
+        return f"{e['successes']}/{e['trials']} ({100 * lo:.0f}-{100 * hi:.0f}%)"
+
+    body = [
+        [
+            r["object"],
+            f"{1e3 * r['position_tolerance_m']:g} mm, {r['angle_tolerance_deg']:g} deg",
+            conv(r["converged_at"]),
+            pooled(r["after"]),
+            conv(r["converged_at_without_refinement"]),
+            pooled(r["without_refinement"]),
+        ]
+        for r in rows
+    ]
+    return Table(
+        f"Judge tolerance swept over seeds {', '.join(map(str, seeds))}: iteration of convergence per seed "
+        f"(throw error within tolerance on {k} consecutive throws; - never) and successes pooled (95 % Wilson interval)",
+        ["object", "tolerance", "conv. (refined)", "success after", "conv. (no refinement)", "success, no refinement"],
+        body,
     )
 
 

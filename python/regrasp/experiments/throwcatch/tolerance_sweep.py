@@ -32,6 +32,7 @@ __all__ = [
     "CONSECUTIVE",
     "POSITION_TOLERANCES_M",
     "converged_at",
+    "over_seeds",
     "sweep",
     "within",
 ]
@@ -111,4 +112,37 @@ def sweep(
                         "trials_without_refinement": len(baseline),
                     }
                 )
+    return out
+
+
+def over_seeds(summaries: Mapping[int, Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The sweep of a multi-seed run: per object and tolerance pair, the iteration of
+    convergence on each seed (refined and without refinement; None where it never
+    converged) and the successes after convergence and without refinement pooled over
+    the seeds, with their 95 % Wilson intervals. ``summaries``: seed -> the seed's
+    ``summary.json``, each with its ``tolerance_sweep``."""
+    from regrasp.statistics import wilson_interval
+
+    seeds = sorted(summaries)
+    keyed: dict[tuple[str, float, float], list[Mapping[str, Any]]] = {}
+    for seed in seeds:
+        for row in summaries[seed]["tolerance_sweep"]["rows"]:
+            key = (row["object"], row["position_tolerance_m"], row["angle_tolerance_deg"])
+            keyed.setdefault(key, []).append(row)
+    out = []
+    for (obj, position, angle), rows in keyed.items():
+        if len(rows) != len(seeds):
+            raise ValueError(f"tolerance row {obj} {position} m {angle} deg is missing on some seeds")
+        pooled: dict[str, Any] = {
+            "object": obj,
+            "position_tolerance_m": position,
+            "angle_tolerance_deg": angle,
+            "converged_at": [r["converged_at"] for r in rows],
+            "converged_at_without_refinement": [r["converged_at_without_refinement"] for r in rows],
+        }
+        for name in ("after", "without_refinement"):
+            successes = sum(int(r[f"successes_{name}"]) for r in rows)
+            trials = sum(int(r[f"trials_{name}"]) for r in rows)
+            pooled[name] = {"successes": successes, "trials": trials, "ci95": wilson_interval(successes, trials)}
+        out.append(pooled)
     return out
