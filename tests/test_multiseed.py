@@ -186,10 +186,12 @@ def test_the_spin_and_four_finger_headlines_carry_their_tables() -> None:
         {
             "lift": {"max_friction_angle_rad": 0.5, "lift_error_mm": 0.2},
             "transitions": [
-                {**row, "mode": "instantaneous", "successes": 10, "vibration_ratio": 8.0},
-                {**row, "mode": "smooth", "successes": 7},
+                {**row, "mode": "instantaneous", "successes": 10, "vibration_ratio": 8.0, "vibration_ratio_min": 4.5},
+                {**row, "mode": "smooth", "successes": 7, "min_friction_margin_rad": -0.01},
             ],
         },
     )
     assert four.successes == {"124->123/instantaneous": (10, 10), "124->123/smooth": (7, 10)}
     assert four.values["124->123/vibration_ratio"] == 8.0 and four.values["lift/lift_error_mm"] == 0.2
+    assert four.values["124->123/vibration_ratio_min"] == 4.5
+    assert four.values["124->123/smooth/min_friction_margin_rad"] == -0.01

@@ -121,7 +121,9 @@ class FourFingerPlugin(Experiment):
 
     def headline(self, config: FourFingerExperiment, summary: Mapping[str, Any]) -> Headline:
         """The lift's largest friction angle and error; per transition and mode the pipe
-        held, the vibration, how far the pipe moved, and the vibration ratio."""
+        held, the vibration, how far the pipe moved, the smallest margin of a touching
+        finger to its friction cone, and the vibration ratio (median and smallest over the
+        paired trials)."""
         lift = summary.get("lift") or {}
         values: dict[str, float | None] = {
             "lift/max_friction_angle_rad": lift.get("max_friction_angle_rad"),
@@ -131,10 +133,16 @@ class FourFingerPlugin(Experiment):
         for row in summary.get("transitions") or ():
             name = f"{row['from']}->{row['to']}/{row['mode']}"
             successes[name] = (int(row["successes"]), int(row["trials"]))
-            for figure in ("grasp_force_vibration_rms_n", "object_displacement_mm", "object_rotation_deg"):
+            for figure in (
+                "grasp_force_vibration_rms_n",
+                "object_displacement_mm",
+                "object_rotation_deg",
+                "min_friction_margin_rad",
+            ):
                 values[f"{name}/{figure}"] = row.get(figure)
-            if row.get("vibration_ratio") is not None:
-                values[f"{row['from']}->{row['to']}/vibration_ratio"] = row["vibration_ratio"]
+            for figure in ("vibration_ratio", "vibration_ratio_min"):
+                if row.get(figure) is not None:
+                    values[f"{row['from']}->{row['to']}/{figure}"] = row[figure]
         return Headline(successes=successes, values=values)
 
     def announce(self, config: FourFingerExperiment, out: Path) -> str:
