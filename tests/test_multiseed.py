@@ -110,6 +110,11 @@ def test_report_prints_the_stored_tables(tmp_path: Path, capsys: pytest.CaptureF
     multi = capsys.readouterr().out
     assert "| figure | pooled | rate | 95 % CI | seed 100 | seed 101 |" in multi
     assert main(["report", str(tmp_path / "nothing")]) == 2
+    # A seed whose run went missing since: the pooled headline still prints, with a line
+    # instead of the experiment's own tables.
+    (tmp_path / "multi" / "seed-101" / "summary.json").unlink()
+    assert main(["report", str(tmp_path / "multi"), "--markdown"]) == 0
+    assert "seeds [101] have none" in capsys.readouterr().out
 
 
 def test_combine_pools_counts_and_spreads_figures() -> None:

@@ -40,12 +40,14 @@ def run_report(root: Path) -> list[Table | str]:
 
 def seeds_report(experiment: Experiment, root: Path, summary: Mapping[str, Any]) -> Sequence[Table | str]:
     """The experiment's own multi-seed tables (:meth:`~regrasp.experiments.protocol.Experiment.seeds_report`)
-    from the seeds' stored summaries under ``root``."""
-    runs = summary["runs"]
-    config = experiment.config_from_store(
-        json.loads((root / runs[str(summary["seeds"][0])] / "config.json").read_text())
-    )
-    summaries = {int(s): json.loads((root / runs[str(s)] / "summary.json").read_text()) for s in summary["seeds"]}
+    from the seeds' stored summaries under ``root``; a line saying which seeds lack
+    theirs instead, when some do (a seed rerun and interrupted since)."""
+    dirs = {int(s): root / summary["runs"][str(s)] for s in summary["seeds"]}
+    missing = [s for s, d in dirs.items() if not (d / "summary.json").exists() or not (d / "config.json").exists()]
+    if missing:
+        return [f"(the experiment's own tables need every seed's run: seeds {missing} have none; rerun to resume)"]
+    config = experiment.config_from_store(json.loads(dirs[min(dirs)].joinpath("config.json").read_text()))
+    summaries = {s: json.loads((d / "summary.json").read_text()) for s, d in dirs.items()}
     return experiment.seeds_report(config, summaries)
 
 
