@@ -105,9 +105,12 @@ def test_the_encoder_wrapper_spikes_and_sticks_one_channel_in_its_span() -> None
         wide.read(0, np.zeros(2))
 
 
-def _run_with_timing(policy: str, *, start: float, duration: float, ticks: int = 60) -> tuple[list[int], object]:
+def _run_with_timing(
+    policy: str, *, start: float, duration: float, ticks: int = 60, delay_ticks: int = 0, timed: bool = True
+) -> tuple[list[int], object]:
     """A plant that records, at each physics step, the command it holds: the command of
-    tick k is k. Ticks in the span compute for 0.9 ms against a 0.8 ms budget."""
+    tick k is k, through a bus delay of ``delay_ticks``. Ticks in the span compute for
+    0.9 ms against a 0.8 ms budget (``timed=False``: the driver without timing)."""
     timing = TickTiming.of(
         ControlTiming(compute=0.0),
         MS,
@@ -120,8 +123,8 @@ def _run_with_timing(policy: str, *, start: float, duration: float, ticks: int =
         if t_ns > t_prev:
             applied.append(held[0])
 
-    driver = Lockstep(advance, control_period_ns=MS, timing=timing)
-    actuate = driver.actuator(lambda k: held.__setitem__(0, k))
+    driver = Lockstep(advance, control_period_ns=MS, timing=timing if timed else None)
+    actuate = driver.actuator(lambda k: held.__setitem__(0, k), delay_ticks=delay_ticks)
 
     def control(k: int, t_ns: int) -> bool:
         actuate(k)
@@ -192,31 +195,9 @@ def test_with_a_command_delay_an_overrun_holds_the_previous_command_not_the_late
     """The bus delay comes after the loop's publication: with a delay of one period the
     command of tick k acts over tick k + 1's period; the late commands of ticks 10..14
     never act, tick 9's acts instead (one period later than each of them would have)."""
-    timing = TickTiming.of(
-        ControlTiming(compute=0.0),
-        MS,
-        TimingFault(compute=0.0009, budget=0.0008, policy="hold", start=0.010, duration=0.005),
-    )
-    held: list[int] = [-1]
-    applied: list[int] = []
-
-    def advance(t_prev: int, t_ns: int) -> None:
-        if t_ns > t_prev:
-            applied.append(held[0])
-
-    driver = Lockstep(advance, control_period_ns=MS, timing=timing)
-    actuate = driver.actuator(lambda k: held.__setitem__(0, k), delay_ticks=1)
-
-    def control(k: int, t_ns: int) -> bool:
-        actuate(k)
-        return False
-
-    driver.run(control, 30 * MS)
+    applied, _ = _run_with_timing("hold", start=0.010, duration=0.005, ticks=30, delay_ticks=1)
     # applied[i] is what the plant held over [i, i + 1) ms: nothing before the first command.
     assert applied == [-1, *range(10), 9, 9, 9, 9, 9, *range(15, 28)]
     # Without timing the same delay line: every command one period late.
-    held[0], applied[:] = -1, []
-    plain = Lockstep(advance, control_period_ns=MS)
-    actuate = plain.actuator(lambda k: held.__setitem__(0, k), delay_ticks=1)
-    plain.run(control, 30 * MS)
+    applied, _ = _run_with_timing("hold", start=0.010, duration=0.005, ticks=30, delay_ticks=1, timed=False)
     assert applied == [-1, *range(28)]

@@ -103,16 +103,7 @@ impl ThreeContactGrasp {
 
     /// `B_m = W J_o` with `W = diag(w_0 I, w_1 I, w_2 I)`: `weights` finite and > 0.
     pub fn manipulating_basis(&self, weights: &[f64; 3]) -> GraspResult<ManipulatingBasis> {
-        for &w in weights {
-            finite("manipulating weight", w)?;
-            if w <= 0.0 || w > 1e6 {
-                return Err(GraspError::InvalidParameter {
-                    name: "manipulating weight",
-                    value: w,
-                    requirement: "in (0, 1e6]",
-                });
-            }
-        }
+        check_weights(weights)?;
         let mut b = self.grasp_map();
         for (i, &w) in weights.iter().enumerate() {
             b.fixed_rows_mut::<3>(3 * i).scale_mut(w);
@@ -158,4 +149,19 @@ impl ThreeContactGrasp {
         no_overflow("grasping and manipulating parameters", h.as_slice())?;
         Ok((h.fixed_rows::<3>(0).into_owned(), h.fixed_rows::<6>(3).into_owned()))
     }
+}
+
+/// The weights of `B_m = W J_o` (one per contact): finite, in (0, 1e6].
+pub(crate) fn check_weights(weights: &[f64; 3]) -> GraspResult<()> {
+    for &w in weights {
+        finite("manipulating weight", w)?;
+        if w <= 0.0 || w > 1e6 {
+            return Err(GraspError::InvalidParameter {
+                name: "manipulating weight",
+                value: w,
+                requirement: "in (0, 1e6]",
+            });
+        }
+    }
+    Ok(())
 }

@@ -10,8 +10,8 @@
 
 use nalgebra::{Cholesky, Const, Matrix3, Matrix6, SVector, Vector3};
 
-use super::error::{GraspError, GraspResult, finite, finite_all, no_overflow};
-use super::three_contact::{ContactForces, PAIRS, ThreeContactGrasp, Wrench};
+use super::error::{GraspError, GraspResult, finite_all, no_overflow};
+use super::three_contact::{ContactForces, PAIRS, ThreeContactGrasp, Wrench, check_weights};
 
 /// Smallest |det G| of `G = B_gᵀ B_g` accepted (the pair directions independent).
 pub const MIN_PAIR_GRAM_DET: f64 = 1e-12;
@@ -30,16 +30,7 @@ pub struct WeightedGrasp {
 impl WeightedGrasp {
     /// Factorises `grasp` with the weights of `B_m` (finite, in (0, 1e6]).
     pub fn new(grasp: &ThreeContactGrasp, weights: &[f64; 3]) -> GraspResult<Self> {
-        for &w in weights {
-            finite("manipulating weight", w)?;
-            if w <= 0.0 || w > 1e6 {
-                return Err(GraspError::InvalidParameter {
-                    name: "manipulating weight",
-                    value: w,
-                    requirement: "in (0, 1e6]",
-                });
-            }
-        }
+        check_weights(weights)?;
         let points = *grasp.points();
         // A = sum_i w_i [[I, -[p]x], [[p]x, |p|² I - p pᵀ]].
         let mut a = Matrix6::zeros();

@@ -30,19 +30,28 @@ pub type FramePoses = ([Matrix3<f64>; MAX_DOF], [Vector3<f64>; MAX_DOF]);
 impl SerialChain {
     /// World poses of the joint frames at `q`.
     pub fn frame_poses(&self, q: &JointVector) -> ChainResult<FramePoses> {
+        Ok(self.frames_and_links(q)?.0)
+    }
+
+    /// [`frame_poses`](Self::frame_poses) at `q` and each link's local transform
+    /// ([`link_transform`], identity / zero past the dof), from one pass over the joints.
+    pub(super) fn frames_and_links(&self, q: &JointVector) -> ChainResult<(FramePoses, FramePoses)> {
         self.check_state("q", q)?;
+        let mut local = ([Matrix3::identity(); MAX_DOF], [Vector3::zeros(); MAX_DOF]);
         let mut rot = [Matrix3::identity(); MAX_DOF];
         let mut pos = [Vector3::zeros(); MAX_DOF];
         let mut r_prev = Matrix3::identity();
         let mut p_prev = Vector3::zeros();
         for (i, link) in self.links().iter().enumerate() {
             let (r, t) = link_transform(link, q[i]);
+            local.0[i] = r;
+            local.1[i] = t;
             p_prev += r_prev * t;
             r_prev *= r;
             rot[i] = r_prev;
             pos[i] = p_prev;
         }
-        Ok((rot, pos))
+        Ok(((rot, pos), local))
     }
 
     /// Tip position (m) and orientation in the world frame at `q`.

@@ -6,10 +6,9 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::chain::{Jacobian, JointVector, MAX_DOF, SerialChain};
 use super::error::ChainResult;
-use super::forward::link_transform;
 
 /// Each link's joint frame in the previous one at the pass's `q`: `(rotations, origins)`
-/// ([`link_transform`] of every link; entries past the chain's dof are identity / zero).
+/// ([`link_transform`](super::forward::link_transform) of every link; entries past the chain's dof are identity / zero).
 pub type LinkTransforms = ([Matrix3<f64>; MAX_DOF], [Vector3<f64>; MAX_DOF]);
 
 /// What [`SerialChain::one_pass`] gives: the tip's position and orientation (world), its
@@ -26,21 +25,7 @@ impl SerialChain {
     /// [`forward_kinematics`](Self::forward_kinematics) and [`jacobian`](Self::jacobian)
     /// at `q` from one pass (the same figures, bit for bit), with the links' transforms.
     pub fn one_pass(&self, q: &JointVector) -> ChainResult<ChainPass> {
-        self.check_state("q", q)?;
-        let mut local = ([Matrix3::identity(); MAX_DOF], [Vector3::zeros(); MAX_DOF]);
-        let mut rot = [Matrix3::identity(); MAX_DOF];
-        let mut pos = [Vector3::zeros(); MAX_DOF];
-        let mut r_prev = Matrix3::identity();
-        let mut p_prev = Vector3::zeros();
-        for (i, link) in self.links().iter().enumerate() {
-            let (r, t) = link_transform(link, q[i]);
-            local.0[i] = r;
-            local.1[i] = t;
-            p_prev += r_prev * t;
-            r_prev *= r;
-            rot[i] = r_prev;
-            pos[i] = p_prev;
-        }
+        let ((rot, pos), local) = self.frames_and_links(q)?;
         let (tip, tip_rotation) = self.tip_pose(&rot, &pos)?;
         let jacobian = self.jacobian_at(&rot, &pos, &tip)?;
         Ok(ChainPass { tip, tip_rotation, jacobian, transforms: local })

@@ -26,6 +26,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from regrasp.campaign import StoredTrial
+from regrasp.statistics import wilson_interval
 
 __all__ = [
     "ANGLE_TOLERANCES_DEG",
@@ -121,8 +122,6 @@ def over_seeds(summaries: Mapping[int, Mapping[str, Any]]) -> list[dict[str, Any
     converged) and the successes after convergence and without refinement pooled over
     the seeds, with their 95 % Wilson intervals. ``summaries``: seed -> the seed's
     ``summary.json``, each with its ``tolerance_sweep``."""
-    from regrasp.statistics import wilson_interval
-
     seeds = sorted(summaries)
     keyed: dict[tuple[str, float, float], list[Mapping[str, Any]]] = {}
     for seed in seeds:
