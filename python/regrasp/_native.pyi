@@ -21,6 +21,7 @@ __all__ = [
     "__version__",
     "noop",
     "DelayLine",
+    "SensorBank",
     "InHandController",
     "RapierInHandPlant",
     "LoopFaulted",
@@ -224,6 +225,30 @@ class DelayLine:
     def push(self, t_sample_ns: int, values: _Vector) -> None: ...
     def latest(self, t_now_ns: int) -> tuple[int, npt.NDArray[np.float64]] | None: ...
     def check(self, t_now_ns: int) -> None: ...
+
+@final
+class SensorBank:
+    """``width`` sampled sensor channels: saturation at ``±range``, noise given in counts
+    (at the ``"signal"`` before rounding, or rounded and added to the ``"counts"``),
+    quantisation half to even to ``resolution`` (one per channel), and a delay of
+    ``latency_ns`` (the first sample until one is visible); numpy's arithmetic, bit for bit.
+    """
+
+    def __new__(
+        cls,
+        resolution: Sequence[float],
+        *,
+        range: float = ...,
+        noise_at: Literal["counts", "signal"] = "counts",
+        latency_ns: int = 0,
+        capacity: int = 4,
+    ) -> SensorBank: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def latency_ns(self) -> int: ...
+    def sample(self, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
+    def read(self, t_ns: int, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
 
 def rtloop_reference_loop(
     period_ns: int, count: int, request: _RealtimeRequest
@@ -717,6 +742,8 @@ class FourFingerController:
     def reset(self, t_ns: int, joints: _Vector, tip_forces: _Matrix) -> None: ...
     def update(self, t_ns: int, joints: _Vector, tip_forces: _Matrix) -> npt.NDArray[np.float64]: ...
     def last(self) -> _FourFingerLast | None: ...
+    def grasping_parameters(self) -> npt.NDArray[np.float64] | None:
+        """The last tick's reference then measured grasping parameters, (12,)."""
     @property
     def phase(self) -> str: ...
 

@@ -180,6 +180,20 @@ impl PyFourFingerController {
         self.inner.last().map(|c| command_mapping(py, c)).transpose()
     }
 
+    /// The last tick's reference and measured grasping parameters as one (12,) array
+    /// (reference (2, 3) then measured (2, 3), row-major: what `last()` holds under
+    /// "reference" and "measured", for a recorder that keeps them every tick); None
+    /// before the first tick.
+    fn grasping_parameters<'py>(&self, py: Python<'py>) -> Option<Vector<'py>> {
+        self.inner.last().map(|c| {
+            let mut out = [0.0; 12];
+            for (i, row) in c.reference.iter().chain(c.measured.iter()).enumerate() {
+                out[3 * i..3 * i + 3].copy_from_slice(row.as_slice());
+            }
+            to_py(py, &out)
+        })
+    }
+
     /// The current phase: initial, shifting or final.
     #[getter]
     fn phase(&self) -> &'static str {

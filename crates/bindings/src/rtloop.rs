@@ -10,8 +10,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use regrasp_rtloop::{
-    Clock, DelayLine, Fault, Loop, LoopConfig, Period, Plant, RealtimeRequest, RtloopError, SimClock, Stop, Task,
-    TaskConfig, TaskOutcome, Verdict, WaitThrough, WallClock, WallConfig,
+    Clock, DelayLine, Fault, Loop, LoopConfig, NoiseAt, Period, Plant, RealtimeRequest, RtloopError, SensorBank,
+    SimClock, Stop, Task, TaskConfig, TaskOutcome, Verdict, WaitThrough, WallClock, WallConfig,
 };
 
 use crate::convert::{Int, Obj, Vector, choice, from_mapping, read_floats, to_mapping};
@@ -410,6 +410,69 @@ impl PyDelayLine {
     }
 }
 
+/// A bank of sampled sensor channels (see `regrasp_rtloop::SensorBank`).
+#[pyclass(name = "SensorBank", module = "regrasp._native")]
+pub struct PySensorBank {
+    inner: SensorBank,
+    // The arguments copied out of numpy, allocated once.
+    truth: Vec<f64>,
+    noise: Vec<f64>,
+}
+
+#[pymethods]
+impl PySensorBank {
+    #[new]
+    #[pyo3(signature = (resolution, *, range = f64::INFINITY, noise_at = "counts", latency_ns = Int(0), capacity = Int(4)))]
+    #[pyo3(text_signature = "(resolution, *, range=inf, noise_at='counts', latency_ns=0, capacity=4)")]
+    fn new(
+        resolution: Vec<f64>,
+        range: f64,
+        noise_at: &str,
+        latency_ns: Int<u64>,
+        capacity: Int<usize>,
+    ) -> PyResult<Self> {
+        let noise_at = choice("noise_at", noise_at, &[("counts", NoiseAt::Counts), ("signal", NoiseAt::Signal)])?;
+        let inner = pyresult(SensorBank::new(&resolution, range, noise_at, latency_ns.0, capacity.0))?;
+        let width = inner.width();
+        Ok(Self { inner, truth: vec![0.0; width], noise: vec![0.0; width] })
+    }
+
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    #[getter]
+    fn latency_ns(&self) -> u64 {
+        self.inner.latency_ns()
+    }
+
+    #[pyo3(signature = (truth, noise = None))]
+    fn sample<'py>(&mut self, py: Python<'py>, truth: &Obj<'py>, noise: Option<&Obj<'py>>) -> PyResult<Vector<'py>> {
+        read_floats("truth", truth, &mut self.truth)?;
+        if let Some(noise) = noise {
+            read_floats("noise", noise, &mut self.noise)?;
+        }
+        let noise = noise.map(|_| self.noise.as_slice());
+        Ok(PyArray1::from_slice(py, pyresult(self.inner.sample(&self.truth, noise))?))
+    }
+
+    #[pyo3(signature = (t_ns, truth, noise = None))]
+    fn read<'py>(
+        &mut self,
+        py: Python<'py>,
+        t_ns: Int<u64>,
+        truth: &Obj<'py>,
+        noise: Option<&Obj<'py>>,
+    ) -> PyResult<Vector<'py>> {
+        read_floats("truth", truth, &mut self.truth)?;
+        if let Some(noise) = noise {
+            read_floats("noise", noise, &mut self.noise)?;
+        }
+        let noise = noise.map(|_| self.noise.as_slice());
+        Ok(PyArray1::from_slice(py, pyresult(self.inner.read(t_ns.0, &self.truth, noise))?))
+    }
+}
+
 /// The benchmark's reference: a plain clock_nanosleep(TIMER_ABSTIME) loop for `count`
 /// periods of `period_ns`; returns each wake-up's lateness (ns) and what became of the
 /// real-time settings (`request`: the fields of `RealtimeRequest`). The GIL is released
@@ -434,6 +497,7 @@ fn rtloop_reference_loop<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRtLoop>()?;
     m.add_class::<PyDelayLine>()?;
+    m.add_class::<PySensorBank>()?;
     m.add_function(wrap_pyfunction!(rtloop_reference_loop, m)?)?;
     Ok(())
 }

@@ -8,7 +8,8 @@
 //! * Clocks: [`SimClock`] (lockstep with a simulator, virtual compute times for
 //!   deterministic fault injection) and [`WallClock`] (CLOCK_MONOTONIC absolute deadlines,
 //!   optional busy-wait, SCHED_FIFO, affinity and locked memory, see [`realtime`]).
-//! * [`DelayLine`]: measurements visible after a latency, with a stale-data watchdog.
+//! * [`DelayLine`]: measurements visible after a latency, with a stale-data watchdog;
+//!   [`SensorBank`]: a simulated sensor's saturation, noise and quantisation before it.
 //! * Statistics per task ([`TaskStats`]) and an FNV-1a hash of the event trace ([`Trace`]).
 //!
 //! ```
@@ -55,6 +56,7 @@ pub mod realtime;
 mod reference;
 mod report;
 pub mod scheduler;
+mod sensor_bank;
 mod stats;
 mod task;
 mod trace;
@@ -69,6 +71,7 @@ pub use realtime::{Grant, RealtimeGuard, RealtimeRequest, RealtimeStatus};
 pub use reference::{MAX_REFERENCE_WAKEUPS, latency_buffer, reference_loop};
 pub use report::TaskReport;
 pub use scheduler::{Loop, LoopConfig, RunSummary, Stop};
+pub use sensor_bank::{NoiseAt, SensorBank};
 pub use stats::{Distribution, MAX_TRACKED_NS, TaskStats};
 pub use task::{OverrunPolicy, Period, Plant, PolicyName, Task, TaskConfig, TaskOutcome, TaskSpec, Verdict};
 pub use trace::{EventKind, NO_TASK, Trace, TraceEvent, flags};

@@ -9,8 +9,8 @@ use std::cell::RefCell;
 
 use common::Recorder;
 use regrasp_rtloop::{
-    DelayLine, Loop, LoopConfig, NS_PER_S, OverrunPolicy, Period, Plant, Rate, SimClock, Task, TaskOutcome, TaskSpec,
-    WallClock, WallConfig,
+    DelayLine, Loop, LoopConfig, NS_PER_S, NoiseAt, OverrunPolicy, Period, Plant, Rate, SensorBank, SimClock, Task,
+    TaskOutcome, TaskSpec, WallClock, WallConfig,
 };
 
 #[global_allocator]
@@ -90,4 +90,18 @@ fn a_short_wall_clock_run_does_not_allocate() {
     let st = lp.stats(0).unwrap();
     assert_eq!(st.runs + st.missed_releases, 22, "{st:?}");
     assert!(st.runs > 0);
+}
+
+#[test]
+fn a_sensor_bank_reads_without_allocating() {
+    let mut bank = SensorBank::new(&[0.01; 12], 40.0, NoiseAt::Signal, 2_000_000, 4).unwrap();
+    let (truth, noise) = ([0.3; 12], [0.1; 12]);
+    bank.read(0, &truth, Some(&noise)).unwrap();
+    let before = allocations_on_this_thread();
+    let mut sum = 0.0;
+    for k in 1..1000u64 {
+        sum += bank.read(k * 2_000_000, &truth, Some(&noise)).unwrap()[0];
+    }
+    assert_eq!(allocations_on_this_thread() - before, 0);
+    assert!(sum > 0.0);
 }

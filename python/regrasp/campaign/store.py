@@ -6,7 +6,8 @@ Layout::
     meta.json        package version, git revision, library versions, command, seed
     trials.csv       one row per finished trial, appended as trials finish; rewritten
                      in index order when the campaign completes
-    series/NNNNN.npz per-trial time series (written before the trial's row)
+    series/NNNNN.npz per-trial time series (written before the trial's row; an npz
+                     deflated at level 1, which ``np.load`` reads)
     summary.json     the campaign's summary, written by the experiment
     *.png, *.mp4     plots and videos
 
@@ -25,6 +26,7 @@ import os
 import platform
 import subprocess
 import sys
+import zipfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +37,17 @@ import numpy as np
 from regrasp.experiments.trial import Scalar, TrialResult
 
 BASE_COLUMNS = ("index", "seed", "success", "failure")
+# Deflate level of the series files: level 1 writes float series about twice as fast as
+# np.savez_compressed's default level and within 1 % of its size.
+SERIES_COMPRESSION = 1
+
+
+def _save_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
+    """``np.savez_compressed(path, **arrays)`` at deflate level SERIES_COMPRESSION."""
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=SERIES_COMPRESSION) as zf:
+        for name, array in arrays.items():
+            with zf.open(f"{name}.npy", "w", force_zip64=True) as f:
+                np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=False)
 
 
 class CampaignMismatch(RuntimeError):
@@ -183,7 +196,7 @@ class RunStore:
         if result.series:
             tmp = self.series_path(index).with_suffix(".tmp.npz")
             arrays: dict[str, Any] = {k: np.asarray(v) for k, v in result.series.items()}
-            np.savez_compressed(tmp, **arrays)
+            _save_npz(tmp, arrays)
             os.replace(tmp, self.series_path(index))
         row = {"index": index, "seed": seed, "success": result.success, "failure": result.failure or ""}
         row.update({k: result.key.get(k, "") for k in self.key_columns})

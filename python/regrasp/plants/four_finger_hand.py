@@ -42,6 +42,11 @@ The hand (figures and why):
   between the tip body and the finger; :meth:`FourFingerPlant.tip_forces` turns it into
   what the controller reads: the force the tip applies to the object, in the sensor
   frame (the reading tared for the tip's own weight, as a real sensor is tared).
+* Ground truth (the recorder's and the judge's, never the controller's): a MuJoCo
+  ``contact`` sensor per fingertip against the pipe and the frame position and
+  velocities of the tips and the pipe, after the F/T sensors. MuJoCo computes them inside
+  the step, so a trial records one copy of them a tick and :func:`contact_state_of`
+  turns the rows into contact forces, points and slip speeds afterwards, at once.
 
 Why the contacts are not in one plane: with the four contacts in one horizontal plane
 the vertical load each contact carries is fixed by statics (the grasping forces are
@@ -99,6 +104,7 @@ __all__ = [
     "HandParameters",
     "PipeParameters",
     "build_model",
+    "contact_state_of",
     "pipe_inertia",
 ]
 
@@ -113,6 +119,13 @@ JOINT_NAMES = (
     *(f"{f}_j{k}" for f in FINGER_NAMES[1:] for k in (1, 2, 3)),
 )
 AZIMUTH_DEG = (180.0, 35.0, 0.0, -35.0)
+# The ground-truth sensors after the F/T sensors: one MuJoCo contact sensor per fingertip
+# (tip against pipe: found, force in the contact frame, position, the frame's normal and
+# first tangent, 13 values), then the frame position, linear and angular velocity of each
+# tip body and the pipe (9 values each).
+CONTACT_DATA = ("found", "force", "pos", "normal", "tangent")
+TRUTH_BODIES = (*(f"{f}_tip" for f in FINGER_NAMES), "pipe")
+TRUTH_WIDTH = 4 * 13 + len(TRUTH_BODIES) * 9
 
 
 @dataclass(frozen=True)
@@ -250,8 +263,28 @@ def build_model(hand: HandParameters | None = None, pipe: PipeParameters | None 
         f'<motor name="{j}" joint="{j}" ctrllimited="true" ctrlrange="{-h.torque_limit} {h.torque_limit}"/>'
         for j in JOINT_NAMES
     )
+    # The four force sensors first: their 12 readings are one slice of sensordata.
     sensors = "\n    ".join(
-        f'<force name="{f}_force" site="{f}_ft"/><torque name="{f}_torque" site="{f}_ft"/>' for f in FINGER_NAMES
+        [
+            *(f'<force name="{f}_force" site="{f}_ft"/>' for f in FINGER_NAMES),
+            *(f'<torque name="{f}_torque" site="{f}_ft"/>' for f in FINGER_NAMES),
+        ]
+    )
+    # Ground truth for the recorder and the judge, never for the controller (module docs).
+    truth = "\n    ".join(
+        [
+            *(
+                f'<contact name="{f}_contact" geom1="{f}_tip" geom2="pipe" num="1" reduce="mindist" '
+                f'data="{" ".join(CONTACT_DATA)}"/>'
+                for f in FINGER_NAMES
+            ),
+            *(
+                f'<framepos name="{b}_pos" objtype="xbody" objname="{b}"/>'
+                f'<framelinvel name="{b}_linvel" objtype="xbody" objname="{b}"/>'
+                f'<frameangvel name="{b}_angvel" objtype="xbody" objname="{b}"/>'
+                for b in TRUTH_BODIES
+            ),
+        ]
     )
     sr, si = p.solref, p.solimp
     xml = f"""
@@ -282,6 +315,7 @@ def build_model(hand: HandParameters | None = None, pipe: PipeParameters | None 
   </actuator>
   <sensor>
     {sensors}
+    {truth}
   </sensor>
 </mujoco>"""
     return mujoco.MjModel.from_xml_string(xml)
@@ -354,20 +388,25 @@ class FourFingerPlant:
         self.fixture = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "fixture")
         pipe_jnt = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "pipe")
         self.pipe_qpos = int(m.jnt_qposadr[pipe_jnt])
-        # Per-tick reads as whole-array indexing (a Python loop per finger costs more
-        # than the physics): the 12 force readings, the 4 sensor sites, each tip's
-        # weight; which fingertip (0-3, or -1) each geom is.
-        self._force_index = np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
-        self._site_index = np.array(self.sites)
-        self._tip_weight = m.body_mass[self.tip_bodies][:, None] * m.opt.gravity
-        tip_of_geom = [-1] * m.ngeom
-        for k, g in enumerate(self.tip_geoms):
-            tip_of_geom[g] = k
-        self._tip_of_geom_list = tip_of_geom
-        if m.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC or np.any(
-            m.geom_condim[[self.pipe_geom, *self.tip_geoms]] != 3
-        ):
-            raise ValueError("the contact state reads MuJoCo's constraint rows as an elliptic cone of condim 3")
+        # Per-tick reads as slices of views taken once (a MuJoCo array attribute builds a
+        # new view at each access, and a Python loop per finger costs more than the
+        # physics): the 13 joints, the 12 force readings, the 4 sensor sites' rotations.
+        d = self.data
+        self._qpos, self._ctrl, self._sensordata, self._site_xmat = d.qpos, d.ctrl, d.sensordata, d.site_xmat
+        self._joints = _contiguous("the hand's joints in qpos", self.qpos_index)
+        self._forces = _contiguous(
+            "the force sensors' readings", np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
+        )
+        self._sites = _contiguous("the F/T sensor sites", np.array(self.sites))
+        gravity = m.opt.gravity
+        if gravity[0] != 0.0 or gravity[1] != 0.0:
+            raise ValueError(f"the F/T tare takes gravity along z, got {list(gravity)}")
+        # rotᵀ (m g) with g = (0, 0, g_z) is m g_z times the rotation's last row.
+        self._tip_weight_z = (m.body_mass[self.tip_bodies] * gravity[2])[:, None]
+        first = m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{FINGER_NAMES[0]}_contact")]
+        self.truth_index = slice(int(first), int(first) + TRUTH_WIDTH)
+        if self.truth_index.stop != m.nsensordata:
+            raise ValueError("the ground-truth sensors must be the model's last sensors")
 
     def place(self, joints: Array) -> None:
         """The hand at `joints` (13,), the pipe upright at the origin in its fixture, at rest."""
@@ -381,7 +420,7 @@ class FourFingerPlant:
         self.data.eq_active[self.fixture] = 0
 
     def step(self, torques: Array, nstep: int = 1) -> None:
-        self.data.ctrl[:] = torques
+        self._ctrl[:] = torques
         physics.step(self.model, self.data, nstep)
 
     # --- ground truth -------------------------------------------------------------
@@ -390,8 +429,7 @@ class FourFingerPlant:
         return float(self.data.time)
 
     def joints(self) -> Array:
-        # Fancy indexing copies already.
-        joints: Array = self.data.qpos[self.qpos_index]
+        joints: Array = self._qpos[self._joints].copy()
         return joints
 
     def pipe_pose(self) -> tuple[Array, Array]:
@@ -402,51 +440,17 @@ class FourFingerPlant:
     def tip_centres(self) -> Array:
         return np.array([self.data.site_xpos[s] for s in self.sites])
 
+    def truth(self) -> Array:
+        """(TRUTH_WIDTH,): the ground-truth sensors now (a copy; module docs), the input of
+        :func:`contact_state_of`."""
+        truth: Array = self._sensordata[self.truth_index].copy()
+        return truth
+
     def contact_state(self) -> tuple[Array, Array, Array]:
-        """The fingertips' contacts with the pipe, in one pass over MuJoCo's contacts:
-        (4, 3) the force each tip applies to the pipe (N, world, ``mj_contactForce``'s
-        figure; zero where a tip does not touch), (4, 3) the contact
-        positions (world; NaN where a tip does not touch) and (4,) the speed (m/s) at which
-        each tip's material point at its contact slides over the pipe's, tangentially."""
-        d = self.data
-        nan = math.nan
-        forces = [[0.0, 0.0, 0.0] for _ in range(4)]
-        points = [[nan, nan, nan] for _ in range(4)]
-        slip = [0.0] * 4
-        # Plain floats over the few contacts: a numpy call on 3-vectors costs more than
-        # the arithmetic, and this runs every tick.
-        con, pipe, tip_of = d.contact, self.pipe_geom, self._tip_of_geom_list
-        found = []
-        for i, (g1, g2) in enumerate(zip(con.geom1.tolist(), con.geom2.tolist())):
-            k = tip_of[g1] if g2 == pipe else tip_of[g2] if g1 == pipe else -1
-            if k >= 0:
-                found.append((i, k, g2 == pipe))
-        if found:
-            frames, positions, address = con.frame.tolist(), con.pos.tolist(), con.efc_address.tolist()
-            efc_force, efc_vel = d.efc_force, d.efc_vel
-            for i, k, on_pipe in found:
-                points[k] = list(positions[i])
-                a = address[i]
-                if a < 0:  # a contact outside the constraints: no force, no sliding
-                    continue
-                # With the elliptic cone (checked at construction) a contact's rows of
-                # the constraint arrays are its normal and two tangents, in its frame
-                # (rows: normal from geom1 to geom2, two tangents): the force on geom2
-                # (what mj_contactForce copies) and the relative velocity of the two
-                # bodies' material points at the contact (J qvel).
-                f0, f1, f2 = efc_force[a : a + 3].tolist()
-                r = frames[i]
-                world = (
-                    r[0] * f0 + r[3] * f1 + r[6] * f2,
-                    r[1] * f0 + r[4] * f1 + r[7] * f2,
-                    r[2] * f0 + r[5] * f1 + r[8] * f2,
-                )
-                sign = 1.0 if on_pipe else -1.0
-                for axis in range(3):
-                    forces[k][axis] += sign * world[axis]
-                v1, v2 = efc_vel[a + 1 : a + 3].tolist()
-                slip[k] = math.sqrt(v1 * v1 + v2 * v2)
-        return np.array(forces), np.array(points), np.array(slip)
+        """The fingertips' contacts with the pipe now: :func:`contact_state_of` of
+        :meth:`truth` (one tick)."""
+        forces, points, slip = contact_state_of(self.truth()[None])
+        return forces[0], points[0], slip[0]
 
     def contact_forces(self) -> Array:
         """(4, 3): the force each fingertip applies to the pipe (see :meth:`contact_state`)."""
@@ -471,12 +475,50 @@ class FourFingerPlant:
     def tip_forces(self) -> Array:
         """(4, 3): what each fingertip sensor reads, the force the tip applies to the
         object in the sensor frame (N), tared for the tip body's weight."""
-        d = self.data
-        raw = d.sensordata[self._force_index].reshape(4, 3)
-        rot = d.site_xmat[self._site_index].reshape(4, 3, 3)
+        raw = self._sensordata[self._forces].reshape(4, 3)
         # MuJoCo's force sensor gives the force the finger exerts on the tip body
         # (parent on child) in the site frame. With the tip at rest it balances the
         # object's push and the tip's weight, so the tip's push on the object is the
-        # reading plus the weight (the tare), rotated into the site frame (rotᵀ w).
-        out: Array = raw + np.einsum("kji,kj->ki", rot, self._tip_weight)
+        # reading plus the weight (the tare), rotated into the site frame (rotᵀ w: with
+        # gravity along z, m g_z times the last row of the site's rotation).
+        out: Array = raw + self._site_xmat[self._sites, 6:9] * self._tip_weight_z
         return out
+
+
+def _contiguous(what: str, index: Array) -> slice:
+    """``index`` (consecutive integers) as a slice."""
+    start = int(index[0])
+    if not np.array_equal(index, np.arange(start, start + len(index))):
+        raise ValueError(f"{what} must be consecutive, got {index.tolist()}")
+    return slice(start, start + len(index))
+
+
+def contact_state_of(truth: Array) -> tuple[Array, Array, Array]:
+    """The fingertips' contacts with the pipe over ``n`` ticks, from the ground-truth
+    sensors' rows ``truth`` (n, TRUTH_WIDTH) (:meth:`FourFingerPlant.truth`), at once:
+    (n, 4, 3) the force each tip applies to the pipe (N, world; MuJoCo's contact sensor,
+    ``mj_contactForce``'s figure; zero where a tip does not touch), (n, 4, 3) the contact
+    positions (world; NaN where a tip does not touch) and (n, 4) the speed (m/s) at which
+    each tip's material point at its contact slides over the pipe's, tangentially (from
+    the two bodies' frame velocities; zero where a tip does not touch)."""
+    n = len(truth)
+    contact = truth[:, : 4 * 13].reshape(n, 4, 13)
+    frames = truth[:, 4 * 13 :].reshape(n, len(TRUTH_BODIES), 9)
+    found = contact[:, :, 0] > 0
+    force, pos, normal, tangent = (contact[:, :, i : i + 3] for i in (1, 4, 7, 10))
+    # The sensor's frame: normal from the tip (geom1) into the pipe, first tangent, and
+    # their cross product; its force is the tip's push on the pipe in that frame.
+    bitangent = np.cross(normal, tangent)
+    forces = force[..., :1] * normal + force[..., 1:2] * tangent + force[..., 2:3] * bitangent
+    origin, linear, angular = frames[..., 0:3], frames[..., 3:6], frames[..., 6:9]
+    tips, pipe = slice(0, 4), slice(4, 5)
+    # A body's material point at p moves at v + w x (p - origin).
+    rel = (linear[:, tips] + np.cross(angular[:, tips], pos - origin[:, tips])) - (
+        linear[:, pipe] + np.cross(angular[:, pipe], pos - origin[:, pipe])
+    )
+    tangential = rel - np.einsum("nki,nki->nk", rel, normal)[..., None] * normal
+    slip = np.sqrt(np.einsum("nki,nki->nk", tangential, tangential))
+    forces[~found] = 0.0
+    points = np.where(found[..., None], pos, np.nan)
+    slip[~found] = 0.0
+    return forces, points, slip

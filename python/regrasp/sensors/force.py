@@ -8,8 +8,8 @@ converter; it becomes visible ``latency_ns`` after it was taken. The converter i
 the noise and the latency are those of the encoder model, and a force sensor is read
 like one: ``read(t_ns, true_forces)`` at the rate of the task that reads it.
 
-The strategies' controllers read no force today (the judges read the plants' true
-contact forces); a strategy that does builds one of these in front of it.
+The four-finger and disk-spin controllers read fingertip forces through these; the
+judges read the plants' true contact forces.
 """
 
 from __future__ import annotations
@@ -35,6 +35,7 @@ class ForceSensor:
         latency_ns: sample to visibility (>= 0).
         capacity: samples the delay line keeps (see :class:`Encoder`).
         rng: the generator of the noise.
+        noise_block: samples whose noise is drawn at once (see :class:`Encoder`).
     """
 
     def __init__(
@@ -47,6 +48,7 @@ class ForceSensor:
         latency_ns: int = 0,
         capacity: int = 4,
         rng: np.random.Generator | None = None,
+        noise_block: int = 1,
     ) -> None:
         if not np.isfinite(range_n) or range_n <= 0:
             raise ValueError(f"range_n must be finite and > 0 (N), got {range_n}")
@@ -58,11 +60,13 @@ class ForceSensor:
         self._converter = Encoder(
             resolution,
             width,
+            range=self.range_n,
             noise_std=noise_std / resolution,
             noise_at="signal",
             latency_ns=latency_ns,
             capacity=capacity,
             rng=rng,
+            noise_block=noise_block,
         )
 
     @property
@@ -73,6 +77,4 @@ class ForceSensor:
     def read(self, t_ns: int, true_forces: Array) -> Array:
         """Samples ``true_forces`` (N, shape ``(width,)``) at ``t_ns``; returns the newest
         reading visible then."""
-        # np.minimum/np.maximum are np.clip without its dispatch (a tenth of the cost).
-        clipped = np.minimum(np.maximum(np.asarray(true_forces, dtype=float), -self.range_n), self.range_n)
-        return self._converter.read(t_ns, clipped)
+        return self._converter.read(t_ns, true_forces)

@@ -33,17 +33,19 @@ from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
     AZIMUTH_DEG,
     FINGER_NAMES,
+    TRUTH_WIDTH,
     FourFingerPlant,
     HandParameters,
     PipeParameters,
     build_model,
+    contact_state_of,
     finger_ik,
     pipe_inertia,
 )
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.force import ForceSensor
 
-__all__ = ["CONTROL_PERIOD_NS", "SERIES", "TrialParams", "build", "run_trial"]
+__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "TrialParams", "build", "run_trial", "series_of"]
 
 Array = npt.NDArray[np.float64]
 Mode = Literal["hold", "instantaneous", "smooth"]
@@ -69,6 +71,17 @@ SERIES = (
     *(f"f{k}_{a}" for k in range(4) for a in "xyz"),
     *(f"cp{k}_{a}" for k in range(4) for a in "xyz"),
     *(f"slip{k}" for k in range(4)),
+    *(f"q{j}" for j in range(13)),
+    *(f"href{s}_{p}" for s in range(2) for p in range(3)),
+    *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
+)
+# What a tick records (one slice copy each): the pipe's qpos (position and quaternion),
+# the ground-truth sensors, the joint readings, the controller's grasping parameters;
+# :func:`series_of` derives SERIES from them after the run, at once (tick k is at
+# k CONTROL_PERIOD_NS).
+RAW = (
+    *(f"pipe_qpos{i}" for i in range(7)),
+    *(f"truth{i}" for i in range(TRUTH_WIDTH)),
     *(f"q{j}" for j in range(13)),
     *(f"href{s}_{p}" for s in range(2) for p in range(3)),
     *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
@@ -184,18 +197,51 @@ def build(p: TrialParams, seed: int) -> Built:
         latency_ns=latency_ns,
         capacity=latency_ns // CONTROL_PERIOD_NS + 3,
         rng=rng_noise,
+        # The generator serves this sensor alone: a second's noise at once, same numbers.
+        noise_block=round(1e9 / CONTROL_PERIOD_NS),
     )
     controller.reset(0, encoders.read(0, plant.joints()), forces.read(0, plant.tip_forces().ravel()).reshape(4, 3))
     return Built(plant, controller, encoders, forces, mass, friction, joints, plant.tip_centres())
 
 
-def reference_position(p: TrialParams, t: float) -> Array:
-    """The pipe's reference position at `t` (the minimum-jerk lift, as the controller's)."""
-    if not p.lift:
-        return np.zeros(3)
-    lift = p.config.lift
-    x = min(max((t - lift.start) / lift.duration, 0.0), 1.0)
-    return np.array([0.0, 0.0, lift.height * (10 * x**3 - 15 * x**4 + 6 * x**5)])
+def reference_position(p: TrialParams, t: float | Array) -> Array:
+    """The pipe's reference position at `t` (the minimum-jerk lift, as the controller's):
+    (3,) at one time, (n, 3) at ``n``."""
+    t = np.asarray(t, dtype=float)
+    out = np.zeros((*t.shape, 3))
+    if p.lift:
+        lift = p.config.lift
+        x = np.minimum(np.maximum((t - lift.start) / lift.duration, 0.0), 1.0)
+        out[..., 2] = lift.height * (10 * x**3 - 15 * x**4 + 6 * x**5)
+    return out
+
+
+def pipe_angle(quaternions: Array) -> Array:
+    """(n,): the rotation angle (rad, in [0, pi]) of each (w, x, y, z) unit quaternion
+    of ``quaternions`` (n, 4), ``mju_quat2Vel``'s magnitude (the shorter way round)."""
+    w, v = quaternions[:, 0], quaternions[:, 1:]
+    angle = 2 * np.arctan2(np.sqrt(np.einsum("ni,ni->n", v, v)), w)
+    out: Array = np.abs(np.where(angle > np.pi, angle - 2 * np.pi, angle))
+    return out
+
+
+def series_of(p: TrialParams, raw: dict[str, Array]) -> dict[str, Array]:
+    """SERIES from the RAW rows of a run (module docs), at once."""
+    n = len(raw["q0"])
+    t: Array = np.asarray(np.arange(n) * CONTROL_PERIOD_NS * 1e-9, dtype=np.float64)
+    qpos = np.stack([raw[f"pipe_qpos{i}"] for i in range(7)], axis=1)
+    truth = np.stack([raw[f"truth{i}"] for i in range(TRUTH_WIDTH)], axis=1)
+    forces, points, slip = contact_state_of(truth)
+    reference = reference_position(p, t)
+    out: dict[str, Array] = {"t": t}
+    out.update({f"pipe_{a}": qpos[:, i].copy() for i, a in enumerate("xyz")})
+    out["pipe_angle"] = pipe_angle(qpos[:, 3:7])
+    out.update({f"ref_{a}": reference[:, i].copy() for i, a in enumerate("xyz")})
+    out.update({f"f{k}_{a}": forces[:, k, i].copy() for k in range(4) for i, a in enumerate("xyz")})
+    out.update({f"cp{k}_{a}": points[:, k, i].copy() for k in range(4) for i, a in enumerate("xyz")})
+    out.update({f"slip{k}": slip[:, k].copy() for k in range(4)})
+    out.update({name: raw[name] for name in SERIES if name not in out})
+    return {name: out[name] for name in SERIES}
 
 
 def reference_joints(p: TrialParams, series: dict[str, Array] | object) -> Array:
@@ -226,10 +272,16 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
     plant, controller = b.plant, b.controller
     release_ns = round(p.config.release_time * 1e9)
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
-    recorder = Recorder(SERIES, n_ticks)
+    recorder = Recorder(RAW, n_ticks)
     rows = recorder.rows
     held = [np.zeros(13)]
-    angle = np.zeros(3)
+    qpos, sensordata = plant.data.qpos, plant.data.sensordata
+    pipe = slice(plant.pipe_qpos, plant.pipe_qpos + 7)
+    truth = plant.truth_index
+    # The columns of each block of RAW in a row.
+    c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
+    # The controller's reference then measured grasping parameters: 12 adjacent columns.
+    c_q, c_h = recorder.columns("q0", 13), recorder.columns("href0_0", 12)
 
     def advance(t_prev_ns: int, t_ns: int) -> None:
         if t_prev_ns < release_ns <= t_ns:
@@ -242,31 +294,18 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
         joints = b.encoders.read(t_ns, plant.joints())
         tip = b.forces.read(t_ns, plant.tip_forces().ravel()).reshape(4, 3)
         actuate(controller.update(t_ns, joints, tip))
-        last = controller.last()
-        assert last is not None
-        pos, quat = plant.pipe_pose()
-        mujoco.mju_quat2Vel(angle, quat, 1.0)
-        forces, pts, slip = plant.contact_state()
-        t = t_ns * 1e-9
-        rows[k] = (
-            t,
-            *pos.tolist(),
-            math.sqrt(float(angle @ angle)),  # np.linalg.norm's figure, without its overhead
-            *reference_position(p, t).tolist(),
-            *forces.ravel().tolist(),
-            *pts.ravel().tolist(),
-            *slip.tolist(),
-            *joints.tolist(),
-            *last["reference"].ravel().tolist(),
-            *last["measured"].ravel().tolist(),
-        )
+        row = rows[k]
+        row[c_pipe] = qpos[pipe]
+        row[c_truth] = sensordata[truth]
+        row[c_q] = joints
+        row[c_h] = controller.grasping_parameters()
         return k + 1 >= n_ticks
 
     timing = TickTiming.of(p.config.control_timing, CONTROL_PERIOD_NS)
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=timing)
     actuate = driver.actuator(lambda command: held.__setitem__(0, command))
     run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
-    series = recorder.series(run.ticks)
+    series = series_of(p, recorder.series(run.ticks))
     after = p.config.release_time
     ok = judge.held(series, after)
     disp_mm, rot_deg = judge.displacement(series, after)
