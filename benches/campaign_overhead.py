@@ -12,8 +12,11 @@ sensors, the Rust controllers through pyo3, recording, judging, writing results.
 target is ``other_over_physics <= 0.5``. Each campaign runs ``--repeats`` times, in
 turns, and the medians are reported (the machine is noisy).
 
-The table also gives the part of ``other`` spent in the run store (its rows and series
-files, flushed to disk per trial). The last line is one JSON object mapping each
+The table also gives the time the run store spent writing (its rows and series files,
+flushed to disk per trial). The campaign writes on its writer thread
+(:mod:`regrasp.campaign.writer`) while the next trial runs, so most of it overlaps the
+trials and only what does not (the last trial's write, the writer's share of the GIL)
+is part of ``other``. The last line is one JSON object mapping each
 experiment's registered name to ``{"physics_s", "other_s", "other_over_physics",
 "trials", "store_s"}`` (medians).
 """

@@ -305,6 +305,10 @@ def delay_line() -> N.DelayLine:
     return N.DelayLine(1000, 3, 4, limit_ns=5000)
 
 
+def sensor_bank() -> N.SensorBank:
+    return N.SensorBank([0.01, 0.02, 0.5], range=4.0, noise_at="signal", latency_ns=1000, capacity=4)
+
+
 def rapier_plant() -> N.RapierInHandPlant:
     plant = N.RapierInHandPlant(0.045, 0.05)
     plant.place([0.086, 0.0], 0.0, 0.086)
@@ -436,6 +440,7 @@ FACTORIES: dict[str, Callable[[], Any]] = {
     "ScoopPlan": N.ScoopPlan,
     "ScoopController": scoop,
     "DelayLine": delay_line,
+    "SensorBank": sensor_bank,
     "FourFingerController": four_finger,
     "ThreeContactGrasp": three_contact_grasp,
     "RtLoop": rt_loop,
@@ -515,6 +520,8 @@ EXTRA_NAMES: dict[str, tuple[str, ...]] = {
     "RtLoop.add_task": ("rate_hz", "period_ns"),
     # A push the line cannot hold names the capacity it was built with.
     "DelayLine.push": ("capacity",),
+    # The bank's delay line refuses a sample time that goes back, or an overflow.
+    "SensorBank.read": ("t_sample_ns", "capacity"),
     "rtloop_reference_loop": ("config field",),
     "throw_error": ("jaw axis", "quaternion", "position"),
     "FiveBarDigit.tip_ik": ("motor", "tip target", "linkage"),
@@ -825,7 +832,7 @@ method(
     ("config", st.deferred(lambda: mappings(N.FourFingerController.defaults()))),
     ("chains", st.one_of(st.deferred(lambda: st.just(list(four_finger_chains()))), st.sampled_from(WRONG_SCALARS))),
 )
-for _p in ("defaults", "config", "last", "phase", "PHASES", "MANIPULATING_WEIGHTS"):
+for _p in ("defaults", "config", "last", "grasping_parameters", "phase", "PHASES", "MANIPULATING_WEIGHTS"):
     prop(f"FourFingerController.{_p}")
 _tip_forces = st.one_of(
     st.lists(st.lists(F(-5, 5), min_size=3, max_size=3), min_size=4, max_size=4),
@@ -854,6 +861,24 @@ for _p in ("latency_ns", "width", "capacity", "limit_ns", "__len__"):
 method("DelayLine.push", ("t_sample_ns", ints(0, 10**5)), ("values", vectors(3)))
 method("DelayLine.latest", ("t_now_ns", ints(0, 10**5)))
 method("DelayLine.check", ("t_now_ns", ints(0, 10**5)))
+method(
+    "SensorBank.__new__",
+    ("resolution", st.one_of(st.lists(F(-1, 1), max_size=5), st.sampled_from(WRONG_VECTORS))),
+    range=F(-1, 10),
+    noise_at=choices(["counts", "signal"]),
+    latency_ns=st.one_of(ints(0, 10**6), st.integers(0, 2**64 - 1)),
+    capacity=st.one_of(ints(0, 64), st.integers(0, 2**64 - 1)),
+)
+for _p in ("width", "latency_ns"):
+    prop(f"SensorBank.{_p}")
+method("SensorBank.sample", ("truth", vectors(3)), noise=st.one_of(st.none(), vectors(3)), shape=arrays_of((3,)))
+method(
+    "SensorBank.read",
+    ("t_ns", ints(0, 10**5)),
+    ("truth", vectors(3)),
+    noise=st.one_of(st.none(), vectors(3)),
+    shape=arrays_of((3,)),
+)
 
 # rapier (one substep is 0.1 ms: a plausible advance is a few ms, the rest is wild)
 method(

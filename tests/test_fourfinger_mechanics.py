@@ -15,7 +15,8 @@ import pytest
 from regrasp import _native
 from regrasp.experiments.fourfinger.config import FourFingerExperiment
 from regrasp.experiments.fourfinger.trial import CONTROL_PERIOD_NS, TrialParams, build
-from regrasp.plants.four_finger_hand import HandParameters, PipeParameters, finger_ik, pipe_inertia
+from regrasp.models import chain_from_mjcf
+from regrasp.plants.four_finger_hand import FINGER_NAMES, HandParameters, PipeParameters, finger_ik, pipe_inertia
 
 
 def _random_grasp(rng: np.random.Generator) -> np.ndarray:
@@ -105,7 +106,7 @@ def _held_grasp(ticks: int):  # type: ignore[no-untyped-def]
             b.plant.release()
         t = k * CONTROL_PERIOD_NS
         joints = b.encoders.read(t, b.plant.joints())
-        tips = b.forces.read(t, b.plant.tip_forces().ravel()).reshape(4, 3)
+        tips = b.forces.read(t, b.plant.ft_forces()).reshape(4, 3)
         b.plant.step(b.controller.update(t, joints, tips), 2)
         if k >= release:
             yield b
@@ -143,6 +144,33 @@ def test_fingertip_sensors_read_the_contact_forces() -> None:
     # Tared for the tip's weight, at rest the sensor reads the contact force (the tips'
     # accelerations are tiny while holding).
     np.testing.assert_allclose(world, truth, atol=2e-3)
+
+
+def test_the_controller_adds_the_tip_weight_back_to_the_raw_readings() -> None:
+    """The F/T sensors read the finger's force on the tip body (the push less the tip's
+    weight); told the tip's mass, the controller measures each tip's push from these raw
+    readings and its own kinematics as the contact force MuJoCo reports
+    (``mj_contactForce``), and as ``tip_forces`` (the weight added by the true
+    orientation) rotated into the world; without the tip mass it is off by the weight."""
+    *_, held = _held_grasp(100)
+    plant = held.plant
+    raw = plant.ft_forces().reshape(4, 3)
+    world = np.array([plant.data.site_xmat[s].reshape(3, 3) @ plant.tip_forces()[k] for k, s in enumerate(plant.sites)])
+    weight = HandParameters().tip_mass * plant.model.opt.gravity
+    pushes = {}
+    for name, tip_mass in (("compensated", HandParameters().tip_mass), ("naive", 0.0)):
+        config = {**held.controller.config(), "tip_mass": tip_mass}
+        chains = [chain_from_mjcf(plant.model, "world", f"{f}_ft") for f in FINGER_NAMES]
+        controller = _native.FourFingerController(config, chains)
+        controller.reset(0, plant.joints(), raw)
+        controller.update(CONTROL_PERIOD_NS, plant.joints(), raw)
+        last = controller.last()
+        assert last is not None
+        pushes[name] = last["measured_push"]
+    np.testing.assert_allclose(pushes["compensated"], world, atol=1e-9)
+    np.testing.assert_allclose(pushes["naive"], world - weight, atol=1e-9)
+    # At rest the compensated push is the contact force (the tips barely accelerate).
+    np.testing.assert_allclose(pushes["compensated"], plant.contact_forces(), atol=2e-3)
 
 
 def test_the_contact_state_is_mujocos_contact_forces_and_point_velocities() -> None:

@@ -232,6 +232,7 @@ class SensorBank:
     (at the ``"signal"`` before rounding, or rounded and added to the ``"counts"``),
     quantisation half to even to ``resolution`` (one per channel), and a delay of
     ``latency_ns`` (the first sample until one is visible); numpy's arithmetic, bit for bit.
+    A NaN or infinite truth or noise value is refused (ValueError naming it).
     """
 
     def __new__(
@@ -694,6 +695,7 @@ class _FourFingerConfig(TypedDict, total=False):
     friction: float
     tip_radius: float
     gravity: Sequence[float]
+    tip_mass: float
     kp: float
     ki: float
     kd: float
@@ -725,6 +727,7 @@ class _FourFingerLast(TypedDict):
     reference: npt.NDArray[np.float64]
     measured: npt.NDArray[np.float64]
     tip_force: npt.NDArray[np.float64]
+    measured_push: npt.NDArray[np.float64]
 
 @final
 class FourFingerController:

@@ -126,6 +126,16 @@ pub fn joint_vector(name: &str, obj: &Obj<'_>, dof: usize) -> PyResult<JointVect
 
 /// A (rows, cols) float matrix, numpy converting other dtypes; its value at (i, j).
 pub fn matrix(name: &str, obj: &Obj<'_>, rows: usize, cols: usize) -> PyResult<Vec<f64>> {
+    if let Ok(array) = obj.cast::<PyArray2<f64>>() {
+        // SAFETY: as in `read_floats`: the GIL is held and the data is copied out at
+        // once. The fast path of a C-contiguous float array of the right shape (a
+        // control tick's measurements), skipping the conversion machinery below.
+        if array.shape() == [rows, cols]
+            && let Ok(slice) = unsafe { array.as_slice() }
+        {
+            return Ok(slice.to_vec());
+        }
+    }
     refuse_complex(name, obj)?;
     let a: PyArrayLike2<'_, f64, AllowTypeChange> = obj.extract().map_err(|_| {
         PyTypeError::new_err(format!("{name} must be a ({rows}, {cols}) float array, got {}", type_name(obj)))

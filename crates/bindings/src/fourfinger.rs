@@ -130,6 +130,7 @@ fn command_mapping<'py>(py: Python<'py>, c: &FourFingerCommand) -> PyResult<Boun
     d.set_item("reference", matrix_to_py(py, 2, 3, |i, j| c.reference[i][j]))?;
     d.set_item("measured", matrix_to_py(py, 2, 3, |i, j| c.measured[i][j]))?;
     d.set_item("tip_force", matrix_to_py(py, FINGERS, 3, |i, j| c.tip_force[i][j]))?;
+    d.set_item("measured_push", matrix_to_py(py, FINGERS, 3, |i, j| c.measured_push[i][j]))?;
     Ok(d)
 }
 
@@ -174,8 +175,8 @@ impl PyFourFingerController {
     }
 
     /// The last tick's internals: phase, estimated object position and rotation vector,
-    /// reference and measured grasping parameters (2, 3), commanded tip forces (4, 3);
-    /// None before the first tick.
+    /// reference and measured grasping parameters (2, 3), commanded tip forces (4, 3),
+    /// the tips' pushes as the sensors measure them (4, 3); None before the first tick.
     fn last<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.inner.last().map(|c| command_mapping(py, c)).transpose()
     }

@@ -5,7 +5,7 @@
 //! A sample of the true values `x` goes through, in this order (numpy's arithmetic, bit
 //! for bit: IEEE division and products, rounding half to even):
 //!
-//! 1. saturation at `±range` (NaN stays NaN);
+//! 1. saturation at `±range` (a NaN or infinite value, or noise, is refused by name);
 //! 2. noise, given by the caller in counts (the Python models draw it from their numpy
 //!    generator, so the random stream stays theirs): at the signal,
 //!    `round(x / resolution + noise)`, or at the counts, `round(x / resolution) + round(noise)`;
@@ -45,7 +45,8 @@ impl SensorBank {
     /// after sampling through a delay line of `capacity` samples (unused without latency).
     pub fn new(resolution: &[f64], range: f64, noise_at: NoiseAt, latency_ns: u64, capacity: usize) -> Result<Self> {
         let width = resolution.len();
-        crate::error::positive_ns("width", width as u64)?;
+        // One resolution a channel: their number is the bank's width.
+        crate::error::positive_ns("len(resolution)", width as u64)?;
         if let Some(&value) = resolution.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
             return Err(RtloopError::InvalidFloat { name: "resolution", value, requirement: "finite and > 0" });
         }
@@ -88,13 +89,14 @@ impl SensorBank {
     /// deviate per channel in counts, or none.
     pub fn sample(&mut self, truth: &[f64], noise: Option<&[f64]>) -> Result<&[f64]> {
         self.check_width("truth", truth)?;
+        finite("truth", truth)?;
         if let Some(noise) = noise {
             self.check_width("noise", noise)?;
+            finite("noise", noise)?;
         }
         let range = self.range;
         for (i, out) in self.sample.iter_mut().enumerate() {
-            // f64::clamp keeps NaN, as numpy's maximum and minimum do; the bounds are
-            // checked at construction, so it cannot panic.
+            // The bounds are checked at construction, so f64::clamp cannot panic.
             let x = truth[i].clamp(-range, range);
             let r = self.resolution[i];
             let counts = match (noise, self.noise_at) {
@@ -125,6 +127,14 @@ impl SensorBank {
     }
 }
 
+/// A NaN or infinite value is refused, naming it: a sensor of a broken state reads nothing.
+fn finite(name: &'static str, values: &[f64]) -> Result<()> {
+    match values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, &value)) => Err(RtloopError::NonFinite { name, index, value }),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,7 +144,10 @@ mod tests {
         let mut bank = SensorBank::new(&[0.5, 0.5, 1.0], 2.0, NoiseAt::Counts, 0, 1).unwrap();
         // 0.25 / 0.5 = 0.5 -> 0 (even); 0.75 / 0.5 = 1.5 -> 2; 5 saturates at 2.
         assert_eq!(bank.sample(&[0.25, 0.75, 5.0], None).unwrap(), &[0.0, 1.0, 2.0]);
-        assert!(bank.sample(&[f64::NAN, 0.0, 0.0], None).unwrap()[0].is_nan());
+        let err = bank.sample(&[0.0, f64::NAN, 0.0], None).unwrap_err();
+        assert_eq!(err.to_string(), "truth[1] must be finite, got NaN");
+        let err = bank.sample(&[0.0, 0.0, 0.0], Some(&[0.0, 0.0, f64::INFINITY])).unwrap_err();
+        assert_eq!(err.to_string(), "noise[2] must be finite, got inf");
     }
 
     #[test]
@@ -162,7 +175,8 @@ mod tests {
         assert_eq!(err.to_string(), "resolution must be finite and > 0, got 0");
         let err = SensorBank::new(&[1.0], f64::NAN, NoiseAt::Counts, 0, 1).unwrap_err();
         assert_eq!(err.to_string(), "range must be > 0 (inf for none), got NaN");
-        assert!(SensorBank::new(&[], 1.0, NoiseAt::Counts, 0, 1).is_err());
+        let err = SensorBank::new(&[], 1.0, NoiseAt::Counts, 0, 1).unwrap_err();
+        assert_eq!(err.to_string(), "len(resolution) must be > 0, got 0");
         let mut bank = SensorBank::new(&[1.0, 1.0], 1.0, NoiseAt::Signal, 0, 1).unwrap();
         let err = bank.sample(&[1.0], None).unwrap_err();
         assert_eq!(err.to_string(), "truth must have 2 elements, got 1");

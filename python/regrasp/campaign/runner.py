@@ -3,8 +3,10 @@ process pool by default, or a Dask cluster.
 
 Each trial is a pure function of its spec (parameters and seed), so results do not
 depend on the executor, the number of workers or the order in which trials finish; the
-store, in this process, records each as it arrives and is the one place that decides
-what is done: a rerun skips the trials it holds, and a trial is never written twice.
+store, in this process, records each as it arrives (on the writer thread,
+:mod:`regrasp.campaign.writer`, while the next trial runs) and is the one place that
+decides what is done: a rerun skips the trials it holds, and a trial is never written
+twice.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from regrasp.campaign.executors import (
 )
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore
+from regrasp.campaign.writer import TrialWriter
 
 __all__ = ["TrialFn", "default_workers", "run_campaign", "run_trial_safely"]
 
@@ -51,15 +54,17 @@ def run_campaign(
     todo = [s for s in specs if s.index not in done]
     executor = executor or ambient_executor() or PoolExecutor(workers)
     bar = _Progress(len(specs), len(specs) - len(todo), description, enabled=progress)
+    writer = TrialWriter(store)  # writes each trial while the next one runs
     try:
         for spec, result in executor.results(trial_fn, todo):
             if spec.index in done:
                 continue  # an executor that ran a trial twice (a worker lost after finishing it)
-            store.append(spec.index, spec.seed, result)
+            writer.append(spec.index, spec.seed, result)
             done.add(spec.index)
             bar.advance()
     finally:
         bar.close()
+        writer.close()  # every finished trial is on disk before this returns or raises
     if len(store.stored()) == len(specs):
         store.finalize()
     return len(todo)

@@ -38,10 +38,14 @@ The hand (figures and why):
   joint friction 0.005 N m and damping 0.01 N m s/rad (a harmonic drive's losses,
   guessed: the paper gives none).
 * F/T sensors: a ``force`` and a ``torque`` sensor at each fingertip's centre, on the tip
-  body (10 g: the sensor's outer shell and the hemisphere). MuJoCo gives the force
-  between the tip body and the finger; :meth:`FourFingerPlant.tip_forces` turns it into
-  what the controller reads: the force the tip applies to the object, in the sensor
-  frame (the reading tared for the tip's own weight, as a real sensor is tared).
+  body (10 g: the sensor's outer shell and the hemisphere). MuJoCo gives the force the
+  finger exerts on the tip body through the sensor, in the sensor frame: what the
+  sensor's force channels read (:meth:`FourFingerPlant.ft_forces`, the controller's
+  input). At rest that is the tip's push on the object less the tip's weight; the
+  controller adds the weight back with the tip's orientation from its own kinematics (an
+  F/T driver's tool-weight compensation, ``tip_mass`` of its config), and
+  :meth:`FourFingerPlant.tip_forces` gives the same from the true orientation (the
+  tests' reference).
 * Ground truth (the recorder's and the judge's, never the controller's): a MuJoCo
   ``contact`` sensor per fingertip against the pipe and the frame position and
   velocities of the tips and the pipe, after the F/T sensors. MuJoCo computes them inside
@@ -393,8 +397,8 @@ class FourFingerPlant:
         # physics): the 13 joints, the 12 force readings, the 4 sensor sites' rotations.
         d = self.data
         self._qpos, self._ctrl, self._sensordata, self._site_xmat = d.qpos, d.ctrl, d.sensordata, d.site_xmat
-        self._joints = _contiguous("the hand's joints in qpos", self.qpos_index)
-        self._forces = _contiguous(
+        self.joint_slice = _contiguous("the hand's joints in qpos", self.qpos_index)
+        self.force_slice = _contiguous(
             "the force sensors' readings", np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
         )
         self._sites = _contiguous("the F/T sensor sites", np.array(self.sites))
@@ -402,7 +406,11 @@ class FourFingerPlant:
         if gravity[0] != 0.0 or gravity[1] != 0.0:
             raise ValueError(f"the F/T tare takes gravity along z, got {list(gravity)}")
         # rotᵀ (m g) with g = (0, 0, g_z) is m g_z times the rotation's last row.
-        self._tip_weight_z = (m.body_mass[self.tip_bodies] * gravity[2])[:, None]
+        # Each row of the tip's weight repeated across the row: an elementwise product
+        # (numpy's broadcasting costs more than the arithmetic here).
+        self._tip_weight_z = np.repeat((m.body_mass[self.tip_bodies] * gravity[2])[:, None], 3, axis=1)
+        self._raw_forces = self._sensordata[self.force_slice].reshape(4, 3)  # views, read each tick
+        self._rotation_rows = self._site_xmat[self._sites, 6:9]
         first = m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{FINGER_NAMES[0]}_contact")]
         self.truth_index = slice(int(first), int(first) + TRUTH_WIDTH)
         if self.truth_index.stop != m.nsensordata:
@@ -419,9 +427,18 @@ class FourFingerPlant:
         """Removes the fixture: from now on only the fingers hold the pipe."""
         self.data.eq_active[self.fixture] = 0
 
-    def step(self, torques: Array, nstep: int = 1) -> None:
+    def command(self, torques: Array) -> None:
+        """The joint torques (13,) the drives hold from now on (N m)."""
         self._ctrl[:] = torques
+
+    def advance(self, nstep: int = 1) -> None:
+        """``nstep`` physics steps under the torques commanded last."""
         physics.step(self.model, self.data, nstep)
+
+    def step(self, torques: Array, nstep: int = 1) -> None:
+        """:meth:`command` then :meth:`advance`."""
+        self.command(torques)
+        self.advance(nstep)
 
     # --- ground truth -------------------------------------------------------------
     @property
@@ -429,7 +446,7 @@ class FourFingerPlant:
         return float(self.data.time)
 
     def joints(self) -> Array:
-        joints: Array = self._qpos[self._joints].copy()
+        joints: Array = self._qpos[self.joint_slice].copy()
         return joints
 
     def pipe_pose(self) -> tuple[Array, Array]:
@@ -472,16 +489,22 @@ class FourFingerPlant:
         """(4,): each contact's tangential sliding speed (m/s; see :meth:`contact_state`)."""
         return self.contact_state()[2]
 
+    def ft_forces(self) -> Array:
+        """(12,): what the fingertip sensors' force channels read, thumb first (N, each in
+        its sensor frame): the force the finger exerts on its tip body (module docs)."""
+        forces: Array = self._sensordata[self.force_slice].copy()
+        return forces
+
     def tip_forces(self) -> Array:
-        """(4, 3): what each fingertip sensor reads, the force the tip applies to the
-        object in the sensor frame (N), tared for the tip body's weight."""
-        raw = self._sensordata[self._forces].reshape(4, 3)
+        """(4, 3): the force each tip applies to the object in its sensor frame (N): the
+        F/T reading with the tip body's weight added back by its true orientation."""
         # MuJoCo's force sensor gives the force the finger exerts on the tip body
         # (parent on child) in the site frame. With the tip at rest it balances the
         # object's push and the tip's weight, so the tip's push on the object is the
         # reading plus the weight (the tare), rotated into the site frame (rotᵀ w: with
         # gravity along z, m g_z times the last row of the site's rotation).
-        out: Array = raw + self._site_xmat[self._sites, 6:9] * self._tip_weight_z
+        out: Array = self._rotation_rows * self._tip_weight_z
+        out += self._raw_forces
         return out
 
 
@@ -491,6 +514,14 @@ def _contiguous(what: str, index: Array) -> slice:
     if not np.array_equal(index, np.arange(start, start + len(index))):
         raise ValueError(f"{what} must be consecutive, got {index.tolist()}")
     return slice(start, start + len(index))
+
+
+def _cross(a: Array, b: Array) -> Array:
+    """``np.cross(a, b)`` over the last axis, broadcast, with np.cross's arithmetic
+    (a1 b2 - a2 b1, ...), without its generic machinery."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def contact_state_of(truth: Array) -> tuple[Array, Array, Array]:
@@ -508,13 +539,13 @@ def contact_state_of(truth: Array) -> tuple[Array, Array, Array]:
     force, pos, normal, tangent = (contact[:, :, i : i + 3] for i in (1, 4, 7, 10))
     # The sensor's frame: normal from the tip (geom1) into the pipe, first tangent, and
     # their cross product; its force is the tip's push on the pipe in that frame.
-    bitangent = np.cross(normal, tangent)
+    bitangent = _cross(normal, tangent)
     forces = force[..., :1] * normal + force[..., 1:2] * tangent + force[..., 2:3] * bitangent
     origin, linear, angular = frames[..., 0:3], frames[..., 3:6], frames[..., 6:9]
     tips, pipe = slice(0, 4), slice(4, 5)
     # A body's material point at p moves at v + w x (p - origin).
-    rel = (linear[:, tips] + np.cross(angular[:, tips], pos - origin[:, tips])) - (
-        linear[:, pipe] + np.cross(angular[:, pipe], pos - origin[:, pipe])
+    rel = (linear[:, tips] + _cross(angular[:, tips], pos - origin[:, tips])) - (
+        linear[:, pipe] + _cross(angular[:, pipe], pos - origin[:, pipe])
     )
     tangential = rel - np.einsum("nki,nki->nk", rel, normal)[..., None] * normal
     slip = np.sqrt(np.einsum("nki,nki->nk", tangential, tangential))

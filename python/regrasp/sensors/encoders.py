@@ -136,4 +136,6 @@ class Encoder:
 
     def read(self, t_ns: int, true_values: Array) -> Array:
         """Samples ``true_values`` at ``t_ns`` and returns the newest sample visible then."""
-        return self._bank.read(t_ns, true_values, self._noise())
+        if self._draws:
+            return self._bank.read(t_ns, true_values, self._noise())
+        return self._bank.read(t_ns, true_values)

@@ -173,6 +173,9 @@ def build(p: TrialParams, seed: int) -> Built:
         "object_radius": c.object.diameter / 2,
         "friction": c.object.friction,
         "tip_radius": hand.tip_radius,
+        # The F/T sensors read the finger's force on the tip body: the controller adds
+        # the tip's weight back (the model's tip mass, known as a driver's tool mass).
+        "tip_mass": hand.tip_mass,
         "torque_limit": hand.torque_limit,
         "gravity": [float(g) for g in model.opt.gravity],
         "grasp_force": r.grasp_force,
@@ -200,7 +203,7 @@ def build(p: TrialParams, seed: int) -> Built:
         # The generator serves this sensor alone: a second's noise at once, same numbers.
         noise_block=round(1e9 / CONTROL_PERIOD_NS),
     )
-    controller.reset(0, encoders.read(0, plant.joints()), forces.read(0, plant.tip_forces().ravel()).reshape(4, 3))
+    controller.reset(0, encoders.read(0, plant.joints()), forces.read(0, plant.ft_forces()).reshape(4, 3))
     return Built(plant, controller, encoders, forces, mass, friction, joints, plant.tip_centres())
 
 
@@ -225,13 +228,19 @@ def pipe_angle(quaternions: Array) -> Array:
     return out
 
 
-def series_of(p: TrialParams, raw: dict[str, Array]) -> dict[str, Array]:
-    """SERIES from the RAW rows of a run (module docs), at once."""
-    n = len(raw["q0"])
+def series_of(p: TrialParams, rows: Array) -> dict[str, Array]:
+    """SERIES from the recorded rows (n, len(RAW)) of a run (module docs), at once."""
+    n = len(rows)
+    column = {name: i for i, name in enumerate(RAW)}
+
+    def block(first: str, width: int) -> Array:
+        start = column[first]
+        out: Array = rows[:, start : start + width]
+        return out
+
     t: Array = np.asarray(np.arange(n) * CONTROL_PERIOD_NS * 1e-9, dtype=np.float64)
-    qpos = np.stack([raw[f"pipe_qpos{i}"] for i in range(7)], axis=1)
-    truth = np.stack([raw[f"truth{i}"] for i in range(TRUTH_WIDTH)], axis=1)
-    forces, points, slip = contact_state_of(truth)
+    qpos = block("pipe_qpos0", 7)
+    forces, points, slip = contact_state_of(block("truth0", TRUTH_WIDTH))
     reference = reference_position(p, t)
     out: dict[str, Array] = {"t": t}
     out.update({f"pipe_{a}": qpos[:, i].copy() for i, a in enumerate("xyz")})
@@ -240,7 +249,7 @@ def series_of(p: TrialParams, raw: dict[str, Array]) -> dict[str, Array]:
     out.update({f"f{k}_{a}": forces[:, k, i].copy() for k in range(4) for i, a in enumerate("xyz")})
     out.update({f"cp{k}_{a}": points[:, k, i].copy() for k in range(4) for i, a in enumerate("xyz")})
     out.update({f"slip{k}": slip[:, k].copy() for k in range(4)})
-    out.update({name: raw[name] for name in SERIES if name not in out})
+    out.update({name: rows[:, column[name]].copy() for name in SERIES if name not in out})
     return {name: out[name] for name in SERIES}
 
 
@@ -274,9 +283,9 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
     recorder = Recorder(RAW, n_ticks)
     rows = recorder.rows
-    held = [np.zeros(13)]
     qpos, sensordata = plant.data.qpos, plant.data.sensordata
     pipe = slice(plant.pipe_qpos, plant.pipe_qpos + 7)
+    hand, ft = plant.joint_slice, plant.force_slice
     truth = plant.truth_index
     # The columns of each block of RAW in a row.
     c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
@@ -288,11 +297,11 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
             plant.release()
         steps = (t_ns - t_prev_ns) // PHYSICS_STEP_NS
         if steps:
-            plant.step(held[0], steps)
+            plant.advance(steps)
 
     def control(k: int, t_ns: int) -> bool:
-        joints = b.encoders.read(t_ns, plant.joints())
-        tip = b.forces.read(t_ns, plant.tip_forces().ravel()).reshape(4, 3)
+        joints = b.encoders.read(t_ns, qpos[hand])
+        tip = b.forces.read(t_ns, sensordata[ft]).reshape(4, 3)
         actuate(controller.update(t_ns, joints, tip))
         row = rows[k]
         row[c_pipe] = qpos[pipe]
@@ -303,9 +312,9 @@ def run_trial(p: TrialParams, seed: int) -> TrialResult:
 
     timing = TickTiming.of(p.config.control_timing, CONTROL_PERIOD_NS)
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=timing)
-    actuate = driver.actuator(lambda command: held.__setitem__(0, command))
+    actuate = driver.actuator(plant.command)  # the plant holds a command until the next
     run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
-    series = series_of(p, recorder.series(run.ticks))
+    series = series_of(p, recorder.rows[: run.ticks])
     after = p.config.release_time
     ok = judge.held(series, after)
     disp_mm, rot_deg = judge.displacement(series, after)

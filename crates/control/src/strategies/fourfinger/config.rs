@@ -44,6 +44,11 @@ pub struct FourFingerConfig {
     pub tip_radius: f64,
     /// Gravity, world frame (m/s²).
     pub gravity: [f64; 3],
+    /// Mass (kg) below each fingertip's F/T sensor (the tip body). The sensor reads the
+    /// tip's push on the object less the tip's weight; the controller adds the weight
+    /// back with the tip's orientation from its own kinematics (an F/T driver's
+    /// tool-weight compensation). 0 for a sensor that reads the push itself.
+    pub tip_mass: f64,
     // --- laws --------------------------------------------------------------------
     /// Object-pose PID (eq. 17): 1/s², 1/s³, 1/s.
     pub kp: f64,
@@ -113,6 +118,7 @@ impl Default for FourFingerConfig {
             friction: 0.686,
             tip_radius: 0.01,
             gravity: [0.0, 0.0, -9.81],
+            tip_mass: 0.0,
             kp: 1500.0,
             ki: 20.0,
             kd: 30.0,
@@ -172,6 +178,7 @@ impl FourFingerConfig {
         check("|object_quat|", q, (q - 1.0).abs() < 1e-6, "1")?;
         check("object.friction", c.friction, c.friction > 0.0, "finite and > 0")?;
         check("tip_radius", c.tip_radius, c.tip_radius >= 0.0, "finite and >= 0 (m)")?;
+        check("tip_mass", c.tip_mass, c.tip_mass >= 0.0, "finite and >= 0 (kg)")?;
         check("kp", c.kp, c.kp >= 0.0, "finite and >= 0")?;
         check("ki", c.ki, c.ki >= 0.0, "finite and >= 0")?;
         check("kd", c.kd, c.kd >= 0.0, "finite and >= 0")?;

@@ -75,6 +75,9 @@ pub struct FourFingerCommand {
     pub measured: [Vector3<f64>; 2],
     /// The force each fingertip is asked to apply to the object (N, world).
     pub tip_force: [Vector3<f64>; FINGERS],
+    /// The push of each fingertip on the object as its F/T sensor measures it (N, world;
+    /// the reading rotated by the tip's orientation, with the tip's weight added back).
+    pub measured_push: [Vector3<f64>; FINGERS],
 }
 
 /// The controller.
@@ -178,6 +181,13 @@ impl FourFingerController {
     }
 
     /// Inward normal at the contact of a fingertip centred at `tip`.
+    /// The push of a fingertip on the object (N, world) from its F/T reading
+    /// ([`FourFingerMeasurements`]): the reading rotated into the world by the tip's
+    /// orientation from the kinematics, plus the tip's weight.
+    fn push_on_object(&self, state: &FingerState, reading: &[f64; 3]) -> Vector3<f64> {
+        state.rotation * Vector3::from(*reading) + Vector3::from(self.config.gravity) * self.config.tip_mass
+    }
+
     fn inward_normal(&self, tip: &Vector3<f64>) -> Vector3<f64> {
         let rel = tip - self.position;
         let axis = self.rotation * Vector3::from(self.config.object_axis);
@@ -351,9 +361,10 @@ impl FourFingerController {
         let push_force = if push > 0.0 { self.inward_normal(&states[joining].tip) * push } else { Vector3::zeros() };
         // Which fingers press on the pipe, by their sensors (the estimate's contacts).
         let mut pressing = [false; FINGERS];
+        let mut measured_push = [Vector3::zeros(); FINGERS];
         for f in 0..FINGERS {
-            let on_object = states[f].rotation * Vector3::from(m.tip_forces[f]);
-            pressing[f] = on_object.dot(&self.inward_normal(&states[f].tip)) >= c.contact_force_threshold;
+            measured_push[f] = self.push_on_object(&states[f], &m.tip_forces[f]);
+            pressing[f] = measured_push[f].dot(&self.inward_normal(&states[f].tip)) >= c.contact_force_threshold;
         }
 
         // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
@@ -448,7 +459,7 @@ impl FourFingerController {
             let other = 1 - k;
             let mut fk = ContactForces::zeros();
             for (slot, &f) in sets[k].iter().enumerate() {
-                let mut mine = states[f].rotation * Vector3::from(m.tip_forces[f]);
+                let mut mine = measured_push[f];
                 if f == joining {
                     mine -= push_force;
                 }
@@ -552,6 +563,7 @@ impl FourFingerController {
             reference,
             measured: measured_h,
             tip_force,
+            measured_push,
         };
         self.last = Some(command);
         Ok(command)
