@@ -198,3 +198,35 @@ def test_a_trial_with_the_image_camera_and_a_video(tmp_path: Path) -> None:
     assert result.success, result.metrics
     path = render_video(trial.model_copy(update={"duration": 0.05}), 0, tmp_path / "t.mp4", size=(160, 120))
     assert path.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("noise_at", ["counts", "signal"])
+def test_the_native_sample_is_numpys_arithmetic_bit_for_bit(noise_at: str) -> None:
+    """The sensor models' native arithmetic (regrasp._native.SensorBank) against the
+    numpy expressions it replaced, on values that land on half counts (rounding half to
+    even), beyond the saturation and across signs; noise in blocks or one sample at a
+    time gives the same numbers from an unshared generator."""
+    from regrasp._native import SensorBank
+
+    rng = np.random.default_rng(11)
+    step = np.array([0.5, 0.25, 1e-3, 2.0 * np.pi / 65536])
+    bank = SensorBank(step.tolist(), range=3.0, noise_at=noise_at)
+    for _ in range(300):
+        truth = rng.choice([-1, 1], 4) * rng.integers(0, 20, 4) * step / 2 + rng.choice([0.0, 1e-13], 4)
+        truth[rng.random(4) < 0.1] *= 100  # saturated
+        noise = rng.normal(0.0, 0.7, 4)
+        clipped = np.minimum(np.maximum(truth, -3.0), 3.0)
+        if noise_at == "signal":
+            expected = (clipped / step + noise).round() * step
+        else:
+            expected = ((clipped / step).round() + noise.round()) * step
+        assert bank.sample(truth, noise).tobytes() == expected.tobytes()
+    one, block = (
+        ForceSensor(3, resolution=0.01, range_n=5.0, noise_std=0.2, rng=np.random.default_rng(4), noise_block=b)
+        for b in (1, 7)
+    )
+    for k in range(30):
+        truth = np.array([0.1 * k, -0.05 * k, 1.0])
+        assert one.read(k, truth).tobytes() == block.read(k, truth).tobytes()
+    with pytest.raises(ValueError, match=r"truth\[1\] must be finite, got NaN"):
+        bank.sample([0.0, np.nan, 0.0, 0.0])
