@@ -5,10 +5,14 @@ The hand's fingertips are placed on the pipe by inverse kinematics (contacts at 
 hand's nominal azimuths and height, randomised in the campaign); the pipe sits in a
 fixture until ``release_time`` while the grasp force builds up. At 500 Hz the tick reads
 the joint encoders (quantised, :class:`~regrasp.sensors.encoders.Encoder`) and the
-fingertip F/T sensors (noisy, quantised, delayed, :class:`~regrasp.sensors.force.ForceSensor`)
-and asks the controller for 13 joint torques, which the plant holds over two 1 ms
-physics steps. The controller sees nothing else; the recorder keeps the ground truth
-for the judge (:mod:`.judge`). Randomness (mass, friction, contacts, sensor noise) comes
+fingertip F/T sensors' force channels (the finger's force on the tip body; noisy,
+quantised, delayed, :class:`~regrasp.sensors.force.ForceSensor`) and asks the controller
+for 13 joint torques, which the plant holds over two 1 ms physics steps. The controller
+sees nothing else. The recorder keeps, a tick, one copy each of the pipe's pose, the
+plant's ground-truth sensors (contacts and body velocities, computed by MuJoCo inside
+the step), the joint readings and the controller's grasping parameters (RAW);
+:func:`series_of` turns them into the judge's series (SERIES, :mod:`.judge`) after the
+run, at once. Randomness (mass, friction, contacts, sensor noise) comes
 from :func:`~regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
 (params, seed).
 """
