@@ -24,8 +24,9 @@ What was taken, and why:
 * contact: rubber tips that roll and grip, ``condim = 3`` with friction ``tip_friction``
   (the trial randomises it), soft ``solref`` (the rubber's give), elliptic cones with
   ``impratio = 10`` (a stiff friction constraint, so the tips roll rather than creep).
-* the fingertip 3-axis force sensors: the contact force of each tip on the disk, from
-  ``mj_contactForce`` (world frame), before the sensor model's noise.
+* the fingertip 3-axis force sensors: the contact force of each tip on the disk (world
+  frame), before the sensor model's noise: a MuJoCo ``contact`` sensor per tip against
+  the disk, ``mj_contactForce``'s figure, computed inside the step.
 
 Time is kept in integer nanoseconds; the physics steps at ``timestep`` (0.5 ms, two
 steps a control tick).
@@ -43,11 +44,15 @@ import numpy.typing as npt
 from regrasp.plants import physics
 from regrasp.plants.two_finger_hand import HandParameters
 
-__all__ = ["SPIN_HAND", "DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf"]
+__all__ = ["SPIN_HAND", "DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf", "tip_forces_of"]
 
 Array = npt.NDArray[np.float64]
 JOINTS = ("left_theta1", "left_theta2", "right_theta1", "right_theta2")
 TIPS = ("left_tip", "right_tip")
+# Each tip's contact sensor: found, the force in the contact frame, the frame's normal
+# (from the tip into the disk) and first tangent: 10 values a tip, 20 in all.
+CONTACT_DATA = ("found", "force", "normal", "tangent")
+CONTACT_WIDTH = 2 * 10
 
 
 # The in-hand paper's finger scaled by 3 (lengths as ``SpinHand.defaults()``), on this
@@ -111,6 +116,11 @@ def build_mjcf(hand: HandParameters, disk: DiskParameters) -> str:
     motors = "\n".join(
         f'    <motor name="{j}" joint="{j}" ctrlrange="{_fmt(-h.torque_limit, h.torque_limit)}"/>' for j in JOINTS
     )
+    # The fingertip force sensors' truth: a MuJoCo contact sensor per tip against the disk.
+    contacts = "\n".join(
+        f'    <contact name="{t}_contact" geom1="{t}" geom2="disk" num="1" data="{" ".join(CONTACT_DATA)}"/>'
+        for t in TIPS
+    )
     return f"""<mujoco model="spin_disk">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{_fmt(k.timestep)}" integrator="implicitfast" cone="elliptic" impratio="10" gravity="0 0 -9.81"/>
@@ -138,6 +148,9 @@ def build_mjcf(hand: HandParameters, disk: DiskParameters) -> str:
   <actuator>
 {motors}
   </actuator>
+  <sensor>
+{contacts}
+  </sensor>
 </mujoco>
 """
 
@@ -159,7 +172,15 @@ class SpinDiskPlant:
         self._disk_dof = int(self.model.joint("disk").dofadr[0])
         self._disk_geom = self.model.geom("disk").id
         self._tip_geoms = [self.model.geom(t).id for t in TIPS]
-        self._force = np.zeros(6)
+        # Views taken once (a MuJoCo array attribute builds a new view at each access).
+        self._qpos, self._qvel, self._ctrl = self.data.qpos, self.data.qvel, self.data.ctrl
+        self._sensordata, self._geom_xpos = self.data.sensordata, self.data.geom_xpos
+        start = int(self._joint_qpos[0])
+        if not np.array_equal(self._joint_qpos, np.arange(start, start + len(JOINTS))):
+            raise ValueError(f"the joints' qpos must be consecutive, got {self._joint_qpos.tolist()}")
+        self._joints = slice(start, start + len(JOINTS))
+        if self.model.nsensordata != CONTACT_WIDTH:
+            raise ValueError(f"the plant's sensors are the tips' contact sensors, {CONTACT_WIDTH} values")
 
     def place(self, q: Array, disk_angle: float) -> None:
         """Puts the fingers at joint angles ``q`` (4,) and the disk at ``disk_angle``, at rest."""
@@ -171,7 +192,7 @@ class SpinDiskPlant:
 
     def set_torques(self, tau: Array) -> None:
         """Joint torques (4,) (N m), clipped by the actuators' range."""
-        self.data.ctrl[:] = tau
+        self._ctrl[:] = tau
 
     def advance(self, t_prev_ns: int, t_ns: int) -> None:
         """Steps the physics from ``t_prev_ns`` to ``t_ns`` holding the torques."""
@@ -182,7 +203,8 @@ class SpinDiskPlant:
 
     @property
     def joint_positions(self) -> Array:
-        return np.array(self.data.qpos[self._joint_qpos])
+        positions: Array = self._qpos[self._joints].copy()
+        return positions
 
     @property
     def joint_velocities(self) -> Array:
@@ -199,25 +221,16 @@ class SpinDiskPlant:
 
     def tip_forces(self) -> Array:
         """Force of each tip on the disk (2, 2), world x and y (N): the 3-axis sensors'
-        truth (their z, along the hinge, carries nothing here)."""
-        d = self.data
-        out = np.zeros((2, 2))
-        for i in range(d.ncon):
-            con = d.contact[i]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if self._disk_geom not in (g1, g2):
-                continue
-            other = g2 if g1 == self._disk_geom else g1
-            if other not in self._tip_geoms:
-                continue
-            side = self._tip_geoms.index(other)
-            mujoco.mj_contactForce(self.model, d, i, self._force)
-            frame = np.asarray(con.frame).reshape(3, 3)
-            world = frame.T @ self._force[:3]
-            # The contact force acts on geom2 along +normal (normal from geom1 to geom2).
-            on_disk = world if g2 == self._disk_geom else -world
-            out[side] += on_disk[:2]
-        return out
+        truth (their z, along the hinge, carries nothing here): :func:`tip_forces_of`
+        of the contact sensors now."""
+        forces: Array = tip_forces_of(self.contact_sensors()[None])[0]
+        return forces
+
+    def contact_sensors(self) -> Array:
+        """(CONTACT_WIDTH,): the tips' contact sensors now (a copy), the input of
+        :func:`tip_forces_of`."""
+        values: Array = self._sensordata.copy()
+        return values
 
     def touching(self) -> tuple[bool, bool]:
         """Whether each tip touches the disk."""
@@ -232,7 +245,24 @@ class SpinDiskPlant:
 
     def tip_centers(self) -> Array:
         """The tip centres (2, 2) from the simulator (m)."""
-        return np.array([self.data.geom_xpos[g][:2] for g in self._tip_geoms])
+        centres: Array = self._geom_xpos[self._tip_geoms, :2]
+        return centres
+
+
+def tip_forces_of(contacts: Array) -> Array:
+    """(n, 2, 2): each tip's force on the disk (N, world x and y) from ``n`` rows of the
+    tips' contact sensors (n, CONTACT_WIDTH) (:meth:`SpinDiskPlant.contact_sensors`),
+    at once; zero where a tip does not touch. The sensor's frame is its normal (from
+    the tip into the disk), first tangent and their cross product, and its force is the
+    tip's push on the disk in that frame (``mj_contactForce``'s figure)."""
+    n = len(contacts)
+    c = contacts.reshape(n, 2, 10)
+    force, normal, tangent = c[..., 1:4], c[..., 4:7], c[..., 7:10]
+    bitangent = np.cross(normal, tangent)
+    world = force[..., :1] * normal + force[..., 1:2] * tangent + force[..., 2:3] * bitangent
+    out = np.zeros((n, 2, 2))
+    out += np.where((c[..., 0] > 0)[..., None], world[..., :2], 0.0)
+    return out
 
 
 def disk_mass(radius: float, inertia: float) -> float:

@@ -26,7 +26,7 @@ from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
 from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.faults.timing import TickTiming
-from regrasp.plants.spin_disk import DiskParameters, SpinDiskPlant
+from regrasp.plants.spin_disk import CONTACT_WIDTH, DiskParameters, SpinDiskPlant, tip_forces_of
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.pose_camera import PoseCamera
 
@@ -120,6 +120,13 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         truth[0] = plant.disk_angle
         camera.expose(t_ns, truth)
 
+    rows = recorder.rows
+    c_q, c_tau = recorder.columns("q0", 4), recorder.columns("tau0", 4)
+    # A recorded trial keeps the tips' contact sensors and centres a tick; the tangential
+    # forces (f_left, f_right) come from them after the run.
+    contacts = np.full((capacity, CONTACT_WIDTH), np.nan) if params.record else None
+    tips = np.full((capacity, 2, 2), np.nan) if params.record else None
+
     def control(k: int, t_ns: int) -> bool:
         q = encoders.read(t_ns, plant.joint_positions)
         seen = camera.latest(t_ns)
@@ -127,22 +134,16 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         tau, _ = controller.update(t_ns, q, frame)
         actuate(tau)
         t = t_ns * 1e-9
-        tangential = [math.nan, math.nan]
-        if params.record:
-            forces, tips = plant.tip_forces(), plant.tip_centers()
-            tangential = [float(hand.clockwise_tangent(i, tips[i]) @ forces[i]) for i in range(2)]
-        recorder.write(
-            k,
-            [
-                t,
-                controller.phase_index,
-                math.degrees(plant.disk_angle - phi0),
-                plant.disk_rate,
-                *plant.joint_positions,
-                *tau,
-                *tangential,
-            ],
-        )
+        row = rows[k]
+        row[0] = t
+        row[1] = controller.phase_index
+        row[2] = math.degrees(plant.disk_angle - phi0)
+        row[3] = plant.disk_rate
+        row[c_q] = plant.joint_positions
+        row[c_tau] = tau
+        if contacts is not None and tips is not None:
+            contacts[k] = plant.contact_sensors()
+            tips[k] = plant.tip_centers()
         if controller.phase_index == hold_index:
             end.setdefault("hold", t)
             if t - end["hold"] >= params.hold_time:
@@ -156,6 +157,12 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
     loop.add_sensor("camera", expose, rate_hz=params.fps)
     run = loop.run(control, int(params.max_duration * 1e9))
     series = recorder.series(run.ticks)
+    if contacts is not None and tips is not None:
+        forces = tip_forces_of(contacts[: run.ticks])
+        for i, name in enumerate(("f_left", "f_right")):
+            series[name] = np.array(
+                [float(hand.clockwise_tangent(i, tips[k, i]) @ forces[k, i]) for k in range(run.ticks)]
+            )
     verdict = judge(
         series["t"],
         np.radians(series["disk_deg"]),
