@@ -37,6 +37,34 @@ def test_the_plants_fingers_are_the_in_hand_finger_scaled_by_3_and_the_controlle
         np.testing.assert_allclose(plant.tip_centers(), hand.tip_centers(q), atol=1e-9)
 
 
+def test_the_tip_force_sensors_truth_is_mujocos_contact_force_on_the_disk() -> None:
+    """The tips' forces from the contact sensors against ``mj_contactForce`` of every
+    tip-disk contact, rotated into the world and summed per tip (on the disk), while the
+    fingers press the disk; a tip off the disk reads zero."""
+    import mujoco
+
+    hand, plant = _native.SpinHand(), SpinDiskPlant()
+    plant.place(hand.pose(hand.contact_radius - 0.002, 0.0), 0.0)
+    m, d = plant.model, plant.data
+    wrench, pressed = np.zeros(6), 0
+    for k in range(200):
+        plant.set_torques(np.array([0.3, 0.1, -0.3, -0.1]) if k < 150 else np.array([-0.5, 0.0, 0.5, 0.0]))
+        plant.advance(k * 500_000, (k + 1) * 500_000)
+        expected = np.zeros((2, 2))
+        for i in range(d.ncon):
+            con = d.contact[i]
+            g1, g2 = int(con.geom1), int(con.geom2)
+            tip = [plant.model.geom(t).id for t in ("left_tip", "right_tip")]
+            other = g1 if g2 == plant.model.geom("disk").id else g2
+            mujoco.mj_contactForce(m, d, i, wrench)
+            world = con.frame.reshape(3, 3).T @ wrench[:3]
+            expected[tip.index(other)] += (world if other == g1 else -world)[:2]
+        np.testing.assert_allclose(plant.tip_forces(), expected, rtol=1e-12, atol=1e-12)
+        pressed += int(np.all(np.linalg.norm(expected, axis=1) > 0.1))
+    assert pressed > 50  # both tips pressed for a while
+    assert np.all(plant.tip_forces() == 0.0)  # opened: off the disk
+
+
 def test_eq9_feedforward_is_the_numerical_jacobian_transpose_times_the_force() -> None:
     hand = _native.SpinHand()
     centre = np.array([hand.geometry()["disk_x"], 0.0])
