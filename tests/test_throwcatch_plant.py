@@ -64,6 +64,37 @@ def test_the_jaws_hold_the_object_then_let_it_fly(body: ObjectBody) -> None:
     assert z1 == pytest.approx(z0 + v0 * n * h - 9.81 * h * h * n * (n + 1) / 2, abs=1e-9)
 
 
+def test_the_pad_forces_and_other_contacts_are_mujocos_contacts_scanned() -> None:
+    """The contact sensors' pad forces and count of other contacts against a scan of
+    MuJoCo's contacts (``mj_contactForce`` of each object-pad contact, in contact order)
+    while the jaws hold the object and after they drop it on the floor."""
+    import mujoco
+
+    scene, law, q0 = _held_scene(ObjectBody((0.04, 0.04, 0.04), 0.08))
+    m, d = scene.model, scene.data
+    obj, pads = m.geom("object").id, [m.geom(g).id for g in ("left_finger_pad", "right_finger_pad")]
+    wrench, seen = np.zeros(6), {"pads": 0, "others": 0}
+    for k in range(700):
+        _hold(scene, law, q0, 1, gripper=vx300s.GRIPPER_OPEN if k >= 300 else None)
+        expected, others = [0.0, 0.0], 0
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            if obj not in (g1, g2):
+                continue
+            other = g2 if g1 == obj else g1
+            if other not in pads:
+                others += 1
+                continue
+            mujoco.mj_contactForce(m, d, i, wrench)
+            expected[pads.index(other)] += abs(float(wrench[0]))
+        left, right, counted = scene.object_contacts()
+        assert (left, right) == pytest.approx(tuple(expected), rel=1e-12, abs=1e-12)
+        assert counted == others
+        seen["pads"] += int(min(expected) > 1.0)
+        seen["others"] += int(others > 0)
+    assert seen["pads"] > 100 and seen["others"] > 10  # held, then on the floor
+
+
 def test_objects_that_do_not_fit_the_jaws_are_refused() -> None:
     with pytest.raises(ValueError, match="does not fit the jaws"):
         ThrowScene(ObjectBody((0.04, 0.09, 0.04), 0.1))

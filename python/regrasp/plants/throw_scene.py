@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from regrasp.plants import vx300s
 
-__all__ = ["ObjectBody", "ThrowScene", "build_model"]
+__all__ = ["CONTACT_WIDTH", "ObjectBody", "ThrowScene", "build_model", "object_contacts_of"]
 
 Array = npt.NDArray[np.float64]
 
@@ -53,6 +53,14 @@ class ObjectBody:
             raise ValueError(f"friction must be >= 0, got {self.friction}")
 
 
+PAD_GEOMS = ("left_finger_pad", "right_finger_pad")
+CONTACT_SENSORS = ("object_left_pad", "object_right_pad", "object_any")
+# Contacts each sensor keeps (a box on a box makes at most 8); each slot holds the count
+# of matching contacts (0 in an unused slot) and the force in the contact frame.
+CONTACT_SLOTS = 8
+CONTACT_WIDTH = len(CONTACT_SENSORS) * CONTACT_SLOTS * 4
+
+
 def build_model(body: ObjectBody) -> mujoco.MjModel:
     """The arm's MJCF plus the object (named ``object``) and a side camera (``side``)."""
     spec = mujoco.MjSpec.from_file(vx300s.mjcf_path())
@@ -70,6 +78,15 @@ def build_model(body: ObjectBody) -> mujoco.MjModel:
         rgba=list(body.rgba),
     )
     spec.worldbody.add_camera(name="side", pos=[0.44, -0.9, 0.25], xyaxes=[1, 0, 0, 0, 0, 1], fovy=40)
+    # Ground truth for the recorder and the judge: MuJoCo contact sensors of the object
+    # against each pad and against anything, CONTACT_SLOTS contacts each (found, force).
+    for name, pad in zip(CONTACT_SENSORS, (*PAD_GEOMS, None)):
+        sensor = spec.add_sensor(name=name, type=mujoco.mjtSensor.mjSENS_CONTACT)
+        sensor.objtype, sensor.objname = mujoco.mjtObj.mjOBJ_GEOM, "object"
+        if pad is not None:
+            sensor.reftype, sensor.refname = mujoco.mjtObj.mjOBJ_GEOM, pad
+        # data = found | force (mjtConDataField bits 0 and 1), no reduction, the slots.
+        sensor.intprm[0], sensor.intprm[1], sensor.intprm[2] = 0b11, 0, CONTACT_SLOTS
     return spec.compile()
 
 
@@ -95,10 +112,12 @@ class ThrowScene(vx300s.Vx300s):
         self._object_qpos = int(joint.qposadr[0])
         self._object_dof = int(joint.dofadr[0])
         self._object_geom = self.model.geom("object").id
-        self._pad_geoms = (self.model.geom("left_finger_pad").id, self.model.geom("right_finger_pad").id)
+        self._pad_geoms = tuple(self.model.geom(g).id for g in PAD_GEOMS)
+        first = int(self.model.sensor_adr[self.model.sensor(CONTACT_SENSORS[0]).id])
+        self.contact_slice = slice(first, first + CONTACT_WIDTH)
+        if self.contact_slice.stop != self.model.nsensordata:
+            raise ValueError("the object's contact sensors must be the model's last sensors")
         self._pinch = int(self.model.site("pinch").id)
-        self._force = np.empty(6)
-        self._elliptic = int(self.model.opt.cone) == int(mujoco.mjtCone.mjCONE_ELLIPTIC)
         pad = self.model.geom("left_finger_pad")
         # Left-finger position at which the pads touch a box of the object's width: the
         # pad's inner face is at finger - (|pad y offset| + half thickness).
@@ -165,39 +184,29 @@ class ThrowScene(vx300s.Vx300s):
         return self.object_contacts()[2]
 
     def object_contacts(self) -> tuple[float, float, int]:
-        """Ground truth in one scan of the contacts: :meth:`pad_forces` (each pad's sum
-        in contact order) and :meth:`object_contacts_other_than_pads`."""
-        d = self.data
-        if d.ncon == 0:
-            return 0.0, 0.0, 0
-        left_force = right_force = 0.0
-        others = 0
-        obj, (left, right) = self._object_geom, self._pad_geoms
-        con = d.contact
-        rows: list[int] | None = None
-        for i, (g1, g2) in enumerate(con.geom.tolist()):
-            if g1 == obj:
-                other = g2
-            elif g2 == obj:
-                other = g1
-            else:
-                continue
-            if other != left and other != right:
-                others += 1
-                continue
-            # mj_contactForce's normal component: with elliptic cones a copy of the
-            # contact's first constraint row (0 without one); read directly, it saves a
-            # call per contact.
-            if not self._elliptic:
-                mujoco.mj_contactForce(self.model, d, i, self._force)
-                force = float(self._force[0])
-            else:
-                if rows is None:
-                    rows = con.efc_address.tolist()
-                row = rows[i]
-                force = float(d.efc_force[row]) if row >= 0 else 0.0
-            if other == left:
-                left_force += abs(force)
-            else:
-                right_force += abs(force)
-        return left_force, right_force, others
+        """Ground truth: :meth:`pad_forces` and :meth:`object_contacts_other_than_pads`
+        now, :func:`object_contacts_of` of the contact sensors."""
+        left, right, others = object_contacts_of(self.data.sensordata[self.contact_slice][None])
+        return float(left[0]), float(right[0]), int(others[0])
+
+
+def object_contacts_of(contacts: Array) -> tuple[Array, Array, npt.NDArray[np.int64]]:
+    """Over ``n`` ticks of the object's contact sensors (n, CONTACT_WIDTH)
+    (``data.sensordata[ThrowScene.contact_slice]``), at once: the sum of the normal
+    forces' magnitudes (N) of the left and of the right pad's contacts, in contact order
+    (``mj_contactForce``'s figure), and how many contacts the object has with anything
+    but the pads. A pad with more contacts than the sensor keeps raises ValueError."""
+    n = len(contacts)
+    blocks = contacts.reshape(n, len(CONTACT_SENSORS), CONTACT_SLOTS, 4)
+    found = blocks[:, :, 0, 0]  # every used slot holds the count; slot 0 is used if any
+    if np.any(found[:, :2] > CONTACT_SLOTS):
+        raise ValueError(f"a pad touches the object at more than {CONTACT_SLOTS} points (CONTACT_SLOTS)")
+    sums = []
+    for pad in range(2):
+        total = np.zeros(n)
+        for slot in range(CONTACT_SLOTS):  # in order, as a scan of the contacts adds them
+            used = blocks[:, pad, slot, 0] > 0
+            total = total + np.where(used, np.abs(blocks[:, pad, slot, 1]), 0.0)
+        sums.append(total)
+    others = (found[:, 2] - found[:, 0] - found[:, 1]).astype(np.int64)
+    return sums[0], sums[1], others

@@ -36,7 +36,7 @@ from regrasp.faults.session import FaultSession
 from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
 from regrasp.plants import vx300s
-from regrasp.plants.throw_scene import ObjectBody, ThrowScene
+from regrasp.plants.throw_scene import CONTACT_WIDTH, ObjectBody, ThrowScene, object_contacts_of
 from regrasp.sensors.encoders import Encoder
 from regrasp.sensors.pose_camera import PoseCamera, SpatialPoseEstimator
 
@@ -216,6 +216,7 @@ def run_trial(
     arm_q, arm_qd = scene.arm_slices()
     c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
     raw_qpos, raw_qvel, raw_site_xpos, raw_site_xmat = raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat
+    raw_contacts, contact_slice = raw.contacts, scene.contact_slice
 
     def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
@@ -245,7 +246,7 @@ def run_trial(
         row[0] = t_ns * 1e-9
         row[1] = phase
         row[2] = gripper
-        row[4], row[5], row[6] = scene.object_contacts()
+        raw_contacts[k] = d.sensordata[contact_slice]
         row[c_ref] = controller.reference[0]
         row[c_torque] = torque
         raw_qpos[k] = d.qpos
@@ -324,7 +325,7 @@ def run_trial(
 
 class _RawState:
     """The scene's state at each control tick, copied whole (``qpos``, ``qvel``, the
-    sites' poses), and what the series take from it."""
+    sites' poses, the object's contact sensors), and what the series take from it."""
 
     def __init__(self, capacity: int, scene: ThrowScene) -> None:
         model = scene.model
@@ -332,6 +333,7 @@ class _RawState:
         self.qvel = np.empty((capacity, model.nv))
         self.site_xpos = np.empty((capacity, model.nsite, 3))
         self.site_xmat = np.empty((capacity, model.nsite, 9))
+        self.contacts = np.empty((capacity, CONTACT_WIDTH))
         self._pinch = scene.pinch_site
         self._arm_q, _ = scene.arm_slices()
         self._finger = scene.finger_qpos
@@ -340,10 +342,14 @@ class _RawState:
     def fill(self, recorder: Recorder, n: int) -> None:
         """The series of ticks ``0..n-1`` from the raw state, as the scene's accessors
         compute them (:meth:`ThrowScene.gripper_opening`, ``object_pose``,
-        ``object_velocity``, ``pinch_pose``): copies, and per tick the same MuJoCo
-        conversions."""
+        ``object_velocity``, ``pinch_pose``, ``object_contacts``): copies, and per tick
+        the same MuJoCo conversions."""
         rows = recorder.rows
         qpos, qvel = self.qpos[:n], self.qvel[:n]
+        left, right, others = object_contacts_of(self.contacts[:n])
+        rows[:n, recorder.column("force_left")] = left
+        rows[:n, recorder.column("force_right")] = right
+        rows[:n, recorder.column("other_contacts")] = others
         rows[:n, recorder.column("finger")] = qpos[:, self._finger]
         rows[:n, recorder.columns("q_" + JOINTS[0], len(JOINTS))] = qpos[:, self._arm_q]
         rows[:n, recorder.columns("object_x", 7)] = qpos[:, self._object_qpos]
