@@ -448,11 +448,8 @@ impl PySensorBank {
 
     #[pyo3(signature = (truth, noise = None))]
     fn sample<'py>(&mut self, py: Python<'py>, truth: &Obj<'py>, noise: Option<&Obj<'py>>) -> PyResult<Vector<'py>> {
-        read_floats("truth", truth, &mut self.truth)?;
-        if let Some(noise) = noise {
-            read_floats("noise", noise, &mut self.noise)?;
-        }
-        let noise = noise.map(|_| self.noise.as_slice());
+        let noisy = self.copy_in(truth, noise)?;
+        let noise = noisy.then_some(self.noise.as_slice());
         Ok(PyArray1::from_slice(py, pyresult(self.inner.sample(&self.truth, noise))?))
     }
 
@@ -464,12 +461,21 @@ impl PySensorBank {
         truth: &Obj<'py>,
         noise: Option<&Obj<'py>>,
     ) -> PyResult<Vector<'py>> {
+        let noisy = self.copy_in(truth, noise)?;
+        let noise = noisy.then_some(self.noise.as_slice());
+        Ok(PyArray1::from_slice(py, pyresult(self.inner.read(t_ns.0, &self.truth, noise))?))
+    }
+}
+
+impl PySensorBank {
+    /// Copies `truth` (and `noise`, when given) out of numpy into the buffers; whether
+    /// there was noise.
+    fn copy_in(&mut self, truth: &Obj<'_>, noise: Option<&Obj<'_>>) -> PyResult<bool> {
         read_floats("truth", truth, &mut self.truth)?;
         if let Some(noise) = noise {
             read_floats("noise", noise, &mut self.noise)?;
         }
-        let noise = noise.map(|_| self.noise.as_slice());
-        Ok(PyArray1::from_slice(py, pyresult(self.inner.read(t_ns.0, &self.truth, noise))?))
+        Ok(noise.is_some())
     }
 }
 

@@ -100,6 +100,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.plants import physics
+from regrasp.plants.sensor_rows import consecutive, contact_force_in_world, cross
 
 __all__ = [
     "FINGER_NAMES",
@@ -397,11 +398,11 @@ class FourFingerPlant:
         # physics): the 13 joints, the 12 force readings, the 4 sensor sites' rotations.
         d = self.data
         self._qpos, self._ctrl, self._sensordata, self._site_xmat = d.qpos, d.ctrl, d.sensordata, d.site_xmat
-        self.joint_slice = _contiguous("the hand's joints in qpos", self.qpos_index)
-        self.force_slice = _contiguous(
+        self.joint_slice = consecutive("the hand's joints in qpos", self.qpos_index)
+        self.force_slice = consecutive(
             "the force sensors' readings", np.concatenate([np.arange(a, a + 3) for a in self.force_adr])
         )
-        self._sites = _contiguous("the F/T sensor sites", np.array(self.sites))
+        self._sites = consecutive("the F/T sensor sites", np.array(self.sites))
         gravity = m.opt.gravity
         if gravity[0] != 0.0 or gravity[1] != 0.0:
             raise ValueError(f"the F/T tare takes gravity along z, got {list(gravity)}")
@@ -508,22 +509,6 @@ class FourFingerPlant:
         return out
 
 
-def _contiguous(what: str, index: Array) -> slice:
-    """``index`` (consecutive integers) as a slice."""
-    start = int(index[0])
-    if not np.array_equal(index, np.arange(start, start + len(index))):
-        raise ValueError(f"{what} must be consecutive, got {index.tolist()}")
-    return slice(start, start + len(index))
-
-
-def _cross(a: Array, b: Array) -> Array:
-    """``np.cross(a, b)`` over the last axis, broadcast, with np.cross's arithmetic
-    (a1 b2 - a2 b1, ...), without its generic machinery."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
-
-
 def contact_state_of(truth: Array) -> tuple[Array, Array, Array]:
     """The fingertips' contacts with the pipe over ``n`` ticks, from the ground-truth
     sensors' rows ``truth`` (n, TRUTH_WIDTH) (:meth:`FourFingerPlant.truth`), at once:
@@ -539,13 +524,12 @@ def contact_state_of(truth: Array) -> tuple[Array, Array, Array]:
     force, pos, normal, tangent = (contact[:, :, i : i + 3] for i in (1, 4, 7, 10))
     # The sensor's frame: normal from the tip (geom1) into the pipe, first tangent, and
     # their cross product; its force is the tip's push on the pipe in that frame.
-    bitangent = _cross(normal, tangent)
-    forces = force[..., :1] * normal + force[..., 1:2] * tangent + force[..., 2:3] * bitangent
+    forces = contact_force_in_world(force, normal, tangent)
     origin, linear, angular = frames[..., 0:3], frames[..., 3:6], frames[..., 6:9]
     tips, pipe = slice(0, 4), slice(4, 5)
     # A body's material point at p moves at v + w x (p - origin).
-    rel = (linear[:, tips] + _cross(angular[:, tips], pos - origin[:, tips])) - (
-        linear[:, pipe] + _cross(angular[:, pipe], pos - origin[:, pipe])
+    rel = (linear[:, tips] + cross(angular[:, tips], pos - origin[:, tips])) - (
+        linear[:, pipe] + cross(angular[:, pipe], pos - origin[:, pipe])
     )
     tangential = rel - np.einsum("nki,nki->nk", rel, normal)[..., None] * normal
     slip = np.sqrt(np.einsum("nki,nki->nk", tangential, tangential))

@@ -42,6 +42,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.plants import physics
+from regrasp.plants.sensor_rows import consecutive, contact_force_in_world
 from regrasp.plants.two_finger_hand import HandParameters
 
 __all__ = ["SPIN_HAND", "DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf", "tip_forces_of"]
@@ -175,10 +176,7 @@ class SpinDiskPlant:
         # Views taken once (a MuJoCo array attribute builds a new view at each access).
         self._qpos, self._qvel, self._ctrl = self.data.qpos, self.data.qvel, self.data.ctrl
         self._sensordata, self._geom_xpos = self.data.sensordata, self.data.geom_xpos
-        start = int(self._joint_qpos[0])
-        if not np.array_equal(self._joint_qpos, np.arange(start, start + len(JOINTS))):
-            raise ValueError(f"the joints' qpos must be consecutive, got {self._joint_qpos.tolist()}")
-        self._joints = slice(start, start + len(JOINTS))
+        self._joints = consecutive("the joints' qpos", self._joint_qpos)
         if self.model.nsensordata != CONTACT_WIDTH:
             raise ValueError(f"the plant's sensors are the tips' contact sensors, {CONTACT_WIDTH} values")
 
@@ -258,8 +256,7 @@ def tip_forces_of(contacts: Array) -> Array:
     n = len(contacts)
     c = contacts.reshape(n, 2, 10)
     force, normal, tangent = c[..., 1:4], c[..., 4:7], c[..., 7:10]
-    bitangent = np.cross(normal, tangent)
-    world = force[..., :1] * normal + force[..., 1:2] * tangent + force[..., 2:3] * bitangent
+    world = contact_force_in_world(force, normal, tangent)
     out = np.zeros((n, 2, 2))
     out += np.where((c[..., 0] > 0)[..., None], world[..., :2], 0.0)
     return out

@@ -128,7 +128,8 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
     tips = np.full((capacity, 2, 2), np.nan) if params.record else None
 
     def control(k: int, t_ns: int) -> bool:
-        q = encoders.read(t_ns, plant.joint_positions)
+        joints = plant.joint_positions  # the truth, read once: the encoders' and the record's
+        q = encoders.read(t_ns, joints)
         seen = camera.latest(t_ns)
         frame = (int(seen[0]), float(seen[1][0])) if seen is not None else None
         tau, _ = controller.update(t_ns, q, frame)
@@ -139,7 +140,7 @@ def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
         row[1] = controller.phase_index
         row[2] = math.degrees(plant.disk_angle - phi0)
         row[3] = plant.disk_rate
-        row[c_q] = plant.joint_positions
+        row[c_q] = joints
         row[c_tau] = tau
         if contacts is not None and tips is not None:
             contacts[k] = plant.contact_sensors()
