@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec, run_campaign
-from regrasp.experiments.trial import TrialResult
+from regrasp.core.trial import TrialResult
 from regrasp.plants.physics import physics_ns
 
 

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from regrasp.experiments.inhand import InHandExperiment, run_trial
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.inhand import InHandConfig, run_trial
 from regrasp.experiments.inhand.campaign import paper_specs
-from regrasp.experiments.trial import TrialResult
 from regrasp.plotting import pyplot, save
 
 ENGINES = ("mujoco", "rapier")
@@ -104,7 +104,7 @@ def main() -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    specs = {e: paper_specs(InHandExperiment(engine=e, repetitions=args.repetitions, seed=args.seed)) for e in ENGINES}
+    specs = {e: paper_specs(InHandConfig(engine=e, repetitions=args.repetitions, seed=args.seed)) for e in ENGINES}
     results: list[dict[str, Any]] = []
     series: dict[tuple[str, str, str], TrialResult] = {}
     for m_spec, r_spec in zip(specs["mujoco"], specs["rapier"]):

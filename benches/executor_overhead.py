@@ -40,8 +40,8 @@ from typing import Any
 
 from regrasp.campaign import run_campaign
 from regrasp.campaign.executors import DaskExecutor, Executor, PoolExecutor, TrialFn
+from regrasp.core.trial import TrialResult
 from regrasp.experiments import registry
-from regrasp.experiments.trial import TrialResult
 
 
 def noop_trial(params: Any, seed: int) -> TrialResult:

@@ -19,7 +19,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from regrasp.experiments.inhand import InHandExperiment, campaign
+from regrasp.experiments import registry
+from regrasp.experiments.inhand import InHandConfig
+from regrasp.experiments.protocol import CampaignOptions
 from regrasp.plants.physics import physics_ns
 
 
@@ -27,18 +29,19 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
-    experiment = InHandExperiment()
+    experiment = InHandConfig()
+    plugin = registry.get("inhand")
 
     with tempfile.TemporaryDirectory() as d:
         before = physics_ns()
         start = time.perf_counter()
-        store = campaign.run(experiment, Path(d) / "one", workers=1, progress=False)
+        store = plugin.execute(experiment, Path(d) / "one", CampaignOptions(workers=1, progress=False)).store
         wall = time.perf_counter() - start
         physics = (physics_ns() - before) * 1e-9
         n = len(store.stored())
     with tempfile.TemporaryDirectory() as d:
         start = time.perf_counter()
-        campaign.run(experiment, Path(d) / "pool", workers=args.workers, progress=False)
+        plugin.execute(experiment, Path(d) / "pool", CampaignOptions(workers=args.workers, progress=False))
         pool_wall = time.perf_counter() - start
 
     other = wall - physics

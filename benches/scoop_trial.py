@@ -31,12 +31,12 @@ from scipy.optimize import brentq
 from _timing import median_ns
 from regrasp import _native
 from regrasp.campaign import TrialSpec
-from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, campaign, run_trial
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopTrial, campaign, run_trial
 from regrasp.experiments.scoop.trial import build_scene
-from regrasp.experiments.trial import TrialResult
 
 
-def replay(config: ScoopConfig, seed: int, result: TrialResult) -> float:
+def replay(config: ScoopTrial, seed: int, result: TrialResult) -> float:
     """Seconds to replay `result`'s commands on a fresh scene of the same trial."""
     scene = build_scene(config, seed)
     plant = scene.plant
@@ -53,7 +53,7 @@ def replay(config: ScoopConfig, seed: int, result: TrialResult) -> float:
 
 
 def bench(trials: int) -> dict[str, float | int]:
-    config = ScoopConfig()
+    config = ScoopTrial()
     run_trial(config, 0)  # warm up
     trial_s, physics_s, sim = [], [], []
     for seed in range(trials):

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from regrasp.experiments.trial import TrialResult, trial_rngs
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
 
 
 def noisy_square(params: dict, seed: int) -> TrialResult:

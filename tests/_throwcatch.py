@@ -7,18 +7,18 @@ from functools import lru_cache
 from typing import Any
 
 from regrasp.experiments.throwcatch import campaign
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment, ThrowCatchTrial
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, VisionError, next_residual
 
 
 @lru_cache(maxsize=1)
 def identified() -> dict[str, Any]:
-    return campaign.identify(ThrowCatchExperiment())
+    return campaign.identify(ThrowCatchConfig())
 
 
 def trial(obj: int = 0, residual: tuple[float, float, float] = ZERO, **changes: Any) -> ThrowCatchTrial:
-    e = ThrowCatchExperiment()
+    e = ThrowCatchConfig()
     t = e.trial(
         e.objects[obj], residual=residual, randomize_grasp=False, model_parameters=tuple(identified()["parameters"])
     )
@@ -29,7 +29,7 @@ def trial(obj: int = 0, residual: tuple[float, float, float] = ZERO, **changes: 
 def converged_residual(obj: int = 0, iterations: int = 3, seed: int = 11) -> tuple[float, float, float]:
     """The residual after a few refinement throws (vision errors only, as the campaign)."""
     r = ZERO
-    spec = ThrowCatchExperiment().refinement
+    spec = ThrowCatchConfig().refinement
     for k in range(iterations):
         result = run_trial(trial(obj, r), seed + k)
         r = next_residual(r, VisionError.from_metrics(result.metrics), spec)

@@ -25,11 +25,12 @@ import numpy as np
 from pydantic import Field
 
 from regrasp.campaign import RunStore, TrialSpec, failure_counts
-from regrasp.experiments.config_errors import StrictModel
+from regrasp.core.config_errors import StrictModel
+from regrasp.core.seeds import trial_rngs, trial_seed
+from regrasp.core.trial import Scalar, TrialResult
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.protocol import Experiment, Option, Table, TrialFn, stored_trials
-from regrasp.experiments.trial import Scalar, TrialResult, trial_rngs, trial_seed
-from regrasp.experiments.verdict import Verdict
 from regrasp.models import ComputedTorque, chain_from_mjcf
 from regrasp.plants.physics import step
 from regrasp.sensors.encoders import Encoder, counts_resolution

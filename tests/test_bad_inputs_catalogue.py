@@ -70,11 +70,11 @@ def four_finger(**change: Any) -> N.FourFingerController:
 def four_finger_started(**change: Any) -> None:
     """Builds the controller of the four-finger trial (the pipe's friction replaced) and
     resets it at the grasp."""
-    from regrasp.experiments.fourfinger.config import FourFingerExperiment, ObjectSettings
-    from regrasp.experiments.fourfinger.trial import TrialParams, build
+    from regrasp.experiments.fourfinger.config import FourFingerConfig, ObjectSection
+    from regrasp.experiments.fourfinger.trial import FourFingerTrial, build
 
-    config = FourFingerExperiment(object=ObjectSettings(friction=change["friction"]))
-    build(TrialParams(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
+    config = FourFingerConfig(object=ObjectSection(friction=change["friction"]))
+    build(FourFingerTrial(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
 def unreachable_contact() -> None:

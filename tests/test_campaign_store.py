@@ -11,7 +11,7 @@ import pytest
 
 from _campaign_toys import noisy_square
 from regrasp.campaign import CampaignMismatch, RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
-from regrasp.experiments.trial import trial_seed
+from regrasp.core.seeds import trial_seed
 
 SPECS = [TrialSpec(i, {"x": i}, {"x": i}, trial_seed(7, i)) for i in range(8)]
 

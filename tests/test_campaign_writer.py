@@ -15,7 +15,8 @@ from _campaign_toys import noisy_square
 from regrasp.campaign import RunStore, TrialSpec, run_campaign
 from regrasp.campaign.executors import run_trial_safely
 from regrasp.campaign.writer import MAX_PENDING, TrialWriter
-from regrasp.experiments.trial import TrialResult, trial_seed
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import TrialResult
 
 SPECS = [TrialSpec(i, {"x": i}, {"x": i}, trial_seed(7, i)) for i in range(8)]
 

@@ -14,8 +14,8 @@ from typing import Any
 
 import pytest
 
+from regrasp.core.control_timing import ControlTiming
 from regrasp.experiments import registry
-from regrasp.experiments.control_timing import ControlTiming
 from regrasp.experiments.lockstep import Lockstep, LockstepRun
 
 
@@ -62,26 +62,26 @@ def _throwcatch(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, floa
 
 def _scoop(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, float]:
     from regrasp.experiments.scoop import trial as module
-    from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopConfig
+    from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopTrial
 
-    config = ScoopConfig(alpha_deg=40.0, d=0.005, **timing)
+    config = ScoopTrial(alpha_deg=40.0, d=0.005, **timing)
     return lambda: module.run_trial(config, 1), module, TICK_COMPUTE_S
 
 
 def _fourfinger(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, float]:
     from regrasp.experiments.fourfinger import trial as module
-    from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerExperiment
+    from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerConfig
 
-    params = module.TrialParams(config=FourFingerExperiment(**timing), mode="hold")
+    params = module.FourFingerTrial(config=FourFingerConfig(**timing), mode="hold")
     return lambda: module.run_trial(params, 1), module, TICK_COMPUTE_S
 
 
 def _spin(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, float]:
     from regrasp.experiments.spin import campaign
     from regrasp.experiments.spin import trial as module
-    from regrasp.experiments.spin.config import TICK_COMPUTE_S, SpinExperiment
+    from regrasp.experiments.spin.config import TICK_COMPUTE_S, SpinConfig
 
-    config = SpinExperiment(gaiting=True, targets_deg=[90.0], trials=1, **timing)
+    config = SpinConfig(gaiting=True, targets_deg=[90.0], trials=1, **timing)
     # The finger-gaiting baseline needs no learned profile.
     spec = next(s for s in campaign.specs(config, {}) if s.params.method == "gaiting")
     return lambda: module.run_trial(spec.params, spec.seed), module, TICK_COMPUTE_S

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 
 from regrasp.cli import build_parser
+from regrasp.core.config_errors import ConfigError
+from regrasp.core.verdict import Verdict
 from regrasp.experiments import registry
-from regrasp.experiments.config_errors import ConfigError
-from regrasp.experiments.throwcatch.config import RefinementSpec
-from regrasp.experiments.verdict import Verdict
+from regrasp.experiments.throwcatch.config import RefinementSection
 
 PAPERS = {
     "inhand": "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision",
@@ -63,7 +63,7 @@ def test_options_set_config_fields_before_validation() -> None:
     assert overrides == {"refinement": {"iterations": 3}, "evaluation_trials": 5}
     config, text = throwcatch.load_config(None, {**overrides, "seed": 7})
     assert (config.refinement.iterations, config.evaluation_trials, config.seed, text) == (3, 5, 7, None)
-    assert config.refinement.gain == RefinementSpec().gain  # the section's other fields kept
+    assert config.refinement.gain == RefinementSection().gain  # the section's other fields kept
     inhand = registry.get("inhand")
     args = build_parser().parse_args(["run", "inhand", "--video"])
     assert inhand.config_overrides(vars(args)) == {} and inhand.run_extras(vars(args)) == {"video": True}

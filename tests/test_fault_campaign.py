@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from regrasp.cli import main
+from regrasp.experiments.fault_campaign import load_fault_file, run_fault_campaign
 from regrasp.experiments.registry import get
-from regrasp.faults.campaign import load_fault_file, run_fault_campaign
 from regrasp.faults.spec import CameraFault, Faults
 
 NAN_FRAME = """
@@ -142,12 +142,12 @@ def test_a_stale_inhand_camera_commands_within_the_limit() -> None:
 
 
 def test_a_throwcatch_nan_frame_is_a_safe_stop_that_holds_the_arm() -> None:
-    from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+    from regrasp.experiments.throwcatch.config import ThrowCatchConfig
     from regrasp.experiments.throwcatch.trial import run_trial
     from regrasp.experiments.throwcatch.vision import ZERO
     from regrasp.plants import vx300s
 
-    e = ThrowCatchExperiment()
+    e = ThrowCatchConfig()
     trial = e.trial(e.objects[0], residual=ZERO, randomize_grasp=False, model_parameters=None, model="true")
     faults = Faults(camera=(CameraFault(kind="nan", start=0.10, duration=0.04),))
     result = run_trial(trial.model_copy(update={"faults": faults}), 3)

@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from regrasp.experiments.config_errors import ConfigError
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.config_errors import ConfigError
+from regrasp.core.control_timing import ControlTiming
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep
 from regrasp.experiments.registry import get
 from regrasp.faults.sensors import FaultyCamera, FaultyEncoder
-from regrasp.faults.session import FaultSession
 from regrasp.faults.spec import CameraFault, EncoderFault, Faults, TimingFault
 from regrasp.faults.timing import TickTiming
 

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from regrasp import _native
-from regrasp.experiments.fourfinger.config import FourFingerExperiment
-from regrasp.experiments.fourfinger.trial import CONTROL_PERIOD_NS, TrialParams, build
+from regrasp.experiments.fourfinger.config import FourFingerConfig
+from regrasp.experiments.fourfinger.trial import CONTROL_PERIOD_NS, FourFingerTrial, build
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import FINGER_NAMES, HandParameters, PipeParameters, finger_ik, pipe_inertia
 
@@ -98,8 +98,8 @@ def test_an_unreachable_contact_is_refused_naming_the_finger() -> None:
 def _held_grasp(ticks: int):  # type: ignore[no-untyped-def]
     """The lift trial's plant and controller run for `ticks` control ticks past the
     fixture's release, yielding after each tick."""
-    config = FourFingerExperiment()
-    b = build(TrialParams(config, "hold"), 0)
+    config = FourFingerConfig()
+    b = build(FourFingerTrial(config, "hold"), 0)
     release = int(config.release_time * 1e9 / CONTROL_PERIOD_NS)
     for k in range(release + ticks):
         if k == release:

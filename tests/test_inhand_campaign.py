@@ -128,9 +128,9 @@ def test_one_and_two_workers_and_reruns_are_bit_identical(paper_run: Path, tmp_p
 
 
 def test_another_seed_gives_other_trials(tmp_path: Path) -> None:
-    from regrasp.experiments.inhand import InHandExperiment, run_trial
+    from regrasp.experiments.inhand import InHandConfig, run_trial
 
-    e = InHandExperiment()
+    e = InHandConfig()
     trial = e.trial(e.objects[0], e.settings[0])
     a, b = run_trial(trial, 1), run_trial(trial, 2)
     assert not np.array_equal(a.series["x"], b.series["x"])

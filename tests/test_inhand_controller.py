@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from regrasp._native import InHandController
-from regrasp.experiments.inhand.config import ControllerSpec
+from regrasp.experiments.inhand.config import ControllerSection
 from regrasp.kinematics import PlanarFinger
 from regrasp.reference import rolling_contact as ref
 
@@ -33,7 +33,7 @@ def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
     assert math.degrees(d["release_theta_f"]) == pytest.approx(65.0)
     assert math.degrees(d["catch_theta_obj"]) == pytest.approx(70.0)
     assert np.degrees(d["release_left"]) == pytest.approx((-85.0, -85.0))
-    native = ControllerSpec().native_kwargs()
+    native = ControllerSection().native_kwargs()
     servo = native.pop("servo")
     assert isinstance(servo, dict)
     # Refitted for the realistic loop's 2 ms delay (declared in the in-hand experiment's

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from regrasp.experiments.inhand import InHandExperiment, run_trial
-from regrasp.experiments.inhand.config import IDEAL_LOOP, PAPER_OBJECTS, PAPER_SETTINGS, ObjectSpec, SettingSpec
+from regrasp.experiments.inhand import InHandConfig, run_trial
+from regrasp.experiments.inhand.config import IDEAL_LOOP, PAPER_OBJECTS, PAPER_SETTINGS, ObjectSection, SettingSection
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants.two_finger_hand import TwoFingerHandPlant
 
@@ -16,10 +16,10 @@ ROTATING = 1
 
 @pytest.mark.parametrize("obj", PAPER_OBJECTS, ids=lambda o: o.name)
 @pytest.mark.parametrize("setting", PAPER_SETTINGS, ids=lambda s: s.name)
-def test_eq13_turns_the_cube_in_place(obj: ObjectSpec, setting: SettingSpec) -> None:
+def test_eq13_turns_the_cube_in_place(obj: ObjectSection, setting: SettingSection) -> None:
     """While rotating, the cube turns at about the commanded omega and its CoG stays put:
     eq. 13 (no translation) holds in the physics, not only on paper."""
-    e = InHandExperiment(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
+    e = InHandConfig(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
     s = run_trial(e.trial(obj, setting), 3).series
     rot = s["phase"] == ROTATING
     assert rot.sum() >= 10
@@ -31,12 +31,12 @@ def test_eq13_turns_the_cube_in_place(obj: ObjectSpec, setting: SettingSpec) -> 
 
 @pytest.mark.parametrize("obj", PAPER_OBJECTS[:2], ids=lambda o: o.name)
 @pytest.mark.parametrize("setting", (PAPER_SETTINGS[0], PAPER_SETTINGS[3]), ids=lambda s: s.name)
-def test_fingertips_roll_on_the_cube(obj: ObjectSpec, setting: SettingSpec) -> None:
+def test_fingertips_roll_on_the_cube(obj: ObjectSection, setting: SettingSection) -> None:
     """Rolling without slip: the contact point moves along the cube's face by -r times the
     change of theta_F (equal arc lengths on tip and face), measured from MuJoCo's own
     contact points. (The heavy cube C slips partly under this grip while it spins up: its
     inertia asks more tangential force than friction gives at a 4 mm preload.)"""
-    e = InHandExperiment(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
+    e = InHandConfig(**IDEAL_LOOP)  # type: ignore[arg-type]  # the kinematics, not the sensing
     trial = e.trial(obj, setting)
     fingers = {side: PlanarFinger.paper(side) for side in ("left", "right")}
     samples: dict[str, list[tuple[int, float, float]]] = {"left": [], "right": []}
@@ -75,11 +75,11 @@ def test_the_realistic_loops_preload_grips_about_as_hard_as_the_ideal_loops() ->
     brings the grip back near the ideal loop's. Forces from MuJoCo's contacts, over the
     last 5 ms of grasping, cube C in E4."""
 
-    def grip(e: InHandExperiment) -> float:
+    def grip(e: InHandConfig) -> float:
         s = run_trial(e.trial(PAPER_OBJECTS[2], PAPER_SETTINGS[3]), 3).series
         window = (s["t"] >= -0.005) & (s["t"] < 0.0)
         return float(np.minimum(s["force_left"][window], s["force_right"][window]).mean())
 
-    ideal = grip(InHandExperiment(**IDEAL_LOOP))  # type: ignore[arg-type]
-    assert grip(InHandExperiment()) > 0.85 * ideal
-    assert grip(InHandExperiment(controller={"squeeze": 0.004})) < 0.5 * ideal  # type: ignore[arg-type]
+    ideal = grip(InHandConfig(**IDEAL_LOOP))  # type: ignore[arg-type]
+    assert grip(InHandConfig()) > 0.85 * ideal
+    assert grip(InHandConfig(controller={"squeeze": 0.004})) < 0.5 * ideal  # type: ignore[arg-type]

@@ -8,7 +8,7 @@ import pytest
 from pydantic import ValidationError
 
 from regrasp._native import RapierInHandPlant
-from regrasp.experiments.inhand import InHandExperiment, run_trial
+from regrasp.experiments.inhand import InHandConfig, run_trial
 from regrasp.experiments.inhand.config import PAPER_OBJECTS, PAPER_SETTINGS
 
 ROTATING = 1
@@ -16,15 +16,15 @@ ROTATING = 1
 
 def test_an_unknown_engine_is_refused_with_the_engines_listed() -> None:
     with pytest.raises(ValidationError) as e:
-        InHandExperiment(engine="bullet")
+        InHandConfig(engine="bullet")
     message = str(e.value)
     assert "engine" in message and "'mujoco'" in message and "'rapier'" in message
 
 
 def test_rapier_refuses_the_image_camera() -> None:
     with pytest.raises(ValidationError, match="camera.mode 'image' renders MuJoCo's scene"):
-        InHandExperiment(engine="rapier", camera={"mode": "image"})
-    assert InHandExperiment(camera={"mode": "image"}).engine == "mujoco"
+        InHandConfig(engine="rapier", camera={"mode": "image"})
+    assert InHandConfig(camera={"mode": "image"}).engine == "mujoco"
 
 
 def test_the_rapier_plant_names_bad_input() -> None:
@@ -47,7 +47,7 @@ def test_rotation_agrees_with_mujoco(obj: object) -> None:
     controller, the sensors and the random draws)."""
     series = {}
     for engine in ("mujoco", "rapier"):
-        e = InHandExperiment(engine=engine, duration=0.03)
+        e = InHandConfig(engine=engine, duration=0.03)
         trial = e.trial(obj, PAPER_SETTINGS[0])  # type: ignore[arg-type]
         series[engine] = run_trial(trial, 7).series
     m, r = series["mujoco"], series["rapier"]
@@ -61,7 +61,7 @@ def test_rotation_agrees_with_mujoco(obj: object) -> None:
 
 
 def test_a_rapier_trial_is_bit_identical_on_rerun() -> None:
-    e = InHandExperiment(engine="rapier", duration=0.05)
+    e = InHandConfig(engine="rapier", duration=0.05)
     trial = e.trial(PAPER_OBJECTS[2], PAPER_SETTINGS[1])
     a, b = run_trial(trial, 4), run_trial(trial, 4)
     assert a.metrics == b.metrics or all(

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from regrasp import _native
+from regrasp.core.verdict import Verdict
 from regrasp.experiments import registry
 from regrasp.experiments.inhand import campaign as inhand_campaign
 from regrasp.experiments.inhand.config import IDEAL_LOOP
@@ -20,7 +21,6 @@ from regrasp.experiments.inhand.trial import run_trial as inhand_trial
 from regrasp.experiments.throwcatch.judge import judge as throwcatch_judge
 from regrasp.experiments.throwcatch.trial import run_trial as throwcatch_trial
 from regrasp.experiments.throwcatch.vision import ZERO
-from regrasp.experiments.verdict import Verdict
 
 
 def _same(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
@@ -144,9 +144,9 @@ class _LyingController:
 @pytest.mark.parametrize("lie", [None, (-7.0, 99)])
 def test_scoop_verdict_ignores_the_controllers_collision_flag(monkeypatch: pytest.MonkeyPatch, lie: Any) -> None:
     from regrasp.experiments.scoop import trial as scoop_trial
-    from regrasp.experiments.scoop.config import ScoopConfig
+    from regrasp.experiments.scoop.config import ScoopTrial
 
-    config = ScoopConfig(alpha_deg=40.0, d=0.005)
+    config = ScoopTrial(alpha_deg=40.0, d=0.005)
     truth = scoop_trial.run_trial(config, 1)
     monkeypatch.setattr(scoop_trial._native, "ScoopController", lambda plan: _LyingController(plan, lie))
     lied = scoop_trial.run_trial(config, 1)

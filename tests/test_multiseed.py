@@ -15,8 +15,8 @@ import pytest
 import _toy_strategy as toy
 from regrasp import reproduce
 from regrasp.cli import main
+from regrasp.core.calibration import Calibrated, calibration_seeds, evaluation_seeds
 from regrasp.experiments import registry
-from regrasp.experiments.calibration import Calibrated, calibration_seeds, evaluation_seeds
 from regrasp.experiments.headline import Headline, combine
 from regrasp.statistics import wilson_interval
 

@@ -17,8 +17,8 @@ import pytest
 
 import _toy_strategy as toy
 from regrasp.cli import main
+from regrasp.core.trial import TrialResult
 from regrasp.experiments import registry
-from regrasp.experiments.trial import TrialResult
 
 CONFIG = """
 repetitions = 2

@@ -14,18 +14,18 @@ import pytest
 from regrasp.campaign import StoredTrial
 from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.inhand import sensing
-from regrasp.experiments.inhand.config import InHandExperiment, InHandTrial
+from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.config import ScoopTrial
 from regrasp.experiments.throwcatch import tolerance_sweep as ts
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig
 from regrasp.plants.two_finger_hand import TIPS, TwoFingerHandPlant
 from regrasp.sensors.occlusion import FingertipOcclusion
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
 
 def _trial(**fields: object) -> InHandTrial:
-    experiment = InHandExperiment(**fields)  # type: ignore[arg-type]
+    experiment = InHandConfig(**fields)  # type: ignore[arg-type]
     return experiment.trial(experiment.objects[0], experiment.settings[0])
 
 
@@ -34,9 +34,9 @@ def test_defaults_are_realistic_and_each_can_be_turned_back_to_ideal() -> None:
     t = _trial()
     assert (t.encoders.delay_steps, t.command_delay_steps, t.camera.occlusion) == (1, 1, True)
     assert t.encoders.noise_counts > 0 and t.encoders.counts_per_rev == 65536
-    tc = ThrowCatchExperiment()
+    tc = ThrowCatchConfig()
     assert (tc.encoders.delay_steps, tc.encoders.command_delay_steps) == (1, 1)
-    sc = ScoopConfig()
+    sc = ScoopTrial()
     assert (sc.encoder_latency_samples, sc.command_delay_samples) == (1, 1)
     ideal = _trial(encoders={"noise_counts": 0.0, "delay_steps": 0}, command_delay_steps=0, camera={"occlusion": False})
     assert (ideal.encoders.delay_steps, ideal.command_delay_steps, ideal.camera.occlusion) == (0, 0, False)
@@ -242,7 +242,7 @@ def test_scoop_plant_defaults_are_the_frozen_declaration() -> None:
     from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT, frozen_values
     from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, TABLE_II_THUMB_GAINS
 
-    config = ScoopConfig()
+    config = ScoopTrial()
     for name, value in frozen_values().items():
         got = getattr(config, name)
         assert (tuple(got) if isinstance(got, tuple) else got) == pytest.approx(value), name

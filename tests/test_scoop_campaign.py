@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from _cli import run_cli
+from regrasp.experiments import registry
 from regrasp.experiments.scoop import campaign
 
 
@@ -86,5 +87,7 @@ def test_the_clearest_contrasts_of_table_ii(quick: dict) -> None:
 
 def test_bad_counts_are_refused(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="trials = 0: Input should be greater than or equal to 1"):
-        campaign.run(tmp_path, trials=0)
+        plugin = registry.get("scoop")
+        config, _ = plugin.load_config(None, {"trials": 0})
+        plugin.execute(config, tmp_path)
     assert not (tmp_path / "trials.csv").exists()

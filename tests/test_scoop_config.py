@@ -13,12 +13,12 @@ from pydantic import ValidationError
 
 from _cli import assert_refused
 from regrasp import _native
-from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopConfig, campaign, config_for
-from regrasp.experiments.scoop.config import ScoopExperiment
+from regrasp.experiments.scoop import TABLE_I, TABLE_II, ScoopTrial, campaign, config_for
+from regrasp.experiments.scoop.config import ScoopConfig
 
 
 def test_defaults_are_the_papers() -> None:
-    c = ScoopConfig()
+    c = ScoopTrial()
     assert (c.alpha_deg, c.d, c.approach_speed) == (55.0, 0.015, 0.38)
     assert c.approach_gains == (20.0, 20.0) and c.strike_gains == (50.0, 100.0)
     assert (c.card_width, c.card_thickness, c.card_mass) == (0.057, 0.00076, 0.019)
@@ -27,7 +27,7 @@ def test_defaults_are_the_papers() -> None:
 
 def test_an_unknown_field_is_an_error_naming_it() -> None:
     with pytest.raises(ValidationError) as info:
-        ScoopConfig(alpah_deg=40.0)  # type: ignore[call-arg]
+        ScoopTrial(alpah_deg=40.0)  # type: ignore[call-arg]
     assert "alpah_deg" in str(info.value) and "Extra inputs are not permitted" in str(info.value)
 
 
@@ -48,18 +48,18 @@ def test_an_unknown_field_is_an_error_naming_it() -> None:
 )
 def test_out_of_range_values_name_the_field_and_range(field: str, value: object, words: list[str]) -> None:
     with pytest.raises(ValidationError) as info:
-        ScoopConfig(**{field: value})
+        ScoopTrial(**{field: value})
     message = str(info.value)
     for w in words:
         assert w in message, message
 
 
 def test_an_unreachable_attack_angle_names_alpha_and_the_reachable_range() -> None:
-    lo, hi = ScoopConfig().alpha_range_deg()
+    lo, hi = ScoopTrial().alpha_range_deg()
     assert 30.0 < lo < 40.0 and hi > 70.0
     for alpha in (20.0, 30.0):
         with pytest.raises(ValidationError) as info:
-            ScoopConfig(alpha_deg=alpha)
+            ScoopTrial(alpha_deg=alpha)
         message = str(info.value)
         assert f"alpha_deg = {alpha:g} is outside the attack angles the gripper can reach" in message
         assert f"[{lo:.2f}, {hi:.2f}] deg" in message, message
@@ -80,8 +80,8 @@ def test_every_setting_of_the_paper_is_a_valid_config() -> None:
 
 
 def test_configs_are_frozen_values() -> None:
-    a, b = ScoopConfig(alpha_deg=40), ScoopConfig(alpha_deg=40)
-    assert a == b and a != ScoopConfig()
+    a, b = ScoopTrial(alpha_deg=40), ScoopTrial(alpha_deg=40)
+    assert a == b and a != ScoopTrial()
     with pytest.raises(ValidationError):
         a.alpha_deg = 50  # type: ignore[misc]
 
@@ -122,7 +122,7 @@ def test_a_bad_campaign_config_is_refused_before_any_trial_naming_the_field(
 
 
 def test_the_campaign_config_sets_every_trials_fields() -> None:
-    experiment = ScoopExperiment.model_validate({"trials": 2, "map_trials": 0, "trial": {"card_mass": 0.025}})
+    experiment = ScoopConfig.model_validate({"trials": 2, "map_trials": 0, "trial": {"card_mass": 0.025}})
     specs = campaign.specs(experiment.trials, experiment.map_trials, experiment.seed, experiment.trial)
     assert len(specs) == 2 * (sum(map(len, TABLE_I.values())) + sum(map(len, TABLE_II.values())))
     assert {s.params.card_mass for s in specs} == {0.025}
@@ -130,7 +130,7 @@ def test_the_campaign_config_sets_every_trials_fields() -> None:
     d_sweep = [s.params.d for s in specs if s.key["table"] == "II" and s.key["sweep"] == "d"]
     assert d_sweep == [d for d in (0.005, 0.010, 0.015, 0.020, 0.028) for _ in range(2)]
     # The defaults give the same trials as no campaign config at all.
-    assert campaign.specs(30, 10, 0, ScoopExperiment().trial) == campaign.specs(30, 10, 0)
+    assert campaign.specs(30, 10, 0, ScoopConfig().trial) == campaign.specs(30, 10, 0)
 
 
 def test_table_ii_runs_the_mapped_thumb_gains_or_the_papers_own() -> None:
@@ -148,4 +148,4 @@ def test_table_ii_runs_the_mapped_thumb_gains_or_the_papers_own() -> None:
     table_i = [s for s in campaign.specs(1, 0, 0, None, "paper") if s.key["table"] == "I"]
     assert table_i == [s for s in campaign.specs(1, 0, 0) if s.key["table"] == "I"]
     with pytest.raises(ValidationError, match="table_ii_gains"):
-        ScoopExperiment.model_validate({"table_ii_gains": "fitted"})
+        ScoopConfig.model_validate({"table_ii_gains": "fitted"})

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from regrasp.experiments.scoop import ScoopConfig, run_trial
+from regrasp.experiments.scoop import ScoopTrial, run_trial
 from regrasp.experiments.scoop.models import (
     angular_momentum_about,
     cage_energy,
@@ -132,7 +132,7 @@ def test_the_simulated_strike_against_eq1() -> None:
     paper itself names (section V-A). Measured: omega / eq. 1 about 0.25-0.35."""
     for alpha in (40.0, 55.0):
         for seed in (1, 2):
-            m = run_trial(ScoopConfig(alpha_deg=alpha, single_digit=True, strike_gains=(50.0, 40.0)), seed).metrics
+            m = run_trial(ScoopTrial(alpha_deg=alpha, single_digit=True, strike_gains=(50.0, 40.0)), seed).metrics
             assert m["vx_after"] > 0 and m["omega_y_deg_s"] < 0
             v_rel = (-float(m["vx_after"]), float(m["vz_after"]))
             omega = float(m["omega_world_y"])

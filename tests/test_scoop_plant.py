@@ -182,7 +182,7 @@ def test_contact_settings_are_the_stated_ones() -> None:
 def test_contacts_by_force_agree_with_mj_contact_force() -> None:
     """The plant's fast contact query (normal forces read from the constraint rows)
     against MuJoCo's mj_contactForce, step by step through a strike and pinch."""
-    from regrasp.experiments.scoop import ScoopConfig, run_trial
+    from regrasp.experiments.scoop import ScoopTrial, run_trial
 
     seen: list[tuple[set[frozenset[str]], set[frozenset[str]]]] = []
     original = ScoopGripperPlant.step
@@ -204,7 +204,7 @@ def test_contacts_by_force_agree_with_mj_contact_force() -> None:
 
     ScoopGripperPlant.step = step  # type: ignore[method-assign, assignment]
     try:
-        run_trial(ScoopConfig(alpha_deg=40.0), 0)
+        run_trial(ScoopTrial(alpha_deg=40.0), 0)
     finally:
         ScoopGripperPlant.step = original  # type: ignore[method-assign]
     assert len(seen) > 300

@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 import pytest
 
-from regrasp.experiments.scoop import TABLE_II, ScoopConfig, config_for, run_trial
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.scoop import TABLE_II, ScoopTrial, config_for, run_trial
 from regrasp.experiments.scoop.trial import motor_encoders
-from regrasp.experiments.trial import TrialResult
 
 
 def test_a_trial_is_a_pure_function_of_config_and_seed() -> None:
-    config = ScoopConfig(alpha_deg=50.0)
+    config = ScoopTrial(alpha_deg=50.0)
     a, b = run_trial(config, 7), run_trial(config, 7)
     assert a.key == b.key and a.success == b.success and a.failure == b.failure
     assert a.metrics.keys() == b.metrics.keys()
@@ -30,7 +30,7 @@ def test_a_trial_is_a_pure_function_of_config_and_seed() -> None:
 
 
 def test_what_a_result_holds() -> None:
-    r = run_trial(ScoopConfig(alpha_deg=40.0, d=0.005), 3)
+    r = run_trial(ScoopTrial(alpha_deg=40.0, d=0.005), 3)
     assert isinstance(r, TrialResult)
     assert r.key["alpha_deg"] == 40.0 and r.key["d"] == 0.005 and r.key["seed"] == 3
     assert r.success and r.failure is None
@@ -45,18 +45,18 @@ def test_what_a_result_holds() -> None:
 
 def test_no_collision_is_judged_a_failure() -> None:
     # Started too high to reach the table before the approach times out.
-    r = run_trial(ScoopConfig(approach_height=0.1), 0)
+    r = run_trial(ScoopTrial(approach_height=0.1), 0)
     assert not r.success and r.failure == "no_collision" and r.metrics["final_phase"] == "missed"
 
 
 def test_a_steep_thumb_pushes_the_card() -> None:
-    r = run_trial(ScoopConfig(alpha_deg=70.0), 0)
+    r = run_trial(ScoopTrial(alpha_deg=70.0), 0)
     assert not r.success and r.failure == "pushed"
     assert float(r.metrics["card_max_lift"]) < 2 * 0.00076
 
 
 def test_the_controller_gets_quantised_delayed_encoder_readings() -> None:
-    config = ScoopConfig(encoder_latency_samples=2, encoder_noise_counts=1.0)
+    config = ScoopTrial(encoder_latency_samples=2, encoder_noise_counts=1.0)
     channel = motor_encoders(config, np.random.default_rng(0))
     count = 2 * math.pi / 2**config.encoder_bits
     period_ns = 1_000_000

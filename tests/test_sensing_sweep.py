@@ -18,11 +18,12 @@ from _cli import run_cli
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.campaign.executors import DaskExecutor, ExecutorChoice, open_executor
 from regrasp.cli import main
+from regrasp.core.config_errors import ConfigError, StrictModel
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import TrialResult
 from regrasp.experiments import registry
 from regrasp.experiments import sensing_sweep as sweep
-from regrasp.experiments.config_errors import ConfigError, StrictModel
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment
-from regrasp.experiments.trial import TrialResult, trial_seed
 
 
 # ----- a later camera strategy: registered by a test -----------------------------------

@@ -188,11 +188,11 @@ def test_image_moments_recover_the_cube_pose(yaw_deg: float) -> None:
 
 @needs_gl
 def test_a_trial_with_the_image_camera_and_a_video(tmp_path: Path) -> None:
-    from regrasp.experiments.inhand import InHandExperiment, run_trial
-    from regrasp.experiments.inhand.config import CameraSpec
+    from regrasp.experiments.inhand import InHandConfig, run_trial
+    from regrasp.experiments.inhand.config import CameraSection
     from regrasp.experiments.inhand.report import render_video
 
-    e = InHandExperiment(camera=CameraSpec(mode="image", fps=500))
+    e = InHandConfig(camera=CameraSection(mode="image", fps=500))
     trial = e.trial(e.objects[0], e.settings[1]).model_copy(update={"duration": 0.25})
     result = run_trial(trial, 0)
     assert result.success, result.metrics

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from regrasp import _native
-from regrasp.experiments.spin.trial import SpinTrialParams, run_trial
+from regrasp.experiments.spin.trial import SpinTrial, run_trial
 from regrasp.plants.spin_disk import SPIN_HAND, SpinDiskPlant
 from regrasp.plants.two_finger_hand import HandParameters
 
@@ -126,8 +126,8 @@ def test_eq10_frame_rule_fires_at_the_first_frame_past_the_threshold(target_deg:
     assert fired == pytest.approx(expected, abs=1e-9)
 
 
-def _params(method: str, target: float, controller: dict[str, object], max_duration: float) -> SpinTrialParams:
-    return SpinTrialParams(
+def _params(method: str, target: float, controller: dict[str, object], max_duration: float) -> SpinTrial:
+    return SpinTrial(
         method=method,
         target_deg=target,
         controller=controller,
@@ -146,9 +146,9 @@ def _params(method: str, target: float, controller: dict[str, object], max_durat
 
 
 def test_one_gait_to_90_deg_turns_at_most_25_deg_a_step_and_holds_the_disk() -> None:
-    from regrasp.experiments.spin.config import SpinExperiment
+    from regrasp.experiments.spin.config import SpinConfig
 
-    controller = SpinExperiment().gaiting_controller(90.0)
+    controller = SpinConfig().gaiting_controller(90.0)
     result = run_trial(_params("gaiting", 90.0, controller, 60.0), seed=5)
     assert result.success and result.metrics["held"]
     assert abs(float(result.metrics["error_deg"])) < 1.0

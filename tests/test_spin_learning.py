@@ -13,7 +13,7 @@ from dtw import dtw as dtw_oracle
 from gmr import GMM
 
 from regrasp import _native
-from regrasp.experiments.config_errors import ConfigError
+from regrasp.core.config_errors import ConfigError
 from regrasp.experiments.registry import get
 from regrasp.experiments.spin.demonstrations import (
     Demonstration,

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from _throwcatch import converged_residual, trial
-from regrasp.experiments.throwcatch.config import ThrowSpec
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.throwcatch.config import ThrowSection
 from regrasp.experiments.throwcatch.trial import run_trial
-from regrasp.experiments.trial import TrialResult
 
 
 def _m(result: TrialResult) -> dict[str, Any]:
@@ -77,7 +77,7 @@ def test_the_first_throw_misses_and_is_classed(first_throw: TrialResult) -> None
 
 
 def test_an_impossible_throw_is_refused_before_the_arm_moves() -> None:
-    result = run_trial(trial(0, throw=ThrowSpec(vertical_speed=3.5)), 1)
+    result = run_trial(trial(0, throw=ThrowSection(vertical_speed=3.5)), 1)
     assert not result.success and result.failure == "plan"
     assert "PlanInfeasible" in str(result.metrics["fault"]) or "N m at joint index" in str(result.metrics["fault"])
     s = result.series

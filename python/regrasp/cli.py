@@ -75,8 +75,8 @@ def _single_seed(experiment: Experiment, args: argparse.Namespace, text: str | N
     against the calibration seeds; None for a run on evaluation seeds."""
     import tomllib
 
-    from regrasp.experiments.calibration import calibration_seeds
-    from regrasp.experiments.config_errors import ConfigError
+    from regrasp.core.calibration import calibration_seeds
+    from regrasp.core.config_errors import ConfigError
 
     seed = args.seed
     if seed is None and text is not None:
@@ -111,11 +111,11 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
     seed = _single_seed(experiment, args, text)
     if args.faults is not None:
         if args.seeds is not None:
-            from regrasp.experiments.config_errors import ConfigError
+            from regrasp.core.config_errors import ConfigError
 
             raise ConfigError("--faults runs one seed: give it with --seed N, not --seeds")
         if seed is None:
-            from regrasp.experiments.calibration import evaluation_seeds
+            from regrasp.core.calibration import evaluation_seeds
 
             config = config.model_copy(update={"seed": evaluation_seeds(1, experiment.calibration)[0]})
         return _run_faults(experiment, config, Path(args.faults), out, options)
@@ -137,7 +137,7 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
 
 
 def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, options: CampaignOptions) -> int:
-    from regrasp.faults import campaign
+    from regrasp.experiments import fault_campaign as campaign
 
     cases = campaign.load_fault_file(path)
     print(
@@ -161,7 +161,7 @@ def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, o
 def _run_seeds(
     experiment: Experiment, args: argparse.Namespace, config: Any, text: str | None, options: CampaignOptions
 ) -> int:
-    from regrasp.experiments.calibration import evaluation_seeds
+    from regrasp.core.calibration import evaluation_seeds
     from regrasp.experiments.multiseed import run_seeds, seed_dir
     from regrasp.experiments.stored_report import seeds_report, seeds_tables
 
@@ -186,7 +186,7 @@ def _run_seeds(
 
 
 def _report(args: argparse.Namespace) -> int:
-    from regrasp.experiments.config_errors import ConfigError
+    from regrasp.core.config_errors import ConfigError
     from regrasp.experiments.stored_report import run_report
 
     root = Path(args.run_dir)
@@ -203,13 +203,18 @@ def _report(args: argparse.Namespace) -> int:
 def _reproduce(args: argparse.Namespace) -> int:
     from regrasp import reproduce
 
-    return reproduce.main(
-        Path(args.out),
-        readme=Path(args.readme) if args.readme else None,
-        workers=args.workers,
-        only=args.only,
-        quiet=args.quiet,
-    )
+    try:
+        return reproduce.main(
+            Path(args.out),
+            main,
+            readme=Path(args.readme) if args.readme else None,
+            workers=args.workers,
+            only=args.only,
+            quiet=args.quiet,
+        )
+    except ValueError as e:
+        print(f"regrasp reproduce: {e}", file=sys.stderr)
+        return 2
 
 
 def _list(_: argparse.Namespace) -> int:
@@ -449,7 +454,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     mid-campaign (the stored trials are kept: rerun to resume)."""
     from regrasp.campaign import CampaignMismatch
     from regrasp.campaign.executors import SchedulerLost
-    from regrasp.experiments.config_errors import ConfigError
+    from regrasp.core.config_errors import ConfigError
 
     args = build_parser().parse_args(argv)
     try:

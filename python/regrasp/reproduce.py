@@ -9,7 +9,7 @@ the command that made it, as ``regrasp report OUT/<name> --markdown`` prints the
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -106,17 +106,18 @@ def replace_block(text: str, block: str) -> str:
 
 def main(
     out: Path,
+    run_command: Callable[[list[str]], int],
     *,
     readme: Path | None = None,
     workers: int | None = None,
     only: Sequence[str] | None = None,
     quiet: bool = False,
 ) -> int:
-    """Runs (or resumes) :data:`RUNS` (``only``: those named) into ``out`` and, with
+    """Runs (or resumes) :data:`RUNS` (``only``: those named) into ``out``, each through
+    ``run_command`` (the CLI's ``main``: a run is the command it prints), and, with
     ``readme``, rewrites its results block from every run in ``out``; returns the
-    largest exit code of the runs."""
-    from regrasp import cli
-
+    largest exit code of the runs. Raises ValueError naming an unknown run before any
+    runs."""
     known = {r.name for r in RUNS}
     unknown = sorted(set(only or ()) - known)
     if unknown:
@@ -129,7 +130,7 @@ def main(
         argv += ["--workers", str(workers)] if workers is not None else []
         argv += ["--quiet"] if quiet else []
         print(f"$ {run.command(out)}", flush=True)
-        code = max(code, cli.main(argv))
+        code = max(code, run_command(argv))
     if readme is not None:
         readme.write_text(replace_block(readme.read_text(), readme_block(out)))
         print(f"rewrote the results block of {readme}")

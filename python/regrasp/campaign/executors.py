@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from regrasp.campaign.spec import TrialSpec
-from regrasp.experiments.trial import TrialResult
+from regrasp.core.trial import TrialResult
 
 TrialFn = Callable[[Any, int], TrialResult]
 ExecutorKind = Literal["pool", "dask"]

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from regrasp.experiments.trial import Scalar, TrialResult
+from regrasp.core.trial import Scalar, TrialResult
 
 BASE_COLUMNS = ("index", "seed", "success", "failure")
 # Deflate level of the series files: level 1 writes float series about twice as fast as

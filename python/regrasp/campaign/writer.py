@@ -17,7 +17,7 @@ import queue
 import threading
 
 from regrasp.campaign.store import RunStore
-from regrasp.experiments.trial import TrialResult
+from regrasp.core.trial import TrialResult
 
 __all__ = ["MAX_PENDING", "TrialWriter"]
 

@@ -31,7 +31,7 @@ Timing (:class:`~regrasp.faults.timing.TickTiming`): every trial's control task 
 a compute budget (its control period by default), the overrun policy ``fault`` with
 libfranka's rule (20 overruns in a row make a safe stop) and a virtual compute time per
 tick (the criterion median of its controller's tick), from the experiment's
-``control_timing`` (:mod:`regrasp.experiments.control_timing`), overridden in its span by
+``control_timing`` (:mod:`regrasp.core.control_timing`), overridden in its span by
 ``[faults.timing]``. Its commands then go through the loop: a trial writes them with the
 writer :meth:`Lockstep.actuator` gives, the tick publishes it, and the plant receives the
 command the loop published (the late one dropped under ``hold``/``fault``) before the

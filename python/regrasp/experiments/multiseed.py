@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign.store import CampaignMismatch
-from regrasp.experiments.calibration import calibration_block, seed_role
+from regrasp.core.calibration import calibration_block, seed_role
 from regrasp.experiments.headline import combine
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Outcome
 

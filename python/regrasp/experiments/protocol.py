@@ -5,7 +5,7 @@ An experiment is a class derived from :class:`Experiment` with
 
 * ``name`` (the registry and CLI name, ``regrasp run <name>``), ``paper`` (the title,
   authors and year of the paper it reproduces), ``description`` (one line);
-* ``config_model``: its pydantic config (a :class:`~regrasp.experiments.config_errors.StrictModel`),
+* ``config_model``: its pydantic config (a :class:`~regrasp.core.config_errors.StrictModel`),
   every field defaulted, so that a TOML file may set any subset, with a ``seed`` field
   (the campaign's random seed, set by ``--seed``);
 * ``options``: its own command-line options beside the shared ones (:class:`Option`),
@@ -20,7 +20,7 @@ An experiment is a class derived from :class:`Experiment` with
   results of the previous one) overrides :meth:`run` (and :meth:`expected_trials`) instead;
 * :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
 * :meth:`fault_specs`: the trials a fault campaign runs once per fault (``--faults``);
-* ``calibration``: the parameters somebody chose (:class:`~regrasp.experiments.calibration.Calibrated`:
+* ``calibration``: the parameters somebody chose (:class:`~regrasp.core.calibration.Calibrated`:
   value, how it was chosen, the seeds it was fitted on), written to ``summary.json``;
   ``regrasp run`` evaluates on seeds disjoint from them (``evaluation_seed_count`` of
   them by default, from 100 on);
@@ -60,10 +60,10 @@ from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore, StoredTrial
-from regrasp.experiments.calibration import Calibrated, calibration_block, seed_role
-from regrasp.experiments.config_errors import ConfigError, StrictModel, read_toml, validate
+from regrasp.core.calibration import Calibrated, calibration_block, seed_role
+from regrasp.core.config_errors import ConfigError, StrictModel, read_toml, validate
+from regrasp.core.trial import Scalar, TrialResult
 from regrasp.experiments.headline import Headline, headline_block
-from regrasp.experiments.trial import Scalar, TrialResult
 from regrasp.faults.spec import without_default_faults
 
 TrialFn = Callable[[Any, int], TrialResult]
@@ -235,7 +235,7 @@ class Experiment(ABC):
 
     def fault_specs(self, config: Any, n: int, workdir: Path) -> Sequence[TrialSpec]:
         """The ``n`` trials a fault campaign (``regrasp run NAME --faults FILE``,
-        :mod:`regrasp.faults.campaign`) runs once per fault: by default
+        :mod:`regrasp.experiments.fault_campaign`) runs once per fault: by default
         :meth:`sample_specs`. Their ``params`` must have a ``faults`` field. ``workdir``
         is a directory of the fault campaign's for what the subset is computed from (a
         staged experiment runs its nominal stages there), on the ambient executor."""

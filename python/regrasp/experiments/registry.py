@@ -35,7 +35,10 @@ def _load_builtins() -> None:
     global _BUILTINS_LOADED
     if not _BUILTINS_LOADED:
         _BUILTINS_LOADED = True
-        import regrasp.experiments.builtin  # noqa: F401 - registers the project's strategies
+        from regrasp.experiments.builtin import BUILTINS
+
+        for experiment in BUILTINS:
+            register(experiment)
 
 
 def get(name: str) -> Experiment:

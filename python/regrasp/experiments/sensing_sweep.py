@@ -51,9 +51,9 @@ from typing import Any
 
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.campaign.executors import DaskExecutor, Executor, ambient_executor
-from regrasp.experiments.config_errors import ConfigError
+from regrasp.core.config_errors import ConfigError
+from regrasp.core.trial import Scalar
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Table, stored_trials
-from regrasp.experiments.trial import Scalar
 from regrasp.statistics import wilson_interval
 
 __all__ = [
@@ -67,7 +67,6 @@ __all__ = [
     "point_config",
     "run_sensing_sweep",
     "tables",
-    "wilson_interval",
 ]
 
 #: Camera frame rates (Hz): the throw-and-catch paper's RGB camera (30), a fast

@@ -30,7 +30,7 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from regrasp.experiments.config_errors import StrictModel
+from regrasp.core.config_errors import StrictModel
 
 __all__ = ["CameraFault", "EncoderFault", "Faults", "Span", "TimingFault", "without_default_faults"]
 

@@ -1,7 +1,7 @@
 """A control task's timing: its budget, its overrun policy and the virtual compute time
 of each tick (rtloop's ``virtual_compute_ns``), for
 :class:`~regrasp.experiments.lockstep.Lockstep`: the experiment's default
-(:class:`~regrasp.experiments.control_timing.ControlTiming`), overridden in its span by a
+(:class:`~regrasp.core.control_timing.ControlTiming`), overridden in its span by a
 ``[faults.timing]`` fault."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.control_timing import ControlTiming
 from regrasp.faults.spec import TimingFault
 from regrasp.rtloop import Policy
 

@@ -24,10 +24,10 @@ from typing import Any
 import numpy as np
 
 from regrasp.campaign import StoredTrial, TrialSpec
-from regrasp.experiments.fourfinger.config import FourFingerExperiment
-from regrasp.experiments.fourfinger.trial import TrialParams
-from regrasp.experiments.sensing_sweep import wilson_interval
-from regrasp.experiments.trial import trial_seed
+from regrasp.core.seeds import trial_seed
+from regrasp.experiments.fourfinger.config import FourFingerConfig
+from regrasp.experiments.fourfinger.trial import FourFingerTrial
+from regrasp.statistics import wilson_interval
 
 PAPER = "Regrasping Control by Multi-fingered Robot Hand"
 KEY_COLUMNS = ("kind", "from", "to", "mode", "randomised", "seed")
@@ -58,18 +58,18 @@ def name(fingers: Sequence[int]) -> str:
     return "".join(str(f + 1) for f in fingers)
 
 
-def plan(config: FourFingerExperiment) -> list[TrialParams]:
+def plan(config: FourFingerConfig) -> list[FourFingerTrial]:
     """The trials in campaign order: the lift, the two headline regrasps, then the
     randomised repetitions."""
-    out = [TrialParams(config, "hold")]
-    out += [TrialParams(config, m) for m in MODES]  # type: ignore[arg-type]
+    out = [FourFingerTrial(config, "hold")]
+    out += [FourFingerTrial(config, m) for m in MODES]  # type: ignore[arg-type]
     for initial, final in TRANSITIONS:
         for mode in MODES:
-            out += [TrialParams(config, mode, initial, final, True) for _ in range(config.repetitions)]  # type: ignore[arg-type]
+            out += [FourFingerTrial(config, mode, initial, final, True) for _ in range(config.repetitions)]  # type: ignore[arg-type]
     return out
 
 
-def specs(config: FourFingerExperiment) -> list[TrialSpec]:
+def specs(config: FourFingerConfig) -> list[TrialSpec]:
     out = []
     for i, p in enumerate(plan(config)):
         seed = trial_seed(config.seed, i)
@@ -90,7 +90,7 @@ def _max(values: Sequence[float]) -> float:
     return max(finite) if finite else math.nan
 
 
-def summarize(config: FourFingerExperiment, trials: Sequence[StoredTrial]) -> dict[str, Any]:
+def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[str, Any]:
     """``summary.json``: ``lift``, ``transitions`` (one entry per transition and mode, over
     the randomised repetitions) and ``headline`` (the two unrandomised regrasps)."""
     rows = [t.row for t in trials]

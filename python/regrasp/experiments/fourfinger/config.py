@@ -25,16 +25,16 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from regrasp.experiments.config_errors import StrictModel
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.config_errors import StrictModel
+from regrasp.core.control_timing import ControlTiming
 
 __all__ = [
-    "FourFingerExperiment",
-    "LiftSettings",
-    "ObjectSettings",
-    "RandomSettings",
-    "RegraspSettings",
-    "SensorSettings",
+    "FourFingerConfig",
+    "LiftSection",
+    "ObjectSection",
+    "RandomSection",
+    "RegraspSection",
+    "SensorSection",
 ]
 
 
@@ -45,7 +45,7 @@ __all__ = [
 TICK_COMPUTE_S = 4.665e-6
 
 
-class ObjectSettings(StrictModel):
+class ObjectSection(StrictModel):
     """The object: the paper's PVC pipe."""
 
     mass: float = Field(0.2182, gt=0.0, allow_inf_nan=False, description="kg")
@@ -54,7 +54,7 @@ class ObjectSettings(StrictModel):
     friction: float = Field(0.686, gt=0.0, le=2.0, allow_inf_nan=False, description="static, finger-object")
 
 
-class RegraspSettings(StrictModel):
+class RegraspSection(StrictModel):
     """The regrasp's timing and grasping force."""
 
     t0: float = Field(6.0, ge=1.0, allow_inf_nan=False, description="s, start of the shift")
@@ -65,7 +65,7 @@ class RegraspSettings(StrictModel):
     )
 
     @model_validator(mode="after")
-    def _shift_increases(self) -> RegraspSettings:
+    def _shift_increases(self) -> RegraspSection:
         if not self.tf > self.t0:
             raise ValueError(f"regrasp.tf must be > regrasp.t0: got tf = {self.tf} s, t0 = {self.t0} s")
         return self
@@ -75,7 +75,7 @@ class RegraspSettings(StrictModel):
         return 0.5 * (self.t0 + self.tf) if self.switch_time is None else self.switch_time
 
 
-class LiftSettings(StrictModel):
+class LiftSection(StrictModel):
     """The lift of section 5.3."""
 
     height: float = Field(0.020, ge=-0.03, le=0.03, allow_inf_nan=False, description="m, upward")
@@ -84,7 +84,7 @@ class LiftSettings(StrictModel):
     hold: float = Field(1.0, ge=0.0, allow_inf_nan=False, description="s after the lift ends")
 
 
-class SensorSettings(StrictModel):
+class SensorSection(StrictModel):
     """The sensors as the controller gets them (the paper gives none of these figures)."""
 
     encoder_counts: int = Field(
@@ -96,7 +96,7 @@ class SensorSettings(StrictModel):
     force_latency_ms: float = Field(2.0, ge=0.0, le=20.0, description="ms, sample to visibility")
 
 
-class RandomSettings(StrictModel):
+class RandomSection(StrictModel):
     """The randomisation of the campaign's repetitions (part (c)): each drawn uniformly
     within +- the figure per trial; the lift and the two headline trials use none."""
 
@@ -107,18 +107,18 @@ class RandomSettings(StrictModel):
     force_noise_scale: tuple[float, float] = Field((0.5, 2.0), description="range of the F/T noise's scale")
 
 
-class FourFingerExperiment(StrictModel):
+class FourFingerConfig(StrictModel):
     """``regrasp run fourfinger``: the lift, the two headline regrasps and the campaign."""
 
     seed: int = Field(0, ge=0, description="campaign seed")
     repetitions: int = Field(
         10, ge=0, le=1000, description="randomised trials per transition and mode (10: about 3 minutes on 2 cores)"
     )
-    object: ObjectSettings = ObjectSettings()
-    regrasp: RegraspSettings = RegraspSettings()
-    lift: LiftSettings = LiftSettings()
-    sensors: SensorSettings = SensorSettings()
-    random: RandomSettings = RandomSettings()
+    object: ObjectSection = ObjectSection()
+    regrasp: RegraspSection = RegraspSection()
+    lift: LiftSection = LiftSection()
+    sensors: SensorSection = SensorSection()
+    random: RandomSection = RandomSection()
     vibration_window: float = Field(1.0, gt=0.0, le=2.0, description="s after the switch ends for the vibration RMS")
     release_time: float = Field(0.5, gt=0.0, lt=1.0, description="s: the fixture lets go of the pipe")
     control_timing: ControlTiming = Field(

@@ -9,10 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.control_timing import declared_compute
+from regrasp.core.calibration import Calibrated
+from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.fourfinger import campaign, report
-from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerExperiment
+from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerConfig
 from regrasp.experiments.fourfinger.trial import run_trial
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
@@ -27,7 +27,7 @@ class FourFingerPlugin(Experiment):
     name = "fourfinger"
     paper = campaign.PAPER
     description = "four-finger hand: lift a pipe, regrasp it instantaneously or by shifting the grasping force"
-    config_model = FourFingerExperiment
+    config_model = FourFingerConfig
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
@@ -113,13 +113,13 @@ class FourFingerPlugin(Experiment):
         ),
     )
 
-    def specs(self, config: FourFingerExperiment) -> Sequence[TrialSpec]:
+    def specs(self, config: FourFingerConfig) -> Sequence[TrialSpec]:
         return campaign.specs(config)
 
-    def summarize(self, config: FourFingerExperiment, store: RunStore) -> dict[str, Any]:
+    def summarize(self, config: FourFingerConfig, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store))
 
-    def headline(self, config: FourFingerExperiment, summary: Mapping[str, Any]) -> Headline:
+    def headline(self, config: FourFingerConfig, summary: Mapping[str, Any]) -> Headline:
         """The lift's largest friction angle and error; per transition and mode the pipe
         held, the vibration, how far the pipe moved, the smallest margin of a touching
         finger to its friction cone, and the vibration ratio (median and smallest over the
@@ -145,13 +145,13 @@ class FourFingerPlugin(Experiment):
                     values[f"{row['from']}->{row['to']}/{figure}"] = row[figure]
         return Headline(successes=successes, values=values)
 
-    def announce(self, config: FourFingerExperiment, out: Path) -> str:
+    def announce(self, config: FourFingerConfig, out: Path) -> str:
         return (
             f"Four-finger regrasp ({self.paper}): {self.expected_trials(config)} trials (the lift, two headline "
             f"regrasps, {config.repetitions} randomised per transition and mode), seed {config.seed}, results in {out}"
         )
 
-    def report(self, config: FourFingerExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    def report(self, config: FourFingerConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
         out: list[Table | str] = []
         lift = summary.get("lift")
         if lift:
@@ -175,7 +175,7 @@ class FourFingerPlugin(Experiment):
         return out
 
     def figures(
-        self, config: FourFingerExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+        self, config: FourFingerConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
         plan = campaign.plan(config)
         paths = []

@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.experiments.fourfinger import judge
-from regrasp.experiments.fourfinger.trial import TrialParams, reference_joints
+from regrasp.experiments.fourfinger.trial import FourFingerTrial, reference_joints
 from regrasp.plotting import pyplot, save
 
 __all__ = ["plot_lift", "plot_regrasp"]
@@ -21,7 +21,7 @@ __all__ = ["plot_lift", "plot_regrasp"]
 Array = npt.NDArray[np.float64]
 
 
-def plot_lift(root: Path, series: Mapping[str, Array], params: TrialParams) -> Path:
+def plot_lift(root: Path, series: Mapping[str, Array], params: FourFingerTrial) -> Path:
     """Figs. 8 and 9: finger 1's joints, reference and output; friction angles."""
     plt = pyplot()
     t = series["t"]
@@ -48,7 +48,7 @@ def plot_lift(root: Path, series: Mapping[str, Array], params: TrialParams) -> P
     return save(fig, root / "fig08_09_lift.png")
 
 
-def plot_regrasp(root: Path, series: Mapping[str, Array], params: TrialParams) -> Path:
+def plot_regrasp(root: Path, series: Mapping[str, Array], params: FourFingerTrial) -> Path:
     """Figs. 10-12 (instantaneous) or 13-15 (smooth): |f| of fingers 3 and 4 and the
     final grasp's grasping parameters (ground truth)."""
     plt = pyplot()

@@ -13,7 +13,7 @@ plant's ground-truth sensors (contacts and body velocities, computed by MuJoCo i
 the step), the joint readings and the controller's grasping parameters (RAW);
 :func:`series_of` turns them into the judge's series (SERIES, :mod:`.judge`) after the
 run, at once. Randomness (mass, friction, contacts, sensor noise) comes
-from :func:`~regrasp.experiments.trial.trial_rngs`, so a trial is a pure function of
+from :func:`~regrasp.core.seeds.trial_rngs`, so a trial is a pure function of
 (params, seed).
 """
 
@@ -28,10 +28,11 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
 from regrasp.experiments.fourfinger import judge
-from regrasp.experiments.fourfinger.config import FourFingerExperiment
+from regrasp.experiments.fourfinger.config import FourFingerConfig
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.faults.timing import TickTiming
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
@@ -49,7 +50,7 @@ from regrasp.plants.four_finger_hand import (
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.force import ForceSensor
 
-__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "TrialParams", "build", "run_trial", "series_of"]
+__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "FourFingerTrial", "build", "run_trial", "series_of"]
 
 Array = npt.NDArray[np.float64]
 Mode = Literal["hold", "instantaneous", "smooth"]
@@ -93,11 +94,11 @@ RAW = (
 
 
 @dataclass(frozen=True)
-class TrialParams:
+class FourFingerTrial:
     """One trial: the lift (``mode="hold"``) or a regrasp from ``initial`` to ``final``
     fingers (0-based, thumb first), with or without the campaign's randomisation."""
 
-    config: FourFingerExperiment
+    config: FourFingerConfig
     mode: Mode
     initial: tuple[int, int, int] = (0, 1, 3)
     final: tuple[int, int, int] = (0, 1, 2)
@@ -135,7 +136,9 @@ class Built:
     tips0: Array
 
 
-def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Generator | None, p: TrialParams) -> Array:
+def _contact_targets(
+    h: HandParameters, pipe: PipeParameters, rng: np.random.Generator | None, p: FourFingerTrial
+) -> Array:
     r = p.config.random
     out = np.zeros((4, 3))
     for f in range(4):
@@ -148,7 +151,7 @@ def _contact_targets(h: HandParameters, pipe: PipeParameters, rng: np.random.Gen
     return out
 
 
-def build(p: TrialParams, seed: int) -> Built:
+def build(p: FourFingerTrial, seed: int) -> Built:
     """The plant of trial `seed` with the fingertips on the pipe, its controller (built
     and reset: a grasp outside its friction cone or an unreachable contact raises
     ValueError here, before the trial runs) and its sensors."""
@@ -211,7 +214,7 @@ def build(p: TrialParams, seed: int) -> Built:
     return Built(plant, controller, encoders, forces, mass, friction, joints, plant.tip_centres())
 
 
-def reference_position(p: TrialParams, t: float | Array) -> Array:
+def reference_position(p: FourFingerTrial, t: float | Array) -> Array:
     """The pipe's reference position at `t` (the minimum-jerk lift, as the controller's):
     (3,) at one time, (n, 3) at ``n``."""
     t = np.asarray(t, dtype=float)
@@ -232,7 +235,7 @@ def pipe_angle(quaternions: Array) -> Array:
     return out
 
 
-def series_of(p: TrialParams, rows: Array) -> dict[str, Array]:
+def series_of(p: FourFingerTrial, rows: Array) -> dict[str, Array]:
     """SERIES from the recorded rows (n, len(RAW)) of a run (module docs), at once."""
     n = len(rows)
     column = {name: i for i, name in enumerate(RAW)}
@@ -257,7 +260,7 @@ def series_of(p: TrialParams, rows: Array) -> dict[str, Array]:
     return {name: out[name] for name in SERIES}
 
 
-def reference_joints(p: TrialParams, series: dict[str, Array] | object) -> Array:
+def reference_joints(p: FourFingerTrial, series: dict[str, Array] | object) -> Array:
     """(n, 4): finger 1's joint references of the lift (Fig. 8): the inverse kinematics of
     its start tip position carried by the pipe's reference, at the recorded ticks."""
     s = series if isinstance(series, dict) else dict(series)  # type: ignore[call-overload]
@@ -279,7 +282,7 @@ def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
     return np.array(data.site_xpos[plant.sites[0]], dtype=float)
 
 
-def run_trial(p: TrialParams, seed: int) -> TrialResult:
+def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
     """Run one trial and judge it."""
     b = build(p, seed)
     plant, controller = b.plant, b.controller

@@ -9,7 +9,7 @@ High-Speed Vision": rotate a cube in hand by rolling contact, release it and cat
 * :mod:`.report`: Figs. 6-8 and 14, and an optional video.
 """
 
-from regrasp.experiments.inhand.config import InHandExperiment, InHandTrial
+from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
 from regrasp.experiments.inhand.trial import run_trial
 
-__all__ = ["InHandExperiment", "InHandTrial", "run_trial"]
+__all__ = ["InHandConfig", "InHandTrial", "run_trial"]

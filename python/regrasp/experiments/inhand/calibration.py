@@ -1,23 +1,23 @@
 """The in-hand experiment's calibrated parameters: every default somebody chose, how,
-and on which campaign seeds (:mod:`regrasp.experiments.calibration`). Values are read
+and on which campaign seeds (:mod:`regrasp.core.calibration`). Values are read
 from the config's defaults, so that this list cannot drift from them."""
 
 from __future__ import annotations
 
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.control_timing import declared_compute
+from regrasp.core.calibration import Calibrated
+from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.inhand.config import (
     TICK_COMPUTE_S,
-    CameraSpec,
-    ControllerSpec,
-    JudgeSpec,
-    PlantSpec,
-    RandomizationSpec,
+    CameraSection,
+    ControllerSection,
+    JudgeSection,
+    PlantSection,
+    RandomizationSection,
 )
 
 __all__ = ["CALIBRATION"]
 
-_C, _P, _J, _R, _CAM = ControllerSpec(), PlantSpec(), JudgeSpec(), RandomizationSpec(), CameraSpec()
+_C, _P, _J, _R, _CAM = ControllerSection(), PlantSection(), JudgeSection(), RandomizationSection(), CameraSection()
 #: The campaign seed the in-hand defaults were tuned on (the project's history: every
 #: tuned value was chosen while its campaign ran on seed 0).
 _WATCHED = (0,)

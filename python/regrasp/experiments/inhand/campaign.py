@@ -17,10 +17,10 @@ from typing import Any
 import numpy as np
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
-from regrasp.experiments.inhand.config import CameraSpec, InHandExperiment
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import Scalar
+from regrasp.experiments.inhand.config import CameraSection, InHandConfig
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.protocol import CampaignOptions
-from regrasp.experiments.trial import Scalar, trial_seed
 
 PAPER = "Dynamic In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision"
 
@@ -43,7 +43,7 @@ METRIC_COLUMNS = (
 )
 
 
-def paper_specs(experiment: InHandExperiment) -> list[TrialSpec]:
+def paper_specs(experiment: InHandConfig) -> list[TrialSpec]:
     """Every object x setting x repetition, in that order."""
     specs: list[TrialSpec] = []
     for obj in experiment.objects:
@@ -56,22 +56,6 @@ def paper_specs(experiment: InHandExperiment) -> list[TrialSpec]:
     return specs
 
 
-def run(
-    experiment: InHandExperiment,
-    out: Path,
-    *,
-    workers: int | None = None,
-    progress: bool = True,
-    config_text: str | None = None,
-) -> RunStore:
-    """Runs (or resumes) the experiment's campaign in ``out`` and writes its summary (the
-    plug-in's :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts)."""
-    from regrasp.experiments.inhand.experiment import InHandPlugin
-
-    options = CampaignOptions(workers=workers, progress=progress)
-    return InHandPlugin().execute(experiment, out, options, config_text=config_text).store
-
-
 @dataclass(frozen=True)
 class Cell:
     successes: int
@@ -79,7 +63,7 @@ class Cell:
     completion: list[float]
 
 
-def table3(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[str, dict[str, Cell]]:
+def table3(experiment: InHandConfig, trials: Sequence[StoredTrial]) -> dict[str, dict[str, Cell]]:
     """Successes per setting (rows) and object (columns), as the paper's Table 3."""
     cells: dict[str, dict[str, Cell]] = {}
     for s in experiment.settings:
@@ -91,7 +75,7 @@ def table3(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[
     return cells
 
 
-def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> dict[str, Any]:
+def summarize(experiment: InHandConfig, trials: Sequence[StoredTrial]) -> dict[str, Any]:
     """``summary.json``: successes, completion and settled times, failures by phase and Table 3."""
     completions = [float(t.row["completion_s"]) for t in trials if t.success]
     # A success is held at rest at the end, but its at-rest stretch may be shorter than
@@ -128,7 +112,7 @@ def summarize(experiment: InHandExperiment, trials: Sequence[StoredTrial]) -> di
     }
 
 
-def table3_rows(experiment: InHandExperiment, summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
+def table3_rows(experiment: InHandConfig, summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Header and rows of Table 3 from ``summary.json``'s content: 'rate (k/n)' per cell."""
     header = ["Experiment", *[o.name for o in experiment.objects]]
     rows = []
@@ -148,11 +132,11 @@ SWEEP_LATENCY = (0.001, 0.005, 0.02)
 SWEEP_KEYS = ("fps", "latency", "object", "setting", "repetition")
 
 
-def sweep_specs(experiment: InHandExperiment, fps: Sequence[float], latency: Sequence[float]) -> list[TrialSpec]:
+def sweep_specs(experiment: InHandConfig, fps: Sequence[float], latency: Sequence[float]) -> list[TrialSpec]:
     specs: list[TrialSpec] = []
     for f in fps:
         for lat in latency:
-            camera = CameraSpec(**{**experiment.camera.model_dump(), "fps": f, "latency": lat})
+            camera = CameraSection(**{**experiment.camera.model_dump(), "fps": f, "latency": lat})
             variant = experiment.model_copy(update={"camera": camera})
             for obj in experiment.objects:
                 for setting in experiment.settings:
@@ -171,7 +155,7 @@ def sweep_specs(experiment: InHandExperiment, fps: Sequence[float], latency: Seq
 
 
 def camera_sweep(
-    experiment: InHandExperiment,
+    experiment: InHandConfig,
     out: Path,
     *,
     fps: Sequence[float] = SWEEP_FPS,

@@ -12,8 +12,8 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from regrasp.experiments.config_errors import StrictModel
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.config_errors import StrictModel
+from regrasp.core.control_timing import ControlTiming
 from regrasp.faults.spec import Faults
 
 #: Virtual compute time of one control tick (s): the criterion median 788 ns of
@@ -22,7 +22,7 @@ from regrasp.faults.spec import Faults
 TICK_COMPUTE_S = 7.88e-7
 
 
-class ObjectSpec(StrictModel):
+class ObjectSection(StrictModel):
     """A cube (the paper's Table 1: 'diameter' is the side length)."""
 
     name: str = Field(min_length=1)
@@ -30,7 +30,7 @@ class ObjectSpec(StrictModel):
     mass: float = Field(gt=0.0, le=2.0, description="kg")
 
 
-class SettingSpec(StrictModel):
+class SettingSection(StrictModel):
     """An initial position (the paper's Table 2)."""
 
     name: str = Field(min_length=1)
@@ -38,7 +38,7 @@ class SettingSpec(StrictModel):
     grasp_offset: float = Field(ge=-0.04, le=0.04, description="initial grasp x minus cog_x (m)")
 
 
-class CameraSpec(StrictModel):
+class CameraSection(StrictModel):
     fps: float = Field(default=700.0, gt=0.0, le=10_000.0)
     latency: float = Field(default=0.001, ge=0.0, le=0.1, description="exposure to visibility (s)")
     pixel_size: float = Field(default=0.25e-3, gt=0.0, le=0.01, description="m per pixel on the table")
@@ -65,7 +65,7 @@ class CameraSpec(StrictModel):
     )
 
 
-class EncoderSpec(StrictModel):
+class EncoderSection(StrictModel):
     """The hand's joint encoders, read by the 1 kHz controller. The paper gives no encoder
     figures; the defaults are those of a 16-bit joint encoder (65536 counts per turn,
     0.096 mrad a count), with the jitter and the one-cycle transfer of a real drive."""
@@ -87,7 +87,7 @@ class EncoderSpec(StrictModel):
     )
 
 
-class ControllerSpec(StrictModel):
+class ControllerSection(StrictModel):
     """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``)."""
 
     omega: float = Field(default=15.0, gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
@@ -209,7 +209,7 @@ class ControllerSpec(StrictModel):
         )
 
 
-class PlantSpec(StrictModel):
+class PlantSection(StrictModel):
     timestep: float = Field(default=1e-4, gt=0.0, le=1e-3)
     table_friction: float = Field(default=0.07, ge=0.0, le=2.0)
     tip_friction: float = Field(default=1.0, ge=0.0, le=3.0)
@@ -217,7 +217,7 @@ class PlantSpec(StrictModel):
     armature: float = Field(default=2e-4, gt=0.0, le=0.1)
 
 
-class RandomizationSpec(StrictModel):
+class RandomizationSection(StrictModel):
     """Per-repetition randomness, drawn from the trial's seed."""
 
     position: float = Field(default=0.001, ge=0.0, le=0.01, description="uniform +- on the cube's x and y (m)")
@@ -225,7 +225,7 @@ class RandomizationSpec(StrictModel):
     friction_spread: float = Field(default=0.2, ge=0.0, le=0.9, description="uniform +- fraction on frictions")
 
 
-class JudgeSpec(StrictModel):
+class JudgeSection(StrictModel):
     """What counts as a successful regrasp (read from ground truth)."""
 
     angle_tolerance_deg: float = Field(default=10.0, gt=0.0, le=45.0)
@@ -236,27 +236,27 @@ class JudgeSpec(StrictModel):
 
 
 PAPER_OBJECTS = (
-    ObjectSpec(name="A", size=0.0502, mass=0.06),
-    ObjectSpec(name="B", size=0.0555, mass=0.08),
-    ObjectSpec(name="C", size=0.0662, mass=0.15),
+    ObjectSection(name="A", size=0.0502, mass=0.06),
+    ObjectSection(name="B", size=0.0555, mass=0.08),
+    ObjectSection(name="C", size=0.0662, mass=0.15),
 )
 PAPER_SETTINGS = (
-    SettingSpec(name="E1", cog_x=0.104, grasp_offset=-0.018),
-    SettingSpec(name="E2", cog_x=0.095, grasp_offset=-0.009),
-    SettingSpec(name="E3", cog_x=0.086, grasp_offset=0.000),
-    SettingSpec(name="E4", cog_x=0.076, grasp_offset=0.010),
+    SettingSection(name="E1", cog_x=0.104, grasp_offset=-0.018),
+    SettingSection(name="E2", cog_x=0.095, grasp_offset=-0.009),
+    SettingSection(name="E3", cog_x=0.086, grasp_offset=0.000),
+    SettingSection(name="E4", cog_x=0.076, grasp_offset=0.010),
 )
 
 
 class InHandSections(StrictModel):
     """What a trial and a campaign share: sensors, controller, plant, randomness, judge."""
 
-    camera: CameraSpec = CameraSpec()
-    encoders: EncoderSpec = EncoderSpec()
-    controller: ControllerSpec = ControllerSpec()
-    plant: PlantSpec = PlantSpec()
-    randomization: RandomizationSpec = RandomizationSpec()
-    judge: JudgeSpec = JudgeSpec()
+    camera: CameraSection = CameraSection()
+    encoders: EncoderSection = EncoderSection()
+    controller: ControllerSection = ControllerSection()
+    plant: PlantSection = PlantSection()
+    randomization: RandomizationSection = RandomizationSection()
+    judge: JudgeSection = JudgeSection()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
     command_delay_steps: int = Field(
         default=1,
@@ -307,8 +307,8 @@ class InHandSections(StrictModel):
 class InHandTrial(InHandSections):
     """Everything one trial needs: a pure function of this and a seed."""
 
-    object: ObjectSpec
-    setting: SettingSpec
+    object: ObjectSection
+    setting: SettingSection
 
     @model_validator(mode="after")
     def _grasp_on_the_face(self) -> InHandTrial:
@@ -321,16 +321,16 @@ class InHandTrial(InHandSections):
         return self
 
 
-class InHandExperiment(InHandSections):
+class InHandConfig(InHandSections):
     """A campaign: every object x setting x repetition (the paper's 3 x 4 x 5 = 60)."""
 
     repetitions: int = Field(default=5, ge=1, le=10_000)
     seed: int = Field(default=0, ge=0, description="the campaign's random seed")
-    objects: tuple[ObjectSpec, ...] = Field(default=PAPER_OBJECTS, min_length=1)
-    settings: tuple[SettingSpec, ...] = Field(default=PAPER_SETTINGS, min_length=1)
+    objects: tuple[ObjectSection, ...] = Field(default=PAPER_OBJECTS, min_length=1)
+    settings: tuple[SettingSection, ...] = Field(default=PAPER_SETTINGS, min_length=1)
 
     @model_validator(mode="after")
-    def _every_trial_is_valid(self) -> InHandExperiment:
+    def _every_trial_is_valid(self) -> InHandConfig:
         names = [o.name for o in self.objects]
         if len(set(names)) != len(names):
             raise ValueError(f"object names must be unique, got {names}")
@@ -342,7 +342,7 @@ class InHandExperiment(InHandSections):
                 self.trial(o, s)
         return self
 
-    def trial(self, obj: ObjectSpec, setting: SettingSpec) -> InHandTrial:
+    def trial(self, obj: ObjectSection, setting: SettingSection) -> InHandTrial:
         """The trial of one object in one setting, with the campaign's sections."""
         shared = {name: getattr(self, name) for name in InHandSections.model_fields}
         return InHandTrial(object=obj, setting=setting, **shared)
@@ -363,5 +363,5 @@ IDEAL_LOOP: dict[str, object] = {
 }
 """The fields that turn the realistic defaults back into the ideal loop (noise-free encoders
 read at once, commands acting at the instant of their measurement, a camera that sees
-through the fingertips) with the servo tuned for it: ``InHandExperiment(**IDEAL_LOOP)``
+through the fingertips) with the servo tuned for it: ``InHandConfig(**IDEAL_LOOP)``
 gives the earlier reproduction's trials bit for bit."""

@@ -9,11 +9,11 @@ from typing import Any
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
-from regrasp.experiments.calibration import superseded
+from regrasp.core.calibration import superseded
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.inhand import campaign, report, sensing
 from regrasp.experiments.inhand.calibration import CALIBRATION
-from regrasp.experiments.inhand.config import InHandExperiment
+from regrasp.experiments.inhand.config import InHandConfig
 from regrasp.experiments.inhand.trial import run_trial
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 
@@ -27,7 +27,7 @@ class InHandPlugin(Experiment):
     name = "inhand"
     paper = campaign.PAPER
     description = "rotate, release and catch a cube 90 deg on in a two-finger hand (Table 3)"
-    config_model = InHandExperiment
+    config_model = InHandConfig
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
@@ -49,13 +49,13 @@ class InHandPlugin(Experiment):
         Option("--video", "also render the first trial to MP4 (headless GL)", kind=bool),
     )
 
-    def specs(self, config: InHandExperiment) -> Sequence[TrialSpec]:
+    def specs(self, config: InHandConfig) -> Sequence[TrialSpec]:
         return campaign.paper_specs(config)
 
-    def summarize(self, config: InHandExperiment, store: RunStore) -> dict[str, Any]:
+    def summarize(self, config: InHandConfig, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store))
 
-    def headline(self, config: InHandExperiment, summary: Mapping[str, Any]) -> Headline:
+    def headline(self, config: InHandConfig, summary: Mapping[str, Any]) -> Headline:
         """Table 3: every regrasp and each cell (setting/object); the longest completion
         and settled times of the successes, and the mean completion time."""
         successes = {"all": (int(summary["successes"]), int(summary["trials"]))}
@@ -65,10 +65,10 @@ class InHandPlugin(Experiment):
         values = {k: summary.get(k) for k in ("max_completion_s", "max_settled_s", "mean_completion_s")}
         return Headline(successes=successes, values=values)
 
-    def announce(self, config: InHandExperiment, out: Path) -> str:
+    def announce(self, config: InHandConfig, out: Path) -> str:
         return f"In-hand regrasping ({self.paper}): {self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
 
-    def report(self, config: InHandExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    def report(self, config: InHandConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
         header, rows = campaign.table3_rows(config, summary)
         out: list[Table | str] = [Table("Table 3: success rate [%] per setting and object", header, rows)]
         if summary["max_completion_s"] is not None:
@@ -88,7 +88,7 @@ class InHandPlugin(Experiment):
         return out
 
     def figures(
-        self, config: InHandExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+        self, config: InHandConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
         names = [s.name for s in config.settings]
         paths = [*report.plot_e1(store, config, "E1" if "E1" in names else names[0]), report.plot_theta2(store, config)]

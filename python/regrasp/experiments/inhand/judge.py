@@ -32,8 +32,8 @@ from collections.abc import Mapping
 import numpy as np
 import numpy.typing as npt
 
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.inhand.config import InHandTrial
-from regrasp.experiments.verdict import Verdict
 
 Series = Mapping[str, npt.NDArray[np.float64]]
 

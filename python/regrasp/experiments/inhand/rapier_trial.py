@@ -17,11 +17,12 @@ from collections.abc import Callable
 import numpy as np
 
 from regrasp._native import InHandController, RapierInHandPlant
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
-from regrasp.experiments.inhand.trial import judged
+from regrasp.experiments.inhand.result import SERIES, judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.faults.timing import TickTiming
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants.two_finger_hand import HandParameters
@@ -65,7 +66,6 @@ def run_rapier_trial(
 ) -> TrialResult:
     """Runs one regrasp on rapier and judges it. ``on_tick(plant, t_ns)`` is called after
     every control tick; it must not change the plant."""
-    from regrasp.experiments.inhand.trial import SERIES
 
     if trial.camera.mode != "model":
         raise ValueError(f"camera.mode {trial.camera.mode!r} needs MuJoCo's renderer; engine 'rapier' has only 'model'")

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from regrasp.campaign import RunStore
-from regrasp.experiments.inhand.config import InHandExperiment
+from regrasp.experiments.inhand.config import InHandConfig
 from regrasp.plotting import pyplot, save
 
 PHASE_NAMES = ("grasping", "rotating", "releasing", "catching", "holding", "fault")
@@ -26,7 +26,7 @@ def _first_repetition(store: RunStore, obj: str, setting: str) -> dict[str, np.n
     return None
 
 
-def plot_e1(store: RunStore, experiment: InHandExperiment, setting: str = "E1") -> list[Path]:
+def plot_e1(store: RunStore, experiment: InHandConfig, setting: str = "E1") -> list[Path]:
     """Figs. 6, 7 and 8: angle, x and y of each object against time in one setting."""
     plt = pyplot()
     paths = []
@@ -58,7 +58,7 @@ def plot_e1(store: RunStore, experiment: InHandExperiment, setting: str = "E1") 
     return paths
 
 
-def plot_theta2(store: RunStore, experiment: InHandExperiment) -> Path:
+def plot_theta2(store: RunStore, experiment: InHandConfig) -> Path:
     """Fig. 14: theta2 of the left and right fingers in every setting and object."""
     from regrasp.kinematics import PlanarFinger
 

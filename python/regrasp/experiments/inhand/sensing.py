@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from regrasp.core.calibration import Calibrated
 from regrasp.experiments.actuation import CommandDelay
-from regrasp.experiments.calibration import Calibrated
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.kinematics import PlanarFinger
 from regrasp.sensors.encoders import Encoder, counts_resolution

@@ -21,48 +21,23 @@ figures do. The controller never sees the simulator's state; the judge
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import cast
 
 import numpy as np
 
 from regrasp import RegraspError
 from regrasp._native import InHandController
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
-from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
+from regrasp.experiments.inhand.result import SERIES, judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.faults.session import FaultSession
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
 from regrasp.sensors.image_moments import ImageMoments
-from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
 CONTROL_PERIOD_NS = sensing.CONTROL_PERIOD_NS
-
-SERIES = (
-    "t",
-    "x",
-    "y",
-    "z",
-    "theta",
-    "omega",
-    "speed",
-    "q_left1",
-    "q_left2",
-    "q_right1",
-    "q_right2",
-    "tau_left1",
-    "tau_left2",
-    "tau_right1",
-    "tau_right2",
-    "phase",
-    "force_left",
-    "force_right",
-    "camera_x",
-    "camera_y",
-    "camera_theta",
-    "belief_theta",
-)
 
 
 def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFingerHandPlant, tuple[float, float, float]]:
@@ -96,8 +71,6 @@ def run_trial(
     "rapier"`` the trial runs on the rapier plant
     (:func:`regrasp.experiments.inhand.rapier_trial.run_rapier_trial`)."""
     if trial.engine == "rapier":
-        from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
-
         return run_rapier_trial(trial, seed, on_tick=on_tick)  # type: ignore[arg-type]
     plant_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
     plant, (x0, y0, th0) = build_plant(trial, plant_rng)
@@ -179,42 +152,6 @@ def run_trial(
     result = judged(series, trial, controller, grasp_ns, camera)
     fault_phase = controller.phase == "fault"
     return faults.annotate(result, run, torque=torque, limit=trial.controller.torque_limit, fault_phase=fault_phase)
-
-
-def judged(
-    series: dict[str, np.ndarray],
-    trial: InHandTrial,
-    controller: InHandController,
-    grasp_ns: int,
-    camera: PoseCamera | None = None,
-) -> TrialResult:
-    """The trial's result from its series (the judge, ground truth only) and the
-    controller's own counters and phase times (from the start of rotating), whatever the
-    engine that made them."""
-    verdict = judge(series, trial)
-    diag = controller.diagnostics()
-    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
-    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
-    metrics = {
-        **verdict.metrics(),
-        "release_s": starts["releasing"],
-        "catch_s": starts["catching"],
-        "hold_s": starts["holding"],
-        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
-        "singular_ticks": int(cast(int, diag["singular_ticks"])),
-        **_camera_counts(camera),
-    }
-    key = {"object": trial.object.name, "setting": trial.setting.name}
-    return TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
-
-
-def _camera_counts(camera: PoseCamera | None) -> dict[str, int]:
-    """The camera's record: frames in which the fingertips covered part of the cube, and
-    frames lost to it (-1: no occlusion model)."""
-    estimator = camera.estimator if camera is not None else None
-    if not isinstance(estimator, PlanarPoseEstimator) or estimator.occlusion is None:
-        return {"covered_frames": -1, "occluded_frames": -1}
-    return {"covered_frames": estimator.covered_frames, "occluded_frames": estimator.occluded_frames}
 
 
 def _fill_truth(recorder: Recorder, plant: TwoFingerHandPlant, qpos: np.ndarray, qvel: np.ndarray, th0: float) -> None:

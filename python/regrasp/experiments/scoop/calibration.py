@@ -1,17 +1,17 @@
 """The scoop experiment's calibrated parameters: every default somebody chose, how, and
-on which campaign seeds (:mod:`regrasp.experiments.calibration`). Values are read from
+on which campaign seeds (:mod:`regrasp.core.calibration`). Values are read from
 the config's defaults and the settings tables, so that this list cannot drift from them."""
 
 from __future__ import annotations
 
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.control_timing import declared_compute
-from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopConfig
+from regrasp.core.calibration import Calibrated
+from regrasp.core.control_timing import declared_compute
+from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopTrial
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II_THUMB_GAINS
 
 __all__ = ["CALIBRATION"]
 
-_D = ScoopConfig()
+_D = ScoopTrial()
 #: The plant was tuned while watching the campaign (and its Spearman bench) on seed 0;
 #: Tables I and II's thumb gains were found on the trials of calibration campaign seed 0
 #: (all 30 of each Table I v-experiment, the first 10 of each Table II one), under the

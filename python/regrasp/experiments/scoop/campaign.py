@@ -11,16 +11,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 
-from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts
-from regrasp.experiments.protocol import CampaignOptions
-from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.campaign import StoredTrial, TrialSpec, failure_counts
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import Scalar
+from regrasp.experiments.scoop.config import ScoopTrial
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, TABLE_II_THUMB_GAINS, config_for, paper_figures
-from regrasp.experiments.trial import Scalar, trial_seed
 from regrasp.statistics import spearman
 
 PAPER = "High-Speed Scooping through Dynamic Manipulation: Model and Practice (Cha, Lee and Seo)"
@@ -74,7 +73,7 @@ def campaign_settings(
     return out
 
 
-def unreachable_cells(base: ScoopConfig | None = None) -> list[tuple[float, float]]:
+def unreachable_cells(base: ScoopTrial | None = None) -> list[tuple[float, float]]:
     """The (alpha, d) cells of the map the gripper cannot reach with the other fields of
     ``base`` (no trials there)."""
     out = []
@@ -91,7 +90,7 @@ def specs(
     trials: int,
     map_trials: int,
     seed: int = 0,
-    base: ScoopConfig | None = None,
+    base: ScoopTrial | None = None,
     table_ii_gains: TableIIGains = "mapped",
 ) -> list[TrialSpec]:
     """Every trial of the reproduction: ``trials`` per setting of Tables I and II and
@@ -120,26 +119,6 @@ def specs(
     return out
 
 
-def run(
-    out: Path,
-    *,
-    trials: int = 30,
-    map_trials: int = 10,
-    seed: int = 0,
-    workers: int | None = None,
-    progress: bool = True,
-) -> tuple[RunStore, dict[str, Any]]:
-    """Runs (or resumes) the reproduction in ``out`` and writes ``summary.json`` (the
-    plug-in's :meth:`~regrasp.experiments.protocol.Experiment.execute`, for scripts).
-    Raises :class:`~regrasp.experiments.config_errors.ConfigError` for bad counts."""
-    from regrasp.experiments.scoop.experiment import ScoopPlugin
-
-    plugin = ScoopPlugin()
-    config, _ = plugin.load_config(None, {"trials": trials, "map_trials": map_trials, "seed": seed})
-    outcome = plugin.execute(config, out, CampaignOptions(workers=workers, progress=progress))
-    return outcome.store, dict(outcome.summary)
-
-
 def _group(trials: Sequence[StoredTrial], table: str, sweep: str, setting: int) -> list[StoredTrial]:
     return [t for t in trials if t.row["table"] == table and t.row["sweep"] == sweep and t.row["setting"] == setting]
 
@@ -152,7 +131,7 @@ def _mean(rows: Sequence[StoredTrial], key: str) -> float:
 def summarize(
     trials: Sequence[StoredTrial],
     map_trials: int,
-    base: ScoopConfig | None = None,
+    base: ScoopTrial | None = None,
     table_ii_gains: TableIIGains = "mapped",
 ) -> dict[str, Any]:
     """``summary.json``: Table I's means and Table II's counts (run at ``table_ii_gains``)

@@ -12,7 +12,7 @@ from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
-from regrasp.experiments.scoop.config import ScoopExperiment
+from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
@@ -27,7 +27,7 @@ class ScoopPlugin(Experiment):
     name = "scoop"
     paper = campaign.PAPER
     description = "scoop a thin card off a table (Tables I and II, a success map over alpha and d)"
-    config_model = ScoopExperiment
+    config_model = ScoopConfig
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
@@ -44,16 +44,16 @@ class ScoopPlugin(Experiment):
         ),
     )
 
-    def specs(self, config: ScoopExperiment) -> Sequence[TrialSpec]:
+    def specs(self, config: ScoopConfig) -> Sequence[TrialSpec]:
         return campaign.specs(config.trials, config.map_trials, config.seed, config.base_trial(), config.table_ii_gains)
 
-    def fault_specs(self, config: ScoopExperiment, n: int, workdir: Path) -> Sequence[TrialSpec]:
+    def fault_specs(self, config: ScoopConfig, n: int, workdir: Path) -> Sequence[TrialSpec]:
         """``n`` trials spread over Table II (two digits, the paper's gripper), whose
         settings mostly scoop: a fault's effect shows against successes."""
         specs = [s for s in self.specs(config) if s.key["table"] == "II"]
         return specs[:: max(1, len(specs) // max(n, 1))][:n]
 
-    def store_config(self, config: ScoopExperiment) -> Mapping[str, Any]:
+    def store_config(self, config: ScoopConfig) -> Mapping[str, Any]:
         # The settings tables are code, not config: kept in config.json so that a run
         # directory made with other tables is not resumed.
         settings = [
@@ -62,10 +62,10 @@ class ScoopPlugin(Experiment):
         ]
         return {"experiment": self.name, **without_default_faults(config.model_dump(mode="json")), "settings": settings}
 
-    def summarize(self, config: ScoopExperiment, store: RunStore) -> dict[str, Any]:
+    def summarize(self, config: ScoopConfig, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(stored_trials(store), config.map_trials, config.trial, config.table_ii_gains)
 
-    def headline(self, config: ScoopExperiment, summary: Mapping[str, Any]) -> Headline:
+    def headline(self, config: ScoopConfig, summary: Mapping[str, Any]) -> Headline:
         """Table II: every row's successes and each sweep's Spearman correlation with the
         paper's counts; Table I's v_x is an imposed input (its gains were fitted to give
         it), so it is no headline."""
@@ -77,19 +77,19 @@ class ScoopPlugin(Experiment):
         correlations = {k: float(v) for k, v in summary["spearman_with_paper"].items()}
         return Headline(successes=successes, correlations=correlations)
 
-    def config_from_store(self, stored: Mapping[str, Any]) -> ScoopExperiment:
+    def config_from_store(self, stored: Mapping[str, Any]) -> ScoopConfig:
         # store_config adds the settings tables and the name beside the config's fields.
         fields = {k: v for k, v in stored.items() if k not in ("experiment", "settings")}
-        config: ScoopExperiment = super().config_from_store(fields)
+        config: ScoopConfig = super().config_from_store(fields)
         return config
 
-    def announce(self, config: ScoopExperiment, out: Path) -> str:
+    def announce(self, config: ScoopConfig, out: Path) -> str:
         return (
             f"Scooping a thin card ({self.paper}): {self.expected_trials(config)} trials ({config.trials} per "
             f"setting, {config.map_trials} per map cell), seed {config.seed}, results in {out}"
         )
 
-    def report(self, config: ScoopExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    def report(self, config: ScoopConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
         out: list[Table | str] = [
             Table("Table I: single digit, means over trials (paper in brackets)", *campaign.table1_rows(summary)),
             Table("Table II: two digits, successes (paper)", *campaign.table2_rows(summary)),
@@ -107,7 +107,7 @@ class ScoopPlugin(Experiment):
         return out
 
     def figures(
-        self, config: ScoopExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+        self, config: ScoopConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
         paths = [report.plot_sweeps(store.root, summary)]
         if "map" in summary:

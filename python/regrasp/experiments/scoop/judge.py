@@ -24,8 +24,8 @@ from collections import deque
 
 import numpy as np
 
-from regrasp.experiments.trial import Scalar
-from regrasp.experiments.verdict import Verdict
+from regrasp.core.trial import Scalar
+from regrasp.core.verdict import Verdict
 from regrasp.plants.scoop_gripper import ScoopGripperPlant
 
 __all__ = ["HOLD_DRIFT", "HOLD_WINDOW", "WINDOW", "ScoopJudge"]

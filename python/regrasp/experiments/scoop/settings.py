@@ -1,6 +1,6 @@
 """The settings of the scooping paper's experiments, as data, with the paper's results beside them.
 
-Each setting is a dict of :class:`ScoopConfig` fields plus the paper's figures under
+Each setting is a dict of :class:`ScoopTrial` fields plus the paper's figures under
 keys starting with ``paper_``; :func:`config_for` turns one into a config. Angles in
 degrees, lengths in metres, speeds in m/s, gains as the paper's (finger, thumb) p-gains.
 
@@ -37,7 +37,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.trial_config import ScoopTrial
 
 __all__ = ["TABLE_I", "TABLE_II", "TABLE_II_THUMB_GAINS", "config_for", "paper_figures"]
 
@@ -120,11 +120,11 @@ TABLE_II: dict[str, list[Setting]] = {
 }
 
 
-def config_for(setting: Setting, base: ScoopConfig | None = None) -> ScoopConfig:
+def config_for(setting: Setting, base: ScoopTrial | None = None) -> ScoopTrial:
     """The config of `setting` (its ``paper_*`` keys dropped) on top of `base`."""
     fields = {k: v for k, v in setting.items() if not k.startswith("paper_")}
     base_fields = base.model_dump() if base is not None else {}
-    return ScoopConfig(**{**base_fields, **fields})
+    return ScoopTrial(**{**base_fields, **fields})
 
 
 def paper_figures(setting: Setting) -> dict[str, Any]:

@@ -11,7 +11,7 @@ tick lets the judge observe the plant, reads the motor encoders (quantised and n
 :class:`regrasp.sensors.encoders.Encoder`, visible after their latency), and asks the
 Rust controller for four motor torques and the arm's reference. The controller never
 sees the plant; the judge reads only the plant's ground truth. Randomness (card pose,
-friction, encoder noise) comes from :func:`regrasp.experiments.trial.trial_rngs`, so a
+friction, encoder noise) comes from :func:`regrasp.core.seeds.trial_rngs`, so a
 trial is a pure function of (config, seed).
 """
 
@@ -24,13 +24,14 @@ from typing import Any
 import numpy as np
 
 from regrasp import RegraspError, _native
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
 from regrasp.experiments.actuation import CommandDelay
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.config import ScoopTrial
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
-from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.faults.session import FaultSession
 from regrasp.plants.scoop_gripper import CardPose, Friction, ScoopGripperModel, ScoopGripperPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution
 
@@ -51,7 +52,7 @@ SERIES = (
 _MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
 
 
-def trial_key(config: ScoopConfig, seed: int) -> dict[str, bool | int | float | str]:
+def trial_key(config: ScoopTrial, seed: int) -> dict[str, bool | int | float | str]:
     """What identifies a trial: the swept parameters and the seed."""
     return {
         "alpha_deg": config.alpha_deg,
@@ -69,7 +70,7 @@ def _uniform(rng: np.random.Generator, bounds: tuple[float, float]) -> float:
     return float(rng.uniform(bounds[0], bounds[1]))
 
 
-def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
+def _plant_model(config: ScoopTrial, friction: Friction) -> ScoopGripperModel:
     return ScoopGripperModel(
         swivel=config.tip == "swivel",
         card_width=config.card_width,
@@ -82,7 +83,7 @@ def _plant_model(config: ScoopConfig, friction: Friction) -> ScoopGripperModel:
     )
 
 
-def motor_encoders(config: ScoopConfig, rng: np.random.Generator) -> Encoder:
+def motor_encoders(config: ScoopTrial, rng: np.random.Generator) -> Encoder:
     """The four motor encoders as the controller gets them: read at the control rate,
     quantised to 2**encoder_bits counts per turn with noise, visible
     ``encoder_latency_samples`` ticks later (before that, the first reading)."""
@@ -112,7 +113,7 @@ class Scene:
     rng_noise: np.random.Generator
 
 
-def build_scene(config: ScoopConfig, seed: int) -> Scene:
+def build_scene(config: ScoopTrial, seed: int) -> Scene:
     """The plant of trial `seed`, settled and ready; all randomness from `trial_rngs`."""
     rng_pose, rng_friction, rng_noise = trial_rngs(seed, 3)
     plan = config.plan
@@ -149,7 +150,7 @@ def build_scene(config: ScoopConfig, seed: int) -> Scene:
     return Scene(plant=plant, plan=plan, z0=float(z0), pose=pose, friction=friction, settled=q0, rng_noise=rng_noise)
 
 
-def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
+def run_trial(config: ScoopTrial, seed: int) -> TrialResult:
     """Run one scoop and judge it."""
     scene = build_scene(config, seed)
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
@@ -244,7 +245,7 @@ def run_trial(config: ScoopConfig, seed: int) -> TrialResult:
     return faults.annotate(result, run, torque=torque, limit=config.torque_limit, fault_phase=False)
 
 
-def _cage_energy(config: ScoopConfig, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0) -> float:
+def _cage_energy(config: ScoopTrial, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0) -> float:
     """E_cage (eq. 3) with the finger's vertical tip stiffness under its strike gains at
     its goal configuration: k_z = 1 / (J K^-1 J^T)_zz; with the finger's press on the
     flat card `preload` (m) counted when given (:func:`models.cage_energy`)."""

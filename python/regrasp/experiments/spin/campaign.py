@@ -19,7 +19,9 @@ import numpy as np
 
 from regrasp.campaign import TrialSpec
 from regrasp.campaign.store import StoredTrial
-from regrasp.experiments.spin.config import SpinExperiment
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import Scalar
+from regrasp.experiments.spin.config import SpinConfig
 from regrasp.experiments.spin.demonstrations import (
     Demonstration,
     TeacherScript,
@@ -28,8 +30,7 @@ from regrasp.experiments.spin.demonstrations import (
     teach,
 )
 from regrasp.experiments.spin.learning import LearnedProfile, learn
-from regrasp.experiments.spin.trial import SpinTrialParams
-from regrasp.experiments.trial import Scalar, trial_seed
+from regrasp.experiments.spin.trial import SpinTrial
 
 __all__ = [
     "KEY_COLUMNS",
@@ -71,7 +72,7 @@ SPIN_MAX_DURATION = 8.0
 HOLD_TIME = 1.0
 
 
-def demonstrations(config: SpinExperiment) -> list[Demonstration]:
+def demonstrations(config: SpinConfig) -> list[Demonstration]:
     """The recorded files, or the synthetic teacher's M demonstrations (seeded by the campaign's seed)."""
     if config.demonstration_files:
         return load_demonstrations(config.demonstration_files)
@@ -79,7 +80,7 @@ def demonstrations(config: SpinExperiment) -> list[Demonstration]:
     return [teach(TeacherScript(), rng) for rng in rngs]
 
 
-def learn_profile(config: SpinExperiment, root: Path | None = None) -> LearnedProfile:
+def learn_profile(config: SpinConfig, root: Path | None = None) -> LearnedProfile:
     """Learns the spin (DTW, GMM, GMR) and, given a run directory, saves what it used and made."""
     demos = demonstrations(config)
     profile = learn(demos, config.gmm_components, config.seed, dt=config.profile_dt)
@@ -99,7 +100,7 @@ def learn_profile(config: SpinExperiment, root: Path | None = None) -> LearnedPr
     return profile
 
 
-def specs(config: SpinExperiment, profile: Mapping[str, Any]) -> list[TrialSpec]:
+def specs(config: SpinConfig, profile: Mapping[str, Any]) -> list[TrialSpec]:
     """Every trial: the spin's then the gaiting's, target by target; the first trial of
     each (method, target) keeps its time series (the figures)."""
     out: list[TrialSpec] = []
@@ -111,7 +112,7 @@ def specs(config: SpinExperiment, profile: Mapping[str, Any]) -> list[TrialSpec]
             )
             for trial in range(config.trials):
                 index = len(out)
-                params = SpinTrialParams(
+                params = SpinTrial(
                     method=method,
                     target_deg=float(target),
                     controller=controller,
@@ -133,7 +134,7 @@ def specs(config: SpinExperiment, profile: Mapping[str, Any]) -> list[TrialSpec]
     return out
 
 
-def expected_trials(config: SpinExperiment) -> int:
+def expected_trials(config: SpinConfig) -> int:
     return len(config.targets_deg) * config.trials * (2 if config.gaiting else 1)
 
 
@@ -141,7 +142,7 @@ def _finite(values: Sequence[float]) -> list[float]:
     return [v for v in values if math.isfinite(v)]
 
 
-def summarize(config: SpinExperiment, trials: Sequence[StoredTrial], root: Path) -> dict[str, Any]:
+def summarize(config: SpinConfig, trials: Sequence[StoredTrial], root: Path) -> dict[str, Any]:
     """``summary.json``: per method a list with one entry per target, and ``learning``."""
     out: dict[str, Any] = {}
     for method in METHODS if config.gaiting else METHODS[:1]:

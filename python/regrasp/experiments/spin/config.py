@@ -18,10 +18,10 @@ from typing import Annotated, Any, Literal, cast
 from pydantic import Field, field_validator
 
 from regrasp import _native
-from regrasp.experiments.config_errors import StrictModel
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.config_errors import StrictModel
+from regrasp.core.control_timing import ControlTiming
 
-__all__ = ["CameraConfig", "ControllerConfig", "SpinExperiment"]
+__all__ = ["CameraSection", "ControllerSection", "SpinConfig"]
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -34,7 +34,7 @@ NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 TICK_COMPUTE_S = 2.238e-6
 
 
-class CameraConfig(StrictModel):
+class CameraSection(StrictModel):
     """The camera over the disk: frame rate (Hz), latency from exposure to the estimate (s),
     and the angle noise of one frame's tag estimate (deg, one sigma)."""
 
@@ -43,7 +43,7 @@ class CameraConfig(StrictModel):
     noise_deg: float = Field(0.2, ge=0.0, le=10.0, allow_inf_nan=False)
 
 
-class ControllerConfig(StrictModel):
+class ControllerSection(StrictModel):
     """Eq. 9's gains (N m/rad, N m s/rad, every joint), the grips (N), the catch (eq. 10)."""
 
     kp: Positive = 6.0
@@ -54,7 +54,7 @@ class ControllerConfig(StrictModel):
     timing: Literal["extrapolated", "frame"] = "extrapolated"
 
 
-class SpinExperiment(StrictModel):
+class SpinConfig(StrictModel):
     """The campaign: for each target, ``trials`` learned spins and ``trials`` gaits."""
 
     seed: int = Field(0, ge=0)
@@ -67,8 +67,8 @@ class SpinExperiment(StrictModel):
     )
     gmm_components: int = Field(5, ge=1, le=100)
     profile_dt: float = Field(0.005, gt=0.0, le=0.05, description="sample period of the learned table (s)")
-    camera: CameraConfig = Field(default_factory=CameraConfig)
-    controller: ControllerConfig = Field(default_factory=ControllerConfig)
+    camera: CameraSection = Field(default_factory=CameraSection)
+    controller: ControllerSection = Field(default_factory=ControllerSection)
     friction: tuple[float, float] = (0.9, 1.2)
     bearing_damping: tuple[float, float] = (0.003, 0.006)
     initial_angle_deg: tuple[float, float] = (-180.0, 180.0)

@@ -10,12 +10,12 @@ from typing import Any
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.runner import run_campaign
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.control_timing import declared_compute
+from regrasp.core.calibration import Calibrated
+from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.spin import campaign, report
-from regrasp.experiments.spin.config import TICK_COMPUTE_S, SpinExperiment
+from regrasp.experiments.spin.config import TICK_COMPUTE_S, SpinConfig
 from regrasp.experiments.spin.trial import run_trial
 
 __all__ = ["SpinPlugin"]
@@ -50,7 +50,7 @@ class SpinPlugin(Experiment):
     name = "spin"
     paper = campaign.PAPER
     description = "spin a disk by a learned fling and catch it at a target angle (Tables 2 and 3)"
-    config_model = SpinExperiment
+    config_model = SpinConfig
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
@@ -62,10 +62,10 @@ class SpinPlugin(Experiment):
         Option("--demonstrations", "M, the teacher's demonstrations", field="demonstrations"),
     )
 
-    def expected_trials(self, config: SpinExperiment) -> int:
+    def expected_trials(self, config: SpinConfig) -> int:
         return campaign.expected_trials(config)
 
-    def run(self, config: SpinExperiment, store: RunStore, options: CampaignOptions) -> None:
+    def run(self, config: SpinConfig, store: RunStore, options: CampaignOptions) -> None:
         profile = campaign.learn_profile(config, store.root)
         run_campaign(
             campaign.specs(config, profile.controller_profile()),
@@ -76,14 +76,14 @@ class SpinPlugin(Experiment):
             description=self.name,
         )
 
-    def sample_specs(self, config: SpinExperiment, n: int) -> Sequence[Any]:
+    def sample_specs(self, config: SpinConfig, n: int) -> Sequence[Any]:
         specs = campaign.specs(config, campaign.learn_profile(config).controller_profile())
         return list(specs[:: max(1, len(specs) // max(n, 1))][:n])
 
-    def summarize(self, config: SpinExperiment, store: RunStore) -> dict[str, Any]:
+    def summarize(self, config: SpinConfig, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store), store.root)
 
-    def headline(self, config: SpinExperiment, summary: Mapping[str, Any]) -> Headline:
+    def headline(self, config: SpinConfig, summary: Mapping[str, Any]) -> Headline:
         """Per method (spin, gaiting) and target: the successes, the mean final angle,
         its standard deviation and the mean time of completion (Tables 2 and 3)."""
         successes: dict[str, tuple[int, int]] = {}
@@ -96,13 +96,13 @@ class SpinPlugin(Experiment):
                     values[f"{name}/{figure}"] = row.get(figure)
         return Headline(successes=successes, values=values)
 
-    def announce(self, config: SpinExperiment, out: Path) -> str:
+    def announce(self, config: SpinConfig, out: Path) -> str:
         return (
             f"Disk spin ({self.paper}): {len(config.targets_deg)} targets, {config.trials} trials each per method; "
             f"{self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
         )
 
-    def report(self, config: SpinExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    def report(self, config: SpinConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
         out: list[Table | str] = [
             Table("Table 2: learned spin (paper in brackets)", *campaign.table_rows(summary, "spin"))
         ]
@@ -120,6 +120,6 @@ class SpinPlugin(Experiment):
         return out
 
     def figures(
-        self, config: SpinExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+        self, config: SpinConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
         return report.figures(store, config)

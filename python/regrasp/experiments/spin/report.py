@@ -12,7 +12,7 @@ import numpy as np
 from regrasp import plotting
 from regrasp.campaign import RunStore
 from regrasp.experiments.protocol import stored_trials
-from regrasp.experiments.spin.config import SpinExperiment
+from regrasp.experiments.spin.config import SpinConfig
 from regrasp.experiments.spin.demonstrations import COLUMNS, load_demonstration
 
 __all__ = ["figures"]
@@ -30,7 +30,7 @@ def _example(store: RunStore, method: str) -> tuple[float, dict[str, np.ndarray]
     return (float(best.row["target_deg"]), series) if series else None
 
 
-def figures(store: RunStore, config: SpinExperiment) -> list[Path]:
+def figures(store: RunStore, config: SpinConfig) -> list[Path]:
     plt = plotting.pyplot()
     root = store.root
     out: list[Path] = []

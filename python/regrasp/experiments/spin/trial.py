@@ -2,7 +2,7 @@
 Multisensory Learning from Demonstration"): the learned spin or the finger-gaiting
 baseline, in the MuJoCo plant, on the lockstep driver.
 
-Per trial, from :func:`regrasp.experiments.trial.trial_rngs`: the tip-disk friction and
+Per trial, from :func:`regrasp.core.seeds.trial_rngs`: the tip-disk friction and
 the bearing's damping (drawn from the config's ranges), the disk's initial angle, and
 the sensors' noise. The controller (Rust) sees the encoders (1 kHz, 512 ppr through the
 84:1 gear, quadrature) and the camera's frames of the disk's tag (``fps``, ``latency``,
@@ -19,18 +19,19 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.control_timing import ControlTiming
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.spin.config import TICK_COMPUTE_S
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
-from regrasp.experiments.trial import TrialResult, trial_rngs
 from regrasp.faults.timing import TickTiming
 from regrasp.plants.spin_disk import CONTACT_WIDTH, DiskParameters, SpinDiskPlant, tip_forces_of
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.pose_camera import PoseCamera
 
-__all__ = ["DiskTagEstimator", "SERIES", "SpinTrialParams", "run_trial"]
+__all__ = ["DiskTagEstimator", "SERIES", "SpinTrial", "run_trial"]
 
 Array = npt.NDArray[np.float64]
 SERIES = (
@@ -63,7 +64,7 @@ class DiskTagEstimator:
 
 
 @dataclass(frozen=True)
-class SpinTrialParams:
+class SpinTrial:
     """Everything one trial needs (picklable): the method (``"spin"`` or ``"gaiting"``),
     the target (deg), the controller's config mapping (the learned profile in it for the
     spin), the camera, the randomised ranges, the limits of the run."""
@@ -85,7 +86,7 @@ class SpinTrialParams:
     timing: ControlTiming = field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
 
 
-def run_trial(params: SpinTrialParams, seed: int) -> TrialResult:
+def run_trial(params: SpinTrial, seed: int) -> TrialResult:
     """Runs one trial and judges it from ground truth."""
     r_plant, r_angle, r_encoder, r_camera = trial_rngs(seed, 4)
     friction = float(r_plant.uniform(*params.friction))

@@ -11,7 +11,7 @@ desired grasp change, the throw refined from a slow camera.
 * :mod:`.report`: planned against actual object trajectory, joint tracking, torques.
 """
 
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment, ThrowCatchTrial
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
 from regrasp.experiments.throwcatch.trial import run_trial
 
-__all__ = ["ThrowCatchExperiment", "ThrowCatchTrial", "run_trial"]
+__all__ = ["ThrowCatchConfig", "ThrowCatchTrial", "run_trial"]

@@ -1,33 +1,33 @@
 """The throw-and-catch experiment's calibrated parameters: every default somebody chose,
-how, and on which campaign seeds (:mod:`regrasp.experiments.calibration`). The paper
+how, and on which campaign seeds (:mod:`regrasp.core.calibration`). The paper
 gives no numbers for its throw, camera or tolerances; values are read from the config's
 defaults, so that this list cannot drift from them."""
 
 from __future__ import annotations
 
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.control_timing import declared_compute
+from regrasp.core.calibration import Calibrated
+from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.throwcatch.config import (
     TICK_COMPUTE_S,
-    CameraSpec,
-    ControllerSpec,
-    GraspChangeSpec,
-    JudgeSpec,
-    RandomizationSpec,
-    RefinementSpec,
-    ThrowSpec,
+    CameraSection,
+    ControllerSection,
+    GraspChangeSection,
+    JudgeSection,
+    RandomizationSection,
+    RefinementSection,
+    ThrowSection,
 )
 
 __all__ = ["CALIBRATION"]
 
 _T, _G, _C, _CAM, _R, _F, _J = (
-    ThrowSpec(),
-    GraspChangeSpec(),
-    ControllerSpec(),
-    CameraSpec(),
-    RandomizationSpec(),
-    RefinementSpec(),
-    JudgeSpec(),
+    ThrowSection(),
+    GraspChangeSection(),
+    ControllerSection(),
+    CameraSection(),
+    RandomizationSection(),
+    RefinementSection(),
+    JudgeSection(),
 )
 #: Seed 0 and the seeds 1-3 the README's "seeds 1, 2 and 3 give the same picture" looked at.
 _WATCHED = (0, 1, 2, 3)

@@ -32,11 +32,12 @@ import numpy as np
 
 from regrasp import identification as idn
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import Scalar
 from regrasp.experiments.throwcatch import tolerance_sweep
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO, Residual, VisionError, next_residual
-from regrasp.experiments.trial import Scalar, trial_seed
 from regrasp.models import ComputedTorque, SerialChain
 from regrasp.plants import vx300s
 
@@ -95,7 +96,7 @@ def validation_data(plant: vx300s.Vx300s, truth: SerialChain) -> idn.ExcitationD
     return idn.ExcitationData.from_tracking(run, half_window=30)
 
 
-def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[str, Any]:
+def identify(experiment: ThrowCatchConfig, out: Path | None = None) -> dict[str, Any]:
     """The identified parameters and the identification's errors against the truth (and
     the prior's, for comparison); read from ``out/identified_model.json`` when present."""
     path = None if out is None else Path(out) / MODEL_FILE
@@ -131,37 +132,37 @@ def identify(experiment: ThrowCatchExperiment, out: Path | None = None) -> dict[
     return result
 
 
-def _parameters(experiment: ThrowCatchExperiment, model: dict[str, Any], which: str) -> tuple[float, ...] | None:
+def _parameters(experiment: ThrowCatchConfig, model: dict[str, Any], which: str) -> tuple[float, ...] | None:
     if which in ("true", "true_discrete"):
         return None
     return tuple(model["parameters"] if which == "identified" else model["prior_parameters"])
 
 
 # ----- the trials ------------------------------------------------------------------
-def _refine_index(experiment: ThrowCatchExperiment, iteration: int, obj: int) -> int:
+def _refine_index(experiment: ThrowCatchConfig, iteration: int, obj: int) -> int:
     return iteration * len(experiment.objects) + obj
 
 
-def _evaluate_base(experiment: ThrowCatchExperiment) -> int:
+def _evaluate_base(experiment: ThrowCatchConfig) -> int:
     return experiment.refinement.iterations * len(experiment.objects)
 
 
-def _baseline_base(experiment: ThrowCatchExperiment) -> int:
+def _baseline_base(experiment: ThrowCatchConfig) -> int:
     return _evaluate_base(experiment) + experiment.evaluation_trials * len(experiment.objects)
 
 
-def _tracking_base(experiment: ThrowCatchExperiment) -> int:
+def _tracking_base(experiment: ThrowCatchConfig) -> int:
     return _baseline_base(experiment) + experiment.baseline_trials * len(experiment.objects)
 
 
-def expected_trials(experiment: ThrowCatchExperiment) -> int:
+def expected_trials(experiment: ThrowCatchConfig) -> int:
     return _tracking_base(experiment) + (
         len(TRACKING_MODELS) * len(experiment.objects) if experiment.tracking_check else 0
     )
 
 
 def refinement_specs(
-    experiment: ThrowCatchExperiment, iteration: int, residuals: Sequence[Residual], model: dict[str, Any]
+    experiment: ThrowCatchConfig, iteration: int, residuals: Sequence[Residual], model: dict[str, Any]
 ) -> list[TrialSpec]:
     which = experiment.controller.model
     specs = []
@@ -178,9 +179,7 @@ def refinement_specs(
     return specs
 
 
-def final_specs(
-    experiment: ThrowCatchExperiment, residuals: Sequence[Residual], model: dict[str, Any]
-) -> list[TrialSpec]:
+def final_specs(experiment: ThrowCatchConfig, residuals: Sequence[Residual], model: dict[str, Any]) -> list[TrialSpec]:
     which = experiment.controller.model
     specs = []
     base = _evaluate_base(experiment)
@@ -219,9 +218,7 @@ def final_specs(
     return specs
 
 
-def refined_residuals(
-    experiment: ThrowCatchExperiment, stored: Mapping[int, StoredTrial], rounds: int
-) -> list[Residual]:
+def refined_residuals(experiment: ThrowCatchConfig, stored: Mapping[int, StoredTrial], rounds: int) -> list[Residual]:
     """Each object's residual after ``rounds`` refinement throws, rebuilt from their stored
     vision errors (so that a resumed campaign aims as the uninterrupted one did)."""
     residuals: list[Residual] = [ZERO] * len(experiment.objects)
@@ -237,7 +234,7 @@ def refined_residuals(
     return residuals
 
 
-def run_stages(experiment: ThrowCatchExperiment, store: RunStore, *, workers: int | None, progress: bool) -> None:
+def run_stages(experiment: ThrowCatchConfig, store: RunStore, *, workers: int | None, progress: bool) -> None:
     """Runs (or resumes) the stages in ``store``: identification, the refinement rounds
     (each from the residuals the previous rounds built), then evaluation, baseline and
     tracking check."""
@@ -261,7 +258,7 @@ def _f(row: dict[str, Any], key: str) -> float:
 
 
 def summarize(
-    experiment: ThrowCatchExperiment,
+    experiment: ThrowCatchConfig,
     trials: Sequence[StoredTrial],
     model: dict[str, Any],
     residuals: Sequence[Residual],

@@ -15,8 +15,8 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from regrasp.experiments.config_errors import StrictModel
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.config_errors import StrictModel
+from regrasp.core.control_timing import ControlTiming
 from regrasp.faults.spec import Faults
 
 #: Virtual compute time of one control tick (s): the criterion median 659 ns of
@@ -25,7 +25,7 @@ from regrasp.faults.spec import Faults
 TICK_COMPUTE_S = 6.59e-7
 
 
-class ObjectSpec(StrictModel):
+class ObjectSection(StrictModel):
     """A box held with its y extent between the jaws (the jaws hold 17 to 89 mm)."""
 
     name: str = Field(min_length=1)
@@ -49,7 +49,7 @@ class ObjectSpec(StrictModel):
     )
 
     @model_validator(mode="after")
-    def _fits(self) -> ObjectSpec:
+    def _fits(self) -> ObjectSection:
         x, y, z = self.size
         if not (0.01 <= x <= 0.1 and 0.02 <= y <= 0.075 and 0.02 <= z <= 0.15):
             raise ValueError(
@@ -59,7 +59,7 @@ class ObjectSpec(StrictModel):
         return self
 
 
-class GraspChangeSpec(StrictModel):
+class GraspChangeSection(StrictModel):
     """``Δx_EE^O``: the grasp after the catch relative to the one before, in the gripper
     frame of the initial grasp (see ``regrasp_control::throwcatch::GraspChange``)."""
 
@@ -68,7 +68,7 @@ class GraspChangeSpec(StrictModel):
     pitch_deg: float = Field(default=-20.0, ge=-90.0, le=90.0, description="about the jaw axis")
 
 
-class ThrowSpec(StrictModel):
+class ThrowSection(StrictModel):
     """The desired object trajectory: its two factors (Algorithm 1) and the throw's timing."""
 
     release_position: tuple[float, float, float] = Field(
@@ -81,10 +81,10 @@ class ThrowSpec(StrictModel):
     start_drop: float = Field(
         default=0.10, ge=0.0, le=0.3, description="the object starts at rest this far below the release point (m)"
     )
-    grasp_change: GraspChangeSpec = GraspChangeSpec()
+    grasp_change: GraspChangeSection = GraspChangeSection()
 
 
-class ControllerSpec(StrictModel):
+class ControllerSection(StrictModel):
     kp: float = Field(default=1600.0, gt=0.0, le=1e5, description="computed-torque Kp (1/s^2), every joint (40 rad/s)")
     kd: float = Field(
         default=80.0, ge=0.0, le=1e4, description="computed-torque Kd (1/s), every joint (critically damped)"
@@ -114,7 +114,7 @@ class ControllerSpec(StrictModel):
     )
 
 
-class CameraSpec(StrictModel):
+class CameraSection(StrictModel):
     """A RealSense-class RGB camera and a FoundationPose-class tracker."""
 
     fps: float = Field(default=30.0, gt=0.0, le=1000.0)
@@ -127,7 +127,7 @@ class CameraSpec(StrictModel):
     )
 
 
-class EncoderSpec(StrictModel):
+class EncoderSection(StrictModel):
     """The arm's Dynamixel encoders: 4096 ticks per turn (1.53 mrad) for position,
     0.229 rpm per unit for velocity (``regrasp.identification``)."""
 
@@ -151,7 +151,7 @@ class EncoderSpec(StrictModel):
     )
 
 
-class IdentificationSpec(StrictModel):
+class IdentificationSection(StrictModel):
     """How the controller's model of the arm is obtained (``regrasp.identification``)."""
 
     prior_relative_error: float = Field(
@@ -163,7 +163,7 @@ class IdentificationSpec(StrictModel):
     seed: int = Field(default=0, ge=0)
 
 
-class RandomizationSpec(StrictModel):
+class RandomizationSection(StrictModel):
     """The initial grasp's spread about its nominal value, uniform, drawn per trial."""
 
     grasp_x: float = Field(default=0.004, ge=0.0, le=0.02, description="+- m along the fingers")
@@ -171,7 +171,7 @@ class RandomizationSpec(StrictModel):
     grasp_pitch_deg: float = Field(default=3.0, ge=0.0, le=15.0)
 
 
-class RefinementSpec(StrictModel):
+class RefinementSection(StrictModel):
     """The iterative residual update of the throw (section III-C)."""
 
     iterations: int = Field(default=10, ge=1, le=100)
@@ -181,7 +181,7 @@ class RefinementSpec(StrictModel):
     randomize_grasp: bool = Field(default=True, description="draw each iteration's initial grasp as in the evaluation")
 
 
-class JudgeSpec(StrictModel):
+class JudgeSection(StrictModel):
     """What counts as a caught object with the desired grasp change (from ground truth)."""
 
     position_tolerance: float = Field(
@@ -195,19 +195,19 @@ class JudgeSpec(StrictModel):
     hold_time: float = Field(default=0.3, ge=0.05, le=5.0, description="the trial runs this long after the apex (s)")
 
 
-CUBE = ObjectSpec(name="cube", size=(0.04, 0.04, 0.04), mass=0.08)
-BOX = ObjectSpec(name="box", size=(0.03, 0.05, 0.08), mass=0.2, grasp_z=0.01)
+CUBE = ObjectSection(name="cube", size=(0.04, 0.04, 0.04), mass=0.08)
+BOX = ObjectSection(name="box", size=(0.03, 0.05, 0.08), mass=0.2, grasp_z=0.01)
 
 
 class ThrowCatchSections(StrictModel):
     """What a throw and a campaign share: the throw, controller, sensors, randomness, judge."""
 
-    throw: ThrowSpec = ThrowSpec()
-    controller: ControllerSpec = ControllerSpec()
-    camera: CameraSpec = CameraSpec()
-    encoders: EncoderSpec = EncoderSpec()
-    randomization: RandomizationSpec = RandomizationSpec()
-    judge: JudgeSpec = JudgeSpec()
+    throw: ThrowSection = ThrowSection()
+    controller: ControllerSection = ControllerSection()
+    camera: CameraSection = CameraSection()
+    encoders: EncoderSection = EncoderSection()
+    randomization: RandomizationSection = RandomizationSection()
+    judge: JudgeSection = JudgeSection()
     control_timing: ControlTiming = Field(
         default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
         description="the control task's budget, overrun rule and compute time per tick (on by default)",
@@ -218,7 +218,7 @@ class ThrowCatchSections(StrictModel):
 class ThrowCatchTrial(ThrowCatchSections):
     """Everything one throw needs: a pure function of this and a seed."""
 
-    object: ObjectSpec
+    object: ObjectSection
     randomize_grasp: bool = True
     residual: tuple[float, float, float] = Field(
         default=(0.0, 0.0, 0.0), description="(x m, z m, pitch rad) the throw aims with"
@@ -231,15 +231,15 @@ class ThrowCatchTrial(ThrowCatchSections):
     record_plan: bool = True
 
 
-class ThrowCatchExperiment(ThrowCatchSections):
+class ThrowCatchConfig(ThrowCatchSections):
     """A campaign: identification, then per object the refinement iterations, then the
     evaluation of the converged throw over randomised initial grasps, and a tracking
     check of one throw with the identified and with the true model."""
 
     seed: int = Field(default=0, ge=0, description="the campaign's random seed")
-    objects: tuple[ObjectSpec, ...] = Field(default=(CUBE, BOX), min_length=1)
-    identification: IdentificationSpec = IdentificationSpec()
-    refinement: RefinementSpec = RefinementSpec()
+    objects: tuple[ObjectSection, ...] = Field(default=(CUBE, BOX), min_length=1)
+    identification: IdentificationSection = IdentificationSection()
+    refinement: RefinementSection = RefinementSection()
     evaluation_trials: int = Field(default=20, ge=0, le=10_000, description="throws per object after the refinement")
     baseline_trials: int = Field(
         default=20, ge=0, le=10_000, description="throws per object with no residual (no refinement), for comparison"
@@ -249,7 +249,7 @@ class ThrowCatchExperiment(ThrowCatchSections):
     )
 
     @model_validator(mode="after")
-    def _names_unique(self) -> ThrowCatchExperiment:
+    def _names_unique(self) -> ThrowCatchConfig:
         names = [o.name for o in self.objects]
         if len(set(names)) != len(names):
             raise ValueError(f"object names must be unique, got {names}")
@@ -257,7 +257,7 @@ class ThrowCatchExperiment(ThrowCatchSections):
 
     def trial(
         self,
-        obj: ObjectSpec,
+        obj: ObjectSection,
         *,
         residual: tuple[float, float, float],
         randomize_grasp: bool,

@@ -12,15 +12,16 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
-from regrasp.experiments.calibration import Calibrated
+from regrasp.core.calibration import Calibrated
+from regrasp.core.seeds import trial_seed
+from regrasp.core.trial import Scalar
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report, tolerance_sweep
 from regrasp.experiments.throwcatch.calibration import CALIBRATION
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO
-from regrasp.experiments.trial import Scalar, trial_seed
 
 __all__ = ["ThrowCatchPlugin"]
 
@@ -43,7 +44,7 @@ class ThrowCatchPlugin(Experiment):
     name = "throwcatch"
     paper = campaign.PAPER
     description = "throw up, refine the throw from a slow camera, catch at the apex with a new grasp"
-    config_model = ThrowCatchExperiment
+    config_model = ThrowCatchConfig
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
@@ -68,15 +69,15 @@ class ThrowCatchPlugin(Experiment):
     # Nor on the campaign seed (the identification has its own): --seeds N identifies once.
     seed_shared_files = (campaign.MODEL_FILE,)
 
-    def headline_counts(self, config: ThrowCatchExperiment, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+    def headline_counts(self, config: ThrowCatchConfig, trials: Sequence[StoredTrial]) -> tuple[int, int]:
         """The success rate after convergence: the evaluation throws."""
         evaluate = [t for t in trials if t.row["stage"] == "evaluate"]
         return sum(t.success for t in evaluate), len(evaluate)
 
-    def expected_trials(self, config: ThrowCatchExperiment) -> int:
+    def expected_trials(self, config: ThrowCatchConfig) -> int:
         return campaign.expected_trials(config)
 
-    def sample_specs(self, config: ThrowCatchExperiment, n: int) -> Sequence[TrialSpec]:
+    def sample_specs(self, config: ThrowCatchConfig, n: int) -> Sequence[TrialSpec]:
         """Evaluation throws with randomised grasps and the arm's true model, no residual:
         the trials of the campaign's main stage without its identification stage."""
         specs = []
@@ -87,7 +88,7 @@ class ThrowCatchPlugin(Experiment):
             specs.append(TrialSpec(i, key, trial, trial_seed(config.seed, i)))
         return specs
 
-    def fault_specs(self, config: ThrowCatchExperiment, n: int, workdir: Path) -> Sequence[TrialSpec]:
+    def fault_specs(self, config: ThrowCatchConfig, n: int, workdir: Path) -> Sequence[TrialSpec]:
         """``n`` evaluation throws (randomised grasps) with the residual the nominal
         refinement converged to: the refinement rounds run first, without faults, in
         ``workdir`` (resumed there when the campaign is)."""
@@ -106,15 +107,15 @@ class ThrowCatchPlugin(Experiment):
         order = sorted(evaluate, key=lambda s: (int(s.key["iteration"]), s.index))
         return order[:n]
 
-    def run(self, config: ThrowCatchExperiment, store: RunStore, options: CampaignOptions) -> None:
+    def run(self, config: ThrowCatchConfig, store: RunStore, options: CampaignOptions) -> None:
         campaign.run_stages(config, store, workers=options.workers, progress=options.progress)
 
-    def summarize(self, config: ThrowCatchExperiment, store: RunStore) -> dict[str, Any]:
+    def summarize(self, config: ThrowCatchConfig, store: RunStore) -> dict[str, Any]:
         stored = store.stored()
         residuals = campaign.refined_residuals(config, stored, config.refinement.iterations)
         return campaign.summarize(config, stored_trials(store), campaign.identify(config, store.root), residuals)
 
-    def headline(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Headline:
+    def headline(self, config: ThrowCatchConfig, summary: Mapping[str, Any]) -> Headline:
         """Success after convergence and without refinement, per object and pooled; the
         iterations to converge per object (None: not within the iterations) and the
         tracking check's largest joint error per object and model."""
@@ -136,14 +137,14 @@ class ThrowCatchPlugin(Experiment):
                 values[f"tracking_max_joint_error_rad/{name}/{model}"] = d["max_joint_error"]
         return Headline(successes=successes, values=values)
 
-    def announce(self, config: ThrowCatchExperiment, out: Path) -> str:
+    def announce(self, config: ThrowCatchConfig, out: Path) -> str:
         return (
             f"Throw and catch ({self.paper}): {len(config.objects)} objects, {config.refinement.iterations} "
             f"refinement iterations, {config.evaluation_trials} evaluation throws each; "
             f"{self.expected_trials(config)} trials, seed {config.seed}, results in {out}"
         )
 
-    def report(self, config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Sequence[Table | str]:
+    def report(self, config: ThrowCatchConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
         out: list[Table | str] = [_refinement_table(config, summary)]
         out.append("failures (Fig. 4): " + ", ".join(f"{v} {k}" for k, v in SHORT_FAILURES.items()))
         rate = summary["success_rate_after_convergence"]
@@ -164,7 +165,7 @@ class ThrowCatchPlugin(Experiment):
         return out
 
     def seeds_report(
-        self, config: ThrowCatchExperiment, summaries: Mapping[int, Mapping[str, Any]]
+        self, config: ThrowCatchConfig, summaries: Mapping[int, Mapping[str, Any]]
     ) -> Sequence[Table | str]:
         if not all("tolerance_sweep" in s for s in summaries.values()):
             return ()
@@ -172,7 +173,7 @@ class ThrowCatchPlugin(Experiment):
         return [_tolerance_seeds_table(tolerance_sweep.over_seeds(summaries), sorted(summaries), k)]
 
     def figures(
-        self, config: ThrowCatchExperiment, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
+        self, config: ThrowCatchConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
     ) -> Sequence[Path]:
         return [
             *report.plot_trajectories(store, config),
@@ -187,7 +188,7 @@ def _rate(entry: Mapping[str, Any]) -> str:
     return f"{100 * entry['success_rate']:.0f}% ({entry['successes']}/{entry['trials']})"
 
 
-def _refinement_table(config: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Table:
+def _refinement_table(config: ThrowCatchConfig, summary: Mapping[str, Any]) -> Table:
     rows = []
     for name, o in summary["objects"].items():
         marks = [

@@ -43,9 +43,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from regrasp.core.trial import Scalar
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
-from regrasp.experiments.trial import Scalar
-from regrasp.experiments.verdict import Verdict
 
 Series = Mapping[str, npt.NDArray[np.float64]]
 Array = npt.NDArray[np.float64]

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from regrasp.campaign import RunStore
-from regrasp.experiments.throwcatch.config import ThrowCatchExperiment
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig
 from regrasp.plants import vx300s
 from regrasp.plotting import pyplot, save
 
@@ -38,7 +38,7 @@ def _markers(ax: Any, row: dict[str, Any]) -> None:
             ax.axvline(value, color="0.4", lw=0.8, ls=style)
 
 
-def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list[Path]:
+def plot_trajectories(store: RunStore, experiment: ThrowCatchConfig) -> list[Path]:
     """Per object: the planned (desired and commanded) object trajectory against the actual
     one on the first and the last refinement throw, x and z against time."""
     plt = pyplot()
@@ -100,7 +100,7 @@ def plot_trajectories(store: RunStore, experiment: ThrowCatchExperiment) -> list
     return paths
 
 
-def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Path]:
+def plot_tracking(store: RunStore, experiment: ThrowCatchConfig) -> list[Path]:
     """Per object: joint tracking error (true joints minus reference) on the same throw
     with the identified and with the true model, and the identified run's torques."""
     plt = pyplot()
@@ -142,7 +142,7 @@ def plot_tracking(store: RunStore, experiment: ThrowCatchExperiment) -> list[Pat
     return paths
 
 
-def plot_refinement(store: RunStore, experiment: ThrowCatchExperiment, summary: Mapping[str, Any]) -> Path:
+def plot_refinement(store: RunStore, experiment: ThrowCatchConfig, summary: Mapping[str, Any]) -> Path:
     """Flight errors (ground truth) per refinement iteration, with the judge's tolerances."""
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.4), dpi=120)

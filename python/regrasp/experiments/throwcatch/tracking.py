@@ -11,7 +11,7 @@ from collections.abc import Mapping
 import numpy as np
 import numpy.typing as npt
 
-from regrasp.experiments.trial import Scalar
+from regrasp.core.trial import Scalar
 from regrasp.plants import vx300s
 
 __all__ = ["tracking"]

@@ -27,12 +27,13 @@ import numpy as np
 
 from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
+from regrasp.core.seeds import trial_rngs
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
 from regrasp.experiments.throwcatch.tracking import tracking
-from regrasp.experiments.trial import TrialResult, trial_rngs
-from regrasp.faults.session import FaultSession
 from regrasp.identification import DYNAMIXEL_POSITION_RESOLUTION, DYNAMIXEL_VELOCITY_RESOLUTION
 from regrasp.models import SerialChain
 from regrasp.plants import vx300s

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 from regrasp._native import refine_residual
-from regrasp.experiments.throwcatch.config import RefinementSpec
+from regrasp.experiments.throwcatch.config import RefinementSection
 
 Residual = tuple[float, float, float]
 ZERO: Residual = (0.0, 0.0, 0.0)
@@ -40,7 +40,7 @@ class VisionError:
         return cls(float(metrics["vision_ex"]), float(metrics["vision_ez"]), float(metrics["vision_epitch"]))  # type: ignore[arg-type]
 
 
-def next_residual(residual: Residual, error: VisionError, spec: RefinementSpec) -> Residual:
+def next_residual(residual: Residual, error: VisionError, spec: RefinementSection) -> Residual:
     """The residual of the next throw: unchanged when the camera missed the apex."""
     if not error.seen:
         return residual
@@ -53,7 +53,7 @@ def next_residual(residual: Residual, error: VisionError, spec: RefinementSpec) 
     )
 
 
-def residuals(errors: Iterable[VisionError], spec: RefinementSpec, start: Residual = ZERO) -> list[Residual]:
+def residuals(errors: Iterable[VisionError], spec: RefinementSection, start: Residual = ZERO) -> list[Residual]:
     """The residual of every throw of a refinement from its measured errors: element k is
     what throw k aimed with; the last is the policy after the final update."""
     out = [start]

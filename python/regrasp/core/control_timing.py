@@ -19,8 +19,8 @@ from typing import Literal
 
 from pydantic import Field
 
-from regrasp.experiments.calibration import Calibrated
-from regrasp.experiments.config_errors import StrictModel
+from regrasp.core.calibration import Calibrated
+from regrasp.core.config_errors import StrictModel
 
 __all__ = ["ControlTiming", "declared_compute"]
 

@@ -39,10 +39,10 @@ from pydantic import Field, model_validator
 
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.campaign.executors import open_executor
-from regrasp.experiments.config_errors import StrictModel, read_toml, validate
+from regrasp.core.config_errors import StrictModel, read_toml, validate
+from regrasp.core.trial import Scalar, TrialResult
+from regrasp.experiments.fault_session import FAULT_METRICS
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table, stored_trials
-from regrasp.experiments.trial import Scalar, TrialResult
-from regrasp.faults.session import FAULT_METRICS
 from regrasp.faults.spec import Faults
 
 __all__ = [

@@ -2,7 +2,7 @@
 controller refused, and the metrics they add to the trial's result.
 
 A trial builds one :class:`FaultSession` from its config's ``faults`` and its default
-control timing (:class:`~regrasp.experiments.control_timing.ControlTiming`); with no fault
+control timing (:class:`~regrasp.core.control_timing.ControlTiming`); with no fault
 it wraps no sensor and its timing is the default one (a compute time under the budget:
 the trial runs as it did before faults existed; :meth:`FaultSession.annotate` only adds
 metrics its campaign's table ignores).
@@ -23,9 +23,9 @@ from typing import TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from regrasp.experiments.control_timing import ControlTiming
+from regrasp.core.control_timing import ControlTiming
+from regrasp.core.trial import Scalar, TrialResult
 from regrasp.experiments.lockstep import LockstepRun
-from regrasp.experiments.trial import Scalar, TrialResult
 from regrasp.faults.sensors import FaultyCamera, FaultyEncoder
 from regrasp.faults.spec import Faults
 from regrasp.faults.timing import TickTiming

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from regrasp.experiments.trial import Scalar
+from regrasp.core.trial import Scalar
 
 __all__ = ["Verdict"]
 

@@ -1,8 +1,7 @@
-"""What one trial of any experiment returns, and how its randomness is derived.
+"""What one trial of any experiment returns.
 
-A trial is a pure function of (config, seed): ``run_trial(config, seed) -> TrialResult``.
-All randomness inside a trial comes from :func:`trial_rngs`, so that the same seed gives
-bit-identical results whatever process or worker runs it. Every trial runs its plant,
+A trial is a pure function of (config, seed): ``run_trial(config, seed) -> TrialResult``
+(its randomness from :mod:`regrasp.core.seeds`). Every trial runs its plant,
 sensors and controller on the one lockstep driver, :mod:`regrasp.experiments.lockstep`.
 """
 
@@ -35,14 +34,3 @@ class TrialResult:
     metrics: Mapping[str, Scalar] = field(default_factory=dict)
     failure: str | None = None
     series: Mapping[str, npt.NDArray[np.float64]] = field(default_factory=dict)
-
-
-def trial_rngs(seed: int, n: int) -> list[np.random.Generator]:
-    """`n` independent generators for the random sources of one trial (initial pose,
-    friction, sensor noise, ...), always spawned in the same order."""
-    return [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(n)]
-
-
-def trial_seed(campaign_seed: int, index: int) -> int:
-    """The seed of trial `index` of a campaign: independent of worker count and order."""
-    return int(np.random.SeedSequence([campaign_seed, index]).generate_state(1, np.uint64)[0])
