@@ -741,6 +741,7 @@ method(
     ("config", st.deferred(lambda: mappings(N.InHandController.defaults(0.03)))),
 )
 method("InHandController.defaults", ("object_size", F(0, 0.1)))
+method("InHandController.paper", ("object_size", F(0, 0.1)))
 for _p in ("config", "diagnostics", "phase", "phase_index", "PHASES", "theta_obj"):
     prop(f"InHandController.{_p}")
 prop("InHandController.reference", shape=arrays_of((4,)))

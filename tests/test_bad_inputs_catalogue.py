@@ -74,7 +74,7 @@ def four_finger_started(**change: Any) -> None:
     from regrasp.experiments.fourfinger.trial import FourFingerTrial, build
 
     config = FourFingerConfig(object=ObjectSection(friction=change["friction"]))
-    build(FourFingerTrial(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
+    build(FourFingerTrial.of(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
 def unreachable_contact() -> None:

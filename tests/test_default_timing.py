@@ -72,7 +72,7 @@ def _fourfinger(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, floa
     from regrasp.experiments.fourfinger import trial as module
     from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S, FourFingerConfig
 
-    params = module.FourFingerTrial(config=FourFingerConfig(**timing), mode="hold")
+    params = module.FourFingerTrial.of(FourFingerConfig(**timing), "hold")
     return lambda: module.run_trial(params, 1), module, TICK_COMPUTE_S
 
 

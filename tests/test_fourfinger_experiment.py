@@ -38,11 +38,11 @@ def test_a_grasp_outside_the_friction_cone_is_refused_before_the_trial_runs() ->
     # A slippery pipe: atan(0.3) = 0.29 rad, below every grasp's friction angle at rest.
     config = _load({"object.friction": 0.3})
     with pytest.raises(ValueError, match="outside the friction cone at the start: finger [1-4]'s commanded force"):
-        build(FourFingerTrial(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
+        build(FourFingerTrial.of(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
 def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre() -> None:
-    result = run_trial(FourFingerTrial(FourFingerConfig(), "hold"), 0)
+    result = run_trial(FourFingerTrial.of(FourFingerConfig(), "hold"), 0)
     assert result.success
     m = result.metrics
     assert float(m["lift_error_mm"]) < 1.0
@@ -63,7 +63,7 @@ def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the
     the start, the pipe is held, moves less than 1 mm and 1 deg, and every contact force
     stays inside its friction cone, the joining finger's included."""
     config = _load({"regrasp.t0": 1.0, "regrasp.tf": 2.0, "vibration_window": 0.5})
-    result = run_trial(FourFingerTrial(config, "smooth", *transition), 0)
+    result = run_trial(FourFingerTrial.of(config, "smooth", *transition), 0)
     assert result.success
     m = result.metrics
     assert float(m["object_displacement_mm"]) < 1.0
@@ -74,14 +74,14 @@ def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the
 @pytest.mark.slow
 def test_the_smooth_shift_vibrates_less_and_moves_the_pipe_less_than_the_switch() -> None:
     config = FourFingerConfig()
-    inst = run_trial(FourFingerTrial(config, "instantaneous"), 0)
-    smooth = run_trial(FourFingerTrial(config, "smooth"), 0)
+    inst = run_trial(FourFingerTrial.of(config, "instantaneous"), 0)
+    smooth = run_trial(FourFingerTrial.of(config, "smooth"), 0)
     assert inst.success and smooth.success
     ratio = float(inst.metrics["grasp_force_vibration_rms_n"]) / float(smooth.metrics["grasp_force_vibration_rms_n"])
     assert ratio >= 5.0
     assert float(smooth.metrics["object_displacement_mm"]) < 1.0
     assert float(smooth.metrics["object_rotation_deg"]) < 1.0
-    again = run_trial(FourFingerTrial(config, "smooth"), 0)
+    again = run_trial(FourFingerTrial.of(config, "smooth"), 0)
     for name, series in smooth.series.items():
         np.testing.assert_array_equal(again.series[name], series, err_msg=name)
 

@@ -99,7 +99,7 @@ def _held_grasp(ticks: int):  # type: ignore[no-untyped-def]
     """The lift trial's plant and controller run for `ticks` control ticks past the
     fixture's release, yielding after each tick."""
     config = FourFingerConfig()
-    b = build(FourFingerTrial(config, "hold"), 0)
+    b = build(FourFingerTrial.of(config, "hold"), 0)
     release = int(config.release_time * 1e9 / CONTROL_PERIOD_NS)
     for k in range(release + ticks):
         if k == release:

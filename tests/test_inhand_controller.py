@@ -29,7 +29,7 @@ def grasp_joints(cog=CUBE, grasp_x=0.086, size=D) -> np.ndarray:
 
 
 def test_defaults_are_the_papers_and_agree_with_the_experiment_config() -> None:
-    d = InHandController.defaults(D)
+    d = InHandController.paper(D)
     assert math.degrees(d["release_theta_f"]) == pytest.approx(65.0)
     assert math.degrees(d["catch_theta_obj"]) == pytest.approx(70.0)
     assert np.degrees(d["release_left"]) == pytest.approx((-85.0, -85.0))
@@ -80,7 +80,7 @@ def test_grasp_then_rotate_with_eq13_from_vision_and_encoders() -> None:
     c.update(t, q, camera)
     rate = (c.reference - before) / 1e-3
     # Eq. 13 for each finger, from the numpy transcription of the paper.
-    omega = InHandController.defaults(D)["omega"]
+    omega = InHandController.paper(D)["omega"]
     for n, sl in ((0, slice(0, 2)), (1, slice(2, 4))):
         expected = ref.rolling_ik(
             0.0635, 0.0365, 0.0085, 0.045, n, *q[sl], 0.0, np.array(CUBE), np.array([0, 0, omega])
@@ -170,7 +170,7 @@ def test_bad_config_names_the_field(kwargs, message) -> None:
 def test_object_size_has_no_default_and_the_config_round_trips() -> None:
     with pytest.raises(ValueError, match="object_size must be finite and > 0, got NaN"):
         InHandController({})
-    config = InHandController.defaults(D)
+    config = InHandController.paper(D)
     config["omega"] = 12.0
     c = InHandController(config)
     assert c.config() == config

@@ -278,7 +278,7 @@ class _ServoGains(TypedDict, total=False):
 
 class _InHandConfig(TypedDict, total=False):
     """``regrasp_control::strategies::inhand::InHandConfig`` (radians, metres, ns); every
-    field but ``object_size`` defaults to the paper's."""
+    field but ``object_size`` defaults to ``InHandController.defaults``'s."""
 
     left: _FingerGeometry
     right: _FingerGeometry
@@ -305,6 +305,7 @@ class _InHandConfig(TypedDict, total=False):
     delay_compensation_ns: int
     period_ns: int
     max_camera_age_ns: int
+    max_joint_rate: float
 
 @final
 class InHandController:
@@ -314,6 +315,9 @@ class InHandController:
     def __new__(cls, config: _InHandConfig) -> InHandController: ...
     @classmethod
     def defaults(cls, object_size: float) -> _InHandConfig: ...
+    @classmethod
+    def paper(cls, object_size: float) -> _InHandConfig:
+        """The paper's own configuration (`defaults` is the realistic loop's refit of it)."""
     def config(self) -> _InHandConfig: ...
     def reset(self, t_ns: int, q: _Vector) -> None: ...
     def update(

@@ -31,13 +31,22 @@ controller_pymethods! {
             Ok(Self { inner: pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))? })
         }
 
-        /// The paper's configuration for a cube of side `object_size`, as a config mapping.
+        /// The configuration regrasp runs for a cube of side `object_size`
+        /// (`InHandConfig::realistic_loop`: the paper's with the realistic loop's refits),
+        /// as a config mapping; the experiment's config defaults are read from it.
         #[classmethod]
         fn defaults<'py>(
             _cls: &Bound<'py, PyType>,
             py: Python<'py>,
             object_size: f64,
         ) -> PyResult<Bound<'py, PyAny>> {
+            to_mapping(py, &pyresult(InHandConfig::realistic_loop(object_size).validated())?)
+        }
+
+        /// The paper's own configuration for a cube of side `object_size`
+        /// (`InHandConfig::paper`), as a config mapping.
+        #[classmethod]
+        fn paper<'py>(_cls: &Bound<'py, PyType>, py: Python<'py>, object_size: f64) -> PyResult<Bound<'py, PyAny>> {
             to_mapping(py, &pyresult(InHandConfig::paper(object_size).validated())?)
         }
 

@@ -25,7 +25,7 @@ import numpy as np
 
 from regrasp.campaign import StoredTrial, TrialSpec
 from regrasp.core.seeds import trial_seed
-from regrasp.experiments.fourfinger.config import FourFingerConfig
+from regrasp.experiments.fourfinger.config import FourFingerConfig, Mode
 from regrasp.experiments.fourfinger.trial import FourFingerTrial
 from regrasp.statistics import wilson_interval
 
@@ -51,7 +51,7 @@ TRANSITIONS: tuple[tuple[Fingers, Fingers], ...] = (
     ((0, 1, 3), (0, 2, 3)),
     ((0, 1, 2), (0, 2, 3)),
 )
-MODES = ("instantaneous", "smooth")
+MODES: tuple[Mode, ...] = ("instantaneous", "smooth")
 
 
 def name(fingers: Sequence[int]) -> str:
@@ -61,11 +61,11 @@ def name(fingers: Sequence[int]) -> str:
 def plan(config: FourFingerConfig) -> list[FourFingerTrial]:
     """The trials in campaign order: the lift, the two headline regrasps, then the
     randomised repetitions."""
-    out = [FourFingerTrial(config, "hold")]
-    out += [FourFingerTrial(config, m) for m in MODES]  # type: ignore[arg-type]
+    out = [FourFingerTrial.of(config, "hold")]
+    out += [FourFingerTrial.of(config, m) for m in MODES]
     for initial, final in TRANSITIONS:
         for mode in MODES:
-            out += [FourFingerTrial(config, mode, initial, final, True) for _ in range(config.repetitions)]  # type: ignore[arg-type]
+            out += [FourFingerTrial.of(config, mode, initial, final, True) for _ in range(config.repetitions)]
     return out
 
 

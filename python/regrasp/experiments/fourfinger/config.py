@@ -23,13 +23,18 @@ refused here, before any trial runs.
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field, model_validator
 
 from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming
+from regrasp.faults.spec import Faults
 
 __all__ = [
     "FourFingerConfig",
+    "FourFingerTrial",
+    "Mode",
     "LiftSection",
     "ObjectSection",
     "RandomSection",
@@ -125,3 +130,66 @@ class FourFingerConfig(StrictModel):
         default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
         description="the control task's budget, overrun rule and compute time per tick (on by default)",
     )
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+
+    @model_validator(mode="after")
+    def _no_camera_faults(self) -> FourFingerConfig:
+        if self.faults.camera:
+            raise ValueError(
+                "faults.camera: the four-finger hand has no camera (its controller reads encoders and F/T)"
+            )
+        return self
+
+
+Mode = Literal["hold", "instantaneous", "smooth"]
+
+
+class FourFingerTrial(StrictModel):
+    """One trial: the lift (``mode="hold"``) or a regrasp from ``initial`` to ``final``
+    fingers (0-based, thumb first), with or without the campaign's randomisation, under
+    ``control_timing`` and ``faults`` (:meth:`of`: the campaign config's)."""
+
+    config: FourFingerConfig
+    mode: Mode
+    initial: tuple[int, int, int] = (0, 1, 3)
+    final: tuple[int, int, int] = (0, 1, 2)
+    randomise: bool = False
+    control_timing: ControlTiming
+    faults: Faults
+
+    @classmethod
+    def of(
+        cls,
+        config: FourFingerConfig,
+        mode: Mode,
+        initial: tuple[int, int, int] = (0, 1, 3),
+        final: tuple[int, int, int] = (0, 1, 2),
+        randomise: bool = False,
+    ) -> FourFingerTrial:
+        """The trial of ``config`` (its control timing and faults) in ``mode``."""
+        return cls(
+            config=config,
+            mode=mode,
+            initial=initial,
+            final=final,
+            randomise=randomise,
+            control_timing=config.control_timing,
+            faults=config.faults,
+        )
+
+    @property
+    def lift(self) -> bool:
+        return self.mode == "hold"
+
+    @property
+    def switch_end(self) -> float:
+        """When the final grasp alone holds (s)."""
+        r = self.config.regrasp
+        return r.switch if self.mode == "instantaneous" else r.tf
+
+    @property
+    def duration(self) -> float:
+        c = self.config
+        if self.lift:
+            return c.lift.start + c.lift.duration + c.lift.hold
+        return max(c.regrasp.tf, c.regrasp.switch) + c.vibration_window + 0.2

@@ -23,11 +23,62 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
+from regrasp.core.trial import Scalar
+from regrasp.core.verdict import Verdict
+from regrasp.experiments.fourfinger.config import FourFingerTrial
+from regrasp.experiments.fourfinger.reference import reference_position
+from regrasp.plants.four_finger_hand import FINGER_NAMES
 
-__all__ = ["DROP_DISTANCE", "displacement", "friction_angles", "grasping_parameters", "held", "vibration_rms"]
+__all__ = [
+    "DROP_DISTANCE",
+    "displacement",
+    "friction_angles",
+    "grasping_parameters",
+    "held",
+    "verdict",
+    "vibration_rms",
+]
 
 Array = npt.NDArray[np.float64]
 DROP_DISTANCE = 0.005  # m: farther from its reference pose, the pipe counts as dropped
+#: The control period of the recorded series (s): the slip is integrated over it.
+TICK_S = 2_000_000 * 1e-9  # (as the trial computed it: the same float)
+
+
+def verdict(p: FourFingerTrial, series: Mapping[str, Array]) -> Verdict:
+    """The trial's verdict from its ground-truth series: held (else ``"dropped"``) after
+    the fixture's release to the end of the trial (a run the loop's safe stop cut short is
+    ``"stopped"``), and what was measured (displacement, rotation, slip, the
+    largest friction angle of the acting fingers, the lift error or the vibration RMS)."""
+    after = p.config.release_time
+    ok = held(series, after)
+    disp_mm, rot_deg = displacement(series, after)
+    late = series["t"] >= after
+    measured: dict[str, Scalar] = {
+        "object_displacement_mm": disp_mm,
+        "object_rotation_deg": rot_deg,
+        **{f"slip_{FINGER_NAMES[k]}_mm": float(1e3 * np.nansum(series[f"slip{k}"][late]) * TICK_S) for k in range(4)},
+    }
+    fingers = p.initial if p.lift else tuple(sorted(set(p.initial) | set(p.final)))
+    # A run the loop's safe stop ended before the release has no tick to judge.
+    angles = friction_angles(series)
+    measured["max_friction_angle_rad"] = float(np.nanmax(angles[late][:, list(fingers)])) if late.any() else math.nan
+    if p.lift:
+        final = np.array([series[f"pipe_{a}"][-1] for a in "xyz"])
+        measured["lift_error_mm"] = float(1e3 * np.linalg.norm(final - reference_position(p, p.duration)))
+        measured["grasp_force_vibration_rms_n"] = math.nan
+    else:
+        h_g = p.config.regrasp.grasp_force
+        pairs = ((0, 1), (0, 2), (1, 2))
+        reference = np.array([h_g if 0 in (p.final[i], p.final[j]) else 0.0 for i, j in pairs])
+        window = p.config.vibration_window
+        measured["grasp_force_vibration_rms_n"] = vibration_rms(series, p.final, reference, p.switch_end, window)
+        measured["lift_error_mm"] = math.nan
+    # A run the loop's safe stop ended early left the pipe to the fixture-less hand: no success.
+    t = series["t"]
+    stopped = not len(t) or float(t[-1]) < p.duration - 2 * TICK_S
+    failure = "stopped" if stopped else None if ok else "dropped"
+    return Verdict(success=failure is None, failure=failure, measured=measured)
 
 
 def displacement(series: Mapping[str, Array], after: float) -> tuple[float, float]:

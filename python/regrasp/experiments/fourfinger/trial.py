@@ -21,19 +21,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from regrasp import _native
+from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.fourfinger import judge
-from regrasp.experiments.fourfinger.config import FourFingerConfig
+from regrasp.experiments.fourfinger.config import FourFingerTrial
+from regrasp.experiments.fourfinger.reference import reference_position
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.faults.timing import TickTiming
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
     AZIMUTH_DEG,
@@ -53,7 +53,6 @@ from regrasp.sensors.force import ForceSensor
 __all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "FourFingerTrial", "build", "run_trial", "series_of"]
 
 Array = npt.NDArray[np.float64]
-Mode = Literal["hold", "instantaneous", "smooth"]
 CONTROL_PERIOD_NS = 2_000_000  # the paper's 2 ms
 PHYSICS_STEP_NS = 1_000_000
 # Contacts start this far inside the pipe (m): touching, without an initial kick.
@@ -91,35 +90,6 @@ RAW = (
     *(f"href{s}_{p}" for s in range(2) for p in range(3)),
     *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
 )
-
-
-@dataclass(frozen=True)
-class FourFingerTrial:
-    """One trial: the lift (``mode="hold"``) or a regrasp from ``initial`` to ``final``
-    fingers (0-based, thumb first), with or without the campaign's randomisation."""
-
-    config: FourFingerConfig
-    mode: Mode
-    initial: tuple[int, int, int] = (0, 1, 3)
-    final: tuple[int, int, int] = (0, 1, 2)
-    randomise: bool = False
-
-    @property
-    def lift(self) -> bool:
-        return self.mode == "hold"
-
-    @property
-    def switch_end(self) -> float:
-        """When the final grasp alone holds (s)."""
-        r = self.config.regrasp
-        return r.switch if self.mode == "instantaneous" else r.tf
-
-    @property
-    def duration(self) -> float:
-        c = self.config
-        if self.lift:
-            return c.lift.start + c.lift.duration + c.lift.hold
-        return max(c.regrasp.tf, c.regrasp.switch) + c.vibration_window + 0.2
 
 
 @dataclass
@@ -214,18 +184,6 @@ def build(p: FourFingerTrial, seed: int) -> Built:
     return Built(plant, controller, encoders, forces, mass, friction, joints, plant.tip_centres())
 
 
-def reference_position(p: FourFingerTrial, t: float | Array) -> Array:
-    """The pipe's reference position at `t` (the minimum-jerk lift, as the controller's):
-    (3,) at one time, (n, 3) at ``n``."""
-    t = np.asarray(t, dtype=float)
-    out = np.zeros((*t.shape, 3))
-    if p.lift:
-        lift = p.config.lift
-        x = np.minimum(np.maximum((t - lift.start) / lift.duration, 0.0), 1.0)
-        out[..., 2] = lift.height * (10 * x**3 - 15 * x**4 + 6 * x**5)
-    return out
-
-
 def pipe_angle(quaternions: Array) -> Array:
     """(n,): the rotation angle (rad, in [0, pi]) of each (w, x, y, z) unit quaternion
     of ``quaternions`` (n, 4), ``mju_quat2Vel``'s magnitude (the shorter way round)."""
@@ -283,8 +241,10 @@ def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
 
 
 def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
-    """Run one trial and judge it."""
+    """Run one trial and judge it (:func:`.judge.verdict`, ground truth only)."""
     b = build(p, seed)
+    faults = FaultSession(p.faults, CONTROL_PERIOD_NS, p.control_timing)
+    encoders = faults.encoders(b.encoders)
     plant, controller = b.plant, b.controller
     release_ns = round(p.config.release_time * 1e9)
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
@@ -298,6 +258,9 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
     c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
     # The controller's reference then measured grasping parameters: 12 adjacent columns.
     c_q, c_h = recorder.columns("q0", 13), recorder.columns("href0_0", 12)
+    # The largest command per joint (the fault metrics' command against its limit), and
+    # the last command computed (a refused tick repeats it: the controller has no fault phase).
+    peak, last = np.zeros(13), [np.zeros(13)]
 
     def advance(t_prev_ns: int, t_ns: int) -> None:
         if t_prev_ns < release_ns <= t_ns:
@@ -307,9 +270,14 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
             plant.advance(steps)
 
     def control(k: int, t_ns: int) -> bool:
-        joints = b.encoders.read(t_ns, qpos[hand])
+        joints = encoders.read(t_ns, qpos[hand])
         tip = b.forces.read(t_ns, sensordata[ft]).reshape(4, 3)
-        actuate(controller.update(t_ns, joints, tip))
+        try:
+            last[0] = controller.update(t_ns, joints, tip)
+        except (RegraspError, ValueError) as e:
+            faults.refused(t_ns, e)
+        np.maximum(peak, np.abs(last[0]), out=peak)
+        actuate(last[0])
         row = rows[k]
         row[c_pipe] = qpos[pipe]
         row[c_truth] = sensordata[truth]
@@ -317,43 +285,11 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
         row[c_h] = controller.grasping_parameters()
         return k + 1 >= n_ticks
 
-    timing = TickTiming.of(p.config.control_timing, CONTROL_PERIOD_NS)
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=timing)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
     actuate = driver.actuator(plant.command)  # the plant holds a command until the next
     run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
     series = series_of(p, recorder.rows[: run.ticks])
-    after = p.config.release_time
-    ok = judge.held(series, after)
-    disp_mm, rot_deg = judge.displacement(series, after)
-    dt = CONTROL_PERIOD_NS * 1e-9
-    slip_mm = [float(1e3 * np.nansum(series[f"slip{k}"][series["t"] >= after]) * dt) for k in range(4)]
-    metrics: dict[str, float | int | str | bool] = {
-        "mass": b.mass,
-        "friction": b.friction,
-        "object_displacement_mm": disp_mm,
-        "object_rotation_deg": rot_deg,
-        **{f"slip_{FINGER_NAMES[k]}_mm": slip_mm[k] for k in range(4)},
-    }
-    angles = judge.friction_angles(series)
-    fingers = p.initial if p.lift else tuple(sorted(set(p.initial) | set(p.final)))
-    sel = series["t"] >= after
-    # A run the loop's safe stop ended before the release has no tick to judge.
-    metrics["max_friction_angle_rad"] = float(np.nanmax(angles[sel][:, list(fingers)])) if sel.any() else math.nan
-    if p.lift:
-        final = np.array([series[f"pipe_{a}"][-1] for a in "xyz"])
-        metrics["lift_error_mm"] = float(1e3 * np.linalg.norm(final - reference_position(p, p.duration)))
-        metrics["grasp_force_vibration_rms_n"] = math.nan
-    else:
-        reference = np.array(
-            [
-                p.config.regrasp.grasp_force if 0 in (p.final[i], p.final[j]) else 0.0
-                for i, j in ((0, 1), (0, 2), (1, 2))
-            ]
-        )
-        metrics["grasp_force_vibration_rms_n"] = judge.vibration_rms(
-            series, p.final, reference, p.switch_end, p.config.vibration_window
-        )
-        metrics["lift_error_mm"] = math.nan
+    verdict = judge.verdict(p, series)
     key = {
         "kind": "lift" if p.lift else "regrasp",
         "from": "".join(str(f + 1) for f in p.initial),
@@ -362,4 +298,7 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
         "randomised": p.randomise,
         "seed": seed,
     }
-    return TrialResult(key=key, success=ok, metrics=metrics, failure=None if ok else "dropped", series=series)
+    metrics = {"mass": b.mass, "friction": b.friction, **verdict.metrics()}
+    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    limit = HandParameters().torque_limit
+    return faults.annotate(result, run, torque=peak[None, :], limit=limit, fault_phase=False)

@@ -12,6 +12,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from regrasp import _native
 from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming
 from regrasp.faults.spec import Faults
@@ -87,30 +88,45 @@ class EncoderSection(StrictModel):
     )
 
 
-class ControllerSection(StrictModel):
-    """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``)."""
+#: The Rust controller's defaults (``InHandConfig::realistic_loop``), the one source of
+#: the controller section's defaults (any cube: its side is the trial's).
+_NATIVE = _native.InHandController.defaults(0.05)
+_SERVO = _NATIVE["servo"]
 
-    omega: float = Field(default=15.0, gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
+
+def _deg(rad: float) -> float:
+    """A native default (rad) in the config's degrees (rounded: 65 deg, not 65.00000000000001)."""
+    return round(math.degrees(rad), 9)
+
+
+class ControllerSection(StrictModel):
+    """The Rust controller's parameters (see ``regrasp_control::inhand::InHandConfig``);
+    every default is the native one (``InHandController.defaults``)."""
+
+    omega: float = Field(default=_NATIVE["omega"], gt=0.0, le=200.0, description="eq. 13 angular velocity (rad/s)")
     extrapolate_vision: bool = Field(
-        default=True, description="extrapolate camera angles over their age (latency + time since exposure)"
+        default=_NATIVE["extrapolate_vision"],
+        description="extrapolate camera angles over their age (latency + time since exposure)",
     )
-    rotate_speed: float = Field(default=40.0, gt=0.0, le=500.0, description="cap on eq. 13 joint rates (rad/s)")
-    release_theta_f_deg: float = Field(default=65.0, gt=-90.0, lt=90.0)
-    release_left_deg: tuple[float, float] = (-85.0, -85.0)
-    release_right_theta1_deg: float = Field(default=85.0, ge=-180.0, le=180.0)
+    rotate_speed: float = Field(
+        default=_NATIVE["rotate_speed"], gt=0.0, le=500.0, description="cap on eq. 13 joint rates (rad/s)"
+    )
+    release_theta_f_deg: float = Field(default=_deg(_NATIVE["release_theta_f"]), gt=-90.0, lt=90.0)
+    release_left_deg: tuple[float, float] = (_deg(_NATIVE["release_left"][0]), _deg(_NATIVE["release_left"][1]))
+    release_right_theta1_deg: float = Field(default=_deg(_NATIVE["release_right_theta1"]), ge=-180.0, le=180.0)
     catch_trigger: Literal["angle", "predicted"] = Field(
-        default="predicted",
+        default=_NATIVE["catch_trigger"],
         description=(
             "'angle': catch once the cube passes catch_theta_obj_deg (the paper's section 3.3); "
             "'predicted': once past catch_earliest_theta_deg, catch when the angle predicted for "
             "the tips' arrival reaches catch_arrival_theta_deg (vision-timed; see the README)"
         ),
     )
-    catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
-    catch_earliest_theta_deg: float = Field(default=55.0, ge=0.0, le=90.0)
-    catch_arrival_theta_deg: float = Field(default=90.0, ge=0.0, le=180.0)
+    catch_theta_obj_deg: float = Field(default=_deg(_NATIVE["catch_theta_obj"]), ge=0.0, le=90.0)
+    catch_earliest_theta_deg: float = Field(default=_deg(_NATIVE["catch_earliest_theta"]), ge=0.0, le=90.0)
+    catch_arrival_theta_deg: float = Field(default=_deg(_NATIVE["catch_arrival_theta"]), ge=0.0, le=180.0)
     catch_lead_time: float = Field(
-        default=0.005,
+        default=_NATIVE["catch_lead_time"],
         ge=0.0,
         le=0.1,
         description=(
@@ -119,11 +135,11 @@ class ControllerSection(StrictModel):
             "every cube spinning faster than about 500 deg/s)"
         ),
     )
-    release_time_constant: float = Field(default=0.08, ge=1e-4, le=10.0)
-    catch_speed: float = Field(default=40.0, gt=0.0, le=200.0)
-    catch_squeeze: float = Field(default=0.0, ge=-0.01, le=0.01)
+    release_time_constant: float = Field(default=_NATIVE["release_time_constant"], ge=1e-4, le=10.0)
+    catch_speed: float = Field(default=_NATIVE["catch_speed"], gt=0.0, le=200.0)
+    catch_squeeze: float = Field(default=_NATIVE["catch_squeeze"], ge=-0.01, le=0.01)
     squeeze: float = Field(
-        default=0.008,
+        default=_NATIVE["squeeze"],
         ge=0.0,
         le=0.01,
         description=(
@@ -132,23 +148,27 @@ class ControllerSection(StrictModel):
             "as strong and lets the heavy cube slip out of the rolling"
         ),
     )
-    hold_speed: float = Field(default=2.0, gt=0.0, le=200.0)
-    grasp_duration: float = Field(default=0.02, ge=0.0, le=1.0, description="grasping before rotating (s)")
+    hold_speed: float = Field(default=_NATIVE["hold_speed"], gt=0.0, le=200.0)
+    grasp_duration: float = Field(
+        default=_NATIVE["grasp_duration_ns"] / 1e9, ge=0.0, le=1.0, description="grasping before rotating (s)"
+    )
     kp: float = Field(
-        default=3.0,
+        default=_SERVO["kp"],
         gt=0.0,
         le=1000.0,
         description="joint servo P gain (N m/rad); 8 with ideal timing, 3 refitted on seed 0: 8 oscillates with the 2 ms loop delay",
     )
     kd: float = Field(
-        default=0.05,
+        default=_SERVO["kd"],
         ge=0.0,
         le=100.0,
         description="joint servo D gain (N m s/rad); 0.08 with ideal timing, 0.05 refitted on seed 0",
     )
-    torque_limit: float = Field(default=2.0, gt=0.0, le=100.0, description="N m, also the motors' range")
-    speed_limit: float = Field(default=40.0, gt=0.0, le=500.0)
-    accel_limit: float = Field(default=4000.0, gt=0.0, le=1e6)
+    torque_limit: float = Field(
+        default=_SERVO["torque_limit"], gt=0.0, le=100.0, description="N m, also the motors' range"
+    )
+    speed_limit: float = Field(default=_SERVO["speed_limit"], gt=0.0, le=500.0)
+    accel_limit: float = Field(default=_SERVO["accel_limit"], gt=0.0, le=1e6)
     compensate_delay: bool = Field(
         default=True,
         description=(
@@ -157,14 +177,14 @@ class ControllerSection(StrictModel):
         ),
     )
     velocity_filter_hz: float = Field(
-        default=1000.0,
+        default=_NATIVE["velocity_filter_hz"],
         gt=0.0,
         le=10_000.0,
         description="cut-off of the joint velocity filter; 300 with ideal timing, 1000 refitted on seed 0 (less phase lag)",
     )
 
     max_joint_rate: float = Field(
-        default=100.0,
+        default=_NATIVE["max_joint_rate"],
         gt=0.0,
         le=1e6,
         description=(

@@ -21,7 +21,7 @@ from regrasp.campaign import TrialSpec
 from regrasp.campaign.store import StoredTrial
 from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
-from regrasp.experiments.spin.config import SpinConfig
+from regrasp.experiments.spin.config import SpinConfig, SpinTrial
 from regrasp.experiments.spin.demonstrations import (
     Demonstration,
     TeacherScript,
@@ -30,7 +30,6 @@ from regrasp.experiments.spin.demonstrations import (
     teach,
 )
 from regrasp.experiments.spin.learning import LearnedProfile, learn
-from regrasp.experiments.spin.trial import SpinTrial
 
 __all__ = [
     "KEY_COLUMNS",
@@ -127,7 +126,8 @@ def specs(config: SpinConfig, profile: Mapping[str, Any]) -> list[TrialSpec]:
                     hold_time=HOLD_TIME,
                     tolerance_deg=config.tolerance_deg,
                     record=trial == 0,
-                    timing=config.control_timing,
+                    control_timing=config.control_timing,
+                    faults=config.faults,
                 )
                 key: dict[str, Scalar] = {"method": method, "target_deg": float(target), "trial": trial}
                 out.append(TrialSpec(index, key, params, trial_seed(config.seed, index)))

@@ -20,6 +20,7 @@ from pydantic import Field, field_validator
 from regrasp import _native
 from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming
+from regrasp.faults.spec import Faults
 
 __all__ = ["CameraSection", "ControllerSection", "SpinConfig"]
 
@@ -79,6 +80,7 @@ class SpinConfig(StrictModel):
         default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
         description="the control task's budget, overrun rule and compute time per tick (on by default)",
     )
+    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
     @field_validator("targets_deg")
     @classmethod
@@ -121,3 +123,27 @@ class SpinConfig(StrictModel):
             target=math.radians(target_deg),
         )
         return base
+
+
+class SpinTrial(StrictModel):
+    """Everything one trial needs (picklable): the method (``"spin"`` or ``"gaiting"``),
+    the target (deg), the controller's config mapping (the learned profile in it for the
+    spin), the camera, the randomised ranges, the limits of the run, the control timing
+    and the faults."""
+
+    method: Literal["spin", "gaiting"]
+    target_deg: float
+    controller: dict[str, Any]
+    fps: float
+    latency: float
+    camera_noise_deg: float
+    encoder_noise_counts: float
+    friction: tuple[float, float]
+    bearing_damping: tuple[float, float]
+    initial_angle_deg: tuple[float, float]
+    max_duration: float
+    hold_time: float
+    tolerance_deg: float
+    record: bool = False
+    control_timing: ControlTiming = Field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
+    faults: Faults = Field(default_factory=Faults)

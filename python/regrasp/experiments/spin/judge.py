@@ -12,36 +12,17 @@ angle and rate, the tips' contacts), never from the controller's phases or estim
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["REST_RATE", "Verdict", "judge"]
+from regrasp.core.verdict import Verdict
+
+__all__ = ["REST_RATE", "judge"]
 
 Array = npt.NDArray[np.float64]
 REST_RATE = 0.02
 """|omega| below this (rad/s, about 1 deg/s) is at rest."""
-
-
-@dataclass(frozen=True)
-class Verdict:
-    success: bool
-    failure: str | None
-    final_deg: float
-    error_deg: float
-    time_s: float
-    held: bool
-    peak_rate: float
-
-    def metrics(self) -> dict[str, bool | int | float | str]:
-        return {
-            "final_deg": self.final_deg,
-            "error_deg": self.error_deg,
-            "time_s": self.time_s,
-            "held": self.held,
-            "peak_rate": self.peak_rate,
-        }
 
 
 def judge(
@@ -67,12 +48,11 @@ def judge(
         failure = "off_target"
     else:
         failure = None
-    return Verdict(
-        success=failure is None,
-        failure=failure,
-        final_deg=math.degrees(final),
-        error_deg=math.degrees(error),
-        time_s=time_s,
-        held=held,
-        peak_rate=float(np.max(np.abs(rate))) if len(rate) else 0.0,
-    )
+    measured = {
+        "final_deg": math.degrees(final),
+        "error_deg": math.degrees(error),
+        "time_s": time_s,
+        "held": held,
+        "peak_rate": float(np.max(np.abs(rate))) if len(rate) else 0.0,
+    }
+    return Verdict(success=failure is None, failure=failure, measured=measured)

@@ -12,21 +12,19 @@ Gaussian angle noise); the judge (:mod:`.judge`) reads the plant's ground truth.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from regrasp import _native
-from regrasp.core.control_timing import ControlTiming
+from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
-from regrasp.experiments.spin.config import TICK_COMPUTE_S
+from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
-from regrasp.faults.timing import TickTiming
 from regrasp.plants.spin_disk import CONTACT_WIDTH, DiskParameters, SpinDiskPlant, tip_forces_of
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.pose_camera import PoseCamera
@@ -63,29 +61,6 @@ class DiskTagEstimator:
         return np.array([math.remainder(a, 2 * math.pi)])
 
 
-@dataclass(frozen=True)
-class SpinTrial:
-    """Everything one trial needs (picklable): the method (``"spin"`` or ``"gaiting"``),
-    the target (deg), the controller's config mapping (the learned profile in it for the
-    spin), the camera, the randomised ranges, the limits of the run."""
-
-    method: str
-    target_deg: float
-    controller: dict[str, Any]
-    fps: float
-    latency: float
-    camera_noise_deg: float
-    encoder_noise_counts: float
-    friction: tuple[float, float]
-    bearing_damping: tuple[float, float]
-    initial_angle_deg: tuple[float, float]
-    max_duration: float
-    hold_time: float
-    tolerance_deg: float
-    record: bool = False
-    timing: ControlTiming = field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
-
-
 def run_trial(params: SpinTrial, seed: int) -> TrialResult:
     """Runs one trial and judges it from ground truth."""
     r_plant, r_angle, r_encoder, r_camera = trial_rngs(seed, 4)
@@ -104,11 +79,16 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
     clearance = float(params.controller.get("open_clearance", 0.012))
     start = hand.pose(hand.contact_radius + clearance, 0.0)
     plant.place(start, phi0)
-    encoders = Encoder(counts_resolution(ENCODER_COUNTS), 4, noise_std=params.encoder_noise_counts, rng=r_encoder)
-    camera = PoseCamera(
-        DiskTagEstimator(math.radians(params.camera_noise_deg), r_camera),
-        fps=params.fps,
-        latency_ns=int(round(params.latency * 1e9)),
+    faults = FaultSession(params.faults, CONTROL_PERIOD_NS, params.control_timing)
+    encoders = faults.encoders(
+        Encoder(counts_resolution(ENCODER_COUNTS), 4, noise_std=params.encoder_noise_counts, rng=r_encoder)
+    )
+    camera = faults.camera(
+        PoseCamera(
+            DiskTagEstimator(math.radians(params.camera_noise_deg), r_camera),
+            fps=params.fps,
+            latency_ns=int(round(params.latency * 1e9)),
+        )
     )
     capacity = int(params.max_duration * 1e9 / CONTROL_PERIOD_NS) + 2
     recorder = Recorder(SERIES, capacity)
@@ -133,7 +113,13 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
         q = encoders.read(t_ns, joints)
         seen = camera.latest(t_ns)
         frame = (int(seen[0]), float(seen[1][0])) if seen is not None else None
-        tau, _ = controller.update(t_ns, q, frame)
+        try:
+            tau, _ = controller.update(t_ns, q, frame)
+        except (RegraspError, ValueError) as e:
+            # A refused tick: the plant keeps the last command this period; the controller,
+            # now in its fault phase, commands its hold from the next tick.
+            faults.refused(t_ns, e)
+            tau = rows[k - 1, c_tau] if k else np.zeros(4)
         actuate(tau)
         t = t_ns * 1e-9
         row = rows[k]
@@ -152,9 +138,7 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
                 return True
         return False
 
-    loop = Lockstep(
-        plant.advance, control_period_ns=CONTROL_PERIOD_NS, timing=TickTiming.of(params.timing, CONTROL_PERIOD_NS)
-    )
+    loop = Lockstep(plant.advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
     actuate = loop.actuator(plant.set_torques)
     loop.add_sensor("camera", expose, rate_hz=params.fps)
     run = loop.run(control, int(params.max_duration * 1e9))
@@ -181,10 +165,13 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
         "steps": int(getattr(controller, "steps", 0)),
         "catch_time": float(getattr(controller, "catch_time", None) or math.nan),
     }
-    return TrialResult(
+    result = TrialResult(
         key={"method": params.method, "target_deg": params.target_deg},
         success=verdict.success,
         metrics=metrics,
         failure=verdict.failure,
         series=series if params.record else {},
     )
+    torque = np.column_stack([series[f"tau{i}"] for i in range(4)])
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=plant.hand.torque_limit, fault_phase=fault_phase)

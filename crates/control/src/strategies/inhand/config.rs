@@ -149,6 +149,26 @@ impl InHandConfig {
         }
     }
 
+    /// The strategy as regrasp runs it on a realistic loop (encoders one period late,
+    /// commands one period later): the paper's with the refits of the in-hand experiment
+    /// (each declared in its calibration, with the seeds it was chosen on): the servo at
+    /// kp 3 / kd 0.05 (8 / 0.08 oscillate with the 2 ms delay), a 1 kHz velocity filter
+    /// (less phase lag than 300 Hz), an 8 mm grip preload (the weaker servo lets the heavy
+    /// cube slip at 4 mm), and the vision-timed catch: camera angles extrapolated over
+    /// their age, the catch fired when the angle predicted for the tips' arrival reaches
+    /// 90 deg, 5 ms early. The Python experiment's defaults are these (one source).
+    pub fn realistic_loop(object_size: f64) -> Self {
+        Self {
+            extrapolate_vision: true,
+            catch_trigger: CatchTrigger::Predicted,
+            catch_lead_time: 0.005,
+            squeeze: 0.008,
+            servo: ServoGains { kp: 3.0, kd: 0.05, ..ServoGains::default() },
+            velocity_filter_hz: 1000.0,
+            ..Self::paper(object_size)
+        }
+    }
+
     /// The config if every field is in range, else an error naming the first bad one.
     pub fn validated(self) -> Result<Self> {
         if self.left.side() != Side::Left || self.right.side() != Side::Right {
