@@ -14,7 +14,7 @@ import pytest
 
 import _toy_strategy as toy
 from regrasp import reproduce
-from regrasp.cli import main
+from regrasp.cli import build_parser, main
 from regrasp.experiments import registry
 from regrasp.experiments.calibration import Calibrated, calibration_seeds, evaluation_seeds
 from regrasp.experiments.headline import Headline, combine
@@ -146,24 +146,36 @@ def test_every_declared_parameter_is_the_configs_default() -> None:
             assert p.as_json()["value"] == expected, (e.name, p.name)
 
 
-def test_the_readme_block_is_replaced_between_its_markers() -> None:
+def test_the_results_block_is_replaced_between_its_markers() -> None:
     text = f"intro\n{reproduce.BEGIN}\nold\n{reproduce.END}\nafter\n"
     block = f"{reproduce.BEGIN}\nnew\n{reproduce.END}"
     assert reproduce.replace_block(text, block) == f"intro\n{block}\nafter\n"
     with pytest.raises(ValueError, match="no results block"):
         reproduce.replace_block("no markers", block)
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    assert reproduce.BEGIN in readme and reproduce.END in readme
+    root = Path(__file__).resolve().parents[1]
+    page = (root / "docs" / "results.md").read_text()
+    assert page.count(reproduce.BEGIN) == 1 and page.count(reproduce.END) == 1
+    assert page.index(reproduce.BEGIN) < page.index(reproduce.END)
+    # The block lives on the results page alone; the README links to it.
+    readme = (root / "README.md").read_text()
+    assert reproduce.END not in readme and "docs/results.md" in readme
 
 
-def test_the_readme_block_names_each_command_and_a_missing_run(tmp_path: Path) -> None:
+def test_reproduce_takes_results_and_its_old_name_readme() -> None:
+    parser = build_parser()
+    assert parser.parse_args(["reproduce", "--results", "docs/results.md"]).results == "docs/results.md"
+    assert parser.parse_args(["reproduce", "--readme", "page.md"]).results == "page.md"
+    assert parser.parse_args(["reproduce"]).results is None
+
+
+def test_the_results_block_names_each_command_and_a_missing_run(tmp_path: Path) -> None:
     code, _ = run(tmp_path, "toyrun", "--seeds", "1", "--workers", "1")
     assert code == 0
     runs = (
         reproduce.Run("toyrun", "The toy", ("run", "toycal", "--seeds", "1")),
         reproduce.Run("gone", "Gone", ("run", "x")),
     )
-    block = reproduce.readme_block(tmp_path, runs)
+    block = reproduce.results_block(tmp_path, runs)
     assert block.startswith(reproduce.BEGIN) and block.endswith(reproduce.END)
     assert "#### The toy\n\n`regrasp run toycal --seeds 1`" in block and "| seed 100 |" in block
     assert "No stored run yet: `regrasp reproduce --only gone` makes it." in block

@@ -3,7 +3,7 @@
 regrasp list                        the registered experiments and the papers they reproduce
 regrasp run <experiment> [options]  run (or resume) an experiment's campaign on evaluation seeds
 regrasp report RUN_DIR [--markdown] a stored run's tables, from its files
-regrasp reproduce [--readme FILE]   the runs behind every figure the README quotes
+regrasp reproduce [--results FILE]  the runs behind every figure of docs/results.md
 regrasp sweep camera [options]      in-hand success against camera rate and latency
 regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
 regrasp singularity                 where the in-hand paper's rolling IK is singular (Fig. 13)
@@ -205,7 +205,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     return reproduce.main(
         Path(args.out),
-        readme=Path(args.readme) if args.readme else None,
+        results=Path(args.results) if args.results else None,
         workers=args.workers,
         only=args.only,
         quiet=args.quiet,
@@ -379,10 +379,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         "reproduce",
-        help="run every campaign the README quotes (on evaluation seeds) and, with --readme, rewrite its results block",
+        help="run every campaign the results page quotes (on evaluation seeds) and, with --results, rewrite its block",
     )
     p.add_argument("--out", default="runs/reproduce", help="where the runs go (default: %(default)s); rerun to resume")
-    p.add_argument("--readme", default=None, help="a README whose block between the reproduce markers is rewritten")
+    p.add_argument(
+        "--results",
+        "--readme",
+        dest="results",
+        metavar="PATH",
+        default=None,
+        help="a page (docs/results.md) whose block between the reproduce markers is rewritten; --readme is an alias",
+    )
     p.add_argument("--only", nargs="+", default=None, help="only these runs (by name: see regrasp.reproduce.RUNS)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
