@@ -103,7 +103,7 @@ class ControllerSpec(StrictModel):
         description=(
             "'angle': catch once the cube passes catch_theta_obj_deg (the paper's section 3.3); "
             "'predicted': once past catch_earliest_theta_deg, catch when the angle predicted for "
-            "the tips' arrival reaches catch_arrival_theta_deg (vision-timed; see the README)"
+            "the tips' arrival reaches catch_arrival_theta_deg (vision-timed; see docs/strategies/inhand.md)"
         ),
     )
     catch_theta_obj_deg: float = Field(default=70.0, ge=0.0, le=90.0)
