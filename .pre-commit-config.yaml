@@ -31,3 +31,9 @@ repos:
         language: system
         types: [python]
         pass_filenames: false
+      - id: mkdocs
+        name: mkdocs build --strict
+        entry: bash -c 'site=$(mktemp -d) && mkdocs build --strict --quiet --site-dir "$site"; status=$?; rm -rf "$site"; exit $status'
+        language: system
+        files: ^(docs/|python/|mkdocs\.yml$)
+        pass_filenames: false
