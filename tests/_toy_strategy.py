@@ -26,11 +26,14 @@ from pydantic import Field
 
 from regrasp.campaign import RunStore, TrialSpec, failure_counts
 from regrasp.core.config_errors import StrictModel
+from regrasp.core.control_timing import ControlTiming
 from regrasp.core.seeds import trial_rngs, trial_seed
 from regrasp.core.trial import Scalar, TrialResult
 from regrasp.core.verdict import Verdict
+from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.protocol import Experiment, Option, Table, TrialFn, stored_trials
+from regrasp.faults.spec import Faults
 from regrasp.models import ComputedTorque, chain_from_mjcf
 from regrasp.plants.physics import step
 from regrasp.sensors.encoders import Encoder, counts_resolution
@@ -55,7 +58,7 @@ HINGE_XML = f"""
 """
 
 
-class ControllerSpec(StrictModel):
+class ControllerSection(StrictModel):
     kp: float = Field(default=400.0, gt=0.0, le=1e5, description="1/s^2")
     kd: float = Field(default=40.0, ge=0.0, le=1e4, description="1/s (critically damped at kp = 400)")
     torque_limit: float = Field(default=5.0, gt=0.0, le=100.0, description="N m")
@@ -64,12 +67,12 @@ class ControllerSpec(StrictModel):
     )
 
 
-class EncoderSpec(StrictModel):
+class EncoderSection(StrictModel):
     counts_per_rev: int = Field(default=4096, ge=16, le=1 << 24)
     noise_counts: float = Field(default=0.5, ge=0.0, le=100.0)
 
 
-class JudgeSpec(StrictModel):
+class JudgeSection(StrictModel):
     tolerance_deg: float = Field(default=1.0, gt=0.0, le=45.0)
     settle_speed_deg_s: float = Field(default=5.0, gt=0.0)
     settle_time: float = Field(default=0.2, gt=0.0, le=5.0, description="s")
@@ -79,9 +82,11 @@ class ToyTrial(StrictModel):
     target_deg: float = Field(ge=-170.0, le=170.0)
     start_spread_deg: float = Field(default=5.0, ge=0.0, le=30.0)
     duration: float = Field(default=1.0, gt=0.0, le=10.0)
-    controller: ControllerSpec = ControllerSpec()
-    encoder: EncoderSpec = EncoderSpec()
-    judge: JudgeSpec = JudgeSpec()
+    controller: ControllerSection = ControllerSection()
+    encoder: EncoderSection = EncoderSection()
+    judge: JudgeSection = JudgeSection()
+    control_timing: ControlTiming = ControlTiming(compute=0.0)  # the toy declares no compute time
+    faults: Faults = Faults()
 
 
 class ToyConfig(StrictModel):
@@ -93,9 +98,11 @@ class ToyConfig(StrictModel):
     targets_deg: tuple[float, ...] = Field(default=(30.0, -45.0), min_length=1)
     start_spread_deg: float = Field(default=5.0, ge=0.0, le=30.0, description="+- uniform initial angle")
     duration: float = Field(default=1.0, gt=0.0, le=10.0)
-    controller: ControllerSpec = ControllerSpec()
-    encoder: EncoderSpec = EncoderSpec()
-    judge: JudgeSpec = JudgeSpec()
+    controller: ControllerSection = ControllerSection()
+    encoder: EncoderSection = EncoderSection()
+    judge: JudgeSection = JudgeSection()
+    control_timing: ControlTiming = ControlTiming(compute=0.0)  # the toy declares no compute time
+    faults: Faults = Faults()
 
     def trial(self, target_deg: float) -> ToyTrial:
         return ToyTrial(
@@ -105,6 +112,8 @@ class ToyConfig(StrictModel):
             controller=self.controller,
             encoder=self.encoder,
             judge=self.judge,
+            control_timing=self.control_timing,
+            faults=self.faults,
         )
 
 
@@ -130,7 +139,7 @@ def judge(series: Mapping[str, np.ndarray], trial: ToyTrial) -> Verdict:
             "final_error_deg": float(error_deg[-1]),
             "overshoot_deg": overshoot,
             "settled_s": settled_s,
-            "max_torque": float(np.max(np.abs(series["torque"]))),
+            "max_torque": float(np.max(np.abs(series["applied"]))),  # the plant's actuator force
         },
     )
 
@@ -145,12 +154,13 @@ def run_trial(trial: ToyTrial, seed: int) -> TrialResult:
     mujoco.mj_forward(model, data)
     c = trial.controller
     law = ComputedTorque(chain_from_mjcf(model, "base", "tip"), [c.kp], [c.kd], [c.torque_limit])
-    encoder = Encoder(
-        counts_resolution(trial.encoder.counts_per_rev), 1, noise_std=trial.encoder.noise_counts, rng=noise_rng
+    faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
+    encoder = faults.encoders(
+        Encoder(counts_resolution(trial.encoder.counts_per_rev), 1, noise_std=trial.encoder.noise_counts, rng=noise_rng)
     )
     target = math.radians(trial.target_deg)
     duration_ns = int(round(trial.duration * 1e9))
-    recorder = Recorder(("t", "q", "qd", "reading", "torque"), duration_ns // CONTROL_PERIOD_NS + 1)
+    recorder = Recorder(("t", "q", "qd", "applied", "reading", "torque"), duration_ns // CONTROL_PERIOD_NS + 1)
     dt = CONTROL_PERIOD_NS * 1e-9
     smoothing = 1.0 - math.exp(-2 * math.pi * c.velocity_filter_hz * dt)
     last, velocity = [math.nan], [0.0]
@@ -166,20 +176,25 @@ def run_trial(trial: ToyTrial, seed: int) -> TrialResult:
             velocity[0] += smoothing * ((q - last[0]) / dt - velocity[0])
         last[0] = q
         torque = float(law.update([q], [velocity[0]], [target], [0.0], [0.0])[0])
-        data.ctrl[0] = torque
-        recorder.write(k, (t_ns * 1e-9, data.qpos[0], data.qvel[0], q, torque))
+        actuate(torque)
+        recorder.write(k, (t_ns * 1e-9, data.qpos[0], data.qvel[0], data.qfrc_actuator[0], q, torque))
         return False
 
-    run = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS).run(control, duration_ns + 1)
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    # The motor holds the command the loop published (under a timing fault, maybe the last one).
+    actuate = driver.actuator(lambda torque: data.ctrl.__setitem__(0, torque))
+    run = driver.run(control, duration_ns + 1)
     series = recorder.series(run.ticks)
     verdict = judge(series, trial)
-    return TrialResult(
+    result = TrialResult(
         key={"target_deg": trial.target_deg},
         success=verdict.success,
         failure=verdict.failure,
         metrics=verdict.metrics(),
         series=series,
     )
+    torque = series["torque"][:, None]
+    return faults.annotate(result, run, torque=torque, limit=trial.controller.torque_limit, fault_phase=False)
 
 
 class ToyPlugin(Experiment):
@@ -190,6 +205,7 @@ class ToyPlugin(Experiment):
     key_columns: ClassVar[tuple[str, ...]] = ("target_deg", "repetition")
     metric_columns: ClassVar[tuple[str, ...]] = ("final_error_deg", "overshoot_deg", "settled_s", "max_torque")
     trial_fn: ClassVar[TrialFn] = run_trial
+    controller_columns: ClassVar[tuple[str, ...]] = ("reading", "torque")
     options: ClassVar[tuple[Option, ...]] = (
         Option("--repetitions", "moves per target", field="repetitions"),
         Option("--kp", "the controller's position gain (1/s^2)", field="controller.kp", kind=float),
@@ -204,6 +220,9 @@ class ToyPlugin(Experiment):
                 key: dict[str, Scalar] = {"target_deg": target, "repetition": rep}
                 specs.append(TrialSpec(index, key, trial, trial_seed(config.seed, index)))
         return specs
+
+    def judge_series(self, params: ToyTrial, series: Mapping[str, np.ndarray]) -> Verdict:
+        return judge(series, params)
 
     def summarize(self, config: ToyConfig, store: RunStore) -> dict[str, Any]:
         trials = stored_trials(store)

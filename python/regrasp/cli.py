@@ -97,7 +97,18 @@ def _single_seed(experiment: Experiment, args: argparse.Namespace, text: str | N
     return int(seed)
 
 
+def _unsupported(experiment: Experiment, args: argparse.Namespace) -> None:
+    """Refuses a shared option the plug-in declares it cannot run, with its reason."""
+    from regrasp.core.config_errors import ConfigError
+
+    asked = {"faults": args.faults is not None, "seeds": args.seeds is not None, "executor": args.executor == "dask"}
+    for option, reason in experiment.unsupported.items():
+        if asked.get(option):
+            raise ConfigError(f"{experiment.name} does not support --{option}: {reason}")
+
+
 def _run(experiment: Experiment, args: argparse.Namespace) -> int:
+    _unsupported(experiment, args)
     values = vars(args)
     overrides = {**_shared_overrides(args), **experiment.config_overrides(values)}
     config, text = experiment.load_config(args.config, overrides)

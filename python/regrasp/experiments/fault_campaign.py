@@ -42,7 +42,7 @@ from regrasp.campaign.executors import open_executor
 from regrasp.core.config_errors import StrictModel, read_toml, validate
 from regrasp.core.trial import Scalar, TrialResult
 from regrasp.experiments.fault_session import FAULT_METRICS
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Table, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Table, TrialFn, stored_trials
 from regrasp.faults.spec import Faults
 
 __all__ = [
@@ -106,9 +106,12 @@ def load_fault_file(path: Path | str) -> FaultFile:
 @dataclass(frozen=True)
 class FaultTrial:
     """One trial of a fault campaign: the experiment's trial ``params`` with the fault
-    ``name`` set in them, its ``sample`` number and the key of the trial it copies."""
+    ``name`` set in them, its ``sample`` number and the key of the trial it copies, and
+    the experiment's trial function (a worker runs it without the registry, so a plug-in
+    registered by a script runs there too)."""
 
     experiment: str
+    trial_fn: TrialFn
     fault: str
     sample: int
     key: Mapping[str, Scalar]
@@ -118,11 +121,9 @@ class FaultTrial:
 def run_fault_trial(trial: FaultTrial, seed: int) -> TrialResult:
     """Runs the experiment's trial; an exception out of it is a *crash*, recorded as a
     failed trial (``failure == "crash"``), never lost. Series are not kept."""
-    from regrasp.experiments import registry
-
     key: dict[str, Scalar] = {**trial.key, "fault": trial.fault, "sample": trial.sample}
     try:
-        result = type(registry.get(trial.experiment)).trial_fn(trial.params, seed)
+        result = trial.trial_fn(trial.params, seed)
     except Exception as e:  # every crash is counted, none lost
         crash = f"{type(e).__name__}: {e}"[:300]
         return TrialResult(key=key, success=False, metrics={"crashed": True, "crash": crash}, failure="crash")
@@ -138,7 +139,7 @@ def fault_specs(experiment: Experiment, config: Any, cases: FaultFile, workdir: 
     for name, faults in named:
         for sample, spec in enumerate(base):
             params = spec.params.model_copy(update={"faults": faults})
-            trial = FaultTrial(experiment.name, name, sample, dict(spec.key), params)
+            trial = FaultTrial(experiment.name, type(experiment).trial_fn, name, sample, dict(spec.key), params)
             key: dict[str, Scalar] = {**trial.key, "fault": name, "sample": sample}
             specs.append(TrialSpec(len(specs), key, trial, spec.seed))
     return specs

@@ -34,7 +34,15 @@ An experiment is a class derived from :class:`Experiment` with
   ``sweep_shared_files`` (run-directory files that do not depend on the camera, reused
   between the sweep's points);
 * ``seed_shared_files`` (optional): run-directory files that do not depend on the
-  campaign seed (an identified model), reused between the seeds of ``--seeds N``.
+  campaign seed (an identified model), reused between the seeds of ``--seeds N``;
+* :meth:`judge_series` and ``controller_columns``: the judge applied again to a recorded
+  trial's series, and which of the series the controller wrote (its phase, commands,
+  beliefs): the plug-in contract test checks that scrambling them changes no verdict. A
+  judge that watches the plant during the trial instead (the scoop's) returns None and
+  says why in ``online_judge``;
+* ``unsupported`` (optional): the shared options (``"faults"``, ``"seeds"``,
+  ``"executor"``) the plug-in cannot run, each with its reason: the CLI refuses them
+  with that reason (exit code 2) instead of failing inside a trial.
 
 Registering it (:func:`regrasp.experiments.registry.register`) is the one line a new
 strategy adds to the shared code; the CLI, ``regrasp list`` and the benchmarks find it
@@ -56,6 +64,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
 
+import numpy as np
+import numpy.typing as npt
+
 from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.campaign.runner import run_campaign
 from regrasp.campaign.spec import TrialSpec
@@ -63,6 +74,7 @@ from regrasp.campaign.store import RunStore, StoredTrial
 from regrasp.core.calibration import Calibrated, calibration_block, seed_role
 from regrasp.core.config_errors import ConfigError, StrictModel, read_toml, validate
 from regrasp.core.trial import Scalar, TrialResult
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline, headline_block
 from regrasp.faults.spec import without_default_faults
 
@@ -172,6 +184,9 @@ class Experiment(ABC):
     seed_shared_files: ClassVar[tuple[str, ...]] = ()
     calibration: ClassVar[tuple[Calibrated, ...]] = ()
     evaluation_seed_count: ClassVar[int] = 5
+    controller_columns: ClassVar[tuple[str, ...]] = ()
+    online_judge: ClassVar[str] = ""
+    unsupported: ClassVar[Mapping[str, str]] = {}
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:
@@ -318,6 +333,12 @@ class Experiment(ABC):
         """The config of a run directory from its ``config.json`` (what
         :meth:`store_config` wrote), for reports of stored runs."""
         return validate(self.config_model, dict(stored))
+
+    def judge_series(self, params: Any, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict | None:
+        """The judge's verdict on the recorded ``series`` of a trial of ``params`` (ground
+        truth only), or None for a judge that watches the plant during the trial
+        (:attr:`online_judge` says why)."""
+        return None
 
     def headline_counts(self, config: Any, trials: Sequence[StoredTrial]) -> tuple[int, int]:
         """``(successes, trials)`` of the headline success rate of a campaign of

@@ -8,10 +8,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 from regrasp.campaign import RunStore, TrialSpec
-from regrasp.experiments.fourfinger import campaign, report
+from regrasp.core.verdict import Verdict
+from regrasp.experiments.fourfinger import campaign, judge, report
 from regrasp.experiments.fourfinger.calibration import CALIBRATION
-from regrasp.experiments.fourfinger.config import FourFingerConfig
+from regrasp.experiments.fourfinger.config import FourFingerConfig, FourFingerTrial
 from regrasp.experiments.fourfinger.trial import run_trial
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
@@ -31,6 +35,12 @@ class FourFingerPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"repetitions": 1}
+    # The encoder readings and the controller's grasping parameters (reference, measured).
+    controller_columns = ("q", "href", "hmeas")
+
+    def judge_series(self, params: FourFingerTrial, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict:
+        return judge.verdict(params, series)
+
     options = (Option("--repetitions", "randomised trials per transition and mode", field="repetitions"),)
     calibration = CALIBRATION
 

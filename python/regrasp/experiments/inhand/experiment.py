@@ -7,13 +7,18 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
 from regrasp.core.calibration import superseded
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.inhand import campaign, report, sensing
 from regrasp.experiments.inhand.calibration import CALIBRATION
-from regrasp.experiments.inhand.config import InHandConfig
+from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
+from regrasp.experiments.inhand.judge import judge
 from regrasp.experiments.inhand.trial import run_trial
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 
@@ -32,6 +37,7 @@ class InHandPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"repetitions": 1}
+    controller_columns = ("phase", "belief_theta", "camera_", "tau_")
     # The campaign's, with the servo refitted for the realistic loop.
     calibration = superseded(CALIBRATION, sensing.SENSING_CALIBRATION)
     camera = CameraFields(
@@ -51,6 +57,9 @@ class InHandPlugin(Experiment):
 
     def specs(self, config: InHandConfig) -> Sequence[TrialSpec]:
         return campaign.paper_specs(config)
+
+    def judge_series(self, params: InHandTrial, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict:
+        return judge(series, params)
 
     def summarize(self, config: InHandConfig, store: RunStore) -> dict[str, Any]:
         return campaign.summarize(config, stored_trials(store))

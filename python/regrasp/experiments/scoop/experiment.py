@@ -33,6 +33,10 @@ class ScoopPlugin(Experiment):
     trial_fn = run_trial
     quick = {"trials": 1, "map_trials": 0}
     calibration = CALIBRATION + FROZEN_PLANT  # the campaign's, then the frozen plant's
+    online_judge = (
+        "the judge watches the plant at every physics step until the strike and every tick after (ScoopJudge); "
+        "the controller's collision flag is recorded beside its verdict, never read by it"
+    )
     options = (
         Option("--trials", "trials per setting of Tables I and II", field="trials"),
         Option("--map-trials", "trials per cell of the (alpha, d) map; 0: no map", field="map_trials"),

@@ -34,6 +34,7 @@ class SpinPlugin(Experiment):
     quick = {"trials": 2, "targets_deg": [90.0, 180.0]}
     camera = CameraFields(rate="camera.fps", latency="camera.latency", noise=("camera.noise_deg",))
     calibration = CALIBRATION
+    online_judge = "the judge reads the fingertips' contacts with the disk from the plant at the trial's end"
     options = (
         Option("--trials", "trials per target and method", field="trials"),
         Option("--demonstrations", "M, the teacher's demonstrations", field="demonstrations"),

@@ -11,15 +11,20 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.core.calibration import Calibrated
 from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
+from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.throwcatch import campaign, report, tolerance_sweep
 from regrasp.experiments.throwcatch.calibration import CALIBRATION
-from regrasp.experiments.throwcatch.config import ThrowCatchConfig
+from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
+from regrasp.experiments.throwcatch.judge import judge
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO
 
@@ -49,6 +54,7 @@ class ThrowCatchPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
+    controller_columns = ("phase", "gripper_command", "plan_", "frame_", "q_ref_", "torque_")
     calibration = CALIBRATION + (
         Calibrated("encoders.noise_ticks", 0.5, "ticks", "physical", "Dynamixel signal noise before digitising"),
         Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the previous bus cycle's reading"),
@@ -76,6 +82,9 @@ class ThrowCatchPlugin(Experiment):
 
     def expected_trials(self, config: ThrowCatchConfig) -> int:
         return campaign.expected_trials(config)
+
+    def judge_series(self, params: ThrowCatchTrial, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict:
+        return judge(series, params)
 
     def sample_specs(self, config: ThrowCatchConfig, n: int) -> Sequence[TrialSpec]:
         """Evaluation throws with randomised grasps and the arm's true model, no residual:
