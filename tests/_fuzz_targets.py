@@ -1,5 +1,5 @@
 """Fuzz strategies for every public entry point of ``regrasp._native`` and the oracle
-that judges each call (shared by tests/test_fuzz_native.py and benches/fuzz.py).
+that judges each call (shared by tests/native/test_fuzz_native.py and benches/fuzz.py).
 
 An entry point is a module function, a class's constructor (``Class.__new__``), or a
 public method, property, classmethod or staticmethod (``Class.name``).

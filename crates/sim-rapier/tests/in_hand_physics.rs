@@ -1,4 +1,4 @@
-//! The physics checks the MuJoCo plant passes (`tests/test_inhand_physics.py`), on the
+//! The physics checks the MuJoCo plant passes (`tests/strategies/inhand/test_inhand_physics.py`), on the
 //! rapier plant with the same controller and thresholds: eq. 13 turns the cube in place,
 //! and the fingertips roll on its faces without slipping.
 

@@ -33,7 +33,7 @@ Contact settings (stated here once, each with its reason):
   gap 0 (a margin would float the card on its own contact layer).
 * All pairs: ``solref=(0.0005, 1)`` (critically damped, 0.5 ms: five steps, MuJoCo's
   floor is two) and ``solimp=(0.99, 0.9999, 0.0001)``: near-rigid, impedance at its
-  maximum within 0.1 mm. ``tests/test_scoop_plant.py`` slams a stiffly held fingertip onto
+  maximum within 0.1 mm. ``tests/strategies/scoop/test_scoop_plant.py`` slams a stiffly held fingertip onto
   the card at 0.5 and 2 m/s (the arm's and the thumb's speeds) and presses it with about
   8 N: the tip never reaches the card's far side, the transient penetration stays below
   25 % of the card's thickness and the sustained one below 5 %; a dropped card rests

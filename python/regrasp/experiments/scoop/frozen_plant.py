@@ -6,7 +6,7 @@ loop) and of Table II (the paper's v_x imposed instead of its gains), both on
 calibration campaign seed 0, before Table II was evaluated again on seeds 100-104.
 
 Table II's trends are evaluated on seeds 100 and on with exactly these values; a test
-(``tests/test_realistic_sensing.py``) fails when a default of :class:`ScoopTrial` moves
+(``tests/campaign/test_realistic_sensing.py``) fails when a default of :class:`ScoopTrial` moves
 away from them, so that a change of the plant is a visible change of this declaration,
 not a quiet retune. The sensitivity of the trends to the most sensitive ones (the card-tip
 friction range, the finger's press depth) is measured, not tuned: see

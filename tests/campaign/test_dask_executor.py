@@ -36,7 +36,7 @@ from regrasp.experiments.protocol import CampaignOptions  # noqa: E402
 
 QUICK = ["--repetitions", "1", "--quiet", "--seed", "0", "--calibration-seed"]  # a regression run of seed 0
 TRIALS = 12
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def rows(out: Path) -> list[dict[str, str]]:

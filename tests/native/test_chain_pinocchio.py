@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 pin = pytest.importorskip("pinocchio")
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benches"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "benches"))
 
 from regrasp.models import chain_from_mjcf  # noqa: E402
 from regrasp.plants import vx300s  # noqa: E402

@@ -24,7 +24,7 @@ from _campaign_toys import noisy_square
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.core.seeds import trial_seed
 
-TESTS = Path(__file__).resolve().parent
+TESTS = Path(__file__).resolve().parents[1]  # the tests folder: its helper modules
 SPECS = [TrialSpec(i, {"x": i}, {"x": i}, trial_seed(7, i)) for i in range(10)]
 KILL_POINTS = 50
 

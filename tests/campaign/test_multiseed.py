@@ -152,7 +152,7 @@ def test_the_results_block_is_replaced_between_its_markers() -> None:
     assert reproduce.replace_block(text, block) == f"intro\n{block}\nafter\n"
     with pytest.raises(ValueError, match="no results block"):
         reproduce.replace_block("no markers", block)
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     page = (root / "docs" / "results.md").read_text()
     assert page.count(reproduce.BEGIN) == 1 and page.count(reproduce.END) == 1
     assert page.index(reproduce.BEGIN) < page.index(reproduce.END)
