@@ -45,10 +45,10 @@ DROP_DISTANCE = 0.005  # m: farther from its reference pose, the pipe counts as 
 TICK_S = 2_000_000 * 1e-9  # (as the trial computed it: the same float)
 
 
-def verdict(p: FourFingerTrial, series: Mapping[str, Array]) -> Verdict:
+def verdict(p: FourFingerTrial, series: Mapping[str, Array], *, stopped: bool = False) -> Verdict:
     """The trial's verdict from its ground-truth series: held (else ``"dropped"``) after
-    the fixture's release to the end of the trial (a run the loop's safe stop cut short is
-    ``"stopped"``), and what was measured (displacement, rotation, slip, the
+    the fixture's release to the end of the trial (a run the loop's safe stop ended,
+    ``stopped``, is ``"stopped"``), and what was measured (displacement, rotation, slip, the
     largest friction angle of the acting fingers, the lift error or the vibration RMS)."""
     after = p.config.release_time
     ok = held(series, after)
@@ -74,9 +74,8 @@ def verdict(p: FourFingerTrial, series: Mapping[str, Array]) -> Verdict:
         window = p.config.vibration_window
         measured["grasp_force_vibration_rms_n"] = vibration_rms(series, p.final, reference, p.switch_end, window)
         measured["lift_error_mm"] = math.nan
-    # A run the loop's safe stop ended early left the pipe to the fixture-less hand: no success.
-    t = series["t"]
-    stopped = not len(t) or float(t[-1]) < p.duration - 2 * TICK_S
+    # A run the loop's safe stop ended (``stopped``) left the pipe to a hand that no longer
+    # commands: no success, whatever the pipe did until then.
     failure = "stopped" if stopped else None if ok else "dropped"
     return Verdict(success=failure is None, failure=failure, measured=measured)
 

@@ -289,7 +289,7 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
     actuate = driver.actuator(plant.command)  # the plant holds a command until the next
     run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
     series = series_of(p, recorder.rows[: run.ticks])
-    verdict = judge.verdict(p, series)
+    verdict = judge.verdict(p, series, stopped=run.stop == "fault")
     key = {
         "kind": "lift" if p.lift else "regrasp",
         "from": "".join(str(f + 1) for f in p.initial),
