@@ -19,7 +19,7 @@ sees the simulator's state, and the object's mass, size and friction are unknown
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from functools import lru_cache
 
 import mujoco
@@ -173,36 +173,11 @@ def run_trial(
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
 
     controller = build_controller(trial, controller_model(trial))
-    # The servos' position and velocity encoders in one bank: positions, then velocities,
-    # from one noise stream.
     dof = len(JOINTS)
     faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
-    encoders = Encoder(
-        np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
-        2 * dof,
-        noise_std=trial.encoders.noise_ticks,
-        noise_at="signal",
-        latency_ns=trial.encoders.delay_steps * CONTROL_PERIOD_NS,
-        capacity=trial.encoders.delay_steps + 2,
-        rng=np.random.default_rng(int(encoder_rng.integers(2**62))),
-    )
-    encoders = faults.encoders(encoders)
+    encoders = faults.encoders(_encoders(trial, encoder_rng))
     cam = trial.camera
-    frame_ns = 1e9 / cam.fps
-    camera = PoseCamera(
-        SpatialPoseEstimator(
-            position_noise=cam.position_noise,
-            rotation_noise=math.radians(cam.rotation_noise_deg),
-            exposure=cam.exposure,
-            max_blur=cam.max_blur,
-            rng=camera_rng,
-        ),
-        fps=cam.fps,
-        latency_ns=int(round(cam.latency * 1e9)),
-        offset_ns=int(camera_rng.integers(0, max(1, int(frame_ns)))),
-        capacity=256,
-    )
-    camera = faults.camera(camera)
+    camera = faults.camera(_camera(trial, camera_rng))
 
     max_ns = 4_000_000_000
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
@@ -276,6 +251,63 @@ def run_trial(
     raw.fill(recorder, n)
 
     series: dict[str, np.ndarray] = recorder.series(n)
+    _add_controller_series(series, controller, camera, trial)
+    verdict = judge(series, trial)
+    metrics = {
+        **verdict.metrics(),
+        **_controller_metrics(series, controller, trial),
+        "grasp0_x": gx,
+        "grasp0_z": gz,
+        "grasp0_pitch_deg": math.degrees(gpitch),
+        "fault": fault[0] if fault else "",
+    }
+    key = {"object": o.name, "model": trial.controller.model}
+    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    torque = np.column_stack([series[f"torque_{j}"] for j in JOINTS])
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=vx300s.TORQUE_LIMITS, fault_phase=fault_phase)
+
+
+def _encoders(trial: ThrowCatchTrial, rng: np.random.Generator) -> Encoder:
+    """The servos' position and velocity encoders in one bank: positions, then
+    velocities, from one noise stream."""
+    dof = len(JOINTS)
+    return Encoder(
+        np.array([DYNAMIXEL_POSITION_RESOLUTION] * dof + [DYNAMIXEL_VELOCITY_RESOLUTION] * dof),
+        2 * dof,
+        noise_std=trial.encoders.noise_ticks,
+        noise_at="signal",
+        latency_ns=trial.encoders.delay_steps * CONTROL_PERIOD_NS,
+        capacity=trial.encoders.delay_steps + 2,
+        rng=np.random.default_rng(int(rng.integers(2**62))),
+    )
+
+
+def _camera(trial: ThrowCatchTrial, rng: np.random.Generator) -> PoseCamera:
+    """The camera over the throw: noisy, blurred pose estimates at ``fps``, late by
+    ``latency``, its first exposure at a random phase of its frame period."""
+    cam = trial.camera
+    frame_ns = 1e9 / cam.fps
+    return PoseCamera(
+        SpatialPoseEstimator(
+            position_noise=cam.position_noise,
+            rotation_noise=math.radians(cam.rotation_noise_deg),
+            exposure=cam.exposure,
+            max_blur=cam.max_blur,
+            rng=rng,
+        ),
+        fps=cam.fps,
+        latency_ns=int(round(cam.latency * 1e9)),
+        offset_ns=int(rng.integers(0, max(1, int(frame_ns)))),
+        capacity=256,
+    )
+
+
+def _add_controller_series(
+    series: dict[str, np.ndarray], controller: ThrowCatchController, camera: PoseCamera, trial: ThrowCatchTrial
+) -> None:
+    """The controller's plan (when recorded) and the camera's frames, beside the truth
+    (the judge never reads them)."""
     diag = controller.diagnostics()
     plan = controller.plan()
     if plan is not None and trial.record_plan:
@@ -295,12 +327,16 @@ def run_trial(
         for i, axis in enumerate("xyz"):
             series[f"frame_{axis}"] = fl_arr[:, 1 + i]
 
-    verdict = judge(series, trial)
-    # The controller's own instants and tracking, beside the verdict (never in it).
+
+def _controller_metrics(
+    series: Mapping[str, np.ndarray], controller: ThrowCatchController, trial: ThrowCatchTrial
+) -> dict[str, float | int | bool | str]:
+    """The controller's own instants and tracking, beside the verdict (never in it)."""
+    diag = controller.diagnostics()
+    plan = controller.plan()
     throw_start_ns, apex_ns = int(diag["throw_start_ns"]), int(diag["apex_ns"])  # type: ignore[call-overload]
     error = controller.throw_error()
-    metrics: dict[str, float | int | bool | str] = {
-        **verdict.metrics(),
+    return {
         **tracking(series, throw_start_ns, apex_ns),
         "vision_ex": float(error["x"]) if error else math.nan,  # type: ignore[arg-type]
         "vision_ez": float(error["z"]) if error else math.nan,  # type: ignore[arg-type]
@@ -308,20 +344,11 @@ def run_trial(
         "residual_x": trial.residual[0],
         "residual_z": trial.residual[1],
         "residual_pitch": trial.residual[2],
-        "grasp0_x": gx,
-        "grasp0_z": gz,
-        "grasp0_pitch_deg": math.degrees(gpitch),
         "plan_torque_ratio": float(plan["stats"]["max_torque_ratio"]) if plan else math.nan,  # type: ignore[index]
         "saturated_ticks": int(diag["saturated_ticks"]),  # type: ignore[call-overload]
         "throw_start_s": throw_start_ns * 1e-9,
         "close_s": int(diag["close_command_ns"]) * 1e-9,  # type: ignore[call-overload]
-        "fault": fault[0] if fault else "",
     }
-    key = {"object": o.name, "model": trial.controller.model}
-    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
-    torque = np.column_stack([series[f"torque_{j}"] for j in JOINTS])
-    fault_phase = controller.phase == "fault"
-    return faults.annotate(result, run, torque=torque, limit=vx300s.TORQUE_LIMITS, fault_phase=fault_phase)
 
 
 class _RawState:
