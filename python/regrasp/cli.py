@@ -432,23 +432,13 @@ def build_parser() -> argparse.ArgumentParser:
         ),
     )
     _shared_options(p, "runs/sensing-sweep", config=False)
-    p.add_argument(
-        "--rates", type=float, nargs="+", default=list(sensing_sweep.DEFAULT_RATES_HZ), help="Hz (default: %(default)s)"
-    )
-    p.add_argument(
-        "--latencies",
-        type=float,
-        nargs="+",
-        default=list(sensing_sweep.DEFAULT_LATENCIES_S),
-        help="seconds (default: %(default)s)",
-    )
-    p.add_argument(
-        "--noise-scales",
-        type=float,
-        nargs="+",
-        default=list(sensing_sweep.DEFAULT_NOISE_SCALES),
-        help="multiples of each experiment's nominal camera noise (default: %(default)s)",
-    )
+    # The grid's axes, each a list of values.
+    for flag, default, unit in (
+        ("--rates", sensing_sweep.DEFAULT_RATES_HZ, "Hz"),
+        ("--latencies", sensing_sweep.DEFAULT_LATENCIES_S, "seconds"),
+        ("--noise-scales", sensing_sweep.DEFAULT_NOISE_SCALES, "multiples of each experiment's nominal camera noise"),
+    ):
+        p.add_argument(flag, type=float, nargs="+", default=list(default), help=f"{unit} (default: %(default)s)")
     p.add_argument(
         "--experiments", nargs="+", default=None, help="only these camera experiments (default: every one registered)"
     )

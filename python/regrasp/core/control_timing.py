@@ -15,14 +15,14 @@ calibration. A compute time under the budget changes nothing in a result; the
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import Field
 
 from regrasp.core.calibration import Calibrated
 from regrasp.core.config_errors import StrictModel
 
-__all__ = ["ControlTiming", "declared_compute"]
+__all__ = ["ControlTiming", "control_timing_field", "declared_compute"]
 
 
 class ControlTiming(StrictModel):
@@ -58,4 +58,13 @@ def declared_compute(compute: float, bench: str) -> Calibrated:
         "physical",
         f"criterion median of {bench}, run once on 2026-12-16 on a shared 2-core x86-64 VM; budget: the control "
         "period, overrun policy fault (a safe stop after 20 in a row, libfranka's rule)",
+    )
+
+
+def control_timing_field(compute: float) -> Any:
+    """The ``control_timing`` field of an experiment's config: on by default, with the
+    virtual compute time ``compute`` (s) of the strategy's tick (its bench median)."""
+    return Field(
+        default_factory=lambda: ControlTiming(compute=compute),
+        description="the control task's budget, overrun rule and compute time per tick (on by default)",
     )

@@ -32,7 +32,7 @@ from pydantic import Field
 
 from regrasp.core.config_errors import StrictModel
 
-__all__ = ["CameraFault", "EncoderFault", "Faults", "Span", "TimingFault", "without_default_faults"]
+__all__ = ["CameraFault", "EncoderFault", "Faults", "Span", "TimingFault", "faults_field", "without_default_faults"]
 
 
 class Span(StrictModel):
@@ -88,6 +88,11 @@ class Faults(StrictModel):
     def active(self) -> bool:
         """Whether any fault is configured."""
         return bool(self.camera or self.encoders or self.timing is not None)
+
+
+def faults_field() -> Any:
+    """The ``faults`` field of an experiment's config: none by default."""
+    return Field(default_factory=Faults, description="sensor and timing faults (none by default)")
 
 
 def without_default_faults(data: dict[str, Any]) -> dict[str, Any]:

@@ -28,8 +28,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming
-from regrasp.faults.spec import Faults
+from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.faults.spec import Faults, faults_field
 
 __all__ = [
     "FourFingerConfig",
@@ -126,11 +126,8 @@ class FourFingerConfig(StrictModel):
     random: RandomSection = RandomSection()
     vibration_window: float = Field(1.0, gt=0.0, le=2.0, description="s after the switch ends for the vibration RMS")
     release_time: float = Field(0.5, gt=0.0, lt=1.0, description="s: the fixture lets go of the pipe")
-    control_timing: ControlTiming = Field(
-        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
-        description="the control task's budget, overrun rule and compute time per tick (on by default)",
-    )
-    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+    control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
+    faults: Faults = faults_field()
 
     @model_validator(mode="after")
     def _no_camera_faults(self) -> FourFingerConfig:

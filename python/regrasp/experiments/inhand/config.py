@@ -14,8 +14,8 @@ from pydantic import Field, model_validator
 
 from regrasp import _native
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming
-from regrasp.faults.spec import Faults
+from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.faults.spec import Faults, faults_field
 
 #: Virtual compute time of one control tick (s): the criterion median 788 ns of
 #: `inhand_tick_rotating` (benches/inhand.rs), run once (warm-up 1 s, 3 s of samples) on
@@ -299,11 +299,8 @@ class InHandSections(StrictModel):
         default="mujoco",
         description="physics engine of the plant: 'mujoco' (the default) or 'rapier' (crates/sim-rapier)",
     )
-    control_timing: ControlTiming = Field(
-        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
-        description="the control task's budget, overrun rule and compute time per tick (on by default)",
-    )
-    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+    control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
+    faults: Faults = faults_field()
 
     @model_validator(mode="after")
     def _engine_has_the_camera(self) -> InHandSections:

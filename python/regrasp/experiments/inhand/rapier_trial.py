@@ -21,7 +21,7 @@ from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
-from regrasp.experiments.inhand.result import SERIES, judged
+from regrasp.experiments.inhand.result import SERIES, controller_record, initial_pose, judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.faults.timing import TickTiming
 from regrasp.kinematics import PlanarFinger
@@ -53,12 +53,7 @@ def build_rapier_plant(
         torque_limit=trial.controller.torque_limit,
         substep_ns=int(round(p.timestep * 1e9)),
     )
-    pose = (
-        trial.setting.cog_x + rng.uniform(-r.position, r.position),
-        rng.uniform(-r.position, r.position),
-        np.radians(rng.uniform(-r.angle_deg, r.angle_deg)),
-    )
-    return plant, pose
+    return plant, initial_pose(trial, rng)
 
 
 def run_rapier_trial(
@@ -89,7 +84,6 @@ def run_rapier_trial(
     rows = recorder.rows
     c_pose, c_twist, c_q = recorder.columns("x", 3), recorder.columns("omega", 2), recorder.columns("q_left1", 4)
     c_theta, c_torque, c_rest = recorder.column("theta"), recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
-    nan3 = (np.nan, np.nan, np.nan)
     theta = [th0]
 
     def expose(t_ns: int) -> None:
@@ -116,14 +110,7 @@ def run_rapier_trial(
         row[c_twist] = (twist[5], np.hypot(twist[0], twist[1]))
         row[c_q] = plant.joint_positions()
         row[c_torque] = torque
-        left, right = plant.finger_forces_pair()
-        row[c_rest] = (
-            controller.phase_index,
-            left,
-            right,
-            *(estimate[1:] if estimate is not None else nan3),
-            controller.theta_obj,
-        )
+        row[c_rest] = controller_record(controller, plant.finger_forces_pair(), estimate)
         if on_tick is not None:
             on_tick(plant, t_ns)
         return False

@@ -13,7 +13,7 @@ from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.judge import judge
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
-__all__ = ["SERIES", "judged"]
+__all__ = ["SERIES", "controller_record", "initial_pose", "judged"]
 
 #: The series every in-hand trial records, whatever its engine.
 SERIES = (
@@ -40,6 +40,30 @@ SERIES = (
     "camera_theta",
     "belief_theta",
 )
+
+
+def initial_pose(trial: InHandTrial, rng: np.random.Generator) -> tuple[float, float, float]:
+    """The cube's initial (x, y, yaw) on the table, drawn after the plant's frictions (the
+    same draws whatever the engine): around the setting's centre of gravity."""
+    r = trial.randomization
+    return (
+        trial.setting.cog_x + rng.uniform(-r.position, r.position),
+        rng.uniform(-r.position, r.position),
+        np.radians(rng.uniform(-r.angle_deg, r.angle_deg)),
+    )
+
+
+def controller_record(
+    controller: InHandController, forces: tuple[float, float], estimate: tuple[float, ...] | None
+) -> tuple[float, ...]:
+    """A tick's record after the command: the controller's phase, the fingers' contact
+    forces (ground truth), the camera estimate it was given (NaN without one) and its
+    belief of the cube's angle (the series from ``phase`` on)."""
+    seen = estimate[1:] if estimate is not None else _NO_ESTIMATE
+    return (controller.phase_index, *forces, *seen, controller.theta_obj)
+
+
+_NO_ESTIMATE = (float("nan"),) * 3
 
 
 def judged(

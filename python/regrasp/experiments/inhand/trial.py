@@ -32,7 +32,7 @@ from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
-from regrasp.experiments.inhand.result import SERIES, judged
+from regrasp.experiments.inhand.result import SERIES, controller_record, initial_pose, judged
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
 from regrasp.sensors.image_moments import ImageMoments
@@ -55,12 +55,7 @@ def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFinger
     )
     hand = HandParameters(armature=p.armature, torque_limit=trial.controller.torque_limit)
     plant = TwoFingerHandPlant(trial.object.size, trial.object.mass, hand=hand, contact=contact)
-    pose = (
-        trial.setting.cog_x + rng.uniform(-r.position, r.position),
-        rng.uniform(-r.position, r.position),
-        np.radians(rng.uniform(-r.angle_deg, r.angle_deg)),
-    )
-    return plant, pose
+    return plant, initial_pose(trial, rng)
 
 
 def run_trial(
@@ -94,7 +89,6 @@ def run_trial(
     raw_qpos = np.empty((recorder.capacity, plant.model.nq))
     raw_qvel = np.empty((recorder.capacity, plant.model.nv))
     c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
-    nan3 = (np.nan, np.nan, np.nan)
 
     def expose(t_ns: int) -> None:
         x, y, _z, yaw = plant.cube_pose()
@@ -124,14 +118,7 @@ def run_trial(
         row = rows[k]
         row[0] = (t_ns - grasp_ns) * 1e-9
         row[c_torque] = torque
-        left, right = plant.finger_forces_pair()
-        row[c_rest] = (
-            controller.phase_index,
-            left,
-            right,
-            *(estimate[1:] if estimate is not None else nan3),
-            controller.theta_obj,
-        )
+        row[c_rest] = controller_record(controller, plant.finger_forces_pair(), estimate)
         if on_tick is not None:
             on_tick(plant, t_ns)
         return False

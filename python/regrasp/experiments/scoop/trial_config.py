@@ -35,8 +35,8 @@ from pydantic import Field, model_validator
 
 from regrasp import _native
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming
-from regrasp.faults.spec import Faults
+from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.faults.spec import Faults, faults_field
 
 __all__ = ["TICK_COMPUTE_S", "FrictionRange", "ScoopTrial", "reasons"]
 
@@ -124,11 +124,8 @@ class ScoopTrial(StrictModel):
     timestep: float = Field(1e-4, gt=0.0, le=5e-4, description="physics step (s)")
     # --- the judge --------------------------------------------------------------------
     min_lift: Positive = Field(0.01, description="card's lowest point above the table for success (m)")
-    control_timing: ControlTiming = Field(
-        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
-        description="the control task's budget, overrun rule and compute time per tick (on by default)",
-    )
-    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+    control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
+    faults: Faults = faults_field()
 
     @model_validator(mode="after")
     def _check(self) -> ScoopTrial:

@@ -19,8 +19,8 @@ from pydantic import Field, field_validator
 
 from regrasp import _native
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming
-from regrasp.faults.spec import Faults
+from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.faults.spec import Faults, faults_field
 
 __all__ = ["CameraSection", "ControllerSection", "SpinConfig"]
 
@@ -76,11 +76,8 @@ class SpinConfig(StrictModel):
     encoder_noise_counts: NonNegative = 0.5
     tolerance_deg: Positive = Field(5.0, description="a trial succeeds held within this of its target")
     gaiting_max_duration: Positive = 80.0
-    control_timing: ControlTiming = Field(
-        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
-        description="the control task's budget, overrun rule and compute time per tick (on by default)",
-    )
-    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+    control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
+    faults: Faults = faults_field()
 
     @field_validator("targets_deg")
     @classmethod

@@ -16,8 +16,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming
-from regrasp.faults.spec import Faults
+from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.faults.spec import Faults, faults_field
 
 #: Virtual compute time of one control tick (s): the criterion median 659 ns of
 #: `throwcatch_tick_throwing` (benches/throwcatch.rs), run once (warm-up 1 s, 3 s of
@@ -208,11 +208,8 @@ class ThrowCatchSections(StrictModel):
     encoders: EncoderSection = EncoderSection()
     randomization: RandomizationSection = RandomizationSection()
     judge: JudgeSection = JudgeSection()
-    control_timing: ControlTiming = Field(
-        default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S),
-        description="the control task's budget, overrun rule and compute time per tick (on by default)",
-    )
-    faults: Faults = Field(default_factory=Faults, description="sensor and timing faults (none by default)")
+    control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
+    faults: Faults = faults_field()
 
 
 class ThrowCatchTrial(ThrowCatchSections):
