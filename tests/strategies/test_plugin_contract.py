@@ -226,3 +226,21 @@ def test_an_unsupported_shared_option_is_refused_with_its_reason(
 
 def test_every_registered_experiment_is_checked() -> None:
     assert set(NAMES) >= {"inhand", "throwcatch", "scoop", "fourfinger", "spin", "toy"}
+
+
+BUILTIN = ("inhand", "throwcatch", "scoop", "fourfinger", "spin")
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_every_strategy_package_has_the_same_modules(name: str) -> None:
+    """config, trial, judge, calibration and the plug-in (experiment), named alike: the
+    config model ``<Name>Config``, the plug-in's calibration its package's ``CALIBRATION``."""
+    import importlib
+
+    package = f"regrasp.experiments.{name}"
+    modules = {m: importlib.import_module(f"{package}.{m}") for m in ("config", "trial", "judge", "calibration")}
+    plugin = registry.get(name)
+    assert type(plugin).__module__ == f"{package}.experiment"
+    assert plugin.config_model.__name__.endswith("Config") and plugin.config_model.__module__ == f"{package}.config"
+    assert plugin.calibration == modules["calibration"].CALIBRATION
+    assert type(plugin).trial_fn.__module__ == f"{package}.trial"

@@ -12,10 +12,9 @@ import numpy.typing as npt
 
 from regrasp.campaign import RunStore
 from regrasp.campaign.spec import TrialSpec
-from regrasp.core.calibration import superseded
 from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.inhand import campaign, report, sensing
+from regrasp.experiments.inhand import campaign, report
 from regrasp.experiments.inhand.calibration import CALIBRATION
 from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
 from regrasp.experiments.inhand.judge import judge
@@ -39,7 +38,7 @@ class InHandPlugin(Experiment):
     quick = {"repetitions": 1}
     controller_columns = ("phase", "belief_theta", "camera_", "tau_")
     # The campaign's, with the servo refitted for the realistic loop.
-    calibration = superseded(CALIBRATION, sensing.SENSING_CALIBRATION)
+    calibration = CALIBRATION
     camera = CameraFields(
         rate="camera.fps", latency="camera.latency", noise=("camera.centroid_noise_px", "camera.edge_noise_px")
     )

@@ -7,6 +7,7 @@ from __future__ import annotations
 from regrasp.core.calibration import Calibrated
 from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.scoop.config import TICK_COMPUTE_S, ScoopTrial
+from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II_THUMB_GAINS
 
 __all__ = ["CALIBRATION"]
@@ -19,7 +20,7 @@ _D = ScoopTrial()
 _WATCHED = (0,)
 _GAIN_SEEDS = (0,)
 
-CALIBRATION: tuple[Calibrated, ...] = (
+_CAMPAIGN: tuple[Calibrated, ...] = (
     # --- the paper's inputs ----------------------------------------------------------
     Calibrated("trial.alpha_deg", _D.alpha_deg, "deg", "paper", "the paper's default attack angle"),
     Calibrated("trial.d", _D.d, "m", "paper", "the paper's default finger distance"),
@@ -121,3 +122,6 @@ CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated("trial.min_lift", _D.min_lift, "m", "fitted", "the judge's least lift of the card", _WATCHED),
     declared_compute(TICK_COMPUTE_S, "benches/impedance.rs: scoop_controller_tick"),
 )
+
+#: The campaign's, then the frozen plant's (:mod:`.frozen_plant`).
+CALIBRATION: tuple[Calibrated, ...] = _CAMPAIGN + FROZEN_PLANT

@@ -13,7 +13,6 @@ from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Ta
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
-from regrasp.experiments.scoop.frozen_plant import FROZEN_PLANT
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
 
@@ -32,7 +31,7 @@ class ScoopPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"trials": 1, "map_trials": 0}
-    calibration = CALIBRATION + FROZEN_PLANT  # the campaign's, then the frozen plant's
+    calibration = CALIBRATION
     online_judge = (
         "the judge watches the plant at every physics step until the strike and every tick after (ScoopJudge); "
         "the controller's collision flag is recorded beside its verdict, never read by it"

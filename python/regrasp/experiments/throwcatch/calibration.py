@@ -68,4 +68,10 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "judge.angle_tolerance_deg", _J.angle_tolerance_deg, "deg", "fitted", "grasp error about the jaw axis", _WATCHED
     ),
     declared_compute(TICK_COMPUTE_S, "benches/throwcatch.rs: throwcatch_tick_throwing"),
+    # The servos' encoders and bus.
+    Calibrated("encoders.noise_ticks", 0.5, "ticks", "physical", "Dynamixel signal noise before digitising"),
+    Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the previous bus cycle's reading"),
+    Calibrated(
+        "encoders.command_delay_steps", 1, "control periods", "physical", "torques written at the next bus cycle"
+    ),
 )

@@ -15,7 +15,6 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, run_campaign
-from regrasp.core.calibration import Calibrated
 from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
 from regrasp.core.verdict import Verdict
@@ -55,13 +54,7 @@ class ThrowCatchPlugin(Experiment):
     trial_fn = run_trial
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
     controller_columns = ("phase", "gripper_command", "plan_", "frame_", "q_ref_", "torque_")
-    calibration = CALIBRATION + (
-        Calibrated("encoders.noise_ticks", 0.5, "ticks", "physical", "Dynamixel signal noise before digitising"),
-        Calibrated("encoders.delay_steps", 1, "control periods", "physical", "the previous bus cycle's reading"),
-        Calibrated(
-            "encoders.command_delay_steps", 1, "control periods", "physical", "torques written at the next bus cycle"
-        ),
-    )
+    calibration = CALIBRATION
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),
         Option("--trials", "evaluation throws per object after refinement", field="evaluation_trials"),
