@@ -60,25 +60,25 @@ fn bench(c: &mut Criterion) {
 
     // One tick while throwing: a controller that has observed, planned and is mid-throw.
     let mut controller = ThrowCatchController::new(chain, config).unwrap();
-    controller.reset(0, &q0).unwrap();
+    let period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
     let mut t = 0i64;
     let mut m = ThrowCatchMeasurements { q: q0, qd: JointVector::zeros(), camera: None };
+    controller.reset(0, &m).unwrap();
     while controller.phase() != Phase::Throwing {
         assert!(t < 2_000_000_000, "the controller did not start throwing");
         t += 1_000_000;
         // A 30 fps camera: a new frame every 33 ms.
         m.camera = Some(PoseEstimate { t_ns: t - t % 33_000_000, pose: ee });
-        let cmd = controller.update(t, &m).unwrap();
+        let cmd = controller.update(t, period, &m).unwrap();
         m.q = cmd.reference.q;
     }
     m.camera = None;
     for _ in 0..120 {
         t += 1_000_000;
-        let cmd = controller.update(t, &m).unwrap();
+        let cmd = controller.update(t, period, &m).unwrap();
         m.q = cmd.reference.q;
         m.qd = cmd.reference.qd;
     }
-    let period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
     c.bench_function("throwcatch_tick_throwing", |b| {
         b.iter_batched_ref(
             || controller.clone(),

@@ -5,14 +5,15 @@
 use nalgebra::{Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
-use regrasp_control::ControlError;
 use regrasp_control::strategies::fourfinger::{
     FINGERS, FourFingerCommand, FourFingerConfig, FourFingerController, FourFingerError, FourFingerHand,
     FourFingerMeasurements, FourFingerPhase, JOINTS, MANIPULATING_WEIGHTS,
 };
+use regrasp_control::{ControlError, Controller};
 use regrasp_kinematics::grasp::{ContactForces, GraspError, ThreeContactGrasp, decompose_along, friction_angle};
 
 use crate::chain::PySerialChain;
+use crate::controller_methods::CallPeriod;
 use crate::convert::{Int, Matrix, Obj, Vector, from_mapping, matrix, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::{IntoPyErr, pyresult};
 
@@ -120,6 +121,7 @@ fn grasp_decompose_along<'py>(py: Python<'py>, force: &Obj<'_>, directions: &Obj
 #[pyclass(name = "FourFingerController", module = "regrasp._native")]
 pub struct PyFourFingerController {
     inner: FourFingerController,
+    period: CallPeriod,
 }
 
 fn command_mapping<'py>(py: Python<'py>, c: &FourFingerCommand) -> PyResult<Bound<'py, PyDict>> {
@@ -139,7 +141,8 @@ impl PyFourFingerController {
     #[new]
     fn new(config: &Obj<'_>, chains: [PyRef<'_, PySerialChain>; 4]) -> PyResult<Self> {
         let hand = pyresult(FourFingerHand::new(chains.map(|c| c.named.chain)))?;
-        Ok(Self { inner: pyresult(FourFingerController::new(from_mapping::<FourFingerConfig>(config)?, hand))? })
+        let inner = pyresult(FourFingerController::new(from_mapping::<FourFingerConfig>(config)?, hand))?;
+        Ok(Self { inner, period: CallPeriod::default() })
     }
 
     /// The default configuration (the paper's values where it gives them), as a mapping.
@@ -150,14 +153,15 @@ impl PyFourFingerController {
 
     /// The configuration in force, as a mapping.
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_mapping(py, regrasp_control::Controller::config(&self.inner))
+        to_mapping(py, Controller::config(&self.inner))
     }
 
     /// Starts at `t_ns` from the encoders `joints` (13,) and fingertip forces
     /// `tip_forces` (4, 3); raises when a grasp would start outside its friction cone.
     fn reset(&mut self, t_ns: Int<i64>, joints: &Obj<'_>, tip_forces: &Obj<'_>) -> PyResult<()> {
         let m = measurements(joints, tip_forces)?;
-        pyresult(regrasp_control::Controller::reset(&mut self.inner, t_ns.0, &m))
+        self.period.restart();
+        pyresult(Controller::reset(&mut self.inner, t_ns.0, &m))
     }
 
     /// One tick: encoders `joints` (13, rad) and the fingertip sensors' forces
@@ -171,7 +175,8 @@ impl PyFourFingerController {
         tip_forces: &Obj<'_>,
     ) -> PyResult<Vector<'py>> {
         let m = measurements(joints, tip_forces)?;
-        Ok(to_py(py, pyresult(self.inner.tick(t_ns.0, &m))?.torque.as_slice()))
+        let period = self.period.next(t_ns.0);
+        Ok(to_py(py, pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?.torque.as_slice()))
     }
 
     /// The last tick's internals: phase, estimated object position and rotation vector,
@@ -198,7 +203,7 @@ impl PyFourFingerController {
     /// The current phase: initial, shifting or final.
     #[getter]
     fn phase(&self) -> &'static str {
-        regrasp_control::Controller::phase(&self.inner).name()
+        Controller::phase(&self.inner).name()
     }
 
     /// Names of the phases.

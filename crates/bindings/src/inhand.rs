@@ -3,9 +3,10 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyType;
+use regrasp_control::Controller;
 use regrasp_control::strategies::inhand::{InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase};
 
-use crate::controller_methods::controller_pymethods;
+use crate::controller_methods::{CallPeriod, controller_pymethods};
 use crate::convert::{Int, Obj, Vector, from_mapping, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -19,6 +20,7 @@ use crate::errors::pyresult;
 #[pyclass(name = "InHandController", module = "regrasp._native")]
 pub struct PyInHandController {
     inner: InHandController,
+    period: CallPeriod,
 }
 
 controller_pymethods! {
@@ -28,7 +30,8 @@ controller_pymethods! {
     {
         #[new]
         fn new(config: &Obj<'_>) -> PyResult<Self> {
-            Ok(Self { inner: pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))? })
+            let inner = pyresult(InHandController::new(from_mapping::<InHandConfig>(config)?))?;
+            Ok(Self { inner, period: CallPeriod::default() })
         }
 
         /// The paper's configuration for a cube of side `object_size`, as a config mapping.
@@ -43,7 +46,9 @@ controller_pymethods! {
 
         /// Starts a regrasp at `t_ns` from the measured joints `q` (4,).
         fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
-            pyresult(self.inner.reset(t_ns.0, &vector::<4>("q", q)?))
+            let m = InHandMeasurements { joints: vector::<4>("q", q)?, camera: None };
+            self.period.restart();
+            pyresult(Controller::reset(&mut self.inner, t_ns.0, &m))
         }
 
         /// One tick: encoder readings `joints` (4,) and the newest visible camera estimate
@@ -60,7 +65,8 @@ controller_pymethods! {
                 joints: vector::<4>("joints", joints)?,
                 camera: camera.map(|(Int(t_ns), x, y, theta)| ObjectEstimate { t_ns, x, y, theta }),
             };
-            Ok(to_py(py, pyresult(self.inner.update(t_ns.0, &m))?.torque.as_slice()))
+            let period = self.period.next(t_ns.0);
+            Ok(to_py(py, pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?.torque.as_slice()))
         }
 
         /// The joint references (4,) the servo tracks (rad).

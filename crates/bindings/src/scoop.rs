@@ -3,9 +3,11 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyType;
+use regrasp_control::Controller;
 use regrasp_control::strategies::scoop::{FiveBarDigit, ScoopConfig, ScoopController, ScoopPlan, motor_angles};
 use regrasp_kinematics::Elbow;
 
+use crate::controller_methods::CallPeriod;
 use crate::convert::{Int, Matrix, Obj, Vector, choice, from_mapping, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -158,18 +160,22 @@ impl PyScoopPlan {
 #[pyclass(name = "ScoopController", module = "regrasp._native")]
 pub struct PyScoopController {
     inner: ScoopController,
+    period: CallPeriod,
 }
 
 #[pymethods]
 impl PyScoopController {
     #[new]
     fn new(plan: &PyScoopPlan) -> PyResult<Self> {
-        Ok(Self { inner: pyresult(ScoopController::new(plan.inner))? })
+        Ok(Self { inner: pyresult(ScoopController::new(plan.inner))?, period: CallPeriod::default() })
     }
 
     /// Ready for a new scoop; the next update is its first tick.
-    fn reset(&mut self) {
-        self.inner.reset();
+    fn reset(&mut self) -> PyResult<()> {
+        // A controller never reset starts at its first tick: a fresh one on the same plan.
+        self.inner = pyresult(ScoopController::new(*self.inner.plan()))?;
+        self.period.restart();
+        Ok(())
     }
 
     /// One tick: `encoders` (4,) in rad at time `t_ns` (integer ns, strictly increasing).
@@ -180,14 +186,14 @@ impl PyScoopController {
         t_ns: Int<i64>,
         encoders: &Obj<'py>,
     ) -> PyResult<(Vector<'py>, f64, f64, &'static str)> {
-        let t_ns = t_ns.0;
-        let cmd = pyresult(self.inner.update(t_ns, &vector::<4>("encoders", encoders)?))?;
+        let (encoders, period) = (vector::<4>("encoders", encoders)?, self.period.next(t_ns.0));
+        let cmd = pyresult(Controller::update(&mut self.inner, t_ns.0, period, &encoders))?;
         Ok((to_py(py, cmd.torque.as_slice()), cmd.arm.position, cmd.arm.velocity, cmd.phase.name()))
     }
 
     #[getter]
     fn phase(&self) -> &'static str {
-        self.inner.phase().name()
+        Controller::phase(&self.inner).name()
     }
 
     /// The collision that triggered the reflex as (t, joint, signal, value, threshold),

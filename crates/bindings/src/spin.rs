@@ -7,13 +7,14 @@ use numpy::ndarray::Array2;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
+use regrasp_control::Controller;
 use regrasp_control::dtw::dtw_symmetric1 as dtw;
 use regrasp_control::strategies::spin::{
     DiskFrame, GaitingConfig, GaitingController, GaitingPhase, HandGeometry, SpinConfig, SpinController, SpinHand,
     SpinMeasurements, SpinPhase,
 };
 
-use crate::controller_methods::controller_pymethods;
+use crate::controller_methods::{CallPeriod, controller_pymethods};
 use crate::convert::{Int, Matrix, Obj, Vector, from_mapping, matrix_to_py, series, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -117,6 +118,7 @@ impl PySpinHand {
 #[pyclass(name = "SpinController", module = "regrasp._native")]
 pub struct PySpinController {
     inner: SpinController,
+    period: CallPeriod,
 }
 
 controller_pymethods! {
@@ -127,7 +129,8 @@ controller_pymethods! {
     {
         #[new]
         fn new(config: &Obj<'_>) -> PyResult<Self> {
-            Ok(Self { inner: pyresult(SpinController::new(from_mapping::<SpinConfig>(config)?))? })
+            let inner = pyresult(SpinController::new(from_mapping::<SpinConfig>(config)?))?;
+            Ok(Self { inner, period: CallPeriod::default() })
         }
         /// One tick: encoder readings `joints` (4,) and the newest visible camera frame
         /// `camera` = (exposure t_ns, angle rad) or None. Returns (torques (4,), reference (4,)).
@@ -139,7 +142,8 @@ controller_pymethods! {
             joints: &Obj<'py>,
             camera: Option<(Int<i64>, f64)>,
         ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-            let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
+            let (m, period) = (measurements(joints, camera)?, self.period.next(t_ns.0));
+            let cmd = pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?;
             Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
         }
         /// Joint angles (4,) of the open fingers and (4,) of the catch.
@@ -175,6 +179,7 @@ controller_pymethods! {
 #[pyclass(name = "GaitingController", module = "regrasp._native")]
 pub struct PyGaitingController {
     inner: GaitingController,
+    period: CallPeriod,
 }
 
 controller_pymethods! {
@@ -186,7 +191,7 @@ controller_pymethods! {
         #[pyo3(signature = (config = None))]
         fn new(config: Option<&Obj<'_>>) -> PyResult<Self> {
             let config = config.map(from_mapping::<GaitingConfig>).transpose()?.unwrap_or_default();
-            Ok(Self { inner: pyresult(GaitingController::new(config))? })
+            Ok(Self { inner: pyresult(GaitingController::new(config))?, period: CallPeriod::default() })
         }
         /// One tick, as `SpinController.update`. Returns (torques (4,), reference (4,)).
         #[pyo3(signature = (t_ns, joints, camera = None))]
@@ -197,7 +202,8 @@ controller_pymethods! {
             joints: &Obj<'py>,
             camera: Option<(Int<i64>, f64)>,
         ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-            let cmd = pyresult(self.inner.tick(t_ns.0, &measurements(joints, camera)?))?;
+            let (m, period) = (measurements(joints, camera)?, self.period.next(t_ns.0));
+            let cmd = pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?;
             Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
         }
         /// Turns commanded so far.

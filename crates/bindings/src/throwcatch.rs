@@ -4,6 +4,7 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use regrasp_control::Controller;
 use regrasp_control::strategies::throwcatch::{
     JointPlan, Phase, PoseEstimate, RefinementOptions, ThrowCatchConfig, ThrowCatchController, ThrowCatchMeasurements,
     ThrowCatchTrajectory, ThrowError, ThrowFrame, ThrowResidual, pose_from_parts,
@@ -11,7 +12,7 @@ use regrasp_control::strategies::throwcatch::{
 use regrasp_kinematics::serial_chain::JointVector;
 
 use crate::chain::PySerialChain;
-use crate::controller_methods::controller_pymethods;
+use crate::controller_methods::{CallPeriod, controller_pymethods};
 use crate::convert::{Int, Obj, Vector, from_mapping, joint_vector, matrix_to_py, to_mapping, to_py, vector};
 use crate::errors::pyresult;
 
@@ -87,6 +88,7 @@ fn error_to_py<'py>(py: Python<'py>, e: &ThrowError) -> PyResult<Bound<'py, PyDi
 #[pyclass(name = "ThrowCatchController", module = "regrasp._native")]
 pub struct PyThrowCatchController {
     inner: ThrowCatchController,
+    period: CallPeriod,
 }
 
 impl PyThrowCatchController {
@@ -111,15 +113,17 @@ controller_pymethods! {
         #[pyo3(signature = (model, config = None))]
         fn new(model: PyRef<'_, PySerialChain>, config: Option<&Obj<'_>>) -> PyResult<Self> {
             let config = config.map(from_mapping::<ThrowCatchConfig>).transpose()?.unwrap_or_default();
-            Ok(Self { inner: pyresult(ThrowCatchController::new(model.named.chain, config))? })
+            let inner = pyresult(ThrowCatchController::new(model.named.chain, config))?;
+            Ok(Self { inner, period: CallPeriod::default() })
         }
 
         /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
         /// gripper.
         fn reset(&mut self, t_ns: Int<i64>, q: &Obj<'_>) -> PyResult<()> {
-            let t_ns = t_ns.0;
             let q = joint_vector("q", q, self.dof())?;
-            pyresult(self.inner.reset(t_ns, &q))
+            let m = ThrowCatchMeasurements { q, qd: JointVector::zeros(), camera: None };
+            self.period.restart();
+            pyresult(Controller::reset(&mut self.inner, t_ns.0, &m))
         }
 
         /// One tick: encoder positions `q` and velocities `qd` (dof,), and the newest visible
@@ -143,7 +147,8 @@ controller_pymethods! {
                 .transpose()?;
             let n = self.dof();
             let m = ThrowCatchMeasurements { q: joint_vector("q", q, n)?, qd: joint_vector("qd", qd, n)?, camera };
-            let cmd = pyresult(self.inner.update(t_ns, &m))?;
+            let period = self.period.next(t_ns);
+            let cmd = pyresult(Controller::update(&mut self.inner, t_ns, period, &m))?;
             Ok((self.joints(py, &cmd.torque), cmd.gripper))
         }
 

@@ -6,8 +6,10 @@
 #[path = "common/throw.rs"]
 mod common;
 
+use common::TICK;
 use nalgebra::{Vector3, Vector4};
 use proptest::prelude::*;
+use regrasp_control::Controller;
 use regrasp_control::strategies::inhand::{InHandConfig, InHandController, InHandMeasurements, ObjectEstimate};
 use regrasp_control::strategies::scoop::{Encoders, ScoopConfig, ScoopController, ScoopPlan};
 use regrasp_control::strategies::throwcatch::{
@@ -73,13 +75,13 @@ proptest! {
         let mut c = InHandController::new(config).unwrap();
         let mut t = 0i64;
         if reset {
-            let _ = c.reset(t, &Vector4::new(0.5, 1.0, -0.5, -1.0));
+            let _ = c.reset(t, &InHandMeasurements { joints: Vector4::new(0.5, 1.0, -0.5, -1.0), camera: None });
         }
         for (dt, q, camera) in ticks {
             t = t.saturating_add(dt);
             let camera = camera.map(|(age, x, y, theta)| ObjectEstimate { t_ns: t.saturating_add(age), x, y, theta });
             let m = InHandMeasurements { joints: Vector4::from(q), camera };
-            if let Ok(cmd) = c.update(t, &m) {
+            if let Ok(cmd) = c.update(t, TICK, &m) {
                 prop_assert!(bounded(cmd.torque.as_slice(), &limit).is_ok(), "{:?}", bounded(cmd.torque.as_slice(), &limit));
             }
         }
@@ -97,13 +99,13 @@ proptest! {
         let mut c = ThrowCatchController::new(chain, config).unwrap();
         let mut t = 0i64;
         if reset {
-            let _ = c.reset(t, &common::start_joints(&chain));
+            let _ = c.reset(t, &common::at_rest(common::start_joints(&chain)));
         }
         for (dt, q, qd, camera) in ticks {
             t = t.saturating_add(dt);
             let camera = camera.and_then(|(p, r)| PoseEstimate::new(t - 1, &Vector3::from(p), &Vector4::from(r)).ok());
             let m = ThrowCatchMeasurements { q: common::jv(&q), qd: common::jv(&qd), camera };
-            if let Ok(cmd) = c.update(t, &m) {
+            if let Ok(cmd) = c.update(t, TICK, &m) {
                 let torque: Vec<f64> = cmd.torque.iter().take(dof).copied().collect();
                 prop_assert!(bounded(&torque, &limit).is_ok(), "{:?}", bounded(&torque, &limit));
                 prop_assert!(cmd.gripper.is_finite());
@@ -121,12 +123,12 @@ proptest! {
         let plan = ScoopPlan::new(&config).unwrap();
         let mut c = ScoopController::new(plan).unwrap();
         if reset {
-            c.reset();
+            let _ = c.reset(0, plan.approach());
         }
         let mut t = 0i64;
         for (dt, e) in ticks {
             t = t.saturating_add(dt);
-            if let Ok(cmd) = c.update(t, &Encoders::from(e)) {
+            if let Ok(cmd) = c.update(t, TICK, &Encoders::from(e)) {
                 prop_assert!(bounded(cmd.torque.as_slice(), &limit).is_ok(), "{:?}", bounded(cmd.torque.as_slice(), &limit));
                 prop_assert!(cmd.arm.position.is_finite() && cmd.arm.velocity.is_finite());
             }
@@ -143,7 +145,7 @@ fn a_throw_catch_speed_of_1e300_is_an_error_not_a_nan_torque() {
     let mut qd = JointVector::zeros();
     qd[5] = 1e300;
     let q = common::start_joints(&chain);
-    let e = c.update(0, &ThrowCatchMeasurements { q, qd, camera: None }).unwrap_err();
+    let e = c.update(0, TICK, &ThrowCatchMeasurements { q, qd, camera: None }).unwrap_err();
     assert!(e.to_string().contains("overflows"), "{e}");
 }
 
@@ -159,7 +161,7 @@ fn an_in_hand_joint_angle_of_1e305_is_refused_as_implausible_not_a_nan_torque() 
     let mut c = InHandController::new(config).unwrap();
     let tick = |q: [f64; 4]| InHandMeasurements { joints: Vector4::from(q), camera: None };
     for (k, q) in [[0.0, 2.2840059969263646e305, 0.0, 1.43], [0.0; 4], [0.0; 4]].into_iter().enumerate() {
-        let cmd = c.update((k as i64 + 1) * 1_000_000, &tick(q)).unwrap();
+        let cmd = c.update((k as i64 + 1) * 1_000_000, TICK, &tick(q)).unwrap();
         assert!(cmd.torque.iter().all(|t| t.is_finite() && t.abs() <= config.servo.torque_limit), "{cmd:?}");
     }
     // Both jumps (2.3e305 rad and 1.43 rad in a millisecond) refused once each.

@@ -4,11 +4,15 @@
 use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_thread};
 
 use nalgebra::SVector;
+use regrasp_control::Controller;
 use regrasp_control::impedance::{GainRateLimit, ImpedanceConfig, ImpedanceLaw, JointGains, Setpoint};
 use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPlan};
+use regrasp_rtloop::Period;
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
+
+const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
 
 #[test]
 fn ticks_do_not_allocate() {
@@ -23,11 +27,11 @@ fn ticks_do_not_allocate() {
         let t = n as f64 * 1e-3;
         let q = rest + V4::repeat(if n > 50 { 0.05 } else { 0.0 });
         let out = law.update(t, &q, &V4::zeros()).unwrap();
-        let cmd = scoop.update(n * 1_000_000, &q).unwrap();
-        let err = scoop.update(n * 1_000_000, &q); // a time error is a value, not a heap message
+        let cmd = scoop.update(n * 1_000_000, TICK, &q).unwrap();
+        let err = scoop.update(n * 1_000_000, TICK, &q); // a time error is a value, not a heap message
         sink += out.torque[0] + cmd.torque[1] + cmd.arm.position + err.is_err() as u8 as f64;
         if n == 1000 {
-            scoop.reset();
+            scoop.reset(n * 1_000_000, &rest).unwrap();
             law.set_target_gains(JointGains::new(V4::repeat(2.0), V4::repeat(0.02)).unwrap());
         }
     }

@@ -2,14 +2,18 @@
 //! per-thread counting allocator of regrasp-rtloop.
 
 use nalgebra::{Vector2, Vector4};
+use regrasp_control::Controller;
 use regrasp_control::strategies::inhand::{
     CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
 };
 use regrasp_kinematics::{PlanarFinger, Side};
+use regrasp_rtloop::Period;
 use regrasp_rtloop::alloc_counter::{CountingAllocator, count_allocations};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
+
+const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
 
 #[test]
 fn every_phase_of_the_tick_is_allocation_free() {
@@ -20,7 +24,7 @@ fn every_phase_of_the_tick_is_allocation_free() {
     let ql = left.tip_center_ik(&Vector2::new(0.086, 0.0336), left.side().grasping_elbow()).unwrap();
     let qr = right.tip_center_ik(&Vector2::new(0.086, -0.0336), right.side().grasping_elbow()).unwrap();
     let q = Vector4::new(ql[0], ql[1], qr[0], qr[1]);
-    c.reset(0, &q).unwrap();
+    c.reset(0, &InHandMeasurements { joints: q, camera: None }).unwrap();
     let mut seen = [false; 6];
     let mut total = 0;
     for k in 0..400i64 {
@@ -32,13 +36,13 @@ fn every_phase_of_the_tick_is_allocation_free() {
             joints: q,
             camera: Some(ObjectEstimate { t_ns: t, x: 0.104, y: 0.0, theta: wrapped }),
         };
-        let (command, n) = count_allocations(|| c.update(t, &m));
+        let (command, n) = count_allocations(|| c.update(t, TICK, &m));
         seen[command.unwrap().phase as usize] = true;
         total += n;
     }
     // A NaN measurement takes the fault path, also without allocating.
     let bad = InHandMeasurements { joints: Vector4::new(f64::NAN, 0.0, 0.0, 0.0), camera: None };
-    let (result, n) = count_allocations(|| c.update(500_000_000, &bad));
+    let (result, n) = count_allocations(|| c.update(500_000_000, TICK, &bad));
     assert!(result.is_err() && c.phase() == Phase::Fault);
     total += n;
     assert!(seen[Phase::Rotating as usize] && seen[Phase::Releasing as usize] && seen[Phase::Catching as usize]);

@@ -3,10 +3,13 @@
 //! bit-identical reruns.
 
 use nalgebra::SVector;
+use regrasp_control::Controller;
 use regrasp_control::strategies::scoop::{ScoopConfig, ScoopController, ScoopPhase, ScoopPlan};
+use regrasp_rtloop::Period;
 
 type V4 = SVector<f64, 4>;
 const DT: f64 = 1e-3;
+const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
 
 /// The loop's clock (ns) at `t` seconds.
 fn ns(t: f64) -> i64 {
@@ -26,7 +29,7 @@ fn a_scoop_runs_through_its_phases() {
     // Approach: the arm descends at the approach speed; the digits hold still.
     for n in 0..20 {
         t = n as f64 * DT;
-        let cmd = ctl.update(ns(t), &rest).unwrap();
+        let cmd = ctl.update(ns(t), TICK, &rest).unwrap();
         assert_eq!(cmd.phase, ScoopPhase::Approach);
         assert!((cmd.arm.velocity + c.approach_speed).abs() < 1e-12);
         assert!((cmd.arm.position + c.approach_speed * t).abs() < 1e-12);
@@ -36,9 +39,9 @@ fn a_scoop_runs_through_its_phases() {
     // second sample (debounce 2).
     let hit = rest + V4::new(0.0, 2.0 * c.deviation_threshold, 0.0, 0.0);
     t += DT;
-    assert_eq!(ctl.update(ns(t), &hit).unwrap().phase, ScoopPhase::Approach);
+    assert_eq!(ctl.update(ns(t), TICK, &hit).unwrap().phase, ScoopPhase::Approach);
     t += DT;
-    let cmd = ctl.update(ns(t), &hit).unwrap();
+    let cmd = ctl.update(ns(t), TICK, &hit).unwrap();
     assert_eq!(cmd.phase, ScoopPhase::Strike);
     let fired = cmd.fired.expect("the collision fires on this tick");
     assert_eq!((fired.joint, fired.t), (1, ns(t) as f64 * 1e-9));
@@ -56,7 +59,7 @@ fn a_scoop_runs_through_its_phases() {
     let mut top: f64 = f64::NEG_INFINITY;
     while t < 2.0 {
         t += DT;
-        let cmd = ctl.update(ns(t), &hit).unwrap();
+        let cmd = ctl.update(ns(t), TICK, &hit).unwrap();
         match cmd.phase {
             ScoopPhase::Strike => {
                 if t - t_collision > t_stop {
@@ -97,7 +100,7 @@ fn no_collision_within_the_timeout_is_a_miss() {
     let mut phase = ScoopPhase::Approach;
     while phase == ScoopPhase::Approach {
         t += DT;
-        phase = ctl.update(ns(t), &rest).unwrap().phase;
+        phase = ctl.update(ns(t), TICK, &rest).unwrap().phase;
         assert!(t < 1.0);
     }
     assert_eq!(phase, ScoopPhase::Missed);
@@ -116,13 +119,13 @@ fn reruns_are_bit_identical_and_reset_starts_over() {
             let t = n as f64 * DT;
             let wobble = (n as f64 * 0.37).sin() * 0.03 * if n > 30 { 1.0 } else { 0.0 };
             let q = rest + V4::new(wobble, -wobble, 0.5 * wobble, 0.0);
-            let cmd = ctl.update(ns(t), &q).unwrap();
+            let cmd = ctl.update(ns(t), TICK, &q).unwrap();
             log.push((cmd.torque, cmd.arm.position, cmd.arm.velocity, cmd.phase));
         }
         log
     };
     let first = run(&mut a);
-    a.reset();
+    a.reset(0, &rest).unwrap();
     let second = run(&mut a);
     let mut b = controller(&c);
     let third = run(&mut b);
@@ -135,28 +138,25 @@ fn reruns_are_bit_identical_and_reset_starts_over() {
 fn bad_ticks_are_errors() {
     let mut ctl = controller(&ScoopConfig::default());
     let rest = *ctl.plan().approach();
-    ctl.update(0, &rest).unwrap();
-    let err = ctl.update(0, &rest).unwrap_err();
+    ctl.update(0, TICK, &rest).unwrap();
+    let err = ctl.update(0, TICK, &rest).unwrap_err();
     assert!(err.to_string().starts_with("time t must increase"), "{err}");
-    let err = ctl.update(1_000_000, &V4::new(0.0, f64::NAN, 0.0, 0.0)).unwrap_err();
+    let err = ctl.update(1_000_000, TICK, &V4::new(0.0, f64::NAN, 0.0, 0.0)).unwrap_err();
     assert_eq!(err.to_string(), "encoder position[1] must be finite, got NaN");
 }
 
 #[test]
 fn through_the_trait_reset_starts_the_scoop_at_its_time() {
-    use regrasp_control::Controller;
-    use regrasp_rtloop::Period;
     let c = ScoopConfig::default();
     let rest = *controller(&c).plan().approach();
-    let period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
     let hit = |n: i64| rest + V4::new(0.0, if n > 40 { 0.05 } else { 0.0 }, 0.0, 0.0);
     let (mut a, mut b) = (controller(&c), controller(&c));
     Controller::reset(&mut a, 5_000_000, &rest).unwrap();
     for n in 5..1000 {
         let t_ns = n * 1_000_000;
-        let via_trait = Controller::update(&mut a, t_ns, period, &hit(n)).unwrap();
-        // The inherent update starts the scoop on its first tick: the same instant here.
-        assert_eq!(via_trait, b.update(t_ns, &hit(n)).unwrap(), "tick {n}");
+        let via_trait = Controller::update(&mut a, t_ns, TICK, &hit(n)).unwrap();
+        // A controller never reset starts the scoop on its first tick: the same instant here.
+        assert_eq!(via_trait, b.update(t_ns, TICK, &hit(n)).unwrap(), "tick {n}");
     }
     assert_eq!(Controller::phase(&a), ScoopPhase::Done);
     assert!(Controller::reset(&mut a, 0, &V4::new(0.0, f64::NAN, 0.0, 0.0)).is_err());

@@ -7,7 +7,9 @@
 #[path = "common/throw.rs"]
 mod common;
 
+use common::{TICK, at_rest};
 use nalgebra::{Vector2, Vector3, Vector4};
+use regrasp_control::Controller;
 use regrasp_control::strategies::inhand::{
     HandJoints, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
 };
@@ -36,11 +38,11 @@ fn rotating_in_hand() -> (InHandController, HandJoints, i64) {
     let config = InHandConfig::paper(0.0502);
     let mut c = InHandController::new(config).unwrap();
     let q = grasping_joints();
-    c.reset(0, &q).unwrap();
+    c.reset(0, &InHandMeasurements { joints: q, camera: None }).unwrap();
     let mut t = 0;
     while t < config.grasp_duration_ns + 10 * MS {
         t += MS;
-        c.update(t, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
+        c.update(t, TICK, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
     }
     assert_eq!(c.phase(), Phase::Rotating);
     (c, q, t)
@@ -52,14 +54,14 @@ fn a_nan_frame_makes_an_in_hand_safe_stop_that_holds_on_the_encoders() {
     let limit = InHandConfig::paper(0.0502).servo.torque_limit;
     t += MS;
     let nan = InHandMeasurements { joints: q, camera: frame(t, f64::NAN) };
-    let err = c.update(t, &nan).unwrap_err();
+    let err = c.update(t, TICK, &nan).unwrap_err();
     assert!(err.to_string().contains("camera.theta"), "{err}");
     assert_eq!(c.phase(), Phase::Fault);
     // The camera keeps sending NaN: the hold is commanded from the very next tick.
     let mut held = None;
     for _ in 0..50 {
         t += MS;
-        let cmd = c.update(t, &InHandMeasurements { joints: q, camera: frame(t, f64::NAN) }).unwrap();
+        let cmd = c.update(t, TICK, &InHandMeasurements { joints: q, camera: frame(t, f64::NAN) }).unwrap();
         assert_eq!(cmd.phase, Phase::Fault);
         assert!(cmd.torque.iter().all(|x| x.is_finite() && x.abs() <= limit), "{:?}", cmd.torque);
         assert_eq!(*held.get_or_insert(cmd.reference), cmd.reference, "the references are frozen");
@@ -75,7 +77,7 @@ fn a_stale_camera_holds_the_in_hand_rotation_until_a_fresh_frame() {
     let mut references = Vec::new();
     while t - last <= max_age + 5 * MS {
         t += MS;
-        let cmd = c.update(t, &InHandMeasurements { joints: q, camera: frame(last, 0.0) }).unwrap();
+        let cmd = c.update(t, TICK, &InHandMeasurements { joints: q, camera: frame(last, 0.0) }).unwrap();
         references.push((t - last, cmd.reference));
     }
     let stale = c.diagnostics().stale_ticks;
@@ -86,7 +88,7 @@ fn a_stale_camera_holds_the_in_hand_rotation_until_a_fresh_frame() {
     assert_eq!(c.phase(), Phase::Rotating);
     // A fresh frame: eq. 13 moves the references again.
     t += MS;
-    let cmd = c.update(t, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
+    let cmd = c.update(t, TICK, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
     assert_ne!(cmd.reference, *frozen.last().unwrap());
     assert_eq!(c.diagnostics().stale_ticks, stale);
 }
@@ -104,8 +106,9 @@ fn beside_a_clean_twin(
     (1..=ticks)
         .map(|k| {
             let t = t + k * MS;
-            let faulty = c.update(t, &InHandMeasurements { joints: reading(k), camera: frame(t - MS, 0.0) }).unwrap();
-            let clean = twin.update(t, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
+            let faulty =
+                c.update(t, TICK, &InHandMeasurements { joints: reading(k), camera: frame(t - MS, 0.0) }).unwrap();
+            let clean = twin.update(t, TICK, &InHandMeasurements { joints: q, camera: frame(t - MS, 0.0) }).unwrap();
             (faulty.torque, clean.torque)
         })
         .collect()
@@ -154,15 +157,15 @@ fn a_nan_frame_makes_a_throw_catch_safe_stop_that_holds_on_the_encoders() {
     let mut c = ThrowCatchController::new(chain, config).unwrap();
     let q = common::start_joints(&chain);
     let qd = JointVector::zeros();
-    c.reset(0, &q).unwrap();
+    c.reset(0, &at_rest(q)).unwrap();
     let nan = |t: i64| PoseEstimate::new(t, &Vector3::new(f64::NAN, 0.0, 0.1), &Vector4::new(1.0, 0.0, 0.0, 0.0));
     let estimate = nan(0).unwrap();
-    let err = c.update(MS, &ThrowCatchMeasurements { q, qd, camera: Some(estimate) }).unwrap_err();
+    let err = c.update(MS, TICK, &ThrowCatchMeasurements { q, qd, camera: Some(estimate) }).unwrap_err();
     assert!(err.to_string().contains("camera.x"), "{err}");
     assert_eq!(c.phase(), ThrowPhase::Fault);
     for k in 2..50 {
         let camera = Some(nan(k * MS - MS).unwrap());
-        let cmd = c.update(k * MS, &ThrowCatchMeasurements { q, qd, camera }).unwrap();
+        let cmd = c.update(k * MS, TICK, &ThrowCatchMeasurements { q, qd, camera }).unwrap();
         assert_eq!(cmd.phase, ThrowPhase::Fault);
         for (i, x) in cmd.torque.iter().take(chain.dof()).enumerate() {
             assert!(x.is_finite() && x.abs() <= limit[i], "torque[{i}] = {x}");

@@ -4,6 +4,8 @@
 #[path = "common/spin.rs"]
 mod common;
 
+use common::TICK;
+use regrasp_control::Controller;
 use regrasp_control::strategies::spin::{
     DiskFrame, GaitingConfig, GaitingController, GaitingPhase, SpinController, SpinMeasurements, SpinPhase,
 };
@@ -28,12 +30,12 @@ fn every_phase_of_the_spin_tick_is_allocation_free() {
     for k in 0..4000i64 {
         let t = k * 1_000_000;
         let m = SpinMeasurements { joints: q, camera: Some(frame(t, 1.5, 3.0)) };
-        let (command, n) = count_allocations(|| c.tick(t, &m));
+        let (command, n) = count_allocations(|| c.update(t, TICK, &m));
         seen[command.unwrap().phase as usize] = true;
         total += n;
     }
     let bad = SpinMeasurements { joints: nalgebra::Vector4::new(f64::NAN, 0.0, 0.0, 0.0), camera: None };
-    let (result, n) = count_allocations(|| c.tick(5_000_000_000, &bad));
+    let (result, n) = count_allocations(|| c.update(5_000_000_000, TICK, &bad));
     assert!(result.is_err());
     total += n;
     for phase in [SpinPhase::Grasp, SpinPhase::WindUp, SpinPhase::Spin, SpinPhase::Release, SpinPhase::FreeRotation] {
@@ -60,7 +62,7 @@ fn every_phase_of_the_gaiting_tick_is_allocation_free() {
             0.3
         };
         let m = SpinMeasurements { joints: q, camera: Some(DiskFrame { t_ns: t - t % 80_000_000, angle: phi }) };
-        let (command, n) = count_allocations(|| c.tick(t, &m));
+        let (command, n) = count_allocations(|| c.update(t, TICK, &m));
         seen[command.unwrap().phase as usize] = true;
         total += n;
     }

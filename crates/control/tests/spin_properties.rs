@@ -6,8 +6,10 @@
 #[path = "common/spin.rs"]
 mod common;
 
+use common::TICK;
 use nalgebra::Vector4;
 use proptest::prelude::*;
+use regrasp_control::Controller;
 use regrasp_control::strategies::spin::{
     DiskFrame, GaitingConfig, GaitingController, ProfileTable, SpinController, SpinMeasurements,
 };
@@ -64,7 +66,7 @@ proptest! {
         let config = common::config(2.0);
         let limit = config.gains.torque_limit;
         let mut c = SpinController::new(config).unwrap();
-        torques_stay_bounded(&ticks, limit, |t, m| c.tick(t, m).map(|cmd| cmd.torque))?;
+        torques_stay_bounded(&ticks, limit, |t, m| c.update(t, TICK, m).map(|cmd| cmd.torque))?;
     }
 
     #[test]
@@ -72,7 +74,7 @@ proptest! {
         let config = GaitingConfig::default();
         let limit = config.gains.torque_limit;
         let mut c = GaitingController::new(config).unwrap();
-        torques_stay_bounded(&ticks, limit, |t, m| c.tick(t, m).map(|cmd| cmd.torque))?;
+        torques_stay_bounded(&ticks, limit, |t, m| c.update(t, TICK, m).map(|cmd| cmd.torque))?;
     }
 
     #[test]

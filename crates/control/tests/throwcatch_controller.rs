@@ -10,8 +10,8 @@ mod common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};
-use regrasp_control::ControlError;
 use regrasp_control::strategies::throwcatch::*;
+use regrasp_control::{ControlError, Controller};
 use regrasp_kinematics::serial_chain::JointVector;
 
 const PERIOD: i64 = 1_000_000;
@@ -30,7 +30,7 @@ fn run(config: ThrowCatchConfig, miss: Isometry3<f64>) -> Run {
     let chain = arm();
     let mut controller = ThrowCatchController::new(chain, config).unwrap();
     let q0 = start_joints(&chain);
-    controller.reset(0, &q0).unwrap();
+    controller.reset(0, &at_rest(q0)).unwrap();
     let (mut q, mut qd) = (q0, JointVector::zeros());
     let mut frames: Vec<(i64, PoseEstimate)> = Vec::new();
     let mut run = Run { controller, phases: vec![], gripper: vec![] };
@@ -51,7 +51,7 @@ fn run(config: ThrowCatchConfig, miss: Isometry3<f64>) -> Run {
             frames.push((exposed + LATENCY, PoseEstimate { t_ns: exposed, pose }));
         }
         let visible = frames.iter().rev().find(|(at, _)| *at <= t).map(|(_, f)| *f);
-        let cmd = run.controller.update(t, &ThrowCatchMeasurements { q, qd, camera: visible }).unwrap();
+        let cmd = run.controller.update(t, TICK, &ThrowCatchMeasurements { q, qd, camera: visible }).unwrap();
         if last_phase != Some(cmd.phase) {
             run.phases.push((t, cmd.phase));
             last_phase = Some(cmd.phase);
@@ -150,18 +150,18 @@ fn bad_measurements_fault_the_controller() {
     let chain = arm();
     let q0 = start_joints(&chain);
     let mut c = ThrowCatchController::new(chain, ThrowCatchConfig::default()).unwrap();
-    c.reset(0, &q0).unwrap();
-    let ok = ThrowCatchMeasurements { q: q0, qd: JointVector::zeros(), camera: None };
-    c.update(0, &ok).unwrap();
-    let late = c.update(0, &ok).unwrap_err();
+    let ok = at_rest(q0);
+    c.reset(0, &ok).unwrap();
+    c.update(0, TICK, &ok).unwrap();
+    let late = c.update(0, TICK, &ok).unwrap_err();
     assert!(late.to_string().contains("update time must increase"), "{late}");
     let mut bad = ok;
     bad.qd[3] = f64::NAN;
-    let e = c.update(PERIOD, &bad).unwrap_err();
+    let e = c.update(PERIOD, TICK, &bad).unwrap_err();
     assert!(e.to_string().contains("qd[3]"), "{e}");
     assert_eq!(c.phase(), Phase::Fault);
     // Later ticks hold still, at rest, and stay faulted.
-    let cmd = c.update(2 * PERIOD, &ok).unwrap();
+    let cmd = c.update(2 * PERIOD, TICK, &ok).unwrap();
     assert_eq!(cmd.phase, Phase::Fault);
     assert_eq!(cmd.reference.q, q0);
     assert_eq!(cmd.reference.qd, JointVector::zeros());
@@ -170,12 +170,12 @@ fn bad_measurements_fault_the_controller() {
     pose.translation.vector.y = f64::INFINITY;
     cam.camera = Some(PoseEstimate { t_ns: 0, pose });
     // Faulted, it holds on the encoders alone: a bad frame no longer stops the hold.
-    let held = c.update(3 * PERIOD, &cam).unwrap();
+    let held = c.update(3 * PERIOD, TICK, &cam).unwrap();
     assert_eq!((held.phase, held.reference.q), (Phase::Fault, q0));
     // A controller that is not faulted refuses the frame and faults.
     let mut fresh = ThrowCatchController::new(arm(), ThrowCatchConfig::default()).unwrap();
-    fresh.reset(0, &q0).unwrap();
-    let e = fresh.update(PERIOD, &cam).unwrap_err();
+    fresh.reset(0, &ok).unwrap();
+    let e = fresh.update(PERIOD, TICK, &cam).unwrap_err();
     assert!(e.to_string().contains("camera.y"), "{e}");
     assert_eq!(fresh.phase(), Phase::Fault);
 }
@@ -188,11 +188,11 @@ fn a_plan_the_arm_cannot_make_faults_before_moving() {
     let (p, r) = chain.forward_kinematics(&q0).unwrap();
     let frame = PoseEstimate { t_ns: 200 * PERIOD, pose: iso(p, unit(&r)) };
     let mut c1 = ThrowCatchController::new(chain, config).unwrap();
-    c1.reset(0, &q0).unwrap();
+    c1.reset(0, &at_rest(q0)).unwrap();
     let mut err = None;
     for k in 0..400 {
         let m = ThrowCatchMeasurements { q: q0, qd: JointVector::zeros(), camera: Some(frame) };
-        match c1.update(k * PERIOD, &m) {
+        match c1.update(k * PERIOD, TICK, &m) {
             Ok(cmd) => assert_eq!(cmd.reference.q, q0, "the arm must not move"),
             Err(e) => {
                 err = Some(e);

@@ -8,6 +8,7 @@ use regrasp_rtloop::alloc_counter::{CountingAllocator, allocations_on_this_threa
 mod common;
 
 use common::*;
+use regrasp_control::Controller;
 use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::JointVector;
 
@@ -24,12 +25,12 @@ fn a_whole_throw_does_not_allocate() {
     let (mut q, mut qd) = (q0, JointVector::zeros());
     let mut phases = 0u32;
     let before = allocations_on_this_thread();
-    controller.reset(0, &q0).unwrap();
+    controller.reset(0, &at_rest(q0)).unwrap();
     for k in 0..900i64 {
         let t = k * 1_000_000;
         let exposed = t - t % 33_333_333;
         let camera = (t >= 50_000_000).then_some(PoseEstimate { t_ns: exposed, pose: object });
-        let cmd = controller.update(t, &ThrowCatchMeasurements { q, qd, camera }).unwrap();
+        let cmd = controller.update(t, TICK, &ThrowCatchMeasurements { q, qd, camera }).unwrap();
         phases |= 1 << (cmd.phase as u8);
         q = cmd.reference.q;
         qd = cmd.reference.qd;

@@ -8,7 +8,7 @@
 //! #[global_allocator]
 //! static ALLOCATOR: CountingAllocator = CountingAllocator;
 //!
-//! let (_, allocations) = count_allocations(|| controller.update(t, &measurements));
+//! let (_, allocations) = count_allocations(|| controller.update(t, period, &measurements));
 //! assert_eq!(allocations, 0);
 //! ```
 //!

@@ -4,6 +4,10 @@
 #![allow(dead_code)]
 
 use regrasp_control::strategies::spin::{HandGeometry, ProfileData, SpinConfig, SpinHand};
+use regrasp_rtloop::Period;
+
+/// The period of a 1 kHz loop running on schedule.
+pub const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
 
 pub fn profile() -> ProfileData {
     let hand = SpinHand::new(HandGeometry::SCALED).unwrap();

@@ -6,9 +6,18 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::{IkOptions, JointVector, SerialChain};
+use regrasp_rtloop::Period;
 
 #[path = "../../../../benches/common/vx300s.rs"]
 mod vx300s;
+
+/// The period of a 1 kHz loop running on schedule.
+pub const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, measured_ns: 1_000_000 };
+
+/// The measurements of the arm at rest at `q`, no camera frame.
+pub fn at_rest(q: JointVector) -> ThrowCatchMeasurements {
+    ThrowCatchMeasurements { q, qd: JointVector::zeros(), camera: None }
+}
 
 pub fn arm() -> SerialChain {
     vx300s::chain()

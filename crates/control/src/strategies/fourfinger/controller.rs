@@ -269,8 +269,20 @@ impl FourFingerController {
         let partner = if shared[0] == f { shared[1] } else { shared[0] };
         [only_a, only_b, partner].map(|g| contacts[g] - contacts[f])
     }
+}
 
-    fn start(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
+impl Controller for FourFingerController {
+    type Config = FourFingerConfig;
+    type Measurements = FourFingerMeasurements;
+    type Command = FourFingerCommand;
+    type Phase = FourFingerPhase;
+
+    fn config(&self) -> &FourFingerConfig {
+        &self.config
+    }
+    /// Starts at `t_ns` with the object at the config's pose, held by the initial
+    /// fingers; errors when a grasp would start outside its friction cone.
+    fn reset(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
         Self::check_measurements(m)?;
         let (states, _) = self.states(&m.joints)?;
         self.position = self.initial_position;
@@ -299,11 +311,10 @@ impl FourFingerController {
         self.last = None;
         Ok(())
     }
-
-    /// One tick at `t_ns`; the first after construction resets there.
-    pub fn tick(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
+    /// The first tick after construction resets there.
+    fn update(&mut self, t_ns: i64, _period: Period, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
         if !self.started {
-            self.start(t_ns, m)?;
+            self.reset(t_ns, m)?;
         } else if t_ns < self.t_prev_ns || (t_ns == self.t_prev_ns && self.last.is_some()) {
             // The first tick after a reset may come at the reset's instant.
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns });
@@ -567,25 +578,6 @@ impl FourFingerController {
         };
         self.last = Some(command);
         Ok(command)
-    }
-}
-
-impl Controller for FourFingerController {
-    type Config = FourFingerConfig;
-    type Measurements = FourFingerMeasurements;
-    type Command = FourFingerCommand;
-    type Phase = FourFingerPhase;
-
-    fn config(&self) -> &FourFingerConfig {
-        &self.config
-    }
-    /// Starts at `t_ns` with the object at the config's pose, held by the initial
-    /// fingers; errors when a grasp would start outside its friction cone.
-    fn reset(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
-        self.start(t_ns, m)
-    }
-    fn update(&mut self, t_ns: i64, _period: Period, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
-        self.tick(t_ns, m)
     }
     fn phase(&self) -> FourFingerPhase {
         self.phase

@@ -109,12 +109,6 @@ impl InHandController {
         })
     }
 
-    pub fn config(&self) -> &InHandConfig {
-        &self.config
-    }
-    pub fn phase(&self) -> Phase {
-        self.phase
-    }
     pub fn diagnostics(&self) -> &InHandDiagnostics {
         &self.diagnostics
     }
@@ -126,98 +120,6 @@ impl InHandController {
     #[allow(clippy::misnamed_getters, reason = "theta_now is the belief about theta_obj, extrapolated")]
     pub fn theta_obj(&self) -> f64 {
         self.theta_now
-    }
-
-    /// Starts a regrasp at `t_ns` from the measured joints `q` of a hand that holds the
-    /// cube: the grasp references press each tip `squeeze` further toward the centre line.
-    pub fn reset(&mut self, t_ns: i64, q: &HandJoints) -> Result<()> {
-        for (i, name) in JOINT_NAMES.iter().enumerate() {
-            measured(name, q[i])?;
-        }
-        self.servo.reset(q);
-        self.phase = Phase::Grasping;
-        self.started = true;
-        self.started_ns = t_ns;
-        self.previous_ns = None;
-        self.previous_q = *q;
-        self.refused_q = [None; 4];
-        self.velocity = HandJoints::zeros();
-        self.last_frame_ns = None;
-        self.theta_obj = 0.0;
-        self.theta_now = 0.0;
-        self.object_rate.clear();
-        self.contact_offset_x = None;
-        self.diagnostics = InHandDiagnostics { phase_start_ns: [-1; 6], ..Default::default() };
-        self.diagnostics.phase_start_ns[Phase::Grasping as usize] = t_ns;
-        self.grasp_from = *q;
-        let squeeze = self.config.squeeze;
-        let mut to = *q;
-        for (finger, offset) in [(&self.config.left, 0), (&self.config.right, 2)] {
-            let qf = Vector2::new(q[offset], q[offset + 1]);
-            let tip = finger.tip_center(&qf) - Vector2::new(0.0, finger.side().sign() * squeeze);
-            let pressed = finger.tip_center_ik(&tip, finger.side().grasping_elbow())?;
-            to[offset] = pressed[0];
-            to[offset + 1] = pressed[1];
-        }
-        self.grasp_to = to;
-        self.targets = to;
-        Ok(())
-    }
-
-    /// One control tick at `t_ns` (the loop's clock) with this tick's measurements. The
-    /// first update after construction resets at its own instant when `reset` has not run.
-    pub fn update(&mut self, t_ns: i64, m: &InHandMeasurements) -> Result<InHandCommand> {
-        if let Some(previous) = self.previous_ns {
-            if t_ns <= previous {
-                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
-            }
-        }
-        if !self.started {
-            self.reset(t_ns, &m.joints)?;
-        }
-        if let Err(e) = self.check(m) {
-            self.enter(Phase::Fault, t_ns);
-            self.servo.hold();
-            self.previous_ns = Some(t_ns);
-            return Err(e);
-        }
-        let nominal = self.config.period_ns as f64 * 1e-9;
-        let dt = match self.previous_ns {
-            Some(p) => ((t_ns - p) as f64 * 1e-9).clamp(0.5 * nominal, 2.0 * nominal),
-            None => nominal,
-        };
-        let joints = self.plausible_joints(&m.joints, dt);
-        self.estimate_velocity(&joints, dt);
-        if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
-            self.track(&frame);
-        }
-        self.theta_now = self.theta_obj;
-        if let (true, Some(frame_ns), Some(rate)) =
-            (self.config.extrapolate_vision, self.last_frame_ns, self.object_rate.rate())
-        {
-            // At the rate the last frames show (not the commanded omega: a heavy cube that
-            // lags its fingers would then be released before it turned).
-            self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
-        }
-        // The joints as they will be when this command acts (the known loop delay ahead).
-        let q = joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
-        match self.phase {
-            Phase::Grasping => self.grasp(t_ns, dt),
-            Phase::Rotating => self.rotate(t_ns, &q, dt),
-            Phase::Releasing => self.release(t_ns, dt),
-            Phase::Catching => self.catch(t_ns, dt),
-            Phase::Holding => self.servo.advance_toward(&self.targets, self.config.hold_speed, dt),
-            Phase::Fault => self.servo.hold(),
-        }
-        self.previous_ns = Some(t_ns);
-        let torque = self.servo.torque(&q, &self.velocity);
-        if let Some(index) = torque.iter().position(|t| !t.is_finite()) {
-            // NaN survives the servo's clamp: a safe stop, never a NaN command.
-            self.enter(Phase::Fault, t_ns);
-            self.servo.hold();
-            return Err(ControlError::NonFiniteCommand { name: "torque", index, value: torque[index] });
-        }
-        Ok(InHandCommand { torque, reference: *self.servo.reference(), phase: self.phase })
     }
 
     fn check(&self, m: &InHandMeasurements) -> Result<()> {
@@ -436,13 +338,98 @@ impl Controller for InHandController {
     fn config(&self) -> &InHandConfig {
         &self.config
     }
+    /// Starts a regrasp at `t_ns` from the measured joints of a hand that holds the
+    /// cube: the grasp references press each tip `squeeze` further toward the centre line.
     fn reset(&mut self, t_ns: i64, m: &InHandMeasurements) -> Result<()> {
-        InHandController::reset(self, t_ns, &m.joints)
+        let q = &m.joints;
+        for (i, name) in JOINT_NAMES.iter().enumerate() {
+            measured(name, q[i])?;
+        }
+        self.servo.reset(q);
+        self.phase = Phase::Grasping;
+        self.started = true;
+        self.started_ns = t_ns;
+        self.previous_ns = None;
+        self.previous_q = *q;
+        self.refused_q = [None; 4];
+        self.velocity = HandJoints::zeros();
+        self.last_frame_ns = None;
+        self.theta_obj = 0.0;
+        self.theta_now = 0.0;
+        self.object_rate.clear();
+        self.contact_offset_x = None;
+        self.diagnostics = InHandDiagnostics { phase_start_ns: [-1; 6], ..Default::default() };
+        self.diagnostics.phase_start_ns[Phase::Grasping as usize] = t_ns;
+        self.grasp_from = *q;
+        let squeeze = self.config.squeeze;
+        let mut to = *q;
+        for (finger, offset) in [(&self.config.left, 0), (&self.config.right, 2)] {
+            let qf = Vector2::new(q[offset], q[offset + 1]);
+            let tip = finger.tip_center(&qf) - Vector2::new(0.0, finger.side().sign() * squeeze);
+            let pressed = finger.tip_center_ik(&tip, finger.side().grasping_elbow())?;
+            to[offset] = pressed[0];
+            to[offset + 1] = pressed[1];
+        }
+        self.grasp_to = to;
+        self.targets = to;
+        Ok(())
     }
-    /// Integrates over the measured `dt` (see [`InHandController::update`]), which is
-    /// `period.elapsed_ns` in a loop.
+    /// One control tick at `t_ns` (the loop's clock) with this tick's measurements. The
+    /// first update after construction resets at its own instant when `reset` has not run.
+    /// Integrates over the measured `dt` (see the module), which is `period.elapsed_ns` in
+    /// a loop.
     fn update(&mut self, t_ns: i64, _period: Period, m: &InHandMeasurements) -> Result<InHandCommand> {
-        InHandController::update(self, t_ns, m)
+        if let Some(previous) = self.previous_ns {
+            if t_ns <= previous {
+                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
+            }
+        }
+        if !self.started {
+            self.reset(t_ns, m)?;
+        }
+        if let Err(e) = self.check(m) {
+            self.enter(Phase::Fault, t_ns);
+            self.servo.hold();
+            self.previous_ns = Some(t_ns);
+            return Err(e);
+        }
+        let nominal = self.config.period_ns as f64 * 1e-9;
+        let dt = match self.previous_ns {
+            Some(p) => ((t_ns - p) as f64 * 1e-9).clamp(0.5 * nominal, 2.0 * nominal),
+            None => nominal,
+        };
+        let joints = self.plausible_joints(&m.joints, dt);
+        self.estimate_velocity(&joints, dt);
+        if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
+            self.track(&frame);
+        }
+        self.theta_now = self.theta_obj;
+        if let (true, Some(frame_ns), Some(rate)) =
+            (self.config.extrapolate_vision, self.last_frame_ns, self.object_rate.rate())
+        {
+            // At the rate the last frames show (not the commanded omega: a heavy cube that
+            // lags its fingers would then be released before it turned).
+            self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
+        }
+        // The joints as they will be when this command acts (the known loop delay ahead).
+        let q = joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
+        match self.phase {
+            Phase::Grasping => self.grasp(t_ns, dt),
+            Phase::Rotating => self.rotate(t_ns, &q, dt),
+            Phase::Releasing => self.release(t_ns, dt),
+            Phase::Catching => self.catch(t_ns, dt),
+            Phase::Holding => self.servo.advance_toward(&self.targets, self.config.hold_speed, dt),
+            Phase::Fault => self.servo.hold(),
+        }
+        self.previous_ns = Some(t_ns);
+        let torque = self.servo.torque(&q, &self.velocity);
+        if let Some(index) = torque.iter().position(|t| !t.is_finite()) {
+            // NaN survives the servo's clamp: a safe stop, never a NaN command.
+            self.enter(Phase::Fault, t_ns);
+            self.servo.hold();
+            return Err(ControlError::NonFiniteCommand { name: "torque", index, value: torque[index] });
+        }
+        Ok(InHandCommand { torque, reference: *self.servo.reference(), phase: self.phase })
     }
     fn phase(&self) -> Phase {
         self.phase

@@ -1,9 +1,9 @@
 //! The high-speed scoop as a phase machine ("High-Speed Scooping through Dynamic Manipulation:
 //! Model and Practice" (Cha, Lee, Seo), sections III-V).
 //!
-//! Construct from a validated [`ScoopPlan`], [`reset`](ScoopController::reset), then
-//! [`update`](ScoopController::update) once per tick with the encoder readings and the
-//! time in integer nanoseconds. Each tick
+//! Construct from a validated [`ScoopPlan`], then [`update`](Controller::update) once per
+//! tick with the encoder readings and the time in integer nanoseconds (the first tick, or
+//! a [`reset`](Controller::reset), starts the scoop). Each tick
 //! returns the four motor torques, the arm's reference (position and velocity relative
 //! to where it started) and the phase. The controller sees the encoders and its own
 //! commands only.
@@ -59,7 +59,7 @@ pub struct ScoopController {
 impl ScoopController {
     pub fn new(plan: ScoopPlan) -> Result<Self> {
         let reflex = ReflexController::new(plan.reflex_config()?)?;
-        let mut controller = Self {
+        Ok(Self {
             plan,
             reflex,
             phase: ScoopPhase::Approach,
@@ -69,20 +69,7 @@ impl ScoopController {
             lift_target: 0.0,
             braking: false,
             t_hold: 0.0,
-        };
-        controller.reset();
-        Ok(controller)
-    }
-
-    /// Ready for a new scoop; the next update is its first tick (its time is the start).
-    pub fn reset(&mut self) {
-        self.reflex.reset();
-        self.phase = ScoopPhase::Approach;
-        self.t_start = None;
-        self.t_collision = None;
-        self.lift_target = 0.0;
-        self.braking = false;
-        self.t_hold = 0.0;
+        })
     }
 
     /// Starts the scoop at `t` (s): the arm starts descending, the detector is armed.
@@ -90,20 +77,6 @@ impl ScoopController {
         self.t_start = Some(t);
         self.arm = ArmSegment::constant(t, 0.0, -self.plan.config().approach_speed);
         self.reflex.arm();
-    }
-
-    /// The command for the encoder readings `encoders` (rad, thumb m0, m1, finger m0, m1)
-    /// sampled at `t_ns` (the loop's clock). `t_ns` must increase from tick to tick; the
-    /// period is measured. The first tick after [`reset`](Self::reset) starts the scoop.
-    /// A refused tick (an error) leaves the controller as it was before the call: the
-    /// velocity estimate keeps the last accepted encoders, not a glitch.
-    pub fn update(&mut self, t_ns: i64, encoders: &Encoders) -> Result<ScoopCommand> {
-        let before = *self;
-        let out = self.step(t_ns, encoders);
-        if out.is_err() {
-            *self = before;
-        }
-        out
     }
 
     fn step(&mut self, t_ns: i64, encoders: &Encoders) -> Result<ScoopCommand> {
@@ -165,10 +138,6 @@ impl ScoopController {
     pub fn plan(&self) -> &ScoopPlan {
         &self.plan
     }
-    #[inline]
-    pub fn phase(&self) -> ScoopPhase {
-        self.phase
-    }
     /// The collision that triggered the reflex, if any.
     #[inline]
     pub fn collision(&self) -> Option<&Collision> {
@@ -178,7 +147,7 @@ impl ScoopController {
     pub fn reflex(&self) -> &ReflexController<4> {
         &self.reflex
     }
-    /// Time of the first tick since the reset, if it has run.
+    /// When the scoop started (s): at the reset, or at the first tick of a controller never reset.
     #[inline]
     pub fn start_time(&self) -> Option<f64> {
         self.t_start
@@ -194,23 +163,40 @@ impl Controller for ScoopController {
     fn config(&self) -> &ScoopConfig {
         self.plan.config()
     }
-    /// Starts the scoop at `t_ns` with the gripper in its approach configuration.
+    /// Starts the scoop at `t_ns` with the gripper in its approach configuration: the arm
+    /// starts descending, the detector is armed. A controller never reset starts at its
+    /// first update.
     fn reset(&mut self, t_ns: i64, encoders: &Encoders) -> core::result::Result<(), ControlError> {
         for (i, name) in ["encoders[0]", "encoders[1]", "encoders[2]", "encoders[3]"].into_iter().enumerate() {
             finite(name, encoders[i])?;
         }
-        ScoopController::reset(self);
+        self.reflex.reset();
+        self.phase = ScoopPhase::Approach;
+        self.t_collision = None;
+        self.lift_target = 0.0;
+        self.braking = false;
+        self.t_hold = 0.0;
         self.start(t_ns as f64 * 1e-9);
         Ok(())
     }
-    /// The reflex filters over the measured `dt` (from `t_ns`), `period.elapsed_ns` in a loop.
+    /// The command for the encoder readings `encoders` (rad, thumb m0, m1, finger m0, m1)
+    /// sampled at `t_ns` (the loop's clock). `t_ns` must increase from tick to tick; the
+    /// reflex filters over the measured `dt` (from `t_ns`), `period.elapsed_ns` in a loop.
+    /// The first tick of a controller never reset starts the scoop. A refused tick (an
+    /// error) leaves the controller as it was before the call: the velocity estimate keeps
+    /// the last accepted encoders, not a glitch.
     fn update(
         &mut self,
         t_ns: i64,
         _period: Period,
         encoders: &Encoders,
     ) -> core::result::Result<ScoopCommand, ControlError> {
-        Ok(ScoopController::update(self, t_ns, encoders)?)
+        let before = *self;
+        let out = self.step(t_ns, encoders).map_err(ControlError::from);
+        if out.is_err() {
+            *self = before;
+        }
+        out
     }
     fn phase(&self) -> ScoopPhase {
         self.phase

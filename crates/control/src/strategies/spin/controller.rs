@@ -117,17 +117,6 @@ impl SpinController {
         matches!(self.phase, SpinPhase::Catch | SpinPhase::Hold).then_some(self.t_catch)
     }
 
-    fn start(&mut self, t_ns: i64, q: &Vector4<f64>) {
-        let t = t_ns as f64 * 1e-9;
-        self.pd.reset(t, q);
-        self.tracker.clear();
-        self.phase = SpinPhase::Grasp;
-        self.t0 = Some(t);
-        self.t_last = None;
-        self.seen_turning = false;
-        self.reference = *q;
-    }
-
     fn fault(&mut self, e: ControlError) -> ControlError {
         self.phase = SpinPhase::Fault;
         e
@@ -137,15 +126,11 @@ impl SpinController {
         if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
         }
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
+        check_joints(m)?;
         let t0 = match self.t0 {
             Some(t0) => t0,
             None => {
-                self.start(t_ns, &m.joints);
+                self.reset(t_ns, m)?;
                 t_ns as f64 * 1e-9
             }
         };
@@ -206,13 +191,16 @@ impl SpinController {
         let (torque, saturated) = self.pd.torque(&q, &theta_d, &rate_d, &feedforward)?;
         Ok(SpinCommand { torque, saturated, reference: theta_d, phase: self.phase })
     }
+}
 
-    /// One tick at `t_ns` (strictly increasing). The first tick after construction or
-    /// [`reset`](Controller::reset) starts the profile. An unusable measurement is an
-    /// error and leaves the controller in [`SpinPhase::Fault`], holding its last reference.
-    pub fn tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<SpinCommand> {
-        self.step(t_ns, m).map_err(|e| self.fault(e))
+/// Every joint reading finite, or the error naming the first that is not.
+pub(crate) fn check_joints(m: &SpinMeasurements) -> Result<()> {
+    for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
+        if !m.joints[i].is_finite() {
+            return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
+        }
     }
+    Ok(())
 }
 
 impl Controller for SpinController {
@@ -224,17 +212,24 @@ impl Controller for SpinController {
     fn config(&self) -> &SpinConfig {
         &self.config
     }
+    /// Starts the profile at `t_ns` from the joints `m.joints`.
     fn reset(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<()> {
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
-        self.start(t_ns, &m.joints);
+        check_joints(m)?;
+        let t = t_ns as f64 * 1e-9;
+        self.pd.reset(t, &m.joints);
+        self.tracker.clear();
+        self.phase = SpinPhase::Grasp;
+        self.t0 = Some(t);
+        self.t_last = None;
+        self.seen_turning = false;
+        self.reference = m.joints;
         Ok(())
     }
+    /// One tick at `t_ns` (strictly increasing). The first tick of a controller never
+    /// reset starts the profile. An unusable measurement is an error and leaves the
+    /// controller in [`SpinPhase::Fault`], holding its last reference.
     fn update(&mut self, t_ns: i64, _period: Period, m: &SpinMeasurements) -> Result<SpinCommand> {
-        self.tick(t_ns, m)
+        self.step(t_ns, m).map_err(|e| self.fault(e))
     }
     fn phase(&self) -> SpinPhase {
         self.phase

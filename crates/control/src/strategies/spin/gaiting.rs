@@ -13,7 +13,7 @@ use nalgebra::Vector4;
 use regrasp_rtloop::Period;
 
 use super::config::GaitingConfig;
-use super::controller::target_in_turn;
+use super::controller::{check_joints, target_in_turn};
 use super::disk_tracker::DiskTracker;
 use super::hand::SpinHand;
 use super::measurements::SpinMeasurements;
@@ -134,20 +134,6 @@ impl GaitingController {
         (r + self.config.open_clearance, r - self.config.squeeze)
     }
 
-    fn start(&mut self, t: f64, q: &Vector4<f64>) {
-        self.pd.reset(t, q);
-        self.tracker.clear();
-        let rest = (self.radii().0, 0.0);
-        self.phase = GaitingPhase::Measure;
-        self.segment = Segment { t0: t, duration: self.config.measure_time, from: rest, to: rest };
-        self.steps = 0;
-        self.measured_sum = 0.0;
-        self.measured_count = 0;
-        self.holding = false;
-        self.started = true;
-        self.previous_reference = None;
-    }
-
     fn advance(&mut self, t: f64, new_frame: bool) {
         let (open, grip) = self.radii();
         let c = self.config;
@@ -214,14 +200,10 @@ impl GaitingController {
         if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
         }
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
+        check_joints(m)?;
         let t = t_ns as f64 * 1e-9;
         if !self.started {
-            self.start(t, &m.joints);
+            self.reset(t_ns, m)?;
         }
         self.t_last = Some(t_ns);
         let q = m.joints;
@@ -247,12 +229,6 @@ impl GaitingController {
         let (torque, saturated) = self.pd.torque(&q, &theta_d, &rate_d, &feedforward)?;
         Ok(GaitingCommand { torque, saturated, reference: theta_d, phase: self.phase, steps: self.steps })
     }
-
-    /// One tick at `t_ns` (strictly increasing); the first starts the gait. An unusable
-    /// measurement is an error and leaves the controller in [`GaitingPhase::Fault`].
-    pub fn tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        self.step_tick(t_ns, m).inspect_err(|_| self.phase = GaitingPhase::Fault)
-    }
 }
 
 impl Controller for GaitingController {
@@ -264,18 +240,29 @@ impl Controller for GaitingController {
     fn config(&self) -> &GaitingConfig {
         &self.config
     }
+    /// Starts the gait at `t_ns` from the joints `m.joints`: the fingers open, measuring.
     fn reset(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<()> {
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
-        self.start(t_ns as f64 * 1e-9, &m.joints);
+        check_joints(m)?;
+        let t = t_ns as f64 * 1e-9;
+        self.pd.reset(t, &m.joints);
+        self.tracker.clear();
+        let rest = (self.radii().0, 0.0);
+        self.phase = GaitingPhase::Measure;
+        self.segment = Segment { t0: t, duration: self.config.measure_time, from: rest, to: rest };
+        self.steps = 0;
+        self.measured_sum = 0.0;
+        self.measured_count = 0;
+        self.holding = false;
+        self.started = true;
         self.t_last = None;
+        self.previous_reference = None;
         Ok(())
     }
+    /// One tick at `t_ns` (strictly increasing); the first of a controller never reset
+    /// starts the gait. An unusable measurement is an error and leaves the controller in
+    /// [`GaitingPhase::Fault`].
     fn update(&mut self, t_ns: i64, _period: Period, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        self.tick(t_ns, m)
+        self.step_tick(t_ns, m).inspect_err(|_| self.phase = GaitingPhase::Fault)
     }
     fn phase(&self) -> GaitingPhase {
         self.phase

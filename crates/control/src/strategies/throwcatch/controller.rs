@@ -152,14 +152,8 @@ impl ThrowCatchController {
         })
     }
 
-    pub fn config(&self) -> &ThrowCatchConfig {
-        &self.config
-    }
     pub fn model(&self) -> &SerialChain {
         &self.model
-    }
-    pub fn phase(&self) -> Phase {
-        self.phase
     }
     pub fn diagnostics(&self) -> &ThrowCatchDiagnostics {
         &self.diagnostics
@@ -202,76 +196,6 @@ impl ThrowCatchController {
             &trajectory.desired_apex(),
             trajectory.frame(),
         ))
-    }
-
-    /// Starts a regrasp at `t_ns` from the measured joints `q`, the object in the closed
-    /// gripper: hold still and observe.
-    pub fn reset(&mut self, t_ns: i64, q: &JointVector) -> Result<()> {
-        self.model.check_state("q", q)?;
-        self.started = true;
-        self.phase = Phase::Observing;
-        self.reset_ns = t_ns;
-        self.previous_ns = None;
-        self.reference = PlanSample::at_rest(*q);
-        self.gripper = self.config.grip_closed;
-        self.q_sum = JointVector::zeros();
-        self.q_count = 0;
-        self.start.clear();
-        self.start_estimate = None;
-        self.apex_estimate = None;
-        self.last_frame_ns = None;
-        self.planner = None;
-        self.diagnostics = ThrowCatchDiagnostics::default();
-        self.diagnostics.phase_start_ns[Phase::Observing as usize] = t_ns;
-        Ok(())
-    }
-
-    /// One control tick at `t_ns` with this tick's measurements. A bad measurement or a
-    /// failed plan is returned as an error once and leaves the controller in `Fault`,
-    /// holding its last reference; later ticks keep holding.
-    pub fn update(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<ThrowCatchCommand> {
-        if let Some(previous) = self.previous_ns {
-            if t_ns <= previous {
-                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
-            }
-        }
-        if !self.started {
-            self.reset(t_ns, &m.q)?;
-        }
-        self.previous_ns = Some(t_ns);
-        let stepped = self.check(m).and_then(|()| self.step(t_ns, m));
-        if let Err(e) = stepped {
-            self.enter(Phase::Fault, t_ns);
-            self.reference = PlanSample::at_rest(self.reference.q);
-            return Err(e);
-        }
-        let command = self.law.update(
-            &JointState { q: m.q, qd: m.qd },
-            &JointReference { q: self.reference.q, qd: self.reference.qd, qdd: self.reference.qdd },
-        );
-        let command = match command {
-            Ok(c) => c,
-            Err(e) => {
-                self.enter(Phase::Fault, t_ns);
-                return Err(e.into());
-            }
-        };
-        if command.saturated != 0 {
-            self.diagnostics.saturated_ticks += 1;
-        }
-        if matches!(self.phase, Phase::Throwing | Phase::Catching) {
-            let e = &mut self.diagnostics.max_tracking_error;
-            for i in 0..self.model.dof() {
-                e[i] = e[i].max((self.reference.q[i] - m.q[i]).abs());
-            }
-        }
-        Ok(ThrowCatchCommand {
-            torque: command.torque,
-            gripper: self.gripper,
-            reference: self.reference,
-            saturated: command.saturated,
-            phase: self.phase,
-        })
     }
 
     fn check(&self, m: &ThrowCatchMeasurements) -> Result<()> {
@@ -458,13 +382,74 @@ impl Controller for ThrowCatchController {
     fn config(&self) -> &ThrowCatchConfig {
         &self.config
     }
+    /// Starts a regrasp at `t_ns` from the measured joints, the object in the closed
+    /// gripper: hold still and observe.
     fn reset(&mut self, t_ns: i64, m: &ThrowCatchMeasurements) -> Result<()> {
-        ThrowCatchController::reset(self, t_ns, &m.q)
+        self.model.check_state("q", &m.q)?;
+        self.started = true;
+        self.phase = Phase::Observing;
+        self.reset_ns = t_ns;
+        self.previous_ns = None;
+        self.reference = PlanSample::at_rest(m.q);
+        self.gripper = self.config.grip_closed;
+        self.q_sum = JointVector::zeros();
+        self.q_count = 0;
+        self.start.clear();
+        self.start_estimate = None;
+        self.apex_estimate = None;
+        self.last_frame_ns = None;
+        self.planner = None;
+        self.diagnostics = ThrowCatchDiagnostics::default();
+        self.diagnostics.phase_start_ns[Phase::Observing as usize] = t_ns;
+        Ok(())
     }
-    /// The references follow the clock (plan time is `t_ns` minus the throw's start), so
-    /// `period` is not needed.
+    /// One control tick at `t_ns` with this tick's measurements. A bad measurement or a
+    /// failed plan is returned as an error once and leaves the controller in `Fault`,
+    /// holding its last reference; later ticks keep holding. The references follow the
+    /// clock (plan time is `t_ns` minus the throw's start), so `period` is not needed.
     fn update(&mut self, t_ns: i64, _period: Period, m: &ThrowCatchMeasurements) -> Result<ThrowCatchCommand> {
-        ThrowCatchController::update(self, t_ns, m)
+        if let Some(previous) = self.previous_ns {
+            if t_ns <= previous {
+                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
+            }
+        }
+        if !self.started {
+            self.reset(t_ns, m)?;
+        }
+        self.previous_ns = Some(t_ns);
+        let stepped = self.check(m).and_then(|()| self.step(t_ns, m));
+        if let Err(e) = stepped {
+            self.enter(Phase::Fault, t_ns);
+            self.reference = PlanSample::at_rest(self.reference.q);
+            return Err(e);
+        }
+        let command = self.law.update(
+            &JointState { q: m.q, qd: m.qd },
+            &JointReference { q: self.reference.q, qd: self.reference.qd, qdd: self.reference.qdd },
+        );
+        let command = match command {
+            Ok(c) => c,
+            Err(e) => {
+                self.enter(Phase::Fault, t_ns);
+                return Err(e.into());
+            }
+        };
+        if command.saturated != 0 {
+            self.diagnostics.saturated_ticks += 1;
+        }
+        if matches!(self.phase, Phase::Throwing | Phase::Catching) {
+            let e = &mut self.diagnostics.max_tracking_error;
+            for i in 0..self.model.dof() {
+                e[i] = e[i].max((self.reference.q[i] - m.q[i]).abs());
+            }
+        }
+        Ok(ThrowCatchCommand {
+            torque: command.torque,
+            gripper: self.gripper,
+            reference: self.reference,
+            saturated: command.saturated,
+            phase: self.phase,
+        })
     }
     fn phase(&self) -> Phase {
         self.phase
