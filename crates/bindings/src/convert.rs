@@ -18,7 +18,7 @@ use regrasp_kinematics::serial_chain::JointVector;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::errors::pyresult;
+use crate::errors::config_pyerr;
 
 /// Any Python object handed in.
 pub type Obj<'py> = Bound<'py, PyAny>;
@@ -205,7 +205,7 @@ pub fn choice<T: Copy>(name: &str, value: &str, options: &[(&str, T)]) -> PyResu
 /// A config (or any serde type) from a Python mapping; an error names the field's path.
 pub fn from_mapping<T: DeserializeOwned>(obj: &Obj<'_>) -> PyResult<T> {
     let mut de = pythonize::Depythonizer::from_object(obj);
-    pyresult(serde_path_to_error::deserialize(&mut de))
+    serde_path_to_error::deserialize(&mut de).map_err(|e| config_pyerr(&e))
 }
 
 /// A config (or any serde type) as Python dicts, lists and scalars.

@@ -1,17 +1,12 @@
 //! Every Python exception of regrasp, and the mapping of every crate error onto them:
-//! bad input is a `ValueError`, a reason of regrasp's own a `RegraspError` subclass.
+//! bad input is a `ValueError`, a reason of regrasp's own a `RegraspError` subclass. The
+//! errors of the control crate, of every strategy and of the plants map by their
+//! [`ErrorKind`] ([`pyerr`]), so a new strategy's errors need nothing here.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
-use regrasp_control::ControlError;
-use regrasp_control::dtw::DtwError;
-use regrasp_control::dynamics::DynamicsError;
-use regrasp_control::strategies::scoop::ScoopError;
-use regrasp_control::strategies::spin::SpinError;
-use regrasp_control::strategies::throwcatch::ThrowCatchError;
-use regrasp_kinematics::KinematicsError;
-use regrasp_kinematics::serial_chain::ChainError;
+use regrasp_control::{ErrorKind, StrategyError};
 use regrasp_rtloop::RtloopError;
 
 create_exception!(
@@ -64,75 +59,48 @@ create_exception!(
     "Raised by a task or plant callback to end the run after this instant (not an error)."
 );
 
-/// Converts a crate error into the Python exception users catch.
-pub trait IntoPyErr {
-    fn into_pyerr(self) -> PyErr;
-}
-
-/// `result` with its error turned into a Python exception.
-pub fn pyresult<T, E: IntoPyErr>(result: Result<T, E>) -> PyResult<T> {
-    result.map_err(IntoPyErr::into_pyerr)
-}
-
-/// Every error of the control crate, the module errors it wraps included: each maps
-/// onto the same exception whichever way it came up.
-impl IntoPyErr for ControlError {
-    fn into_pyerr(self) -> PyErr {
-        use ControlError as C;
-        use ThrowCatchError as T;
-        let message = self.to_string();
-        match self {
-            C::Kinematics(KinematicsError::Singular { .. }) => SingularConfiguration::new_err(message),
-            C::Chain(ChainError::IkNotConverged { .. })
-            | C::Dynamics(DynamicsError::Chain(ChainError::IkNotConverged { .. }))
-            | C::ThrowCatch(T::Chain(ChainError::IkNotConverged { .. }))
-            | C::ThrowCatch(T::Dynamics(DynamicsError::Chain(ChainError::IkNotConverged { .. }))) => {
-                IkNotConverged::new_err(message)
-            }
-            C::Scoop(ScoopError::Unreachable { name, value, min, max, .. }) => {
-                UnreachableTask::new_err((message, name, value, min, max))
-            }
-            C::ThrowCatch(T::NoPlan { .. }) => RegraspError::new_err(message),
-            C::ThrowCatch(T::Chain(_) | T::Dynamics(_) | T::NotAboutJawAxis { .. } | T::ObjectNotInGripper { .. }) => {
-                PyValueError::new_err(message)
-            }
-            C::ThrowCatch(_) => PlanInfeasible::new_err(message),
-            _ => PyValueError::new_err(message),
-        }
+/// Any error of the control crate, of a strategy (a new one's included) or of a plant, as
+/// the Python exception of its [`ErrorKind`]: bad input a `ValueError`, the other kinds a
+/// `RegraspError` subclass. The message is the error's own.
+pub fn pyerr<E: StrategyError + ?Sized>(error: &E) -> PyErr {
+    let message = error.to_string();
+    match error.kind() {
+        ErrorKind::InvalidInput => PyValueError::new_err(message),
+        ErrorKind::Singular => SingularConfiguration::new_err(message),
+        ErrorKind::NotConverged => IkNotConverged::new_err(message),
+        ErrorKind::OutOfReach { name, value, min, max } => UnreachableTask::new_err((message, name, value, min, max)),
+        ErrorKind::Infeasible => PlanInfeasible::new_err(message),
+        ErrorKind::Failed => RegraspError::new_err(message),
     }
 }
 
-/// The module errors map as the crate error that wraps them.
-macro_rules! as_control_error {
-    ($($error:ty),*) => {
-        $(impl IntoPyErr for $error {
-            fn into_pyerr(self) -> PyErr {
-                ControlError::from(self).into_pyerr()
-            }
-        })*
-    };
+/// `result` with its error turned into the Python exception of its kind ([`pyerr`]).
+pub fn pyresult<T, E: StrategyError>(result: Result<T, E>) -> PyResult<T> {
+    result.map_err(|e| pyerr(&e))
 }
-as_control_error!(KinematicsError, ChainError, DynamicsError, ScoopError, ThrowCatchError, SpinError, DtwError);
 
-impl IntoPyErr for RtloopError {
-    fn into_pyerr(self) -> PyErr {
-        let message = self.to_string();
-        match self {
-            RtloopError::StaleData { .. } => StaleData::new_err(message),
-            RtloopError::TaskFailed { .. } => TaskFault::new_err(message),
-            RtloopError::Faulted { .. } => LoopFaulted::new_err(message),
-            RtloopError::Clock { .. } | RtloopError::RealtimeRefused { .. } => RegraspError::new_err(message),
-            _ => PyValueError::new_err(message),
-        }
+/// An error of the loop, a delay line or a sensor bank as the Python exception users
+/// catch.
+pub fn loop_pyerr(error: RtloopError) -> PyErr {
+    let message = error.to_string();
+    match error {
+        RtloopError::StaleData { .. } => StaleData::new_err(message),
+        RtloopError::TaskFailed { .. } => TaskFault::new_err(message),
+        RtloopError::Faulted { .. } => LoopFaulted::new_err(message),
+        RtloopError::Clock { .. } | RtloopError::RealtimeRefused { .. } => RegraspError::new_err(message),
+        _ => PyValueError::new_err(message),
     }
+}
+
+/// `result` with its loop error turned into a Python exception ([`loop_pyerr`]).
+pub fn loop_result<T>(result: Result<T, RtloopError>) -> PyResult<T> {
+    result.map_err(loop_pyerr)
 }
 
 /// A config mapping that does not deserialize: the message names the field's path
 /// (`servo.kp`) and what was wrong (an unknown field, a wrong type, a bad value).
-impl IntoPyErr for serde_path_to_error::Error<pythonize::PythonizeError> {
-    fn into_pyerr(self) -> PyErr {
-        PyValueError::new_err(format!("config field {}: {}", self.path(), self.inner()))
-    }
+pub fn config_pyerr(error: &serde_path_to_error::Error<pythonize::PythonizeError>) -> PyErr {
+    PyValueError::new_err(format!("config field {}: {}", error.path(), error.inner()))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -5,29 +5,17 @@
 use nalgebra::{Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
+use regrasp_control::Controller;
 use regrasp_control::strategies::fourfinger::{
-    FINGERS, FourFingerCommand, FourFingerConfig, FourFingerController, FourFingerError, FourFingerHand,
-    FourFingerMeasurements, FourFingerPhase, JOINTS, MANIPULATING_WEIGHTS,
+    FINGERS, FourFingerCommand, FourFingerConfig, FourFingerController, FourFingerHand, FourFingerMeasurements,
+    FourFingerPhase, JOINTS, MANIPULATING_WEIGHTS,
 };
-use regrasp_control::{ControlError, Controller};
-use regrasp_kinematics::grasp::{ContactForces, GraspError, ThreeContactGrasp, decompose_along, friction_angle};
+use regrasp_kinematics::grasp::{ContactForces, ThreeContactGrasp, decompose_along, friction_angle};
 
 use crate::chain::PySerialChain;
 use crate::controller_methods::CallPeriod;
 use crate::convert::{Int, Matrix, Obj, Vector, from_mapping, matrix, matrix_to_py, to_mapping, to_py, vector};
-use crate::errors::{IntoPyErr, pyresult};
-
-impl IntoPyErr for FourFingerError {
-    fn into_pyerr(self) -> PyErr {
-        ControlError::from(self).into_pyerr()
-    }
-}
-
-impl IntoPyErr for GraspError {
-    fn into_pyerr(self) -> PyErr {
-        FourFingerError::from(self).into_pyerr()
-    }
-}
+use crate::errors::pyresult;
 
 fn rows3(name: &str, obj: &Obj<'_>) -> PyResult<[Vector3<f64>; 3]> {
     let m = matrix(name, obj, 3, 3)?;

@@ -2,25 +2,11 @@
 //! in rapier3d, with the accessors of the MuJoCo plant the in-hand trial reads.
 
 use nalgebra::Vector2;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use regrasp_sim_rapier::{ContactParameters, Cube, HandParameters, InHandPlant, SimError};
+use regrasp_sim_rapier::{ContactParameters, Cube, HandParameters, InHandPlant};
 
 use crate::convert::{Int, Obj, Vector, to_py, vector};
-use crate::errors::{IntoPyErr, RegraspError, pyresult};
-
-/// Bad input is a `ValueError`; a diverged solver a `RegraspError`.
-impl IntoPyErr for SimError {
-    fn into_pyerr(self) -> PyErr {
-        let message = self.to_string();
-        match self {
-            SimError::Kinematics(e) => e.into_pyerr(),
-            SimError::Controller(e) => e.into_pyerr(),
-            SimError::Diverged { .. } | SimError::Loop(_) => RegraspError::new_err(message),
-            _ => PyValueError::new_err(message),
-        }
-    }
-}
+use crate::errors::pyresult;
 
 /// The in-hand regrasping scene of "Dynamic In-Hand Regrasping Using a High-Speed Robot
 /// Hand and High-Speed Vision" in rapier3d (f64, enhanced determinism): two 2-DoF

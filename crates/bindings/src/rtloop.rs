@@ -15,7 +15,7 @@ use regrasp_rtloop::{
 };
 
 use crate::convert::{Int, Obj, Vector, choice, from_mapping, read_floats, to_mapping};
-use crate::errors::{StopLoop, TaskFault, pyresult};
+use crate::errors::{StopLoop, TaskFault, loop_result};
 
 /// Code of `RtloopError::TaskFailed` for a callback that raised `TaskFault`.
 const CODE_TASK_FAULT: u32 = 1;
@@ -177,7 +177,7 @@ impl PyRtLoop {
             false => ClockKind::Sim(SimClock::new()),
             true => ClockKind::Wall(Box::new(WallClock::new(wall))),
         };
-        let inner = pyresult(Loop::new(from_mapping::<LoopConfig>(config)?))?;
+        let inner = loop_result(Loop::new(from_mapping::<LoopConfig>(config)?))?;
         let commands = PyList::empty(py).unbind();
         Ok(Self { inner, clock, tasks: Vec::new(), names: Vec::new(), commands, fault_message: None })
     }
@@ -200,7 +200,7 @@ impl PyRtLoop {
         callback: Bound<'_, PyAny>,
         virtual_compute: Option<Bound<'_, PyAny>>,
     ) -> PyResult<usize> {
-        let index = pyresult(self.inner.add_task(pyresult(from_mapping::<TaskConfig>(config)?.spec())?))?;
+        let index = loop_result(self.inner.add_task(loop_result(from_mapping::<TaskConfig>(config)?.spec())?))?;
         self.commands.bind(py).append(py.None())?;
         self.names.push(self.inner.spec(index).map(|s| s.name.clone()).unwrap_or_default());
         self.tasks.push(TaskEntry { callback: callback.unbind(), virtual_compute: virtual_compute.map(Bound::unbind) });
@@ -253,7 +253,7 @@ impl PyRtLoop {
         };
         drop(task_refs);
         drop(py_tasks);
-        let summary = pyresult(summary)?;
+        let summary = loop_result(summary)?;
         let mut raised = raised.into_inner();
         if let Stop::Fault(_) = summary.stop {
             self.fault_message = raised.fault_message.take();
@@ -360,9 +360,9 @@ impl PyDelayLine {
         let capacity = capacity.0;
         let start_ns = start_ns.0;
         let limit_ns = limit_ns.map(|Int(limit)| limit);
-        let inner = pyresult(DelayLine::new(latency_ns, width, capacity))?;
+        let inner = loop_result(DelayLine::new(latency_ns, width, capacity))?;
         let inner = match limit_ns {
-            Some(limit) => pyresult(inner.with_watchdog(limit, start_ns))?,
+            Some(limit) => loop_result(inner.with_watchdog(limit, start_ns))?,
             None => inner,
         };
         Ok(Self { inner })
@@ -392,17 +392,17 @@ impl PyDelayLine {
         let t_sample_ns = t_sample_ns.0;
         let mut v = vec![0.0; self.inner.width()];
         read_floats("values", values, &mut v)?;
-        pyresult(self.inner.push(t_sample_ns, &v))
+        loop_result(self.inner.push(t_sample_ns, &v))
     }
 
     fn latest<'py>(&self, py: Python<'py>, t_now_ns: Int<u64>) -> PyResult<Option<(u64, Vector<'py>)>> {
         let t_now_ns = t_now_ns.0;
-        Ok(pyresult(self.inner.latest(t_now_ns))?.map(|s| (s.t_sample_ns, PyArray1::from_slice(py, s.values))))
+        Ok(loop_result(self.inner.latest(t_now_ns))?.map(|s| (s.t_sample_ns, PyArray1::from_slice(py, s.values))))
     }
 
     fn check(&self, t_now_ns: Int<u64>) -> PyResult<()> {
         let t_now_ns = t_now_ns.0;
-        pyresult(self.inner.check(t_now_ns))
+        loop_result(self.inner.check(t_now_ns))
     }
 
     fn __repr__(&self) -> String {
@@ -432,7 +432,7 @@ impl PySensorBank {
         capacity: Int<usize>,
     ) -> PyResult<Self> {
         let noise_at = choice("noise_at", noise_at, &[("counts", NoiseAt::Counts), ("signal", NoiseAt::Signal)])?;
-        let inner = pyresult(SensorBank::new(&resolution, range, noise_at, latency_ns.0, capacity.0))?;
+        let inner = loop_result(SensorBank::new(&resolution, range, noise_at, latency_ns.0, capacity.0))?;
         let width = inner.width();
         Ok(Self { inner, truth: vec![0.0; width], noise: vec![0.0; width] })
     }
@@ -450,7 +450,7 @@ impl PySensorBank {
     fn sample<'py>(&mut self, py: Python<'py>, truth: &Obj<'py>, noise: Option<&Obj<'py>>) -> PyResult<Vector<'py>> {
         let noisy = self.copy_in(truth, noise)?;
         let noise = noisy.then_some(self.noise.as_slice());
-        Ok(PyArray1::from_slice(py, pyresult(self.inner.sample(&self.truth, noise))?))
+        Ok(PyArray1::from_slice(py, loop_result(self.inner.sample(&self.truth, noise))?))
     }
 
     #[pyo3(signature = (t_ns, truth, noise = None))]
@@ -463,7 +463,7 @@ impl PySensorBank {
     ) -> PyResult<Vector<'py>> {
         let noisy = self.copy_in(truth, noise)?;
         let noise = noisy.then_some(self.noise.as_slice());
-        Ok(PyArray1::from_slice(py, pyresult(self.inner.read(t_ns.0, &self.truth, noise))?))
+        Ok(PyArray1::from_slice(py, loop_result(self.inner.read(t_ns.0, &self.truth, noise))?))
     }
 }
 
@@ -493,9 +493,9 @@ fn rtloop_reference_loop<'py>(
     let period_ns = period_ns.0;
     let count = count.0;
     let request = from_mapping::<RealtimeRequest>(request)?;
-    let mut latencies = pyresult(regrasp_rtloop::latency_buffer(count))?;
+    let mut latencies = loop_result(regrasp_rtloop::latency_buffer(count))?;
     let result = py.detach(|| regrasp_rtloop::reference_loop(period_ns, &mut latencies, &request));
-    let (wakeups, status) = pyresult(result)?;
+    let (wakeups, status) = loop_result(result)?;
     latencies.truncate(wakeups);
     Ok((PyArray1::from_vec(py, latencies), to_mapping(py, &status)?))
 }

@@ -5,13 +5,13 @@
 //! [`reset`](Controller::reset) at that instant), computes the command with the loop's
 //! time and [`Period`], and keeps it pending; the loop's [`Verdict`] decides whether it
 //! is written (`Apply`) or the previous command stays on the hardware (`Hold`, an
-//! overrun). A controller error is a safe stop of the loop: the hardware's
-//! [`safe_stop`](HardwareIo::safe_stop) runs, and the error is kept for the caller.
+//! overrun). A controller error (its [`Controller::Error`]) is a safe stop of the loop:
+//! the hardware's [`safe_stop`](HardwareIo::safe_stop) runs, and the error is kept for
+//! the caller.
 
 use regrasp_rtloop::{Fault, Period, RtloopError, Task, TaskOutcome, Verdict};
 
 use crate::controller::Controller;
-use crate::error::ControlError;
 
 /// The code of the [`RtloopError::TaskFailed`] a controller error turns into.
 pub const CONTROLLER_ERROR_CODE: u32 = 1;
@@ -40,7 +40,7 @@ pub struct ControllerTask<C: Controller, H> {
     io: H,
     pending: Option<C::Command>,
     started: bool,
-    error: Option<ControlError>,
+    error: Option<C::Error>,
     finished: Option<fn(C::Phase) -> bool>,
 }
 
@@ -70,11 +70,11 @@ where
         &mut self.io
     }
     /// The controller error that stopped the loop, if one did.
-    pub fn error(&self) -> Option<&ControlError> {
+    pub fn error(&self) -> Option<&C::Error> {
         self.error.as_ref()
     }
 
-    fn step(&mut self, t_ns: i64, period: Period) -> Result<C::Command, ControlError> {
+    fn step(&mut self, t_ns: i64, period: Period) -> Result<C::Command, C::Error> {
         let m = self.io.read(t_ns);
         if !self.started {
             self.controller.reset(t_ns, &m)?;

@@ -1,22 +1,59 @@
-//! The one error type of the control crate: every fallible call of a [`Controller`](crate::Controller)
-//! returns it. Its own variants are the checks every strategy shares
-//! (a config value out of range, a non-finite measurement, time that does not increase);
-//! the errors of the modules (kinematics, chain, dynamics, impedance, scoop, throw-catch)
-//! are wrapped by `From`, so `?` carries them up unchanged. Variants name the quantity
-//! and its value, and none that a tick returns allocates.
+//! The errors of the control crate, and how any error of a strategy says what kind of
+//! failure it is.
+//!
+//! [`ControlError`] is the error of the shared laws and checks: its own variants are the
+//! checks every strategy shares (a config value out of range, a non-finite measurement,
+//! time that does not increase); the errors of the modules (kinematics, chain, dynamics,
+//! impedance, alignment) are wrapped by `From`, so `?` carries them up unchanged. A
+//! strategy's own failures are its own error type, in its folder: the
+//! [`Controller::Error`](crate::Controller::Error) of its controller, which wraps
+//! `ControlError` where the strategy runs the shared laws. Every one of them implements
+//! [`StrategyError`]: its message is its `Display`, its [`ErrorKind`] what sort of failure
+//! it is, so a caller (the Python binding) sorts the errors of any strategy, a new one
+//! included, without knowing it. Variants name the quantity and its value, and none that
+//! a tick returns allocates.
 
 use regrasp_kinematics::KinematicsError;
+use regrasp_kinematics::grasp::GraspError;
 use regrasp_kinematics::serial_chain::ChainError;
 
 use crate::dtw::DtwError;
 use crate::dynamics::DynamicsError;
 use crate::impedance::ImpedanceError;
-use crate::strategies::fourfinger::FourFingerError;
-use crate::strategies::scoop::ScoopError;
-use crate::strategies::spin::SpinError;
-use crate::strategies::throwcatch::ThrowCatchError;
 
-/// Why a controller could not be built or could not compute a command.
+/// What sort of failure an error is: what a caller does about it differs by kind (the
+/// Python binding raises one exception class per kind).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ErrorKind {
+    /// Bad input: a config value, an argument or a measurement the call refuses.
+    InvalidInput,
+    /// The rolling-contact matrix is singular at this configuration (eq. 12 of "Dynamic
+    /// In-Hand Regrasping Using a High-Speed Robot Hand and High-Speed Vision").
+    Singular,
+    /// Inverse kinematics stopped above its tolerance: the target may be out of reach.
+    NotConverged,
+    /// A task parameter asks for a configuration the mechanism cannot assume: the
+    /// parameter, its value and the range of it the mechanism can reach with the others
+    /// fixed (NaN, NaN when none).
+    OutOfReach { name: &'static str, value: f64, min: f64, max: f64 },
+    /// The robot cannot carry out the plan: out of reach, through a singularity, or
+    /// beyond its motors' rates or torques.
+    Infeasible,
+    /// A failure of the strategy's own rather than of its input (a call before the state
+    /// it needs, a solver that diverged).
+    Failed,
+}
+
+/// An error of a strategy, or of a law or model a strategy runs: its message is its
+/// `Display`, [`kind`](StrategyError::kind) says what sort of failure it is. The bound on
+/// [`Controller::Error`](crate::Controller::Error).
+pub trait StrategyError: core::error::Error {
+    /// What sort of failure this is.
+    fn kind(&self) -> ErrorKind;
+}
+
+/// Why a shared law or check could not give a result: a controller could not be built or
+/// could not compute a command.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
     /// A configuration value is outside its allowed range.
@@ -50,18 +87,6 @@ pub enum ControlError {
     /// From the impedance law, the collision detector or the velocity estimate.
     #[error(transparent)]
     Impedance(#[from] ImpedanceError),
-    /// From the scoop strategy: its geometry, its plan, its reach.
-    #[error(transparent)]
-    Scoop(#[from] ScoopError),
-    /// From the four-finger regrasp strategy: its config, hand and grasps.
-    #[error(transparent)]
-    FourFinger(#[from] FourFingerError),
-    /// From the throw-and-catch strategy: its planner and its trajectories.
-    #[error(transparent)]
-    ThrowCatch(#[from] ThrowCatchError),
-    /// From the spin strategy: its learned profile.
-    #[error(transparent)]
-    Spin(#[from] SpinError),
     /// From the alignment of demonstrations.
     #[error(transparent)]
     Dtw(#[from] DtwError),
@@ -69,6 +94,63 @@ pub enum ControlError {
 
 /// Result alias of this crate.
 pub type Result<T> = core::result::Result<T, ControlError>;
+
+impl StrategyError for ControlError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Kinematics(e) => e.kind(),
+            Self::Chain(e) => e.kind(),
+            Self::Dynamics(e) => e.kind(),
+            Self::Impedance(e) => e.kind(),
+            Self::Dtw(e) => e.kind(),
+            Self::InvalidConfig { .. }
+            | Self::WrongLength { .. }
+            | Self::NotUnitQuaternion { .. }
+            | Self::NonFiniteMeasurement { .. }
+            | Self::NonFiniteCommand { .. }
+            | Self::NonMonotonicTime { .. } => ErrorKind::InvalidInput,
+        }
+    }
+}
+
+impl StrategyError for KinematicsError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Singular { .. } => ErrorKind::Singular,
+            _ => ErrorKind::InvalidInput,
+        }
+    }
+}
+
+impl StrategyError for ChainError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::IkNotConverged { .. } => ErrorKind::NotConverged,
+            _ => ErrorKind::InvalidInput,
+        }
+    }
+}
+
+impl StrategyError for DynamicsError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Chain(e) => e.kind(),
+            _ => ErrorKind::InvalidInput,
+        }
+    }
+}
+
+/// Errors that are always bad input.
+macro_rules! invalid_input {
+    ($($error:ty),*) => {
+        $(impl StrategyError for $error {
+            fn kind(&self) -> ErrorKind {
+                ErrorKind::InvalidInput
+            }
+        })*
+    };
+}
+invalid_input!(GraspError, ImpedanceError, DtwError);
 
 /// `value` if finite and within `[min, max]`, else an [`ControlError::InvalidConfig`].
 #[inline]

@@ -13,7 +13,9 @@
 //!   through Dynamic Manipulation: Model and Practice".
 //! * [`JointServo`] and [`RateEstimator`]: the shared position servo and rate estimate.
 //!
-//! Every fallible call returns the crate's one [`ControlError`]. Nothing here allocates,
+//! The shared laws and checks return [`ControlError`]; a strategy's controller returns its
+//! own [`Controller::Error`], and every error says its [`ErrorKind`] through
+//! [`StrategyError`]. Nothing here allocates,
 //! locks, does I/O or panics inside a tick. With the `serde` feature every config
 //! derives `Serialize` and `Deserialize` (unknown fields refused, defaults where the
 //! config has them); range checks stay in the configs' `validated()`.
@@ -34,6 +36,6 @@ pub mod strategies;
 
 pub use controller::Controller;
 pub use controller_task::{CONTROLLER_ERROR_CODE, ControllerTask, HardwareIo};
-pub use error::{ControlError, Result, in_range, measured, non_negative, positive};
+pub use error::{ControlError, ErrorKind, Result, StrategyError, in_range, measured, non_negative, positive};
 pub use joint_servo::{JointServo, ServoGains};
 pub use rate_estimator::RateEstimator;

@@ -66,6 +66,7 @@ impl Controller for Reach {
     type Measurements = Encoder;
     type Command = Torque;
     type Phase = ReachPhase;
+    type Error = ControlError;
 
     fn config(&self) -> &ReachConfig {
         &self.config

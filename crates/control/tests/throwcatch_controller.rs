@@ -10,8 +10,8 @@ mod common;
 
 use common::*;
 use nalgebra::{Isometry3, Vector3};
+use regrasp_control::Controller;
 use regrasp_control::strategies::throwcatch::*;
-use regrasp_control::{ControlError, Controller};
 use regrasp_kinematics::serial_chain::JointVector;
 
 const PERIOD: i64 = 1_000_000;
@@ -201,14 +201,7 @@ fn a_plan_the_arm_cannot_make_faults_before_moving() {
         }
     }
     let err = err.expect("a 4 m/s throw is beyond the ViperX");
-    assert!(
-        matches!(
-            err,
-            ControlError::ThrowCatch(ThrowCatchError::TorqueInfeasible { .. })
-                | ControlError::ThrowCatch(ThrowCatchError::SpeedInfeasible { .. })
-        ),
-        "{err}"
-    );
+    assert!(matches!(err, ThrowCatchError::TorqueInfeasible { .. } | ThrowCatchError::SpeedInfeasible { .. }), "{err}");
     assert_eq!(c1.phase(), Phase::Fault);
 }
 

@@ -9,7 +9,6 @@ mod common;
 
 use common::*;
 use nalgebra::Vector3;
-use regrasp_control::ControlError;
 use regrasp_control::dynamics::inverse_dynamics;
 use regrasp_control::strategies::throwcatch::*;
 use regrasp_kinematics::serial_chain::{JointVector, rotation_vector};
@@ -128,7 +127,7 @@ fn planned_torques_are_the_models_inverse_dynamics() {
     assert!(stats.max_ik_residual <= 1e-9);
 }
 
-fn plan_with(config: ThrowCatchConfig, release: Option<Vector3<f64>>) -> Result<(), ControlError> {
+fn plan_with(config: ThrowCatchConfig, release: Option<Vector3<f64>>) -> ThrowCatchResult<()> {
     let chain = arm();
     let q0 = start_joints(&chain);
     let mut i = input(&chain, &q0, ThrowResidual::ZERO);
@@ -150,12 +149,12 @@ fn infeasible_throws_are_refused_with_the_reason() {
         ..base
     };
     let far = plan_with(strong, Some(Vector3::new(0.9, 0.0, 0.2))).unwrap_err();
-    assert!(matches!(far, ControlError::ThrowCatch(ThrowCatchError::Unreachable { .. })), "{far}");
+    assert!(matches!(far, ThrowCatchError::Unreachable { .. }), "{far}");
     assert!(far.to_string().contains("out of reach"), "{far}");
 
     let weak = plan_with(ThrowCatchConfig { torque_margin: 0.2, ..base }, None).unwrap_err();
     match weak {
-        ControlError::ThrowCatch(ThrowCatchError::TorqueInfeasible { torque, allowed, .. }) => {
+        ThrowCatchError::TorqueInfeasible { torque, allowed, .. } => {
             assert!(torque.abs() > allowed)
         }
         other => panic!("expected TorqueInfeasible, got {other}"),
@@ -163,17 +162,17 @@ fn infeasible_throws_are_refused_with_the_reason() {
     assert!(weak.to_string().contains("N m at joint index"), "{weak}");
 
     let slow = plan_with(ThrowCatchConfig { max_joint_speed: 1.0, ..base }, None).unwrap_err();
-    assert!(matches!(slow, ControlError::ThrowCatch(ThrowCatchError::SpeedInfeasible { .. })), "{slow}");
+    assert!(matches!(slow, ThrowCatchError::SpeedInfeasible { .. }), "{slow}");
 
     let singular = plan_with(ThrowCatchConfig { singular_threshold: 10.0, ..base }, None).unwrap_err();
-    assert!(matches!(singular, ControlError::ThrowCatch(ThrowCatchError::Singular { .. })), "{singular}");
+    assert!(matches!(singular, ThrowCatchError::Singular { .. }), "{singular}");
 
     let chain = arm();
     let q0 = start_joints(&chain);
     let tr = ThrowCatchTrajectory::new(input(&chain, &q0, ThrowResidual::ZERO)).unwrap();
     let mut small = JointPlan::with_capacity(10);
     let short = Planner::new(tr, base.plan_options(), &q0, &chain, &mut small).unwrap_err();
-    assert!(matches!(short, ControlError::ThrowCatch(ThrowCatchError::PlanTooLong { capacity: 10, .. })), "{short}");
+    assert!(matches!(short, ThrowCatchError::PlanTooLong { capacity: 10, .. }), "{short}");
     let mut plan = JointPlan::with_capacity(base.plan_capacity(9.81));
     let nan = Planner::new(tr, base.plan_options(), &JointVector::repeat(f64::NAN), &chain, &mut plan).unwrap_err();
     assert!(nan.to_string().contains("q_start"), "{nan}");

@@ -1,6 +1,6 @@
 //! The errors of the rapier plants: each names the quantity and its value.
 
-use regrasp_control::ControlError;
+use regrasp_control::{ControlError, ErrorKind, StrategyError};
 use regrasp_kinematics::KinematicsError;
 
 /// What can go wrong building, placing or stepping a plant.
@@ -30,6 +30,22 @@ pub enum SimError {
     /// The loop refused its schedule.
     #[error("loop: {0}")]
     Loop(String),
+}
+
+/// Bad input is [`ErrorKind::InvalidInput`], a diverged solver or a refused schedule
+/// [`ErrorKind::Failed`]; the kinematics' and the controller's errors keep their kind.
+impl StrategyError for SimError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Kinematics(e) => e.kind(),
+            Self::Controller(e) => e.kind(),
+            Self::Diverged { .. } | Self::Loop(_) => ErrorKind::Failed,
+            Self::InvalidParameter { .. }
+            | Self::NonFinite { .. }
+            | Self::TimeBackwards { .. }
+            | Self::SpanTooLong { .. } => ErrorKind::InvalidInput,
+        }
+    }
 }
 
 /// The crate's result.

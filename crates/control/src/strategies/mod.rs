@@ -1,5 +1,6 @@
 //! The regrasping strategies, one folder each, every one a [`Controller`](crate::Controller)
-//! with a small public face (its config, measurements, command, phase and controller):
+//! with a small public face (its config, measurements, command, phase, error and
+//! controller):
 //!
 //! * [`inhand`]: rotate, release and catch a cube in a two-finger hand ("Dynamic In-Hand
 //!   Regrasping Using a High-Speed Robot Hand and High-Speed Vision").
@@ -15,7 +16,9 @@
 //!   Multisensory Learning from Demonstration"), and its finger-gaiting baseline.
 //!
 //! A new strategy is one more folder here implementing the trait with the shared laws
-//! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate.
+//! (computed torque, dynamics, impedance, joint servo, rate estimator) of the crate, its
+//! failures its own error type there (the trait's `Error`, a
+//! [`StrategyError`](crate::StrategyError)): no shared file lists it.
 
 pub mod fourfinger;
 pub mod inhand;

@@ -43,7 +43,7 @@ use regrasp_kinematics::serial_chain::{JointVector, LinkTransforms, rotation_vec
 use regrasp_rtloop::Period;
 
 use super::config::FourFingerConfig;
-use super::error::FourFingerError;
+use super::error::{FourFingerError, Result};
 use super::hand::{FINGER_DOF, FINGERS, FIRST_JOINT, FingerState, FourFingerHand, JOINTS, THUMB_OPPOSITION_JOINT};
 use super::measurements::FourFingerMeasurements;
 use super::phase::FourFingerPhase;
@@ -51,7 +51,7 @@ use super::pose_estimate::object_displacement;
 use super::schedule::{approach_end, approach_force, load_shares, minimum_jerk, shares};
 use crate::controller::Controller;
 use crate::dynamics::{coulomb_sign, torques_from_rest};
-use crate::error::{ControlError, Result, measured};
+use crate::error::{ControlError, measured};
 
 /// Weights of `B_m` (thumb first): each contact carries load in proportion to its
 /// grasping force, the thumb opposing both fingers carries twice a finger's.
@@ -196,7 +196,7 @@ impl FourFingerController {
 
     fn grasp_of(&self, fingers: &[usize; 3], states: &[FingerState; FINGERS]) -> Result<ThreeContactGrasp> {
         let p = fingers.map(|f| self.contact(&states[f].tip));
-        Ok(ThreeContactGrasp::new(p).map_err(FourFingerError::from)?)
+        Ok(ThreeContactGrasp::new(p)?)
     }
 
     /// Every finger's kinematics, and its link transforms for the dynamics.
@@ -220,14 +220,13 @@ impl FourFingerController {
             0.0,
             0.0,
         );
-        let f = g.grasping_forces(&self.reference(fingers, 1.0))
-            + g.manipulating_forces(&MANIPULATING_WEIGHTS, &t).map_err(FourFingerError::from)?;
+        let f = g.grasping_forces(&self.reference(fingers, 1.0)) + g.manipulating_forces(&MANIPULATING_WEIGHTS, &t)?;
         let limit = self.config.friction.atan();
         for (k, &finger) in fingers.iter().enumerate() {
             let fk = f.fixed_rows::<3>(3 * k).into_owned();
-            let angle = friction_angle(&fk, &self.inward_normal(&states[finger].tip)).map_err(FourFingerError::from)?;
+            let angle = friction_angle(&fk, &self.inward_normal(&states[finger].tip))?;
             if angle.is_nan() || angle > limit {
-                return Err(FourFingerError::OutsideFrictionCone { finger: finger + 1, angle, limit }.into());
+                return Err(FourFingerError::OutsideFrictionCone { finger: finger + 1, angle, limit });
             }
         }
         Ok(())
@@ -276,6 +275,7 @@ impl Controller for FourFingerController {
     type Measurements = FourFingerMeasurements;
     type Command = FourFingerCommand;
     type Phase = FourFingerPhase;
+    type Error = FourFingerError;
 
     fn config(&self) -> &FourFingerConfig {
         &self.config
@@ -295,7 +295,7 @@ impl Controller for FourFingerController {
             let contacts = [0, 1, 2, 3].map(|f| self.contact(&states[f].tip));
             for f in Self::roles(&self.config).2 {
                 let e = Self::eq22_directions(&contacts, &self.config, f);
-                decompose_along(&Vector3::zeros(), &e).map_err(FourFingerError::from)?;
+                decompose_along(&Vector3::zeros(), &e)?;
             }
         }
         self.phase = FourFingerPhase::Initial;
@@ -317,7 +317,7 @@ impl Controller for FourFingerController {
             self.reset(t_ns, m)?;
         } else if t_ns < self.t_prev_ns || (t_ns == self.t_prev_ns && self.last.is_some()) {
             // The first tick after a reset may come at the reset's instant.
-            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns });
+            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns }.into());
         }
         Self::check_measurements(m)?;
         let c = self.config;
@@ -451,12 +451,12 @@ impl Controller for FourFingerController {
             if !acting[k] {
                 continue;
             }
-            let grasp = ThreeContactGrasp::new(sets[k].map(|f| contacts[f])).map_err(FourFingerError::from)?;
-            let grasp = WeightedGrasp::new(&grasp, &MANIPULATING_WEIGHTS).map_err(FourFingerError::from)?;
+            let grasp = ThreeContactGrasp::new(sets[k].map(|f| contacts[f]))?;
+            let grasp = WeightedGrasp::new(&grasp, &MANIPULATING_WEIGHTS)?;
             // The integral's correction scales with the grasp's share, so that it comes
             // and goes with the grasp instead of stepping at t0 and t_f.
             let u2 = (reference[k] + self.h_integral[k] * (c.kf * share[k])).map(|v| v.max(0.0));
-            let fm = grasp.manipulating_forces(&(t_total * load[k])).map_err(FourFingerError::from)?;
+            let fm = grasp.manipulating_forces(&(t_total * load[k]))?;
             commanded[k] = grasp.grasping_forces(&u2) + fm;
             manipulating[k] = fm;
             grasps[k] = Some(grasp);
@@ -480,7 +480,7 @@ impl Controller for FourFingerController {
                         let own = manipulating[k].fixed_rows::<3>(3 * slot).into_owned();
                         let grasping = mine - own - manipulating[other].fixed_rows::<3>(3 * o);
                         let e = Self::eq22_directions(&contacts, &c, f);
-                        let abc = decompose_along(&grasping, &e).map_err(FourFingerError::from)?;
+                        let abc = decompose_along(&grasping, &e)?;
                         let unit = e.map(|d| d.normalize());
                         let alone = if k == 0 { unit[0] * abc[0] } else { unit[1] * abc[1] };
                         mine = alone + unit[2] * (abc[2] * share[k]) + own;
@@ -488,7 +488,7 @@ impl Controller for FourFingerController {
                 }
                 fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
             }
-            let (h, _) = grasp.decompose(&fk).map_err(FourFingerError::from)?;
+            let (h, _) = grasp.decompose(&fk)?;
             measured_h[k] = h;
             for p in 0..3 {
                 if reference[k][p] > 0.0 && c.kf > 0.0 {
@@ -533,7 +533,7 @@ impl Controller for FourFingerController {
                 }
             }
             // g(q) and M_f qdd from one pass over the finger's links.
-            let (gravity, inertial) = torques_from_rest(chain, &transforms[f], &qdd)?;
+            let (gravity, inertial) = torques_from_rest(chain, &transforms[f], &qdd).map_err(ControlError::from)?;
             if in_grasp[f] {
                 jt += inertial;
                 // Dry friction fed forward along the reference motion's joint velocities
@@ -560,7 +560,7 @@ impl Controller for FourFingerController {
                 let held = !in_grasp[f] || (f == 0 && k == THUMB_OPPOSITION_JOINT);
                 let tau = gravity[k] + if held { servo } else { jt[k] };
                 if !tau.is_finite() {
-                    return Err(ControlError::NonFiniteCommand { name: "torque", index: j, value: tau });
+                    return Err(ControlError::NonFiniteCommand { name: "torque", index: j, value: tau }.into());
                 }
                 torque[j] = tau.clamp(-c.torque_limit, c.torque_limit);
             }

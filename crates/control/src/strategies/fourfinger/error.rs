@@ -2,10 +2,16 @@
 
 use regrasp_kinematics::grasp::GraspError;
 
+use crate::error::{ControlError, ErrorKind, StrategyError};
+
 /// Why a four-finger configuration, hand or tick could not give a result. Every variant
-/// names the quantity and its value; none allocates.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+/// names the quantity and its value; none a tick returns allocates.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FourFingerError {
+    /// From the shared laws and checks: a non-finite measurement, time that does not
+    /// increase, the fingers' kinematics and dynamics.
+    #[error(transparent)]
+    Control(#[from] ControlError),
     /// From the grasp mechanics: a degenerate grasp, a singular decomposition.
     #[error(transparent)]
     Grasp(#[from] GraspError),
@@ -29,6 +35,15 @@ pub enum FourFingerError {
          {angle} rad from the contact normal, above atan(mu) = {limit} rad"
     )]
     OutsideFrictionCone { finger: usize, angle: f64, limit: f64 },
+}
+
+impl StrategyError for FourFingerError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Control(e) => e.kind(),
+            _ => ErrorKind::InvalidInput,
+        }
+    }
 }
 
 /// Result alias of the four-finger module.

@@ -334,6 +334,8 @@ impl Controller for InHandController {
     type Measurements = InHandMeasurements;
     type Command = InHandCommand;
     type Phase = Phase;
+    /// The in-hand strategy fails only by the shared checks and the fingers' kinematics.
+    type Error = ControlError;
 
     fn config(&self) -> &InHandConfig {
         &self.config

@@ -12,11 +12,10 @@ use nalgebra::SVector;
 use regrasp_rtloop::Period;
 
 use super::config::ScoopConfig;
-use super::error::{Result, finite};
+use super::error::{Result, ScoopError, finite};
 use super::phase::{ArmSegment, ScoopPhase};
 use super::plan::ScoopPlan;
 use crate::controller::Controller;
-use crate::error::ControlError;
 use crate::impedance::{Collision, ReflexController, ReflexPhase};
 
 /// The encoder readings of the four motors (rad): thumb m0, m1, finger m0, m1.
@@ -159,6 +158,7 @@ impl Controller for ScoopController {
     type Measurements = Encoders;
     type Command = ScoopCommand;
     type Phase = ScoopPhase;
+    type Error = ScoopError;
 
     fn config(&self) -> &ScoopConfig {
         self.plan.config()
@@ -166,7 +166,7 @@ impl Controller for ScoopController {
     /// Starts the scoop at `t_ns` with the gripper in its approach configuration: the arm
     /// starts descending, the detector is armed. A controller never reset starts at its
     /// first update.
-    fn reset(&mut self, t_ns: i64, encoders: &Encoders) -> core::result::Result<(), ControlError> {
+    fn reset(&mut self, t_ns: i64, encoders: &Encoders) -> Result<()> {
         for (i, name) in ["encoders[0]", "encoders[1]", "encoders[2]", "encoders[3]"].into_iter().enumerate() {
             finite(name, encoders[i])?;
         }
@@ -185,14 +185,9 @@ impl Controller for ScoopController {
     /// The first tick of a controller never reset starts the scoop. A refused tick (an
     /// error) leaves the controller as it was before the call: the velocity estimate keeps
     /// the last accepted encoders, not a glitch.
-    fn update(
-        &mut self,
-        t_ns: i64,
-        _period: Period,
-        encoders: &Encoders,
-    ) -> core::result::Result<ScoopCommand, ControlError> {
+    fn update(&mut self, t_ns: i64, _period: Period, encoders: &Encoders) -> Result<ScoopCommand> {
         let before = *self;
-        let out = self.step(t_ns, encoders).map_err(ControlError::from);
+        let out = self.step(t_ns, encoders);
         if out.is_err() {
             *self = before;
         }

@@ -1,5 +1,6 @@
 //! The error type of the scoop strategy.
 
+use crate::error::{ErrorKind, StrategyError};
 use crate::impedance::ImpedanceError;
 
 /// Why a scoop configuration, kinematic query or tick could not give a result. Every
@@ -35,6 +36,15 @@ pub enum ScoopError {
     /// `max` bound the values it can (both NaN when none can, the others fixed).
     #[error("{name} = {value} is outside what the gripper can reach, [{min}, {max}] ({why})")]
     Unreachable { name: &'static str, value: f64, min: f64, max: f64, why: &'static str },
+}
+
+impl StrategyError for ScoopError {
+    fn kind(&self) -> ErrorKind {
+        match *self {
+            Self::Unreachable { name, value, min, max, .. } => ErrorKind::OutOfReach { name, value, min, max },
+            _ => ErrorKind::InvalidInput,
+        }
+    }
 }
 
 /// Result alias of the scoop module.

@@ -13,13 +13,14 @@ use regrasp_rtloop::Period;
 
 use super::config::SpinConfig;
 use super::disk_tracker::DiskTracker;
+use super::error::{Result, SpinError};
 use super::hand::SpinHand;
 use super::measurements::SpinMeasurements;
 use super::pd::JointPd;
 use super::phase::SpinPhase;
 use super::profile::ProfileTable;
 use crate::controller::Controller;
-use crate::error::{ControlError, Result, in_range, non_negative, positive};
+use crate::error::{ControlError, in_range, non_negative, positive};
 
 /// One tick's output.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,7 +34,7 @@ pub struct SpinCommand {
 }
 
 /// The validated checks of a [`SpinConfig`] that are not the hand's, the gains' or the profile's.
-pub(crate) fn target_in_turn(name: &'static str, target: f64) -> Result<f64> {
+pub(crate) fn target_in_turn(name: &'static str, target: f64) -> crate::Result<f64> {
     if target.is_finite() && target > 0.0 && target < core::f64::consts::TAU {
         Ok(target)
     } else {
@@ -117,14 +118,14 @@ impl SpinController {
         matches!(self.phase, SpinPhase::Catch | SpinPhase::Hold).then_some(self.t_catch)
     }
 
-    fn fault(&mut self, e: ControlError) -> ControlError {
+    fn fault(&mut self, e: SpinError) -> SpinError {
         self.phase = SpinPhase::Fault;
         e
     }
 
     fn step(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<SpinCommand> {
         if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
-            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
+            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns }.into());
         }
         check_joints(m)?;
         let t0 = match self.t0 {
@@ -194,7 +195,7 @@ impl SpinController {
 }
 
 /// Every joint reading finite, or the error naming the first that is not.
-pub(crate) fn check_joints(m: &SpinMeasurements) -> Result<()> {
+pub(crate) fn check_joints(m: &SpinMeasurements) -> crate::Result<()> {
     for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
         if !m.joints[i].is_finite() {
             return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
@@ -208,6 +209,7 @@ impl Controller for SpinController {
     type Measurements = SpinMeasurements;
     type Command = SpinCommand;
     type Phase = SpinPhase;
+    type Error = SpinError;
 
     fn config(&self) -> &SpinConfig {
         &self.config

@@ -15,12 +15,13 @@ use regrasp_rtloop::Period;
 use super::config::GaitingConfig;
 use super::controller::{check_joints, target_in_turn};
 use super::disk_tracker::DiskTracker;
+use super::error::{Result, SpinError};
 use super::hand::SpinHand;
 use super::measurements::SpinMeasurements;
 use super::pd::JointPd;
 use super::phase::GaitingPhase;
 use crate::controller::Controller;
-use crate::error::{ControlError, Result, in_range, positive};
+use crate::error::{ControlError, in_range, positive};
 
 /// One tick's output of the gaiting controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -198,7 +199,7 @@ impl GaitingController {
 
     fn step_tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
         if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
-            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
+            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns }.into());
         }
         check_joints(m)?;
         let t = t_ns as f64 * 1e-9;
@@ -236,6 +237,7 @@ impl Controller for GaitingController {
     type Measurements = SpinMeasurements;
     type Command = GaitingCommand;
     type Phase = GaitingPhase;
+    type Error = SpinError;
 
     fn config(&self) -> &GaitingConfig {
         &self.config

@@ -25,7 +25,7 @@ use regrasp_kinematics::serial_chain::{JointVector, SerialChain};
 use regrasp_rtloop::Period;
 
 use super::config::ThrowCatchConfig;
-use super::error::ThrowCatchError;
+use super::error::{ThrowCatchError, ThrowCatchResult as Result};
 use super::measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
 use super::phase::Phase;
 use super::planner::{JointPlan, PlanSample, Planner, plan_all};
@@ -34,7 +34,7 @@ use super::refinement::ThrowError;
 use super::trajectory::{ThrowCatchTrajectory, TrajectoryInput};
 use crate::computed_torque::{ComputedTorque, ComputedTorqueConfig, JointReference, JointState};
 use crate::controller::Controller;
-use crate::error::{ControlError, Result, measured};
+use crate::error::{ControlError, measured};
 
 /// Counters and instants a user reads after a throw. Times in ns of the loop's clock,
 /// -1 where not reached.
@@ -119,7 +119,8 @@ impl ThrowCatchController {
                 name: "close_lead",
                 value: config.close_lead,
                 requirement: "shorter than the flight to the apex (vertical_speed / gravity); gravity must be on",
-            });
+            }
+            .into());
         }
         let law = ComputedTorque::new(
             model,
@@ -378,6 +379,7 @@ impl Controller for ThrowCatchController {
     type Measurements = ThrowCatchMeasurements;
     type Command = ThrowCatchCommand;
     type Phase = Phase;
+    type Error = ThrowCatchError;
 
     fn config(&self) -> &ThrowCatchConfig {
         &self.config
@@ -410,7 +412,7 @@ impl Controller for ThrowCatchController {
     fn update(&mut self, t_ns: i64, _period: Period, m: &ThrowCatchMeasurements) -> Result<ThrowCatchCommand> {
         if let Some(previous) = self.previous_ns {
             if t_ns <= previous {
-                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous });
+                return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: previous }.into());
             }
         }
         if !self.started {

@@ -1,15 +1,20 @@
-//! The error type of the throw-and-catch planner and trajectories. Config values out of
-//! range and bad measurements are the crate's [`ControlError`](crate::ControlError),
-//! which wraps this one. Every variant a control tick can return holds numbers and static
-//! names only, so returning one never allocates.
+//! The error type of the throw-and-catch strategy: its planner, trajectories and
+//! controller. Config values out of range and bad measurements are the shared checks'
+//! [`ControlError`], which this one wraps. Every variant a control tick can return holds
+//! numbers and static names only, so returning one never allocates.
 
 use regrasp_kinematics::serial_chain::ChainError;
 
 use crate::dynamics::DynamicsError;
+use crate::error::{ControlError, ErrorKind, StrategyError};
 
 /// Why a throw could not be configured, planned or executed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ThrowCatchError {
+    /// From the shared checks: a config value out of range, a non-finite measurement,
+    /// time that does not increase, the computed-torque law.
+    #[error(transparent)]
+    Control(#[from] ControlError),
     /// From the arm's model: a NaN state, an unusable parameter, ...
     #[error(transparent)]
     Chain(#[from] ChainError),
@@ -56,6 +61,23 @@ pub enum ThrowCatchError {
     /// A call that needs a finished plan came before planning ended.
     #[error("no plan yet: the controller is still {phase}")]
     NoPlan { phase: &'static str },
+}
+
+impl StrategyError for ThrowCatchError {
+    fn kind(&self) -> ErrorKind {
+        match self {
+            Self::Control(e) => e.kind(),
+            Self::Chain(e) => e.kind(),
+            Self::Dynamics(e) => e.kind(),
+            Self::NotAboutJawAxis { .. } | Self::ObjectNotInGripper { .. } => ErrorKind::InvalidInput,
+            Self::NoPlan { .. } => ErrorKind::Failed,
+            Self::Unreachable { .. }
+            | Self::Singular { .. }
+            | Self::TorqueInfeasible { .. }
+            | Self::SpeedInfeasible { .. }
+            | Self::PlanTooLong { .. } => ErrorKind::Infeasible,
+        }
+    }
 }
 
 /// Result alias of the throw-and-catch module.

@@ -23,7 +23,7 @@ use regrasp_kinematics::serial_chain::{ChainError, IkOptions, JointVector, MAX_D
 use super::error::{ThrowCatchError, ThrowCatchResult};
 use super::trajectory::ThrowCatchTrajectory;
 use crate::dynamics::inverse_dynamics;
-use crate::error::{Result, in_range, positive};
+use crate::error::{in_range, positive};
 
 /// Joint reference at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,7 +59,7 @@ pub struct PlanOptions {
 }
 
 impl PlanOptions {
-    pub fn validated(self, dof: usize) -> Result<Self> {
+    pub fn validated(self, dof: usize) -> crate::Result<Self> {
         in_range("period", self.period, 1e-5, 0.1, "within [1e-5, 0.1] s")?;
         positive("singular_threshold", self.singular_threshold)?;
         in_range("torque_margin", self.torque_margin, 1e-3, 1.0, "within (0, 1]")?;
@@ -190,12 +190,12 @@ impl Planner {
         q_start: &JointVector,
         model: &SerialChain,
         plan: &mut JointPlan,
-    ) -> Result<Self> {
+    ) -> ThrowCatchResult<Self> {
         let options = options.validated(model.dof())?;
         model.check_state("q_start", q_start)?;
         let total = samples_needed(trajectory.apex_time(), options.period);
         if total > plan.capacity() {
-            return Err(ThrowCatchError::PlanTooLong { needed: total, capacity: plan.capacity() }.into());
+            return Err(ThrowCatchError::PlanTooLong { needed: total, capacity: plan.capacity() });
         }
         plan.len = 0;
         plan.period = options.period;
@@ -215,7 +215,7 @@ impl Planner {
     }
 
     /// Converts up to `budget` more samples; `Ok(true)` once the plan is complete.
-    pub fn advance(&mut self, model: &SerialChain, plan: &mut JointPlan, budget: usize) -> Result<bool> {
+    pub fn advance(&mut self, model: &SerialChain, plan: &mut JointPlan, budget: usize) -> ThrowCatchResult<bool> {
         let end = (self.next + budget).min(self.total);
         while self.next < end {
             let t = self.next as f64 * self.options.period;
@@ -308,7 +308,7 @@ pub fn plan_all(
     q_start: &JointVector,
     model: &SerialChain,
     plan: &mut JointPlan,
-) -> Result<()> {
+) -> ThrowCatchResult<()> {
     let mut planner = Planner::new(trajectory, options, q_start, model, plan)?;
     let total = planner.total();
     planner.advance(model, plan, total)?;

@@ -24,13 +24,13 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 use super::ballistic::{BallisticFlight, BodyState};
-use super::error::ThrowCatchError;
+use super::error::{ThrowCatchError, ThrowCatchResult};
 use super::frame::ThrowFrame;
 use super::grasp::GraspChange;
 use super::planner::JointPlan;
 use super::quintic::{Kinematic, Quintic};
 use super::refinement::ThrowResidual;
-use crate::error::{ControlError, in_range};
+use crate::error::in_range;
 
 /// How far (m) the object's start may be from the end effector holding it: a gripper's
 /// jaws hold it within centimetres; a metre is generous.
@@ -74,7 +74,7 @@ pub struct ThrowCatchTrajectory {
 }
 
 impl ThrowCatchTrajectory {
-    pub fn new(input: TrajectoryInput) -> Result<Self, ControlError> {
+    pub fn new(input: TrajectoryInput) -> ThrowCatchResult<Self> {
         in_range("throw_duration", input.throw_duration, 0.05, 2.0, "within [0.05, 2] s")?;
         in_range("vertical_speed", input.vertical_speed, 1e-3, 10.0, "within (0, 10] m/s")?;
         let grasp_change = input.grasp_change.validated()?;
@@ -84,7 +84,7 @@ impl ThrowCatchTrajectory {
         // (and, near 1e308 m, would overflow the quintics into NaN targets).
         let offset = (input.object_start.translation.vector - input.ee_start.translation.vector).norm();
         if offset.is_nan() || offset > MAX_GRASP_OFFSET {
-            return Err(ThrowCatchError::ObjectNotInGripper { offset, limit: MAX_GRASP_OFFSET }.into());
+            return Err(ThrowCatchError::ObjectNotInGripper { offset, limit: MAX_GRASP_OFFSET });
         }
         let grasp = input.object_start.inverse() * input.ee_start;
 
