@@ -180,7 +180,6 @@ impl FourFingerController {
         if n > 0.0 { rel - radial * (self.config.tip_radius / n) } else { rel }
     }
 
-    /// Inward normal at the contact of a fingertip centred at `tip`.
     /// The push of a fingertip on the object (N, world) from its F/T reading
     /// ([`FourFingerMeasurements`]): the reading rotated into the world by the tip's
     /// orientation from the kinematics, plus the tip's weight.
@@ -188,6 +187,7 @@ impl FourFingerController {
         state.rotation * Vector3::from(*reading) + Vector3::from(self.config.gravity) * self.config.tip_mass
     }
 
+    /// Inward normal at the contact of a fingertip centred at `tip`.
     fn inward_normal(&self, tip: &Vector3<f64>) -> Vector3<f64> {
         let rel = tip - self.position;
         let axis = self.rotation * Vector3::from(self.config.object_axis);
@@ -270,6 +270,427 @@ impl FourFingerController {
     }
 }
 
+/// Which grasps act on a tick, and the joining finger's approach push.
+#[derive(Debug, Clone, Copy)]
+struct Acting {
+    /// The shares `s_a`, `s_b` of the initial and final grasps (eqs. 20-21).
+    share: [f64; 2],
+    /// The fingers of the initial and final grasps.
+    sets: [[usize; 3]; 2],
+    /// Whether each grasp acts (its share is positive).
+    acting: [bool; 2],
+    /// The fingers of the acting grasps.
+    in_grasp: [bool; FINGERS],
+    /// The finger that joins the grasp, its approach push (N) and that push's force on the
+    /// object (N, world; zero while it does not push).
+    joining: usize,
+    push: f64,
+    push_force: Vector3<f64>,
+}
+
+/// What the pose control asks of the grasps (eqs. 16-18).
+#[derive(Debug, Clone, Copy)]
+struct PoseDemand {
+    /// The object acceleration u1 (linear, angular).
+    u1: Vector6<f64>,
+    /// The lift's reference velocity (m/s, world).
+    vel_d: Vector3<f64>,
+    /// The resultant the acting grasps apply to the object (eq. 16, less the push).
+    resultant: Vector6<f64>,
+}
+
+/// The acting grasps' commanded forces (eqs. 12, 15, 19).
+#[derive(Debug, Clone, Copy)]
+struct GraspForces {
+    /// Each finger's contact in the grasp (from the object origin, world), once for both
+    /// grasps during the shift.
+    contacts: [Vector3<f64>; FINGERS],
+    /// The reference grasping parameters of both grasps at their shares.
+    reference: [Vector3<f64>; 2],
+    /// The commanded contact forces and their manipulating part (zero for a grasp that
+    /// does not act).
+    commanded: [ContactForces; 2],
+    manipulating: [ContactForces; 2],
+    grasps: [Option<WeightedGrasp>; 2],
+}
+
+/// The phase the acting grasps make.
+fn phase_of(acting: [bool; 2]) -> FourFingerPhase {
+    match (acting[0], acting[1]) {
+        (true, true) => FourFingerPhase::Shifting,
+        (false, true) => FourFingerPhase::Final,
+        _ => FourFingerPhase::Initial,
+    }
+}
+
+/// Eq. 22 (section 5.2): grasp `k`'s (0 the initial, 1 the final) part of the grasping
+/// force `grasping` of a finger both grasps share, written along `e` (e_14, e_13, e_12):
+/// the component along its own direction and its `share` of the shared pair's.
+fn eq22_part(k: usize, grasping: &Vector3<f64>, e: &[Vector3<f64>; 3], share: f64) -> Result<Vector3<f64>> {
+    let abc = decompose_along(grasping, e)?;
+    let unit = e.map(|d| d.normalize());
+    let alone = if k == 0 { unit[0] * abc[0] } else { unit[1] * abc[1] };
+    Ok(alone + unit[2] * (abc[2] * share))
+}
+
+/// The stages of a tick, in their order.
+impl FourFingerController {
+    /// The joint velocities: finite differences through a first-order low-pass of time
+    /// constant `velocity_time_constant`. Returns the filter's gain this tick, which the
+    /// object's velocity estimate shares.
+    fn filter_velocities(&mut self, joints: &[f64; JOINTS], dt: f64) -> f64 {
+        let alpha = if dt > 0.0 { dt / (self.config.velocity_time_constant + dt) } else { 0.0 };
+        for (j, &q) in joints.iter().enumerate() {
+            if dt > 0.0 {
+                let raw = (q - self.q_prev[j]) / dt;
+                self.qd[j] += alpha * (raw - self.qd[j]);
+            }
+        }
+        self.q_prev = *joints;
+        alpha
+    }
+
+    /// Which grasps act at `t` (their shares, eqs. 20-21) and the phase they make, and the
+    /// joining finger's approach push, fading as the final grasp's share grows.
+    fn acting_grasps(&mut self, t: f64, states: &[FingerState; FINGERS], joints: &[f64; JOINTS]) -> Acting {
+        let c = self.config;
+        let (sa, sb) = shares(&c, t);
+        let sets = [c.initial_fingers, c.final_fingers];
+        let acting = [sa > 0.0, sb > 0.0];
+        self.enter(phase_of(acting), joints);
+        let mut in_grasp = [false; FINGERS];
+        for (s, set) in sets.iter().enumerate() {
+            if acting[s] {
+                for &f in set {
+                    in_grasp[f] = true;
+                }
+            }
+        }
+        let (_, joining, _) = Self::roles(&c);
+        let push = match approach_end(&c) {
+            Some(start) => approach_force(&c, start, t) * (1.0 - sb),
+            None => 0.0,
+        };
+        let push_force = if push > 0.0 { self.inward_normal(&states[joining].tip) * push } else { Vector3::zeros() };
+        Acting { share: [sa, sb], sets, acting, in_grasp, joining, push, push_force }
+    }
+
+    /// Moves the phase machine to `phase`; entering the final grasp, a finger leaving the
+    /// grasp is held where it is.
+    fn enter(&mut self, phase: FourFingerPhase, joints: &[f64; JOINTS]) {
+        if phase == self.phase {
+            return;
+        }
+        if phase == FourFingerPhase::Final {
+            let c = &self.config;
+            for &f in &c.initial_fingers {
+                if !c.final_fingers.contains(&f) {
+                    for k in 0..FINGER_DOF[f] {
+                        self.hold[FIRST_JOINT[f] + k] = joints[FIRST_JOINT[f] + k];
+                    }
+                }
+            }
+        }
+        self.phase = phase;
+    }
+
+    /// Each fingertip's push on the object as its sensor measures it, and whether it
+    /// presses on the pipe (at least `contact_force_threshold` along the inward normal):
+    /// the contacts the motion estimate may use.
+    fn pushes(
+        &self,
+        states: &[FingerState; FINGERS],
+        m: &FourFingerMeasurements,
+    ) -> ([Vector3<f64>; FINGERS], [bool; FINGERS]) {
+        let mut pressing = [false; FINGERS];
+        let mut measured_push = [Vector3::zeros(); FINGERS];
+        for f in 0..FINGERS {
+            measured_push[f] = self.push_on_object(&states[f], &m.tip_forces[f]);
+            pressing[f] =
+                measured_push[f].dot(&self.inward_normal(&states[f].tip)) >= self.config.contact_force_threshold;
+        }
+        (measured_push, pressing)
+    }
+
+    /// Eq. 9: the object's displacement from the motion since the previous tick of the
+    /// contacts in the grasp that press on it, integrated into the pose estimate; its
+    /// velocity through the joints' low-pass (gain `alpha`).
+    fn estimate_motion(
+        &mut self,
+        states: &[FingerState; FINGERS],
+        acting: &Acting,
+        pressing: &[bool; FINGERS],
+        dt: f64,
+        alpha: f64,
+    ) {
+        if let Some(prev) = &self.previous {
+            let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
+            let axis = self.axis();
+            for f in 0..FINGERS {
+                if acting.in_grasp[f] && pressing[f] {
+                    let contact = self.contact_about(&axis, &prev[f].tip);
+                    let offset = contact - (prev[f].tip - self.position);
+                    let dq = states[f].q - prev[f].q;
+                    let j = &prev[f].jacobian;
+                    let dp = j.fixed_rows::<3>(0) * dq;
+                    let dw = j.fixed_rows::<3>(3) * dq;
+                    contacts[n] = contact;
+                    moves[n] = dp + dw.cross(&offset);
+                    n += 1;
+                }
+            }
+            if let Some(d) = object_displacement(&contacts, &moves, n) {
+                let dp = d.fixed_rows::<3>(0).into_owned();
+                let dth = d.fixed_rows::<3>(3).into_owned();
+                self.position += dp;
+                self.rotation = nalgebra::Rotation3::new(dth).into_inner() * self.rotation;
+                if dt > 0.0 {
+                    self.velocity += (d / dt - self.velocity) * alpha;
+                }
+            }
+        }
+        self.previous = Some(*states);
+    }
+
+    /// Eqs. 16-18: the pose PID (eqs. 17-18) about the lift's minimum-jerk reference gives
+    /// the object acceleration u1; the object's model turns it into the resultant the
+    /// grasps apply (the linearising compensator, eq. 16: `T = M_o u1 + h_o`, gravity
+    /// included), less the joining finger's push, which they balance as well.
+    fn pose_control(&mut self, t: f64, dt: f64, states: &[FingerState; FINGERS], acting: &Acting) -> PoseDemand {
+        let c = self.config;
+        let dir = Vector3::from(c.lift_direction);
+        let (s, ds, dds) = minimum_jerk(t, c.lift_start, c.lift_duration);
+        let pos_d = self.initial_position + dir * (c.lift_height * s);
+        let vel_d = dir * (c.lift_height * ds);
+        let acc_d = dir * (c.lift_height * dds);
+        let ep = pos_d - self.position;
+        let er = rotation_vector(&(self.initial_rotation * self.rotation.transpose()));
+        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+        let ed = Vector6::new(vel_d.x, vel_d.y, vel_d.z, 0.0, 0.0, 0.0) - self.velocity;
+        self.integral += e * dt;
+        let u1 = Vector6::new(acc_d.x, acc_d.y, acc_d.z, 0.0, 0.0, 0.0) + e * c.kp + self.integral * c.ki + ed * c.kd;
+        let g = Vector3::from(c.gravity);
+        let force = (u1.fixed_rows::<3>(0) - g) * c.object_mass;
+        let inertia_body = Matrix3::from_diagonal(&Vector3::from(c.object_inertia));
+        let inertia = self.rotation * inertia_body * self.rotation.transpose();
+        let w = self.velocity.fixed_rows::<3>(3).into_owned();
+        let moment = inertia * u1.fixed_rows::<3>(3) + w.cross(&(inertia * w));
+        let mut resultant = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+        let push = acting.push_force;
+        let push_moment = self.contact(&states[acting.joining].tip).cross(&push);
+        resultant -= Vector6::new(push.x, push.y, push.z, push_moment.x, push_moment.y, push_moment.z);
+        PoseDemand { u1, vel_d, resultant }
+    }
+
+    /// Eqs. 12, 15, 19: each acting grasp's commanded contact forces, the grasping forces
+    /// (eq. 12) of its grasping parameters u2 (eq. 19: the reference pattern at the grasp's
+    /// share, with the integral's correction) plus its load share of the resultant as
+    /// manipulating forces (eq. 15).
+    fn grasp_forces(
+        &self,
+        states: &[FingerState; FINGERS],
+        acting: &Acting,
+        resultant: &Vector6<f64>,
+    ) -> Result<GraspForces> {
+        let c = &self.config;
+        let (la, lb) = load_shares(acting.share[0], acting.share[1]);
+        let load = [la, lb];
+        let mut forces = GraspForces {
+            contacts: [Vector3::zeros(); FINGERS],
+            reference: [Vector3::zeros(); 2],
+            commanded: [ContactForces::zeros(); 2],
+            manipulating: [ContactForces::zeros(); 2],
+            grasps: [None, None],
+        };
+        let axis = self.axis();
+        for (f, state) in states.iter().enumerate() {
+            if acting.in_grasp[f] {
+                forces.contacts[f] = self.contact_about(&axis, &state.tip);
+            }
+        }
+        for (k, load) in load.into_iter().enumerate() {
+            forces.reference[k] = self.reference(&acting.sets[k], acting.share[k]);
+            if !acting.acting[k] {
+                continue;
+            }
+            let grasp = ThreeContactGrasp::new(acting.sets[k].map(|f| forces.contacts[f]))?;
+            let grasp = WeightedGrasp::new(&grasp, &MANIPULATING_WEIGHTS)?;
+            // The integral's correction scales with the grasp's share, so that it comes
+            // and goes with the grasp instead of stepping at t0 and t_f.
+            let u2 = (forces.reference[k] + self.h_integral[k] * (c.kf * acting.share[k])).map(|v| v.max(0.0));
+            let fm = grasp.manipulating_forces(&(*resultant * load))?;
+            forces.commanded[k] = grasp.grasping_forces(&u2) + fm;
+            forces.manipulating[k] = fm;
+            forces.grasps[k] = Some(grasp);
+        }
+        Ok(forces)
+    }
+
+    /// The measured grasping parameters of each acting grasp (the split `B_g h_g + B_m h_m`
+    /// of its fingers' measured forces), and the integral of their error that eq. 19's
+    /// correction uses (kept within one `h_g`; cleared while the grasp does not act).
+    fn measured_grasping(
+        &mut self,
+        acting: &Acting,
+        forces: &GraspForces,
+        pushes: &[Vector3<f64>; FINGERS],
+        dt: f64,
+    ) -> Result<[Vector3<f64>; 2]> {
+        let c = self.config;
+        let mut measured_h = [Vector3::zeros(); 2];
+        for (k, measured) in measured_h.iter_mut().enumerate() {
+            let Some(grasp) = forces.grasps[k] else {
+                self.h_integral[k] = Vector3::zeros();
+                continue;
+            };
+            let (h, _) = grasp.decompose(&Self::measured_forces(k, acting, forces, pushes, &c)?)?;
+            *measured = h;
+            for p in 0..3 {
+                if forces.reference[k][p] > 0.0 && c.kf > 0.0 {
+                    let bound = c.grasp_force / c.kf;
+                    self.h_integral[k][p] =
+                        (self.h_integral[k][p] + (forces.reference[k][p] - h[p]) * dt).clamp(-bound, bound);
+                }
+            }
+        }
+        Ok(measured_h)
+    }
+
+    /// The forces grasp `k`'s fingers apply to the object, from their sensors: the joining
+    /// finger's approach push taken out, and of a finger both acting grasps share only
+    /// this grasp's part (eq. 22, [`eq22_part`]) beside its own manipulating force.
+    fn measured_forces(
+        k: usize,
+        acting: &Acting,
+        forces: &GraspForces,
+        pushes: &[Vector3<f64>; FINGERS],
+        c: &FourFingerConfig,
+    ) -> Result<ContactForces> {
+        let other = 1 - k;
+        let mut fk = ContactForces::zeros();
+        for (slot, &f) in acting.sets[k].iter().enumerate() {
+            let mut mine = pushes[f];
+            if f == acting.joining {
+                mine -= acting.push_force;
+            }
+            if acting.acting[other] {
+                if let Some(o) = acting.sets[other].iter().position(|&x| x == f) {
+                    // Eq. 22: the shared finger's grasping part along e_14, e_13, e_12.
+                    let own = forces.manipulating[k].fixed_rows::<3>(3 * slot).into_owned();
+                    let grasping = mine - own - forces.manipulating[other].fixed_rows::<3>(3 * o);
+                    let e = Self::eq22_directions(&forces.contacts, c, f);
+                    mine = eq22_part(k, &grasping, &e, acting.share[k])? + own;
+                }
+            }
+            fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
+        }
+        Ok(fk)
+    }
+
+    /// The force each fingertip is asked to apply: the acting grasps' commanded forces,
+    /// added on the fingers both share during the shift (Fig. 6), and the joining finger's
+    /// approach push.
+    fn tip_forces(acting: &Acting, commanded: &[ContactForces; 2]) -> [Vector3<f64>; FINGERS] {
+        let mut tip_force = [Vector3::zeros(); FINGERS];
+        tip_force[acting.joining] += acting.push_force;
+        for (k, commanded) in commanded.iter().enumerate() {
+            if acting.acting[k] {
+                for (slot, &f) in acting.sets[k].iter().enumerate() {
+                    tip_force[f] += commanded.fixed_rows::<3>(3 * slot);
+                }
+            }
+        }
+        tip_force
+    }
+
+    /// The joint torques, clamped to the torque limit: a finger in the grasp gets
+    /// `J_fᵀ f + g(q)` with the compensator, friction and damping
+    /// ([`grasp_torques`](Self::grasp_torques)); the approaching finger is pushed toward
+    /// the pipe, damped; fingers out of the grasp and the thumb's opposition joint hold
+    /// their angles by a joint servo.
+    fn joint_torques(
+        &self,
+        states: &[FingerState; FINGERS],
+        transforms: &[LinkTransforms; FINGERS],
+        joints: &[f64; JOINTS],
+        acting: &Acting,
+        demand: &PoseDemand,
+        tip_force: &[Vector3<f64>; FINGERS],
+    ) -> Result<JointTorques> {
+        let c = &self.config;
+        let mut torque = JointTorques::zeros();
+        for f in 0..FINGERS {
+            let in_grasp = acting.in_grasp[f];
+            let (gravity, jt) = self.grasp_torques(f, &states[f], &transforms[f], in_grasp, demand, &tip_force[f])?;
+            // The approaching finger is pushed toward the pipe, damped, not held.
+            let approaching = f == acting.joining && !in_grasp && acting.push > 0.0;
+            for k in 0..FINGER_DOF[f] {
+                let j = FIRST_JOINT[f] + k;
+                let servo = if approaching {
+                    jt[k] - c.approach_damping * self.qd[j]
+                } else {
+                    c.joint_kp * (self.hold[j] - joints[j]) - c.joint_kd * self.qd[j]
+                };
+                let held = !in_grasp || (f == 0 && k == THUMB_OPPOSITION_JOINT);
+                let tau = gravity[k] + if held { servo } else { jt[k] };
+                if !tau.is_finite() {
+                    return Err(ControlError::NonFiniteCommand { name: "torque", index: j, value: tau }.into());
+                }
+                torque[j] = tau.clamp(-c.torque_limit, c.torque_limit);
+            }
+        }
+        Ok(torque)
+    }
+
+    /// Finger `f`'s gravity torques `g(q)`, and `J_fᵀ f` for its tip force `tip_force`
+    /// with, in the grasp, the finger side of the compensator (eq. 1 in eq. 16: `M_f qdd`
+    /// for the joint accelerations that move the tip with the object at u1), the joints'
+    /// dry friction fed forward along the reference motion and their damping.
+    fn grasp_torques(
+        &self,
+        f: usize,
+        state: &FingerState,
+        transforms: &LinkTransforms,
+        in_grasp: bool,
+        demand: &PoseDemand,
+        tip_force: &Vector3<f64>,
+    ) -> Result<(JointVector, JointVector)> {
+        let chain = self.hand.chain(f);
+        let mut jt = state.jacobian.fixed_rows::<3>(0).transpose() * tip_force;
+        // The joint accelerations that move the tip with the object at u1 (zero out of the grasp).
+        let mut qdd = JointVector::zeros();
+        let first = if f == 0 { 1 } else { 0 };
+        let jf_inverse =
+            if in_grasp { state.jacobian.fixed_view::<3, 3>(0, first).into_owned().try_inverse() } else { None };
+        if let Some(inverse) = &jf_inverse {
+            let (u1_lin, u1_ang) =
+                (demand.u1.fixed_rows::<3>(0).into_owned(), demand.u1.fixed_rows::<3>(3).into_owned());
+            let a_tip = u1_lin + u1_ang.cross(&(state.tip - self.position));
+            let qdd3 = inverse * a_tip;
+            for k in 0..3 {
+                qdd[first + k] = qdd3[k];
+            }
+        }
+        // g(q) and M_f qdd from one pass over the finger's links.
+        let (gravity, inertial) = torques_from_rest(chain, transforms, &qdd).map_err(ControlError::from)?;
+        if in_grasp {
+            jt += inertial;
+            // Dry friction fed forward along the reference motion's joint velocities
+            // (feedback on the measured velocities would chatter at rest).
+            if let Some(inverse) = &jf_inverse {
+                let qd3 = inverse * demand.vel_d;
+                for k in 0..3 {
+                    jt[first + k] += chain.links()[first + k].joint.friction * coulomb_sign(qd3[k]);
+                }
+            }
+            for (k, link) in chain.links().iter().enumerate() {
+                jt[k] += link.joint.damping * self.qd[FIRST_JOINT[f] + k];
+            }
+        }
+        Ok((gravity, jt))
+    }
+}
+
 impl Controller for FourFingerController {
     type Config = FourFingerConfig;
     type Measurements = FourFingerMeasurements;
@@ -311,7 +732,7 @@ impl Controller for FourFingerController {
         self.last = None;
         Ok(())
     }
-    /// The first tick after construction resets there.
+    /// One tick (see the module): the first after construction resets there.
     fn update(&mut self, t_ns: i64, _period: Period, m: &FourFingerMeasurements) -> Result<FourFingerCommand> {
         if !self.started {
             self.reset(t_ns, m)?;
@@ -320,259 +741,26 @@ impl Controller for FourFingerController {
             return Err(ControlError::NonMonotonicTime { t_ns, previous_ns: self.t_prev_ns }.into());
         }
         Self::check_measurements(m)?;
-        let c = self.config;
         let dt = if t_ns > self.t_prev_ns { (t_ns - self.t_prev_ns) as f64 * 1e-9 } else { 0.0 };
         let t = (t_ns - self.t_start_ns) as f64 * 1e-9;
         let (states, transforms) = self.states(&m.joints)?;
-        let alpha = if dt > 0.0 { dt / (c.velocity_time_constant + dt) } else { 0.0 };
-        for j in 0..JOINTS {
-            if dt > 0.0 {
-                let raw = (m.joints[j] - self.q_prev[j]) / dt;
-                self.qd[j] += alpha * (raw - self.qd[j]);
-            }
-        }
-        self.q_prev = m.joints;
-
-        // --- which grasps act --------------------------------------------------------
-        let (sa, sb) = shares(&c, t);
-        let sets = [c.initial_fingers, c.final_fingers];
-        let acting = [sa > 0.0, sb > 0.0];
-        let phase = match (acting[0], acting[1]) {
-            (true, true) => FourFingerPhase::Shifting,
-            (false, true) => FourFingerPhase::Final,
-            _ => FourFingerPhase::Initial,
-        };
-        if phase != self.phase {
-            // A finger leaving the grasp is held where it is.
-            if phase == FourFingerPhase::Final {
-                for &f in &c.initial_fingers {
-                    if !c.final_fingers.contains(&f) {
-                        for k in 0..FINGER_DOF[f] {
-                            self.hold[FIRST_JOINT[f] + k] = m.joints[FIRST_JOINT[f] + k];
-                        }
-                    }
-                }
-            }
-            self.phase = phase;
-        }
-        let mut in_grasp = [false; FINGERS];
-        for (s, set) in sets.iter().enumerate() {
-            if acting[s] {
-                for &f in set {
-                    in_grasp[f] = true;
-                }
-            }
-        }
-        // The joining finger's approach push, fading as the final grasp's share grows.
-        let (_, joining, _) = Self::roles(&c);
-        let push = match approach_end(&c) {
-            Some(start) => approach_force(&c, start, t) * (1.0 - sb),
-            None => 0.0,
-        };
-        let push_force = if push > 0.0 { self.inward_normal(&states[joining].tip) * push } else { Vector3::zeros() };
-        // Which fingers press on the pipe, by their sensors (the estimate's contacts).
-        let mut pressing = [false; FINGERS];
-        let mut measured_push = [Vector3::zeros(); FINGERS];
-        for f in 0..FINGERS {
-            measured_push[f] = self.push_on_object(&states[f], &m.tip_forces[f]);
-            pressing[f] = measured_push[f].dot(&self.inward_normal(&states[f].tip)) >= c.contact_force_threshold;
-        }
-
-        // --- the object's motion from the contacts in the grasp (eq. 9) -------------------
-        if let Some(prev) = &self.previous {
-            let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
-            let axis = self.axis();
-            for f in 0..FINGERS {
-                if in_grasp[f] && pressing[f] {
-                    let contact = self.contact_about(&axis, &prev[f].tip);
-                    let offset = contact - (prev[f].tip - self.position);
-                    let dq = states[f].q - prev[f].q;
-                    let j = &prev[f].jacobian;
-                    let dp = j.fixed_rows::<3>(0) * dq;
-                    let dw = j.fixed_rows::<3>(3) * dq;
-                    contacts[n] = contact;
-                    moves[n] = dp + dw.cross(&offset);
-                    n += 1;
-                }
-            }
-            if let Some(d) = object_displacement(&contacts, &moves, n) {
-                let dp = d.fixed_rows::<3>(0).into_owned();
-                let dth = d.fixed_rows::<3>(3).into_owned();
-                self.position += dp;
-                self.rotation = nalgebra::Rotation3::new(dth).into_inner() * self.rotation;
-                if dt > 0.0 {
-                    self.velocity += (d / dt - self.velocity) * alpha;
-                }
-            }
-        }
-        self.previous = Some(states);
-
-        // --- pose PID (eqs. 17-18) and the object's model (eq. 16) ----------------------
-        let dir = Vector3::from(c.lift_direction);
-        let (s, ds, dds) = minimum_jerk(t, c.lift_start, c.lift_duration);
-        let pos_d = self.initial_position + dir * (c.lift_height * s);
-        let vel_d = dir * (c.lift_height * ds);
-        let acc_d = dir * (c.lift_height * dds);
-        let ep = pos_d - self.position;
-        let er = rotation_vector(&(self.initial_rotation * self.rotation.transpose()));
-        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-        let ed = Vector6::new(vel_d.x, vel_d.y, vel_d.z, 0.0, 0.0, 0.0) - self.velocity;
-        self.integral += e * dt;
-        let u1 = Vector6::new(acc_d.x, acc_d.y, acc_d.z, 0.0, 0.0, 0.0) + e * c.kp + self.integral * c.ki + ed * c.kd;
-        let g = Vector3::from(c.gravity);
-        let force = (u1.fixed_rows::<3>(0) - g) * c.object_mass;
-        let inertia_body = Matrix3::from_diagonal(&Vector3::from(c.object_inertia));
-        let inertia = self.rotation * inertia_body * self.rotation.transpose();
-        let w = self.velocity.fixed_rows::<3>(3).into_owned();
-        let moment = inertia * u1.fixed_rows::<3>(3) + w.cross(&(inertia * w));
-        let mut t_total = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
-        // The grasps balance the approaching finger's push as well.
-        let push_moment = self.contact(&states[joining].tip).cross(&push_force);
-        t_total -= Vector6::new(push_force.x, push_force.y, push_force.z, push_moment.x, push_moment.y, push_moment.z);
-
-        // --- each acting grasp's forces (eqs. 12, 15, 19) --------------------------------
-        let share = [sa, sb];
-        let (la, lb) = load_shares(sa, sb);
-        let load = [la, lb];
-        let mut commanded = [ContactForces::zeros(); 2];
-        let mut manipulating = [ContactForces::zeros(); 2];
-        let mut grasps = [None, None];
-        let mut reference = [Vector3::zeros(); 2];
-        // Each finger's contact once, shared by both grasps during the shift.
-        let axis = self.axis();
-        let mut contacts = [Vector3::zeros(); FINGERS];
-        for f in 0..FINGERS {
-            if in_grasp[f] {
-                contacts[f] = self.contact_about(&axis, &states[f].tip);
-            }
-        }
-        for k in 0..2 {
-            reference[k] = self.reference(&sets[k], share[k]);
-            if !acting[k] {
-                continue;
-            }
-            let grasp = ThreeContactGrasp::new(sets[k].map(|f| contacts[f]))?;
-            let grasp = WeightedGrasp::new(&grasp, &MANIPULATING_WEIGHTS)?;
-            // The integral's correction scales with the grasp's share, so that it comes
-            // and goes with the grasp instead of stepping at t0 and t_f.
-            let u2 = (reference[k] + self.h_integral[k] * (c.kf * share[k])).map(|v| v.max(0.0));
-            let fm = grasp.manipulating_forces(&(t_total * load[k]))?;
-            commanded[k] = grasp.grasping_forces(&u2) + fm;
-            manipulating[k] = fm;
-            grasps[k] = Some(grasp);
-        }
-        let mut measured_h = [Vector3::zeros(); 2];
-        for k in 0..2 {
-            let Some(grasp) = grasps[k] else {
-                self.h_integral[k] = Vector3::zeros();
-                continue;
-            };
-            let other = 1 - k;
-            let mut fk = ContactForces::zeros();
-            for (slot, &f) in sets[k].iter().enumerate() {
-                let mut mine = measured_push[f];
-                if f == joining {
-                    mine -= push_force;
-                }
-                if acting[other] {
-                    if let Some(o) = sets[other].iter().position(|&x| x == f) {
-                        // Eq. 22: the shared finger's grasping part along e_14, e_13, e_12.
-                        let own = manipulating[k].fixed_rows::<3>(3 * slot).into_owned();
-                        let grasping = mine - own - manipulating[other].fixed_rows::<3>(3 * o);
-                        let e = Self::eq22_directions(&contacts, &c, f);
-                        let abc = decompose_along(&grasping, &e)?;
-                        let unit = e.map(|d| d.normalize());
-                        let alone = if k == 0 { unit[0] * abc[0] } else { unit[1] * abc[1] };
-                        mine = alone + unit[2] * (abc[2] * share[k]) + own;
-                    }
-                }
-                fk.fixed_rows_mut::<3>(3 * slot).copy_from(&mine);
-            }
-            let (h, _) = grasp.decompose(&fk)?;
-            measured_h[k] = h;
-            for p in 0..3 {
-                if reference[k][p] > 0.0 && c.kf > 0.0 {
-                    // Anti-windup: the integral's correction stays within one h_g.
-                    let bound = c.grasp_force / c.kf;
-                    self.h_integral[k][p] =
-                        (self.h_integral[k][p] + (reference[k][p] - h[p]) * dt).clamp(-bound, bound);
-                }
-            }
-        }
-
-        // --- joint torques ----------------------------------------------------------------
-        let mut tip_force = [Vector3::zeros(); FINGERS];
-        tip_force[joining] += push_force;
-        for k in 0..2 {
-            if acting[k] {
-                for (slot, &f) in sets[k].iter().enumerate() {
-                    tip_force[f] += commanded[k].fixed_rows::<3>(3 * slot);
-                }
-            }
-        }
-        let mut torque = JointTorques::zeros();
-        let u1_lin = u1.fixed_rows::<3>(0).into_owned();
-        let u1_ang = u1.fixed_rows::<3>(3).into_owned();
-        for f in 0..FINGERS {
-            let chain = self.hand.chain(f);
-            let mut jt = states[f].jacobian.fixed_rows::<3>(0).transpose() * tip_force[f];
-            // The finger side of the compensator (eq. 1 in eq. 16): the joint
-            // accelerations that move the tip with the object at u1 (zero out of the grasp).
-            let mut qdd = JointVector::zeros();
-            let first = if f == 0 { 1 } else { 0 };
-            let jf_inverse = if in_grasp[f] {
-                states[f].jacobian.fixed_view::<3, 3>(0, first).into_owned().try_inverse()
-            } else {
-                None
-            };
-            if let Some(inverse) = &jf_inverse {
-                let a_tip = u1_lin + u1_ang.cross(&(states[f].tip - self.position));
-                let qdd3 = inverse * a_tip;
-                for k in 0..3 {
-                    qdd[first + k] = qdd3[k];
-                }
-            }
-            // g(q) and M_f qdd from one pass over the finger's links.
-            let (gravity, inertial) = torques_from_rest(chain, &transforms[f], &qdd).map_err(ControlError::from)?;
-            if in_grasp[f] {
-                jt += inertial;
-                // Dry friction fed forward along the reference motion's joint velocities
-                // (feedback on the measured velocities would chatter at rest).
-                if let Some(inverse) = &jf_inverse {
-                    let qd3 = inverse * vel_d;
-                    for k in 0..3 {
-                        jt[first + k] += chain.links()[first + k].joint.friction * coulomb_sign(qd3[k]);
-                    }
-                }
-                for (k, link) in chain.links().iter().enumerate() {
-                    jt[k] += link.joint.damping * self.qd[FIRST_JOINT[f] + k];
-                }
-            }
-            // The approaching finger is pushed toward the pipe, damped, not held.
-            let approaching = f == joining && !in_grasp[f] && push > 0.0;
-            for k in 0..FINGER_DOF[f] {
-                let j = FIRST_JOINT[f] + k;
-                let servo = if approaching {
-                    jt[k] - c.approach_damping * self.qd[j]
-                } else {
-                    c.joint_kp * (self.hold[j] - m.joints[j]) - c.joint_kd * self.qd[j]
-                };
-                let held = !in_grasp[f] || (f == 0 && k == THUMB_OPPOSITION_JOINT);
-                let tau = gravity[k] + if held { servo } else { jt[k] };
-                if !tau.is_finite() {
-                    return Err(ControlError::NonFiniteCommand { name: "torque", index: j, value: tau }.into());
-                }
-                torque[j] = tau.clamp(-c.torque_limit, c.torque_limit);
-            }
-        }
+        let alpha = self.filter_velocities(&m.joints, dt);
+        let acting = self.acting_grasps(t, &states, &m.joints);
+        let (measured_push, pressing) = self.pushes(&states, m);
+        self.estimate_motion(&states, &acting, &pressing, dt, alpha);
+        let demand = self.pose_control(t, dt, &states, &acting);
+        let forces = self.grasp_forces(&states, &acting, &demand.resultant)?;
+        let measured = self.measured_grasping(&acting, &forces, &measured_push, dt)?;
+        let tip_force = Self::tip_forces(&acting, &forces.commanded);
+        let torque = self.joint_torques(&states, &transforms, &m.joints, &acting, &demand, &tip_force)?;
         self.t_prev_ns = t_ns;
         let command = FourFingerCommand {
             torque,
             phase: self.phase,
             object_position: self.position,
             object_rotation: rotation_vector(&(self.rotation * self.initial_rotation.transpose())),
-            reference,
-            measured: measured_h,
+            reference: forces.reference,
+            measured,
             tip_force,
             measured_push,
         };
