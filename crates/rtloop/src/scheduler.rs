@@ -97,6 +97,80 @@ impl Slot {
         self.next_k = k;
         self.next_release = self.release(k);
     }
+
+    /// For a run starting at `start`: the release it serves (the latest one due when the
+    /// run is late, the missed ones counted), that release, the [`Period`] it is handed,
+    /// and the trace flags (late).
+    fn due(&mut self, start: u64) -> (u64, u64, Period, u8) {
+        let k = self.next_k;
+        let mut event_flags = 0;
+        let mut run_k = k;
+        if start >= self.release(k + 1) {
+            run_k = self.spec.rate.last_release_at_or_before(start - self.spec.offset_ns).max(k);
+            self.stats.late_wakeups += 1;
+            self.stats.missed_releases += run_k - k;
+            event_flags |= flags::LATE;
+        }
+        let release = self.release(run_k);
+        let nominal_ns =
+            if run_k == 0 { self.spec.rate.nominal_period_ns() } else { release - self.release(run_k - 1) };
+        let elapsed_ns = self.last_run_release.map_or(nominal_ns, |r| release - r);
+        let measured_ns = self.last_start.map_or(elapsed_ns, |s| start - s);
+        (run_k, release, Period { nominal_ns, elapsed_ns, measured_ns }, event_flags)
+    }
+
+    /// The budget's verdict on a run of `compute_ns` released at `release`: an overrun is
+    /// counted and its policy applied (hold the last command, skip the next release, or
+    /// fault after too many in a row). Returns the verdict, the result and the trace flags.
+    fn judge(&mut self, compute_ns: u64, release: u64) -> (Verdict, SlotResult, u8) {
+        let mut event_flags = 0;
+        let mut verdict = Verdict::Apply;
+        let mut result = SlotResult::Continue;
+        let overrun = self.spec.budget_ns.is_some_and(|b| compute_ns > b);
+        if overrun {
+            event_flags |= flags::OVERRUN;
+            let stats = &mut self.stats;
+            stats.overruns += 1;
+            stats.consecutive_overruns += 1;
+            stats.max_consecutive_overruns = stats.max_consecutive_overruns.max(stats.consecutive_overruns);
+            match self.spec.policy {
+                OverrunPolicy::Record => {}
+                OverrunPolicy::HoldLast => verdict = Verdict::Hold,
+                OverrunPolicy::SkipNext => {
+                    self.skip_next = true;
+                    event_flags |= flags::SKIP_NEXT;
+                }
+                OverrunPolicy::Fault { max_consecutive } => {
+                    verdict = Verdict::Hold;
+                    if stats.consecutive_overruns >= max_consecutive {
+                        let cause = FaultCause::ConsecutiveOverruns {
+                            count: stats.consecutive_overruns,
+                            limit: max_consecutive,
+                        };
+                        result = SlotResult::Fault(release, cause);
+                    }
+                }
+            }
+        } else {
+            self.stats.consecutive_overruns = 0;
+        }
+        if verdict == Verdict::Hold {
+            self.stats.held += 1;
+            event_flags |= flags::HELD;
+        }
+        (verdict, result, event_flags)
+    }
+
+    /// A run of release `run_k` (at `release`, started at `start`, `compute_ns` long) in
+    /// the statistics; the next release is the one after it.
+    fn record_run(&mut self, run_k: u64, release: u64, start: u64, compute_ns: u64) {
+        self.stats.runs += 1;
+        self.stats.compute.record(compute_ns);
+        self.stats.latency.record(start - release);
+        self.last_run_release = Some(release);
+        self.last_start = Some(start);
+        self.advance_to(run_k + 1);
+    }
 }
 
 enum SlotResult {
@@ -266,41 +340,14 @@ impl Loop {
     }
 
     fn run_slot<C: Clock + ?Sized>(&mut self, i: usize, clock: &mut C, task: &mut dyn Task) -> SlotResult {
+        if self.slots[i].skip_next {
+            return self.skip(i);
+        }
         let measure_host = self.config.measure_host_compute;
         let slot = &mut self.slots[i];
         let k = slot.next_k;
-        if slot.skip_next {
-            slot.skip_next = false;
-            slot.stats.skipped += 1;
-            let release = slot.next_release;
-            slot.advance_to(k + 1);
-            self.trace.record(TraceEvent {
-                kind: EventKind::Skip,
-                flags: 0,
-                task: i as u16,
-                missed: 0,
-                release_ns: release,
-                start_ns: release,
-                compute_ns: 0,
-            });
-            return SlotResult::Continue;
-        }
-
         let start = clock.now_ns();
-        let mut event_flags = 0;
-        let mut run_k = k;
-        if start >= slot.release(k + 1) {
-            run_k = slot.spec.rate.last_release_at_or_before(start - slot.spec.offset_ns).max(k);
-            slot.stats.late_wakeups += 1;
-            slot.stats.missed_releases += run_k - k;
-            event_flags |= flags::LATE;
-        }
-        let release = slot.release(run_k);
-        let nominal_ns =
-            if run_k == 0 { slot.spec.rate.nominal_period_ns() } else { release - slot.release(run_k - 1) };
-        let elapsed_ns = slot.last_run_release.map_or(nominal_ns, |r| release - r);
-        let measured_ns = slot.last_start.map_or(elapsed_ns, |s| start - s);
-        let period = Period { nominal_ns, elapsed_ns, measured_ns };
+        let (run_k, release, period, mut event_flags) = slot.due(start);
 
         let simulated = clock.is_virtual();
         let virtual_ns = if simulated {
@@ -320,50 +367,10 @@ impl Loop {
             slot.stats.host_compute.record(monotonic_ns().saturating_sub(host_start));
         }
 
-        let mut verdict = Verdict::Apply;
-        let mut result = SlotResult::Continue;
-        let overrun = slot.spec.budget_ns.is_some_and(|b| compute_ns > b);
-        if overrun {
-            event_flags |= flags::OVERRUN;
-            slot.stats.overruns += 1;
-            slot.stats.consecutive_overruns += 1;
-            slot.stats.max_consecutive_overruns =
-                slot.stats.max_consecutive_overruns.max(slot.stats.consecutive_overruns);
-            match slot.spec.policy {
-                OverrunPolicy::Record => {}
-                OverrunPolicy::HoldLast => verdict = Verdict::Hold,
-                OverrunPolicy::SkipNext => {
-                    slot.skip_next = true;
-                    event_flags |= flags::SKIP_NEXT;
-                }
-                OverrunPolicy::Fault { max_consecutive } => {
-                    verdict = Verdict::Hold;
-                    if slot.stats.consecutive_overruns >= max_consecutive {
-                        result = SlotResult::Fault(
-                            release,
-                            FaultCause::ConsecutiveOverruns {
-                                count: slot.stats.consecutive_overruns,
-                                limit: max_consecutive,
-                            },
-                        );
-                    }
-                }
-            }
-        } else {
-            slot.stats.consecutive_overruns = 0;
-        }
-        if verdict == Verdict::Hold {
-            slot.stats.held += 1;
-            event_flags |= flags::HELD;
-        }
+        let (verdict, mut result, budget_flags) = slot.judge(compute_ns, release);
+        event_flags |= budget_flags;
         task.complete(verdict);
-
-        slot.stats.runs += 1;
-        slot.stats.compute.record(compute_ns);
-        slot.stats.latency.record(start - release);
-        slot.last_run_release = Some(release);
-        slot.last_start = Some(start);
-        slot.advance_to(run_k + 1);
+        slot.record_run(run_k, release, start, compute_ns);
 
         match outcome {
             TaskOutcome::Continue => {}
@@ -388,6 +395,26 @@ impl Loop {
             compute_ns,
         });
         result
+    }
+
+    /// Task `i`'s release skipped (its previous run overran under `SkipNext`).
+    fn skip(&mut self, i: usize) -> SlotResult {
+        let slot = &mut self.slots[i];
+        let k = slot.next_k;
+        slot.skip_next = false;
+        slot.stats.skipped += 1;
+        let release = slot.next_release;
+        slot.advance_to(k + 1);
+        self.trace.record(TraceEvent {
+            kind: EventKind::Skip,
+            flags: 0,
+            task: i as u16,
+            missed: 0,
+            release_ns: release,
+            start_ns: release,
+            compute_ns: 0,
+        });
+        SlotResult::Continue
     }
 
     fn safe_stop(

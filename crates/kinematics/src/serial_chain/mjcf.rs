@@ -258,8 +258,38 @@ impl MjcfTree {
             .iter()
             .find(|s| s.name == tip_site)
             .ok_or_else(|| ChainError::UnknownSite { name: tip_site.to_owned() })?;
+        let base_pose = self.welded_pose(base, base_body)?;
+        let path = self.path(base, site.body, base_body, tip_site)?;
+        let count = self.joint_count(&path, base_body, tip_site)?;
 
-        // The base and everything above it must be welded to the world.
+        let mut links: Vec<Link> = Vec::with_capacity(count);
+        let mut names = Vec::with_capacity(count);
+        // Pose of the current body frame in the last joint frame (the world before any joint).
+        let mut acc = base_pose;
+        for (k, &b) in path.iter().enumerate() {
+            let body = &self.bodies[b];
+            acc = acc.then(&Pose::new(&body.pos, &body.quat));
+            for j in self.body_joints(b) {
+                let (link, to_joint) = Self::joint_link(j, &acc)?;
+                links.push(link);
+                names.push(j.name.clone());
+                acc = to_joint.inverse();
+            }
+            // This body and what hangs off it ride on the last link (none: still the world).
+            if let Some(link) = links.last_mut() {
+                let total = self.riding_inertia(b, path.get(k + 1).copied(), &acc)?;
+                link.inertia = link.inertia.plus(&total);
+            }
+        }
+        let tip = acc.then(&Pose::new(&site.pos, &site.quat));
+        let gravity = Vector3::from(self.gravity);
+        let chain = SerialChain::new(&links, tip.rot, tip.pos, gravity)?;
+        Ok(NamedChain { chain, joint_names: names, base_body: base_body.to_owned(), tip_site: tip_site.to_owned() })
+    }
+
+    /// The world pose of the body `base`, which must be welded to the world with every
+    /// body above it (no joint on the way up).
+    fn welded_pose(&self, base: usize, base_body: &str) -> ChainResult<Pose> {
         let mut base_pose = Pose::IDENTITY;
         let mut above = Vec::new();
         let mut b = base;
@@ -277,25 +307,33 @@ impl MjcfTree {
         for &b in above.iter().rev() {
             base_pose = base_pose.then(&Pose::new(&self.bodies[b].pos, &self.bodies[b].quat));
         }
+        Ok(base_pose)
+    }
 
-        // Bodies from just below the base down to the tip site's body.
+    /// The bodies from just below `base` down to `tip` (the tip site's body), in order.
+    fn path(&self, base: usize, tip: usize, base_body: &str, tip_site: &str) -> ChainResult<Vec<usize>> {
         let mut path = Vec::new();
-        let mut b = site.body;
+        let mut b = tip;
         while b != base {
             if b == 0 {
                 return Err(ChainError::NotOnPath {
                     base_body: base_body.to_owned(),
                     tip_site: tip_site.to_owned(),
-                    tip_body: self.bodies[site.body].name.clone(),
+                    tip_body: self.bodies[tip].name.clone(),
                 });
             }
             path.push(b);
             b = self.bodies[b].parent;
         }
         path.reverse();
+        Ok(path)
+    }
 
+    /// The number of joints on `path`: hinges and slides only, at least one, at most
+    /// [`MAX_DOF`].
+    fn joint_count(&self, path: &[usize], base_body: &str, tip_site: &str) -> ChainResult<usize> {
         let mut count = 0;
-        for &b in &path {
+        for &b in path {
             for j in self.body_joints(b) {
                 if !matches!(j.kind, MjcfJointType::Hinge | MjcfJointType::Slide) {
                     return Err(ChainError::UnsupportedJoint {
@@ -318,70 +356,61 @@ impl MjcfTree {
                 max: MAX_DOF,
             });
         }
+        Ok(count)
+    }
 
-        let mut links: Vec<Link> = Vec::with_capacity(count);
-        let mut names = Vec::with_capacity(count);
-        // Pose of the current body frame in the last joint frame (the world before any joint).
-        let mut acc = base_pose;
-        for (k, &b) in path.iter().enumerate() {
-            let body = &self.bodies[b];
-            acc = acc.then(&Pose::new(&body.pos, &body.quat));
-            for j in self.body_joints(b) {
-                let axis = Vector3::from(j.axis);
-                let norm = axis.norm();
-                if !(norm.is_finite() && norm > 1e-12) {
-                    return Err(ChainError::InvalidParameter {
-                        name: "joint axis norm",
-                        value: norm,
-                        requirement: "finite and > 0",
-                    });
-                }
-                let axis = axis / norm;
-                let anchor = match j.kind {
-                    MjcfJointType::Hinge => Vector3::from(j.pos),
-                    _ => Vector3::zeros(),
-                };
-                let to_joint = Pose { rot: z_onto(&axis), pos: anchor };
-                // MuJoCo measures a joint from its reference qpos0 (the `ref` attribute):
-                // Z(q - qpos0) = Z(-qpos0) Z(q), so the offset folds into the fixed part.
-                let reference = match j.kind {
-                    MjcfJointType::Hinge => Pose {
-                        rot: Rotation3::from_axis_angle(&Vector3::z_axis(), -j.qpos0).into_inner(),
-                        pos: Vector3::zeros(),
-                    },
-                    _ => Pose { rot: Matrix3::identity(), pos: Vector3::new(0.0, 0.0, -j.qpos0) },
-                };
-                let fixed = acc.then(&to_joint).then(&reference);
-                links.push(Link {
-                    kind: match j.kind {
-                        MjcfJointType::Hinge => JointKind::Revolute,
-                        _ => JointKind::Prismatic,
-                    },
-                    rotation: fixed.rot,
-                    translation: fixed.pos,
-                    inertia: LinkInertia::ZERO,
-                    joint: JointParameters { armature: j.armature, damping: j.damping, friction: j.frictionloss },
-                    range: j.range.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]),
-                });
-                names.push(j.name.clone());
-                acc = to_joint.inverse();
-            }
-            // This body and what hangs off it ride on the last link (none: still the world).
-            if let Some(link) = links.last_mut() {
-                let mut total = Self::body_inertia(body).transformed(&acc.rot, &acc.pos);
-                let next = path.get(k + 1).copied();
-                for (child, c) in self.bodies.iter().enumerate().skip(b + 1) {
-                    if c.parent == b && Some(child) != next {
-                        let pose = acc.then(&Pose::new(&c.pos, &c.quat));
-                        total = total.plus(&self.subtree_inertia(child, pose)?);
-                    }
-                }
-                link.inertia = link.inertia.plus(&total);
+    /// The link of joint `j` on a body at pose `acc` in the previous joint's frame, and the
+    /// pose of the joint's frame in the body's (its axis on z, at its anchor).
+    fn joint_link(j: &MjcfJoint, acc: &Pose) -> ChainResult<(Link, Pose)> {
+        let axis = Vector3::from(j.axis);
+        let norm = axis.norm();
+        if !(norm.is_finite() && norm > 1e-12) {
+            return Err(ChainError::InvalidParameter {
+                name: "joint axis norm",
+                value: norm,
+                requirement: "finite and > 0",
+            });
+        }
+        let axis = axis / norm;
+        let anchor = match j.kind {
+            MjcfJointType::Hinge => Vector3::from(j.pos),
+            _ => Vector3::zeros(),
+        };
+        let to_joint = Pose { rot: z_onto(&axis), pos: anchor };
+        // MuJoCo measures a joint from its reference qpos0 (the `ref` attribute):
+        // Z(q - qpos0) = Z(-qpos0) Z(q), so the offset folds into the fixed part.
+        let reference = match j.kind {
+            MjcfJointType::Hinge => Pose {
+                rot: Rotation3::from_axis_angle(&Vector3::z_axis(), -j.qpos0).into_inner(),
+                pos: Vector3::zeros(),
+            },
+            _ => Pose { rot: Matrix3::identity(), pos: Vector3::new(0.0, 0.0, -j.qpos0) },
+        };
+        let fixed = acc.then(&to_joint).then(&reference);
+        let link = Link {
+            kind: match j.kind {
+                MjcfJointType::Hinge => JointKind::Revolute,
+                _ => JointKind::Prismatic,
+            },
+            rotation: fixed.rot,
+            translation: fixed.pos,
+            inertia: LinkInertia::ZERO,
+            joint: JointParameters { armature: j.armature, damping: j.damping, friction: j.frictionloss },
+            range: j.range.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]),
+        };
+        Ok((link, to_joint))
+    }
+
+    /// The inertia, in the last joint's frame (`acc` the body's pose in it), of body `b`
+    /// and of every subtree hanging off it but the one of `next`, the chain's next body.
+    fn riding_inertia(&self, b: usize, next: Option<usize>, acc: &Pose) -> ChainResult<LinkInertia> {
+        let mut total = Self::body_inertia(&self.bodies[b]).transformed(&acc.rot, &acc.pos);
+        for (child, c) in self.bodies.iter().enumerate().skip(b + 1) {
+            if c.parent == b && Some(child) != next {
+                let pose = acc.then(&Pose::new(&c.pos, &c.quat));
+                total = total.plus(&self.subtree_inertia(child, pose)?);
             }
         }
-        let tip = acc.then(&Pose::new(&site.pos, &site.quat));
-        let gravity = Vector3::from(self.gravity);
-        let chain = SerialChain::new(&links, tip.rot, tip.pos, gravity)?;
-        Ok(NamedChain { chain, joint_names: names, base_body: base_body.to_owned(), tip_site: tip_site.to_owned() })
+        Ok(total)
     }
 }
