@@ -306,6 +306,17 @@ class _InHandConfig(TypedDict, total=False):
     period_ns: int
     max_camera_age_ns: int
 
+_InHandPhase = Literal["grasping", "rotating", "releasing", "catching", "holding", "fault"]
+
+class _InHandDiagnostics(TypedDict):
+    singular_ticks: int
+    unreachable_ticks: int
+    blind_ticks: int
+    stale_ticks: int
+    phase_start_ns: dict[_InHandPhase, int]
+    release_theta_obj: float
+    implausible_readings: int
+
 @final
 class InHandController:
     """The in-hand regrasp controller (rotate, release, catch), in Rust."""
@@ -320,14 +331,14 @@ class InHandController:
         self, t_ns: int, joints: _Vector, camera: tuple[int, float, float, float] | None = None
     ) -> npt.NDArray[np.float64]: ...
     @property
-    def phase(self) -> Literal["grasping", "rotating", "releasing", "catching", "holding", "fault"]: ...
+    def phase(self) -> _InHandPhase: ...
     @property
     def phase_index(self) -> int: ...
     @property
     def reference(self) -> npt.NDArray[np.float64]: ...
     @property
     def theta_obj(self) -> float: ...
-    def diagnostics(self) -> dict[str, object]: ...
+    def diagnostics(self) -> _InHandDiagnostics: ...
 
 @final
 class RapierInHandPlant:
@@ -617,6 +628,20 @@ class _ThrowCatchConfig(TypedDict, total=False):
     samples_per_tick: int
     period_ns: int
 
+_ThrowCatchPhase = Literal["observing", "planning", "throwing", "catching", "holding", "fault"]
+
+class _ThrowCatchDiagnostics(TypedDict):
+    phase_start_ns: dict[_ThrowCatchPhase, int]
+    throw_start_ns: int
+    release_ns: int
+    apex_ns: int
+    open_command_ns: int
+    close_command_ns: int
+    frames_seen: int
+    start_frames_used: int
+    saturated_ticks: int
+    max_tracking_error: npt.NDArray[np.float64]
+
 @final
 class ThrowCatchController:
     """The throw-and-catch controller ("Dynamic Regrasping with Asynchronous Vision Feedback
@@ -632,12 +657,12 @@ class ThrowCatchController:
         self, t_ns: int, q: _Vector, qd: _Vector, camera: tuple[int, _Vector, _Vector] | None = None
     ) -> tuple[npt.NDArray[np.float64], float]: ...
     @property
-    def phase(self) -> Literal["observing", "planning", "throwing", "catching", "holding", "fault"]: ...
+    def phase(self) -> _ThrowCatchPhase: ...
     @property
     def phase_index(self) -> int: ...
     @property
     def reference(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
-    def diagnostics(self) -> dict[str, object]: ...
+    def diagnostics(self) -> _ThrowCatchDiagnostics: ...
     def plan(self) -> dict[str, object] | None: ...
     def preview(self, q_start: _Vector, position: _Vector, quaternion: _Vector) -> dict[str, object]: ...
     @property

@@ -21,7 +21,6 @@ figures do. The controller never sees the simulator's state; the judge
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import cast
 
 import numpy as np
 
@@ -193,15 +192,14 @@ def judged(
     engine that made them."""
     verdict = judge(series, trial)
     diag = controller.diagnostics()
-    phase_start_ns = cast(dict[str, int], diag["phase_start_ns"])
-    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in phase_start_ns.items()}
+    starts = {k: (v - grasp_ns) * 1e-9 if v >= 0 else float("nan") for k, v in diag["phase_start_ns"].items()}
     metrics = {
         **verdict.metrics(),
         "release_s": starts["releasing"],
         "catch_s": starts["catching"],
         "hold_s": starts["holding"],
-        "release_theta_deg": float(np.degrees(cast(float, diag["release_theta_obj"]))),
-        "singular_ticks": int(cast(int, diag["singular_ticks"])),
+        "release_theta_deg": float(np.degrees(diag["release_theta_obj"])),
+        "singular_ticks": diag["singular_ticks"],
         **_camera_counts(camera),
     }
     key = {"object": trial.object.name, "setting": trial.setting.name}

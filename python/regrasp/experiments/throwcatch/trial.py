@@ -259,7 +259,7 @@ def run_trial(
             # The apex is planned when the throw starts (a change of phase) and fixed after.
             phase_seen[0] = phase
             apex = controller.diagnostics()["apex_ns"]
-            if isinstance(apex, int) and apex >= 0:
+            if apex >= 0:
                 stop_at[0] = min(stop_at[0], apex + hold_ns)
         return t_ns >= stop_at[0]
 
@@ -278,7 +278,7 @@ def run_trial(
     diag = controller.diagnostics()
     plan = controller.plan()
     if plan is not None and trial.record_plan:
-        t0 = int(diag["throw_start_ns"]) * 1e-9  # type: ignore[call-overload]
+        t0 = diag["throw_start_ns"] * 1e-9
         series["plan_t"] = np.asarray(plan["t"]) + t0
         for entry, name in (
             ("object_desired_position", "plan_object"),
@@ -296,7 +296,7 @@ def run_trial(
 
     verdict = judge(series, trial)
     # The controller's own instants and tracking, beside the verdict (never in it).
-    throw_start_ns, apex_ns = int(diag["throw_start_ns"]), int(diag["apex_ns"])  # type: ignore[call-overload]
+    throw_start_ns, apex_ns = diag["throw_start_ns"], diag["apex_ns"]
     error = controller.throw_error()
     metrics: dict[str, float | int | bool | str] = {
         **verdict.metrics(),
@@ -311,9 +311,9 @@ def run_trial(
         "grasp0_z": gz,
         "grasp0_pitch_deg": math.degrees(gpitch),
         "plan_torque_ratio": float(plan["stats"]["max_torque_ratio"]) if plan else math.nan,  # type: ignore[index]
-        "saturated_ticks": int(diag["saturated_ticks"]),  # type: ignore[call-overload]
+        "saturated_ticks": diag["saturated_ticks"],
         "throw_start_s": throw_start_ns * 1e-9,
-        "close_s": int(diag["close_command_ns"]) * 1e-9,  # type: ignore[call-overload]
+        "close_s": diag["close_command_ns"] * 1e-9,
         "fault": fault[0] if fault else "",
     }
     key = {"object": o.name, "model": trial.controller.model}
