@@ -235,7 +235,7 @@ def run_trial(
             # The apex is planned when the throw starts (a change of phase) and fixed after.
             phase_seen[0] = phase
             apex = controller.diagnostics()["apex_ns"]
-            if isinstance(apex, int) and apex >= 0:
+            if apex >= 0:
                 stop_at[0] = min(stop_at[0], apex + hold_ns)
         return t_ns >= stop_at[0]
 
@@ -311,7 +311,7 @@ def _add_controller_series(
     diag = controller.diagnostics()
     plan = controller.plan()
     if plan is not None and trial.record_plan:
-        t0 = int(diag["throw_start_ns"]) * 1e-9  # type: ignore[call-overload]
+        t0 = diag["throw_start_ns"] * 1e-9
         series["plan_t"] = np.asarray(plan["t"]) + t0
         for entry, name in (
             ("object_desired_position", "plan_object"),
@@ -334,7 +334,7 @@ def _controller_metrics(
     """The controller's own instants and tracking, beside the verdict (never in it)."""
     diag = controller.diagnostics()
     plan = controller.plan()
-    throw_start_ns, apex_ns = int(diag["throw_start_ns"]), int(diag["apex_ns"])  # type: ignore[call-overload]
+    throw_start_ns, apex_ns = diag["throw_start_ns"], diag["apex_ns"]
     error = controller.throw_error()
     return {
         **tracking(series, throw_start_ns, apex_ns),
@@ -345,9 +345,9 @@ def _controller_metrics(
         "residual_z": trial.residual[1],
         "residual_pitch": trial.residual[2],
         "plan_torque_ratio": float(plan["stats"]["max_torque_ratio"]) if plan else math.nan,  # type: ignore[index]
-        "saturated_ticks": int(diag["saturated_ticks"]),  # type: ignore[call-overload]
+        "saturated_ticks": diag["saturated_ticks"],
         "throw_start_s": throw_start_ns * 1e-9,
-        "close_s": int(diag["close_command_ns"]) * 1e-9,  # type: ignore[call-overload]
+        "close_s": diag["close_command_ns"] * 1e-9,
     }
 
 

@@ -13,14 +13,15 @@ use nalgebra::Vector4;
 use regrasp_rtloop::Period;
 
 use super::config::GaitingConfig;
-use super::controller::target_in_turn;
+use super::controller::{check_joints, target_in_turn};
 use super::disk_tracker::DiskTracker;
+use super::error::{Result, SpinError};
 use super::hand::SpinHand;
 use super::measurements::SpinMeasurements;
 use super::pd::JointPd;
 use super::phase::GaitingPhase;
 use crate::controller::Controller;
-use crate::error::{ControlError, Result, in_range, positive};
+use crate::error::{ControlError, in_range, positive};
 
 /// One tick's output of the gaiting controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,20 +135,6 @@ impl GaitingController {
         (r + self.config.open_clearance, r - self.config.squeeze)
     }
 
-    fn start(&mut self, t: f64, q: &Vector4<f64>) {
-        self.pd.reset(t, q);
-        self.tracker.clear();
-        let rest = (self.radii().0, 0.0);
-        self.phase = GaitingPhase::Measure;
-        self.segment = Segment { t0: t, duration: self.config.measure_time, from: rest, to: rest };
-        self.steps = 0;
-        self.measured_sum = 0.0;
-        self.measured_count = 0;
-        self.holding = false;
-        self.started = true;
-        self.previous_reference = None;
-    }
-
     fn advance(&mut self, t: f64, new_frame: bool) {
         let (open, grip) = self.radii();
         let c = self.config;
@@ -212,16 +199,12 @@ impl GaitingController {
 
     fn step_tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
         if let Some(previous_ns) = self.t_last.filter(|p| t_ns <= *p) {
-            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns });
+            return Err(ControlError::NonMonotonicTime { t_ns, previous_ns }.into());
         }
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
+        check_joints(m)?;
         let t = t_ns as f64 * 1e-9;
         if !self.started {
-            self.start(t, &m.joints);
+            self.reset(t_ns, m)?;
         }
         self.t_last = Some(t_ns);
         let q = m.joints;
@@ -247,12 +230,6 @@ impl GaitingController {
         let (torque, saturated) = self.pd.torque(&q, &theta_d, &rate_d, &feedforward)?;
         Ok(GaitingCommand { torque, saturated, reference: theta_d, phase: self.phase, steps: self.steps })
     }
-
-    /// One tick at `t_ns` (strictly increasing); the first starts the gait. An unusable
-    /// measurement is an error and leaves the controller in [`GaitingPhase::Fault`].
-    pub fn tick(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        self.step_tick(t_ns, m).inspect_err(|_| self.phase = GaitingPhase::Fault)
-    }
 }
 
 impl Controller for GaitingController {
@@ -260,22 +237,34 @@ impl Controller for GaitingController {
     type Measurements = SpinMeasurements;
     type Command = GaitingCommand;
     type Phase = GaitingPhase;
+    type Error = SpinError;
 
     fn config(&self) -> &GaitingConfig {
         &self.config
     }
+    /// Starts the gait at `t_ns` from the joints `m.joints`: the fingers open, measuring.
     fn reset(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<()> {
-        for (i, name) in ["joints[0]", "joints[1]", "joints[2]", "joints[3]"].into_iter().enumerate() {
-            if !m.joints[i].is_finite() {
-                return Err(ControlError::NonFiniteMeasurement { name, value: m.joints[i] });
-            }
-        }
-        self.start(t_ns as f64 * 1e-9, &m.joints);
+        check_joints(m)?;
+        let t = t_ns as f64 * 1e-9;
+        self.pd.reset(t, &m.joints);
+        self.tracker.clear();
+        let rest = (self.radii().0, 0.0);
+        self.phase = GaitingPhase::Measure;
+        self.segment = Segment { t0: t, duration: self.config.measure_time, from: rest, to: rest };
+        self.steps = 0;
+        self.measured_sum = 0.0;
+        self.measured_count = 0;
+        self.holding = false;
+        self.started = true;
         self.t_last = None;
+        self.previous_reference = None;
         Ok(())
     }
+    /// One tick at `t_ns` (strictly increasing); the first of a controller never reset
+    /// starts the gait. An unusable measurement is an error and leaves the controller in
+    /// [`GaitingPhase::Fault`].
     fn update(&mut self, t_ns: i64, _period: Period, m: &SpinMeasurements) -> Result<GaitingCommand> {
-        self.tick(t_ns, m)
+        self.step_tick(t_ns, m).inspect_err(|_| self.phase = GaitingPhase::Fault)
     }
     fn phase(&self) -> GaitingPhase {
         self.phase
