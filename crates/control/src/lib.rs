@@ -3,7 +3,8 @@
 //!
 //! * [`Controller`]: the one interface of every strategy (after ros2_control's
 //!   `update(time, period)`), run as an rtloop task by [`ControllerTask`].
-//! * [`strategies`]: in-hand regrasping, throw and catch, and scooping, one folder each.
+//! * [`strategies`]: in-hand regrasping, throw and catch, scooping, the four-finger
+//!   regrasp and the disk spin, one folder each.
 //! * [`dynamics`]: RNEA, CRBA mass matrix, bias forces, joint losses and the
 //!   inertial-parameter regressor of a serial chain.
 //! * [`computed_torque`]: the computed-torque law (eq. 2 of "Dynamic Regrasping with

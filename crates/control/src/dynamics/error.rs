@@ -1,6 +1,6 @@
 //! The error type of the dynamics, identification and computed-torque code.
 
-use regrasp_kinematics::serial_chain::ChainError;
+use regrasp_kinematics::serial_chain::{ChainError, JointVector, SerialChain, no_overflow};
 
 /// Why a dynamics computation or a control law could not give a result. No variant
 /// allocates when it is created inside a tick.
@@ -19,3 +19,11 @@ pub enum DynamicsError {
 
 /// Result alias of the dynamics module.
 pub type DynamicsResult<T> = core::result::Result<T, DynamicsError>;
+
+/// `tau` if its `dof` entries are finite: finite inputs large enough (speeds near
+/// 1e300) overflow the products, and a torque is never NaN or infinite.
+#[inline]
+pub(crate) fn checked_torque(name: &'static str, chain: &SerialChain, tau: JointVector) -> DynamicsResult<JointVector> {
+    no_overflow(name, tau.as_slice(), chain.dof())?;
+    Ok(tau)
+}

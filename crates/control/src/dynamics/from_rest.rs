@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use regrasp_kinematics::serial_chain::{JointKind, JointVector, LinkInertia, LinkTransforms, MAX_DOF, SerialChain};
 
 use super::error::DynamicsResult;
-use super::joint_forces::checked_torque;
+use super::error::checked_torque;
 
 /// A spatial acceleration or force as `(angular, linear)` (frame origin), in a link's frame.
 type Pair = (Vector3<f64>, Vector3<f64>);

@@ -5,9 +5,9 @@
 //! `friction * tanh(qd / COULOMB_VELOCITY)`, smoothed so that the law does not chatter
 //! at rest and so that it stays linear in the friction parameter (for identification).
 
-use regrasp_kinematics::serial_chain::{JointVector, SerialChain, no_overflow};
+use regrasp_kinematics::serial_chain::{JointVector, SerialChain};
 
-use super::error::DynamicsResult;
+use super::error::{DynamicsResult, checked_torque};
 use super::rnea::rnea_unchecked;
 
 /// Joint speed (rad/s or m/s) over which the Coulomb friction model ramps from 0 to
@@ -43,14 +43,6 @@ pub fn gravity_forces(chain: &SerialChain, q: &JointVector) -> DynamicsResult<Jo
 pub fn joint_losses(chain: &SerialChain, qd: &JointVector) -> DynamicsResult<JointVector> {
     chain.check_state("qd", qd)?;
     checked_torque("joint losses", chain, joint_losses_unchecked(chain, qd))
-}
-
-/// `tau` if its `dof` entries are finite: finite inputs large enough (speeds near
-/// 1e300) overflow the products, and a torque is never NaN or infinite.
-#[inline]
-pub(crate) fn checked_torque(name: &'static str, chain: &SerialChain, tau: JointVector) -> DynamicsResult<JointVector> {
-    no_overflow(name, tau.as_slice(), chain.dof())?;
-    Ok(tau)
 }
 
 #[inline]

@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Vector3};
 use regrasp_kinematics::serial_chain::{JointKind, JointVector, LinkInertia, MAX_DOF, SerialChain, link_transform};
 
-use super::error::DynamicsResult;
+use super::error::{DynamicsResult, checked_torque};
 
 /// Velocity and acceleration of every joint frame, in that frame.
 #[derive(Debug, Clone, Copy)]
@@ -99,7 +99,7 @@ pub fn rnea(chain: &SerialChain, q: &JointVector, qd: &JointVector, qdd: &JointV
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
     chain.check_state("qdd", qdd)?;
-    super::joint_forces::checked_torque("rnea", chain, rnea_unchecked(chain, q, qd, qdd, true))
+    checked_torque("rnea", chain, rnea_unchecked(chain, q, qd, qdd, true))
 }
 
 /// [`rnea`] on inputs already checked, with or without gravity.

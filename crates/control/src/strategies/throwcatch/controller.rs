@@ -26,9 +26,10 @@ use regrasp_rtloop::Period;
 
 use super::config::ThrowCatchConfig;
 use super::error::{ThrowCatchError, ThrowCatchResult as Result};
+use super::joint_plan::{JointPlan, PlanSample};
 use super::measurements::{PoseEstimate, ThrowCatchCommand, ThrowCatchMeasurements};
 use super::phase::Phase;
-use super::planner::{JointPlan, PlanSample, Planner, plan_all};
+use super::planner::{Planner, plan_all};
 use super::pose_average::PoseAverage;
 use super::refinement::ThrowError;
 use super::trajectory::{ThrowCatchTrajectory, TrajectoryInput};

@@ -6,8 +6,8 @@ use regrasp_kinematics::serial_chain::JointVector;
 
 use crate::error::{ControlError, Result};
 
+use super::joint_plan::PlanSample;
 use super::phase::Phase;
-use super::planner::PlanSample;
 
 /// A pose estimate of the object from one camera frame ("Dynamic Regrasping with Asynchronous
 /// Vision Feedback using a Minimalist Robotic System" uses FoundationPose).

@@ -27,7 +27,7 @@ use super::ballistic::{BallisticFlight, BodyState};
 use super::error::{ThrowCatchError, ThrowCatchResult};
 use super::frame::ThrowFrame;
 use super::grasp::GraspChange;
-use super::planner::JointPlan;
+use super::joint_plan::JointPlan;
 use super::quintic::{Kinematic, Quintic};
 use super::refinement::ThrowResidual;
 use crate::error::in_range;
