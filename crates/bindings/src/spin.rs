@@ -44,6 +44,18 @@ fn measurements(joints: &Obj<'_>, camera: Option<(Int<i64>, f64)>) -> PyResult<S
     })
 }
 
+/// One tick of a spin or gaiting controller from the Python arguments of `update`.
+fn tick<C: Controller<Measurements = SpinMeasurements>>(
+    inner: &mut C,
+    period: &mut CallPeriod,
+    t_ns: Int<i64>,
+    joints: &Obj<'_>,
+    camera: Option<(Int<i64>, f64)>,
+) -> PyResult<C::Command> {
+    let m = measurements(joints, camera)?;
+    pyresult(Controller::update(inner, t_ns.0, period.next(t_ns.0), &m))
+}
+
 /// The two fingers over the disk: geometry, tip centres, `J(theta)`, eq. 9's `J^T F`.
 /// `geometry` maps the fields of `HandGeometry` (l1, l2, tip_radius, base_offset,
 /// disk_x, disk_radius), all given; None: the in-hand paper's finger scaled (`defaults`).
@@ -142,8 +154,7 @@ controller_pymethods! {
             joints: &Obj<'py>,
             camera: Option<(Int<i64>, f64)>,
         ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-            let (m, period) = (measurements(joints, camera)?, self.period.next(t_ns.0));
-            let cmd = pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?;
+            let cmd = tick(&mut self.inner, &mut self.period, t_ns, joints, camera)?;
             Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
         }
         /// Joint angles (4,) of the open fingers and (4,) of the catch.
@@ -202,8 +213,7 @@ controller_pymethods! {
             joints: &Obj<'py>,
             camera: Option<(Int<i64>, f64)>,
         ) -> PyResult<(Vector<'py>, Vector<'py>)> {
-            let (m, period) = (measurements(joints, camera)?, self.period.next(t_ns.0));
-            let cmd = pyresult(Controller::update(&mut self.inner, t_ns.0, period, &m))?;
+            let cmd = tick(&mut self.inner, &mut self.period, t_ns, joints, camera)?;
             Ok((to_py(py, cmd.torque.as_slice()), to_py(py, cmd.reference.as_slice())))
         }
         /// Turns commanded so far.

@@ -82,3 +82,10 @@ pub fn positive(name: &'static str, value: f64) -> Result<f64> {
     finite(name, value)?;
     if value > 0.0 { Ok(value) } else { Err(KinematicsError::InvalidParameter { name, value, requirement: "> 0" }) }
 }
+
+/// `value` if finite and >= 0.
+#[inline]
+pub fn non_negative(name: &'static str, value: f64) -> Result<f64> {
+    finite(name, value)?;
+    if value >= 0.0 { Ok(value) } else { Err(KinematicsError::InvalidParameter { name, value, requirement: ">= 0" }) }
+}

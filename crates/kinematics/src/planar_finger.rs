@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::error::{KinematicsError, Result, finite, positive};
+use crate::error::{KinematicsError, Result, finite, non_negative, positive};
 
 /// Which finger of the pair: `n = 0` (left) or `n = 1` (right) in eq. 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -147,14 +147,7 @@ impl PlanarFinger {
         positive("l1", l1)?;
         positive("l2", l2)?;
         positive("tip_radius", tip_radius)?;
-        finite("base_offset", base_offset)?;
-        if base_offset < 0.0 {
-            return Err(KinematicsError::InvalidParameter {
-                name: "base_offset",
-                value: base_offset,
-                requirement: ">= 0",
-            });
-        }
+        non_negative("base_offset", base_offset)?;
         Ok(Self { l1, l2, tip_radius, base_offset, side, singular_tolerance: DEFAULT_SINGULAR_TOLERANCE })
     }
 
@@ -173,14 +166,7 @@ impl PlanarFinger {
 
     /// The same finger with another singularity tolerance on |det A| (m, finite, >= 0).
     pub fn with_singular_tolerance(mut self, tolerance: f64) -> Result<Self> {
-        finite("singular_tolerance", tolerance)?;
-        if tolerance < 0.0 {
-            return Err(KinematicsError::InvalidParameter {
-                name: "singular_tolerance",
-                value: tolerance,
-                requirement: ">= 0",
-            });
-        }
+        non_negative("singular_tolerance", tolerance)?;
         self.singular_tolerance = tolerance;
         Ok(self)
     }

@@ -58,22 +58,18 @@ pub type ChainResult<T> = core::result::Result<T, ChainError>;
 /// `Ok` if the first `n` entries of `v` are finite, else the first offending one by name.
 #[inline]
 pub fn finite_entries(name: &'static str, v: &[f64], n: usize) -> ChainResult<()> {
-    for (index, &value) in v.iter().take(n).enumerate() {
-        if !value.is_finite() {
-            return Err(ChainError::NonFinite { name, index, value });
-        }
-    }
-    Ok(())
+    first_non_finite(v, n).map_or(Ok(()), |(index, value)| Err(ChainError::NonFinite { name, index, value }))
 }
 
 /// `Ok` if the first `n` entries of the result `v` are finite, else a
 /// [`ChainError::Overflow`] naming the first that is not (the inputs were checked).
 #[inline]
 pub fn no_overflow(name: &'static str, v: &[f64], n: usize) -> ChainResult<()> {
-    for (index, &value) in v.iter().take(n).enumerate() {
-        if !value.is_finite() {
-            return Err(ChainError::Overflow { name, index, value });
-        }
-    }
-    Ok(())
+    first_non_finite(v, n).map_or(Ok(()), |(index, value)| Err(ChainError::Overflow { name, index, value }))
+}
+
+/// The index and value of the first of the first `n` entries of `v` that is not finite.
+#[inline]
+fn first_non_finite(v: &[f64], n: usize) -> Option<(usize, f64)> {
+    v.iter().take(n).copied().enumerate().find(|(_, value)| !value.is_finite())
 }

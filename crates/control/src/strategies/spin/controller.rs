@@ -204,6 +204,21 @@ pub(crate) fn check_joints(m: &SpinMeasurements) -> crate::Result<()> {
     Ok(())
 }
 
+/// What a spin and a gait both do at a reset: check the joints, restart the PD law's
+/// rate estimate there and forget the disk's track; the reset's time (s).
+pub(crate) fn restart(
+    pd: &mut JointPd,
+    tracker: &mut DiskTracker,
+    t_ns: i64,
+    m: &SpinMeasurements,
+) -> crate::Result<f64> {
+    check_joints(m)?;
+    let t = t_ns as f64 * 1e-9;
+    pd.reset(t, &m.joints);
+    tracker.clear();
+    Ok(t)
+}
+
 impl Controller for SpinController {
     type Config = SpinConfig;
     type Measurements = SpinMeasurements;
@@ -216,10 +231,7 @@ impl Controller for SpinController {
     }
     /// Starts the profile at `t_ns` from the joints `m.joints`.
     fn reset(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<()> {
-        check_joints(m)?;
-        let t = t_ns as f64 * 1e-9;
-        self.pd.reset(t, &m.joints);
-        self.tracker.clear();
+        let t = restart(&mut self.pd, &mut self.tracker, t_ns, m)?;
         self.phase = SpinPhase::Grasp;
         self.t0 = Some(t);
         self.t_last = None;

@@ -13,7 +13,7 @@ use nalgebra::Vector4;
 use regrasp_rtloop::Period;
 
 use super::config::GaitingConfig;
-use super::controller::{check_joints, target_in_turn};
+use super::controller::{check_joints, restart, target_in_turn};
 use super::disk_tracker::DiskTracker;
 use super::error::{Result, SpinError};
 use super::hand::SpinHand;
@@ -244,10 +244,7 @@ impl Controller for GaitingController {
     }
     /// Starts the gait at `t_ns` from the joints `m.joints`: the fingers open, measuring.
     fn reset(&mut self, t_ns: i64, m: &SpinMeasurements) -> Result<()> {
-        check_joints(m)?;
-        let t = t_ns as f64 * 1e-9;
-        self.pd.reset(t, &m.joints);
-        self.tracker.clear();
+        let t = restart(&mut self.pd, &mut self.tracker, t_ns, m)?;
         let rest = (self.radii().0, 0.0);
         self.phase = GaitingPhase::Measure;
         self.segment = Segment { t0: t, duration: self.config.measure_time, from: rest, to: rest };
