@@ -4,12 +4,14 @@ against instantaneous, and a whole quick campaign."""
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from _cli import run_cli
 from regrasp.core.config_errors import ConfigError
 from regrasp.experiments import registry
 from regrasp.experiments.fourfinger import campaign
@@ -107,3 +109,21 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
     paths = plugin.figures(config, outcome.store, s, CampaignOptions())
     assert [p.name for p in paths] == ["fig08_09_lift.png", "fig10_12_instantaneous.png", "fig13_15_smooth.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_a_campaign_of_only_failures_writes_its_summary_and_table(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A pipe whose friction no grasp of the paper's force holds (every trial raises before
+    it runs): the summary and the table are still written, the figures NaN, none held."""
+    config = tmp_path / "pipe.toml"
+    config.write_text("repetitions = 1\n[object]\nmass = 0.30\ndiameter = 0.060\nlength = 0.120\nfriction = 0.5\n")
+    out = tmp_path / "run"
+    assert run_cli("fourfinger", out, config=config) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    cells = summary["headline"]["success"]
+    assert len(cells) == 8 and all(c["successes"] == 0 and c["trials"] == 1 for c in cells.values())
+    assert summary["lift"]["held"] is False and math.isnan(summary["lift"]["lift_error_mm"])
+    assert summary["headline"]["values"]["lift/lift_error_mm"] is None
+    assert "outside the friction cone" in (out / "trials.csv").read_text()
+    assert "123" in capsys.readouterr().out

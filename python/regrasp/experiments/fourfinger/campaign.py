@@ -99,9 +99,9 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
     if lift:
         r = lift[0]
         out["lift"] = {
-            "max_friction_angle_rad": r["max_friction_angle_rad"],
+            "max_friction_angle_rad": _number(r["max_friction_angle_rad"]),
             "friction_limit_rad": math.atan(config.object.friction),
-            "lift_error_mm": r["lift_error_mm"],
+            "lift_error_mm": _number(r["lift_error_mm"]),
             "held": bool(trials[[t.row for t in trials].index(r)].success),
         }
     headline: dict[str, Any] = {}
@@ -111,15 +111,15 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
                 "from": str(r["from"]),
                 "to": str(r["to"]),
                 "held": t.success,
-                "grasp_force_vibration_rms_n": r["grasp_force_vibration_rms_n"],
-                "object_displacement_mm": r["object_displacement_mm"],
-                "object_rotation_deg": r["object_rotation_deg"],
-                "max_friction_angle_rad": r["max_friction_angle_rad"],
+                "grasp_force_vibration_rms_n": _number(r["grasp_force_vibration_rms_n"]),
+                "object_displacement_mm": _number(r["object_displacement_mm"]),
+                "object_rotation_deg": _number(r["object_rotation_deg"]),
+                "max_friction_angle_rad": _number(r["max_friction_angle_rad"]),
             }
     if len(headline) == 2:
-        headline["vibration_ratio"] = (
-            headline["instantaneous"]["grasp_force_vibration_rms_n"] / headline["smooth"]["grasp_force_vibration_rms_n"]
-        )
+        # A trial that raised before it ran (a grasp outside its cone) has no figures.
+        inst, smooth = (headline[m]["grasp_force_vibration_rms_n"] for m in MODES)
+        headline["vibration_ratio"] = inst / smooth if smooth > 0 else math.nan
     out["headline"] = headline
     transitions = []
     for initial, final in TRANSITIONS:
@@ -135,7 +135,7 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
                 and str(r["to"]) == name(final)
             ]
             n, k = len(sel), sum(t.success for _, t in sel)
-            vib = [float(r["grasp_force_vibration_rms_n"]) for r, _ in sel]
+            vib = [_number(r["grasp_force_vibration_rms_n"]) for r, _ in sel]
             lo, hi = wilson_interval(k, n) if n else (math.nan, math.nan)
             per_mode[mode] = {
                 "from": name(initial),
@@ -146,15 +146,15 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
                 "success_interval_95": [lo, hi],
                 "grasp_force_vibration_rms_n": float(np.median(vib)) if vib else math.nan,
                 "grasp_force_vibration_rms_n_max": _max(vib),
-                "object_displacement_mm": _max([float(r["object_displacement_mm"]) for r, _ in sel]),
-                "object_rotation_deg": _max([float(r["object_rotation_deg"]) for r, _ in sel]),
-                "max_friction_angle_rad": _max([float(r["max_friction_angle_rad"]) for r, _ in sel]),
+                "object_displacement_mm": _max([_number(r["object_displacement_mm"]) for r, _ in sel]),
+                "object_rotation_deg": _max([_number(r["object_rotation_deg"]) for r, _ in sel]),
+                "max_friction_angle_rad": _max([_number(r["max_friction_angle_rad"]) for r, _ in sel]),
                 # Each trial against its own (randomised) friction coefficient's cone.
                 "min_friction_margin_rad": -_max(
-                    [float(r["max_friction_angle_rad"]) - math.atan(float(r["friction"])) for r, _ in sel]
+                    [_number(r["max_friction_angle_rad"]) - math.atan(_number(r["friction"])) for r, _ in sel]
                 ),
                 "max_slip_mm": _max(
-                    [float(r[f"slip_{f}_mm"]) for r, _ in sel for f in ("thumb", "index", "middle", "ring")]
+                    [_number(r[f"slip_{f}_mm"]) for r, _ in sel for f in ("thumb", "index", "middle", "ring")]
                 ),
                 "_vibration": vib,
             }
@@ -168,6 +168,11 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
             transitions.append(entry)
     out["transitions"] = transitions
     return out
+
+
+def _number(value: Any) -> float:
+    """A stored figure as a float: NaN where the trial has none (it raised before it ran)."""
+    return math.nan if value in ("", None) else float(value)
 
 
 def table_rows(summary: Mapping[str, Any]) -> tuple[list[str], list[list[str]]]:

@@ -112,7 +112,8 @@ class FourFingerPlugin(Experiment):
         paths = []
         done = {t.index for t in stored_trials(store)}
         for index in (0, 1, 2):
-            if index not in done:
+            # A trial that raised before it ran (a grasp outside its cone) has no series.
+            if index not in done or not store.series_path(index).exists():
                 continue
             series = store.series(index)
             p = plan[index]
