@@ -29,6 +29,7 @@ import numpy.typing as npt
 from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.fourfinger import judge
 from regrasp.experiments.fourfinger.config import FourFingerTrial
@@ -50,7 +51,7 @@ from regrasp.plants.four_finger_hand import (
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.force import ForceSensor
 
-__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "FourFingerTrial", "build", "run_trial", "series_of"]
+__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "FourFingerTrial", "build", "build_controller", "run_trial", "series_of"]
 
 Array = npt.NDArray[np.float64]
 CONTROL_PERIOD_NS = 2_000_000  # the paper's 2 ms
@@ -121,26 +122,10 @@ def _contact_targets(
     return out
 
 
-def build(p: FourFingerTrial, seed: int) -> Built:
-    """The plant of trial `seed` with the fingertips on the pipe, its controller (built
-    and reset: a grasp outside its friction cone or an unreachable contact raises
-    ValueError here, before the trial runs) and its sensors."""
-    rng_object, rng_contacts, rng_noise, rng_scale = trial_rngs(seed, 4)
+def build_controller(p: FourFingerTrial, model: mujoco.MjModel, hand: HandParameters) -> _native.FourFingerController:
+    """The trial's controller (not reset): the nominal pipe (the config's mass, size and
+    friction, never the trial's draw) and the hand's four fingertip chains of ``model``."""
     c = p.config
-    mass, friction = c.object.mass, c.object.friction
-    noise = c.sensors.force_noise
-    if p.randomise:
-        mass *= 1 + float(rng_object.uniform(-1, 1)) * c.random.mass
-        friction *= 1 + float(rng_object.uniform(-1, 1)) * c.random.friction
-        lo, hi = c.random.force_noise_scale
-        noise *= float(rng_scale.uniform(lo, hi))
-    hand = HandParameters()
-    pipe = PipeParameters(mass=mass, diameter=c.object.diameter, length=c.object.length, friction=friction)
-    model = build_model(hand, pipe)
-    plant = FourFingerPlant(model, hand, pipe)
-    targets = _contact_targets(hand, pipe, rng_contacts if p.randomise else None, p)
-    joints = np.concatenate([finger_ik(hand, f, targets[f]) for f in range(4)])
-    plant.place(joints)
     chains = [chain_from_mjcf(model, "world", f"{name}_ft") for name in FINGER_NAMES]
     nominal = PipeParameters(mass=c.object.mass, diameter=c.object.diameter, length=c.object.length)
     r = c.regrasp
@@ -166,7 +151,30 @@ def build(p: FourFingerTrial, seed: int) -> Built:
         "lift_start": c.lift.start,
         "lift_duration": c.lift.duration,
     }
-    controller = _native.FourFingerController(controller_config, chains)
+    return _native.FourFingerController(controller_config, chains)
+
+
+def build(p: FourFingerTrial, seed: int) -> Built:
+    """The plant of trial `seed` with the fingertips on the pipe, its controller (built
+    and reset: a grasp outside its friction cone or an unreachable contact raises
+    ValueError here, before the trial runs) and its sensors."""
+    rng_object, rng_contacts, rng_noise, rng_scale = trial_rngs(seed, 4)
+    c = p.config
+    mass, friction = c.object.mass, c.object.friction
+    noise = c.sensors.force_noise
+    if p.randomise:
+        mass *= 1 + float(rng_object.uniform(-1, 1)) * c.random.mass
+        friction *= 1 + float(rng_object.uniform(-1, 1)) * c.random.friction
+        lo, hi = c.random.force_noise_scale
+        noise *= float(rng_scale.uniform(lo, hi))
+    hand = HandParameters()
+    pipe = PipeParameters(mass=mass, diameter=c.object.diameter, length=c.object.length, friction=friction)
+    model = build_model(hand, pipe)
+    plant = FourFingerPlant(model, hand, pipe)
+    targets = _contact_targets(hand, pipe, rng_contacts if p.randomise else None, p)
+    joints = np.concatenate([finger_ik(hand, f, targets[f]) for f in range(4)])
+    plant.place(joints)
+    controller = build_controller(p, model, hand)
     encoders = Encoder(counts_resolution(c.sensors.encoder_counts), 13)
     latency_ns = round(c.sensors.force_latency_ms * 1e6)
     forces = ForceSensor(
@@ -240,9 +248,13 @@ def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
     return np.array(data.site_xpos[plant.sites[0]], dtype=float)
 
 
-def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
-    """Run one trial and judge it (:func:`.judge.verdict`, ground truth only)."""
+def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
+    """Run one trial and judge it (:func:`.judge.verdict`, ground truth only). ``hook``
+    may replace the controller's 13 joint torques (:mod:`regrasp.experiments.control_hook`;
+    measurements ``(joints, tip_forces)`` as the controller's update takes them)."""
     b = build(p, seed)
+    if hook is not None:
+        hook.attach(b.plant)
     faults = FaultSession(p.faults, CONTROL_PERIOD_NS, p.control_timing)
     encoders = faults.encoders(b.encoders)
     plant, controller = b.plant, b.controller
@@ -276,6 +288,8 @@ def run_trial(p: FourFingerTrial, seed: int) -> TrialResult:
             last[0] = controller.update(t_ns, joints, tip)
         except (RegraspError, ValueError) as e:
             faults.refused(t_ns, e)
+        if hook is not None:
+            last[0] = hook.act(k, t_ns, (joints, tip), last[0])
         np.maximum(peak, np.abs(last[0]), out=peak)
         actuate(last[0])
         row = rows[k]

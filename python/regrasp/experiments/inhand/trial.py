@@ -28,6 +28,7 @@ from regrasp import RegraspError
 from regrasp._native import InHandController
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
@@ -64,18 +65,28 @@ def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFinger
 
 
 def run_trial(
-    trial: InHandTrial, seed: int, *, on_tick: Callable[[TwoFingerHandPlant, int], None] | None = None
+    trial: InHandTrial,
+    seed: int,
+    *,
+    on_tick: Callable[[TwoFingerHandPlant, int], None] | None = None,
+    hook: ControlHook | None = None,
 ) -> TrialResult:
     """Runs one regrasp and judges it. ``on_tick(plant, t_ns)`` is called after every
-    control tick (for videos); it must not change the plant. With ``trial.engine ==
+    control tick (for videos); it must not change the plant. ``hook`` may replace the
+    controller's torques (:mod:`regrasp.experiments.control_hook`; measurements
+    ``(joints, camera)`` as the controller's update takes them). With ``trial.engine ==
     "rapier"`` the trial runs on the rapier plant
-    (:func:`regrasp.experiments.inhand.rapier_trial.run_rapier_trial`)."""
+    (:func:`regrasp.experiments.inhand.rapier_trial.run_rapier_trial`), without a hook."""
     if trial.engine == "rapier":
+        if hook is not None:
+            raise ValueError("a control hook runs on the MuJoCo plant only (engine = 'mujoco')")
         return run_rapier_trial(trial, seed, on_tick=on_tick)  # type: ignore[arg-type]
     plant_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
     plant, (x0, y0, th0) = build_plant(trial, plant_rng)
     grasp_x = trial.setting.cog_x + trial.setting.grasp_offset
     plant.place((x0, y0), th0, grasp_x)
+    if hook is not None:
+        hook.attach(plant)
 
     encoders = sensing.joint_encoders(trial, encoder_rng)
     faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
@@ -117,6 +128,8 @@ def run_trial(
             # from the next tick; this one keeps the last command.
             faults.refused(t_ns, e)
             torque = rows[k - 1, c_torque].copy() if k else np.zeros(4)
+        if hook is not None:
+            torque = hook.act(k, t_ns, (joints, estimate), torque)
         actuate(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
         raw_qpos[k] = data.qpos

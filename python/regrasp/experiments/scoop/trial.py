@@ -27,6 +27,7 @@ from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.actuation import CommandDelay
+from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.scoop.config import ScoopTrial
@@ -150,10 +151,14 @@ def build_scene(config: ScoopTrial, seed: int) -> Scene:
     return Scene(plant=plant, plan=plan, z0=float(z0), pose=pose, friction=friction, settled=q0, rng_noise=rng_noise)
 
 
-def run_trial(config: ScoopTrial, seed: int) -> TrialResult:
-    """Run one scoop and judge it."""
+def run_trial(config: ScoopTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
+    """Run one scoop and judge it. ``hook`` may replace the controller's command
+    ``(torques, arm_z, arm_v, phase)`` (:mod:`regrasp.experiments.control_hook`;
+    measurements ``(encoders,)``): the trial ends by the phase it returns."""
     scene = build_scene(config, seed)
     plant, plan, z0, pose, friction = scene.plant, scene.plan, scene.z0, scene.pose, scene.friction
+    if hook is not None:
+        hook.attach(plant)
     approach, q0, rng_noise = plan.approach(), scene.settled, scene.rng_noise
 
     faults = FaultSession(config.faults, round(1e9 / config.control_rate), config.control_timing)
@@ -194,6 +199,8 @@ def run_trial(config: ScoopTrial, seed: int) -> TrialResult:
             # A refused tick leaves the controller as it was: this one repeats the last command.
             faults.refused(t_ns, e)
             computed = last[0]
+        if hook is not None:
+            computed = hook.act(k, t_ns, (reading,), computed)
         last[0] = computed
         torque, arm_z, arm_v, phase = computed
         actuate(torque, arm_z, arm_v, phase)

@@ -20,6 +20,7 @@ import numpy.typing as npt
 from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.spin.config import SpinTrial
@@ -61,8 +62,10 @@ class DiskTagEstimator:
         return np.array([math.remainder(a, 2 * math.pi)])
 
 
-def run_trial(params: SpinTrial, seed: int) -> TrialResult:
-    """Runs one trial and judges it from ground truth."""
+def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
+    """Runs one trial and judges it from ground truth. ``hook`` may replace the
+    controller's four joint torques (:mod:`regrasp.experiments.control_hook`;
+    measurements ``(joints, camera)`` as the controller's update takes them)."""
     r_plant, r_angle, r_encoder, r_camera = trial_rngs(seed, 4)
     friction = float(r_plant.uniform(*params.friction))
     damping = float(r_plant.uniform(*params.bearing_damping))
@@ -79,6 +82,8 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
     clearance = float(params.controller.get("open_clearance", 0.012))
     start = hand.pose(hand.contact_radius + clearance, 0.0)
     plant.place(start, phi0)
+    if hook is not None:
+        hook.attach(plant)
     faults = FaultSession(params.faults, CONTROL_PERIOD_NS, params.control_timing)
     encoders = faults.encoders(
         Encoder(counts_resolution(ENCODER_COUNTS), 4, noise_std=params.encoder_noise_counts, rng=r_encoder)
@@ -120,6 +125,8 @@ def run_trial(params: SpinTrial, seed: int) -> TrialResult:
             # now in its fault phase, commands its hold from the next tick.
             faults.refused(t_ns, e)
             tau = rows[k - 1, c_tau] if k else np.zeros(4)
+        if hook is not None:
+            tau = hook.act(k, t_ns, (q, frame), tau)
         actuate(tau)
         t = t_ns * 1e-9
         row = rows[k]

@@ -29,6 +29,7 @@ from regrasp import RegraspError
 from regrasp._native import ThrowCatchController
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
@@ -161,16 +162,24 @@ def build_controller(trial: ThrowCatchTrial, model: SerialChain) -> ThrowCatchCo
 
 
 def run_trial(
-    trial: ThrowCatchTrial, seed: int, *, on_tick: Callable[[ThrowScene, int], None] | None = None
+    trial: ThrowCatchTrial,
+    seed: int,
+    *,
+    on_tick: Callable[[ThrowScene, int], None] | None = None,
+    hook: ControlHook | None = None,
 ) -> TrialResult:
     """Runs one throw and catch and judges it. ``on_tick(scene, t_ns)`` is called after
-    every control tick (for videos); it must not change the scene."""
+    every control tick (for videos); it must not change the scene. ``hook`` may replace
+    the controller's ``(torques, gripper)`` (:mod:`regrasp.experiments.control_hook`;
+    measurements ``(q, qd, camera)`` as the controller's update takes them)."""
     grasp_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
     o = trial.object
     scene = ThrowScene(ObjectBody(o.size, o.mass, o.friction))
     q0 = start_joints(scene, trial)
     gx, gz, gpitch = initial_grasp(trial, grasp_rng)
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
+    if hook is not None:
+        hook.attach(scene)
 
     controller = build_controller(trial, controller_model(trial))
     # The servos' position and velocity encoders in one bank: positions, then velocities,
@@ -240,6 +249,8 @@ def run_trial(
             faults.refused(t_ns, e)
             torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
             stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
+        if hook is not None:
+            torque, gripper = hook.act(k, t_ns, (q_m, qd_m, estimate), (torque, gripper))
         actuate(torque, gripper)
         phase = controller.phase_index
         # The record: ground truth, the reference and the command.
