@@ -51,7 +51,16 @@ from regrasp.plants.four_finger_hand import (
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.force import ForceSensor
 
-__all__ = ["CONTROL_PERIOD_NS", "RAW", "SERIES", "FourFingerTrial", "build", "build_controller", "run_trial", "series_of"]
+__all__ = [
+    "CONTROL_PERIOD_NS",
+    "RAW",
+    "SERIES",
+    "FourFingerTrial",
+    "build",
+    "build_controller",
+    "run_trial",
+    "series_of",
+]
 
 Array = npt.NDArray[np.float64]
 CONTROL_PERIOD_NS = 2_000_000  # the paper's 2 ms
