@@ -29,6 +29,7 @@ nav:
       - Four-finger regrasp: strategies/fourfinger.md
       - Disk spin: strategies/spin.md
   - Results: results.md
+  - Environments: environments.md
   - Adding a strategy: adding-a-strategy.md
   - Running on a cluster: cluster.md
   - The real-time loop: realtime.md
@@ -41,6 +42,7 @@ nav:
       - regrasp: api/regrasp.md
       - Core: api/core.md
       - Experiments: api/experiments.md
+      - Environments: api/envs.md
       - Campaigns: api/campaign.md
       - Sensors: api/sensors.md
       - Kinematics: api/kinematics.md
