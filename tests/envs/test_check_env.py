@@ -10,7 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import regrasp.envs
-from regrasp.experiments import registry
+from regrasp.experiments.builtin import BUILTINS
 
 from ._rollout import ENV_IDS, make
 
@@ -28,7 +28,8 @@ def test_check_env_passes(env_id: str) -> None:
 
 
 def test_every_experiment_has_its_environment() -> None:
-    assert sorted(cls.strategy.experiment for cls in regrasp.envs.ENVIRONMENTS.values()) == sorted(registry.names())
+    builtin = sorted(e.name for e in BUILTINS)  # (other tests register toy experiments)
+    assert sorted(cls.strategy.experiment for cls in regrasp.envs.ENVIRONMENTS.values()) == builtin
     for env_id in ENV_IDS:
         assert env_id in gymnasium.registry
 

@@ -53,7 +53,7 @@ REACH = 0.2
 class ThrowCatchStrategy(Strategy):
     experiment = "throwcatch"
     env_id = "regrasp/ThrowCatch-v0"
-    view = (0.35, 0.0, 0.45, 1.4, -15.0, 90.0)
+    view = (0.35, 0.0, 0.35, 1.0, -15.0, 90.0)
 
     def specs(self, experiment: Experiment, config: ThrowCatchConfig) -> Sequence[TrialSpec]:
         return experiment.sample_specs(config, config.evaluation_trials * len(config.objects))
