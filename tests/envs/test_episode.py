@@ -3,7 +3,9 @@ caller's thread, render at the observation's instant."""
 
 from __future__ import annotations
 
+import gc
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -27,6 +29,20 @@ def test_reset_and_close_end_the_running_trial() -> None:
     env.reset(seed=2)
     assert _workers() == before + 1
     env.close()
+    assert _workers() == before
+
+
+def test_a_dropped_env_ends_its_trial() -> None:
+    before = _workers()
+    env = make("regrasp/Spin-v0")
+    env.reset(seed=1)
+    env.step(np.zeros(4))
+    del env
+    gc.collect()
+    for _ in range(100):
+        if _workers() == before:
+            break
+        time.sleep(0.01)
     assert _workers() == before
 
 

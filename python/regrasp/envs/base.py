@@ -185,6 +185,12 @@ class RegraspEnv(gymnasium.Env[Observation, Action]):
             self._render.close()
         super().close()
 
+    def __del__(self) -> None:
+        # An env dropped without close(): its trial's thread, waiting on it, ends too.
+        episode = getattr(self, "_episode", None)
+        if episode is not None:
+            episode.abandon(wait=False)
+
     def _abandon(self) -> None:
         if self._episode is not None:
             self._episode.abandon()

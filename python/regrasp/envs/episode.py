@@ -84,12 +84,13 @@ class Episode:
         self._to_trial.put(action)
         return self._receive()
 
-    def abandon(self) -> None:
-        """Ends the trial where it waits (nothing when it has ended)."""
+    def abandon(self, *, wait: bool = True) -> None:
+        """Ends the trial where it waits (nothing when it has ended); ``wait``: until
+        its thread has ended."""
         if self._waiting:
             self._waiting = False
             self._to_trial.put(_ABANDON)
-        if self._thread.is_alive():
+        if wait and self._thread.is_alive() and self._thread is not threading.current_thread():
             self._thread.join()
         self.finished = True
 
