@@ -32,7 +32,7 @@ from regrasp.plants.scoop_gripper import ScoopGripperPlant
 __all__ = ["ARM_V_RANGE", "ARM_Z_RANGE", "ScoopEnv", "ScoopStrategy"]
 
 #: The carriage reference's range (m from the start height): the plant's slide has no
-#: stop; the campaign's references stay within a tenth of it.
+#: stop; the quick campaign's references stay under 0.08 m (and 0.4 m/s).
 ARM_Z_RANGE = 0.5
 #: The carriage reference velocity's range (m/s).
 ARM_V_RANGE = 5.0
