@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from regrasp import _native
 from regrasp.campaign.spec import TrialSpec
 from regrasp.core.trial import TrialResult
 from regrasp.envs.base import RegraspEnv
@@ -42,7 +41,7 @@ from regrasp.experiments import registry
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.protocol import Experiment
 from regrasp.experiments.spin.config import SpinConfig
-from regrasp.experiments.spin.trial import CONTROL_PERIOD_NS, SpinTrial, run_trial
+from regrasp.experiments.spin.trial import CONTROL_PERIOD_NS, SpinTrial, build_controller, run_trial
 from regrasp.plants.spin_disk import SPIN_HAND, SpinDiskPlant
 
 __all__ = ["SpinEnv", "SpinStrategy"]
@@ -110,9 +109,7 @@ class SpinStrategy(Strategy):
         return phi
 
     def controller(self, params: SpinTrial) -> Any:
-        if params.method == "spin":
-            return _native.SpinController(params.controller)
-        return _native.GaitingController(params.controller)
+        return build_controller(params)
 
     def expert_command(self, controller: Any, obs: Mapping[str, Any], first: bool) -> Action:
         frame = None

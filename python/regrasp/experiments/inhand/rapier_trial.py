@@ -95,7 +95,7 @@ def run_rapier_trial(
         if k == 0:
             controller.reset(t_ns, joints)
         seen = camera.latest(t_ns)
-        estimate = None if seen is None else (seen[0], float(seen[1][0]), float(seen[1][1]), float(seen[1][2]))
+        estimate = sensing.estimate_of(seen)
         torque = controller.update(t_ns, joints, estimate)
         actuate(torque)
         # The record: ground truth (the yaw unwrapped tick by tick), the command, and what

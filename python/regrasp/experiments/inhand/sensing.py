@@ -16,7 +16,7 @@ from regrasp.sensors.image_moments import ImageMoments
 from regrasp.sensors.occlusion import FingertipOcclusion
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
-__all__ = ["CONTROL_PERIOD_NS", "camera", "command_delay", "joint_encoders", "tip_centres"]
+__all__ = ["CONTROL_PERIOD_NS", "camera", "command_delay", "estimate_of", "joint_encoders", "tip_centres"]
 
 CONTROL_PERIOD_NS = 1_000_000
 Array = npt.NDArray[np.float64]
@@ -72,3 +72,12 @@ def tip_centres(fingers: dict[str, PlanarFinger], q: Array) -> Array:
     """The fingertips' centres (rows: left, right; world x and y) at true joint angles
     ``q`` (left theta1, theta2, right theta1, theta2): where the top camera images them."""
     return np.array([fingers["left"].tip_center(q[0], q[1]), fingers["right"].tip_center(q[2], q[3])])
+
+
+def estimate_of(seen: tuple[int, Array] | None) -> tuple[int, float, float, float] | None:
+    """The newest visible camera estimate ``(exposure t_ns, (x, y, theta))`` as the
+    controller's update takes it, or None before the first frame."""
+    if seen is None:
+        return None
+    e = seen[1]
+    return (seen[0], float(e[0]), float(e[1]), float(e[2]))

@@ -109,12 +109,7 @@ def run_trial(
         joints = encoders.read(t_ns, plant.joint_positions())
         if k == 0:
             controller.reset(t_ns, joints)
-        seen = camera.latest(t_ns)
-        if seen is None:
-            estimate = None
-        else:
-            e = seen[1]
-            estimate = (seen[0], float(e[0]), float(e[1]), float(e[2]))
+        estimate = sensing.estimate_of(camera.latest(t_ns))
         try:
             torque = controller.update(t_ns, joints, estimate)
         except (RegraspError, ValueError) as e:

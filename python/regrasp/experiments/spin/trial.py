@@ -62,6 +62,25 @@ class DiskTagEstimator:
         return np.array([math.remainder(a, 2 * math.pi)])
 
 
+def build_controller(params: SpinTrial) -> Any:
+    """The method's Rust controller (``SpinController`` or ``GaitingController``)."""
+    if params.method == "spin":
+        return _native.SpinController(params.controller)
+    if params.method == "gaiting":
+        return _native.GaitingController(params.controller)
+    raise ValueError(f"method must be 'spin' or 'gaiting', got {params.method!r}")
+
+
+def _tangential_forces(hand: _native.SpinHand, contacts: Array, tips: Array) -> dict[str, Array]:
+    """``f_left`` and ``f_right``: each tip's force on the disk along its clockwise
+    tangent, from the recorded contact sensors and tip centres (ticks x ...)."""
+    forces = tip_forces_of(contacts)
+    return {
+        name: np.array([float(hand.clockwise_tangent(i, tips[k, i]) @ forces[k, i]) for k in range(len(tips))])
+        for i, name in enumerate(("f_left", "f_right"))
+    }
+
+
 def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
     """Runs one trial and judges it from ground truth. ``hook`` may replace the
     controller's four joint torques (:mod:`regrasp.experiments.control_hook`;
@@ -72,12 +91,7 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     phi0 = math.radians(float(r_angle.uniform(*params.initial_angle_deg)))
     plant = SpinDiskPlant(disk=DiskParameters(tip_friction=friction, bearing_damping=damping))
     hand = _native.SpinHand()
-    if params.method == "spin":
-        controller: Any = _native.SpinController(params.controller)
-    elif params.method == "gaiting":
-        controller = _native.GaitingController(params.controller)
-    else:
-        raise ValueError(f"method must be 'spin' or 'gaiting', got {params.method!r}")
+    controller = build_controller(params)
     # The fingers start open, 12 mm off the disk (where the teacher started).
     clearance = float(params.controller.get("open_clearance", 0.012))
     start = hand.pose(hand.contact_radius + clearance, 0.0)
@@ -151,11 +165,7 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     run = loop.run(control, int(params.max_duration * 1e9))
     series = recorder.series(run.ticks)
     if contacts is not None and tips is not None:
-        forces = tip_forces_of(contacts[: run.ticks])
-        for i, name in enumerate(("f_left", "f_right")):
-            series[name] = np.array(
-                [float(hand.clockwise_tangent(i, tips[k, i]) @ forces[k, i]) for k in range(run.ticks)]
-            )
+        series.update(_tangential_forces(hand, contacts[: run.ticks], tips[: run.ticks]))
     verdict = judge(
         series["t"],
         np.radians(series["disk_deg"]),

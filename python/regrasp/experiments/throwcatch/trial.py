@@ -200,8 +200,6 @@ def run_trial(
     d = scene.data
     arm_q, arm_qd = scene.arm_slices()
     c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
-    raw_qpos, raw_qvel, raw_site_xpos, raw_site_xmat = raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat
-    raw_contacts, contact_slice = raw.contacts, scene.contact_slice
 
     def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
@@ -233,13 +231,9 @@ def run_trial(
         row[0] = t_ns * 1e-9
         row[1] = phase
         row[2] = gripper
-        raw_contacts[k] = d.sensordata[contact_slice]
         row[c_ref] = controller.reference[0]
         row[c_torque] = torque
-        raw_qpos[k] = d.qpos
-        raw_qvel[k] = d.qvel
-        raw_site_xpos[k] = d.site_xpos
-        raw_site_xmat[k] = d.site_xmat
+        raw.record(k, d)
         if on_tick is not None:
             on_tick(scene, t_ns)
         if phase != phase_seen[0]:
@@ -377,6 +371,15 @@ class _RawState:
         self._arm_q, _ = scene.arm_slices()
         self._finger = scene.finger_qpos
         self._object_qpos, self._object_qvel = scene.object_slices()
+        self._contact_slice = scene.contact_slice
+
+    def record(self, k: int, data: mujoco.MjData) -> None:
+        """Tick ``k``'s state: one copy of each array."""
+        self.contacts[k] = data.sensordata[self._contact_slice]
+        self.qpos[k] = data.qpos
+        self.qvel[k] = data.qvel
+        self.site_xpos[k] = data.site_xpos
+        self.site_xmat[k] = data.site_xmat
 
     def fill(self, recorder: Recorder, n: int) -> None:
         """The series of ticks ``0..n-1`` from the raw state, as the scene's accessors
