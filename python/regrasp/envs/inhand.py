@@ -21,16 +21,7 @@ from gymnasium import spaces
 from regrasp._native import InHandController
 from regrasp.core.trial import TrialResult
 from regrasp.envs.base import RegraspEnv
-from regrasp.envs.strategy import (
-    Action,
-    Observation,
-    Potential,
-    Strategy,
-    camera_fields,
-    frame_space,
-    time_space,
-    vector,
-)
+from regrasp.envs.strategy import Action, Observation, Potential, Strategy, camera_observation, camera_space
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.trial import CONTROL_PERIOD_NS, run_trial
@@ -56,24 +47,12 @@ class InHandStrategy(Strategy):
         return grasp_ns + int(round(params.duration * 1e9)) + 1
 
     def observation_space(self, params: InHandTrial) -> spaces.Dict:
-        return spaces.Dict(
-            {
-                "time_ns": time_space(),
-                "joints": vector(4),
-                "camera": vector(3),
-                "camera_frame_ns": frame_space(),
-                "camera_valid": spaces.Discrete(2),
-            }
-        )
+        return camera_space(4, 3)
 
     def observation(self, t_ns: int, measurements: tuple[Any, ...]) -> Observation:
         joints, estimate = measurements
         seen = None if estimate is None else (estimate[0], estimate[1:])
-        return {
-            "time_ns": np.array(t_ns, dtype=np.int64),
-            "joints": np.array(joints, dtype=np.float64),
-            **camera_fields(seen, 3),
-        }
+        return camera_observation(t_ns, joints, seen, 3)
 
     def action_space(self, params: InHandTrial) -> spaces.Box:
         limit = params.controller.torque_limit

@@ -26,7 +26,7 @@ from regrasp.envs.base import RegraspEnv
 from regrasp.envs.strategy import Action, Observation, Potential, Strategy, time_space, vector
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.scoop.config import ScoopTrial
-from regrasp.experiments.scoop.trial import run_trial
+from regrasp.experiments.scoop.trial import MAX_DURATION_S, run_trial
 from regrasp.plants.scoop_gripper import ScoopGripperPlant
 
 __all__ = ["ARM_V_RANGE", "ARM_Z_RANGE", "ScoopEnv", "ScoopStrategy"]
@@ -36,8 +36,6 @@ __all__ = ["ARM_V_RANGE", "ARM_Z_RANGE", "ScoopEnv", "ScoopStrategy"]
 ARM_Z_RANGE = 0.5
 #: The carriage reference velocity's range (m/s).
 ARM_V_RANGE = 5.0
-#: ``run_trial``'s longest trial (s).
-MAX_DURATION_S = 1.0
 
 
 class ScoopStrategy(Strategy):

@@ -27,16 +27,7 @@ from gymnasium import spaces
 from regrasp.campaign.spec import TrialSpec
 from regrasp.core.trial import TrialResult
 from regrasp.envs.base import RegraspEnv
-from regrasp.envs.strategy import (
-    Action,
-    Observation,
-    Potential,
-    Strategy,
-    camera_fields,
-    frame_space,
-    time_space,
-    vector,
-)
+from regrasp.envs.strategy import Action, Observation, Potential, Strategy, camera_observation, camera_space
 from regrasp.experiments import registry
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.protocol import Experiment
@@ -74,24 +65,12 @@ class SpinStrategy(Strategy):
         return int(params.max_duration * 1e9)
 
     def observation_space(self, params: SpinTrial) -> spaces.Dict:
-        return spaces.Dict(
-            {
-                "time_ns": time_space(),
-                "joints": vector(4),
-                "camera": vector(1),
-                "camera_frame_ns": frame_space(),
-                "camera_valid": spaces.Discrete(2),
-            }
-        )
+        return camera_space(4, 1)
 
     def observation(self, t_ns: int, measurements: tuple[Any, ...]) -> Observation:
         joints, frame = measurements
         seen = None if frame is None else (frame[0], (frame[1],))
-        return {
-            "time_ns": np.array(t_ns, dtype=np.int64),
-            "joints": np.array(joints, dtype=np.float64),
-            **camera_fields(seen, 1),
-        }
+        return camera_observation(t_ns, joints, seen, 1)
 
     def action_space(self, params: SpinTrial) -> spaces.Box:
         limit = SPIN_HAND.torque_limit

@@ -76,6 +76,35 @@ def camera_fields(estimate: tuple[int, Any] | None, width: int) -> dict[str, Any
     }
 
 
+def camera_space(joints: int, width: int, **extra: spaces.Space[Any]) -> spaces.Dict:
+    """The observation of a strategy that sees ``joints`` encoder readings and a camera
+    estimate of ``width`` values (with ``extra`` fields): the time, the readings and the
+    newest visible frame (:func:`camera_fields`)."""
+    return spaces.Dict(
+        {
+            "time_ns": time_space(),
+            "joints": vector(joints),
+            **extra,
+            "camera": vector(width),
+            "camera_frame_ns": frame_space(),
+            "camera_valid": spaces.Discrete(2),
+        }
+    )
+
+
+def camera_observation(
+    t_ns: int, joints: Any, estimate: tuple[int, Any] | None, width: int, **extra: Any
+) -> dict[str, Any]:
+    """An observation of :func:`camera_space`'s: the time, the readings, ``extra`` and
+    the newest visible frame."""
+    return {
+        "time_ns": np.array(t_ns, dtype=np.int64),
+        "joints": np.array(joints, dtype=np.float64),
+        **extra,
+        **camera_fields(estimate, width),
+    }
+
+
 class Strategy(ABC):
     """One strategy's part of its environment (module docs)."""
 

@@ -26,27 +26,22 @@ from regrasp._native import ThrowCatchController
 from regrasp.campaign.spec import TrialSpec
 from regrasp.core.trial import TrialResult
 from regrasp.envs.base import RegraspEnv
-from regrasp.envs.strategy import (
-    Action,
-    Observation,
-    Potential,
-    Strategy,
-    camera_fields,
-    frame_space,
-    time_space,
-    vector,
-)
+from regrasp.envs.strategy import Action, Observation, Potential, Strategy, camera_observation, camera_space, vector
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.protocol import Experiment
 from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
-from regrasp.experiments.throwcatch.trial import CONTROL_PERIOD_NS, build_controller, controller_model, run_trial
+from regrasp.experiments.throwcatch.trial import (
+    CONTROL_PERIOD_NS,
+    MAX_DURATION_NS,
+    build_controller,
+    controller_model,
+    run_trial,
+)
 from regrasp.plants import vx300s
 from regrasp.plants.throw_scene import ThrowScene
 
 __all__ = ["ThrowCatchEnv", "ThrowCatchStrategy"]
 
-#: The trial's longest run (ns): ``run_trial``'s cap when no apex is planned.
-TIME_LIMIT_NS = 4_000_000_000
 REACH = 0.2
 
 
@@ -65,29 +60,15 @@ class ThrowCatchStrategy(Strategy):
         return CONTROL_PERIOD_NS
 
     def time_limit_ns(self, params: ThrowCatchTrial) -> int:
-        return TIME_LIMIT_NS
+        return MAX_DURATION_NS
 
     def observation_space(self, params: ThrowCatchTrial) -> spaces.Dict:
-        return spaces.Dict(
-            {
-                "time_ns": time_space(),
-                "joints": vector(6),
-                "joint_velocities": vector(6),
-                "camera": vector(7),
-                "camera_frame_ns": frame_space(),
-                "camera_valid": spaces.Discrete(2),
-            }
-        )
+        return camera_space(6, 7, joint_velocities=vector(6))
 
     def observation(self, t_ns: int, measurements: tuple[Any, ...]) -> Observation:
         q, qd, estimate = measurements
         seen = None if estimate is None else (estimate[0], np.concatenate((estimate[1], estimate[2])))
-        return {
-            "time_ns": np.array(t_ns, dtype=np.int64),
-            "joints": np.array(q, dtype=np.float64),
-            "joint_velocities": np.array(qd, dtype=np.float64),
-            **camera_fields(seen, 7),
-        }
+        return camera_observation(t_ns, q, seen, 7, joint_velocities=np.array(qd, dtype=np.float64))
 
     def action_space(self, params: ThrowCatchTrial) -> spaces.Box:
         limits = np.asarray(vx300s.TORQUE_LIMITS, dtype=np.float64)

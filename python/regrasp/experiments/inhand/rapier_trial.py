@@ -22,7 +22,7 @@ from regrasp.core.trial import TrialResult
 from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.result import SERIES, controller_record, initial_pose, judged
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Recorder
 from regrasp.faults.timing import TickTiming
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants.two_finger_hand import HandParameters
@@ -86,16 +86,10 @@ def run_rapier_trial(
     c_theta, c_torque, c_rest = recorder.column("theta"), recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
     theta = [th0]
 
-    def expose(t_ns: int) -> None:
-        x, y, _z, yaw = plant.cube_pose()
-        camera.expose(t_ns, (x, y, yaw), occluders=sensing.tip_centres(fingers, plant.joint_positions()))  # type: ignore[arg-type]
+    expose = sensing.exposure(camera, plant, fingers)
 
     def control(k: int, t_ns: int) -> bool:
-        joints = encoders.read(t_ns, plant.joint_positions())
-        if k == 0:
-            controller.reset(t_ns, joints)
-        seen = camera.latest(t_ns)
-        estimate = sensing.estimate_of(seen)
+        joints, estimate = sensing.readings(k, t_ns, plant, encoders, camera, controller)
         torque = controller.update(t_ns, joints, estimate)
         actuate(torque)
         # The record: ground truth (the yaw unwrapped tick by tick), the command, and what
@@ -115,14 +109,8 @@ def run_rapier_trial(
             on_tick(plant, t_ns)
         return False
 
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        plant.advance(t_ns)
-
-    driver = Lockstep(
-        advance, control_period_ns=CONTROL_PERIOD_NS, timing=TickTiming.of(trial.control_timing, CONTROL_PERIOD_NS)
-    )
-    actuate = driver.actuator(plant.set_torque, delay_ticks=actuation.ticks)
-    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    timing = TickTiming.of(trial.control_timing, CONTROL_PERIOD_NS)
+    driver, actuate = sensing.lockstep(plant, trial, timing, actuation.ticks, expose)
     run = driver.run(control, total_ns + 1)
 
     series = recorder.series(run.ticks)

@@ -5,18 +5,33 @@ both engines' trials from the trial's config (every default stated there, in
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
+from regrasp._native import InHandController
 from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.inhand.config import InHandTrial
+from regrasp.experiments.lockstep import Lockstep
+from regrasp.faults.timing import TickTiming
 from regrasp.kinematics import PlanarFinger
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.image_moments import ImageMoments
 from regrasp.sensors.occlusion import FingertipOcclusion
 from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
-__all__ = ["CONTROL_PERIOD_NS", "camera", "command_delay", "estimate_of", "joint_encoders", "tip_centres"]
+__all__ = [
+    "CONTROL_PERIOD_NS",
+    "camera",
+    "command_delay",
+    "estimate_of",
+    "exposure",
+    "lockstep",
+    "joint_encoders",
+    "tip_centres",
+]
 
 CONTROL_PERIOD_NS = 1_000_000
 Array = npt.NDArray[np.float64]
@@ -81,3 +96,41 @@ def estimate_of(seen: tuple[int, Array] | None) -> tuple[int, float, float, floa
         return None
     e = seen[1]
     return (seen[0], float(e[0]), float(e[1]), float(e[2]))
+
+
+def exposure(camera: PoseCamera, plant: Any, fingers: dict[str, PlanarFinger]) -> Callable[[int], None]:
+    """The camera's exposure at ``t_ns`` of either engine's plant: the cube's planar pose,
+    the fingertips (at the true joints) as occluders."""
+
+    def expose(t_ns: int) -> None:
+        x, y, _z, yaw = plant.cube_pose()
+        camera.expose(t_ns, (x, y, yaw), occluders=tip_centres(fingers, plant.joint_positions()))  # type: ignore[arg-type]
+
+    return expose
+
+
+def lockstep(
+    plant: Any, trial: InHandTrial, timing: TickTiming, delay_ticks: int, expose: Callable[[int], None]
+) -> tuple[Lockstep, Callable[..., None]]:
+    """The lockstep driver of either engine's plant (physics stepped to each tick, the
+    camera exposed at its rate) and the actuator its torques go through, ``delay_ticks``
+    periods late."""
+
+    def advance(_t_prev_ns: int, t_ns: int) -> None:
+        plant.advance(t_ns)
+
+    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=timing)
+    actuate = driver.actuator(plant.set_torque, delay_ticks=delay_ticks)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    return driver, actuate
+
+
+def readings(
+    k: int, t_ns: int, plant: Any, encoders: Encoder, camera: PoseCamera, controller: InHandController
+) -> tuple[Array, tuple[int, float, float, float] | None]:
+    """What the controller is given at tick ``k``: the encoder readings of the true joints
+    and the newest visible camera estimate; at the first tick it is reset with them."""
+    joints = encoders.read(t_ns, plant.joint_positions())
+    if k == 0:
+        controller.reset(t_ns, joints)
+    return joints, estimate_of(camera.latest(t_ns))

@@ -34,7 +34,7 @@ from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
 from regrasp.experiments.inhand.result import SERIES, controller_record, initial_pose, judged
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Recorder
 from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
 from regrasp.sensors.image_moments import ImageMoments
 
@@ -101,15 +101,10 @@ def run_trial(
     raw_qvel = np.empty((recorder.capacity, plant.model.nv))
     c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
 
-    def expose(t_ns: int) -> None:
-        x, y, _z, yaw = plant.cube_pose()
-        camera.expose(t_ns, (x, y, yaw), occluders=sensing.tip_centres(fingers, plant.joint_positions()))  # type: ignore[arg-type]
+    expose = sensing.exposure(camera, plant, fingers)
 
     def control(k: int, t_ns: int) -> bool:
-        joints = encoders.read(t_ns, plant.joint_positions())
-        if k == 0:
-            controller.reset(t_ns, joints)
-        estimate = sensing.estimate_of(camera.latest(t_ns))
+        joints, estimate = sensing.readings(k, t_ns, plant, encoders, camera, controller)
         try:
             torque = controller.update(t_ns, joints, estimate)
         except (RegraspError, ValueError) as e:
@@ -131,12 +126,7 @@ def run_trial(
             on_tick(plant, t_ns)
         return False
 
-    def advance(_t_prev_ns: int, t_ns: int) -> None:
-        plant.advance(t_ns)
-
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
-    actuate = driver.actuator(plant.set_torque, delay_ticks=actuation.ticks)
-    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps)
+    driver, actuate = sensing.lockstep(plant, trial, faults.timing, actuation.ticks, expose)
     run = driver.run(control, total_ns + 1)
     if renderer is not None:
         renderer.close()

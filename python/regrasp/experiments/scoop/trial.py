@@ -50,7 +50,8 @@ SERIES = (
     "arm_z",
     "arm_v",
 )
-_MAX_DURATION = 1.0  # s of simulated time; a scoop takes about 0.4 s
+#: The longest trial (s of simulated time; a scoop takes about 0.4 s).
+MAX_DURATION_S = 1.0
 
 
 def trial_key(config: ScoopTrial, seed: int) -> dict[str, bool | int | float | str]:
@@ -168,7 +169,7 @@ def run_trial(config: ScoopTrial, seed: int, *, hook: ControlHook | None = None)
 
     period_ns = round(1e9 / config.control_rate)
     step_ns = round(config.timestep * 1e9)
-    n_max = int(_MAX_DURATION * config.control_rate)
+    n_max = int(MAX_DURATION_S * config.control_rate)
     recorder = Recorder(SERIES, n_max)
     rows = recorder.rows
     # The command the plant holds between ticks: torques, arm reference, phase.

@@ -77,6 +77,8 @@ SERIES = (
     "pinch_qz",
 )
 PHASES = ThrowCatchController.PHASES
+#: The longest trial (ns): the run ends a hold after the planned apex, or here.
+MAX_DURATION_NS = 4_000_000_000
 
 
 def _quat_about_y(angle: float) -> np.ndarray:
@@ -188,7 +190,7 @@ def run_trial(
     cam = trial.camera
     camera = faults.camera(_camera(trial, camera_rng))
 
-    max_ns = 4_000_000_000
+    max_ns = MAX_DURATION_NS
     recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
     rows = recorder.rows
     # Raw state per tick (one copy each), turned into series after the run.
