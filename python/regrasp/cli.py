@@ -3,6 +3,7 @@
 regrasp list                        the registered experiments and the papers they reproduce
 regrasp run <experiment> [options]  run (or resume) an experiment's campaign on evaluation seeds
 regrasp report RUN_DIR [--markdown] a stored run's tables, from its files
+regrasp export RUN_DIR [--format F]  a stored run as a dataset: LeRobot (v3.0 layout) or Parquet
 regrasp reproduce [--results FILE]  the runs behind every figure of docs/results.md
 regrasp sweep camera [options]      in-hand success against camera rate and latency
 regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
@@ -211,6 +212,63 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _video_size(text: str) -> tuple[int, int]:
+    from regrasp.core.config_errors import ConfigError
+
+    width, _, height = text.lower().partition("x")
+    try:
+        size = (int(width), int(height))
+    except ValueError:
+        size = (0, 0)
+    if not (16 <= size[0] <= 4096 and 16 <= size[1] <= 4096) or size[0] % 2 or size[1] % 2:
+        raise ConfigError(
+            f"--video-size {text!r}: give WIDTHxHEIGHT, even numbers of pixels from 16 to 4096 (e.g. 320x240)"
+        )
+    return size
+
+
+def _export(args: argparse.Namespace) -> int:
+    from regrasp.core.config_errors import ConfigError
+    from regrasp.export import ExportError, export_lerobot, export_parquet, open_run
+
+    size = _video_size(args.video_size)
+    try:
+        run = open_run(Path(args.run_dir))
+        out = Path(args.out) if args.out else run.root / args.format
+        if args.video:
+            from regrasp.export.render import can_render, rendering_unavailable
+
+            reason = can_render(run) or rendering_unavailable()
+            if reason is not None:
+                raise ConfigError(f"--video: MuJoCo cannot render {run.experiment.name} here ({reason})")
+
+        def progress(done: int, total: int, trial: Any) -> None:
+            if args.video and not args.quiet:
+                print(f"  episode {done + 1}/{total}: trial {trial.index}", flush=True)
+
+        export = export_lerobot if args.format == "lerobot" else export_parquet
+        start = time.perf_counter()
+        report = export(
+            run,
+            out,
+            trials=args.trials,
+            video=args.video,
+            size=size,
+            overwrite=args.overwrite,
+            progress=progress,
+        )
+    except ExportError as e:
+        raise ConfigError(str(e)) from None
+    for note in report.notes:
+        print(f"note: {note}")
+    videos = f", {report.videos} videos" if report.videos else ""
+    print(
+        f"{run.experiment.name}: {report.episodes} episodes, {report.frames} frames{videos} as {args.format} in "
+        f"{report.out} ({time.perf_counter() - start:.1f} s)"
+    )
+    return 0
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from regrasp import reproduce
 
@@ -392,6 +450,39 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run_dir", metavar="RUN_DIR", help="a run directory of regrasp run")
     p.add_argument("--markdown", action="store_true", help="print Markdown tables")
     p.set_defaults(func=_report)
+
+    p = sub.add_parser(
+        "export",
+        help="a stored run as a dataset: LeRobot (v3.0 layout, Parquet and MP4) or plain Parquet",
+        description=(
+            "Writes a stored run as a dataset (docs/datasets.md): --format lerobot, LeRobot's LeRobotDataset v3.0 "
+            "layout (one episode per trial that recorded series, one frame per control tick: observation.state, "
+            "action, the controller's state, the ground truth as truth.*, next.reward and next.done); --format "
+            "parquet, trials.parquet and each trial's series as Parquet. --video adds an MP4 per episode, "
+            "rendered headless by MuJoCo."
+        ),
+    )
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a run directory of regrasp run (one seed's)")
+    p.add_argument(
+        "--format",
+        choices=["lerobot", "parquet"],
+        default="lerobot",
+        help="the dataset's layout (default: %(default)s)",
+    )
+    p.add_argument("--out", default=None, help="where the dataset goes (default: RUN_DIR/lerobot or RUN_DIR/parquet)")
+    p.add_argument("--video", action="store_true", help="render an MP4 per episode, a frame a control tick")
+    p.add_argument("--video-size", default="320x240", metavar="WxH", help="frame size (default: %(default)s)")
+    p.add_argument(
+        "--trials",
+        type=int,
+        nargs="+",
+        default=None,
+        metavar="INDEX",
+        help="only these trials (default: every one with series)",
+    )
+    p.add_argument("--overwrite", action="store_true", help="replace a dataset written to --out before")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_export)
 
     p = sub.add_parser(
         "reproduce",
