@@ -1,16 +1,22 @@
 """The spin campaign: learning from the demonstrations (once, before the trials), the
 trials of both methods at every target, and Tables 2 and 3.
 
-Learning writes into the run directory ``demonstrations/demo_<m>.csv`` (the teacher's
-recordings, in the documented format), ``profile.npz`` (the learned table) and
-``learning.json`` (DTW costs, the mixture); a resumed campaign learns again (learning is
-deterministic for a seed) and checks that it gets the same table.
+The demonstrations (the teacher's, or the recorded files of ``demonstration_files``:
+CSV, NPZ or a LeRobot dataset) are written as a LeRobot dataset,
+``demonstrations/lerobot/`` in the run directory (a temporary directory without one),
+and learning reads them back from it: the path a user's own recorded dataset takes.
+Learning also writes ``demonstrations/demo_<m>.csv`` (the same recordings in the CSV
+format), ``profile.npz`` (the learned table) and ``learning.json`` (DTW costs, the
+mixture); a resumed campaign learns again (learning is deterministic for a seed) and
+checks that it gets the same table.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import shutil
+import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -26,7 +32,9 @@ from regrasp.experiments.spin.demonstrations import (
     Demonstration,
     TeacherScript,
     load_demonstrations,
+    load_demonstrations_dataset,
     save_demonstration,
+    save_demonstrations_dataset,
     teach,
 )
 from regrasp.experiments.spin.learning import LearnedProfile, learn
@@ -39,6 +47,7 @@ __all__ = [
     "PAPER_TABLES",
     "demonstrations",
     "learn_profile",
+    "through_dataset",
     "specs",
     "summarize",
     "table_rows",
@@ -79,19 +88,41 @@ def demonstrations(config: SpinConfig) -> list[Demonstration]:
     return [teach(TeacherScript(), rng) for rng in rngs]
 
 
+def through_dataset(demos: Sequence[Demonstration], path: Path | None) -> list[Demonstration]:
+    """``demos`` written as a LeRobot dataset at ``path`` (a temporary directory without
+    one) and read back from it: what learning learns from."""
+    if path is not None:
+        save_demonstrations_dataset(demos, path)
+        return load_demonstrations_dataset(path)
+    with tempfile.TemporaryDirectory(prefix="regrasp-demonstrations-") as tmp:
+        save_demonstrations_dataset(demos, Path(tmp) / "lerobot")
+        return load_demonstrations_dataset(Path(tmp) / "lerobot")
+
+
 def learn_profile(config: SpinConfig, root: Path | None = None) -> LearnedProfile:
-    """Learns the spin (DTW, GMM, GMR) and, given a run directory, saves what it used and made."""
-    demos = demonstrations(config)
-    profile = learn(demos, config.gmm_components, config.seed, dt=config.profile_dt)
+    """Learns the spin (DTW, GMM, GMR) from the demonstrations read back from a dataset
+    (:func:`through_dataset`) and, given a run directory, saves what it used and made."""
+    staged = None
     if root is not None:
+        (root / "demonstrations").mkdir(parents=True, exist_ok=True)
+        staged = root / "demonstrations" / "lerobot.tmp"
+        if staged.exists():
+            shutil.rmtree(staged)
+    demos = through_dataset(demonstrations(config), staged)
+    profile = learn(demos, config.gmm_components, config.seed, dt=config.profile_dt)
+    if root is not None and staged is not None:
         previous = root / "profile.npz"
         if previous.exists():
             with np.load(previous) as saved:
                 if not np.array_equal(saved["theta"], profile.theta) or not np.array_equal(
                     saved["force"], profile.force
                 ):
+                    shutil.rmtree(staged)
                     raise RuntimeError(f"{previous} holds another learned profile than this config and seed give")
-        (root / "demonstrations").mkdir(parents=True, exist_ok=True)
+        dataset = root / "demonstrations" / "lerobot"
+        if dataset.exists():
+            shutil.rmtree(dataset)
+        staged.rename(dataset)
         for m, demo in enumerate(demos):
             save_demonstration(demo, root / "demonstrations" / f"demo_{m}.csv")
         profile.save(root / "profile.npz")

@@ -64,7 +64,8 @@ class SpinConfig(StrictModel):
     gaiting: bool = Field(True, description="also run the finger-gaiting baseline (Table 3)")
     demonstrations: int = Field(4, ge=2, le=50, description="M: the teacher's demonstrations")
     demonstration_files: list[str] = Field(
-        default_factory=list, description="recorded demonstrations (CSV or NPZ) instead of the teacher's"
+        default_factory=list,
+        description="recorded demonstrations (CSV or NPZ files, LeRobot dataset directories) instead of the teacher's",
     )
     gmm_components: int = Field(5, ge=1, le=100)
     profile_dt: float = Field(0.005, gt=0.0, le=0.05, description="sample period of the learned table (s)")

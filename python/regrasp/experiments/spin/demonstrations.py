@@ -10,16 +10,24 @@ sensors. A demonstration here is what the robot recorded, on one time base:
   the disk's clockwise tangent at the contact (the direction of the spin). Only the
   tangential force is learned, as in the paper.
 
-File format, either of:
+File format, any of:
 
 * **CSV**: a header line ``t,theta_l1,theta_l2,theta_r1,theta_r2,f_left,f_right`` then
   one row per sample (SI units, radians; ``#`` starts a comment line);
-* **NPZ**: arrays ``t`` (n,), ``theta`` (n, 4) and ``force`` (n, 2).
+* **NPZ**: arrays ``t`` (n,), ``theta`` (n, 4) and ``force`` (n, 2);
+* **a LeRobot dataset** (a directory with ``meta/info.json``, the ``LeRobotDataset``
+  v3.0 layout of :mod:`regrasp.datasets.lerobot`), one demonstration per episode:
+  ``observation.state`` holds the six channels, found by their ``names``
+  (``theta_l1`` ... ``f_right``; without names, in that order), and the time is the
+  float64 feature ``time`` when there is one, else ``timestamp``. A robot recording
+  with LeRobot's own tools makes one with the same ``observation.state`` names.
 
-:func:`load_demonstration` reads one file, :func:`load_demonstrations` several;
-:func:`save_demonstration` writes the CSV form. A file with a missing column, a NaN, a
-time that does not increase or fewer than :data:`MIN_SAMPLES` rows is refused with a
-:class:`DemonstrationError` naming the file, the column and the row.
+:func:`load_demonstration` reads one file, :func:`load_demonstrations` several (a
+dataset counts for its episodes); :func:`save_demonstration` writes the CSV form,
+:func:`save_demonstrations_dataset` several as one dataset and
+:func:`load_demonstrations_dataset` reads them back. A file with a missing column, a
+NaN, a time that does not increase or fewer than :data:`MIN_SAMPLES` rows is refused
+with a :class:`DemonstrationError` naming the file, the column and the row.
 
 :func:`teach` is the synthetic teacher: a scripted grasp, a slow counter-clockwise
 wind-up (29 deg by default, as in the paper), an impulsive clockwise fling and a
@@ -41,6 +49,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
+from regrasp.datasets.lerobot import DatasetError, DatasetWriter, Feature, open_dataset
 from regrasp.plants.spin_disk import DiskParameters, SpinDiskPlant
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.force import ForceSensor
@@ -51,9 +60,12 @@ __all__ = [
     "Demonstration",
     "DemonstrationError",
     "TeacherScript",
+    "is_dataset",
     "load_demonstration",
     "load_demonstrations",
+    "load_demonstrations_dataset",
     "save_demonstration",
+    "save_demonstrations_dataset",
     "teach",
 ]
 
@@ -160,10 +172,85 @@ def load_demonstration(path: Path | str) -> Demonstration:
 
 
 def load_demonstrations(paths: Sequence[Path | str]) -> list[Demonstration]:
-    """Reads several demonstration files; fewer than two is an error (DTW needs a pair)."""
-    if len(paths) < 2:
-        raise DemonstrationError(f"demonstrations: at least 2 are needed to learn from, got {len(paths)}")
-    return [load_demonstration(p) for p in paths]
+    """Reads several demonstration files (a dataset directory gives its episodes); fewer
+    than two demonstrations in all is an error (DTW needs a pair)."""
+    demos: list[Demonstration] = []
+    for p in paths:
+        demos += load_demonstrations_dataset(p) if is_dataset(p) else [load_demonstration(p)]
+    if len(demos) < 2:
+        raise DemonstrationError(f"demonstrations: at least 2 are needed to learn from, got {len(demos)}")
+    return demos
+
+
+# ----- as a dataset --------------------------------------------------------------------
+ROBOT_TYPE = "spin_hand"
+TASK = "spin the disk clockwise by a wind-up and a fling (kinesthetic demonstration)"
+
+
+def is_dataset(path: Path | str) -> bool:
+    """Whether ``path`` is a LeRobot dataset's directory (it has ``meta/info.json``)."""
+    return (Path(path) / "meta" / "info.json").is_file()
+
+
+def save_demonstrations_dataset(demos: Sequence[Demonstration], root: Path | str) -> Path:
+    """Writes ``demos`` as one LeRobot dataset in ``root`` (new or empty, or a dataset
+    written before, which is replaced), one episode each: ``observation.state`` the six
+    channels (float64, named as the CSV columns), ``time`` each sample's own time (s,
+    float64), and LeRobot's ``timestamp`` from the first sample. A kinesthetic
+    demonstration commands nothing (the teacher moves the fingers): no ``action``. The
+    rate is the first demonstration's median sample rate."""
+    if not demos:
+        raise DemonstrationError("demonstrations: none to write")
+    rate = 1.0 / float(np.median(np.diff(demos[0].t)))
+    fps = float(round(rate)) if abs(rate - round(rate)) < 1e-6 * rate else rate
+    features = {
+        "observation.state": Feature("float64", (6,), COLUMNS[1:]),
+        "time": Feature("float64", (1,)),
+    }
+    try:
+        writer = DatasetWriter(root, fps=fps, features=features, robot_type=ROBOT_TYPE, overwrite=True)
+        for m, demo in enumerate(demos):
+            writer.add_episode(
+                {"observation.state": np.column_stack([demo.theta, demo.force]), "time": demo.t},
+                TASK,
+                timestamp=demo.t - demo.t[0],
+                extra={"demonstration/source": demo.source, "demonstration/index": m},
+            )
+        return writer.close({"regrasp": {"demonstrations": len(demos), "columns": list(COLUMNS)}})
+    except DatasetError as e:
+        raise DemonstrationError(f"{root}: {e}") from None
+
+
+def load_demonstrations_dataset(root: Path | str) -> list[Demonstration]:
+    """The demonstrations of the LeRobot dataset in ``root``, one per episode (module docs)."""
+    root = Path(root)
+    try:
+        dataset = open_dataset(root)
+        feature = dataset.features.get("observation.state")
+        if feature is None:
+            raise DemonstrationError(f"{root.name}: the dataset has no observation.state to learn from")
+        wanted = COLUMNS[1:]
+        if feature.names is not None and set(wanted) <= set(feature.names):
+            columns = [feature.names.index(c) for c in wanted]
+        elif feature.names is None and feature.shape == (len(wanted),):
+            columns = list(range(len(wanted)))
+        else:
+            missing = sorted(set(wanted) - set(feature.names or ()))
+            raise DemonstrationError(
+                f"{root.name}: observation.state has no channel(s) {missing}; it must name {','.join(wanted)}"
+            )
+        demos = []
+        for row in dataset.episodes:
+            index = int(row["episode_index"])
+            frames = dataset.frames(index)
+            clock = "time" if "time" in frames else "timestamp"
+            t = np.asarray(frames[clock], dtype=float).reshape(-1)
+            state = np.asarray(frames["observation.state"], dtype=float)
+            source = f"{root.name} episode {index}"
+            demos.append(Demonstration(t, state[:, columns[:4]].copy(), state[:, columns[4:]].copy(), source))
+    except DatasetError as e:
+        raise DemonstrationError(f"{root.name}: {e}") from None
+    return demos
 
 
 # ----- the synthetic teacher -----------------------------------------------------------
