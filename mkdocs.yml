@@ -29,6 +29,7 @@ nav:
       - Four-finger regrasp: strategies/fourfinger.md
       - Disk spin: strategies/spin.md
   - Results: results.md
+  - Runs as datasets: datasets.md
   - Adding a strategy: adding-a-strategy.md
   - Running on a cluster: cluster.md
   - The real-time loop: realtime.md
@@ -42,6 +43,7 @@ nav:
       - Core: api/core.md
       - Experiments: api/experiments.md
       - Campaigns: api/campaign.md
+      - Datasets and export: api/datasets.md
       - Sensors: api/sensors.md
       - Kinematics: api/kinematics.md
       - Real-time loop: api/rtloop.md
