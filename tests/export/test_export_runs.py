@@ -234,6 +234,7 @@ def test_a_rerun_that_does_not_reproduce_the_run_makes_no_video(
     np.savez(run_dir / "series" / "00000.npz", **series)
     assert _export(run_dir, tmp_path / "ds", "--video", "--trials", "0") == 2
     assert "does not reproduce its stored series" in capsys.readouterr().err
+    assert not (tmp_path / "ds").exists()  # no half-written dataset is left
 
 
 def test_bad_arguments_exit_2_naming_them(

@@ -179,6 +179,7 @@ dataset and its task's."""
 
 def video_feature(height: int, width: int, fps: float) -> Feature:
     """A video feature of frames of this size played at ``fps`` (LeRobot's ``info`` keys)."""
+    fps = int(fps) if float(fps).is_integer() else float(fps)
     return Feature(
         "video",
         (height, width, 3),

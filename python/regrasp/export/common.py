@@ -5,7 +5,8 @@ report of an export."""
 from __future__ import annotations
 
 import shutil
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,7 +17,15 @@ from regrasp.campaign.store import StoredTrial
 from regrasp.export.features import DatasetFeatures
 from regrasp.export.run import ExportError, StoredRun
 
-__all__ = ["ExportReport", "Progress", "episode_trials", "prepare_out", "split_series", "tick_rate"]
+__all__ = [
+    "ExportReport",
+    "Progress",
+    "episode_trials",
+    "prepare_out",
+    "removed_on_failure",
+    "split_series",
+    "tick_rate",
+]
 
 Array = npt.NDArray[np.float64]
 Progress = Callable[[int, int, StoredTrial], None]
@@ -98,3 +107,14 @@ def prepare_out(out: Path, marker: str, *, overwrite: bool) -> None:
             raise ExportError(f"--out {out} is not empty and holds no previous export ({marker}): not overwritten")
         shutil.rmtree(out)
     out.mkdir(parents=True, exist_ok=True)
+
+
+@contextmanager
+def removed_on_failure(out: Path) -> Iterator[None]:
+    """Removes ``out`` (made ready by :func:`prepare_out`: it held nothing else) when the
+    export inside fails, so that no half-written dataset is left."""
+    try:
+        yield
+    except BaseException:
+        shutil.rmtree(out, ignore_errors=True)
+        raise

@@ -31,7 +31,15 @@ import numpy as np
 
 from regrasp.datasets.lerobot import DatasetError, DatasetWriter, Feature, video_feature
 from regrasp.datasets.video import VideoWriter
-from regrasp.export.common import ExportReport, Progress, episode_trials, prepare_out, split_series, tick_rate
+from regrasp.export.common import (
+    ExportReport,
+    Progress,
+    episode_trials,
+    prepare_out,
+    removed_on_failure,
+    split_series,
+    tick_rate,
+)
 from regrasp.export.features import DatasetFeatures, features_of
 from regrasp.export.render import DEFAULT_SIZE, render_episode
 from regrasp.export.run import ExportError, StoredRun
@@ -123,61 +131,64 @@ def export_lerobot(
     features = features_of(run.experiment)
     chosen, without = episode_trials(run, trials)
     prepare_out(out, "meta/info.json", overwrite=overwrite)
-    report = ExportReport(out, "lerobot", without_series=without)
-    writer: DatasetWriter | None = None
-    layout: dict[str, list[str]] | None = None
-    names: set[str] = set()
-    fps = 0.0
-    try:
-        for done, trial in enumerate(chosen):
-            if progress is not None:
-                progress(done, len(chosen), trial)
-            series = run.series(trial.index)
-            if features.derive is not None:
-                series = {**series, **features.derive(series, run.config)}
-            ticks, untimed = split_series(features, series)
-            if writer is None:
-                fps = tick_rate(ticks["t"])
-                layout = _layout(features, ticks, trial.index)
-                names = set(ticks)
-                writer = DatasetWriter(
-                    out,
-                    fps=fps,
-                    features=_features(layout, size if video else None, fps),
-                    robot_type=features.robot_type,
-                    overwrite=True,
+    with removed_on_failure(out):
+        report = ExportReport(out, "lerobot", without_series=without)
+        writer: DatasetWriter | None = None
+        layout: dict[str, list[str]] | None = None
+        names: set[str] = set()
+        fps = 0.0
+        try:
+            for done, trial in enumerate(chosen):
+                if progress is not None:
+                    progress(done, len(chosen), trial)
+                series = run.series(trial.index)
+                if features.derive is not None:
+                    series = {**series, **features.derive(series, run.config)}
+                ticks, untimed = split_series(features, series)
+                if writer is None:
+                    fps = tick_rate(ticks["t"])
+                    layout = _layout(features, ticks, trial.index)
+                    names = set(ticks)
+                    writer = DatasetWriter(
+                        out,
+                        fps=fps,
+                        features=_features(layout, size if video else None, fps),
+                        robot_type=features.robot_type,
+                        overwrite=True,
+                    )
+                assert layout is not None
+                if set(ticks) != names:
+                    raise ExportError(
+                        f"trial {trial.index} records other series than trial {chosen[0].index}: "
+                        f"{sorted(set(ticks) ^ names)}; export them apart (--trials)"
+                    )
+                rate = tick_rate(ticks["t"])
+                if rate != fps:
+                    raise ExportError(
+                        f"trial {trial.index} ticks at {rate:g} Hz, trial {chosen[0].index} at {fps:g} Hz"
+                    )
+                videos = {}
+                if video:
+                    sink = VideoWriter(writer.video_path(VIDEO_KEY), fps, expected=len(ticks["t"]))
+                    try:
+                        render_episode(run, trial, series, sink, size)
+                    except BaseException:
+                        sink.abort()
+                        raise
+                    videos[VIDEO_KEY] = sink.close()
+                    report.videos += 1
+                extra: dict[str, Any] = {f"trial/{k}": v for k, v in trial.row.items()}
+                extra["trial/failure"] = trial.failure
+                extra.update({f"series/{k}": np.asarray(v).tolist() for k, v in untimed.items()})
+                writer.add_episode(
+                    _frames(layout, ticks, trial.success), features.task(trial.row), extra=extra, videos=videos
                 )
-            assert layout is not None
-            if set(ticks) != names:
-                raise ExportError(
-                    f"trial {trial.index} records other series than trial {chosen[0].index}: "
-                    f"{sorted(set(ticks) ^ names)}; export them apart (--trials)"
-                )
-            rate = tick_rate(ticks["t"])
-            if rate != fps:
-                raise ExportError(f"trial {trial.index} ticks at {rate:g} Hz, trial {chosen[0].index} at {fps:g} Hz")
-            videos = {}
-            if video:
-                sink = VideoWriter(writer.video_path(VIDEO_KEY), fps, expected=len(ticks["t"]))
-                try:
-                    render_episode(run, trial, series, sink, size)
-                except BaseException:
-                    sink.abort()
-                    raise
-                videos[VIDEO_KEY] = sink.close()
-                report.videos += 1
-            extra: dict[str, Any] = {f"trial/{k}": v for k, v in trial.row.items()}
-            extra["trial/failure"] = trial.failure
-            extra.update({f"series/{k}": np.asarray(v).tolist() for k, v in untimed.items()})
-            writer.add_episode(
-                _frames(layout, ticks, trial.success), features.task(trial.row), extra=extra, videos=videos
-            )
-            report.episodes += 1
-            report.frames += len(ticks["t"])
-        assert writer is not None and layout is not None
-        writer.close({"regrasp": _provenance(run, features, layout, without, report)})
-    except DatasetError as e:
-        raise ExportError(str(e)) from None
+                report.episodes += 1
+                report.frames += len(ticks["t"])
+            assert writer is not None and layout is not None
+            writer.close({"regrasp": _provenance(run, features, layout, without, report)})
+        except DatasetError as e:
+            raise ExportError(str(e)) from None
     report.notes += _notes(run, features, without)
     return report
 

@@ -31,7 +31,15 @@ import pyarrow.parquet as pq
 
 from regrasp.datasets.lerobot import arrow_column
 from regrasp.datasets.video import VideoWriter
-from regrasp.export.common import ExportReport, Progress, episode_trials, prepare_out, split_series, tick_rate
+from regrasp.export.common import (
+    ExportReport,
+    Progress,
+    episode_trials,
+    prepare_out,
+    removed_on_failure,
+    split_series,
+    tick_rate,
+)
 from regrasp.export.features import DatasetFeatures, features_of
 from regrasp.export.render import DEFAULT_SIZE, render_episode
 from regrasp.export.run import StoredRun
@@ -93,50 +101,51 @@ def export_parquet(
     features = features_of(run.experiment)
     chosen, without = episode_trials(run, trials)
     prepare_out(out, "trials.parquet", overwrite=overwrite)
-    report = ExportReport(out, "parquet", without_series=without)
-    pq.write_table(trials_table(run), out / "trials.parquet")
-    (out / "series").mkdir()
-    fps: float | None = None
-    for done, trial in enumerate(chosen):
-        if progress is not None:
-            progress(done, len(chosen), trial)
-        series = run.series(trial.index)
-        ticks, untimed = split_series(features, series)
-        rate = tick_rate(ticks["t"])
-        fps = rate if fps is None else fps
-        meta = {"experiment": run.experiment.name, "trial": trial.index, "fps": rate}
-        pq.write_table(_series_table(features, ticks, meta), out / "series" / f"{trial.index:05d}.parquet")
-        for key, members in _untimed_groups(features, untimed).items():
-            table = _series_table(features, members, {**meta, "untimed": True})
-            pq.write_table(table, out / "series" / f"{trial.index:05d}.{key}.parquet")
-        if video:
-            sink = VideoWriter(out / "videos" / f"{trial.index:05d}.mp4", rate, expected=len(ticks["t"]))
-            try:
-                render_episode(run, trial, series, sink, size)
-            except BaseException:
-                sink.abort()
-                raise
-            sink.close()
-            report.videos += 1
-        report.episodes += 1
-        report.frames += len(ticks["t"])
-    for name in ("config.json", "summary.json"):
-        if (run.root / name).exists():
-            shutil.copyfile(run.root / name, out / name)
-    info = {
-        "experiment": run.experiment.name,
-        "paper": run.experiment.paper,
-        "run": run.root.name,
-        "regrasp_version": run.meta.get("regrasp_version"),
-        "git_revision": run.meta.get("git_revision"),
-        "config_hash": run.meta.get("config_hash"),
-        "fps": fps,
-        "trials": len(run.trials),
-        "trials_with_series": [t.index for t in chosen],
-        "trials_without_series": without,
-        "not_recorded": features.not_recorded,
-    }
-    (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
+    with removed_on_failure(out):
+        report = ExportReport(out, "parquet", without_series=without)
+        pq.write_table(trials_table(run), out / "trials.parquet")
+        (out / "series").mkdir()
+        fps: float | None = None
+        for done, trial in enumerate(chosen):
+            if progress is not None:
+                progress(done, len(chosen), trial)
+            series = run.series(trial.index)
+            ticks, untimed = split_series(features, series)
+            rate = tick_rate(ticks["t"])
+            fps = rate if fps is None else fps
+            meta = {"experiment": run.experiment.name, "trial": trial.index, "fps": rate}
+            pq.write_table(_series_table(features, ticks, meta), out / "series" / f"{trial.index:05d}.parquet")
+            for key, members in _untimed_groups(features, untimed).items():
+                table = _series_table(features, members, {**meta, "untimed": True})
+                pq.write_table(table, out / "series" / f"{trial.index:05d}.{key}.parquet")
+            if video:
+                sink = VideoWriter(out / "videos" / f"{trial.index:05d}.mp4", rate, expected=len(ticks["t"]))
+                try:
+                    render_episode(run, trial, series, sink, size)
+                except BaseException:
+                    sink.abort()
+                    raise
+                sink.close()
+                report.videos += 1
+            report.episodes += 1
+            report.frames += len(ticks["t"])
+        for name in ("config.json", "summary.json"):
+            if (run.root / name).exists():
+                shutil.copyfile(run.root / name, out / name)
+        info = {
+            "experiment": run.experiment.name,
+            "paper": run.experiment.paper,
+            "run": run.root.name,
+            "regrasp_version": run.meta.get("regrasp_version"),
+            "git_revision": run.meta.get("git_revision"),
+            "config_hash": run.meta.get("config_hash"),
+            "fps": fps,
+            "trials": len(run.trials),
+            "trials_with_series": [t.index for t in chosen],
+            "trials_without_series": without,
+            "not_recorded": features.not_recorded,
+        }
+        (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
     if without:
         report.notes.append(
             f"{len(without)} of {len(run.trials)} trials recorded no series (trials.parquet has them all): "
