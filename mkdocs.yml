@@ -30,6 +30,7 @@ nav:
       - Disk spin: strategies/spin.md
   - Results: results.md
   - Environments: environments.md
+  - Runs as datasets: datasets.md
   - Adding a strategy: adding-a-strategy.md
   - Running on a cluster: cluster.md
   - The real-time loop: realtime.md
@@ -44,6 +45,7 @@ nav:
       - Experiments: api/experiments.md
       - Environments: api/envs.md
       - Campaigns: api/campaign.md
+      - Datasets and export: api/datasets.md
       - Sensors: api/sensors.md
       - Kinematics: api/kinematics.md
       - Real-time loop: api/rtloop.md

@@ -41,13 +41,13 @@ def _recording(monkeypatch: pytest.MonkeyPatch, module: Any, *, stop_at_start: b
 
 
 def _inhand(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, float]:
-    from regrasp.experiments.inhand import campaign
-    from regrasp.experiments.inhand import trial as module
+    from regrasp.experiments.inhand import campaign, sensing, trial
     from regrasp.experiments.inhand.config import TICK_COMPUTE_S
 
     config, _ = registry.get("inhand").load_config(None, {"repetitions": 1, **timing})
     spec = campaign.paper_specs(config)[0]
-    return lambda: module.run_trial(spec.params, spec.seed), module, TICK_COMPUTE_S
+    # Both engines' trials build their driver in sensing.lockstep.
+    return lambda: trial.run_trial(spec.params, spec.seed), sensing, TICK_COMPUTE_S
 
 
 def _throwcatch(timing: dict[str, Any]) -> tuple[Callable[[], object], Any, float]:

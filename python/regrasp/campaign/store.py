@@ -78,7 +78,8 @@ def _git_revision() -> str | None:
     return out.stdout.strip() or None if out.returncode == 0 else None
 
 
-def _parse(value: str) -> Scalar:
+def parse_value(value: str) -> Scalar:
+    """A ``trials.csv`` cell as the run store reads it: a bool, an int, a float or text."""
     if value in ("True", "False"):
         return value == "True"
     for cast in (int, float):
@@ -172,7 +173,7 @@ class RunStore:
             if reader.fieldnames is not None and list(reader.fieldnames) != self.columns:
                 raise CampaignMismatch(f"{self._csv_path} has columns {reader.fieldnames}, expected {self.columns}")
             for raw in reader:
-                row = {k: _parse(v) for k, v in raw.items()}
+                row = {k: parse_value(v) for k, v in raw.items()}
                 index = int(row["index"])
                 out[index] = StoredTrial(
                     index=index,
