@@ -22,7 +22,7 @@ from pydantic import Field
 from regrasp.core.calibration import Calibrated
 from regrasp.core.config_errors import StrictModel
 
-__all__ = ["ControlTiming", "control_timing_field", "declared_compute"]
+__all__ = ["ControlTiming", "control_timing_field", "declared_compute", "periods_field"]
 
 
 class ControlTiming(StrictModel):
@@ -68,3 +68,9 @@ def control_timing_field(compute: float) -> Any:
         default_factory=lambda: ControlTiming(compute=compute),
         description="the control task's budget, overrun rule and compute time per tick (on by default)",
     )
+
+
+def periods_field(description: str) -> Any:
+    """A delay of a realistic loop in control periods: 1 by default (a reading of the
+    previous bus cycle, a command written at the next), 0 ideal, at most 20."""
+    return Field(default=1, ge=0, le=20, description=description)

@@ -179,12 +179,7 @@ def _provenance(
 ) -> dict[str, Any]:
     """``info.json``'s ``regrasp`` block: where the dataset comes from and what its features are."""
     return {
-        "experiment": run.experiment.name,
-        "paper": run.experiment.paper,
-        "run": run.root.name,
-        "regrasp_version": run.meta.get("regrasp_version"),
-        "git_revision": run.meta.get("git_revision"),
-        "config_hash": run.meta.get("config_hash"),
+        **run.provenance(),
         "seed": run.config_json.get("seed"),
         "observation": layout["observation"],
         "action": layout["action"],

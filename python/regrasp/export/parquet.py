@@ -29,15 +29,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from regrasp.datasets.lerobot import arrow_column
-from regrasp.export.common import (
-    DEFAULT_OPTIONS,
-    ExportOptions,
-    ExportReport,
-    begin_export,
-    removed_on_failure,
-    split_series,
-    tick_rate,
-)
+from regrasp.export import common
 from regrasp.export.features import DatasetFeatures, features_of
 from regrasp.export.render import write_video
 from regrasp.export.run import StoredRun
@@ -83,14 +75,16 @@ def _untimed_groups(features: DatasetFeatures, untimed: dict[str, Any]) -> dict[
     return out
 
 
-def export_parquet(run: StoredRun, out: Path | str, options: ExportOptions = DEFAULT_OPTIONS) -> ExportReport:
+def export_parquet(
+    run: StoredRun, out: Path | str, options: common.ExportOptions = common.DEFAULT_OPTIONS
+) -> common.ExportReport:
     """Writes ``run`` as Parquet in ``out`` (module docs); ``options.trials`` limits the
     series (and videos) written to those trials."""
-    out, chosen, without = begin_export(run, out, options, "trials.parquet")
+    out, chosen, without = common.begin_export(run, out, options, "trials.parquet")
     features = features_of(run.experiment)
     video, size, progress = options.video, options.size, options.progress
-    with removed_on_failure(out):
-        report = ExportReport(out, "parquet", without_series=without)
+    with common.removed_on_failure(out):
+        report = common.ExportReport(out, "parquet", without_series=without)
         pq.write_table(trials_table(run), out / "trials.parquet")
         (out / "series").mkdir()
         fps: float | None = None
@@ -98,8 +92,8 @@ def export_parquet(run: StoredRun, out: Path | str, options: ExportOptions = DEF
             if progress is not None:
                 progress(done, len(chosen), trial)
             series = run.series(trial.index)
-            ticks, untimed = split_series(features, series)
-            rate = tick_rate(ticks["t"])
+            ticks, untimed = common.split_series(features, series)
+            rate = common.tick_rate(ticks["t"])
             fps = rate if fps is None else fps
             meta = {"experiment": run.experiment.name, "trial": trial.index, "fps": rate}
             pq.write_table(_series_table(features, ticks, meta), out / "series" / f"{trial.index:05d}.parquet")
@@ -115,12 +109,7 @@ def export_parquet(run: StoredRun, out: Path | str, options: ExportOptions = DEF
             if (run.root / name).exists():
                 shutil.copyfile(run.root / name, out / name)
         info = {
-            "experiment": run.experiment.name,
-            "paper": run.experiment.paper,
-            "run": run.root.name,
-            "regrasp_version": run.meta.get("regrasp_version"),
-            "git_revision": run.meta.get("git_revision"),
-            "config_hash": run.meta.get("config_hash"),
+            **run.provenance(),
             "fps": fps,
             "trials": len(run.trials),
             "trials_with_series": [t.index for t in chosen],

@@ -180,20 +180,27 @@ def _drawing_every_tick(draw: Callable[[mujoco.MjModel, mujoco.MjData], None]) -
         lockstep.Lockstep.run = real_run  # type: ignore[method-assign]
 
 
+@dataclass(frozen=True)
+class _Episode:
+    """One episode to draw: its run, trial and series, where its frames go, their size
+    and the camera's view."""
+
+    run: StoredRun
+    trial: StoredTrial
+    series: Mapping[str, Array]
+    sink: FrameSink
+    size: tuple[int, int]
+    view: View | None
+
+
 def _same_series(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
     if set(a) != set(b):
         return False
     return all(np.array_equal(np.asarray(a[k]), np.asarray(b[k]), equal_nan=True) for k in a)
 
 
-def _rerun(
-    run: StoredRun,
-    trial: StoredTrial,
-    series: Mapping[str, Array],
-    sink: FrameSink,
-    size: tuple[int, int],
-    view: View | None,
-) -> None:
+def _rerun(e: _Episode) -> None:
+    run, trial, series, sink, size, view = e.run, e.trial, e.series, e.sink, e.size, e.view
     spec = run.spec(trial.index)
     cameras: dict[int, _Camera] = {}
 
@@ -221,17 +228,11 @@ def _rerun(
 
 
 # ----- replay ------------------------------------------------------------------------
-def _replay_throwcatch(
-    run: StoredRun,
-    trial: StoredTrial,
-    series: Mapping[str, Array],
-    sink: FrameSink,
-    size: tuple[int, int],
-    view: View | None,
-) -> None:
+def _replay_throwcatch(e: _Episode) -> None:
     from regrasp.plants import vx300s
     from regrasp.plants.throw_scene import ObjectBody, ThrowScene
 
+    run, trial, series, sink, size, view = e.run, e.trial, e.series, e.sink, e.size, e.view
     name = trial.row["object"]
     body = next((o for o in run.config.objects if o.name == name), None)
     if body is None:
@@ -257,16 +258,10 @@ def _replay_throwcatch(
         camera.close()
 
 
-def _replay_spin(
-    run: StoredRun,
-    trial: StoredTrial,
-    series: Mapping[str, Array],
-    sink: FrameSink,
-    size: tuple[int, int],
-    view: View | None,
-) -> None:
+def _replay_spin(e: _Episode) -> None:
     from regrasp.plants.spin_disk import JOINTS, SpinDiskPlant
 
+    trial, series, sink, size, view = e.trial, e.series, e.sink, e.size, e.view
     plant = SpinDiskPlant()
     camera = _Camera(plant.model, size, view)
     try:
@@ -286,7 +281,7 @@ def _replay_spin(
         camera.close()
 
 
-Replay = Callable[[StoredRun, StoredTrial, Mapping[str, Array], FrameSink, tuple[int, int], View | None], None]
+Replay = Callable[["_Episode"], None]
 REPLAYS: dict[str, Replay] = {"throwcatch": _replay_throwcatch, "spin": _replay_spin}
 """The staged experiments' replays of recorded ground truth, by registry name."""
 
@@ -312,10 +307,7 @@ def render_episode(
         raise ExportError(f"--video: {reason}")
     view = VIEWS.get(run.experiment.name)
     replay = REPLAYS.get(run.experiment.name)
-    if replay is not None:
-        replay(run, trial, series, sink, size, view)
-    else:
-        _rerun(run, trial, series, sink, size, view)
+    (replay or _rerun)(_Episode(run, trial, series, sink, size, view))
 
 
 def write_video(

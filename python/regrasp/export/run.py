@@ -43,6 +43,18 @@ class StoredRun:
     trials: list[StoredTrial]
     _specs: list[TrialSpec] | None = field(default=None, repr=False)
 
+    def provenance(self) -> dict[str, Any]:
+        """Where an export comes from: the experiment, its paper, the run directory's
+        name, and the package version, git revision and config hash that made it."""
+        return {
+            "experiment": self.experiment.name,
+            "paper": self.experiment.paper,
+            "run": self.root.name,
+            "regrasp_version": self.meta.get("regrasp_version"),
+            "git_revision": self.meta.get("git_revision"),
+            "config_hash": self.meta.get("config_hash"),
+        }
+
     def series_path(self, index: int) -> Path:
         return self.root / "series" / f"{index:05d}.npz"
 

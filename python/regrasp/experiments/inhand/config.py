@@ -14,7 +14,7 @@ from pydantic import Field, model_validator
 
 from regrasp import _native
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.core.control_timing import ControlTiming, control_timing_field, periods_field
 from regrasp.faults.spec import Faults, faults_field
 
 #: Virtual compute time of one control tick (s): the criterion median 788 ns of
@@ -80,11 +80,8 @@ class EncoderSection(StrictModel):
         le=1000.0,
         description="standard deviation of the noise on the signal before it is digitised (counts; 0: ideal)",
     )
-    delay_steps: int = Field(
-        default=1,
-        ge=0,
-        le=20,
-        description="control periods between sampling and reading (1: the reading of the previous bus cycle; 0: ideal)",
+    delay_steps: int = periods_field(
+        "control periods between sampling and reading (1: the reading of the previous bus cycle; 0: ideal)"
     )
 
 
@@ -278,14 +275,9 @@ class InHandSections(StrictModel):
     randomization: RandomizationSection = RandomizationSection()
     judge: JudgeSection = JudgeSection()
     duration: float = Field(default=0.4, gt=0.0, le=5.0, description="time after rotating starts (s)")
-    command_delay_steps: int = Field(
-        default=1,
-        ge=0,
-        le=20,
-        description=(
-            "control periods between computing a torque and its acting on the joints (1: written at the "
-            "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of its measurement)"
-        ),
+    command_delay_steps: int = periods_field(
+        "control periods between computing a torque and its acting on the joints (1: written at the "
+        "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of its measurement)"
     )
     catch_rule: Literal["vision_timed", "paper"] = Field(
         default="vision_timed",

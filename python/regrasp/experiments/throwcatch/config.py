@@ -16,7 +16,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from regrasp.core.config_errors import StrictModel
-from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.core.control_timing import ControlTiming, control_timing_field, periods_field
 from regrasp.faults.spec import Faults, faults_field
 
 #: Virtual compute time of one control tick (s): the criterion median 659 ns of
@@ -134,20 +134,12 @@ class EncoderSection(StrictModel):
     noise_ticks: float = Field(
         default=0.5, ge=0.0, le=100.0, description="noise on the signal before it is digitised (ticks; 0: ideal)"
     )
-    delay_steps: int = Field(
-        default=1,
-        ge=0,
-        le=20,
-        description="control periods between sampling and reading (1: the previous bus cycle's reading; 0: ideal)",
+    delay_steps: int = periods_field(
+        "control periods between sampling and reading (1: the previous bus cycle's reading; 0: ideal)"
     )
-    command_delay_steps: int = Field(
-        default=1,
-        ge=0,
-        le=20,
-        description=(
-            "control periods between computing the torques and jaw target and their acting (1: written at the "
-            "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of the measurement)"
-        ),
+    command_delay_steps: int = periods_field(
+        "control periods between computing the torques and jaw target and their acting (1: written at the "
+        "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of the measurement)"
     )
 
 
