@@ -204,7 +204,8 @@ def test_trials_without_series_are_no_episodes(stored_run: StoredRuns, tmp_path:
     assert _export(run_dir, tmp_path / "ds") == 0
     info = json.loads((tmp_path / "ds" / "meta" / "info.json").read_text())
     assert info["total_episodes"] == 1 and info["regrasp"]["trials_without_series"] == [1]
-    assert "observation.state" not in info["features"]  # the spin's series hold no reading
+    # What the controller read: its encoders and the newest camera angle.
+    assert info["features"]["observation.state"]["names"] == ["enc0", "enc1", "enc2", "enc3", "camera_angle"]
 
 
 _SHORTEST = {"inhand": None, "scoop": None, "fourfinger": 0, "throwcatch": None, "spin": 0}

@@ -152,9 +152,10 @@ _SCOOP = DatasetFeatures(
         f"scoop a thin card off table {r['table']} (alpha {_fmt(r['alpha_deg'])} deg, d {_fmt(r['d'])} m, "
         f"tip {r['tip']})"
     ),
+    # The motor encoder readings, the controller's only input.
+    observation=tuple(f"enc_{i}" for i in range(4)),
     action=("torque_0", "torque_1", "torque_2", "torque_3", "arm_z", "arm_v"),
     controller=("phase",),
-    not_recorded="the motor encoder readings, the controller's only input: the dataset has no observation.state",
 )
 
 _FOURFINGER = DatasetFeatures(
@@ -164,15 +165,12 @@ _FOURFINGER = DatasetFeatures(
         if r["kind"] == "lift"
         else f"regrasp the pipe from fingers {r['from']} to {r['to']} ({r['mode']} switch)"
     ),
-    # The joint encoders' readings, as the controller got them.
-    observation=tuple(f"q{j}" for j in range(13)),
+    # The joint encoders' and the fingertip F/T sensors' readings, as the controller got them.
+    observation=(*(f"q{j}" for j in range(13)), *(f"ft{k}_{a}" for k in range(4) for a in "xyz")),
+    action=tuple(f"tau{j}" for j in range(13)),
     controller=(
         *(f"href{s}_{p}" for s in range(2) for p in range(3)),
         *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
-    ),
-    not_recorded=(
-        "the fingertip F/T readings and the joint torques it commanded (the trial keeps only their peak): the "
-        "dataset has no action"
     ),
 )
 
@@ -182,12 +180,10 @@ _SPIN = DatasetFeatures(
         f"spin the disk to {_fmt(r['target_deg'])} deg"
         + (" by finger gaiting" if r["method"] == "gaiting" else " by the learned fling")
     ),
+    # The encoder readings and the newest camera angle of the disk's tag (NaN before one).
+    observation=(*(f"enc{i}" for i in range(4)), "camera_angle"),
     action=("tau0", "tau1", "tau2", "tau3"),
     controller=("phase",),
-    not_recorded=(
-        "the encoder readings and the camera's tag angle: the series hold the true joint angles and disk "
-        "angle (truth.q0 ..., truth.disk_deg); the dataset has no observation.state"
-    ),
 )
 
 FEATURES: dict[str, DatasetFeatures] = {

@@ -35,8 +35,9 @@ class FourFingerPlugin(Experiment):
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
     quick = {"repetitions": 1}
-    # The encoder readings and the controller's grasping parameters (reference, measured).
-    controller_columns = ("q", "href", "hmeas")
+    # The encoder and F/T readings, the controller's grasping parameters (reference,
+    # measured) and its torques.
+    controller_columns = ("q", "href", "hmeas", "ft", "tau")
 
     def judge_series(self, params: FourFingerTrial, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict:
         return judge.verdict(params, series)

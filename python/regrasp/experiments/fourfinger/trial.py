@@ -88,6 +88,9 @@ SERIES = (
     *(f"q{j}" for j in range(13)),
     *(f"href{s}_{p}" for s in range(2) for p in range(3)),
     *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
+    # The F/T readings the controller got and the joint torques it commanded.
+    *(f"ft{k}_{a}" for k in range(4) for a in "xyz"),
+    *(f"tau{j}" for j in range(13)),
 )
 # What a tick records (one slice copy each): the pipe's qpos (position and quaternion),
 # the ground-truth sensors, the joint readings, the controller's grasping parameters;
@@ -99,6 +102,9 @@ RAW = (
     *(f"q{j}" for j in range(13)),
     *(f"href{s}_{p}" for s in range(2) for p in range(3)),
     *(f"hmeas{s}_{p}" for s in range(2) for p in range(3)),
+    # The F/T readings the controller got and the joint torques it commanded.
+    *(f"ft{k}_{a}" for k in range(4) for a in "xyz"),
+    *(f"tau{j}" for j in range(13)),
 )
 
 
@@ -279,6 +285,7 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
     c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
     # The controller's reference then measured grasping parameters: 12 adjacent columns.
     c_q, c_h = recorder.columns("q0", 13), recorder.columns("href0_0", 12)
+    c_ft, c_tau = recorder.columns("ft0_x", 12), recorder.columns("tau0", 13)
     # The largest command per joint (the fault metrics' command against its limit), and
     # the last command computed (a refused tick repeats it: the controller has no fault phase).
     peak, last = np.zeros(13), [np.zeros(13)]
@@ -306,6 +313,8 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
         row[c_truth] = sensordata[truth]
         row[c_q] = joints
         row[c_h] = controller.grasping_parameters()
+        row[c_ft] = tip.ravel()
+        row[c_tau] = last[0]
         return k + 1 >= n_ticks
 
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)

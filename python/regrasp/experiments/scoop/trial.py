@@ -49,6 +49,8 @@ SERIES = (
     *(f"torque_{i}" for i in range(4)),
     "arm_z",
     "arm_v",
+    # The motor encoder readings the controller got (its only input).
+    *(f"enc_{i}" for i in range(4)),
 )
 #: The longest trial (s of simulated time; a scoop takes about 0.4 s).
 MAX_DURATION_S = 1.0
@@ -208,7 +210,18 @@ def run_trial(config: ScoopTrial, seed: int, *, hook: ControlHook | None = None)
         # (Python floats: numpy converts them into the row faster than its own scalars.)
         card_x, _, card_z = plant.card_position().tolist()
         thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
-        rows[k] = (t_ns * 1e-9, PHASES.index(phase), card_x, card_z, thumb_x, thumb_z, *torque.tolist(), arm_z, arm_v)
+        rows[k] = (
+            t_ns * 1e-9,
+            PHASES.index(phase),
+            card_x,
+            card_z,
+            thumb_x,
+            thumb_z,
+            *torque.tolist(),
+            arm_z,
+            arm_v,
+            *reading.tolist(),
+        )
         return phase in ("done", "missed") or k + 1 >= n_max
 
     driver = Lockstep(advance, control_period_ns=period_ns, timing=faults.timing)

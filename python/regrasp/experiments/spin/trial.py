@@ -42,6 +42,9 @@ SERIES = (
     *(f"tau{i}" for i in range(4)),
     "f_left",
     "f_right",
+    # What the controller got: the encoder readings and the newest camera angle (NaN before one).
+    *(f"enc{i}" for i in range(4)),
+    "camera_angle",
 )
 CONTROL_PERIOD_NS = 1_000_000
 
@@ -121,7 +124,8 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
         camera.expose(t_ns, truth)
 
     rows = recorder.rows
-    c_q, c_tau = recorder.columns("q0", 4), recorder.columns("tau0", 4)
+    c_q, c_tau, c_enc = recorder.columns("q0", 4), recorder.columns("tau0", 4), recorder.columns("enc0", 4)
+    c_camera = recorder.column("camera_angle")
     # A recorded trial keeps the tips' contact sensors and centres a tick; the tangential
     # forces (f_left, f_right) come from them after the run.
     contacts = np.full((capacity, CONTACT_WIDTH), np.nan) if params.record else None
@@ -150,6 +154,8 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
         row[3] = plant.disk_rate
         row[c_q] = joints
         row[c_tau] = tau
+        row[c_enc] = q
+        row[c_camera] = frame[1] if frame is not None else math.nan
         if contacts is not None and tips is not None:
             contacts[k] = plant.contact_sensors()
             tips[k] = plant.tip_centers()
