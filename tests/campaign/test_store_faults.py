@@ -24,7 +24,8 @@ from _campaign_toys import noisy_square
 from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
 from regrasp.core.seeds import trial_seed
 
-TESTS = Path(__file__).resolve().parents[1]  # the tests folder: its helper modules
+HERE = Path(__file__).resolve().parent  # this test's folder (the child imports it)
+TESTS = HERE.parent  # the tests folder: its helper modules
 SPECS = [TrialSpec(i, {"x": i}, {"x": i}, trial_seed(7, i)) for i in range(10)]
 KILL_POINTS = 50
 
@@ -35,7 +36,7 @@ KILL_POINTS = 50
 CHILD = textwrap.dedent(
     """
     import os, signal, sys
-    sys.path.insert(0, {tests!r})
+    sys.path[:0] = [{here!r}, {tests!r}]
     from test_store_faults import SPECS, store
     from _campaign_toys import noisy_square
     from regrasp.campaign import RunStore, run_campaign
@@ -70,7 +71,7 @@ CHILD = textwrap.dedent(
     RunStore.append = append
     run_campaign(SPECS, noisy_square, store(root), workers=1, progress=False)
     """
-).format(tests=str(TESTS))
+).format(here=str(HERE), tests=str(TESTS))
 
 
 def store(root: Path | str) -> RunStore:
