@@ -9,13 +9,15 @@ regrasp sweep camera [options]      in-hand success against camera rate and late
 regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
 regrasp singularity                 where the in-hand paper's rolling IK is singular (Fig. 13)
 
-Every `regrasp run` takes --out, --seeds N (the campaign on N evaluation seeds 100,
-101, ..., one sub-directory each; default 5) or --seed N (one seed; a seed a parameter
-was fitted on needs --calibration-seed), --workers, --config FILE.toml and --quiet, and
-the experiment's own options (`regrasp run <experiment> --help`). Rerunning the same
-command resumes an interrupted campaign. --faults FILE.toml runs the fault campaign
-instead: a subset of the trials once per named sensor or timing fault, on one seed
-(--seed, or the first evaluation seed).
+Every `regrasp run` takes --out, --seeds N (the campaign on the first N seeds of the
+evaluation block, 5000, 5001, ..., one sub-directory each; default 5) or --seed N (one
+seed; a seed a parameter was fitted on needs --calibration-seed; a development seed, one
+whose results were seen while parameters were chosen, is marked as such in summary.json
+and the report), --workers, --config FILE.toml and --quiet, and the experiment's own
+options (`regrasp run <experiment> --help`). Rerunning the same command resumes an
+interrupted campaign. --faults FILE.toml runs the fault campaign instead: a subset of the
+trials once per named sensor or timing fault, on one seed (--seed, or development seed
+100: a fault campaign is no evaluation).
 
 Campaigns and sweeps run on a local process pool, or on Dask with --executor dask:
 --scheduler tcp://host:8786 for a running cluster, or a LocalCluster of --workers
@@ -33,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 from regrasp.campaign.executors import ExecutorChoice, ExecutorError, ExecutorKind, open_executor
+from regrasp.core.calibration import EVALUATION_SEED_BASE
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table
 
 
@@ -92,7 +95,7 @@ def _single_seed(experiment: Experiment, args: argparse.Namespace, text: str | N
     if seed in fitted and not args.calibration_seed:
         raise ConfigError(
             f"seed {seed} is a calibration seed of {experiment.name} (parameters were fitted on seeds "
-            f"{fitted}): evaluate on seeds from 100 on (--seeds N), or pass --calibration-seed to run it "
+            f"{fitted}): evaluate on the evaluation block (--seeds N), or pass --calibration-seed to run it "
             "as a calibration run"
         )
     return int(seed)
@@ -127,9 +130,9 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
 
             raise ConfigError("--faults runs one seed: give it with --seed N, not --seeds")
         if seed is None:
-            from regrasp.core.calibration import evaluation_seeds
+            from regrasp.core.calibration import FIRST_BLOCK
 
-            config = config.model_copy(update={"seed": evaluation_seeds(1, experiment.calibration)[0]})
+            config = config.model_copy(update={"seed": FIRST_BLOCK[0]})
         return _run_faults(experiment, config, Path(args.faults), out, options)
     if seed is None:
         return _run_seeds(experiment, args, config, text, options)
@@ -188,7 +191,7 @@ def _run_seeds(
     wall = time.perf_counter() - start
     for seed, one in outcome.outcomes.items():
         experiment.figures(config.model_copy(update={"seed": seed}), one.store, one.summary, options)
-    _print_items([*seeds_tables(outcome.summary), *seeds_report(experiment, out, outcome.summary)])
+    _print_items([*seeds_tables(outcome.summary, experiment), *seeds_report(experiment, out, outcome.summary)])
     print(
         f"wall time {wall:.1f} s. Files: {out}/summary.json (combined), "
         + ", ".join(f"{seed_dir(out, s)}/" for s in seeds)
@@ -429,7 +432,10 @@ def build_parser() -> argparse.ArgumentParser:
             "--seeds",
             type=int,
             default=None,
-            help=f"run the campaign on this many evaluation seeds, 100, 101, ... (default: {experiment.evaluation_seed_count})",
+            help=(
+                f"run the campaign on this many seeds of the evaluation block, {EVALUATION_SEED_BASE}, "
+                f"{EVALUATION_SEED_BASE + 1}, ... (default: {experiment.evaluation_seed_count})"
+            ),
         )
         p.add_argument(
             "--calibration-seed",

@@ -45,13 +45,13 @@ def run(tmp_path: Path, out: str, *args: str) -> tuple[int, Path]:
 
 
 def test_evaluation_seeds_are_disjoint_from_calibration_seeds() -> None:
-    assert evaluation_seeds(3) == (100, 101, 102)
+    assert evaluation_seeds(3) == (5000, 5001, 5002)
     assert calibration_seeds(CalibratedToy.calibration) == {0, 2}
-    with pytest.raises(ValueError, match=r"evaluation seeds \[101\] are calibration seeds"):
-        evaluation_seeds(3, [Calibrated("x", 1.0, "", "fitted", "", (101,))])
+    with pytest.raises(ValueError, match=r"evaluation seeds \[5001\] are calibration seeds"):
+        evaluation_seeds(3, [Calibrated("x", 1.0, "", "fitted", "", (5001,))])
     with pytest.raises(ValueError, match="only a fitted parameter names seeds"):
         Calibrated("x", 1.0, "", "paper", "", (0,))
-    # The project's experiments: every calibration seed is below the evaluation seeds.
+    # The project's experiments: every calibration seed is below the development seeds.
     for e in registry.experiments():
         assert all(s < 100 for s in calibration_seeds(e.calibration)), e.name
 
@@ -74,53 +74,57 @@ def test_a_calibration_seed_is_refused_unless_marked(tmp_path: Path, capsys: pyt
 def test_seeds_run_equals_single_seed_runs_and_combines_them(tmp_path: Path) -> None:
     code, multi = run(tmp_path, "multi", "--seeds", "2", "--workers", "1")
     assert code == 0
-    assert sorted(p.name for p in multi.iterdir()) == ["seed-100", "seed-101", "summary.json"]
+    assert sorted(p.name for p in multi.iterdir()) == ["seed-5000", "seed-5001", "summary.json"]
     singles = {}
-    for seed in (100, 101):
+    for seed in (5000, 5001):
         code, single = run(tmp_path, f"single{seed}", "--seed", str(seed), "--workers", "1")
         assert code == 0
         for name in ("trials.csv", "summary.json", "config.json", "config.toml"):
             assert (multi / f"seed-{seed}" / name).read_bytes() == (single / name).read_bytes(), (seed, name)
         singles[seed] = json.loads((single / "summary.json").read_text())
     combined = json.loads((multi / "summary.json").read_text())
-    assert combined["seeds"] == [100, 101] and combined["seed_role"] == "evaluation" and combined["complete"]
+    assert combined["seeds"] == [5000, 5001] and combined["seed_role"] == "evaluation" and combined["complete"]
     pooled = combined["headline"]["success"]["all"]
     k = sum(s["successes"] for s in singles.values())
     n = sum(s["trials"] for s in singles.values())
     assert (pooled["successes"], pooled["trials"]) == (k, n) and n == 4
     assert pooled["ci95"] == list(wilson_interval(k, n))
-    assert [p["successes"] for p in pooled["per_seed"]] == [singles[100]["successes"], singles[101]["successes"]]
+    assert [p["successes"] for p in pooled["per_seed"]] == [singles[5000]["successes"], singles[5001]["successes"]]
     # Resuming runs nothing new and rewrites the same combined summary.
     before = (multi / "summary.json").read_bytes()
     assert run(tmp_path, "multi", "--seeds", "2", "--workers", "1")[0] == 0
     assert (multi / "summary.json").read_bytes() == before
     # A single-seed directory is not taken for a multi-seed one.
-    assert run(tmp_path, "single100", "--seeds", "2")[0] == 2
+    assert run(tmp_path, "single5000", "--seeds", "2")[0] == 2
 
 
 def test_report_prints_the_stored_tables(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run(tmp_path, "multi", "--seeds", "2", "--workers", "1")
-    run(tmp_path, "single", "--seed", "100", "--workers", "1")
+    run(tmp_path, "single", "--seed", "5000", "--workers", "1")
     capsys.readouterr()
     assert main(["report", str(tmp_path / "single"), "--markdown"]) == 0
     single = capsys.readouterr().out
-    assert "seed 100 (evaluation seed)" in single and "**Success (95 % Wilson interval)**" in single
+    assert (
+        "seed 5000 (evaluation seed)" in single
+        and "DEVELOPMENT" not in single
+        and "**Success (95 % Wilson interval)**" in single
+    )
     assert "| figure | successes | rate | 95 % CI |" in single and "reached and settled" in single
     assert main(["report", str(tmp_path / "multi"), "--markdown"]) == 0
     multi = capsys.readouterr().out
-    assert "| figure | pooled | rate | 95 % CI | seed 100 | seed 101 |" in multi
+    assert "| figure | pooled | rate | 95 % CI | seed 5000 | seed 5001 |" in multi
     assert main(["report", str(tmp_path / "nothing")]) == 2
     # A seed whose run went missing since: the pooled headline still prints, with a line
     # instead of the experiment's own tables.
-    (tmp_path / "multi" / "seed-101" / "summary.json").unlink()
+    (tmp_path / "multi" / "seed-5001" / "summary.json").unlink()
     assert main(["report", str(tmp_path / "multi"), "--markdown"]) == 0
-    assert "seeds [101] have none" in capsys.readouterr().out
+    assert "seeds [5001] have none" in capsys.readouterr().out
 
 
 def test_combine_pools_counts_and_spreads_figures() -> None:
     a = Headline(successes={"all": (9, 10)}, correlations={"v": 1.0}, values={"t": 0.1})
     b = Headline(successes={"all": (7, 10)}, correlations={"v": 0.5}, values={"t": None})
-    c = combine([100, 101], [a, b])
+    c = combine([5000, 5001], [a, b])
     assert c["success"]["all"]["successes"] == 16 and c["success"]["all"]["ci95"] == list(wilson_interval(16, 20))
     v = c["spearman_with_paper"]["v"]
     assert (v["mean"], v["min"], v["max"], v["n"]) == (0.75, 0.5, 1.0, 2)
@@ -177,7 +181,7 @@ def test_the_results_block_names_each_command_and_a_missing_run(tmp_path: Path) 
     )
     block = reproduce.results_block(tmp_path, runs)
     assert block.startswith(reproduce.BEGIN) and block.endswith(reproduce.END)
-    assert "#### The toy\n\n`regrasp run toycal --seeds 1`" in block and "| seed 100 |" in block
+    assert "#### The toy\n\n`regrasp run toycal --seeds 1`" in block and "| seed 5000 |" in block
     assert "No stored run yet: `regrasp reproduce --only gone` makes it." in block
 
 

@@ -9,11 +9,12 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from regrasp.core.calibration import EVALUATION_BLOCK, seed_role
 from regrasp.experiments.headline import headline_block
 from regrasp.experiments.multiseed import is_multiseed
 from regrasp.experiments.protocol import Experiment, Table
 
-__all__ = ["headline_tables", "markdown", "run_report", "seeds_report", "seeds_tables"]
+__all__ = ["headline_tables", "markdown", "role_lines", "run_report", "seeds_report", "seeds_tables"]
 
 
 def run_report(root: Path) -> list[Table | str]:
@@ -26,13 +27,12 @@ def run_report(root: Path) -> list[Table | str]:
     summary = json.loads((root / "summary.json").read_text())
     experiment = registry.get(str(summary.get("experiment")))
     if is_multiseed(summary):
-        return [*seeds_tables(summary), *seeds_report(experiment, root, summary)]
+        return [*seeds_tables(summary, experiment), *seeds_report(experiment, root, summary)]
     config = experiment.config_from_store(json.loads((root / "config.json").read_text()))
     block = summary.get("headline") or headline_block(experiment.headline(config, summary))
-    seed = summary.get("seed", config.seed)
-    role = summary.get("seed_role", "unknown role")
+    seed = int(summary.get("seed", config.seed))
     return [
-        f"{experiment.paper}: seed {seed} ({role} seed)",
+        *role_lines(experiment, [seed], summary.get("seed_role")),
         *experiment.report(config, summary),
         *headline_tables(block),
     ]
@@ -86,16 +86,39 @@ def _fmt(v: float | None, digits: int = 3) -> str:
     return "-" if v is None else f"{v:.{digits}f}"
 
 
-def seeds_tables(summary: Mapping[str, Any]) -> list[Table | str]:
+def role_lines(experiment: Experiment, seeds: Sequence[int], stored_role: object = None) -> list[str]:
+    """The run's seeds and their role under the experiment's declarations as they are now
+    (a run stored as an evaluation before its seeds were found exposed says so), and, when
+    any seed is a development seed, what its figures are worth."""
+    roles = {s: seed_role(s, experiment.calibration) for s in seeds}
+    kinds = sorted(set(roles.values()))
+    role = kinds[0] if len(kinds) == 1 else "mixed"
+    plural = "s" if len(seeds) > 1 else ""
+    head = f"{experiment.paper}: seed{plural} {', '.join(map(str, seeds))} ({role} seed{plural})"
+    if stored_role not in (None, role):
+        head += f"; stored as {stored_role} when it ran, declared {role} since"
+    lines = [head]
+    development = [s for s, r in roles.items() if r == "development"]
+    if development:
+        block = f"{EVALUATION_BLOCK[0]}-{EVALUATION_BLOCK[-1]}"
+        lines.append(
+            f"DEVELOPMENT SEED{'S' if len(development) > 1 else ''} {', '.join(map(str, development))}: "
+            "their results were seen while parameters were being chosen (summary.json's "
+            "calibration.parameters[].exposed names which), so these figures show the tuned task, not "
+            f"an evaluation; the evaluation block is seeds {block} (regrasp run {experiment.name} --seeds N)."
+        )
+    return lines
+
+
+def seeds_tables(summary: Mapping[str, Any], experiment: Experiment) -> list[Table | str]:
     """The combined summary's tables: every success figure pooled with its 95 % Wilson
     interval and per seed; every Spearman correlation and value per seed with its mean
     and spread."""
     seeds = [str(s) for s in summary["seeds"]]
     h = summary["headline"]
-    out: list[Table | str] = [
-        f"{summary['paper']}: seeds {', '.join(seeds)} ({summary['seed_role']} seeds)"
-        + ("" if summary["complete"] else "; INCOMPLETE: rerun the command to resume")
-    ]
+    out: list[Table | str] = list(role_lines(experiment, [int(s) for s in seeds], summary.get("seed_role")))
+    if not summary["complete"]:
+        out[0] += "; INCOMPLETE: rerun the command to resume"
     if h["success"]:
         rows = []
         for name, e in h["success"].items():
