@@ -141,7 +141,8 @@ def test_every_declared_parameter_is_the_configs_default() -> None:
         default: Any = e.config_model()
         assert e.calibration, e.name
         for p in e.calibration:
-            if p.name.split(".")[0] not in type(default).model_fields:
+            # A list of fields ("a, b") is checked in tests/core/test_declared_defaults.py.
+            if "," in p.name or p.name.split(".")[0] not in type(default).model_fields:
                 continue
             value: Any = default
             for part in p.name.split("."):

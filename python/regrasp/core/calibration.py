@@ -64,10 +64,12 @@ EVALUATION_BLOCK: tuple[int, ...] = tuple(range(5000, 5005))
 #: The first evaluation seed.
 EVALUATION_SEED_BASE = EVALUATION_BLOCK[0]
 
-How = Literal["physical", "paper", "fitted"]
+How = Literal["physical", "paper", "fitted", "numerical"]
 """How a value was chosen: ``physical`` a figure of the hardware (datasheet, measured
-size or mass), ``paper`` an input the paper states or imposes, ``fitted`` tuned while
-watching a simulated result (then ``seeds`` names the campaign seeds it was tuned on)."""
+size or mass, or an assumed one where the paper gives none), ``paper`` an input the paper
+states or imposes, ``fitted`` tuned or kept while watching a simulated result (then
+``seeds`` names the campaign seeds it was watched on), ``numerical`` a setting of the
+simulation itself (a time step, a trial's length) that no result was tuned on."""
 
 SeedRole = Literal["calibration", "development", "evaluation"]
 
@@ -92,8 +94,10 @@ class Calibrated:
     paper_source: str = ""
 
     def __post_init__(self) -> None:
-        if self.how not in ("physical", "paper", "fitted"):
-            raise ValueError(f"Calibrated {self.name!r}: how must be physical, paper or fitted, got {self.how!r}")
+        if self.how not in ("physical", "paper", "fitted", "numerical"):
+            raise ValueError(
+                f"Calibrated {self.name!r}: how must be physical, paper, fitted or numerical, got {self.how!r}"
+            )
         if self.how != "fitted" and self.seeds:
             raise ValueError(f"Calibrated {self.name!r}: only a fitted parameter names seeds")
         if (self.paper_value is None) != (not self.paper_source):

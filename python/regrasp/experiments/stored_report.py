@@ -116,9 +116,10 @@ def seeds_tables(summary: Mapping[str, Any], experiment: Experiment) -> list[Tab
     and spread."""
     seeds = [str(s) for s in summary["seeds"]]
     h = summary["headline"]
-    out: list[Table | str] = list(role_lines(experiment, [int(s) for s in seeds], summary.get("seed_role")))
+    lines = role_lines(experiment, [int(s) for s in seeds], summary.get("seed_role"))
     if not summary["complete"]:
-        out[0] += "; INCOMPLETE: rerun the command to resume"
+        lines[0] += "; INCOMPLETE: rerun the command to resume"
+    out: list[Table | str] = list(lines)
     if h["success"]:
         rows = []
         for name, e in h["success"].items():

@@ -4,7 +4,7 @@ from the config's defaults, so that this list cannot drift from them."""
 
 from __future__ import annotations
 
-from regrasp.core.calibration import Calibrated, superseded
+from regrasp.core.calibration import FIRST_BLOCK, Calibrated, superseded
 from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.inhand.config import (
     TICK_COMPUTE_S,
@@ -15,7 +15,7 @@ from regrasp.experiments.inhand.config import (
     RandomizationSection,
 )
 
-__all__ = ["CALIBRATION"]
+__all__ = ["CALIBRATION", "RUN_SETTINGS"]
 
 _C, _P, _J, _R, _CAM = ControllerSection(), PlantSection(), JudgeSection(), RandomizationSection(), CameraSection()
 #: The campaign seed the in-hand defaults were tuned on (the project's history: every
@@ -180,23 +180,31 @@ _REALISTIC_LOOP: tuple[Calibrated, ...] = (
         0.008,
         "m",
         "fitted",
-        "grip preload: with kp 3 the ideal loop's 0.004 grips under half as hard and the heavy cube slips",
+        "grip preload: with kp 3 the ideal loop's 0.004 grips under half as hard and the heavy cube slips. "
+        "Refitted after the realistic loop's first results on seeds 100-104 (e7716de: 264/300, E1/A 9/25, "
+        "E4/C 17/25) had been read, for the misses of those cells (53ea30a); the logged sweep's own rule "
+        "(most successes with every completion under 0.2 s) picks 0.006, not 0.008",
         (0, 1, 2, 3),
+        exposed=FIRST_BLOCK,
     ),
     Calibrated(
         "controller.catch_lead_time",
         0.005,
         "s",
         "fitted",
-        "lead of the predicted catch over the servo's travel",
+        "lead of the predicted catch over the servo's travel: refitted 0.03 -> 0.005 after the first results "
+        "on seeds 100-104 had been read (e7716de, then 13b17c3 and 53ea30a)",
         (0, 1, 2, 3),
+        exposed=FIRST_BLOCK,
     ),
     Calibrated(
         "controller.max_joint_rate",
         100.0,
         "rad/s",
         "physical",
-        "twice the fastest joint rate of the simulated hand in a regrasp (54 rad/s at the release): encoder glitches beyond",
+        "twice the fastest joint rate of the simulated hand in a regrasp (54 rad/s at the release): encoder glitches "
+        "beyond; added (c6d9aae) after the realistic loop's results on seeds 100-104 had been read (e7716de)",
+        exposed=FIRST_BLOCK,
     ),
     Calibrated(
         "controller.compensate_delay",
@@ -208,4 +216,97 @@ _REALISTIC_LOOP: tuple[Calibrated, ...] = (
     ),
 )
 
-CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP)
+#: Defaults that had no declaration before issue 22 (each chosen when its code was written,
+#: before any run on seeds 100-104, and kept while the campaigns ran on seed 0).
+_SET_WITH_THE_CODE: tuple[Calibrated, ...] = (
+    Calibrated(
+        "camera.pixel_size",
+        _CAM.pixel_size,
+        "m/px",
+        "physical",
+        "the paper's 528 x 490 px image over a field of about 0.13 m",
+        paper_value="528 x 490 px",
+        paper_source="section 5, the Basler ace 800-510uc",
+    ),
+    Calibrated(
+        "camera.centroid_noise_px, camera.edge_noise_px",
+        (_CAM.centroid_noise_px, _CAM.edge_noise_px),
+        "px",
+        "physical",
+        "assumed noise of a binarised blob's centroid and of its edges (the paper gives none)",
+    ),
+    Calibrated(
+        "controller.rotate_speed, controller.catch_speed, controller.hold_speed",
+        (_C.rotate_speed, _C.catch_speed, _C.hold_speed),
+        "rad/s",
+        "fitted",
+        "joint reference speeds (eq. 13's cap, the catch, the press into the hold): set with the controller "
+        "(8170e4d) and kept while its campaign ran on seed 0; the paper gives none",
+        _WATCHED,
+    ),
+    Calibrated(
+        "controller.catch_squeeze",
+        _C.catch_squeeze,
+        "m",
+        "paper",
+        "the catch targets on the faces: the paper's (x_init, Oy +- D/2)",
+        paper_value=0.0,
+        paper_source="section 3.3",
+    ),
+    Calibrated(
+        "controller.grasp_duration",
+        _C.grasp_duration,
+        "s",
+        "fitted",
+        "grasping before rotating: set with the controller (8170e4d), kept on seed 0",
+        _WATCHED,
+    ),
+    Calibrated(
+        "controller.torque_limit, controller.speed_limit, controller.accel_limit",
+        (_C.torque_limit, _C.speed_limit, _C.accel_limit),
+        "N m, rad/s, rad/s^2",
+        "physical",
+        "assumed limits of the high-speed hand's joints (the paper gives none; its hand closes in 0.1 s)",
+    ),
+    Calibrated("plant.timestep", _P.timestep, "s", "numerical", "MuJoCo's step: ten per 1 ms control cycle"),
+    Calibrated(
+        "randomization.position, randomization.angle_deg",
+        (_R.position, _R.angle_deg),
+        "m, deg",
+        "physical",
+        "assumed placement error of the cube by hand (the paper gives its initial position only)",
+    ),
+    Calibrated(
+        "judge.settle_rate_deg_s, judge.settle_speed",
+        (_J.settle_rate_deg_s, _J.settle_speed),
+        "deg/s, m/s",
+        "fitted",
+        "success rule: the cube counts at rest below these (set with the judge, 5db7743, on seed 0); the paper "
+        "gives no rule beyond 'regrasped' and 'completed in less than 0.2 s'",
+        _WATCHED,
+    ),
+    Calibrated(
+        "duration",
+        0.4,
+        "s",
+        "numerical",
+        "a trial's length after rotating starts: twice the paper's completion bound, so a slow regrasp is "
+        "measured, not cut",
+        paper_value=0.2,
+        paper_source="abstract: 'each regrasping was completed in less than 0.2 s'",
+    ),
+)
+
+#: Fields that say what to run, not how the hand, the cube or the judge behave.
+RUN_SETTINGS: dict[str, str] = {
+    "repetitions": "the paper's 5 per object and setting",
+    "seed": "the campaign's seed (its role: regrasp.core.calibration.seed_role)",
+    "objects": "the paper's Table 1 cubes, sizes and masses as printed",
+    "settings": "the paper's Table 2 initial positions",
+    "catch_rule": "which catch rule to run: the project's (default) or the paper's, both reported",
+    "engine": "which physics engine: MuJoCo (default) or rapier, both reported",
+    "camera.mode": "the camera model or rendered images: a variant, not a value",
+    "camera.occlusion": "the fingertips' occlusion on (realistic) or off (the ideal loop)",
+}
+
+CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP) + _SET_WITH_THE_CODE

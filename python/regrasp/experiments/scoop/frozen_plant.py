@@ -15,7 +15,7 @@ friction range, the finger's press depth) is measured, not tuned: see
 
 from __future__ import annotations
 
-from regrasp.core.calibration import Calibrated
+from regrasp.core.calibration import FIRST_BLOCK, Calibrated
 
 __all__ = ["FROZEN_PLANT", "frozen_values"]
 
@@ -66,6 +66,7 @@ FROZEN_PLANT: tuple[Calibrated, ...] = (
         "realistic loop: v_x is an imposed input, not a result (only v'_x and omega_y are compared). "
         "Re-frozen (was (8.6, 22.7, 39.2, 55.9), bisected under the ideal loop on trial seeds 0-3)",
         _CALIBRATION_SEED,
+        exposed=FIRST_BLOCK,
     ),
     Calibrated(
         "TABLE_II.thumb_gains",
@@ -76,6 +77,7 @@ FROZEN_PLANT: tuple[Calibrated, ...] = (
         "alpha 55 deg, d 15 mm equals the paper's 1.14, 1.40, 1.60, 1.82, 2.03 m/s under the realistic loop. "
         "Re-frozen (was the paper's gains themselves, at which this plant strikes at 1.69-2.40 m/s)",
         _CALIBRATION_SEED,
+        exposed=FIRST_BLOCK,
     ),
 )
 
