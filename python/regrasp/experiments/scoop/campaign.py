@@ -18,6 +18,7 @@ import numpy as np
 from regrasp.campaign import StoredTrial, TrialSpec, failure_counts
 from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
+from regrasp.experiments.scoop.agreement import agreement
 from regrasp.experiments.scoop.config import ScoopTrial
 from regrasp.experiments.scoop.settings import TABLE_I, TABLE_II, TABLE_II_THUMB_GAINS, config_for, paper_figures
 from regrasp.statistics import spearman
@@ -192,6 +193,7 @@ def summarize(
         "sweeps": sweeps,
         "single_digit": single,
         "spearman_with_paper": correlation,
+        "agreement_with_paper": agreement(sweeps),
     }
     if map_trials:
         rate = np.full((len(MAP_ALPHA_DEG), len(MAP_D)), np.nan)

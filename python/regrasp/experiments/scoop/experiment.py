@@ -11,6 +11,7 @@ from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
+from regrasp.experiments.scoop.agreement import agreement, agreement_table, pooled_sweeps
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.trial import run_trial
@@ -78,7 +79,10 @@ class ScoopPlugin(Experiment):
                 setting = f"beta={e['beta']:g}/{e['tip']}" if sweep == "swivel" else f"{sweep}={e['value']:g}"
                 successes[f"{sweep}/{setting}"] = (int(e["successes"]), int(e["trials"]))
         correlations = {k: float(v) for k, v in summary["spearman_with_paper"].items()}
-        return Headline(successes=successes, correlations=correlations)
+        a = agreement(summary["sweeps"])
+        values: dict[str, float | None] = {"table_ii/mean_abs_difference_pp": a["mean_abs_difference_pp"]}
+        values |= {f"{s}/mean_abs_difference_pp": v for s, v in a["mean_abs_difference_pp_by_sweep"].items()}
+        return Headline(successes=successes, correlations=correlations, values=values)
 
     def config_from_store(self, stored: Mapping[str, Any]) -> ScoopConfig:
         # store_config adds the settings tables and the name beside the config's fields.
@@ -99,6 +103,7 @@ class ScoopPlugin(Experiment):
         ]
         rho = ", ".join(f"{k} {v:+.2f}" for k, v in summary["spearman_with_paper"].items())
         out.append(f"Spearman rank correlation with the paper's rows: {rho}")
+        out += agreement_table(agreement(summary["sweeps"]), "Table II: absolute agreement with the paper")
         if "map" in summary:
             m = summary["map"]
             header = ["alpha \\ d", *[f"{1e3 * d:.0f} mm" for d in m["d"]]]
@@ -108,6 +113,11 @@ class ScoopPlugin(Experiment):
             ]
             out.append(Table("Success rate over (alpha, d)", header, rows))
         return out
+
+    def seeds_report(self, config: ScoopConfig, summaries: Mapping[int, Mapping[str, Any]]) -> Sequence[Table | str]:
+        """Table II's absolute agreement with the paper, pooled over the seeds."""
+        pooled = pooled_sweeps([summaries[s] for s in sorted(summaries)])
+        return agreement_table(agreement(pooled), "Table II: absolute agreement with the paper, pooled over the seeds")
 
     def figures(
         self, config: ScoopConfig, store: RunStore, summary: Mapping[str, Any], options: CampaignOptions
