@@ -87,6 +87,8 @@ def _single_seed(experiment: Experiment, args: argparse.Namespace, text: str | N
         seed = tomllib.loads(text).get("seed")
     if seed is not None and args.seeds is not None:
         raise ConfigError("--seeds N runs evaluation seeds: it excludes --seed (or a config file's seed)")
+    if seed is None and args.development_seeds and args.seeds is None:
+        raise ConfigError("--development-seeds takes its number of seeds from --seeds N")
     if seed is None:
         if args.calibration_seed:
             raise ConfigError("--calibration-seed marks a run of one seed: give it with --seed N")
@@ -176,14 +178,20 @@ def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, o
 def _run_seeds(
     experiment: Experiment, args: argparse.Namespace, config: Any, text: str | None, options: CampaignOptions
 ) -> int:
-    from regrasp.core.calibration import evaluation_seeds
+    from regrasp.core.calibration import development_block, evaluation_seeds
+    from regrasp.core.config_errors import ConfigError
     from regrasp.experiments.multiseed import run_seeds, seed_dir
     from regrasp.experiments.stored_report import seeds_report, seeds_tables
 
-    seeds = evaluation_seeds(args.seeds or experiment.evaluation_seed_count, experiment.calibration)
+    count = args.seeds or experiment.evaluation_seed_count
+    try:
+        seeds = development_block(count) if args.development_seeds else evaluation_seeds(count, experiment.calibration)
+    except ValueError as e:
+        raise ConfigError(str(e)) from e
+    kind = "development" if args.development_seeds else "evaluation"
     out = Path(args.out)
     print(
-        f"{experiment.paper}: the campaign on evaluation seeds {', '.join(map(str, seeds))} "
+        f"{experiment.paper}: the campaign on {kind} seeds {', '.join(map(str, seeds))} "
         f"({experiment.expected_trials(config)} trials each), results in {out}/seed-N/"
     )
     start = time.perf_counter()
@@ -276,6 +284,7 @@ def _reproduce(args: argparse.Namespace) -> int:
             workers=args.workers,
             only=args.only,
             quiet=args.quiet,
+            development=args.development,
         )
     except ValueError as e:
         print(f"regrasp reproduce: {e}", file=sys.stderr)
@@ -438,6 +447,14 @@ def build_parser() -> argparse.ArgumentParser:
             ),
         )
         p.add_argument(
+            "--development-seeds",
+            action="store_true",
+            help=(
+                "with --seeds N: run the first N development seeds (100-104, the first block, whose results were "
+                "seen while parameters were chosen) instead of the evaluation block; the runs say so"
+            ),
+        )
+        p.add_argument(
             "--calibration-seed",
             action="store_true",
             help="allow --seed to be a seed a parameter was fitted on (the run's summary says it is a calibration run)",
@@ -499,6 +516,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", nargs="+", default=None, help="only these runs (by name: see regrasp.reproduce.RUNS)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.add_argument(
+        "--development",
+        action="store_true",
+        help="the same runs on the development seeds 100-104 (regrasp run --development-seeds): the earlier figures",
+    )
     p.set_defaults(func=_reproduce)
 
     sweep = sub.add_parser("sweep", help="parameter sweeps").add_subparsers(dest="sweep", required=True)

@@ -1,7 +1,8 @@
 """``regrasp reproduce``: the runs behind every figure of the results page
 (``docs/results.md``), and that page's results block rebuilt from them.
 
-Each run is one documented ``regrasp run`` command on evaluation seeds (:data:`RUNS`),
+Each run is one documented ``regrasp run`` command on the evaluation block (:data:`RUNS`;
+seeds 5000-5004, :data:`regrasp.core.calibration.EVALUATION_BLOCK`),
 run into ``OUT/<name>`` (rerunning resumes); with ``--results PATH`` (``--readme PATH``,
 its old name, is the same flag) the block between :data:`BEGIN` and :data:`END` in the
 file ``PATH`` is replaced by the runs' tables, each under the command that made it, as
@@ -15,6 +16,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from regrasp.core.calibration import EVALUATION_BLOCK
 
 __all__ = ["BEGIN", "END", "RUNS", "Run", "main", "replace_block", "results_block", "scoop_gain_sets"]
 
@@ -31,57 +34,64 @@ class Run:
     title: str
     args: tuple[str, ...]
 
-    def command(self, out: Path | None = None) -> str:
+    def command(self, out: Path | None = None, development: bool = False) -> str:
         where = f" --out {out / self.name}" if out is not None else ""
-        return "regrasp " + " ".join(self.args) + where
+        return "regrasp " + " ".join(self.argv(development)) + where
 
+    def argv(self, development: bool = False) -> tuple[str, ...]:
+        """The ``regrasp run`` arguments; ``development``: on the development seeds instead."""
+        return (*self.args, "--development-seeds") if development else self.args
+
+
+#: Every run takes the whole evaluation block (regrasp.core.calibration.EVALUATION_BLOCK).
+_BLOCK = str(len(EVALUATION_BLOCK))
 
 RUNS: tuple[Run, ...] = (
     Run(
         "inhand",
         "In-hand regrasping, Table 3 (MuJoCo)",
-        ("run", "inhand", "--seeds", "5"),
+        ("run", "inhand", "--seeds", _BLOCK),
     ),
     Run(
         "inhand-paper-rule",
         "In-hand regrasping, Table 3 with the paper's own catch rule (the 70 deg trigger, no extrapolation)",
-        ("run", "inhand", "--catch-rule", "paper", "--seeds", "5"),
+        ("run", "inhand", "--catch-rule", "paper", "--seeds", _BLOCK),
     ),
     Run(
         "inhand-rapier",
         "In-hand regrasping, Table 3 on the rapier engine",
-        ("run", "inhand", "--engine", "rapier", "--seeds", "5"),
+        ("run", "inhand", "--engine", "rapier", "--seeds", _BLOCK),
     ),
     Run(
         "throwcatch",
         "Throw and catch: success after convergence and without refinement, iterations to converge",
-        ("run", "throwcatch", "--seeds", "5"),
+        ("run", "throwcatch", "--seeds", _BLOCK),
     ),
     Run(
         "scoop",
         "Scooping, Table II: successes and each sweep's Spearman correlation with the paper",
         # The (alpha, d) map, which the results page does not quote, is left out: a quarter of the time.
-        ("run", "scoop", "--seeds", "5", "--map-trials", "0"),
+        ("run", "scoop", "--seeds", _BLOCK, "--map-trials", "0"),
     ),
     Run(
         "scoop-paper-gains",
         "Scooping, Table II at the paper's own thumb gains (60-110) instead of the mapped strike speeds",
-        ("run", "scoop", "--table-ii-gains", "paper", "--seeds", "5", "--map-trials", "0"),
+        ("run", "scoop", "--table-ii-gains", "paper", "--seeds", _BLOCK, "--map-trials", "0"),
     ),
     Run(
         "fourfinger",
         "Four-finger regrasp: the lift, and each transition instantaneous against smooth",
-        ("run", "fourfinger", "--seeds", "3"),
+        ("run", "fourfinger", "--seeds", _BLOCK),
     ),
     Run(
         "spin",
         "Disk spin learned from demonstration (Table 2) and finger gaiting (Table 3)",
-        ("run", "spin", "--seeds", "3"),
+        ("run", "spin", "--seeds", _BLOCK),
     ),
 )
 
 
-def results_block(out: Path, runs: Sequence[Run] = RUNS) -> str:
+def results_block(out: Path, runs: Sequence[Run] = RUNS, development: bool = False) -> str:
     """The results page's block from the stored runs in ``out``: per run its title,
     the command and the tables of ``regrasp report --markdown`` (or a line saying the
     run is not there yet)."""
@@ -89,12 +99,12 @@ def results_block(out: Path, runs: Sequence[Run] = RUNS) -> str:
 
     parts = [BEGIN, ""]
     for run in runs:
-        parts += [f"#### {run.title}", "", f"`{run.command()}`", ""]
+        parts += [f"#### {run.title}", "", f"`{run.command(development=development)}`", ""]
         if (out / run.name / "summary.json").exists():
             parts.append(markdown(run_report(out / run.name)))
         else:  # an interrupted or missing run: say so rather than keep stale figures
             parts.append(f"No stored run yet: `regrasp reproduce --only {run.name}` makes it.\n")
-    parts += scoop_gain_sets(out, runs)
+    parts += scoop_gain_sets(out, runs, development)
     parts.append(END)
     return "\n".join(parts)
 
@@ -111,7 +121,7 @@ def _seed_summaries(root: Path) -> list[dict[str, Any]]:
     return [json.loads((root / top["runs"][str(s)] / "summary.json").read_text()) for s in top["seeds"]]
 
 
-def scoop_gain_sets(out: Path, runs: Sequence[Run] = RUNS) -> list[str]:
+def scoop_gain_sets(out: Path, runs: Sequence[Run] = RUNS, development: bool = False) -> list[str]:
     """The results page's comparison of the scoop's gain sets: Table II at the mapped thumb
     gains and at the paper's own, each row's rate against the paper's, pooled over the
     seeds (nothing when either run is missing)."""
@@ -122,7 +132,7 @@ def scoop_gain_sets(out: Path, runs: Sequence[Run] = RUNS) -> list[str]:
     if not all(name in named and (out / name / "summary.json").exists() for name, _ in SCOOP_GAIN_SETS):
         return []
     sets = {label: agreement(pooled_sweeps(_seed_summaries(out / name))) for name, label in SCOOP_GAIN_SETS}
-    commands = " and ".join(f"`{named[name].command()}`" for name, _ in SCOOP_GAIN_SETS)
+    commands = " and ".join(f"`{named[name].command(development=development)}`" for name, _ in SCOOP_GAIN_SETS)
     return [
         "#### Scooping, Table II: the two gain sets against the paper",
         "",
@@ -149,6 +159,7 @@ def main(
     workers: int | None = None,
     only: Sequence[str] | None = None,
     quiet: bool = False,
+    development: bool = False,
 ) -> int:
     """Runs (or resumes) :data:`RUNS` (``only``: those named) into ``out``, each through
     ``run_command`` (the CLI's ``main``: a run is the command it prints), and, with
@@ -163,12 +174,12 @@ def main(
     for run in RUNS:
         if only and run.name not in only:
             continue
-        argv = [*run.args, "--out", str(out / run.name)]
+        argv = [*run.argv(development), "--out", str(out / run.name)]
         argv += ["--workers", str(workers)] if workers is not None else []
         argv += ["--quiet"] if quiet else []
-        print(f"$ {run.command(out)}", flush=True)
+        print(f"$ {run.command(out, development)}", flush=True)
         code = max(code, run_command(argv))
     if results is not None:
-        results.write_text(replace_block(results.read_text(), results_block(out)))
+        results.write_text(replace_block(results.read_text(), results_block(out, development=development)))
         print(f"rewrote the results block of {results}")
     return code

@@ -114,3 +114,21 @@ def test_a_run_on_a_development_seed_says_so(tmp_path: Path, capsys: pytest.Capt
     assert main(["report", str(dev)]) == 0
     text = capsys.readouterr().out
     assert "stored as evaluation when it ran, declared development since" in text and "DEVELOPMENT SEED" in text
+
+
+def test_the_development_block_reruns_the_earlier_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = _run(tmp_path, "dev", "--seeds", "2", "--development-seeds", "--workers", "1")
+    assert sorted(p.name for p in out.iterdir()) == ["seed-100", "seed-101", "summary.json"]
+    combined = json.loads((out / "summary.json").read_text())
+    assert combined["seeds"] == [100, 101] and combined["seed_role"] == "development"
+    capsys.readouterr()
+    assert main(["report", str(out)]) == 0
+    assert "DEVELOPMENT SEEDS 100, 101:" in capsys.readouterr().out
+    cfg = tmp_path / "toy.toml"
+    for bad in (["--development-seeds"], ["--seeds", "6", "--development-seeds"]):
+        assert main(["run", "toyexposed", "--config", str(cfg), "--out", str(tmp_path / "x"), "--quiet", *bad]) == 2
+    from regrasp import reproduce
+
+    run = reproduce.RUNS[0]
+    assert run.command() == "regrasp run inhand --seeds 5"
+    assert run.command(development=True) == "regrasp run inhand --seeds 5 --development-seeds"

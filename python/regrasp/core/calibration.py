@@ -38,6 +38,7 @@ __all__ = [
     "SeedRole",
     "calibration_block",
     "calibration_seeds",
+    "development_block",
     "development_seeds",
     "evaluation_seeds",
     "exposed_seeds",
@@ -168,6 +169,14 @@ def evaluation_seeds(count: int, parameters: Iterable[Calibrated] = ()) -> tuple
             "were seen): evaluate on a new block"
         )
     return seeds
+
+
+def development_block(count: int) -> tuple[int, ...]:
+    """The first ``count`` seeds of the first block (100, 101, ...): the development runs
+    that rebuild the figures quoted before the evaluation block."""
+    if not 1 <= count <= len(FIRST_BLOCK):
+        raise ValueError(f"the number of development seeds must be in 1..{len(FIRST_BLOCK)}, got {count}")
+    return FIRST_BLOCK[:count]
 
 
 def seed_role(seed: int, parameters: Iterable[Calibrated]) -> SeedRole:
