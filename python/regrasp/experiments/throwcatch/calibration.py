@@ -64,7 +64,8 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "m",
         "fitted",
         "set just under the first throw's systematic 4.8 mm error on seed 0 under the ideal loop. Under the "
-        "realistic loop (quick campaign on development seed 150, 4 refinement and 8 evaluation throws) the "
+        "realistic loop (the quick campaign on development seed 150: evaluation_trials 4, baseline_trials 0, "
+        "refinement.iterations 4, so 8 refinement and 8 evaluation throws of the cube and the box) the "
         "first throws fail at 4.26 mm across the fingers (box) and 3.27 deg (cube), and the refined throws' "
         "grasp errors reach 3.95 mm along the fingers (box) and 2.26 mm across them: the 4 mm covers the "
         "refined scatter with 0.05 mm to spare, so 'refinement helps' rests on a thin margin",
