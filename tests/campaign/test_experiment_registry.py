@@ -51,7 +51,8 @@ def test_the_help_names_papers_and_says_what_seed_means(capsys: pytest.CaptureFi
             parser.parse_args(["run", name, "--help"])
         text = " ".join(capsys.readouterr().out.split())
         assert "--seed SEED one campaign seed" in text
-        assert "--seeds SEEDS run the campaign on this many evaluation seeds, 100, 101, ..." in text
+        assert "--seeds SEEDS run the campaign on this many seeds of the evaluation block, 5000, 5001, ..." in text
+        assert "--development-seeds" in text
         assert "--calibration-seed" in text
         assert "seed 00" not in text
 
