@@ -2,7 +2,7 @@
 run is refused, each in one place.
 
 A test runs one seed, by default calibration seed 0 (a regression run, marked with
-``--calibration-seed`` as the CLI requires: evaluation seeds start at 100), quietly.
+``--calibration-seed`` as the CLI requires: seeds below 100 are calibration seeds), quietly.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import pytest
 
 from regrasp.cli import main
 
-# Evaluation seeds start here; a seed below is a calibration seed (see regrasp.cli).
+# Seeds below this one are calibration seeds (regrasp.core.calibration: 100-104 and 150 are development seeds).
 FIRST_EVALUATION_SEED = 100
 
 
@@ -27,7 +27,7 @@ def run_args(
     workers: int | None = None,
     quiet: bool = True,
 ) -> list[str]:
-    """``run EXPERIMENT --out OUT`` on ``seed`` (None: the evaluation seeds), with ``config``
+    """``run EXPERIMENT --out OUT`` on ``seed`` (None: the evaluation block), with ``config``
     and ``workers`` where given, ``--quiet`` unless told, then ``extra``."""
     args = ["run", experiment, "--out", str(out)]
     if seed is not None:

@@ -1,5 +1,5 @@
 """Stored runs of every experiment for the export tests: each experiment's small campaign
-(its quick one, smaller where that is slow) on evaluation seed 150, run once per session.
+(its quick one, smaller where that is slow) on development seed 150, run once per session.
 
 The throw-and-catch run is made on one worker (in this process) with the pose camera's
 ``latest`` watched, so that a test can compare the dataset's rebuilt camera observation

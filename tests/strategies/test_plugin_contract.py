@@ -11,7 +11,7 @@ five and the toy of ``tests/_toy_strategy.py``, written against the public API o
   scrambled (a judge that watches the plant during the trial says so instead);
 * a shared option a plug-in declares unsupported is refused with its reason.
 
-The campaigns are each experiment's ``quick`` one, on evaluation seed 150.
+The campaigns are each experiment's ``quick`` one, on development seed 150.
 """
 
 from __future__ import annotations
