@@ -102,3 +102,22 @@ def test_the_refits_after_the_first_block_are_declared_exposed() -> None:
     assert exposed["fourfinger"]["approach_force, approach_time, approach_damping"] == (100, 101, 102)
     # The realistic servo was refitted on a branch that had run no seed of the first block.
     assert exposed["inhand"]["controller.kp"] == ()
+
+
+def test_the_native_constants_declared_are_the_controllers_defaults() -> None:
+    """Constants of the Rust controllers no config field exposes, declared by name."""
+    from regrasp import _native
+
+    values = {p.name: p.value for name in ("inhand", "spin") for p in registry.get(name).calibration}
+    assert values["InHandConfig.max_camera_age_ns"] == _native.InHandController.defaults(0.05)["max_camera_age_ns"]
+    spin = _native.SpinController.defaults()
+    key = "SpinConfig.catch_squeeze, SpinConfig.stall_rate, SpinConfig.max_free_rotation"
+    assert values[key] == (spin["catch_squeeze"], spin["stall_rate"], spin["max_free_rotation"])
+    gait = _native.GaitingController.defaults()
+    assert values["GaitingConfig.max_step"] == pytest.approx(25.0) and values[
+        "GaitingConfig.tolerance"
+    ] == pytest.approx(0.3)
+    step = sum(gait[k] for k in ("reposition_time", "close_time", "turn_time", "open_time", "measure_time"))
+    assert values["GaitingConfig step: reposition_time + close_time + turn_time + open_time + measure_time"] == (
+        pytest.approx(step)
+    )

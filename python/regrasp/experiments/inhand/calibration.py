@@ -4,6 +4,7 @@ from the config's defaults, so that this list cannot drift from them."""
 
 from __future__ import annotations
 
+from regrasp import _native
 from regrasp.core.calibration import FIRST_BLOCK, Calibrated, superseded
 from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.inhand.config import (
@@ -269,6 +270,14 @@ _SET_WITH_THE_CODE: tuple[Calibrated, ...] = (
         "assumed limits of the high-speed hand's joints (the paper gives none; its hand closes in 0.1 s)",
     ),
     Calibrated("plant.timestep", _P.timestep, "s", "numerical", "MuJoCo's step: ten per 1 ms control cycle"),
+    Calibrated(
+        "InHandConfig.max_camera_age_ns",
+        int(_native.InHandController.defaults(0.05)["max_camera_age_ns"]),
+        "ns",
+        "physical",
+        "native constant: the oldest camera frame eq. 13 may roll the cube by, ten times the nominal age "
+        "(latency 1 ms + a 700 fps frame + a tick); past it the rotation holds",
+    ),
     Calibrated(
         "randomization.position, randomization.angle_deg",
         (_R.position, _R.angle_deg),

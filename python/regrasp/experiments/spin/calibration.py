@@ -14,6 +14,8 @@ _S = SpinConfig()
 #: The finger-gaiting baseline's native defaults (GaitingConfig): its timings set the
 #: spin-versus-gaiting time gap of Table 3.
 _GAIT: dict[str, float] = {k: v for k, v in _native.GaitingController.defaults().items() if isinstance(v, int | float)}
+#: The spin controller's native defaults that the config does not expose.
+_SPIN: dict[str, float] = {k: v for k, v in _native.SpinController.defaults().items() if isinstance(v, int | float)}
 _STEP_S = sum(_GAIT[k] for k in ("reposition_time", "close_time", "turn_time", "open_time", "measure_time"))
 
 __all__ = ["CALIBRATION", "RUN_SETTINGS"]
@@ -106,6 +108,15 @@ CALIBRATION: tuple[Calibrated, ...] = (
         paper_source="the results: 'five component Gaussian distributions (i.e., K = 5)'",
     ),
     Calibrated("gaiting_max_duration", _S.gaiting_max_duration, "s", "numerical", "a gait's time limit"),
+    Calibrated(
+        "SpinConfig.catch_squeeze, SpinConfig.stall_rate, SpinConfig.max_free_rotation",
+        (_SPIN["catch_squeeze"], _SPIN["stall_rate"], _SPIN["max_free_rotation"]),
+        "m, rad/s, s",
+        "fitted",
+        "native constants of the catch: how far inside the disk it aims, the rate below which a free rotation "
+        "has stalled (catch now), the longest free rotation before catching anyway",
+        (0,),
+    ),
 )
 
 #: Fields that say what to run, not how the hand, the disk or the judge behave.
