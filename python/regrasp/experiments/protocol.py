@@ -21,9 +21,11 @@ An experiment is a class derived from :class:`Experiment` with
 * :meth:`summarize`, :meth:`report` and :meth:`figures`: what the campaign reports;
 * :meth:`fault_specs`: the trials a fault campaign runs once per fault (``--faults``);
 * ``calibration``: the parameters somebody chose (:class:`~regrasp.core.calibration.Calibrated`:
-  value, how it was chosen, the seeds it was fitted on), written to ``summary.json``;
-  ``regrasp run`` evaluates on seeds disjoint from them (``evaluation_seed_count`` of
-  them by default, from 100 on);
+  value, how it was chosen, the seeds it was fitted on, the seeds whose results had been
+  seen when it was chosen, the paper's value), written to ``summary.json``; every other
+  default of its config is a run setting of its package's ``calibration.RUN_SETTINGS``
+  (:mod:`regrasp.core.declared_defaults`); ``regrasp run`` evaluates on the evaluation
+  block, disjoint from them (``evaluation_seed_count`` of its seeds by default, from 5000 on);
 * :meth:`headline`: the figures the campaign is judged by (success counts, Spearman
   correlations with the paper, times), which ``summary.json`` gives with Wilson
   intervals and a run over several seeds combines;
@@ -309,9 +311,9 @@ class Experiment(ABC):
         return Outcome(store, summary)
 
     def full_summary(self, config: Any, store: RunStore) -> dict[str, Any]:
-        """``summary.json``: :meth:`summarize`'s content, whether the seed is one a
-        parameter was fitted on (``seed_role``: calibration or evaluation), the
-        calibration block and the headline figures with their Wilson intervals."""
+        """``summary.json``: :meth:`summarize`'s content, the seed's role (``seed_role``:
+        calibration, development or evaluation, :func:`~regrasp.core.calibration.seed_role`),
+        the calibration block and the headline figures with their Wilson intervals."""
         summary = dict(self.summarize(config, store))
         return {
             **summary,
