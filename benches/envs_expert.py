@@ -113,7 +113,7 @@ def evaluate(env_id: str, seed: int, trials: list[Any] | None = None) -> dict[st
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seed", type=int, default=150, help="the campaign seed (an evaluation seed)")
+    parser.add_argument("--seed", type=int, default=150, help="the campaign seed (a development seed)")
     args = parser.parse_args()
     out = {}
     print(f"campaign seed {args.seed}")
