@@ -132,3 +132,12 @@ def test_the_development_block_reruns_the_earlier_figures(tmp_path: Path, capsys
     run = reproduce.RUNS[0]
     assert run.command() == "regrasp run inhand --seeds 5"
     assert run.command(development=True) == "regrasp run inhand --seeds 5 --development-seeds"
+
+
+def test_the_quick_start_keeps_off_the_evaluation_block() -> None:
+    """CI runs the README's first Quick start command on every change: it must run the
+    development seeds, not spend the evaluation block."""
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    quick = readme[readme.index("## Quick start") :].split("```")[1]
+    runs = [line[line.index("regrasp run") :] for line in quick.splitlines() if "regrasp run" in line]
+    assert runs and all("--development-seeds" in r for r in runs), runs
