@@ -80,6 +80,8 @@ _IDEAL_LOOP: tuple[Calibrated, ...] = (
         "fitted",
         "the vision-timed catch replaced the paper's 70 deg rule after the rule gave 57/60 on seed 0",
         _WATCHED,
+        paper_value="angle",
+        paper_source="section 3.3: catch once the object's angle exceeds 70 deg (run with --catch-rule paper)",
     ),
     Calibrated(
         "controller.catch_lead_time",

@@ -64,6 +64,8 @@ _CAMPAIGN: tuple[Calibrated, ...] = (
         "is about; at the paper's own gains this plant strikes at 1.69-2.40 m/s",
         _GAIN_SEEDS,
         exposed=FIRST_BLOCK,
+        paper_value=(60.0, 80.0, 90.0, 100.0, 110.0),
+        paper_source="Table II's thumb gains (run with --table-ii-gains paper)",
     ),
     Calibrated(
         "settings.TABLE_I.alpha.strike_gains[1]",
