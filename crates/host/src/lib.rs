@@ -12,6 +12,7 @@
 //!   stale-data watchdog; [`session`] runs it on the wall clock and reports.
 //! * [`strategy`]: each strategy's controller from its config and its [`Codec`].
 
+mod arrival;
 mod codec;
 mod link;
 mod plant_io;

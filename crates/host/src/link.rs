@@ -12,8 +12,6 @@
 use std::io;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
-use regrasp_rtloop::monotonic_ns;
-
 use crate::wire::{MESSAGE_SIZE, Message};
 
 /// What one end has seen of the messages coming in, and of its own sends.
@@ -27,7 +25,8 @@ pub struct LinkCounters {
     pub out_of_order: u64,
     /// A sequence number received twice.
     pub duplicates: u64,
-    /// Messages whose arrival came more than the link's `late_ns` after their send time.
+    /// Messages whose arrival (the kernel's receive timestamp) came more than the link's
+    /// `late_ns` after their send time.
     pub late: u64,
     /// Datagrams of the wrong size or kind.
     pub malformed: u64,
@@ -57,6 +56,7 @@ impl UdpLink {
         let socket = UdpSocket::bind(bind)?;
         socket.connect(peer)?;
         socket.set_nonblocking(true)?;
+        crate::arrival::enable(&socket);
         Ok(Self {
             socket,
             magic,
@@ -100,7 +100,7 @@ impl UdpLink {
                 // ECONNREFUSED after a send to a peer not (yet) bound: nothing to read.
                 Err(_) => return newest,
             };
-            let arrived = monotonic_ns();
+            let arrived = crate::arrival::last_arrival_ns(&self.socket);
             match Message::decode(&self.rx[..n], self.magic) {
                 Ok(m) => {
                     if self.accept(&m, arrived) {
