@@ -121,6 +121,8 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         executor=_executor_choice(args),
     )
     seed = _single_seed(experiment, args, text)
+    if args.realtime:
+        return _run_realtime(experiment, args, config, text)
     if args.faults is not None:
         if args.seeds is not None:
             from regrasp.core.config_errors import ConfigError
@@ -146,6 +148,65 @@ def _run(experiment: Experiment, args: argparse.Namespace) -> int:
         f"{out}/trials.csv, {out}/series/" + "".join(f", {p.name}" for p in figures)
     )
     return 0 if experiment.complete(config, outcome.store) else 1
+
+
+def _run_realtime(experiment: Experiment, args: argparse.Namespace, config: Any, text: str | None) -> int:
+    from regrasp.core.config_errors import ConfigError
+    from regrasp.experiments import realtime_campaign as rt
+
+    if args.faults is not None or args.seeds is not None:
+        raise ConfigError("--realtime runs one seed's nominal campaign: give it with --seed N (no --faults, --seeds)")
+    if experiment.realtime is None:
+        raise ConfigError(f"{experiment.name} has no real-time path yet (--realtime runs: {rt.supported()})")
+    host = rt.HostOptions(
+        fifo=args.host_fifo,
+        cpu=args.host_cpu,
+        lock_memory=not args.host_no_mlock,
+        plant_fifo=args.plant_fifo,
+        plant_cpu=args.plant_cpu,
+    )
+    out = Path(args.out)
+    print(f"{experiment.announce(config, out)} (real time: controller host {' '.join(host.argv())})")
+    start = time.perf_counter()
+    beside = Path(args.beside) if args.beside else None
+    summary = rt.execute_realtime(
+        experiment, config, out, host=host, beside=beside, progress=not args.quiet, config_text=text
+    )
+    _print_items(experiment.report(config, summary))
+    _print_items(rt.report_lines(summary))
+    print(f"wall time {time.perf_counter() - start:.1f} s. Files: {out}/summary.json, {out}/trials.csv")
+    return 0
+
+
+def _plant_serve(args: argparse.Namespace) -> int:
+    import json
+
+    from regrasp.experiments import realtime_campaign as rt
+    from regrasp.experiments import registry
+
+    experiment = registry.get(args.experiment)
+    overrides = {"seed": args.seed} if args.seed is not None else {}
+    config, _ = experiment.load_config(args.config, overrides)
+    side = rt.serve_trial(experiment, config, args.trial, args.port)
+    print(json.dumps(side, indent=2, default=str))
+    return 0
+
+
+def _realtime_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--realtime",
+        action="store_true",
+        help="each trial's controller in the controller host (Rust, wall clock) against the plant server over "
+        "loopback UDP, with timing columns (docs/realtime.md)",
+    )
+    p.add_argument("--beside", metavar="RUN_DIR", default=None, help="--realtime: the lockstep run to compare with")
+    p.add_argument("--host-cpu", type=int, default=None, help="--realtime: pin the host's loop to this CPU")
+    p.add_argument("--host-fifo", type=int, default=80, help="--realtime: SCHED_FIFO priority (0: none)")
+    p.add_argument("--host-no-mlock", action="store_true", help="--realtime: do not lock the host's memory")
+    p.add_argument("--plant-cpu", type=int, default=None, help="--realtime: pin the plant server to this CPU")
+    p.add_argument(
+        "--plant-fifo", type=int, default=70, help="--realtime: the plant server's SCHED_FIFO priority (0: none)"
+    )
 
 
 def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, options: CampaignOptions) -> int:
@@ -436,8 +497,20 @@ def build_parser() -> argparse.ArgumentParser:
             action="store_true",
             help="allow --seed to be a seed a parameter was fitted on (the run's summary says it is a calibration run)",
         )
+        _realtime_options(p)
         experiment.add_arguments(p)
         p.set_defaults(func=lambda args, e=experiment: _run(e, args))
+
+    plant = sub.add_parser("plant", help="the plant server of the real-time path").add_subparsers(
+        dest="plant", required=True
+    )
+    p = plant.add_parser("serve", help="serve one trial's plant at wall-clock pace to a controller host")
+    p.add_argument("experiment", metavar="NAME", choices=[e.name for e in registry.experiments() if e.realtime])
+    p.add_argument("--config", default=None, help="TOML file of config fields (default: the paper's values)")
+    p.add_argument("--trial", type=int, default=0, help="the campaign's trial index (default: %(default)s)")
+    p.add_argument("--port", type=int, default=0, help="UDP port on 127.0.0.1 (default: any free one, printed)")
+    p.add_argument("--seed", type=int, default=None, help="the campaign's seed (default: the config's)")
+    p.set_defaults(func=_plant_serve)
 
     p = sub.add_parser("report", help="a stored run's tables, from its files (single- or multi-seed)")
     p.add_argument("run_dir", metavar="RUN_DIR", help="a run directory of regrasp run")

@@ -42,7 +42,10 @@ An experiment is a class derived from :class:`Experiment` with
   says why in ``online_judge``;
 * ``unsupported`` (optional): the shared options (``"faults"``, ``"seeds"``,
   ``"executor"``) the plug-in cannot run, each with its reason: the CLI refuses them
-  with that reason (exit code 2) instead of failing inside a trial.
+  with that reason (exit code 2) instead of failing inside a trial;
+* ``realtime`` (optional): its :class:`~regrasp.experiments.realtime_plant.RealtimeSupport`
+  (the controller host's strategy name and the trial builder of the plant server), for
+  ``regrasp run NAME --realtime`` (:mod:`regrasp.experiments.realtime_campaign`).
 
 Registering it (:func:`regrasp.experiments.registry.register`) is the one line a new
 strategy adds to the shared code; the CLI, ``regrasp list`` and the benchmarks find it
@@ -76,6 +79,7 @@ from regrasp.core.config_errors import ConfigError, StrictModel, read_toml, vali
 from regrasp.core.trial import Scalar, TrialResult
 from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline, headline_block
+from regrasp.experiments.realtime_plant import RealtimeSupport
 from regrasp.faults.spec import without_default_faults
 
 TrialFn = Callable[[Any, int], TrialResult]
@@ -187,6 +191,7 @@ class Experiment(ABC):
     controller_columns: ClassVar[tuple[str, ...]] = ()
     online_judge: ClassVar[str] = ""
     unsupported: ClassVar[Mapping[str, str]] = {}
+    realtime: ClassVar[RealtimeSupport | None] = None
 
     # ----- the config ----------------------------------------------------------------
     def add_arguments(self, parser: ArgumentParser) -> None:

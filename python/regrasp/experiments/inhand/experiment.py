@@ -18,8 +18,10 @@ from regrasp.experiments.inhand import campaign, report
 from regrasp.experiments.inhand.calibration import CALIBRATION
 from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
 from regrasp.experiments.inhand.judge import judge
+from regrasp.experiments.inhand.realtime import realtime_trial
 from regrasp.experiments.inhand.trial import run_trial
 from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.realtime_plant import RealtimeSupport
 
 __all__ = ["InHandPlugin"]
 
@@ -35,6 +37,7 @@ class InHandPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    realtime = RealtimeSupport("inhand", realtime_trial)
     quick = {"repetitions": 1}
     controller_columns = ("phase", "belief_theta", "camera_", "tau_")
     # The campaign's, with the servo refitted for the realistic loop.
