@@ -32,11 +32,12 @@ def test_an_inhand_trial_runs_on_the_wall_clock_and_is_judged_from_ground_truth(
     steps = len(result.series["t"])
     assert steps == 421  # 20 ms of grasping and 0.4 s after it, a step a millisecond
     m = result.metrics
-    # The host ran (nearly) every tick of the plant's trial on its own clock, unless a
-    # stalled plant (a loaded machine) made its watchdog stop it, which is counted.
+    # The host's releases covered (nearly) every step of the plant's trial on its own
+    # clock, each run or counted missed (this test asks for no SCHED_FIFO: a loaded
+    # machine delays it), unless a stalled plant made its watchdog stop it, counted too.
     assert 0 < int(m["ticks"]) <= steps
     if int(m["safe_stops"]) == 0:
-        assert int(m["ticks"]) >= 0.9 * steps
+        assert int(m["ticks"]) + int(m["missed_releases"]) >= 0.9 * steps
     else:
         assert m["safe_stop_kind"] == "stale" and float(m["plant_worst_lag_us"]) > 20_000
     assert float(m["wake_p50_us"]) > 0 and 0 < float(m["compute_p50_us"]) < 1000

@@ -66,7 +66,9 @@ def test_the_host_maps_no_python_library(tmp_path: Path) -> None:
 
 def test_a_plant_that_stops_publishing_is_a_safe_stop_within_the_limit(tmp_path: Path) -> None:
     link = PlantLink()
-    host, report = _start(tmp_path, link, stale_ms=20)
+    # A limit longer than this machine's stalls of the test's own loop (up to 0.1 s seen
+    # under load), so that only the silence after the last sample trips it.
+    host, report = _start(tmp_path, link, stale_ms=300)
     try:
         link.wait_for_host(30.0)
         origin = time.monotonic_ns()
@@ -75,6 +77,7 @@ def test_a_plant_that_stops_publishing_is_a_safe_stop_within_the_limit(tmp_path:
             time.sleep(max(0.0, (due - time.monotonic_ns()) * 1e-9))
             link.publish(k * 1_000_000, due, _payload())
             link.newest_command()
+        assert not link.safe_stop_seen, "a safe stop while the plant still published"
         last = time.monotonic_ns()
         while not link.safe_stop_seen and time.monotonic_ns() - last < 1_000_000_000:
             link.newest_command()
@@ -89,5 +92,5 @@ def test_a_plant_that_stops_publishing_is_a_safe_stop_within_the_limit(tmp_path:
     assert r["safe_stop_sent"] and link.safe_stop_seen
     # The limit after the last sample, plus a period to the tick that sees it and a few
     # ms for the test's own polling on a loaded machine.
-    assert 20_000_000 <= seen < 30_000_000, seen
+    assert 300_000_000 <= seen < 310_000_000, seen
     assert r["control"]["runs"] >= 80
