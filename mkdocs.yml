@@ -34,6 +34,7 @@ nav:
   - Adding a strategy: adding-a-strategy.md
   - Running on a cluster: cluster.md
   - The real-time loop: realtime.md
+  - The controller on the wall clock: realtime-host.md
   - Sensor and timing faults: faults.md
   - Bad inputs: bad-inputs.md
   - Measuring: measuring.md
