@@ -187,7 +187,9 @@ def _plant_serve(args: argparse.Namespace) -> int:
     experiment = registry.get(args.experiment)
     overrides = {"seed": args.seed} if args.seed is not None else {}
     config, _ = experiment.load_config(args.config, overrides)
-    side = rt.serve_trial(experiment, config, args.trial, args.port)
+    side = rt.serve_trial(
+        experiment, config, args.trial, args.port, plant_fifo=args.plant_fifo, plant_cpu=args.plant_cpu
+    )
     print(json.dumps(side, indent=2, default=str))
     return 0
 
@@ -510,6 +512,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trial", type=int, default=0, help="the campaign's trial index (default: %(default)s)")
     p.add_argument("--port", type=int, default=0, help="UDP port on 127.0.0.1 (default: any free one, printed)")
     p.add_argument("--seed", type=int, default=None, help="the campaign's seed (default: the config's)")
+    p.add_argument("--plant-fifo", type=int, default=70, help="SCHED_FIFO priority (0: none; default: %(default)s)")
+    p.add_argument("--plant-cpu", type=int, default=None, help="pin the plant server to this CPU")
     p.set_defaults(func=_plant_serve)
 
     p = sub.add_parser("report", help="a stored run's tables, from its files (single- or multi-seed)")

@@ -288,11 +288,21 @@ def report_lines(summary: Mapping[str, Any]) -> list[str]:
     return lines
 
 
-def serve_trial(experiment: Experiment, config: Any, index: int, port: int, *, wait_s: float = 60.0) -> dict[str, Any]:
+def serve_trial(
+    experiment: Experiment,
+    config: Any,
+    index: int,
+    port: int,
+    *,
+    plant_fifo: int = 70,
+    plant_cpu: int | None = None,
+    wait_s: float = 60.0,
+) -> dict[str, Any]:
     """``regrasp plant serve NAME``: serves trial ``index`` of the campaign of ``config``
     on ``port`` to a host started by hand (``regrasp-host --plant udp://127.0.0.1:PORT``)
-    and returns the plant's side: pacing, command counts and the ground truth's verdict
-    (without the host's diagnostics: the phase times of the result are NaN)."""
+    and returns the plant's side: pacing, command counts and the judge's verdict on the
+    ground truth (without the host's report, the controller's own counters and phase
+    times are unknown: -1 and NaN)."""
     support = experiment.realtime
     if support is None:
         raise ValueError(f"{experiment.name} has no real-time plant")
@@ -305,10 +315,16 @@ def serve_trial(experiment: Experiment, config: Any, index: int, port: int, *, w
     print(f"plant {experiment.name} trial {index}: serving on udp://127.0.0.1:{link.port}", flush=True)
     try:
         link.wait_for_host(wait_s)
-        pacing = serve(trial, link)
+        with realtime_process(plant_fifo, plant_cpu) as status:
+            pacing = serve(trial, link)
     finally:
         link.close()
+    result = trial.result(pacing.steps, {})
     return {
+        "success": result.success,
+        "failure": result.failure,
+        "metrics": dict(result.metrics),
+        "plant_realtime": status,
         "trial": index,
         "key": dict(spec.key),
         "pacing": pacing.columns(),

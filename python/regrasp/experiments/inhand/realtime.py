@@ -31,6 +31,15 @@ __all__ = ["InHandRealtime", "realtime_trial"]
 Array = npt.NDArray[np.float64]
 
 
+#: The controller's counters where no host report came (``regrasp plant serve`` alone):
+#: phase times NaN (-1), counts -1.
+_NO_DIAGNOSTICS = {
+    "phase_start_ns": {p: -1 for p in ("grasping", "rotating", "releasing", "catching", "holding", "fault")},
+    "release_theta_obj": float("nan"),
+    "singular_ticks": -1,
+}
+
+
 class _HostDiagnostics:
     """The host's report of its controller, where the judge's record asks the
     controller (``diagnostics()``)."""
@@ -111,7 +120,7 @@ class InHandRealtime:
             self.renderer.close()
         _fill_truth(self.recorder, self.plant, self._qpos[:steps], self._qvel[:steps], self.th0)
         series = self.recorder.series(steps)
-        controller = _HostDiagnostics(host["diagnostics"])
+        controller = _HostDiagnostics(host.get("diagnostics") or _NO_DIAGNOSTICS)
         return judged(series, self.trial, controller, self.grasp_ns, self.camera)  # type: ignore[arg-type]
 
 
