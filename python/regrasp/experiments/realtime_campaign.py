@@ -97,15 +97,18 @@ class RealtimeParams:
 
 
 def host_binary() -> Path:
-    """The host: ``$REGRASP_HOST``, else the workspace's release build."""
+    """The host: ``$REGRASP_HOST``, else the workspace's release build, else its debug
+    build (``cargo test --workspace`` makes one: enough for the tests, too slow to time)."""
     given = os.environ.get("REGRASP_HOST")
-    path = Path(given) if given else Path(__file__).resolve().parents[3] / "target" / "release" / "regrasp-host"
-    if not path.is_file():
-        raise FileNotFoundError(
-            f"no controller host at {path}: build it with `cargo build --release -p regrasp-host` "
-            "(or set REGRASP_HOST to its path)"
-        )
-    return path
+    target = Path(__file__).resolve().parents[3] / "target"
+    candidates = [Path(given)] if given else [target / "release" / "regrasp-host", target / "debug" / "regrasp-host"]
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise FileNotFoundError(
+        f"no controller host at {candidates[0]}: build it with `cargo build --release -p regrasp-host` "
+        "(or set REGRASP_HOST to its path)"
+    )
 
 
 def _us(distribution: Mapping[str, Any], q: str) -> float:
