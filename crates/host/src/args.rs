@@ -7,7 +7,7 @@ use regrasp_rtloop::RealtimeRequest;
 use crate::session::SessionConfig;
 
 pub const USAGE: &str = "usage: regrasp-host --strategy NAME --plant udp://HOST:PORT [--config FILE.json] \
-[--bind ADDR] [--report FILE] [--fifo PRIO|0] [--cpu N] [--no-mlock] [--budget-us US] [--stale-ms MS] \
+[--bind ADDR] [--report FILE] [--period-us US] [--fifo PRIO|0] [--cpu N] [--no-mlock] [--budget-us US] [--stale-ms MS] \
 [--spin-us US] [--max-s S]";
 
 #[derive(Debug, Clone)]
@@ -56,6 +56,10 @@ pub fn parse(argv: &[String]) -> Result<Args, Box<dyn Error>> {
             }
             "--cpu" => session.realtime.cpu = Some(number(flag, value(flag, &mut it)?)?),
             "--no-mlock" => session.realtime.lock_memory = false,
+            "--period-us" => {
+                session.period_ns = number::<u64>(flag, value(flag, &mut it)?)? * 1000;
+                session.budget_ns = session.period_ns;
+            }
             "--budget-us" => session.budget_ns = number::<u64>(flag, value(flag, &mut it)?)? * 1000,
             "--stale-ms" => session.stale_limit_ns = number::<u64>(flag, value(flag, &mut it)?)? * 1_000_000,
             "--spin-us" => session.spin_ns = number::<u64>(flag, value(flag, &mut it)?)? * 1000,

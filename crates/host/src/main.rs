@@ -6,7 +6,7 @@ use std::error::Error;
 
 use regrasp_host::UdpLink;
 use regrasp_host::session::{self, SessionConfig};
-use regrasp_host::strategy::inhand;
+use regrasp_host::strategy::{inhand, scoop};
 use regrasp_host::wire::SAMPLE_MAGIC;
 
 mod args;
@@ -22,7 +22,10 @@ fn run(args: &args::Args) -> Result<serde_json::Value, Box<dyn Error>> {
     let s: &SessionConfig = &args.session;
     match args.strategy.as_str() {
         "inhand" => session::run(inhand::controller(&config)?, inhand::InHandCodec, link, s, inhand::diagnostics),
-        other => Err(format!("--strategy {other:?}: the host runs inhand (the others are not wired yet)").into()),
+        "scoop" => session::run(scoop::controller(&config)?, scoop::ScoopCodec, link, s, scoop::diagnostics),
+        other => {
+            Err(format!("--strategy {other:?}: the host runs inhand and scoop (the others are not wired yet)").into())
+        }
     }
 }
 

@@ -13,10 +13,14 @@ run's success beside this one's with Wilson intervals when ``--beside`` names it
 
 from __future__ import annotations
 
+import contextlib
 import json
+import math
 import os
 import subprocess
+import sys
 import tempfile
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -143,10 +147,40 @@ def timing_columns(host: Mapping[str, Any], commands: Mapping[str, int]) -> dict
     return out
 
 
-def _start_host(strategy: str, config: Path, port: int, report: Path, host: HostOptions) -> subprocess.Popen[bytes]:
-    argv = [str(host_binary()), "--strategy", strategy, "--config", str(config)]
+def _finite(value: Any) -> Any:
+    """``value`` with every infinite float as the largest finite one of its sign: JSON
+    has no infinity, and a threshold of f64::MAX never trips for a finite signal, as
+    +inf never does (the scoop's effort threshold)."""
+    if isinstance(value, float) and math.isinf(value):
+        return math.copysign(sys.float_info.max, value)
+    if isinstance(value, Mapping):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+def _start_host(
+    strategy: str, config: Path, port: int, report: Path, host: HostOptions, period_ns: int
+) -> subprocess.Popen[bytes]:
+    if period_ns % 1000:
+        raise ValueError(f"the control period must be whole microseconds, got {period_ns} ns")
+    argv = [str(host_binary()), "--strategy", strategy, "--config", str(config), "--period-us", str(period_ns // 1000)]
     argv += ["--plant", f"udp://127.0.0.1:{port}", "--report", str(report), *host.argv()]
     return subprocess.Popen(argv, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+
+def _wait_for(host: subprocess.Popen[bytes], link: PlantLink, timeout_s: float = 30.0) -> None:
+    """The host's hello; a host that exits first is an error with its message."""
+    give_up = time.monotonic() + timeout_s
+    while link.host is None:
+        if host.poll() is not None:
+            stderr = host.stderr.read().decode().strip() if host.stderr else ""
+            raise RuntimeError(f"the controller host exited ({host.returncode}) before its hello: {stderr}")
+        if time.monotonic() > give_up:
+            raise TimeoutError(f"no hello from the controller host within {timeout_s} s")
+        with contextlib.suppress(TimeoutError):
+            link.wait_for_host(0.1)
 
 
 def run_realtime_trial(rt: RealtimeParams, seed: int) -> TrialResult:
@@ -158,10 +192,10 @@ def run_realtime_trial(rt: RealtimeParams, seed: int) -> TrialResult:
     link = PlantLink(0, late_ns=trial.period_ns)
     with tempfile.TemporaryDirectory(prefix="regrasp-rt-") as tmp:
         config, report = Path(tmp) / "controller.json", Path(tmp) / "host.json"
-        config.write_text(json.dumps(trial.native_config()))
-        host = _start_host(support.strategy, config, link.port, report, rt.host)
+        config.write_text(json.dumps(_finite(trial.native_config()), allow_nan=False))
+        host = _start_host(support.strategy, config, link.port, report, rt.host, trial.period_ns)
         try:
-            link.wait_for_host(30.0)
+            _wait_for(host, link)
             with realtime_process(rt.host.plant_fifo, rt.host.plant_cpu) as plant_status:
                 pacing = serve(trial, link)
             _, stderr = host.communicate(timeout=30)

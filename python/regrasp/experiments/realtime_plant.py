@@ -70,6 +70,10 @@ class RealtimeTrial(Protocol):
         """The physics over ``[t_ns, t_next_ns)``, the sensors due inside it sampled."""
         ...
 
+    def finished(self) -> bool:
+        """Whether the trial is over before its ``steps`` (the newest command said so)."""
+        ...
+
     def result(self, steps: int, host: Mapping[str, Any]) -> TrialResult:
         """The judge's verdict from the first ``steps`` rows of ground truth, with the
         host's report (its controller's diagnostics)."""
@@ -153,13 +157,15 @@ def _sleep_until(deadline_ns: int) -> None:
 
 def serve(trial: RealtimeTrial, link: PlantLink, *, start_delay_ns: int = 5_000_000) -> Pacing:
     """Runs ``trial`` at wall-clock pace against the host ``link`` talks to (module
-    docs), from ``start_delay_ns`` after now; the last sample carries ``END``."""
+    docs), from ``start_delay_ns`` after now, until its ``steps`` or until it is
+    ``finished()``; the last sample carries ``END``."""
     period, n = trial.period_ns, trial.steps
     lags = np.empty(n, dtype=np.int64)
     work = np.empty(n, dtype=np.int64)
     payload = np.zeros(PAYLOAD_LEN)
     command: Array | None = None
     origin = time.monotonic_ns() + start_delay_ns
+    ran = n
     for k in range(n):
         t = k * period
         due = origin + t
@@ -171,14 +177,20 @@ def serve(trial: RealtimeTrial, link: PlantLink, *, start_delay_ns: int = 5_000_
             command = newest.payload
             trial.apply(command, bool(newest.flags & SAFE_STOP))
         trial.measure(k, t, payload)
-        link.publish(t, due, payload, END if k == n - 1 else 0)
+        last = k == n - 1 or trial.finished()
+        link.publish(t, due, payload, END if last else 0)
         trial.record(k, t, command)
+        work[k] = time.monotonic_ns() - started
+        if last:
+            ran = k + 1
+            break
         trial.advance(t, t + period)
         work[k] = time.monotonic_ns() - started
+    lags, work = lags[:ran], work[:ran]
     for _ in range(3):  # the end, again, in case the last sample is lost
-        link.publish(n * period, origin + n * period, payload, END)
+        link.publish(ran * period, origin + ran * period, payload, END)
     return Pacing(
-        steps=n,
+        steps=ran,
         steps_late=int(np.count_nonzero(lags > period)),
         lag_p99_ns=int(np.percentile(lags, 99)),
         worst_lag_ns=int(lags.max()),

@@ -132,7 +132,9 @@ class PlantLink:
                     self.host = sender
         except TimeoutError:
             raise TimeoutError(f"no hello from the controller host within {timeout_s} s") from None
-        self.socket.setblocking(False)
+        finally:
+            if self.host is not None:
+                self.socket.setblocking(False)
 
     def publish(self, t_loop_ns: int, t_measured_ns: int, payload: npt.NDArray[np.float64], flags: int = 0) -> None:
         """Sends sample ``seq`` (counted from 0) of plant time ``t_loop_ns``."""

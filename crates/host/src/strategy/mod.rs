@@ -2,3 +2,4 @@
 //! native config; the paper's defaults where the file is silent) and its [`Codec`](crate::Codec).
 
 pub mod inhand;
+pub mod scoop;

@@ -115,6 +115,9 @@ class InHandRealtime:
             self._expose_due(frame)
         self.plant.advance(t_next_ns)
 
+    def finished(self) -> bool:
+        return False  # the in-hand trial runs its full duration
+
     def result(self, steps: int, host: Mapping[str, Any]) -> TrialResult:
         if self.renderer is not None:
             self.renderer.close()

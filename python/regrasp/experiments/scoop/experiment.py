@@ -10,9 +10,11 @@ from typing import Any
 from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.realtime_plant import RealtimeSupport
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.realtime import realtime_trial
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
 
@@ -30,6 +32,7 @@ class ScoopPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    realtime = RealtimeSupport("scoop", realtime_trial)
     quick = {"trials": 1, "map_trials": 0}
     calibration = CALIBRATION
     online_judge = (
