@@ -90,7 +90,8 @@ def test_a_plant_that_stops_publishing_is_a_safe_stop_within_the_limit(tmp_path:
     r = json.loads(report.read_text())
     assert r["stop"] == "fault" and "stale data" in r["stale"], r
     assert r["safe_stop_sent"] and link.safe_stop_seen
-    # The limit after the last sample, plus a period to the tick that sees it and a few
-    # ms for the test's own polling on a loaded machine.
-    assert 300_000_000 <= seen < 310_000_000, seen
+    # The limit after the last sample, plus a period to the tick that sees it and up to
+    # 30 ms for the host (no SCHED_FIFO here) and the test's own polling on a loaded
+    # machine (the Rust test of the same fault bounds it to 5 ms).
+    assert 300_000_000 <= seen < 330_000_000, seen
     assert r["control"]["runs"] >= 80
