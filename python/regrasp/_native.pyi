@@ -737,6 +737,7 @@ class _FourFingerConfig(TypedDict, total=False):
     approach_time: float
     approach_force: float
     approach_damping: float
+    instantaneous_approach: bool
     contact_force_threshold: float
     initial_fingers: Sequence[int]
     final_fingers: Sequence[int]

@@ -215,3 +215,22 @@ fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_for
     }
     assert!(checked >= 15, "{checked}");
 }
+
+#[test]
+fn both_modes_make_the_same_approach_before_their_transition_starts() {
+    use regrasp_control::strategies::fourfinger::{approach_end, approach_force};
+    let smooth = FourFingerConfig { mode: RegraspMode::Smooth, ..config() };
+    let inst = FourFingerConfig { mode: RegraspMode::Instantaneous, ..config() };
+    assert_eq!(approach_end(&smooth), Some(smooth.t0));
+    assert_eq!(approach_end(&inst), Some(inst.switch_time));
+    // The same push at the same time before each transition's start.
+    for dt in [0.6, 0.5, 0.25, 0.1, 0.0] {
+        let a = approach_force(&smooth, smooth.t0, smooth.t0 - dt);
+        let b = approach_force(&inst, inst.switch_time, inst.switch_time - dt);
+        assert_eq!(a, b, "{dt} s before the start");
+    }
+    assert!(approach_force(&inst, inst.switch_time, inst.switch_time - 0.1) > 0.0);
+    let striking = FourFingerConfig { instantaneous_approach: false, ..inst };
+    assert_eq!(approach_end(&striking), None);
+    assert_eq!(approach_end(&FourFingerConfig { mode: RegraspMode::Hold, ..config() }), None);
+}

@@ -62,7 +62,11 @@ fn row(c: &FourFingerCommand) -> Vec<f64> {
 fn configs() -> [(&'static str, FourFingerConfig); 3] {
     [
         ("lift", FourFingerConfig { mode: RegraspMode::Hold, lift_height: 0.02, ..config() }),
-        ("instantaneous", FourFingerConfig { mode: RegraspMode::Instantaneous, ..config() }),
+        // The recorded figures predate the instantaneous approach.
+        (
+            "instantaneous",
+            FourFingerConfig { mode: RegraspMode::Instantaneous, instantaneous_approach: false, ..config() },
+        ),
         ("smooth", FourFingerConfig { mode: RegraspMode::Smooth, ..config() }),
     ]
 }

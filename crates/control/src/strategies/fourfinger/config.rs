@@ -78,6 +78,12 @@ pub struct FourFingerConfig {
     pub approach_time: f64,
     pub approach_force: f64,
     pub approach_damping: f64,
+    /// Whether the instantaneous switch's joining finger makes the same approach, over
+    /// `approach_time` before the switch, so that it touches the pipe before it takes
+    /// the grasp (the paper's baseline passes through the four-finger grasp, and both
+    /// modes then start their transition from the same contact). `false`: it waits off
+    /// the pipe until the switch and strikes it then.
+    pub instantaneous_approach: bool,
     /// A finger counts in the object's motion estimate (eq. 9) only while its F/T
     /// sensor reads at least this push along the contact normal (N): a finger that does
     /// not touch does not move with the object.
@@ -131,6 +137,7 @@ impl Default for FourFingerConfig {
             approach_time: 0.5,
             approach_force: 0.5,
             approach_damping: 0.3,
+            instantaneous_approach: true,
             contact_force_threshold: 0.1,
             initial_fingers: [0, 1, 3],
             final_fingers: [0, 1, 2],

@@ -46,13 +46,16 @@ pub fn load_shares(s_a: f64, s_b: f64) -> (f64, f64) {
     if sum > 0.0 { (a / sum, b / sum) } else { (1.0, 0.0) }
 }
 
-/// When the joining finger's approach ends (s): at t0, when the smooth shift starts;
-/// `None` for the lift and for the instantaneous switch, whose joining finger waits
-/// where it is until the switch (the paper's baseline: the final grasp acts at once).
+/// When the joining finger's approach ends (s): when its transition starts, at t0 for
+/// the smooth shift and at the switch for the instantaneous one (with
+/// `instantaneous_approach`: the same pre-contact in both modes); `None` for the lift
+/// and for an instantaneous switch without the approach, whose joining finger waits
+/// where it is until the switch.
 #[inline]
 pub fn approach_end(c: &FourFingerConfig) -> Option<f64> {
     match c.mode {
         RegraspMode::Smooth => Some(c.t0),
+        RegraspMode::Instantaneous if c.instantaneous_approach => Some(c.switch_time),
         RegraspMode::Hold | RegraspMode::Instantaneous => None,
     }
 }
