@@ -6,12 +6,49 @@ from __future__ import annotations
 from regrasp.core.calibration import Calibrated
 from regrasp.core.control_timing import declared_compute
 from regrasp.experiments.fourfinger.config import TICK_COMPUTE_S
+from regrasp.experiments.fourfinger.grasp_force import PAPER_GRASP_FORCE, margin
+from regrasp.experiments.fourfinger.judge import DETREND_S
+from regrasp.experiments.fourfinger.transitions import GRASPS
 
 __all__ = ["CALIBRATION"]
 
 CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated("kp, kd, ki", (1500.0, 30.0, 20.0), "1/s^2, 1/s, 1/s^3", "paper", "the paper's PID gains at 2 ms"),
-    Calibrated("regrasp.grasp_force", 1.5, "N", "paper", "h_g of section 5.3"),
+    Calibrated(
+        "regrasp.grasp_force",
+        PAPER_GRASP_FORCE,
+        "N",
+        "paper",
+        "h_g of section 5.3, for the paper's pipe; unset (the default), another pipe gets the law's h_g: the least "
+        "force that keeps every contact of the campaign's grasps inside its cone under the pipe's weight, times "
+        "the grasp force margin",
+    ),
+    Calibrated(
+        "grasp force margin",
+        round(margin(GRASPS), 6),
+        "-",
+        "paper",
+        "h_g over the least force (grasp_force.py): the paper's 1.5 N over the least force its pipe needs in the "
+        "campaign's grasps on this hand, from the static cone check on the nominal contacts (no simulation), so "
+        "that the paper's pipe keeps the paper's h_g",
+    ),
+    Calibrated(
+        "vibration_window, vibration detrend",
+        (3.0, DETREND_S),
+        "s",
+        "paper",
+        "the vibration RMS's window, the same in both modes from the start of the transition: the paper's 2 s "
+        "shift and the 1 s the earlier window kept after it; the trend a 0.1 s moving median (far shorter than "
+        "the shift, longer than a switch's ringing). Both chosen before any run with them",
+    ),
+    Calibrated(
+        "instantaneous_approach",
+        "true",
+        "-",
+        "paper",
+        "the instantaneous switch's joining finger makes the smooth shift's approach before the switch: the "
+        "paper's baseline passes through the four-finger grasp, and both modes start from the same contact",
+    ),
     Calibrated("object.mass", 0.2182, "kg", "paper", "the PVC pipe of section 5.3"),
     Calibrated("object.diameter", 0.070, "m", "paper", "the PVC pipe of section 5.3"),
     Calibrated("object.length", 0.135, "m", "paper", "the PVC pipe of section 5.3"),
@@ -63,8 +100,9 @@ CALIBRATION: tuple[Calibrated, ...] = (
         (0.5, 0.5, 0.3),
         "N, s, N m s/rad",
         "fitted",
-        "the smooth shift's joining finger is pushed to the pipe over the 0.5 s before t0 by a force ramping "
-        "to 0.5 N, its joints damped: 0.2 N first (seed 0), raised to 0.5 N after the joining finger touched at "
+        "the joining finger is pushed to the pipe over the 0.5 s before t0 by a force ramping "
+        "to 0.5 N, its joints damped (since instantaneous_approach, the same before the switch): 0.2 N first "
+        "(seed 0), raised to 0.5 N after the joining finger touched at "
         "0.2 N and reached its friction cone (joint dry friction leaves ~0.1 N tangential at rest)",
         seeds=(0,),
     ),

@@ -12,23 +12,31 @@ The TOML file may set any subset::
     [regrasp]
     t0 = 6.0           # s, start of the shift
     tf = 8.0           # s, end of the shift
-    grasp_force = 1.5  # N, h_g
+    grasp_force = 1.5  # N, h_g (default: from the pipe, see below)
 
-Defaults are the paper's where it gives them (the pipe, h_g, the 6-8 s shift, the switch
-at 7 s, the 20 mm lift, 2 ms control). The sensors' figures and the randomisation of the
-campaign are this project's (stated per field). Unknown fields and values out of range
-are errors naming the field; ``regrasp.tf <= regrasp.t0`` and a negative grasp force are
-refused here, before any trial runs.
+Defaults are the paper's where it gives them (the pipe, the 6-8 s shift, the switch at
+7 s, the 20 mm lift, 2 ms control). The grasping force h_g follows from the pipe's mass,
+diameter and friction (:mod:`.grasp_force`: the least force that keeps every contact of
+the campaign's grasps inside its friction cone, times the margin the paper's 1.5 N has
+for its pipe), unless ``regrasp.grasp_force`` fixes it. The sensors' figures and the
+randomisation of the campaign are this project's (stated per field). Unknown fields and
+values out of range are errors naming the field; ``regrasp.tf <= regrasp.t0``, a
+negative grasp force, and a grasp no force can hold (or that the fixed force leaves
+outside its cone: the message names the finger, the angle and the friction) are refused
+here, before any trial runs.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import Field, model_validator
 
 from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming, control_timing_field
+from regrasp.experiments.fourfinger.grasp_force import UnholdableGrasp, contact_angles, grasp_force
+from regrasp.experiments.fourfinger.transitions import GRASPS, name
 from regrasp.faults.spec import Faults, faults_field
 
 __all__ = [
@@ -37,6 +45,7 @@ __all__ = [
     "Mode",
     "LiftSection",
     "ObjectSection",
+    "PlantSection",
     "RandomSection",
     "RegraspSection",
     "SensorSection",
@@ -64,7 +73,13 @@ class RegraspSection(StrictModel):
 
     t0: float = Field(6.0, ge=1.0, allow_inf_nan=False, description="s, start of the shift")
     tf: float = Field(8.0, allow_inf_nan=False, description="s, end of the shift")
-    grasp_force: float = Field(1.5, ge=0.0, le=10.0, allow_inf_nan=False, description="N, h_g")
+    grasp_force: float | None = Field(
+        None,
+        ge=0.0,
+        le=10.0,
+        allow_inf_nan=False,
+        description="N, h_g (default: the law of the pipe's mass, diameter and friction; the paper's pipe: 1.5 N)",
+    )
     switch_time: float | None = Field(
         None, description="s, the instantaneous switch (default: the middle of [t0, tf], 7 s for the paper's 6-8 s)"
     )
@@ -112,6 +127,20 @@ class RandomSection(StrictModel):
     force_noise_scale: tuple[float, float] = Field((0.5, 2.0), description="range of the F/T noise's scale")
 
 
+class PlantSection(StrictModel):
+    """The plant away from what the controller assumes (the robustness sweep): each a
+    factor on a nominal figure the controller keeps (the pipe's mass, diameter and
+    friction of ``[object]``, the motors' torque per command and their limit); 1 = the
+    plant the controller models."""
+
+    mass_scale: float = Field(1.0, gt=0.0, le=10.0, description="the pipe's mass over object.mass")
+    diameter_scale: float = Field(1.0, ge=0.6, le=1.4, description="the pipe's diameter over object.diameter")
+    friction_scale: float = Field(1.0, gt=0.0, le=3.0, description="the friction over object.friction")
+    actuator_scale: float = Field(
+        1.0, gt=0.0, le=3.0, description="the motors' torque per commanded torque, and their limit, over nominal"
+    )
+
+
 class FourFingerConfig(StrictModel):
     """``regrasp run fourfinger``: the lift, the two headline regrasps and the campaign."""
 
@@ -124,7 +153,14 @@ class FourFingerConfig(StrictModel):
     lift: LiftSection = LiftSection()
     sensors: SensorSection = SensorSection()
     random: RandomSection = RandomSection()
-    vibration_window: float = Field(1.0, gt=0.0, le=2.0, description="s after the switch ends for the vibration RMS")
+    plant: PlantSection = PlantSection()
+    vibration_window: float = Field(
+        3.0,
+        gt=0.0,
+        le=5.0,
+        description="s: the vibration RMS's window from the start of each transition (the switch, or t0), the same "
+        "length in both modes; at least tf - t0, so that it covers the whole shift",
+    )
     release_time: float = Field(0.5, gt=0.0, lt=1.0, description="s: the fixture lets go of the pipe")
     control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
     faults: Faults = faults_field()
@@ -136,6 +172,44 @@ class FourFingerConfig(StrictModel):
                 "faults.camera: the four-finger hand has no camera (its controller reads encoders and F/T)"
             )
         return self
+
+    @model_validator(mode="after")
+    def _window_covers_the_shift(self) -> FourFingerConfig:
+        shift = self.regrasp.tf - self.regrasp.t0
+        if self.vibration_window < shift:
+            raise ValueError(
+                f"vibration_window = {self.vibration_window} s must cover the whole shift, "
+                f"regrasp.tf - regrasp.t0 = {shift} s"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _grasps_hold(self) -> FourFingerConfig:
+        """Refuses a pipe no grasping force holds, or one the fixed force does not."""
+        o = self.object
+        try:
+            h = self.grasp_force
+        except UnholdableGrasp as e:
+            raise ValueError(f"object: {e}") from None
+        for fingers in GRASPS:
+            angles = contact_angles(fingers, o.mass, o.diameter, h)
+            k = max(range(3), key=lambda i: angles[i])
+            if angles[k] > math.atan(o.friction):
+                raise ValueError(
+                    f"regrasp.grasp_force = {h} N leaves the grasp {{{name(fingers, ',')}}} outside its friction "
+                    f"cone: finger {fingers[k] + 1}'s force is at {angles[k]:.4f} rad from the contact normal, "
+                    f"above atan(mu) = {math.atan(o.friction):.4f} rad (object.friction = {o.friction:g}); "
+                    "leave it unset for the force the pipe needs"
+                )
+        return self
+
+    @property
+    def grasp_force(self) -> float:
+        """h_g (N): ``regrasp.grasp_force`` if set, else the law's (:mod:`.grasp_force`)."""
+        if self.regrasp.grasp_force is not None:
+            return self.regrasp.grasp_force
+        o = self.object
+        return grasp_force(GRASPS, o.mass, o.diameter, o.friction)
 
 
 Mode = Literal["hold", "instantaneous", "smooth"]
@@ -185,8 +259,16 @@ class FourFingerTrial(StrictModel):
         return r.switch if self.mode == "instantaneous" else r.tf
 
     @property
+    def transition_start(self) -> float:
+        """When the transition starts (s): the switch, or t0; the vibration window's start."""
+        r = self.config.regrasp
+        return r.switch if self.mode == "instantaneous" else r.t0
+
+    @property
     def duration(self) -> float:
+        """The trial's length (s): the lift's, or (both modes alike) until the later
+        transition's vibration window has ended."""
         c = self.config
         if self.lift:
             return c.lift.start + c.lift.duration + c.lift.hold
-        return max(c.regrasp.tf, c.regrasp.switch) + c.vibration_window + 0.2
+        return max(c.regrasp.t0, c.regrasp.switch) + c.vibration_window + 0.2

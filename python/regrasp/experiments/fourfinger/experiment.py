@@ -18,7 +18,7 @@ from regrasp.experiments.fourfinger.calibration import CALIBRATION
 from regrasp.experiments.fourfinger.config import FourFingerConfig, FourFingerTrial
 from regrasp.experiments.fourfinger.trial import run_trial
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, RobustnessFactor, Table, stored_trials
 
 __all__ = ["FourFingerPlugin"]
 
@@ -43,6 +43,18 @@ class FourFingerPlugin(Experiment):
         return judge.verdict(params, series)
 
     options = (Option("--repetitions", "randomised trials per transition and mode", field="repetitions"),)
+    # The plant away from the controller's pipe and motors ([plant]) and the F/T sensor
+    # (which the controller does not model); mass and friction also together, heavier
+    # and more slippery level by level.
+    robustness = (
+        RobustnessFactor("pipe mass", "plant.mass_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("pipe diameter", "plant.diameter_scale", (0.8, 0.9, 1.1, 1.2)),
+        RobustnessFactor("friction", "plant.friction_scale", (1.5, 0.8, 0.7, 0.5)),
+        RobustnessFactor("actuator strength", "plant.actuator_scale", (0.5, 0.7, 1.5)),
+        RobustnessFactor("F/T latency", "sensors.force_latency_ms", (0.0, 2.5, 5.0)),
+        RobustnessFactor("F/T noise", "sensors.force_noise", (0.5, 2.0, 4.0)),
+    )
+    robustness_combined = (("pipe mass", "friction"),)
     calibration = CALIBRATION
 
     def specs(self, config: FourFingerConfig) -> Sequence[TrialSpec]:
@@ -55,7 +67,7 @@ class FourFingerPlugin(Experiment):
         """The lift's largest friction angle and error; per transition and mode the pipe
         held, the vibration, how far the pipe moved, the smallest margin of a touching
         finger to its friction cone, and the vibration ratio (median and smallest over the
-        paired trials)."""
+        paired trials: median, smallest and largest)."""
         lift = summary.get("lift") or {}
         values: dict[str, float | None] = {
             "lift/max_friction_angle_rad": lift.get("max_friction_angle_rad"),
@@ -72,7 +84,7 @@ class FourFingerPlugin(Experiment):
                 "min_friction_margin_rad",
             ):
                 values[f"{name}/{figure}"] = row.get(figure)
-            for figure in ("vibration_ratio", "vibration_ratio_min"):
+            for figure in ("vibration_ratio", "vibration_ratio_min", "vibration_ratio_max"):
                 if row.get(figure) is not None:
                     values[f"{row['from']}->{row['to']}/{figure}"] = row[figure]
         return Headline(successes=successes, values=values)
@@ -84,7 +96,7 @@ class FourFingerPlugin(Experiment):
         )
 
     def report(self, config: FourFingerConfig, summary: Mapping[str, Any]) -> Sequence[Table | str]:
-        out: list[Table | str] = []
+        out: list[Table | str] = [f"Grasping force h_g = {summary['grasp_force_n']:.3f} N"]
         lift = summary.get("lift")
         if lift:
             out.append(
@@ -100,7 +112,8 @@ class FourFingerPlugin(Experiment):
             )
         out.append(
             Table(
-                "Randomised regrasps (medians of the vibration RMS; largest displacement and rotation)",
+                "Randomised regrasps (medians of the vibration RMS; the ratio instantaneous/smooth over the pairs "
+                "of a seed; largest displacement and rotation)",
                 *campaign.table_rows(summary),
             )
         )
@@ -117,7 +130,7 @@ class FourFingerPlugin(Experiment):
             if index not in done or not store.series_path(index).exists():
                 continue
             series = store.series(index)
-            p = plan[index]
+            p, _ = plan[index]
             paths.append(
                 report.plot_lift(store.root, series, p) if p.lift else report.plot_regrasp(store.root, series, p)
             )

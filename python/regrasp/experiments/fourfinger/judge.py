@@ -8,10 +8,11 @@ controller's phase or estimates.
   its reference pose (the start pose, lifted by the lift's reference) after the release.
 * slip: the tangential distance each contact slid, integrated from the slip speeds.
 * friction angle: each contact force's angle from the pipe's inward normal.
-* vibration: the RMS (N) of the final grasp's grasping parameters, from the true contact
-  forces split exactly into grasping and manipulating parts (eqs. 11-15, the same split
-  the controller uses, on the true contacts), about their reference, over the
-  ``window`` seconds after the switch ends (the instantaneous switch, or t_f).
+* vibration: the RMS (N) of the true contact forces' oscillation (each |f| less its
+  moving median over :data:`DETREND_S`, which follows the shift's ramp and a switch's
+  step but not an oscillation) of every finger of either grasp, over the same window in
+  both modes: ``vibration_window`` seconds from the start of the transition (the
+  instantaneous switch, or t0), which covers the whole smooth shift and what follows it.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
+from scipy.ndimage import median_filter
 
 from regrasp import _native
 from regrasp.core.trial import Scalar
@@ -37,12 +39,16 @@ __all__ = [
     "held",
     "verdict",
     "vibration_rms",
+    "DETREND_S",
 ]
 
 Array = npt.NDArray[np.float64]
 DROP_DISTANCE = 0.005  # m: farther from its reference pose, the pipe counts as dropped
 #: The control period of the recorded series (s): the slip is integrated over it.
 TICK_S = 2_000_000 * 1e-9  # (as the trial computed it: the same float)
+#: The vibration's trend: a moving median over this long (s, 51 ticks), longer than the
+#: contact forces' oscillations after a switch and far shorter than the 2 s shift.
+DETREND_S = 0.1
 
 
 def verdict(p: FourFingerTrial, series: Mapping[str, Array], *, stopped: bool = False) -> Verdict:
@@ -68,11 +74,8 @@ def verdict(p: FourFingerTrial, series: Mapping[str, Array], *, stopped: bool = 
         measured["lift_error_mm"] = float(1e3 * np.linalg.norm(final - reference_position(p, p.duration)))
         measured["grasp_force_vibration_rms_n"] = math.nan
     else:
-        h_g = p.config.regrasp.grasp_force
-        pairs = ((0, 1), (0, 2), (1, 2))
-        reference = np.array([h_g if 0 in (p.final[i], p.final[j]) else 0.0 for i, j in pairs])
         window = p.config.vibration_window
-        measured["grasp_force_vibration_rms_n"] = vibration_rms(series, p.final, reference, p.switch_end, window)
+        measured["grasp_force_vibration_rms_n"] = vibration_rms(series, fingers, p.transition_start, window)
         measured["lift_error_mm"] = math.nan
     # A run the loop's safe stop ended (``stopped``) left the pipe to a hand that no longer
     # commands: no success, whatever the pipe did until then.
@@ -161,16 +164,18 @@ def grasping_parameters(series: Mapping[str, Array], fingers: Sequence[int], sel
     return out
 
 
-def vibration_rms(
-    series: Mapping[str, Array], fingers: Sequence[int], reference: Array, start: float, window: float
-) -> float:
-    """RMS (N) of the grasping parameters of `fingers` about `reference` (3,) over the
-    pairs whose reference is positive, over [start, start + window]."""
+def vibration_rms(series: Mapping[str, Array], fingers: Sequence[int], start: float, window: float) -> float:
+    """RMS (N) over the fingers `fingers` and the ticks of [start, start + window] of each
+    true contact force's magnitude less its moving median over :data:`DETREND_S` (a tip
+    off the pipe pushes 0 N)."""
     t = series["t"]
     sel = (t >= start) & (t <= start + window)
-    h = grasping_parameters(series, fingers, sel)
-    active = reference > 0
-    dev = (h - reference)[:, active]
-    if not len(dev) or not np.all(np.isfinite(dev)):
+    if not sel.any():
         return math.nan
+    size = 2 * round(DETREND_S / TICK_S / 2) + 1
+    parts = []
+    for k in fingers:
+        f = np.nan_to_num(np.linalg.norm(_forces(series, k), axis=1))
+        parts.append((f - median_filter(f, size=size, mode="nearest"))[sel])
+    dev = np.concatenate(parts)
     return float(np.sqrt(np.mean(dev**2)))

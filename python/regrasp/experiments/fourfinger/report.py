@@ -67,9 +67,10 @@ def plot_regrasp(root: Path, series: Mapping[str, Array], params: FourFingerTria
     axes[2].set_title(f"grasping parameters of fingers {', '.join(str(f + 1) for f in params.final)}")
     axes[2].set_ylabel("h_g [N]")
     axes[2].legend(fontsize=7)
-    end = params.switch_end
+    start = params.transition_start
     for ax in axes:
-        ax.axvline(end, color="k", ls=":", lw=0.8)
+        ax.axvspan(start, start + params.config.vibration_window, color="k", alpha=0.06)
+        ax.axvline(params.switch_end, color="k", ls=":", lw=0.8)
         ax.set_xlabel("time [s]")
         ax.grid(alpha=0.3)
     figs = "10-12" if params.mode == "instantaneous" else "13-15"

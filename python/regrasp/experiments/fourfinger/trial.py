@@ -19,6 +19,7 @@ from :func:`~regrasp.core.seeds.trial_rngs`, so a trial is a pure function of
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -69,8 +70,8 @@ PHYSICS_STEP_NS = 1_000_000
 PRELOAD_DEPTH = 1e-5
 # A finger out of the initial grasp waits this far from the pipe (m): a finger resting
 # on it at no force touches and lets go at random, which kicks the others' forces. The
-# smooth shift's joining finger closes the gap under the controller's approach force
-# before t0; the instantaneous switch's strikes the pipe at the switch.
+# joining finger closes the gap under the controller's approach force before its
+# transition starts (t0, or the switch: the same approach in both modes).
 IDLE_GAP = 5e-4
 
 SERIES = (
@@ -155,7 +156,7 @@ def build_controller(p: FourFingerTrial, model: mujoco.MjModel, hand: HandParame
         "tip_mass": hand.tip_mass,
         "torque_limit": hand.torque_limit,
         "gravity": [float(g) for g in model.opt.gravity],
-        "grasp_force": r.grasp_force,
+        "grasp_force": c.grasp_force,
         "initial_fingers": list(p.initial),
         "final_fingers": list(p.final),
         "mode": p.mode,
@@ -175,7 +176,8 @@ def build(p: FourFingerTrial, seed: int) -> Built:
     ValueError here, before the trial runs) and its sensors."""
     rng_object, rng_contacts, rng_noise, rng_scale = trial_rngs(seed, 4)
     c = p.config
-    mass, friction = c.object.mass, c.object.friction
+    # The plant's pipe: the config's (what the controller assumes), moved by [plant].
+    mass, friction = c.object.mass * c.plant.mass_scale, c.object.friction * c.plant.friction_scale
     noise = c.sensors.force_noise
     if p.randomise:
         mass *= 1 + float(rng_object.uniform(-1, 1)) * c.random.mass
@@ -183,9 +185,12 @@ def build(p: FourFingerTrial, seed: int) -> Built:
         lo, hi = c.random.force_noise_scale
         noise *= float(rng_scale.uniform(lo, hi))
     hand = HandParameters()
-    pipe = PipeParameters(mass=mass, diameter=c.object.diameter, length=c.object.length, friction=friction)
-    model = build_model(hand, pipe)
-    plant = FourFingerPlant(model, hand, pipe)
+    # The plant's motors: their limit moved by plant.actuator_scale (the controller keeps the nominal one).
+    plant_hand = dataclasses.replace(hand, torque_limit=hand.torque_limit * c.plant.actuator_scale)
+    diameter = c.object.diameter * c.plant.diameter_scale
+    pipe = PipeParameters(mass=mass, diameter=diameter, length=c.object.length, friction=friction)
+    model = build_model(plant_hand, pipe)
+    plant = FourFingerPlant(model, plant_hand, pipe)
     targets = _contact_targets(hand, pipe, rng_contacts if p.randomise else None, p)
     joints = np.concatenate([finger_ik(hand, f, targets[f]) for f in range(4)])
     plant.place(joints)
@@ -274,6 +279,7 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
     encoders = faults.encoders(b.encoders)
     plant, controller = b.plant, b.controller
     release_ns = round(p.config.release_time * 1e9)
+    strength = p.config.plant.actuator_scale  # the motors' torque per commanded torque
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
     recorder = Recorder(RAW, n_ticks)
     rows = recorder.rows
@@ -307,7 +313,7 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
         if hook is not None:
             last[0] = hook.act(k, t_ns, (joints, tip), last[0])
         np.maximum(peak, np.abs(last[0]), out=peak)
-        actuate(last[0])
+        actuate(last[0] if strength == 1.0 else last[0] * strength)
         row = rows[k]
         row[c_pipe] = qpos[pipe]
         row[c_truth] = sensordata[truth]
@@ -330,7 +336,7 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
         "randomised": p.randomise,
         "seed": seed,
     }
-    metrics = {"mass": b.mass, "friction": b.friction, **verdict.metrics()}
+    metrics = {"mass": b.mass, "friction": b.friction, "grasp_force_n": p.config.grasp_force, **verdict.metrics()}
     result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
     limit = HandParameters().torque_limit
     return faults.annotate(result, run, torque=peak[None, :], limit=limit, fault_phase=False)
