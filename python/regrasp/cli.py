@@ -7,6 +7,7 @@ regrasp export RUN_DIR [--format F]  a stored run as a dataset: LeRobot (v3.0 la
 regrasp reproduce [--results FILE]  the runs behind every figure of docs/results.md
 regrasp sweep camera [options]      in-hand success against camera rate and latency
 regrasp sweep sensing [options]     every camera strategy against camera rate, latency and noise
+regrasp sweep robustness NAME...    success as the plant moves away from the controller's model
 regrasp singularity                 where the in-hand paper's rolling IK is singular (Fig. 13)
 
 Every `regrasp run` takes --out, --seeds N (the campaign on N evaluation seeds 100,
@@ -363,6 +364,29 @@ def _sweep_sensing(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep_robustness(args: argparse.Namespace) -> int:
+    from regrasp.experiments import registry
+    from regrasp.experiments import robustness as sweep
+
+    experiments = [registry.get(name) for name in args.names]
+    out = Path(args.out)
+    start = time.perf_counter()
+    with open_executor(_executor_choice(args), args.workers) as executor:
+        print(f"trials run on: {executor.describe()}")
+        for e in experiments:
+            results, _ = sweep.run_robustness_sweep(
+                e, out / e.name, full=args.full, seed=args.seed, progress=not args.quiet
+            )
+            _print_table(sweep.reach_table(e.name, results))
+    done = sorted(p.parent for p in out.glob("*/summary.json"))
+    path = sweep.comparison(done, out / "comparison.png")
+    print(
+        f"wall time {time.perf_counter() - start:.1f} s. Files: per experiment NAME/summary.json, robustness.csv, "
+        f"robustness.md, robustness.png; {path} (every sweep in {out})"
+    )
+    return 0
+
+
 def _executor_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--executor",
@@ -530,6 +554,25 @@ def build_parser() -> argparse.ArgumentParser:
         "--full", action="store_true", help="each point runs the experiment's full campaign, not its quick one"
     )
     p.set_defaults(func=_sweep_sensing)
+
+    p = sweep.add_parser(
+        "robustness",
+        help="success as the plant moves away from what the controller assumes, factor by factor",
+        description=(
+            "Moves each of the experiment's robustness factors (its object's mass, size and friction, actuator "
+            "strength, sensor latency and noise: fields only the plant reads, the controller's model and gains "
+            "at their defaults) alone over its grid, then the declared combinations, each point the quick "
+            "campaign (--full: the full one) on the same trial seeds; writes per experiment a table of how far "
+            "each factor moves with success >= 90 %, a plot with 95 % Wilson intervals and summary.json, and "
+            "a comparison plot of every sweep in --out."
+        ),
+    )
+    p.add_argument("names", nargs="+", metavar="NAME", help="the experiments (regrasp list)")
+    _shared_options(p, "runs/robustness", config=False)
+    p.add_argument(
+        "--full", action="store_true", help="each point runs the experiment's full campaign, not its quick one"
+    )
+    p.set_defaults(func=_sweep_robustness)
 
     p = sub.add_parser("singularity", help="singular theta2 of the in-hand paper's finger and a map of det A (Fig. 13)")
     p.add_argument("--side", choices=["left", "right"], default="left")

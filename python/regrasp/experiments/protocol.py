@@ -33,6 +33,10 @@ An experiment is a class derived from :class:`Experiment` with
   :meth:`headline_counts` (which trials its headline success rate counts) and
   ``sweep_shared_files`` (run-directory files that do not depend on the camera, reused
   between the sweep's points);
+* ``robustness`` (optional): the ways its plant may differ from what its controller
+  assumes (:class:`RobustnessFactor`), each swept alone by ``regrasp sweep robustness``,
+  and ``robustness_combined`` the factors (by name, grids of the same length) moved
+  together, level by level;
 * ``seed_shared_files`` (optional): run-directory files that do not depend on the
   campaign seed (an identified model), reused between the seeds of ``--seeds N``;
 * :meth:`judge_series` and ``controller_columns``: the judge applied again to a recorded
@@ -80,7 +84,7 @@ from regrasp.faults.spec import without_default_faults
 
 TrialFn = Callable[[Any, int], TrialResult]
 
-__all__ = ["CameraFields", "CampaignOptions", "Experiment", "Option", "Outcome", "Table", "TrialFn"]
+__all__ = ["CameraFields", "CampaignOptions", "Experiment", "Option", "Outcome", "RobustnessFactor", "Table", "TrialFn"]
 
 
 @dataclass(frozen=True)
@@ -132,6 +136,26 @@ class CameraFields:
 
 
 @dataclass(frozen=True)
+class RobustnessFactor:
+    """One way the plant may differ from what the controller assumes, for the robustness
+    sweep (``regrasp sweep robustness``): ``field`` is the dotted config field of a value
+    only the plant (or a sensor) reads, so that moving it leaves the controller's model
+    and gains at their defaults; ``values`` its grid, as multiples of the config's nominal
+    value (``relative``, the default) or as the field's own values; ``name`` the label of
+    tables and plots and ``unit`` the unit of an absolute grid."""
+
+    name: str
+    field: str
+    values: tuple[float, ...]
+    relative: bool = True
+    unit: str = "x nominal"
+
+    def __post_init__(self) -> None:
+        if not self.values or len(set(self.values)) != len(self.values):
+            raise ValueError(f"RobustnessFactor {self.name!r}: values must be distinct and at least one")
+
+
+@dataclass(frozen=True)
 class CampaignOptions:
     """How a campaign runs: not part of its result (the same config and seed give the
     same files whatever these are). ``executor`` says where the trials run (the local
@@ -180,6 +204,8 @@ class Experiment(ABC):
     options: ClassVar[tuple[Option, ...]] = ()
     quick: ClassVar[Mapping[str, Any]] = {}
     camera: ClassVar[CameraFields | None] = None
+    robustness: ClassVar[tuple[RobustnessFactor, ...]] = ()
+    robustness_combined: ClassVar[tuple[tuple[str, ...], ...]] = ()
     sweep_shared_files: ClassVar[tuple[str, ...]] = ()
     seed_shared_files: ClassVar[tuple[str, ...]] = ()
     calibration: ClassVar[tuple[Calibrated, ...]] = ()

@@ -38,22 +38,18 @@ several at once on Dask. Rerunning the command resumes the sweep.
 
 from __future__ import annotations
 
-import contextvars
 import csv
 import json
 import math
-import shutil
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
-from regrasp.campaign.executors import DaskExecutor, Executor, ambient_executor
 from regrasp.core.config_errors import ConfigError
 from regrasp.core.trial import Scalar
-from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Table, stored_trials
+from regrasp.experiments.protocol import CameraFields, Experiment, Table
+from regrasp.experiments.sweep_points import check_sweep_dir, run_flat, run_staged, staged_concurrency
 from regrasp.statistics import wilson_interval
 
 __all__ = [
@@ -66,6 +62,7 @@ __all__ = [
     "camera_experiments",
     "point_config",
     "run_sensing_sweep",
+    "staged_concurrency",
     "tables",
 ]
 
@@ -78,8 +75,6 @@ DEFAULT_LATENCIES_S = (0.001, 0.01, 0.03, 0.1)
 #: Noise as a multiple of each experiment's nominal camera noise.
 DEFAULT_NOISE_SCALES = (1.0, 4.0)
 POINT_KEYS = ("rate_hz", "latency_s", "noise_scale")
-#: The most points of a staged experiment run at once (see :func:`staged_concurrency`).
-MAX_CONCURRENT_POINTS = 8
 
 
 @dataclass(frozen=True)
@@ -228,104 +223,6 @@ def point_config(experiment: Experiment, base: Mapping[str, Any], point: GridPoi
         raise ConfigError(f"sensing sweep, {experiment.name} at {point.label()}: {e}") from None
 
 
-def _check_sweep_dir(out: Path, identity: Mapping[str, Any]) -> None:
-    path = out / "config.json"
-    text = json.dumps(identity, sort_keys=True, indent=2, default=str)
-    if path.exists():
-        if path.read_text() != text:
-            raise CampaignMismatch(
-                f"{out} holds another sensing sweep (its config.json differs: another grid, seed or "
-                "experiments); choose another output directory or delete it"
-            )
-    else:
-        out.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
-
-
-def _run_flat(
-    experiment: Experiment,
-    configs: Sequence[tuple[GridPoint, Any]],
-    root: Path,
-    identity: Mapping[str, Any],
-    progress: bool,
-) -> tuple[PointResult, ...]:
-    """Every point's trials in one run store, re-indexed point after point."""
-    store = RunStore(
-        root,
-        config=identity,
-        key_columns=(*POINT_KEYS, *experiment.key_columns),
-        metric_columns=experiment.metric_columns,
-        meta={"experiment": experiment.name, "sweep": "sensing"},
-    )
-    specs: list[TrialSpec] = []
-    ranges: list[tuple[int, int]] = []
-    for point, config in configs:
-        offset = len(specs)
-        for s in experiment.specs(config):
-            specs.append(TrialSpec(offset + s.index, {**point.key(), **dict(s.key)}, s.params, s.seed))
-        ranges.append((offset, len(specs)))
-    run_campaign(specs, type(experiment).trial_fn, store, progress=progress, description=f"{experiment.name} sensing")
-    stored = stored_trials(store)
-    out = []
-    for (point, config), (lo, hi) in zip(configs, ranges):
-        mine = [t for t in stored if lo <= t.index < hi]
-        k, n = experiment.headline_counts(config, mine)
-        out.append(PointResult(point, k, n))
-    return tuple(out)
-
-
-def staged_concurrency(executor: Executor | None, points: int) -> int:
-    """How many of a staged experiment's points run at once: on Dask, one per two worker
-    threads (a stage of a point offers a few trials only, so several points keep a
-    cluster busy), at most 8 (each holds a thread and its stage's results in this
-    process); on the local pool one (concurrent points would each start a pool)."""
-    if not isinstance(executor, DaskExecutor):
-        return 1
-    return max(1, min(MAX_CONCURRENT_POINTS, points, executor.threads() // 2))
-
-
-def _run_staged(
-    experiment: Experiment,
-    configs: Sequence[tuple[GridPoint, Any]],
-    root: Path,
-    progress: bool,
-    say: Callable[[str], None],
-) -> tuple[PointResult, ...]:
-    """Each point's campaign in its own store; the first alone (it makes the
-    experiment's ``sweep_shared_files``, copied to the other points' directories), then
-    the others, several at once on Dask (:func:`staged_concurrency`). Each point's files
-    are its own, so the order in which points run changes nothing in them."""
-    first = root / "points" / "000"
-    total = len(configs)
-
-    def run_point(k: int) -> PointResult:
-        point, config = configs[k]
-        where = root / "points" / f"{k:03d}"
-        store = experiment.store(config, where, meta={"sweep": "sensing", **point.key()})
-        for name in experiment.sweep_shared_files:
-            if k > 0 and (first / name).exists() and not (where / name).exists():
-                shutil.copyfile(first / name, where / name)
-        experiment.run(config, store, CampaignOptions(progress=False))
-        if experiment.complete(config, store):
-            store.finalize()  # in index order, whatever order the stages' trials finished in
-        store.write_json("summary.json", experiment.summarize(config, store))
-        successes, trials = experiment.headline_counts(config, stored_trials(store))
-        if progress:
-            say(f"  {experiment.name} point {k + 1}/{total} ({point.label()}): {successes}/{trials} successful")
-        return PointResult(point, successes, trials)
-
-    results = [run_point(0)]
-    at_once = staged_concurrency(ambient_executor(), total - 1)
-    if at_once == 1:
-        results += [run_point(k) for k in range(1, total)]
-    else:
-        # Each thread runs in a copy of this context, so that it sees the ambient executor.
-        with ThreadPoolExecutor(max_workers=at_once, thread_name_prefix="sensing-point") as threads:
-            futures = [threads.submit(contextvars.copy_context().run, run_point, k) for k in range(1, total)]
-            results += [f.result() for f in futures]
-    return tuple(results)
-
-
 def run_sensing_sweep(
     out: Path,
     *,
@@ -356,7 +253,7 @@ def run_sensing_sweep(
         "experiments": {e.name: e.store_config(e.load_config(None, base)[0]) for e, base, _ in plans},
     }
     out = Path(out)
-    _check_sweep_dir(out, identity)
+    check_sweep_dir(out, identity, "sensing")
     results = []
     for e, _, configs in plans:
         n = sum(e.expected_trials(c) for _, c in configs)
@@ -364,10 +261,19 @@ def run_sensing_sweep(
             say(f"{e.paper} ({e.name}): {len(configs)} cameras, {n} trials, in {out / e.name}")
         root = out / e.name
         if e.is_staged():
-            counts = _run_staged(e, configs, root, progress, say)
+            counts = run_staged(e, configs, root, progress, say, sweep="sensing")
         else:
-            counts = _run_flat(e, configs, root, {"grid": asdict(grid), **identity["experiments"][e.name]}, progress)
-        result = StrategyResult(e.name, e.paper, counts)
+            counts = run_flat(
+                e,
+                configs,
+                root,
+                {"grid": asdict(grid), **identity["experiments"][e.name]},
+                progress,
+                sweep="sensing",
+                point_keys=POINT_KEYS,
+            )
+        measured = tuple(PointResult(p, k, n) for (p, _), (k, n) in zip(configs, counts))
+        result = StrategyResult(e.name, e.paper, measured)
         write_table(result, root / "sensing.csv")
         plot_strategy(result, root / "sensing.png")
         results.append(result)
