@@ -232,6 +232,12 @@ class PlantSection(StrictModel):
     tip_friction: float = Field(default=1.0, ge=0.0, le=3.0)
     tip_solref: float = Field(default=0.01, gt=0.0, le=0.1, description="time constant of tip contacts (s)")
     armature: float = Field(default=2e-4, gt=0.0, le=0.1)
+    # The plant away from what the controller assumes (the robustness sweep): factors on
+    # the cube's size and mass (the controller keeps the object's) and on the motors'
+    # torque limit (the controller keeps controller.torque_limit); 1 = the modelled plant.
+    size_scale: float = Field(default=1.0, ge=0.7, le=1.3, description="the cube's side over object.size")
+    mass_scale: float = Field(default=1.0, gt=0.0, le=10.0, description="the cube's mass over object.mass")
+    actuator_scale: float = Field(default=1.0, gt=0.0, le=3.0, description="the motors' torque limit over nominal")
 
 
 class RandomizationSection(StrictModel):
@@ -298,6 +304,11 @@ class InHandSections(StrictModel):
     def _engine_has_the_camera(self) -> InHandSections:
         if self.engine == "rapier" and self.camera.mode == "image":
             raise ValueError("camera.mode 'image' renders MuJoCo's scene: engine 'rapier' has only camera.mode 'model'")
+        moved = (self.plant.size_scale, self.plant.mass_scale, self.plant.actuator_scale) != (1.0, 1.0, 1.0)
+        if self.engine == "rapier" and moved:
+            raise ValueError(
+                "plant.size_scale, mass_scale, actuator_scale move the MuJoCo plant: engine 'rapier' takes none"
+            )
         if self.engine == "rapier" and self.faults.active:
             raise ValueError("faults are injected into the MuJoCo trial's loop: engine 'rapier' takes no [faults]")
         return self
@@ -318,6 +329,16 @@ class InHandTrial(InHandSections):
 
     object: ObjectSection
     setting: SettingSection
+
+    @property
+    def plant_size(self) -> float:
+        """The simulated cube's side (m): the object's, moved by ``plant.size_scale``."""
+        return self.object.size * self.plant.size_scale
+
+    @property
+    def plant_mass(self) -> float:
+        """The simulated cube's mass (kg): the object's, moved by ``plant.mass_scale``."""
+        return self.object.mass * self.plant.mass_scale
 
     @model_validator(mode="after")
     def _grasp_on_the_face(self) -> InHandTrial:

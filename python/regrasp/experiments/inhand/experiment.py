@@ -19,7 +19,15 @@ from regrasp.experiments.inhand.calibration import CALIBRATION
 from regrasp.experiments.inhand.config import InHandConfig, InHandTrial
 from regrasp.experiments.inhand.judge import judge
 from regrasp.experiments.inhand.trial import run_trial
-from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import (
+    CameraFields,
+    CampaignOptions,
+    Experiment,
+    Option,
+    RobustnessFactor,
+    Table,
+    stored_trials,
+)
 
 __all__ = ["InHandPlugin"]
 
@@ -38,6 +46,19 @@ class InHandPlugin(Experiment):
     quick = {"repetitions": 1}
     controller_columns = ("phase", "belief_theta", "camera_", "tau_")
     # The campaign's, with the servo refitted for the realistic loop.
+    # The plant away from the controller's cube and motors ([plant]: the cube's size and
+    # mass, the tips' and table's friction, the motors' limit) and the camera (latency,
+    # noise: the controller does not model them); mass and tip friction also together.
+    robustness = (
+        RobustnessFactor("cube size", "plant.size_scale", (0.8, 0.9, 1.1, 1.2)),
+        RobustnessFactor("cube mass", "plant.mass_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("tip friction", "plant.tip_friction", (1.5, 0.8, 0.7, 0.5)),
+        RobustnessFactor("table friction", "plant.table_friction", (0.5, 2.0, 4.0)),
+        RobustnessFactor("actuator strength", "plant.actuator_scale", (0.5, 0.7, 1.5)),
+        RobustnessFactor("camera latency", "camera.latency", (0.0, 5.0, 10.0, 20.0)),
+        RobustnessFactor("camera noise", "camera.centroid_noise_px", (0.5, 2.0, 4.0, 8.0)),
+    )
+    robustness_combined = (("cube mass", "tip friction"),)
     calibration = CALIBRATION
     camera = CameraFields(
         rate="camera.fps", latency="camera.latency", noise=("camera.centroid_noise_px", "camera.edge_noise_px")

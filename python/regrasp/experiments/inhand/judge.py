@@ -72,10 +72,10 @@ def judge(s: Series, trial: InHandTrial) -> Verdict:
     held = (s["force_left"] >= j.min_force) & (s["force_right"] >= j.min_force)
     aligned = np.abs(turned - 90.0) <= j.angle_tolerance_deg
     at_rest = (np.abs(np.degrees(s["omega"])) < j.settle_rate_deg_s) & (s["speed"] < j.settle_speed)
-    on_table = np.abs(s["z"] - trial.object.size / 2) < 0.005
+    on_table = np.abs(s["z"] - trial.plant_size / 2) < 0.005
     in_reach = np.ones_like(t, dtype=bool)
     for bx, by in BASES:
-        in_reach &= np.hypot(s["x"] - bx, s["y"] - by) < REACH + trial.object.size / 2
+        in_reach &= np.hypot(s["x"] - bx, s["y"] - by) < REACH + trial.plant_size / 2
     caught = held & aligned & on_table & in_reach
     completion = _final_stretch_start(t, caught, j.settle_time)
     settled = _final_stretch_start(t, caught & at_rest, j.settle_time)

@@ -59,14 +59,14 @@ def camera(
     fingertips' discs of ``tip_radius`` hiding it when ``camera.occlusion``."""
     c = trial.camera
     occlusion = (
-        FingertipOcclusion(trial.object.size, tip_radius, max_covered=c.occlusion_max_covered) if c.occlusion else None
+        FingertipOcclusion(trial.plant_size, tip_radius, max_covered=c.occlusion_max_covered) if c.occlusion else None
     )
     return PoseCamera(
         PlanarPoseEstimator(
             pixel_size=c.pixel_size,
             centroid_noise_px=c.centroid_noise_px,
             edge_noise_px=c.edge_noise_px,
-            object_size=trial.object.size,
+            object_size=trial.plant_size,  # the camera sees the real cube
             mode=c.mode,
             rng=rng,
             renderer=renderer,

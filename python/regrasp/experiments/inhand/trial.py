@@ -54,8 +54,8 @@ def build_plant(trial: InHandTrial, rng: np.random.Generator) -> tuple[TwoFinger
         tip_friction=p.tip_friction * spread(),
         tip_solref=(p.tip_solref, 1.0),
     )
-    hand = HandParameters(armature=p.armature, torque_limit=trial.controller.torque_limit)
-    plant = TwoFingerHandPlant(trial.object.size, trial.object.mass, hand=hand, contact=contact)
+    hand = HandParameters(armature=p.armature, torque_limit=trial.controller.torque_limit * p.actuator_scale)
+    plant = TwoFingerHandPlant(trial.plant_size, trial.plant_mass, hand=hand, contact=contact)
     return plant, initial_pose(trial, rng)
 
 

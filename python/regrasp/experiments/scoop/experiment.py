@@ -9,7 +9,7 @@ from typing import Any
 
 from regrasp.campaign import RunStore, TrialSpec
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, RobustnessFactor, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
@@ -32,6 +32,17 @@ class ScoopPlugin(Experiment):
     trial_fn = run_trial
     quick = {"trials": 1, "map_trials": 0}
     calibration = CALIBRATION
+    # The card and the table away from the configured ones (the controller models
+    # neither the card's thickness nor any friction) and the encoders (latency, noise);
+    # the card's thickness and friction also together.
+    robustness = (
+        RobustnessFactor("card thickness", "trial.card_thickness", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("card friction", "trial.plant.card_friction_scale", (0.5, 0.7, 1.3, 1.5)),
+        RobustnessFactor("table friction", "trial.plant.table_friction_scale", (0.5, 0.7, 1.5, 2.0)),
+        RobustnessFactor("encoder latency", "trial.encoder_latency_samples", (0.0, 2.0, 4.0)),
+        RobustnessFactor("encoder noise", "trial.encoder_noise_counts", (0.0, 4.0, 16.0)),
+    )
+    robustness_combined = (("card thickness", "card friction"),)
     online_judge = (
         "the judge watches the plant at every physics step until the strike and every tick after (ScoopJudge); "
         "the controller's collision flag is recorded beside its verdict, never read by it"

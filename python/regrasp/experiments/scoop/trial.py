@@ -121,10 +121,11 @@ def build_scene(config: ScoopTrial, seed: int) -> Scene:
     """The plant of trial `seed`, settled and ready; all randomness from `trial_rngs`."""
     rng_pose, rng_friction, rng_noise = trial_rngs(seed, 3)
     plan = config.plan
+    moved = config.plant  # the robustness sweep's factors on the draws
     friction = Friction(
-        card_table=_uniform(rng_friction, config.friction_card_table),
-        card_tip=_uniform(rng_friction, config.friction_card_tip),
-        tip_table=_uniform(rng_friction, config.friction_tip_table),
+        card_table=_uniform(rng_friction, config.friction_card_table) * moved.table_friction_scale,
+        card_tip=_uniform(rng_friction, config.friction_card_tip) * moved.card_friction_scale,
+        tip_table=_uniform(rng_friction, config.friction_tip_table) * moved.table_friction_scale,
     )
     plant = ScoopGripperPlant(_plant_model(config, friction))
     params = plant.params

@@ -38,7 +38,7 @@ from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming, control_timing_field
 from regrasp.faults.spec import Faults, faults_field
 
-__all__ = ["TICK_COMPUTE_S", "FrictionRange", "ScoopTrial", "reasons"]
+__all__ = ["TICK_COMPUTE_S", "FrictionRange", "PlantSection", "ScoopTrial", "reasons"]
 
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
@@ -50,6 +50,15 @@ FrictionRange = tuple[Coefficient, Coefficient]
 #: `scoop_controller_tick` (benches/impedance.rs), run once (warm-up 1 s, 3 s of
 #: samples) on 2026-12-16 on the project's shared 2-core x86-64 VM.
 TICK_COMPUTE_S = 4.08e-7
+
+
+class PlantSection(StrictModel):
+    """The plant away from the configured card and table (the robustness sweep):
+    factors on each trial's drawn frictions, card-tip (the card's) and card-table and
+    tip-table (the table's); the controller models none of them. 1 = as drawn."""
+
+    card_friction_scale: float = Field(1.0, gt=0.0, le=3.0, description="card-tip friction over its draw")
+    table_friction_scale: float = Field(1.0, gt=0.0, le=3.0, description="card-table and tip-table over their draws")
 
 
 class ScoopTrial(StrictModel):
@@ -100,6 +109,7 @@ class ScoopTrial(StrictModel):
     friction_card_table: FrictionRange = (0.3, 0.5)
     friction_card_tip: FrictionRange = (0.25, 0.45)
     friction_tip_table: FrictionRange = (0.25, 0.35)
+    plant: PlantSection = Field(default_factory=PlantSection)
     # --- sensors and simulation ----------------------------------------------------
     control_rate: float = Field(1000.0, ge=100.0, le=10000.0, description="encoder and control rate (Hz)")
     encoder_bits: int = Field(

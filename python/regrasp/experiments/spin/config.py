@@ -22,7 +22,7 @@ from regrasp.core.config_errors import StrictModel
 from regrasp.core.control_timing import ControlTiming, control_timing_field
 from regrasp.faults.spec import Faults, faults_field
 
-__all__ = ["CameraSection", "ControllerSection", "SpinConfig"]
+__all__ = ["CameraSection", "ControllerSection", "PlantSection", "SpinConfig"]
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -55,6 +55,18 @@ class ControllerSection(StrictModel):
     timing: Literal["extrapolated", "frame"] = "extrapolated"
 
 
+class PlantSection(StrictModel):
+    """The plant away from what the teacher demonstrated on and the controllers assume
+    (the robustness sweep): each a factor on the nominal disk's (inertia, bearing
+    damping and dry friction) or the motors' torque limit, in the evaluation trials only
+    (the demonstrations keep the nominal plant); 1 = the nominal plant."""
+
+    inertia_scale: float = Field(1.0, gt=0.0, le=10.0, description="the disk's inertia over nominal (0.057 kg m^2)")
+    bearing_damping_scale: float = Field(1.0, ge=0.0, le=20.0, description="the bearing's damping over its draw")
+    bearing_friction_scale: float = Field(1.0, ge=0.0, le=20.0, description="the bearing's dry friction over nominal")
+    actuator_scale: float = Field(1.0, gt=0.0, le=3.0, description="the motors' torque limit over nominal")
+
+
 class SpinConfig(StrictModel):
     """The campaign: for each target, ``trials`` learned spins and ``trials`` gaits."""
 
@@ -71,6 +83,7 @@ class SpinConfig(StrictModel):
     profile_dt: float = Field(0.005, gt=0.0, le=0.05, description="sample period of the learned table (s)")
     camera: CameraSection = Field(default_factory=CameraSection)
     controller: ControllerSection = Field(default_factory=ControllerSection)
+    plant: PlantSection = Field(default_factory=PlantSection)
     friction: tuple[float, float] = (0.9, 1.2)
     bearing_damping: tuple[float, float] = (0.003, 0.006)
     initial_angle_deg: tuple[float, float] = (-180.0, 180.0)
@@ -143,5 +156,6 @@ class SpinTrial(StrictModel):
     hold_time: float
     tolerance_deg: float
     record: bool = False
+    plant: PlantSection = Field(default_factory=PlantSection)
     control_timing: ControlTiming = Field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
     faults: Faults = Field(default_factory=Faults)

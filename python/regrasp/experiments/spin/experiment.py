@@ -11,7 +11,15 @@ from typing import Any
 from regrasp.campaign import RunStore
 from regrasp.campaign.runner import run_campaign
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import (
+    CameraFields,
+    CampaignOptions,
+    Experiment,
+    Option,
+    RobustnessFactor,
+    Table,
+    stored_trials,
+)
 from regrasp.experiments.spin import campaign, report
 from regrasp.experiments.spin.calibration import CALIBRATION
 from regrasp.experiments.spin.config import SpinConfig
@@ -33,6 +41,18 @@ class SpinPlugin(Experiment):
     trial_fn = run_trial
     quick = {"trials": 2, "targets_deg": [90.0, 180.0]}
     camera = CameraFields(rate="camera.fps", latency="camera.latency", noise=("camera.noise_deg",))
+    # The plant away from the nominal disk and motors ([plant], evaluation trials only:
+    # the teacher demonstrates on the nominal plant) and the camera (which the
+    # controllers do not model); inertia and bearing damping also together.
+    robustness = (
+        RobustnessFactor("disk inertia", "plant.inertia_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("bearing damping", "plant.bearing_damping_scale", (0.5, 1.5, 2.0, 4.0)),
+        RobustnessFactor("bearing friction", "plant.bearing_friction_scale", (0.5, 2.0, 4.0)),
+        RobustnessFactor("actuator strength", "plant.actuator_scale", (0.5, 0.7, 1.5)),
+        RobustnessFactor("camera latency", "camera.latency", (0.5, 2.5, 5.0)),
+        RobustnessFactor("camera noise", "camera.noise_deg", (0.5, 2.0, 4.0)),
+    )
+    robustness_combined = (("disk inertia", "bearing damping"),)
     calibration = CALIBRATION
     online_judge = "the judge reads the fingertips' contacts with the disk from the plant at the trial's end"
     options = (

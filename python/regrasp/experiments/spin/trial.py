@@ -12,6 +12,7 @@ Gaussian angle noise); the judge (:mod:`.judge`) reads the plant's ground truth.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,8 @@ from regrasp.experiments.lockstep import Lockstep, Recorder
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
-from regrasp.plants.spin_disk import CONTACT_WIDTH, DiskParameters, SpinDiskPlant, tip_forces_of
+from regrasp.plants.spin_disk import CONTACT_WIDTH, SPIN_HAND, DiskParameters, SpinDiskPlant, tip_forces_of
+from regrasp.plants.two_finger_hand import HandParameters
 from regrasp.sensors.encoders import Encoder, counts_resolution
 from regrasp.sensors.pose_camera import PoseCamera
 
@@ -84,6 +86,21 @@ def _tangential_forces(hand: _native.SpinHand, contacts: Array, tips: Array) -> 
     }
 
 
+def _disk(params: SpinTrial, friction: float, damping: float) -> DiskParameters:
+    """The trial's disk: its draws, moved by ``params.plant`` (the robustness sweep)."""
+    p, nominal = params.plant, DiskParameters()
+    return DiskParameters(
+        tip_friction=friction,
+        bearing_damping=damping * p.bearing_damping_scale,
+        inertia=nominal.inertia * p.inertia_scale,
+        bearing_friction=nominal.bearing_friction * p.bearing_friction_scale,
+    )
+
+
+def _plant_hand(params: SpinTrial) -> HandParameters:
+    return replace(SPIN_HAND, torque_limit=SPIN_HAND.torque_limit * params.plant.actuator_scale)
+
+
 def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
     """Runs one trial and judges it from ground truth. ``hook`` may replace the
     controller's four joint torques (:mod:`regrasp.experiments.control_hook`;
@@ -92,7 +109,7 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     friction = float(r_plant.uniform(*params.friction))
     damping = float(r_plant.uniform(*params.bearing_damping))
     phi0 = math.radians(float(r_angle.uniform(*params.initial_angle_deg)))
-    plant = SpinDiskPlant(disk=DiskParameters(tip_friction=friction, bearing_damping=damping))
+    plant = SpinDiskPlant(hand=_plant_hand(params), disk=_disk(params, friction, damping))
     hand = _native.SpinHand()
     controller = build_controller(params)
     # The fingers start open, 12 mm off the disk (where the teacher started).

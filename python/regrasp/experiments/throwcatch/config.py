@@ -191,6 +191,17 @@ CUBE = ObjectSection(name="cube", size=(0.04, 0.04, 0.04), mass=0.08)
 BOX = ObjectSection(name="box", size=(0.03, 0.05, 0.08), mass=0.2, grasp_z=0.01)
 
 
+class PlantSection(StrictModel):
+    """The thrown object away from its config (the robustness sweep): factors on every
+    object's mass, extents and friction in the simulation. The controller knows none of
+    them (its plan uses the camera's start pose; the refinement learns on the moved
+    object, as it would on a user's); 1 = the configured objects."""
+
+    mass_scale: float = Field(default=1.0, gt=0.0, le=10.0, description="the object's mass over its config's")
+    size_scale: float = Field(default=1.0, ge=0.7, le=1.3, description="the object's extents over its config's")
+    friction_scale: float = Field(default=1.0, gt=0.0, le=3.0, description="the friction over its config's")
+
+
 class ThrowCatchSections(StrictModel):
     """What a throw and a campaign share: the throw, controller, sensors, randomness, judge."""
 
@@ -200,6 +211,7 @@ class ThrowCatchSections(StrictModel):
     encoders: EncoderSection = EncoderSection()
     randomization: RandomizationSection = RandomizationSection()
     judge: JudgeSection = JudgeSection()
+    plant: PlantSection = PlantSection()
     control_timing: ControlTiming = control_timing_field(TICK_COMPUTE_S)
     faults: Faults = faults_field()
 

@@ -19,7 +19,15 @@ from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
 from regrasp.core.verdict import Verdict
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.protocol import CameraFields, CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import (
+    CameraFields,
+    CampaignOptions,
+    Experiment,
+    Option,
+    RobustnessFactor,
+    Table,
+    stored_trials,
+)
 from regrasp.experiments.throwcatch import campaign, report, tolerance_sweep
 from regrasp.experiments.throwcatch.calibration import CALIBRATION
 from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
@@ -54,6 +62,17 @@ class ThrowCatchPlugin(Experiment):
     trial_fn = run_trial
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
     controller_columns = ("phase", "gripper_command", "plan_", "frame_", "q_ref_", "torque_")
+    # The thrown object away from its config ([plant]: the controller knows neither its
+    # mass nor its size nor its friction) and the camera (latency, noise); mass and size
+    # also together.
+    robustness = (
+        RobustnessFactor("object mass", "plant.mass_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("object size", "plant.size_scale", (0.8, 0.9, 1.1, 1.2)),
+        RobustnessFactor("friction", "plant.friction_scale", (1.5, 0.8, 0.6, 0.4)),
+        RobustnessFactor("camera latency", "camera.latency", (0.5, 1.5, 2.0)),
+        RobustnessFactor("camera noise", "camera.position_noise", (0.5, 2.0, 4.0, 8.0)),
+    )
+    robustness_combined = (("object mass", "object size"),)
     calibration = CALIBRATION
     options = (
         Option("--iterations", "refinement iterations per object", field="refinement.iterations"),

@@ -175,8 +175,10 @@ def run_trial(
     the controller's ``(torques, gripper)`` (:mod:`regrasp.experiments.control_hook`;
     measurements ``(q, qd, camera)`` as the controller's update takes them)."""
     grasp_rng, camera_rng, encoder_rng = trial_rngs(seed, 3)
-    o = trial.object
-    scene = ThrowScene(ObjectBody(o.size, o.mass, o.friction))
+    o, moved = trial.object, trial.plant
+    k = moved.size_scale
+    size = (o.size[0] * k, o.size[1] * k, o.size[2] * k)
+    scene = ThrowScene(ObjectBody(size, o.mass * moved.mass_scale, o.friction * moved.friction_scale))
     q0 = start_joints(scene, trial)
     gx, gz, gpitch = initial_grasp(trial, grasp_rng)
     scene.place(q0, (np.array([gx, 0.0, gz]), _quat_about_y(gpitch)))
