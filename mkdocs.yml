@@ -29,6 +29,7 @@ nav:
       - Four-finger regrasp: strategies/fourfinger.md
       - Disk spin: strategies/spin.md
   - Results: results.md
+  - Robustness to the plant: robustness.md
   - Environments: environments.md
   - Runs as datasets: datasets.md
   - Adding a strategy: adding-a-strategy.md

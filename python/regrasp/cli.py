@@ -375,7 +375,7 @@ def _sweep_robustness(args: argparse.Namespace) -> int:
         print(f"trials run on: {executor.describe()}")
         for e in experiments:
             results, _ = sweep.run_robustness_sweep(
-                e, out / e.name, full=args.full, seed=args.seed, progress=not args.quiet
+                e, out / e.name, full=args.full, seed=args.seed, factors=args.factors, progress=not args.quiet
             )
             _print_table(sweep.reach_table(e.name, results))
     done = sorted(p.parent for p in out.glob("*/summary.json"))
@@ -572,6 +572,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--full", action="store_true", help="each point runs the experiment's full campaign, not its quick one"
     )
+    p.add_argument("--factors", nargs="+", default=None, help="only these factors (by name, as the tables print them)")
     p.set_defaults(func=_sweep_robustness)
 
     p = sub.add_parser("singularity", help="singular theta2 of the in-hand paper's finger and a map of det A (Fig. 13)")

@@ -108,17 +108,26 @@ def _multiple(factor: RobustnessFactor, level: int, nominal: Any) -> float:
     return value / base
 
 
-def plan_points(experiment: Experiment, nominal: Any) -> list[Point]:
+def plan_points(experiment: Experiment, nominal: Any, only: Sequence[str] | None = None) -> list[Point]:
     """The sweep's points: the nominal plant, each factor alone at each grid value, then
-    each declared combination at each level."""
+    each declared combination at each level; ``only``: those factors alone (by name) and
+    the combinations of them."""
     factors = {f.name: f for f in experiment.robustness}
     if not factors:
         raise ConfigError(f"robustness sweep: experiment {experiment.name!r} declares no robustness factors")
+    unknown = sorted(set(only or ()) - set(factors))
+    if unknown:
+        raise ConfigError(f"robustness sweep, {experiment.name}: no factor {unknown} (its factors: {list(factors)})")
+    chosen = list(factors) if only is None else list(only)
     out = [Point("nominal", 0, 1.0, ())]
     for f in experiment.robustness:
+        if f.name not in chosen:
+            continue
         for level in range(len(f.values)):
             out.append(Point(f.name, level, _multiple(f, level, nominal), (_moved(f, level, nominal),)))
     for names in experiment.robustness_combined:
+        if not set(names) <= set(chosen):
+            continue
         group = [factors[n] for n in names]
         for level in range(len(group[0].values)):
             fields = tuple(_moved(f, level, nominal) for f in group)
@@ -246,16 +255,18 @@ def run_robustness_sweep(
     full: bool = False,
     seed: int | None = None,
     base: Mapping[str, Any] | None = None,
+    factors: Sequence[str] | None = None,
     progress: bool = True,
     say: Callable[[str], None] = print,
 ) -> tuple[list[PointResult], dict[str, Any]]:
     """Runs (or resumes) the sweep of ``experiment`` in ``out`` on the ambient executor
     and writes its files (module docs); ``base`` adds config overrides to every point
-    (e.g. a smaller campaign). Every point's config is validated before any trial runs."""
+    (e.g. a smaller campaign), ``factors`` keeps those factors only (by name). Every
+    point's config is validated before any trial runs."""
     _check_factors(experiment)
     overrides = {**base_overrides(experiment, full=full, seed=seed), **(base or {})}
     nominal, _ = experiment.load_config(None, overrides)
-    points = plan_points(experiment, nominal)
+    points = plan_points(experiment, nominal, factors)
     configs = [(p, point_config(experiment, overrides, p)) for p in points]
     identity: dict[str, Any] = {
         "sweep": "robustness",

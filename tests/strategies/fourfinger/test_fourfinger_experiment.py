@@ -12,12 +12,13 @@ import numpy as np
 import pytest
 
 from _cli import run_cli
+from regrasp.campaign import StoredTrial
 from regrasp.core.config_errors import ConfigError
 from regrasp.experiments import registry
 from regrasp.experiments.fourfinger import campaign
 from regrasp.experiments.fourfinger.config import FourFingerConfig
-from regrasp.experiments.fourfinger.trial import FourFingerTrial, build, run_trial
-from regrasp.experiments.protocol import CampaignOptions
+from regrasp.experiments.fourfinger.trial import FourFingerTrial, run_trial
+from regrasp.experiments.protocol import CampaignOptions, Table
 
 
 def _load(overrides: dict[str, object]) -> FourFingerConfig:
@@ -36,11 +37,39 @@ def test_a_negative_grasp_force_is_refused() -> None:
         _load({"regrasp.grasp_force": -1.0})
 
 
-def test_a_grasp_outside_the_friction_cone_is_refused_before_the_trial_runs() -> None:
-    # A slippery pipe: atan(0.3) = 0.29 rad, below every grasp's friction angle at rest.
-    config = _load({"object.friction": 0.3})
-    with pytest.raises(ValueError, match="outside the friction cone at the start: finger [1-4]'s commanded force"):
-        build(FourFingerTrial.of(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
+def test_a_grasp_no_force_holds_is_refused_at_config_time_naming_finger_angle_and_friction(tmp_path: Path) -> None:
+    # A slippery pipe: atan(0.3) = 0.29 rad, below the index finger's angle in {1,2,3}
+    # however hard the hand grasps (0.305 rad: the grasping forces alone).
+    with pytest.raises(ConfigError, match=r"grasp \{1,2,3\}: finger 2's force stays at 0\.305\d rad.*friction = 0\.3"):
+        _load({"object.friction": 0.3})
+    # From the CLI: exit code 2, no trial run.
+    config = tmp_path / "slippery.toml"
+    config.write_text("[object]\nfriction = 0.3\n")
+    out = tmp_path / "run"
+    assert run_cli("fourfinger", out, config=config) == 2
+    assert not (out / "trials.csv").exists()
+
+
+def test_a_fixed_grasp_force_the_pipe_slips_in_is_refused_at_config_time() -> None:
+    pipe = {"object.mass": 0.30, "object.diameter": 0.060, "object.length": 0.120, "object.friction": 0.5}
+    with pytest.raises(ConfigError, match=r"grasp_force = 1\.5 N leaves the grasp .* finger \d's force is at"):
+        _load({**pipe, "regrasp.grasp_force": 1.5})
+    assert _load(pipe).grasp_force > 1.5  # unset: the law's, which holds it
+
+
+def test_the_two_modes_of_a_repetition_share_their_seed_and_their_window() -> None:
+    config = _load({"repetitions": 3, "seed": 150})
+    specs = campaign.specs(config)
+    by_pair: dict[tuple[object, ...], set[int]] = {}
+    for s in specs[3:]:
+        by_pair.setdefault((s.key["from"], s.key["to"], s.seed), set()).add(0 if s.key["mode"] == "smooth" else 1)
+    assert len(by_pair) == 4 * 3 and all(v == {0, 1} for v in by_pair.values())
+    assert specs[1].seed == specs[2].seed != specs[0].seed  # the headline pair
+    inst, smooth = (FourFingerTrial.of(config, m) for m in ("instantaneous", "smooth"))
+    assert (inst.transition_start, smooth.transition_start) == (7.0, 6.0)
+    assert inst.duration == smooth.duration == 7.0 + config.vibration_window + 0.2
+    with pytest.raises(ConfigError, match="vibration_window = 1.0 s must cover the whole shift"):
+        _load({"vibration_window": 1.0})
 
 
 def test_the_lift_holds_the_pipe_inside_its_friction_cones_within_a_millimetre() -> None:
@@ -64,7 +93,7 @@ def test_each_of_the_four_transitions_is_accepted_and_the_smooth_shift_holds_the
     """A short shift (1-2 s) of each transition: the controller accepts both grasps at
     the start, the pipe is held, moves less than 1 mm and 1 deg, and every contact force
     stays inside its friction cone, the joining finger's included."""
-    config = _load({"regrasp.t0": 1.0, "regrasp.tf": 2.0, "vibration_window": 0.5})
+    config = _load({"regrasp.t0": 1.0, "regrasp.tf": 2.0, "vibration_window": 1.0})
     result = run_trial(FourFingerTrial.of(config, "smooth", *transition), 0)
     assert result.success
     m = result.metrics
@@ -99,6 +128,7 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
     for e in s["transitions"]:
         assert {"from", "to", "mode", "trials", "successes", "grasp_force_vibration_rms_n"} <= set(e)
         assert {"object_displacement_mm", "object_rotation_deg", "vibration_ratio"} <= set(e)
+        assert e["vibration_ratio_min"] <= e["vibration_ratio"] <= e["vibration_ratio_max"]
         assert e["trials"] == 1
     assert [(e["from"], e["to"]) for e in s["transitions"][::2]] == [
         ("124", "123"),
@@ -111,19 +141,43 @@ def test_a_quick_campaign_writes_the_summary_the_issue_specifies(tmp_path: Path)
     assert all(p.stat().st_size > 10_000 for p in paths)
 
 
-def test_a_campaign_of_only_failures_writes_its_summary_and_table(
+def test_a_campaign_of_only_failures_summarises_and_prints_its_table() -> None:
+    """Every trial raised before it ran (its cells empty, as the run store reads them):
+    the summary, the headline and the table are still made, the figures NaN, none held."""
+    plugin = registry.get("fourfinger")
+    config = _load({"repetitions": 2})
+    trials = [
+        StoredTrial(
+            s.index, s.seed, False, "ValueError: refused", {**s.key, **dict.fromkeys(campaign.METRIC_COLUMNS, "")}
+        )
+        for s in campaign.specs(config)
+    ]
+    summary = campaign.summarize(config, trials)
+    assert summary["lift"]["held"] is False and math.isnan(summary["lift"]["lift_error_mm"])
+    assert math.isnan(summary["headline"]["vibration_ratio"])
+    assert len(summary["transitions"]) == 8
+    assert all(e["successes"] == 0 and e["trials"] == 2 for e in summary["transitions"])
+    assert all(math.isnan(e["vibration_ratio"]) and e["vibration_pairs"] == 0 for e in summary["transitions"])
+    header, rows = campaign.table_rows(summary)
+    assert len(rows) == 8 and all(len(r) == len(header) for r in rows)
+    tables = [t for t in plugin.report(config, summary) if isinstance(t, Table)]
+    assert len(tables) == 1 and "Randomised regrasps" in tables[0].title
+    headline = plugin.headline(config, summary)
+    assert headline.successes["124->123/smooth"] == (0, 2)
+
+
+@pytest.mark.slow
+def test_a_run_whose_every_trial_fails_writes_its_summary_and_table(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """A pipe whose friction no grasp of the paper's force holds (every trial raises before
-    it runs): the summary and the table are still written, the figures NaN, none held."""
-    config = tmp_path / "pipe.toml"
-    config.write_text("repetitions = 1\n[object]\nmass = 0.30\ndiameter = 0.060\nlength = 0.120\nfriction = 0.5\n")
+    """Motors at 5 % of their strength drop the pipe in every trial: the run still writes
+    its summary and prints its table."""
+    config = tmp_path / "weak.toml"
+    config.write_text("repetitions = 1\n[plant]\nactuator_scale = 0.05\n")
     out = tmp_path / "run"
     assert run_cli("fourfinger", out, config=config) == 0
     summary = json.loads((out / "summary.json").read_text())
     cells = summary["headline"]["success"]
     assert len(cells) == 8 and all(c["successes"] == 0 and c["trials"] == 1 for c in cells.values())
-    assert summary["lift"]["held"] is False and math.isnan(summary["lift"]["lift_error_mm"])
-    assert summary["headline"]["values"]["lift/lift_error_mm"] is None
-    assert "outside the friction cone" in (out / "trials.csv").read_text()
-    assert "123" in capsys.readouterr().out
+    assert summary["lift"]["held"] is False
+    assert "124" in capsys.readouterr().out

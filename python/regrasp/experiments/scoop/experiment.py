@@ -33,10 +33,10 @@ class ScoopPlugin(Experiment):
     quick = {"trials": 1, "map_trials": 0}
     calibration = CALIBRATION
     # The card and the table away from the configured ones (the controller models
-    # neither the card's thickness nor any friction) and the encoders (latency, noise);
+    # no friction; its plan keeps the configured card's thickness) and the encoders (latency, noise);
     # the card's thickness and friction also together.
     robustness = (
-        RobustnessFactor("card thickness", "trial.card_thickness", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("card thickness", "trial.plant.card_thickness_scale", (0.5, 1.5, 2.0, 3.0)),
         RobustnessFactor("card friction", "trial.plant.card_friction_scale", (0.5, 0.7, 1.3, 1.5)),
         RobustnessFactor("table friction", "trial.plant.table_friction_scale", (0.5, 0.7, 1.5, 2.0)),
         RobustnessFactor("encoder latency", "trial.encoder_latency_samples", (0.0, 2.0, 4.0)),

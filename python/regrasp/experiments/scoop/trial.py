@@ -79,7 +79,7 @@ def _plant_model(config: ScoopTrial, friction: Friction) -> ScoopGripperModel:
         swivel=config.tip == "swivel",
         card_width=config.card_width,
         card_length=config.card_length,
-        card_thickness=config.card_thickness,
+        card_thickness=config.card_thickness * config.plant.card_thickness_scale,
         card_mass=config.card_mass,
         table_tilt=math.radians(config.beta_deg),
         friction=friction,

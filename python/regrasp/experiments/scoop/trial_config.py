@@ -53,10 +53,14 @@ TICK_COMPUTE_S = 4.08e-7
 
 
 class PlantSection(StrictModel):
-    """The plant away from the configured card and table (the robustness sweep):
-    factors on each trial's drawn frictions, card-tip (the card's) and card-table and
-    tip-table (the table's); the controller models none of them. 1 = as drawn."""
+    """The plant away from the configured card and table (the robustness sweep): a
+    factor on the card's thickness (the plan keeps ``card_thickness``) and on each
+    trial's drawn frictions, card-tip (the card's) and card-table and tip-table (the
+    table's), which the controller models none of. 1 = as configured and drawn."""
 
+    card_thickness_scale: float = Field(
+        1.0, gt=0.0, le=5.0, description="the simulated card's thickness over card_thickness (which the plan uses)"
+    )
     card_friction_scale: float = Field(1.0, gt=0.0, le=3.0, description="card-tip friction over its draw")
     table_friction_scale: float = Field(1.0, gt=0.0, le=3.0, description="card-table and tip-table over their draws")
 
