@@ -154,7 +154,7 @@ def test_a_campaign_of_only_failures_summarises_and_prints_its_table() -> None:
     ]
     summary = campaign.summarize(config, trials)
     assert summary["lift"]["held"] is False and math.isnan(summary["lift"]["lift_error_mm"])
-    assert math.isnan(summary["headline"]["vibration_ratio"])
+    assert math.isnan(summary["headline_regrasps"]["vibration_ratio"])
     assert len(summary["transitions"]) == 8
     assert all(e["successes"] == 0 and e["trials"] == 2 for e in summary["transitions"])
     assert all(math.isnan(e["vibration_ratio"]) and e["vibration_pairs"] == 0 for e in summary["transitions"])

@@ -86,8 +86,9 @@ def _max(values: Sequence[float]) -> float:
 def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[str, Any]:
     """``summary.json``: ``grasp_force_n`` (the h_g the campaign ran at), ``lift``,
     ``transitions`` (one entry per transition and mode, over the randomised repetitions)
-    and ``headline`` (the two unrandomised regrasps). A trial with no figures (it raised
-    before it ran) counts as a failure and its figures as NaN."""
+    and ``headline_regrasps`` (the two unrandomised regrasps: ``headline`` is the
+    protocol's block). A trial with no figures (it raised before it ran) counts as a
+    failure and its figures as NaN."""
     rows = [t.row for t in trials]
     out: dict[str, Any] = {"paper": PAPER, "grasp_force_n": config.grasp_force}
     for r, t in zip(rows, trials):
@@ -111,7 +112,7 @@ def summarize(config: FourFingerConfig, trials: Sequence[StoredTrial]) -> dict[s
     if all(m in headline for m in MODES):
         inst, smooth = (headline[m]["grasp_force_vibration_rms_n"] for m in MODES)
         headline["vibration_ratio"] = _ratio(inst, smooth)
-    out["headline"] = headline
+    out["headline_regrasps"] = headline
     out["transitions"] = [
         entry for initial, final in TRANSITIONS for entry in _transition(rows, trials, initial, final)
     ]

@@ -103,7 +103,7 @@ class FourFingerPlugin(Experiment):
                 f"Lift 20 mm: lift error {lift['lift_error_mm']:.2f} mm, largest friction angle "
                 f"{lift['max_friction_angle_rad']:.3f} rad (limit atan(mu) = {lift['friction_limit_rad']:.3f} rad)"
             )
-        h = summary.get("headline", {})
+        h = summary.get("headline_regrasps", {})
         if "vibration_ratio" in h:
             out.append(
                 f"Headline {{1,2,4}} -> {{1,2,3}}: vibration RMS instantaneous "
