@@ -373,6 +373,12 @@ class Experiment(ABC):
         evaluation stage) overrides it."""
         return sum(t.success for t in trials), len(trials)
 
+    def robustness_counts(self, config: Any, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """``(successes, trials)`` the robustness sweep counts at a point: by default the
+        headline's (:meth:`headline_counts`); an experiment whose campaign holds settings
+        meant to fail (the scoop's tables) counts only those the paper succeeds in."""
+        return self.headline_counts(config, trials)
+
     def complete(self, config: Any, store: RunStore) -> bool:
         """Whether ``store`` holds every trial of the campaign."""
         return len(store.stored()) == self.expected_trials(config)

@@ -11,8 +11,10 @@ grid (the others at their nominal values), then the declared combinations
 (:attr:`~regrasp.experiments.protocol.Experiment.robustness_combined`) together, level
 by level. At each point the experiment runs the campaign of its config (by default its
 quick campaign; ``full=True`` its full one) on the same trial seeds (common random
-numbers: two points differ by the plant alone). The measure is the headline success
-rate (:meth:`~regrasp.experiments.protocol.Experiment.headline_counts`) with 95 % Wilson
+numbers: two points differ by the plant alone). The measure is the success rate of the
+trials the experiment counts for it
+(:meth:`~regrasp.experiments.protocol.Experiment.robustness_counts`: by default its
+headline's; the scoop's, the settings the paper itself succeeds in) with 95 % Wilson
 intervals; :func:`reach` says, per factor, how far it moves from nominal (in each
 direction, over consecutive grid points) with the success rate still at or above 90 %.
 
@@ -219,7 +221,8 @@ def _factors(results: Sequence[PointResult]) -> list[str]:
 def reach_table(name: str, results: Sequence[PointResult]) -> Table:
     """Per factor: the range of multiples of nominal with success >= 90 %, the grid, and
     the success rate at each grid point."""
-    rows = []
+    nominal = next((r for r in results if r.point.factor == "nominal"), None)
+    rows = [["nominal", "-", f"x1: {nominal.successes}/{nominal.trials}"]] if nominal else []
     for factor in _factors(results):
         r = reach(results, factor)
         span = "-" if r["low"] is None else f"x{r['low']:g} .. x{r['high']:g}"
@@ -280,10 +283,13 @@ def run_robustness_sweep(
     if progress:
         n = sum(experiment.expected_trials(c) for _, c in configs)
         say(f"{experiment.paper} ({experiment.name}): {len(points)} plants, {n} trials, in {out}")
+    measure = experiment.robustness_counts
     if experiment.is_staged():
-        counts = run_staged(experiment, configs, out, progress, say, sweep="robustness")
+        counts = run_staged(experiment, configs, out, progress, say, sweep="robustness", measure=measure)
     else:
-        counts = run_flat(experiment, configs, out, identity, progress, sweep="robustness", point_keys=POINT_KEYS)
+        counts = run_flat(
+            experiment, configs, out, identity, progress, sweep="robustness", point_keys=POINT_KEYS, measure=measure
+        )
     results = [PointResult(p, k, n) for p, (k, n) in zip(points, counts)]
     summary = {
         "sweep": "robustness",

@@ -261,7 +261,7 @@ def run_sensing_sweep(
             say(f"{e.paper} ({e.name}): {len(configs)} cameras, {n} trials, in {out / e.name}")
         root = out / e.name
         if e.is_staged():
-            counts = run_staged(e, configs, root, progress, say, sweep="sensing")
+            counts = run_staged(e, configs, root, progress, say, sweep="sensing", measure=e.headline_counts)
         else:
             counts = run_flat(
                 e,
@@ -271,6 +271,7 @@ def run_sensing_sweep(
                 progress,
                 sweep="sensing",
                 point_keys=POINT_KEYS,
+                measure=e.headline_counts,
             )
         measured = tuple(PointResult(p, k, n) for (p, _), (k, n) in zip(configs, counts))
         result = StrategyResult(e.name, e.paper, measured)

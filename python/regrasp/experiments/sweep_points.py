@@ -19,7 +19,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Protocol
 
-from regrasp.campaign import CampaignMismatch, RunStore, TrialSpec, run_campaign
+from regrasp.campaign import CampaignMismatch, RunStore, StoredTrial, TrialSpec, run_campaign
 from regrasp.campaign.executors import DaskExecutor, Executor, ambient_executor
 from regrasp.core.trial import Scalar
 from regrasp.experiments.protocol import CampaignOptions, Experiment, stored_trials
@@ -39,6 +39,8 @@ class SweepPoint(Protocol):
 
 
 Counts = tuple[int, int]
+#: What a point counts: ``(successes, trials)`` of a campaign of a config from its stored trials.
+Measure = Callable[[Any, Sequence[StoredTrial]], Counts]
 
 
 def check_sweep_dir(out: Path, identity: Mapping[str, Any], sweep: str) -> None:
@@ -65,9 +67,10 @@ def run_flat(
     *,
     sweep: str,
     point_keys: Sequence[str],
+    measure: Measure,
 ) -> tuple[Counts, ...]:
     """Every point's trials in one run store, re-indexed point after point; each point's
-    headline ``(successes, trials)``."""
+    ``measure`` (the experiment's headline counts, or its robustness counts)."""
     store = RunStore(
         root,
         config=identity,
@@ -87,7 +90,7 @@ def run_flat(
     out = []
     for (_, config), (lo, hi) in zip(configs, ranges):
         mine = [t for t in stored if lo <= t.index < hi]
-        out.append(experiment.headline_counts(config, mine))
+        out.append(measure(config, mine))
     return tuple(out)
 
 
@@ -109,6 +112,7 @@ def run_staged(
     say: Callable[[str], None],
     *,
     sweep: str,
+    measure: Measure,
 ) -> tuple[Counts, ...]:
     """Each point's campaign in its own store; the first alone (it makes the
     experiment's ``sweep_shared_files``, copied to the other points' directories), then
@@ -128,7 +132,7 @@ def run_staged(
         if experiment.complete(config, store):
             store.finalize()  # in index order, whatever order the stages' trials finished in
         store.write_json("summary.json", experiment.summarize(config, store))
-        successes, trials = experiment.headline_counts(config, stored_trials(store))
+        successes, trials = measure(config, stored_trials(store))
         if progress:
             say(f"  {experiment.name} point {k + 1}/{total} ({point.label()}): {successes}/{trials} successful")
         return successes, trials

@@ -7,12 +7,13 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import RunStore, TrialSpec
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, RobustnessFactor, Table, stored_trials
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
+from regrasp.experiments.scoop.settings import TABLE_II
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
 
@@ -43,6 +44,19 @@ class ScoopPlugin(Experiment):
         RobustnessFactor("encoder noise", "trial.encoder_noise_counts", (0.0, 4.0, 16.0)),
     )
     robustness_combined = (("card thickness", "card friction"),)
+
+    def robustness_counts(self, config: ScoopConfig, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """The Table II settings the paper succeeds in at least 90 % of the time (alpha
+        40 deg, d 5 mm, the swivel tip at beta 15 and 25 deg): the others are meant to fail."""
+        keep = {
+            (sweep, i)
+            for sweep, settings in TABLE_II.items()
+            for i, setting in enumerate(settings)
+            if setting["paper_successes"] >= 0.9 * setting["paper_trials"]
+        }
+        mine = [t for t in trials if t.row["table"] == "II" and (t.row["sweep"], int(t.row["setting"])) in keep]
+        return sum(t.success for t in mine), len(mine)
+
     online_judge = (
         "the judge watches the plant at every physics step until the strike and every tick after (ScoopJudge); "
         "the controller's collision flag is recorded beside its verdict, never read by it"
