@@ -15,6 +15,7 @@ import pytest
 from pydantic import Field
 
 from regrasp.campaign import RunStore, TrialSpec
+from regrasp.campaign.executors import ExecutorChoice, open_executor
 from regrasp.cli import main
 from regrasp.core.config_errors import ConfigError, StrictModel
 from regrasp.core.seeds import trial_seed
@@ -82,7 +83,8 @@ def test_the_toy_sweep_counts_as_its_rule_says_finds_the_reach_and_resumes(
     toyplant: ToyPlantPlugin, tmp_path: Path
 ) -> None:
     out = tmp_path / "toy"
-    results, summary = sweep.run_robustness_sweep(toyplant, out, seed=150, progress=False)
+    with open_executor(ExecutorChoice(), workers=1):  # in this process: the toy's trials take microseconds
+        results, summary = sweep.run_robustness_sweep(toyplant, out, seed=150, progress=False)
     labels = [(r.point.factor, r.point.level) for r in results]
     assert labels[0] == ("nominal", 0) and len(results) == 1 + 4 + 4 + 4
     for r in results:
@@ -100,13 +102,15 @@ def test_the_toy_sweep_counts_as_its_rule_says_finds_the_reach_and_resumes(
         assert (out / name).is_file(), name
     assert "x0.5 .. x1.5" in (out / "robustness.md").read_text()
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.suffix in (".csv", ".json", ".md")}
-    again = sweep.run_robustness_sweep(toyplant, out, seed=150, progress=False)[1]
+    with open_executor(ExecutorChoice(), workers=1):
+        again = sweep.run_robustness_sweep(toyplant, out, seed=150, progress=False)[1]
     assert again == summary
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.suffix in (".csv", ".json", ".md")} == before
     with pytest.raises(Exception, match="holds another robustness sweep"):
         sweep.run_robustness_sweep(toyplant, out, seed=151, progress=False)
 
 
+@pytest.mark.slow
 def test_the_cli_runs_the_sweep_and_draws_the_comparison(toyplant: ToyPlantPlugin, tmp_path: Path) -> None:
     out = tmp_path / "sweeps"
     code = main(["sweep", "robustness", "toyplant", "--out", str(out), "--seed", "150", "--quiet", "--workers", "1"])
@@ -138,3 +142,14 @@ def test_a_factor_the_config_refuses_is_an_error_naming_the_point(toyplant: ToyP
     bad = sweep.Point("mass", 0, -1.0, (("plant.mass_scale", -1.0, 1.0),))
     with pytest.raises(ConfigError, match=r"(?s)toyplant at mass x-1.*plant\.mass_scale"):
         sweep.point_config(toyplant, {}, bad)
+
+
+@pytest.mark.slow
+def test_the_sweep_on_dask_writes_the_pools_files(toyplant: ToyPlantPlugin, tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    pool = sweep.run_robustness_sweep(toyplant, tmp_path / "pool", seed=150, factors=["mass"], progress=False)[1]
+    with open_executor(ExecutorChoice("dask"), workers=2):
+        dask = sweep.run_robustness_sweep(toyplant, tmp_path / "dask", seed=150, factors=["mass"], progress=False)[1]
+    assert dask == pool and [p["factor"] for p in pool["points"]] == ["nominal"] + ["mass"] * 4
+    for name in ("trials.csv", "robustness.csv", "robustness.md", "summary.json"):
+        assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "pool" / name).read_bytes(), name
