@@ -67,13 +67,23 @@ def four_finger(**change: Any) -> N.FourFingerController:
     return N.FourFingerController(config, list(four_finger_chains()))
 
 
-def four_finger_started(**change: Any) -> None:
-    """Builds the controller of the four-finger trial (the pipe's friction replaced) and
-    resets it at the grasp."""
+def four_finger_config(**change: Any) -> None:
+    """The four-finger config of a pipe of another friction (validated)."""
     from regrasp.experiments.fourfinger.config import FourFingerConfig, ObjectSection
+
+    FourFingerConfig(object=ObjectSection(friction=change["friction"]))
+
+
+def four_finger_started(**change: Any) -> None:
+    """Builds the controller of the four-finger trial (the pipe's friction replaced, the
+    paper's h_g fixed, the config's own check bypassed) and resets it at the grasp: the
+    controller refuses it too."""
+    from regrasp.experiments.fourfinger.config import FourFingerConfig, ObjectSection, RegraspSection
     from regrasp.experiments.fourfinger.trial import FourFingerTrial, build
 
-    config = FourFingerConfig(object=ObjectSection(friction=change["friction"]))
+    config = FourFingerConfig.model_construct(
+        object=ObjectSection(friction=change["friction"]), regrasp=RegraspSection(grasp_force=1.5)
+    )
     build(FourFingerTrial.of(config, "smooth", (0, 1, 3), (0, 2, 3)), 0)
 
 
@@ -518,7 +528,15 @@ CATALOGUE: list[Bad] = [
     ),
     Bad(
         "fourfinger",
-        "a trial regrasping {1,2,4} -> {1,3,4} on a pipe of friction 0.3 (outside the friction cone at the start)",
+        "FourFingerConfig(object=ObjectSection(friction=0.3)) (no grasping force holds its grasps)",
+        lambda: four_finger_config(friction=0.3),
+        ValueError,
+        "no grasping force holds the grasp {1,2,3}: finger 2",
+    ),
+    Bad(
+        "fourfinger",
+        "a trial regrasping {1,2,4} -> {1,3,4} on a pipe of friction 0.3 at h_g = 1.5 N, past the config's check "
+        "(outside the friction cone at the start)",
         lambda: four_finger_started(friction=0.3),
         ValueError,
         "friction cone",
