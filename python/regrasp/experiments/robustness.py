@@ -324,28 +324,30 @@ def write_csv(results: Sequence[PointResult], path: Path) -> Path:
 
 
 def plot_strategy(name: str, results: Sequence[PointResult], path: Path) -> Path:
-    """Success rate (95 % Wilson intervals) against each factor's multiple of nominal,
-    one panel per factor (the nominal plant's rate as a dotted line)."""
+    """Success rate (95 % Wilson intervals) against each factor's multiple of nominal
+    (the nominal plant at 1), one panel per factor, the 90 % line dashed."""
     from regrasp.plotting import pyplot, save
 
     plt = pyplot()
     factors = _factors(results)
     cols = min(4, max(1, len(factors)))
     rows = math.ceil(len(factors) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.0 * rows), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(rows, cols, figsize=(max(6.0, 3.6 * cols), 3.0 * rows), squeeze=False, sharey=True)
     nominal = next((r for r in results if r.point.factor == "nominal"), None)
     for k, ax in enumerate(axes.flat):
         if k >= len(factors):
             ax.set_visible(False)
             continue
-        mine = sorted((r for r in results if r.point.factor == factors[k]), key=lambda r: r.point.multiple)
-        xs = [r.point.multiple for r in mine]
+        # The nominal plant is every factor's multiple 1.
+        mine = sorted(
+            [r for r in results if r.point.factor == factors[k]] + ([nominal] if nominal is not None else []),
+            key=lambda r: 1.0 if r.point.factor == "nominal" else r.point.multiple,
+        )
+        xs = [1.0 if r.point.factor == "nominal" else r.point.multiple for r in mine]
         ys = [r.rate if r.rate is not None else math.nan for r in mine]
         ci = [wilson_interval(r.successes, r.trials) for r in mine]
         err = [[max(0.0, y - lo) for y, (lo, _) in zip(ys, ci)], [max(0.0, hi - y) for y, (_, hi) in zip(ys, ci)]]
         ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3)
-        if nominal is not None and nominal.rate is not None:
-            ax.axhline(nominal.rate, color="k", ls=":", lw=0.8)
         ax.axhline(THRESHOLD, color="r", ls="--", lw=0.8)
         ax.set_title(factors[k], fontsize=8)
         ax.set_xlabel("multiple of nominal")
@@ -353,7 +355,7 @@ def plot_strategy(name: str, results: Sequence[PointResult], path: Path) -> Path
         ax.grid(True, alpha=0.3)
     for ax in axes[:, 0]:
         ax.set_ylabel("success (95 % Wilson)")
-    fig.suptitle(f"Robustness of {name}: success as the plant moves away from the controller's model", fontsize=9)
+    fig.suptitle(f"{name}: success against the plant's departure from the model", fontsize=9)
     fig.tight_layout()
     return save(fig, path)
 
