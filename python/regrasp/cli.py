@@ -379,10 +379,10 @@ def _sweep_robustness(args: argparse.Namespace) -> int:
             )
             _print_table(sweep.reach_table(e.name, results))
     done = sorted(p.parent for p in out.glob("*/summary.json"))
-    path = sweep.comparison(done, out / "comparison.png")
+    path, table = sweep.comparison(done, out / "comparison.png")
     print(
         f"wall time {time.perf_counter() - start:.1f} s. Files: per experiment NAME/summary.json, robustness.csv, "
-        f"robustness.md, robustness.png; {path} (every sweep in {out})"
+        f"robustness.md, robustness.png; {path} and {table} (every sweep in {out})"
     )
     return 0
 

@@ -117,6 +117,8 @@ def test_the_cli_runs_the_sweep_and_draws_the_comparison(toyplant: ToyPlantPlugi
     assert code == 0
     assert json.loads((out / "toyplant" / "summary.json").read_text())["experiment"] == "toyplant"
     assert (out / "comparison.png").is_file()
+    table = (out / "comparison.md").read_text()
+    assert "| toyplant | mass | 20/20 | x0.5 .. x1.5 |" in table and "| toyplant | friction |" in table
 
 
 @pytest.mark.parametrize("name", ["inhand", "throwcatch", "scoop", "fourfinger", "spin"])

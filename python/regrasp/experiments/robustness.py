@@ -29,8 +29,8 @@ Layout of the run directory::
     points/NNN/                 a staged experiment's campaign at point NNN
 
 Rerunning the command resumes the sweep; the files are the same whatever the executor
-and worker count. :func:`plot_comparison` draws every experiment's reach side by side
-from the summaries of several sweeps.
+and worker count. :func:`comparison` draws every experiment's reach side by side from
+the summaries of several sweeps and writes their reach table (markdown, for the README).
 """
 
 from __future__ import annotations
@@ -56,6 +56,7 @@ __all__ = [
     "plan_points",
     "plot_comparison",
     "reach",
+    "reach_summary_table",
     "reach_table",
     "run_robustness_sweep",
 ]
@@ -387,7 +388,31 @@ def plot_comparison(summaries: Sequence[Mapping[str, Any]], path: Path) -> Path:
     return save(fig, path)
 
 
-def comparison(roots: Sequence[Path], out: Path) -> Path:
-    """The comparison plot of the sweeps in ``roots`` (their ``summary.json``)."""
+def comparison(roots: Sequence[Path], out: Path) -> tuple[Path, Path]:
+    """The comparison plot (``out``) and the reach table of every strategy (``out`` with
+    the suffix ``.md``, for the README and docs) of the sweeps in ``roots`` (their
+    ``summary.json``)."""
     summaries = [json.loads((Path(r) / "summary.json").read_text()) for r in roots]
-    return plot_comparison(summaries, out)
+    table = out.with_suffix(".md")
+    table.write_text(markdown(reach_summary_table(summaries)))
+    return plot_comparison(summaries, out), table
+
+
+def _span(entry: Mapping[str, Any]) -> str:
+    return "-" if entry["low"] is None else f"x{entry['low']:g} .. x{entry['high']:g}"
+
+
+def reach_summary_table(summaries: Sequence[Mapping[str, Any]]) -> Table:
+    """One row per strategy and factor: the nominal plant's success and the range of
+    multiples of nominal kept at >= 90 % (``-``: the nominal plant already falls short)."""
+    rows = []
+    for s in summaries:
+        nominal = next((p for p in s["points"] if p["factor"] == "nominal"), None)
+        base = f"{nominal['successes']}/{nominal['trials']}" if nominal else "-"
+        for entry in s["reach"]:
+            rows.append([s["experiment"], entry["factor"], base, _span(entry)])
+    return Table(
+        f"How far each factor moves from nominal with success >= {100 * THRESHOLD:.0f} % (regrasp sweep robustness)",
+        ["strategy", "factor", "nominal plant", "range kept >= 90 %"],
+        rows,
+    )
