@@ -15,13 +15,13 @@ __all__ = ["CALIBRATION"]
 CALIBRATION: tuple[Calibrated, ...] = (
     Calibrated("kp, kd, ki", (1500.0, 30.0, 20.0), "1/s^2, 1/s, 1/s^3", "paper", "the paper's PID gains at 2 ms"),
     Calibrated(
-        "regrasp.grasp_force",
+        "grasp_force",
         PAPER_GRASP_FORCE,
         "N",
         "paper",
-        "h_g of section 5.3, for the paper's pipe; unset (the default), another pipe gets the law's h_g: the least "
-        "force that keeps every contact of the campaign's grasps inside its cone under the pipe's weight, times "
-        "the grasp force margin",
+        "h_g of section 5.3, the paper's pipe's (the config's grasp_force with regrasp.grasp_force unset, the "
+        "default): another pipe gets the law's h_g, the least force that keeps every contact of the campaign's "
+        "grasps inside its cone under the pipe's weight, times the grasp force margin",
     ),
     Calibrated(
         "grasp force margin",
@@ -33,13 +33,20 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "that the paper's pipe keeps the paper's h_g",
     ),
     Calibrated(
-        "vibration_window, vibration detrend",
-        (3.0, DETREND_S),
+        "vibration_window",
+        3.0,
         "s",
         "paper",
         "the vibration RMS's window, the same in both modes from the start of the transition: the paper's 2 s "
-        "shift and the 1 s the earlier window kept after it; the trend a 0.1 s moving median (far shorter than "
-        "the shift, longer than a switch's ringing). Both chosen before any run with them",
+        "shift and the 1 s the earlier window kept after it (chosen before any run with it)",
+    ),
+    Calibrated(
+        "vibration detrend",
+        DETREND_S,
+        "s",
+        "physical",
+        "the vibration's trend, a moving median over 0.1 s: far shorter than the 2 s shift, longer than a "
+        "switch's ringing (chosen before any run with it)",
     ),
     Calibrated(
         "instantaneous_approach",

@@ -157,7 +157,7 @@ def specs(config: SpinConfig, profile: Mapping[str, Any]) -> list[TrialSpec]:
                     hold_time=HOLD_TIME,
                     tolerance_deg=config.tolerance_deg,
                     record=trial == 0,
-                    plant=config.plant,
+                    plant_factors=config.plant_factors,
                     control_timing=config.control_timing,
                     faults=config.faults,
                 )

@@ -83,7 +83,7 @@ class SpinConfig(StrictModel):
     profile_dt: float = Field(0.005, gt=0.0, le=0.05, description="sample period of the learned table (s)")
     camera: CameraSection = Field(default_factory=CameraSection)
     controller: ControllerSection = Field(default_factory=ControllerSection)
-    plant: PlantSection = Field(default_factory=PlantSection)
+    plant_factors: PlantSection = Field(default_factory=PlantSection)
     friction: tuple[float, float] = (0.9, 1.2)
     bearing_damping: tuple[float, float] = (0.003, 0.006)
     initial_angle_deg: tuple[float, float] = (-180.0, 180.0)
@@ -156,6 +156,6 @@ class SpinTrial(StrictModel):
     hold_time: float
     tolerance_deg: float
     record: bool = False
-    plant: PlantSection = Field(default_factory=PlantSection)
+    plant_factors: PlantSection = Field(default_factory=PlantSection)
     control_timing: ControlTiming = Field(default_factory=lambda: ControlTiming(compute=TICK_COMPUTE_S))
     faults: Faults = Field(default_factory=Faults)

@@ -41,14 +41,14 @@ class SpinPlugin(Experiment):
     trial_fn = run_trial
     quick = {"trials": 2, "targets_deg": [90.0, 180.0]}
     camera = CameraFields(rate="camera.fps", latency="camera.latency", noise=("camera.noise_deg",))
-    # The plant away from the nominal disk and motors ([plant], evaluation trials only:
+    # The plant away from the nominal disk and motors ([plant_factors], evaluation trials only:
     # the teacher demonstrates on the nominal plant) and the camera (which the
     # controllers do not model); inertia and bearing damping also together.
     robustness = (
-        RobustnessFactor("disk inertia", "plant.inertia_scale", (0.5, 1.5, 2.0, 3.0)),
-        RobustnessFactor("bearing damping", "plant.bearing_damping_scale", (0.5, 1.5, 2.0, 4.0)),
-        RobustnessFactor("bearing friction", "plant.bearing_friction_scale", (0.5, 2.0, 4.0)),
-        RobustnessFactor("actuator strength", "plant.actuator_scale", (0.5, 0.7, 1.5)),
+        RobustnessFactor("disk inertia", "plant_factors.inertia_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("bearing damping", "plant_factors.bearing_damping_scale", (0.5, 1.5, 2.0, 4.0)),
+        RobustnessFactor("bearing friction", "plant_factors.bearing_friction_scale", (0.5, 2.0, 4.0)),
+        RobustnessFactor("actuator strength", "plant_factors.actuator_scale", (0.5, 0.7, 1.5)),
         RobustnessFactor("camera latency", "camera.latency", (0.5, 2.5, 5.0)),
         RobustnessFactor("camera noise", "camera.noise_deg", (0.5, 2.0, 4.0)),
     )

@@ -87,8 +87,8 @@ def _tangential_forces(hand: _native.SpinHand, contacts: Array, tips: Array) -> 
 
 
 def _disk(params: SpinTrial, friction: float, damping: float) -> DiskParameters:
-    """The trial's disk: its draws, moved by ``params.plant`` (the robustness sweep)."""
-    p, nominal = params.plant, DiskParameters()
+    """The trial's disk: its draws, moved by ``params.plant_factors`` (the robustness sweep)."""
+    p, nominal = params.plant_factors, DiskParameters()
     return DiskParameters(
         tip_friction=friction,
         bearing_damping=damping * p.bearing_damping_scale,
@@ -98,7 +98,7 @@ def _disk(params: SpinTrial, friction: float, damping: float) -> DiskParameters:
 
 
 def _plant_hand(params: SpinTrial) -> HandParameters:
-    return replace(SPIN_HAND, torque_limit=SPIN_HAND.torque_limit * params.plant.actuator_scale)
+    return replace(SPIN_HAND, torque_limit=SPIN_HAND.torque_limit * params.plant_factors.actuator_scale)
 
 
 def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
