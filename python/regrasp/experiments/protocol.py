@@ -35,6 +35,10 @@ An experiment is a class derived from :class:`Experiment` with
   :meth:`headline_counts` (which trials its headline success rate counts) and
   ``sweep_shared_files`` (run-directory files that do not depend on the camera, reused
   between the sweep's points);
+* ``robustness`` (optional): the ways its plant may differ from what its controller
+  assumes (:class:`RobustnessFactor`), each swept alone by ``regrasp sweep robustness``,
+  and ``robustness_combined`` the factors (by name, grids of the same length) moved
+  together, level by level;
 * ``seed_shared_files`` (optional): run-directory files that do not depend on the
   campaign seed (an identified model), reused between the seeds of ``--seeds N``;
 * :meth:`judge_series` and ``controller_columns``: the judge applied again to a recorded
@@ -86,7 +90,7 @@ from regrasp.faults.spec import without_default_faults
 
 TrialFn = Callable[[Any, int], TrialResult]
 
-__all__ = ["CameraFields", "CampaignOptions", "Experiment", "Option", "Outcome", "Table", "TrialFn"]
+__all__ = ["CameraFields", "CampaignOptions", "Experiment", "Option", "Outcome", "RobustnessFactor", "Table", "TrialFn"]
 
 
 @dataclass(frozen=True)
@@ -138,6 +142,26 @@ class CameraFields:
 
 
 @dataclass(frozen=True)
+class RobustnessFactor:
+    """One way the plant may differ from what the controller assumes, for the robustness
+    sweep (``regrasp sweep robustness``): ``field`` is the dotted config field of a value
+    only the plant (or a sensor) reads, so that moving it leaves the controller's model
+    and gains at their defaults; ``values`` its grid, as multiples of the config's nominal
+    value (``relative``, the default) or as the field's own values; ``name`` the label of
+    tables and plots and ``unit`` the unit of an absolute grid."""
+
+    name: str
+    field: str
+    values: tuple[float, ...]
+    relative: bool = True
+    unit: str = "x nominal"
+
+    def __post_init__(self) -> None:
+        if not self.values or len(set(self.values)) != len(self.values):
+            raise ValueError(f"RobustnessFactor {self.name!r}: values must be distinct and at least one")
+
+
+@dataclass(frozen=True)
 class CampaignOptions:
     """How a campaign runs: not part of its result (the same config and seed give the
     same files whatever these are). ``executor`` says where the trials run (the local
@@ -186,6 +210,8 @@ class Experiment(ABC):
     options: ClassVar[tuple[Option, ...]] = ()
     quick: ClassVar[Mapping[str, Any]] = {}
     camera: ClassVar[CameraFields | None] = None
+    robustness: ClassVar[tuple[RobustnessFactor, ...]] = ()
+    robustness_combined: ClassVar[tuple[tuple[str, ...], ...]] = ()
     sweep_shared_files: ClassVar[tuple[str, ...]] = ()
     seed_shared_files: ClassVar[tuple[str, ...]] = ()
     calibration: ClassVar[tuple[Calibrated, ...]] = ()
@@ -353,6 +379,12 @@ class Experiment(ABC):
         default every trial; an experiment whose headline counts only some (an
         evaluation stage) overrides it."""
         return sum(t.success for t in trials), len(trials)
+
+    def robustness_counts(self, config: Any, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """``(successes, trials)`` the robustness sweep counts at a point: by default the
+        headline's (:meth:`headline_counts`); an experiment whose campaign holds settings
+        meant to fail (the scoop's tables) counts only those the paper succeeds in."""
+        return self.headline_counts(config, trials)
 
     def complete(self, config: Any, store: RunStore) -> bool:
         """Whether ``store`` holds every trial of the campaign."""

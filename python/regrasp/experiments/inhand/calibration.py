@@ -309,6 +309,10 @@ _SET_WITH_THE_CODE: tuple[Calibrated, ...] = (
 )
 
 #: Fields that say what to run, not how the hand, the cube or the judge behave.
+_ROBUSTNESS_FACTOR = (
+    "the robustness sweep's factor: the plant alone moves from what the controller is told (1: unchanged)"
+)
+
 RUN_SETTINGS: dict[str, str] = {
     "repetitions": "the paper's 5 per object and setting",
     "seed": "the campaign's seed (its role: regrasp.core.calibration.seed_role)",
@@ -318,6 +322,9 @@ RUN_SETTINGS: dict[str, str] = {
     "engine": "which physics engine: MuJoCo (default) or rapier, both reported",
     "camera.mode": "the camera model or rendered images: a variant, not a value",
     "camera.occlusion": "the fingertips' occlusion on (realistic) or off (the ideal loop)",
+    "plant.size_scale": _ROBUSTNESS_FACTOR,
+    "plant.mass_scale": _ROBUSTNESS_FACTOR,
+    "plant.actuator_scale": _ROBUSTNESS_FACTOR,
 }
 
 CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP) + _SET_WITH_THE_CODE

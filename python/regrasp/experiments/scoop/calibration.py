@@ -189,6 +189,10 @@ _SET_WITH_THE_CODE: tuple[Calibrated, ...] = (
 )
 
 #: Fields that say what to run, not how the digits, the card or the judge behave.
+_ROBUSTNESS_FACTOR = (
+    "the robustness sweep's factor: the plant alone moves from what the controller is told (1: unchanged)"
+)
+
 RUN_SETTINGS: dict[str, str] = {
     "trials": "the paper's 30 trials per setting",
     "map_trials": "trials per cell of the (alpha, d) map (0: no map)",
@@ -198,6 +202,9 @@ RUN_SETTINGS: dict[str, str] = {
     "trial.single_digit": "the paper's single-digit variant, set per setting",
     "trial.faults.": "no fault by default (docs/faults.md)",
     "trial.control_timing.": "the shared loop rule (control_timing.compute's declaration)",
+    "trial.plant.card_thickness_scale": _ROBUSTNESS_FACTOR,
+    "trial.plant.card_friction_scale": _ROBUSTNESS_FACTOR,
+    "trial.plant.table_friction_scale": _ROBUSTNESS_FACTOR,
 }
 
 #: The campaign's, then the frozen plant's (:mod:`.frozen_plant`).

@@ -7,15 +7,16 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from regrasp.campaign import RunStore, TrialSpec
+from regrasp.campaign import RunStore, StoredTrial, TrialSpec
 from regrasp.experiments.headline import Headline
-from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, Table, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, RobustnessFactor, Table, stored_trials
 from regrasp.experiments.realtime_plant import RealtimeSupport
 from regrasp.experiments.scoop import campaign, report
 from regrasp.experiments.scoop.agreement import agreement, agreement_table, pooled_sweeps
 from regrasp.experiments.scoop.calibration import CALIBRATION
 from regrasp.experiments.scoop.config import ScoopConfig
 from regrasp.experiments.scoop.realtime import realtime_trial
+from regrasp.experiments.scoop.settings import TABLE_II
 from regrasp.experiments.scoop.trial import run_trial
 from regrasp.faults.spec import without_default_faults
 
@@ -36,6 +37,30 @@ class ScoopPlugin(Experiment):
     realtime = RealtimeSupport("scoop", realtime_trial)
     quick = {"trials": 1, "map_trials": 0}
     calibration = CALIBRATION
+    # The card and the table away from the configured ones (the controller models
+    # no friction; its plan keeps the configured card's thickness) and the encoders (latency, noise);
+    # the card's thickness and friction also together.
+    robustness = (
+        RobustnessFactor("card thickness", "trial.plant.card_thickness_scale", (0.5, 1.5, 2.0, 3.0)),
+        RobustnessFactor("card friction", "trial.plant.card_friction_scale", (0.5, 0.7, 1.3, 1.5)),
+        RobustnessFactor("table friction", "trial.plant.table_friction_scale", (0.5, 0.7, 1.5, 2.0)),
+        RobustnessFactor("encoder latency", "trial.encoder_latency_samples", (0.0, 2.0, 4.0)),
+        RobustnessFactor("encoder noise", "trial.encoder_noise_counts", (0.0, 4.0, 16.0)),
+    )
+    robustness_combined = (("card thickness", "card friction"),)
+
+    def robustness_counts(self, config: ScoopConfig, trials: Sequence[StoredTrial]) -> tuple[int, int]:
+        """The Table II settings the paper succeeds in at least 90 % of the time (alpha
+        40 deg, d 5 mm, the swivel tip at beta 15 and 25 deg): the others are meant to fail."""
+        keep = {
+            (sweep, i)
+            for sweep, settings in TABLE_II.items()
+            for i, setting in enumerate(settings)
+            if setting["paper_successes"] >= 0.9 * setting["paper_trials"]
+        }
+        mine = [t for t in trials if t.row["table"] == "II" and (t.row["sweep"], int(t.row["setting"])) in keep]
+        return sum(t.success for t in mine), len(mine)
+
     online_judge = (
         "the judge watches the plant at every physics step until the strike and every tick after (ScoopJudge); "
         "the controller's collision flag is recorded beside its verdict, never read by it"

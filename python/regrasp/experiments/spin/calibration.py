@@ -120,6 +120,10 @@ CALIBRATION: tuple[Calibrated, ...] = (
 )
 
 #: Fields that say what to run, not how the hand, the disk or the judge behave.
+_ROBUSTNESS_FACTOR = (
+    "the robustness sweep's factor: the plant alone moves from what the controller is told (1: unchanged)"
+)
+
 RUN_SETTINGS: dict[str, str] = {
     "seed": "the campaign's seed (its role: regrasp.core.calibration.seed_role)",
     "targets_deg": "the paper's 90, 120, 180 deg",
@@ -128,4 +132,8 @@ RUN_SETTINGS: dict[str, str] = {
     "demonstrations": "the paper's M = 4",
     "demonstration_files": "recorded demonstrations instead of the teacher's (an input, not a value)",
     "controller.timing": "the catch's timing rule: extrapolated (default) or eq. 10 as written, both reported",
+    "plant_factors.inertia_scale": _ROBUSTNESS_FACTOR,
+    "plant_factors.bearing_damping_scale": _ROBUSTNESS_FACTOR,
+    "plant_factors.bearing_friction_scale": _ROBUSTNESS_FACTOR,
+    "plant_factors.actuator_scale": _ROBUSTNESS_FACTOR,
 }

@@ -144,6 +144,10 @@ CALIBRATION: tuple[Calibrated, ...] = (
 )
 
 #: Fields that say what to run, not how the arm, the object or the judge behave.
+_ROBUSTNESS_FACTOR = (
+    "the robustness sweep's factor: the plant alone moves from what the controller is told (1: unchanged)"
+)
+
 RUN_SETTINGS: dict[str, str] = {
     "seed": "the campaign's seed (its role: regrasp.core.calibration.seed_role)",
     "objects": "the thrown objects (a cube and a box of this project: the paper names none)",
@@ -155,4 +159,7 @@ RUN_SETTINGS: dict[str, str] = {
     "evaluation_trials": "how many evaluation throws are run",
     "baseline_trials": "how many throws without refinement are run",
     "tracking_check": "whether the tracking check runs",
+    "plant.mass_scale": _ROBUSTNESS_FACTOR,
+    "plant.size_scale": _ROBUSTNESS_FACTOR,
+    "plant.friction_scale": _ROBUSTNESS_FACTOR,
 }
