@@ -19,7 +19,10 @@ mod four_finger;
 const TICK: i64 = 2_000_000;
 const PERIOD: Period = Period { nominal_ns: TICK as u64, elapsed_ns: TICK as u64, measured_ns: TICK as u64 };
 
-fn bench(c: &mut Criterion) {
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+fn bench(c: &mut Criterion<cpu_time::ThreadCpuTime>) {
     let m = FourFingerMeasurements { joints: four_finger::grasp_joints(), tip_forces: [[0.3, 0.1, 1.0]; 4] };
     let mut controller = FourFingerController::new(four_finger::config(), four_finger::hand()).unwrap();
     Controller::reset(&mut controller, 0, &m).unwrap();
@@ -54,7 +57,7 @@ fn bench(c: &mut Criterion) {
         c.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 let mut ctl = state;
-                let start = std::time::Instant::now();
+                let start = cpu_time::now();
                 for i in 0..iters {
                     let k = i % RUN;
                     if k == 0 {
@@ -62,11 +65,15 @@ fn bench(c: &mut Criterion) {
                     }
                     black_box(Controller::update(&mut ctl, t0 + (k as i64 + 1) * TICK, PERIOD, black_box(&m)).unwrap());
                 }
-                start.elapsed()
+                cpu_time::now() - start
             })
         });
     }
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = cpu_time::criterion();
+    targets = bench
+}
 criterion_main!(benches);

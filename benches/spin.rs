@@ -5,7 +5,7 @@
 //! `cargo bench -p regrasp-control --bench spin`.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use regrasp_control::Controller;
@@ -20,7 +20,10 @@ mod common;
 const MS: i64 = 1_000_000;
 const PERIOD: Period = Period { nominal_ns: MS as u64, elapsed_ns: MS as u64, measured_ns: MS as u64 };
 
-fn bench(c: &mut Criterion) {
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+fn bench(c: &mut Criterion<cpu_time::ThreadCpuTime>) {
     let mut spin = SpinController::new(common::config(3.0)).unwrap();
     let m = SpinMeasurements { joints: spin.poses().0, camera: Some(DiskFrame { t_ns: 0, angle: 0.0 }) };
     let mut t = 0;
@@ -38,11 +41,11 @@ fn bench(c: &mut Criterion) {
             while done < iters {
                 let mut ctl = spin.clone();
                 let n = (iters - done).min(400);
-                let start = Instant::now();
+                let start = cpu_time::now();
                 for k in 1..=n as i64 {
                     black_box(Controller::update(&mut ctl, black_box(t + k * MS), PERIOD, black_box(&m)).unwrap());
                 }
-                total += start.elapsed();
+                total += cpu_time::now() - start;
                 done += n;
             }
             total
@@ -66,5 +69,9 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = cpu_time::criterion();
+    targets = bench
+}
 criterion_main!(benches);

@@ -17,7 +17,10 @@ use regrasp_rtloop::Period;
 #[path = "common/vx300s.rs"]
 mod vx300s;
 
-fn bench(c: &mut Criterion) {
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+fn bench(c: &mut Criterion<cpu_time::ThreadCpuTime>) {
     let chain = vx300s::chain();
     let config = ThrowCatchConfig::default();
     let guess = JointVector::from_column_slice(&[0.0, 0.3, 0.9, 0.0, -1.2, 0.0, 0.0, 0.0]);
@@ -88,5 +91,9 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = cpu_time::criterion();
+    targets = bench
+}
 criterion_main!(benches);

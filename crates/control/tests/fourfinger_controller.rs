@@ -195,7 +195,7 @@ fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_for
     let mut c = FourFingerController::new(cfg, hand()).unwrap();
     let mut m = at_rest();
     c.reset(0, &m).unwrap();
-    let rotations: Vec<_> = (0..4).map(|f| c.hand().finger_state(f, &m.joints).unwrap().rotation).collect();
+    let rotations: Vec<_> = (0..4).map(|f| *c.hand().finger_state(f, &m.joints).unwrap().rotation()).collect();
     let mut checked = 0;
     for k in 0..1100i64 {
         let cmd = c.update(k * 2_000_000, period(), &m).unwrap();

@@ -32,6 +32,6 @@ mod weighted_grasp;
 
 pub use error::{GraspError, GraspResult};
 pub use friction::{friction_angle, in_friction_cone};
-pub use pair_decomposition::decompose_along;
+pub use pair_decomposition::{DirectionBasis, decompose_along};
 pub use three_contact::{ContactForces, GraspMap, GraspingBasis, ManipulatingBasis, PAIRS, ThreeContactGrasp, Wrench};
 pub use weighted_grasp::{MIN_PAIR_GRAM_DET, WeightedGrasp};

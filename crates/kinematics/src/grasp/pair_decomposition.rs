@@ -1,7 +1,7 @@
 //! Eq. 22: a measured fingertip force written along the unit vectors from its contact
 //! to three others, `f = a e_14 + b e_13 + c e_12`.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{LU, Matrix3, U3, Vector3};
 
 use super::error::{GraspError, GraspResult, finite_all, no_overflow};
 
@@ -14,27 +14,49 @@ pub const MIN_DIRECTION_DET: f64 = 1e-6;
 /// zero, or the directions are coplanar.
 pub fn decompose_along(f: &Vector3<f64>, e: &[Vector3<f64>; 3]) -> GraspResult<Vector3<f64>> {
     finite_all("fingertip force", f.as_slice())?;
-    let mut m = Matrix3::zeros();
-    for (k, d) in e.iter().enumerate() {
-        finite_all("inter-contact direction", d.as_slice())?;
-        // Scaled by its largest entry first: the norm of 1e300-sized entries overflows.
-        let scale = d.amax();
-        let n = if scale > 0.0 { (d / scale).norm() * scale } else { 0.0 };
-        if !(n > 0.0 && n.is_finite()) {
-            return Err(GraspError::InvalidParameter {
-                name: "|inter-contact direction|",
-                value: n,
-                requirement: "> 0",
-            });
+    DirectionBasis::new(e)?.components(f)
+}
+
+/// Three directions normalised and factorised once, for several forces along them (the
+/// same figures as [`decompose_along`], bit for bit).
+#[derive(Debug, Clone, Copy)]
+pub struct DirectionBasis {
+    lu: LU<f64, U3, U3>,
+    det: f64,
+}
+
+impl DirectionBasis {
+    /// The basis of `e` (each normalised here); errors as [`decompose_along`] does on
+    /// the directions.
+    pub fn new(e: &[Vector3<f64>; 3]) -> GraspResult<Self> {
+        let mut m = Matrix3::zeros();
+        for (k, d) in e.iter().enumerate() {
+            finite_all("inter-contact direction", d.as_slice())?;
+            // Scaled by its largest entry first: the norm of 1e300-sized entries overflows.
+            let scale = d.amax();
+            let n = if scale > 0.0 { (d / scale).norm() * scale } else { 0.0 };
+            if !(n > 0.0 && n.is_finite()) {
+                return Err(GraspError::InvalidParameter {
+                    name: "|inter-contact direction|",
+                    value: n,
+                    requirement: "> 0",
+                });
+            }
+            m.set_column(k, &((d / scale) / (n / scale)));
         }
-        m.set_column(k, &((d / scale) / (n / scale)));
+        let det = m.determinant();
+        if det.abs() < MIN_DIRECTION_DET {
+            return Err(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET });
+        }
+        Ok(Self { lu: m.lu(), det })
     }
-    let det = m.determinant();
-    if det.abs() < MIN_DIRECTION_DET {
-        return Err(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET });
+
+    /// The components of `f` along the basis.
+    pub fn components(&self, f: &Vector3<f64>) -> GraspResult<Vector3<f64>> {
+        finite_all("fingertip force", f.as_slice())?;
+        let singular = GraspError::Singular { name: "[e_14 e_13 e_12]", det: self.det, tolerance: MIN_DIRECTION_DET };
+        let out = self.lu.solve(f).ok_or(singular)?;
+        no_overflow("eq. 22 components", out.as_slice())?;
+        Ok(out)
     }
-    let out =
-        m.lu().solve(f).ok_or(GraspError::Singular { name: "[e_14 e_13 e_12]", det, tolerance: MIN_DIRECTION_DET })?;
-    no_overflow("eq. 22 components", out.as_slice())?;
-    Ok(out)
 }

@@ -36,10 +36,23 @@ impl SerialChain {
     /// [`frame_poses`](Self::frame_poses) at `q` and each link's local transform
     /// ([`link_transform`], identity / zero past the dof), from one pass over the joints.
     pub(super) fn frames_and_links(&self, q: &JointVector) -> ChainResult<(FramePoses, FramePoses)> {
-        self.check_state("q", q)?;
+        let mut frames = ([Matrix3::identity(); MAX_DOF], [Vector3::zeros(); MAX_DOF]);
         let mut local = ([Matrix3::identity(); MAX_DOF], [Vector3::zeros(); MAX_DOF]);
-        let mut rot = [Matrix3::identity(); MAX_DOF];
-        let mut pos = [Vector3::zeros(); MAX_DOF];
+        self.frames_and_links_into(q, &mut frames, &mut local)?;
+        Ok((frames, local))
+    }
+
+    /// [`frames_and_links`](Self::frames_and_links) written into `frames` and `local`
+    /// (a tick's pass fills its caller's storage instead of returning kilobytes by value).
+    /// Only the first `dof` entries of each are written: the caller's entries past the
+    /// dof stay as they were (identity / zero from [`FramePoses`]' usual initialisation).
+    pub(super) fn frames_and_links_into(
+        &self,
+        q: &JointVector,
+        frames: &mut FramePoses,
+        local: &mut FramePoses,
+    ) -> ChainResult<()> {
+        self.check_state("q", q)?;
         let mut r_prev = Matrix3::identity();
         let mut p_prev = Vector3::zeros();
         for (i, link) in self.links().iter().enumerate() {
@@ -48,10 +61,10 @@ impl SerialChain {
             local.1[i] = t;
             p_prev += r_prev * t;
             r_prev *= r;
-            rot[i] = r_prev;
-            pos[i] = p_prev;
+            frames.0[i] = r_prev;
+            frames.1[i] = p_prev;
         }
-        Ok(((rot, pos), local))
+        Ok(())
     }
 
     /// Tip position (m) and orientation in the world frame at `q`.
@@ -92,6 +105,19 @@ impl SerialChain {
         tip: &Vector3<f64>,
     ) -> ChainResult<Jacobian> {
         let mut jac = Jacobian::zeros();
+        self.jacobian_into(rot, pos, tip, &mut jac)?;
+        Ok(jac)
+    }
+
+    /// [`jacobian_at`](Self::jacobian_at) written into `jac` (its columns past the dof
+    /// are left as they were: zero in a Jacobian made by `Jacobian::zeros`).
+    pub(crate) fn jacobian_into(
+        &self,
+        rot: &[Matrix3<f64>; MAX_DOF],
+        pos: &[Vector3<f64>; MAX_DOF],
+        tip: &Vector3<f64>,
+        jac: &mut Jacobian,
+    ) -> ChainResult<()> {
         for (i, link) in self.links().iter().enumerate() {
             let z = rot[i].column(2).into_owned();
             let col = match link.kind {
@@ -103,8 +129,7 @@ impl SerialChain {
             };
             jac.set_column(i, &col);
         }
-        no_overflow("jacobian", jac.as_slice(), jac.len())?;
-        Ok(jac)
+        no_overflow("jacobian", jac.as_slice(), jac.len())
     }
 
     /// `J̇(q, qd) qd` in the world frame, rows `[linear; angular]`: the tip's linear and

@@ -37,9 +37,9 @@
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
 use regrasp_kinematics::grasp::{
-    ContactForces, PAIRS, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle,
+    ContactForces, DirectionBasis, PAIRS, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle,
 };
-use regrasp_kinematics::serial_chain::{JointVector, LinkTransforms, rotation_vector};
+use regrasp_kinematics::serial_chain::{JointVector, rotation_vector};
 use regrasp_rtloop::Period;
 
 use super::config::FourFingerConfig;
@@ -89,9 +89,12 @@ pub struct FourFingerController {
     started: bool,
     t_start_ns: i64,
     t_prev_ns: i64,
-    /// The previous tick's finger kinematics (the object's motion is integrated from
+    /// The finger kinematics of the last two ticks, in place (a tick writes its pass over
+    /// the older one instead of moving kilobytes by value): `kinematics[current]` is the
+    /// latest tick's (the object's motion is integrated from
     /// the change).
-    previous: Option<[FingerState; FINGERS]>,
+    kinematics: [[FingerState; FINGERS]; 2],
+    current: usize,
     initial_position: Vector3<f64>,
     initial_rotation: Matrix3<f64>,
     position: Vector3<f64>,
@@ -121,7 +124,8 @@ impl FourFingerController {
             started: false,
             t_start_ns: 0,
             t_prev_ns: 0,
-            previous: None,
+            kinematics: [[FingerState::IDLE; FINGERS]; 2],
+            current: 0,
             initial_position: Vector3::from(config.object_position),
             initial_rotation: r0,
             position: Vector3::from(config.object_position),
@@ -184,7 +188,7 @@ impl FourFingerController {
     /// ([`FourFingerMeasurements`]): the reading rotated into the world by the tip's
     /// orientation from the kinematics, plus the tip's weight.
     fn push_on_object(&self, state: &FingerState, reading: &[f64; 3]) -> Vector3<f64> {
-        state.rotation * Vector3::from(*reading) + Vector3::from(self.config.gravity) * self.config.tip_mass
+        state.rotation() * Vector3::from(*reading) + Vector3::from(self.config.gravity) * self.config.tip_mass
     }
 
     /// Inward normal at the contact of a fingertip centred at `tip`.
@@ -195,17 +199,24 @@ impl FourFingerController {
     }
 
     fn grasp_of(&self, fingers: &[usize; 3], states: &[FingerState; FINGERS]) -> Result<ThreeContactGrasp> {
-        let p = fingers.map(|f| self.contact(&states[f].tip));
+        let p = fingers.map(|f| self.contact(states[f].tip()));
         Ok(ThreeContactGrasp::new(p)?)
     }
 
-    /// Every finger's kinematics, and its link transforms for the dynamics.
-    fn states(&self, q: &[f64; JOINTS]) -> Result<([FingerState; FINGERS], [LinkTransforms; FINGERS])> {
-        let (s0, t0) = self.hand.finger_pass(0, q)?;
-        let (s1, t1) = self.hand.finger_pass(1, q)?;
-        let (s2, t2) = self.hand.finger_pass(2, q)?;
-        let (s3, t3) = self.hand.finger_pass(3, q)?;
-        Ok(([s0, s1, s2, s3], [t0, t1, t2, t3]))
+    /// Every finger's kinematics (and its link transforms for the dynamics) at `q`, written
+    /// over the older of the two ticks' kept: returns the index of the buffer written, which
+    /// becomes [`current`](Self::current) once the tick uses it as the latest.
+    fn pass(&mut self, q: &[f64; JOINTS]) -> Result<usize> {
+        let now = 1 - self.current;
+        for (f, state) in self.kinematics[now].iter_mut().enumerate() {
+            self.hand.finger_state_into(f, q, state)?;
+        }
+        Ok(now)
+    }
+
+    /// Every finger's tip centre (m, world) in kinematics buffer `now`.
+    fn tips(&self, now: usize) -> [Vector3<f64>; FINGERS] {
+        self.kinematics[now].map(|s| *s.tip())
     }
 
     /// The object's weight-support resultant at rest with the commanded grasp of
@@ -224,7 +235,7 @@ impl FourFingerController {
         let limit = self.config.friction.atan();
         for (k, &finger) in fingers.iter().enumerate() {
             let fk = f.fixed_rows::<3>(3 * k).into_owned();
-            let angle = friction_angle(&fk, &self.inward_normal(&states[finger].tip))?;
+            let angle = friction_angle(&fk, &self.inward_normal(states[finger].tip()))?;
             if angle.is_nan() || angle > limit {
                 return Err(FourFingerError::OutsideFrictionCone { finger: finger + 1, angle, limit });
             }
@@ -323,12 +334,27 @@ fn phase_of(acting: [bool; 2]) -> FourFingerPhase {
     }
 }
 
+/// Eq. 22's directions (e_14, e_13, e_12) of a shared finger, factorised, and their unit
+/// vectors: the same for both grasps on a tick, so made once a tick per finger.
+#[derive(Debug, Clone, Copy)]
+struct Eq22Basis {
+    basis: DirectionBasis,
+    unit: [Vector3<f64>; 3],
+}
+
+impl Eq22Basis {
+    fn new(e: &[Vector3<f64>; 3]) -> Result<Self> {
+        Ok(Self { basis: DirectionBasis::new(e)?, unit: e.map(|d| d.normalize()) })
+    }
+}
+
 /// Eq. 22 (section 5.2): grasp `k`'s (0 the initial, 1 the final) part of the grasping
-/// force `grasping` of a finger both grasps share, written along `e` (e_14, e_13, e_12):
-/// the component along its own direction and its `share` of the shared pair's.
-fn eq22_part(k: usize, grasping: &Vector3<f64>, e: &[Vector3<f64>; 3], share: f64) -> Result<Vector3<f64>> {
-    let abc = decompose_along(grasping, e)?;
-    let unit = e.map(|d| d.normalize());
+/// force `grasping` of a finger both grasps share, written along its directions `e`
+/// (e_14, e_13, e_12): the component along its own direction and its `share` of the
+/// shared pair's.
+fn eq22_part(k: usize, grasping: &Vector3<f64>, e: &Eq22Basis, share: f64) -> Result<Vector3<f64>> {
+    let abc = e.basis.components(grasping)?;
+    let unit = &e.unit;
     let alone = if k == 0 { unit[0] * abc[0] } else { unit[1] * abc[1] };
     Ok(alone + unit[2] * (abc[2] * share))
 }
@@ -352,7 +378,7 @@ impl FourFingerController {
 
     /// Which grasps act at `t` (their shares, eqs. 20-21) and the phase they make, and the
     /// joining finger's approach push, fading as the final grasp's share grows.
-    fn acting_grasps(&mut self, t: f64, states: &[FingerState; FINGERS], joints: &[f64; JOINTS]) -> Acting {
+    fn acting_grasps(&mut self, t: f64, tips: &[Vector3<f64>; FINGERS], joints: &[f64; JOINTS]) -> Acting {
         let c = self.config;
         let (sa, sb) = shares(&c, t);
         let sets = [c.initial_fingers, c.final_fingers];
@@ -371,7 +397,7 @@ impl FourFingerController {
             Some(start) => approach_force(&c, start, t) * (1.0 - sb),
             None => 0.0,
         };
-        let push_force = if push > 0.0 { self.inward_normal(&states[joining].tip) * push } else { Vector3::zeros() };
+        let push_force = if push > 0.0 { self.inward_normal(&tips[joining]) * push } else { Vector3::zeros() };
         Acting { share: [sa, sb], sets, acting, in_grasp, joining, push, push_force }
     }
 
@@ -407,31 +433,34 @@ impl FourFingerController {
         for f in 0..FINGERS {
             measured_push[f] = self.push_on_object(&states[f], &m.tip_forces[f]);
             pressing[f] =
-                measured_push[f].dot(&self.inward_normal(&states[f].tip)) >= self.config.contact_force_threshold;
+                measured_push[f].dot(&self.inward_normal(states[f].tip())) >= self.config.contact_force_threshold;
         }
         (measured_push, pressing)
     }
 
     /// Eq. 9: the object's displacement from the motion since the previous tick of the
     /// contacts in the grasp that press on it, integrated into the pose estimate; its
-    /// velocity through the joints' low-pass (gain `alpha`).
+    /// velocity through the joints' low-pass (gain `alpha`). The tick's kinematics are in
+    /// buffer `now`, the previous tick's in `current`; `now` becomes the current.
     fn estimate_motion(
         &mut self,
-        states: &[FingerState; FINGERS],
+        now: usize,
         acting: &Acting,
         pressing: &[bool; FINGERS],
         dt: f64,
         alpha: f64,
     ) {
-        if let Some(prev) = &self.previous {
+        {
+            // The reset wrote the first previous tick's kinematics.
+            let (states, prev) = (&self.kinematics[now], &self.kinematics[self.current]);
             let (mut contacts, mut moves, mut n) = ([Vector3::zeros(); 4], [Vector3::zeros(); 4], 0);
             let axis = self.axis();
             for f in 0..FINGERS {
                 if acting.in_grasp[f] && pressing[f] {
-                    let contact = self.contact_about(&axis, &prev[f].tip);
-                    let offset = contact - (prev[f].tip - self.position);
+                    let contact = self.contact_about(&axis, prev[f].tip());
+                    let offset = contact - (prev[f].tip() - self.position);
                     let dq = states[f].q - prev[f].q;
-                    let j = &prev[f].jacobian;
+                    let j = prev[f].jacobian();
                     let dp = j.fixed_rows::<3>(0) * dq;
                     let dw = j.fixed_rows::<3>(3) * dq;
                     contacts[n] = contact;
@@ -449,14 +478,14 @@ impl FourFingerController {
                 }
             }
         }
-        self.previous = Some(*states);
+        self.current = now;
     }
 
     /// Eqs. 16-18: the pose PID (eqs. 17-18) about the lift's minimum-jerk reference gives
     /// the object acceleration u1; the object's model turns it into the resultant the
     /// grasps apply (the linearising compensator, eq. 16: `T = M_o u1 + h_o`, gravity
     /// included), less the joining finger's push, which they balance as well.
-    fn pose_control(&mut self, t: f64, dt: f64, states: &[FingerState; FINGERS], acting: &Acting) -> PoseDemand {
+    fn pose_control(&mut self, t: f64, dt: f64, tips: &[Vector3<f64>; FINGERS], acting: &Acting) -> PoseDemand {
         let c = self.config;
         let dir = Vector3::from(c.lift_direction);
         let (s, ds, dds) = minimum_jerk(t, c.lift_start, c.lift_duration);
@@ -477,7 +506,7 @@ impl FourFingerController {
         let moment = inertia * u1.fixed_rows::<3>(3) + w.cross(&(inertia * w));
         let mut resultant = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
         let push = acting.push_force;
-        let push_moment = self.contact(&states[acting.joining].tip).cross(&push);
+        let push_moment = self.contact(&tips[acting.joining]).cross(&push);
         resultant -= Vector6::new(push.x, push.y, push.z, push_moment.x, push_moment.y, push_moment.z);
         PoseDemand { u1, vel_d, resultant }
     }
@@ -505,7 +534,7 @@ impl FourFingerController {
         let axis = self.axis();
         for (f, state) in states.iter().enumerate() {
             if acting.in_grasp[f] {
-                forces.contacts[f] = self.contact_about(&axis, &state.tip);
+                forces.contacts[f] = self.contact_about(&axis, state.tip());
             }
         }
         for (k, load) in load.into_iter().enumerate() {
@@ -538,12 +567,13 @@ impl FourFingerController {
     ) -> Result<[Vector3<f64>; 2]> {
         let c = self.config;
         let mut measured_h = [Vector3::zeros(); 2];
+        let mut eq22 = [None; FINGERS];
         for (k, measured) in measured_h.iter_mut().enumerate() {
             let Some(grasp) = forces.grasps[k] else {
                 self.h_integral[k] = Vector3::zeros();
                 continue;
             };
-            let (h, _) = grasp.decompose(&Self::measured_forces(k, acting, forces, pushes, &c)?)?;
+            let (h, _) = grasp.decompose(&Self::measured_forces(k, acting, forces, pushes, &c, &mut eq22)?)?;
             *measured = h;
             for p in 0..3 {
                 if forces.reference[k][p] > 0.0 && c.kf > 0.0 {
@@ -558,13 +588,15 @@ impl FourFingerController {
 
     /// The forces grasp `k`'s fingers apply to the object, from their sensors: the joining
     /// finger's approach push taken out, and of a finger both acting grasps share only
-    /// this grasp's part (eq. 22, [`eq22_part`]) beside its own manipulating force.
+    /// this grasp's part (eq. 22, [`eq22_part`]) beside its own manipulating force. `eq22`
+    /// keeps each shared finger's directions once made, for the other grasp.
     fn measured_forces(
         k: usize,
         acting: &Acting,
         forces: &GraspForces,
         pushes: &[Vector3<f64>; FINGERS],
         c: &FourFingerConfig,
+        eq22: &mut [Option<Eq22Basis>; FINGERS],
     ) -> Result<ContactForces> {
         let other = 1 - k;
         let mut fk = ContactForces::zeros();
@@ -578,7 +610,10 @@ impl FourFingerController {
                     // Eq. 22: the shared finger's grasping part along e_14, e_13, e_12.
                     let own = forces.manipulating[k].fixed_rows::<3>(3 * slot).into_owned();
                     let grasping = mine - own - forces.manipulating[other].fixed_rows::<3>(3 * o);
-                    let e = Self::eq22_directions(&forces.contacts, c, f);
+                    let e = match eq22[f] {
+                        Some(e) => e,
+                        None => *eq22[f].insert(Eq22Basis::new(&Self::eq22_directions(&forces.contacts, c, f))?),
+                    };
                     mine = eq22_part(k, &grasping, &e, acting.share[k])? + own;
                 }
             }
@@ -611,7 +646,6 @@ impl FourFingerController {
     fn joint_torques(
         &self,
         states: &[FingerState; FINGERS],
-        transforms: &[LinkTransforms; FINGERS],
         joints: &[f64; JOINTS],
         acting: &Acting,
         demand: &PoseDemand,
@@ -621,7 +655,7 @@ impl FourFingerController {
         let mut torque = JointTorques::zeros();
         for f in 0..FINGERS {
             let in_grasp = acting.in_grasp[f];
-            let (gravity, jt) = self.grasp_torques(f, &states[f], &transforms[f], in_grasp, demand, &tip_force[f])?;
+            let (gravity, jt) = self.grasp_torques(f, &states[f], in_grasp, demand, &tip_force[f])?;
             // The approaching finger is pushed toward the pipe, damped, not held.
             let approaching = f == acting.joining && !in_grasp && acting.push > 0.0;
             for k in 0..FINGER_DOF[f] {
@@ -650,29 +684,28 @@ impl FourFingerController {
         &self,
         f: usize,
         state: &FingerState,
-        transforms: &LinkTransforms,
         in_grasp: bool,
         demand: &PoseDemand,
         tip_force: &Vector3<f64>,
     ) -> Result<(JointVector, JointVector)> {
         let chain = self.hand.chain(f);
-        let mut jt = state.jacobian.fixed_rows::<3>(0).transpose() * tip_force;
+        let mut jt = state.jacobian().fixed_rows::<3>(0).transpose() * tip_force;
         // The joint accelerations that move the tip with the object at u1 (zero out of the grasp).
         let mut qdd = JointVector::zeros();
         let first = if f == 0 { 1 } else { 0 };
         let jf_inverse =
-            if in_grasp { state.jacobian.fixed_view::<3, 3>(0, first).into_owned().try_inverse() } else { None };
+            if in_grasp { state.jacobian().fixed_view::<3, 3>(0, first).into_owned().try_inverse() } else { None };
         if let Some(inverse) = &jf_inverse {
             let (u1_lin, u1_ang) =
                 (demand.u1.fixed_rows::<3>(0).into_owned(), demand.u1.fixed_rows::<3>(3).into_owned());
-            let a_tip = u1_lin + u1_ang.cross(&(state.tip - self.position));
+            let a_tip = u1_lin + u1_ang.cross(&(state.tip() - self.position));
             let qdd3 = inverse * a_tip;
             for k in 0..3 {
                 qdd[first + k] = qdd3[k];
             }
         }
         // g(q) and M_f qdd from one pass over the finger's links.
-        let (gravity, inertial) = torques_from_rest(chain, transforms, &qdd).map_err(ControlError::from)?;
+        let (gravity, inertial) = torques_from_rest(chain, state.transforms(), &qdd).map_err(ControlError::from)?;
         if in_grasp {
             jt += inertial;
             // Dry friction fed forward along the reference motion's joint velocities
@@ -705,15 +738,15 @@ impl Controller for FourFingerController {
     /// fingers; errors when a grasp would start outside its friction cone.
     fn reset(&mut self, t_ns: i64, m: &FourFingerMeasurements) -> Result<()> {
         Self::check_measurements(m)?;
-        let (states, _) = self.states(&m.joints)?;
+        self.current = self.pass(&m.joints)?;
         self.position = self.initial_position;
         self.rotation = self.initial_rotation;
-        self.previous = Some(states);
-        self.check_friction_cone(&self.config.initial_fingers, &states)?;
+        let states = &self.kinematics[self.current];
+        self.check_friction_cone(&self.config.initial_fingers, states)?;
         if self.config.mode != super::config::RegraspMode::Hold {
-            self.check_friction_cone(&self.config.final_fingers, &states)?;
+            self.check_friction_cone(&self.config.final_fingers, states)?;
             // Eq. 22 must be solvable for both shared fingers at the planned contacts.
-            let contacts = [0, 1, 2, 3].map(|f| self.contact(&states[f].tip));
+            let contacts = [0, 1, 2, 3].map(|f| self.contact(states[f].tip()));
             for f in Self::roles(&self.config).2 {
                 let e = Self::eq22_directions(&contacts, &self.config, f);
                 decompose_along(&Vector3::zeros(), &e)?;
@@ -743,16 +776,17 @@ impl Controller for FourFingerController {
         Self::check_measurements(m)?;
         let dt = if t_ns > self.t_prev_ns { (t_ns - self.t_prev_ns) as f64 * 1e-9 } else { 0.0 };
         let t = (t_ns - self.t_start_ns) as f64 * 1e-9;
-        let (states, transforms) = self.states(&m.joints)?;
+        let now = self.pass(&m.joints)?;
+        let tips = self.tips(now);
         let alpha = self.filter_velocities(&m.joints, dt);
-        let acting = self.acting_grasps(t, &states, &m.joints);
-        let (measured_push, pressing) = self.pushes(&states, m);
-        self.estimate_motion(&states, &acting, &pressing, dt, alpha);
-        let demand = self.pose_control(t, dt, &states, &acting);
-        let forces = self.grasp_forces(&states, &acting, &demand.resultant)?;
+        let acting = self.acting_grasps(t, &tips, &m.joints);
+        let (measured_push, pressing) = self.pushes(&self.kinematics[now], m);
+        self.estimate_motion(now, &acting, &pressing, dt, alpha);
+        let demand = self.pose_control(t, dt, &tips, &acting);
+        let forces = self.grasp_forces(&self.kinematics[now], &acting, &demand.resultant)?;
         let measured = self.measured_grasping(&acting, &forces, &measured_push, dt)?;
         let tip_force = Self::tip_forces(&acting, &forces.commanded);
-        let torque = self.joint_torques(&states, &transforms, &m.joints, &acting, &demand, &tip_force)?;
+        let torque = self.joint_torques(&self.kinematics[now], &m.joints, &acting, &demand, &tip_force)?;
         self.t_prev_ns = t_ns;
         let command = FourFingerCommand {
             torque,

@@ -3,7 +3,7 @@
 //! centre), with the links' inertial parameters for gravity compensation.
 
 use nalgebra::{Matrix3, Vector3};
-use regrasp_kinematics::serial_chain::{Jacobian, JointVector, LinkTransforms, SerialChain};
+use regrasp_kinematics::serial_chain::{ChainPass, Jacobian, JointVector, LinkTransforms, SerialChain};
 
 use super::error::{FourFingerError, Result};
 
@@ -25,13 +25,38 @@ pub struct FourFingerHand {
     chains: [SerialChain; FINGERS],
 }
 
-/// One finger's state at a tick: its joints, tip position and orientation (world), Jacobian.
+/// One finger's state at a tick: its joints and their pass (tip position and orientation
+/// in the world, Jacobian, the links' transforms for the dynamics).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FingerState {
     pub q: JointVector,
-    pub tip: Vector3<f64>,
-    pub rotation: Matrix3<f64>,
-    pub jacobian: Jacobian,
+    pub pass: ChainPass,
+}
+
+impl FingerState {
+    /// Before any pass: zero joints, [`ChainPass::IDLE`].
+    pub const IDLE: Self = Self { q: JointVector::from_array_storage(nalgebra::ArrayStorage([[0.0; 8]])), pass: ChainPass::IDLE };
+
+    /// The tip's centre (m, world).
+    #[inline]
+    pub fn tip(&self) -> &Vector3<f64> {
+        &self.pass.tip
+    }
+    /// The tip's orientation (world).
+    #[inline]
+    pub fn rotation(&self) -> &Matrix3<f64> {
+        &self.pass.tip_rotation
+    }
+    /// The tip's Jacobian (world, rows linear then angular).
+    #[inline]
+    pub fn jacobian(&self) -> &Jacobian {
+        &self.pass.jacobian
+    }
+    /// The links' transforms at `q`.
+    #[inline]
+    pub fn transforms(&self) -> &LinkTransforms {
+        &self.pass.transforms
+    }
 }
 
 impl FourFingerHand {
@@ -60,19 +85,21 @@ impl FourFingerHand {
         v
     }
 
-    /// Kinematics of finger `finger` at the hand's joints `q`.
+    /// Kinematics of finger `finger` at the hand's joints `q` (with the finger's link
+    /// transforms, for its dynamics), from one pass over its joints.
     pub fn finger_state(&self, finger: usize, q: &[f64; JOINTS]) -> crate::error::Result<FingerState> {
-        Ok(self.finger_pass(finger, q)?.0)
+        let mut state = FingerState::IDLE;
+        self.finger_state_into(finger, q, &mut state)?;
+        Ok(state)
     }
 
-    /// [`finger_state`](Self::finger_state) and the finger's link transforms (for its
-    /// dynamics), from one pass over its joints.
-    pub fn finger_pass(&self, finger: usize, q: &[f64; JOINTS]) -> crate::error::Result<(FingerState, LinkTransforms)> {
-        let qf = Self::finger_joints(finger, q);
-        let pass = self.chains[finger].one_pass(&qf)?;
-        Ok((
-            FingerState { q: qf, tip: pass.tip, rotation: pass.tip_rotation, jacobian: pass.jacobian },
-            pass.transforms,
-        ))
+    /// [`finger_state`](Self::finger_state) written into `state` (a tick's kinematics stay
+    /// in the controller instead of moving by value). `state` must hold
+    /// [`FingerState::IDLE`] or an earlier state of the same finger (its entries past the
+    /// finger's dof are kept).
+    pub fn finger_state_into(&self, finger: usize, q: &[f64; JOINTS], state: &mut FingerState) -> crate::error::Result<()> {
+        state.q = Self::finger_joints(finger, q);
+        self.chains[finger].one_pass_into(&state.q, &mut state.pass)?;
+        Ok(())
     }
 }
