@@ -51,9 +51,7 @@ fn bench(c: &mut Criterion<cpu_time::ThreadCpuTime>) {
         }
         let theirs = arm.rnea(&q, &qd, &qdd);
         assert!((theirs - ours).amax() <= 1e-9 * ours.amax(), "Pinocchio's rnea {theirs} differs from ours {ours}");
-        c.bench_function("pinocchio_rnea", |b| {
-            b.iter(|| arm.rnea(black_box(&q), black_box(&qd), black_box(&qdd)))
-        });
+        c.bench_function("pinocchio_rnea", |b| b.iter(|| arm.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
     }
 }
 

@@ -33,7 +33,8 @@ impl PinocchioArm {
     pub fn new(chain: &SerialChain) -> Self {
         let n = chain.dof();
         let (mut kinds, mut rot, mut trans) = (vec![0; n], vec![0.0; 9 * n], vec![0.0; 3 * n]);
-        let (mut mass, mut com, mut inertia, mut armature) = (vec![0.0; n], vec![0.0; 3 * n], vec![0.0; 9 * n], vec![0.0; n]);
+        let (mut mass, mut com, mut inertia, mut armature) =
+            (vec![0.0; n], vec![0.0; 3 * n], vec![0.0; 9 * n], vec![0.0; n]);
         for (i, link) in chain.links().iter().enumerate() {
             kinds[i] = match link.kind {
                 JointKind::Revolute => 0,

@@ -215,3 +215,20 @@ fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_for
     }
     assert!(checked >= 15, "{checked}");
 }
+
+/// A finger's state written over its state at other joints (as the tick keeps its two
+/// buffers) is the fresh state, bit for bit.
+#[test]
+fn a_finger_state_written_in_place_is_the_fresh_one() {
+    let hand = hand();
+    let q = grasp_joints();
+    let mut other = q;
+    for v in other.iter_mut() {
+        *v += 0.05;
+    }
+    for f in 0..4 {
+        let mut state = hand.finger_state(f, &other).unwrap();
+        hand.finger_state_into(f, &q, &mut state).unwrap();
+        assert_eq!(state, hand.finger_state(f, &q).unwrap());
+    }
+}

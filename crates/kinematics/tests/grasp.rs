@@ -7,7 +7,7 @@
 use nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use proptest::prelude::*;
 use regrasp_kinematics::grasp::{
-    ContactForces, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle, in_friction_cone,
+    ContactForces, DirectionBasis, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle, in_friction_cone,
 };
 
 fn vec3() -> impl Strategy<Value = Vector3<f64>> {
@@ -107,6 +107,18 @@ proptest! {
         let ((hg1, hm1), (hg2, hm2)) = (fast.decompose(&f).unwrap(), g.decompose(&w, &f).unwrap());
         prop_assert!((hg1 - hg2).norm() < scale(hg2.norm()), "h_g {hg1} vs {hg2}");
         prop_assert!((hm1 - hm2).norm() < scale(hm2.norm()), "h_m {hm1} vs {hm2}");
+    }
+
+    /// One factorised basis used for two forces gives each force's fresh
+    /// `decompose_along`, bit for bit (the four-finger tick shares one between its grasps).
+    #[test]
+    fn a_direction_basis_is_reusable(e0 in vec3(), e1 in vec3(), e2 in vec3(), f in vec3(), g in vec3()) {
+        let e = [e0, e1, e2];
+        prop_assume!(e0.normalize().cross(&e1.normalize()).dot(&e2.normalize()).abs() > 0.05);
+        let basis = DirectionBasis::new(&e).unwrap();
+        for force in [f, g, f] {
+            prop_assert_eq!(basis.components(&force).unwrap(), decompose_along(&force, &e).unwrap());
+        }
     }
 
     #[test]

@@ -73,6 +73,15 @@ proptest! {
         }
     }
 
+    /// A pass written over another pass of the chain (at other joints) is the fresh
+    /// pass, bit for bit: nothing of the older one survives.
+    #[test]
+    fn one_pass_into_overwrites_an_older_pass((chain, q, qd) in chain_strategy()) {
+        let mut pass = chain.one_pass(&(q + qd)).unwrap();
+        chain.one_pass_into(&q, &mut pass).unwrap();
+        prop_assert_eq!(pass, chain.one_pass(&q).unwrap());
+    }
+
     #[test]
     fn jacobian_matches_finite_differences((chain, q, qd) in chain_strategy()) {
         let jac = chain.jacobian(&q).unwrap();

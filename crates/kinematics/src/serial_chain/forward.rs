@@ -46,6 +46,7 @@ impl SerialChain {
     /// (a tick's pass fills its caller's storage instead of returning kilobytes by value).
     /// Only the first `dof` entries of each are written: the caller's entries past the
     /// dof stay as they were (identity / zero from [`FramePoses`]' usual initialisation).
+    #[inline]
     pub(super) fn frames_and_links_into(
         &self,
         q: &JointVector,
@@ -111,6 +112,7 @@ impl SerialChain {
 
     /// [`jacobian_at`](Self::jacobian_at) written into `jac` (its columns past the dof
     /// are left as they were: zero in a Jacobian made by `Jacobian::zeros`).
+    #[inline]
     pub(crate) fn jacobian_into(
         &self,
         rot: &[Matrix3<f64>; MAX_DOF],

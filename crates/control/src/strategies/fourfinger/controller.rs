@@ -442,14 +442,7 @@ impl FourFingerController {
     /// contacts in the grasp that press on it, integrated into the pose estimate; its
     /// velocity through the joints' low-pass (gain `alpha`). The tick's kinematics are in
     /// buffer `now`, the previous tick's in `current`; `now` becomes the current.
-    fn estimate_motion(
-        &mut self,
-        now: usize,
-        acting: &Acting,
-        pressing: &[bool; FINGERS],
-        dt: f64,
-        alpha: f64,
-    ) {
+    fn estimate_motion(&mut self, now: usize, acting: &Acting, pressing: &[bool; FINGERS], dt: f64, alpha: f64) {
         {
             // The reset wrote the first previous tick's kinematics.
             let (states, prev) = (&self.kinematics[now], &self.kinematics[self.current]);

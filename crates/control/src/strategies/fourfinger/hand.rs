@@ -35,7 +35,8 @@ pub struct FingerState {
 
 impl FingerState {
     /// Before any pass: zero joints, [`ChainPass::IDLE`].
-    pub const IDLE: Self = Self { q: JointVector::from_array_storage(nalgebra::ArrayStorage([[0.0; 8]])), pass: ChainPass::IDLE };
+    pub const IDLE: Self =
+        Self { q: JointVector::from_array_storage(nalgebra::ArrayStorage([[0.0; 8]])), pass: ChainPass::IDLE };
 
     /// The tip's centre (m, world).
     #[inline]
@@ -97,7 +98,12 @@ impl FourFingerHand {
     /// in the controller instead of moving by value). `state` must hold
     /// [`FingerState::IDLE`] or an earlier state of the same finger (its entries past the
     /// finger's dof are kept).
-    pub fn finger_state_into(&self, finger: usize, q: &[f64; JOINTS], state: &mut FingerState) -> crate::error::Result<()> {
+    pub fn finger_state_into(
+        &self,
+        finger: usize,
+        q: &[f64; JOINTS],
+        state: &mut FingerState,
+    ) -> crate::error::Result<()> {
         state.q = Self::finger_joints(finger, q);
         self.chains[finger].one_pass_into(&state.q, &mut state.pass)?;
         Ok(())
