@@ -195,7 +195,7 @@ fn during_the_shift_eq_22_recovers_each_grasps_parameters_from_the_composite_for
     let mut c = FourFingerController::new(cfg, hand()).unwrap();
     let mut m = at_rest();
     c.reset(0, &m).unwrap();
-    let rotations: Vec<_> = (0..4).map(|f| c.hand().finger_state(f, &m.joints).unwrap().rotation).collect();
+    let rotations: Vec<_> = (0..4).map(|f| *c.hand().finger_state(f, &m.joints).unwrap().rotation()).collect();
     let mut checked = 0;
     for k in 0..1100i64 {
         let cmd = c.update(k * 2_000_000, period(), &m).unwrap();
@@ -233,4 +233,21 @@ fn both_modes_make_the_same_approach_before_their_transition_starts() {
     let striking = FourFingerConfig { instantaneous_approach: false, ..inst };
     assert_eq!(approach_end(&striking), None);
     assert_eq!(approach_end(&FourFingerConfig { mode: RegraspMode::Hold, ..config() }), None);
+}
+
+/// A finger's state written over its state at other joints (as the tick keeps its two
+/// buffers) is the fresh state, bit for bit.
+#[test]
+fn a_finger_state_written_in_place_is_the_fresh_one() {
+    let hand = hand();
+    let q = grasp_joints();
+    let mut other = q;
+    for v in other.iter_mut() {
+        *v += 0.05;
+    }
+    for f in 0..4 {
+        let mut state = hand.finger_state(f, &other).unwrap();
+        hand.finger_state_into(f, &q, &mut state).unwrap();
+        assert_eq!(state, hand.finger_state(f, &q).unwrap());
+    }
 }
