@@ -4,7 +4,7 @@
 use nalgebra::{Vector2, Vector4};
 use regrasp_control::Controller;
 use regrasp_control::strategies::inhand::{
-    CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
+    Belief, CatchTrigger, InHandConfig, InHandController, InHandMeasurements, ObjectEstimate, Phase,
 };
 use regrasp_kinematics::{PlanarFinger, Side};
 use regrasp_rtloop::Period;
@@ -19,6 +19,19 @@ const TICK: Period = Period { nominal_ns: 1_000_000, elapsed_ns: 1_000_000, meas
 fn every_phase_of_the_tick_is_allocation_free() {
     let mut config = InHandConfig::paper(0.0502);
     config.catch_trigger = CatchTrigger::Predicted;
+    every_phase_without_allocating(config);
+}
+
+#[test]
+fn every_phase_of_the_tick_with_the_estimator_is_allocation_free() {
+    // The estimator's replay of late frames (20 ms here) included.
+    let mut config = InHandConfig::paper(0.0502);
+    config.catch_trigger = CatchTrigger::Predicted;
+    config.belief = Belief::Estimator;
+    every_phase_without_allocating(config);
+}
+
+fn every_phase_without_allocating(config: InHandConfig) {
     let mut c = InHandController::new(config).unwrap();
     let (left, right) = (PlanarFinger::paper(Side::Left), PlanarFinger::paper(Side::Right));
     let ql = left.tip_center_ik(&Vector2::new(0.086, 0.0336), left.side().grasping_elbow()).unwrap();
@@ -32,10 +45,15 @@ fn every_phase_of_the_tick_is_allocation_free() {
         // A cube that turns at 900 deg/s once rotating starts, seen modulo 90 deg.
         let angle = if k < 20 { 0.0 } else { ((k - 20) as f64 * 1e-3 * 15.7).min(1.57) };
         let wrapped = angle - core::f64::consts::FRAC_PI_2 * (angle / core::f64::consts::FRAC_PI_2).round();
-        let m = InHandMeasurements {
-            joints: q,
-            camera: Some(ObjectEstimate { t_ns: t, x: 0.104, y: 0.0, theta: wrapped }),
+        // A frame every 8 ms, seen 20 ms after its exposure (the estimator replays them).
+        let exposed = (k - 20).max(0) / 8 * 8;
+        let wrapped_then = if k < 20 { 0.0 } else { wrapped };
+        let camera = if config.belief == Belief::Estimator {
+            ObjectEstimate { t_ns: exposed * 1_000_000, x: 0.104, y: 0.0, theta: wrapped_then }
+        } else {
+            ObjectEstimate { t_ns: t, x: 0.104, y: 0.0, theta: wrapped }
         };
+        let m = InHandMeasurements { joints: q, camera: Some(camera) };
         let (command, n) = count_allocations(|| c.update(t, TICK, &m));
         seen[command.unwrap().phase as usize] = true;
         total += n;

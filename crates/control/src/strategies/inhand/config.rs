@@ -3,6 +3,7 @@
 
 use regrasp_kinematics::{PlanarFinger, Side};
 
+use super::estimator_config::{Belief, EstimatorConfig};
 use crate::error::{ControlError, Result, in_range, non_negative, positive};
 use crate::joint_servo::ServoGains;
 
@@ -98,6 +99,11 @@ pub struct InHandConfig {
     /// angle + filtered velocity x period). A reading that stays on the jumped value the
     /// next tick is a real step and is taken up, the velocity estimate not seeing the jump.
     pub max_joint_rate: f64,
+    /// What the release, the catch and eq. 13 take for the cube's angle: the newest camera
+    /// frame (the paper's and the vision-timed rules) or the state estimator.
+    pub belief: Belief,
+    /// The state estimator's model (used with [`Belief::Estimator`]).
+    pub estimator: EstimatorConfig,
 }
 
 impl Default for InHandConfig {
@@ -146,6 +152,8 @@ impl InHandConfig {
             // Twice the fastest joint rate the simulated hand reaches in a regrasp (about
             // 54 rad/s, torque-limited at the release); a one-tick spike of 0.1 rad is 100.
             max_joint_rate: 100.0,
+            belief: Belief::Camera,
+            estimator: EstimatorConfig::default(),
         }
     }
 
@@ -201,6 +209,7 @@ impl InHandConfig {
         positive("period_ns", self.period_ns as f64)?;
         positive("max_camera_age_ns", self.max_camera_age_ns as f64)?;
         positive("max_joint_rate", self.max_joint_rate)?;
+        self.estimator.validated()?;
         Ok(self)
     }
 }

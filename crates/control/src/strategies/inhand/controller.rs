@@ -12,8 +12,11 @@ use nalgebra::{Vector2, Vector4};
 use regrasp_rtloop::Period;
 
 use super::config::{CatchTrigger, InHandConfig};
+use super::estimator::{AngleEstimator, FrameOutcome, Motion};
+use super::estimator_config::Belief;
 use super::measurements::{HandJoints, InHandMeasurements, ObjectEstimate};
 use super::phase::Phase;
+use super::rolling_rate::rolling_rate;
 use crate::controller::Controller;
 use crate::error::{ControlError, Result, measured};
 use crate::joint_servo::JointServo;
@@ -50,6 +53,11 @@ pub struct InHandDiagnostics {
     /// Encoder readings replaced by their prediction: each implied a joint rate beyond
     /// `max_joint_rate` (one per joint and tick).
     pub implausible_readings: u32,
+    /// Camera frames the estimator dropped: exposed before the oldest tick it holds.
+    pub frames_out_of_history: u32,
+    /// Ticks spent in `Rotating` holding because the estimator's angle was too uncertain
+    /// (its standard deviation beyond `estimator.max_angle_std`).
+    pub uncertain_ticks: u32,
 }
 
 /// The controller. Construct, `reset`, then `update` each tick.
@@ -79,6 +87,8 @@ pub struct InHandController {
     contact_offset_x: Option<f64>,
     catch_x: f64,
     targets: HandJoints,
+    /// The cube's state estimate (updated with [`Belief::Estimator`] only).
+    estimator: AngleEstimator,
     diagnostics: InHandDiagnostics,
 }
 
@@ -105,6 +115,7 @@ impl InHandController {
             contact_offset_x: None,
             catch_x: 0.0,
             targets: HandJoints::zeros(),
+            estimator: AngleEstimator::new(config.estimator, config.object_size),
             diagnostics: InHandDiagnostics::default(),
         })
     }
@@ -120,6 +131,11 @@ impl InHandController {
     #[allow(clippy::misnamed_getters, reason = "theta_now is the belief about theta_obj, extrapolated")]
     pub fn theta_obj(&self) -> f64 {
         self.theta_now
+    }
+
+    /// The state estimator (its belief is the controller's with [`Belief::Estimator`]).
+    pub fn estimator(&self) -> &AngleEstimator {
+        &self.estimator
     }
 
     fn check(&self, m: &InHandMeasurements) -> Result<()> {
@@ -186,9 +202,9 @@ impl InHandController {
 
     /// Takes a new camera frame: unwraps the angle (known modulo 90 deg) to the branch
     /// nearest the previous estimate.
-    fn track(&mut self, frame: &ObjectEstimate) {
+    fn track(&mut self, frame: &ObjectEstimate) -> bool {
         if self.last_frame_ns == Some(frame.t_ns) {
-            return;
+            return false;
         }
         let quarter = FRAC_PI_2;
         let turns = ((self.theta_obj - frame.theta) / quarter).round();
@@ -196,6 +212,30 @@ impl InHandController {
         self.object_rate.push(frame.t_ns as f64 * 1e-9, self.theta_obj);
         self.object = Vector2::new(frame.x, frame.y);
         self.last_frame_ns = Some(frame.t_ns);
+        true
+    }
+
+    /// The estimator's tick: the motion of the phase (rolling while the fingers hold the
+    /// cube, free after the release), then the new frame, if any, at its exposure.
+    fn estimate(&mut self, t_ns: i64, dt: f64, joints: &HandJoints, frame: Option<&ObjectEstimate>) {
+        let motion = match self.phase {
+            Phase::Grasping | Phase::Rotating => Motion::Rolling {
+                // Before the first frame the cube's centre, which the kinematics need, is unknown.
+                rate: self.last_frame_ns.and_then(|_| {
+                    let fingers = [&self.config.left, &self.config.right];
+                    rolling_rate(fingers, joints, &self.velocity, self.estimator.angle(), &self.object)
+                }),
+            },
+            Phase::Holding => Motion::Rolling { rate: Some(0.0) },
+            Phase::Releasing | Phase::Catching | Phase::Fault => Motion::Free,
+        };
+        self.estimator.tick(t_ns, dt, motion);
+        if let Some(f) = frame {
+            if self.estimator.fuse_frame(f.t_ns, f.theta) == FrameOutcome::OutOfHistory {
+                self.diagnostics.frames_out_of_history += 1;
+            }
+        }
+        self.theta_now = self.estimator.angle();
     }
 
     fn grasp(&mut self, t_ns: i64, dt: f64) {
@@ -214,7 +254,13 @@ impl InHandController {
             self.servo.hold();
             return;
         }
-        if self.last_frame_ns.is_some_and(|f| t_ns - f > self.config.max_camera_age_ns) {
+        if self.config.belief == Belief::Estimator {
+            if self.estimator.angle_std() > self.config.estimator.max_angle_std {
+                self.diagnostics.uncertain_ticks += 1;
+                self.servo.hold();
+                return;
+            }
+        } else if self.last_frame_ns.is_some_and(|f| t_ns - f > self.config.max_camera_age_ns) {
             // Rolling by a stale angle would turn the cube blind: hold until a fresh frame.
             self.diagnostics.stale_ticks += 1;
             self.servo.hold();
@@ -268,7 +314,11 @@ impl InHandController {
         match self.config.catch_trigger {
             CatchTrigger::Angle => self.theta_now > self.config.catch_theta_obj,
             CatchTrigger::Predicted => {
-                let rate = self.object_rate.rate().unwrap_or(0.0).max(0.0);
+                let rate = match self.config.belief {
+                    Belief::Camera => self.object_rate.rate().unwrap_or(0.0),
+                    Belief::Estimator => self.estimator.rate(),
+                }
+                .max(0.0);
                 let theta_now = self.theta_now;
                 if theta_now <= self.config.catch_earliest_theta {
                     return false;
@@ -278,8 +328,13 @@ impl InHandController {
                 let travel = self.servo.travel_time(&targets, self.config.catch_speed) + self.config.catch_lead_time;
                 // A cube that has nearly stopped short of the target is caught as it is:
                 // the tips then push it on to the target (see `catch_squeeze`).
-                let stalled = rate * travel < STALL_ANGLE;
-                stalled || theta_now + rate * travel >= self.config.catch_arrival_theta
+                let turned = match self.config.belief {
+                    Belief::Camera => rate * travel,
+                    // The free spin slows by friction over the travel.
+                    Belief::Estimator => self.estimator.free_spin().angle_after(rate, travel),
+                };
+                let stalled = turned < STALL_ANGLE;
+                stalled || theta_now + turned >= self.config.catch_arrival_theta
             }
         }
     }
@@ -360,6 +415,7 @@ impl Controller for InHandController {
         self.theta_now = 0.0;
         self.object_rate.clear();
         self.contact_offset_x = None;
+        self.estimator.reset(t_ns);
         self.diagnostics = InHandDiagnostics { phase_start_ns: [-1; 6], ..Default::default() };
         self.diagnostics.phase_start_ns[Phase::Grasping as usize] = t_ns;
         self.grasp_from = *q;
@@ -402,8 +458,15 @@ impl Controller for InHandController {
         };
         let joints = self.plausible_joints(&m.joints, dt);
         self.estimate_velocity(&joints, dt);
+        let mut new_frame = None;
         if let (Some(frame), false) = (m.camera, self.phase == Phase::Fault) {
-            self.track(&frame);
+            if self.track(&frame) {
+                new_frame = Some(frame);
+            }
+        }
+        if self.config.belief == Belief::Estimator {
+            self.estimate(t_ns, dt, &joints, new_frame.as_ref());
+            return self.act(t_ns, dt, &joints);
         }
         self.theta_now = self.theta_obj;
         if let (true, Some(frame_ns), Some(rate)) =
@@ -413,6 +476,16 @@ impl Controller for InHandController {
             // lags its fingers would then be released before it turned).
             self.theta_now += rate * (t_ns - frame_ns) as f64 * 1e-9;
         }
+        self.act(t_ns, dt, &joints)
+    }
+    fn phase(&self) -> Phase {
+        self.phase
+    }
+}
+
+impl InHandController {
+    /// The phase's step and the servo's torque, from the belief of this tick.
+    fn act(&mut self, t_ns: i64, dt: f64, joints: &HandJoints) -> Result<InHandCommand> {
         // The joints as they will be when this command acts (the known loop delay ahead).
         let q = joints + self.velocity * (self.config.delay_compensation_ns as f64 * 1e-9);
         match self.phase {
@@ -432,8 +505,5 @@ impl Controller for InHandController {
             return Err(ControlError::NonFiniteCommand { name: "torque", index, value: torque[index] });
         }
         Ok(InHandCommand { torque, reference: *self.servo.reference(), phase: self.phase })
-    }
-    fn phase(&self) -> Phase {
-        self.phase
     }
 }
