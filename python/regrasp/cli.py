@@ -351,7 +351,13 @@ def _sweep_sensing(args: argparse.Namespace) -> int:
     with open_executor(_executor_choice(args), args.workers) as executor:
         print(f"trials run on: {executor.describe()}")
         results, summary = sweep.run_sensing_sweep(
-            out, grid=grid, experiments=experiments, full=args.full, seed=args.seed, progress=not args.quiet
+            out,
+            grid=grid,
+            experiments=experiments,
+            full=args.full,
+            seed=args.seed,
+            fields=sweep.parse_field_settings(args.set),
+            progress=not args.quiet,
         )
     wall = time.perf_counter() - start
     for table in sweep.tables(results):
@@ -528,6 +534,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--full", action="store_true", help="each point runs the experiment's full campaign, not its quick one"
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="EXPERIMENT.FIELD=VALUE",
+        help="a config field of one experiment at every point, e.g. inhand.catch_rule=estimator (repeatable)",
     )
     p.set_defaults(func=_sweep_sensing)
 

@@ -64,6 +64,7 @@ __all__ = [
     "SensingGrid",
     "StrategyResult",
     "camera_experiments",
+    "parse_field_settings",
     "point_config",
     "run_sensing_sweep",
     "tables",
@@ -202,12 +203,34 @@ def _get(config: Any, dotted: str) -> Any:
     return value
 
 
-def base_overrides(experiment: Experiment, *, full: bool, seed: int | None) -> dict[str, Any]:
+def base_overrides(
+    experiment: Experiment, *, full: bool, seed: int | None, fields: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
     """The fields of the campaign run at each point before the camera's: the quick
-    campaign's (unless ``full``) and the seed."""
+    campaign's (unless ``full``), the seed, and ``fields`` (dotted config fields, e.g.
+    ``{"catch_rule": "estimator"}``)."""
     out: dict[str, Any] = {} if full else dict(experiment.quick)
     if seed is not None:
         out["seed"] = seed
+    out.update(fields or {})
+    return out
+
+
+def parse_field_settings(settings: Iterable[str]) -> dict[str, dict[str, Any]]:
+    """``EXPERIMENT.FIELD=VALUE`` settings (``inhand.catch_rule=estimator``) as config
+    fields per experiment; a VALUE that reads as JSON (a number, true) is that value, any
+    other one a string."""
+    out: dict[str, dict[str, Any]] = {}
+    for setting in settings:
+        target, sep, text = setting.partition("=")
+        name, dot, dotted = target.partition(".")
+        if not (sep and dot and name and dotted):
+            raise ConfigError(f"sensing sweep: --set {setting!r} must read EXPERIMENT.FIELD=VALUE")
+        try:
+            value: Any = json.loads(text)
+        except json.JSONDecodeError:
+            value = text
+        out.setdefault(name, {})[dotted] = value
     return out
 
 
@@ -333,13 +356,15 @@ def run_sensing_sweep(
     experiments: Sequence[Experiment] | None = None,
     full: bool = False,
     seed: int | None = None,
+    fields: Mapping[str, Mapping[str, Any]] | None = None,
     progress: bool = True,
     say: Callable[[str], None] = print,
 ) -> tuple[list[StrategyResult], dict[str, Any]]:
     """Runs (or resumes) the sweep in ``out`` on the ambient executor (open one with
     :func:`~regrasp.campaign.executors.open_executor`; without one, the local pool) and
     writes its tables, plots and ``summary.json``; returns the results and the summary.
-    Every point's config is validated before any trial runs."""
+    ``fields`` sets config fields per experiment name at every point (see
+    :func:`parse_field_settings`). Every point's config is validated before any trial runs."""
     grid = grid or SensingGrid()
     experiments = list(experiments) if experiments is not None else camera_experiments()
     if not experiments:
@@ -347,7 +372,7 @@ def run_sensing_sweep(
     points = grid.points()
     plans = []
     for e in experiments:
-        base = base_overrides(e, full=full, seed=seed)
+        base = base_overrides(e, full=full, seed=seed, fields=(fields or {}).get(e.name))
         plans.append((e, base, [(p, point_config(e, base, p)) for p in points]))
     identity: dict[str, Any] = {
         "sweep": "sensing",

@@ -89,6 +89,7 @@ class EncoderSection(StrictModel):
 #: the controller section's defaults (any cube: its side is the trial's).
 _NATIVE = _native.InHandController.defaults(0.05)
 _SERVO = _NATIVE["servo"]
+_ESTIMATOR = _NATIVE["estimator"]
 
 
 def _deg(rad: float) -> float:
@@ -226,6 +227,58 @@ class ControllerSection(StrictModel):
         )
 
 
+class EstimatorSection(StrictModel):
+    """The cube's state estimator of ``catch_rule = "estimator"`` (the native
+    ``EstimatorConfig``): a Kalman filter on the cube's angle and rate, predicted at 1 kHz
+    by both fingers' rolling kinematics while they hold it and by a free spin with Coulomb
+    friction after the release, each camera frame fused at its exposure instant. Every
+    default is declared in :mod:`.calibration` with how it was chosen."""
+
+    camera_angle_std_deg: float = Field(
+        default=round(math.degrees(_ESTIMATOR["camera_angle_std"]), 9),
+        gt=0.0,
+        le=45.0,
+        description="a frame's angle noise",
+    )
+    rolling_rate_std: float = Field(
+        default=_ESTIMATOR["rolling_rate_std"], gt=0.0, le=1e3, description="noise of the kinematics' rate (rad/s)"
+    )
+    rolling_accel_psd: float = Field(
+        default=_ESTIMATOR["rolling_accel_psd"], gt=0.0, le=1e9, description="rolling cube's acceleration (rad^2/s^3)"
+    )
+    free_accel_psd: float = Field(
+        default=_ESTIMATOR["free_accel_psd"], gt=0.0, le=1e9, description="free cube's acceleration (rad^2/s^3)"
+    )
+    free_spin_friction: float = Field(
+        default=_ESTIMATOR["free_spin_friction"],
+        ge=0.0,
+        le=10.0,
+        description="free spin's deceleration = this x g / cube side (rad/s^2)",
+    )
+    initial_angle_std_deg: float = Field(
+        default=round(math.degrees(_ESTIMATOR["initial_angle_std"]), 9), gt=0.0, le=45.0
+    )
+    max_angle_std_deg: float = Field(
+        default=round(math.degrees(_ESTIMATOR["max_angle_std"]), 9),
+        gt=0.0,
+        le=90.0,
+        description="eq. 13 holds the fingers while the angle is less certain than this",
+    )
+
+    def native_kwargs(self) -> dict[str, float]:
+        """The native ``EstimatorConfig`` mapping (radians)."""
+        rad = math.radians
+        return dict(
+            camera_angle_std=rad(self.camera_angle_std_deg),
+            rolling_rate_std=self.rolling_rate_std,
+            rolling_accel_psd=self.rolling_accel_psd,
+            free_accel_psd=self.free_accel_psd,
+            free_spin_friction=self.free_spin_friction,
+            initial_angle_std=rad(self.initial_angle_std_deg),
+            max_angle_std=rad(self.max_angle_std_deg),
+        )
+
+
 class PlantSection(StrictModel):
     timestep: float = Field(default=1e-4, gt=0.0, le=1e-3)
     table_friction: float = Field(default=0.07, ge=0.0, le=2.0)
@@ -271,6 +324,7 @@ class InHandSections(StrictModel):
     camera: CameraSection = CameraSection()
     encoders: EncoderSection = EncoderSection()
     controller: ControllerSection = ControllerSection()
+    estimator: EstimatorSection = EstimatorSection()
     plant: PlantSection = PlantSection()
     randomization: RandomizationSection = RandomizationSection()
     judge: JudgeSection = JudgeSection()
@@ -279,12 +333,14 @@ class InHandSections(StrictModel):
         "control periods between computing a torque and its acting on the joints (1: written at the "
         "next bus cycle, regrasp.experiments.actuation; 0: ideal, at the instant of its measurement)"
     )
-    catch_rule: Literal["vision_timed", "paper"] = Field(
+    catch_rule: Literal["vision_timed", "paper", "estimator"] = Field(
         default="vision_timed",
         description=(
             "'vision_timed': the controller's fields as given (the project's predicted catch with "
             "extrapolated camera angles, by default); 'paper': the paper's section 3.3 rule, catch once the "
-            "camera's angle passes controller.catch_theta_obj_deg (70), camera angles not extrapolated"
+            "camera's angle passes controller.catch_theta_obj_deg (70), camera angles not extrapolated; "
+            "'estimator': the predicted catch, the release and eq. 13 on the state estimator's angle "
+            "([estimator]) instead of the newest frame, the catch predicted with the free spin's friction"
         ),
     )
     engine: Literal["mujoco", "rapier"] = Field(
@@ -310,6 +366,8 @@ class InHandSections(StrictModel):
             kwargs["delay_compensation_ns"] = (self.encoders.delay_steps + self.command_delay_steps) * 1_000_000
         if self.catch_rule == "paper":
             kwargs.update(catch_trigger="angle", extrapolate_vision=False)
+        if self.catch_rule == "estimator":
+            kwargs.update(catch_trigger="predicted", belief="estimator", estimator=self.estimator.native_kwargs())
         return kwargs
 
 

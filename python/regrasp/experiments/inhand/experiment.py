@@ -47,7 +47,7 @@ class InHandPlugin(Experiment):
         Option("--engine", "physics engine: mujoco (default) or rapier", field="engine", kind=str),
         Option(
             "--catch-rule",
-            "vision_timed (default) or paper (the paper's 70 deg catch, no extrapolation)",
+            "vision_timed (default), paper (the paper's 70 deg catch, no extrapolation) or estimator (the state estimator's belief)",
             field="catch_rule",
             kind=str,
         ),
