@@ -50,7 +50,13 @@ def _unwrapped_to(truth: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
 
 
 def run(
-    rule: str, fps: float, latency: float, seeds: Sequence[int], repetitions: int, native: dict[str, Any] | None = None
+    rule: str,
+    fps: float,
+    latency: float,
+    seeds: Sequence[int],
+    repetitions: int,
+    native: dict[str, Any] | None = None,
+    estimator: dict[str, float] | None = None,
 ) -> list[dict[str, Any]]:
     """One record per trial: success, counters, and the belief's and frame's errors;
     ``native`` overrides fields of the controller's native config (a diagnosis only)."""
@@ -59,7 +65,11 @@ def run(
     out = []
     for seed in seeds:
         config = InHandConfig(
-            seed=seed, repetitions=repetitions, catch_rule=rule, camera={"fps": fps, "latency": latency}
+            seed=seed,
+            repetitions=repetitions,
+            catch_rule=rule,
+            camera={"fps": fps, "latency": latency},
+            estimator=estimator or {},
         )
         for spec in campaign.paper_specs(config):
             result = inhand_trial.run_trial(spec.params, spec.seed)
@@ -163,12 +173,14 @@ def main() -> None:
     p.add_argument(
         "--max-camera-age-ms", type=float, default=None, help="diagnosis: the controller's max_camera_age_ns set so"
     )
+    p.add_argument("--estimator", nargs="*", default=[], metavar="FIELD=VALUE", help="[estimator] fields")
     a = p.parse_args()
+    estimator = {k: float(v) for k, v in (x.split("=") for x in a.estimator)}
     native = {} if a.max_camera_age_ms is None else {"max_camera_age_ns": int(a.max_camera_age_ms * 1e6)}
     for fps in a.fps:
         for latency in a.latency:
             for rule in a.rule:
-                report(rule, fps, latency, run(rule, fps, latency, a.seeds, a.repetitions, native))
+                report(rule, fps, latency, run(rule, fps, latency, a.seeds, a.repetitions, native, estimator))
 
 
 if __name__ == "__main__":

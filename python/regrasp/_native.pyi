@@ -276,6 +276,19 @@ class _ServoGains(TypedDict, total=False):
     speed_limit: float
     accel_limit: float
 
+class _InHandEstimatorConfig(TypedDict, total=False):
+    """``regrasp_control::strategies::inhand::EstimatorConfig`` (radians, seconds)."""
+
+    camera_angle_std: float
+    rolling_rate_std: float
+    rolling_accel_psd: float
+    free_accel_psd: float
+    free_spin_friction: float
+    release_rate_retained: float
+    release_rate_spread: float
+    initial_angle_std: float
+    max_angle_std: float
+
 class _InHandConfig(TypedDict, total=False):
     """``regrasp_control::strategies::inhand::InHandConfig`` (radians, metres, ns); every
     field but ``object_size`` defaults to ``InHandController.defaults``'s."""
@@ -306,6 +319,8 @@ class _InHandConfig(TypedDict, total=False):
     period_ns: int
     max_camera_age_ns: int
     max_joint_rate: float
+    belief: Literal["camera", "estimator"]
+    estimator: _InHandEstimatorConfig
 
 _InHandPhase = Literal["grasping", "rotating", "releasing", "catching", "holding", "fault"]
 
@@ -317,6 +332,8 @@ class _InHandDiagnostics(TypedDict):
     phase_start_ns: dict[_InHandPhase, int]
     release_theta_obj: float
     implausible_readings: int
+    frames_out_of_history: int
+    uncertain_ticks: int
 
 @final
 class InHandController:

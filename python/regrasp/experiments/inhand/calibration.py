@@ -10,6 +10,7 @@ from regrasp.experiments.inhand.config import (
     TICK_COMPUTE_S,
     CameraSection,
     ControllerSection,
+    EstimatorSection,
     JudgeSection,
     PlantSection,
     RandomizationSection,
@@ -208,4 +209,94 @@ _REALISTIC_LOOP: tuple[Calibrated, ...] = (
     ),
 )
 
-CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP)
+_E = EstimatorSection()
+#: The seeds the state estimator (catch_rule = "estimator") was developed and tuned on:
+#: benches/inhand_belief.py on seeds 20-24 (60 trials a camera, 120 fps / 20 ms, 60 fps /
+#: 30 ms, 700 fps / 1 ms), checked on seeds 25-29, the sensing sweep on seed 30.
+_ESTIMATOR_SEEDS = tuple(range(20, 40))
+
+#: The state estimator's model (catch_rule = "estimator"). Tried at 60 fps / 30 ms on seeds
+#: 20-24 (60 trials each; the other values as finally chosen unless named): the first
+#: defaults (camera 0.57 deg, free psd 1000, friction 0.2, no release loss) 37/60; friction
+#: 0.3 and the rate held at 0 before the first frame 48/60; free psd 1e4 / 100 / 10: 33 / 52 /
+#: 53; camera 1.5 deg with psd 100: 55; kinematics' rate noise 5 / 1 rad/s: 44 / 55; the
+#: release loss (0.9 +- 0.05): 58/60 (120 fps / 20 ms: 60/60). On seeds 25-29: 60/60 at
+#: 60 / 30, 59/60 at 120 / 20, 59/60 at 700 / 1 (vision_timed there: 59/60).
+_ESTIMATOR: tuple[Calibrated, ...] = (
+    Calibrated(
+        "estimator.camera_angle_std_deg",
+        _E.camera_angle_std_deg,
+        "deg",
+        "fitted",
+        "a frame's angle noise in the filter: 0.57 deg (near the camera model's) and 1.5 deg tried; 1.5 kept "
+        "(frames while the tips cover the cube err by more)",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.rolling_rate_std",
+        _E.rolling_rate_std,
+        "rad/s",
+        "fitted",
+        "noise of the rolling kinematics' rate from the filtered encoder rates: 1, 2, 5 tried",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.rolling_accel_psd",
+        _E.rolling_accel_psd,
+        "rad^2/s^3",
+        "fitted",
+        "the rolling cube's acceleration: chosen once (about 900 deg/s reached in 15 ms), not varied",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.free_accel_psd",
+        _E.free_accel_psd,
+        "rad^2/s^3",
+        "fitted",
+        "the free cube's unmodelled acceleration: 10, 100, 1000, 1e4 tried",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.free_spin_friction",
+        _E.free_spin_friction,
+        "",
+        "fitted",
+        "free spin's deceleration x side / g: the ground truth's median from the release to the catch is "
+        "0.297 (seeds 20-24, every camera; benches/inhand_belief.py)",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.release_rate_retained",
+        _E.release_rate_retained,
+        "",
+        "fitted",
+        "share of its rate the cube keeps as the tips leave it: the ground truth's median 5-15 ms after the "
+        "release, friction added back, is 0.90 (p10 0.84, p90 0.97; seeds 20-22, 700 fps)",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.release_rate_spread",
+        _E.release_rate_spread,
+        "",
+        "fitted",
+        "standard deviation of that share: about half the p10-p90 spread above",
+        _ESTIMATOR_SEEDS,
+    ),
+    Calibrated(
+        "estimator.initial_angle_std_deg",
+        _E.initial_angle_std_deg,
+        "deg",
+        "physical",
+        "the cube is placed within +-1 deg (randomization.angle_deg) of 0; not varied",
+    ),
+    Calibrated(
+        "estimator.max_angle_std_deg",
+        _E.max_angle_std_deg,
+        "deg",
+        "fitted",
+        "eq. 13 holds while the angle is less certain than this: chosen once, never reached after the first frame",
+        _ESTIMATOR_SEEDS,
+    ),
+)
+
+CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP) + _ESTIMATOR

@@ -255,6 +255,15 @@ class EstimatorSection(StrictModel):
         le=10.0,
         description="free spin's deceleration = this x g / cube side (rad/s^2)",
     )
+    release_rate_retained: float = Field(
+        default=_ESTIMATOR["release_rate_retained"],
+        ge=0.0,
+        le=2.0,
+        description="share of its rate the cube keeps as the tips leave it",
+    )
+    release_rate_spread: float = Field(
+        default=_ESTIMATOR["release_rate_spread"], ge=0.0, le=1.0, description="standard deviation of that share"
+    )
     initial_angle_std_deg: float = Field(
         default=round(math.degrees(_ESTIMATOR["initial_angle_std"]), 9), gt=0.0, le=45.0
     )
@@ -274,6 +283,8 @@ class EstimatorSection(StrictModel):
             rolling_accel_psd=self.rolling_accel_psd,
             free_accel_psd=self.free_accel_psd,
             free_spin_friction=self.free_spin_friction,
+            release_rate_retained=self.release_rate_retained,
+            release_rate_spread=self.release_rate_spread,
             initial_angle_std=rad(self.initial_angle_std_deg),
             max_angle_std=rad(self.max_angle_std_deg),
         )

@@ -220,13 +220,23 @@ impl InHandController {
     fn estimate(&mut self, t_ns: i64, dt: f64, joints: &HandJoints, frame: Option<&ObjectEstimate>) {
         let motion = match self.phase {
             Phase::Grasping | Phase::Rotating => Motion::Rolling {
-                // Before the first frame the cube's centre, which the kinematics need, is unknown.
-                rate: self.last_frame_ns.and_then(|_| {
-                    let fingers = [&self.config.left, &self.config.right];
-                    rolling_rate(fingers, joints, &self.velocity, self.estimator.angle(), &self.object)
-                }),
+                // Before the first frame the cube's centre, which the kinematics need, is
+                // unknown; but the fingers then only press it (grasping) or hold (blind): at rest.
+                rate: match self.last_frame_ns {
+                    None => Some(0.0),
+                    Some(_) => {
+                        let fingers = [&self.config.left, &self.config.right];
+                        rolling_rate(fingers, joints, &self.velocity, self.estimator.angle(), &self.object)
+                    }
+                },
             },
             Phase::Holding => Motion::Rolling { rate: Some(0.0) },
+            // The release was decided at the previous tick: this one lets the cube go.
+            Phase::Releasing
+                if self.previous_ns == Some(self.diagnostics.phase_start_ns[Phase::Releasing as usize]) =>
+            {
+                Motion::Release
+            }
             Phase::Releasing | Phase::Catching | Phase::Fault => Motion::Free,
         };
         self.estimator.tick(t_ns, dt, motion);

@@ -25,6 +25,8 @@ pub enum Motion {
     Rolling { rate: Option<f64> },
     /// Spinning free on the table.
     Free,
+    /// The first tick of the free spin: the tips, leaving, took a share of the rate.
+    Release,
 }
 
 /// What became of a camera frame.
@@ -116,7 +118,7 @@ impl AngleEstimator {
         self.correct_angle(theta);
         if let Some(n) = next {
             self.propagate(n.dt - lead, n.motion);
-            self.correct_rate(n.motion);
+            self.after_prediction(n.motion);
             self.store(k + 1);
         }
         for j in k + 2..self.history.len() {
@@ -141,7 +143,26 @@ impl AngleEstimator {
 
     fn step(&mut self, dt: f64, motion: Motion) {
         self.propagate(dt, motion);
+        self.after_prediction(motion);
+    }
+
+    /// What a tick adds to its prediction: the kinematics' rate while rolling, the tips'
+    /// share of the rate at the release.
+    fn after_prediction(&mut self, motion: Motion) {
         self.correct_rate(motion);
+        if motion == Motion::Release {
+            self.released();
+        }
+    }
+
+    /// The rate scaled by the share the cube keeps as the tips leave it, with that
+    /// share's uncertainty.
+    fn released(&mut self) {
+        let (kept, spread) = (self.config.release_rate_retained, self.config.release_rate_spread);
+        let scale = Matrix2::new(1.0, 0.0, 0.0, kept);
+        let lost = spread * self.x[1];
+        self.x[1] *= kept;
+        self.p = scale * self.p * scale.transpose() + Matrix2::new(0.0, 0.0, 0.0, lost * lost);
     }
 
     /// The prediction over `dt`: constant rate while rolling, friction's slowing when free;
@@ -155,7 +176,7 @@ impl AngleEstimator {
                 self.x = f * self.x;
                 self.config.rolling_accel_psd
             }
-            Motion::Free => {
+            Motion::Free | Motion::Release => {
                 self.x =
                     Vector2::new(self.x[0] + self.spin.angle_after(self.x[1], dt), self.spin.rate_after(self.x[1], dt));
                 self.config.free_accel_psd

@@ -31,6 +31,11 @@ pub struct EstimatorConfig {
     /// Coulomb friction of the free spin: the cube decelerates at
     /// `free_spin_friction * g / object_size` (rad/s^2) until it stops.
     pub free_spin_friction: f64,
+    /// The share of its rate the cube keeps as the tips leave it (they drag on its faces
+    /// for a few milliseconds of the release).
+    pub release_rate_retained: f64,
+    /// Standard deviation of that share.
+    pub release_rate_spread: f64,
     /// Standard deviation of the angle at the start (rad): the cube is placed near 0.
     pub initial_angle_std: f64,
     /// While rotating, eq. 13 holds the fingers when the angle's standard deviation
@@ -41,11 +46,15 @@ pub struct EstimatorConfig {
 impl Default for EstimatorConfig {
     fn default() -> Self {
         Self {
-            camera_angle_std: 0.01,
+            // Each value chosen on the in-hand campaign's seeds 20-39 (declared, with how, in
+            // the experiment's calibration.py).
+            camera_angle_std: 0.026_179_938_779_914_94, // 1.5 deg
             rolling_rate_std: 2.0,
             rolling_accel_psd: 1e4,
-            free_accel_psd: 1e3,
-            free_spin_friction: 0.2,
+            free_accel_psd: 100.0,
+            free_spin_friction: 0.3,
+            release_rate_retained: 0.9,
+            release_rate_spread: 0.05,
             initial_angle_std: 0.03,
             max_angle_std: 0.1,
         }
@@ -60,6 +69,8 @@ impl EstimatorConfig {
         positive("estimator.rolling_accel_psd", self.rolling_accel_psd)?;
         positive("estimator.free_accel_psd", self.free_accel_psd)?;
         in_range("estimator.free_spin_friction", self.free_spin_friction, 0.0, 10.0, "within [0, 10]")?;
+        in_range("estimator.release_rate_retained", self.release_rate_retained, 0.0, 2.0, "within [0, 2]")?;
+        in_range("estimator.release_rate_spread", self.release_rate_spread, 0.0, 1.0, "within [0, 1]")?;
         positive("estimator.initial_angle_std", self.initial_angle_std)?;
         positive("estimator.max_angle_std", self.max_angle_std)?;
         Ok(self)
