@@ -23,6 +23,7 @@ nav:
   - Experiments, campaigns and configs: campaigns.md
   - Strategies:
       - In-hand regrasping: strategies/inhand.md
+      - In-hand with an ordinary camera: strategies/inhand-estimator.md
       - Throw and catch: strategies/throwcatch.md
       - High-speed scooping: strategies/scoop.md
       - What decides the scoop's trends: scoop-trends.md
