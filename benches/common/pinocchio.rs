@@ -2,6 +2,8 @@
 //! crates/control/build.rs when `PINOCCHIO_PREFIX` is set) on a [`SerialChain`], for the
 //! benches to time beside ours in the same run.
 
+#![allow(dead_code)] // each of the benches rnea and mass_matrix uses half of it
+
 use std::os::raw::{c_int, c_void};
 
 use nalgebra::Matrix3;

@@ -7,7 +7,8 @@
 use nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use proptest::prelude::*;
 use regrasp_kinematics::grasp::{
-    ContactForces, DirectionBasis, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle, in_friction_cone,
+    ContactForces, DirectionBasis, GraspError, ThreeContactGrasp, WeightedGrasp, decompose_along, friction_angle,
+    in_friction_cone,
 };
 
 fn vec3() -> impl Strategy<Value = Vector3<f64>> {
