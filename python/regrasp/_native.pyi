@@ -251,6 +251,58 @@ class SensorBank:
     def sample(self, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
     def read(self, t_ns: int, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
 
+class MjStepper:
+    """MuJoCo stepped natively (the lockstep loop's plant when given as ``RtLoop.run``'s
+    ``plant``): ``mj_step``'s address, a model and its data (mujoco structs with an
+    ``_address``), ``timestep_ns`` a step; ``(to - from) // timestep_ns`` steps an advance,
+    or with ``steps_done`` whole steps counted from t = 0."""
+
+    def __new__(
+        cls, mj_step: int, model: object, data: object, timestep_ns: int, *, steps_done: int | None = None
+    ) -> MjStepper: ...
+    @property
+    def physics_ns(self) -> int: ...
+    @property
+    def steps_done(self) -> int | None: ...
+    @property
+    def t_ns(self) -> int: ...
+
+class TickKernel:
+    """A trial's whole control tick natively (the control task's callback in
+    ``RtLoop.run``): reads ``sensed`` from ``views`` through ``bank`` (with the pre-drawn
+    ``noise``), reads the ``camera`` line, ticks ``controller``, writes ``command`` through
+    a delay line of ``delay_ticks``, records a row (t, phase, recorded, command, reading,
+    camera, the controller's ``extra_width`` values); its stop rule: ``hold_phase`` held
+    ``hold_time`` s, or ``planned_hold_ns`` after the planned apex (``refusal_grace_ns``
+    after a refusal)."""
+
+    def __new__(
+        cls,
+        views: Sequence[npt.NDArray[np.float64]],
+        sensed: Sequence[tuple[int, int]],
+        bank: SensorBank,
+        noise: npt.NDArray[np.float64] | None,
+        command: Sequence[tuple[int, int]],
+        delay_ticks: int,
+        recorded: Sequence[tuple[int, int]],
+        camera_width: int,
+        capacity: int,
+        controller: SpinController | GaitingController | ThrowCatchController,
+        *,
+        hold_phase: int | None = None,
+        hold_time: float = 0.0,
+        planned_hold_ns: int | None = None,
+        refusal_grace_ns: int = 0,
+        camera: DelayLine | None = None,
+        extra_width: int = 0,
+        refusal: Literal["last", "plant"] = "last",
+    ) -> TickKernel: ...
+    def __call__(self, t_ns: int, period_ns: int, /) -> None: ...
+    @property
+    def ticks(self) -> int: ...
+    def rows(self) -> npt.NDArray[np.float64]: ...
+    def refusals(self) -> list[tuple[int, Exception]]: ...
+
 def rtloop_reference_loop(
     period_ns: int, count: int, request: _RealtimeRequest
 ) -> tuple[npt.NDArray[np.uint64], dict[str, str]]: ...

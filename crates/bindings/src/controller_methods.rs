@@ -1,5 +1,5 @@
-//! The `#[pymethods]` every controller class shares, written once, and the [`Period`] of
-//! a Python caller's ticks.
+//! The `#[pymethods]` every controller class shares, written once, and the period of a
+//! Python caller's ticks ([`CallPeriod`]).
 //!
 //! pyo3 allows a class one `#[pymethods]` block (without its `multiple-pymethods`
 //! feature), so [`controller_pymethods!`] writes the whole block: the phase getters
@@ -8,30 +8,8 @@
 //! controller in a field `inner` implementing `regrasp_control::Controller`; see its use in
 //! `spin.rs` (two classes), `inhand.rs` and `throwcatch.rs`.
 
-use regrasp_rtloop::Period;
-
-/// The rtloop [`Period`] of a caller without a loop (Python calling `update` itself): the
-/// interval between the times of its calls, each call being a run at its release instant
-/// (so `nominal_ns`, `elapsed_ns` and `measured_ns` are equal), and zero on the first call
-/// since construction or reset, which has no interval yet.
-#[derive(Debug, Default, Clone, Copy)]
-pub struct CallPeriod {
-    previous_ns: Option<i64>,
-}
-
-impl CallPeriod {
-    /// The period of a call at `t_ns`; the call becomes the previous one.
-    pub fn next(&mut self, t_ns: i64) -> Period {
-        let ns = self.previous_ns.map_or(0, |p| u64::try_from(t_ns.saturating_sub(p)).unwrap_or(0));
-        self.previous_ns = Some(t_ns);
-        Period { nominal_ns: ns, elapsed_ns: ns, measured_ns: ns }
-    }
-
-    /// A reset: the next call has no interval.
-    pub fn restart(&mut self) {
-        self.previous_ns = None;
-    }
-}
+/// The period of a Python caller's ticks (moved to rtloop: a tick kernel uses it too).
+pub use regrasp_rtloop::CallPeriod;
 
 /// One `#[pymethods]` block for a controller class: the shared methods, then `{ ... }`.
 ///

@@ -14,6 +14,7 @@ mod rtloop;
 mod scoop;
 mod spin;
 mod throwcatch;
+mod tick_kernel;
 
 use pyo3::prelude::*;
 
@@ -35,6 +36,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spin::register(m)?;
     rapier::register(m)?;
     fourfinger::register(m)?;
+    tick_kernel::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }

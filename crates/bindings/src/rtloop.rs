@@ -15,7 +15,8 @@ use regrasp_rtloop::{
 };
 
 use crate::convert::{Int, Obj, Vector, choice, from_mapping, read_floats, to_mapping};
-use crate::errors::{StopLoop, TaskFault, loop_result};
+use crate::errors::{StopLoop, TaskFault, loop_pyerr, loop_result};
+use crate::tick_kernel::{NativeControl, PyMjStepper};
 
 /// Code of `RtloopError::TaskFailed` for a callback that raised `TaskFault`.
 const CODE_TASK_FAULT: u32 = 1;
@@ -58,12 +59,21 @@ struct PyTask<'py, 'a> {
     commands: &'a Bound<'py, PyList>,
     pending: Option<Bound<'py, PyAny>>,
     raised: &'a RefCell<Raised>,
+    /// A `TickKernel` callback: the tick runs natively.
+    native: Option<NativeControl<'py>>,
 }
 
 impl Task for PyTask<'_, '_> {
     fn run(&mut self, t_ns: u64, period: Period) -> TaskOutcome {
         if self.raised.borrow().error.is_some() {
             return TaskOutcome::Fault(RtloopError::TaskFailed { code: CODE_PYTHON_ERROR });
+        }
+        if let Some(native) = &mut self.native {
+            let outcome = native.run(t_ns, period);
+            if let Some(e) = native.error.take() {
+                self.raised.borrow_mut().error.get_or_insert(loop_pyerr(e));
+            }
+            return outcome;
         }
         match self.callback.call1((t_ns, period.elapsed_ns)) {
             Ok(command) => {
@@ -78,6 +88,10 @@ impl Task for PyTask<'_, '_> {
     }
 
     fn complete(&mut self, verdict: Verdict) {
+        if let Some(native) = &mut self.native {
+            native.complete(verdict);
+            return;
+        }
         let pending = self.pending.take();
         if let (Verdict::Apply, Some(command)) = (verdict, pending) {
             if let Err(e) = self.commands.set_item(self.index, command) {
@@ -106,6 +120,8 @@ impl Task for PyTask<'_, '_> {
 struct PyPlant<'py, 'a> {
     py: Python<'py>,
     plant: Option<Bound<'py, PyAny>>,
+    /// An `MjStepper` plant: MuJoCo steps natively.
+    stepper: Option<PyRefMut<'py, PyMjStepper>>,
     on_fault: Option<Bound<'py, PyAny>>,
     names: &'a [String],
     raised: &'a RefCell<Raised>,
@@ -113,6 +129,9 @@ struct PyPlant<'py, 'a> {
 
 impl Plant for PyPlant<'_, '_> {
     fn advance(&mut self, from_ns: u64, to_ns: u64) -> TaskOutcome {
+        if let Some(stepper) = &mut self.stepper {
+            return stepper.inner.advance(from_ns, to_ns);
+        }
         let Some(plant) = &self.plant else {
             return TaskOutcome::Continue;
         };
@@ -222,19 +241,26 @@ impl PyRtLoop {
             .tasks
             .iter()
             .enumerate()
-            .map(|(index, t)| PyTask {
-                py,
-                index,
-                name: &self.names[index],
-                callback: t.callback.bind(py).clone(),
-                virtual_compute: t.virtual_compute.as_ref().map(|v| v.bind(py).clone()),
-                commands: &commands,
-                pending: None,
-                raised: &raised,
+            .map(|(index, t)| {
+                Ok(PyTask {
+                    py,
+                    index,
+                    name: &self.names[index],
+                    callback: t.callback.bind(py).clone(),
+                    virtual_compute: t.virtual_compute.as_ref().map(|v| v.bind(py).clone()),
+                    commands: &commands,
+                    pending: None,
+                    raised: &raised,
+                    native: NativeControl::of(py, t.callback.bind(py))?,
+                })
             })
-            .collect();
+            .collect::<PyResult<_>>()?;
         let mut task_refs: Vec<&mut dyn Task> = py_tasks.iter_mut().map(|t| t as &mut dyn Task).collect();
-        let mut py_plant = PyPlant { py, plant, on_fault, names: &self.names, raised: &raised };
+        let stepper = match &plant {
+            Some(p) => p.cast::<PyMjStepper>().ok().map(|s| s.try_borrow_mut()).transpose()?,
+            None => None,
+        };
+        let mut py_plant = PyPlant { py, plant, stepper, on_fault, names: &self.names, raised: &raised };
         let summary = match &mut self.clock {
             ClockKind::Sim(clock) => self.inner.run(clock, duration_ns, &mut py_plant, &mut task_refs),
             ClockKind::Wall(clock) => {
@@ -340,7 +366,7 @@ impl PyRtLoop {
 /// A delay line with an optional stale-data watchdog (see `regrasp.rtloop.DelayLine`).
 #[pyclass(name = "DelayLine", module = "regrasp._native")]
 pub struct PyDelayLine {
-    inner: DelayLine,
+    pub(crate) inner: DelayLine,
 }
 
 #[pymethods]
@@ -413,7 +439,7 @@ impl PyDelayLine {
 /// A bank of sampled sensor channels (see `regrasp_rtloop::SensorBank`).
 #[pyclass(name = "SensorBank", module = "regrasp._native")]
 pub struct PySensorBank {
-    inner: SensorBank,
+    pub(crate) inner: SensorBank,
     // The arguments copied out of numpy, allocated once.
     truth: Vec<f64>,
     noise: Vec<f64>,

@@ -129,8 +129,8 @@ impl PySpinHand {
 /// `SpinController.defaults`); `profile` holds the learned table.
 #[pyclass(name = "SpinController", module = "regrasp._native")]
 pub struct PySpinController {
-    inner: SpinController,
-    period: CallPeriod,
+    pub(crate) inner: SpinController,
+    pub(crate) period: CallPeriod,
 }
 
 controller_pymethods! {
@@ -189,8 +189,8 @@ controller_pymethods! {
 /// between them, each the camera-measured remainder. `config` maps `GaitingConfig`.
 #[pyclass(name = "GaitingController", module = "regrasp._native")]
 pub struct PyGaitingController {
-    inner: GaitingController,
-    period: CallPeriod,
+    pub(crate) inner: GaitingController,
+    pub(crate) period: CallPeriod,
 }
 
 controller_pymethods! {

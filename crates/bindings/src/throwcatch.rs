@@ -87,8 +87,8 @@ fn error_to_py<'py>(py: Python<'py>, e: &ThrowError) -> PyResult<Bound<'py, PyDi
 /// `ThrowCatchConfig` (see `ThrowCatchController.defaults`); every one may be left out.
 #[pyclass(name = "ThrowCatchController", module = "regrasp._native")]
 pub struct PyThrowCatchController {
-    inner: ThrowCatchController,
-    period: CallPeriod,
+    pub(crate) inner: ThrowCatchController,
+    pub(crate) period: CallPeriod,
 }
 
 impl PyThrowCatchController {

@@ -34,6 +34,7 @@ mod joint_values;
 mod phase_enum;
 mod rate_estimator;
 pub mod strategies;
+pub mod tick_laws;
 
 pub use controller::Controller;
 pub use controller_task::{CONTROLLER_ERROR_CODE, ControllerTask, HardwareIo};

@@ -10,6 +10,9 @@
 //!   optional busy-wait, SCHED_FIFO, affinity and locked memory, see [`realtime`]).
 //! * [`DelayLine`]: measurements visible after a latency, with a stale-data watchdog;
 //!   [`SensorBank`]: a simulated sensor's saturation, noise and quantisation before it.
+//! * [`TickKernel`]: a lockstep trial's whole control tick natively (sensors, delay
+//!   lines, the controller through a [`TickLaw`], the command, the record), over
+//!   [`RawView`]s of MuJoCo's arrays, with MuJoCo stepped by [`MjStepper`].
 //! * Statistics per task ([`TaskStats`]) and an FNV-1a hash of the event trace ([`Trace`]).
 //!
 //! ```
@@ -47,10 +50,12 @@
 //! wall clock uses Linux system calls).
 
 pub mod alloc_counter;
+mod call_period;
 mod clock;
 mod delay_line;
 mod error;
 mod fault;
+mod mj_stepper;
 mod rate;
 pub mod realtime;
 mod reference;
@@ -59,13 +64,16 @@ pub mod scheduler;
 mod sensor_bank;
 mod stats;
 mod task;
+mod tick_kernel;
 mod trace;
 mod wall_clock;
 
+pub use call_period::CallPeriod;
 pub use clock::{Clock, SimClock, WaitThrough};
 pub use delay_line::{DelayLine, Sample};
 pub use error::{Result, RtloopError};
 pub use fault::{Fault, FaultCause};
+pub use mj_stepper::{MjStepFn, MjStepper, RawView, StepRule};
 pub use rate::{NS_PER_S, Rate};
 pub use realtime::{Grant, RealtimeGuard, RealtimeRequest, RealtimeStatus};
 pub use reference::{MAX_REFERENCE_WAKEUPS, latency_buffer, reference_loop};
@@ -74,5 +82,6 @@ pub use scheduler::{Loop, LoopConfig, RunSummary, Stop};
 pub use sensor_bank::{NoiseAt, SensorBank};
 pub use stats::{Distribution, MAX_TRACKED_NS, TaskStats};
 pub use task::{OverrunPolicy, Period, Plant, PolicyName, Task, TaskConfig, TaskOutcome, TaskSpec, Verdict};
+pub use tick_kernel::{Gather, KernelSpec, LAW_FAILED_CODE, LawTick, RefusalHold, TickKernel, TickLaw};
 pub use trace::{EventKind, NO_TASK, Trace, TraceEvent, flags};
 pub use wall_clock::{WallClock, WallConfig, monotonic_ns, sleep_until_monotonic};

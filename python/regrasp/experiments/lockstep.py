@@ -55,6 +55,17 @@ acts over ``[t, t + period)``. So the command computed at tick ``k`` acts from t
 command of tick ``k - 1`` acts one period longer, as a drive that misses a cycle holds
 its last command.
 
+The native path (:meth:`Lockstep.run_kernel`): the same loop, the same order and the
+same timing rule, with the control tick a :class:`regrasp._native.TickKernel` (the
+encoders' sensor bank with their noise drawn before the run, the camera's delay line
+read, the Rust controller's update, the command through the publication and the delay
+line into MuJoCo's ``ctrl``, the record's row: one native call a tick, no Python) and
+the plant MuJoCo stepped from Rust (:func:`regrasp.plants.physics.native_stepper`).
+The tick's command is sent into the delay line when the loop has judged the tick,
+rather than at the next instant's ``advance``: no physics runs in between, so the plant
+receives the same command before the same physics. Sensor tasks stay Python callables at
+their own rates.
+
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
 during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
@@ -71,7 +82,7 @@ import numpy.typing as npt
 
 from regrasp import rtloop
 from regrasp.experiments.actuation import CommandDelay
-from regrasp.plants.physics import physics_ns
+from regrasp.plants.physics import count, physics_ns
 
 if TYPE_CHECKING:
     from regrasp.faults.timing import TickTiming
@@ -223,21 +234,7 @@ class Lockstep:
 
     def run(self, control: Control, duration_ns: int) -> LockstepRun:
         """Runs the loop over ``[0, duration_ns)`` or until ``control`` returns True."""
-        loop = rtloop.Loop("sim", measure_host_compute=False)
-        for sensor in self._sensors:
-            sample = sensor.sample
-
-            def task(t_ns: int, _period_ns: int, sample: Sample = sample) -> None:
-                sample(t_ns)
-
-            loop.add_task(
-                sensor.name,
-                callback=task,
-                rate_hz=sensor.rate_hz,
-                period_ns=sensor.period_ns,
-                offset_ns=sensor.offset_ns,
-                order=0,
-            )
+        loop = self._loop_with_sensors()
         ticks = [0]
         last: list[tuple[int, tuple[Any, ...] | None]] = []
 
@@ -287,6 +284,59 @@ class Lockstep:
             overruns=int(control_stats["overruns"]),
             held=int(control_stats["held"]),
         )
+
+    def run_kernel(self, kernel: Any, stepper: Any, duration_ns: int) -> LockstepRun:
+        """Runs the loop over ``[0, duration_ns)`` with the native control tick ``kernel``
+        (a :class:`regrasp._native.TickKernel`, which owns the actuation and its delay
+        line: :meth:`actuator` is not used) and the native plant ``stepper`` (a
+        :class:`regrasp._native.MjStepper`), until the kernel's stop rule ends it
+        (module docs). Needs a timing."""
+        timing = self.timing
+        if timing is None:
+            raise ValueError("the native tick needs a timing (a TickTiming)")
+        loop = self._loop_with_sensors()
+        loop.add_task(
+            "control",
+            callback=kernel,
+            period_ns=self.control_period_ns,
+            order=1,
+            budget_ns=timing.budget_ns,
+            policy=timing.policy,
+            max_consecutive_overruns=timing.max_consecutive_overruns,
+            virtual_compute_ns=timing.virtual_compute,
+        )
+        start = physics_ns()
+        result = loop.run(duration_ns, plant=stepper)
+        count(stepper.physics_ns)
+        spent = physics_ns() - start
+        control_stats = loop.stats()["tasks"]["control"]
+        return LockstepRun(
+            int(kernel.ticks),
+            int(result["end_ns"]),
+            str(result["stop"]),
+            spent,
+            overruns=int(control_stats["overruns"]),
+            held=int(control_stats["held"]),
+        )
+
+    def _loop_with_sensors(self) -> rtloop.Loop:
+        """A sim loop with the sensor tasks added (order 0: before the control tick)."""
+        loop = rtloop.Loop("sim", measure_host_compute=False)
+        for sensor in self._sensors:
+            sample = sensor.sample
+
+            def task(t_ns: int, _period_ns: int, sample: Sample = sample) -> None:
+                sample(t_ns)
+
+            loop.add_task(
+                sensor.name,
+                callback=task,
+                rate_hz=sensor.rate_hz,
+                period_ns=sensor.period_ns,
+                offset_ns=sensor.offset_ns,
+                order=0,
+            )
+        return loop
 
     def _published_then(self, advance: Advance, loop: rtloop.Loop, ticks: list[int]) -> Advance:
         """``advance`` after sending the command the loop published (or held) at the

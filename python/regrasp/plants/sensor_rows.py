@@ -16,9 +16,12 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["consecutive", "contact_force_in_world", "cross"]
+__all__ = ["Gathers", "consecutive", "contact_force_in_world", "cross"]
 
 Array = npt.NDArray[np.float64]
+Gathers = list[tuple[int, int]]
+"""(view, index) pairs: the floats of a plant's arrays a native tick kernel reads or
+writes (:class:`regrasp._native.TickKernel`)."""
 
 
 def consecutive(what: str, index: npt.ArrayLike) -> slice:

@@ -134,6 +134,23 @@ class Encoder:
         """One quantised, noisy sample of ``true_values`` (shape ``(width,)``), not delayed."""
         return self._bank.sample(true_values, self._noise())
 
+    @property
+    def bank(self) -> SensorBank:
+        """The native bank of the arithmetic (a native tick kernel copies it)."""
+        return self._bank
+
+    def predrawn_noise(self, samples: int) -> Array | None:
+        """The noise of the next ``samples`` samples (samples, width), drawn now, for a
+        native tick kernel that samples in this encoder's place (None when the encoder
+        draws none): the numbers the samples would draw, when the generator serves this
+        encoder alone (see ``noise_block``)."""
+        if not self._draws:
+            return None
+        if self._next != len(self._drawn):
+            raise RuntimeError("the encoder holds drawn noise not yet used; pre-draw before the first read")
+        noise: Array = self._rng.normal(0.0, self.noise_std, (samples, self.width))
+        return noise
+
     def read(self, t_ns: int, true_values: Array) -> Array:
         """Samples ``true_values`` at ``t_ns`` and returns the newest sample visible then."""
         if self._draws:

@@ -231,6 +231,11 @@ class PoseCamera:
             self.frames.append((t_ns, estimate))
         return estimate
 
+    @property
+    def line(self) -> DelayLine:
+        """The delay line of the estimates (a native tick kernel reads it)."""
+        return self._line
+
     def latest(self, t_ns: int) -> tuple[int, Array] | None:
         """The newest estimate visible at ``t_ns``: (exposure instant, estimate), or None."""
         return self._line.latest(t_ns)

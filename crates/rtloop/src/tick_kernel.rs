@@ -1,0 +1,348 @@
+//! One control tick of the lockstep loop in one native call: everything between two
+//! physics steps, without Python.
+//!
+//! A [`TickKernel`] is configured once per trial with [`RawView`]s of MuJoCo's arrays
+//! and, for each tick at `t`:
+//!
+//! 1. gathers the sensed true values from the views (`sensed`), and reads them through
+//!    its [`SensorBank`] (saturation, quantisation, latency) with the next row of the
+//!    noise drawn before the run (the Python sensor model's generator, drawn in one
+//!    block: the same numbers, as the generator serves that sensor alone);
+//! 2. hands the reading and the newest visible camera sample to the [`TickLaw`] (the
+//!    controller's update and the trial's stop rule), which writes the command; a tick
+//!    the controller refuses keeps the previous tick's command (zero before the first),
+//!    or with [`RefusalHold::Plant`] the command the plant holds now (the targets' values);
+//! 3. records row `k`: `t` (s), the law's phase index, the `recorded` true values, the
+//!    command, the reading, the camera sample (NaN when none) and the law's own
+//!    `extra_width` values (its reference, say);
+//!
+//! and, on the loop's verdict ([`TickKernel::complete`]), publishes the command (or holds
+//! the published one after an overrun), pushes it into the command delay line of
+//! `delay_ticks` periods, and writes what comes out into the `command` targets (MuJoCo's
+//! `ctrl`): before the physics that follows the tick. Nothing allocates after
+//! construction.
+
+use crate::delay_line::Sample;
+use crate::error::{Result, RtloopError};
+use crate::mj_stepper::RawView;
+use crate::sensor_bank::SensorBank;
+use crate::task::Verdict;
+
+/// One float of one view: `views[view][index]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Gather {
+    pub view: usize,
+    pub index: usize,
+}
+
+/// What a [`TickLaw`] made of a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawTick {
+    /// The command was written.
+    Computed,
+    /// The controller refused the tick (the law keeps why): the kernel holds a command.
+    Refused,
+    /// The controller could not start (the law keeps why): the loop makes a safe stop.
+    Failed,
+}
+
+/// The code of the [`RtloopError::TaskFailed`] of a [`LawTick::Failed`].
+pub const LAW_FAILED_CODE: u32 = 3;
+
+/// Which command a refused tick keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefusalHold {
+    /// The previous tick's (zero before the first).
+    Last,
+    /// What the plant holds now: the command targets' values.
+    Plant,
+}
+
+/// The controller's side of a tick (implemented per strategy in `regrasp-control`).
+pub trait TickLaw {
+    /// The controller's update at `t_ns` from `reading` (the sensor bank's visible
+    /// sample) and `camera` (the newest visible estimate), writing `command`.
+    fn tick(&mut self, t_ns: i64, reading: &[f64], camera: Option<Sample<'_>>, command: &mut [f64]) -> LawTick;
+    /// The controller's phase after the tick, as its index.
+    fn phase_index(&self) -> u8;
+    /// Whether the trial ends after this tick (its stop rule) at `t_ns`, `t` in s.
+    fn finished(&mut self, t_ns: u64, t: f64) -> bool;
+    /// The law's own values of the record row (`KernelSpec::extra_width` of them).
+    fn record(&self, out: &mut [f64]) {
+        out.fill(f64::NAN);
+    }
+}
+
+/// A kernel's wiring (module docs).
+#[derive(Debug)]
+pub struct KernelSpec {
+    pub views: Vec<RawView>,
+    pub sensed: Vec<Gather>,
+    pub bank: SensorBank,
+    /// Pre-drawn noise, one row of `bank.width()` a tick; empty: the bank draws none.
+    pub noise: Vec<f64>,
+    pub command: Vec<Gather>,
+    pub delay_ticks: usize,
+    pub recorded: Vec<Gather>,
+    pub camera_width: usize,
+    pub extra_width: usize,
+    pub refusal: RefusalHold,
+    /// Rows of the record: the most ticks of a run.
+    pub capacity: usize,
+}
+
+/// The native control tick (module docs).
+#[derive(Debug)]
+pub struct TickKernel {
+    spec: KernelSpec,
+    truth: Vec<f64>,
+    noise: Vec<f64>,
+    noise_next: usize,
+    pending: Vec<f64>,
+    last: Vec<f64>,
+    published: Option<usize>,
+    /// `delay_ticks` commands in flight (a ring), each Some once a command entered.
+    line: Vec<f64>,
+    line_full: Vec<bool>,
+    line_head: usize,
+    published_values: Vec<f64>,
+    rows: Vec<f64>,
+    row_width: usize,
+    ticks: usize,
+}
+
+impl TickKernel {
+    pub fn new(mut spec: KernelSpec) -> Result<Self> {
+        for (name, gathers) in [("sensed", &spec.sensed), ("command", &spec.command), ("recorded", &spec.recorded)] {
+            check_gathers(name, gathers, &spec.views)?;
+        }
+        let width = spec.bank.width();
+        if spec.sensed.len() != width {
+            return Err(RtloopError::WidthMismatch { name: "sensed", expected: width, got: spec.sensed.len() });
+        }
+        if spec.noise.len() % width != 0 {
+            return Err(RtloopError::WidthMismatch {
+                name: "noise row",
+                expected: width,
+                got: spec.noise.len() % width,
+            });
+        }
+        crate::error::positive_ns("capacity", spec.capacity as u64)?;
+        let c = spec.command.len();
+        let row_width = 2 + spec.recorded.len() + c + width + spec.camera_width + spec.extra_width;
+        Ok(Self {
+            truth: vec![0.0; width],
+            noise: core::mem::take(&mut spec.noise),
+            noise_next: 0,
+            pending: vec![0.0; c],
+            last: vec![0.0; c],
+            published: None,
+            line: vec![0.0; spec.delay_ticks * c],
+            line_full: vec![false; spec.delay_ticks],
+            line_head: 0,
+            published_values: vec![0.0; c],
+            rows: vec![f64::NAN; spec.capacity * row_width],
+            row_width,
+            ticks: 0,
+            spec,
+        })
+    }
+
+    /// Ticks run so far.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// Values a record row holds (module docs, step 3).
+    pub fn row_width(&self) -> usize {
+        self.row_width
+    }
+
+    /// The rows of the ticks run so far, row-major.
+    pub fn rows(&self) -> &[f64] {
+        &self.rows[..self.ticks * self.row_width]
+    }
+
+    /// Tick `k` at `t_ns` (steps 1-3 of the module docs); true ends the run after it.
+    pub fn tick(&mut self, t_ns: u64, law: &mut dyn TickLaw, camera: Option<Sample<'_>>) -> Result<bool> {
+        if self.ticks == self.spec.capacity {
+            return Err(RtloopError::CapacityExceeded { name: "the record's rows", capacity: self.spec.capacity });
+        }
+        let s = &self.spec;
+        for (value, g) in self.truth.iter_mut().zip(&s.sensed) {
+            *value = s.views[g.view].get(g.index);
+        }
+        let width = s.bank.width();
+        let noise = if self.noise.is_empty() {
+            None
+        } else {
+            let start = self.noise_next * width;
+            if start + width > self.noise.len() {
+                let capacity = self.noise.len() / width;
+                return Err(RtloopError::CapacityExceeded { name: "the pre-drawn noise rows", capacity });
+            }
+            self.noise_next += 1;
+            Some(&self.noise[start..start + width])
+        };
+        let reading = self.spec.bank.read(t_ns, &self.truth, noise)?;
+        let t_signed = t_ns.min(i64::MAX as u64) as i64;
+        match law.tick(t_signed, reading, camera, &mut self.pending) {
+            LawTick::Computed => {}
+            LawTick::Refused if self.spec.refusal == RefusalHold::Last => self.pending.copy_from_slice(&self.last),
+            LawTick::Refused => {
+                for (out, g) in self.pending.iter_mut().zip(&self.spec.command) {
+                    *out = self.spec.views[g.view].get(g.index);
+                }
+            }
+            LawTick::Failed => return Err(RtloopError::TaskFailed { code: LAW_FAILED_CODE }),
+        }
+        self.last.copy_from_slice(&self.pending);
+        let t = t_ns as f64 * 1e-9;
+        let row = &mut self.rows[self.ticks * self.row_width..(self.ticks + 1) * self.row_width];
+        row[0] = t;
+        row[1] = f64::from(law.phase_index());
+        let (recorded, rest) = row[2..].split_at_mut(self.spec.recorded.len());
+        for (out, g) in recorded.iter_mut().zip(&self.spec.recorded) {
+            *out = self.spec.views[g.view].get(g.index);
+        }
+        let (command, rest) = rest.split_at_mut(self.pending.len());
+        command.copy_from_slice(&self.pending);
+        let (read, rest) = rest.split_at_mut(width);
+        read.copy_from_slice(reading);
+        let (seen, extra) = rest.split_at_mut(self.spec.camera_width);
+        match camera {
+            Some(sample) if sample.values.len() == seen.len() => seen.copy_from_slice(sample.values),
+            _ => seen.fill(f64::NAN),
+        }
+        law.record(extra);
+        self.ticks += 1;
+        Ok(law.finished(t_ns, t))
+    }
+
+    /// The loop's verdict on the tick just run: publish (or hold), then the delay line,
+    /// then the plant's command (module docs).
+    pub fn complete(&mut self, verdict: Verdict) {
+        if verdict == Verdict::Apply {
+            self.published_values.copy_from_slice(&self.pending);
+            self.published = Some(self.ticks);
+        }
+        let c = self.pending.len();
+        let has = self.published.is_some();
+        if self.spec.delay_ticks == 0 {
+            if has {
+                write(&self.spec, &self.published_values);
+            }
+            return;
+        }
+        let head = self.line_head;
+        let slot = &mut self.line[head * c..(head + 1) * c];
+        if self.line_full[head] {
+            write(&self.spec, slot);
+        }
+        slot.copy_from_slice(&self.published_values);
+        self.line_full[head] = has;
+        self.line_head = (head + 1) % self.spec.delay_ticks;
+    }
+}
+
+fn write(spec: &KernelSpec, command: &[f64]) {
+    for (&value, g) in command.iter().zip(&spec.command) {
+        spec.views[g.view].set(g.index, value);
+    }
+}
+
+fn check_gathers(name: &'static str, gathers: &[Gather], views: &[RawView]) -> Result<()> {
+    for g in gathers {
+        let Some(view) = views.get(g.view) else {
+            return Err(RtloopError::InvalidValue { name, value: g.view as u64, requirement: "a view's index" });
+        };
+        if g.index >= view.len() {
+            return Err(RtloopError::InvalidValue { name, value: g.index as u64, requirement: "within its view" });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensor_bank::NoiseAt;
+
+    /// Commands `t` (ms) a tick, refuses at 3 ms; ends at 5 ms.
+    struct Clocked;
+    impl TickLaw for Clocked {
+        fn tick(&mut self, t_ns: i64, _: &[f64], _: Option<Sample<'_>>, command: &mut [f64]) -> LawTick {
+            if t_ns == 3_000_000 {
+                return LawTick::Refused;
+            }
+            command[0] = t_ns as f64 * 1e-6;
+            LawTick::Computed
+        }
+        fn phase_index(&self) -> u8 {
+            7
+        }
+        fn finished(&mut self, t_ns: u64, _: f64) -> bool {
+            t_ns >= 5_000_000
+        }
+    }
+
+    fn kernel(state: &mut [f64; 2], delay_ticks: usize, refusal: RefusalHold) -> TickKernel {
+        // View 0: the truth (one joint), view 1: the plant's command.
+        let (truth, ctrl) = state.split_at_mut(1);
+        let views = unsafe { vec![RawView::new(truth.as_mut_ptr(), 1), RawView::new(ctrl.as_mut_ptr(), 1)] };
+        let bank = SensorBank::new(&[0.5], f64::INFINITY, NoiseAt::Counts, 0, 1).unwrap();
+        TickKernel::new(KernelSpec {
+            views,
+            sensed: vec![Gather { view: 0, index: 0 }],
+            bank,
+            noise: vec![0.4; 8],
+            command: vec![Gather { view: 1, index: 0 }],
+            delay_ticks,
+            recorded: vec![Gather { view: 0, index: 0 }],
+            camera_width: 1,
+            extra_width: 0,
+            refusal,
+            capacity: 8,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn a_command_acts_after_the_delay_and_a_refused_tick_keeps_the_last() {
+        let mut state = [0.8, -1.0];
+        let mut k = kernel(&mut state, 2, RefusalHold::Last);
+        let mut plant = Vec::new();
+        for tick in 0..6u64 {
+            let end = k.tick(tick * 1_000_000, &mut Clocked, None).unwrap();
+            k.complete(if tick == 4 { Verdict::Hold } else { Verdict::Apply });
+            // SAFETY: no tick runs while the state is read.
+            plant.push(unsafe { *std::ptr::addr_of!(state[1]) });
+            assert_eq!(end, tick == 5);
+        }
+        // Two ticks of delay (the plant keeps its -1 meanwhile); tick 3 refused: 2 again;
+        // tick 4 overran under a holding policy: the published 2 once more.
+        assert_eq!(plant, [-1.0, -1.0, 0.0, 1.0, 2.0, 2.0]);
+        let rows = k.rows();
+        assert_eq!(k.row_width(), 6);
+        // t, phase, recorded truth, command, reading (0.8 / 0.5 = 1.6 -> 2 counts, + round(0.4) = 0), camera.
+        assert_eq!(&rows[6..11], &[1e-3, 7.0, 0.8, 1.0, 1.0]);
+        assert!(rows[11].is_nan());
+        assert_eq!(rows[3 * 6 + 3], 2.0, "the refused tick records the command it kept");
+    }
+
+    #[test]
+    fn a_refused_tick_can_keep_what_the_plant_holds_and_the_record_is_bounded() {
+        let mut state = [0.0, 9.0];
+        let mut k = kernel(&mut state, 0, RefusalHold::Plant);
+        for tick in 0..4u64 {
+            k.tick(tick * 1_000_000, &mut Clocked, None).unwrap();
+            k.complete(Verdict::Apply);
+        }
+        assert_eq!(k.rows()[3 * 6 + 3], 2.0);
+        for tick in 4..8u64 {
+            k.tick(tick * 1_000_000, &mut Clocked, None).unwrap();
+        }
+        let err = k.tick(8_000_000, &mut Clocked, None).unwrap_err();
+        assert_eq!(err.to_string(), "the record's rows: the loop was built for at most 8, all in use");
+    }
+}
