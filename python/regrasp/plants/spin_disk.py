@@ -41,8 +41,9 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from regrasp import _native
 from regrasp.plants import physics
-from regrasp.plants.sensor_rows import consecutive, contact_force_in_world
+from regrasp.plants.sensor_rows import Gathers, consecutive, contact_force_in_world
 from regrasp.plants.two_finger_hand import HandParameters
 
 __all__ = ["SPIN_HAND", "DiskParameters", "HandParameters", "SpinDiskPlant", "build_mjcf", "tip_forces_of"]
@@ -198,6 +199,26 @@ class SpinDiskPlant:
         if n > 0:
             physics.step(self.model, self.data, int(n))
         self.t_ns = t_ns
+
+    def native_stepper(self) -> _native.MjStepper:
+        """This plant's physics stepped natively, as :meth:`advance` steps it."""
+        return physics.native_stepper(self.model, self.data, self.timestep_ns)
+
+    def kernel_wiring(self, *, record: bool) -> tuple[list[Array], Gathers, Gathers, Gathers]:
+        """What a native tick kernel reads and writes here: the views (``qpos``, ``qvel``,
+        ``ctrl``, ``sensordata``, ``geom_xpos``) and, as (view, index) pairs, the
+        encoders' truth (the joints' ``qpos``), the command (the torques' ``ctrl``) and
+        the recorded truth: the disk's angle and rate, the joints, and with ``record``
+        the contact sensors (:meth:`contact_sensors`) and the tip centres
+        (:meth:`tip_centers`, row-major)."""
+        views = [self._qpos, self._qvel, self._ctrl, self._sensordata, self._geom_xpos]
+        joints = [(0, int(i)) for i in self._joint_qpos]
+        command = [(2, i) for i in range(self.model.nu)]
+        recorded = [(0, self._disk_qpos), (1, self._disk_dof), *joints]
+        if record:
+            recorded += [(3, i) for i in range(CONTACT_WIDTH)]
+            recorded += [(4, 3 * int(g) + axis) for g in self._tip_geoms for axis in (0, 1)]
+        return views, joints, command, recorded
 
     @property
     def joint_positions(self) -> Array:

@@ -12,6 +12,7 @@ Gaussian angle noise); the judge (:mod:`.judge`) reads the plant's ground truth.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -22,7 +23,7 @@ from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
@@ -114,22 +115,72 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     )
     capacity = int(params.max_duration * 1e9 / CONTROL_PERIOD_NS) + 2
     recorder = Recorder(SERIES, capacity)
-    phases = type(controller).PHASES
-    hold_index = phases.index("hold")
-    end: dict[str, float] = {}
     truth = np.zeros(1)
 
     def expose(t_ns: int) -> None:
         truth[0] = plant.disk_angle
         camera.expose(t_ns, truth)
 
-    rows = recorder.rows
-    c_q, c_tau, c_enc = recorder.columns("q0", 4), recorder.columns("tau0", 4), recorder.columns("enc0", 4)
-    c_camera = recorder.column("camera_angle")
     # A recorded trial keeps the tips' contact sensors and centres a tick; the tangential
     # forces (f_left, f_right) come from them after the run.
     contacts = np.full((capacity, CONTACT_WIDTH), np.nan) if params.record else None
     tips = np.full((capacity, 2, 2), np.nan) if params.record else None
+
+    # The native tick, unless a hook replaces the command or a fault wraps the sensors.
+    parts = (params, plant, controller, encoders, camera, faults, recorder, contacts, tips, phi0, expose)
+    run = _run_native(*parts) if hook is None and not faults.active else _run_python(*parts, hook)
+    series = recorder.series(run.ticks)
+    if contacts is not None and tips is not None:
+        series.update(_tangential_forces(hand, contacts[: run.ticks], tips[: run.ticks]))
+    verdict = judge(
+        series["t"],
+        np.radians(series["disk_deg"]),
+        series["disk_rate"],
+        plant.touching(),
+        math.radians(params.target_deg),
+        math.radians(params.tolerance_deg),
+    )
+    metrics: dict[str, bool | int | float | str] = {
+        **verdict.metrics(),
+        "friction": friction,
+        "bearing_damping": damping,
+        "initial_angle_deg": math.degrees(phi0),
+        "steps": int(getattr(controller, "steps", 0)),
+        "catch_time": float(getattr(controller, "catch_time", None) or math.nan),
+    }
+    result = TrialResult(
+        key={"method": params.method, "target_deg": params.target_deg},
+        success=verdict.success,
+        metrics=metrics,
+        failure=verdict.failure,
+        series=series if params.record else {},
+    )
+    torque = np.column_stack([series[f"tau{i}"] for i in range(4)])
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=plant.hand.torque_limit, fault_phase=fault_phase)
+
+
+def _run_python(
+    params: SpinTrial,
+    plant: SpinDiskPlant,
+    controller: Any,
+    encoders: Any,
+    camera: Any,
+    faults: FaultSession,
+    recorder: Recorder,
+    contacts: Array | None,
+    tips: Array | None,
+    phi0: float,
+    expose: Callable[[int], None],
+    hook: ControlHook | None,
+) -> LockstepRun:
+    """The trial's loop with its control tick in Python (a hook, or faults that wrap the
+    sensors)."""
+    rows = recorder.rows
+    c_q, c_tau, c_enc = recorder.columns("q0", 4), recorder.columns("tau0", 4), recorder.columns("enc0", 4)
+    c_camera = recorder.column("camera_angle")
+    hold_index = type(controller).PHASES.index("hold")
+    end: dict[str, float] = {}
 
     def control(k: int, t_ns: int) -> bool:
         joints = plant.joint_positions  # the truth, read once: the encoders' and the record's
@@ -169,32 +220,61 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     actuate = loop.actuator(plant.set_torques)
     loop.add_sensor("camera", expose, rate_hz=params.fps)
     run = loop.run(control, int(params.max_duration * 1e9))
-    series = recorder.series(run.ticks)
+    return run
+
+
+def _run_native(
+    params: SpinTrial,
+    plant: SpinDiskPlant,
+    controller: Any,
+    encoders: Encoder,
+    camera: PoseCamera,
+    faults: FaultSession,
+    recorder: Recorder,
+    contacts: Array | None,
+    tips: Array | None,
+    phi0: float,
+    expose: Callable[[int], None],
+) -> LockstepRun:
+    """The trial's loop with the native tick (:meth:`Lockstep.run_kernel`): the same
+    readings, commands and record as :func:`_run_python` without a hook."""
+    capacity = recorder.capacity
+    views, sensed, command, recorded = plant.kernel_wiring(record=contacts is not None)
+    kernel = _native.TickKernel(
+        views,
+        sensed,
+        encoders.bank,
+        encoders.predrawn_noise(capacity),
+        command,
+        0,
+        recorded,
+        1,
+        capacity,
+        controller,
+        hold_phase=type(controller).PHASES.index("hold"),
+        hold_time=params.hold_time,
+        camera=camera.line,
+    )
+    loop = Lockstep(plant.advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    loop.add_sensor("camera", expose, rate_hz=params.fps)
+    stepper = plant.native_stepper()
+    run = loop.run_kernel(kernel, stepper, int(params.max_duration * 1e9))
+    plant.t_ns = int(stepper.t_ns)
+    for t_ns, error in kernel.refusals():
+        faults.refused(t_ns, error)
+    out = kernel.rows()
+    n = len(out)
+    rows = recorder.rows
+    rows[:n, 0:2] = out[:, 0:2]
+    rows[:n, recorder.column("disk_deg")] = np.degrees(out[:, 2] - phi0)
+    rows[:n, recorder.column("disk_rate")] = out[:, 3]
+    rows[:n, recorder.columns("q0", 4)] = out[:, 4:8]
+    at = 8
     if contacts is not None and tips is not None:
-        series.update(_tangential_forces(hand, contacts[: run.ticks], tips[: run.ticks]))
-    verdict = judge(
-        series["t"],
-        np.radians(series["disk_deg"]),
-        series["disk_rate"],
-        plant.touching(),
-        math.radians(params.target_deg),
-        math.radians(params.tolerance_deg),
-    )
-    metrics: dict[str, bool | int | float | str] = {
-        **verdict.metrics(),
-        "friction": friction,
-        "bearing_damping": damping,
-        "initial_angle_deg": math.degrees(phi0),
-        "steps": int(getattr(controller, "steps", 0)),
-        "catch_time": float(getattr(controller, "catch_time", None) or math.nan),
-    }
-    result = TrialResult(
-        key={"method": params.method, "target_deg": params.target_deg},
-        success=verdict.success,
-        metrics=metrics,
-        failure=verdict.failure,
-        series=series if params.record else {},
-    )
-    torque = np.column_stack([series[f"tau{i}"] for i in range(4)])
-    fault_phase = controller.phase == "fault"
-    return faults.annotate(result, run, torque=torque, limit=plant.hand.torque_limit, fault_phase=fault_phase)
+        contacts[:n] = out[:, at : at + CONTACT_WIDTH]
+        tips[:n] = out[:, at + CONTACT_WIDTH : at + CONTACT_WIDTH + 4].reshape(n, 2, 2)
+        at += CONTACT_WIDTH + 4
+    rows[:n, recorder.columns("tau0", 4)] = out[:, at : at + 4]
+    rows[:n, recorder.columns("enc0", 4)] = out[:, at + 4 : at + 8]
+    rows[:n, recorder.column("camera_angle")] = out[:, at + 8]
+    return run
