@@ -28,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.plants import vx300s
+from regrasp.plants.sensor_rows import Gathers
 
 __all__ = ["CONTACT_WIDTH", "ObjectBody", "ThrowScene", "build_model", "object_contacts_of"]
 
@@ -159,6 +160,27 @@ class ThrowScene(vx300s.Vx300s):
         rotation = np.empty(9)
         mujoco.mju_quat2Mat(rotation, self.data.qpos[self._object_qpos + 3 : self._object_qpos + 7])
         return qv[:3].copy(), rotation.reshape(3, 3) @ qv[3:]
+
+    def kernel_wiring(self) -> tuple[list[Array], Gathers, Gathers, Gathers]:
+        """What a native tick kernel reads and writes here: the views (``qpos``, ``qvel``,
+        ``ctrl``, ``sensordata``, ``site_xpos``, ``site_xmat``, flat) and, as (view,
+        index) pairs, the encoders' truth (the arm's ``qpos`` then ``qvel``), the command
+        (the motors' ``ctrl``, then the gripper's) and the recorded state: the object's
+        contact sensors, the whole ``qpos``, ``qvel``, ``site_xpos`` and ``site_xmat``."""
+        d = self.data
+        views = [d.qpos, d.qvel, d.ctrl, d.sensordata, d.site_xpos.reshape(-1), d.site_xmat.reshape(-1)]
+        sensed = [(0, int(i)) for i in self.qpos_index] + [(1, int(i)) for i in self.dof_index]
+        command = [(2, int(i)) for i in self.motor_index] + [(2, int(self.gripper_actuator))]
+        contacts = range(self.contact_slice.start, self.contact_slice.stop)
+        recorded = [(3, i) for i in contacts]
+        for view, size in (
+            (0, self.model.nq),
+            (1, self.model.nv),
+            (4, 3 * self.model.nsite),
+            (5, 9 * self.model.nsite),
+        ):
+            recorded += [(view, i) for i in range(size)]
+        return views, sensed, command, recorded
 
     @property
     def pinch_site(self) -> int:

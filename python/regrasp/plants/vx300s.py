@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from regrasp import _native
 from regrasp.models import SerialChain, chain_from_mjcf
 from regrasp.plants import physics
 
@@ -144,6 +145,15 @@ class Vx300s:
         if steps > 0:
             physics.step(self.model, self.data, steps)
             self._steps += steps
+
+    def native_stepper(self) -> _native.MjStepper:
+        """This arm's physics stepped natively, as :meth:`advance` steps it (whole steps
+        since t = 0); after the run, :meth:`steps_done` takes its count back."""
+        return physics.native_stepper(self.model, self.data, self._step_ns, steps_done=self._steps)
+
+    def steps_done(self, stepper: _native.MjStepper) -> None:
+        """The steps a :meth:`native_stepper` made, counted here."""
+        self._steps = int(stepper.steps_done)
 
     def step(self, torque: npt.ArrayLike, gripper: float | None = None) -> None:
         """One physics step with arm motor torques `torque` (N m; MuJoCo clips them to

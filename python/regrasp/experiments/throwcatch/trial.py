@@ -21,17 +21,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from functools import lru_cache
+from typing import Any
 
 import mujoco
 import numpy as np
 
-from regrasp import RegraspError
+from regrasp import RegraspError, _native
 from regrasp._native import ThrowCatchController
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
 from regrasp.experiments.throwcatch.tracking import tracking
@@ -79,6 +80,8 @@ SERIES = (
 PHASES = ThrowCatchController.PHASES
 #: The longest trial (ns): the run ends a hold after the planned apex, or here.
 MAX_DURATION_NS = 4_000_000_000
+#: After a refused tick the run goes on this long (ns), its holding ticks in the record.
+REFUSAL_GRACE_NS = 200_000_000
 
 
 def _quat_about_y(angle: float) -> np.ndarray:
@@ -184,29 +187,70 @@ def run_trial(
         hook.attach(scene)
 
     controller = build_controller(trial, controller_model(trial))
-    dof = len(JOINTS)
     faults = FaultSession(trial.faults, CONTROL_PERIOD_NS, trial.control_timing)
     encoders = faults.encoders(_encoders(trial, encoder_rng))
-    cam = trial.camera
     camera = faults.camera(_camera(trial, camera_rng))
 
-    max_ns = MAX_DURATION_NS
-    recorder = Recorder(SERIES, max_ns // CONTROL_PERIOD_NS + 1)
-    rows = recorder.rows
+    recorder = Recorder(SERIES, MAX_DURATION_NS // CONTROL_PERIOD_NS + 1)
     # Raw state per tick (one copy each), turned into series after the run.
     raw = _RawState(recorder.capacity, scene)
     fault: list[str] = []
-    stop_at = [max_ns]
-    hold_ns = int(round(trial.judge.hold_time * 1e9))
-    phase_seen = [-1]
-    d = scene.data
-    arm_q, arm_qd = scene.arm_slices()
-    c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
 
     def expose(t_ns: int) -> None:
         p, q = scene.object_pose()
         v, w = scene.object_velocity()
         camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
+
+    # The native tick, unless a hook or a per-tick callback acts or a fault wraps the sensors.
+    parts = (trial, scene, controller, encoders, camera, faults, recorder, raw, fault, expose)
+    native = on_tick is None and hook is None and not faults.active
+    run = _run_native(*parts) if native else _run_python(*parts, hook, on_tick)
+    n = run.ticks
+    raw.fill(recorder, n)
+
+    series: dict[str, np.ndarray] = recorder.series(n)
+    _add_controller_series(series, controller, camera, trial)
+    verdict = judge(series, trial)
+    metrics = {
+        **verdict.metrics(),
+        **_controller_metrics(series, controller, trial),
+        "grasp0_x": gx,
+        "grasp0_z": gz,
+        "grasp0_pitch_deg": math.degrees(gpitch),
+        "fault": fault[0] if fault else "",
+    }
+    key = {"object": o.name, "model": trial.controller.model}
+    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
+    torque = np.column_stack([series[f"torque_{j}"] for j in JOINTS])
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=vx300s.TORQUE_LIMITS, fault_phase=fault_phase)
+
+
+def _run_python(
+    trial: ThrowCatchTrial,
+    scene: ThrowScene,
+    controller: ThrowCatchController,
+    encoders: Any,
+    camera: Any,
+    faults: FaultSession,
+    recorder: Recorder,
+    raw: _RawState,
+    fault: list[str],
+    expose: Callable[[int], None],
+    hook: ControlHook | None,
+    on_tick: Callable[[ThrowScene, int], None] | None,
+) -> LockstepRun:
+    """The loop with the control tick in Python (a hook, a per-tick callback, or faults
+    that wrap the sensors)."""
+    max_ns = MAX_DURATION_NS
+    rows = recorder.rows
+    stop_at = [max_ns]
+    hold_ns = int(round(trial.judge.hold_time * 1e9))
+    phase_seen = [-1]
+    d = scene.data
+    dof = len(JOINTS)
+    arm_q, arm_qd = scene.arm_slices()
+    c_ref, c_torque = recorder.columns("q_ref_" + JOINTS[0], 6), recorder.columns("torque_" + JOINTS[0], 6)
 
     def control(k: int, t_ns: int) -> bool:
         reading = encoders.read(t_ns, np.concatenate((d.qpos[arm_q], d.qvel[arm_qd])))
@@ -223,7 +267,7 @@ def run_trial(
             fault.append(str(e))
             faults.refused(t_ns, e)
             torque, gripper = d.ctrl[scene.motor_index].copy(), float(d.ctrl[scene.gripper_actuator])
-            stop_at[0] = min(stop_at[0], t_ns + 200_000_000)
+            stop_at[0] = min(stop_at[0], t_ns + REFUSAL_GRACE_NS)
         if hook is not None:
             torque, gripper = hook.act(k, t_ns, (q_m, qd_m, estimate), (torque, gripper))
         actuate(torque, gripper)
@@ -252,27 +296,63 @@ def run_trial(
     driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
     # Before the first command comes through, the drives hold what they were given at placing.
     actuate = driver.actuator(scene.set_controls, delay_ticks=trial.encoders.command_delay_steps)
-    driver.add_sensor("camera", expose, rate_hz=cam.fps, offset_ns=camera.offset_ns)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps, offset_ns=camera.offset_ns)
     run = driver.run(control, max_ns)
-    n = run.ticks
-    raw.fill(recorder, n)
+    return run
 
-    series: dict[str, np.ndarray] = recorder.series(n)
-    _add_controller_series(series, controller, camera, trial)
-    verdict = judge(series, trial)
-    metrics = {
-        **verdict.metrics(),
-        **_controller_metrics(series, controller, trial),
-        "grasp0_x": gx,
-        "grasp0_z": gz,
-        "grasp0_pitch_deg": math.degrees(gpitch),
-        "fault": fault[0] if fault else "",
-    }
-    key = {"object": o.name, "model": trial.controller.model}
-    result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
-    torque = np.column_stack([series[f"torque_{j}"] for j in JOINTS])
-    fault_phase = controller.phase == "fault"
-    return faults.annotate(result, run, torque=torque, limit=vx300s.TORQUE_LIMITS, fault_phase=fault_phase)
+
+def _run_native(
+    trial: ThrowCatchTrial,
+    scene: ThrowScene,
+    controller: ThrowCatchController,
+    encoders: Encoder,
+    camera: PoseCamera,
+    faults: FaultSession,
+    recorder: Recorder,
+    raw: _RawState,
+    fault: list[str],
+    expose: Callable[[int], None],
+) -> LockstepRun:
+    """The loop with the native tick (:meth:`Lockstep.run_kernel`): the readings,
+    commands, stop rule and record of :func:`_run_python` without a hook."""
+    capacity = recorder.capacity
+    views, sensed, command, recorded = scene.kernel_wiring()
+    dof = len(JOINTS)
+    kernel = _native.TickKernel(
+        views,
+        sensed,
+        encoders.bank,
+        encoders.predrawn_noise(capacity),
+        command,
+        trial.encoders.command_delay_steps,
+        recorded,
+        SpatialPoseEstimator.width,
+        capacity,
+        controller,
+        planned_hold_ns=int(round(trial.judge.hold_time * 1e9)),
+        refusal_grace_ns=REFUSAL_GRACE_NS,
+        camera=camera.line,
+        extra_width=dof,
+        refusal="plant",
+    )
+    driver = Lockstep(lambda _t_prev, t: scene.advance(t), control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    driver.add_sensor("camera", expose, rate_hz=trial.camera.fps, offset_ns=camera.offset_ns)
+    stepper = scene.native_stepper()
+    run = driver.run_kernel(kernel, stepper, MAX_DURATION_NS)
+    scene.steps_done(stepper)
+    for t_ns, error in kernel.refusals():
+        fault.append(str(error))
+        faults.refused(t_ns, error)
+    out = kernel.rows()
+    n = len(out)
+    rows = recorder.rows
+    rows[:n, 0:2] = out[:, 0:2]
+    at = raw.take(out, 2)
+    rows[:n, recorder.columns("torque_" + JOINTS[0], dof)] = out[:, at : at + dof]
+    rows[:n, recorder.column("gripper_command")] = out[:, at + dof]
+    at += dof + 1 + 2 * dof + SpatialPoseEstimator.width  # the command, the readings, the camera
+    rows[:n, recorder.columns("q_ref_" + JOINTS[0], dof)] = out[:, at : at + dof]
+    return run
 
 
 def _encoders(trial: ThrowCatchTrial, rng: np.random.Generator) -> Encoder:
@@ -374,6 +454,17 @@ class _RawState:
         self._finger = scene.finger_qpos
         self._object_qpos, self._object_qvel = scene.object_slices()
         self._contact_slice = scene.contact_slice
+
+    def take(self, rows: np.ndarray, at: int) -> int:
+        """The state of a native kernel's record ``rows`` from column ``at``, in the
+        order of :meth:`ThrowScene.kernel_wiring` (contacts, qpos, qvel, site_xpos,
+        site_xmat); returns the column after them."""
+        n = len(rows)
+        for array in (self.contacts, self.qpos, self.qvel, self.site_xpos, self.site_xmat):
+            width = int(np.prod(array.shape[1:]))
+            array[:n] = rows[:, at : at + width].reshape((n, *array.shape[1:]))
+            at += width
+        return at
 
     def record(self, k: int, data: mujoco.MjData) -> None:
         """Tick ``k``'s state: one copy of each array."""
