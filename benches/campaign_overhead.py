@@ -1,7 +1,7 @@
 """A campaign's wall time against the time spent inside physics, in the same run, for
 every registered experiment.
 
-    python benches/campaign_overhead.py [--trials 6] [--repeats 3] [--only inhand,scoop]
+    python benches/campaign_overhead.py [--trials 12] [--repeats 3] [--only inhand,scoop]
 
 For each experiment a small campaign (``--trials`` of its trials, spread over its
 settings) runs in this process through the campaign runner (trials, the run store's
@@ -9,8 +9,11 @@ rows and series; not the summary or the figures). Every physics step of every pl
 goes through :func:`regrasp.plants.physics.step`, which counts its host time, so the
 campaign's wall time splits into physics and everything else: the lockstep loop,
 sensors, the Rust controllers through pyo3, recording, judging, writing results. The
-target is ``other_over_physics <= 0.5``. Each campaign runs ``--repeats`` times, in
-turns, and the medians are reported (the machine is noisy).
+target is ``other_over_physics <= 0.25``. Each campaign runs ``--repeats`` times, in
+turns, and the medians are reported (the machine is noisy), with each run's ratio and
+their spread (max - min, over the median). ``--trials`` defaults to 12: with 6, a
+campaign's few long trials (a spin that never holds, a throw that faults) made the
+ratio of one repeat differ from the next by up to a third.
 
 The table also gives the time the run store spent writing (its rows and series files,
 flushed to disk per trial). The campaign writes on its writer thread
@@ -107,7 +110,7 @@ def _timed(method: Callable[..., None], total: list[int]) -> Callable[..., None]
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--trials", type=int, default=6, help="trials per experiment (default 6)")
+    parser.add_argument("--trials", type=int, default=12, help="trials per experiment (default 12)")
     parser.add_argument("--repeats", type=int, default=3, help="runs of each campaign, in turns (default 3)")
     parser.add_argument("--only", default="", help="comma-separated experiment names (default: all)")
     args = parser.parse_args()
@@ -137,10 +140,12 @@ def main() -> None:
             "trials": len(c.specs),
             "store_s": round(store, 4),
         }
-        ratios = ", ".join(f"{r.other / r.physics:.3f}" for r in rs)
+        each = [r.other / r.physics for r in rs]
+        ratios = ", ".join(f"{x:.3f}" for x in each)
+        spread = (max(each) - min(each)) / ratio if ratio else 0.0
         print(
             f"{c.name:12} {len(c.specs):6d} {statistics.median(r.wall for r in rs):8.3f} {physics:10.3f} "
-            f"{other:8.3f} {store:14.3f} {ratio:14.3f}   (runs: {ratios})"
+            f"{other:8.3f} {store:14.3f} {ratio:14.3f}   (runs: {ratios}; spread {spread:.0%})"
         )
     print(json.dumps(result))
 
