@@ -1,0 +1,72 @@
+"""The native lockstep tick (``TickKernel`` + ``MjStepper``, :meth:`Lockstep.run_kernel`)
+against the Python tick it replaces: a trial with a pass-through hook runs the Python
+path (the hook only forces it), so both must give the same result, series and metrics
+bit for bit, recorded trials included."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+
+from _throwcatch import trial as throw_trial
+from regrasp.core.trial import TrialResult
+from regrasp.experiments.spin.config import SpinTrial
+from regrasp.experiments.spin.trial import run_trial as run_spin
+from regrasp.experiments.throwcatch.trial import run_trial as run_throw
+
+
+class PassThrough:
+    """A hook that changes nothing: the trial runs its Python tick."""
+
+    def __init__(self) -> None:
+        self.ticks = 0
+
+    def attach(self, plant: Any) -> None:
+        pass
+
+    def act(self, k: int, t_ns: int, measurements: tuple[Any, ...], command: Any) -> Any:
+        self.ticks += 1
+        return command
+
+
+def _same(a: TrialResult, b: TrialResult) -> None:
+    assert a.success == b.success and a.failure == b.failure
+    assert a.metrics.keys() == b.metrics.keys()
+    for k, v in a.metrics.items():
+        w = b.metrics[k]
+        assert v == w or (isinstance(v, float) and math.isnan(v) and math.isnan(w)), (k, v, w)
+    assert a.series.keys() == b.series.keys() and a.series
+    for k, v in a.series.items():
+        assert v.tobytes() == b.series[k].tobytes(), k
+
+
+def _spin_trials() -> list[SpinTrial]:
+    """The experiment's own sample trials (both methods), recorded, cut to 3 s."""
+    from regrasp.experiments import registry
+
+    experiment = registry.get("spin")
+    specs = experiment.sample_specs(experiment.config_model(), 4)
+    return [s.params.model_copy(update={"record": True, "max_duration": 3.0}) for s in specs]
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_a_spin_trial_is_the_same_on_the_native_tick(index: int) -> None:
+    params = _spin_trials()[index]
+    hook = PassThrough()
+    python = run_spin(params, seed=7, hook=hook)
+    native = run_spin(params, seed=7)
+    assert hook.ticks == len(native.series["t"]) > 100
+    _same(python, native)
+    assert np.isfinite(native.series["f_left"]).all()
+
+
+def test_a_throw_is_the_same_on_the_native_tick() -> None:
+    params = throw_trial()
+    hook = PassThrough()
+    python = run_throw(params, seed=3, hook=hook)
+    native = run_throw(params, seed=3)
+    assert hook.ticks == len(native.series["t"]) > 100
+    _same(python, native)
