@@ -42,6 +42,8 @@ __all__ = [
     "SpinHand",
     "SpinController",
     "GaitingController",
+    "MjStepper",
+    "TickKernel",
 ]
 
 __version__: str
@@ -251,6 +253,7 @@ class SensorBank:
     def sample(self, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
     def read(self, t_ns: int, truth: _Vector, noise: _Vector | None = None) -> npt.NDArray[np.float64]: ...
 
+@final
 class MjStepper:
     """MuJoCo stepped natively (the lockstep loop's plant when given as ``RtLoop.run``'s
     ``plant``): ``mj_step``'s address, a model and its data (mujoco structs with an
@@ -267,6 +270,7 @@ class MjStepper:
     @property
     def t_ns(self) -> int: ...
 
+@final
 class TickKernel:
     """A trial's whole control tick natively (the control task's callback in
     ``RtLoop.run``): reads ``sensed`` from ``views`` through ``bank`` (with the pre-drawn
@@ -294,7 +298,7 @@ class TickKernel:
         planned_hold_ns: int | None = None,
         refusal_grace_ns: int = 0,
         camera: DelayLine | None = None,
-        extra_width: int = 0,
+        extra_width: int = ...,
         refusal: Literal["last", "plant"] = "last",
     ) -> TickKernel: ...
     def __call__(self, t_ns: int, period_ns: int, /) -> None: ...
