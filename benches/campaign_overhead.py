@@ -11,9 +11,10 @@ campaign's wall time splits into physics and everything else: the lockstep loop,
 sensors, the Rust controllers through pyo3, recording, judging, writing results. The
 target is ``other_over_physics <= 0.25``. Each campaign runs ``--repeats`` times, in
 turns, and the medians are reported (the machine is noisy), with each run's ratio and
-their spread (max - min, over the median). ``--trials`` defaults to 12: with 6, a
-campaign's few long trials (a spin that never holds, a throw that faults) made the
-ratio of one repeat differ from the next by up to a third.
+their spread (max - min, over the median). ``--trials`` defaults to 12 (it was 6, with
+which one run on the 2-core VM gave spreads of 35 % for in-hand and 32 % for throw-catch;
+with 12, spin's was 3-20 %, throw-catch's still 12-55 %: read the ratios of a shared
+machine with their spread).
 
 The table also gives the time the run store spent writing (its rows and series files,
 flushed to disk per trial). The campaign writes on its writer thread

@@ -153,7 +153,10 @@ class Vx300s:
 
     def steps_done(self, stepper: _native.MjStepper) -> None:
         """The steps a :meth:`native_stepper` made, counted here."""
-        self._steps = int(stepper.steps_done)
+        done = stepper.steps_done
+        if done is None:
+            raise ValueError("the stepper counts no steps: make it with native_stepper()")
+        self._steps = int(done)
 
     def step(self, torque: npt.ArrayLike, gripper: float | None = None) -> None:
         """One physics step with arm motor torques `torque` (N m; MuJoCo clips them to
