@@ -2,7 +2,7 @@
 period, the overrun policy ``fault`` with libfranka's rule (20 overruns in a row make a
 safe stop) and its controller's compute time per tick (its ``control_timing``).
 
-Each trial is run twice with a recording driver: with its default config (stopped as its
+Each trial is run twice with a recording driver (its Python tick or its native one): with its default config (stopped as its
 loop starts: the driver's timing is the experiment's, on), and with a compute time of
 twice the period (every tick overruns: the loop holds 19 commands and stops at the 20th).
 """
@@ -33,6 +33,15 @@ def _recording(monkeypatch: pytest.MonkeyPatch, module: Any, *, stop_at_start: b
                 seen.append((self, None))
                 raise _Started
             result = super().run(control, duration_ns)
+            seen.append((self, result))
+            return result
+
+        def run_kernel(self, kernel: Any, stepper: Any, duration_ns: int) -> LockstepRun:
+            # The native tick (spin, throw-catch): the same timing, the same record.
+            if stop_at_start:
+                seen.append((self, None))
+                raise _Started
+            result = super().run_kernel(kernel, stepper, duration_ns)
             seen.append((self, result))
             return result
 
