@@ -12,6 +12,7 @@ mod kinematics;
 mod rapier;
 mod rtloop;
 mod scoop;
+mod sensor_channels;
 mod spin;
 mod throwcatch;
 mod tick_kernel;
@@ -29,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     kinematics::register(m)?;
     inhand::register(m)?;
     rtloop::register(m)?;
+    sensor_channels::register(m)?;
     chain::register(m)?;
     computed_torque::register(m)?;
     scoop::register(m)?;

@@ -19,7 +19,7 @@ use regrasp_rtloop::{
 
 use crate::convert::{Int, Obj, choice};
 use crate::errors::{loop_result, pyerr};
-use crate::rtloop::{PyDelayLine, PySensorBank};
+use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
 use crate::throwcatch::PyThrowCatchController;
 
