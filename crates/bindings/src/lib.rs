@@ -12,8 +12,10 @@ mod kinematics;
 mod rapier;
 mod rtloop;
 mod scoop;
+mod sensor_channels;
 mod spin;
 mod throwcatch;
+mod tick_kernel;
 
 use pyo3::prelude::*;
 
@@ -28,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     kinematics::register(m)?;
     inhand::register(m)?;
     rtloop::register(m)?;
+    sensor_channels::register(m)?;
     chain::register(m)?;
     computed_torque::register(m)?;
     scoop::register(m)?;
@@ -35,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spin::register(m)?;
     rapier::register(m)?;
     fourfinger::register(m)?;
+    tick_kernel::register(m)?;
     m.add_function(wrap_pyfunction!(noop, m)?)?;
     Ok(())
 }
