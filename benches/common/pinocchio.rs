@@ -1,4 +1,4 @@
-//! Pinocchio's C++ RNEA and CRBA (benches/pinocchio/shim.cpp, compiled by
+//! Pinocchio's C++ RNEA and CRBA (benches/pinocchio_shim/shim.cpp, compiled by
 //! crates/control/build.rs when `PINOCCHIO_PREFIX` is set) on a [`SerialChain`], for the
 //! benches to time beside ours in the same run.
 

@@ -1,7 +1,7 @@
 //! Optional: Pinocchio's C++ RNEA and CRBA beside ours in the benches `rnea` and
 //! `mass_matrix`. With `PINOCCHIO_PREFIX` set to a prefix holding Pinocchio's headers
 //! (the `pin` wheel's `cmeel.prefix`, see benches/rnea.rs) and Eigen's found under
-//! `EIGEN_INCLUDE` (default `/usr/include/eigen3`), the shim benches/pinocchio/shim.cpp
+//! `EIGEN_INCLUDE` (default `/usr/include/eigen3`), the shim benches/pinocchio_shim/shim.cpp
 //! is compiled and the benches get `cfg(pinocchio)`. Without it nothing is built and the
 //! library never links C++.
 
@@ -15,7 +15,7 @@ fn main() {
     let Some(prefix) = env::var_os("PINOCCHIO_PREFIX") else {
         return;
     };
-    let shim = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap()).join("../../benches/pinocchio/shim.cpp");
+    let shim = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap()).join("../../benches/pinocchio_shim/shim.cpp");
     println!("cargo:rerun-if-changed={}", shim.display());
     let eigen = env::var_os("EIGEN_INCLUDE").unwrap_or_else(|| "/usr/include/eigen3".into());
     cc::Build::new()
