@@ -37,7 +37,14 @@ class VisionError:
 
     @classmethod
     def from_metrics(cls, metrics: Mapping[str, object]) -> VisionError:
-        return cls(float(metrics["vision_ex"]), float(metrics["vision_ez"]), float(metrics["vision_epitch"]))  # type: ignore[arg-type]
+        """From a trial's metrics; a trial that raised stores no vision error (empty
+        fields), which reads as unseen, so the residual stays as it was."""
+        return cls(*(_metric(metrics, k) for k in ("vision_ex", "vision_ez", "vision_epitch")))
+
+
+def _metric(metrics: Mapping[str, object], key: str) -> float:
+    value = metrics.get(key, "")
+    return math.nan if value in ("", None) else float(value)  # type: ignore[arg-type]
 
 
 def next_residual(residual: Residual, error: VisionError, spec: RefinementSection) -> Residual:
