@@ -301,6 +301,31 @@ def spin_controller() -> N.SpinController:
     return N.SpinController(N.SpinController.defaults())
 
 
+def _mujoco_pair() -> tuple[Any, Any]:
+    import mujoco
+
+    model = mujoco.MjModel.from_xml_string(
+        "<mujoco><worldbody><body><freejoint/><geom size='0.1'/></body></worldbody></mujoco>"
+    )
+    return model, mujoco.MjData(model)
+
+
+def mj_stepper() -> N.MjStepper:
+    from regrasp.plants.physics import native_stepper
+
+    model, data = _mujoco_pair()
+    return native_stepper(model, data, 1_000_000)
+
+
+def tick_kernel() -> N.TickKernel:
+    views = [np.zeros(4), np.zeros(3)]
+    return N.TickKernel(views, [(0, 0)], sensor_bank1(), None, [(1, 0)], 0, [(0, 1)], 0, 8, spin_controller())
+
+
+def sensor_bank1() -> N.SensorBank:
+    return N.SensorBank([0.01], range=4.0, noise_at="signal", latency_ns=0, capacity=4)
+
+
 def delay_line() -> N.DelayLine:
     return N.DelayLine(1000, 3, 4, limit_ns=5000)
 
@@ -441,6 +466,8 @@ FACTORIES: dict[str, Callable[[], Any]] = {
     "ScoopController": scoop,
     "DelayLine": delay_line,
     "SensorBank": sensor_bank,
+    "MjStepper": mj_stepper,
+    "TickKernel": tick_kernel,
     "FourFingerController": four_finger,
     "ThreeContactGrasp": three_contact_grasp,
     "RtLoop": rt_loop,
@@ -880,6 +907,67 @@ method(
     noise=st.one_of(st.none(), vectors(3)),
     shape=arrays_of((3,)),
 )
+
+
+# the native tick: MuJoCo stepped from Rust (a real model; the addresses are MuJoCo's own,
+# an arbitrary address is not a value but a pointer) and the kernel's index tables
+def _stepper_call(draw: st.DrawFn, obj: Any) -> Call:
+    from regrasp.plants.physics import _mj_step_address
+
+    model, data = _mujoco_pair()
+    address = draw(st.sampled_from([_mj_step_address(), 0]))
+    timestep_ns = draw(st.one_of(ints(0, 10**7), st.integers(-(2**63), 2**64 - 1)))
+    kwargs = {"steps_done": draw(st.one_of(st.none(), ints(0, 10**6), st.integers(-(2**63), 2**64 - 1)))}
+    names = ("mj_step", "model", "data", "timestep_ns", "steps_done")
+    return Call("MjStepper.__new__", N.MjStepper, (address, model, data, timestep_ns), kwargs, names)
+
+
+TARGETS["MjStepper.__new__"] = _stepper_call
+for _p in ("physics_ns", "steps_done", "t_ns"):
+    prop(f"MjStepper.{_p}")
+
+_PAIRS = st.lists(st.tuples(st.integers(-2, 4), st.integers(-2, 6)), max_size=4)
+
+
+def _kernel_call(draw: st.DrawFn, obj: Any) -> Call:
+    views = [np.zeros(draw(st.integers(0, 5))) for _ in range(draw(st.integers(0, 3)))]
+    sensed = draw(_PAIRS)
+    bank = sensor_bank1() if len(sensed) == 1 else sensor_bank()
+    args = (
+        views,
+        sensed,
+        bank,
+        draw(st.one_of(st.none(), st.just(np.zeros((draw(st.integers(0, 3)), len(sensed)))))),
+        draw(_PAIRS),
+        draw(st.one_of(ints(0, 8), st.integers(-1, 2**64 - 1))),
+        draw(_PAIRS),
+        draw(st.one_of(ints(0, 6), st.integers(-1, 2**64 - 1))),
+        draw(st.one_of(ints(0, 64), st.integers(-1, 2**40))),
+        spin_controller(),
+    )
+    kwargs = {"hold_time": draw(F(-1, 10))} if draw(st.booleans()) else {}
+    names = (
+        "views",
+        "sensed",
+        "bank",
+        "noise",
+        "command",
+        "delay_ticks",
+        "recorded",
+        "camera_width",
+        "capacity",
+        "controller",
+        "hold_time",
+        "hold_phase",
+        "planned_hold_ns",
+    )
+    return Call("TickKernel.__new__", N.TickKernel, args, kwargs, names)
+
+
+TARGETS["TickKernel.__new__"] = _kernel_call
+for _p in ("ticks", "refusals", "rows"):
+    prop(f"TickKernel.{_p}")
+
 
 # rapier (one substep is 0.1 ms: a plausible advance is a few ms, the rest is wild)
 method(

@@ -67,6 +67,15 @@ class _watching_the_camera:
             return out
 
         self._class.latest = latest  # type: ignore[method-assign]
+        # The native tick reads the camera's delay line in Rust, out of this watch: the
+        # throws run the Python tick instead (bit-identical to it, tests/native).
+        from regrasp.experiments.throwcatch import trial
+
+        self._native = trial._run_native
+        trial._run_native = lambda *parts: trial._run_python(*parts, None, None)  # type: ignore[assignment]
 
     def __exit__(self, *_: object) -> None:
+        from regrasp.experiments.throwcatch import trial
+
         self._class.latest = self._real  # type: ignore[method-assign]
+        trial._run_native = self._native  # type: ignore[method-assign]

@@ -103,8 +103,11 @@ pub struct PyTickKernel {
     _views: Vec<Py<PyAny>>,
 }
 
-fn gathers(pairs: Vec<(usize, usize)>) -> Vec<Gather> {
-    pairs.into_iter().map(|(view, index)| Gather { view, index }).collect()
+/// (view, index) pairs, each an integer refused by name when negative or too large.
+type Pairs = Vec<(Int<usize>, Int<usize>)>;
+
+fn gathers(pairs: Pairs) -> Vec<Gather> {
+    pairs.into_iter().map(|(view, index)| Gather { view: view.0, index: index.0 }).collect()
 }
 
 fn raw_view(i: usize, obj: &Obj<'_>) -> PyResult<RawView> {
@@ -142,12 +145,12 @@ impl PyTickKernel {
     #[allow(clippy::too_many_arguments)]
     fn new(
         views: Vec<Bound<'_, PyAny>>,
-        sensed: Vec<(usize, usize)>,
+        sensed: Pairs,
         bank: PyRef<'_, PySensorBank>,
         noise: Option<Bound<'_, PyArray2<f64>>>,
-        command: Vec<(usize, usize)>,
+        command: Pairs,
         delay_ticks: Int<usize>,
-        recorded: Vec<(usize, usize)>,
+        recorded: Pairs,
         camera_width: Int<usize>,
         capacity: Int<usize>,
         controller: &Obj<'_>,

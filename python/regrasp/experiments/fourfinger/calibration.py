@@ -181,14 +181,6 @@ CALIBRATION: tuple[Calibrated, ...] = (
         "assumed spreads of the campaign's repetitions",
     ),
     Calibrated(
-        "vibration_window",
-        _F.vibration_window,
-        "s",
-        "fitted",
-        "metric rule: the vibration RMS over this long after the switch ends (this project's window)",
-        seeds=(0,),
-    ),
-    Calibrated(
         "release_time", _F.release_time, "s", "numerical", "the fixture lets go of the pipe before the lift starts"
     ),
     Calibrated(
