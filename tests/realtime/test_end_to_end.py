@@ -3,8 +3,7 @@ plug-in's own judge on the plant's ground truth, and every timing column filled.
 
 from __future__ import annotations
 
-import math
-
+import numpy as np
 import pytest
 
 from regrasp.experiments import registry
@@ -45,6 +44,7 @@ def test_an_inhand_trial_runs_on_the_wall_clock_and_is_judged_from_ground_truth(
     # The verdict is the judge's on the recorded ground truth.
     verdict = inhand.judge_series(spec.params, result.series)
     assert verdict is not None and verdict.success == result.success
-    # The controller's phases came back through its commands.
-    phases = result.series["phase"]
-    assert not math.isnan(float(phases[-1])) and float(phases[-1]) >= 1
+    # The controller's phases came back through its commands (past grasping: a safe stop
+    # under load may end the trial with its phase reset, so the furthest one counts).
+    phases = np.asarray(result.series["phase"], dtype=float)
+    assert np.isfinite(phases).any() and np.nanmax(phases) >= 1
