@@ -252,16 +252,7 @@ class Lockstep:
             loop.add_task("control", callback=tick, period_ns=self.control_period_ns, order=1)
             advance = self._advance
         else:
-            loop.add_task(
-                "control",
-                callback=tick,
-                period_ns=self.control_period_ns,
-                order=1,
-                budget_ns=timing.budget_ns,
-                policy=timing.policy,
-                max_consecutive_overruns=timing.max_consecutive_overruns,
-                virtual_compute_ns=timing.virtual_compute,
-            )
+            _add_timed_control(loop, tick, self.control_period_ns, timing)
             advance = self._published_then(self._advance, loop, ticks)
         start = physics_ns()
         result = loop.run(duration_ns, plant=advance)
@@ -295,16 +286,7 @@ class Lockstep:
         if timing is None:
             raise ValueError("the native tick needs a timing (a TickTiming)")
         loop = self._loop_with_sensors()
-        loop.add_task(
-            "control",
-            callback=kernel,
-            period_ns=self.control_period_ns,
-            order=1,
-            budget_ns=timing.budget_ns,
-            policy=timing.policy,
-            max_consecutive_overruns=timing.max_consecutive_overruns,
-            virtual_compute_ns=timing.virtual_compute,
-        )
+        _add_timed_control(loop, kernel, self.control_period_ns, timing)
         start = physics_ns()
         result = loop.run(duration_ns, plant=stepper)
         count(stepper.physics_ns)
@@ -352,3 +334,18 @@ class Lockstep:
             advance(t_prev_ns, t_ns)
 
         return plant
+
+
+def _add_timed_control(loop: rtloop.Loop, callback: Any, period_ns: int, timing: TickTiming) -> None:
+    """The control task (order 1: after the sensors) with the trial's budget, overrun
+    policy and virtual compute time: one rule for the Python and the native tick."""
+    loop.add_task(
+        "control",
+        callback=callback,
+        period_ns=period_ns,
+        order=1,
+        budget_ns=timing.budget_ns,
+        policy=timing.policy,
+        max_consecutive_overruns=timing.max_consecutive_overruns,
+        virtual_compute_ns=timing.virtual_compute,
+    )
