@@ -5,7 +5,7 @@
 
 use core::f64::consts::FRAC_PI_2;
 
-use nalgebra::{Matrix3, Vector2, Vector3, Vector4};
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3, Vector4};
 use regrasp_control::strategies::inhand::{
     AngleEstimator, EstimatorConfig, FrameOutcome, FreeSpin, HISTORY_TICKS, Motion, rolling_rate,
 };
@@ -204,4 +204,64 @@ fn the_estimate_is_deterministic() {
         (e.angle().to_bits(), e.rate().to_bits(), e.angle_std().to_bits())
     };
     assert_eq!(run(), run());
+}
+
+/// A textbook Kalman filter on (angle, rate) with full matrices and Joseph-form updates:
+/// the oracle of the estimator's written-out covariance algebra.
+struct TextbookFilter {
+    x: Vector2<f64>,
+    p: Matrix2<f64>,
+}
+
+impl TextbookFilter {
+    fn predict(&mut self, dt: f64, psd: f64) {
+        let f = Matrix2::new(1.0, dt, 0.0, 1.0);
+        let q = psd * Matrix2::new(dt.powi(3) / 4.0, dt * dt / 2.0, dt * dt / 2.0, dt);
+        self.x = f * self.x;
+        self.p = f * self.p * f.transpose() + q;
+    }
+
+    fn update(&mut self, h: Vector2<f64>, z: f64, r: f64) {
+        let s = (h.transpose() * self.p * h)[0] + r;
+        let k = self.p * h / s;
+        self.x += k * (z - h.dot(&self.x));
+        let a = Matrix2::identity() - k * h.transpose();
+        self.p = a * self.p * a.transpose() + k * k.transpose() * r;
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(64))]
+    #[test]
+    fn the_filter_is_a_textbook_kalman_filter(
+        rates in proptest::collection::vec(-30.0..30.0f64, 40..120),
+        frame_every in 2usize..12,
+        frame_error in -0.2..0.2f64,
+    ) {
+        let config = EstimatorConfig { free_spin_friction: 0.0, ..EstimatorConfig::default() };
+        let mut e = AngleEstimator::new(config, 0.05);
+        e.reset(0);
+        let s0 = config.initial_angle_std;
+        let mut oracle = TextbookFilter { x: Vector2::zeros(), p: Matrix2::new(s0 * s0, 0.0, 0.0, 1e-4) };
+        let (r_rate, r_cam) = (config.rolling_rate_std.powi(2), config.camera_angle_std.powi(2));
+        let mut truth = 0.0;
+        for (k, &rate) in rates.iter().enumerate() {
+            let t = (k as i64 + 1) * MS;
+            truth += rate * 1e-3;
+            e.tick(t, 1e-3, Motion::Rolling { rate: Some(rate) });
+            oracle.predict(1e-3, config.rolling_accel_psd);
+            oracle.update(Vector2::new(0.0, 1.0), rate, r_rate);
+            if k % frame_every == 0 {
+                // A frame at this tick, in the branch nearest the prediction (small angles).
+                let theta = truth + frame_error;
+                proptest::prop_assert_eq!(e.fuse_frame(t, theta), FrameOutcome::Fused);
+                oracle.update(Vector2::new(1.0, 0.0), theta, r_cam);
+            }
+            let scale = 1.0 + oracle.x.abs().max();
+            proptest::prop_assert!((e.angle() - oracle.x[0]).abs() < 1e-11 * scale, "tick {}: {} vs {}", k, e.angle(), oracle.x[0]);
+            proptest::prop_assert!((e.rate() - oracle.x[1]).abs() < 1e-11 * scale, "tick {}: {} vs {}", k, e.rate(), oracle.x[1]);
+            let std = oracle.p[(0, 0)].sqrt();
+            proptest::prop_assert!((e.angle_std() - std).abs() < 1e-11 * std, "tick {}: std {} vs {}", k, e.angle_std(), std);
+        }
+    }
 }

@@ -416,6 +416,22 @@ _ESTIMATOR: tuple[Calibrated, ...] = (
         "eq. 13 holds while the angle is less certain than this: chosen once, never reached after the first frame",
         _ESTIMATOR_SEEDS,
     ),
+    Calibrated(
+        "estimator.catch_with_friction",
+        _E.catch_with_friction,
+        "",
+        "fitted",
+        "the predicted catch with the free spin's friction over the tips' travel (true, the first design) or the "
+        "estimated rate held over it (false, as the camera rules predict). Chosen after the evaluation on seeds "
+        "4100-4104 showed completions up to 0.344 s: the friction-aware trigger waits until the cube has nearly "
+        "coasted to the target (cube A stops near 87 deg, caught at 0.2-0.25 s), where the linear one sends the "
+        "tips early to push it on. Rule fixed before the runs: most successes over the three cameras with every "
+        "completion under 0.25 s. Seeds 20-21, 60 trials a seed and camera (120 fps / 20 ms, 60 / 30, 700 / 1): "
+        "false 119/120, 120/120, 119/120, max completion 0.220, 0.248, 0.219 s; true 119/120, 118/120, 118/120, "
+        "max 0.274, 0.315, 0.271 s",
+        (20, 21),
+        exposed=tuple(range(4100, 4105)),
+    ),
 )
 
 CALIBRATION: tuple[Calibrated, ...] = superseded(_IDEAL_LOOP, _REALISTIC_LOOP) + _SET_WITH_THE_CODE + _ESTIMATOR

@@ -273,8 +273,13 @@ class EstimatorSection(StrictModel):
         le=90.0,
         description="eq. 13 holds the fingers while the angle is less certain than this",
     )
+    catch_with_friction: bool = Field(
+        default=_ESTIMATOR["catch_with_friction"],
+        description="the predicted catch counts the free spin's friction over the tips' travel "
+        "(false: the estimated rate held over it, as the camera rules predict)",
+    )
 
-    def native_kwargs(self) -> dict[str, float]:
+    def native_kwargs(self) -> dict[str, float | bool]:
         """The native ``EstimatorConfig`` mapping (radians)."""
         rad = math.radians
         return dict(
@@ -287,6 +292,7 @@ class EstimatorSection(StrictModel):
             release_rate_spread=self.release_rate_spread,
             initial_angle_std=rad(self.initial_angle_std_deg),
             max_angle_std=rad(self.max_angle_std_deg),
+            catch_with_friction=self.catch_with_friction,
         )
 
 
@@ -357,7 +363,8 @@ class InHandSections(StrictModel):
             "extrapolated camera angles, by default); 'paper': the paper's section 3.3 rule, catch once the "
             "camera's angle passes controller.catch_theta_obj_deg (70), camera angles not extrapolated; "
             "'estimator': the predicted catch, the release and eq. 13 on the state estimator's angle "
-            "([estimator]) instead of the newest frame, the catch predicted with the free spin's friction"
+            "([estimator]) instead of the newest frame (the catch's prediction with the free spin's friction "
+            "when estimator.catch_with_friction)"
         ),
     )
     engine: Literal["mujoco", "rapier"] = Field(

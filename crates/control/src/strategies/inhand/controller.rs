@@ -339,9 +339,11 @@ impl InHandController {
                 // A cube that has nearly stopped short of the target is caught as it is:
                 // the tips then push it on to the target (see `catch_squeeze`).
                 let turned = match self.config.belief {
-                    Belief::Camera => rate * travel,
                     // The free spin slows by friction over the travel.
-                    Belief::Estimator => self.estimator.free_spin().angle_after(rate, travel),
+                    Belief::Estimator if self.config.estimator.catch_with_friction => {
+                        self.estimator.free_spin().angle_after(rate, travel)
+                    }
+                    Belief::Camera | Belief::Estimator => rate * travel,
                 };
                 let stalled = turned < STALL_ANGLE;
                 stalled || theta_now + turned >= self.config.catch_arrival_theta

@@ -122,8 +122,8 @@ impl AngleEstimator {
             self.store(k + 1);
         }
         for j in k + 2..self.history.len() {
-            let Some(&t) = self.history.get(j) else { break };
-            self.step(t.dt, t.motion);
+            let Some((dt, motion)) = self.history.get(j).map(|t| (t.dt, t.motion)) else { break };
+            self.step(dt, motion);
             self.store(j);
         }
         FrameOutcome::Fused
@@ -131,7 +131,17 @@ impl AngleEstimator {
 
     /// The index of the newest tick at or before `t_ns`, if the history reaches back so far.
     fn tick_before(&self, t_ns: i64) -> Option<usize> {
-        (0..self.history.len()).rev().find(|&i| self.history.get(i).is_some_and(|t| t.t_ns <= t_ns))
+        // The history is in time order: a binary search for the first tick after `t_ns`.
+        let (mut lo, mut hi) = (0, self.history.len());
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if self.history.get(mid).is_some_and(|t| t.t_ns <= t_ns) {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo.checked_sub(1)
     }
 
     fn store(&mut self, i: usize) {
@@ -159,10 +169,10 @@ impl AngleEstimator {
     /// share's uncertainty.
     fn released(&mut self) {
         let (kept, spread) = (self.config.release_rate_retained, self.config.release_rate_spread);
-        let scale = Matrix2::new(1.0, 0.0, 0.0, kept);
         let lost = spread * self.x[1];
         self.x[1] *= kept;
-        self.p = scale * self.p * scale.transpose() + Matrix2::new(0.0, 0.0, 0.0, lost * lost);
+        let (a, b, d) = (self.p[(0, 0)], self.p[(0, 1)], self.p[(1, 1)]);
+        self.p = symmetric(a, kept * b, kept * kept * d + lost * lost);
     }
 
     /// The prediction over `dt`: constant rate while rolling, friction's slowing when free;
@@ -170,10 +180,9 @@ impl AngleEstimator {
     /// `psd / dt` (the discrete white-noise acceleration model, so that the filter's steady
     /// state is the alpha-beta filter's closed form).
     fn propagate(&mut self, dt: f64, motion: Motion) {
-        let f = Matrix2::new(1.0, dt, 0.0, 1.0);
         let psd = match motion {
             Motion::Rolling { .. } => {
-                self.x = f * self.x;
+                self.x[0] += dt * self.x[1];
                 self.config.rolling_accel_psd
             }
             Motion::Free | Motion::Release => {
@@ -182,8 +191,11 @@ impl AngleEstimator {
                 self.config.free_accel_psd
             }
         };
-        let q = psd * Matrix2::new(dt * dt * dt / 4.0, dt * dt / 2.0, dt * dt / 2.0, dt);
-        self.p = f * self.p * f.transpose() + q;
+        // F P F^T + Q with F = [1 dt; 0 1], written out on P's three entries.
+        let (a, b, d) = (self.p[(0, 0)], self.p[(0, 1)], self.p[(1, 1)]);
+        let (q_rate, dt2) = (psd * dt, dt * dt);
+        let b_ahead = b + dt * d;
+        self.p = symmetric(a + dt * (b + b_ahead) + 0.25 * psd * dt2 * dt, b_ahead + 0.5 * psd * dt2, d + q_rate);
     }
 
     fn correct_rate(&mut self, motion: Motion) {
@@ -201,15 +213,24 @@ impl AngleEstimator {
         self.correct(0, theta + turns * FRAC_PI_2, s * s);
     }
 
-    /// The scalar update of state component `i` measured as `z` with variance `r`
-    /// (Joseph form, so the covariance stays symmetric and positive).
+    /// The scalar update of state component `i` measured as `z` with variance `r`:
+    /// P - P e_i e_i^T P / s on P's three entries (the measured row scaled by r / s, which
+    /// keeps its variance positive; the other variance less its squared covariance / s).
     fn correct(&mut self, i: usize, z: f64, r: f64) {
-        let innovation_var = self.p[(i, i)] + r;
-        let gain = self.p.column(i) / innovation_var;
+        let (a, b, d) = (self.p[(0, 0)], self.p[(0, 1)], self.p[(1, 1)]);
+        let inverse = 1.0 / (self.p[(i, i)] + r);
+        let gain = Vector2::new(self.p[(0, i)], self.p[(1, i)]) * inverse;
         self.x += gain * (z - self.x[i]);
-        let mut h = Vector2::zeros();
-        h[i] = 1.0;
-        let a = Matrix2::identity() - gain * h.transpose();
-        self.p = a * self.p * a.transpose() + gain * gain.transpose() * r;
+        let kept = r * inverse;
+        self.p = if i == 0 {
+            symmetric(a * kept, b * kept, d - b * gain[1])
+        } else {
+            symmetric(a - b * gain[0], b * kept, d * kept)
+        };
     }
+}
+
+/// The symmetric 2x2 matrix [a b; b d].
+fn symmetric(a: f64, b: f64, d: f64) -> Matrix2<f64> {
+    Matrix2::new(a, b, b, d)
 }

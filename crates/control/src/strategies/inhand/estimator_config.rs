@@ -41,6 +41,10 @@ pub struct EstimatorConfig {
     /// While rotating, eq. 13 holds the fingers when the angle's standard deviation
     /// exceeds this (rad): the estimator's own form of a stale camera.
     pub max_angle_std: f64,
+    /// The predicted catch counts the free spin's friction over the tips' travel (the cube
+    /// arrives later, slower); false: it holds the estimated rate over the travel, as the
+    /// camera rules' prediction does, so that the tips meet the cube early and push it on.
+    pub catch_with_friction: bool,
 }
 
 impl Default for EstimatorConfig {
@@ -57,6 +61,7 @@ impl Default for EstimatorConfig {
             release_rate_spread: 0.05,
             initial_angle_std: 0.03,
             max_angle_std: 0.1,
+            catch_with_friction: false,
         }
     }
 }
