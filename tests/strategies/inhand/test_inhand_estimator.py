@@ -74,6 +74,22 @@ def test_at_120_fps_and_20_ms_the_belief_tracks_the_truth_where_the_newest_frame
     assert np.median(belief_error[rotating]) < 2.0
 
 
+def test_the_friction_aware_catch_waits_longer_than_the_held_rate() -> None:
+    # Cube A at 120 fps / 20 ms, calibration seed 20: holding the rate over the tips'
+    # travel predicts more turn, so the catch starts earlier and at a smaller angle.
+    def catch_start(with_friction: bool) -> tuple[float, float]:
+        estimator = EstimatorSection(catch_with_friction=with_friction)
+        config = InHandConfig(seed=20, catch_rule="estimator", camera=SLOW_CAMERA, estimator=estimator, **ONE_CELL)
+        series = run_trial(campaign.paper_specs(config)[0].params, 20).series
+        k = int(np.flatnonzero(series["phase"].astype(int) == 3)[0])
+        return float(series["t"][k]), float(np.degrees(series["theta"][k]))
+
+    (t_held, theta_held), (t_friction, theta_friction) = catch_start(False), catch_start(True)
+    # (Measured: 93 ms at 64.2 deg against 101 ms at 68.6 deg.)
+    assert t_held <= t_friction - 0.005
+    assert theta_held < theta_friction - 2.0
+
+
 def test_a_trial_with_the_estimator_is_deterministic() -> None:
     a, b = _trial(21), _trial(21)
     assert a.keys() == b.keys()
