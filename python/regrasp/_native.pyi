@@ -278,7 +278,9 @@ class TickKernel:
     a delay line of ``delay_ticks``, records a row (t, phase, recorded, command, reading,
     camera, the controller's ``extra_width`` values); its stop rule: ``hold_phase`` held
     ``hold_time`` s, or ``planned_hold_ns`` after the planned apex (``refusal_grace_ns``
-    after a refusal)."""
+    after a refusal), or the tick at ``last_tick_ns``. ``banks`` (``(bank, sensed,
+    noise)``) are read after ``bank``, their readings after its; the plant gets the command
+    times ``command_gain`` (the record keeps it as computed)."""
 
     def __new__(
         cls,
@@ -291,7 +293,7 @@ class TickKernel:
         recorded: Sequence[tuple[int, int]],
         camera_width: int,
         capacity: int,
-        controller: SpinController | GaitingController | ThrowCatchController,
+        controller: SpinController | GaitingController | ThrowCatchController | FourFingerController,
         *,
         hold_phase: int | None = None,
         hold_time: float = 0.0,
@@ -300,6 +302,9 @@ class TickKernel:
         camera: DelayLine | None = None,
         extra_width: int = ...,
         refusal: Literal["last", "plant"] = "last",
+        banks: Sequence[tuple[SensorBank, Sequence[tuple[int, int]], npt.NDArray[np.float64] | None]] = ...,
+        command_gain: float = 1.0,
+        last_tick_ns: int | None = None,
     ) -> TickKernel: ...
     def __call__(self, t_ns: int, period_ns: int, /) -> None: ...
     @property

@@ -32,6 +32,23 @@ MASS = """
 """
 
 
+def test_an_event_acts_once_after_the_plant_reached_its_instant_and_before_the_control() -> None:
+    events: list[tuple[str, int]] = []
+    driver = Lockstep(lambda _p, t: events.append(("advance", t)), control_period_ns=PERIOD_NS)
+    driver.add_event("release", lambda: events.append(("release", -1)), 2 * PERIOD_NS)
+
+    def control(k: int, t: int) -> bool:
+        events.append(("control", t))
+        return False
+
+    driver.run(control, 5 * PERIOD_NS)
+    assert [e for e in events if e[0] == "release"] == [("release", -1)]
+    at = events.index(("release", -1))
+    assert events[at - 1] == ("advance", 2 * PERIOD_NS) and events[at + 1] == ("control", 2 * PERIOD_NS)
+    with pytest.raises(ValueError, match="at_ns must be an int >= 0, got -1"):
+        driver.add_event("late", lambda: None, -1)
+
+
 def test_one_instant_runs_the_plant_then_the_sensors_then_the_control() -> None:
     events: list[tuple[str, int, int]] = []
 

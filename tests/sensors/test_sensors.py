@@ -159,6 +159,18 @@ def _gl_available() -> bool:
 needs_gl = pytest.mark.skipif(not _gl_available(), reason="no headless GL (EGL/OSMesa) here")
 
 
+def test_predrawn_noise_continues_a_block_the_reads_started() -> None:
+    # A force sensor drawing its noise 4 samples at a time, read once (as a trial's reset
+    # reads it): the kernel's pre-drawn rows are the block's 3 left, then fresh draws, the
+    # numbers 10 more reads would have drawn (one draw of 12 rows of the same generator).
+    sensor = ForceSensor(3, resolution=0.01, range_n=50.0, noise_std=0.2, rng=np.random.default_rng(5), noise_block=4)
+    sensor.read(0, np.zeros(3))
+    noise = sensor.predrawn_noise(10)
+    expected = np.random.default_rng(5).normal(0.0, 0.2 / 0.01, (12, 3))[1:11]
+    assert noise is not None and noise.tobytes() == expected.tobytes()
+    assert Encoder(0.01, 2).predrawn_noise(5) is None, "a noise-free counts encoder draws none"
+
+
 @needs_gl
 @pytest.mark.parametrize("yaw_deg", [0.0, 17.0, -30.0, 40.0])
 def test_image_moments_recover_the_cube_pose(yaw_deg: float) -> None:

@@ -108,8 +108,8 @@ fn grasp_decompose_along<'py>(py: Python<'py>, force: &Obj<'_>, directions: &Obj
 /// 3). Joint order: the thumb's 4, then index, middle, ring. Times in integer ns.
 #[pyclass(name = "FourFingerController", module = "regrasp._native")]
 pub struct PyFourFingerController {
-    inner: FourFingerController,
-    period: CallPeriod,
+    pub(crate) inner: FourFingerController,
+    pub(crate) period: CallPeriod,
 }
 
 fn command_mapping<'py>(py: Python<'py>, c: &FourFingerCommand) -> PyResult<Bound<'py, PyDict>> {

@@ -9,16 +9,18 @@ use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use regrasp_control::StrategyError;
+use regrasp_control::strategies::fourfinger::{FINGERS, FourFingerError, JOINTS};
 use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_control::tick_laws::{ControllerLaw, KernelIo, LawState, StopRule};
 use regrasp_rtloop::{
-    CallPeriod, Gather, KernelSpec, MjStepFn, MjStepper, Period, RawView, RefusalHold, RtloopError, StepRule, Task,
-    TaskOutcome, TickKernel, Verdict,
+    CallPeriod, ExtraBank, Gather, KernelOptions, KernelSpec, MjStepFn, MjStepper, Period, RawView, RefusalHold,
+    RtloopError, StepRule, Task, TaskOutcome, TickKernel, Verdict,
 };
 
 use crate::convert::{Int, Obj, choice};
 use crate::errors::{loop_result, pyerr};
+use crate::fourfinger::PyFourFingerController;
 use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
 use crate::throwcatch::PyThrowCatchController;
@@ -84,6 +86,7 @@ enum Law {
     Spin(Py<PySpinController>, LawState<SpinError>),
     Gaiting(Py<PyGaitingController>, LawState<SpinError>),
     ThrowCatch(Py<PyThrowCatchController>, LawState<ThrowCatchError>),
+    FourFinger(Py<PyFourFingerController>, LawState<FourFingerError>),
 }
 
 /// A trial's native control tick (see `regrasp_rtloop::TickKernel`): `views` (contiguous
@@ -94,7 +97,10 @@ enum Law {
 /// `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a refusal), the
 /// `camera` delay line (`camera_width` values), the controller's own `extra_width`
 /// values a row, what a refused tick keeps (`refusal`: "last" command or what the
-/// "plant" holds).
+/// "plant" holds). A four-finger controller reads the encoders' bank then one of
+/// `banks` (each `(bank, sensed, noise)`: sensor banks read after the first, their
+/// readings after its); `command_gain` scales what the plant gets (not the record);
+/// `last_tick_ns` ends the run after the tick at that instant.
 #[pyclass(name = "TickKernel", module = "regrasp._native", unsendable)]
 pub struct PyTickKernel {
     inner: TickKernel,
@@ -121,7 +127,7 @@ fn raw_view(i: usize, obj: &Obj<'_>) -> PyResult<RawView> {
     Ok(unsafe { RawView::new(a.data(), a.len()) })
 }
 
-fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize) -> PyResult<Law> {
+fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize, reading_width: usize) -> PyResult<Law> {
     if let Ok(c) = controller.cast::<PySpinController>() {
         return Ok(Law::Spin(c.clone().unbind(), LawState::new(rule, capacity)));
     }
@@ -131,7 +137,39 @@ fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize) -> PyResult<Law
     if let Ok(c) = controller.cast::<PyThrowCatchController>() {
         return Ok(Law::ThrowCatch(c.clone().unbind(), LawState::new(rule, capacity)));
     }
-    Err(PyTypeError::new_err("controller must be a SpinController, a GaitingController or a ThrowCatchController"))
+    if let Ok(c) = controller.cast::<PyFourFingerController>() {
+        if reading_width != FOUR_FINGER_READING {
+            return Err(PyValueError::new_err(format!(
+                "a FourFingerController reads {FOUR_FINGER_READING} values a tick (13 joints, 12 forces), \
+                 the banks give {reading_width}"
+            )));
+        }
+        return Ok(Law::FourFinger(c.clone().unbind(), LawState::new(rule, capacity)));
+    }
+    Err(PyTypeError::new_err(
+        "controller must be a SpinController, a GaitingController, a ThrowCatchController or a FourFingerController",
+    ))
+}
+
+/// The four-finger controller's reading: its encoders then its fingertip forces.
+const FOUR_FINGER_READING: usize = JOINTS + 3 * FINGERS;
+
+/// An extra sensor bank as Python gives it: `(bank, sensed, noise)`.
+type BankArgs<'py> = (PyRef<'py, PySensorBank>, Pairs, Option<Bound<'py, PyArray2<f64>>>);
+
+/// Extra banks from `(bank, sensed, noise)` triples.
+fn extra_banks(banks: Vec<BankArgs<'_>>) -> PyResult<Vec<ExtraBank>> {
+    banks
+        .into_iter()
+        .enumerate()
+        .map(|(i, (bank, sensed, noise))| {
+            let noise = noise
+                .map(|n| n.to_vec())
+                .transpose()
+                .map_err(|e| PyValueError::new_err(format!("banks[{i}] noise: {e}")))?;
+            Ok(ExtraBank { sensed: gathers(sensed), bank: bank.inner.clone(), noise: noise.unwrap_or_default() })
+        })
+        .collect()
 }
 
 #[pymethods]
@@ -140,7 +178,7 @@ impl PyTickKernel {
     #[pyo3(signature = (
         views, sensed, bank, noise, command, delay_ticks, recorded, camera_width, capacity, controller,
         *, hold_phase = None, hold_time = 0.0, planned_hold_ns = None, refusal_grace_ns = 0, camera = None,
-        extra_width = Int(0), refusal = "last"
+        extra_width = Int(0), refusal = "last", banks = Vec::new(), command_gain = 1.0, last_tick_ns = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -161,6 +199,9 @@ impl PyTickKernel {
         camera: Option<Py<PyDelayLine>>,
         extra_width: Int<usize>,
         refusal: &str,
+        banks: Vec<BankArgs<'_>>,
+        command_gain: f64,
+        last_tick_ns: Option<Int<u64>>,
     ) -> PyResult<Self> {
         let refusal = choice("refusal", refusal, &[("last", RefusalHold::Last), ("plant", RefusalHold::Plant)])?;
         let raw = views.iter().enumerate().map(|(i, v)| raw_view(i, v)).collect::<PyResult<Vec<_>>>()?;
@@ -178,16 +219,19 @@ impl PyTickKernel {
             refusal,
             capacity: capacity.0,
         };
-        let rule = match (hold_phase, planned_hold_ns) {
-            (Some(phase), None) => StopRule::PhaseHeld { phase, hold: hold_time },
-            (None, Some(hold_ns)) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
-            (None, None) => StopRule::Never,
-            (Some(_), Some(_)) => {
-                return Err(PyValueError::new_err("give at most one of hold_phase and planned_hold_ns"));
+        let rule = match (hold_phase, planned_hold_ns, last_tick_ns) {
+            (Some(phase), None, None) => StopRule::PhaseHeld { phase, hold: hold_time },
+            (None, Some(hold_ns), None) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
+            (None, None, Some(Int(last_ns))) => StopRule::LastTick { last_ns },
+            (None, None, None) => StopRule::Never,
+            _ => {
+                return Err(PyValueError::new_err("give at most one of hold_phase, planned_hold_ns and last_tick_ns"));
             }
         };
-        let law = law_of(controller, rule, capacity.0)?;
-        let inner = loop_result(TickKernel::new(spec))?;
+        let options = KernelOptions { banks: extra_banks(banks)?, command_gain };
+        let reading_width = spec.bank.width() + options.banks.iter().map(|b| b.bank.width()).sum::<usize>();
+        let law = law_of(controller, rule, capacity.0, reading_width)?;
+        let inner = loop_result(TickKernel::with_options(spec, options))?;
         Ok(Self { inner, law, camera, _views: views.into_iter().map(Bound::unbind).collect() })
     }
 
@@ -214,6 +258,7 @@ impl PyTickKernel {
         match &self.law {
             Law::Spin(_, state) | Law::Gaiting(_, state) => exceptions(py, state.refusals()),
             Law::ThrowCatch(_, state) => exceptions(py, state.refusals()),
+            Law::FourFinger(_, state) => exceptions(py, state.refusals()),
         }
     }
 }
@@ -267,6 +312,10 @@ impl Task for NativeControl<'_> {
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::ThrowCatch(c, state) => {
+                let c = &mut *c.bind(py).borrow_mut();
+                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+            }
+            Law::FourFinger(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }

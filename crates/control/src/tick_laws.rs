@@ -12,6 +12,7 @@ use regrasp_kinematics::serial_chain::JointVector;
 use regrasp_rtloop::{CallPeriod, LawTick, Sample, TickLaw};
 
 use crate::Controller;
+use crate::strategies::fourfinger::{FINGERS, FourFingerController, FourFingerError, FourFingerMeasurements, JOINTS};
 use crate::strategies::spin::{DiskFrame, GaitingController, SpinController, SpinError, SpinMeasurements};
 use crate::strategies::throwcatch::{PoseEstimate, ThrowCatchController, ThrowCatchError, ThrowCatchMeasurements};
 
@@ -50,6 +51,8 @@ pub enum StopRule {
     /// At `hold_ns` after the controller's planned instant (read at each change of
     /// phase), or `grace_ns` after the first refused tick, whichever comes first.
     Planned { hold_ns: i64, grace_ns: i64 },
+    /// After the tick at or past `last_ns`: a run of a fixed number of ticks.
+    LastTick { last_ns: u64 },
 }
 
 /// What a law keeps across a run: its stop rule's state and the refused ticks.
@@ -158,6 +161,7 @@ impl<C: KernelIo> TickLaw for ControllerLaw<'_, C> {
                 }
                 t_ns >= s.stop_at_ns
             }
+            StopRule::LastTick { last_ns } => t_ns >= last_ns,
         }
     }
 
@@ -253,4 +257,38 @@ fn joints(values: &[f64]) -> JointVector {
     let mut out = JointVector::zeros();
     out.as_mut_slice()[..values.len()].copy_from_slice(values);
     out
+}
+
+/// The four-finger's: the 13 encoder angles then the four fingertip sensors' forces (12,
+/// thumb first); the 13 joint torques; its grasping parameters recorded (reference then
+/// measured, 12; NaN before its first tick).
+impl KernelIo for FourFingerController {
+    fn measurements(
+        &self,
+        reading: &[f64],
+        _camera: Option<Sample<'_>>,
+    ) -> Result<FourFingerMeasurements, FourFingerError> {
+        let mut m = FourFingerMeasurements { joints: [0.0; JOINTS], tip_forces: [[0.0; 3]; FINGERS] };
+        m.joints.copy_from_slice(&reading[..JOINTS]);
+        for (f, row) in m.tip_forces.iter_mut().enumerate() {
+            row.copy_from_slice(&reading[JOINTS + 3 * f..JOINTS + 3 * f + 3]);
+        }
+        Ok(m)
+    }
+    fn command(&self, command: &Self::Command, out: &mut [f64]) {
+        out.copy_from_slice(command.torque.as_slice());
+    }
+    fn phase_index(&self) -> u8 {
+        Controller::phase(self) as u8
+    }
+    fn record(&self, out: &mut [f64]) {
+        let mut values = [f64::NAN; 12];
+        if let Some(c) = self.last() {
+            for (i, row) in c.reference.iter().chain(c.measured.iter()).enumerate() {
+                values[3 * i..3 * i + 3].copy_from_slice(row.as_slice());
+            }
+        }
+        let n = out.len().min(values.len());
+        out[..n].copy_from_slice(&values[..n]);
+    }
 }

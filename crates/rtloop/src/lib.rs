@@ -82,6 +82,8 @@ pub use scheduler::{Loop, LoopConfig, RunSummary, Stop};
 pub use sensor_bank::{NoiseAt, SensorBank};
 pub use stats::{Distribution, MAX_TRACKED_NS, TaskStats};
 pub use task::{OverrunPolicy, Period, Plant, PolicyName, Task, TaskConfig, TaskOutcome, TaskSpec, Verdict};
-pub use tick_kernel::{Gather, KernelSpec, LAW_FAILED_CODE, LawTick, RefusalHold, TickKernel, TickLaw};
+pub use tick_kernel::{
+    ExtraBank, Gather, KernelOptions, KernelSpec, LAW_FAILED_CODE, LawTick, RefusalHold, TickKernel, TickLaw,
+};
 pub use trace::{EventKind, NO_TASK, Trace, TraceEvent, flags};
 pub use wall_clock::{WallClock, WallConfig, monotonic_ns, sleep_until_monotonic};

@@ -16,6 +16,12 @@
 //!    command, the reading, the camera sample (NaN when none) and the law's own
 //!    `extra_width` values (its reference, say);
 //!
+//! A kernel built with [`TickKernel::with_options`] may read more sensor banks after the
+//! first ([`ExtraBank`]: their own channels and noise rows; a tick's reading is the first
+//! bank's then each extra bank's, in order) and scale the command it writes into the plant
+//! by a gain ([`KernelOptions::command_gain`]: the motors' torque per commanded torque; the
+//! record keeps the command as computed).
+//!
 //! and, on the loop's verdict ([`TickKernel::complete`]), publishes the command (or holds
 //! the published one after an overrun), pushes it into the command delay line of
 //! `delay_ticks` periods, and writes what comes out into the `command` targets (MuJoCo's
@@ -91,10 +97,47 @@ pub struct KernelSpec {
     pub capacity: usize,
 }
 
+/// A sensor bank read after the kernel's first (module docs): its `sensed` true values,
+/// its `bank`, its pre-drawn `noise` (one row of `bank.width()` a tick; empty: none).
+#[derive(Debug)]
+pub struct ExtraBank {
+    pub sensed: Vec<Gather>,
+    pub bank: SensorBank,
+    pub noise: Vec<f64>,
+}
+
+/// What [`TickKernel::with_options`] adds to a [`KernelSpec`] (module docs).
+#[derive(Debug)]
+pub struct KernelOptions {
+    pub banks: Vec<ExtraBank>,
+    /// The factor of every command value written into the plant (finite).
+    pub command_gain: f64,
+}
+
+impl Default for KernelOptions {
+    fn default() -> Self {
+        Self { banks: Vec::new(), command_gain: 1.0 }
+    }
+}
+
+/// An extra bank's state in a kernel: its spec, its truth buffer, its next noise row.
+#[derive(Debug)]
+struct BankStage {
+    spec: ExtraBank,
+    truth: Vec<f64>,
+    noise_next: usize,
+}
+
 /// The native control tick (module docs).
 #[derive(Debug)]
 pub struct TickKernel {
     spec: KernelSpec,
+    extra: Vec<BankStage>,
+    /// The readings of all banks, one after the other (used with extra banks only).
+    reading: Vec<f64>,
+    command_gain: f64,
+    /// The command as the plant gets it (with a gain other than 1).
+    scaled: Vec<f64>,
     truth: Vec<f64>,
     noise: Vec<f64>,
     noise_next: usize,
@@ -112,25 +155,47 @@ pub struct TickKernel {
 }
 
 impl TickKernel {
-    pub fn new(mut spec: KernelSpec) -> Result<Self> {
+    pub fn new(spec: KernelSpec) -> Result<Self> {
+        Self::with_options(spec, KernelOptions::default())
+    }
+
+    /// A kernel with extra sensor banks and a command gain (module docs).
+    pub fn with_options(mut spec: KernelSpec, options: KernelOptions) -> Result<Self> {
         for (name, gathers) in [("sensed", &spec.sensed), ("command", &spec.command), ("recorded", &spec.recorded)] {
             check_gathers(name, gathers, &spec.views)?;
         }
-        let width = spec.bank.width();
-        if spec.sensed.len() != width {
-            return Err(RtloopError::WidthMismatch { name: "sensed", expected: width, got: spec.sensed.len() });
+        check_bank("sensed", &spec.sensed, &spec.bank, &spec.noise)?;
+        for extra in &options.banks {
+            check_gathers("banks' sensed", &extra.sensed, &spec.views)?;
+            check_bank("banks' sensed", &extra.sensed, &extra.bank, &extra.noise)?;
         }
-        if spec.noise.len() % width != 0 {
-            return Err(RtloopError::WidthMismatch {
-                name: "noise row",
-                expected: width,
-                got: spec.noise.len() % width,
+        if !options.command_gain.is_finite() {
+            let value = options.command_gain;
+            return Err(RtloopError::InvalidFloat { name: "command_gain", value, requirement: "finite" });
+        }
+        if options.command_gain != 1.0 && spec.refusal == RefusalHold::Plant {
+            // The plant holds the scaled command: it is not the command to record.
+            return Err(RtloopError::InvalidValue {
+                name: "refusal",
+                value: 1,
+                requirement: "'last' with a command gain other than 1",
             });
         }
         crate::error::positive_ns("capacity", spec.capacity as u64)?;
+        let width = spec.bank.width();
+        let extra: Vec<BankStage> = options
+            .banks
+            .into_iter()
+            .map(|e| BankStage { truth: vec![0.0; e.bank.width()], spec: e, noise_next: 0 })
+            .collect();
+        let reading_width = width + extra.iter().map(|e| e.truth.len()).sum::<usize>();
         let c = spec.command.len();
-        let row_width = 2 + spec.recorded.len() + c + width + spec.camera_width + spec.extra_width;
+        let row_width = 2 + spec.recorded.len() + c + reading_width + spec.camera_width + spec.extra_width;
         Ok(Self {
+            extra,
+            reading: vec![0.0; reading_width],
+            command_gain: options.command_gain,
+            scaled: vec![0.0; c],
             truth: vec![0.0; width],
             noise: core::mem::take(&mut spec.noise),
             noise_next: 0,
@@ -172,19 +237,25 @@ impl TickKernel {
         for (value, g) in self.truth.iter_mut().zip(&s.sensed) {
             *value = s.views[g.view].get(g.index);
         }
-        let width = s.bank.width();
-        let noise = if self.noise.is_empty() {
-            None
+        let noise = noise_row(&self.noise, &mut self.noise_next, s.bank.width())?;
+        let first = self.spec.bank.read(t_ns, &self.truth, noise)?;
+        let reading: &[f64] = if self.extra.is_empty() {
+            first
         } else {
-            let start = self.noise_next * width;
-            if start + width > self.noise.len() {
-                let capacity = self.noise.len() / width;
-                return Err(RtloopError::CapacityExceeded { name: "the pre-drawn noise rows", capacity });
+            let (head, mut rest) = self.reading.split_at_mut(first.len());
+            head.copy_from_slice(first);
+            for stage in &mut self.extra {
+                for (value, g) in stage.truth.iter_mut().zip(&stage.spec.sensed) {
+                    *value = self.spec.views[g.view].get(g.index);
+                }
+                let noise = noise_row(&stage.spec.noise, &mut stage.noise_next, stage.truth.len())?;
+                let read = stage.spec.bank.read(t_ns, &stage.truth, noise)?;
+                let (out, tail) = rest.split_at_mut(read.len());
+                out.copy_from_slice(read);
+                rest = tail;
             }
-            self.noise_next += 1;
-            Some(&self.noise[start..start + width])
+            &self.reading
         };
-        let reading = self.spec.bank.read(t_ns, &self.truth, noise)?;
         let t_signed = t_ns.min(i64::MAX as u64) as i64;
         match law.tick(t_signed, reading, camera, &mut self.pending) {
             LawTick::Computed => {}
@@ -207,7 +278,7 @@ impl TickKernel {
         }
         let (command, rest) = rest.split_at_mut(self.pending.len());
         command.copy_from_slice(&self.pending);
-        let (read, rest) = rest.split_at_mut(width);
+        let (read, rest) = rest.split_at_mut(reading.len());
         read.copy_from_slice(reading);
         let (seen, extra) = rest.split_at_mut(self.spec.camera_width);
         match camera {
@@ -230,14 +301,14 @@ impl TickKernel {
         let has = self.published.is_some();
         if self.spec.delay_ticks == 0 {
             if has {
-                write(&self.spec, &self.published_values);
+                write(&self.spec, self.command_gain, &mut self.scaled, &self.published_values);
             }
             return;
         }
         let head = self.line_head;
         let slot = &mut self.line[head * c..(head + 1) * c];
         if self.line_full[head] {
-            write(&self.spec, slot);
+            write(&self.spec, self.command_gain, &mut self.scaled, slot);
         }
         slot.copy_from_slice(&self.published_values);
         self.line_full[head] = has;
@@ -245,10 +316,45 @@ impl TickKernel {
     }
 }
 
-fn write(spec: &KernelSpec, command: &[f64]) {
+/// `command` into the plant, each value times `gain` (through `scaled`) unless it is 1.
+fn write(spec: &KernelSpec, gain: f64, scaled: &mut [f64], command: &[f64]) {
+    let command = if gain == 1.0 {
+        command
+    } else {
+        for (out, &value) in scaled.iter_mut().zip(command) {
+            *out = value * gain;
+        }
+        &*scaled
+    };
     for (&value, g) in command.iter().zip(&spec.command) {
         spec.views[g.view].set(g.index, value);
     }
+}
+
+/// The next row of the pre-drawn `noise` of a bank of `width` (None when it has none).
+fn noise_row<'a>(noise: &'a [f64], next: &mut usize, width: usize) -> Result<Option<&'a [f64]>> {
+    if noise.is_empty() {
+        return Ok(None);
+    }
+    let start = *next * width;
+    if start + width > noise.len() {
+        let capacity = noise.len() / width;
+        return Err(RtloopError::CapacityExceeded { name: "the pre-drawn noise rows", capacity });
+    }
+    *next += 1;
+    Ok(Some(&noise[start..start + width]))
+}
+
+/// A bank's `sensed` values and `noise` rows fit its width (`name` the sensed values').
+fn check_bank(name: &'static str, sensed: &[Gather], bank: &SensorBank, noise: &[f64]) -> Result<()> {
+    let width = bank.width();
+    if sensed.len() != width {
+        return Err(RtloopError::WidthMismatch { name, expected: width, got: sensed.len() });
+    }
+    if noise.len() % width != 0 {
+        return Err(RtloopError::WidthMismatch { name: "noise row", expected: width, got: noise.len() % width });
+    }
+    Ok(())
 }
 
 fn check_gathers(name: &'static str, gathers: &[Gather], views: &[RawView]) -> Result<()> {
@@ -328,6 +434,46 @@ mod tests {
         assert_eq!(&rows[6..11], &[1e-3, 7.0, 0.8, 1.0, 1.0]);
         assert!(rows[11].is_nan());
         assert_eq!(rows[3 * 6 + 3], 2.0, "the refused tick records the command it kept");
+    }
+
+    #[test]
+    fn an_extra_bank_reads_after_the_first_and_the_plant_gets_the_command_times_its_gain() {
+        // View 0: the truth (two values), view 1: the plant's command.
+        let mut truth = [0.8, 2.6];
+        let mut ctrl = [0.0];
+        let views = unsafe { vec![RawView::new(truth.as_mut_ptr(), 2), RawView::new(ctrl.as_mut_ptr(), 1)] };
+        let spec = KernelSpec {
+            views,
+            sensed: vec![Gather { view: 0, index: 0 }],
+            bank: SensorBank::new(&[0.5], f64::INFINITY, NoiseAt::Counts, 0, 1).unwrap(),
+            noise: Vec::new(),
+            command: vec![Gather { view: 1, index: 0 }],
+            delay_ticks: 0,
+            recorded: Vec::new(),
+            camera_width: 0,
+            extra_width: 0,
+            refusal: RefusalHold::Last,
+            capacity: 4,
+        };
+        // The second bank: 2.6 at a resolution of 1 with noise at the signal, 0.6 then -0.6.
+        let second = ExtraBank {
+            sensed: vec![Gather { view: 0, index: 1 }],
+            bank: SensorBank::new(&[1.0], f64::INFINITY, NoiseAt::Signal, 0, 1).unwrap(),
+            noise: vec![0.6, -0.6],
+        };
+        let options = KernelOptions { banks: vec![second], command_gain: 0.5 };
+        let mut k = TickKernel::with_options(spec, options).unwrap();
+        assert_eq!(k.row_width(), 5, "t, phase, command, two readings");
+        for tick in 0..2u64 {
+            k.tick(tick * 1_000_000, &mut Clocked, None).unwrap();
+            k.complete(Verdict::Apply);
+        }
+        // Readings: 0.8 / 0.5 -> 2 counts -> 1.0; round(2.6 + 0.6) = 3, round(2.6 - 0.6) = 2.
+        assert_eq!(k.rows(), &[0.0, 7.0, 0.0, 1.0, 3.0, 1e-3, 7.0, 1.0, 1.0, 2.0]);
+        // SAFETY: no tick runs while the state is read.
+        assert_eq!(unsafe { *std::ptr::addr_of!(ctrl[0]) }, 0.5, "the command 1 times the gain");
+        let err = k.tick(2_000_000, &mut Clocked, None).unwrap_err();
+        assert_eq!(err.to_string(), "the pre-drawn noise rows: the loop was built for at most 2, all in use");
     }
 
     #[test]

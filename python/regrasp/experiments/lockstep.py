@@ -232,6 +232,22 @@ class Lockstep:
             raise ValueError(f"sensor {name!r}: give exactly one of rate_hz and period_ns")
         self._sensors.append(_Sensor(name, sample, rate_hz, period_ns, offset_ns))
 
+    def add_event(self, name: str, action: Callable[[], object], at_ns: int) -> None:
+        """``action()`` once, at loop time ``at_ns`` (>= 0), as a sensor task of that
+        instant: after the plant reached it and before the control tick, so it acts on the
+        physics that follows (a fixture that lets go, say)."""
+        if isinstance(at_ns, bool) or not isinstance(at_ns, int) or at_ns < 0:
+            raise ValueError(f"event {name!r}: at_ns must be an int >= 0, got {at_ns!r}")
+        done = [False]
+
+        def once(_t_ns: int) -> None:
+            if not done[0]:
+                done[0] = True
+                action()
+
+        # One instant: the next would come three days of loop time later (and is skipped).
+        self.add_sensor(name, once, period_ns=2**48, offset_ns=at_ns)
+
     def run(self, control: Control, duration_ns: int) -> LockstepRun:
         """Runs the loop over ``[0, duration_ns)`` or until ``control`` returns True."""
         loop = self._loop_with_sensors()

@@ -99,8 +99,9 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from regrasp import _native
 from regrasp.plants import physics
-from regrasp.plants.sensor_rows import consecutive, contact_force_in_world, cross
+from regrasp.plants.sensor_rows import Gathers, consecutive, contact_force_in_world, cross
 
 __all__ = [
     "FINGER_NAMES",
@@ -435,6 +436,25 @@ class FourFingerPlant:
     def advance(self, nstep: int = 1) -> None:
         """``nstep`` physics steps under the torques commanded last."""
         physics.step(self.model, self.data, nstep)
+
+    def native_stepper(self) -> _native.MjStepper:
+        """This plant's physics stepped natively, as :meth:`advance` steps it (whole steps of
+        the model's timestep an interval)."""
+        return physics.native_stepper(self.model, self.data, round(self.model.opt.timestep * 1e9))
+
+    def kernel_wiring(self) -> tuple[list[Array], Gathers, Gathers, Gathers, Gathers]:
+        """What a native tick kernel reads and writes here: the views (``qpos``, ``ctrl``,
+        ``sensordata``) and, as (view, index) pairs, the encoders' truth (the joints'
+        ``qpos``), the F/T force channels (:meth:`ft_forces`), the command (the 13 motors'
+        ``ctrl``, :meth:`command`) and the recorded truth: the pipe's ``qpos`` (position,
+        quaternion) then the ground-truth sensors (:meth:`truth`)."""
+        views = [self._qpos, self._ctrl, self._sensordata]
+        joints = [(0, i) for i in range(self.joint_slice.start, self.joint_slice.stop)]
+        forces = [(2, i) for i in range(self.force_slice.start, self.force_slice.stop)]
+        command = [(1, i) for i in range(self.model.nu)]
+        recorded = [(0, self.pipe_qpos + i) for i in range(7)]
+        recorded += [(2, i) for i in range(self.truth_index.start, self.truth_index.stop)]
+        return views, joints, forces, command, recorded
 
     def step(self, torques: Array, nstep: int = 1) -> None:
         """:meth:`command` then :meth:`advance`."""

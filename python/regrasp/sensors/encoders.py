@@ -140,15 +140,17 @@ class Encoder:
         return self._bank
 
     def predrawn_noise(self, samples: int) -> Array | None:
-        """The noise of the next ``samples`` samples (samples, width), drawn now, for a
-        native tick kernel that samples in this encoder's place (None when the encoder
-        draws none): the numbers the samples would draw, when the generator serves this
-        encoder alone (see ``noise_block``)."""
+        """The noise of the next ``samples`` samples (samples, width), for a native tick
+        kernel that samples in this encoder's place (None when the encoder draws none):
+        the rows of its block not yet used, then the rest drawn now, the numbers the
+        samples would draw, when the generator serves this encoder alone (see
+        ``noise_block``). The encoder hands them over: it reads none of them itself."""
         if not self._draws:
             return None
-        if self._next != len(self._drawn):
-            raise RuntimeError("the encoder holds drawn noise not yet used; pre-draw before the first read")
-        noise: Array = self._rng.normal(0.0, self.noise_std, (samples, self.width))
+        held = self._drawn[self._next : self._next + samples]
+        self._drawn, self._next = np.empty((0, self.width)), 0
+        fresh = self._rng.normal(0.0, self.noise_std, (samples - len(held), self.width))
+        noise: Array = np.concatenate([held, fresh]) if len(held) else fresh
         return noise
 
     def read(self, t_ns: int, true_values: Array) -> Array:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from regrasp._native import SensorBank
 from regrasp.sensors.encoders import Encoder
 
 __all__ = ["ForceSensor"]
@@ -73,6 +74,16 @@ class ForceSensor:
     def resolution(self) -> float | Array:
         """One count of the converter (N)."""
         return self._converter.resolution
+
+    @property
+    def bank(self) -> SensorBank:
+        """The converter's native bank (a native tick kernel copies it)."""
+        return self._converter.bank
+
+    def predrawn_noise(self, samples: int) -> Array | None:
+        """The converter's noise of the next ``samples`` readings, for a native tick kernel
+        (:meth:`Encoder.predrawn_noise <regrasp.sensors.encoders.Encoder.predrawn_noise>`)."""
+        return self._converter.predrawn_noise(samples)
 
     def read(self, t_ns: int, true_forces: Array) -> Array:
         """Samples ``true_forces`` (N, shape ``(width,)``) at ``t_ns``; returns the newest

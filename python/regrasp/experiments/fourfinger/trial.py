@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -35,7 +36,7 @@ from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.fourfinger import judge
 from regrasp.experiments.fourfinger.config import FourFingerTrial
 from regrasp.experiments.fourfinger.reference import reference_position
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
     AZIMUTH_DEG,
@@ -271,61 +272,19 @@ def _native_thumb_tip(hand: HandParameters, q: Array) -> Array:
 def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None) -> TrialResult:
     """Run one trial and judge it (:func:`.judge.verdict`, ground truth only). ``hook``
     may replace the controller's 13 joint torques (:mod:`regrasp.experiments.control_hook`;
-    measurements ``(joints, tip_forces)`` as the controller's update takes them)."""
+    measurements ``(joints, tip_forces)`` as the controller's update takes them). The
+    control tick runs natively (:func:`_run_native`) unless a hook replaces the command
+    or a fault wraps the sensors (:func:`_run_python`): the same record either way."""
     b = build(p, seed)
     if hook is not None:
         hook.attach(b.plant)
     faults = FaultSession(p.faults, CONTROL_PERIOD_NS, p.control_timing)
-    encoders = faults.encoders(b.encoders)
-    plant, controller = b.plant, b.controller
-    release_ns = round(p.config.release_time * 1e9)
-    strength = p.config.plant.actuator_scale  # the motors' torque per commanded torque
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
     recorder = Recorder(RAW, n_ticks)
-    rows = recorder.rows
-    qpos, sensordata = plant.data.qpos, plant.data.sensordata
-    pipe = slice(plant.pipe_qpos, plant.pipe_qpos + 7)
-    hand, ft = plant.joint_slice, plant.force_slice
-    truth = plant.truth_index
-    # The columns of each block of RAW in a row.
-    c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
-    # The controller's reference then measured grasping parameters: 12 adjacent columns.
-    c_q, c_h = recorder.columns("q0", 13), recorder.columns("href0_0", 12)
-    c_ft, c_tau = recorder.columns("ft0_x", 12), recorder.columns("tau0", 13)
-    # The largest command per joint (the fault metrics' command against its limit), and
-    # the last command computed (a refused tick repeats it: the controller has no fault phase).
-    peak, last = np.zeros(13), [np.zeros(13)]
-
-    def advance(t_prev_ns: int, t_ns: int) -> None:
-        if t_prev_ns < release_ns <= t_ns:
-            plant.release()
-        steps = (t_ns - t_prev_ns) // PHYSICS_STEP_NS
-        if steps:
-            plant.advance(steps)
-
-    def control(k: int, t_ns: int) -> bool:
-        joints = encoders.read(t_ns, qpos[hand])
-        tip = b.forces.read(t_ns, sensordata[ft]).reshape(4, 3)
-        try:
-            last[0] = controller.update(t_ns, joints, tip)
-        except (RegraspError, ValueError) as e:
-            faults.refused(t_ns, e)
-        if hook is not None:
-            last[0] = hook.act(k, t_ns, (joints, tip), last[0])
-        np.maximum(peak, np.abs(last[0]), out=peak)
-        actuate(last[0] if strength == 1.0 else last[0] * strength)
-        row = rows[k]
-        row[c_pipe] = qpos[pipe]
-        row[c_truth] = sensordata[truth]
-        row[c_q] = joints
-        row[c_h] = controller.grasping_parameters()
-        row[c_ft] = tip.ravel()
-        row[c_tau] = last[0]
-        return k + 1 >= n_ticks
-
-    driver = Lockstep(advance, control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
-    actuate = driver.actuator(plant.command)  # the plant holds a command until the next
-    run = driver.run(control, n_ticks * CONTROL_PERIOD_NS)
+    if hook is None and not faults.active:
+        run = _run_native(p, b, faults, recorder)
+    else:
+        run = _run_python(p, b, faults, recorder, hook)
     series = series_of(p, recorder.rows[: run.ticks])
     verdict = judge.verdict(p, series, stopped=run.stop == "fault")
     key = {
@@ -339,4 +298,116 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
     metrics = {"mass": b.mass, "friction": b.friction, "grasp_force_n": p.config.grasp_force, **verdict.metrics()}
     result = TrialResult(key=key, success=verdict.success, metrics=metrics, failure=verdict.failure, series=series)
     limit = HandParameters().torque_limit
+    # The largest command per joint (the fault metrics' command against its limit).
+    peak = np.abs(recorder.rows[: run.ticks, recorder.columns("tau0", 13)]).max(axis=0, initial=0.0)
     return faults.annotate(result, run, torque=peak[None, :], limit=limit, fault_phase=False)
+
+
+def _release_tick_ns(p: FourFingerTrial) -> int:
+    """The control instant after which the fixture lets go: the physics from there on runs
+    without it (the first interval that reaches ``release_time``)."""
+    release_ns = round(p.config.release_time * 1e9)
+    return max(0, -(-release_ns // CONTROL_PERIOD_NS) - 1) * CONTROL_PERIOD_NS
+
+
+def _advance(p: FourFingerTrial, plant: FourFingerPlant) -> Callable[[int, int], None]:
+    """The Python tick's plant: whole physics steps over ``[t_prev, t)``, the fixture let
+    go before the physics of the interval that reaches ``release_time``."""
+    release_ns = round(p.config.release_time * 1e9)
+
+    def advance(t_prev_ns: int, t_ns: int) -> None:
+        if t_prev_ns < release_ns <= t_ns:
+            plant.release()
+        steps = (t_ns - t_prev_ns) // PHYSICS_STEP_NS
+        if steps:
+            plant.advance(steps)
+
+    return advance
+
+
+def _run_python(
+    p: FourFingerTrial, b: Built, faults: FaultSession, recorder: Recorder, hook: ControlHook | None
+) -> LockstepRun:
+    """The trial's loop with its control tick in Python (a hook, or faults that wrap the
+    sensors)."""
+    encoders = faults.encoders(b.encoders)
+    plant, controller = b.plant, b.controller
+    strength = p.config.plant.actuator_scale  # the motors' torque per commanded torque
+    n_ticks = recorder.capacity
+    rows = recorder.rows
+    qpos, sensordata = plant.data.qpos, plant.data.sensordata
+    pipe = slice(plant.pipe_qpos, plant.pipe_qpos + 7)
+    hand, ft = plant.joint_slice, plant.force_slice
+    truth = plant.truth_index
+    # The columns of each block of RAW in a row.
+    c_pipe, c_truth = recorder.columns("pipe_qpos0", 7), recorder.columns("truth0", TRUTH_WIDTH)
+    # The controller's reference then measured grasping parameters: 12 adjacent columns.
+    c_q, c_h = recorder.columns("q0", 13), recorder.columns("href0_0", 12)
+    c_ft, c_tau = recorder.columns("ft0_x", 12), recorder.columns("tau0", 13)
+    # The last command computed (a refused tick repeats it: the controller has no fault phase).
+    last = [np.zeros(13)]
+
+    def control(k: int, t_ns: int) -> bool:
+        joints = encoders.read(t_ns, qpos[hand])
+        tip = b.forces.read(t_ns, sensordata[ft]).reshape(4, 3)
+        try:
+            last[0] = controller.update(t_ns, joints, tip)
+        except (RegraspError, ValueError) as e:
+            faults.refused(t_ns, e)
+        if hook is not None:
+            last[0] = hook.act(k, t_ns, (joints, tip), last[0])
+        actuate(last[0] if strength == 1.0 else last[0] * strength)
+        row = rows[k]
+        row[c_pipe] = qpos[pipe]
+        row[c_truth] = sensordata[truth]
+        row[c_q] = joints
+        row[c_h] = controller.grasping_parameters()
+        row[c_ft] = tip.ravel()
+        row[c_tau] = last[0]
+        return k + 1 >= n_ticks
+
+    driver = Lockstep(_advance(p, plant), control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    actuate = driver.actuator(plant.command)  # the plant holds a command until the next
+    return driver.run(control, n_ticks * CONTROL_PERIOD_NS)
+
+
+def _run_native(p: FourFingerTrial, b: Built, faults: FaultSession, recorder: Recorder) -> LockstepRun:
+    """The trial's loop with the native tick (:meth:`Lockstep.run_kernel`): the same
+    readings, commands and record as :func:`_run_python` without a hook. The kernel reads
+    the encoders' bank then the F/T sensors' (their noise drawn before the run, after what
+    the reset drew), the plant gets the command times the motors' strength, and the
+    fixture lets go at the instant before the physics that reaches ``release_time``, as
+    :func:`_run_python`'s ``advance`` releases it."""
+    plant, n_ticks = b.plant, recorder.capacity
+    views, joints, forces, command, recorded = plant.kernel_wiring()
+    kernel = _native.TickKernel(
+        views,
+        joints,
+        b.encoders.bank,
+        b.encoders.predrawn_noise(n_ticks),
+        command,
+        0,
+        recorded,
+        0,
+        n_ticks,
+        b.controller,
+        extra_width=12,
+        banks=[(b.forces.bank, forces, b.forces.predrawn_noise(n_ticks))],
+        command_gain=p.config.plant.actuator_scale,
+        last_tick_ns=(n_ticks - 1) * CONTROL_PERIOD_NS,
+    )
+    # (The stepper is the plant here: ``_advance`` stays unused, the event releases.)
+    driver = Lockstep(_advance(p, plant), control_period_ns=CONTROL_PERIOD_NS, timing=faults.timing)
+    if round(p.config.release_time * 1e9) > 0:
+        driver.add_event("fixture release", plant.release, _release_tick_ns(p))
+    run = driver.run_kernel(kernel, plant.native_stepper(), n_ticks * CONTROL_PERIOD_NS)
+    for t_ns, error in kernel.refusals():
+        faults.refused(t_ns, error)
+    out = kernel.rows()
+    n, at = len(out), 2
+    rows = recorder.rows
+    for first, width in (("pipe_qpos0", 7), ("truth0", TRUTH_WIDTH), ("tau0", 13), ("q0", 13), ("ft0_x", 12)):
+        rows[:n, recorder.columns(first, width)] = out[:, at : at + width]
+        at += width
+    rows[:n, recorder.columns("href0_0", 12)] = out[:, at : at + 12]
+    return run
