@@ -33,6 +33,7 @@
 //! crate follows the mathematics (and eq. 11, which the tests check against the
 //! numeric determinant of A) and gives 13.11 deg.
 
+pub mod cholesky6;
 mod error;
 pub mod grasp;
 mod planar_finger;

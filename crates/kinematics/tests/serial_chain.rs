@@ -324,3 +324,29 @@ fn ik_refuses_an_iteration_count_that_would_not_end() {
     let e = chain.ik(&Vector3::new(10.0, 0.0, 0.0), None, &JointVector::zeros(), &options).unwrap_err();
     assert!(matches!(e, ChainError::InvalidParameter { name: "max_iterations", .. }), "{e}");
 }
+
+/// The four-finger controller takes the object's rotation from its reset pose as the
+/// negated rotation vector of the inverse turn (one log map a tick instead of two): the
+/// same bits as computing it, off the half-turn branch, and `(A Bᵀ)ᵀ` is `B Aᵀ` bit for bit.
+#[test]
+fn the_rotation_vector_of_an_inverse_turn_is_the_negated_one_bit_for_bit() {
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    };
+    let mut checked = 0;
+    for _ in 0..5000 {
+        let a: Matrix3<f64> = Rotation3::new(Vector3::new(next(), next(), next()) * 1.5).into_inner();
+        let b: Matrix3<f64> = Rotation3::new(Vector3::new(next(), next(), next()) * 0.05).into_inner();
+        let (turn, back) = (a * b.transpose(), b * a.transpose());
+        assert_eq!(turn.transpose().map(f64::to_bits), back.map(f64::to_bits));
+        if (turn.trace() - 1.0) * 0.5 >= -0.99 {
+            assert_eq!((-rotation_vector(&turn)).map(f64::to_bits), rotation_vector(&back).map(f64::to_bits));
+            checked += 1;
+        }
+    }
+    assert!(checked > 4000, "{checked}");
+}

@@ -5,13 +5,14 @@
 //!
 //! With `B_m = W J_o` and `J_oᵀ B_g = 0`, the split `F = B_g h_g + B_m h_m` gives
 //! `J_oᵀ F = A h_m` with `A = J_oᵀ W J_o` (symmetric positive definite for a
-//! non-degenerate grasp; a Cholesky factorisation, shared with eq. 15's
+//! non-degenerate grasp; a Cholesky factorisation ([`Cholesky6`], nalgebra's figures), shared with eq. 15's
 //! `F_m = B_m A⁻¹ T`), then `h_g = G⁻¹ B_gᵀ (F - B_m h_m)` with `G = B_gᵀ B_g` (3 x 3).
 
-use nalgebra::{Cholesky, Const, Matrix3, Matrix6, SVector, Vector3};
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3};
 
 use super::error::{GraspError, GraspResult, finite_all, no_overflow};
 use super::three_contact::{ContactForces, PAIRS, ThreeContactGrasp, Wrench, check_weights};
+use crate::cholesky6::Cholesky6;
 
 /// Smallest |det G| of `G = B_gᵀ B_g` accepted (the pair directions independent).
 pub const MIN_PAIR_GRAM_DET: f64 = 1e-12;
@@ -23,7 +24,7 @@ pub struct WeightedGrasp {
     weights: [f64; 3],
     /// The unit vectors of [`PAIRS`] (from the pair's first contact to its second).
     directions: [Vector3<f64>; 3],
-    normal: Cholesky<f64, Const<6>>,
+    normal: Cholesky6,
     pair_gram_inverse: Matrix3<f64>,
 }
 
@@ -46,7 +47,7 @@ impl WeightedGrasp {
         a.fixed_view_mut::<3, 3>(3, 0).copy_from(&c);
         a.fixed_view_mut::<3, 3>(3, 3).copy_from(&rotational);
         // The determinant (an LU) only on the error's path.
-        let normal = a.cholesky().ok_or_else(|| GraspError::Singular {
+        let normal = Cholesky6::new(&a).ok_or_else(|| GraspError::Singular {
             name: "J_oᵀ W J_o",
             det: a.determinant(),
             tolerance: 0.0,

@@ -193,9 +193,15 @@ impl FourFingerController {
 
     /// Inward normal at the contact of a fingertip centred at `tip`.
     fn inward_normal(&self, tip: &Vector3<f64>) -> Vector3<f64> {
+        self.inward_normal_about(&self.axis(), tip)
+    }
+
+    /// [`inward_normal`](Self::inward_normal) with the object's axis given (computed once
+    /// for the four fingers).
+    #[inline]
+    fn inward_normal_about(&self, axis: &Vector3<f64>, tip: &Vector3<f64>) -> Vector3<f64> {
         let rel = tip - self.position;
-        let axis = self.rotation * Vector3::from(self.config.object_axis);
-        -(rel - axis * rel.dot(&axis)).normalize()
+        -(rel - axis * rel.dot(axis)).normalize()
     }
 
     fn grasp_of(&self, fingers: &[usize; 3], states: &[FingerState; FINGERS]) -> Result<ThreeContactGrasp> {
@@ -308,6 +314,8 @@ struct PoseDemand {
     vel_d: Vector3<f64>,
     /// The resultant the acting grasps apply to the object (eq. 16, less the push).
     resultant: Vector6<f64>,
+    /// The estimated rotation from the reset pose, as a rotation vector (the command's).
+    rotation: Vector3<f64>,
 }
 
 /// The acting grasps' commanded forces (eqs. 12, 15, 19).
@@ -379,11 +387,11 @@ impl FourFingerController {
     /// Which grasps act at `t` (their shares, eqs. 20-21) and the phase they make, and the
     /// joining finger's approach push, fading as the final grasp's share grows.
     fn acting_grasps(&mut self, t: f64, tips: &[Vector3<f64>; FINGERS], joints: &[f64; JOINTS]) -> Acting {
-        let c = self.config;
-        let (sa, sb) = shares(&c, t);
-        let sets = [c.initial_fingers, c.final_fingers];
+        let (sa, sb) = shares(&self.config, t);
+        let sets = [self.config.initial_fingers, self.config.final_fingers];
         let acting = [sa > 0.0, sb > 0.0];
         self.enter(phase_of(acting), joints);
+        let c = &self.config;
         let mut in_grasp = [false; FINGERS];
         for (s, set) in sets.iter().enumerate() {
             if acting[s] {
@@ -392,9 +400,9 @@ impl FourFingerController {
                 }
             }
         }
-        let (_, joining, _) = Self::roles(&c);
-        let push = match approach_end(&c) {
-            Some(start) => approach_force(&c, start, t) * (1.0 - sb),
+        let (_, joining, _) = Self::roles(c);
+        let push = match approach_end(c) {
+            Some(start) => approach_force(c, start, t) * (1.0 - sb),
             None => 0.0,
         };
         let push_force = if push > 0.0 { self.inward_normal(&tips[joining]) * push } else { Vector3::zeros() };
@@ -430,10 +438,11 @@ impl FourFingerController {
     ) -> ([Vector3<f64>; FINGERS], [bool; FINGERS]) {
         let mut pressing = [false; FINGERS];
         let mut measured_push = [Vector3::zeros(); FINGERS];
+        let axis = self.axis();
         for f in 0..FINGERS {
             measured_push[f] = self.push_on_object(&states[f], &m.tip_forces[f]);
-            pressing[f] =
-                measured_push[f].dot(&self.inward_normal(states[f].tip())) >= self.config.contact_force_threshold;
+            let normal = self.inward_normal_about(&axis, states[f].tip());
+            pressing[f] = measured_push[f].dot(&normal) >= self.config.contact_force_threshold;
         }
         (measured_push, pressing)
     }
@@ -479,14 +488,23 @@ impl FourFingerController {
     /// grasps apply (the linearising compensator, eq. 16: `T = M_o u1 + h_o`, gravity
     /// included), less the joining finger's push, which they balance as well.
     fn pose_control(&mut self, t: f64, dt: f64, tips: &[Vector3<f64>; FINGERS], acting: &Acting) -> PoseDemand {
-        let c = self.config;
+        let c = &self.config;
         let dir = Vector3::from(c.lift_direction);
         let (s, ds, dds) = minimum_jerk(t, c.lift_start, c.lift_duration);
         let pos_d = self.initial_position + dir * (c.lift_height * s);
         let vel_d = dir * (c.lift_height * ds);
         let acc_d = dir * (c.lift_height * dds);
         let ep = pos_d - self.position;
-        let er = rotation_vector(&(self.initial_rotation * self.rotation.transpose()));
+        let turn = self.initial_rotation * self.rotation.transpose();
+        let er = rotation_vector(&turn);
+        // The rotation from the reset pose is the inverse turn: the same figures negated
+        // (rotation_vector's arithmetic is antisymmetric) but near a half turn, where its
+        // other branch computes it afresh.
+        let rotation = if (turn.trace() - 1.0) * 0.5 >= -0.99 && er.iter().all(|v| v.is_finite()) {
+            -er
+        } else {
+            rotation_vector(&turn.transpose())
+        };
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
         let ed = Vector6::new(vel_d.x, vel_d.y, vel_d.z, 0.0, 0.0, 0.0) - self.velocity;
         self.integral += e * dt;
@@ -501,7 +519,7 @@ impl FourFingerController {
         let push = acting.push_force;
         let push_moment = self.contact(&tips[acting.joining]).cross(&push);
         resultant -= Vector6::new(push.x, push.y, push.z, push_moment.x, push_moment.y, push_moment.z);
-        PoseDemand { u1, vel_d, resultant }
+        PoseDemand { u1, vel_d, resultant, rotation }
     }
 
     /// Eqs. 12, 15, 19: each acting grasp's commanded contact forces, the grasping forces
@@ -558,19 +576,20 @@ impl FourFingerController {
         pushes: &[Vector3<f64>; FINGERS],
         dt: f64,
     ) -> Result<[Vector3<f64>; 2]> {
-        let c = self.config;
+        let (grasp_force, kf) = (self.config.grasp_force, self.config.kf);
         let mut measured_h = [Vector3::zeros(); 2];
         let mut eq22 = [None; FINGERS];
         for (k, measured) in measured_h.iter_mut().enumerate() {
-            let Some(grasp) = forces.grasps[k] else {
+            let Some(grasp) = &forces.grasps[k] else {
                 self.h_integral[k] = Vector3::zeros();
                 continue;
             };
-            let (h, _) = grasp.decompose(&Self::measured_forces(k, acting, forces, pushes, &c, &mut eq22)?)?;
+            let fk = Self::measured_forces(k, acting, forces, pushes, &self.config, &mut eq22)?;
+            let (h, _) = grasp.decompose(&fk)?;
             *measured = h;
             for p in 0..3 {
-                if forces.reference[k][p] > 0.0 && c.kf > 0.0 {
-                    let bound = c.grasp_force / c.kf;
+                if forces.reference[k][p] > 0.0 && kf > 0.0 {
+                    let bound = grasp_force / kf;
                     self.h_integral[k][p] =
                         (self.h_integral[k][p] + (forces.reference[k][p] - h[p]) * dt).clamp(-bound, bound);
                 }
@@ -785,7 +804,7 @@ impl Controller for FourFingerController {
             torque,
             phase: self.phase,
             object_position: self.position,
-            object_rotation: rotation_vector(&(self.rotation * self.initial_rotation.transpose())),
+            object_rotation: demand.rotation,
             reference: forces.reference,
             measured,
             tip_force,

@@ -6,6 +6,7 @@
 //! contacts in the grasp (three or four: nine or twelve equations for six unknowns).
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use regrasp_kinematics::cholesky6::Cholesky6;
 
 fn skew(p: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -p.z, p.y, p.z, 0.0, -p.x, -p.y, p.x, 0.0)
@@ -37,6 +38,6 @@ pub fn object_displacement(contacts: &[Vector3<f64>; 4], moves: &[Vector3<f64>; 
     a.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
     a.fixed_view_mut::<3, 3>(3, 3).copy_from(&rotational);
     let b = Vector6::new(sum_m.x, sum_m.y, sum_m.z, sum_cm.x, sum_cm.y, sum_cm.z);
-    let x = a.cholesky()?.solve(&b);
+    let x = Cholesky6::new(&a)?.solve(&b);
     if x.iter().all(|v| v.is_finite()) { Some(x) } else { None }
 }
