@@ -291,7 +291,7 @@ class TickKernel:
         recorded: Sequence[tuple[int, int]],
         camera_width: int,
         capacity: int,
-        controller: SpinController | GaitingController | ThrowCatchController,
+        controller: SpinController | GaitingController | ThrowCatchController | InHandController,
         *,
         hold_phase: int | None = None,
         hold_time: float = 0.0,

@@ -13,6 +13,8 @@ import pytest
 
 from _throwcatch import trial as throw_trial
 from regrasp.core.trial import TrialResult
+from regrasp.experiments.inhand.config import InHandTrial
+from regrasp.experiments.inhand.trial import run_trial as run_inhand
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.trial import run_trial as run_spin
 from regrasp.experiments.throwcatch.trial import run_trial as run_throw
@@ -70,3 +72,27 @@ def test_a_throw_is_the_same_on_the_native_tick() -> None:
     native = run_throw(params, seed=3)
     assert hook.ticks == len(native.series["t"]) > 100
     _same(python, native)
+
+
+def _inhand_trials(rule: str) -> list[InHandTrial]:
+    """The experiment's own sample trials (its settings and objects) under catch rule ``rule``."""
+    from regrasp.experiments import registry
+
+    experiment = registry.get("inhand")
+    specs = experiment.sample_specs(experiment.config_model(), 3)
+    return [s.params.model_copy(update={"catch_rule": rule}) for s in specs]
+
+
+@pytest.mark.parametrize("rule", ["vision_timed", "paper", "estimator"])
+@pytest.mark.parametrize("index", range(3))
+def test_an_inhand_trial_is_the_same_on_the_native_tick(rule: str, index: int) -> None:
+    """Every catch rule (the camera's belief, the paper's, the state estimator's replay
+    of late frames): the native tick's series (the fingers' forces from their contact
+    sensors included) and metrics are the Python tick's."""
+    params = _inhand_trials(rule)[index]
+    hook = PassThrough()
+    python = run_inhand(params, seed=11 + index, hook=hook)
+    native = run_inhand(params, seed=11 + index)
+    assert hook.ticks == len(native.series["t"]) > 100
+    _same(python, native)
+    assert np.nanmax(native.series["force_left"]) > 0 and np.isfinite(native.series["camera_theta"]).any()

@@ -19,8 +19,8 @@ use crate::errors::pyresult;
 /// be left out and takes the paper's value.
 #[pyclass(name = "InHandController", module = "regrasp._native")]
 pub struct PyInHandController {
-    inner: InHandController,
-    period: CallPeriod,
+    pub(crate) inner: InHandController,
+    pub(crate) period: CallPeriod,
 }
 
 controller_pymethods! {

@@ -8,10 +8,10 @@ use std::ffi::c_void;
 use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use regrasp_control::StrategyError;
 use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_control::tick_laws::{ControllerLaw, KernelIo, LawState, StopRule};
+use regrasp_control::{ControlError, StrategyError};
 use regrasp_rtloop::{
     CallPeriod, Gather, KernelSpec, MjStepFn, MjStepper, Period, RawView, RefusalHold, RtloopError, StepRule, Task,
     TaskOutcome, TickKernel, Verdict,
@@ -19,6 +19,7 @@ use regrasp_rtloop::{
 
 use crate::convert::{Int, Obj, choice};
 use crate::errors::{loop_result, pyerr};
+use crate::inhand::PyInHandController;
 use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
 use crate::throwcatch::PyThrowCatchController;
@@ -84,13 +85,14 @@ enum Law {
     Spin(Py<PySpinController>, LawState<SpinError>),
     Gaiting(Py<PyGaitingController>, LawState<SpinError>),
     ThrowCatch(Py<PyThrowCatchController>, LawState<ThrowCatchError>),
+    InHand(Py<PyInHandController>, LawState<ControlError>),
 }
 
 /// A trial's native control tick (see `regrasp_rtloop::TickKernel`): `views` (contiguous
 /// float64 arrays, MuJoCo's), `sensed`/`command`/`recorded` as (view, index) pairs, the
 /// sensor `bank` (an encoder's, copied), `noise` (ticks, width) pre-drawn or None,
-/// `delay_ticks` of the command line, `capacity` rows, `controller` (a spin or gaiting
-/// or throw-catch controller), its stop rule (`hold_phase` held `hold_time` s, or
+/// `delay_ticks` of the command line, `capacity` rows, `controller` (a spin, gaiting,
+/// throw-catch or in-hand controller), its stop rule (`hold_phase` held `hold_time` s, or
 /// `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a refusal), the
 /// `camera` delay line (`camera_width` values), the controller's own `extra_width`
 /// values a row, what a refused tick keeps (`refusal`: "last" command or what the
@@ -131,7 +133,12 @@ fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize) -> PyResult<Law
     if let Ok(c) = controller.cast::<PyThrowCatchController>() {
         return Ok(Law::ThrowCatch(c.clone().unbind(), LawState::new(rule, capacity)));
     }
-    Err(PyTypeError::new_err("controller must be a SpinController, a GaitingController or a ThrowCatchController"))
+    if let Ok(c) = controller.cast::<PyInHandController>() {
+        return Ok(Law::InHand(c.clone().unbind(), LawState::new(rule, capacity)));
+    }
+    Err(PyTypeError::new_err(
+        "controller must be a SpinController, a GaitingController, a ThrowCatchController or an InHandController",
+    ))
 }
 
 #[pymethods]
@@ -214,6 +221,7 @@ impl PyTickKernel {
         match &self.law {
             Law::Spin(_, state) | Law::Gaiting(_, state) => exceptions(py, state.refusals()),
             Law::ThrowCatch(_, state) => exceptions(py, state.refusals()),
+            Law::InHand(_, state) => exceptions(py, state.refusals()),
         }
     }
 }
@@ -267,6 +275,10 @@ impl Task for NativeControl<'_> {
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::ThrowCatch(c, state) => {
+                let c = &mut *c.bind(py).borrow_mut();
+                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+            }
+            Law::InHand(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }

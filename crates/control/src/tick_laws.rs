@@ -11,9 +11,10 @@ use nalgebra::{Vector3, Vector4};
 use regrasp_kinematics::serial_chain::JointVector;
 use regrasp_rtloop::{CallPeriod, LawTick, Sample, TickLaw};
 
-use crate::Controller;
+use crate::strategies::inhand::{InHandController, InHandMeasurements, ObjectEstimate};
 use crate::strategies::spin::{DiskFrame, GaitingController, SpinController, SpinError, SpinMeasurements};
 use crate::strategies::throwcatch::{PoseEstimate, ThrowCatchController, ThrowCatchError, ThrowCatchMeasurements};
+use crate::{ControlError, Controller};
 
 /// How a strategy's controller meets the kernel (module docs).
 pub trait KernelIo: Controller {
@@ -253,4 +254,36 @@ fn joints(values: &[f64]) -> JointVector {
     let mut out = JointVector::zeros();
     out.as_mut_slice()[..values.len()].copy_from_slice(values);
     out
+}
+
+/// The in-hand's: four encoder angles, the camera's planar estimate (x, y, theta; a
+/// shorter sample is refused); four torques; reset at the first tick from the angles; its
+/// belief of the cube's angle recorded.
+impl KernelIo for InHandController {
+    fn measurements(&self, reading: &[f64], camera: Option<Sample<'_>>) -> Result<InHandMeasurements, ControlError> {
+        let camera = camera
+            .map(|s| match *s.values {
+                [x, y, theta, ..] => Ok(ObjectEstimate { t_ns: signed(s.t_sample_ns), x, y, theta }),
+                _ => Err(ControlError::WrongLength { name: "camera sample", expected: 3, got: s.values.len() }),
+            })
+            .transpose()?;
+        Ok(InHandMeasurements { joints: Vector4::from_column_slice(&reading[..4]), camera })
+    }
+    fn command(&self, command: &Self::Command, out: &mut [f64]) {
+        out.copy_from_slice(command.torque.as_slice());
+    }
+    fn phase_index(&self) -> u8 {
+        Controller::phase(self) as u8
+    }
+    fn start(&mut self, t_ns: i64, reading: &[f64]) -> Result<bool, ControlError> {
+        let m = InHandMeasurements { joints: Vector4::from_column_slice(&reading[..4]), camera: None };
+        Controller::reset(self, t_ns, &m)?;
+        Ok(true)
+    }
+    fn record(&self, out: &mut [f64]) {
+        out.fill(f64::NAN);
+        if let Some(first) = out.first_mut() {
+            *first = self.theta_obj();
+        }
+    }
 }

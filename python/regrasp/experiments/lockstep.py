@@ -66,6 +66,11 @@ rather than at the next instant's ``advance``: no physics runs in between, so th
 receives the same command before the same physics. Sensor tasks stay Python callables at
 their own rates.
 
+A trial runs the native path only where nothing watches its ticks from Python: without
+a hook, a per-tick callback or sensor faults, and outside :func:`python_tick` (a
+caller that watches every tick in Python, a video's re-run, asks for the Python tick
+with it; :func:`native_tick_allowed` says whether it may run natively).
+
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
 during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
@@ -73,7 +78,9 @@ during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -87,7 +94,7 @@ from regrasp.plants.physics import count, physics_ns
 if TYPE_CHECKING:
     from regrasp.faults.timing import TickTiming
 
-__all__ = ["Lockstep", "LockstepRun", "Recorder"]
+__all__ = ["Lockstep", "LockstepRun", "Recorder", "native_tick_allowed", "python_tick"]
 
 Array = npt.NDArray[np.float64]
 Advance = Callable[[int, int], None]
@@ -96,6 +103,25 @@ Control = Callable[[int, int], bool]
 """``control(k, t_ns) -> stop``: control tick ``k`` (0, 1, ...) at ``t_ns``."""
 Sample = Callable[[int], object]
 """``sample(t_ns)``: a sensor's sample at its release instant."""
+
+
+_PYTHON_TICK: ContextVar[bool] = ContextVar("python_tick", default=False)
+
+
+@contextmanager
+def python_tick() -> Iterator[None]:
+    """While inside, trials run their control tick in Python (module docs): for a caller
+    that watches every tick through :meth:`Lockstep.run` or the Python physics step."""
+    token = _PYTHON_TICK.set(True)
+    try:
+        yield
+    finally:
+        _PYTHON_TICK.reset(token)
+
+
+def native_tick_allowed() -> bool:
+    """Whether a trial may run the native tick here (outside :func:`python_tick`)."""
+    return not _PYTHON_TICK.get()
 
 
 class Recorder:

@@ -174,7 +174,9 @@ def _drawing_every_tick(draw: Callable[[mujoco.MjModel, mujoco.MjData], None]) -
     physics.step = step
     lockstep.Lockstep.run = run  # type: ignore[method-assign]
     try:
-        yield finish
+        # The native tick calls neither: the trial runs its Python tick (bit-identical).
+        with lockstep.python_tick():
+            yield finish
     finally:
         physics.step = real_step
         lockstep.Lockstep.run = real_run  # type: ignore[method-assign]

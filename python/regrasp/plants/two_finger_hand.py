@@ -28,6 +28,12 @@ Contact settings, and why:
 * tips: ``solref = (0.01, 1)`` on the finger geoms (MuJoCo averages the two geoms'
   solref, so tip-cube contacts get ~0.006 s): rubber tips that absorb the catch impact
   instead of kicking the cube on by several degrees.
+
+Ground truth for the record: a MuJoCo ``contact`` sensor per finger (the cube against
+the finger's subtree: both links and the tip), ``FINGER_CONTACT_SLOTS`` contacts each,
+in contact order (:func:`finger_forces_of`: the fingers' normal forces as a scan of the
+contacts sums them, :meth:`TwoFingerHandPlant.finger_forces_pair`). Sensors change no
+physics; they let a native tick record the forces as one copy of ``sensordata``.
 """
 
 from __future__ import annotations
@@ -39,11 +45,19 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from regrasp import _native
 from regrasp.kinematics import PlanarFinger
 from regrasp.plants import physics
+from regrasp.plants.sensor_rows import Gathers
 
 JOINTS = ("left_theta1", "left_theta2", "right_theta1", "right_theta2")
 TIPS = ("left_tip", "right_tip")
+SIDES = ("left", "right")
+#: Contacts each finger's sensor keeps (two capsules and a sphere on a box make at most 5);
+#: each slot holds the count of matching contacts (0 in an unused slot) and the force in
+#: the contact frame.
+FINGER_CONTACT_SLOTS = 8
+CONTACT_WIDTH = len(SIDES) * FINGER_CONTACT_SLOTS * 4
 
 
 @dataclass(frozen=True)
@@ -116,6 +130,11 @@ def build_mjcf(hand: HandParameters, contact: ContactParameters, cube_size: floa
     motors = "\n".join(
         f'    <motor name="{j}" joint="{j}" ctrlrange="{_fmt(-h.torque_limit, h.torque_limit)}"/>' for j in JOINTS
     )
+    contacts = "\n".join(
+        f'    <contact name="{side}_contact" geom1="cube" subtree2="{side}_link1" num="{FINGER_CONTACT_SLOTS}"'
+        ' data="found force"/>'
+        for side in SIDES
+    )
     half = cube_size / 2
     return f"""<mujoco model="two_finger_hand">
   <compiler angle="radian" autolimits="true"/>
@@ -142,6 +161,9 @@ def build_mjcf(hand: HandParameters, contact: ContactParameters, cube_size: floa
   <actuator>
 {motors}
   </actuator>
+  <sensor>
+{contacts}
+  </sensor>
 </mujoco>
 """
 
@@ -190,6 +212,8 @@ class TwoFingerHandPlant:
         first = int(self._joint_qpos[0])
         contiguous = np.array_equal(self._joint_qpos, np.arange(first, first + len(JOINTS)))
         self._joint_slice = slice(first, first + len(JOINTS)) if contiguous else None
+        if self.model.nsensordata != CONTACT_WIDTH:
+            raise ValueError(f"the plant's sensors are the fingers' contact sensors, {CONTACT_WIDTH} values")
 
     # ----- state -----------------------------------------------------------------
     def place(
@@ -230,6 +254,32 @@ class TwoFingerHandPlant:
         if steps > 0:
             physics.step(self.model, self.data, steps)
             self.t_ns += steps * self.timestep_ns
+
+    def native_stepper(self) -> _native.MjStepper:
+        """This plant's physics stepped natively, as :meth:`advance` steps it (whole steps
+        since t = 0); after the run, :meth:`steps_done` takes its count back."""
+        steps = self.t_ns // self.timestep_ns
+        return physics.native_stepper(self.model, self.data, self.timestep_ns, steps_done=steps)
+
+    def steps_done(self, stepper: _native.MjStepper) -> None:
+        """The time a :meth:`native_stepper` reached, counted here in its whole steps."""
+        done = stepper.steps_done
+        if done is None:
+            raise ValueError("the stepper counts no steps: make it with native_stepper()")
+        self.t_ns = int(done) * self.timestep_ns
+
+    def kernel_wiring(self) -> tuple[list[npt.NDArray[np.float64]], Gathers, Gathers, Gathers]:
+        """What a native tick kernel reads and writes here: the views (``qpos``, ``qvel``,
+        ``ctrl``, ``sensordata``) and, as (view, index) pairs, the encoders' truth (the
+        joints' ``qpos``), the command (the motors' ``ctrl``) and the recorded state: the
+        whole ``qpos`` and ``qvel``, then the fingers' contact sensors."""
+        d = self.data
+        views = [d.qpos, d.qvel, d.ctrl, d.sensordata]
+        sensed = [(0, int(i)) for i in self._joint_qpos]
+        command = [(2, i) for i in range(self.model.nu)]
+        recorded = [(0, i) for i in range(self.model.nq)] + [(1, i) for i in range(self.model.nv)]
+        recorded += [(3, i) for i in range(CONTACT_WIDTH)]
+        return views, sensed, command, recorded
 
     def joint_positions(self) -> npt.NDArray[np.float64]:
         q: npt.NDArray[np.float64] = self.data.qpos[
@@ -314,3 +364,21 @@ class TwoFingerHandPlant:
                 mujoco.mj_contactForce(self.model, d, i, self._force)
                 total[side] += float(self._force[0])
         return total[0], total[1]
+
+
+def finger_forces_of(contacts: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Over ``n`` ticks of the fingers' contact sensors (n, CONTACT_WIDTH) (``sensordata``),
+    at once: each finger's total normal force on the cube (N), summed in contact order
+    (:meth:`TwoFingerHandPlant.finger_forces_pair`'s figure). A finger with more contacts
+    than its sensor keeps raises ValueError."""
+    n = len(contacts)
+    blocks = contacts.reshape(n, len(SIDES), FINGER_CONTACT_SLOTS, 4)
+    if np.any(blocks[:, :, 0, 0] > FINGER_CONTACT_SLOTS):
+        raise ValueError(f"a finger touches the cube at more than {FINGER_CONTACT_SLOTS} points (FINGER_CONTACT_SLOTS)")
+    sums = []
+    for side in range(len(SIDES)):
+        total = np.zeros(n)
+        for slot in range(FINGER_CONTACT_SLOTS):  # in order, as a scan of the contacts adds them
+            total = total + np.where(blocks[:, side, slot, 0] > 0, blocks[:, side, slot, 1], 0.0)
+        sums.append(total)
+    return sums[0], sums[1]

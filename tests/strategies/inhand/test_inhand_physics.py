@@ -3,13 +3,20 @@ Hand and High-Speed Vision") against the rolling-contact kinematics it should ob
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from regrasp.experiments.inhand import InHandConfig, run_trial
 from regrasp.experiments.inhand.config import IDEAL_LOOP, PAPER_OBJECTS, PAPER_SETTINGS, ObjectSection, SettingSection
 from regrasp.kinematics import PlanarFinger
-from regrasp.plants.two_finger_hand import TwoFingerHandPlant
+from regrasp.plants.two_finger_hand import (
+    CONTACT_WIDTH,
+    FINGER_CONTACT_SLOTS,
+    SIDES,
+    TwoFingerHandPlant,
+    finger_forces_of,
+)
 
 ROTATING = 1
 
@@ -83,3 +90,43 @@ def test_the_realistic_loops_preload_grips_about_as_hard_as_the_ideal_loops() ->
     ideal = grip(InHandConfig(**IDEAL_LOOP))  # type: ignore[arg-type]
     assert grip(InHandConfig()) > 0.85 * ideal
     assert grip(InHandConfig(controller={"squeeze": 0.004})) < 0.5 * ideal  # type: ignore[arg-type]
+
+
+def test_the_contact_sensors_give_the_scans_finger_forces_bit_for_bit() -> None:
+    """The fingers' contact sensors (what a native tick records) against two scans of
+    MuJoCo's contacts at every tick of a regrasp: the plant's own
+    (``finger_forces_pair``) and ``mj_contactForce`` of each cube-finger contact, summed
+    in contact order: the same floats."""
+    e = InHandConfig(**IDEAL_LOOP)  # type: ignore[arg-type]
+    trial = e.trial(PAPER_OBJECTS[0], PAPER_SETTINGS[0])
+    seen: list[tuple[tuple[float, float], tuple[float, float], tuple[float, float]]] = []
+
+    def record(plant: TwoFingerHandPlant, _t_ns: int) -> None:
+        m, d = plant.model, plant.data
+        cube = m.geom("cube").id
+        wrench, totals = np.zeros(6), [0.0, 0.0]
+        for i in range(d.ncon):
+            pair = {int(d.contact[i].geom1), int(d.contact[i].geom2)}
+            if cube not in pair:
+                continue
+            other = m.geom((pair - {cube}).pop()).name
+            for side, name in enumerate(SIDES):
+                if other.startswith(name):
+                    mujoco.mj_contactForce(m, d, i, wrench)
+                    totals[side] += float(wrench[0])
+        left, right = finger_forces_of(d.sensordata[None].copy())
+        seen.append(((float(left[0]), float(right[0])), plant.finger_forces_pair(), (totals[0], totals[1])))
+
+    run_trial(trial, 3, on_tick=record)
+    assert len(seen) > 100
+    touching = [s for s in seen if min(s[1]) > 0]
+    assert len(touching) > 50, "the fingers press on the cube for most of the trial"
+    for sensors, scan, oracle in seen:
+        assert sensors == scan == oracle
+
+
+def test_a_finger_with_more_contacts_than_its_sensor_keeps_is_refused() -> None:
+    contacts = np.zeros((1, CONTACT_WIDTH))
+    contacts[0, 0] = FINGER_CONTACT_SLOTS + 1
+    with pytest.raises(ValueError, match="FINGER_CONTACT_SLOTS"):
+        finger_forces_of(contacts)

@@ -21,10 +21,11 @@ figures do. The controller never sees the simulator's state; the judge
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
-from regrasp import RegraspError
+from regrasp import RegraspError, _native
 from regrasp._native import InHandController
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
@@ -34,9 +35,17 @@ from regrasp.experiments.inhand import sensing
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.rapier_trial import run_rapier_trial
 from regrasp.experiments.inhand.result import SERIES, controller_record, initial_pose, judged
-from regrasp.experiments.lockstep import Recorder
-from regrasp.plants.two_finger_hand import ContactParameters, HandParameters, TwoFingerHandPlant
+from regrasp.experiments.lockstep import LockstepRun, Recorder, native_tick_allowed
+from regrasp.plants.two_finger_hand import (
+    CONTACT_WIDTH,
+    ContactParameters,
+    HandParameters,
+    TwoFingerHandPlant,
+    finger_forces_of,
+)
+from regrasp.sensors.encoders import Encoder
 from regrasp.sensors.image_moments import ImageMoments
+from regrasp.sensors.pose_camera import PlanarPoseEstimator, PoseCamera
 
 CONTROL_PERIOD_NS = sensing.CONTROL_PERIOD_NS
 
@@ -88,20 +97,58 @@ def run_trial(
     encoders = faults.encoders(encoders)
     renderer = ImageMoments(plant.model, plant.data) if trial.camera.mode == "image" else None
     camera = faults.camera(sensing.camera(trial, camera_rng, plant.hand.tip_radius, renderer))
-    actuation = sensing.command_delay(trial)
-    fingers = plant.fingers
     controller = InHandController(trial.native_controller_config(trial.object.size))  # type: ignore[arg-type]
     grasp_ns = int(round(trial.controller.grasp_duration * 1e9))
     total_ns = grasp_ns + int(round(trial.duration * 1e9))
     recorder = Recorder(SERIES, total_ns // CONTROL_PERIOD_NS + 1)
-    rows = recorder.rows
     # The plant's state at each tick, copied whole, becomes the pose series after the run.
-    data = plant.data
-    raw_qpos = np.empty((recorder.capacity, plant.model.nq))
-    raw_qvel = np.empty((recorder.capacity, plant.model.nv))
-    c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
+    raw = _RawState(recorder.capacity, plant)
+    expose = sensing.exposure(camera, plant, plant.fingers)
 
-    expose = sensing.exposure(camera, plant, fingers)
+    # The native tick, unless a hook or a per-tick callback acts, a fault wraps the sensors
+    # or the caller watches the Python tick.
+    parts = (trial, plant, controller, encoders, camera, faults, recorder, raw, grasp_ns, total_ns, expose)
+    native = on_tick is None and hook is None and not faults.active and native_tick_allowed()
+    run = _run_native(*parts) if native else _run_python(*parts, hook, on_tick)
+    if renderer is not None:
+        renderer.close()
+
+    _fill_truth(recorder, plant, raw.qpos[: run.ticks], raw.qvel[: run.ticks], th0)
+    series = recorder.series(run.ticks)
+    torque = np.column_stack([series[f"tau_{j}"] for j in ("left1", "left2", "right1", "right2")])
+    result = judged(series, trial, controller, grasp_ns, camera)
+    fault_phase = controller.phase == "fault"
+    return faults.annotate(result, run, torque=torque, limit=trial.controller.torque_limit, fault_phase=fault_phase)
+
+
+class _RawState:
+    """The plant's ``qpos`` and ``qvel`` at each tick, copied whole."""
+
+    def __init__(self, capacity: int, plant: TwoFingerHandPlant) -> None:
+        self.qpos = np.empty((capacity, plant.model.nq))
+        self.qvel = np.empty((capacity, plant.model.nv))
+
+
+def _run_python(
+    trial: InHandTrial,
+    plant: TwoFingerHandPlant,
+    controller: InHandController,
+    encoders: Any,
+    camera: Any,
+    faults: FaultSession,
+    recorder: Recorder,
+    raw: _RawState,
+    grasp_ns: int,
+    total_ns: int,
+    expose: Callable[[int], None],
+    hook: ControlHook | None,
+    on_tick: Callable[[TwoFingerHandPlant, int], None] | None,
+) -> LockstepRun:
+    """The loop with the control tick in Python (a hook, a per-tick callback, or faults
+    that wrap the sensors)."""
+    rows = recorder.rows
+    data = plant.data
+    c_torque, c_rest = recorder.columns("tau_left1", 4), recorder.columns("phase", 7)
 
     def control(k: int, t_ns: int) -> bool:
         joints, estimate = sensing.readings(k, t_ns, plant, encoders, camera, controller)
@@ -116,8 +163,8 @@ def run_trial(
             torque = hook.act(k, t_ns, (joints, estimate), torque)
         actuate(torque)
         # The record: ground truth, the command, and what the controller saw and believes.
-        raw_qpos[k] = data.qpos
-        raw_qvel[k] = data.qvel
+        raw.qpos[k] = data.qpos
+        raw.qvel[k] = data.qvel
         row = rows[k]
         row[0] = (t_ns - grasp_ns) * 1e-9
         row[c_torque] = torque
@@ -126,17 +173,69 @@ def run_trial(
             on_tick(plant, t_ns)
         return False
 
-    driver, actuate = sensing.lockstep(plant, trial, faults.timing, actuation.ticks, expose)
-    run = driver.run(control, total_ns + 1)
-    if renderer is not None:
-        renderer.close()
+    driver, actuate = sensing.lockstep(plant, trial, faults.timing, trial.command_delay_steps, expose)
+    return driver.run(control, total_ns + 1)
 
-    _fill_truth(recorder, plant, raw_qpos[: run.ticks], raw_qvel[: run.ticks], th0)
-    series = recorder.series(run.ticks)
-    torque = np.column_stack([series[f"tau_{j}"] for j in ("left1", "left2", "right1", "right2")])
-    result = judged(series, trial, controller, grasp_ns, camera)
-    fault_phase = controller.phase == "fault"
-    return faults.annotate(result, run, torque=torque, limit=trial.controller.torque_limit, fault_phase=fault_phase)
+
+def _run_native(
+    trial: InHandTrial,
+    plant: TwoFingerHandPlant,
+    controller: InHandController,
+    encoders: Encoder,
+    camera: PoseCamera,
+    faults: FaultSession,
+    recorder: Recorder,
+    raw: _RawState,
+    grasp_ns: int,
+    total_ns: int,
+    expose: Callable[[int], None],
+) -> LockstepRun:
+    """The loop with the native tick (:meth:`Lockstep.run_kernel`): the readings,
+    commands and record of :func:`_run_python` without a hook (the fingers' forces from
+    their contact sensors, :func:`finger_forces_of`)."""
+    capacity = recorder.capacity
+    views, sensed, command, recorded = plant.kernel_wiring()
+    kernel = _native.TickKernel(
+        views,
+        sensed,
+        encoders.bank,
+        encoders.predrawn_noise(capacity),
+        command,
+        trial.command_delay_steps,
+        recorded,
+        PlanarPoseEstimator.width,
+        capacity,
+        controller,
+        camera=camera.line,
+        extra_width=1,
+    )
+    # The same driver and camera task; the kernel owns the actuation (its writer unused).
+    driver, _ = sensing.lockstep(plant, trial, faults.timing, trial.command_delay_steps, expose)
+    stepper = plant.native_stepper()
+    run = driver.run_kernel(kernel, stepper, total_ns + 1)
+    plant.steps_done(stepper)
+    for t_ns, error in kernel.refusals():
+        faults.refused(t_ns, error)
+    out = kernel.rows()
+    n = len(out)
+    rows = recorder.rows
+    # The kernel's t is t_ns * 1e-9, whose nearest integer in ns is t_ns again.
+    tick_ns = np.rint(out[:, 0] * 1e9).astype(np.int64)
+    rows[:n, 0] = (tick_ns - grasp_ns) * 1e-9
+    rows[:n, recorder.column("phase")] = out[:, 1]
+    nq, nv = raw.qpos.shape[1], raw.qvel.shape[1]
+    raw.qpos[:n] = out[:, 2 : 2 + nq]
+    raw.qvel[:n] = out[:, 2 + nq : 2 + nq + nv]
+    at = 2 + nq + nv
+    left, right = finger_forces_of(out[:, at : at + CONTACT_WIDTH])
+    rows[:n, recorder.column("force_left")] = left
+    rows[:n, recorder.column("force_right")] = right
+    at += CONTACT_WIDTH
+    rows[:n, recorder.columns("tau_left1", 4)] = out[:, at : at + 4]
+    at += 8  # the command, then the encoder readings
+    rows[:n, recorder.columns("camera_x", 3)] = out[:, at : at + 3]
+    rows[:n, recorder.column("belief_theta")] = out[:, at + 3]
+    return run
 
 
 def _fill_truth(recorder: Recorder, plant: TwoFingerHandPlant, qpos: np.ndarray, qvel: np.ndarray, th0: float) -> None:
