@@ -278,7 +278,8 @@ class TickKernel:
     a delay line of ``delay_ticks``, records a row (t, phase, recorded, command, reading,
     camera, the controller's ``extra_width`` values); its stop rule: ``hold_phase`` held
     ``hold_time`` s, or ``planned_hold_ns`` after the planned apex (``refusal_grace_ns``
-    after a refusal)."""
+    after a refusal), or the first tick in ``final_phase`` or a later phase (at the
+    latest the tick at ``last_tick_ns``)."""
 
     def __new__(
         cls,
@@ -291,7 +292,7 @@ class TickKernel:
         recorded: Sequence[tuple[int, int]],
         camera_width: int,
         capacity: int,
-        controller: SpinController | GaitingController | ThrowCatchController | InHandController,
+        controller: SpinController | GaitingController | ThrowCatchController | InHandController | ScoopController,
         *,
         hold_phase: int | None = None,
         hold_time: float = 0.0,
@@ -300,6 +301,8 @@ class TickKernel:
         camera: DelayLine | None = None,
         extra_width: int = ...,
         refusal: Literal["last", "plant"] = "last",
+        final_phase: int | None = None,
+        last_tick_ns: int = ...,
     ) -> TickKernel: ...
     def __call__(self, t_ns: int, period_ns: int, /) -> None: ...
     @property

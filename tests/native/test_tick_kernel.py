@@ -1,7 +1,7 @@
-"""The native lockstep tick (``TickKernel`` + ``MjStepper``, :meth:`Lockstep.run_kernel`)
-against the Python tick it replaces: a trial with a pass-through hook runs the Python
-path (the hook only forces it), so both must give the same result, series and metrics
-bit for bit, recorded trials included."""
+"""The native lockstep tick (``TickKernel`` + ``MjStepper``, :meth:`Lockstep.run_kernel`;
+the scoop's plant stays its Python advance) against the Python tick it replaces: a trial
+with a pass-through hook runs the Python path (the hook only forces it), so both must
+give the same result, series and metrics bit for bit, recorded trials included."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ from _throwcatch import trial as throw_trial
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.trial import run_trial as run_inhand
+from regrasp.experiments.scoop.trial import run_trial as run_scoop
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.trial import run_trial as run_spin
 from regrasp.experiments.throwcatch.trial import run_trial as run_throw
@@ -96,3 +97,19 @@ def test_an_inhand_trial_is_the_same_on_the_native_tick(rule: str, index: int) -
     assert hook.ticks == len(native.series["t"]) > 100
     _same(python, native)
     assert np.nanmax(native.series["force_left"]) > 0 and np.isfinite(native.series["camera_theta"]).any()
+
+
+@pytest.mark.parametrize("index", range(3))
+def test_a_scoop_is_the_same_on_the_native_tick(index: int) -> None:
+    """The experiment's sample scoops (a success and failures among them): the native
+    tick's series and metrics (the judge's, which watches the plant between the ticks and
+    each tick) are the Python tick's."""
+    from regrasp.experiments import registry
+
+    experiment = registry.get("scoop")
+    params = experiment.sample_specs(experiment.config_model(), 3)[index].params
+    hook = PassThrough()
+    python = run_scoop(params, seed=7 + index, hook=hook)
+    native = run_scoop(params, seed=7 + index)
+    assert hook.ticks == len(native.series["t"]) > 100
+    _same(python, native)

@@ -159,8 +159,8 @@ impl PyScoopPlan {
 /// The scoop phase machine: `update(t_ns, encoders)` once per tick.
 #[pyclass(name = "ScoopController", module = "regrasp._native")]
 pub struct PyScoopController {
-    inner: ScoopController,
-    period: CallPeriod,
+    pub(crate) inner: ScoopController,
+    pub(crate) period: CallPeriod,
 }
 
 #[pymethods]

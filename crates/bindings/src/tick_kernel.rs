@@ -8,6 +8,7 @@ use std::ffi::c_void;
 use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use regrasp_control::strategies::scoop::ScoopError;
 use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_control::tick_laws::{ControllerLaw, KernelIo, LawState, StopRule};
@@ -20,6 +21,7 @@ use regrasp_rtloop::{
 use crate::convert::{Int, Obj, choice};
 use crate::errors::{loop_result, pyerr};
 use crate::inhand::PyInHandController;
+use crate::scoop::PyScoopController;
 use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
 use crate::throwcatch::PyThrowCatchController;
@@ -86,14 +88,16 @@ enum Law {
     Gaiting(Py<PyGaitingController>, LawState<SpinError>),
     ThrowCatch(Py<PyThrowCatchController>, LawState<ThrowCatchError>),
     InHand(Py<PyInHandController>, LawState<ControlError>),
+    Scoop(Py<PyScoopController>, LawState<ScoopError>),
 }
 
 /// A trial's native control tick (see `regrasp_rtloop::TickKernel`): `views` (contiguous
 /// float64 arrays, MuJoCo's), `sensed`/`command`/`recorded` as (view, index) pairs, the
 /// sensor `bank` (an encoder's, copied), `noise` (ticks, width) pre-drawn or None,
 /// `delay_ticks` of the command line, `capacity` rows, `controller` (a spin, gaiting,
-/// throw-catch or in-hand controller), its stop rule (`hold_phase` held `hold_time` s, or
-/// `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a refusal), the
+/// throw-catch, in-hand or scoop controller), its stop rule (`hold_phase` held
+/// `hold_time` s, or `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a
+/// refusal, or the first tick in `final_phase` or later, at the latest at `last_tick_ns`), the
 /// `camera` delay line (`camera_width` values), the controller's own `extra_width`
 /// values a row, what a refused tick keeps (`refusal`: "last" command or what the
 /// "plant" holds).
@@ -136,8 +140,12 @@ fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize) -> PyResult<Law
     if let Ok(c) = controller.cast::<PyInHandController>() {
         return Ok(Law::InHand(c.clone().unbind(), LawState::new(rule, capacity)));
     }
+    if let Ok(c) = controller.cast::<PyScoopController>() {
+        return Ok(Law::Scoop(c.clone().unbind(), LawState::new(rule, capacity)));
+    }
     Err(PyTypeError::new_err(
-        "controller must be a SpinController, a GaitingController, a ThrowCatchController or an InHandController",
+        "controller must be a SpinController, a GaitingController, a ThrowCatchController, an InHandController \
+         or a ScoopController",
     ))
 }
 
@@ -147,7 +155,7 @@ impl PyTickKernel {
     #[pyo3(signature = (
         views, sensed, bank, noise, command, delay_ticks, recorded, camera_width, capacity, controller,
         *, hold_phase = None, hold_time = 0.0, planned_hold_ns = None, refusal_grace_ns = 0, camera = None,
-        extra_width = Int(0), refusal = "last"
+        extra_width = Int(0), refusal = "last", final_phase = None, last_tick_ns = i64::MAX
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -168,6 +176,8 @@ impl PyTickKernel {
         camera: Option<Py<PyDelayLine>>,
         extra_width: Int<usize>,
         refusal: &str,
+        final_phase: Option<u8>,
+        last_tick_ns: i64,
     ) -> PyResult<Self> {
         let refusal = choice("refusal", refusal, &[("last", RefusalHold::Last), ("plant", RefusalHold::Plant)])?;
         let raw = views.iter().enumerate().map(|(i, v)| raw_view(i, v)).collect::<PyResult<Vec<_>>>()?;
@@ -185,12 +195,13 @@ impl PyTickKernel {
             refusal,
             capacity: capacity.0,
         };
-        let rule = match (hold_phase, planned_hold_ns) {
-            (Some(phase), None) => StopRule::PhaseHeld { phase, hold: hold_time },
-            (None, Some(hold_ns)) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
-            (None, None) => StopRule::Never,
-            (Some(_), Some(_)) => {
-                return Err(PyValueError::new_err("give at most one of hold_phase and planned_hold_ns"));
+        let rule = match (hold_phase, planned_hold_ns, final_phase) {
+            (Some(phase), None, None) => StopRule::PhaseHeld { phase, hold: hold_time },
+            (None, Some(hold_ns), None) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
+            (None, None, Some(first)) => StopRule::FinalPhase { first, last_ns: last_tick_ns },
+            (None, None, None) => StopRule::Never,
+            _ => {
+                return Err(PyValueError::new_err("give at most one of hold_phase, planned_hold_ns and final_phase"));
             }
         };
         let law = law_of(controller, rule, capacity.0)?;
@@ -222,6 +233,7 @@ impl PyTickKernel {
             Law::Spin(_, state) | Law::Gaiting(_, state) => exceptions(py, state.refusals()),
             Law::ThrowCatch(_, state) => exceptions(py, state.refusals()),
             Law::InHand(_, state) => exceptions(py, state.refusals()),
+            Law::Scoop(_, state) => exceptions(py, state.refusals()),
         }
     }
 }
@@ -279,6 +291,10 @@ impl Task for NativeControl<'_> {
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::InHand(c, state) => {
+                let c = &mut *c.bind(py).borrow_mut();
+                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+            }
+            Law::Scoop(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }

@@ -12,6 +12,7 @@ use regrasp_kinematics::serial_chain::JointVector;
 use regrasp_rtloop::{CallPeriod, LawTick, Sample, TickLaw};
 
 use crate::strategies::inhand::{InHandController, InHandMeasurements, ObjectEstimate};
+use crate::strategies::scoop::{Encoders, ScoopController, ScoopError};
 use crate::strategies::spin::{DiskFrame, GaitingController, SpinController, SpinError, SpinMeasurements};
 use crate::strategies::throwcatch::{PoseEstimate, ThrowCatchController, ThrowCatchError, ThrowCatchMeasurements};
 use crate::{ControlError, Controller};
@@ -51,6 +52,9 @@ pub enum StopRule {
     /// At `hold_ns` after the controller's planned instant (read at each change of
     /// phase), or `grace_ns` after the first refused tick, whichever comes first.
     Planned { hold_ns: i64, grace_ns: i64 },
+    /// After the first tick in phase `first` or a later one (the final phases), or at the
+    /// tick at `last_ns`, whichever comes first.
+    FinalPhase { first: u8, last_ns: i64 },
 }
 
 /// What a law keeps across a run: its stop rule's state and the refused ticks.
@@ -159,6 +163,7 @@ impl<C: KernelIo> TickLaw for ControllerLaw<'_, C> {
                 }
                 t_ns >= s.stop_at_ns
             }
+            StopRule::FinalPhase { first, last_ns } => phase >= first || signed(t_ns) >= last_ns,
         }
     }
 
@@ -285,5 +290,21 @@ impl KernelIo for InHandController {
         if let Some(first) = out.first_mut() {
             *first = self.theta_obj();
         }
+    }
+}
+
+/// The scoop's: four motor encoder angles; four torques, then the arm's reference position
+/// and velocity (the slide's servo acts on them in the plant's own step).
+impl KernelIo for ScoopController {
+    fn measurements(&self, reading: &[f64], _camera: Option<Sample<'_>>) -> Result<Encoders, ScoopError> {
+        Ok(Encoders::from_column_slice(&reading[..4]))
+    }
+    fn command(&self, command: &Self::Command, out: &mut [f64]) {
+        out[..4].copy_from_slice(command.torque.as_slice());
+        out[4] = command.arm.position;
+        out[5] = command.arm.velocity;
+    }
+    fn phase_index(&self) -> u8 {
+        Controller::phase(self) as u8
     }
 }

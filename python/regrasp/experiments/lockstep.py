@@ -87,7 +87,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from regrasp import rtloop
+from regrasp import _native, rtloop
 from regrasp.experiments.actuation import CommandDelay
 from regrasp.plants.physics import count, physics_ns
 
@@ -306,8 +306,10 @@ class Lockstep:
         """Runs the loop over ``[0, duration_ns)`` with the native control tick ``kernel``
         (a :class:`regrasp._native.TickKernel`, which owns the actuation and its delay
         line: :meth:`actuator` is not used) and the native plant ``stepper`` (a
-        :class:`regrasp._native.MjStepper`), until the kernel's stop rule ends it
-        (module docs). Needs a timing."""
+        :class:`regrasp._native.MjStepper`; or, for a plant that must be watched between
+        its physics steps, the Python ``advance`` of the trial, which then steps the
+        commands the kernel wrote), until the kernel's stop rule ends it (module docs).
+        Needs a timing."""
         timing = self.timing
         if timing is None:
             raise ValueError("the native tick needs a timing (a TickTiming)")
@@ -315,7 +317,8 @@ class Lockstep:
         _add_timed_control(loop, kernel, self.control_period_ns, timing)
         start = physics_ns()
         result = loop.run(duration_ns, plant=stepper)
-        count(stepper.physics_ns)
+        if isinstance(stepper, _native.MjStepper):
+            count(stepper.physics_ns)  # (a Python advance counts its own steps)
         spent = physics_ns() - start
         control_stats = loop.stats()["tasks"]["control"]
         return LockstepRun(

@@ -53,6 +53,7 @@ import numpy as np
 import numpy.typing as npt
 
 from regrasp.plants import physics
+from regrasp.plants.sensor_rows import Gathers
 
 __all__ = ["CardPose", "Friction", "ScoopGripperModel", "ScoopGripperPlant", "DIGITS", "MOTORS"]
 
@@ -375,6 +376,20 @@ class ScoopGripperPlant:
             arm_position + (p.slide_damping * arm_velocity + self._carried_weight) / p.slide_stiffness
         )
         physics.step(self.model, d, nstep)
+
+    def kernel_wiring(self) -> tuple[list[Array], Gathers, Gathers, Gathers]:
+        """What a native tick kernel reads and writes here: the views (``ctrl``, ``qpos``,
+        ``xpos`` and ``site_xpos``, flat) and, as (view, index) pairs, the encoders' truth
+        (the motors' ``qpos``), the command (the motors' ``ctrl``; the slide's servo is set
+        by :meth:`step`) and the recorded truth: the card's and the thumb tip's x and z
+        (:meth:`card_position`, :meth:`tip_position`)."""
+        d = self.data
+        views = [d.ctrl, d.qpos, d.xpos.reshape(-1), d.site_xpos.reshape(-1)]
+        sensed = [(1, int(i)) for i in self._motor_qpos]
+        command = [(0, i) for i in range(4)]
+        card, thumb = 3 * int(self._card_body), 3 * int(self._site["thumb"])
+        recorded = [(2, card), (2, card + 2), (3, thumb), (3, thumb + 2)]
+        return views, sensed, command, recorded
 
     # --- ground truth --------------------------------------------------------------
     @property

@@ -18,6 +18,7 @@ trial is a pure function of (config, seed).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,10 +27,9 @@ import numpy as np
 from regrasp import RegraspError, _native
 from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
-from regrasp.experiments.actuation import CommandDelay
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder, native_tick_allowed
 from regrasp.experiments.scoop.config import ScoopTrial
 from regrasp.experiments.scoop.judge import ScoopJudge
 from regrasp.experiments.scoop.models import cage_energy, caging_angle, strike_energy
@@ -171,64 +171,14 @@ def run_trial(config: ScoopTrial, seed: int, *, hook: ControlHook | None = None)
     judge = ScoopJudge(plant, config.min_lift, 1.0 / config.control_rate)
 
     period_ns = round(1e9 / config.control_rate)
-    step_ns = round(config.timestep * 1e9)
     n_max = int(MAX_DURATION_S * config.control_rate)
     recorder = Recorder(SERIES, n_max)
-    rows = recorder.rows
-    # The command the plant holds between ticks: torques, arm reference, phase.
-    held: list[Any] = [np.zeros(4), 0.0, -config.approach_speed, "approach"]
-    # Torques and arm reference act command_delay_samples ticks after they were computed.
-    actuation = CommandDelay(config.command_delay_samples, (held[0], held[1], held[2]))
-    # The last command computed (a refused tick repeats it).
-    last: list[Any] = [tuple(held)]
-
-    def advance(t_prev_ns: int, t_ns: int) -> None:
-        # Zero-order hold of the last command over [t_prev, t).
-        steps = (t_ns - t_prev_ns) // step_ns
-        torque, arm_z, arm_v = held[0], z0 + held[1], held[2]
-        if judge.awaiting_strike:
-            for _ in range(steps):
-                plant.step(torque, arm_z, arm_v, 1)
-                judge.watch_step()
-        elif steps:
-            plant.step(torque, arm_z, arm_v, steps)
-
-    def control(k: int, t_ns: int) -> bool:
-        if k > 0:
-            judge.observe()
-        reading = encoders.read(t_ns, plant.motor_angles())
-        try:
-            computed = controller.update(t_ns, reading)
-        except (RegraspError, ValueError) as e:
-            # A refused tick leaves the controller as it was: this one repeats the last command.
-            faults.refused(t_ns, e)
-            computed = last[0]
-        if hook is not None:
-            computed = hook.act(k, t_ns, (reading,), computed)
-        last[0] = computed
-        torque, arm_z, arm_v, phase = computed
-        actuate(torque, arm_z, arm_v, phase)
-        # (Python floats: numpy converts them into the row faster than its own scalars.)
-        card_x, _, card_z = plant.card_position().tolist()
-        thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
-        rows[k] = (
-            t_ns * 1e-9,
-            PHASES.index(phase),
-            card_x,
-            card_z,
-            thumb_x,
-            thumb_z,
-            *torque.tolist(),
-            arm_z,
-            arm_v,
-            *reading.tolist(),
-        )
-        return phase in ("done", "missed") or k + 1 >= n_max
-
-    driver = Lockstep(advance, control_period_ns=period_ns, timing=faults.timing)
-    actuate = driver.actuator(lambda *command: held.__setitem__(slice(None), command), delay_ticks=actuation.ticks)
-    run = driver.run(control, n_max * period_ns)
-    n, phase = run.ticks, last[0][3]  # the last tick's (its command acts a period later)
+    loop = _Loop(config, plant, controller, encoders, faults, judge, recorder, z0, period_ns, n_max)
+    # The native tick, unless a hook acts, a fault wraps the sensors or the caller watches
+    # the Python tick.
+    native = hook is None and not faults.active and native_tick_allowed()
+    run, phase = loop.run_native() if native else loop.run_python(hook)
+    n = run.ticks  # phase: the last tick's (its command acts a period later)
     series = recorder.series(n)
 
     collision = controller.collision
@@ -265,6 +215,142 @@ def run_trial(config: ScoopTrial, seed: int, *, hook: ControlHook | None = None)
     )
     torque = np.column_stack([series[name] for name in SERIES if name.startswith("torque_")])
     return faults.annotate(result, run, torque=torque, limit=config.torque_limit, fault_phase=False)
+
+
+@dataclass(frozen=True)
+class _Loop:
+    """A trial's lockstep loop, on the Python or the native tick: the same plant, judge,
+    readings, commands and record."""
+
+    config: ScoopTrial
+    plant: ScoopGripperPlant
+    controller: Any
+    encoders: Any
+    faults: FaultSession
+    judge: ScoopJudge
+    recorder: Recorder
+    z0: float
+    period_ns: int
+    n_max: int
+
+    def _advance(self, held: Callable[[], tuple[Any, float, float]]) -> Callable[[int, int], None]:
+        """The plant's zero-order hold of the command ``held()`` over ``[t_prev, t)``
+        (while the thumb has yet to touch the card, one physics step at a time, each
+        watched by the judge)."""
+        plant, judge, z0 = self.plant, self.judge, self.z0
+        step_ns = round(self.config.timestep * 1e9)
+
+        def advance(t_prev_ns: int, t_ns: int) -> None:
+            steps = (t_ns - t_prev_ns) // step_ns
+            torque, arm_z, arm_v = held()
+            arm_z = z0 + arm_z
+            if judge.awaiting_strike:
+                for _ in range(steps):
+                    plant.step(torque, arm_z, arm_v, 1)
+                    judge.watch_step()
+            elif steps:
+                plant.step(torque, arm_z, arm_v, steps)
+
+        return advance
+
+    def _initial(self) -> tuple[Any, float, float, str]:
+        """What the plant holds before the first command comes through."""
+        return np.zeros(4), 0.0, -self.config.approach_speed, "approach"
+
+    def run_python(self, hook: ControlHook | None) -> tuple[LockstepRun, str]:
+        """The loop with the control tick in Python (a hook, or faults that wrap the
+        sensors); the run and the last tick's phase."""
+        plant, judge, encoders, controller, faults = self.plant, self.judge, self.encoders, self.controller, self.faults
+        rows, n_max = self.recorder.rows, self.n_max
+        # The command the plant holds between ticks: torques, arm reference, phase.
+        held: list[Any] = list(self._initial())
+        # The last command computed (a refused tick repeats it).
+        last: list[Any] = [tuple(held)]
+
+        def control(k: int, t_ns: int) -> bool:
+            if k > 0:
+                judge.observe()
+            reading = encoders.read(t_ns, plant.motor_angles())
+            try:
+                computed = controller.update(t_ns, reading)
+            except (RegraspError, ValueError) as e:
+                # A refused tick leaves the controller as it was: this one repeats the last command.
+                faults.refused(t_ns, e)
+                computed = last[0]
+            if hook is not None:
+                computed = hook.act(k, t_ns, (reading,), computed)
+            last[0] = computed
+            torque, arm_z, arm_v, phase = computed
+            actuate(torque, arm_z, arm_v, phase)
+            # (Python floats: numpy converts them into the row faster than its own scalars.)
+            card_x, _, card_z = plant.card_position().tolist()
+            thumb_x, _, thumb_z = plant.tip_position("thumb").tolist()
+            rows[k] = (
+                t_ns * 1e-9,
+                PHASES.index(phase),
+                card_x,
+                card_z,
+                thumb_x,
+                thumb_z,
+                *torque.tolist(),
+                arm_z,
+                arm_v,
+                *reading.tolist(),
+            )
+            return phase in ("done", "missed") or k + 1 >= n_max
+
+        advance = self._advance(lambda: (held[0], held[1], held[2]))
+        driver = Lockstep(advance, control_period_ns=self.period_ns, timing=faults.timing)
+        delay = self.config.command_delay_samples
+        actuate = driver.actuator(lambda *command: held.__setitem__(slice(None), command), delay_ticks=delay)
+        run = driver.run(control, n_max * self.period_ns)
+        return run, str(last[0][3])
+
+    def run_native(self) -> tuple[LockstepRun, str]:
+        """The loop with the native tick (:meth:`Lockstep.run_kernel`): the readings,
+        commands, stop rule and record of :meth:`run_python` without a hook. The plant
+        stays the Python ``advance`` (the judge watches its steps until the strike) and
+        the judge observes each tick after the first as a task of the loop before the
+        tick, at the same instants and state as the Python tick's first line."""
+        plant, judge, recorder = self.plant, self.judge, self.recorder
+        d = plant.data
+        # The command the plant holds: the kernel writes the torques into ctrl and the
+        # arm's reference into `arm` (the slide's servo acts on it in the plant's step).
+        torque, arm_z, arm_v, _ = self._initial()
+        d.ctrl[:4] = torque
+        arm = np.array([arm_z, arm_v])
+        views, sensed, command, recorded = plant.kernel_wiring()
+        kernel = _native.TickKernel(
+            [*views, arm],
+            sensed,
+            self.encoders.bank,
+            self.encoders.predrawn_noise(self.n_max),
+            [*command, (len(views), 0), (len(views), 1)],
+            self.config.command_delay_samples,
+            recorded,
+            0,
+            self.n_max,
+            self.controller,
+            final_phase=PHASES.index("done"),
+            last_tick_ns=(self.n_max - 1) * self.period_ns,
+        )
+        ctrl = d.ctrl
+        advance = self._advance(lambda: (ctrl[:4], float(arm[0]), float(arm[1])))
+        driver = Lockstep(advance, control_period_ns=self.period_ns, timing=self.faults.timing)
+
+        def observe(t_ns: int) -> None:
+            if t_ns > 0:
+                judge.observe()
+
+        driver.add_sensor("judge", observe, period_ns=self.period_ns)
+        run = driver.run_kernel(kernel, advance, self.n_max * self.period_ns)
+        for t_ns, error in kernel.refusals():
+            self.faults.refused(t_ns, error)
+        out = kernel.rows()
+        n = len(out)
+        # t, phase, the card's and the thumb's x and z, the command (4 torques, arm z, v), the readings.
+        recorder.rows[:n] = out
+        return run, PHASES[int(out[-1, 1])] if n else "approach"
 
 
 def _cage_energy(config: ScoopTrial, finger: _native.FiveBarDigit, q_goal: np.ndarray, preload: float = 0.0) -> float:
