@@ -303,6 +303,7 @@ class TickKernel:
         refusal: Literal["last", "plant"] = "last",
         final_phase: int | None = None,
         last_tick_ns: int = ...,
+        initial_command: Sequence[float] | None = None,
     ) -> TickKernel: ...
     def __call__(self, t_ns: int, period_ns: int, /) -> None: ...
     @property

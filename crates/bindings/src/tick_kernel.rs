@@ -100,7 +100,7 @@ enum Law {
 /// refusal, or the first tick in `final_phase` or later, at the latest at `last_tick_ns`), the
 /// `camera` delay line (`camera_width` values), the controller's own `extra_width`
 /// values a row, what a refused tick keeps (`refusal`: "last" command or what the
-/// "plant" holds).
+/// "plant" holds; before the first command, `initial_command` or zero).
 #[pyclass(name = "TickKernel", module = "regrasp._native", unsendable)]
 pub struct PyTickKernel {
     inner: TickKernel,
@@ -155,7 +155,8 @@ impl PyTickKernel {
     #[pyo3(signature = (
         views, sensed, bank, noise, command, delay_ticks, recorded, camera_width, capacity, controller,
         *, hold_phase = None, hold_time = 0.0, planned_hold_ns = None, refusal_grace_ns = 0, camera = None,
-        extra_width = Int(0), refusal = "last", final_phase = None, last_tick_ns = i64::MAX
+        extra_width = Int(0), refusal = "last", final_phase = None, last_tick_ns = i64::MAX,
+        initial_command = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -178,6 +179,7 @@ impl PyTickKernel {
         refusal: &str,
         final_phase: Option<u8>,
         last_tick_ns: i64,
+        initial_command: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let refusal = choice("refusal", refusal, &[("last", RefusalHold::Last), ("plant", RefusalHold::Plant)])?;
         let raw = views.iter().enumerate().map(|(i, v)| raw_view(i, v)).collect::<PyResult<Vec<_>>>()?;
@@ -205,7 +207,10 @@ impl PyTickKernel {
             }
         };
         let law = law_of(controller, rule, capacity.0)?;
-        let inner = loop_result(TickKernel::new(spec))?;
+        let mut inner = loop_result(TickKernel::new(spec))?;
+        if let Some(command) = initial_command {
+            loop_result(inner.set_initial_command(&command))?;
+        }
         Ok(Self { inner, law, camera, _views: views.into_iter().map(Bound::unbind).collect() })
     }
 

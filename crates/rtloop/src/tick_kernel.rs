@@ -148,6 +148,22 @@ impl TickKernel {
         })
     }
 
+    /// The command a tick refused before any was computed keeps under
+    /// [`RefusalHold::Last`] (zero unless set): what the plant holds at the start.
+    pub fn set_initial_command(&mut self, command: &[f64]) -> Result<()> {
+        if command.len() != self.last.len() {
+            return Err(RtloopError::WidthMismatch {
+                name: "initial command",
+                expected: self.last.len(),
+                got: command.len(),
+            });
+        }
+        if self.ticks == 0 {
+            self.last.copy_from_slice(command);
+        }
+        Ok(())
+    }
+
     /// Ticks run so far.
     pub fn ticks(&self) -> usize {
         self.ticks
@@ -328,6 +344,29 @@ mod tests {
         assert_eq!(&rows[6..11], &[1e-3, 7.0, 0.8, 1.0, 1.0]);
         assert!(rows[11].is_nan());
         assert_eq!(rows[3 * 6 + 3], 2.0, "the refused tick records the command it kept");
+    }
+
+    #[test]
+    fn a_first_tick_refused_keeps_the_initial_command() {
+        /// Refuses every tick.
+        struct Refusing;
+        impl TickLaw for Refusing {
+            fn tick(&mut self, _: i64, _: &[f64], _: Option<Sample<'_>>, _: &mut [f64]) -> LawTick {
+                LawTick::Refused
+            }
+            fn phase_index(&self) -> u8 {
+                0
+            }
+            fn finished(&mut self, _: u64, _: f64) -> bool {
+                false
+            }
+        }
+        let mut state = [0.0, 9.0];
+        let mut k = kernel(&mut state, 0, RefusalHold::Last);
+        assert!(k.set_initial_command(&[1.0, 2.0]).is_err());
+        k.set_initial_command(&[-4.0]).unwrap();
+        k.tick(0, &mut Refusing, None).unwrap();
+        assert_eq!(k.rows()[3], -4.0);
     }
 
     #[test]

@@ -333,6 +333,7 @@ class _Loop:
             self.controller,
             final_phase=PHASES.index("done"),
             last_tick_ns=(self.n_max - 1) * self.period_ns,
+            initial_command=[*torque.tolist(), arm_z, arm_v],  # what a refused first tick keeps
         )
         ctrl = d.ctrl
         advance = self._advance(lambda: (ctrl[:4], float(arm[0]), float(arm[1])))
