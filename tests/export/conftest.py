@@ -16,6 +16,7 @@ import pytest
 from _export_runs import CONFIGS, SEED, StoredRuns
 
 from regrasp.experiments import registry
+from regrasp.experiments.lockstep import python_tick
 from regrasp.experiments.protocol import CampaignOptions
 
 
@@ -54,6 +55,7 @@ class _watching_the_camera:
         self._class = PoseCamera
         self._real = PoseCamera.latest
         self._seen = seen
+        self._python_tick = python_tick()
 
     def __enter__(self) -> None:
         real, seen = self._real, self._seen
@@ -69,13 +71,8 @@ class _watching_the_camera:
         self._class.latest = latest  # type: ignore[method-assign]
         # The native tick reads the camera's delay line in Rust, out of this watch: the
         # throws run the Python tick instead (bit-identical to it, tests/native).
-        from regrasp.experiments.throwcatch import trial
-
-        self._native = trial._run_native
-        trial._run_native = lambda *parts: trial._run_python(*parts, None, None)  # type: ignore[assignment]
+        self._python_tick.__enter__()
 
     def __exit__(self, *_: object) -> None:
-        from regrasp.experiments.throwcatch import trial
-
         self._class.latest = self._real  # type: ignore[method-assign]
-        trial._run_native = self._native  # type: ignore[method-assign]
+        self._python_tick.__exit__(None, None, None)

@@ -24,7 +24,7 @@ from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder, native_tick_allowed
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.demonstrations import ENCODER_COUNTS
 from regrasp.experiments.spin.judge import judge
@@ -143,9 +143,11 @@ def run_trial(params: SpinTrial, seed: int, *, hook: ControlHook | None = None) 
     contacts = np.full((capacity, CONTACT_WIDTH), np.nan) if params.record else None
     tips = np.full((capacity, 2, 2), np.nan) if params.record else None
 
-    # The native tick, unless a hook replaces the command or a fault wraps the sensors.
+    # The native tick, unless a hook replaces the command, a fault wraps the sensors or the
+    # caller watches the Python tick.
     parts = (params, plant, controller, encoders, camera, faults, recorder, contacts, tips, phi0, expose)
-    run = _run_native(*parts) if hook is None and not faults.active else _run_python(*parts, hook)
+    native = hook is None and not faults.active and native_tick_allowed()
+    run = _run_native(*parts) if native else _run_python(*parts, hook)
     series = recorder.series(run.ticks)
     if contacts is not None and tips is not None:
         series.update(_tangential_forces(hand, contacts[: run.ticks], tips[: run.ticks]))

@@ -32,7 +32,7 @@ from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder, native_tick_allowed
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
 from regrasp.experiments.throwcatch.tracking import tracking
@@ -203,9 +203,10 @@ def run_trial(
         v, w = scene.object_velocity()
         camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
-    # The native tick, unless a hook or a per-tick callback acts or a fault wraps the sensors.
+    # The native tick, unless a hook or a per-tick callback acts, a fault wraps the sensors
+    # or the caller watches the Python tick.
     parts = (trial, scene, controller, encoders, camera, faults, recorder, raw, fault, expose)
-    native = on_tick is None and hook is None and not faults.active
+    native = on_tick is None and hook is None and not faults.active and native_tick_allowed()
     run = _run_native(*parts) if native else _run_python(*parts, hook, on_tick)
     n = run.ticks
     raw.fill(recorder, n)
