@@ -18,6 +18,7 @@ from regrasp.experiments.inhand import campaign as inhand_campaign
 from regrasp.experiments.inhand.config import IDEAL_LOOP
 from regrasp.experiments.inhand.judge import judge as inhand_judge
 from regrasp.experiments.inhand.trial import run_trial as inhand_trial
+from regrasp.experiments.lockstep import python_tick
 from regrasp.experiments.throwcatch.judge import judge as throwcatch_judge
 from regrasp.experiments.throwcatch.trial import run_trial as throwcatch_trial
 from regrasp.experiments.throwcatch.vision import ZERO
@@ -149,7 +150,9 @@ def test_scoop_verdict_ignores_the_controllers_collision_flag(monkeypatch: pytes
     config = ScoopTrial(alpha_deg=40.0, d=0.005)
     truth = scoop_trial.run_trial(config, 1)
     monkeypatch.setattr(scoop_trial._native, "ScoopController", lambda plan: _LyingController(plan, lie))
-    lied = scoop_trial.run_trial(config, 1)
+    # A Python stand-in for the controller: the Python tick (the native one ticks the Rust type).
+    with python_tick():
+        lied = scoop_trial.run_trial(config, 1)
     assert (lied.success, lied.failure) == (truth.success, truth.failure)
     judged = [k for k in truth.metrics if k not in ("collision_time", "collision_joint")]
     assert _same({k: lied.metrics[k] for k in judged}, {k: truth.metrics[k] for k in judged})
