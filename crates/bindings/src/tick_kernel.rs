@@ -8,11 +8,12 @@ use std::ffi::c_void;
 use numpy::{PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use regrasp_control::StrategyError;
 use regrasp_control::strategies::fourfinger::{FINGERS, FourFingerError, JOINTS};
+use regrasp_control::strategies::scoop::ScoopError;
 use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_control::tick_laws::{ControllerLaw, KernelIo, LawState, StopRule};
+use regrasp_control::{ControlError, StrategyError};
 use regrasp_rtloop::{
     CallPeriod, ExtraBank, Gather, KernelOptions, KernelSpec, MjStepFn, MjStepper, Period, RawView, RefusalHold,
     RtloopError, StepRule, Task, TaskOutcome, TickKernel, Verdict,
@@ -21,6 +22,8 @@ use regrasp_rtloop::{
 use crate::convert::{Int, Obj, choice};
 use crate::errors::{loop_result, pyerr};
 use crate::fourfinger::PyFourFingerController;
+use crate::inhand::PyInHandController;
+use crate::scoop::PyScoopController;
 use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
 use crate::throwcatch::PyThrowCatchController;
@@ -87,20 +90,25 @@ enum Law {
     Gaiting(Py<PyGaitingController>, LawState<SpinError>),
     ThrowCatch(Py<PyThrowCatchController>, LawState<ThrowCatchError>),
     FourFinger(Py<PyFourFingerController>, LawState<FourFingerError>),
+    InHand(Py<PyInHandController>, LawState<ControlError>),
+    Scoop(Py<PyScoopController>, LawState<ScoopError>),
 }
 
 /// A trial's native control tick (see `regrasp_rtloop::TickKernel`): `views` (contiguous
 /// float64 arrays, MuJoCo's), `sensed`/`command`/`recorded` as (view, index) pairs, the
 /// sensor `bank` (an encoder's, copied), `noise` (ticks, width) pre-drawn or None,
-/// `delay_ticks` of the command line, `capacity` rows, `controller` (a spin or gaiting
-/// or throw-catch controller), its stop rule (`hold_phase` held `hold_time` s, or
-/// `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a refusal), the
+/// `delay_ticks` of the command line, `capacity` rows, `controller` (a spin, gaiting,
+/// throw-catch, in-hand or scoop controller), its stop rule (`hold_phase` held
+/// `hold_time` s, or `planned_hold_ns` after its planned apex, `refusal_grace_ns` after a
+/// refusal, or the first tick in `final_phase` or later, at the latest at `last_tick_ns`), the
 /// `camera` delay line (`camera_width` values), the controller's own `extra_width`
 /// values a row, what a refused tick keeps (`refusal`: "last" command or what the
-/// "plant" holds). A four-finger controller reads the encoders' bank then one of
-/// `banks` (each `(bank, sensed, noise)`: sensor banks read after the first, their
-/// readings after its); `command_gain` scales what the plant gets (not the record);
-/// `last_tick_ns` ends the run after the tick at that instant.
+/// "plant" holds; before the first command, `initial_command` or zero). A four-finger
+/// controller reads the encoders' bank then one of `banks` (each `(bank, sensed, noise)`:
+/// sensor banks read after the first, their readings after its); `command_gain` scales what
+/// the plant gets (not the record). `last_tick_ns` ends the run after the tick at that
+/// instant; with `final_phase`, at the first tick in that phase or a later one, at the
+/// latest there.
 #[pyclass(name = "TickKernel", module = "regrasp._native", unsendable)]
 pub struct PyTickKernel {
     inner: TickKernel,
@@ -146,8 +154,15 @@ fn law_of(controller: &Obj<'_>, rule: StopRule, capacity: usize, reading_width: 
         }
         return Ok(Law::FourFinger(c.clone().unbind(), LawState::new(rule, capacity)));
     }
+    if let Ok(c) = controller.cast::<PyInHandController>() {
+        return Ok(Law::InHand(c.clone().unbind(), LawState::new(rule, capacity)));
+    }
+    if let Ok(c) = controller.cast::<PyScoopController>() {
+        return Ok(Law::Scoop(c.clone().unbind(), LawState::new(rule, capacity)));
+    }
     Err(PyTypeError::new_err(
-        "controller must be a SpinController, a GaitingController, a ThrowCatchController or a FourFingerController",
+        "controller must be a SpinController, a GaitingController, a ThrowCatchController, a FourFingerController, \
+         an InHandController or a ScoopController",
     ))
 }
 
@@ -178,7 +193,8 @@ impl PyTickKernel {
     #[pyo3(signature = (
         views, sensed, bank, noise, command, delay_ticks, recorded, camera_width, capacity, controller,
         *, hold_phase = None, hold_time = 0.0, planned_hold_ns = None, refusal_grace_ns = 0, camera = None,
-        extra_width = Int(0), refusal = "last", banks = Vec::new(), command_gain = 1.0, last_tick_ns = None
+        extra_width = Int(0), refusal = "last", banks = Vec::new(), command_gain = 1.0, final_phase = None,
+        last_tick_ns = None, initial_command = None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -201,7 +217,9 @@ impl PyTickKernel {
         refusal: &str,
         banks: Vec<BankArgs<'_>>,
         command_gain: f64,
+        final_phase: Option<u8>,
         last_tick_ns: Option<Int<u64>>,
+        initial_command: Option<Vec<f64>>,
     ) -> PyResult<Self> {
         let refusal = choice("refusal", refusal, &[("last", RefusalHold::Last), ("plant", RefusalHold::Plant)])?;
         let raw = views.iter().enumerate().map(|(i, v)| raw_view(i, v)).collect::<PyResult<Vec<_>>>()?;
@@ -219,19 +237,28 @@ impl PyTickKernel {
             refusal,
             capacity: capacity.0,
         };
-        let rule = match (hold_phase, planned_hold_ns, last_tick_ns) {
-            (Some(phase), None, None) => StopRule::PhaseHeld { phase, hold: hold_time },
-            (None, Some(hold_ns), None) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
-            (None, None, Some(Int(last_ns))) => StopRule::LastTick { last_ns },
-            (None, None, None) => StopRule::Never,
+        let last_ns = last_tick_ns.map(|Int(t)| t);
+        let rule = match (hold_phase, planned_hold_ns, final_phase, last_ns) {
+            (Some(phase), None, None, None) => StopRule::PhaseHeld { phase, hold: hold_time },
+            (None, Some(hold_ns), None, None) => StopRule::Planned { hold_ns, grace_ns: refusal_grace_ns },
+            (None, None, Some(first), last) => {
+                StopRule::FinalPhase { first, last_ns: last.map_or(i64::MAX, |t| t.min(i64::MAX as u64) as i64) }
+            }
+            (None, None, None, Some(last_ns)) => StopRule::LastTick { last_ns },
+            (None, None, None, None) => StopRule::Never,
             _ => {
-                return Err(PyValueError::new_err("give at most one of hold_phase, planned_hold_ns and last_tick_ns"));
+                return Err(PyValueError::new_err(
+                    "give at most one of hold_phase, planned_hold_ns and final_phase or last_tick_ns",
+                ));
             }
         };
         let options = KernelOptions { banks: extra_banks(banks)?, command_gain };
         let reading_width = spec.bank.width() + options.banks.iter().map(|b| b.bank.width()).sum::<usize>();
         let law = law_of(controller, rule, capacity.0, reading_width)?;
-        let inner = loop_result(TickKernel::with_options(spec, options))?;
+        let mut inner = loop_result(TickKernel::with_options(spec, options))?;
+        if let Some(command) = initial_command {
+            loop_result(inner.set_initial_command(&command))?;
+        }
         Ok(Self { inner, law, camera, _views: views.into_iter().map(Bound::unbind).collect() })
     }
 
@@ -259,6 +286,8 @@ impl PyTickKernel {
             Law::Spin(_, state) | Law::Gaiting(_, state) => exceptions(py, state.refusals()),
             Law::ThrowCatch(_, state) => exceptions(py, state.refusals()),
             Law::FourFinger(_, state) => exceptions(py, state.refusals()),
+            Law::InHand(_, state) => exceptions(py, state.refusals()),
+            Law::Scoop(_, state) => exceptions(py, state.refusals()),
         }
     }
 }
@@ -316,6 +345,14 @@ impl Task for NativeControl<'_> {
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::FourFinger(c, state) => {
+                let c = &mut *c.bind(py).borrow_mut();
+                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+            }
+            Law::InHand(c, state) => {
+                let c = &mut *c.bind(py).borrow_mut();
+                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+            }
+            Law::Scoop(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
                 tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }

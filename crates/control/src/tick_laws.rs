@@ -11,10 +11,12 @@ use nalgebra::{Vector3, Vector4};
 use regrasp_kinematics::serial_chain::JointVector;
 use regrasp_rtloop::{CallPeriod, LawTick, Sample, TickLaw};
 
-use crate::Controller;
 use crate::strategies::fourfinger::{FINGERS, FourFingerController, FourFingerError, FourFingerMeasurements, JOINTS};
+use crate::strategies::inhand::{InHandController, InHandMeasurements, ObjectEstimate};
+use crate::strategies::scoop::{Encoders, ScoopController, ScoopError};
 use crate::strategies::spin::{DiskFrame, GaitingController, SpinController, SpinError, SpinMeasurements};
 use crate::strategies::throwcatch::{PoseEstimate, ThrowCatchController, ThrowCatchError, ThrowCatchMeasurements};
+use crate::{ControlError, Controller};
 
 /// How a strategy's controller meets the kernel (module docs).
 pub trait KernelIo: Controller {
@@ -53,6 +55,9 @@ pub enum StopRule {
     Planned { hold_ns: i64, grace_ns: i64 },
     /// After the tick at or past `last_ns`: a run of a fixed number of ticks.
     LastTick { last_ns: u64 },
+    /// After the first tick in phase `first` or a later one (the final phases), or at the
+    /// tick at `last_ns`, whichever comes first.
+    FinalPhase { first: u8, last_ns: i64 },
 }
 
 /// What a law keeps across a run: its stop rule's state and the refused ticks.
@@ -162,6 +167,7 @@ impl<C: KernelIo> TickLaw for ControllerLaw<'_, C> {
                 t_ns >= s.stop_at_ns
             }
             StopRule::LastTick { last_ns } => t_ns >= last_ns,
+            StopRule::FinalPhase { first, last_ns } => phase >= first || signed(t_ns) >= last_ns,
         }
     }
 
@@ -290,5 +296,53 @@ impl KernelIo for FourFingerController {
         }
         let n = out.len().min(values.len());
         out[..n].copy_from_slice(&values[..n]);
+    }
+}
+
+/// The in-hand's: four encoder angles, the camera's planar estimate (x, y, theta; a
+/// shorter sample is refused); four torques; reset at the first tick from the angles; its
+/// belief of the cube's angle recorded.
+impl KernelIo for InHandController {
+    fn measurements(&self, reading: &[f64], camera: Option<Sample<'_>>) -> Result<InHandMeasurements, ControlError> {
+        let camera = camera
+            .map(|s| match *s.values {
+                [x, y, theta, ..] => Ok(ObjectEstimate { t_ns: signed(s.t_sample_ns), x, y, theta }),
+                _ => Err(ControlError::WrongLength { name: "camera sample", expected: 3, got: s.values.len() }),
+            })
+            .transpose()?;
+        Ok(InHandMeasurements { joints: Vector4::from_column_slice(&reading[..4]), camera })
+    }
+    fn command(&self, command: &Self::Command, out: &mut [f64]) {
+        out.copy_from_slice(command.torque.as_slice());
+    }
+    fn phase_index(&self) -> u8 {
+        Controller::phase(self) as u8
+    }
+    fn start(&mut self, t_ns: i64, reading: &[f64]) -> Result<bool, ControlError> {
+        let m = InHandMeasurements { joints: Vector4::from_column_slice(&reading[..4]), camera: None };
+        Controller::reset(self, t_ns, &m)?;
+        Ok(true)
+    }
+    fn record(&self, out: &mut [f64]) {
+        out.fill(f64::NAN);
+        if let Some(first) = out.first_mut() {
+            *first = self.theta_obj();
+        }
+    }
+}
+
+/// The scoop's: four motor encoder angles; four torques, then the arm's reference position
+/// and velocity (the slide's servo acts on them in the plant's own step).
+impl KernelIo for ScoopController {
+    fn measurements(&self, reading: &[f64], _camera: Option<Sample<'_>>) -> Result<Encoders, ScoopError> {
+        Ok(Encoders::from_column_slice(&reading[..4]))
+    }
+    fn command(&self, command: &Self::Command, out: &mut [f64]) {
+        out[..4].copy_from_slice(command.torque.as_slice());
+        out[4] = command.arm.position;
+        out[5] = command.arm.velocity;
+    }
+    fn phase_index(&self) -> u8 {
+        Controller::phase(self) as u8
     }
 }

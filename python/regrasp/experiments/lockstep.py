@@ -66,6 +66,11 @@ rather than at the next instant's ``advance``: no physics runs in between, so th
 receives the same command before the same physics. Sensor tasks stay Python callables at
 their own rates.
 
+A trial runs the native path only where nothing watches its ticks from Python: without
+a hook, a per-tick callback or sensor faults, and outside :func:`python_tick` (a
+caller that watches every tick in Python, a video's re-run, asks for the Python tick
+with it; :func:`native_tick_allowed` says whether it may run natively).
+
 ``control`` returns True to end the trial after this instant. The driver counts the
 ticks, and measures the host time spent in physics (:func:`regrasp.plants.physics.step`)
 during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
@@ -73,21 +78,23 @@ during the run (:attr:`LockstepRun.physics_ns`, never part of a result).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from regrasp import rtloop
+from regrasp import _native, rtloop
 from regrasp.experiments.actuation import CommandDelay
 from regrasp.plants.physics import count, physics_ns
 
 if TYPE_CHECKING:
     from regrasp.faults.timing import TickTiming
 
-__all__ = ["Lockstep", "LockstepRun", "Recorder"]
+__all__ = ["Lockstep", "LockstepRun", "Recorder", "native_tick_allowed", "python_tick"]
 
 Array = npt.NDArray[np.float64]
 Advance = Callable[[int, int], None]
@@ -96,6 +103,25 @@ Control = Callable[[int, int], bool]
 """``control(k, t_ns) -> stop``: control tick ``k`` (0, 1, ...) at ``t_ns``."""
 Sample = Callable[[int], object]
 """``sample(t_ns)``: a sensor's sample at its release instant."""
+
+
+_PYTHON_TICK: ContextVar[bool] = ContextVar("python_tick", default=False)
+
+
+@contextmanager
+def python_tick() -> Iterator[None]:
+    """While inside, trials run their control tick in Python (module docs): for a caller
+    that watches every tick through :meth:`Lockstep.run` or the Python physics step."""
+    token = _PYTHON_TICK.set(True)
+    try:
+        yield
+    finally:
+        _PYTHON_TICK.reset(token)
+
+
+def native_tick_allowed() -> bool:
+    """Whether a trial may run the native tick here (outside :func:`python_tick`)."""
+    return not _PYTHON_TICK.get()
 
 
 class Recorder:
@@ -296,8 +322,10 @@ class Lockstep:
         """Runs the loop over ``[0, duration_ns)`` with the native control tick ``kernel``
         (a :class:`regrasp._native.TickKernel`, which owns the actuation and its delay
         line: :meth:`actuator` is not used) and the native plant ``stepper`` (a
-        :class:`regrasp._native.MjStepper`), until the kernel's stop rule ends it
-        (module docs). Needs a timing."""
+        :class:`regrasp._native.MjStepper`; or, for a plant that must be watched between
+        its physics steps, the Python ``advance`` of the trial, which then steps the
+        commands the kernel wrote), until the kernel's stop rule ends it (module docs).
+        Needs a timing."""
         timing = self.timing
         if timing is None:
             raise ValueError("the native tick needs a timing (a TickTiming)")
@@ -305,7 +333,8 @@ class Lockstep:
         _add_timed_control(loop, kernel, self.control_period_ns, timing)
         start = physics_ns()
         result = loop.run(duration_ns, plant=stepper)
-        count(stepper.physics_ns)
+        if isinstance(stepper, _native.MjStepper):
+            count(stepper.physics_ns)  # (a Python advance counts its own steps)
         spent = physics_ns() - start
         control_stats = loop.stats()["tasks"]["control"]
         return LockstepRun(

@@ -36,7 +36,7 @@ from regrasp.experiments.fault_session import FaultSession
 from regrasp.experiments.fourfinger import judge
 from regrasp.experiments.fourfinger.config import FourFingerTrial
 from regrasp.experiments.fourfinger.reference import reference_position
-from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder, native_tick_allowed
 from regrasp.models import chain_from_mjcf
 from regrasp.plants.four_finger_hand import (
     AZIMUTH_DEG,
@@ -274,14 +274,15 @@ def run_trial(p: FourFingerTrial, seed: int, *, hook: ControlHook | None = None)
     may replace the controller's 13 joint torques (:mod:`regrasp.experiments.control_hook`;
     measurements ``(joints, tip_forces)`` as the controller's update takes them). The
     control tick runs natively (:func:`_run_native`) unless a hook replaces the command
-    or a fault wraps the sensors (:func:`_run_python`): the same record either way."""
+    or a fault wraps the sensors, or inside :func:`~regrasp.experiments.lockstep.python_tick`
+    (:func:`_run_python`): the same record either way."""
     b = build(p, seed)
     if hook is not None:
         hook.attach(b.plant)
     faults = FaultSession(p.faults, CONTROL_PERIOD_NS, p.control_timing)
     n_ticks = int(round(p.duration * 1e9 / CONTROL_PERIOD_NS))
     recorder = Recorder(RAW, n_ticks)
-    if hook is None and not faults.active:
+    if hook is None and not faults.active and native_tick_allowed():
         run = _run_native(p, b, faults, recorder)
     else:
         run = _run_python(p, b, faults, recorder, hook)
