@@ -28,13 +28,23 @@ velocity]``, as ``mj_jacSite``'s ``jacp`` over ``jacr``.
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from regrasp._native import MAX_DOF, ComputedTorque, IkNotConverged, SerialChain
 
-__all__ = ["MAX_DOF", "ComputedTorque", "IkNotConverged", "SerialChain", "chain_dof_indices", "chain_from_mjcf"]
+__all__ = [
+    "MAX_DOF",
+    "ComputedTorque",
+    "IkNotConverged",
+    "SerialChain",
+    "chain_dof_indices",
+    "chain_from_mjcf",
+    "mjcf_tree",
+]
 
 _HINGE_OR_SLIDE = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
 
@@ -60,6 +70,14 @@ def chain_from_mjcf(
     on the path (or welded onto it) is a ball or free joint, or when the path has no joint
     or more than :data:`MAX_DOF`.
     """
+    return SerialChain.from_mjcf(mjcf_tree(model, qpos), base_body, tip_site)
+
+
+def mjcf_tree(model: mujoco.MjModel, qpos: npt.ArrayLike | None = None) -> dict[str, Any]:
+    """The body tree :func:`chain_from_mjcf` builds a chain from (``SerialChain.from_mjcf``'s
+    mapping, as JSON-ready lists): every body, joint and site of ``model``, off-path
+    joints held at ``qpos`` (default ``model.qpos0``), and gravity. The controller host
+    builds its chains from it (``regrasp-host --config``)."""
     if not isinstance(model, mujoco.MjModel):
         raise TypeError(f"model must be a mujoco.MjModel, got {type(model).__name__}")
     nj = model.njnt
@@ -117,8 +135,7 @@ def chain_from_mjcf(
     ]
     gravity_off = model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
     gravity = [0.0, 0.0, 0.0] if gravity_off else [float(g) for g in model.opt.gravity]
-    tree = {"bodies": bodies, "joints": joints, "sites": sites, "gravity": gravity}
-    return SerialChain.from_mjcf(tree, base_body, tip_site)
+    return {"bodies": bodies, "joints": joints, "sites": sites, "gravity": gravity}
 
 
 def chain_dof_indices(model: mujoco.MjModel, chain: SerialChain) -> tuple[np.ndarray, np.ndarray]:

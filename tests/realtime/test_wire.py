@@ -4,14 +4,17 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from regrasp.experiments.realtime_wire import (
     COMMAND_MAGIC,
     END,
+    MAX_PAYLOAD_LEN,
     MESSAGE_SIZE,
     SAMPLE_MAGIC,
     Counters,
     Message,
+    message_size,
 )
 
 
@@ -37,3 +40,15 @@ def test_commands_lost_reordered_and_late_are_counted() -> None:
     assert (c.out_of_order, c.lost) == (1, 19)
     assert c.accept(Message(COMMAND_MAGIC, seq=40, t_sent_ns=0), 5_000_000, 1_000_000)
     assert c.late == 1
+
+
+def test_the_four_finger_payload_is_longer_and_round_trips_bit_for_bit() -> None:
+    payload = np.array([*np.linspace(-1.0, 1.0, MAX_PAYLOAD_LEN - 3), -0.0, np.nan, 5e-324])
+    data = Message(COMMAND_MAGIC, 0, 3, 1, 2, 3, 2, payload).encode()
+    assert len(data) == message_size(MAX_PAYLOAD_LEN) == 256
+    back = Message.decode(data, MAX_PAYLOAD_LEN)
+    assert back.payload.tobytes() == payload.tobytes()
+    with pytest.raises(ValueError, match="256 bytes"):
+        Message.decode(data[:240], MAX_PAYLOAD_LEN)
+    with pytest.raises(ValueError, match="240 bytes"):
+        Message.decode(data)

@@ -2,13 +2,19 @@
 //! fixed payload of a sample to the controller's `Measurements` and its `Command` to a
 //! command's payload. One small impl per strategy (`strategy/`), no logic.
 
-use crate::wire::PAYLOAD_LEN;
+use crate::wire::{MAX_PAYLOAD_LEN, PAYLOAD_LEN};
 
-pub type Payload = [f64; PAYLOAD_LEN];
+/// A message's payload: room for the longest; a strategy uses its own
+/// [`Codec::PAYLOAD_LEN`] first values.
+pub type Payload = [f64; MAX_PAYLOAD_LEN];
 
 pub trait Codec {
     type Measurements;
     type Command;
+
+    /// f64 of the payload both ways (the wire's default, 24, unless the strategy's
+    /// measurements or command need more: at most [`MAX_PAYLOAD_LEN`]).
+    const PAYLOAD_LEN: usize = PAYLOAD_LEN;
 
     /// The measurements of a sample's payload. Times in it are plant loop time;
     /// `to_loop_ns` turns one into the host's loop time.

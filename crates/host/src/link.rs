@@ -12,7 +12,7 @@
 use std::io;
 use std::net::{SocketAddr, ToSocketAddrs, UdpSocket};
 
-use crate::wire::{MESSAGE_SIZE, Message};
+use crate::wire::{MAX_MESSAGE_SIZE, Message, PAYLOAD_LEN, message_size};
 
 /// What one end has seen of the messages coming in, and of its own sends.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -42,8 +42,10 @@ pub struct UdpLink {
     socket: UdpSocket,
     magic: u32,
     late_ns: u64,
-    rx: [u8; MESSAGE_SIZE + 1],
-    tx: [u8; MESSAGE_SIZE],
+    /// f64 in a message's payload, both ways (the strategy's codec's).
+    payload_len: usize,
+    rx: [u8; MAX_MESSAGE_SIZE + 1],
+    tx: [u8; MAX_MESSAGE_SIZE],
     newest_seq: Option<u64>,
     counters: LinkCounters,
 }
@@ -53,6 +55,21 @@ impl UdpLink {
     /// receiving messages of kind `magic`; an arrival more than `late_ns` after its send
     /// time counts as late.
     pub fn connect(bind: impl ToSocketAddrs, peer: impl ToSocketAddrs, magic: u32, late_ns: u64) -> io::Result<Self> {
+        Self::connect_sized(bind, peer, magic, late_ns, PAYLOAD_LEN)
+    }
+
+    /// [`connect`](Self::connect) for messages of `payload_len` f64 (at most
+    /// [`MAX_PAYLOAD_LEN`](crate::wire::MAX_PAYLOAD_LEN)).
+    pub fn connect_sized(
+        bind: impl ToSocketAddrs,
+        peer: impl ToSocketAddrs,
+        magic: u32,
+        late_ns: u64,
+        payload_len: usize,
+    ) -> io::Result<Self> {
+        if payload_len > crate::wire::MAX_PAYLOAD_LEN {
+            return Err(io::Error::new(io::ErrorKind::InvalidInput, format!("payload_len {payload_len} too long")));
+        }
         let socket = UdpSocket::bind(bind)?;
         socket.connect(peer)?;
         socket.set_nonblocking(true)?;
@@ -61,8 +78,9 @@ impl UdpLink {
             socket,
             magic,
             late_ns,
-            rx: [0; MESSAGE_SIZE + 1],
-            tx: [0; MESSAGE_SIZE],
+            payload_len,
+            rx: [0; MAX_MESSAGE_SIZE + 1],
+            tx: [0; MAX_MESSAGE_SIZE],
             newest_seq: None,
             counters: LinkCounters::default(),
         })
@@ -72,6 +90,11 @@ impl UdpLink {
         self.socket.local_addr()
     }
 
+    /// f64 in a message's payload on this link.
+    pub fn payload_len(&self) -> usize {
+        self.payload_len
+    }
+
     pub fn counters(&self) -> &LinkCounters {
         &self.counters
     }
@@ -79,9 +102,10 @@ impl UdpLink {
     /// Sends `message` (stamping nothing: the caller sets its times); false when the
     /// kernel refused it (counted).
     pub fn send(&mut self, message: &Message) -> bool {
-        message.encode(&mut self.tx);
-        match self.socket.send(&self.tx) {
-            Ok(n) if n == MESSAGE_SIZE => true,
+        let size = message_size(self.payload_len);
+        message.encode_sized(self.payload_len, &mut self.tx[..size]);
+        match self.socket.send(&self.tx[..size]) {
+            Ok(n) if n == size => true,
             _ => {
                 self.counters.send_errors += 1;
                 false
@@ -101,7 +125,7 @@ impl UdpLink {
                 Err(_) => return newest,
             };
             let arrived = crate::arrival::last_arrival_ns(&self.socket);
-            match Message::decode(&self.rx[..n], self.magic) {
+            match Message::decode_sized(&self.rx[..n], self.magic, self.payload_len) {
                 Ok(m) => {
                     if self.accept(&m, arrived) {
                         newest = Some(m);

@@ -4,27 +4,52 @@
 
 use std::error::Error;
 
-use regrasp_host::UdpLink;
-use regrasp_host::session::{self, SessionConfig};
-use regrasp_host::strategy::{inhand, scoop};
+use regrasp_control::Controller;
+use regrasp_host::session;
+use regrasp_host::strategy::{fourfinger, inhand, scoop, spin, throwcatch};
 use regrasp_host::wire::SAMPLE_MAGIC;
+use regrasp_host::{Codec, UdpLink};
+use serde_json::Value;
 
 mod args;
 
-fn run(args: &args::Args) -> Result<serde_json::Value, Box<dyn Error>> {
+/// `controller` against the plant of `args` over a link of its codec's message size.
+fn serve<C, K>(
+    controller: C,
+    codec: K,
+    args: &args::Args,
+    diagnostics: fn(&C) -> Value,
+) -> Result<Value, Box<dyn Error>>
+where
+    C: Controller,
+    K: Codec<Measurements = C::Measurements, Command = C::Command>,
+{
+    let late_ns = args.session.period_ns;
+    let link = UdpLink::connect_sized(args.bind.as_str(), args.plant.as_str(), SAMPLE_MAGIC, late_ns, K::PAYLOAD_LEN)
+        .map_err(|e| format!("--plant udp://{}: {e}", args.plant))?;
+    session::run(controller, codec, link, &args.session, diagnostics)
+}
+
+fn run(args: &args::Args) -> Result<Value, Box<dyn Error>> {
     let config = match &args.config {
         Some(path) => std::fs::read_to_string(path).map_err(|e| format!("--config {path:?}: {e}"))?,
         None => "{}".to_owned(),
     };
-    let late_ns = args.session.period_ns;
-    let link = UdpLink::connect(args.bind.as_str(), args.plant.as_str(), SAMPLE_MAGIC, late_ns)
-        .map_err(|e| format!("--plant udp://{}: {e}", args.plant))?;
-    let s: &SessionConfig = &args.session;
     match args.strategy.as_str() {
-        "inhand" => session::run(inhand::controller(&config)?, inhand::InHandCodec, link, s, inhand::diagnostics),
-        "scoop" => session::run(scoop::controller(&config)?, scoop::ScoopCodec, link, s, scoop::diagnostics),
+        "inhand" => serve(inhand::controller(&config)?, inhand::InHandCodec, args, inhand::diagnostics),
+        "scoop" => serve(scoop::controller(&config)?, scoop::ScoopCodec, args, scoop::diagnostics),
+        "throwcatch" => {
+            serve(throwcatch::controller(&config)?, throwcatch::ThrowCatchCodec, args, throwcatch::diagnostics)
+        }
+        "fourfinger" => {
+            serve(fourfinger::controller(&config)?, fourfinger::FourFingerCodec, args, fourfinger::diagnostics)
+        }
+        "spin" => match spin::controller(&config)? {
+            spin::Method::Spin(c) => serve(*c, spin::SpinCodec, args, spin::spin_diagnostics),
+            spin::Method::Gaiting(c) => serve(*c, spin::GaitingCodec, args, spin::gaiting_diagnostics),
+        },
         other => {
-            Err(format!("--strategy {other:?}: the host runs inhand and scoop (the others are not wired yet)").into())
+            Err(format!("--strategy {other:?}: the host runs inhand, scoop, throwcatch, fourfinger and spin").into())
         }
     }
 }

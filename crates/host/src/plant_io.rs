@@ -77,6 +77,13 @@ impl<K: Codec> PlantIo<K> {
         now_mono_ns.saturating_sub(self.newest_arrival_ns)
     }
 
+    /// Plant loop time minus host loop time (ns), a constant once both are known (the
+    /// first read): the plant maps the controller's reported instants to its own record.
+    pub fn plant_minus_host_ns(&self) -> Option<i64> {
+        let plant_origin = self.newest.t_measured_ns as i64 - self.newest.t_loop_ns;
+        self.host_origin_ns.filter(|_| self.has_sample).map(|host| host as i64 - plant_origin)
+    }
+
     pub fn safe_stopped(&self) -> bool {
         self.safe_stopped
     }

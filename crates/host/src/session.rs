@@ -85,6 +85,11 @@ where
     C: Controller,
     K: Codec<Measurements = C::Measurements, Command = C::Command>,
 {
+    if link.payload_len() != K::PAYLOAD_LEN {
+        return Err(
+            format!("the link carries {} f64 a message, the codec {}", link.payload_len(), K::PAYLOAD_LEN).into()
+        );
+    }
     let mut io = PlantIo::new(link, codec);
     wait_for_plant(&mut io, config.wait_first_ns)?;
     let mut task = Watched::new(ControllerTask::new(controller, io), config.stale_limit_ns);
@@ -111,10 +116,28 @@ where
         "controller_error": task.task.error().map(|e| e.to_string()),
         "safe_stop_sent": io.safe_stopped(),
         "end_ns": summary.end_ns,
+        "plant_minus_host_ns": io.plant_minus_host_ns(),
         "realtime": clock.realtime_status(),
         "control": serde_json::to_value(TaskReport::clone(&report))?,
         "measurement_age_ns": serde_json::to_value(&io.measurement_age)?,
         "link": io.link().counters(),
         "diagnostics": diagnostics(task.task.controller()),
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::strategy::inhand::InHandCodec;
+    use crate::wire::{MAX_PAYLOAD_LEN, SAMPLE_MAGIC};
+    use regrasp_control::strategies::inhand::{InHandConfig, InHandController};
+
+    #[test]
+    fn a_link_of_another_message_size_than_the_codecs_is_refused() {
+        let link =
+            UdpLink::connect_sized("127.0.0.1:0", "127.0.0.1:9", SAMPLE_MAGIC, 1_000_000, MAX_PAYLOAD_LEN).unwrap();
+        let controller = InHandController::new(InHandConfig::realistic_loop(0.0502)).unwrap();
+        let e = run(controller, InHandCodec, link, &SessionConfig::default(), |_| Value::Null).unwrap_err().to_string();
+        assert!(e.contains("26") && e.contains("24"), "{e}");
+    }
 }

@@ -1,7 +1,12 @@
 //! The fixed binary message of the transport: one layout for a plant's sample and a
 //! controller's command, as robot drivers use (libfranka's `RobotState`/`RobotCommand`,
 //! UR's RTDE): a header with a sequence number and timestamps, then a fixed payload of
-//! f64 whose meaning each strategy's codec defines. Little-endian, 240 bytes.
+//! f64 whose meaning each strategy's codec defines. Little-endian, 240 bytes (24 f64 of
+//! payload) for every strategy but the four-finger hand, whose 13 encoders and 4 x 3
+//! F/T channels (25 values) and 13 torques with its 12 grasping parameters (26) do not
+//! fit: its messages carry 26 f64, 256 bytes (the payload's length is the strategy's
+//! [`Codec::PAYLOAD_LEN`](crate::Codec::PAYLOAD_LEN), fixed for a link; a datagram of
+//! another size is malformed).
 //!
 //! | offset | field           | sample                                | command                            |
 //! |--------|-----------------|---------------------------------------|------------------------------------|
@@ -12,13 +17,22 @@
 //! | 24     | `t_measured_ns` u64 | CLOCK_MONOTONIC of the measurement | that of the sample it answers     |
 //! | 32     | `t_sent_ns` u64 | CLOCK_MONOTONIC when sent             | CLOCK_MONOTONIC when sent          |
 //! | 40     | `ref_seq` u64   | seq of the last command applied       | seq of the sample it answers       |
-//! | 48     | `payload` [f64; 24] | the strategy's measurements       | the strategy's command             |
+//! | 48     | `payload` [f64; n] | the strategy's measurements        | the strategy's command             |
 
-/// Size of every message on the wire (bytes).
-pub const MESSAGE_SIZE: usize = HEADER_SIZE + PAYLOAD_LEN * 8;
-/// f64 values in a payload: room for the largest strategy's measurements.
+/// Size of a message of the default payload (bytes).
+pub const MESSAGE_SIZE: usize = message_size(PAYLOAD_LEN);
+/// f64 values in the default payload (every strategy's but the four-finger hand's).
 pub const PAYLOAD_LEN: usize = 24;
+/// The longest payload a strategy may declare (the four-finger hand's).
+pub const MAX_PAYLOAD_LEN: usize = 26;
+/// Size of the longest message (bytes): the link's buffers.
+pub const MAX_MESSAGE_SIZE: usize = message_size(MAX_PAYLOAD_LEN);
 const HEADER_SIZE: usize = 48;
+
+/// Size of a message of `payload_len` f64 (bytes).
+pub const fn message_size(payload_len: usize) -> usize {
+    HEADER_SIZE + payload_len * 8
+}
 
 /// "RGS1": a plant's sample.
 pub const SAMPLE_MAGIC: u32 = u32::from_le_bytes(*b"RGS1");
@@ -45,14 +59,17 @@ pub struct Message {
     pub t_measured_ns: u64,
     pub t_sent_ns: u64,
     pub ref_seq: u64,
-    pub payload: [f64; PAYLOAD_LEN],
+    /// Room for the longest payload; a link sends and reads its own length of it.
+    pub payload: [f64; MAX_PAYLOAD_LEN],
 }
 
 /// Why bytes are not a message.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 pub enum WireError {
-    #[error("message size must be {MESSAGE_SIZE} bytes, got {0}")]
-    Size(usize),
+    #[error("message size must be {expected} bytes, got {got}")]
+    Size { expected: usize, got: usize },
+    #[error("payload length must be at most {MAX_PAYLOAD_LEN} f64, got {0}")]
+    PayloadLength(usize),
     #[error("message magic must be {expected:#010x}, got {got:#010x}")]
     Magic { expected: u32, got: u32 },
 }
@@ -68,12 +85,18 @@ impl Message {
             t_measured_ns: 0,
             t_sent_ns: 0,
             ref_seq: 0,
-            payload: [0.0; PAYLOAD_LEN],
+            payload: [0.0; MAX_PAYLOAD_LEN],
         }
     }
 
-    /// Writes the message into `out` (no allocation).
+    /// Writes the message into `out` (no allocation), with the default payload length.
     pub fn encode(&self, out: &mut [u8; MESSAGE_SIZE]) {
+        self.encode_sized(PAYLOAD_LEN, out);
+    }
+
+    /// Writes the header and the first `payload_len` payload values into `out`, which is
+    /// [`message_size`]`(payload_len)` bytes long (no allocation).
+    pub fn encode_sized(&self, payload_len: usize, out: &mut [u8]) {
         out[0..4].copy_from_slice(&self.magic.to_le_bytes());
         out[4..8].copy_from_slice(&self.flags.to_le_bytes());
         out[8..16].copy_from_slice(&self.seq.to_le_bytes());
@@ -81,24 +104,34 @@ impl Message {
         out[24..32].copy_from_slice(&self.t_measured_ns.to_le_bytes());
         out[32..40].copy_from_slice(&self.t_sent_ns.to_le_bytes());
         out[40..48].copy_from_slice(&self.ref_seq.to_le_bytes());
-        for (i, v) in self.payload.iter().enumerate() {
+        for (i, v) in self.payload.iter().take(payload_len).enumerate() {
             let at = HEADER_SIZE + 8 * i;
             out[at..at + 8].copy_from_slice(&v.to_le_bytes());
         }
     }
 
-    /// Reads a message of kind `magic` from `bytes` (exactly [`MESSAGE_SIZE`] of them).
+    /// Reads a message of kind `magic` and the default payload from `bytes`.
     pub fn decode(bytes: &[u8], magic: u32) -> Result<Self, WireError> {
-        if bytes.len() != MESSAGE_SIZE {
-            return Err(WireError::Size(bytes.len()));
+        Self::decode_sized(bytes, magic, PAYLOAD_LEN)
+    }
+
+    /// Reads a message of kind `magic` from `bytes`, exactly
+    /// [`message_size`]`(payload_len)` of them (the rest of the payload is zero).
+    pub fn decode_sized(bytes: &[u8], magic: u32, payload_len: usize) -> Result<Self, WireError> {
+        if payload_len > MAX_PAYLOAD_LEN {
+            return Err(WireError::PayloadLength(payload_len));
+        }
+        let expected = message_size(payload_len);
+        if bytes.len() != expected {
+            return Err(WireError::Size { expected, got: bytes.len() });
         }
         let word = |at: usize| u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap_or([0; 8]));
         let got = u32::from_le_bytes(bytes[0..4].try_into().unwrap_or([0; 4]));
         if got != magic {
             return Err(WireError::Magic { expected: magic, got });
         }
-        let mut payload = [0.0; PAYLOAD_LEN];
-        for (i, v) in payload.iter_mut().enumerate() {
+        let mut payload = [0.0; MAX_PAYLOAD_LEN];
+        for (i, v) in payload.iter_mut().take(payload_len).enumerate() {
             *v = f64::from_bits(word(HEADER_SIZE + 8 * i));
         }
         Ok(Self {
@@ -148,7 +181,24 @@ mod tests {
     fn wrong_size_and_kind_are_refused() {
         let mut bytes = [0u8; MESSAGE_SIZE];
         Message::new(COMMAND_MAGIC).encode(&mut bytes);
-        assert_eq!(Message::decode(&bytes[..10], COMMAND_MAGIC), Err(WireError::Size(10)));
+        assert_eq!(Message::decode(&bytes[..10], COMMAND_MAGIC), Err(WireError::Size { expected: 240, got: 10 }));
         assert!(matches!(Message::decode(&bytes, SAMPLE_MAGIC), Err(WireError::Magic { .. })));
+        assert!(matches!(Message::decode_sized(&bytes, COMMAND_MAGIC, MAX_PAYLOAD_LEN), Err(WireError::Size { .. })));
+    }
+
+    #[test]
+    fn a_longer_payload_round_trips_and_the_default_size_is_240_bytes() {
+        assert_eq!((MESSAGE_SIZE, MAX_MESSAGE_SIZE), (240, 256));
+        let mut m = Message::new(COMMAND_MAGIC);
+        for (i, v) in m.payload.iter_mut().enumerate() {
+            *v = i as f64 + 0.5;
+        }
+        let mut bytes = [0u8; MAX_MESSAGE_SIZE];
+        m.encode_sized(MAX_PAYLOAD_LEN, &mut bytes);
+        assert_eq!(Message::decode_sized(&bytes, COMMAND_MAGIC, MAX_PAYLOAD_LEN).unwrap(), m);
+        // The default length reads the first 24 values only.
+        let short = Message::decode_sized(&bytes[..MESSAGE_SIZE], COMMAND_MAGIC, PAYLOAD_LEN).unwrap();
+        assert_eq!(short.payload[23], 23.5);
+        assert_eq!(short.payload[24], 0.0);
     }
 }

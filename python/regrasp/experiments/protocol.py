@@ -166,12 +166,19 @@ class CampaignOptions:
     """How a campaign runs: not part of its result (the same config and seed give the
     same files whatever these are). ``executor`` says where the trials run (the local
     pool by default, or Dask); ``workers`` the pool's (or LocalCluster's) processes;
-    ``extras`` holds the experiment's run options."""
+    ``extras`` holds the experiment's run options; ``trial_fn``, when given, runs each
+    trial in place of the plug-in's own (the same params and seed: the real-time path's
+    :class:`~regrasp.experiments.realtime_campaign.RealtimeTrialFn`)."""
 
     workers: int | None = None
     progress: bool = True
     extras: Mapping[str, Scalar] = field(default_factory=dict)
     executor: ExecutorChoice = field(default_factory=ExecutorChoice)
+    trial_fn: TrialFn | None = None
+
+    def trial_function(self, own: TrialFn) -> TrialFn:
+        """What runs a trial: ``trial_fn``, else the plug-in's ``own``."""
+        return self.trial_fn if self.trial_fn is not None else own
 
 
 @dataclass(frozen=True)
@@ -313,7 +320,7 @@ class Experiment(ABC):
         executor (:meth:`execute` opens the one ``options`` names)."""
         run_campaign(
             self.specs(config),
-            type(self).trial_fn,
+            options.trial_function(type(self).trial_fn),
             store,
             workers=options.workers,
             progress=options.progress,

@@ -28,17 +28,25 @@ from typing import Any
 
 import numpy as np
 
-from regrasp.campaign.runner import run_campaign
-from regrasp.campaign.spec import TrialSpec
 from regrasp.campaign.store import RunStore
 from regrasp.core.trial import TrialResult
 from regrasp.experiments import registry
-from regrasp.experiments.protocol import Experiment, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, stored_trials
 from regrasp.experiments.realtime_plant import realtime_process, serve
 from regrasp.experiments.realtime_wire import PlantLink
 from regrasp.statistics import wilson_interval
 
-__all__ = ["TIMING_COLUMNS", "HostOptions", "execute_realtime", "host_binary", "run_realtime_trial"]
+__all__ = [
+    "TIMING_COLUMNS",
+    "HostOptions",
+    "RealtimeTrialFn",
+    "execute_realtime",
+    "finite",
+    "host_binary",
+    "run_realtime_trial",
+    "start_host",
+    "wait_for",
+]
 
 TIMING_COLUMNS = (
     "ticks",
@@ -147,20 +155,20 @@ def timing_columns(host: Mapping[str, Any], commands: Mapping[str, int]) -> dict
     return out
 
 
-def _finite(value: Any) -> Any:
+def finite(value: Any) -> Any:
     """``value`` with every infinite float as the largest finite one of its sign: JSON
     has no infinity, and a threshold of f64::MAX never trips for a finite signal, as
     +inf never does (the scoop's effort threshold)."""
     if isinstance(value, float) and math.isinf(value):
         return math.copysign(sys.float_info.max, value)
     if isinstance(value, Mapping):
-        return {k: _finite(v) for k, v in value.items()}
+        return {k: finite(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
+        return [finite(v) for v in value]
     return value
 
 
-def _start_host(
+def start_host(
     strategy: str, config: Path, port: int, report: Path, host: HostOptions, period_ns: int
 ) -> subprocess.Popen[bytes]:
     if period_ns % 1000:
@@ -170,7 +178,7 @@ def _start_host(
     return subprocess.Popen(argv, stdin=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
 
-def _wait_for(host: subprocess.Popen[bytes], link: PlantLink, timeout_s: float = 30.0) -> None:
+def wait_for(host: subprocess.Popen[bytes], link: PlantLink, timeout_s: float = 30.0) -> None:
     """The host's hello; a host that exits first is an error with its message."""
     give_up = time.monotonic() + timeout_s
     while link.host is None:
@@ -189,13 +197,13 @@ def run_realtime_trial(rt: RealtimeParams, seed: int) -> TrialResult:
     if support is None:
         raise ValueError(f"{rt.experiment} has no real-time plant")
     trial = support.trial(rt.params, seed)
-    link = PlantLink(0, late_ns=trial.period_ns)
+    link = PlantLink(0, late_ns=trial.period_ns, payload_len=support.payload_len)
     with tempfile.TemporaryDirectory(prefix="regrasp-rt-") as tmp:
         config, report = Path(tmp) / "controller.json", Path(tmp) / "host.json"
-        config.write_text(json.dumps(_finite(trial.native_config()), allow_nan=False))
-        host = _start_host(support.strategy, config, link.port, report, rt.host, trial.period_ns)
+        config.write_text(json.dumps(finite(trial.native_config()), allow_nan=False))
+        host = start_host(support.strategy, config, link.port, report, rt.host, trial.period_ns)
         try:
-            _wait_for(host, link)
+            wait_for(host, link)
             with realtime_process(rt.host.plant_fifo, rt.host.plant_cpu) as plant_status:
                 pacing = serve(trial, link)
             _, stderr = host.communicate(timeout=30)
@@ -211,6 +219,19 @@ def run_realtime_trial(rt: RealtimeParams, seed: int) -> TrialResult:
     plant_fifo = plant_status.get("plant_fifo", "not requested")
     metrics = {**result.metrics, **timing_columns(host_report, commands), **pacing.columns(), "plant_fifo": plant_fifo}
     return replace(result, metrics=metrics)
+
+
+@dataclass(frozen=True)
+class RealtimeTrialFn:
+    """A campaign's trial function on the wall clock: ``(params, seed)`` of plug-in
+    ``experiment`` run by :func:`run_realtime_trial` with ``host`` (so a staged campaign,
+    whose stages build their own specs, runs its trials here unchanged; picklable)."""
+
+    experiment: str
+    host: HostOptions
+
+    def __call__(self, params: Any, seed: int) -> TrialResult:
+        return run_realtime_trial(RealtimeParams(self.experiment, params, self.host), seed)
 
 
 def _timing_summary(trials: Sequence[Any]) -> dict[str, Any]:
@@ -272,12 +293,8 @@ def execute_realtime(
 ) -> dict[str, Any]:
     """Runs (or resumes) the real-time campaign of ``config`` in ``out``; returns its
     ``summary.json``."""
-    if experiment.realtime is None or experiment.is_staged():
-        raise ValueError(f"{experiment.name} has no real-time path yet (a flat campaign with a real-time plant)")
-    specs = [
-        TrialSpec(s.index, s.key, RealtimeParams(experiment.name, s.params, host), s.seed)
-        for s in experiment.specs(config)
-    ]
+    if experiment.realtime is None:
+        raise ValueError(f"{experiment.name} has no real-time path yet (no real-time plant)")
     plant = {"plant_fifo": host.plant_fifo, "plant_cpu": host.plant_cpu}
     stored = {**experiment.store_config(config), "realtime": {"host": host.argv(), **plant}}
     store = RunStore(
@@ -288,7 +305,9 @@ def execute_realtime(
         config_text=config_text,
         meta={"experiment": experiment.name, "mode": "realtime", "workers": 1},
     )
-    run_campaign(specs, run_realtime_trial, store, workers=1, progress=progress, description=f"{experiment.name} rt")
+    # The plug-in's own campaign (its stages too), each trial on the wall clock, one at a time.
+    options = CampaignOptions(workers=1, progress=progress, trial_fn=RealtimeTrialFn(experiment.name, host))
+    experiment.run(config, store, options)
     summary = experiment.full_summary(config, store)
     block: dict[str, Any] = {"timing": _timing_summary(stored_trials(store)), "host": host.argv(), **plant}
     if beside is not None:
@@ -343,12 +362,14 @@ def serve_trial(
     support = experiment.realtime
     if support is None:
         raise ValueError(f"{experiment.name} has no real-time plant")
-    specs = {s.index: s for s in experiment.specs(config)}
+    # A staged campaign builds its trials stage by stage: serve one of its sample trials.
+    listed = experiment.sample_specs(config, index + 1) if experiment.is_staged() else experiment.specs(config)
+    specs = {s.index: s for s in listed}
     if index not in specs:
         raise ValueError(f"--trial must be one of the campaign's indices 0..{len(specs) - 1}, got {index}")
     spec = specs[index]
     trial = support.trial(spec.params, spec.seed)
-    link = PlantLink(port, late_ns=trial.period_ns)
+    link = PlantLink(port, late_ns=trial.period_ns, payload_len=support.payload_len)
     print(f"plant {experiment.name} trial {index}: serving on udp://127.0.0.1:{link.port}", flush=True)
     try:
         link.wait_for_host(wait_s)

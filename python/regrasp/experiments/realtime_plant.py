@@ -38,9 +38,21 @@ import numpy.typing as npt
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.realtime_wire import END, PAYLOAD_LEN, SAFE_STOP, Message, PlantLink
 
-__all__ = ["Pacing", "RealtimeSupport", "RealtimeTrial", "realtime_process", "serve"]
+__all__ = [
+    "SAFE_STOP_GRACE_NS",
+    "Pacing",
+    "RealtimeSupport",
+    "RealtimeTrial",
+    "SensorReleases",
+    "realtime_process",
+    "serve",
+]
 
 Array = npt.NDArray[np.float64]
+
+#: After a safe stop of the host, a trial whose drives then rest runs on this long (ns)
+#: for the record, then ends (throw-catch's refusal grace in the lockstep loop).
+SAFE_STOP_GRACE_NS = 200_000_000
 
 
 class RealtimeTrial(Protocol):
@@ -82,11 +94,38 @@ class RealtimeTrial(Protocol):
 
 @dataclass(frozen=True)
 class RealtimeSupport:
-    """What a plug-in gives the real-time path: the host's ``--strategy`` name and the
-    module-level ``trial(params, seed)`` that builds one :class:`RealtimeTrial`."""
+    """What a plug-in gives the real-time path: the host's ``--strategy`` name, the
+    module-level ``trial(params, seed)`` that builds one :class:`RealtimeTrial`, and its
+    messages' payload length (f64; the host's codec's ``PAYLOAD_LEN``)."""
 
     strategy: str
     trial: Callable[[Any, int], RealtimeTrial]
+    payload_len: int = PAYLOAD_LEN
+
+
+class SensorReleases:
+    """The release instants of a sensor task at ``rate_hz`` from ``offset_ns``, as
+    rtloop schedules them in the lockstep loop (release ``j`` at ``offset_ns +
+    floor(j * 1e15 / micro_hz)``, the rate a whole number of micro-hertz): a plant that
+    steps its physics to each one and samples the sensor there gives it the lockstep
+    loop's instants."""
+
+    def __init__(self, rate_hz: float, offset_ns: int = 0) -> None:
+        self._micro_hz = round(rate_hz * 1_000_000)
+        if self._micro_hz <= 0:
+            raise ValueError(f"rate_hz must be positive, got {rate_hz}")
+        self._offset = int(offset_ns)
+        self._next = 0
+
+    def next_ns(self) -> int:
+        """The next release not yet taken."""
+        return self._offset + self._next * 10**15 // self._micro_hz
+
+    def take(self) -> int:
+        """The next release, taken."""
+        t = self.next_ns()
+        self._next += 1
+        return t
 
 
 @dataclass(frozen=True)
@@ -162,7 +201,7 @@ def serve(trial: RealtimeTrial, link: PlantLink, *, start_delay_ns: int = 5_000_
     period, n = trial.period_ns, trial.steps
     lags = np.empty(n, dtype=np.int64)
     work = np.empty(n, dtype=np.int64)
-    payload = np.zeros(PAYLOAD_LEN)
+    payload = np.zeros(link.payload_len)
     command: Array | None = None
     origin = time.monotonic_ns() + start_delay_ns
     ran = n

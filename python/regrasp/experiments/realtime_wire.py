@@ -1,16 +1,19 @@
 """The plant's end of the controller host's transport (``crates/host``): the fixed
-240-byte message of a sample and of a command, and the counts of what arrives.
+message of a sample and of a command (240 bytes; 256 for the four-finger hand, whose
+payload is 26 f64: a link's payload length is its strategy's), and the counts of what
+arrives.
 
 Layout (little-endian), the same for both kinds: ``magic`` u32 (``b"RGS1"`` sample,
 ``b"RGC1"`` command), ``flags`` u32, ``seq`` u64, ``t_loop_ns`` i64 (the sender's loop
 time), ``t_measured_ns`` u64 (CLOCK_MONOTONIC of the measurement; a command repeats its
 sample's), ``t_sent_ns`` u64 (CLOCK_MONOTONIC at sending), ``ref_seq`` u64 (a command:
-the sample it answers; a sample: the last command applied), ``payload`` 24 x f64 (the
-strategy's measurements or command). ``time.monotonic_ns`` is CLOCK_MONOTONIC on Linux,
+the sample it answers; a sample: the last command applied), ``payload`` n x f64 (the
+strategy's measurements or command; n = 24 but for the four-finger hand's 26). ``time.monotonic_ns`` is CLOCK_MONOTONIC on Linux,
 the host's clock."""
 
 from __future__ import annotations
 
+import functools
 import socket
 import struct
 import time
@@ -24,17 +27,34 @@ __all__ = [
     "END",
     "HELLO",
     "MESSAGE_SIZE",
+    "MAX_PAYLOAD_LEN",
     "PAYLOAD_LEN",
     "SAFE_STOP",
     "SAMPLE_MAGIC",
     "Counters",
     "Message",
     "PlantLink",
+    "message_size",
 ]
 
-PAYLOAD_LEN = 24
-_FORMAT = struct.Struct(f"<IIQqQQQ{PAYLOAD_LEN}d")
-MESSAGE_SIZE = _FORMAT.size
+#: The default payload (f64) and the longest a strategy may declare (the host's ``wire.rs``).
+PAYLOAD_LEN, MAX_PAYLOAD_LEN = 24, 26
+_HEADER = struct.Struct("<IIQqQQQ")
+
+
+@functools.cache
+def _format(payload_len: int) -> struct.Struct:
+    if not 0 <= payload_len <= MAX_PAYLOAD_LEN:
+        raise ValueError(f"payload_len must be in [0, {MAX_PAYLOAD_LEN}], got {payload_len}")
+    return struct.Struct(f"<IIQqQQQ{payload_len}d")
+
+
+def message_size(payload_len: int = PAYLOAD_LEN) -> int:
+    """Bytes of a message of ``payload_len`` f64."""
+    return _format(payload_len).size
+
+
+MESSAGE_SIZE = message_size(PAYLOAD_LEN)
 SAMPLE_MAGIC = int.from_bytes(b"RGS1", "little")
 COMMAND_MAGIC = int.from_bytes(b"RGC1", "little")
 #: Sample flag: the trial is over. Command flags: the host says hello; its safe stop.
@@ -53,7 +73,8 @@ class Message:
     payload: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(PAYLOAD_LEN))
 
     def encode(self) -> bytes:
-        return _FORMAT.pack(
+        """The message, its payload's length as it is (24, or the strategy's)."""
+        return _format(len(self.payload)).pack(
             self.magic,
             self.flags,
             self.seq,
@@ -65,10 +86,11 @@ class Message:
         )
 
     @classmethod
-    def decode(cls, data: bytes) -> Message:
-        if len(data) != MESSAGE_SIZE:
-            raise ValueError(f"message size must be {MESSAGE_SIZE} bytes, got {len(data)}")
-        magic, flags, seq, t_loop, t_measured, t_sent, ref_seq, *payload = _FORMAT.unpack(data)
+    def decode(cls, data: bytes, payload_len: int = PAYLOAD_LEN) -> Message:
+        size = message_size(payload_len)
+        if len(data) != size:
+            raise ValueError(f"message size must be {size} bytes, got {len(data)}")
+        magic, flags, seq, t_loop, t_measured, t_sent, ref_seq, *payload = _format(payload_len).unpack(data)
         return cls(magic, flags, seq, t_loop, t_measured, t_sent, ref_seq, np.array(payload))
 
 
@@ -106,12 +128,15 @@ class Counters:
 
 class PlantLink:
     """The plant's UDP socket: bound on ``port`` (0: any free one), it learns the host's
-    address from the host's hello and sends it samples; non-blocking receive of commands."""
+    address from the host's hello and sends it samples; non-blocking receive of commands.
+    Messages carry ``payload_len`` f64 both ways (the strategy's)."""
 
-    def __init__(self, port: int = 0, *, late_ns: int = 1_000_000) -> None:
+    def __init__(self, port: int = 0, *, late_ns: int = 1_000_000, payload_len: int = PAYLOAD_LEN) -> None:
         self.socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.socket.bind(("127.0.0.1", port))
         self.late_ns = late_ns
+        self.payload_len = payload_len
+        self.size = message_size(payload_len)
         self.host: tuple[str, int] | None = None
         self.counters = Counters()
         self.safe_stop_seen = False
@@ -126,8 +151,8 @@ class PlantLink:
         self.socket.settimeout(timeout_s)
         try:
             while self.host is None:
-                data, sender = self.socket.recvfrom(MESSAGE_SIZE + 1)
-                m = Message.decode(data)
+                data, sender = self.socket.recvfrom(self.size + 1)
+                m = Message.decode(data, self.payload_len)
                 if m.magic == COMMAND_MAGIC and m.flags & HELLO:
                     self.host = sender
         except TimeoutError:
@@ -140,6 +165,8 @@ class PlantLink:
         """Sends sample ``seq`` (counted from 0) of plant time ``t_loop_ns``."""
         if self.host is None:
             raise RuntimeError("publish before the host said hello")
+        if len(payload) != self.payload_len:
+            raise ValueError(f"payload must hold {self.payload_len} values on this link, got {len(payload)}")
         ref = self.counters.newest_seq if self.counters.newest_seq is not None else 0
         m = Message(SAMPLE_MAGIC, flags, self.seq, t_loop_ns, t_measured_ns, time.monotonic_ns(), ref, payload)
         self.socket.sendto(m.encode(), self.host)
@@ -150,12 +177,12 @@ class PlantLink:
         newest = None
         while True:
             try:
-                data = self.socket.recv(MESSAGE_SIZE + 1)
+                data = self.socket.recv(self.size + 1)
             except BlockingIOError:
                 return newest
             arrived = time.monotonic_ns()
             try:
-                m = Message.decode(data)
+                m = Message.decode(data, self.payload_len)
             except ValueError:
                 self.counters.malformed += 1
                 continue

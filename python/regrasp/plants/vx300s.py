@@ -14,13 +14,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from importlib.resources import files
+from typing import Any
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from regrasp import _native
-from regrasp.models import SerialChain, chain_from_mjcf
+from regrasp.models import SerialChain, chain_from_mjcf, mjcf_tree
 from regrasp.plants import physics
 
 __all__ = [
@@ -108,10 +109,18 @@ class Vx300s:
         """The true serial-chain model of the arm, base to the pinch site, the fingers
         welded at the jaw position `gripper` (m): the judge's and the identification's
         reference, not the controller's model."""
-        qpos = self.model.qpos0.copy()
+        return chain_from_mjcf(self.model, BASE_BODY, TIP_SITE, self._fingers_at(gripper))
+
+    def chain_tree(self, gripper: float = GRIPPER_OPEN) -> dict[str, Any]:
+        """The MJCF body tree :meth:`chain` is built from (the fingers held at `gripper`),
+        with its base body and tip site: what the controller host builds the chain from."""
+        return {"tree": mjcf_tree(self.model, self._fingers_at(gripper)), "base_body": BASE_BODY, "tip_site": TIP_SITE}
+
+    def _fingers_at(self, gripper: float) -> npt.NDArray[np.float64]:
+        qpos: npt.NDArray[np.float64] = self.model.qpos0.copy()
         qpos[self.finger_qpos] = gripper
         qpos[self.finger_qpos + 1] = -gripper
-        return chain_from_mjcf(self.model, BASE_BODY, TIP_SITE, qpos)
+        return qpos
 
     def reset(self, q: npt.ArrayLike = HOME, gripper: float = GRIPPER_OPEN) -> None:
         """Arm at rest at `q`, jaws at `gripper` (left-finger position, m)."""

@@ -48,7 +48,7 @@ mod tests {
 
     #[test]
     fn camera_time_is_mapped_to_the_host_clock() {
-        let mut p = [0.0; 24];
+        let mut p = [0.0; crate::wire::MAX_PAYLOAD_LEN];
         p[..4].copy_from_slice(&[0.1, 0.2, 0.3, 0.4]);
         p[4] = 1.0;
         p[5] = 2_000_000.0;
@@ -67,7 +67,7 @@ mod tests {
             reference: HandJoints::zeros(),
             phase: Phase::Catching,
         };
-        let mut p = [0.0; 24];
+        let mut p = [0.0; crate::wire::MAX_PAYLOAD_LEN];
         InHandCodec.command(&c, &mut p);
         assert_eq!(&p[..5], &[1.0, 2.0, 3.0, 4.0, Phase::Catching as u8 as f64]);
     }

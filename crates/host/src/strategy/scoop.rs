@@ -53,7 +53,7 @@ mod tests {
             phase: ScoopPhase::Lift,
             fired: None,
         };
-        let mut p = [0.0; 24];
+        let mut p = [0.0; crate::wire::MAX_PAYLOAD_LEN];
         ScoopCodec.command(&c, &mut p);
         assert_eq!(&p[..7], &[1.0, 2.0, 3.0, 4.0, 0.5, -0.1, ScoopPhase::Lift as u8 as f64]);
         p[..4].copy_from_slice(&[0.1, 0.2, 0.3, 0.4]);

@@ -16,9 +16,11 @@ from regrasp.core.verdict import Verdict
 from regrasp.experiments.fourfinger import campaign, judge, report
 from regrasp.experiments.fourfinger.calibration import CALIBRATION
 from regrasp.experiments.fourfinger.config import FourFingerConfig, FourFingerTrial
+from regrasp.experiments.fourfinger.realtime import realtime_trial
 from regrasp.experiments.fourfinger.trial import run_trial
 from regrasp.experiments.headline import Headline
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Option, RobustnessFactor, Table, stored_trials
+from regrasp.experiments.realtime_plant import RealtimeSupport
 
 __all__ = ["FourFingerPlugin"]
 
@@ -34,6 +36,7 @@ class FourFingerPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    realtime = RealtimeSupport("fourfinger", realtime_trial, payload_len=26)
     quick = {"repetitions": 1}
     # The encoder and F/T readings, the controller's grasping parameters (reference,
     # measured) and its torques.

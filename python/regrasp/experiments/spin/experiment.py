@@ -20,9 +20,11 @@ from regrasp.experiments.protocol import (
     Table,
     stored_trials,
 )
+from regrasp.experiments.realtime_plant import RealtimeSupport
 from regrasp.experiments.spin import campaign, report
 from regrasp.experiments.spin.calibration import CALIBRATION
 from regrasp.experiments.spin.config import SpinConfig
+from regrasp.experiments.spin.realtime import realtime_trial
 from regrasp.experiments.spin.trial import run_trial
 
 __all__ = ["SpinPlugin"]
@@ -39,6 +41,7 @@ class SpinPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    realtime = RealtimeSupport("spin", realtime_trial)
     quick = {"trials": 2, "targets_deg": [90.0, 180.0]}
     camera = CameraFields(rate="camera.fps", latency="camera.latency", noise=("camera.noise_deg",))
     # The plant away from the nominal disk and motors ([plant_factors], evaluation trials only:
@@ -67,7 +70,7 @@ class SpinPlugin(Experiment):
         profile = campaign.learn_profile(config, store.root)
         run_campaign(
             campaign.specs(config, profile.controller_profile()),
-            type(self).trial_fn,
+            options.trial_function(type(self).trial_fn),
             store,
             workers=options.workers,
             progress=options.progress,

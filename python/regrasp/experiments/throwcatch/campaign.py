@@ -32,6 +32,7 @@ import numpy as np
 
 from regrasp import identification as idn
 from regrasp.campaign import RunStore, StoredTrial, TrialSpec, failure_counts, run_campaign
+from regrasp.campaign.executors import TrialFn
 from regrasp.core.seeds import trial_seed
 from regrasp.core.trial import Scalar
 from regrasp.experiments.throwcatch import tolerance_sweep
@@ -234,19 +235,26 @@ def refined_residuals(experiment: ThrowCatchConfig, stored: Mapping[int, StoredT
     return residuals
 
 
-def run_stages(experiment: ThrowCatchConfig, store: RunStore, *, workers: int | None, progress: bool) -> None:
+def run_stages(
+    experiment: ThrowCatchConfig,
+    store: RunStore,
+    *,
+    workers: int | None,
+    progress: bool,
+    trial_fn: TrialFn = run_trial,
+) -> None:
     """Runs (or resumes) the stages in ``store``: identification, the refinement rounds
     (each from the residuals the previous rounds built), then evaluation, baseline and
-    tracking check."""
+    tracking check; ``trial_fn`` runs each throw (the lockstep trial, or the real-time one)."""
     model = identify(experiment, store.root)
     iterations = experiment.refinement.iterations
     for k in range(iterations):
         specs = refinement_specs(experiment, k, refined_residuals(experiment, store.stored(), k), model)
         run_campaign(
-            specs, run_trial, store, workers=workers, progress=progress, description=f"refinement {k + 1}/{iterations}"
+            specs, trial_fn, store, workers=workers, progress=progress, description=f"refinement {k + 1}/{iterations}"
         )
     final = final_specs(experiment, refined_residuals(experiment, store.stored(), iterations), model)
-    run_campaign(final, run_trial, store, workers=workers, progress=progress, description="evaluation")
+    run_campaign(final, trial_fn, store, workers=workers, progress=progress, description="evaluation")
     if len(store.stored()) == expected_trials(experiment):
         store.finalize()
 

@@ -28,10 +28,12 @@ from regrasp.experiments.protocol import (
     Table,
     stored_trials,
 )
+from regrasp.experiments.realtime_plant import RealtimeSupport
 from regrasp.experiments.throwcatch import campaign, report, tolerance_sweep
 from regrasp.experiments.throwcatch.calibration import CALIBRATION
 from regrasp.experiments.throwcatch.config import ThrowCatchConfig, ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
+from regrasp.experiments.throwcatch.realtime import realtime_trial
 from regrasp.experiments.throwcatch.trial import run_trial
 from regrasp.experiments.throwcatch.vision import ZERO
 
@@ -60,6 +62,7 @@ class ThrowCatchPlugin(Experiment):
     key_columns = campaign.KEY_COLUMNS
     metric_columns = campaign.METRIC_COLUMNS
     trial_fn = run_trial
+    realtime = RealtimeSupport("throwcatch", realtime_trial)
     quick = {"evaluation_trials": 4, "baseline_trials": 0, "tracking_check": False, "refinement": {"iterations": 4}}
     controller_columns = ("phase", "gripper_command", "plan_", "frame_", "q_ref_", "torque_")
     # The thrown object away from its config ([plant]: the controller knows neither its
@@ -129,7 +132,8 @@ class ThrowCatchPlugin(Experiment):
         return order[:n]
 
     def run(self, config: ThrowCatchConfig, store: RunStore, options: CampaignOptions) -> None:
-        campaign.run_stages(config, store, workers=options.workers, progress=options.progress)
+        trial_fn = options.trial_function(run_trial)
+        campaign.run_stages(config, store, workers=options.workers, progress=options.progress, trial_fn=trial_fn)
 
     def summarize(self, config: ThrowCatchConfig, store: RunStore) -> dict[str, Any]:
         stored = store.stored()

@@ -93,15 +93,23 @@ def controller_model(trial: ThrowCatchTrial) -> SerialChain:
     parameters (identified or prior), or the plant's own (``true``; ``true_discrete`` adds
     MuJoCo's implicit damping, timestep x damping, to each joint's armature: the inertia
     the 1 ms integrator effectively has)."""
+    chain, _ = _true_arm()
+    parameters = controller_parameters(trial)
+    return chain if parameters is None else chain.with_parameters(parameters)
+
+
+def controller_parameters(trial: ThrowCatchTrial) -> np.ndarray | None:
+    """The dynamic parameters :func:`controller_model` puts on the plant's chain (None:
+    the chain's own, ``true``)."""
     chain, timestep = _true_arm()
     if trial.model_parameters is not None:
-        return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
+        return np.asarray(trial.model_parameters, dtype=float)
     if trial.controller.model == "true":
-        return chain
+        return None
     if trial.controller.model == "true_discrete":
         p = chain.parameters.reshape(chain.dof, 13).copy()
         p[:, 10] += timestep * p[:, 11]
-        return chain.with_parameters(p.ravel())
+        return p.ravel()
     raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
 
 
