@@ -33,11 +33,14 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from regrasp.campaign.executors import ExecutorChoice, ExecutorError, ExecutorKind, open_executor
 from regrasp.core.calibration import EVALUATION_SEED_BASE
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Table
+
+if TYPE_CHECKING:
+    from regrasp.experiments.multiseed import Execute
 
 
 def _print_table(table: Table) -> None:
@@ -160,24 +163,33 @@ def _run_realtime(experiment: Experiment, args: argparse.Namespace, config: Any,
     from regrasp.core.config_errors import ConfigError
     from regrasp.experiments import realtime_campaign as rt
 
-    if args.faults is not None or args.seeds is not None:
-        raise ConfigError("--realtime runs one seed's nominal campaign: give it with --seed N (no --faults, --seeds)")
+    if args.faults is not None:
+        raise ConfigError(
+            "--realtime runs the nominal campaign (no --faults): the faults act on the lockstep loop's sensors "
+            "and its simulated timing, and on the wall clock the timing is the machine's own"
+        )
     if experiment.realtime is None:
         raise ConfigError(f"{experiment.name} has no real-time path yet (--realtime runs: {rt.supported()})")
     host = rt.HostOptions(
         fifo=args.host_fifo,
         cpu=args.host_cpu,
         lock_memory=not args.host_no_mlock,
+        stale_ms=args.host_stale_ms,
         plant_fifo=args.plant_fifo,
         plant_cpu=args.plant_cpu,
     )
     out = Path(args.out)
+    beside = Path(args.beside) if args.beside else None
+    if args.seeds is not None:
+        # Each seed's campaign on the wall clock, beside the lockstep run's seed-N directory.
+        execute = rt.RealtimeExecute(experiment, host, beside, progress=not args.quiet)
+        options = CampaignOptions(workers=1, progress=not args.quiet)
+        return _run_seeds(experiment, args, config, text, options, execute=execute)
     print(f"{experiment.announce(config, out)} (real time: controller host {' '.join(host.argv())})")
     start = time.perf_counter()
-    beside = Path(args.beside) if args.beside else None
     summary = rt.execute_realtime(
         experiment, config, out, host=host, beside=beside, progress=not args.quiet, config_text=text
-    )
+    ).summary
     _print_items(experiment.report(config, summary))
     _print_items(rt.report_lines(summary))
     print(f"wall time {time.perf_counter() - start:.1f} s. Files: {out}/summary.json, {out}/trials.csv")
@@ -211,6 +223,12 @@ def _realtime_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--host-cpu", type=int, default=None, help="--realtime: pin the host's loop to this CPU")
     p.add_argument("--host-fifo", type=int, default=80, help="--realtime: SCHED_FIFO priority (0: none)")
     p.add_argument("--host-no-mlock", action="store_true", help="--realtime: do not lock the host's memory")
+    p.add_argument(
+        "--host-stale-ms",
+        type=int,
+        default=20,
+        help="--realtime: the host's stale-data limit, a safe stop when no sample came for longer (ms)",
+    )
     p.add_argument("--plant-cpu", type=int, default=None, help="--realtime: pin the plant server to this CPU")
     p.add_argument(
         "--plant-fifo", type=int, default=70, help="--realtime: the plant server's SCHED_FIFO priority (0: none)"
@@ -240,7 +258,13 @@ def _run_faults(experiment: Experiment, config: object, path: Path, out: Path, o
 
 
 def _run_seeds(
-    experiment: Experiment, args: argparse.Namespace, config: Any, text: str | None, options: CampaignOptions
+    experiment: Experiment,
+    args: argparse.Namespace,
+    config: Any,
+    text: str | None,
+    options: CampaignOptions,
+    *,
+    execute: Execute | None = None,
 ) -> int:
     from regrasp.core.calibration import development_block, evaluation_seeds
     from regrasp.core.config_errors import ConfigError
@@ -259,10 +283,15 @@ def _run_seeds(
         f"({experiment.expected_trials(config)} trials each), results in {out}/seed-N/"
     )
     start = time.perf_counter()
-    outcome = run_seeds(experiment, config, out, seeds, options, config_text=text)
+    outcome = run_seeds(experiment, config, out, seeds, options, config_text=text, execute=execute)
     wall = time.perf_counter() - start
     for seed, one in outcome.outcomes.items():
-        experiment.figures(config.model_copy(update={"seed": seed}), one.store, one.summary, options)
+        if execute is None:
+            experiment.figures(config.model_copy(update={"seed": seed}), one.store, one.summary, options)
+        else:  # the real-time path: its timing per seed (its figures are the lockstep run's)
+            from regrasp.experiments.realtime_campaign import report_lines
+
+            _print_items([f"seed {seed}:", *report_lines(one.summary)])
     _print_items([*seeds_tables(outcome.summary, experiment), *seeds_report(experiment, out, outcome.summary)])
     print(
         f"wall time {wall:.1f} s. Files: {out}/summary.json (combined), "

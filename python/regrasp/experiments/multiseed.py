@@ -12,7 +12,7 @@ import shutil
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from regrasp.campaign.store import CampaignMismatch
 from regrasp.core.calibration import calibration_block, seed_role
@@ -20,6 +20,14 @@ from regrasp.experiments.headline import combine
 from regrasp.experiments.protocol import CampaignOptions, Experiment, Outcome
 
 __all__ = ["SeedsOutcome", "combined_summary", "is_multiseed", "run_seeds", "seed_dir"]
+
+
+class Execute(Protocol):
+    """Runs (or resumes) one seed's campaign of a config in a directory."""
+
+    def __call__(
+        self, config: Any, out: Path, options: CampaignOptions | None = None, *, config_text: str | None = None
+    ) -> Outcome: ...
 
 
 def seed_dir(root: Path, seed: int) -> Path:
@@ -49,11 +57,13 @@ def run_seeds(
     options: CampaignOptions | None = None,
     *,
     config_text: str | None = None,
+    execute: Execute | None = None,
 ) -> SeedsOutcome:
     """Runs (or resumes) the campaign of ``config`` once per seed of ``seeds`` (the
-    config's own seed replaced), each in :func:`seed_dir`, and writes the combined
-    ``summary.json``. Raises :class:`~regrasp.campaign.store.CampaignMismatch` when
-    ``out`` holds a single-seed run."""
+    config's own seed replaced), each in :func:`seed_dir` by ``execute`` (default the
+    experiment's own :meth:`~regrasp.experiments.protocol.Experiment.execute`; the
+    real-time path's), and writes the combined ``summary.json``. Raises
+    :class:`~regrasp.campaign.store.CampaignMismatch` when ``out`` holds a single-seed run."""
     out = Path(out)
     if (out / "config.json").exists():
         raise CampaignMismatch(f"{out} holds a single-seed run; choose another output directory for several seeds")
@@ -64,7 +74,8 @@ def run_seeds(
     for seed in seeds:
         _reuse_shared_files(experiment, out, seed, seeds)
         run = config.model_copy(update={"seed": seed})
-        outcomes[seed] = experiment.execute(run, seed_dir(out, seed), options, config_text=config_text)
+        run_one = execute if execute is not None else experiment.execute
+        outcomes[seed] = run_one(run, seed_dir(out, seed), options, config_text=config_text)
     summary = combined_summary(experiment, config, out, seeds, outcomes)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return SeedsOutcome(out, outcomes, summary)

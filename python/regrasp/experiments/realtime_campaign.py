@@ -31,7 +31,7 @@ import numpy as np
 from regrasp.campaign.store import RunStore
 from regrasp.core.trial import TrialResult
 from regrasp.experiments import registry
-from regrasp.experiments.protocol import CampaignOptions, Experiment, stored_trials
+from regrasp.experiments.protocol import CampaignOptions, Experiment, Outcome, stored_trials
 from regrasp.experiments.realtime_plant import realtime_process, serve
 from regrasp.experiments.realtime_wire import PlantLink
 from regrasp.statistics import wilson_interval
@@ -39,6 +39,7 @@ from regrasp.statistics import wilson_interval
 __all__ = [
     "TIMING_COLUMNS",
     "HostOptions",
+    "RealtimeExecute",
     "RealtimeTrialFn",
     "execute_realtime",
     "finite",
@@ -290,9 +291,9 @@ def execute_realtime(
     beside: Path | None = None,
     progress: bool = True,
     config_text: str | None = None,
-) -> dict[str, Any]:
+) -> Outcome:
     """Runs (or resumes) the real-time campaign of ``config`` in ``out``; returns its
-    ``summary.json``."""
+    store and ``summary.json``."""
     if experiment.realtime is None:
         raise ValueError(f"{experiment.name} has no real-time path yet (no real-time plant)")
     plant = {"plant_fifo": host.plant_fifo, "plant_cpu": host.plant_cpu}
@@ -316,7 +317,35 @@ def execute_realtime(
         block["lockstep_run"] = str(beside)
     summary["realtime"] = block
     store.write_json("summary.json", summary)
-    return summary
+    return Outcome(store, summary)
+
+
+@dataclass(frozen=True)
+class RealtimeExecute:
+    """:func:`execute_realtime` as a :class:`~regrasp.experiments.multiseed.Execute` (for
+    ``--seeds N --realtime``): each seed's campaign on the wall clock, beside the lockstep
+    run's directory of the same seed (``seed-N`` under ``beside``) when given."""
+
+    experiment: Experiment
+    host: HostOptions
+    beside: Path | None = None
+    progress: bool = True
+
+    def __call__(
+        self, config: Any, out: Path, options: CampaignOptions | None = None, *, config_text: str | None = None
+    ) -> Outcome:
+        from regrasp.experiments.multiseed import seed_dir
+
+        beside = None if self.beside is None else seed_dir(self.beside, int(config.seed))
+        return execute_realtime(
+            self.experiment,
+            config,
+            out,
+            host=self.host,
+            beside=beside,
+            progress=self.progress,
+            config_text=config_text,
+        )
 
 
 def _fmt(entry: Mapping[str, Any] | None) -> str:
