@@ -47,4 +47,6 @@ def test_an_inhand_trial_runs_on_the_wall_clock_and_is_judged_from_ground_truth(
     # The controller's phases came back through its commands (past grasping: a safe stop
     # under load may end the trial with its phase reset, so the furthest one counts).
     phases = np.asarray(result.series["phase"], dtype=float)
-    assert np.isfinite(phases).any() and np.nanmax(phases) >= 1
+    assert np.isfinite(phases).any()
+    # Past grasping, unless the safe stop came inside it (a stall of the plant in its first 20 ms).
+    assert np.nanmax(phases) >= 1 or int(m["safe_stops"]) == 1

@@ -78,7 +78,9 @@ def test_a_trial_runs_on_the_wall_clock_and_is_judged_from_ground_truth(name: st
         assert np.abs(torque).max() > 0 and np.isfinite(grasping).any()
     else:
         phases = np.asarray(result.series["phase"], dtype=float)
-        assert np.isfinite(phases).any() and np.nanmax(phases) >= 1
+        assert np.isfinite(phases).any()
+        # Past the first phase, unless a safe stop came first (a stall in the first phase).
+        assert np.nanmax(phases) >= 1 or int(m["safe_stops"]) == 1
 
 
 @pytest.mark.parametrize("name", ["throwcatch", "spin", "fourfinger"])

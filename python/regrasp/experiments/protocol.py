@@ -371,8 +371,9 @@ class Experiment(ABC):
 
     def config_from_store(self, stored: Mapping[str, Any]) -> Any:
         """The config of a run directory from its ``config.json`` (what
-        :meth:`store_config` wrote), for reports of stored runs."""
-        return validate(self.config_model, dict(stored))
+        :meth:`store_config` wrote; a real-time run's ``realtime`` block, its host
+        options, is not part of it), for reports of stored runs."""
+        return validate(self.config_model, {k: v for k, v in stored.items() if k != "realtime"})
 
     def judge_series(self, params: Any, series: Mapping[str, npt.NDArray[np.float64]]) -> Verdict | None:
         """The judge's verdict on the recorded ``series`` of a trial of ``params`` (ground
