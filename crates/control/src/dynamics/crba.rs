@@ -1,12 +1,14 @@
 //! The joint-space mass matrix by the composite-rigid-body algorithm (Featherstone 2008,
-//! section 6.2), armature on the diagonal as in MuJoCo's `mj_fullM`.
+//! section 6.2), armature on the diagonal as in MuJoCo's `mj_fullM`. Inertias are kept
+//! as 10 numbers (the rotational part's upper triangle), moved between frames by a
+//! rotation and the parallel-axis terms written out; a chain of `N` links has its own
+//! copy (`N` fixed), so the loops have a known length.
 
-use nalgebra::Vector3;
-use regrasp_kinematics::serial_chain::{
-    JointKind, JointMatrix, JointVector, LinkInertia, MAX_DOF, SerialChain, link_transform,
-};
+use nalgebra::{Matrix3, Vector3};
+use regrasp_kinematics::serial_chain::{JointKind, JointMatrix, JointVector, Link, LinkInertia, SerialChain};
 
 use super::error::DynamicsResult;
+use super::recursion::{fixed_links, project, transforms, with_dof};
 
 /// `H(q)`: the rigid-body mass matrix plus the joints' armature on its diagonal; the
 /// leading `dof x dof` block is used, the rest is zero.
@@ -18,49 +20,88 @@ pub fn mass_matrix(chain: &SerialChain, q: &JointVector) -> DynamicsResult<Joint
 }
 
 pub(crate) fn mass_matrix_unchecked(chain: &SerialChain, q: &JointVector) -> JointMatrix {
-    let links = chain.links();
-    let n = links.len();
-    let mut rot = [nalgebra::Matrix3::identity(); MAX_DOF];
-    let mut trans = [Vector3::zeros(); MAX_DOF];
-    for (i, link) in links.iter().enumerate() {
-        (rot[i], trans[i]) = link_transform(link, q[i]);
+    with_dof!(chain.dof(), mass_matrix_fixed(chain.links(), q))
+}
+
+/// A rigid body's inertia in a link frame: mass, first moment `h = m c`, and the
+/// rotational inertia about the origin as `[xx, yy, zz, xy, xz, yz]`.
+#[derive(Debug, Clone, Copy)]
+struct Inertia {
+    mass: f64,
+    h: Vector3<f64>,
+    rot: [f64; 6],
+}
+
+/// The upper-triangle entries `(row, column)` of `Inertia::rot`, in order.
+const UPPER: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+impl Inertia {
+    #[inline(always)]
+    fn of(link: &LinkInertia) -> Self {
+        let r = &link.rotational;
+        Self { mass: link.mass, h: link.first_moment, rot: UPPER.map(|(a, b)| r[(a, b)]) }
     }
-    // Composite inertia of each link and everything beyond it, in its own frame.
-    let mut composite = [LinkInertia::ZERO; MAX_DOF];
-    for i in (0..n).rev() {
-        composite[i] = links[i].inertia;
-        if i + 1 < n {
-            let child = composite[i + 1].transformed(&rot[i + 1], &trans[i + 1]);
-            composite[i] = composite[i].plus(&child);
+
+    /// The same body seen from a parent frame in which this frame has orientation `r`
+    /// and origin `t`: `R I Rᵀ` plus the parallel-axis terms
+    /// `(m |t|² + 2 t·h') E - m t tᵀ - h' tᵀ - t h'ᵀ` with `h' = R h`.
+    #[inline(always)]
+    fn in_parent(&self, r: &Matrix3<f64>, t: &Vector3<f64>) -> Self {
+        let [xx, yy, zz, xy, xz, yz] = self.rot;
+        let ri = r * Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+        let h = r * self.h;
+        let k = t * self.mass + h;
+        let s = t.dot(&(k + h));
+        let rot = UPPER.map(|(a, b)| {
+            let rotated = ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
+            let diagonal = if a == b { s } else { 0.0 };
+            rotated + diagonal - t[a] * k[b] - h[a] * t[b]
+        });
+        Self { mass: self.mass, h: k, rot }
+    }
+
+    #[inline(always)]
+    fn plus(&self, other: &Self) -> Self {
+        let rot = core::array::from_fn(|e| self.rot[e] + other.rot[e]);
+        Self { mass: self.mass + other.mass, h: self.h + other.h, rot }
+    }
+
+    /// `I S` for the joint axis `S` along z, as `(moment, force)`.
+    #[inline(always)]
+    fn times_axis(&self, kind: JointKind) -> (Vector3<f64>, Vector3<f64>) {
+        let [_, _, zz, _, xz, yz] = self.rot;
+        let h = &self.h;
+        match kind {
+            JointKind::Revolute => (Vector3::new(xz, yz, zz), Vector3::new(-h.y, h.x, 0.0)),
+            JointKind::Prismatic => (Vector3::new(h.y, -h.x, 0.0), Vector3::new(0.0, 0.0, self.mass)),
         }
     }
-    let z = Vector3::z();
+}
+
+#[inline(always)]
+fn mass_matrix_fixed<const N: usize>(links: &[Link], q: &JointVector) -> JointMatrix {
     let mut h = JointMatrix::zeros();
-    for i in 0..n {
-        let c = &composite[i];
-        // F = I_c S_i as a spatial force (moment, force).
-        let (mut moment, mut force) = match links[i].kind {
-            JointKind::Revolute => (c.rotational * z, -c.first_moment.cross(&z)),
-            JointKind::Prismatic => (c.first_moment.cross(&z), z * c.mass),
-        };
+    let Some(links) = fixed_links::<N>(links) else {
+        return h;
+    };
+    let (rot, trans) = transforms(links, q);
+    // Composite inertia of each link and everything beyond it, in its own frame.
+    let mut composite = [Inertia::of(&links[N - 1].inertia); N];
+    for i in (0..N - 1).rev() {
+        composite[i] = Inertia::of(&links[i].inertia).plus(&composite[i + 1].in_parent(&rot[i + 1], &trans[i + 1]));
+    }
+    for i in 0..N {
+        // F = I_c S_i as a spatial force, carried down the chain and projected on each joint.
+        let (mut moment, mut force) = composite[i].times_axis(links[i].kind);
         h[(i, i)] = project(links[i].kind, &moment, &force) + links[i].joint.armature;
         for j in (0..i).rev() {
-            // Carry F from frame j+1 into frame j.
-            let f = rot[j + 1] * force;
-            moment = rot[j + 1] * moment + trans[j + 1].cross(&f);
-            force = f;
+            let (r, t) = (&rot[j + 1], &trans[j + 1]);
+            force = r * force;
+            moment = r * moment + t.cross(&force);
             let hij = project(links[j].kind, &moment, &force);
             h[(i, j)] = hij;
             h[(j, i)] = hij;
         }
     }
     h
-}
-
-#[inline]
-fn project(kind: JointKind, moment: &Vector3<f64>, force: &Vector3<f64>) -> f64 {
-    match kind {
-        JointKind::Revolute => moment.z,
-        JointKind::Prismatic => force.z,
-    }
 }

@@ -19,6 +19,7 @@ mod error;
 mod from_rest;
 mod joint_forces;
 mod parameters;
+mod recursion;
 mod regressor;
 mod rnea;
 

@@ -3,12 +3,12 @@
 //! Dombre, Modeling, Identification and Control of Robots, ch. 12).
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
-use regrasp_kinematics::serial_chain::{JointKind, JointVector, SerialChain};
+use regrasp_kinematics::serial_chain::{JointKind, JointVector, MAX_DOF, SerialChain, link_transform};
 
 use super::error::DynamicsResult;
 use super::joint_forces::coulomb_sign;
 use super::parameters::{MAX_PARAMS, PARAMS_PER_LINK};
-use super::rnea::forward_pass;
+use super::recursion::{LinkMotion, carry};
 
 /// The regressor matrix; rows past `dof` and columns past `13 dof` are zero.
 pub type Regressor = SMatrix<f64, { regrasp_kinematics::serial_chain::MAX_DOF }, MAX_PARAMS>;
@@ -37,24 +37,30 @@ pub fn regressor(
     chain.check_state("q", q)?;
     chain.check_state("qd", qd)?;
     chain.check_state("qdd", qdd)?;
-    let m = forward_pass(chain, q, qd, qdd, -chain.gravity());
     let links = chain.links();
+    let (mut rot, mut trans) = ([Matrix3::identity(); MAX_DOF], [Vector3::zeros(); MAX_DOF]);
+    let mut motion = [LinkMotion::base(-chain.gravity()); MAX_DOF];
+    let mut parent = motion[0];
+    for (i, link) in links.iter().enumerate() {
+        (rot[i], trans[i]) = link_transform(link, q[i]);
+        motion[i] = carry::<true>(link.kind, &rot[i], &trans[i], &parent, qd[i], qdd[i]);
+        parent = motion[i];
+    }
     let mut y = Regressor::zeros();
     for i in 0..links.len() {
-        let (w, v, dw, dv) = (&m.w[i], &m.v[i], &m.dw[i], &m.dv[i]);
-        // Classical acceleration of the frame origin.
-        let acc = dv + w.cross(v);
+        // The classical acceleration of the frame origin.
+        let LinkMotion { w, dw, a: acc } = &motion[i];
         let wx: Matrix3<f64> = w.cross_matrix();
         let mut block = LinkBlock::zeros();
-        block.fixed_view_mut::<3, 1>(3, 0).copy_from(&acc);
+        block.fixed_view_mut::<3, 1>(3, 0).copy_from(acc);
         block.fixed_view_mut::<3, 3>(0, 1).copy_from(&(-acc.cross_matrix()));
         block.fixed_view_mut::<3, 3>(3, 1).copy_from(&(dw.cross_matrix() + wx * wx));
         block.fixed_view_mut::<3, 6>(0, 4).copy_from(&(inertia_map(dw) + wx * inertia_map(w)));
         let col = PARAMS_PER_LINK * i;
         for j in (0..=i).rev() {
             if j < i {
-                let r = &m.rot[j + 1];
-                let t = m.trans[j + 1].cross_matrix();
+                let r = &rot[j + 1];
+                let t = trans[j + 1].cross_matrix();
                 let f = r * block.fixed_rows::<3>(3);
                 let n = r * block.fixed_rows::<3>(0) + t * f;
                 block.fixed_rows_mut::<3>(0).copy_from(&n);

@@ -1,96 +1,14 @@
 //! Recursive Newton-Euler inverse dynamics (Featherstone, Rigid Body Dynamics Algorithms,
-//! 2008, section 5.3) in the chain's joint frames, with gravity as a base acceleration.
-//!
-//! Spatial vectors are kept as pairs of 3-vectors: motion `(angular, linear at the frame
-//! origin)` and force `(moment about the origin, force)`.
+//! 2008, section 5.3; Luh, Walker and Paul 1980 for the classical form) in the chain's
+//! joint frames, with gravity as a base acceleration. The steps are in
+//! [`super::recursion`]; here they run over a chain of `N` links, `N` fixed per
+//! monomorphised copy, so the loops have a known length.
 
 use nalgebra::{Matrix3, Vector3};
-use regrasp_kinematics::serial_chain::{JointKind, JointVector, LinkInertia, MAX_DOF, SerialChain, link_transform};
+use regrasp_kinematics::serial_chain::{JointVector, Link, SerialChain};
 
 use super::error::{DynamicsResult, checked_torque};
-
-/// Velocity and acceleration of every joint frame, in that frame.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Motion {
-    pub rot: [Matrix3<f64>; MAX_DOF],
-    pub trans: [Vector3<f64>; MAX_DOF],
-    pub w: [Vector3<f64>; MAX_DOF],
-    pub v: [Vector3<f64>; MAX_DOF],
-    pub dw: [Vector3<f64>; MAX_DOF],
-    pub dv: [Vector3<f64>; MAX_DOF],
-}
-
-/// Forward pass: link velocities and (spatial) accelerations given the base acceleration
-/// `base_linear_acc` (minus gravity, for the gravity trick).
-#[inline]
-pub(crate) fn forward_pass(
-    chain: &SerialChain,
-    q: &JointVector,
-    qd: &JointVector,
-    qdd: &JointVector,
-    base_linear_acc: Vector3<f64>,
-) -> Motion {
-    let z = Vector3::z();
-    let mut m = Motion {
-        rot: [Matrix3::identity(); MAX_DOF],
-        trans: [Vector3::zeros(); MAX_DOF],
-        w: [Vector3::zeros(); MAX_DOF],
-        v: [Vector3::zeros(); MAX_DOF],
-        dw: [Vector3::zeros(); MAX_DOF],
-        dv: [Vector3::zeros(); MAX_DOF],
-    };
-    let (mut w, mut v, mut dw, mut dv) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), base_linear_acc);
-    for (i, link) in chain.links().iter().enumerate() {
-        let (r, t) = link_transform(link, q[i]);
-        let rt = r.transpose();
-        // Motion of the parent, moved to this frame's origin and rotated into it.
-        let w_c = rt * w;
-        let v_c = rt * (v + w.cross(&t));
-        let dw_c = rt * dw;
-        let dv_c = rt * (dv + dw.cross(&t));
-        let (wi, vi, dwi, dvi) = match link.kind {
-            JointKind::Revolute => {
-                let wi = w_c + z * qd[i];
-                // v x S qd for S = (z, 0): (w x z qd, v x z qd).
-                (wi, v_c, dw_c + z * qdd[i] + wi.cross(&z) * qd[i], dv_c + v_c.cross(&z) * qd[i])
-            }
-            JointKind::Prismatic => {
-                let vi = v_c + z * qd[i];
-                // v x S qd for S = (0, z): (0, w x z qd).
-                (w_c, vi, dw_c, dv_c + z * qdd[i] + w_c.cross(&z) * qd[i])
-            }
-        };
-        m.rot[i] = r;
-        m.trans[i] = t;
-        m.w[i] = wi;
-        m.v[i] = vi;
-        m.dw[i] = dwi;
-        m.dv[i] = dvi;
-        (w, v, dw, dv) = (wi, vi, dwi, dvi);
-    }
-    m
-}
-
-/// Net spatial force `(moment about the origin, force)` a link with inertia `inertia`
-/// needs for velocity `(w, v)` and acceleration `(dw, dv)`.
-#[inline]
-pub(crate) fn link_force(
-    inertia: &LinkInertia,
-    w: &Vector3<f64>,
-    v: &Vector3<f64>,
-    dw: &Vector3<f64>,
-    dv: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let h = &inertia.first_moment;
-    let m = inertia.mass;
-    // Momentum: (I w + h x v, m v - h x w).
-    let ang = inertia.rotational * w + h.cross(v);
-    let lin = v * m - h.cross(w);
-    // I a + v x* (I v).
-    let n = inertia.rotational * dw + h.cross(dv) + w.cross(&ang) + v.cross(&lin);
-    let f = dv * m - h.cross(dw) + w.cross(&lin);
-    (n, f)
-}
+use super::recursion::{LinkForce, LinkMotion, add_child, carry, fixed_links, link_force, project, transforms, with_dof};
 
 /// Rigid-body inverse dynamics `M_rb(q) qdd + C(q, qd) qd + g(q)`, as MuJoCo's `mj_rne`
 /// computes it: without armature, damping or friction (see
@@ -112,25 +30,49 @@ pub(crate) fn rnea_unchecked(
     gravity: bool,
 ) -> JointVector {
     let base = if gravity { -chain.gravity() } else { Vector3::zeros() };
-    let m = forward_pass(chain, q, qd, qdd, base);
-    let links = chain.links();
+    with_dof!(chain.dof(), rnea_fixed(chain.links(), q, qd, qdd, base))
+}
+
+#[inline(always)]
+fn rnea_fixed<const N: usize>(
+    links: &[Link],
+    q: &JointVector,
+    qd: &JointVector,
+    qdd: &JointVector,
+    base: Vector3<f64>,
+) -> JointVector {
+    let Some(links) = fixed_links::<N>(links) else {
+        return JointVector::zeros();
+    };
+    let (rot, trans) = transforms(links, q);
+    rnea_from_transforms(links, &rot, &trans, qd, qdd, base)
+}
+
+/// The RNEA of `N` links at the links' transforms `(rot, trans)` (each frame in its
+/// parent), the base accelerating by `base`.
+#[inline(always)]
+pub(crate) fn rnea_from_transforms<const N: usize>(
+    links: &[Link; N],
+    rot: &[Matrix3<f64>; N],
+    trans: &[Vector3<f64>; N],
+    qd: &JointVector,
+    qdd: &JointVector,
+    base: Vector3<f64>,
+) -> JointVector {
+    // Forward: each link's motion, and at once the force it needs for it.
+    let mut own = [LinkForce { n: Vector3::zeros(), f: Vector3::zeros() }; N];
+    let mut motion = LinkMotion::base(base);
+    for i in 0..N {
+        motion = carry::<true>(links[i].kind, &rot[i], &trans[i], &motion, qd[i], qdd[i]);
+        own[i] = link_force::<true>(&links[i].inertia, &motion);
+    }
+    // Backward: each link's force plus everything beyond it, projected on its joint.
     let mut tau = JointVector::zeros();
-    let (mut n_child, mut f_child) = (Vector3::zeros(), Vector3::zeros());
-    for i in (0..links.len()).rev() {
-        let (mut n, mut f) = link_force(&links[i].inertia, &m.w[i], &m.v[i], &m.dw[i], &m.dv[i]);
-        if i + 1 < links.len() {
-            // The child's force, brought into this frame.
-            let r = &m.rot[i + 1];
-            let fc = r * f_child;
-            n += r * n_child + m.trans[i + 1].cross(&fc);
-            f += fc;
-        }
-        tau[i] = match links[i].kind {
-            JointKind::Revolute => n.z,
-            JointKind::Prismatic => f.z,
-        };
-        n_child = n;
-        f_child = f;
+    let mut total = own[N - 1];
+    tau[N - 1] = project(links[N - 1].kind, &total.n, &total.f);
+    for i in (0..N - 1).rev() {
+        total = add_child(&own[i], &total, &rot[i + 1], &trans[i + 1]);
+        tau[i] = project(links[i].kind, &total.n, &total.f);
     }
     tau
 }
