@@ -8,19 +8,22 @@ use nalgebra::{Matrix3, Vector3};
 use regrasp_kinematics::serial_chain::{JointKind, JointMatrix, JointVector, Link, LinkInertia, SerialChain};
 
 use super::error::DynamicsResult;
-use super::recursion::{fixed_links, project, transforms, with_dof};
+use super::recursion::{fixed_links, project, sin_cos, transform, with_dof};
 
 /// `H(q)`: the rigid-body mass matrix plus the joints' armature on its diagonal; the
 /// leading `dof x dof` block is used, the rest is zero.
 pub fn mass_matrix(chain: &SerialChain, q: &JointVector) -> DynamicsResult<JointMatrix> {
     chain.check_state("q", q)?;
-    let h = mass_matrix_unchecked(chain, q);
-    regrasp_kinematics::serial_chain::no_overflow("mass matrix", h.as_slice(), h.len())?;
-    Ok(h)
-}
-
-pub(crate) fn mass_matrix_unchecked(chain: &SerialChain, q: &JointVector) -> JointMatrix {
-    with_dof!(chain.dof(), mass_matrix_fixed(chain.links(), q))
+    // Filled where it is returned: a 512-byte matrix is not moved into the `Ok`.
+    let mut out = Ok(JointMatrix::zeros());
+    if let Ok(h) = &mut out {
+        with_dof!(chain.dof(), mass_matrix_fixed(chain.links(), q, h));
+        // One branch-free pass over the entries; the error names the first bad one.
+        if !h.as_slice().iter().fold(true, |finite, x| finite & x.is_finite()) {
+            regrasp_kinematics::serial_chain::no_overflow("mass matrix", h.as_slice(), h.len())?;
+        }
+    }
+    out
 }
 
 /// A rigid body's inertia in a link frame: mass, first moment `h = m c`, and the
@@ -32,14 +35,12 @@ struct Inertia {
     rot: [f64; 6],
 }
 
-/// The upper-triangle entries `(row, column)` of `Inertia::rot`, in order.
-const UPPER: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
-
 impl Inertia {
     #[inline(always)]
     fn of(link: &LinkInertia) -> Self {
         let r = &link.rotational;
-        Self { mass: link.mass, h: link.first_moment, rot: UPPER.map(|(a, b)| r[(a, b)]) }
+        let rot = [r[(0, 0)], r[(1, 1)], r[(2, 2)], r[(0, 1)], r[(0, 2)], r[(1, 2)]];
+        Self { mass: link.mass, h: link.first_moment, rot }
     }
 
     /// The same body seen from a parent frame in which this frame has orientation `r`
@@ -52,17 +53,24 @@ impl Inertia {
         let h = r * self.h;
         let k = t * self.mass + h;
         let s = t.dot(&(k + h));
-        let rot = UPPER.map(|(a, b)| {
-            let rotated = ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
-            let diagonal = if a == b { s } else { 0.0 };
-            rotated + diagonal - t[a] * k[b] - h[a] * t[b]
-        });
+        // Entry (a, b) of R I Rᵀ is row a of R I times row b of R.
+        let entry = |a: usize, b: usize| ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
+        let shift = |a: usize, b: usize| t[a] * k[b] + h[a] * t[b];
+        let rot = [
+            entry(0, 0) + s - shift(0, 0),
+            entry(1, 1) + s - shift(1, 1),
+            entry(2, 2) + s - shift(2, 2),
+            entry(0, 1) - shift(0, 1),
+            entry(0, 2) - shift(0, 2),
+            entry(1, 2) - shift(1, 2),
+        ];
         Self { mass: self.mass, h: k, rot }
     }
 
     #[inline(always)]
     fn plus(&self, other: &Self) -> Self {
-        let rot = core::array::from_fn(|e| self.rot[e] + other.rot[e]);
+        let (a, b) = (&self.rot, &other.rot);
+        let rot = [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5]];
         Self { mass: self.mass + other.mass, h: self.h + other.h, rot }
     }
 
@@ -79,23 +87,24 @@ impl Inertia {
 }
 
 #[inline(always)]
-fn mass_matrix_fixed<const N: usize>(links: &[Link], q: &JointVector) -> JointMatrix {
-    let mut h = JointMatrix::zeros();
+fn mass_matrix_fixed<const N: usize>(links: &[Link], q: &JointVector, h: &mut JointMatrix) {
     let Some(links) = fixed_links::<N>(links) else {
-        return h;
+        return;
     };
-    let (rot, trans) = transforms(links, q);
+    let sc = sin_cos::<N>(q);
+    let frames: [(Matrix3<f64>, Vector3<f64>); N] = core::array::from_fn(|i| transform(&links[i], q[i], sc[i]));
     // Composite inertia of each link and everything beyond it, in its own frame.
     let mut composite = [Inertia::of(&links[N - 1].inertia); N];
     for i in (0..N - 1).rev() {
-        composite[i] = Inertia::of(&links[i].inertia).plus(&composite[i + 1].in_parent(&rot[i + 1], &trans[i + 1]));
+        composite[i] =
+            Inertia::of(&links[i].inertia).plus(&composite[i + 1].in_parent(&frames[i + 1].0, &frames[i + 1].1));
     }
     for i in 0..N {
         // F = I_c S_i as a spatial force, carried down the chain and projected on each joint.
         let (mut moment, mut force) = composite[i].times_axis(links[i].kind);
         h[(i, i)] = project(links[i].kind, &moment, &force) + links[i].joint.armature;
         for j in (0..i).rev() {
-            let (r, t) = (&rot[j + 1], &trans[j + 1]);
+            let (r, t) = (&frames[j + 1].0, &frames[j + 1].1);
             force = r * force;
             moment = r * moment + t.cross(&force);
             let hij = project(links[j].kind, &moment, &force);
@@ -103,5 +112,4 @@ fn mass_matrix_fixed<const N: usize>(links: &[Link], q: &JointVector) -> JointMa
             h[(j, i)] = hij;
         }
     }
-    h
 }

@@ -24,6 +24,9 @@ pub type DynamicsResult<T> = core::result::Result<T, DynamicsError>;
 /// 1e300) overflow the products, and a torque is never NaN or infinite.
 #[inline]
 pub(crate) fn checked_torque(name: &'static str, chain: &SerialChain, tau: JointVector) -> DynamicsResult<JointVector> {
-    no_overflow(name, tau.as_slice(), chain.dof())?;
+    // One branch-free pass (the entries past the dof are zero); the error names the first bad one.
+    if !tau.as_slice().iter().fold(true, |finite, x| finite & x.is_finite()) {
+        no_overflow(name, tau.as_slice(), chain.dof())?;
+    }
     Ok(tau)
 }

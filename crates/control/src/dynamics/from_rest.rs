@@ -9,7 +9,9 @@ use regrasp_kinematics::serial_chain::{JointVector, Link, LinkTransforms, Serial
 
 use super::error::DynamicsResult;
 use super::error::checked_torque;
-use super::recursion::{LinkForce, LinkMotion, add_child, carry, fixed_links, link_force, project, with_dof};
+use super::recursion::{
+    LinkForce, LinkMotion, add_child, carry, carry_from_base, fixed_links, link_force, project, with_dof,
+};
 
 /// `(g(q), H(q) qdd)` with `H` including the armature, at the `q` of `transforms` (the
 /// chain's [`one_pass`](SerialChain::one_pass)); `qdd` beyond the dof is ignored. `g` is
@@ -42,8 +44,13 @@ fn from_rest_fixed<const N: usize>(
     let mut own = [(zero, zero); N];
     for i in 0..N {
         let (kind, (r, t)) = (links[i].kind, frame(i));
-        gravity = carry::<false>(kind, r, t, &gravity, 0.0, 0.0);
-        inertial = carry::<false>(kind, r, t, &inertial, 0.0, qdd[i]);
+        if i == 0 {
+            gravity = carry_from_base::<false>(kind, r, &minus_gravity, 0.0, 0.0);
+            inertial = carry_from_base::<false>(kind, r, &Vector3::zeros(), 0.0, qdd[0]);
+        } else {
+            gravity = carry::<false>(kind, r, t, &gravity, 0.0, 0.0);
+            inertial = carry::<false>(kind, r, t, &inertial, 0.0, qdd[i]);
+        }
         own[i] = (link_force::<false>(&links[i].inertia, &gravity), link_force::<false>(&links[i].inertia, &inertial));
     }
     let (mut g, mut h) = (JointVector::zeros(), JointVector::zeros());

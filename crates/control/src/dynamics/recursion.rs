@@ -13,7 +13,7 @@
 //! a prismatic one, and `w x (qd z) = qd (w.y, -w.x, 0)` costs two products.
 
 use nalgebra::{Matrix3, Vector3};
-use regrasp_kinematics::serial_chain::{JointKind, JointVector, Link, LinkInertia, link_transform};
+use regrasp_kinematics::serial_chain::{JointKind, JointVector, Link, LinkInertia};
 
 /// A link frame's motion in that frame: angular velocity, angular acceleration, linear
 /// acceleration of the origin (classical, not spatial).
@@ -45,6 +45,12 @@ fn cross_z(w: &Vector3<f64>, s: f64) -> Vector3<f64> {
     Vector3::new(w.y * s, -w.x * s, 0.0)
 }
 
+/// `v + s z`.
+#[inline(always)]
+fn plus_z(v: &Vector3<f64>, s: f64) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z + s)
+}
+
 /// The motion of a link whose frame sits at `(r, t)` in its parent's frame (moving with
 /// `parent`), its joint of kind `kind` at speed `qd` and acceleration `qdd`.
 #[inline(always)]
@@ -63,15 +69,42 @@ pub(crate) fn carry<const MOVING: bool>(
         at_origin += w.cross(&w.cross(t));
     }
     let (w_c, dw_c, a_c) = (r.tr_mul(w), r.tr_mul(dw), r.tr_mul(&at_origin));
-    let z = Vector3::z();
+    joint_motion::<MOVING>(kind, w_c, dw_c, a_c, qd, qdd)
+}
+
+/// [`carry`] from the fixed base (`w = dw = 0`, accelerating by `a`): the same figures
+/// without the products by zero.
+#[inline(always)]
+pub(crate) fn carry_from_base<const MOVING: bool>(
+    kind: JointKind,
+    r: &Matrix3<f64>,
+    a: &Vector3<f64>,
+    qd: f64,
+    qdd: f64,
+) -> LinkMotion {
+    joint_motion::<MOVING>(kind, Vector3::zeros(), Vector3::zeros(), r.tr_mul(a), qd, qdd)
+}
+
+/// The parent's motion seen in the link frame, `(w_c, dw_c, a_c)`, plus the joint's.
+#[inline(always)]
+fn joint_motion<const MOVING: bool>(
+    kind: JointKind,
+    w_c: Vector3<f64>,
+    dw_c: Vector3<f64>,
+    a_c: Vector3<f64>,
+    qd: f64,
+    qdd: f64,
+) -> LinkMotion {
     match kind {
         JointKind::Revolute if MOVING => {
-            LinkMotion { w: w_c + z * qd, dw: dw_c + z * qdd + cross_z(&w_c, qd), a: a_c }
+            LinkMotion { w: plus_z(&w_c, qd), dw: plus_z(&dw_c, qdd) + cross_z(&w_c, qd), a: a_c }
         }
-        JointKind::Revolute => LinkMotion { w: w_c, dw: dw_c + z * qdd, a: a_c },
+        JointKind::Revolute => LinkMotion { w: w_c, dw: plus_z(&dw_c, qdd), a: a_c },
         // Coriolis: 2 w x (qd z).
-        JointKind::Prismatic if MOVING => LinkMotion { w: w_c, dw: dw_c, a: a_c + z * qdd + cross_z(&w_c, 2.0 * qd) },
-        JointKind::Prismatic => LinkMotion { w: w_c, dw: dw_c, a: a_c + z * qdd },
+        JointKind::Prismatic if MOVING => {
+            LinkMotion { w: w_c, dw: dw_c, a: plus_z(&a_c, qdd) + cross_z(&w_c, 2.0 * qd) }
+        }
+        JointKind::Prismatic => LinkMotion { w: w_c, dw: dw_c, a: plus_z(&a_c, qdd) },
     }
 }
 
@@ -108,14 +141,26 @@ pub(crate) fn project(kind: JointKind, n: &Vector3<f64>, f: &Vector3<f64>) -> f6
     }
 }
 
-/// Each link's transform in its parent at `q` ([`link_transform`]), the first `N`.
+/// `q.sin_cos()` of the first `N` joints, all before any of the recursion's algebra (a
+/// call into libm spills every live vector register).
 #[inline(always)]
-pub(crate) fn transforms<const N: usize>(links: &[Link; N], q: &JointVector) -> ([Matrix3<f64>; N], [Vector3<f64>; N]) {
-    let (mut rot, mut trans) = ([Matrix3::zeros(); N], [Vector3::zeros(); N]);
-    for i in 0..N {
-        (rot[i], trans[i]) = link_transform(&links[i], q[i]);
+pub(crate) fn sin_cos<const N: usize>(q: &JointVector) -> [(f64, f64); N] {
+    core::array::from_fn(|i| q[i].sin_cos())
+}
+
+/// [`link_transform`](regrasp_kinematics::serial_chain::link_transform) at `q` from `(sin q, cos q)`, the same arithmetic (bit for bit,
+/// see the test below).
+#[inline(always)]
+pub(crate) fn transform(link: &Link, q: f64, (s, c): (f64, f64)) -> (Matrix3<f64>, Vector3<f64>) {
+    match link.kind {
+        JointKind::Revolute => {
+            let e = &link.rotation;
+            let c0 = e.column(0) * c + e.column(1) * s;
+            let c1 = e.column(1) * c - e.column(0) * s;
+            (Matrix3::from_columns(&[c0, c1, e.column(2).into_owned()]), link.translation)
+        }
+        JointKind::Prismatic => (link.rotation, link.translation + link.rotation.column(2) * q),
     }
-    (rot, trans)
 }
 
 /// Calls `$f::<N>` with `N` the chain's dof (1 to `MAX_DOF`) and `$args`: each dof
@@ -141,4 +186,30 @@ pub(crate) use with_dof;
 #[inline(always)]
 pub(crate) fn fixed_links<const N: usize>(links: &[Link]) -> Option<&[Link; N]> {
     links.first_chunk::<N>()
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Rotation3, Vector3};
+    use regrasp_kinematics::serial_chain::{JointKind, JointParameters, Link, LinkInertia, link_transform};
+
+    /// The dynamics' transforms are the kinematics' (`one_pass`), bit for bit.
+    #[test]
+    fn transform_is_link_transform_bit_for_bit() {
+        for (k, kind) in [JointKind::Revolute, JointKind::Prismatic].into_iter().enumerate() {
+            for step in 0..2000 {
+                let x = step as f64 * 0.37 + k as f64;
+                let link = Link {
+                    kind,
+                    rotation: Rotation3::from_euler_angles(x.sin(), 0.7 * x, -x.cos()).into_inner(),
+                    translation: Vector3::new(x.sin(), x.cos(), 0.1 * x),
+                    inertia: LinkInertia::ZERO,
+                    joint: JointParameters::ZERO,
+                    range: [f64::NEG_INFINITY, f64::INFINITY],
+                };
+                let q = (x * 7.1).sin() * 10.0_f64.powi(step % 5 - 2);
+                assert_eq!(super::transform(&link, q, q.sin_cos()), link_transform(&link, q), "q = {q}");
+            }
+        }
+    }
 }

@@ -8,7 +8,10 @@ use nalgebra::{Matrix3, Vector3};
 use regrasp_kinematics::serial_chain::{JointVector, Link, SerialChain};
 
 use super::error::{DynamicsResult, checked_torque};
-use super::recursion::{LinkForce, LinkMotion, add_child, carry, fixed_links, link_force, project, transforms, with_dof};
+use super::recursion::{
+    LinkForce, LinkMotion, add_child, carry, carry_from_base, fixed_links, link_force, project, sin_cos, transform,
+    with_dof,
+};
 
 /// Rigid-body inverse dynamics `M_rb(q) qdd + C(q, qd) qd + g(q)`, as MuJoCo's `mj_rne`
 /// computes it: without armature, damping or friction (see
@@ -33,6 +36,15 @@ pub(crate) fn rnea_unchecked(
     with_dof!(chain.dof(), rnea_fixed(chain.links(), q, qd, qdd, base))
 }
 
+/// One link of the forward pass: its transform in its parent and the force it needs.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    r: Matrix3<f64>,
+    t: Vector3<f64>,
+    own: LinkForce,
+}
+
+/// The RNEA of the chain's first `N` links, the base accelerating by `base`.
 #[inline(always)]
 fn rnea_fixed<const N: usize>(
     links: &[Link],
@@ -41,37 +53,27 @@ fn rnea_fixed<const N: usize>(
     qdd: &JointVector,
     base: Vector3<f64>,
 ) -> JointVector {
-    let Some(links) = fixed_links::<N>(links) else {
-        return JointVector::zeros();
-    };
-    let (rot, trans) = transforms(links, q);
-    rnea_from_transforms(links, &rot, &trans, qd, qdd, base)
-}
-
-/// The RNEA of `N` links at the links' transforms `(rot, trans)` (each frame in its
-/// parent), the base accelerating by `base`.
-#[inline(always)]
-pub(crate) fn rnea_from_transforms<const N: usize>(
-    links: &[Link; N],
-    rot: &[Matrix3<f64>; N],
-    trans: &[Vector3<f64>; N],
-    qd: &JointVector,
-    qdd: &JointVector,
-    base: Vector3<f64>,
-) -> JointVector {
-    // Forward: each link's motion, and at once the force it needs for it.
-    let mut own = [LinkForce { n: Vector3::zeros(), f: Vector3::zeros() }; N];
-    let mut motion = LinkMotion::base(base);
-    for i in 0..N {
-        motion = carry::<true>(links[i].kind, &rot[i], &trans[i], &motion, qd[i], qdd[i]);
-        own[i] = link_force::<true>(&links[i].inertia, &motion);
-    }
-    // Backward: each link's force plus everything beyond it, projected on its joint.
     let mut tau = JointVector::zeros();
-    let mut total = own[N - 1];
+    let Some(links) = fixed_links::<N>(links) else {
+        return tau;
+    };
+    let sc = sin_cos::<N>(q);
+    // Forward: each link's motion, and at once the force it needs for it.
+    let mut motion = LinkMotion::base(base);
+    let steps: [Step; N] = core::array::from_fn(|i| {
+        let (r, t) = transform(&links[i], q[i], sc[i]);
+        motion = if i == 0 {
+            carry_from_base::<true>(links[0].kind, &r, &base, qd[0], qdd[0])
+        } else {
+            carry::<true>(links[i].kind, &r, &t, &motion, qd[i], qdd[i])
+        };
+        Step { r, t, own: link_force::<true>(&links[i].inertia, &motion) }
+    });
+    // Backward: each link's force plus everything beyond it, projected on its joint.
+    let mut total = steps[N - 1].own;
     tau[N - 1] = project(links[N - 1].kind, &total.n, &total.f);
     for i in (0..N - 1).rev() {
-        total = add_child(&own[i], &total, &rot[i + 1], &trans[i + 1]);
+        total = add_child(&steps[i].own, &total, &steps[i + 1].r, &steps[i + 1].t);
         tau[i] = project(links[i].kind, &total.n, &total.f);
     }
     tau
