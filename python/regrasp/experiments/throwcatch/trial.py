@@ -32,7 +32,7 @@ from regrasp.core.seeds import trial_rngs
 from regrasp.core.trial import TrialResult
 from regrasp.experiments.control_hook import ControlHook
 from regrasp.experiments.fault_session import FaultSession
-from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder
+from regrasp.experiments.lockstep import Lockstep, LockstepRun, Recorder, native_tick_allowed
 from regrasp.experiments.throwcatch.config import ThrowCatchTrial
 from regrasp.experiments.throwcatch.judge import judge
 from regrasp.experiments.throwcatch.tracking import tracking
@@ -93,15 +93,23 @@ def controller_model(trial: ThrowCatchTrial) -> SerialChain:
     parameters (identified or prior), or the plant's own (``true``; ``true_discrete`` adds
     MuJoCo's implicit damping, timestep x damping, to each joint's armature: the inertia
     the 1 ms integrator effectively has)."""
+    chain, _ = _true_arm()
+    parameters = controller_parameters(trial)
+    return chain if parameters is None else chain.with_parameters(parameters)
+
+
+def controller_parameters(trial: ThrowCatchTrial) -> np.ndarray | None:
+    """The dynamic parameters :func:`controller_model` puts on the plant's chain (None:
+    the chain's own, ``true``)."""
     chain, timestep = _true_arm()
     if trial.model_parameters is not None:
-        return chain.with_parameters(np.asarray(trial.model_parameters, dtype=float))
+        return np.asarray(trial.model_parameters, dtype=float)
     if trial.controller.model == "true":
-        return chain
+        return None
     if trial.controller.model == "true_discrete":
         p = chain.parameters.reshape(chain.dof, 13).copy()
         p[:, 10] += timestep * p[:, 11]
-        return chain.with_parameters(p.ravel())
+        return p.ravel()
     raise ValueError(f"controller.model = {trial.controller.model!r} needs model_parameters")
 
 
@@ -203,9 +211,10 @@ def run_trial(
         v, w = scene.object_velocity()
         camera.expose(t_ns, np.concatenate((p, q)), np.concatenate((v, w)))
 
-    # The native tick, unless a hook or a per-tick callback acts or a fault wraps the sensors.
+    # The native tick, unless a hook or a per-tick callback acts, a fault wraps the sensors
+    # or the caller watches the Python tick.
     parts = (trial, scene, controller, encoders, camera, faults, recorder, raw, fault, expose)
-    native = on_tick is None and hook is None and not faults.active
+    native = on_tick is None and hook is None and not faults.active and native_tick_allowed()
     run = _run_native(*parts) if native else _run_python(*parts, hook, on_tick)
     n = run.ticks
     raw.fill(recorder, n)
