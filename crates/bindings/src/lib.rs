@@ -5,6 +5,7 @@ mod chain;
 mod computed_torque;
 mod controller_methods;
 mod convert;
+mod detached;
 mod errors;
 mod fourfinger;
 mod inhand;

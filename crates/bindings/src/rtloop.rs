@@ -130,7 +130,7 @@ struct PyPlant<'py, 'a> {
 impl Plant for PyPlant<'_, '_> {
     fn advance(&mut self, from_ns: u64, to_ns: u64) -> TaskOutcome {
         if let Some(stepper) = &mut self.stepper {
-            return stepper.inner.advance(from_ns, to_ns);
+            return stepper.advance_detached(self.py, from_ns, to_ns);
         }
         let Some(plant) = &self.plant else {
             return TaskOutcome::Continue;

@@ -13,11 +13,12 @@ use regrasp_control::strategies::spin::SpinError;
 use regrasp_control::strategies::throwcatch::ThrowCatchError;
 use regrasp_control::tick_laws::{ControllerLaw, KernelIo, LawState, StopRule};
 use regrasp_rtloop::{
-    CallPeriod, Gather, KernelSpec, MjStepFn, MjStepper, Period, RawView, RefusalHold, RtloopError, StepRule, Task,
-    TaskOutcome, TickKernel, Verdict,
+    CallPeriod, Gather, KernelSpec, MjStepFn, MjStepper, Period, Plant, RawView, RefusalHold, RtloopError, StepRule,
+    Task, TaskOutcome, TickKernel, Verdict,
 };
 
 use crate::convert::{Int, Obj, choice};
+use crate::detached::detached;
 use crate::errors::{loop_result, pyerr};
 use crate::sensor_channels::{PyDelayLine, PySensorBank};
 use crate::spin::{PyGaitingController, PySpinController};
@@ -77,6 +78,13 @@ impl PyMjStepper {
     #[getter]
     fn t_ns(&self) -> u64 {
         self.inner.t_ns()
+    }
+}
+
+impl PyMjStepper {
+    /// The plant's advance, MuJoCo stepping with the GIL released (`crate::detached`).
+    pub(crate) fn advance_detached(&mut self, py: Python<'_>, from_ns: u64, to_ns: u64) -> TaskOutcome {
+        detached(py, &mut self.inner, move |stepper| stepper.advance(from_ns, to_ns))
     }
 }
 
@@ -222,8 +230,11 @@ fn exceptions<'py, E: StrategyError>(py: Python<'py>, list: &[(i64, E)]) -> Vec<
     list.iter().map(|(t, e)| (*t, pyerr(e).into_value(py).into_bound(py).into_any())).collect()
 }
 
-/// One tick of `kernel` with `controller` (its `inner` and `period`) as the law.
+/// One tick of `kernel` with `controller` (its `inner` and `period`) as the law, run with
+/// the GIL released (`crate::detached`).
+#[allow(clippy::too_many_arguments)] // the law's three parts, borrowed apart from their controller
 fn tick_with<C: KernelIo>(
+    py: Python<'_>,
     kernel: &mut TickKernel,
     controller: &mut C,
     period: &mut CallPeriod,
@@ -231,7 +242,9 @@ fn tick_with<C: KernelIo>(
     t_ns: u64,
     camera: Option<regrasp_rtloop::Sample<'_>>,
 ) -> Result<bool, RtloopError> {
-    kernel.tick(t_ns, &mut ControllerLaw { controller, period, state }, camera)
+    detached(py, (kernel, controller, period, state, camera), move |(kernel, controller, period, state, camera)| {
+        kernel.tick(t_ns, &mut ControllerLaw { controller, period, state }, camera)
+    })
 }
 
 /// A kernel as the control task of a run (`RtLoop.run` builds it from the callback).
@@ -260,15 +273,15 @@ impl Task for NativeControl<'_> {
         let result = match &mut k.law {
             Law::Spin(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
-                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+                tick_with(py, &mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::Gaiting(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
-                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+                tick_with(py, &mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
             Law::ThrowCatch(c, state) => {
                 let c = &mut *c.bind(py).borrow_mut();
-                tick_with(&mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
+                tick_with(py, &mut k.inner, &mut c.inner, &mut c.period, state, t_ns, camera)
             }
         };
         drop(line);
