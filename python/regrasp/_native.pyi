@@ -357,6 +357,7 @@ class _InHandEstimatorConfig(TypedDict, total=False):
     release_rate_spread: float
     initial_angle_std: float
     max_angle_std: float
+    catch_with_friction: bool
 
 class _InHandConfig(TypedDict, total=False):
     """``regrasp_control::strategies::inhand::InHandConfig`` (radians, metres, ns); every
