@@ -5,45 +5,17 @@ give the same result, series and metrics bit for bit, recorded trials included."
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 import numpy as np
 import pytest
 
 from _throwcatch import trial as throw_trial
-from regrasp.core.trial import TrialResult
+from _tick_parity import PassThrough, assert_same
 from regrasp.experiments.inhand.config import InHandTrial
 from regrasp.experiments.inhand.trial import run_trial as run_inhand
 from regrasp.experiments.scoop.trial import run_trial as run_scoop
 from regrasp.experiments.spin.config import SpinTrial
 from regrasp.experiments.spin.trial import run_trial as run_spin
 from regrasp.experiments.throwcatch.trial import run_trial as run_throw
-
-
-class PassThrough:
-    """A hook that changes nothing: the trial runs its Python tick."""
-
-    def __init__(self) -> None:
-        self.ticks = 0
-
-    def attach(self, plant: Any) -> None:
-        pass
-
-    def act(self, k: int, t_ns: int, measurements: tuple[Any, ...], command: Any) -> Any:
-        self.ticks += 1
-        return command
-
-
-def _same(a: TrialResult, b: TrialResult) -> None:
-    assert a.success == b.success and a.failure == b.failure
-    assert a.metrics.keys() == b.metrics.keys()
-    for k, v in a.metrics.items():
-        w = b.metrics[k]
-        assert v == w or (isinstance(v, float) and math.isnan(v) and math.isnan(w)), (k, v, w)
-    assert a.series.keys() == b.series.keys() and a.series
-    for k, v in a.series.items():
-        assert v.tobytes() == b.series[k].tobytes(), k
 
 
 def _spin_trials() -> list[SpinTrial]:
@@ -62,7 +34,7 @@ def test_a_spin_trial_is_the_same_on_the_native_tick(index: int) -> None:
     python = run_spin(params, seed=7, hook=hook)
     native = run_spin(params, seed=7)
     assert hook.ticks == len(native.series["t"]) > 100
-    _same(python, native)
+    assert_same(python, native)
     assert np.isfinite(native.series["f_left"]).all()
 
 
@@ -72,7 +44,7 @@ def test_a_throw_is_the_same_on_the_native_tick() -> None:
     python = run_throw(params, seed=3, hook=hook)
     native = run_throw(params, seed=3)
     assert hook.ticks == len(native.series["t"]) > 100
-    _same(python, native)
+    assert_same(python, native)
 
 
 def _inhand_trials(rule: str) -> list[InHandTrial]:
@@ -95,7 +67,7 @@ def test_an_inhand_trial_is_the_same_on_the_native_tick(rule: str, index: int) -
     python = run_inhand(params, seed=11 + index, hook=hook)
     native = run_inhand(params, seed=11 + index)
     assert hook.ticks == len(native.series["t"]) > 100
-    _same(python, native)
+    assert_same(python, native)
     assert np.nanmax(native.series["force_left"]) > 0 and np.isfinite(native.series["camera_theta"]).any()
 
 
@@ -112,4 +84,4 @@ def test_a_scoop_is_the_same_on_the_native_tick(index: int) -> None:
     python = run_scoop(params, seed=7 + index, hook=hook)
     native = run_scoop(params, seed=7 + index)
     assert hook.ticks == len(native.series["t"]) > 100
-    _same(python, native)
+    assert_same(python, native)

@@ -5,39 +5,11 @@ must give the same result, series and metrics bit for bit."""
 
 from __future__ import annotations
 
-import math
-from typing import Any
-
 import pytest
 
-from regrasp.core.trial import TrialResult
+from _tick_parity import PassThrough, assert_same
 from regrasp.experiments.fourfinger.config import FourFingerConfig, FourFingerTrial
 from regrasp.experiments.fourfinger.trial import run_trial
-
-
-class PassThrough:
-    """A hook that changes nothing: the trial runs its Python tick."""
-
-    def __init__(self) -> None:
-        self.ticks = 0
-
-    def attach(self, plant: Any) -> None:
-        pass
-
-    def act(self, k: int, t_ns: int, measurements: tuple[Any, ...], command: Any) -> Any:
-        self.ticks += 1
-        return command
-
-
-def _same(a: TrialResult, b: TrialResult) -> None:
-    assert a.success == b.success and a.failure == b.failure
-    assert a.metrics.keys() == b.metrics.keys()
-    for k, v in a.metrics.items():
-        w = b.metrics[k]
-        assert v == w or (isinstance(v, float) and math.isnan(v) and math.isnan(w)), (k, v, w)
-    assert a.series.keys() == b.series.keys() and a.series
-    for k, v in a.series.items():
-        assert v.tobytes() == b.series[k].tobytes(), k
 
 
 def _short(**plant: float) -> FourFingerConfig:
@@ -67,4 +39,4 @@ def test_a_four_finger_trial_is_the_same_on_the_native_tick(case: str) -> None:
     python = run_trial(params, seed=11, hook=hook)
     native = run_trial(params, seed=11)
     assert hook.ticks == len(native.series["t"]) == round(params.duration / 2e-3) > 400
-    _same(python, native)
+    assert_same(python, native)
